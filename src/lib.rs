@@ -7,3 +7,4 @@
 pub mod progress;
 pub mod io;
 pub mod mesh;
+pub mod skeleton;

@@ -1,0 +1,289 @@
+//! The cage skeleton: the part of a rig the cage is built around.
+//!
+//! It is the union of the paths from the root to the caller's end joints (wrists, ankles,
+//! head, ...), with every other joint ignored (fingers, toes, face and breast bones). Then:
+//! - the chain from the rig root down to the first branching joint is dropped unless the
+//!   root is itself an end joint (a floor-level `root` joint above the pelvis carries no cage);
+//! - coincident joints (zero-length bones, as in rigs with a separate hip joint at the pelvis
+//!   centre) are merged into one node.
+//!
+//! Nodes are numbered in depth-first order from the cage root, children in rig joint order,
+//! so two rigs with the same structure give the same numbering. A node of degree 1 is an
+//! end, of degree 2 a linear linkage, of degree k >= 3 a junction.
+
+use super::{Skeleton, SkeletonError};
+use glam::DVec3;
+
+/// Bones shorter than this fraction of the rig's bounding-box diagonal are zero-length.
+const COINCIDENT_RELATIVE_DISTANCE: f64 = 1e-6;
+
+/// How a cage node links to its neighbours.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointKind {
+    End,
+    Linear,
+    Junction,
+}
+
+/// Cage skeleton nodes with positions and the tree of bones between them.
+#[derive(Debug, Clone)]
+pub struct CageSkeleton {
+    joints: Vec<Vec<usize>>,
+    positions: Vec<DVec3>,
+    parents: Vec<Option<usize>>,
+    children: Vec<Vec<usize>>,
+}
+
+impl CageSkeleton {
+    /// Extracts the cage skeleton for the given end joints (rig joint indices).
+    pub fn new(skeleton: &Skeleton, end_joints: &[usize]) -> Result<CageSkeleton, SkeletonError> {
+        let is_end = mark_end_joints(skeleton, end_joints)?;
+        let on_path = mark_paths(skeleton, end_joints, &is_end)?;
+        let rig_children = children_on_path(skeleton, &on_path);
+        let root = cage_root(skeleton, &rig_children, &is_end)?;
+        let mut cage = CageSkeleton { joints: Vec::new(), positions: Vec::new(), parents: Vec::new(), children: Vec::new() };
+        let tolerance = COINCIDENT_RELATIVE_DISTANCE * rig_diagonal(skeleton);
+        cage.add_subtree(skeleton, &rig_children, root, None, tolerance);
+        if (0..cage.len()).all(|n| cage.kind(n) != JointKind::Junction) {
+            return Err(SkeletonError::NoJunction);
+        }
+        Ok(cage)
+    }
+
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.positions.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.positions.is_empty()
+    }
+
+    pub fn position(&self, node: usize) -> DVec3 {
+        self.positions[node]
+    }
+
+    /// The rig joint a node stands for (the first of the coincident joints merged into it).
+    pub fn joint(&self, node: usize) -> usize {
+        self.joints[node][0]
+    }
+
+    /// All rig joints merged into a node.
+    pub fn merged_joints(&self, node: usize) -> &[usize] {
+        &self.joints[node]
+    }
+
+    pub fn parent(&self, node: usize) -> Option<usize> {
+        self.parents[node]
+    }
+
+    pub fn children(&self, node: usize) -> &[usize] {
+        &self.children[node]
+    }
+
+    /// Parent first, then children in order.
+    pub fn neighbours(&self, node: usize) -> Vec<usize> {
+        self.parents[node].into_iter().chain(self.children[node].iter().copied()).collect()
+    }
+
+    pub fn degree(&self, node: usize) -> usize {
+        self.children[node].len() + usize::from(self.parents[node].is_some())
+    }
+
+    pub fn kind(&self, node: usize) -> JointKind {
+        match self.degree(node) {
+            0 | 1 => JointKind::End,
+            2 => JointKind::Linear,
+            _ => JointKind::Junction,
+        }
+    }
+
+    /// Bones as (parent node, child node), in node order of the child.
+    pub fn bones(&self) -> Vec<[usize; 2]> {
+        (0..self.len()).filter_map(|n| self.parents[n].map(|p| [p, n])).collect()
+    }
+
+    /// The node that stands for a rig joint, if that joint is part of the cage skeleton.
+    pub fn node_of_joint(&self, joint: usize) -> Option<usize> {
+        self.joints.iter().position(|merged| merged.contains(&joint))
+    }
+
+    /// A structural fingerprint: equal for rigs whose cage skeletons have the same shape.
+    pub fn structure(&self) -> Vec<Option<usize>> {
+        self.parents.clone()
+    }
+
+    fn add_subtree(
+        &mut self,
+        skeleton: &Skeleton,
+        rig_children: &[Vec<usize>],
+        joint: usize,
+        parent: Option<usize>,
+        tolerance: f64,
+    ) {
+        let coincident = parent.filter(|&p| (skeleton.position(joint) - self.positions[p]).length() <= tolerance);
+        let node = match coincident {
+            Some(p) => {
+                self.joints[p].push(joint);
+                p
+            }
+            None => {
+                let node = self.positions.len();
+                self.joints.push(vec![joint]);
+                self.positions.push(skeleton.position(joint));
+                self.parents.push(parent);
+                self.children.push(Vec::new());
+                if let Some(p) = parent {
+                    self.children[p].push(node);
+                }
+                node
+            }
+        };
+        for &child in &rig_children[joint] {
+            self.add_subtree(skeleton, rig_children, child, Some(node), tolerance);
+        }
+    }
+}
+
+fn mark_end_joints(skeleton: &Skeleton, end_joints: &[usize]) -> Result<Vec<bool>, SkeletonError> {
+    if end_joints.is_empty() {
+        return Err(SkeletonError::NoEndJoints);
+    }
+    let mut is_end = vec![false; skeleton.len()];
+    for &e in end_joints {
+        if e >= skeleton.len() {
+            return Err(SkeletonError::EndJointOutOfRange { index: e as i64, joint_count: skeleton.len() });
+        }
+        if std::mem::replace(&mut is_end[e], true) {
+            return Err(SkeletonError::DuplicateEndJoint { joint: skeleton.name(e).to_string() });
+        }
+    }
+    Ok(is_end)
+}
+
+fn mark_paths(skeleton: &Skeleton, end_joints: &[usize], is_end: &[bool]) -> Result<Vec<bool>, SkeletonError> {
+    let mut on_path = vec![false; skeleton.len()];
+    for &e in end_joints {
+        on_path[e] = true;
+        let mut joint = e;
+        while let Some(p) = skeleton.parent(joint) {
+            if is_end[p] {
+                return Err(SkeletonError::EndJointOnPath {
+                    end: skeleton.name(p).to_string(),
+                    beyond: skeleton.name(e).to_string(),
+                });
+            }
+            on_path[p] = true;
+            joint = p;
+        }
+    }
+    Ok(on_path)
+}
+
+fn children_on_path(skeleton: &Skeleton, on_path: &[bool]) -> Vec<Vec<usize>> {
+    let mut children = vec![Vec::new(); skeleton.len()];
+    for j in 0..skeleton.len() {
+        if let Some(p) = skeleton.parent(j).filter(|_| on_path[j]) {
+            children[p].push(j);
+        }
+    }
+    children
+}
+
+/// Walks down from the rig root while the path does not branch.
+fn cage_root(skeleton: &Skeleton, rig_children: &[Vec<usize>], is_end: &[bool]) -> Result<usize, SkeletonError> {
+    let mut joint = (0..skeleton.len()).find(|&j| skeleton.parent(j).is_none()).ok_or(SkeletonError::NoRoot)?;
+    if is_end[joint] {
+        return Err(SkeletonError::EndJointIsRoot { joint: skeleton.name(joint).to_string() });
+    }
+    while let [only_child] = rig_children[joint][..] {
+        if is_end[only_child] {
+            return Err(SkeletonError::NoJunction);
+        }
+        joint = only_child;
+    }
+    Ok(joint)
+}
+
+fn rig_diagonal(skeleton: &Skeleton) -> f64 {
+    let (lo, hi) = crate::mesh::bounds(skeleton.positions().iter().copied());
+    (hi - lo).length()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::skeleton_json::read_skeleton_json;
+
+    fn sample_rig(name: &str) -> Skeleton {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("data/makehuman/{name}.skeleton.json"));
+        let file = read_skeleton_json(&path).unwrap();
+        Skeleton::new(&file.positions, &file.parents, file.names).unwrap()
+    }
+
+    const SAMPLE_ENDS: [&str; 5] = ["hand_l", "hand_r", "foot_l", "foot_r", "head"];
+
+    #[test]
+    fn sample_rig_has_pelvis_and_chest_junctions() {
+        let rig = sample_rig("template");
+        let cage = CageSkeleton::new(&rig, &rig.find_all(&SAMPLE_ENDS).unwrap()).unwrap();
+        let junctions: Vec<&str> =
+            (0..cage.len()).filter(|&n| cage.kind(n) == JointKind::Junction).map(|n| rig.name(cage.joint(n))).collect();
+        assert_eq!(junctions, vec!["pelvis", "spine_03"]);
+        assert_eq!(cage.degree(0), 3);
+        assert_eq!(cage.degree(cage.node_of_joint(rig.find("spine_03").unwrap()).unwrap()), 4);
+        let ends: Vec<&str> = (0..cage.len()).filter(|&n| cage.kind(n) == JointKind::End).map(|n| rig.name(cage.joint(n))).collect();
+        assert_eq!(ends, vec!["foot_l", "foot_r", "hand_l", "hand_r", "head"]);
+        assert_eq!(cage.len(), 20, "fingers, toes and *_end joints are ignored");
+        assert!(cage.node_of_joint(rig.find("index_01_l").unwrap()).is_none());
+    }
+
+    #[test]
+    fn end_joint_on_a_path_is_rejected() {
+        let rig = sample_rig("template");
+        let ends = rig.find_all(&["hand_l", "lowerarm_l", "foot_l"]).unwrap();
+        let error = CageSkeleton::new(&rig, &ends).unwrap_err();
+        assert_eq!(error, SkeletonError::EndJointOnPath { end: "lowerarm_l".into(), beyond: "hand_l".into() });
+    }
+
+    #[test]
+    fn single_chain_has_no_junction() {
+        let rig = sample_rig("template");
+        let ends = rig.find_all(&["hand_l"]).unwrap();
+        assert_eq!(CageSkeleton::new(&rig, &ends).unwrap_err(), SkeletonError::NoJunction);
+    }
+
+    #[test]
+    fn bad_end_joint_lists() {
+        let rig = sample_rig("template");
+        assert_eq!(CageSkeleton::new(&rig, &[]).unwrap_err(), SkeletonError::NoEndJoints);
+        assert!(matches!(CageSkeleton::new(&rig, &[3, 3]), Err(SkeletonError::DuplicateEndJoint { .. })));
+        assert!(matches!(CageSkeleton::new(&rig, &[999]), Err(SkeletonError::EndJointOutOfRange { index: 999, .. })));
+        assert!(matches!(CageSkeleton::new(&rig, &[0]), Err(SkeletonError::EndJointIsRoot { .. })));
+    }
+
+    #[test]
+    fn zero_length_hip_and_floor_root_give_the_same_structure() {
+        let rig = sample_rig("template");
+        let clean = CageSkeleton::new(&rig, &rig.find_all(&SAMPLE_ENDS).unwrap()).unwrap();
+        // A floor-level root above the pelvis, and a zero-length "hip" joint between pelvis and spine.
+        let mut names: Vec<String> = (0..rig.len()).map(|j| rig.name(j).to_string()).collect();
+        let mut positions = rig.positions().to_vec();
+        let mut parents: Vec<i64> = (0..rig.len()).map(|j| rig.parent(j).map_or(-1, |p| p as i64 + 1)).collect();
+        names.insert(0, "root".into());
+        positions.insert(0, DVec3::new(0.0, -9.0, 0.0));
+        parents.insert(0, -1);
+        parents[1] = 0;
+        names.push("hip".into());
+        positions.push(positions[1]);
+        parents.push(1);
+        let hip = (names.len() - 1) as i64;
+        let spine_01 = names.iter().position(|n| n == "spine_01").unwrap();
+        parents[spine_01] = hip;
+        let edited = Skeleton::new(&positions, &parents, names).unwrap();
+        let cage = CageSkeleton::new(&edited, &edited.find_all(&SAMPLE_ENDS).unwrap()).unwrap();
+        assert_eq!(cage.len(), clean.len());
+        assert_eq!(cage.degree(0), 3);
+        assert_eq!(cage.merged_joints(0).len(), 2);
+    }
+}
