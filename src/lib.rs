@@ -1,10 +1,20 @@
 //! cagecast: skeleton-driven deformation cages for humanoid characters.
 //!
 //! Data flows one way: skin polygons become a validated [`mesh::Mesh`], joints become a
-//! [`skeleton::Skeleton`] and its cage skeleton, the two give a [`cage::Cage`], and mean
-//! value coordinates carry embedded geometry from a template cage into a target cage.
+//! [`skeleton::Skeleton`] and its [`skeleton::CageSkeleton`], the two give a [`cage::Cage`],
+//! and mean value coordinates carry embedded geometry from a template cage into a target cage.
+//! The C ABI lives in [`ffi`] and is described by `include/cagecast.h`.
 
-pub mod progress;
+pub mod cage;
+pub mod error;
+pub mod ffi;
 pub mod io;
 pub mod mesh;
+pub mod progress;
+pub mod raycast;
+#[cfg(test)]
+mod test_meshes;
+pub mod sample_data;
 pub mod skeleton;
+
+pub use error::Error;

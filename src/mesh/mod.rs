@@ -12,6 +12,7 @@ mod triangulate;
 
 pub use topology::Topology;
 
+use crate::raycast::TriangleBvh;
 use glam::DVec3;
 
 /// What is wrong with a polygon mesh; every variant names the offending element.
@@ -27,6 +28,7 @@ pub enum MeshError {
     NonManifoldEdge { edge: [u32; 2], faces: usize },
     InconsistentOrientation { edge: [u32; 2] },
     Disconnected { components: usize },
+    TooLarge { triangles: usize },
 }
 
 impl std::fmt::Display for MeshError {
@@ -65,6 +67,9 @@ impl std::fmt::Display for MeshError {
                 "faces on both sides of the edge between vertices {} and {} have opposite orientation; flip one side so normals agree",
                 edge[0], edge[1]
             ),
+            MeshError::TooLarge { triangles } => {
+                write!(f, "mesh has {triangles} triangles, more than a 32-bit face index can name")
+            }
             MeshError::Disconnected { components } => write!(
                 f,
                 "skin has {components} separate pieces; one connected surface is required"
@@ -83,6 +88,7 @@ pub struct Mesh {
     triangle_polygon: Vec<u32>,
     topology: Topology,
     turned_outward: bool,
+    bvh: TriangleBvh,
 }
 
 impl Mesh {
@@ -98,7 +104,15 @@ impl Mesh {
         if turned_outward {
             triangles.iter_mut().for_each(|t| t.swap(1, 2));
         }
-        Ok(Mesh { positions: positions.to_vec(), triangles, triangle_polygon, topology, turned_outward })
+        let bvh = TriangleBvh::new(positions, &triangles).map_err(|_| MeshError::TooLarge { triangles: triangles.len() })?;
+        Ok(Mesh {
+            positions: positions.to_vec(),
+            triangles,
+            triangle_polygon,
+            topology,
+            turned_outward,
+            bvh,
+        })
     }
 
     /// Validates a triangle mesh.
@@ -139,6 +153,11 @@ impl Mesh {
     pub fn diagonal(&self) -> f64 {
         let (lo, hi) = bounds(self.triangles.iter().flatten().map(|&i| self.positions[i as usize]));
         (hi - lo).length()
+    }
+
+    /// The ray, closest-point and inside-test tree over the triangles.
+    pub fn bvh(&self) -> &TriangleBvh {
+        &self.bvh
     }
 
     /// The point with barycentric coordinates `b` on triangle `face`.

@@ -29,6 +29,7 @@ pub enum JointKind {
 #[derive(Debug, Clone)]
 pub struct CageSkeleton {
     joints: Vec<Vec<usize>>,
+    names: Vec<String>,
     positions: Vec<DVec3>,
     parents: Vec<Option<usize>>,
     children: Vec<Vec<usize>>,
@@ -41,7 +42,7 @@ impl CageSkeleton {
         let on_path = mark_paths(skeleton, end_joints, &is_end)?;
         let rig_children = children_on_path(skeleton, &on_path);
         let root = cage_root(skeleton, &rig_children, &is_end)?;
-        let mut cage = CageSkeleton { joints: Vec::new(), positions: Vec::new(), parents: Vec::new(), children: Vec::new() };
+        let mut cage = CageSkeleton { joints: Vec::new(), names: Vec::new(), positions: Vec::new(), parents: Vec::new(), children: Vec::new() };
         let tolerance = COINCIDENT_RELATIVE_DISTANCE * rig_diagonal(skeleton);
         cage.add_subtree(skeleton, &rig_children, root, None, tolerance);
         if (0..cage.len()).all(|n| cage.kind(n) != JointKind::Junction) {
@@ -66,6 +67,11 @@ impl CageSkeleton {
     /// The rig joint a node stands for (the first of the coincident joints merged into it).
     pub fn joint(&self, node: usize) -> usize {
         self.joints[node][0]
+    }
+
+    /// The rig name of the joint a node stands for.
+    pub fn name(&self, node: usize) -> &str {
+        &self.names[node]
     }
 
     /// All rig joints merged into a node.
@@ -130,6 +136,7 @@ impl CageSkeleton {
             None => {
                 let node = self.positions.len();
                 self.joints.push(vec![joint]);
+                self.names.push(skeleton.name(joint).to_string());
                 self.positions.push(skeleton.position(joint));
                 self.parents.push(parent);
                 self.children.push(Vec::new());

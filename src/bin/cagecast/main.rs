@@ -1,1 +1,39 @@
-fn main() {}
+//! The `cagecast` command line: build cages, retarget embedded geometry, measure fits, and a
+//! demo on the bundled characters.
+
+mod cage_command;
+mod demo;
+mod inputs;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "cagecast", version, about = "Skeleton-driven deformation cages and mean value coordinate retargeting")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Build the cage of one character.
+    Cage(cage_command::CageArgs),
+    /// Build cages for the bundled sample characters and write them to a folder.
+    Demo(demo::DemoArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Cage(args) => cage_command::run(&args),
+        Command::Demo(args) => demo::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("cagecast: error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}

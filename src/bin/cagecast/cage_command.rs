@@ -1,0 +1,89 @@
+//! `cagecast cage`: build one character's cage.
+
+use crate::inputs;
+use cagecast::cage::{build_cage_for_rig, Cage};
+use cagecast::io::{obj, write_atomically};
+use cagecast::mesh::Mesh;
+use cagecast::progress::Progress;
+use cagecast::raycast::TriangleBvh;
+use serde_json::json;
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(clap::Args)]
+pub struct CageArgs {
+    /// The character's skin: a closed OBJ surface.
+    #[arg(long)]
+    skin: PathBuf,
+    /// The character's rest skeleton (skeleton/v1 JSON).
+    #[arg(long)]
+    skeleton: PathBuf,
+    /// Comma-separated end joints where the cage is capped, e.g. hand_l,hand_r,foot_l,foot_r,head.
+    #[arg(long = "end-joints")]
+    end_joints: String,
+    /// Cage densities d_c,d_b,d_r.
+    #[arg(long, default_value = "8,8,4")]
+    density: String,
+    /// Output cage OBJ.
+    #[arg(short = 'o', long = "output")]
+    output: PathBuf,
+    /// Optional JSON report: counts, per-stage times, skin-to-cage distances, over-shooting fixes.
+    #[arg(long)]
+    report: Option<PathBuf>,
+}
+
+pub fn run(args: &CageArgs) -> Result<(), String> {
+    let started = Instant::now();
+    let options = inputs::density(&args.density)?;
+    let skin = inputs::read_skin(&args.skin)?;
+    let rig = inputs::read_rig(&args.skeleton)?;
+    let ends = inputs::end_joints(&rig, &args.end_joints)?;
+    let read_ms = elapsed_ms(started);
+    let build_started = Instant::now();
+    let (cage_skeleton, cage) = build_cage_for_rig(&skin, &rig, &ends, &options, Progress::none()).map_err(|e| e.to_string())?;
+    let build_ms = elapsed_ms(build_started);
+    let measure_started = Instant::now();
+    let distances = skin_to_cage(&skin, &cage)?;
+    let measure_ms = elapsed_ms(measure_started);
+    let text = obj::format_obj(&obj::triangles_to_polygons(&cage.positions, &cage.triangles), "cagecast cage");
+    let report = json!({
+        "skin": { "path": args.skin, "vertices": skin.positions().len(), "triangles": skin.triangles().len(),
+                  "genus": skin.genus(), "diagonal": skin.diagonal() },
+        "skeleton": { "path": args.skeleton, "joints": rig.len(), "cage_joints": cage_skeleton.len(),
+                      "end_joints": args.end_joints },
+        "density": { "d_c": options.cross_section, "d_b": options.bone_sections, "d_r": options.rings },
+        "cage": { "vertices": cage.positions.len(), "triangles": cage.triangles.len() },
+        "overshoot": { "rays_cast": cage.stats.rays_cast, "rays_replaced": cage.stats.rays_replaced,
+                       "unresolved": cage.stats.unresolved },
+        "skin_to_cage": distances,
+        "times_ms": { "read": read_ms, "cage": build_ms, "measure": measure_ms, "total": elapsed_ms(started) },
+    });
+    let report_text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
+    write_atomically(&args.output, text.as_bytes()).map_err(|e| format!("{}: {e}", args.output.display()))?;
+    if let Some(path) = &args.report {
+        write_atomically(path, report_text.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    println!(
+        "cage: {} vertices, {} triangles ({} rays replaced by the over-shooting fix) -> {}",
+        cage.positions.len(),
+        cage.triangles.len(),
+        cage.stats.rays_replaced,
+        args.output.display()
+    );
+    Ok(())
+}
+
+/// Distances from the skin's vertices to the cage surface, absolute and in % of the skin's diagonal.
+pub fn skin_to_cage(skin: &Mesh, cage: &Cage) -> Result<serde_json::Value, String> {
+    let bvh = TriangleBvh::new(&cage.positions, &cage.triangles).map_err(|e| e.to_string())?;
+    let distances: Vec<f64> = skin.positions().iter().filter_map(|&p| bvh.closest_point(p)).map(|c| c.distance).collect();
+    let mean = distances.iter().sum::<f64>() / distances.len().max(1) as f64;
+    let max = distances.iter().copied().fold(0.0, f64::max);
+    let diagonal = skin.diagonal();
+    Ok(json!({ "samples": "skin vertices", "mean": mean, "max": max,
+               "mean_percent": 100.0 * mean / diagonal, "max_percent": 100.0 * max / diagonal }))
+}
+
+pub fn elapsed_ms(since: Instant) -> f64 {
+    since.elapsed().as_secs_f64() * 1e3
+}

@@ -1,0 +1,445 @@
+//! Assembles the cage: chains of cross-sections (with caps), then the junction hubs.
+//!
+//! Vertex ids are handed out in a fixed structural order (chains in hub and link order, each
+//! chain's rings outward, its cap, then each hub's vertices), so the face arrays depend only on
+//! the cage skeleton's structure, the link order around each junction and the densities.
+
+use super::faces;
+use super::hub::{find_hubs, ring_centroid, Hub, HubFrame};
+use super::rays::{BoneSegments, RayCaster};
+use super::{Cage, CageError, CageOptions, CageStats, VertexOrigin, VertexPart};
+use crate::progress::Progress;
+use crate::raycast::TriangleBvh;
+use crate::skeleton::{CageSkeleton, JointKind};
+use glam::DVec3;
+
+/// Shift steps tried for a junction link's first cross-section, as fractions of its bone.
+const SHIFT_STEPS: [f64; 10] = [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45];
+/// How much nearer another limb's bone may be before a shifted section counts as off its limb.
+const OWN_LIMB_SLACK: f64 = 0.05;
+
+/// A cross-section's orthonormal frame: vertex `j` lies in direction `cos(a) u + sin(a) w`,
+/// `a = 2 pi j / d_c`, counter-clockwise around `axis`.
+#[derive(Debug, Clone, Copy)]
+struct Frame {
+    axis: DVec3,
+    u: DVec3,
+    w: DVec3,
+}
+
+impl Frame {
+    /// The frame around `axis` whose `w` is `towards` made perpendicular to it.
+    fn around(axis: DVec3, towards: DVec3) -> Frame {
+        let axis = axis.normalize_or(DVec3::Z);
+        let w = (towards - axis * towards.dot(axis)).normalize_or(axis.any_orthonormal_vector());
+        Frame { axis, u: w.cross(axis), w }
+    }
+
+    fn direction(&self, j: u32, count: u32) -> DVec3 {
+        let angle = std::f64::consts::TAU * j as f64 / count as f64;
+        self.u * angle.cos() + self.w * angle.sin()
+    }
+}
+
+/// A ring as a junction sees it: ids counter-clockwise around the junction-outward axis.
+#[derive(Debug, Clone, Copy)]
+struct RingView {
+    first: u32,
+    /// The chain runs into the junction, so its ring order is reversed.
+    reversed: bool,
+}
+
+impl RingView {
+    fn id(&self, j: u32, count: u32) -> u32 {
+        let j = j % count;
+        self.first + if self.reversed { (count - j) % count } else { j }
+    }
+}
+
+/// Where a chain of cross-sections ends.
+#[derive(Debug, Clone, Copy)]
+enum ChainEnd {
+    Cap,
+    Hub { hub: usize, link: usize },
+}
+
+/// One planned cross-section of a chain.
+#[derive(Debug, Clone, Copy)]
+struct Section {
+    centre: DVec3,
+    frame: Frame,
+    source: usize,
+}
+
+pub struct Builder<'a> {
+    bvh: &'a TriangleBvh,
+    skeleton: &'a CageSkeleton,
+    options: &'a CageOptions,
+    bones: BoneSegments,
+    bone_nodes: Vec<[usize; 2]>,
+    hubs: Vec<Hub>,
+    hub_of: Vec<Option<usize>>,
+    frames: Vec<Option<HubFrame>>,
+    views: Vec<Vec<Option<RingView>>>,
+    positions: Vec<DVec3>,
+    origins: Vec<VertexOrigin>,
+    triangles: Vec<[u32; 3]>,
+    stats: CageStats,
+}
+
+impl<'a> Builder<'a> {
+    pub fn new(bvh: &'a TriangleBvh, skeleton: &'a CageSkeleton, options: &'a CageOptions) -> Self {
+        let bone_nodes = skeleton.bones();
+        let segments = bone_nodes.iter().map(|&[a, b]| [skeleton.position(a), skeleton.position(b)]).collect();
+        let hubs = find_hubs(skeleton);
+        let mut hub_of = vec![None; skeleton.len()];
+        for (h, hub) in hubs.iter().enumerate() {
+            hub.nodes.iter().for_each(|&n| hub_of[n] = Some(h));
+        }
+        let views = hubs.iter().map(|h| vec![None; h.links.len()]).collect();
+        Builder {
+            bvh,
+            skeleton,
+            options,
+            bones: BoneSegments { segments },
+            bone_nodes,
+            frames: vec![None; hubs.len()],
+            hubs,
+            hub_of,
+            views,
+            positions: Vec::new(),
+            origins: Vec::new(),
+            triangles: Vec::new(),
+            stats: CageStats::default(),
+        }
+    }
+
+    pub fn build(mut self, progress: &Progress) -> Result<Cage, CageError> {
+        self.frames[0] = Some(HubFrame::new(self.skeleton, &self.hubs[0], self.hub_centre(0)));
+        for h in 0..self.hubs.len() {
+            for link in 0..self.hubs[h].links.len() {
+                if self.views[h][link].is_none() {
+                    self.build_chain(h, link)?;
+                }
+            }
+            progress.report("cage", 0.5 * (h + 1) as f64 / self.hubs.len() as f64)?;
+        }
+        for h in 0..self.hubs.len() {
+            self.build_hub(h)?;
+            progress.report("cage", 0.5 + 0.5 * (h + 1) as f64 / self.hubs.len() as f64)?;
+        }
+        Ok(Cage { positions: self.positions, triangles: self.triangles, origins: self.origins, stats: self.stats })
+    }
+
+    fn d_c(&self) -> u32 {
+        self.options.cross_section
+    }
+
+    /// The centroid of the hub's ring nodes if it is inside the skin, else its first junction.
+    fn hub_centre(&self, h: usize) -> DVec3 {
+        let centroid = ring_centroid(self.skeleton, &self.hubs[h]);
+        if self.bvh.contains(centroid) {
+            centroid
+        } else {
+            self.skeleton.position(self.hubs[h].primary())
+        }
+    }
+
+    /// Bones with an end in `nodes` or in a neighbour of `nodes`: the bones a vertex placed
+    /// from those nodes may land nearest to.
+    fn bones_near(&self, nodes: &[usize]) -> Vec<bool> {
+        let mut near = vec![false; self.skeleton.len()];
+        for &n in nodes {
+            near[n] = true;
+            self.skeleton.neighbours(n).into_iter().for_each(|m| near[m] = true);
+        }
+        self.bone_nodes.iter().map(|&[a, b]| near[a] || near[b]).collect()
+    }
+
+    fn caster(&self) -> RayCaster<'_> {
+        RayCaster { bvh: self.bvh, bones: &self.bones, options: self.options.overshoot }
+    }
+
+    /// Casts one vertex; returns its id.
+    #[allow(clippy::too_many_arguments)]
+    fn cast_vertex(
+        &mut self,
+        origin: DVec3,
+        direction: DVec3,
+        across: DVec3,
+        allowed: &[bool],
+        source: usize,
+        part: VertexPart,
+    ) -> Result<u32, CageError> {
+        let cast = self.caster().cast(origin, direction, across, allowed);
+        let cast = cast.ok_or_else(|| CageError::RayMissedSkin { joint: self.skeleton.name(source).to_string(), part })?;
+        self.stats.rays_cast += 1;
+        self.stats.rays_replaced += usize::from(cast.replaced);
+        self.stats.unresolved += usize::from(cast.unresolved);
+        let id = self.positions.len() as u32;
+        self.positions.push(cast.hit.point);
+        self.origins.push(VertexOrigin {
+            node: source,
+            joint: self.skeleton.joint(source),
+            part,
+            ray_origin: origin,
+            ray_direction: cast.direction,
+            face: cast.hit.face,
+            barycentric: cast.hit.barycentric,
+        });
+        Ok(id)
+    }
+
+    fn cast_section(&mut self, section: &Section) -> Result<Vec<u32>, CageError> {
+        let allowed = self.bones_near(&[section.source]);
+        (0..self.d_c())
+            .map(|j| {
+                let direction = section.frame.direction(j, self.d_c());
+                self.cast_vertex(section.centre, direction, section.frame.axis, &allowed, section.source, VertexPart::Section)
+            })
+            .collect()
+    }
+
+    /// Walks from a hub link outward to the next hub or an end joint and builds its tube.
+    fn build_chain(&mut self, h: usize, link: usize) -> Result<(), CageError> {
+        let start = self.hubs[h].links[link];
+        let (nodes, end) = self.walk_chain(start.inner, start.ring_node);
+        let before = self.skeleton.position(start.inner);
+        let after = match end {
+            ChainEnd::Hub { hub, link } => Some(self.skeleton.position(self.hubs[hub].links[link].inner)),
+            ChainEnd::Cap => None,
+        };
+        let normal = self.frames[h].as_ref().map_or(DVec3::Z, |f| f.normal);
+        let mut sections = self.plan_sections(&nodes, before, after, normal);
+        self.shift_junction_sections(&nodes, &mut sections, matches!(end, ChainEnd::Hub { .. }));
+        let rings: Vec<Vec<u32>> = sections.iter().map(|s| self.cast_section(s)).collect::<Result<_, _>>()?;
+        for pair in rings.windows(2) {
+            faces::strip(&mut self.triangles, &pair[0], &pair[1]);
+        }
+        self.views[h][link] = Some(RingView { first: rings[0][0], reversed: false });
+        let last = sections[sections.len() - 1];
+        let last_ring = rings[rings.len() - 1].clone();
+        match end {
+            ChainEnd::Cap => self.build_cap(nodes[nodes.len() - 1], &last, &last_ring),
+            ChainEnd::Hub { hub, link } => {
+                self.views[hub][link] = Some(RingView { first: last_ring[0], reversed: true });
+                let mut frame = HubFrame::new(self.skeleton, &self.hubs[hub], self.hub_centre(hub));
+                // The junction sees the chain's last ring from the other side: its w is -w.
+                if frame.normal.dot(-last.frame.w) < 0.0 {
+                    frame = frame.flip(self.skeleton, &self.hubs[hub]);
+                }
+                self.frames[hub] = Some(frame);
+                Ok(())
+            }
+        }
+    }
+
+    fn walk_chain(&self, inner: usize, ring_node: usize) -> (Vec<usize>, ChainEnd) {
+        let mut nodes = vec![ring_node];
+        let (mut previous, mut current) = (inner, ring_node);
+        loop {
+            if self.skeleton.kind(current) == JointKind::End {
+                return (nodes, ChainEnd::Cap);
+            }
+            let next = self.skeleton.neighbours(current).into_iter().find(|&m| m != previous).unwrap_or(previous);
+            if let Some(hub) = self.hub_of[next] {
+                let link = self.hubs[hub].links.iter().position(|l| l.inner == next && l.ring_node == current);
+                return (nodes, ChainEnd::Hub { hub, link: link.unwrap_or(0) });
+            }
+            nodes.push(next);
+            (previous, current) = (current, next);
+        }
+    }
+
+    /// Sections at every chain node and `d_b - 1` inside every bone, with frames carried along
+    /// the chain from the junction plane's normal.
+    fn plan_sections(&self, nodes: &[usize], before: DVec3, after: Option<DVec3>, normal: DVec3) -> Vec<Section> {
+        let p: Vec<DVec3> = nodes.iter().map(|&n| self.skeleton.position(n)).collect();
+        let m = p.len() - 1;
+        let d_b = self.options.bone_sections;
+        // A chain's first section is perpendicular to its first bone (the junction side is
+        // not part of the limb), inner joints use the bisector, the last section its bone.
+        let bisector = |a: DVec3, b: DVec3| a.normalize_or_zero() + b.normalize_or_zero();
+        let node_axis = |i: usize| -> DVec3 {
+            match (i, after) {
+                (0, _) if m > 0 => p[1] - p[0],
+                (0, Some(a)) => bisector(p[0] - before, a - p[0]),
+                (0, None) => p[0] - before,
+                (i, _) if i < m => bisector(p[i] - p[i - 1], p[i + 1] - p[i]),
+                (i, _) => p[i] - p[i - 1],
+            }
+        };
+        let mut sections = Vec::with_capacity(m * d_b as usize + 1);
+        let mut frame = Frame::around(node_axis(0), normal);
+        sections.push(Section { centre: p[0], frame, source: nodes[0] });
+        for i in 0..m {
+            for s in 1..d_b {
+                let t = s as f64 / d_b as f64;
+                frame = Frame::around(p[i + 1] - p[i], frame.w);
+                let source = if t < 0.5 { nodes[i] } else { nodes[i + 1] };
+                sections.push(Section { centre: p[i].lerp(p[i + 1], t), frame, source });
+            }
+            frame = Frame::around(node_axis(i + 1), frame.w);
+            sections.push(Section { centre: p[i + 1], frame, source: nodes[i + 1] });
+        }
+        sections
+    }
+
+    /// Slides a chain's junction-side sections along their bone until every ray lands on the
+    /// chain's own limb, and spreads the first and last bone's inner sections accordingly.
+    fn shift_junction_sections(&self, nodes: &[usize], sections: &mut [Section], ends_at_hub: bool) {
+        if nodes.len() < 2 {
+            return;
+        }
+        let own = self.chain_bones(nodes);
+        let d_b = self.options.bone_sections as usize;
+        let last = sections.len() - 1;
+        let start = (sections[0].centre, sections[d_b].centre);
+        let t = self.free_shift(&sections[0], start.1 - start.0, &own);
+        respace(&mut sections[..=d_b], start.0.lerp(start.1, t), start.1);
+        if ends_at_hub {
+            let end = (sections[last].centre, sections[last - d_b].centre);
+            let t = self.free_shift(&sections[last], end.1 - end.0, &own);
+            respace_reversed(&mut sections[last - d_b..], end.0.lerp(end.1, t), end.1);
+        }
+    }
+
+    fn chain_bones(&self, nodes: &[usize]) -> Vec<bool> {
+        self.bone_nodes
+            .iter()
+            .map(|&[a, b]| nodes.windows(2).any(|w| (w[0] == a && w[1] == b) || (w[0] == b && w[1] == a)))
+            .collect()
+    }
+
+    /// The smallest shift (fraction of `along`) at which every ray of `section` lands nearest
+    /// to the chain's own bones; failing that, the shift where most rays do.
+    fn free_shift(&self, section: &Section, along: DVec3, own: &[bool]) -> f64 {
+        let caster = self.caster();
+        let mut best = (0usize, 0.0);
+        for &t in &SHIFT_STEPS {
+            let origin = section.centre + along * t;
+            let landed = (0..self.d_c())
+                .filter(|&j| {
+                    let hit = caster.exit(origin, section.frame.direction(j, self.d_c()));
+                    hit.is_some_and(|h| self.bones.belongs(h.point, own, OWN_LIMB_SLACK))
+                })
+                .count();
+            if landed == self.d_c() as usize {
+                return t;
+            }
+            if landed > best.0 {
+                best = (landed, t);
+            }
+        }
+        best.1
+    }
+
+    /// A cap at end node `end`: a ring tilted 45 degrees towards the last bone, and a tip.
+    fn build_cap(&mut self, end: usize, last: &Section, last_ring: &[u32]) -> Result<(), CageError> {
+        let origin = self.skeleton.position(end);
+        let allowed = self.bones_near(&[end]);
+        let frame = last.frame;
+        let cap_ring: Vec<u32> = (0..self.d_c())
+            .map(|j| {
+                let radial = frame.direction(j, self.d_c());
+                self.cast_vertex(origin, radial + frame.axis, frame.axis.cross(radial), &allowed, end, VertexPart::CapRing)
+            })
+            .collect::<Result<_, _>>()?;
+        let tip = self.cast_vertex(origin, frame.axis, frame.u, &allowed, end, VertexPart::CapTip)?;
+        faces::strip(&mut self.triangles, last_ring, &cap_ring);
+        faces::fan(&mut self.triangles, &cap_ring, tip);
+        Ok(())
+    }
+
+    /// The junction's half-angle vertices, its front and back loops, rings and centres.
+    fn build_hub(&mut self, h: usize) -> Result<(), CageError> {
+        let frame = self.frames[h].clone().unwrap_or_else(|| HubFrame::new(self.skeleton, &self.hubs[h], self.hub_centre(h)));
+        let hub = self.hubs[h].clone();
+        let mut near_nodes = hub.nodes.clone();
+        near_nodes.extend(hub.links.iter().map(|l| l.ring_node));
+        let allowed = self.bones_near(&near_nodes);
+        let source = hub.primary();
+        let d_c = self.d_c();
+        let half_angles: Vec<u32> = (0..frame.order.len())
+            .map(|k| {
+                let direction = frame.in_plane(frame.gap_bisector(k));
+                self.cast_vertex(frame.centre, direction, frame.normal, &allowed, source, VertexPart::JunctionHalfAngle)
+            })
+            .collect::<Result<_, _>>()?;
+        let views: Vec<RingView> =
+            frame.order.iter().map(|&link| self.views[h][link].unwrap_or(RingView { first: 0, reversed: false })).collect();
+        let mut front = Vec::new();
+        let mut back_counter_clockwise = Vec::new();
+        for (view, &half_angle) in views.iter().zip(&half_angles) {
+            front.extend((0..=d_c / 2).rev().map(|j| view.id(j, d_c)));
+            front.push(half_angle);
+            back_counter_clockwise.extend((d_c / 2..=d_c).map(|j| view.id(j, d_c)));
+            back_counter_clockwise.push(half_angle);
+        }
+        let back: Vec<u32> = back_counter_clockwise.into_iter().rev().collect();
+        self.build_hub_side(&frame, &front, frame.normal, &allowed, source)?;
+        self.build_hub_side(&frame, &back, -frame.normal, &allowed, source)?;
+        Ok(())
+    }
+
+    /// Fills one side of a junction: `d_r - 1` rings of rays slerped from the loop towards
+    /// `normal`, then the centre.
+    fn build_hub_side(
+        &mut self,
+        frame: &HubFrame,
+        boundary: &[u32],
+        normal: DVec3,
+        allowed: &[bool],
+        source: usize,
+    ) -> Result<(), CageError> {
+        let d_r = self.options.rings;
+        let loop_directions: Vec<DVec3> =
+            boundary.iter().map(|&q| (self.positions[q as usize] - frame.centre).normalize_or(normal)).collect();
+        let mut inner = Vec::with_capacity(d_r as usize - 1);
+        for level in 1..d_r {
+            let t = level as f64 / d_r as f64;
+            let ring: Vec<u32> = loop_directions
+                .iter()
+                .map(|&d| {
+                    let across = normal.cross(d).normalize_or(frame.reference);
+                    self.cast_vertex(frame.centre, slerp(d, normal, t), across, allowed, source, VertexPart::JunctionRing)
+                })
+                .collect::<Result<_, _>>()?;
+            inner.push(ring);
+        }
+        let centre = self.cast_vertex(frame.centre, normal, frame.reference, allowed, source, VertexPart::JunctionCentre)?;
+        faces::disk(&mut self.triangles, boundary, &inner, centre);
+        Ok(())
+    }
+}
+
+/// Moves the first section to `from` and spreads the following ones evenly up to `to`.
+fn respace(sections: &mut [Section], from: DVec3, to: DVec3) {
+    let n = (sections.len() - 1) as f64;
+    for (i, s) in sections.iter_mut().enumerate() {
+        s.centre = from.lerp(to, i as f64 / n);
+    }
+}
+
+/// Like [`respace`] for a bone that ends at the junction: the last section moves to `from`.
+fn respace_reversed(sections: &mut [Section], from: DVec3, to: DVec3) {
+    let n = (sections.len() - 1) as f64;
+    for (i, s) in sections.iter_mut().rev().enumerate() {
+        s.centre = from.lerp(to, i as f64 / n);
+    }
+}
+
+/// Spherical interpolation of unit vectors.
+fn slerp(a: DVec3, b: DVec3, t: f64) -> DVec3 {
+    let cos = a.dot(b).clamp(-1.0, 1.0);
+    let angle = cos.acos();
+    if angle < 1e-9 {
+        return a.lerp(b, t).normalize_or(a);
+    }
+    let sin = angle.sin();
+    if sin < 1e-9 {
+        let side = a.any_orthonormal_vector();
+        return (a * (std::f64::consts::PI * t).cos() + side * (std::f64::consts::PI * t).sin()).normalize();
+    }
+    (a * ((1.0 - t) * angle).sin() / sin + b * (t * angle).sin() / sin).normalize()
+}

@@ -1,0 +1,210 @@
+//! Cage construction from the skin and the rest skeleton (the paper's section 3, with the
+//! over-shooting fix of section 4).
+//!
+//! Every cage vertex is where a ray cast from the skeleton leaves the skin:
+//! - **tubes**: along each chain of linear joints, a cross-section polygon of `d_c` vertices
+//!   at every joint, in the plane perpendicular to the bone (the bisector of the two bones at
+//!   a linear joint), and `d_b - 1` more sections inside each bone, so each bone is cut into
+//!   `d_b` intervals;
+//! - **junctions** ([`hub`]): where `k >= 3` links meet, each link's first cross-section is
+//!   split by the junction plane into a front half and a back half; between neighbouring links
+//!   a half-angle vertex is cast in the plane; the front halves and half-angle vertices form one
+//!   closed loop around the front centre point, filled with `d_r - 1` concentric rings of rays
+//!   slerped from the loop directions towards the plane normal and a fan to the front centre;
+//!   the same at the back. The first cross-section of each link slides along its bone (up to
+//!   45% of it) until all its rays land on the link's own limb, which puts the thigh's first
+//!   section below the crotch and the arm's below the armpit;
+//! - **caps** at end joints: a ring of `d_c` rays tilted 45 degrees from the end cross-section
+//!   towards the last bone's direction, and a tip ray along it.
+//!
+//! Connectivity depends only on the cage skeleton's structure, the angular order of each
+//! junction's links and `(d_c, d_b, d_r)`; frames come from the skeleton (junction planes,
+//! bones, and frames carried along each chain), never from world axes. Quads are split along
+//! the diagonal from their first corner everywhere.
+//!
+//! Vertex count: with chains of `m` bones (a chain runs from a junction link or an end to the
+//! next junction link or end), `k_h` links at hub `h` and `E` end joints,
+//! `V = d_c * sum_chains (m d_b + 1) + E (d_c + 1) + sum_hubs (k_h + 2 ((d_r - 1) L_h + 1))`,
+//! where `L_h = k_h (d_c / 2 + 2)` is the length of a hub's front (and back) loop. For the
+//! sample rig at (8, 4, 2): 368 + 45 + 41 + 54 = 508 vertices, the paper's count.
+
+mod builder;
+mod faces;
+pub mod hub;
+pub mod rays;
+
+pub use rays::OvershootOptions;
+
+use crate::mesh::Mesh;
+use crate::progress::{Cancelled, Progress};
+use crate::skeleton::CageSkeleton;
+use glam::DVec3;
+
+/// Cage densities and tuning. `Default` gives the paper's working densities (8, 8, 4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CageOptions {
+    /// `d_c`: vertices of each cross-section polygon; even, 4 ..= 64.
+    pub cross_section: u32,
+    /// `d_b`: intervals each bone is cut into by cross-sections; 1 ..= 64.
+    pub bone_sections: u32,
+    /// `d_r`: rings around each junction's front and back centre, counting the outer loop; 1 ..= 32.
+    pub rings: u32,
+    pub overshoot: OvershootOptions,
+}
+
+impl Default for CageOptions {
+    fn default() -> Self {
+        CageOptions { cross_section: 8, bone_sections: 8, rings: 4, overshoot: OvershootOptions::default() }
+    }
+}
+
+impl CageOptions {
+    pub fn with_density(cross_section: u32, bone_sections: u32, rings: u32) -> Self {
+        CageOptions { cross_section, bone_sections, rings, ..CageOptions::default() }
+    }
+
+    pub fn validate(&self) -> Result<(), CageError> {
+        let d = (self.cross_section, self.bone_sections, self.rings);
+        if !(4..=64).contains(&d.0) || d.0 % 2 != 0 {
+            return Err(CageError::InvalidOptions(format!("d_c = {} must be even and within 4..=64", d.0)));
+        }
+        if !(1..=64).contains(&d.1) {
+            return Err(CageError::InvalidOptions(format!("d_b = {} must be within 1..=64", d.1)));
+        }
+        if !(1..=32).contains(&d.2) {
+            return Err(CageError::InvalidOptions(format!("d_r = {} must be within 1..=32", d.2)));
+        }
+        let o = &self.overshoot;
+        let tuning_ok = o.deflection_degrees.is_finite()
+            && (0.0..=30.0).contains(&o.deflection_degrees)
+            && (1..=64).contains(&o.rays_per_ring)
+            && o.distance_tolerance.is_finite()
+            && o.distance_tolerance > 0.0;
+        if !tuning_ok {
+            return Err(CageError::InvalidOptions(
+                "over-shooting fix: deflection must be within 0..=30 degrees, 1..=64 rays per ring, a positive tolerance".into(),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Which construction placed a vertex.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VertexPart {
+    /// A cross-section of a tube (at a joint or inside a bone).
+    Section,
+    /// The ring of an end cap.
+    CapRing,
+    /// The tip of an end cap.
+    CapTip,
+    /// A half-angle vertex between two links of a junction.
+    JunctionHalfAngle,
+    /// A concentric ring around a junction's front or back centre.
+    JunctionRing,
+    /// A junction's front or back centre.
+    JunctionCentre,
+}
+
+/// Where a cage vertex came from: the ray that placed it and the skin point it hit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VertexOrigin {
+    /// Cage skeleton node whose joint the vertex belongs to.
+    pub node: usize,
+    /// Rig joint index of that node.
+    pub joint: usize,
+    pub part: VertexPart,
+    pub ray_origin: DVec3,
+    /// The nominal unit direction of the ray.
+    pub ray_direction: DVec3,
+    /// Skin triangle hit and the barycentric weights of its corners.
+    pub face: u32,
+    pub barycentric: [f64; 3],
+}
+
+/// Counts of the over-shooting fix.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct CageStats {
+    pub rays_cast: usize,
+    /// Vertices whose nominal ray was replaced by a deflected one.
+    pub rays_replaced: usize,
+    /// Vertices for which no ray met the bone criterion.
+    pub unresolved: usize,
+}
+
+/// A closed, outward-oriented genus-0 triangle cage whose vertices lie on the skin.
+#[derive(Debug, Clone)]
+pub struct Cage {
+    pub positions: Vec<DVec3>,
+    pub triangles: Vec<[u32; 3]>,
+    pub origins: Vec<VertexOrigin>,
+    pub stats: CageStats,
+}
+
+/// Why a cage could not be built.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CageError {
+    InvalidOptions(String),
+    JointOutsideSkin { joint: String },
+    RayMissedSkin { joint: String, part: VertexPart },
+    Cancelled,
+}
+
+impl std::fmt::Display for CageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CageError::InvalidOptions(message) => write!(f, "invalid cage options: {message}"),
+            CageError::JointOutsideSkin { joint } => write!(
+                f,
+                "joint {joint} of the cage skeleton lies outside the skin; every joint on the paths to the end joints must be inside the body"
+            ),
+            CageError::RayMissedSkin { joint, part } => write!(
+                f,
+                "a {part:?} ray from joint {joint} found no skin to land on; the skin does not enclose the skeleton there"
+            ),
+            CageError::Cancelled => write!(f, "cage construction was cancelled"),
+        }
+    }
+}
+
+impl std::error::Error for CageError {}
+
+impl From<Cancelled> for CageError {
+    fn from(_: Cancelled) -> Self {
+        CageError::Cancelled
+    }
+}
+
+/// Builds the cage of `skin` around `skeleton`.
+pub fn build_cage(
+    skin: &Mesh,
+    skeleton: &CageSkeleton,
+    options: &CageOptions,
+    progress: Progress,
+) -> Result<Cage, CageError> {
+    options.validate()?;
+    progress.report("cage", 0.0)?;
+    let bvh = skin.bvh();
+    if let Some(node) = (0..skeleton.len()).find(|&n| !bvh.contains(skeleton.position(n))) {
+        return Err(CageError::JointOutsideSkin { joint: skeleton.name(node).to_string() });
+    }
+    let cage = builder::Builder::new(bvh, skeleton, options).build(&progress)?;
+    progress.report("cage", 1.0)?;
+    Ok(cage)
+}
+
+#[cfg(test)]
+mod tests;
+
+/// Extracts the cage skeleton for `end_joints` of `rig` and builds the cage of `skin`.
+pub fn build_cage_for_rig(
+    skin: &Mesh,
+    rig: &crate::skeleton::Skeleton,
+    end_joints: &[usize],
+    options: &CageOptions,
+    progress: Progress,
+) -> Result<(CageSkeleton, Cage), crate::Error> {
+    let cage_skeleton = CageSkeleton::new(rig, end_joints)?;
+    let cage = build_cage(skin, &cage_skeleton, options, progress)?;
+    Ok((cage_skeleton, cage))
+}

@@ -1,0 +1,171 @@
+//! Casting cage rays onto the skin, with the over-shooting fix of the paper's section 4.
+//!
+//! A ray from a joint may leave the body at the wrong part of the skin: a pelvis ray that
+//! exits through the inner thigh and lands on the other leg, a shoulder ray that runs along the
+//! gap between arm and torso. Every ray is cast together with a ring of slightly deflected
+//! rays around it. The nominal hit is kept when (a) the skin point it lands on is nearer to a
+//! bone the vertex belongs to (incident to its source joint or to an adjacent joint) than to
+//! any other bone of the cage skeleton, and (b) its distance agrees with the median distance
+//! of the deflected rays. Otherwise it is replaced by the acceptable deflected hit whose
+//! distance is nearest to that median (ties: the smaller deflection).
+
+use crate::raycast::{RayHit, TriangleBvh};
+use glam::DVec3;
+
+/// Tuning of the over-shooting fix.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OvershootOptions {
+    /// Deflection of the inner ring of retry rays, in degrees; the outer ring has twice this.
+    pub deflection_degrees: f64,
+    /// Retry rays per ring.
+    pub rays_per_ring: u32,
+    /// A hit distance further than this fraction from the retry rays' median is an outlier.
+    pub distance_tolerance: f64,
+}
+
+impl Default for OvershootOptions {
+    fn default() -> Self {
+        OvershootOptions { deflection_degrees: 6.0, rays_per_ring: 8, distance_tolerance: 0.3 }
+    }
+}
+
+/// How one cage ray ended.
+#[derive(Debug, Clone, Copy)]
+pub struct CastResult {
+    pub hit: RayHit,
+    /// The unit direction that produced `hit`.
+    pub direction: DVec3,
+    pub replaced: bool,
+    /// No candidate met the bone criterion; the nominal hit (or the nearest hit) was kept.
+    pub unresolved: bool,
+}
+
+/// The cage skeleton's bones as segments, for nearest-bone tests.
+#[derive(Debug, Clone)]
+pub struct BoneSegments {
+    pub segments: Vec<[DVec3; 2]>,
+}
+
+impl BoneSegments {
+    /// Distance to the nearest bone in `allowed` and to the nearest bone not in it.
+    pub fn nearest(&self, p: DVec3, allowed: &[bool]) -> (f64, f64) {
+        let mut best = (f64::INFINITY, f64::INFINITY);
+        for (segment, &is_allowed) in self.segments.iter().zip(allowed) {
+            let d = point_segment_distance(p, segment[0], segment[1]);
+            if is_allowed {
+                best.0 = best.0.min(d);
+            } else {
+                best.1 = best.1.min(d);
+            }
+        }
+        best
+    }
+
+    /// Whether `p` is at least as near to an allowed bone as to any other, within `slack`
+    /// (a fraction of the other distance).
+    pub fn belongs(&self, p: DVec3, allowed: &[bool], slack: f64) -> bool {
+        let (own, other) = self.nearest(p, allowed);
+        own <= other * (1.0 + slack)
+    }
+}
+
+pub fn point_segment_distance(p: DVec3, a: DVec3, b: DVec3) -> f64 {
+    let ab = b - a;
+    let t = if ab.length_squared() > 0.0 { ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0) } else { 0.0 };
+    (p - (a + ab * t)).length()
+}
+
+/// Casts rays onto the skin with the over-shooting fix.
+pub struct RayCaster<'a> {
+    pub bvh: &'a TriangleBvh,
+    pub bones: &'a BoneSegments,
+    pub options: OvershootOptions,
+}
+
+impl RayCaster<'_> {
+    /// First exit of the ray from inside the skin: a hit whose face the ray leaves through.
+    pub fn exit(&self, origin: DVec3, direction: DVec3) -> Option<RayHit> {
+        self.bvh.first_hit(origin, direction, f64::INFINITY).filter(|h| h.facing > 0.0)
+    }
+
+    /// Casts `direction` from `origin` for a vertex whose own bones are `allowed`.
+    /// `None` when neither the ray nor any retry ray leaves the skin. The outer retry ring is
+    /// cast only when the nominal hit is rejected. `across` is any vector not parallel to
+    /// `direction` taken from the skeleton's frames: the retry rays are laid out around it, so
+    /// a rotated character gets correspondingly rotated retries.
+    pub fn cast(&self, origin: DVec3, direction: DVec3, across: DVec3, allowed: &[bool]) -> Option<CastResult> {
+        let direction = direction.normalize();
+        let u = (across - direction * across.dot(direction)).normalize_or(direction.any_orthonormal_vector());
+        let sideways = (u, direction.cross(u));
+        let nominal = self.exit(origin, direction);
+        let mut retries = self.retry_ring(direction, sideways, 1);
+        let mut retry_hits: Vec<Option<RayHit>> = retries.iter().map(|d| self.exit(origin, *d)).collect();
+        let median = median_distance(retry_hits.iter().flatten().map(|h| h.t));
+        let acceptable = |h: &RayHit| self.bones.belongs(h.point, allowed, 0.0);
+        let agrees = |h: &RayHit| median.is_none_or(|m| (h.t - m).abs() <= self.options.distance_tolerance * m);
+        if let Some(hit) = nominal.filter(|h| acceptable(h) && agrees(h)) {
+            return Some(CastResult { hit, direction, replaced: false, unresolved: false });
+        }
+        let outer = self.retry_ring(direction, sideways, 2);
+        retry_hits.extend(outer.iter().map(|d| self.exit(origin, *d)));
+        retries.extend(outer);
+        let candidates: Vec<(usize, RayHit)> =
+            retry_hits.iter().enumerate().filter_map(|(i, h)| h.filter(acceptable).map(|h| (i, h))).collect();
+        if let Some(target) = median_distance(candidates.iter().map(|(_, h)| h.t)) {
+            let (i, hit) = candidates
+                .iter()
+                .min_by(|(ia, a), (ib, b)| (a.t - target).abs().total_cmp(&(b.t - target).abs()).then(ia.cmp(ib)))
+                .copied()?;
+            return Some(CastResult { hit, direction: retries[i], replaced: true, unresolved: false });
+        }
+        let fallback = nominal
+            .map(|h| (h, direction))
+            .or_else(|| retry_hits.iter().zip(&retries).find_map(|(h, d)| h.map(|h| (h, *d))))?;
+        Some(CastResult { hit: fallback.0, direction: fallback.1, replaced: nominal.is_none(), unresolved: true })
+    }
+
+    /// Deflected directions around `direction`: ring 1 at the deflection angle, ring 2 at
+    /// twice it and rotated by half a step.
+    fn retry_ring(&self, direction: DVec3, (u, v): (DVec3, DVec3), ring: u32) -> Vec<DVec3> {
+        let n = self.options.rays_per_ring;
+        let tilt = (self.options.deflection_degrees * ring as f64).to_radians();
+        (0..n)
+            .map(|k| {
+                let azimuth = std::f64::consts::TAU * (k as f64 + 0.5 * (ring - 1) as f64) / n as f64;
+                let sideways = u * azimuth.cos() + v * azimuth.sin();
+                (direction * tilt.cos() + sideways * tilt.sin()).normalize()
+            })
+            .collect()
+    }
+}
+
+fn median_distance(values: impl Iterator<Item = f64>) -> Option<f64> {
+    let mut v: Vec<f64> = values.collect();
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    Some(v[v.len() / 2])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn segment_distance_clamps_to_the_ends() {
+        let (a, b) = (DVec3::ZERO, DVec3::X);
+        assert!((point_segment_distance(DVec3::new(0.5, 2.0, 0.0), a, b) - 2.0).abs() < 1e-15);
+        assert!((point_segment_distance(DVec3::new(-3.0, 4.0, 0.0), a, b) - 5.0).abs() < 1e-15);
+        assert_eq!(point_segment_distance(DVec3::Y, a, a), 1.0);
+    }
+
+    #[test]
+    fn nearest_splits_allowed_and_other_bones() {
+        let bones = BoneSegments { segments: vec![[DVec3::ZERO, DVec3::X], [DVec3::new(0.0, 5.0, 0.0), DVec3::new(1.0, 5.0, 0.0)]] };
+        let p = DVec3::new(0.5, 1.0, 0.0);
+        assert_eq!(bones.nearest(p, &[true, false]), (1.0, 4.0));
+        assert!(bones.belongs(p, &[true, false], 0.0));
+        assert!(!bones.belongs(p, &[false, true], 0.0));
+    }
+}

@@ -1,0 +1,209 @@
+//! `cagecast_cage`: a cage built around a skin from its skeleton.
+
+use super::{
+    boundary, cagecast_progress_fn, cagecast_status, handle, input, out_param, output, with_progress,
+    mesh::cagecast_mesh, skeleton::cagecast_skeleton,
+};
+use crate::cage::{build_cage, Cage, CageOptions, OvershootOptions};
+use crate::skeleton::CageSkeleton;
+use std::ffi::c_void;
+
+/// A built cage: positions, triangles and the provenance of each vertex. Immutable;
+/// thread-safe to read from any number of threads.
+#[allow(non_camel_case_types)]
+pub struct cagecast_cage {
+    pub(crate) cage: Cage,
+}
+
+/// Cage densities and tuning; get defaults from `cagecast_cage_options_default()`.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct cagecast_cage_options {
+    /// d_c: vertices of each cross-section polygon; even, 4..64. Default 8.
+    pub cross_section: u32,
+    /// d_b: intervals each bone is cut into by cross-sections; 1..64. Default 8.
+    pub bone_sections: u32,
+    /// d_r: rings around each junction's front and back centre, counting the outer loop; 1..32. Default 4.
+    pub rings: u32,
+    /// Over-shooting fix: deflection of the retry rays in degrees, 0..30. Default 6.
+    pub overshoot_deflection_degrees: f64,
+    /// Over-shooting fix: retry rays per ring, 1..64. Default 8.
+    pub overshoot_rays_per_ring: u32,
+    /// Over-shooting fix: relative distance from the retry rays' median that marks an outlier. Default 0.3.
+    pub overshoot_distance_tolerance: f64,
+}
+
+impl From<&cagecast_cage_options> for CageOptions {
+    fn from(o: &cagecast_cage_options) -> Self {
+        CageOptions {
+            cross_section: o.cross_section,
+            bone_sections: o.bone_sections,
+            rings: o.rings,
+            overshoot: OvershootOptions {
+                deflection_degrees: o.overshoot_deflection_degrees,
+                rays_per_ring: o.overshoot_rays_per_ring,
+                distance_tolerance: o.overshoot_distance_tolerance,
+            },
+        }
+    }
+}
+
+/// Counts from the construction.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default)]
+pub struct cagecast_cage_stats {
+    pub vertex_count: usize,
+    pub triangle_count: usize,
+    pub rays_cast: usize,
+    /// Vertices whose nominal ray over-shot and was replaced by a deflected ray.
+    pub rays_replaced: usize,
+    /// Vertices where no ray met the over-shooting criterion.
+    pub unresolved: usize,
+}
+
+/// The default options: densities (8, 8, 4), the paper's working choice.
+#[no_mangle]
+pub extern "C" fn cagecast_cage_options_default() -> cagecast_cage_options {
+    let d = CageOptions::default();
+    cagecast_cage_options {
+        cross_section: d.cross_section,
+        bone_sections: d.bone_sections,
+        rings: d.rings,
+        overshoot_deflection_degrees: d.overshoot.deflection_degrees,
+        overshoot_rays_per_ring: d.overshoot.rays_per_ring,
+        overshoot_distance_tolerance: d.overshoot.distance_tolerance,
+    }
+}
+
+/// Builds the cage of `skin` around `skeleton`.
+///
+/// - `end_joints`: `end_joint_count` joint indices where the cage is capped (e.g. wrists,
+///   ankles, head); the cage skeleton is the union of the paths from the root to them.
+/// - `options`: NULL for the defaults.
+/// - `progress`, `user_data`: optional callback (NULL for none), called with stage "cage";
+///   may be called from worker threads; returning false cancels with `CAGECAST_CANCELLED`.
+/// - `out_cage`: receives the cage; the caller owns it and frees it with `cagecast_cage_free`.
+///   Untouched on failure.
+///
+/// The same skeleton structure and options give the same triangles on every character.
+/// `skin` and `skeleton` are only read during the call. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_cage_build(
+    skin: *const cagecast_mesh,
+    skeleton: *const cagecast_skeleton,
+    end_joints: *const u32,
+    end_joint_count: usize,
+    options: *const cagecast_cage_options,
+    progress: cagecast_progress_fn,
+    user_data: *mut c_void,
+    out_cage: *mut *mut cagecast_cage,
+) -> cagecast_status {
+    boundary(|| {
+        let skin = &unsafe { handle(skin, "skin") }?.mesh;
+        let skeleton = &unsafe { handle(skeleton, "skeleton") }?.skeleton;
+        let ends: Vec<usize> = unsafe { input(end_joints, end_joint_count, "end_joints") }?.iter().map(|&e| e as usize).collect();
+        let options = unsafe { options.as_ref() }.map_or_else(CageOptions::default, CageOptions::from);
+        let out = unsafe { out_param(out_cage, "out_cage") }?;
+        let cage_skeleton = CageSkeleton::new(skeleton, &ends)?;
+        let cage = with_progress(progress, user_data, |p| build_cage(skin, &cage_skeleton, &options, p))?;
+        *out = Box::into_raw(Box::new(cagecast_cage { cage }));
+        Ok(())
+    })
+}
+
+/// Frees a cage. NULL is accepted and ignored.
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_cage_free(cage: *mut cagecast_cage) {
+    if !cage.is_null() {
+        // SAFETY: created by this library and not freed before (the contract).
+        drop(unsafe { Box::from_raw(cage) });
+    }
+}
+
+/// Number of cage vertices (0 for NULL).
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_cage_vertex_count(cage: *const cagecast_cage) -> usize {
+    unsafe { cage.as_ref() }.map_or(0, |c| c.cage.positions.len())
+}
+
+/// Number of cage triangles (0 for NULL).
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_cage_triangle_count(cage: *const cagecast_cage) -> usize {
+    unsafe { cage.as_ref() }.map_or(0, |c| c.cage.triangles.len())
+}
+
+/// Copies the vertex positions as xyz triples into `out`, which must hold
+/// `3 * cagecast_cage_vertex_count(cage)` doubles (`capacity` is its size in doubles).
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_cage_copy_positions(cage: *const cagecast_cage, out: *mut f64, capacity: usize) -> cagecast_status {
+    boundary(|| {
+        let cage = &unsafe { handle(cage, "cage") }?.cage;
+        let target = unsafe { output(out, capacity, cage.positions.len() * 3, "out") }?;
+        for (chunk, p) in target.chunks_exact_mut(3).zip(&cage.positions) {
+            chunk.copy_from_slice(&p.to_array());
+        }
+        Ok(())
+    })
+}
+
+/// Copies the triangles (3 vertex indices each, counter-clockwise seen from outside) into
+/// `out`, which must hold `3 * cagecast_cage_triangle_count(cage)` elements.
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_cage_copy_triangles(cage: *const cagecast_cage, out: *mut u32, capacity: usize) -> cagecast_status {
+    boundary(|| {
+        let cage = &unsafe { handle(cage, "cage") }?.cage;
+        let target = unsafe { output(out, capacity, cage.triangles.len() * 3, "out") }?;
+        target.copy_from_slice(cage.triangles.as_flattened());
+        Ok(())
+    })
+}
+
+/// Copies each vertex's provenance. Each output may be NULL to skip it; otherwise, with
+/// `n = cagecast_cage_vertex_count(cage)` and `capacity >= n`:
+/// - `out_joints[i]`: the rig joint index the vertex's ray belongs to;
+/// - `out_faces[i]`: the skin triangle it lies on (see `cagecast_mesh_copy_triangles`);
+/// - `out_barycentrics[3 i .. 3 i + 3]`: its weights of that triangle's corners (3 n doubles).
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_cage_copy_sources(
+    cage: *const cagecast_cage,
+    out_joints: *mut u32,
+    out_faces: *mut u32,
+    out_barycentrics: *mut f64,
+    capacity: usize,
+) -> cagecast_status {
+    boundary(|| {
+        let cage = &unsafe { handle(cage, "cage") }?.cage;
+        let n = cage.origins.len();
+        if !out_joints.is_null() {
+            let joints = unsafe { output(out_joints, capacity, n, "out_joints") }?;
+            joints.iter_mut().zip(&cage.origins).for_each(|(o, v)| *o = v.joint as u32);
+        }
+        if !out_faces.is_null() {
+            let faces = unsafe { output(out_faces, capacity, n, "out_faces") }?;
+            faces.iter_mut().zip(&cage.origins).for_each(|(o, v)| *o = v.face);
+        }
+        if !out_barycentrics.is_null() {
+            let weights = unsafe { output(out_barycentrics, capacity.saturating_mul(3), 3 * n, "out_barycentrics") }?;
+            weights.chunks_exact_mut(3).zip(&cage.origins).for_each(|(o, v)| o.copy_from_slice(&v.barycentric));
+        }
+        Ok(())
+    })
+}
+
+/// Writes the construction counts to `out_stats`.
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_cage_stats(cage: *const cagecast_cage, out_stats: *mut cagecast_cage_stats) -> cagecast_status {
+    boundary(|| {
+        let cage = &unsafe { handle(cage, "cage") }?.cage;
+        *unsafe { out_param(out_stats, "out_stats") }? = cagecast_cage_stats {
+            vertex_count: cage.positions.len(),
+            triangle_count: cage.triangles.len(),
+            rays_cast: cage.stats.rays_cast,
+            rays_replaced: cage.stats.rays_replaced,
+            unresolved: cage.stats.unresolved,
+        };
+        Ok(())
+    })
+}

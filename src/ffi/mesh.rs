@@ -1,0 +1,106 @@
+//! `cagecast_mesh`: a validated, triangulated closed surface (a skin).
+
+use super::{boundary, handle, input, out_param, output, cagecast_status};
+use crate::mesh::Mesh;
+use glam::DVec3;
+
+/// An immutable, validated closed surface. Thread-safe to read from any number of threads.
+#[allow(non_camel_case_types)]
+pub struct cagecast_mesh {
+    pub(crate) mesh: Mesh,
+}
+
+/// Reads `count` xyz triples.
+pub(crate) unsafe fn read_points(ptr: *const f64, count: usize, name: &str) -> Result<Vec<DVec3>, Box<super::Failure>> {
+    let flat = unsafe { input(ptr, count.saturating_mul(3), name) }?;
+    Ok(flat.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect())
+}
+
+/// Creates a mesh from polygons the way DCCs hand them over (Maya's MFnMesh, USD's
+/// faceVertexCounts): validates and triangulates it.
+///
+/// - `positions`: `vertex_count` xyz triples (3 * vertex_count doubles), copied.
+/// - `face_counts`: `face_count` corner counts, each >= 3.
+/// - `face_indices`: `index_count` zero-based vertex indices, face after face; `index_count`
+///   must equal the sum of `face_counts`.
+/// - `out_mesh`: receives the new mesh on success; the caller owns it and frees it with
+///   `cagecast_mesh_free`. Untouched on failure.
+///
+/// Fails with a status naming the problem (open surface, non-manifold edge, NaN vertex, index
+/// out of range, degenerate face, inconsistent orientation, several pieces). Surfaces whose
+/// faces all point inward are turned outward. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_mesh_create(
+    positions: *const f64,
+    vertex_count: usize,
+    face_counts: *const u32,
+    face_count: usize,
+    face_indices: *const u32,
+    index_count: usize,
+    out_mesh: *mut *mut cagecast_mesh,
+) -> cagecast_status {
+    boundary(|| {
+        let out = unsafe { out_param(out_mesh, "out_mesh") }?;
+        let points = unsafe { read_points(positions, vertex_count, "positions") }?;
+        let counts = unsafe { input(face_counts, face_count, "face_counts") }?;
+        let indices = unsafe { input(face_indices, index_count, "face_indices") }?;
+        let mesh = Mesh::from_polygons(&points, counts, indices)?;
+        *out = Box::into_raw(Box::new(cagecast_mesh { mesh }));
+        Ok(())
+    })
+}
+
+/// Frees a mesh. NULL is accepted and ignored. Cages built from the mesh stay valid.
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_mesh_free(mesh: *mut cagecast_mesh) {
+    if !mesh.is_null() {
+        // SAFETY: created by cagecast_mesh_create and not freed before (the contract).
+        drop(unsafe { Box::from_raw(mesh) });
+    }
+}
+
+/// Number of vertex positions the mesh was created with (0 for NULL).
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_mesh_vertex_count(mesh: *const cagecast_mesh) -> usize {
+    unsafe { mesh.as_ref() }.map_or(0, |m| m.mesh.positions().len())
+}
+
+/// Number of triangles after triangulation (0 for NULL).
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_mesh_triangle_count(mesh: *const cagecast_mesh) -> usize {
+    unsafe { mesh.as_ref() }.map_or(0, |m| m.mesh.triangles().len())
+}
+
+/// Copies the triangles (3 vertex indices each, outward-oriented) into `out`, which must hold
+/// `3 * cagecast_mesh_triangle_count(mesh)` elements (`capacity` is its size in elements).
+/// Triangle t came from input polygon `out_polygons[t]` when `out_polygons` is not NULL (it then
+/// holds `triangle_count` elements).
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_mesh_copy_triangles(
+    mesh: *const cagecast_mesh,
+    out: *mut u32,
+    capacity: usize,
+    out_polygons: *mut u32,
+) -> cagecast_status {
+    boundary(|| {
+        let mesh = &unsafe { handle(mesh, "mesh") }?.mesh;
+        let triangles = mesh.triangles();
+        let target = unsafe { output(out, capacity, triangles.len() * 3, "out") }?;
+        target.copy_from_slice(triangles.as_flattened());
+        if !out_polygons.is_null() {
+            let polygons = unsafe { output(out_polygons, triangles.len(), triangles.len(), "out_polygons") }?;
+            polygons.copy_from_slice(mesh.triangle_polygon());
+        }
+        Ok(())
+    })
+}
+
+/// Writes the number of handles of the closed surface (0 for a sphere-like skin) to `out_genus`.
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_mesh_genus(mesh: *const cagecast_mesh, out_genus: *mut u32) -> cagecast_status {
+    boundary(|| {
+        let mesh = &unsafe { handle(mesh, "mesh") }?.mesh;
+        *unsafe { out_param(out_genus, "out_genus") }? = mesh.genus() as u32;
+        Ok(())
+    })
+}

@@ -1,0 +1,240 @@
+//! The C ABI. Shared glue lives here (last error, the panic boundary, pointer and slice
+//! checks, the progress adapter); each C object family has its own file.
+//!
+//! Every exported function runs its body through [`boundary`], which catches panics, turns
+//! errors into a `cagecast_status` and records the message for `cagecast_last_error()`.
+//! Out-parameters are written only on success.
+
+mod cage;
+mod mesh;
+mod skeleton;
+mod status;
+
+pub use cage::{cagecast_cage, cagecast_cage_options, cagecast_cage_stats};
+pub use mesh::cagecast_mesh;
+pub use skeleton::cagecast_skeleton;
+pub use status::cagecast_status;
+
+use crate::progress::Progress;
+use crate::Error;
+use std::cell::RefCell;
+use std::ffi::{c_char, c_void, CStr, CString};
+
+/// Major version of the library and header.
+pub const CAGECAST_VERSION_MAJOR: u32 = 0;
+/// Minor version of the library and header.
+pub const CAGECAST_VERSION_MINOR: u32 = 1;
+/// Patch version of the library and header.
+pub const CAGECAST_VERSION_PATCH: u32 = 0;
+
+/// Progress callback of long calls: `stage` names the stage ("cage", "bind", ...), `fraction`
+/// is in [0, 1]. Return false to cancel; the call then returns `CAGECAST_CANCELLED` and writes
+/// no output. It may be called from several worker threads at once, so it must be thread-safe.
+/// `stage` is valid only during the call.
+#[allow(non_camel_case_types)]
+pub type cagecast_progress_fn = Option<unsafe extern "C" fn(stage: *const c_char, fraction: f64, user_data: *mut c_void) -> bool>;
+
+thread_local! {
+    static LAST_ERROR: RefCell<CString> = RefCell::new(CString::default());
+}
+
+fn set_last_error(message: &str) {
+    let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
+    LAST_ERROR.with(|cell| *cell.borrow_mut() = text);
+}
+
+/// A failure inside a C call: the status and its message.
+#[derive(Debug)]
+pub(crate) struct Failure {
+    status: cagecast_status,
+    message: String,
+}
+
+impl From<Error> for Failure {
+    fn from(error: Error) -> Self {
+        Failure { status: cagecast_status::of(&error), message: error.to_string() }
+    }
+}
+
+impl<E: Into<Error>> From<E> for Box<Failure> {
+    fn from(error: E) -> Self {
+        Box::new(Failure::from(error.into()))
+    }
+}
+
+pub(crate) type CallResult = Result<(), Box<Failure>>;
+
+pub(crate) fn failure(status: cagecast_status, message: impl Into<String>) -> Box<Failure> {
+    Box::new(Failure { status, message: message.into() })
+}
+
+/// Runs an exported function's body: catches panics, maps errors to a status and records the
+/// message; on success clears the last error.
+pub(crate) fn boundary(body: impl FnOnce() -> CallResult) -> cagecast_status {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(body)) {
+        Ok(Ok(())) => {
+            set_last_error("");
+            cagecast_status::CAGECAST_OK
+        }
+        Ok(Err(failure)) => {
+            set_last_error(&failure.message);
+            failure.status
+        }
+        Err(panic) => {
+            let detail = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_default();
+            set_last_error(&format!("internal error in cagecast (please report with the input): {detail}"));
+            cagecast_status::CAGECAST_INTERNAL_ERROR
+        }
+    }
+}
+
+/// A borrowed input array: NULL is accepted only when `len` is 0.
+pub(crate) unsafe fn input<'a, T>(ptr: *const T, len: usize, name: &str) -> Result<&'a [T], Box<Failure>> {
+    if len == 0 {
+        return Ok(&[]);
+    }
+    if ptr.is_null() {
+        return Err(failure(cagecast_status::CAGECAST_NULL_ARGUMENT, format!("{name} is NULL but {len} elements were promised")));
+    }
+    if len.checked_mul(std::mem::size_of::<T>()).is_none_or(|bytes| bytes > isize::MAX as usize) {
+        return Err(failure(cagecast_status::CAGECAST_INVALID_ARGUMENT, format!("{name}: {len} elements is too many")));
+    }
+    // SAFETY: the caller promises `len` readable elements at `ptr` (the header's contract).
+    Ok(unsafe { std::slice::from_raw_parts(ptr, len) })
+}
+
+/// A caller's output array that must hold at least `needed` elements of `capacity`.
+pub(crate) unsafe fn output<'a, T>(
+    ptr: *mut T,
+    capacity: usize,
+    needed: usize,
+    name: &str,
+) -> Result<&'a mut [T], Box<Failure>> {
+    if needed == 0 {
+        return Ok(&mut []);
+    }
+    if ptr.is_null() {
+        return Err(failure(cagecast_status::CAGECAST_NULL_ARGUMENT, format!("{name} is NULL")));
+    }
+    if capacity < needed {
+        return Err(failure(
+            cagecast_status::CAGECAST_BUFFER_TOO_SMALL,
+            format!("{name} holds {capacity} elements but {needed} are needed"),
+        ));
+    }
+    // SAFETY: the caller promises `capacity` writable elements at `ptr`.
+    Ok(unsafe { std::slice::from_raw_parts_mut(ptr, needed) })
+}
+
+/// A borrowed handle that must not be NULL.
+pub(crate) unsafe fn handle<'a, T>(ptr: *const T, name: &str) -> Result<&'a T, Box<Failure>> {
+    // SAFETY: a non-NULL handle was created by this library and not yet freed (the contract).
+    unsafe { ptr.as_ref() }.ok_or_else(|| failure(cagecast_status::CAGECAST_NULL_ARGUMENT, format!("{name} is NULL")))
+}
+
+/// A required out-parameter.
+pub(crate) unsafe fn out_param<'a, T>(ptr: *mut T, name: &str) -> Result<&'a mut T, Box<Failure>> {
+    // SAFETY: the caller passes a valid, writable pointer or NULL.
+    unsafe { ptr.as_mut() }.ok_or_else(|| failure(cagecast_status::CAGECAST_NULL_ARGUMENT, format!("{name} is NULL")))
+}
+
+/// Wraps a C progress callback as a [`Progress`] for the duration of `body`.
+pub(crate) fn with_progress<R>(callback: cagecast_progress_fn, user_data: *mut c_void, body: impl FnOnce(Progress) -> R) -> R {
+    let user_data = UserData(user_data);
+    let report = move |stage: &str, fraction: f64| -> bool {
+        let Some(callback) = callback else { return true };
+        let stage = CString::new(stage).unwrap_or_default();
+        // SAFETY: the header requires the callback to be callable from any thread with this user data.
+        unsafe { callback(stage.as_ptr(), fraction, user_data.pointer()) }
+    };
+    body(Progress::new(&report))
+}
+
+/// The caller's user pointer, passed back to the callback on whichever thread reports.
+#[derive(Clone, Copy)]
+struct UserData(*mut c_void);
+
+impl UserData {
+    fn pointer(self) -> *mut c_void {
+        self.0
+    }
+}
+
+// SAFETY: the header documents that the callback and its user data must be thread-safe.
+unsafe impl Send for UserData {}
+// SAFETY: as above.
+unsafe impl Sync for UserData {}
+
+/// The library version as "MAJOR.MINOR.PATCH". The string is static; do not free it.
+#[no_mangle]
+pub extern "C" fn cagecast_version() -> *const c_char {
+    static VERSION: &CStr = c"0.1.0";
+    VERSION.as_ptr()
+}
+
+/// The message of the last failed call on this thread ("" after a successful call). The
+/// string belongs to the library and stays valid until the next cagecast call on this thread.
+#[no_mangle]
+pub extern "C" fn cagecast_last_error() -> *const c_char {
+    LAST_ERROR.with(|cell| cell.borrow().as_ptr())
+}
+
+/// The name of a status code ("CAGECAST_OPEN_SURFACE"), or "unknown status" for a number that
+/// is not a status. The string is static; do not free it.
+#[no_mangle]
+pub extern "C" fn cagecast_status_name(status: i32) -> *const c_char {
+    static NAMES: std::sync::OnceLock<Vec<(i32, CString)>> = std::sync::OnceLock::new();
+    let names = NAMES.get_or_init(|| {
+        cagecast_status::ALL.iter().map(|&s| (s as i32, CString::new(s.name()).unwrap_or_default())).collect()
+    });
+    names.iter().find(|(code, _)| *code == status).map_or(c"unknown status".as_ptr(), |(_, name)| name.as_ptr())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn boundary_catches_panics_and_records_messages() {
+        let status = boundary(|| panic!("boom"));
+        assert_eq!(status, cagecast_status::CAGECAST_INTERNAL_ERROR);
+        let message = unsafe { CStr::from_ptr(cagecast_last_error()) }.to_str().unwrap().to_string();
+        assert!(message.contains("boom"), "{message}");
+        assert_eq!(boundary(|| Ok(())), cagecast_status::CAGECAST_OK);
+        assert_eq!(unsafe { CStr::from_ptr(cagecast_last_error()) }.to_bytes(), b"");
+    }
+
+    #[test]
+    fn input_and_output_checks() {
+        assert!(unsafe { input::<f64>(std::ptr::null(), 0, "x") }.unwrap().is_empty());
+        assert_eq!(unsafe { input::<f64>(std::ptr::null(), 3, "x") }.err().unwrap().status, cagecast_status::CAGECAST_NULL_ARGUMENT);
+        let mut buffer = [0u32; 2];
+        let short = unsafe { output(buffer.as_mut_ptr(), 2, 3, "out") }.err().unwrap();
+        assert_eq!(short.status, cagecast_status::CAGECAST_BUFFER_TOO_SMALL);
+        assert_eq!(unsafe { output(buffer.as_mut_ptr(), 2, 2, "out") }.unwrap().len(), 2);
+    }
+
+    #[test]
+    fn status_names_are_distinct_and_found() {
+        let mut codes: Vec<i32> = cagecast_status::ALL.iter().map(|&s| s as i32).collect();
+        codes.dedup();
+        assert_eq!(codes.len(), cagecast_status::ALL.len());
+        for status in cagecast_status::ALL {
+            let name = unsafe { CStr::from_ptr(cagecast_status_name(status as i32)) };
+            assert_eq!(name.to_str().unwrap(), status.name());
+        }
+        assert_eq!(unsafe { CStr::from_ptr(cagecast_status_name(12345)) }.to_bytes(), b"unknown status");
+    }
+
+    #[test]
+    fn version_matches_the_crate() {
+        let version = unsafe { CStr::from_ptr(cagecast_version()) }.to_str().unwrap();
+        assert_eq!(version, env!("CARGO_PKG_VERSION"));
+        let macros = format!("{CAGECAST_VERSION_MAJOR}.{CAGECAST_VERSION_MINOR}.{CAGECAST_VERSION_PATCH}");
+        assert_eq!(macros, env!("CARGO_PKG_VERSION"));
+    }
+}

@@ -1,0 +1,161 @@
+//! `cagecast_status`: one result code for every call; codes are never reused.
+
+use crate::cage::CageError;
+use crate::mesh::MeshError;
+use crate::skeleton::SkeletonError;
+use crate::Error;
+
+/// Result of every fallible cagecast call. `CAGECAST_OK` is 0; every other code has a
+/// message from `cagecast_last_error()` on the calling thread that names the offending element.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum cagecast_status {
+    CAGECAST_OK = 0,
+    /// A required pointer argument was NULL.
+    CAGECAST_NULL_ARGUMENT = 1,
+    /// An argument is out of its documented range (options, counts, sizes).
+    CAGECAST_INVALID_ARGUMENT = 2,
+    /// An output buffer is smaller than the documented size.
+    CAGECAST_BUFFER_TOO_SMALL = 3,
+    /// The mesh has no faces, or face counts and indices disagree, or a face has < 3 corners.
+    CAGECAST_MALFORMED_MESH = 10,
+    /// A face uses a vertex index past the end of the positions.
+    CAGECAST_INDEX_OUT_OF_RANGE = 11,
+    /// A vertex used by a face has a NaN or infinite coordinate.
+    CAGECAST_NON_FINITE_VERTEX = 12,
+    /// A face has zero area or repeats a vertex.
+    CAGECAST_DEGENERATE_FACE = 13,
+    /// The surface has boundary edges; a closed surface is required.
+    CAGECAST_OPEN_SURFACE = 14,
+    /// An edge is shared by more than two faces.
+    CAGECAST_NON_MANIFOLD_EDGE = 15,
+    /// Neighbouring faces disagree in orientation.
+    CAGECAST_INCONSISTENT_ORIENTATION = 16,
+    /// The surface has more than one connected piece.
+    CAGECAST_DISCONNECTED_SURFACE = 17,
+    /// The skeleton's joint arrays are empty, of different lengths, or not finite.
+    CAGECAST_MALFORMED_SKELETON = 30,
+    /// A parent index is neither -1 nor a joint index.
+    CAGECAST_PARENT_OUT_OF_RANGE = 31,
+    /// The parents form a cycle.
+    CAGECAST_SKELETON_CYCLE = 32,
+    /// The skeleton has no root or more than one.
+    CAGECAST_ROOT_COUNT = 33,
+    /// An end joint index or name is not a joint of the skeleton.
+    CAGECAST_UNKNOWN_END_JOINT = 34,
+    /// The end joints do not describe a branching cage skeleton (duplicates, one on another's
+    /// path, the root, fewer than one junction).
+    CAGECAST_BAD_END_JOINTS = 35,
+    /// A joint of the cage skeleton lies outside the skin.
+    CAGECAST_JOINT_OUTSIDE_SKIN = 40,
+    /// A cage ray found no skin: the skin does not enclose the skeleton there.
+    CAGECAST_RAY_MISSED_SKIN = 41,
+    /// The progress callback returned false; no output was produced.
+    CAGECAST_CANCELLED = 90,
+    /// An internal error was caught at the API boundary; please report it with the input.
+    CAGECAST_INTERNAL_ERROR = 99,
+}
+
+impl cagecast_status {
+    /// The status an error maps to.
+    pub fn of(error: &Error) -> cagecast_status {
+        use cagecast_status::*;
+        match error {
+            Error::Mesh(e) => match e {
+                MeshError::Empty
+                | MeshError::FaceCountsMismatch { .. }
+                | MeshError::FaceTooSmall { .. }
+                | MeshError::TooLarge { .. } => CAGECAST_MALFORMED_MESH,
+                MeshError::IndexOutOfRange { .. } => CAGECAST_INDEX_OUT_OF_RANGE,
+                MeshError::NonFiniteVertex { .. } => CAGECAST_NON_FINITE_VERTEX,
+                MeshError::DegenerateFace { .. } => CAGECAST_DEGENERATE_FACE,
+                MeshError::Open { .. } => CAGECAST_OPEN_SURFACE,
+                MeshError::NonManifoldEdge { .. } => CAGECAST_NON_MANIFOLD_EDGE,
+                MeshError::InconsistentOrientation { .. } => CAGECAST_INCONSISTENT_ORIENTATION,
+                MeshError::Disconnected { .. } => CAGECAST_DISCONNECTED_SURFACE,
+            },
+            Error::Skeleton(e) => match e {
+                SkeletonError::Empty | SkeletonError::LengthMismatch { .. } | SkeletonError::NonFiniteJoint { .. } => {
+                    CAGECAST_MALFORMED_SKELETON
+                }
+                SkeletonError::ParentOutOfRange { .. } => CAGECAST_PARENT_OUT_OF_RANGE,
+                SkeletonError::Cycle { .. } => CAGECAST_SKELETON_CYCLE,
+                SkeletonError::NoRoot | SkeletonError::MultipleRoots { .. } => CAGECAST_ROOT_COUNT,
+                SkeletonError::UnknownEndJoint { .. } | SkeletonError::EndJointOutOfRange { .. } => {
+                    CAGECAST_UNKNOWN_END_JOINT
+                }
+                SkeletonError::NoEndJoints
+                | SkeletonError::DuplicateEndJoint { .. }
+                | SkeletonError::EndJointOnPath { .. }
+                | SkeletonError::EndJointIsRoot { .. }
+                | SkeletonError::NoJunction => CAGECAST_BAD_END_JOINTS,
+            },
+            Error::Cage(e) => match e {
+                CageError::InvalidOptions(_) => CAGECAST_INVALID_ARGUMENT,
+                CageError::JointOutsideSkin { .. } => CAGECAST_JOINT_OUTSIDE_SKIN,
+                CageError::RayMissedSkin { .. } => CAGECAST_RAY_MISSED_SKIN,
+                CageError::Cancelled => CAGECAST_CANCELLED,
+            },
+            Error::Argument(_) => CAGECAST_INVALID_ARGUMENT,
+        }
+    }
+
+    /// The constant's name, e.g. `"CAGECAST_OPEN_SURFACE"`.
+    pub fn name(self) -> &'static str {
+        use cagecast_status::*;
+        match self {
+            CAGECAST_OK => "CAGECAST_OK",
+            CAGECAST_NULL_ARGUMENT => "CAGECAST_NULL_ARGUMENT",
+            CAGECAST_INVALID_ARGUMENT => "CAGECAST_INVALID_ARGUMENT",
+            CAGECAST_BUFFER_TOO_SMALL => "CAGECAST_BUFFER_TOO_SMALL",
+            CAGECAST_MALFORMED_MESH => "CAGECAST_MALFORMED_MESH",
+            CAGECAST_INDEX_OUT_OF_RANGE => "CAGECAST_INDEX_OUT_OF_RANGE",
+            CAGECAST_NON_FINITE_VERTEX => "CAGECAST_NON_FINITE_VERTEX",
+            CAGECAST_DEGENERATE_FACE => "CAGECAST_DEGENERATE_FACE",
+            CAGECAST_OPEN_SURFACE => "CAGECAST_OPEN_SURFACE",
+            CAGECAST_NON_MANIFOLD_EDGE => "CAGECAST_NON_MANIFOLD_EDGE",
+            CAGECAST_INCONSISTENT_ORIENTATION => "CAGECAST_INCONSISTENT_ORIENTATION",
+            CAGECAST_DISCONNECTED_SURFACE => "CAGECAST_DISCONNECTED_SURFACE",
+            CAGECAST_MALFORMED_SKELETON => "CAGECAST_MALFORMED_SKELETON",
+            CAGECAST_PARENT_OUT_OF_RANGE => "CAGECAST_PARENT_OUT_OF_RANGE",
+            CAGECAST_SKELETON_CYCLE => "CAGECAST_SKELETON_CYCLE",
+            CAGECAST_ROOT_COUNT => "CAGECAST_ROOT_COUNT",
+            CAGECAST_UNKNOWN_END_JOINT => "CAGECAST_UNKNOWN_END_JOINT",
+            CAGECAST_BAD_END_JOINTS => "CAGECAST_BAD_END_JOINTS",
+            CAGECAST_JOINT_OUTSIDE_SKIN => "CAGECAST_JOINT_OUTSIDE_SKIN",
+            CAGECAST_RAY_MISSED_SKIN => "CAGECAST_RAY_MISSED_SKIN",
+            CAGECAST_CANCELLED => "CAGECAST_CANCELLED",
+            CAGECAST_INTERNAL_ERROR => "CAGECAST_INTERNAL_ERROR",
+        }
+    }
+
+    /// All codes, for `cagecast_status_name` lookups by number.
+    pub const ALL: [cagecast_status; 22] = {
+        use cagecast_status::*;
+        [
+            CAGECAST_OK,
+            CAGECAST_NULL_ARGUMENT,
+            CAGECAST_INVALID_ARGUMENT,
+            CAGECAST_BUFFER_TOO_SMALL,
+            CAGECAST_MALFORMED_MESH,
+            CAGECAST_INDEX_OUT_OF_RANGE,
+            CAGECAST_NON_FINITE_VERTEX,
+            CAGECAST_DEGENERATE_FACE,
+            CAGECAST_OPEN_SURFACE,
+            CAGECAST_NON_MANIFOLD_EDGE,
+            CAGECAST_INCONSISTENT_ORIENTATION,
+            CAGECAST_DISCONNECTED_SURFACE,
+            CAGECAST_MALFORMED_SKELETON,
+            CAGECAST_PARENT_OUT_OF_RANGE,
+            CAGECAST_SKELETON_CYCLE,
+            CAGECAST_ROOT_COUNT,
+            CAGECAST_UNKNOWN_END_JOINT,
+            CAGECAST_BAD_END_JOINTS,
+            CAGECAST_JOINT_OUTSIDE_SKIN,
+            CAGECAST_RAY_MISSED_SKIN,
+            CAGECAST_CANCELLED,
+            CAGECAST_INTERNAL_ERROR,
+        ]
+    };
+}

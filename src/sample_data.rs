@@ -1,0 +1,27 @@
+//! The bundled CC0 MakeHuman characters, for tests, benchmarks and the demo.
+
+use crate::io::{obj::read_obj, skeleton_json::read_skeleton_json};
+use crate::mesh::Mesh;
+use crate::skeleton::Skeleton;
+use std::path::{Path, PathBuf};
+
+/// The five bundled characters; the first is the template.
+pub const CHARACTERS: [&str; 5] = ["template", "muscular", "fat", "chubby", "slim_female"];
+
+/// The sample rig's natural end joints (wrists, ankles, head).
+pub const END_JOINTS: [&str; 5] = ["hand_l", "hand_r", "foot_l", "foot_r", "head"];
+
+/// The folder holding the bundled characters.
+pub fn folder() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("data/makehuman")
+}
+
+/// A bundled character's skin and rig.
+pub fn character(name: &str) -> Result<(Mesh, Skeleton), String> {
+    let polygons = read_obj(&folder().join(format!("{name}.obj")))?;
+    let skin = Mesh::from_polygons(&polygons.positions, &polygons.face_counts, &polygons.face_indices)
+        .map_err(|e| format!("{name}.obj: {e}"))?;
+    let file = read_skeleton_json(&folder().join(format!("{name}.skeleton.json")))?;
+    let rig = Skeleton::new(&file.positions, &file.parents, file.names).map_err(|e| format!("{name}.skeleton.json: {e}"))?;
+    Ok((skin, rig))
+}
