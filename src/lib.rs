@@ -6,3 +6,7 @@
 
 pub mod progress;
 pub mod io;
+pub mod raycast;
+
+#[cfg(test)]
+mod test_meshes;

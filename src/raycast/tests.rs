@@ -1,0 +1,272 @@
+use super::*;
+use crate::test_meshes::{icosphere, sample_joints, sample_skin, unit_cube, TestRng, TriangleMesh};
+
+fn bvh_of(mesh: &TriangleMesh) -> TriangleBvh {
+    TriangleBvh::new(&mesh.positions, &mesh.triangles).unwrap()
+}
+
+fn brute_force_closest(mesh: &TriangleMesh, p: DVec3) -> f64 {
+    mesh.triangles
+        .iter()
+        .map(|t| {
+            let corners = t.map(|i| mesh.positions[i as usize]);
+            p.distance(interpolate(&corners, closest_point_weights(p, &corners)))
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The hit lies on the ray and its barycentrics are valid weights.
+fn assert_consistent_hit(hit: &RayHit, origin: DVec3, dir: DVec3, tolerance: f64) {
+    let on_ray = origin + dir * hit.t;
+    assert!(
+        on_ray.distance(hit.point) < tolerance,
+        "hit {hit:?} is {} off the ray",
+        on_ray.distance(hit.point)
+    );
+    assert!((hit.barycentric.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+    assert!(hit.barycentric.iter().all(|&w| (-1e-12..=1.0 + 1e-12).contains(&w)), "{hit:?}");
+}
+
+#[test]
+fn cube_rays_from_inside_always_hit_the_surface() {
+    let cube = unit_cube();
+    let bvh = bvh_of(&cube);
+    let mut rng = TestRng::new(1);
+    for _ in 0..2000 {
+        let origin = rng.point_in_box(DVec3::splat(-0.4), DVec3::splat(0.4));
+        let dir = rng.unit_vector() * (0.1 + rng.unit() * 3.0);
+        let hit = bvh.first_hit(origin, dir, f64::INFINITY).expect("a ray from inside must hit");
+        assert_consistent_hit(&hit, origin, dir, 1e-12);
+        assert!((hit.point.abs().max_element() - 0.5).abs() < 1e-12, "{hit:?} not on the cube");
+        assert!(hit.facing > 0.0, "leaving an outward cube must face out");
+    }
+}
+
+#[test]
+fn rays_exactly_through_cube_vertices_and_edges_hit() {
+    let cube = unit_cube();
+    let bvh = bvh_of(&cube);
+    let mut targets: Vec<DVec3> = cube.positions.clone();
+    for [a, b, _] in &cube.triangles {
+        for s in [0.5, 0.25, 1.0 / 3.0] {
+            targets.push(cube.positions[*a as usize].lerp(cube.positions[*b as usize], s));
+        }
+        // The diagonal of each face is an edge between its two triangles.
+    }
+    for [a, _, c] in &cube.triangles {
+        targets.push(cube.positions[*a as usize].lerp(cube.positions[*c as usize], 0.5));
+    }
+    for origin in [DVec3::ZERO, DVec3::new(0.1, -0.2, 0.05)] {
+        for &target in &targets {
+            let dir = target - origin;
+            let hit =
+                bvh.first_hit(origin, dir, f64::INFINITY).unwrap_or_else(|| panic!("lost ray to {target}"));
+            assert!(hit.point.distance(target) < 1e-12, "ray to {target} hit {}", hit.point);
+            assert!((hit.t - 1.0).abs() < 1e-12);
+            assert_eq!(bvh.all_hits(origin, dir).len(), 1, "one crossing through {target}");
+        }
+    }
+}
+
+#[test]
+fn icosphere_rays_through_vertices_and_edges_cross_once_from_inside() {
+    let sphere = icosphere(3);
+    let bvh = bvh_of(&sphere);
+    let origin = DVec3::new(0.01, -0.02, 0.03);
+    let mut checked = 0;
+    for &[a, b, c] in &sphere.triangles {
+        let [pa, pb, pc] = [a, b, c].map(|i| sphere.positions[i as usize]);
+        for target in [pa, pa.lerp(pb, 0.5), pb.lerp(pc, 0.3)] {
+            let dir = target - origin;
+            let hit = bvh.first_hit(origin, dir, 2.0).unwrap_or_else(|| panic!("lost ray to {target}"));
+            assert!(hit.point.distance(target) < 1e-12);
+            assert_eq!(bvh.all_hits(origin, dir).len(), 1, "one crossing through {target}");
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 3 * sphere.triangles.len());
+}
+
+#[test]
+fn rays_from_outside_cross_twice_and_t_max_clips() {
+    let bvh = bvh_of(&icosphere(2));
+    let hits = bvh.all_hits(DVec3::new(-3.0, 0.1, 0.2), DVec3::X);
+    assert_eq!(hits.len(), 2);
+    assert!(hits[0].t < hits[1].t && hits[0].facing < 0.0 && hits[1].facing > 0.0);
+    assert_eq!(
+        bvh.first_hit(DVec3::new(-3.0, 0.1, 0.2), DVec3::X, hits[0].t).map(|h| h.face),
+        Some(hits[0].face)
+    );
+    assert!(bvh.first_hit(DVec3::new(-3.0, 0.1, 0.2), DVec3::X, hits[0].t * 0.999).is_none());
+    assert!(bvh.first_hit(DVec3::new(-3.0, 0.1, 0.2), -DVec3::X, f64::INFINITY).is_none());
+}
+
+#[test]
+fn invalid_rays_and_points_give_nothing_instead_of_nan() {
+    let bvh = bvh_of(&unit_cube());
+    assert!(bvh.first_hit(DVec3::ZERO, DVec3::ZERO, 1.0).is_none());
+    assert!(bvh.first_hit(DVec3::NAN, DVec3::X, 1.0).is_none());
+    assert!(bvh.all_hits(DVec3::ZERO, DVec3::new(f64::INFINITY, 0.0, 0.0)).is_empty());
+    assert!(bvh.closest_point(DVec3::NAN).is_none());
+    assert!(!bvh.contains(DVec3::NAN));
+}
+
+#[test]
+fn sample_skin_rays_from_the_pelvis_always_hit() {
+    let skin = sample_skin("template");
+    let bvh = bvh_of(&skin);
+    let joints = sample_joints("template");
+    let pelvis = joints.iter().find(|(name, _)| name == "pelvis").unwrap().1;
+    let mut rng = TestRng::new(7);
+    for _ in 0..3000 {
+        let dir = rng.unit_vector();
+        let hit = bvh.first_hit(pelvis, dir, f64::INFINITY).expect("a ray from the pelvis must hit the skin");
+        assert_consistent_hit(&hit, pelvis, dir, 1e-12 * bvh.diagonal());
+        let closest = bvh.closest_point(hit.point).unwrap();
+        assert!(closest.distance < 1e-12 * bvh.diagonal());
+    }
+}
+
+#[test]
+fn closest_point_equals_brute_force_scan() {
+    for mesh in [icosphere(2), sample_skin("template")] {
+        let bvh = bvh_of(&mesh);
+        let (min, max) = bounds_of(
+            &mesh.triangles.iter().map(|t| t.map(|i| mesh.positions[i as usize])).collect::<Vec<_>>(),
+        );
+        let margin = (max - min) * 0.2;
+        let mut rng = TestRng::new(3);
+        for _ in 0..60 {
+            let p = rng.point_in_box(min - margin, max + margin);
+            let closest = bvh.closest_point(p).unwrap();
+            let expected = brute_force_closest(&mesh, p);
+            assert!(
+                (closest.distance - expected).abs() <= 1e-12 * (1.0 + expected),
+                "{p}: {} vs {expected}",
+                closest.distance
+            );
+            let face = mesh.triangles[closest.face as usize].map(|i| mesh.positions[i as usize]);
+            assert!(interpolate(&face, closest.barycentric).distance(closest.point) < 1e-12);
+            assert!((p.distance(closest.point) - closest.distance).abs() < 1e-12);
+        }
+    }
+}
+
+#[test]
+fn closest_point_within_respects_the_bound() {
+    let bvh = bvh_of(&unit_cube());
+    let p = DVec3::new(0.0, 0.0, 2.0);
+    assert!(bvh.closest_point_within(p, 1.4).is_none());
+    let found = bvh.closest_point_within(p, 1.6).unwrap();
+    assert!((found.distance - 1.5).abs() < 1e-15 && (found.point.z - 0.5).abs() < 1e-15);
+    assert!(bvh.closest_point_within(p, -1.0).is_none());
+}
+
+#[test]
+fn contains_classifies_cube_and_sphere_points() {
+    let cube = bvh_of(&unit_cube());
+    assert!((cube.winding_number(DVec3::ZERO) - 1.0).abs() < 1e-12);
+    assert!(cube.contains(DVec3::new(0.49, -0.49, 0.3)));
+    assert!(!cube.contains(DVec3::new(0.51, 0.0, 0.0)));
+    assert!(!cube.contains(DVec3::new(5.0, 5.0, 5.0)));
+    let sphere = bvh_of(&icosphere(3));
+    let mut rng = TestRng::new(11);
+    for _ in 0..500 {
+        let p = rng.point_in_box(DVec3::splat(-1.5), DVec3::splat(1.5));
+        if (p.length() - 1.0).abs() > 0.02 {
+            assert_eq!(sphere.contains(p), p.length() < 1.0, "{p}");
+        }
+    }
+}
+
+#[test]
+fn reversed_orientation_still_contains() {
+    let mut cube = unit_cube();
+    cube.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+    let bvh = bvh_of(&cube);
+    assert!((bvh.winding_number(DVec3::ZERO) + 1.0).abs() < 1e-12);
+    assert!(bvh.contains(DVec3::ZERO));
+}
+
+#[test]
+fn hierarchical_winding_number_is_close_to_the_exact_sum() {
+    let skin = sample_skin("template");
+    let bvh = bvh_of(&skin);
+    let mut rng = TestRng::new(5);
+    let (min, max) = (DVec3::new(-5.0, 0.0, -2.0), DVec3::new(5.0, 17.0, 2.0));
+    for _ in 0..40 {
+        let p = rng.point_in_box(min, max);
+        let exact: f64 =
+            skin.triangles.iter().map(|t| triangle_winding(p, &t.map(|i| skin.positions[i as usize]))).sum();
+        // Measured worst case over 300 such points: 0.024.
+        assert!((bvh.winding_number(p) - exact).abs() < 0.05, "{p}: {} vs {exact}", bvh.winding_number(p));
+    }
+}
+
+#[test]
+fn template_joints_are_inside_the_skin_and_far_points_outside() {
+    let bvh = bvh_of(&sample_skin("template"));
+    for (name, position) in sample_joints("template") {
+        if !name.ends_with("_end") {
+            assert!(bvh.contains(position), "joint {name} at {position} should be inside");
+        }
+    }
+    for p in [DVec3::new(0.0, 20.0, 0.0), DVec3::new(10.0, 10.0, 0.0), DVec3::new(0.0, 8.0, 5.0)] {
+        assert!(!bvh.contains(p), "{p} should be outside");
+    }
+}
+
+#[test]
+fn skin_points_pushed_along_the_normal_flip_inside_outside() {
+    let skin = sample_skin("template");
+    let bvh = bvh_of(&skin);
+    let offset = 1e-3 * bvh.diagonal();
+    for (face, t) in skin.triangles.iter().enumerate().step_by(211) {
+        let corners = t.map(|i| skin.positions[i as usize]);
+        let normal = (corners[1] - corners[0]).cross(corners[2] - corners[0]).normalize();
+        let center = (corners[0] + corners[1] + corners[2]) / 3.0;
+        let near_other_sheet = [1.0, -1.0].iter().any(|side| {
+            bvh.closest_point(center + normal * (side * offset)).unwrap().distance < 0.9 * offset
+        });
+        if near_other_sheet {
+            continue; // thin parts (fingers, ears) or a fold: another sheet is nearer than the offset
+        }
+        assert!(!bvh.contains(center + normal * offset), "face {face}: outside point taken as inside");
+        assert!(bvh.contains(center - normal * offset), "face {face}: inside point taken as outside");
+    }
+}
+
+#[test]
+fn single_triangle_and_degenerate_triangles_work() {
+    let positions = vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::X * 2.0];
+    let single = TriangleBvh::new(&positions, &[[0, 1, 2]]).unwrap();
+    let hit = single.first_hit(DVec3::new(0.2, 0.2, 1.0), -DVec3::Z, 5.0).unwrap();
+    assert_eq!(hit.face, 0);
+    let with_degenerate = TriangleBvh::new(&positions, &[[0, 1, 3], [0, 1, 2], [2, 2, 2]]).unwrap();
+    let hit = with_degenerate.first_hit(DVec3::new(0.5, 0.0, 1.0), -DVec3::Z, 5.0).unwrap();
+    assert_eq!(hit.face, 1);
+    let closest = with_degenerate.closest_point(DVec3::new(1.5, -1.0, 0.0)).unwrap();
+    assert_eq!(closest.face, 0);
+    assert!((closest.distance - 1.0).abs() < 1e-15);
+    assert!(with_degenerate.winding_number(DVec3::new(0.3, 0.3, 0.5)).is_finite());
+}
+
+#[test]
+fn bad_meshes_are_rejected_with_the_offending_index() {
+    let positions = vec![DVec3::ZERO, DVec3::X, DVec3::new(f64::NAN, 0.0, 0.0)];
+    assert_eq!(TriangleBvh::new(&positions, &[]).unwrap_err(), RaycastError::NoTriangles);
+    let out_of_range = TriangleBvh::new(&positions, &[[0, 1, 7]]).unwrap_err();
+    assert_eq!(
+        out_of_range,
+        RaycastError::VertexIndexOutOfRange { triangle: 0, corner: 2, index: 7, vertex_count: 3 }
+    );
+    assert!(out_of_range.to_string().contains("vertex 7"));
+    let non_finite = TriangleBvh::new(&positions, &[[0, 1, 2]]).unwrap_err();
+    assert!(matches!(non_finite, RaycastError::NonFiniteVertex { vertex: 2, .. }));
+}
+
+#[test]
+fn bvh_is_send_and_sync() {
+    fn assert_send_sync<T: Send + Sync>() {}
+    assert_send_sync::<TriangleBvh>();
+}
