@@ -6,7 +6,9 @@
 
 pub mod progress;
 pub mod io;
+pub mod metrics;
 pub mod raycast;
+mod random;
 
 #[cfg(test)]
 mod test_meshes;

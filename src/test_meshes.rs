@@ -1,6 +1,7 @@
 //! Test models shared by the unit tests: closed meshes in a small family (cube, icosphere,
 //! the bundled sample skins), a deterministic random source and skeleton joints.
 
+use crate::random::SplitMix64;
 use glam::DVec3;
 use std::collections::HashMap;
 use std::path::PathBuf;
@@ -123,25 +124,17 @@ pub fn sample_joints(name: &str) -> Vec<(String, DVec3)> {
     file.names.into_iter().zip(file.positions).collect()
 }
 
-/// SplitMix64: a small deterministic random source for tests.
-pub struct TestRng(u64);
+/// A deterministic random source for tests.
+pub struct TestRng(SplitMix64);
 
 impl TestRng {
     pub fn new(seed: u64) -> TestRng {
-        TestRng(seed)
-    }
-
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        TestRng(SplitMix64::new(seed))
     }
 
     /// Uniform in [0, 1).
     pub fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+        self.0.next_unit()
     }
 
     /// Uniform in the box `[min, max]`.

@@ -403,7 +403,7 @@ fn prepared_ray(origin: DVec3, dir: DVec3) -> Option<ShearedRay> {
 }
 
 /// The corner positions of every triangle, after checking indices and coordinates.
-fn triangle_corners(positions: &[DVec3], triangles: &[[u32; 3]]) -> Result<Vec<[DVec3; 3]>, RaycastError> {
+pub(crate) fn triangle_corners(positions: &[DVec3], triangles: &[[u32; 3]]) -> Result<Vec<[DVec3; 3]>, RaycastError> {
     if triangles.is_empty() {
         return Err(RaycastError::NoTriangles);
     }
