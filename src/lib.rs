@@ -10,11 +10,14 @@ pub mod error;
 pub mod ffi;
 pub mod io;
 pub mod mesh;
+pub mod metrics;
 pub mod progress;
+mod random;
 pub mod raycast;
-#[cfg(test)]
-mod test_meshes;
 pub mod sample_data;
 pub mod skeleton;
 
 pub use error::Error;
+
+#[cfg(test)]
+mod test_meshes;
