@@ -21,9 +21,9 @@ use crate::skeleton::{CageSkeleton, JointKind};
 use glam::{DMat3, DVec3};
 
 /// A link whose first bone is within this angle of another link's may be absorbed.
-pub const ABSORB_PARALLEL_DEGREES: f64 = 30.0;
+pub(crate) const ABSORB_PARALLEL_DEGREES: f64 = 30.0;
 /// ... if the bone after it turns by more than this angle.
-pub const ABSORB_TURN_DEGREES: f64 = 45.0;
+pub(crate) const ABSORB_TURN_DEGREES: f64 = 45.0;
 
 /// One link of a hub: the bone from a hub node to the first node outside it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -161,6 +161,10 @@ impl HubFrame {
             .collect();
         let mut order: Vec<usize> = (0..directions.len()).collect();
         order.sort_by(|&a, &b| angles[a].total_cmp(&angles[b]).then(a.cmp(&b)));
+        // Link 0 defines the reference, so its angle is 0 up to rounding (which may wrap it to
+        // just below 2 pi): start the cyclic order at link 0 so rounding cannot rotate it.
+        let first = order.iter().position(|&l| l == 0).unwrap_or(0);
+        order.rotate_left(first);
         HubFrame { centre, normal, reference, order, angles }
     }
 

@@ -28,3 +28,16 @@ fn print_hubs() {
         println!("hub {names:?} links {links:?}");
     }
 }
+
+#[test]
+fn print_frames() {
+    for name in crate::sample_data::CHARACTERS {
+        let (skin, rig) = character(name).unwrap();
+        let cs = CageSkeleton::new(&rig, &rig.find_all(&END_JOINTS).unwrap()).unwrap();
+        for hub in hub::find_hubs(&cs) {
+            let centre = hub::ring_centroid(&cs, &hub);
+            let f = hub::HubFrame::new(&cs, &hub, centre);
+            println!("{name} inside {} normal {:.3} order {:?} angles {:?}", skin.bvh().contains(centre), f.normal, f.order, f.angles.iter().map(|a| (a.to_degrees() * 10.0).round() / 10.0).collect::<Vec<_>>());
+        }
+    }
+}

@@ -194,7 +194,7 @@ pub unsafe extern "C" fn cagecast_cage_copy_sources(
 
 /// Writes the construction counts to `out_stats`.
 #[no_mangle]
-pub unsafe extern "C" fn cagecast_cage_stats(cage: *const cagecast_cage, out_stats: *mut cagecast_cage_stats) -> cagecast_status {
+pub unsafe extern "C" fn cagecast_cage_get_stats(cage: *const cagecast_cage, out_stats: *mut cagecast_cage_stats) -> cagecast_status {
     boundary(|| {
         let cage = &unsafe { handle(cage, "cage") }?.cage;
         *unsafe { out_param(out_stats, "out_stats") }? = cagecast_cage_stats {

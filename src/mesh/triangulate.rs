@@ -1,11 +1,14 @@
-//! Polygons to triangles. Quads take the diagonal that gives the better-shaped pair (the
-//! larger of the two smaller triangle areas), larger polygons a fan from their first corner.
+//! Polygons to triangles: a fan from each polygon's first corner (the common convention, so
+//! other tools see the same surface), except that a quad whose fan would contain a sliver
+//! takes its other diagonal.
 
 use super::MeshError;
 use glam::DVec3;
 
 /// Triangles below this area, relative to the squared bounding-box diagonal, are degenerate.
 const DEGENERATE_RELATIVE_AREA: f64 = 1e-16;
+/// A quad's fan is a sliver when its smaller triangle is this much smaller than the other split's.
+const SLIVER_RATIO: f64 = 1e-3;
 
 /// Triangulates validated polygons; returns the triangles and each one's source polygon.
 pub fn triangulate(
@@ -37,7 +40,7 @@ fn split_polygon(positions: &[DVec3], corners: &[u32], out: &mut Vec<[u32; 3]>) 
         let area = |t: [u32; 3]| triangle_area(positions, t);
         let along_ac = area([a, b, c]).min(area([a, c, d]));
         let along_bd = area([a, b, d]).min(area([b, c, d]));
-        if along_bd > along_ac {
+        if along_ac <= SLIVER_RATIO * along_bd {
             out.extend([[a, b, d], [b, c, d]]);
         } else {
             out.extend([[a, b, c], [a, c, d]]);
@@ -61,9 +64,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn quad_takes_the_better_diagonal() {
-        // A quad whose corner 2 sits on the a-c diagonal's line would give a sliver along a-c.
-        let positions = vec![DVec3::ZERO, DVec3::new(1.0, 0.0, 0.0), DVec3::new(2.0, 0.1, 0.0), DVec3::new(0.0, 1.0, 0.0)];
+    fn quad_is_a_fan_unless_that_makes_a_sliver() {
+        let square = vec![DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::Y];
+        assert_eq!(triangulate(&square, &[4], &[0, 1, 2, 3]).unwrap().0, vec![[0, 1, 2], [0, 2, 3]]);
+        // Corner 1 sits on the a-c diagonal: the fan's first triangle would have no area.
+        let positions = vec![DVec3::ZERO, DVec3::new(1.0, 1.0, 0.0), DVec3::new(2.0, 2.0, 0.0), DVec3::new(0.0, 1.0, 0.0)];
         let (triangles, polygons) = triangulate(&positions, &[4], &[0, 1, 2, 3]).unwrap();
         assert_eq!(triangles, vec![[0, 1, 3], [1, 2, 3]]);
         assert_eq!(polygons, vec![0, 0]);

@@ -22,7 +22,7 @@ use crate::raycast::RaycastError;
 use rayon::prelude::*;
 
 /// Values per parallel work item in reductions; fixed so sums do not depend on thread count.
-pub const POINTS_PER_CHUNK: usize = 4096;
+pub(crate) const POINTS_PER_CHUNK: usize = 4096;
 
 /// What is wrong with the input of a metric.
 #[derive(Debug, Clone, PartialEq)]
