@@ -212,6 +212,7 @@ impl<'a> Builder<'a> {
         let normal = self.frames[h].as_ref().map_or(DVec3::Z, |f| f.normal);
         let mut sections = self.plan_sections(&nodes, before, after, normal);
         self.shift_junction_sections(&nodes, &mut sections, matches!(end, ChainEnd::Hub { .. }));
+        self.assign_nearest_sources(&nodes, &mut sections);
         let rings: Vec<Vec<u32>> = sections.iter().map(|s| self.cast_section(s)).collect::<Result<_, _>>()?;
         for pair in rings.windows(2) {
             faces::strip(&mut self.triangles, &pair[0], &pair[1]);
@@ -276,8 +277,7 @@ impl<'a> Builder<'a> {
             for s in 1..d_b {
                 let t = s as f64 / d_b as f64;
                 frame = Frame::around(p[i + 1] - p[i], frame.w);
-                let source = if t < 0.5 { nodes[i] } else { nodes[i + 1] };
-                sections.push(Section { centre: p[i].lerp(p[i + 1], t), frame, source });
+                sections.push(Section { centre: p[i].lerp(p[i + 1], t), frame, source: nodes[i] });
             }
             frame = Frame::around(node_axis(i + 1), frame.w);
             sections.push(Section { centre: p[i + 1], frame, source: nodes[i + 1] });
@@ -301,6 +301,16 @@ impl<'a> Builder<'a> {
             let end = (sections[last].centre, sections[last - d_b].centre);
             let t = self.free_shift(&sections[last], end.1 - end.0, &own);
             respace_reversed(&mut sections[last - d_b..], end.0.lerp(end.1, t), end.1);
+        }
+    }
+
+    /// Each section belongs to the chain joint nearest to its centre (after any shifts).
+    fn assign_nearest_sources(&self, nodes: &[usize], sections: &mut [Section]) {
+        for section in sections.iter_mut() {
+            let distance = |n: &usize| (self.skeleton.position(*n) - section.centre).length();
+            if let Some(&nearest) = nodes.iter().min_by(|a, b| distance(a).total_cmp(&distance(b))) {
+                section.source = nearest;
+            }
         }
     }
 
@@ -355,9 +365,7 @@ impl<'a> Builder<'a> {
     fn build_hub(&mut self, h: usize) -> Result<(), CageError> {
         let frame = self.frames[h].clone().unwrap_or_else(|| HubFrame::new(self.skeleton, &self.hubs[h], self.hub_centre(h)));
         let hub = self.hubs[h].clone();
-        let mut near_nodes = hub.nodes.clone();
-        near_nodes.extend(hub.links.iter().map(|l| l.ring_node));
-        let allowed = self.bones_near(&near_nodes);
+        let allowed = self.bones_near(&hub.nodes);
         let source = hub.primary();
         let d_c = self.d_c();
         let half_angles: Vec<u32> = (0..frame.order.len())

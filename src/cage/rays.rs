@@ -12,10 +12,13 @@
 use crate::raycast::{RayHit, TriangleBvh};
 use glam::DVec3;
 
+/// Retry rings tried, each deflected by one more step, before a vertex is left unresolved.
+const RETRY_RINGS: u32 = 4;
+
 /// Tuning of the over-shooting fix.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OvershootOptions {
-    /// Deflection of the inner ring of retry rays, in degrees; the outer ring has twice this.
+    /// Deflection of the first ring of retry rays, in degrees; ring `k` has `k` times this.
     pub deflection_degrees: f64,
     /// Retry rays per ring.
     pub rays_per_ring: u32,
@@ -106,17 +109,21 @@ impl RayCaster<'_> {
         if let Some(hit) = nominal.filter(|h| acceptable(h) && agrees(h)) {
             return Some(CastResult { hit, direction, replaced: false, unresolved: false });
         }
-        let outer = self.retry_ring(direction, sideways, 2);
-        retry_hits.extend(outer.iter().map(|d| self.exit(origin, *d)));
-        retries.extend(outer);
-        let candidates: Vec<(usize, RayHit)> =
-            retry_hits.iter().enumerate().filter_map(|(i, h)| h.filter(acceptable).map(|h| (i, h))).collect();
-        if let Some(target) = median_distance(candidates.iter().map(|(_, h)| h.t)) {
-            let (i, hit) = candidates
-                .iter()
-                .min_by(|(ia, a), (ib, b)| (a.t - target).abs().total_cmp(&(b.t - target).abs()).then(ia.cmp(ib)))
-                .copied()?;
-            return Some(CastResult { hit, direction: retries[i], replaced: true, unresolved: false });
+        for ring in 1..=RETRY_RINGS {
+            if ring > 1 {
+                let more = self.retry_ring(direction, sideways, ring);
+                retry_hits.extend(more.iter().map(|d| self.exit(origin, *d)));
+                retries.extend(more);
+            }
+            let candidates: Vec<(usize, RayHit)> =
+                retry_hits.iter().enumerate().filter_map(|(i, h)| h.filter(acceptable).map(|h| (i, h))).collect();
+            if let Some(target) = median_distance(candidates.iter().map(|(_, h)| h.t)) {
+                let (i, hit) = candidates
+                    .iter()
+                    .min_by(|(ia, a), (ib, b)| (a.t - target).abs().total_cmp(&(b.t - target).abs()).then(ia.cmp(ib)))
+                    .copied()?;
+                return Some(CastResult { hit, direction: retries[i], replaced: true, unresolved: false });
+            }
         }
         let fallback = nominal
             .map(|h| (h, direction))
@@ -124,14 +131,14 @@ impl RayCaster<'_> {
         Some(CastResult { hit: fallback.0, direction: fallback.1, replaced: nominal.is_none(), unresolved: true })
     }
 
-    /// Deflected directions around `direction`: ring 1 at the deflection angle, ring 2 at
-    /// twice it and rotated by half a step.
+    /// Deflected directions around `direction`: ring `k` at `k` times the deflection angle,
+    /// even rings rotated by half a step.
     fn retry_ring(&self, direction: DVec3, (u, v): (DVec3, DVec3), ring: u32) -> Vec<DVec3> {
         let n = self.options.rays_per_ring;
         let tilt = (self.options.deflection_degrees * ring as f64).to_radians();
         (0..n)
             .map(|k| {
-                let azimuth = std::f64::consts::TAU * (k as f64 + 0.5 * (ring - 1) as f64) / n as f64;
+                let azimuth = std::f64::consts::TAU * (k as f64 + 0.5 * ((ring - 1) % 2) as f64) / n as f64;
                 let sideways = u * azimuth.cos() + v * azimuth.sin();
                 (direction * tilt.cos() + sideways * tilt.sin()).normalize()
             })
