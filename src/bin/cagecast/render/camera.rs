@@ -49,7 +49,14 @@ impl Camera {
     ///
     /// A flat or empty box (zero extent along a screen axis) is fitted along the other axis;
     /// a box with no extent at all gets one pixel per world unit.
-    pub fn fit(view: View, bbox_min: DVec3, bbox_max: DVec3, width: u32, height: u32, margin: f64) -> Camera {
+    pub fn fit(
+        view: View,
+        bbox_min: DVec3,
+        bbox_max: DVec3,
+        width: u32,
+        height: u32,
+        margin: f64,
+    ) -> Camera {
         let (right, up, toward_viewer) = view_axes(view);
         let corners = box_corners(bbox_min, bbox_max);
         let extent = |axis: DVec3| {
@@ -62,8 +69,7 @@ impl Camera {
         let (y_lo, y_hi) = extent(up);
         let usable_w = (f64::from(width) - 2.0 * margin).max(1.0);
         let usable_h = (f64::from(height) - 2.0 * margin).max(1.0);
-        let scale = fitting_scale(x_hi - x_lo, usable_w)
-            .min(fitting_scale(y_hi - y_lo, usable_h));
+        let scale = fitting_scale(x_hi - x_lo, usable_w).min(fitting_scale(y_hi - y_lo, usable_h));
         let scale = if scale.is_finite() { scale } else { 1.0 };
         Camera {
             right,
@@ -125,7 +131,9 @@ fn box_corners(lo: DVec3, hi: DVec3) -> [DVec3; 8] {
 }
 
 /// The axis-aligned bounding box of some point sets, or `None` when they hold no point.
-pub fn bounding_box<'a>(point_sets: impl IntoIterator<Item = &'a [DVec3]>) -> Option<(DVec3, DVec3)> {
+pub fn bounding_box<'a>(
+    point_sets: impl IntoIterator<Item = &'a [DVec3]>,
+) -> Option<(DVec3, DVec3)> {
     let mut bounds: Option<(DVec3, DVec3)> = None;
     for &p in point_sets.into_iter().flatten() {
         bounds = Some(match bounds {
@@ -142,7 +150,14 @@ mod tests {
 
     #[test]
     fn front_view_maps_box_into_margins_with_y_up() {
-        let camera = Camera::fit(View::Front, DVec3::new(-1.0, 0.0, -5.0), DVec3::new(1.0, 4.0, 5.0), 200, 200, 10.0);
+        let camera = Camera::fit(
+            View::Front,
+            DVec3::new(-1.0, 0.0, -5.0),
+            DVec3::new(1.0, 4.0, 5.0),
+            200,
+            200,
+            10.0,
+        );
         let top_left = camera.project(DVec3::new(-1.0, 4.0, 0.0));
         let bottom_right = camera.project(DVec3::new(1.0, 0.0, 0.0));
         // Height limits: 180 px for 4 units, so 45 px per unit; the 90 px of width centred.

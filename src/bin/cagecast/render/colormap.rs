@@ -6,7 +6,13 @@ use super::font::{draw_text, text_height, text_width};
 use super::raster::{Image, Rgb};
 
 /// The rainbow's stops, evenly spaced: blue, cyan, green, yellow, red.
-const RAINBOW_STOPS: [Rgb; 5] = [[0, 0, 255], [0, 255, 255], [0, 255, 0], [255, 255, 0], [255, 0, 0]];
+const RAINBOW_STOPS: [Rgb; 5] = [
+    [0, 0, 255],
+    [0, 255, 255],
+    [0, 255, 0],
+    [255, 255, 0],
+    [255, 0, 0],
+];
 
 /// Farthest (in 8-bit RGB units) a colour may lie from the rainbow to be read back as a value.
 const RAINBOW_READ_TOLERANCE: f64 = 24.0;
@@ -33,7 +39,9 @@ pub fn rainbow(t: f64) -> Rgb {
     let segment = (position.floor() as usize).min(RAINBOW_STOPS.len() - 2);
     let local = position - segment as f64;
     let (a, b) = (RAINBOW_STOPS[segment], RAINBOW_STOPS[segment + 1]);
-    std::array::from_fn(|k| (f64::from(a[k]) + (f64::from(b[k]) - f64::from(a[k])) * local).round() as u8)
+    std::array::from_fn(|k| {
+        (f64::from(a[k]) + (f64::from(b[k]) - f64::from(a[k])) * local).round() as u8
+    })
 }
 
 /// The inverse of [`rainbow`]: the `t` in `[0, 1]` whose rainbow colour is nearest to
@@ -55,7 +63,8 @@ pub fn value_of_colour(colour: Rgb) -> Option<f64> {
             best = Some((distance, t));
         }
     }
-    best.filter(|&(d, _)| d <= RAINBOW_READ_TOLERANCE).map(|(_, t)| t)
+    best.filter(|&(d, _)| d <= RAINBOW_READ_TOLERANCE)
+        .map(|(_, t)| t)
 }
 
 fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
@@ -101,28 +110,41 @@ impl ColourBar<'_> {
             .map(|k| {
                 let fraction = f64::from(k) / f64::from(BAR_TICKS - 1);
                 let value = fraction * self.max;
-                (format!("{value:.value_decimals$}"), format!("{:.percent_decimals$}%", fraction * percent_max))
+                (
+                    format!("{value:.value_decimals$}"),
+                    format!("{:.percent_decimals$}%", fraction * percent_max),
+                )
             })
             .collect()
     }
 
     fn headers(&self) -> (String, &'static str) {
-        (self.unit_label.to_string(), "% diag")
+        (format!("({})", self.unit_label), "(% diag)")
     }
 
     fn column_widths(&self) -> (u32, u32) {
         let s = self.text_scale;
         let labels = self.labels();
         let (unit_header, percent_header) = self.headers();
-        let values = labels.iter().map(|l| text_width(&l.0, s)).chain([text_width(&unit_header, s)]).max().unwrap_or(0);
-        let percents = labels.iter().map(|l| text_width(&l.1, s)).chain([text_width(percent_header, s)]).max().unwrap_or(0);
+        let values = labels
+            .iter()
+            .map(|l| text_width(&l.0, s))
+            .chain([text_width(&unit_header, s)])
+            .max()
+            .unwrap_or(0);
+        let percents = labels
+            .iter()
+            .map(|l| text_width(&l.1, s))
+            .chain([text_width(percent_header, s)])
+            .max()
+            .unwrap_or(0);
         (values, percents)
     }
 
     /// Width in pixels the bar with its labels takes for a bar `bar_width` wide.
     pub fn total_width(&self, bar_width: u32) -> u32 {
         let (values, percents) = self.column_widths();
-        bar_width + 3 * LABEL_GAP * self.text_scale + values + percents
+        bar_width + 5 * LABEL_GAP * self.text_scale + values + percents
     }
 
     /// Draws the bar `bar_width` x `bar_height` pixels with its top-left corner at
@@ -139,19 +161,47 @@ impl ColourBar<'_> {
         let gap = i64::from(LABEL_GAP * s);
         let (values_width, percents_width) = self.column_widths();
         let value_right = left + w + 2 * gap + i64::from(values_width);
-        let percent_right = value_right + gap + i64::from(percents_width);
+        let percent_right = value_right + 3 * gap + i64::from(percents_width);
         let half_text = i64::from(text_height(s)) / 2;
         for (k, (value, percent)) in self.labels().iter().enumerate() {
             let y = top + h - 1 - (k as i64 * (h - 1)) / i64::from(BAR_TICKS - 1);
             image.fill_rect(left + w, y, left + w + gap, y + 1, TEXT_COLOUR);
             let text_top = y - half_text + i64::from(s);
-            draw_text(image, value_right - i64::from(text_width(value, s)), text_top, value, s, TEXT_COLOUR);
-            draw_text(image, percent_right - i64::from(text_width(percent, s)), text_top, percent, s, TEXT_COLOUR);
+            draw_text(
+                image,
+                value_right - i64::from(text_width(value, s)),
+                text_top,
+                value,
+                s,
+                TEXT_COLOUR,
+            );
+            draw_text(
+                image,
+                percent_right - i64::from(text_width(percent, s)),
+                text_top,
+                percent,
+                s,
+                TEXT_COLOUR,
+            );
         }
         let (unit_header, percent_header) = self.headers();
         let header_top = top - i64::from(text_height(s)) - 2 * gap;
-        draw_text(image, value_right - i64::from(text_width(&unit_header, s)), header_top, &unit_header, s, TEXT_COLOUR);
-        draw_text(image, percent_right - i64::from(text_width(percent_header, s)), header_top, percent_header, s, TEXT_COLOUR);
+        draw_text(
+            image,
+            value_right - i64::from(text_width(&unit_header, s)),
+            header_top,
+            &unit_header,
+            s,
+            TEXT_COLOUR,
+        );
+        draw_text(
+            image,
+            percent_right - i64::from(text_width(percent_header, s)),
+            header_top,
+            percent_header,
+            s,
+            TEXT_COLOUR,
+        );
     }
 }
 
@@ -178,7 +228,10 @@ mod tests {
             let t = f64::from(k) / 1000.0;
             let back = value_of_colour(rainbow(t)).unwrap();
             // Rounding to 8 bits moves one channel by at most half a step; a segment spans 1/4.
-            assert!((back - t).abs() <= 0.5 / 255.0 / 4.0 + 1e-9, "{t} -> {back}");
+            assert!(
+                (back - t).abs() <= 0.5 / 255.0 / 4.0 + 1e-9,
+                "{t} -> {back}"
+            );
         }
         assert_eq!(value_of_colour([255, 255, 255]), None);
         assert_eq!(value_of_colour([40, 40, 40]), None);
@@ -204,12 +257,27 @@ mod tests {
 
     #[test]
     fn colour_bar_ends_are_the_rainbow_ends() {
-        let bar = ColourBar { max: 0.6, unit_label: "dm", diagonal: 20.0, text_scale: 1 };
+        let bar = ColourBar {
+            max: 0.6,
+            unit_label: "dm",
+            diagonal: 20.0,
+            text_scale: 1,
+        };
         let mut image = Image::new(bar.total_width(10) + 20, 120, [255, 255, 255]);
         bar.draw(&mut image, 5, 20, 10, 90);
-        assert_eq!(image.pixel(10, 20), Some(rainbow(1.0)), "top is the maximum");
+        assert_eq!(
+            image.pixel(10, 20),
+            Some(rainbow(1.0)),
+            "top is the maximum"
+        );
         assert_eq!(image.pixel(10, 109), Some(rainbow(0.0)), "bottom is zero");
-        assert_eq!(image.pixel(10, 65).and_then(value_of_colour).map(|t| (t * 100.0).round()), Some(49.0));
+        assert_eq!(
+            image
+                .pixel(10, 65)
+                .and_then(value_of_colour)
+                .map(|t| (t * 100.0).round()),
+            Some(49.0)
+        );
         let labels: Vec<(&str, &str)> = vec![
             ("0.000", "0.00%"),
             ("0.150", "0.75%"),
@@ -217,7 +285,10 @@ mod tests {
             ("0.450", "2.25%"),
             ("0.600", "3.00%"),
         ];
-        let expected: Vec<(String, String)> = labels.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect();
+        let expected: Vec<(String, String)> = labels
+            .iter()
+            .map(|(a, b)| (a.to_string(), b.to_string()))
+            .collect();
         assert_eq!(bar.labels(), expected);
     }
 }

@@ -43,7 +43,9 @@ fn lambert(normal: DVec3, light: DVec3) -> f64 {
 
 /// Unit normal of a triangle (zero when degenerate), following its winding.
 fn face_normal(corners: [DVec3; 3]) -> DVec3 {
-    (corners[1] - corners[0]).cross(corners[2] - corners[0]).normalize_or_zero()
+    (corners[1] - corners[0])
+        .cross(corners[2] - corners[0])
+        .normalize_or_zero()
 }
 
 /// Area-weighted unit vertex normals (zero for vertices of no or only degenerate triangles).
@@ -62,31 +64,54 @@ pub fn vertex_normals(mesh: MeshRef) -> Vec<DVec3> {
 /// Draws `mesh` opaque with depth, lit by the camera's key light.
 ///
 /// Errors when a per-vertex or per-face colour list does not match the mesh.
-pub fn draw_shaded(image: &mut Image, camera: &Camera, mesh: MeshRef, colouring: Colouring, shading: Shading) -> Result<(), RenderError> {
+pub fn draw_shaded(
+    image: &mut Image,
+    camera: &Camera,
+    mesh: MeshRef,
+    colouring: Colouring,
+    shading: Shading,
+) -> Result<(), RenderError> {
     match colouring {
         Colouring::PerVertex(c) if c.len() != mesh.positions().len() => {
-            return Err(RenderError::CountMismatch { what: "vertex colours", given: c.len(), expected: mesh.positions().len() })
+            return Err(RenderError::CountMismatch {
+                what: "vertex colours",
+                given: c.len(),
+                expected: mesh.positions().len(),
+            })
         }
         Colouring::PerFace(c) if c.len() != mesh.triangles().len() => {
-            return Err(RenderError::CountMismatch { what: "face colours", given: c.len(), expected: mesh.triangles().len() })
+            return Err(RenderError::CountMismatch {
+                what: "face colours",
+                given: c.len(),
+                expected: mesh.triangles().len(),
+            })
         }
         _ => {}
     }
     let light = camera.light_direction();
     let vertex_light: Vec<f64> = match shading {
-        Shading::Gouraud => vertex_normals(mesh).into_iter().map(|n| lambert(n, light)).collect(),
+        Shading::Gouraud => vertex_normals(mesh)
+            .into_iter()
+            .map(|n| lambert(n, light))
+            .collect(),
         Shading::Flat => Vec::new(),
     };
-    let projected: Vec<DVec3> = mesh.positions().iter().map(|&p| camera.project(p)).collect();
+    let projected: Vec<DVec3> = mesh
+        .positions()
+        .iter()
+        .map(|&p| camera.project(p))
+        .collect();
     for (t, corners) in mesh.triangles().iter().enumerate() {
         let screen = corners.map(|i| projected[i as usize]);
         let base = |weights: [f64; 3]| -> [f64; 3] {
             match colouring {
                 Colouring::Uniform(c) => c.map(f64::from),
                 Colouring::PerFace(c) => c[t].map(f64::from),
-                Colouring::PerVertex(c) => {
-                    std::array::from_fn(|k| (0..3).map(|j| weights[j] * f64::from(c[corners[j] as usize][k])).sum())
-                }
+                Colouring::PerVertex(c) => std::array::from_fn(|k| {
+                    (0..3)
+                        .map(|j| weights[j] * f64::from(c[corners[j] as usize][k]))
+                        .sum()
+                }),
             }
         };
         match shading {
@@ -97,7 +122,10 @@ pub fn draw_shaded(image: &mut Image, camera: &Camera, mesh: MeshRef, colouring:
             Shading::Gouraud => {
                 let corner_light = corners.map(|i| vertex_light[i as usize]);
                 image.fill_triangle(screen, |w| {
-                    lit(base(w), w[0] * corner_light[0] + w[1] * corner_light[1] + w[2] * corner_light[2])
+                    lit(
+                        base(w),
+                        w[0] * corner_light[0] + w[1] * corner_light[1] + w[2] * corner_light[2],
+                    )
                 });
             }
         }
@@ -113,10 +141,17 @@ fn lit(base: [f64; 3], brightness: f64) -> Rgb {
 /// positive maximum.
 pub fn check_values(mesh: MeshRef, values: &[f64], max: f64) -> Result<(), RenderError> {
     if values.len() != mesh.positions().len() {
-        return Err(RenderError::CountMismatch { what: "values", given: values.len(), expected: mesh.positions().len() });
+        return Err(RenderError::CountMismatch {
+            what: "values",
+            given: values.len(),
+            expected: mesh.positions().len(),
+        });
     }
     if let Some(vertex) = values.iter().position(|v| !v.is_finite()) {
-        return Err(RenderError::NonFiniteValue { vertex, value: values[vertex] });
+        return Err(RenderError::NonFiniteValue {
+            vertex,
+            value: values[vertex],
+        });
     }
     if !(max.is_finite() && max > 0.0) {
         return Err(RenderError::InvalidMaximum(max));
@@ -128,12 +163,20 @@ pub fn check_values(mesh: MeshRef, values: &[f64], max: f64) -> Result<(), Rende
 /// interpolated to it, divided by `max` (0 blue, `max` and above red, below 0 blue), so a
 /// pixel's colour reads back as its value through [`super::colormap::value_of_colour`].
 /// Call [`check_values`] first; extra or missing values are otherwise an error.
-pub fn draw_values(image: &mut Image, camera: &Camera, mesh: MeshRef, values: &[f64], max: f64) -> Result<(), RenderError> {
+pub fn draw_values(
+    image: &mut Image,
+    camera: &Camera,
+    mesh: MeshRef,
+    values: &[f64],
+    max: f64,
+) -> Result<(), RenderError> {
     check_values(mesh, values, max)?;
     for corners in mesh.triangles() {
         let screen = corners.map(|i| camera.project(mesh.positions()[i as usize]));
         let v = corners.map(|i| values[i as usize]);
-        image.fill_triangle(screen, |w| rainbow((w[0] * v[0] + w[1] * v[1] + w[2] * v[2]) / max));
+        image.fill_triangle(screen, |w| {
+            rainbow((w[0] * v[0] + w[1] * v[1] + w[2] * v[2]) / max)
+        });
     }
     Ok(())
 }
@@ -151,10 +194,27 @@ pub fn unique_edges(triangles: &[[u32; 3]]) -> Vec<[u32; 2]> {
 }
 
 /// Draws every edge of `mesh` once as a line of `thickness` pixels.
-pub fn draw_wireframe(image: &mut Image, camera: &Camera, mesh: MeshRef, thickness: f64, colour: Rgb, test: DepthTest) {
-    let projected: Vec<DVec3> = mesh.positions().iter().map(|&p| camera.project(p)).collect();
+pub fn draw_wireframe(
+    image: &mut Image,
+    camera: &Camera,
+    mesh: MeshRef,
+    thickness: f64,
+    colour: Rgb,
+    test: DepthTest,
+) {
+    let projected: Vec<DVec3> = mesh
+        .positions()
+        .iter()
+        .map(|&p| camera.project(p))
+        .collect();
     for [a, b] in unique_edges(mesh.triangles()) {
-        image.draw_line(projected[a as usize], projected[b as usize], thickness, colour, test);
+        image.draw_line(
+            projected[a as usize],
+            projected[b as usize],
+            thickness,
+            colour,
+            test,
+        );
     }
 }
 
@@ -167,12 +227,24 @@ mod tests {
     const WHITE: Rgb = [255, 255, 255];
 
     fn quad() -> (Vec<DVec3>, Vec<[u32; 3]>) {
-        let positions = vec![DVec3::new(0.0, 0.0, 0.0), DVec3::new(1.0, 0.0, 0.0), DVec3::new(1.0, 1.0, 0.0), DVec3::new(0.0, 1.0, 0.0)];
+        let positions = vec![
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(1.0, 1.0, 0.0),
+            DVec3::new(0.0, 1.0, 0.0),
+        ];
         (positions, vec![[0, 1, 2], [0, 2, 3]])
     }
 
     fn camera_for(size: u32) -> Camera {
-        Camera::fit(View::Front, DVec3::new(0.0, 0.0, -1.0), DVec3::new(1.0, 1.0, 1.0), size, size, 0.0)
+        Camera::fit(
+            View::Front,
+            DVec3::new(0.0, 0.0, -1.0),
+            DVec3::new(1.0, 1.0, 1.0),
+            size,
+            size,
+            0.0,
+        )
     }
 
     #[test]
@@ -187,7 +259,11 @@ mod tests {
         for (x, y) in [(0u32, 0u32), (10, 50), (31, 31), (40, 3), (63, 63)] {
             let world_x = (f64::from(x) + 0.5) / 64.0;
             let read = value_of_colour(image.pixel(x, y).unwrap()).unwrap() * 2.0;
-            assert!((read - 2.0 * world_x).abs() < 0.01, "pixel ({x}, {y}): read {read}, expected {}", 2.0 * world_x);
+            assert!(
+                (read - 2.0 * world_x).abs() < 0.01,
+                "pixel ({x}, {y}): read {read}, expected {}",
+                2.0 * world_x
+            );
         }
     }
 
@@ -197,13 +273,20 @@ mod tests {
         let mesh = MeshRef::new("quad", &positions, &triangles).unwrap();
         assert_eq!(
             check_values(mesh, &[0.0; 3], 1.0),
-            Err(RenderError::CountMismatch { what: "values", given: 3, expected: 4 })
+            Err(RenderError::CountMismatch {
+                what: "values",
+                given: 3,
+                expected: 4
+            })
         );
         assert!(matches!(
             check_values(mesh, &[0.0, f64::NAN, 0.0, 0.0], 1.0),
             Err(RenderError::NonFiniteValue { vertex: 1, .. })
         ));
-        assert_eq!(check_values(mesh, &[0.0; 4], 0.0), Err(RenderError::InvalidMaximum(0.0)));
+        assert_eq!(
+            check_values(mesh, &[0.0; 4], 0.0),
+            Err(RenderError::InvalidMaximum(0.0))
+        );
     }
 
     #[test]
@@ -212,14 +295,28 @@ mod tests {
         let mesh = MeshRef::new("quad", &positions, &triangles).unwrap();
         let camera = camera_for(16);
         let mut image = Image::new(16, 16, WHITE);
-        draw_shaded(&mut image, &camera, mesh, Colouring::Uniform([100, 100, 100]), Shading::Gouraud).unwrap();
+        draw_shaded(
+            &mut image,
+            &camera,
+            mesh,
+            Colouring::Uniform([100, 100, 100]),
+            Shading::Gouraud,
+        )
+        .unwrap();
         let expected = (100.0 * lambert(DVec3::Z, camera.light_direction())).round() as u8;
         assert_eq!(image.pixel(8, 8), Some([expected; 3]));
         // Reversed winding shades the same (two-sided lighting).
         let flipped: Vec<[u32; 3]> = triangles.iter().map(|t| [t[0], t[2], t[1]]).collect();
         let mesh = MeshRef::new("quad", &positions, &flipped).unwrap();
         let mut other = Image::new(16, 16, WHITE);
-        draw_shaded(&mut other, &camera, mesh, Colouring::Uniform([100, 100, 100]), Shading::Flat).unwrap();
+        draw_shaded(
+            &mut other,
+            &camera,
+            mesh,
+            Colouring::Uniform([100, 100, 100]),
+            Shading::Flat,
+        )
+        .unwrap();
         assert_eq!(other.pixels(), image.pixels());
     }
 
@@ -230,16 +327,33 @@ mod tests {
         let camera = camera_for(16);
         let mut image = Image::new(16, 16, WHITE);
         let colours = [[200, 0, 0], [0, 0, 200]];
-        draw_shaded(&mut image, &camera, mesh, Colouring::PerFace(&colours), Shading::Flat).unwrap();
+        draw_shaded(
+            &mut image,
+            &camera,
+            mesh,
+            Colouring::PerFace(&colours),
+            Shading::Flat,
+        )
+        .unwrap();
         let lower_right = image.pixel(12, 12).unwrap(); // below the diagonal (0,0)-(1,1) in y-up: triangle 0
         let upper_left = image.pixel(3, 3).unwrap();
         assert!(lower_right[0] > 0 && lower_right[2] == 0, "{lower_right:?}");
         assert!(upper_left[2] > 0 && upper_left[0] == 0, "{upper_left:?}");
-        assert!(draw_shaded(&mut image, &camera, mesh, Colouring::PerFace(&colours[..1]), Shading::Flat).is_err());
+        assert!(draw_shaded(
+            &mut image,
+            &camera,
+            mesh,
+            Colouring::PerFace(&colours[..1]),
+            Shading::Flat
+        )
+        .is_err());
     }
 
     #[test]
     fn unique_edges_lists_shared_edges_once() {
-        assert_eq!(unique_edges(&[[0, 1, 2], [0, 2, 3]]), vec![[0, 1], [0, 2], [0, 3], [1, 2], [2, 3]]);
+        assert_eq!(
+            unique_edges(&[[0, 1, 2], [0, 2, 3]]),
+            vec![[0, 1], [0, 2], [0, 3], [1, 2], [2, 3]]
+        );
     }
 }

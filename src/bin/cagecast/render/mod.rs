@@ -18,13 +18,16 @@ pub mod mesh_draw;
 pub mod plot;
 pub mod png_out;
 pub mod raster;
+#[cfg(test)]
+mod sample_pictures;
 pub mod scenes;
 
 use glam::DVec3;
 
-/// Smallest and largest accepted picture side, in pixels.
+/// Smallest and largest accepted picture side, in pixels (scenes draw at twice the size
+/// into a few layers of 7 bytes a pixel, so 4096 costs about 1.5 GB at most).
 pub const MIN_SIDE: u32 = 32;
-pub const MAX_SIDE: u32 = 8192;
+pub const MAX_SIDE: u32 = 4096;
 
 /// What is wrong with the data handed to a renderer.
 #[derive(Debug, Clone, PartialEq)]
@@ -32,9 +35,18 @@ pub enum RenderError {
     /// A vertex position has a NaN or infinite coordinate.
     NonFinitePosition { mesh: String, vertex: usize },
     /// A triangle refers to a vertex that does not exist.
-    TriangleIndexOutOfRange { mesh: String, triangle: usize, index: u32, vertex_count: usize },
+    TriangleIndexOutOfRange {
+        mesh: String,
+        triangle: usize,
+        index: u32,
+        vertex_count: usize,
+    },
     /// Per-vertex values or colours do not match the vertex count.
-    CountMismatch { what: &'static str, given: usize, expected: usize },
+    CountMismatch {
+        what: &'static str,
+        given: usize,
+        expected: usize,
+    },
     /// A per-vertex value is NaN or infinite.
     NonFiniteValue { vertex: usize, value: f64 },
     /// The colour map's maximum must be finite and positive.
@@ -106,9 +118,16 @@ pub struct MeshRef<'a> {
 
 impl<'a> MeshRef<'a> {
     /// Checks and wraps a mesh; `name` (e.g. "skin", "cage") is used in error messages.
-    pub fn new(name: &str, positions: &'a [DVec3], triangles: &'a [[u32; 3]]) -> Result<MeshRef<'a>, RenderError> {
+    pub fn new(
+        name: &str,
+        positions: &'a [DVec3],
+        triangles: &'a [[u32; 3]],
+    ) -> Result<MeshRef<'a>, RenderError> {
         if let Some(vertex) = positions.iter().position(|p| !p.is_finite()) {
-            return Err(RenderError::NonFinitePosition { mesh: name.to_string(), vertex });
+            return Err(RenderError::NonFinitePosition {
+                mesh: name.to_string(),
+                vertex,
+            });
         }
         for (triangle, corners) in triangles.iter().enumerate() {
             if let Some(&index) = corners.iter().find(|&&i| i as usize >= positions.len()) {
@@ -120,7 +139,10 @@ impl<'a> MeshRef<'a> {
                 });
             }
         }
-        Ok(MeshRef { positions, triangles })
+        Ok(MeshRef {
+            positions,
+            triangles,
+        })
     }
 
     pub fn positions(&self) -> &'a [DVec3] {
@@ -136,7 +158,10 @@ impl<'a> MeshRef<'a> {
     where
         'a: 'b,
     {
-        MeshRef { positions: self.positions, triangles }
+        MeshRef {
+            positions: self.positions,
+            triangles,
+        }
     }
 
     /// The three corner positions of triangle `t` (a valid index into [`Self::triangles`]).
@@ -163,17 +188,32 @@ mod tests {
     fn mesh_ref_names_the_bad_vertex_and_triangle() {
         let positions = [DVec3::ZERO, DVec3::X, DVec3::new(f64::NAN, 0.0, 0.0)];
         let err = MeshRef::new("skin", &positions, &[]).unwrap_err();
-        assert_eq!(err, RenderError::NonFinitePosition { mesh: "skin".into(), vertex: 2 });
+        assert_eq!(
+            err,
+            RenderError::NonFinitePosition {
+                mesh: "skin".into(),
+                vertex: 2
+            }
+        );
         let positions = [DVec3::ZERO, DVec3::X, DVec3::Y];
         let err = MeshRef::new("cage", &positions, &[[0, 1, 2], [0, 1, 7]]).unwrap_err();
-        assert_eq!(err.to_string(), "cage: triangle 1 uses vertex 7, but the mesh has only 3 vertices");
+        assert_eq!(
+            err.to_string(),
+            "cage: triangle 1 uses vertex 7, but the mesh has only 3 vertices"
+        );
         assert!(MeshRef::new("cage", &positions, &[[0, 1, 2]]).is_ok());
     }
 
     #[test]
     fn sizes_outside_the_limits_are_refused() {
-        assert!(check_size(32, 8192).is_ok());
-        assert_eq!(check_size(0, 100), Err(RenderError::ImageSize { width: 0, height: 100 }));
-        assert!(check_size(100, 10_000).is_err());
+        assert!(check_size(32, 4096).is_ok());
+        assert_eq!(
+            check_size(0, 100),
+            Err(RenderError::ImageSize {
+                width: 0,
+                height: 100
+            })
+        );
+        assert!(check_size(100, 4097).is_err());
     }
 }

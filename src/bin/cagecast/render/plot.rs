@@ -57,7 +57,12 @@ impl Axis {
         let last = (max / step - 1e-9).ceil() as i64;
         let ticks: Vec<f64> = (first..=last).map(|k| k as f64 * step).collect();
         let decimals = (-step.log10().floor()).max(0.0) as usize;
-        Axis { lo: first as f64 * step, hi: last as f64 * step, ticks, decimals }
+        Axis {
+            lo: first as f64 * step,
+            hi: last as f64 * step,
+            ticks,
+            decimals,
+        }
     }
 
     /// Where `value` falls between `start` (at `lo`) and `end` (at `hi`) pixels.
@@ -69,7 +74,11 @@ impl Axis {
         let decimals = self.decimals;
         let text = format!("{value:.decimals$}");
         // "-0.0" reads as a glitch on an axis.
-        if text.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+        if text
+            .trim_start_matches('-')
+            .chars()
+            .all(|c| c == '0' || c == '.')
+        {
             text.trim_start_matches('-').to_string()
         } else {
             text
@@ -80,59 +89,116 @@ impl Axis {
 /// A line plot of `series` (label, points), `width` x `height` pixels (clamped to the
 /// accepted picture sizes). Non-finite points are left out; points of a series are joined
 /// in the given order. Axes cover all points, rounded out to ticks.
-pub fn line_plot<S: AsRef<str>>(series: &[(S, Vec<(f64, f64)>)], x_label: &str, y_label: &str, title: &str, width: u32, height: u32) -> Image {
+pub fn line_plot<S: AsRef<str>>(
+    series: &[(S, Vec<(f64, f64)>)],
+    x_label: &str,
+    y_label: &str,
+    title: &str,
+    width: u32,
+    height: u32,
+) -> Image {
     let width = width.clamp(super::MIN_SIDE, super::MAX_SIDE);
     let height = height.clamp(super::MIN_SIDE, super::MAX_SIDE);
     let finite: Vec<(&str, Vec<(f64, f64)>)> = series
         .iter()
-        .map(|(label, points)| (label.as_ref(), points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()).collect()))
+        .map(|(label, points)| {
+            (
+                label.as_ref(),
+                points
+                    .iter()
+                    .copied()
+                    .filter(|(x, y)| x.is_finite() && y.is_finite())
+                    .collect(),
+            )
+        })
         .collect();
     let all = finite.iter().flat_map(|(_, p)| p.iter().copied());
-    let (x_min, x_max, y_min, y_max) = all.fold((f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY), |(a, b, c, d), (x, y)| {
-        (a.min(x), b.max(x), c.min(y), d.max(y))
-    });
+    let (x_min, x_max, y_min, y_max) = all.fold(
+        (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ),
+        |(a, b, c, d), (x, y)| (a.min(x), b.max(x), c.min(y), d.max(y)),
+    );
     let (x_axis, y_axis) = (Axis::covering(x_min, x_max), Axis::covering(y_min, y_max));
 
-    let s = scale_for_height(height);
+    let s = scale_for_height(height.min(width) * 5 / 4);
     let line = text_height(s);
     let pad = i64::from(8 * s);
-    let y_tick_width = y_axis.ticks.iter().map(|&t| text_width(&y_axis.label(t), s)).max().unwrap_or(0);
+    let y_tick_width = y_axis
+        .ticks
+        .iter()
+        .map(|&t| text_width(&y_axis.label(t), s))
+        .max()
+        .unwrap_or(0);
     let left = pad + i64::from(line) + pad + i64::from(y_tick_width) + pad;
     let right = i64::from(width) - 2 * pad;
     let top = pad + i64::from(line) + 2 * pad;
     let bottom = i64::from(height) - (pad + i64::from(line) + pad + i64::from(line) + pad);
 
     let mut image = Image::new(width, height, BACKGROUND);
-    draw_text(&mut image, (i64::from(width) - i64::from(text_width(title, s))) / 2, pad, title, s, INK);
+    draw_text(
+        &mut image,
+        (i64::from(width) - i64::from(text_width(title, s))) / 2,
+        pad,
+        title,
+        s,
+        INK,
+    );
     if right - left < 8 || bottom - top < 8 {
         return image;
     }
     image.fill_rect(left, top, right, bottom, PLOT_FILL);
     let px = |x: f64| x_axis.to_pixel(x, left as f64, (right - 1) as f64);
     let py = |y: f64| y_axis.to_pixel(y, (bottom - 1) as f64, top as f64);
-    draw_grid_and_ticks(&mut image, &x_axis, &y_axis, (left, top, right, bottom), s, &px, &py);
+    draw_grid_and_ticks(
+        &mut image,
+        &x_axis,
+        &y_axis,
+        (left, top, right, bottom),
+        s,
+        &px,
+        &py,
+    );
     image.stroke_rect(left, top, right, bottom, INK);
 
     let x_label_left = (left + right - i64::from(text_width(x_label, s))) / 2;
-    draw_text(&mut image, x_label_left, i64::from(height) - pad - i64::from(line), x_label, s, INK);
+    draw_text(
+        &mut image,
+        x_label_left,
+        i64::from(height) - pad - i64::from(line),
+        x_label,
+        s,
+        INK,
+    );
     let y_label_top = (top + bottom - i64::from(text_width(y_label, s))) / 2;
     draw_text_vertical(&mut image, pad, y_label_top, y_label, s, INK);
 
     for (k, (_, points)) in finite.iter().enumerate() {
         let colour = categorical(k);
-        let screen: Vec<DVec3> = points.iter().map(|&(x, y)| DVec3::new(px(x) + 0.5, py(y) + 0.5, 0.0)).collect();
+        let screen: Vec<DVec3> = points
+            .iter()
+            .map(|&(x, y)| DVec3::new(px(x) + 0.5, py(y) + 0.5, 0.0))
+            .collect();
         for pair in screen.windows(2) {
             image.draw_line(pair[0], pair[1], 2.0 * f64::from(s), colour, DepthTest::Off);
         }
         for &p in &screen {
-            image.fill_disc(p, 3.0 * f64::from(s), colour, Some((PLOT_FILL, 0.8 * f64::from(s))), DepthTest::Off);
+            image.fill_disc(
+                p,
+                3.0 * f64::from(s),
+                colour,
+                Some((PLOT_FILL, 0.8 * f64::from(s))),
+                DepthTest::Off,
+            );
         }
     }
     draw_legend(&mut image, &finite, right, top, s);
     image
 }
 
-#[allow(clippy::too_many_arguments)]
 fn draw_grid_and_ticks(
     image: &mut Image,
     x_axis: &Axis,
@@ -149,27 +215,54 @@ fn draw_grid_and_ticks(
         image.fill_rect(x, top, x + 1, bottom, GRID);
         image.fill_rect(x, bottom, x + 1, bottom + tick, INK);
         let label = x_axis.label(t);
-        draw_text(image, x - i64::from(text_width(&label, s)) / 2, bottom + tick + i64::from(2 * s), &label, s, INK);
+        draw_text(
+            image,
+            x - i64::from(text_width(&label, s)) / 2,
+            bottom + tick + i64::from(2 * s),
+            &label,
+            s,
+            INK,
+        );
     }
     for &t in &y_axis.ticks {
         let y = py(t).round() as i64;
         image.fill_rect(left, y, right, y + 1, GRID);
         image.fill_rect(left - tick, y, left, y + 1, INK);
         let label = y_axis.label(t);
-        draw_text(image, left - tick - i64::from(2 * s) - i64::from(text_width(&label, s)), y - line / 2 + i64::from(s), &label, s, INK);
+        draw_text(
+            image,
+            left - tick - i64::from(2 * s) - i64::from(text_width(&label, s)),
+            y - line / 2 + i64::from(s),
+            &label,
+            s,
+            INK,
+        );
     }
 }
 
 /// The legend box in the plot's top-right corner: a line sample and the label per series.
-fn draw_legend(image: &mut Image, series: &[(&str, Vec<(f64, f64)>)], right: i64, top: i64, s: u32) {
+fn draw_legend(
+    image: &mut Image,
+    series: &[(&str, Vec<(f64, f64)>)],
+    right: i64,
+    top: i64,
+    s: u32,
+) {
     if series.is_empty() {
         return;
     }
     let s64 = i64::from(s);
     let row = i64::from(text_height(s)) + 4 * s64;
     let sample = 18 * s64;
-    let label_width = series.iter().map(|(l, _)| i64::from(text_width(l, s))).max().unwrap_or(0);
-    let (box_w, box_h) = (sample + label_width + 12 * s64, row * series.len() as i64 + 4 * s64);
+    let label_width = series
+        .iter()
+        .map(|(l, _)| i64::from(text_width(l, s)))
+        .max()
+        .unwrap_or(0);
+    let (box_w, box_h) = (
+        sample + label_width + 12 * s64,
+        row * series.len() as i64 + 4 * s64,
+    );
     let (x0, y0) = (right - box_w - 6 * s64, top + 6 * s64);
     image.fill_rect(x0, y0, x0 + box_w, y0 + box_h, PLOT_FILL);
     image.stroke_rect(x0, y0, x0 + box_w, y0 + box_h, [160, 160, 160]);
@@ -177,9 +270,18 @@ fn draw_legend(image: &mut Image, series: &[(&str, Vec<(f64, f64)>)], right: i64
         let colour = categorical(k);
         let y = y0 + 4 * s64 + k as i64 * row;
         let mid = (y + i64::from(text_height(s)) / 2) as f64;
-        let (a, b) = (DVec3::new((x0 + 4 * s64) as f64, mid, 0.0), DVec3::new((x0 + 4 * s64 + sample) as f64, mid, 0.0));
+        let (a, b) = (
+            DVec3::new((x0 + 4 * s64) as f64, mid, 0.0),
+            DVec3::new((x0 + 4 * s64 + sample) as f64, mid, 0.0),
+        );
         image.draw_line(a, b, 2.0 * f64::from(s), colour, DepthTest::Off);
-        image.fill_disc((a + b) * 0.5, 3.0 * f64::from(s), colour, Some((PLOT_FILL, 0.8 * f64::from(s))), DepthTest::Off);
+        image.fill_disc(
+            (a + b) * 0.5,
+            3.0 * f64::from(s),
+            colour,
+            Some((PLOT_FILL, 0.8 * f64::from(s))),
+            DepthTest::Off,
+        );
         draw_text(image, x0 + 8 * s64 + sample, y, label, s, INK);
     }
 }
@@ -223,7 +325,10 @@ mod tests {
         assert!(count(&image, categorical(0)) > 100);
         assert!(count(&image, categorical(1)) > 100);
         assert!(count(&image, INK) > 500, "axes, ticks and text");
-        assert_eq!(image, line_plot(&series, "density", "error (%)", "Fit error", 480, 320));
+        assert_eq!(
+            image,
+            line_plot(&series, "density", "error (%)", "Fit error", 480, 320)
+        );
     }
 
     #[test]

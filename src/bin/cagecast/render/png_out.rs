@@ -17,10 +17,16 @@ impl Image {
         encoder.set_depth(png::BitDepth::Eight);
         encoder.set_deflate_compression(png::DeflateCompression::Level(DEFLATE_LEVEL));
         encoder.set_filter(png::Filter::Adaptive);
-        let mut writer = encoder.write_header().map_err(|e| RenderError::Png(e.to_string()))?;
+        let mut writer = encoder
+            .write_header()
+            .map_err(|e| RenderError::Png(e.to_string()))?;
         let data: Vec<u8> = self.pixels().iter().flatten().copied().collect();
-        writer.write_image_data(&data).map_err(|e| RenderError::Png(e.to_string()))?;
-        writer.finish().map_err(|e| RenderError::Png(e.to_string()))?;
+        writer
+            .write_image_data(&data)
+            .map_err(|e| RenderError::Png(e.to_string()))?;
+        writer
+            .finish()
+            .map_err(|e| RenderError::Png(e.to_string()))?;
         Ok(bytes)
     }
 }
@@ -49,7 +55,15 @@ mod tests {
         assert_eq!(bytes, image.clone().to_png_bytes().unwrap());
         let (w, h, data) = decode(&bytes);
         assert_eq!((w, h), (7, 5));
-        assert_eq!(data, image.pixels().iter().flatten().copied().collect::<Vec<u8>>());
+        assert_eq!(
+            data,
+            image
+                .pixels()
+                .iter()
+                .flatten()
+                .copied()
+                .collect::<Vec<u8>>()
+        );
         // No time stamp or text chunk: only IHDR, IDAT and IEND.
         for chunk in [&b"tIME"[..], b"tEXt", b"zTXt", b"iTXt"] {
             assert!(!bytes.windows(4).any(|w| w == chunk));

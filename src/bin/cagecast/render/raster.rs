@@ -43,7 +43,12 @@ impl Image {
     /// A `width` x `height` image filled with `background`, its depth buffer empty.
     pub fn new(width: u32, height: u32, background: Rgb) -> Image {
         let count = width as usize * height as usize;
-        Image { width, height, colour: vec![background; count], depth: vec![EMPTY_DEPTH; count] }
+        Image {
+            width,
+            height,
+            colour: vec![background; count],
+            depth: vec![EMPTY_DEPTH; count],
+        }
     }
 
     pub fn width(&self) -> u32 {
@@ -89,6 +94,9 @@ impl Image {
     pub fn fill_rect(&mut self, x0: i64, y0: i64, x1: i64, y1: i64, colour: Rgb) {
         let (xa, xb) = (clamp_to(x0, self.width), clamp_to(x1, self.width));
         let (ya, yb) = (clamp_to(y0, self.height), clamp_to(y1, self.height));
+        if xa >= xb {
+            return;
+        }
         for y in ya..yb {
             let row = y as usize * self.width as usize;
             self.colour[row + xa as usize..row + xb as usize].fill(colour);
@@ -108,7 +116,9 @@ impl Image {
         for sy in 0..other.height {
             for sx in 0..other.width {
                 let (dx, dy) = (x + i64::from(sx), y + i64::from(sy));
-                let (Ok(dx), Ok(dy)) = (u32::try_from(dx), u32::try_from(dy)) else { continue };
+                let (Ok(dx), Ok(dy)) = (u32::try_from(dx), u32::try_from(dy)) else {
+                    continue;
+                };
                 if let (Some(d), Some(s)) = (self.index(dx, dy), other.index(sx, sy)) {
                     self.colour[d] = other.colour[s];
                     self.depth[d] = other.depth[s];
@@ -127,7 +137,9 @@ impl Image {
         let flat = corners.map(|c| c.truncate());
         let (width, height) = (self.width, self.height);
         for_each_covered_pixel(width, height, flat, |x, y, weights| {
-            let depth = (weights[0] * corners[0].z + weights[1] * corners[1].z + weights[2] * corners[2].z) as f32;
+            let depth = (weights[0] * corners[0].z
+                + weights[1] * corners[1].z
+                + weights[2] * corners[2].z) as f32;
             let i = y as usize * width as usize + x as usize;
             if depth < self.depth[i] {
                 self.depth[i] = depth;
@@ -149,12 +161,19 @@ impl Image {
         let length_squared = along.length_squared();
         for y in y_lo..y_hi {
             let centre_y = f64::from(y) + 0.5;
-            let Some((x_lo, x_hi)) = capsule_row_span(a.truncate(), b.truncate(), centre_y, reach) else { continue };
+            let Some((x_lo, x_hi)) = capsule_row_span(a.truncate(), b.truncate(), centre_y, reach)
+            else {
+                continue;
+            };
             let x_lo = clamp_to(x_lo.floor() as i64, self.width);
             let x_hi = clamp_to(x_hi.ceil() as i64 + 1, self.width);
             for x in x_lo..x_hi {
                 let p = DVec2::new(f64::from(x) + 0.5, centre_y);
-                let t = if length_squared > 0.0 { ((p - a.truncate()).dot(along) / length_squared).clamp(0.0, 1.0) } else { 0.0 };
+                let t = if length_squared > 0.0 {
+                    ((p - a.truncate()).dot(along) / length_squared).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
                 let nearest = a + t * (b - a);
                 let coverage = (reach - p.distance(nearest.truncate())).clamp(0.0, 1.0) as f32;
                 if coverage > 0.0 {
@@ -166,7 +185,14 @@ impl Image {
 
     /// An anti-aliased filled disc of `radius` pixels around a projected point; with an
     /// `outline` (colour, width in pixels) its rim is drawn in that colour.
-    pub fn fill_disc(&mut self, centre: DVec3, radius: f64, colour: Rgb, outline: Option<(Rgb, f64)>, test: DepthTest) {
+    pub fn fill_disc(
+        &mut self,
+        centre: DVec3,
+        radius: f64,
+        colour: Rgb,
+        outline: Option<(Rgb, f64)>,
+        test: DepthTest,
+    ) {
         if !(centre.is_finite() && radius > 0.0) || too_far(centre) {
             return;
         }
@@ -184,7 +210,11 @@ impl Image {
                     continue;
                 }
                 let pixel_colour = match outline {
-                    Some((rim, width)) => mix(colour, rim, (distance - (radius - width) + 0.5).clamp(0.0, 1.0) as f32),
+                    Some((rim, width)) => mix(
+                        colour,
+                        rim,
+                        (distance - (radius - width) + 0.5).clamp(0.0, 1.0) as f32,
+                    ),
                     None => colour,
                 };
                 self.blend_tested(x, y, centre.z as f32, pixel_colour, coverage, test);
@@ -192,7 +222,15 @@ impl Image {
         }
     }
 
-    fn blend_tested(&mut self, x: u32, y: u32, depth: f32, colour: Rgb, alpha: f32, test: DepthTest) {
+    fn blend_tested(
+        &mut self,
+        x: u32,
+        y: u32,
+        depth: f32,
+        colour: Rgb,
+        alpha: f32,
+        test: DepthTest,
+    ) {
         let Some(i) = self.index(x, y) else { return };
         let visible = match test {
             DepthTest::Off => true,
@@ -210,13 +248,20 @@ impl Image {
     /// cage in front of a skin both look right. This image's depth is left as it is. Layers of
     /// another size are ignored.
     pub fn blend_layers(&mut self, layers: &[(&Image, f32)]) {
-        let layers: Vec<(&Image, f32)> =
-            layers.iter().copied().filter(|(l, _)| (l.width, l.height) == (self.width, self.height)).collect();
+        let layers: Vec<(&Image, f32)> = layers
+            .iter()
+            .copied()
+            .filter(|(l, _)| (l.width, l.height) == (self.width, self.height))
+            .collect();
         let mut present: Vec<(f32, usize)> = Vec::with_capacity(layers.len());
         for i in 0..self.colour.len() {
             present.clear();
             present.extend(
-                layers.iter().enumerate().filter(|(_, (l, _))| l.covered(i) && l.depth[i] <= self.depth[i]).map(|(k, (l, _))| (l.depth[i], k)),
+                layers
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, (l, _))| l.covered(i) && l.depth[i] <= self.depth[i])
+                    .map(|(k, (l, _))| (l.depth[i], k)),
             );
             present.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
             for &(_, k) in &present {
@@ -236,11 +281,13 @@ impl Image {
         }
     }
 
-    /// Pixels of this image's drawn area that lie on its outline: drawn pixels next to (4-
-    /// neighbourhood) an empty pixel, the image border, or a pixel whose depth differs by more
-    /// than `depth_jump` (a fold of the surface in front of another part).
-    pub fn outline_mask(&self, depth_jump: f32) -> Vec<bool> {
-        let (w, h) = (self.width as i64, self.height as i64);
+    /// Pixels of this image's drawn area that lie on its outline: drawn pixels within
+    /// `radius` pixels (a square neighbourhood, at least 1) of an empty pixel, the image
+    /// border, or a pixel whose depth differs by more than `depth_jump` (a fold of the
+    /// surface in front of another part). A larger radius gives a thicker outline.
+    pub fn outline_mask(&self, depth_jump: f32, radius: u32) -> Vec<bool> {
+        let (w, h) = (i64::from(self.width), i64::from(self.height));
+        let r = i64::from(radius.max(1));
         let mut mask = vec![false; self.colour.len()];
         for y in 0..h {
             for x in 0..w {
@@ -248,13 +295,15 @@ impl Image {
                 if !self.covered(i) {
                     continue;
                 }
-                mask[i] = [(1, 0), (-1, 0), (0, 1), (0, -1)].iter().any(|&(dx, dy)| {
-                    let (nx, ny) = (x + dx, y + dy);
-                    if nx < 0 || ny < 0 || nx >= w || ny >= h {
-                        return true;
-                    }
-                    let n = (ny * w + nx) as usize;
-                    !self.covered(n) || (self.depth[n] - self.depth[i]).abs() > depth_jump
+                mask[i] = (-r..=r).any(|dy| {
+                    (-r..=r).any(|dx| {
+                        let (nx, ny) = (x + dx, y + dy);
+                        if nx < 0 || ny < 0 || nx >= w || ny >= h {
+                            return true;
+                        }
+                        let n = (ny * w + nx) as usize;
+                        !self.covered(n) || (self.depth[n] - self.depth[i]).abs() > depth_jump
+                    })
                 });
             }
         }
@@ -287,7 +336,8 @@ impl Image {
                 let mut nearest = EMPTY_DEPTH;
                 for sy in 0..factor {
                     for sx in 0..factor {
-                        let i = (y * factor + sy) as usize * self.width as usize + (x * factor + sx) as usize;
+                        let i = (y * factor + sy) as usize * self.width as usize
+                            + (x * factor + sx) as usize;
                         for (s, c) in sum.iter_mut().zip(self.colour[i]) {
                             *s += u32::from(c);
                         }
@@ -306,7 +356,9 @@ impl Image {
 /// `a` mixed toward `b` by `t` in `[0, 1]`, rounded.
 pub fn mix(a: Rgb, b: Rgb, t: f32) -> Rgb {
     let t = t.clamp(0.0, 1.0);
-    std::array::from_fn(|k| (f32::from(a[k]) + (f32::from(b[k]) - f32::from(a[k])) * t).round() as u8)
+    std::array::from_fn(|k| {
+        (f32::from(a[k]) + (f32::from(b[k]) - f32::from(a[k])) * t).round() as u8
+    })
 }
 
 /// `colour` scaled by `factor` (lighting), clamped to the 8-bit range.
@@ -345,7 +397,10 @@ fn capsule_row_span(a: DVec2, b: DVec2, y: f64, reach: f64) -> Option<(f64, f64)
 type Fixed = (i64, i64);
 
 fn to_fixed(p: DVec2) -> Fixed {
-    ((p.x * SUBPIXEL_STEPS).round() as i64, (p.y * SUBPIXEL_STEPS).round() as i64)
+    (
+        (p.x * SUBPIXEL_STEPS).round() as i64,
+        (p.y * SUBPIXEL_STEPS).round() as i64,
+    )
 }
 
 /// Twice the signed area of `(a, b, p)` on the fixed-point grid; positive when `p` lies on the
@@ -369,8 +424,16 @@ fn inside_edge(weight: i64, top_left: bool) -> bool {
 /// triangle covers under the top-left rule, row by row; `weights` are the barycentric
 /// coordinates of the pixel centre for the corners in the given order. Either winding works;
 /// zero-area triangles and corners beyond [`COORDINATE_LIMIT`] visit nothing.
-pub fn for_each_covered_pixel(width: u32, height: u32, corners: [DVec2; 3], mut visit: impl FnMut(u32, u32, [f64; 3])) {
-    if corners.iter().any(|c| !c.is_finite() || c.x.abs() > COORDINATE_LIMIT || c.y.abs() > COORDINATE_LIMIT) {
+pub fn for_each_covered_pixel(
+    width: u32,
+    height: u32,
+    corners: [DVec2; 3],
+    mut visit: impl FnMut(u32, u32, [f64; 3]),
+) {
+    if corners
+        .iter()
+        .any(|c| !c.is_finite() || c.x.abs() > COORDINATE_LIMIT || c.y.abs() > COORDINATE_LIMIT)
+    {
         return;
     }
     let mut v = corners.map(to_fixed);
@@ -384,7 +447,11 @@ pub fn for_each_covered_pixel(width: u32, height: u32, corners: [DVec2; 3], mut 
         order.swap(1, 2);
         area = -area;
     }
-    let rules = [is_top_left(v[1], v[2]), is_top_left(v[2], v[0]), is_top_left(v[0], v[1])];
+    let rules = [
+        is_top_left(v[1], v[2]),
+        is_top_left(v[2], v[0]),
+        is_top_left(v[0], v[1]),
+    ];
     let step = SUBPIXEL_STEPS as i64;
     let pixel_range = |lo: i64, hi: i64, limit: u32| {
         // Centres c*step + step/2 within [lo, hi].
@@ -392,13 +459,28 @@ pub fn for_each_covered_pixel(width: u32, height: u32, corners: [DVec2; 3], mut 
         let last = (hi - step / 2).div_euclid(step);
         (clamp_to(first.max(0), limit), clamp_to(last + 1, limit))
     };
-    let (x0, x1) = pixel_range(v.iter().map(|p| p.0).min().unwrap_or(0) - 1, v.iter().map(|p| p.0).max().unwrap_or(0), width);
-    let (y0, y1) = pixel_range(v.iter().map(|p| p.1).min().unwrap_or(0) - 1, v.iter().map(|p| p.1).max().unwrap_or(0), height);
+    let (x0, x1) = pixel_range(
+        v.iter().map(|p| p.0).min().unwrap_or(0) - 1,
+        v.iter().map(|p| p.0).max().unwrap_or(0),
+        width,
+    );
+    let (y0, y1) = pixel_range(
+        v.iter().map(|p| p.1).min().unwrap_or(0) - 1,
+        v.iter().map(|p| p.1).max().unwrap_or(0),
+        height,
+    );
     let area_f = area as f64;
     for y in y0..y1 {
         for x in x0..x1 {
-            let p = (i64::from(x) * step + step / 2, i64::from(y) * step + step / 2);
-            let w = [edge_function(v[1], v[2], p), edge_function(v[2], v[0], p), edge_function(v[0], v[1], p)];
+            let p = (
+                i64::from(x) * step + step / 2,
+                i64::from(y) * step + step / 2,
+            );
+            let w = [
+                edge_function(v[1], v[2], p),
+                edge_function(v[2], v[0], p),
+                edge_function(v[0], v[1], p),
+            ];
             if (0..3).all(|k| inside_edge(w[k], rules[k])) {
                 let mut weights = [0.0; 3];
                 for k in 0..3 {
@@ -421,7 +503,9 @@ mod tests {
     fn coverage_counts(width: u32, height: u32, triangles: &[[DVec2; 3]]) -> Vec<u32> {
         let mut counts = vec![0; (width * height) as usize];
         for &t in triangles {
-            for_each_covered_pixel(width, height, t, |x, y, _| counts[(y * width + x) as usize] += 1);
+            for_each_covered_pixel(width, height, t, |x, y, _| {
+                counts[(y * width + x) as usize] += 1
+            });
         }
         counts
     }
@@ -430,20 +514,40 @@ mod tests {
     fn shared_edges_cover_each_pixel_exactly_once() {
         // A square split on its diagonal (pixel centres lie exactly on it), and a fan of
         // eight triangles around an off-grid centre: every pixel inside is covered once.
-        let (a, b, c, d) = (DVec2::new(0.0, 0.0), DVec2::new(8.0, 0.0), DVec2::new(8.0, 8.0), DVec2::new(0.0, 8.0));
+        let (a, b, c, d) = (
+            DVec2::new(0.0, 0.0),
+            DVec2::new(8.0, 0.0),
+            DVec2::new(8.0, 8.0),
+            DVec2::new(0.0, 8.0),
+        );
         let counts = coverage_counts(8, 8, &[[a, b, c], [a, c, d]]);
         assert!(counts.iter().all(|&n| n == 1), "{counts:?}");
 
         let centre = DVec2::new(4.3, 3.7);
-        let ring = [a, DVec2::new(4.0, 0.0), b, DVec2::new(8.0, 4.0), c, DVec2::new(4.0, 8.0), d, DVec2::new(0.0, 4.0)];
-        let fan: Vec<[DVec2; 3]> = (0..8).map(|i| [centre, ring[i], ring[(i + 1) % 8]]).collect();
+        let ring = [
+            a,
+            DVec2::new(4.0, 0.0),
+            b,
+            DVec2::new(8.0, 4.0),
+            c,
+            DVec2::new(4.0, 8.0),
+            d,
+            DVec2::new(0.0, 4.0),
+        ];
+        let fan: Vec<[DVec2; 3]> = (0..8)
+            .map(|i| [centre, ring[i], ring[(i + 1) % 8]])
+            .collect();
         let counts = coverage_counts(8, 8, &fan);
         assert!(counts.iter().all(|&n| n == 1), "{counts:?}");
     }
 
     #[test]
     fn barycentric_weights_interpolate_the_corners() {
-        let corners = [DVec2::new(0.0, 0.0), DVec2::new(16.0, 0.0), DVec2::new(0.0, 16.0)];
+        let corners = [
+            DVec2::new(0.0, 0.0),
+            DVec2::new(16.0, 0.0),
+            DVec2::new(0.0, 16.0),
+        ];
         let mut seen = 0;
         for_each_covered_pixel(16, 16, corners, |x, y, w| {
             seen += 1;
@@ -459,18 +563,36 @@ mod tests {
     fn degenerate_and_offscreen_triangles_draw_nothing() {
         let line = [DVec2::ZERO, DVec2::new(5.0, 5.0), DVec2::new(10.0, 10.0)];
         assert!(coverage_counts(10, 10, &[line]).iter().all(|&n| n == 0));
-        let away = [DVec2::new(-50.0, -50.0), DVec2::new(-40.0, -50.0), DVec2::new(-50.0, -40.0)];
+        let away = [
+            DVec2::new(-50.0, -50.0),
+            DVec2::new(-40.0, -50.0),
+            DVec2::new(-50.0, -40.0),
+        ];
         assert!(coverage_counts(10, 10, &[away]).iter().all(|&n| n == 0));
-        let huge = [DVec2::new(-1e9, 0.0), DVec2::new(1e9, 0.0), DVec2::new(0.0, 1e9)];
+        let huge = [
+            DVec2::new(-1e9, 0.0),
+            DVec2::new(1e9, 0.0),
+            DVec2::new(0.0, 1e9),
+        ];
         assert!(coverage_counts(10, 10, &[huge]).iter().all(|&n| n == 0));
     }
 
     #[test]
     fn nearer_triangle_wins_in_either_drawing_order() {
-        let quad = |z: f64| [DVec3::new(0.0, 0.0, z), DVec3::new(10.0, 0.0, z), DVec3::new(0.0, 10.0, z)];
+        let quad = |z: f64| {
+            [
+                DVec3::new(0.0, 0.0, z),
+                DVec3::new(10.0, 0.0, z),
+                DVec3::new(0.0, 10.0, z),
+            ]
+        };
         for near_first in [true, false] {
             let mut image = Image::new(10, 10, WHITE);
-            let (first, second) = if near_first { ((1.0, RED), (2.0, BLUE)) } else { ((2.0, BLUE), (1.0, RED)) };
+            let (first, second) = if near_first {
+                ((1.0, RED), (2.0, BLUE))
+            } else {
+                ((2.0, BLUE), (1.0, RED))
+            };
             image.fill_triangle(quad(first.0), |_| first.1);
             image.fill_triangle(quad(second.0), |_| second.1);
             assert_eq!(image.pixel(2, 2), Some(RED));
@@ -482,24 +604,61 @@ mod tests {
     #[test]
     fn depth_tested_lines_hide_behind_surfaces() {
         let mut image = Image::new(20, 20, WHITE);
-        image.fill_triangle([DVec3::new(0.0, 0.0, 1.0), DVec3::new(20.0, 0.0, 1.0), DVec3::new(0.0, 20.0, 1.0)], |_| BLUE);
+        image.fill_triangle(
+            [
+                DVec3::new(0.0, 0.0, 1.0),
+                DVec3::new(20.0, 0.0, 1.0),
+                DVec3::new(0.0, 20.0, 1.0),
+            ],
+            |_| BLUE,
+        );
         let test = DepthTest::NotBehindSurface { bias: 0.01 };
-        image.draw_line(DVec3::new(2.0, 4.5, 5.0), DVec3::new(8.0, 4.5, 5.0), 1.0, RED, test);
+        image.draw_line(
+            DVec3::new(2.0, 4.5, 5.0),
+            DVec3::new(8.0, 4.5, 5.0),
+            1.0,
+            RED,
+            test,
+        );
         assert_eq!(image.pixel(5, 4), Some(BLUE), "behind the surface");
-        image.draw_line(DVec3::new(2.0, 4.5, 1.0), DVec3::new(8.0, 4.5, 1.0), 1.0, RED, test);
+        image.draw_line(
+            DVec3::new(2.0, 4.5, 1.0),
+            DVec3::new(8.0, 4.5, 1.0),
+            1.0,
+            RED,
+            test,
+        );
         assert_eq!(image.pixel(5, 4), Some(RED), "on the surface");
-        image.draw_line(DVec3::new(2.0, 8.5, 5.0), DVec3::new(8.0, 8.5, 5.0), 1.0, RED, DepthTest::Off);
+        image.draw_line(
+            DVec3::new(2.0, 8.5, 5.0),
+            DVec3::new(8.0, 8.5, 5.0),
+            1.0,
+            RED,
+            DepthTest::Off,
+        );
         assert_eq!(image.pixel(5, 8), Some(RED), "overlay");
     }
 
     #[test]
     fn thick_lines_and_discs_cover_their_width() {
         let mut image = Image::new(40, 40, WHITE);
-        image.draw_line(DVec3::new(5.0, 5.0, 0.0), DVec3::new(35.0, 35.0, 0.0), 4.0, RED, DepthTest::Off);
+        image.draw_line(
+            DVec3::new(5.0, 5.0, 0.0),
+            DVec3::new(35.0, 35.0, 0.0),
+            4.0,
+            RED,
+            DepthTest::Off,
+        );
         assert_eq!(image.pixel(20, 20), Some(RED));
         assert_eq!(image.pixel(21, 19), Some(RED), "within half the thickness");
         assert_eq!(image.pixel(25, 15), Some(WHITE), "far from the line");
-        image.fill_disc(DVec3::new(10.0, 30.0, 0.0), 5.0, BLUE, Some((RED, 1.5)), DepthTest::Off);
+        image.fill_disc(
+            DVec3::new(10.0, 30.0, 0.0),
+            5.0,
+            BLUE,
+            Some((RED, 1.5)),
+            DepthTest::Off,
+        );
         assert_eq!(image.pixel(10, 30), Some(BLUE));
         assert_eq!(image.pixel(12, 33), Some(RED), "rim");
         assert_eq!(image.pixel(10, 37), Some(WHITE), "outside");
@@ -508,14 +667,28 @@ mod tests {
     fn flat_layer(width: u32, depth: f64, colour: Rgb) -> Image {
         let mut layer = Image::new(width, 1, [0, 0, 0]);
         let w = f64::from(width);
-        layer.fill_triangle([DVec3::new(0.0, -1.0, depth), DVec3::new(2.0 * w, -1.0, depth), DVec3::new(0.0, 2.0 * w, depth)], |_| colour);
+        layer.fill_triangle(
+            [
+                DVec3::new(0.0, -1.0, depth),
+                DVec3::new(2.0 * w, -1.0, depth),
+                DVec3::new(0.0, 2.0 * w, depth),
+            ],
+            |_| colour,
+        );
         layer
     }
 
     #[test]
     fn layers_blend_only_where_in_front() {
         let mut scene = Image::new(10, 1, WHITE);
-        scene.fill_triangle([DVec3::new(0.0, -1.0, 5.0), DVec3::new(5.0, -1.0, 5.0), DVec3::new(0.0, 3.0, 5.0)], |_| BLUE);
+        scene.fill_triangle(
+            [
+                DVec3::new(0.0, -1.0, 5.0),
+                DVec3::new(5.0, -1.0, 5.0),
+                DVec3::new(0.0, 3.0, 5.0),
+            ],
+            |_| BLUE,
+        );
         let red = flat_layer(10, 1.0, RED);
         scene.blend_layers(&[(&red, 0.5)]);
         assert_eq!(scene.pixel(0, 0), Some([128, 0, 128]));
@@ -542,11 +715,37 @@ mod tests {
     #[test]
     fn outline_marks_the_rim_of_the_drawn_area() {
         let mut image = Image::new(10, 10, WHITE);
-        image.fill_triangle([DVec3::new(2.0, 2.0, 0.0), DVec3::new(8.0, 2.0, 0.0), DVec3::new(2.0, 8.0, 0.0)], |_| RED);
-        image.fill_triangle([DVec3::new(8.0, 2.0, 0.0), DVec3::new(8.0, 8.0, 0.0), DVec3::new(2.0, 8.0, 0.0)], |_| RED);
-        let mask = image.outline_mask(1.0);
+        image.fill_triangle(
+            [
+                DVec3::new(2.0, 2.0, 0.0),
+                DVec3::new(8.0, 2.0, 0.0),
+                DVec3::new(2.0, 8.0, 0.0),
+            ],
+            |_| RED,
+        );
+        image.fill_triangle(
+            [
+                DVec3::new(8.0, 2.0, 0.0),
+                DVec3::new(8.0, 8.0, 0.0),
+                DVec3::new(2.0, 8.0, 0.0),
+            ],
+            |_| RED,
+        );
+        let mask = image.outline_mask(1.0, 1);
         assert!(mask[2 * 10 + 2] && mask[7 * 10 + 7] && mask[5 * 10 + 2]);
-        assert!(!mask[5 * 10 + 5] && !mask[0]);
+        assert!(!mask[5 * 10 + 5] && !mask[3 * 10 + 3] && !mask[0]);
+        let thick = image.outline_mask(1.0, 2);
+        assert!(thick[3 * 10 + 3] && !thick[5 * 10 + 5]);
+        // A step in depth inside the drawn area is a fold.
+        image.fill_triangle(
+            [
+                DVec3::new(5.0, 2.0, -1.0),
+                DVec3::new(8.0, 2.0, -1.0),
+                DVec3::new(5.0, 8.0, -1.0),
+            ],
+            |_| RED,
+        );
+        assert!(image.outline_mask(0.5, 1)[4 * 10 + 4] && !image.outline_mask(5.0, 1)[4 * 10 + 4]);
     }
 
     #[test]
@@ -557,6 +756,17 @@ mod tests {
         assert_eq!((small.width(), small.height()), (2, 1));
         assert_eq!(small.pixel(0, 0), Some([128, 128, 128]));
         assert_eq!(small.pixel(1, 0), Some([0, 0, 0]));
+    }
+
+    #[test]
+    fn rectangles_clip_and_ignore_reversed_corners() {
+        let mut image = Image::new(4, 4, WHITE);
+        image.fill_rect(3, 0, 1, 4, RED);
+        image.fill_rect(-5, -5, 1, 1, RED);
+        image.fill_rect(3, 3, 99, 99, BLUE);
+        assert_eq!(image.pixels().iter().filter(|&&p| p == RED).count(), 1);
+        assert_eq!(image.pixel(0, 0), Some(RED));
+        assert_eq!(image.pixel(3, 3), Some(BLUE));
     }
 
     #[test]

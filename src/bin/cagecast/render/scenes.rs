@@ -12,7 +12,9 @@ use glam::DVec3;
 use super::camera::{bounding_box, Camera, View};
 use super::colormap::ColourBar;
 use super::font::scale_for_height;
-use super::mesh_draw::{check_values, draw_shaded, draw_values, draw_wireframe, unique_edges, Colouring, Shading};
+use super::mesh_draw::{
+    check_values, draw_shaded, draw_values, draw_wireframe, unique_edges, Colouring, Shading,
+};
 use super::raster::{DepthTest, Image, Rgb};
 use super::{check_size, MeshRef, RenderError};
 
@@ -55,7 +57,12 @@ impl Frame {
         let margin = (0.04 * f64::from(width.min(height))).max(6.0);
         let (w, h) = (width * SUPERSAMPLE, height * SUPERSAMPLE);
         let s = f64::from(SUPERSAMPLE);
-        Frame { camera: Camera::fit(view, lo, hi, w, h, margin * s), width: w, height: h, diagonal: (hi - lo).length() }
+        Frame {
+            camera: Camera::fit(view, lo, hi, w, h, margin * s),
+            width: w,
+            height: h,
+            diagonal: (hi - lo).length(),
+        }
     }
 
     fn canvas(&self) -> Image {
@@ -76,30 +83,43 @@ impl Frame {
     }
 
     fn wire_test(&self) -> DepthTest {
-        DepthTest::NotBehindSurface { bias: (WIRE_DEPTH_BIAS * self.diagonal) as f32 }
+        DepthTest::NotBehindSurface {
+            bias: (WIRE_DEPTH_BIAS * self.diagonal) as f32,
+        }
     }
 
     /// An opaque, Gouraud-shaded rendering of one surface, to be blended as a layer.
-    fn surface_layer(&self, mesh: MeshRef, colouring: Colouring, shading: Shading) -> Result<Image, RenderError> {
+    fn surface_layer(
+        &self,
+        mesh: MeshRef,
+        colouring: Colouring,
+        shading: Shading,
+    ) -> Result<Image, RenderError> {
         let mut layer = self.canvas();
         draw_shaded(&mut layer, &self.camera, mesh, colouring, shading)?;
         Ok(layer)
     }
 
-    /// Draws the outline (silhouette and folds) of a surface layer onto `image`.
+    /// Draws the outline (silhouette and folds) of a surface layer onto `image`, half a
+    /// final pixel wide.
     fn outline(&self, image: &mut Image, layer: &Image, colour: Rgb) {
-        image.paint_mask(&layer.outline_mask(self.fold_jump()), colour, 0.85);
+        image.paint_mask(&layer.outline_mask(self.fold_jump(), 1), colour, 0.85);
     }
 }
 
-fn check_points(what: &'static str, points: impl IntoIterator<Item = DVec3>) -> Result<(), RenderError> {
+fn check_points(
+    what: &'static str,
+    points: impl IntoIterator<Item = DVec3>,
+) -> Result<(), RenderError> {
     match points.into_iter().position(|p| !p.is_finite()) {
         Some(index) => Err(RenderError::NonFinitePoint { what, index }),
         None => Ok(()),
     }
 }
 
-fn scene_box<'a>(sets: impl IntoIterator<Item = &'a [DVec3]>) -> Result<(DVec3, DVec3), RenderError> {
+fn scene_box<'a>(
+    sets: impl IntoIterator<Item = &'a [DVec3]>,
+) -> Result<(DVec3, DVec3), RenderError> {
     bounding_box(sets).ok_or(RenderError::NothingToDraw)
 }
 
@@ -120,37 +140,80 @@ pub fn render_cage_on_skin(
     check_points("bone end", skeleton_lines.iter().flatten().copied())?;
     check_points("joint", joints.iter().copied())?;
     let bone_ends: Vec<DVec3> = skeleton_lines.iter().flatten().copied().collect();
-    let frame = Frame::fit(view, scene_box([skin.positions(), cage.positions(), joints, &bone_ends])?, size.0, size.1);
+    let frame = Frame::fit(
+        view,
+        scene_box([skin.positions(), cage.positions(), joints, &bone_ends])?,
+        size.0,
+        size.1,
+    );
     let mut image = frame.canvas();
     let skin_layer = frame.surface_layer(skin, Colouring::Uniform(SKIN), Shading::Gouraud)?;
     let cage_layer = frame.surface_layer(cage, Colouring::Uniform(CAGE_FACE), Shading::Flat)?;
-    image.blend_layers(&[(&skin_layer, SKIN_OVER_CAGE), (&cage_layer, CAGE_FACE_ALPHA)]);
+    image.blend_layers(&[
+        (&skin_layer, SKIN_OVER_CAGE),
+        (&cage_layer, CAGE_FACE_ALPHA),
+    ]);
     frame.outline(&mut image, &skin_layer, SKIN_OUTLINE);
     image.merge_depth(&cage_layer);
-    draw_wireframe(&mut image, &frame.camera, cage, frame.px(1.1), CAGE_WIRE, frame.wire_test());
+    draw_wireframe(
+        &mut image,
+        &frame.camera,
+        cage,
+        frame.px(1.1),
+        CAGE_WIRE,
+        frame.wire_test(),
+    );
     draw_skeleton(&mut image, &frame, skeleton_lines, joints);
     Ok(image.downsample(SUPERSAMPLE))
 }
 
-fn draw_skeleton(image: &mut Image, frame: &Frame, skeleton_lines: &[[DVec3; 2]], joints: &[DVec3]) {
+fn draw_skeleton(
+    image: &mut Image,
+    frame: &Frame,
+    skeleton_lines: &[[DVec3; 2]],
+    joints: &[DVec3],
+) {
     for [a, b] in skeleton_lines {
-        image.draw_line(frame.project(*a), frame.project(*b), frame.px(3.0), BONE, DepthTest::Off);
+        image.draw_line(
+            frame.project(*a),
+            frame.project(*b),
+            frame.px(3.0),
+            BONE,
+            DepthTest::Off,
+        );
     }
     for &joint in joints {
-        image.fill_disc(frame.project(joint), frame.px(4.0), JOINT, Some((JOINT_RIM, frame.px(1.2))), DepthTest::Off);
+        image.fill_disc(
+            frame.project(joint),
+            frame.px(4.0),
+            JOINT,
+            Some((JOINT_RIM, frame.px(1.2))),
+            DepthTest::Off,
+        );
     }
 }
 
 /// Embedded meshes (muscles), each shaded in its own colour, seen through a translucent skin
 /// with its outline, as in the paper's Figure 11(b, c). The view frames skin and meshes.
-pub fn render_embedded_in_silhouette(skin: MeshRef, embedded: &[(MeshRef, Rgb)], view: View, size: (u32, u32)) -> Result<Image, RenderError> {
+pub fn render_embedded_in_silhouette(
+    skin: MeshRef,
+    embedded: &[(MeshRef, Rgb)],
+    view: View,
+    size: (u32, u32),
+) -> Result<Image, RenderError> {
     check_size(size.0, size.1)?;
     let mut sets = vec![skin.positions()];
     sets.extend(embedded.iter().map(|(m, _)| m.positions()));
     let frame = Frame::fit(view, scene_box(sets)?, size.0, size.1);
     let mut image = frame.canvas();
     for (mesh, colour) in embedded {
-        draw_shaded(&mut image, &frame.camera, *mesh, Colouring::Uniform(*colour), Shading::Gouraud)?;
+        draw_shaded(
+            &mut image,
+            &frame.camera,
+            *mesh,
+            Colouring::Uniform(*colour),
+            Shading::Gouraud,
+        )?;
     }
     let skin_layer = frame.surface_layer(skin, Colouring::Uniform(SKIN), Shading::Gouraud)?;
     image.blend_layers(&[(&skin_layer, SKIN_OVER_MUSCLES)]);
@@ -179,34 +242,56 @@ pub fn render_heatmap(
     }
     let (width, height) = size;
     let text_scale = scale_for_height(height);
-    let bar = ColourBar { max, unit_label, diagonal, text_scale };
+    let bar = ColourBar {
+        max,
+        unit_label,
+        diagonal,
+        text_scale,
+    };
     let bar_width = 10 * text_scale;
     let bar_area = bar.total_width(bar_width) + 12 * text_scale;
-    let mesh_width = width.saturating_sub(bar_area).max(width / 2).max(super::MIN_SIDE);
+    let mesh_width = width
+        .saturating_sub(bar_area)
+        .max(width / 2)
+        .max(super::MIN_SIDE);
     let frame = Frame::fit(view, scene_box([mesh.positions()])?, mesh_width, height);
     let mut canvas = frame.canvas();
     draw_values(&mut canvas, &frame.camera, mesh, values, max)?;
-    canvas.paint_mask(&canvas.outline_mask(frame.fold_jump()), HEAT_OUTLINE, 0.6);
+    canvas.paint_mask(
+        &canvas.outline_mask(frame.fold_jump(), SUPERSAMPLE),
+        HEAT_OUTLINE,
+        0.75,
+    );
     let mut image = Image::new(width, height, BACKGROUND);
     image.paste(&canvas.downsample(SUPERSAMPLE), 0, 0);
     let bar_height = height * 3 / 5;
-    bar.draw(&mut image, i64::from(mesh_width + 4 * text_scale), i64::from((height - bar_height) / 2), bar_width, bar_height);
+    bar.draw(
+        &mut image,
+        i64::from(mesh_width + 4 * text_scale),
+        i64::from((height - bar_height) / 2),
+        bar_width,
+        bar_height,
+    );
     Ok(image)
 }
 
-/// Whether the triangle's bounding box meets the box `[lo, hi]`.
-fn touches_box(corners: [DVec3; 3], lo: DVec3, hi: DVec3) -> bool {
-    let t_lo = corners[0].min(corners[1]).min(corners[2]);
-    let t_hi = corners[0].max(corners[1]).max(corners[2]);
-    t_lo.cmple(hi).all() && t_hi.cmpge(lo).all()
+/// The range of `dot(p, axis)` over the points.
+fn extent_along(points: &[DVec3], axis: DVec3) -> (f64, f64) {
+    points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.dot(axis)), hi.max(p.dot(axis)))
+        })
 }
 
-/// A zoom on the box `region = (min, max)` (a shoulder, the pelvis): only the skin and cage
-/// triangles that reach into the box are drawn, so nothing in front of the region hides it.
+/// A zoom on the box `region = (min, max)` (a shoulder, the pelvis): the picture frames the
+/// box, and only the skin and cage triangles that reach into the box's depth range (along
+/// the view) are drawn, so nothing in front of or behind the region hides or clutters it.
 /// The cage's `highlighted_faces` (indices into its triangles, e.g. the faces a repair
-/// moved, or the ones that pierce the skin) are filled red with their edges drawn red on top
-/// of everything, the other faces faint blue with dark blue visible edges, over a
-/// translucent skin, as in the paper's Figure 10.
+/// moved, or the ones that pierce the skin) are filled translucent red, seen through the
+/// faces in front of them, with their edges drawn red on top of everything; the other faces
+/// are faint blue with dark blue visible edges, over a translucent skin, as in the paper's
+/// Figure 10.
 pub fn render_region(
     skin: MeshRef,
     cage: MeshRef,
@@ -223,27 +308,77 @@ pub fn render_region(
     let face_count = cage.triangles().len();
     let mut highlighted = vec![false; face_count];
     for &face in highlighted_faces {
-        *highlighted.get_mut(face).ok_or(RenderError::FaceOutOfRange { face, face_count })? = true;
+        *highlighted
+            .get_mut(face)
+            .ok_or(RenderError::FaceOutOfRange { face, face_count })? = true;
     }
-    let near_region = |mesh: MeshRef| -> Vec<usize> { (0..mesh.triangles().len()).filter(|&t| touches_box(mesh.corners(t), lo, hi)).collect() };
-    let skin_faces: Vec<[u32; 3]> = near_region(skin).into_iter().map(|t| skin.triangles()[t]).collect();
+    let frame = Frame::fit(view, region, size.0, size.1);
+    let toward = frame.camera.toward_viewer();
+    let box_corners: Vec<DVec3> = (0..8)
+        .map(|i| DVec3::select(glam::BVec3::new(i & 1 != 0, i & 2 != 0, i & 4 != 0), hi, lo))
+        .collect();
+    let (slab_lo, slab_hi) = extent_along(&box_corners, toward);
+    let near_region = |mesh: MeshRef| -> Vec<usize> {
+        (0..mesh.triangles().len())
+            .filter(|&t| {
+                let (t_lo, t_hi) = extent_along(&mesh.corners(t), toward);
+                t_lo <= slab_hi && t_hi >= slab_lo
+            })
+            .collect()
+    };
+    let skin_faces: Vec<[u32; 3]> = near_region(skin)
+        .into_iter()
+        .map(|t| skin.triangles()[t])
+        .collect();
     let cage_kept = near_region(cage);
     let cage_faces: Vec<[u32; 3]> = cage_kept.iter().map(|&t| cage.triangles()[t]).collect();
-    let cage_colours: Vec<Rgb> = cage_kept.iter().map(|&t| if highlighted[t] { HIGHLIGHT } else { CAGE_FACE }).collect();
-    let red_faces: Vec<[u32; 3]> = cage_kept.iter().filter(|&&t| highlighted[t]).map(|&t| cage.triangles()[t]).collect();
-    let (skin_near, cage_near) = (skin.with_triangles_of_self(&skin_faces), cage.with_triangles_of_self(&cage_faces));
-
-    let frame = Frame::fit(view, region, size.0, size.1);
+    let cage_colours: Vec<Rgb> = cage_kept
+        .iter()
+        .map(|&t| if highlighted[t] { HIGHLIGHT } else { CAGE_FACE })
+        .collect();
+    let red_faces: Vec<[u32; 3]> = cage_kept
+        .iter()
+        .filter(|&&t| highlighted[t])
+        .map(|&t| cage.triangles()[t])
+        .collect();
+    let (skin_near, cage_near) = (
+        skin.with_triangles_of_self(&skin_faces),
+        cage.with_triangles_of_self(&cage_faces),
+    );
     let mut image = frame.canvas();
     let skin_layer = frame.surface_layer(skin_near, Colouring::Uniform(SKIN), Shading::Gouraud)?;
-    let cage_layer = frame.surface_layer(cage_near, Colouring::PerFace(&cage_colours), Shading::Flat)?;
-    image.blend_layers(&[(&skin_layer, SKIN_OVER_CAGE), (&cage_layer, 0.5)]);
+    let cage_layer =
+        frame.surface_layer(cage_near, Colouring::PerFace(&cage_colours), Shading::Flat)?;
+    // The highlighted faces again on their own, so they show through the cage's front.
+    let red_layer = frame.surface_layer(
+        cage.with_triangles_of_self(&red_faces),
+        Colouring::Uniform(HIGHLIGHT),
+        Shading::Flat,
+    )?;
+    image.blend_layers(&[
+        (&skin_layer, SKIN_OVER_CAGE),
+        (&cage_layer, 0.5),
+        (&red_layer, 0.6),
+    ]);
     frame.outline(&mut image, &skin_layer, SKIN_OUTLINE);
     image.merge_depth(&cage_layer);
-    draw_wireframe(&mut image, &frame.camera, cage_near, frame.px(1.2), CAGE_WIRE, frame.wire_test());
+    draw_wireframe(
+        &mut image,
+        &frame.camera,
+        cage_near,
+        frame.px(1.2),
+        CAGE_WIRE,
+        frame.wire_test(),
+    );
     for [a, b] in unique_edges(&red_faces) {
         let (pa, pb) = (cage.positions()[a as usize], cage.positions()[b as usize]);
-        image.draw_line(frame.project(pa), frame.project(pb), frame.px(2.0), HIGHLIGHT, DepthTest::Off);
+        image.draw_line(
+            frame.project(pa),
+            frame.project(pb),
+            frame.px(2.0),
+            HIGHLIGHT,
+            DepthTest::Off,
+        );
     }
     Ok(image.downsample(SUPERSAMPLE))
 }
@@ -256,15 +391,35 @@ mod tests {
     /// A unit cube around `centre` scaled by `size`, 12 triangles.
     fn cube(centre: DVec3, size: f64) -> (Vec<DVec3>, Vec<[u32; 3]>) {
         let positions = (0..8)
-            .map(|i| centre + size * (DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64) - 0.5))
+            .map(|i| {
+                centre
+                    + size
+                        * (DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64)
+                            - 0.5)
+            })
             .collect();
-        let quads = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
-        let triangles = quads.iter().flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]]).collect();
+        let quads = [
+            [0, 2, 3, 1],
+            [4, 5, 7, 6],
+            [0, 1, 5, 4],
+            [2, 6, 7, 3],
+            [0, 4, 6, 2],
+            [1, 3, 7, 5],
+        ];
+        let triangles = quads
+            .iter()
+            .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
+            .collect();
         (positions, triangles)
     }
 
     fn quad_xy() -> (Vec<DVec3>, Vec<[u32; 3]>) {
-        let positions = vec![DVec3::new(0.0, 0.0, 0.0), DVec3::new(1.0, 0.0, 0.0), DVec3::new(1.0, 1.0, 0.0), DVec3::new(0.0, 1.0, 0.0)];
+        let positions = vec![
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(1.0, 1.0, 0.0),
+            DVec3::new(0.0, 1.0, 0.0),
+        ];
         (positions, vec![[0, 1, 2], [0, 2, 3]])
     }
 
@@ -281,7 +436,14 @@ mod tests {
         assert_eq!((a.width(), a.height()), (120, 90));
         assert_eq!(a.to_png_bytes().unwrap(), b.to_png_bytes().unwrap());
         // The joint disc is drawn on top at the bone's upper end.
-        let top = Frame::fit(View::Front, (DVec3::splat(-1.0), DVec3::splat(1.0)), 120, 90).project(joints[1]) / 2.0;
+        let top = Frame::fit(
+            View::Front,
+            (DVec3::splat(-1.0), DVec3::splat(1.0)),
+            120,
+            90,
+        )
+        .project(joints[1])
+            / 2.0;
         assert_eq!(a.pixel(top.x as u32, top.y as u32), Some(JOINT));
         assert_eq!(a.pixel(0, 0), Some(BACKGROUND));
     }
@@ -295,15 +457,24 @@ mod tests {
         let image = render_heatmap(mesh, &values, max, "dm", 1.5, View::Front, (400, 240)).unwrap();
         // Along the middle row, the first run of rainbow pixels from the left is the quad.
         let row = image.height() / 2;
-        let read: Vec<Option<f64>> = (0..image.width()).map(|x| image.pixel(x, row).and_then(value_of_colour)).collect();
+        let read: Vec<Option<f64>> = (0..image.width())
+            .map(|x| image.pixel(x, row).and_then(value_of_colour))
+            .collect();
         let start = read.iter().position(Option::is_some).unwrap() as u32;
-        let end = start + read[start as usize..].iter().take_while(|v| v.is_some()).count() as u32;
+        let end = start
+            + read[start as usize..]
+                .iter()
+                .take_while(|v| v.is_some())
+                .count() as u32;
         assert!(end - start > 100, "the quad spans {start}..{end}");
         // Skip the outlined rim; inside, value = max * x with x running 0..1 over the run.
         for x in start + 3..end - 3 {
             let expected = max * (f64::from(x - start) + 0.5) / f64::from(end - start);
             let got = read[x as usize].unwrap() * max;
-            assert!((got - expected).abs() < 0.02 * max, "pixel {x}: {got} vs {expected}");
+            assert!(
+                (got - expected).abs() < 0.02 * max,
+                "pixel {x}: {got} vs {expected}"
+            );
         }
     }
 
@@ -312,10 +483,22 @@ mod tests {
         let (positions, triangles) = quad_xy();
         let mesh = MeshRef::new("quad", &positions, &triangles).unwrap();
         let values = [0.0; 4];
-        assert_eq!(render_heatmap(mesh, &values, 1.0, "dm", 0.0, View::Front, (100, 100)), Err(RenderError::InvalidDiagonal(0.0)));
-        assert_eq!(render_heatmap(mesh, &values, -1.0, "dm", 1.0, View::Front, (100, 100)), Err(RenderError::InvalidMaximum(-1.0)));
-        assert!(matches!(render_heatmap(mesh, &values[..2], 1.0, "dm", 1.0, View::Front, (100, 100)), Err(RenderError::CountMismatch { .. })));
-        assert!(matches!(render_heatmap(mesh, &values, 1.0, "dm", 1.0, View::Front, (10, 100)), Err(RenderError::ImageSize { .. })));
+        assert_eq!(
+            render_heatmap(mesh, &values, 1.0, "dm", 0.0, View::Front, (100, 100)),
+            Err(RenderError::InvalidDiagonal(0.0))
+        );
+        assert_eq!(
+            render_heatmap(mesh, &values, -1.0, "dm", 1.0, View::Front, (100, 100)),
+            Err(RenderError::InvalidMaximum(-1.0))
+        );
+        assert!(matches!(
+            render_heatmap(mesh, &values[..2], 1.0, "dm", 1.0, View::Front, (100, 100)),
+            Err(RenderError::CountMismatch { .. })
+        ));
+        assert!(matches!(
+            render_heatmap(mesh, &values, 1.0, "dm", 1.0, View::Front, (10, 100)),
+            Err(RenderError::ImageSize { .. })
+        ));
     }
 
     #[test]
@@ -324,11 +507,19 @@ mod tests {
         let (inner_p, inner_t) = cube(DVec3::ZERO, 1.0);
         let skin = MeshRef::new("skin", &skin_p, &skin_t).unwrap();
         let inner = MeshRef::new("muscle", &inner_p, &inner_t).unwrap();
-        let image = render_embedded_in_silhouette(skin, &[(inner, [200, 0, 0])], View::Side, (100, 100)).unwrap();
+        let image =
+            render_embedded_in_silhouette(skin, &[(inner, [200, 0, 0])], View::Side, (100, 100))
+                .unwrap();
         let centre = image.pixel(50, 50).unwrap();
-        assert!(centre[0] > centre[1] + 40 && centre[0] > centre[2] + 40, "reddish through the skin: {centre:?}");
+        assert!(
+            centre[0] > centre[1] + 40 && centre[0] > centre[2] + 40,
+            "reddish through the skin: {centre:?}"
+        );
         let skin_only = image.pixel(50, 15).unwrap();
-        assert!(skin_only[0] > 150 && skin_only[0] < 248, "skin covers the rest: {skin_only:?}");
+        assert!(
+            skin_only[0] > 150 && skin_only[0] < 248,
+            "skin covers the rest: {skin_only:?}"
+        );
     }
 
     #[test]
@@ -344,22 +535,78 @@ mod tests {
         assert!(centre[0] > centre[2] + 60, "red front face: {centre:?}");
         assert_eq!(
             render_region(skin, cage, &[12], region, View::Front, (80, 80)),
-            Err(RenderError::FaceOutOfRange { face: 12, face_count: 12 })
+            Err(RenderError::FaceOutOfRange {
+                face: 12,
+                face_count: 12
+            })
         );
         assert!(matches!(
-            render_region(skin, cage, &[], (DVec3::ONE, DVec3::ZERO), View::Front, (80, 80)),
+            render_region(
+                skin,
+                cage,
+                &[],
+                (DVec3::ONE, DVec3::ZERO),
+                View::Front,
+                (80, 80)
+            ),
             Err(RenderError::InvalidRegion { .. })
         ));
     }
 
     #[test]
+    fn region_leaves_out_what_lies_in_front_of_it() {
+        let (mut skin_p, mut skin_t) = cube(DVec3::ZERO, 2.0);
+        let (cage_p, cage_t) = cube(DVec3::ZERO, 1.8);
+        let cage = MeshRef::new("cage", &cage_p, &cage_t).unwrap();
+        let region = (DVec3::splat(-1.2), DVec3::splat(1.2));
+        let plain = render_region(
+            MeshRef::new("skin", &skin_p, &skin_t).unwrap(),
+            cage,
+            &[2],
+            region,
+            View::Front,
+            (80, 80),
+        )
+        .unwrap();
+        // A big triangle in front of the region (z = 5, outside its depth range) and one
+        // beside it within that range, off the picture: neither changes a pixel.
+        skin_p.extend([
+            DVec3::new(-9.0, -9.0, 5.0),
+            DVec3::new(9.0, -9.0, 5.0),
+            DVec3::new(0.0, 9.0, 5.0),
+        ]);
+        skin_p.extend([
+            DVec3::new(20.0, 0.0, 0.0),
+            DVec3::new(21.0, 0.0, 0.0),
+            DVec3::new(20.0, 1.0, 0.0),
+        ]);
+        skin_t.extend([[8, 9, 10], [11, 12, 13]]);
+        let occluded = render_region(
+            MeshRef::new("skin", &skin_p, &skin_t).unwrap(),
+            cage,
+            &[2],
+            region,
+            View::Front,
+            (80, 80),
+        )
+        .unwrap();
+        assert!(occluded == plain, "the region picture changed");
+    }
+
+    #[test]
     fn empty_scenes_and_bad_points_are_errors() {
         let empty = MeshRef::new("skin", &[], &[]).unwrap();
-        assert_eq!(render_embedded_in_silhouette(empty, &[], View::Front, (64, 64)), Err(RenderError::NothingToDraw));
+        assert_eq!(
+            render_embedded_in_silhouette(empty, &[], View::Front, (64, 64)),
+            Err(RenderError::NothingToDraw)
+        );
         let nan = [[DVec3::ZERO, DVec3::splat(f64::NAN)]];
         assert_eq!(
             render_cage_on_skin(empty, empty, &nan, &[], View::Front, (64, 64)),
-            Err(RenderError::NonFinitePoint { what: "bone end", index: 1 })
+            Err(RenderError::NonFinitePoint {
+                what: "bone end",
+                index: 1
+            })
         );
     }
 }
