@@ -15,16 +15,6 @@ pub enum View {
     Side,
 }
 
-impl View {
-    /// A short lowercase name for captions and file names.
-    pub fn name(self) -> &'static str {
-        match self {
-            View::Front => "front",
-            View::Side => "side",
-        }
-    }
-}
-
 /// An orthographic camera mapping world points to pixel coordinates and a depth.
 ///
 /// Pixel coordinates run right (x) and down (y) from the image's top-left corner, in pixels;

@@ -350,6 +350,43 @@ mod tests {
     }
 
     #[test]
+    fn per_vertex_colours_interpolate_across_the_mesh() {
+        let (positions, triangles) = quad();
+        let mesh = MeshRef::new("quad", &positions, &triangles).unwrap();
+        let camera = camera_for(32);
+        let mut image = Image::new(32, 32, WHITE);
+        // Red on the left edge, blue on the right.
+        let colours: Vec<Rgb> = positions
+            .iter()
+            .map(|p| if p.x == 0.0 { [200, 0, 0] } else { [0, 0, 200] })
+            .collect();
+        draw_shaded(
+            &mut image,
+            &camera,
+            mesh,
+            Colouring::PerVertex(&colours),
+            Shading::Gouraud,
+        )
+        .unwrap();
+        let brightness = lambert(DVec3::Z, camera.light_direction());
+        let [left, middle, right] = [1u32, 16, 30].map(|x| image.pixel(x, 16).unwrap());
+        assert!(left[0] > 150 && left[2] < 30, "{left:?}");
+        assert!(right[2] > 150 && right[0] < 30, "{right:?}");
+        let x = 16.5 / 32.0; // the middle pixel's centre in world units
+        let (red, blue) = (200.0 * (1.0 - x) * brightness, 200.0 * x * brightness);
+        assert!((f64::from(middle[0]) - red).abs() <= 1.0, "{middle:?}");
+        assert!((f64::from(middle[2]) - blue).abs() <= 1.0, "{middle:?}");
+        assert!(draw_shaded(
+            &mut image,
+            &camera,
+            mesh,
+            Colouring::PerVertex(&colours[..3]),
+            Shading::Gouraud
+        )
+        .is_err());
+    }
+
+    #[test]
     fn unique_edges_lists_shared_edges_once() {
         assert_eq!(
             unique_edges(&[[0, 1, 2], [0, 2, 3]]),
