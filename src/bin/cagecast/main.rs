@@ -4,6 +4,8 @@
 mod cage_command;
 mod demo;
 mod inputs;
+#[allow(dead_code)]
+mod render;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
