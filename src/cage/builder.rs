@@ -12,6 +12,7 @@ use crate::progress::Progress;
 use crate::raycast::TriangleBvh;
 use crate::skeleton::{CageSkeleton, JointKind};
 use glam::DVec3;
+use rayon::prelude::*;
 
 /// Shift steps tried for a junction link's first cross-section, as fractions of its bone.
 const SHIFT_STEPS: [f64; 10] = [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45];
@@ -61,6 +62,16 @@ impl RingView {
 enum ChainEnd {
     Cap,
     Hub { hub: usize, link: usize },
+}
+
+/// One ray to cast for a vertex.
+struct Ray<'m> {
+    origin: DVec3,
+    direction: DVec3,
+    across: DVec3,
+    allowed: &'m [bool],
+    source: usize,
+    part: VertexPart,
 }
 
 /// One planned cross-section of a chain.
@@ -160,29 +171,25 @@ impl<'a> Builder<'a> {
         RayCaster { bvh: self.bvh, bones: &self.bones, options: self.options.overshoot }
     }
 
-    /// Casts one vertex; returns its id.
-    #[allow(clippy::too_many_arguments)]
-    fn cast_vertex(
-        &mut self,
-        origin: DVec3,
-        direction: DVec3,
-        across: DVec3,
-        allowed: &[bool],
-        source: usize,
-        part: VertexPart,
-    ) -> Result<u32, CageError> {
-        let cast = self.caster().cast(origin, direction, across, allowed);
-        let cast = cast.ok_or_else(|| CageError::RayMissedSkin { joint: self.skeleton.name(source).to_string(), part })?;
+    /// Casts a batch of rays in parallel and adds their vertices in batch order; returns their ids.
+    fn cast_all(&mut self, rays: &[Ray]) -> Result<Vec<u32>, CageError> {
+        let caster = self.caster();
+        let results: Vec<_> = rays.par_iter().map(|r| caster.cast(r.origin, r.direction, r.across, r.allowed)).collect();
+        rays.iter().zip(results).map(|(ray, cast)| self.add_vertex(ray, cast)).collect()
+    }
+
+    fn add_vertex(&mut self, ray: &Ray, cast: Option<super::rays::CastResult>) -> Result<u32, CageError> {
+        let cast = cast.ok_or_else(|| CageError::RayMissedSkin { joint: self.skeleton.name(ray.source).to_string(), part: ray.part })?;
         self.stats.rays_cast += 1;
         self.stats.rays_replaced += usize::from(cast.replaced);
         self.stats.unresolved += usize::from(cast.unresolved);
         let id = self.positions.len() as u32;
         self.positions.push(cast.hit.point);
         self.origins.push(VertexOrigin {
-            node: source,
-            joint: self.skeleton.joint(source),
-            part,
-            ray_origin: origin,
+            node: ray.source,
+            joint: self.skeleton.joint(ray.source),
+            part: ray.part,
+            ray_origin: ray.origin,
             ray_direction: cast.direction,
             face: cast.hit.face,
             barycentric: cast.hit.barycentric,
@@ -190,14 +197,26 @@ impl<'a> Builder<'a> {
         Ok(id)
     }
 
-    fn cast_section(&mut self, section: &Section) -> Result<Vec<u32>, CageError> {
-        let allowed = self.bones_near(&[section.source]);
-        (0..self.d_c())
-            .map(|j| {
-                let direction = section.frame.direction(j, self.d_c());
-                self.cast_vertex(section.centre, direction, section.frame.axis, &allowed, section.source, VertexPart::Section)
+    /// Casts every section's rays; returns each section's ring of ids.
+    fn cast_sections(&mut self, sections: &[Section]) -> Result<Vec<Vec<u32>>, CageError> {
+        let d_c = self.d_c();
+        let masks: Vec<Vec<bool>> = sections.iter().map(|s| self.bones_near(&[s.source])).collect();
+        let rays: Vec<Ray> = sections
+            .iter()
+            .zip(&masks)
+            .flat_map(|(s, mask)| {
+                (0..d_c).map(move |j| Ray {
+                    origin: s.centre,
+                    direction: s.frame.direction(j, d_c),
+                    across: s.frame.axis,
+                    allowed: mask,
+                    source: s.source,
+                    part: VertexPart::Section,
+                })
             })
-            .collect()
+            .collect();
+        let ids = self.cast_all(&rays)?;
+        Ok(ids.chunks(d_c as usize).map(<[u32]>::to_vec).collect())
     }
 
     /// Walks from a hub link outward to the next hub or an end joint and builds its tube.
@@ -213,7 +232,7 @@ impl<'a> Builder<'a> {
         let mut sections = self.plan_sections(&nodes, before, after, normal);
         self.shift_junction_sections(&nodes, &mut sections, matches!(end, ChainEnd::Hub { .. }));
         self.assign_nearest_sources(&nodes, &mut sections);
-        let rings: Vec<Vec<u32>> = sections.iter().map(|s| self.cast_section(s)).collect::<Result<_, _>>()?;
+        let rings = self.cast_sections(&sections)?;
         for pair in rings.windows(2) {
             faces::strip(&mut self.triangles, &pair[0], &pair[1]);
         }
@@ -349,13 +368,17 @@ impl<'a> Builder<'a> {
         let origin = self.skeleton.position(end);
         let allowed = self.bones_near(&[end]);
         let frame = last.frame;
-        let cap_ring: Vec<u32> = (0..self.d_c())
+        let d_c = self.d_c();
+        let mut rays: Vec<Ray> = (0..d_c)
             .map(|j| {
-                let radial = frame.direction(j, self.d_c());
-                self.cast_vertex(origin, radial + frame.axis, frame.axis.cross(radial), &allowed, end, VertexPart::CapRing)
+                let radial = frame.direction(j, d_c);
+                let direction = radial + frame.axis;
+                Ray { origin, direction, across: frame.axis.cross(radial), allowed: &allowed, source: end, part: VertexPart::CapRing }
             })
-            .collect::<Result<_, _>>()?;
-        let tip = self.cast_vertex(origin, frame.axis, frame.u, &allowed, end, VertexPart::CapTip)?;
+            .collect();
+        rays.push(Ray { origin, direction: frame.axis, across: frame.u, allowed: &allowed, source: end, part: VertexPart::CapTip });
+        let mut cap_ring = self.cast_all(&rays)?;
+        let tip = cap_ring.pop().unwrap_or_default();
         faces::strip(&mut self.triangles, last_ring, &cap_ring);
         faces::fan(&mut self.triangles, &cap_ring, tip);
         Ok(())
@@ -368,12 +391,17 @@ impl<'a> Builder<'a> {
         let allowed = self.bones_near(&hub.nodes);
         let source = hub.primary();
         let d_c = self.d_c();
-        let half_angles: Vec<u32> = (0..frame.order.len())
-            .map(|k| {
-                let direction = frame.in_plane(frame.gap_bisector(k));
-                self.cast_vertex(frame.centre, direction, frame.normal, &allowed, source, VertexPart::JunctionHalfAngle)
+        let half_angle_rays: Vec<Ray> = (0..frame.order.len())
+            .map(|k| Ray {
+                origin: frame.centre,
+                direction: frame.in_plane(frame.gap_bisector(k)),
+                across: frame.normal,
+                allowed: &allowed,
+                source,
+                part: VertexPart::JunctionHalfAngle,
             })
-            .collect::<Result<_, _>>()?;
+            .collect();
+        let half_angles = self.cast_all(&half_angle_rays)?;
         let views: Vec<RingView> =
             frame.order.iter().map(|&link| self.views[h][link].unwrap_or(RingView { first: 0, reversed: false })).collect();
         let mut front = Vec::new();
@@ -403,19 +431,22 @@ impl<'a> Builder<'a> {
         let d_r = self.options.rings;
         let loop_directions: Vec<DVec3> =
             boundary.iter().map(|&q| (self.positions[q as usize] - frame.centre).normalize_or(normal)).collect();
-        let mut inner = Vec::with_capacity(d_r as usize - 1);
+        let mut rays = Vec::with_capacity((d_r as usize - 1) * boundary.len() + 1);
         for level in 1..d_r {
             let t = level as f64 / d_r as f64;
-            let ring: Vec<u32> = loop_directions
-                .iter()
-                .map(|&d| {
-                    let across = normal.cross(d).normalize_or(frame.reference);
-                    self.cast_vertex(frame.centre, slerp(d, normal, t), across, allowed, source, VertexPart::JunctionRing)
-                })
-                .collect::<Result<_, _>>()?;
-            inner.push(ring);
+            rays.extend(loop_directions.iter().map(|&d| Ray {
+                origin: frame.centre,
+                direction: slerp(d, normal, t),
+                across: normal.cross(d).normalize_or(frame.reference),
+                allowed,
+                source,
+                part: VertexPart::JunctionRing,
+            }));
         }
-        let centre = self.cast_vertex(frame.centre, normal, frame.reference, allowed, source, VertexPart::JunctionCentre)?;
+        rays.push(Ray { origin: frame.centre, direction: normal, across: frame.reference, allowed, source, part: VertexPart::JunctionCentre });
+        let mut ids = self.cast_all(&rays)?;
+        let centre = ids.pop().unwrap_or_default();
+        let inner: Vec<Vec<u32>> = ids.chunks(boundary.len().max(1)).map(<[u32]>::to_vec).collect();
         faces::disk(&mut self.triangles, boundary, &inner, centre);
         Ok(())
     }

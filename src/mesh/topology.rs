@@ -1,7 +1,6 @@
 //! Edge topology of a triangle surface: manifoldness, boundary, orientation, components, genus.
 
 use super::MeshError;
-use std::collections::HashMap;
 
 /// Counts that describe a closed, edge-manifold, oriented triangle surface.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -17,7 +16,7 @@ impl Topology {
     pub fn of_closed_surface(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<Topology, MeshError> {
         let edges = edge_uses(triangles);
         check_edges(&edges)?;
-        check_connected(triangles)?;
+        check_connected(vertex_count, triangles)?;
         let mut used = vec![false; vertex_count];
         triangles.iter().flatten().for_each(|&v| used[v as usize] = true);
         Ok(Topology { vertices: used.iter().filter(|&&u| u).count(), edges: edges.len(), faces: triangles.len() })
@@ -34,31 +33,32 @@ impl Topology {
     }
 }
 
-/// For each undirected edge (smaller index first): how often it is used forward (as written)
-/// and backward.
-fn edge_uses(triangles: &[[u32; 3]]) -> HashMap<(u32, u32), (u32, u32)> {
-    let mut uses: HashMap<(u32, u32), (u32, u32)> = HashMap::with_capacity(triangles.len() * 3 / 2);
-    for t in triangles {
-        for k in 0..3 {
-            let (a, b) = (t[k], t[(k + 1) % 3]);
-            let entry = uses.entry((a.min(b), a.max(b))).or_default();
-            if a < b {
-                entry.0 += 1;
-            } else {
-                entry.1 += 1;
+/// One entry per undirected edge (smaller index first): how often it is used forward (as
+/// written, from the smaller index) and backward. Sorted by edge.
+fn edge_uses(triangles: &[[u32; 3]]) -> Vec<((u32, u32), (u32, u32))> {
+    let mut directed: Vec<(u32, u32, bool)> = triangles
+        .iter()
+        .flat_map(|t| (0..3).map(move |k| (t[k], t[(k + 1) % 3])))
+        .map(|(a, b)| (a.min(b), a.max(b), a < b))
+        .collect();
+    directed.sort_unstable();
+    let mut uses: Vec<((u32, u32), (u32, u32))> = Vec::with_capacity(directed.len() / 2 + 1);
+    for (a, b, forward) in directed {
+        match uses.last_mut() {
+            Some((edge, count)) if *edge == (a, b) => {
+                if forward { count.0 += 1 } else { count.1 += 1 }
             }
+            _ => uses.push(((a, b), if forward { (1, 0) } else { (0, 1) })),
         }
     }
     uses
 }
 
-fn check_edges(edges: &HashMap<(u32, u32), (u32, u32)>) -> Result<(), MeshError> {
-    let mut sorted: Vec<_> = edges.iter().map(|(&e, &u)| (e, u)).collect();
-    sorted.sort_unstable();
-    if let Some(((a, b), (f, r))) = sorted.iter().find(|(_, (f, r))| f + r > 2) {
+fn check_edges(edges: &[((u32, u32), (u32, u32))]) -> Result<(), MeshError> {
+    if let Some(((a, b), (f, r))) = edges.iter().find(|(_, (f, r))| f + r > 2) {
         return Err(MeshError::NonManifoldEdge { edge: [*a, *b], faces: (f + r) as usize });
     }
-    let boundary: Vec<(u32, u32)> = sorted.iter().filter(|(_, (f, r))| f + r == 1).map(|(e, _)| *e).collect();
+    let boundary: Vec<(u32, u32)> = edges.iter().filter(|(_, (f, r))| f + r == 1).map(|(e, _)| *e).collect();
     if let Some(&(a, b)) = boundary.first() {
         return Err(MeshError::Open {
             boundary_loops: count_loops(&boundary),
@@ -66,7 +66,7 @@ fn check_edges(edges: &HashMap<(u32, u32), (u32, u32)>) -> Result<(), MeshError>
             example_edge: [a, b],
         });
     }
-    match sorted.iter().find(|(_, (f, r))| *f != 1 || *r != 1) {
+    match edges.iter().find(|(_, (f, r))| *f != 1 || *r != 1) {
         Some(((a, b), _)) => Err(MeshError::InconsistentOrientation { edge: [*a, *b] }),
         None => Ok(()),
     }
@@ -74,7 +74,8 @@ fn check_edges(edges: &HashMap<(u32, u32), (u32, u32)>) -> Result<(), MeshError>
 
 /// Boundary loops = connected components of the graph of boundary edges.
 fn count_loops(boundary: &[(u32, u32)]) -> usize {
-    let mut sets = DisjointSets::default();
+    let size = boundary.iter().map(|&(_, b)| b as usize + 1).max().unwrap_or(0);
+    let mut sets = DisjointSets::new(size);
     boundary.iter().for_each(|&(a, b)| sets.union(a, b));
     let mut roots: Vec<u32> = boundary.iter().map(|&(a, _)| sets.find(a)).collect();
     roots.sort_unstable();
@@ -82,8 +83,8 @@ fn count_loops(boundary: &[(u32, u32)]) -> usize {
     roots.len()
 }
 
-fn check_connected(triangles: &[[u32; 3]]) -> Result<(), MeshError> {
-    let mut sets = DisjointSets::default();
+fn check_connected(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<(), MeshError> {
+    let mut sets = DisjointSets::new(vertex_count);
     for t in triangles {
         sets.union(t[0], t[1]);
         sets.union(t[1], t[2]);
@@ -97,35 +98,34 @@ fn check_connected(triangles: &[[u32; 3]]) -> Result<(), MeshError> {
     }
 }
 
-/// Union-find over vertex indices, created on demand.
-#[derive(Default)]
+/// Union-find over vertex indices.
 struct DisjointSets {
-    parent: HashMap<u32, u32>,
+    parent: Vec<u32>,
 }
 
 impl DisjointSets {
+    fn new(size: usize) -> Self {
+        DisjointSets { parent: (0..size as u32).collect() }
+    }
+
     fn find(&mut self, x: u32) -> u32 {
         let mut root = x;
-        while let Some(&p) = self.parent.get(&root) {
-            if p == root {
-                break;
-            }
-            root = p;
+        while self.parent[root as usize] != root {
+            root = self.parent[root as usize];
         }
         let mut node = x;
         while node != root {
-            let next = *self.parent.get(&node).unwrap_or(&root);
-            self.parent.insert(node, root);
+            let next = self.parent[node as usize];
+            self.parent[node as usize] = root;
             node = next;
         }
-        self.parent.entry(root).or_insert(root);
         root
     }
 
     fn union(&mut self, a: u32, b: u32) {
         let (ra, rb) = (self.find(a), self.find(b));
         if ra != rb {
-            self.parent.insert(ra.max(rb), ra.min(rb));
+            self.parent[ra.max(rb) as usize] = ra.min(rb);
         }
     }
 }
