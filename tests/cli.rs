@@ -1,0 +1,79 @@
+//! The `cagecast` command line: outputs and reports on good input, a clear message, a non-zero
+//! exit and no output file on bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("data/makehuman").join(name)
+}
+
+fn scratch(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("cagecast-cli-{test}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn cage_command(skin: &Path, skeleton: &Path, ends: &str, output: &Path, report: &Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_cagecast"))
+        .args(["cage", "--skin"])
+        .arg(skin)
+        .arg("--skeleton")
+        .arg(skeleton)
+        .args(["--end-joints", ends, "--density", "8,4,2", "-o"])
+        .arg(output)
+        .arg("--report")
+        .arg(report)
+        .output()
+        .unwrap()
+}
+
+const ENDS: &str = "hand_l,hand_r,foot_l,foot_r,head";
+
+#[test]
+fn cage_writes_the_cage_and_a_report() {
+    let dir = scratch("good");
+    let (cage, report) = (dir.join("cage.obj"), dir.join("report.json"));
+    let out = cage_command(&data("template.obj"), &data("template.skeleton.json"), ENDS, &cage, &report);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let mesh = cagecast::io::obj::read_obj(&cage).unwrap();
+    assert_eq!(mesh.positions.len(), 508);
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    assert_eq!(report["cage"]["vertices"], 508);
+    for key in ["mean", "max", "mean_percent", "max_percent"] {
+        assert!(report["skin_to_cage"][key].as_f64().unwrap() > 0.0, "{key}");
+    }
+    assert!(report["overshoot"]["rays_replaced"].is_u64());
+    assert!(report["times_ms"]["cage"].as_f64().unwrap() > 0.0);
+}
+
+fn expect_failure(test: &str, skin: &Path, skeleton: &Path, ends: &str, message: &str) {
+    let dir = scratch(test);
+    let (cage, report) = (dir.join("cage.obj"), dir.join("report.json"));
+    let out = cage_command(skin, skeleton, ends, &cage, &report);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{test}: should fail");
+    assert!(stderr.contains(message), "{test}: '{stderr}' lacks '{message}'");
+    assert!(!cage.exists() && !report.exists(), "{test}: wrote output");
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "{test}: left files behind");
+}
+
+#[test]
+fn bad_inputs_fail_with_a_message_and_no_output() {
+    let dir = scratch("inputs");
+    let text = std::fs::read_to_string(data("template.obj")).unwrap();
+    let last_face = text.rfind("\nf ").unwrap();
+    let open = dir.join("open.obj");
+    std::fs::write(&open, &text[..last_face + 1]).unwrap();
+    expect_failure("open", &open, &data("template.skeleton.json"), ENDS, "boundary loop");
+    let nan = dir.join("nan.obj");
+    std::fs::write(&nan, text.replacen("v -0.337867", "v nan", 1)).unwrap();
+    expect_failure("nan", &nan, &data("template.skeleton.json"), ENDS, "vertex 0");
+    expect_failure("unknown end joint", &data("template.obj"), &data("template.skeleton.json"), "hand_l,tail", "'tail'");
+    let rig = std::fs::read_to_string(data("template.skeleton.json")).unwrap();
+    let cycle = dir.join("cycle.json");
+    std::fs::write(&cycle, rig.replacen("\"parent\": -1", "\"parent\": 1", 1)).unwrap();
+    expect_failure("cycle", &data("template.obj"), &cycle, ENDS, "root");
+    expect_failure("missing file", &dir.join("nothing.obj"), &data("template.skeleton.json"), ENDS, "nothing.obj");
+}
