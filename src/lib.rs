@@ -14,6 +14,7 @@ pub mod metrics;
 pub mod progress;
 mod random;
 pub mod raycast;
+pub mod retarget;
 pub mod sample_data;
 pub mod skeleton;
 
