@@ -1,0 +1,526 @@
+//! The per-point mean value weight kernel for closed triangle cages.
+//!
+//! Follows Ju, Schaefer & Warren 2005, "Mean value coordinates for closed triangular
+//! meshes" (SIGGRAPH), Figure 3 pseudocode, with these changes, each for accuracy:
+//!
+//! * Per point, the distances `d_i = |v_i - x|`, unit vectors `u_i` and inverse distances
+//!   are computed once per cage vertex, and the arc length `theta` of every cage edge once
+//!   per edge (`theta = atan2(|u_a x u_b|, u_a . u_b)`, accurate at 0 and pi), not once per
+//!   triangle corner.
+//! * The general case uses the paper's vector form of the same weights (its Section 3.2):
+//!   `lambda_i = (n_i . m) / (n_i . u_i)` with the mean vector `m = sum_k theta_k n_k / 2`,
+//!   written as `m2 . c_i / det` with `c_i = u_{i+1} x u_{i-1}`, `m2 = sum_k theta_k c_k /
+//!   |c_k|` and `det = det[u_0, u_1, u_2]`. It equals the pseudocode's
+//!   `(theta_i - c_{i+1} theta_{i-1} - c_{i-1} theta_{i+1}) / (sin theta_{i+1} s_{i-1})`
+//!   (`n_{i+1} . n_i = -c_{i-1}`, `sin theta_{i+1} s_{i-1} = det / sin theta_i`) without a
+//!   trigonometric call per triangle. The factor 1/2 common to all triangles is dropped.
+//! * Ju's on-face test `pi - h < eps` is not used as is: above a face interior at height
+//!   `delta` the half perimeter deficit `pi - h` shrinks like `delta^2`, so the test either
+//!   snaps points as far as `sqrt(eps)` edge lengths away (error up to `sqrt(eps)`) or never
+//!   fires above rounding. A point snaps to a face instead when its distance to the face's
+//!   plane is at most [`FACE_SNAP_TOLERANCE`](super::FACE_SNAP_TOLERANCE) times the cage
+//!   diagonal *and* its projection lies inside the triangle (signed barycentrics >= -1e-12):
+//!   the plane test alone is not an on-face test, since a non-convex cage has points in the
+//!   plane of a face but outside it. Such a triangle is skipped (Ju's `|s_i| <= eps,
+//!   continue`): its exact contribution tends to zero linearly with the distance to the
+//!   plane, so skipping costs at most that distance in reproduction.
+//! * When the spherical triangle is flattened (a corner angle sine `s_i` below 1e-3, the
+//!   point near the triangle's plane) and the point is outside the triangle, the numerator
+//!   of the general formula is a difference of nearly equal terms and loses accuracy like
+//!   `1 / s_i`. There the weights are computed from an exact rearrangement of Ju's formula
+//!   in which the small quantity `sin(h - theta_j)` (largest arc `theta_j`) is obtained from
+//!   `det^2 = 4 sin h prod_k sin(h - theta_k)` and factors out of every term (see
+//!   [`outside_plane_weights`]), so the contribution is accurate to rounding and goes
+//!   continuously to zero on the plane. When the point is above the triangle's inside
+//!   instead (`sin h` small), the general formula is accurate: its error is a factor common
+//!   to the triangle's three weights.
+//! * A point within [`VERTEX_SNAP_TOLERANCE`](super::VERTEX_SNAP_TOLERANCE) times the cage
+//!   diagonal of a vertex gets that vertex's weight 1; on an edge the snapped face gives the
+//!   linear interpolation of the edge's two vertices.
+//!
+//! The weights are normalised by their sum, computed sequentially in vertex order; the
+//! result depends only on the cage and the point, never on threads.
+
+use super::cage::{KernelTriangle, MvcCage};
+use super::MvcError;
+use glam::DVec3;
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+
+/// Points evaluated together, one per SIMD lane. Lanes never interact, so a point's
+/// weights are the same bits whichever points share its group.
+pub(crate) const LANES: usize = 4;
+type Lanes = [f64; LANES];
+
+/// A spherical triangle whose smallest corner angle sine is below this counts as flattened.
+const FLATTENED_SINE: f64 = 1e-3;
+/// The flattened-outside formula is used only when `sin h` and the two other
+/// `sin(h - theta_k)` exceed this fraction of the largest arc (they divide).
+const OUTSIDE_FORMULA_FLOOR: f64 = 1e-3;
+/// A projection counts as inside a triangle when no barycentric is below minus this.
+const INSIDE_TOLERANCE: f64 = 1e-12;
+
+/// What the kernel knows about one cage vertex, for each lane's point `x`.
+#[derive(Debug, Clone, Copy, Default)]
+struct VertexLanes {
+    /// `(v - x) / |v - x|`, by coordinate.
+    unit: [Lanes; 3],
+    /// `1 / |v - x|`.
+    inverse_distance: Lanes,
+}
+
+/// What the kernel knows about one cage edge `[a, b]`, for each lane's point.
+#[derive(Debug, Clone, Copy, Default)]
+struct EdgeLanes {
+    /// `u_a x u_b`, by coordinate.
+    cross: [Lanes; 3],
+    /// `|u_a x u_b| = sin theta`.
+    sine: Lanes,
+    /// `theta / max(sin theta, MIN_POSITIVE)`, `theta` the arc between `u_a` and `u_b`.
+    angle_over_sine: Lanes,
+}
+
+/// Reusable buffers of the kernel, sized for one cage. One per thread.
+#[derive(Debug, Clone, Default)]
+pub struct MvcScratch {
+    vertices: Vec<VertexLanes>,
+    edges: Vec<EdgeLanes>,
+    sums: Vec<Lanes>,
+}
+
+impl MvcScratch {
+    /// Buffers sized for `cage`.
+    pub fn new(cage: &MvcCage) -> Self {
+        let mut scratch = MvcScratch::default();
+        scratch.fit(cage);
+        scratch
+    }
+
+    fn fit(&mut self, cage: &MvcCage) {
+        self.vertices.resize(cage.vertex_count(), VertexLanes::default());
+        self.edges.resize(cage.edge_count(), EdgeLanes::default());
+        self.sums.resize(cage.vertex_count(), [0.0; LANES]);
+    }
+}
+
+/// Where a lane's point stands once a vertex or a face has captured it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Capture {
+    Free,
+    Vertex(usize),
+    Face { corners: [u32; 3], barycentric: [f64; 3] },
+}
+
+/// How a flattened triangle takes part in the weights of one point.
+enum Flattened {
+    /// The point is on the triangle: its barycentric coordinates are the weights.
+    OnFace([f64; 3]),
+    /// The point is in the triangle's plane, outside it: no contribution.
+    Skip,
+    /// The contribution `2 lambda_i` to the corners (before dividing by `d_i`).
+    Weights([f64; 3]),
+    /// The general formula is accurate here.
+    General,
+}
+
+impl MvcCage {
+    /// Writes the normalised mean value weights of `point` (one per cage vertex, summing to
+    /// 1, negative outside the cage or at reflex parts) into `weights`.
+    ///
+    /// `weights` must hold [`MvcCage::vertex_count`] values. Errors:
+    /// [`MvcError::OutputLengthMismatch`], [`MvcError::NonFinitePoint`] and
+    /// [`MvcError::WeightsUndefined`] (both with index 0).
+    pub fn weights(
+        &self,
+        point: DVec3,
+        scratch: &mut MvcScratch,
+        weights: &mut [f64],
+    ) -> Result<(), MvcError> {
+        if weights.len() != self.vertex_count() {
+            return Err(MvcError::OutputLengthMismatch {
+                expected: self.vertex_count(),
+                actual: weights.len(),
+            });
+        }
+        if !point.is_finite() {
+            return Err(MvcError::NonFinitePoint { index: 0 });
+        }
+        match self.fill_group(&[point], scratch, weights) {
+            0 => Ok(()),
+            _ => Err(MvcError::WeightsUndefined { index: 0 }),
+        }
+    }
+
+    /// The kernel for up to [`LANES`] finite points at once: writes their weight rows one
+    /// after the other into `rows` (`points.len() * vertex_count` values). Returns a bit
+    /// mask of the points whose weights are undefined (sum zero or not finite).
+    pub(crate) fn fill_group(
+        &self,
+        points: &[DVec3],
+        scratch: &mut MvcScratch,
+        rows: &mut [f64],
+    ) -> u32 {
+        debug_assert!((1..=LANES).contains(&points.len()));
+        debug_assert_eq!(rows.len(), points.len() * self.vertex_count());
+        let x: [DVec3; LANES] = std::array::from_fn(|l| points[l.min(points.len() - 1)]);
+        scratch.fit(self);
+        let mut capture = [Capture::Free; LANES];
+        self.accumulate(&x, scratch, &mut capture);
+        let mut undefined = 0;
+        for (lane, row) in rows.chunks_exact_mut(self.vertex_count()).enumerate() {
+            if !write_row(capture[lane], &scratch.sums, lane, row) {
+                undefined |= 1 << lane;
+            }
+        }
+        undefined
+    }
+
+    /// The hot loops, compiled for AVX2 when the CPU has it. Both versions perform the same
+    /// IEEE operations in the same order (no fused multiply-adds), so they give the same bits.
+    fn accumulate(&self, x: &[DVec3; LANES], scratch: &mut MvcScratch, capture: &mut [Capture; LANES]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            unsafe { self.accumulate_avx2(x, scratch, capture) };
+            return;
+        }
+        self.accumulate_portable(x, scratch, capture);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn accumulate_avx2(&self, x: &[DVec3; LANES], scratch: &mut MvcScratch, capture: &mut [Capture; LANES]) {
+        self.accumulate_portable(x, scratch, capture);
+    }
+
+    #[inline(always)]
+    fn accumulate_portable(&self, x: &[DVec3; LANES], scratch: &mut MvcScratch, capture: &mut [Capture; LANES]) {
+        self.view_vertices(x, &mut scratch.vertices, capture);
+        view_edges(&self.edges, &scratch.vertices, &mut scratch.edges);
+        for sum in scratch.sums.iter_mut() {
+            *sum = [0.0; LANES];
+        }
+        for triangle in &self.kernel_triangles {
+            self.accumulate_triangle(triangle, x, scratch, capture);
+        }
+    }
+
+    /// Unit vectors and inverse distances; captures lanes whose point is on a vertex.
+    #[inline(always)]
+    fn view_vertices(&self, x: &[DVec3; LANES], views: &mut [VertexLanes], capture: &mut [Capture; LANES]) {
+        for (index, (view, position)) in views.iter_mut().zip(&self.positions).enumerate() {
+            let mut distance = [0.0; LANES];
+            for lane in 0..LANES {
+                let offset = *position - x[lane];
+                distance[lane] = offset.length();
+                let inverse_distance = 1.0 / distance[lane];
+                view.unit[0][lane] = offset.x * inverse_distance;
+                view.unit[1][lane] = offset.y * inverse_distance;
+                view.unit[2][lane] = offset.z * inverse_distance;
+                view.inverse_distance[lane] = inverse_distance;
+            }
+            if distance.iter().any(|&d| d <= self.vertex_tolerance) {
+                self.capture_by_vertex(index, &distance, capture);
+            }
+        }
+    }
+
+    #[cold]
+    fn capture_by_vertex(&self, index: usize, distance: &Lanes, capture: &mut [Capture; LANES]) {
+        for lane in 0..LANES {
+            if distance[lane] <= self.vertex_tolerance && self.referenced[index] && capture[lane] == Capture::Free {
+                capture[lane] = Capture::Vertex(index);
+            }
+        }
+    }
+
+    /// Adds one triangle's contribution `2 lambda_k / d_k` to its corners' sums, lane by
+    /// lane, with the general formula; flattened lanes go through [`Self::flattened_triangle`].
+    #[inline(always)]
+    fn accumulate_triangle(
+        &self,
+        triangle: &KernelTriangle,
+        x: &[DVec3; LANES],
+        scratch: &mut MvcScratch,
+        capture: &mut [Capture; LANES],
+    ) {
+        let edge = triangle.edges.map(|e| &scratch.edges[e as usize]);
+        let corner = triangle.corners.map(|c| &scratch.vertices[c as usize]);
+        let mut contribution = [[0.0; LANES]; 3];
+        let mut flattened = [false; LANES];
+        for lane in 0..LANES {
+            let cross = [0, 1, 2].map(|k| {
+                DVec3::new(edge[k].cross[0][lane], edge[k].cross[1][lane], edge[k].cross[2][lane])
+            });
+            let sine = [0, 1, 2].map(|k| edge[k].sine[lane]);
+            let unit = DVec3::new(corner[0].unit[0][lane], corner[0].unit[1][lane], corner[0].unit[2][lane]);
+            // det[u_0, u_1, u_2] up to the sign of the triangle's walk along edge 0.
+            let det = unit.dot(cross[0]);
+            let bound = FLATTENED_SINE * (sine[0] * sine[1]).max(sine[1] * sine[2]).max(sine[2] * sine[0]);
+            flattened[lane] = !(det.abs() > bound);
+            let twice_mean = cross[0] * (triangle.edge_sign[0] * edge[0].angle_over_sine[lane])
+                + cross[1] * (triangle.edge_sign[1] * edge[1].angle_over_sine[lane])
+                + cross[2] * (triangle.edge_sign[2] * edge[2].angle_over_sine[lane]);
+            let inverse_det = 1.0 / det;
+            for k in 0..3 {
+                contribution[k][lane] = triangle.corner_sign[k] * twice_mean.dot(cross[k]) * inverse_det
+                    * corner[k].inverse_distance[lane];
+            }
+        }
+        if flattened.iter().any(|&f| f) {
+            let inverse_distance = corner.map(|c| c.inverse_distance);
+            let angle_over_sine = edge.map(|e| e.angle_over_sine);
+            let sine = edge.map(|e| e.sine);
+            self.flattened_lanes(triangle, x, &flattened, &inverse_distance, &angle_over_sine, &sine, &mut contribution, capture);
+        }
+        for k in 0..3 {
+            let sum = &mut scratch.sums[triangle.corners[k] as usize];
+            for lane in 0..LANES {
+                sum[lane] += contribution[k][lane];
+            }
+        }
+    }
+
+    /// Replaces the general formula's contribution for flattened lanes of free points.
+    #[cold]
+    #[allow(clippy::too_many_arguments)]
+    fn flattened_lanes(
+        &self,
+        triangle: &KernelTriangle,
+        x: &[DVec3; LANES],
+        flattened: &[bool; LANES],
+        inverse_distance: &[Lanes; 3],
+        angle_over_sine: &[Lanes; 3],
+        sine: &[Lanes; 3],
+        contribution: &mut [Lanes; 3],
+        capture: &mut [Capture; LANES],
+    ) {
+        for lane in 0..LANES {
+            if !flattened[lane] || capture[lane] != Capture::Free {
+                continue;
+            }
+            let lane_sine = [0, 1, 2].map(|k| sine[k][lane]);
+            let angle = [0, 1, 2].map(|k| angle_over_sine[k][lane] * lane_sine[k].max(f64::MIN_POSITIVE));
+            let lane_inverse_distance = [0, 1, 2].map(|k| inverse_distance[k][lane]);
+            match self.flattened_triangle(triangle, x[lane], &lane_inverse_distance, angle, lane_sine) {
+                Flattened::OnFace(barycentric) => {
+                    capture[lane] = Capture::Face { corners: triangle.corners, barycentric }
+                }
+                Flattened::Skip => (0..3).for_each(|k| contribution[k][lane] = 0.0),
+                Flattened::Weights(twice_lambda) => {
+                    (0..3).for_each(|k| contribution[k][lane] = twice_lambda[k] * lane_inverse_distance[k])
+                }
+                Flattened::General => {}
+            }
+        }
+    }
+
+    /// The rare branch for a triangle whose spherical image is flattened: snap to it, skip
+    /// it, or use the accurate outside formula; else keep the general formula.
+    fn flattened_triangle(
+        &self,
+        triangle: &KernelTriangle,
+        point: DVec3,
+        inverse_distance: &[f64; 3],
+        angle: [f64; 3],
+        sine: [f64; 3],
+    ) -> Flattened {
+        let index = triangle.index as usize;
+        let normal = self.normals[index];
+        let offsets = triangle.corners.map(|c| self.positions[c as usize] - point);
+        let height = offsets[0].dot(normal);
+        if height.abs() <= self.face_tolerance {
+            return match projected_barycentrics(&offsets, normal) {
+                Some(barycentric) => Flattened::OnFace(barycentric),
+                None => Flattened::Skip,
+            };
+        }
+        // det[u_0, u_1, u_2] from positions: 2 area * height / (d_0 d_1 d_2), accurate to
+        // rounding even for small or distant triangles.
+        let det = self.double_areas[index]
+            * height
+            * inverse_distance[0]
+            * inverse_distance[1]
+            * inverse_distance[2];
+        match outside_plane_weights(det, angle, sine) {
+            Some(twice_lambda) => Flattened::Weights(twice_lambda),
+            None => Flattened::General,
+        }
+    }
+}
+
+/// Per edge and lane: `u_a x u_b`, its length `sin theta` and `theta / sin theta`.
+#[inline(always)]
+fn view_edges(edges: &[[u32; 2]], vertices: &[VertexLanes], views: &mut [EdgeLanes]) {
+    for (view, &[a, b]) in views.iter_mut().zip(edges) {
+        let (va, vb) = (&vertices[a as usize], &vertices[b as usize]);
+        for lane in 0..LANES {
+            let ua = DVec3::new(va.unit[0][lane], va.unit[1][lane], va.unit[2][lane]);
+            let ub = DVec3::new(vb.unit[0][lane], vb.unit[1][lane], vb.unit[2][lane]);
+            let cross = ua.cross(ub);
+            let sine = cross.length();
+            let (angle, inverse_sine) = arc_and_inverse_sine(sine, ua.dot(ub));
+            view.cross[0][lane] = cross.x;
+            view.cross[1][lane] = cross.y;
+            view.cross[2][lane] = cross.z;
+            view.sine[lane] = sine;
+            view.angle_over_sine[lane] = angle * inverse_sine;
+        }
+    }
+}
+
+const TAN_PI_16: f64 = 0.198912367379658;
+const TAN_3PI_16: f64 = 0.6681786379192989;
+const TAN_PI_8: f64 = 0.41421356237309503;
+/// `atan(TAN_PI_8)` rounded to nearest (`TAN_PI_8` is itself rounded, so this is not
+/// exactly `pi / 8`).
+const ATAN_TAN_PI_8: f64 = 0.39269908169872414;
+
+/// `(atan2(sine, cosine), 1 / max(sine, MIN_POSITIVE))` for `sine >= 0`: the arc length in
+/// [0, pi] between two unit vectors from `|u_a x u_b|` and `u_a . u_b`, accurate at 0 and pi,
+/// without branches so that lanes vectorize, and with one division for both results.
+///
+/// `atan(small / big)` is reduced to `|t| <= tan(pi / 16)` by `atan r = c + atan((r - tan c)
+/// / (1 + r tan c))` with `c` in {0, pi/8, pi/4}, then summed as the odd Taylor series to
+/// `t^21` (truncation below 1e-17 relative since `t^2 <= 0.0396`).
+#[inline(always)]
+fn arc_and_inverse_sine(sine: f64, cosine: f64) -> (f64, f64) {
+    let s = sine.max(f64::MIN_POSITIVE);
+    let c = cosine.abs();
+    let (small, big) = if s < c { (s, c) } else { (c, s) };
+    let (numerator, denominator, base) = if small <= TAN_PI_16 * big {
+        (small, big, 0.0)
+    } else if small <= TAN_3PI_16 * big {
+        (small - TAN_PI_8 * big, big + TAN_PI_8 * small, ATAN_TAN_PI_8)
+    } else {
+        (small - big, big + small, FRAC_PI_4)
+    };
+    let reciprocal = 1.0 / (denominator * s);
+    let t = numerator * s * reciprocal;
+    let z = t * t;
+    let phi = base + (t + t * z * atan_series(z));
+    let angle = if s > c {
+        if cosine >= 0.0 { FRAC_PI_2 - phi } else { FRAC_PI_2 + phi }
+    } else if cosine >= 0.0 {
+        phi
+    } else {
+        PI - phi
+    };
+    (angle, denominator * reciprocal)
+}
+
+/// `sum_{k=1}^{10} (-1)^k z^{k-1} / (2k + 1)`, so that `atan t = t + t z atan_series(t^2)`.
+#[inline(always)]
+fn atan_series(z: f64) -> f64 {
+    const C: [f64; 10] = [
+        -1.0 / 3.0, 1.0 / 5.0, -1.0 / 7.0, 1.0 / 9.0, -1.0 / 11.0,
+        1.0 / 13.0, -1.0 / 15.0, 1.0 / 17.0, -1.0 / 19.0, 1.0 / 21.0,
+    ];
+    let mut p = C[9];
+    for k in (0..9).rev() {
+        p = p * z + C[k];
+    }
+    p
+}
+
+/// Writes one lane's normalised row; false if its weights are undefined.
+fn write_row(capture: Capture, sums: &[Lanes], lane: usize, row: &mut [f64]) -> bool {
+    match capture {
+        Capture::Vertex(vertex) => {
+            row.fill(0.0);
+            row[vertex] = 1.0;
+            true
+        }
+        Capture::Face { corners, barycentric } => {
+            row.fill(0.0);
+            for k in 0..3 {
+                row[corners[k] as usize] = barycentric[k];
+            }
+            true
+        }
+        Capture::Free => {
+            // Summed in vertex order.
+            let total: f64 = sums.iter().map(|s| s[lane]).sum();
+            if !(total.is_finite() && total != 0.0) {
+                return false;
+            }
+            for (weight, sum) in row.iter_mut().zip(sums) {
+                *weight = sum[lane] / total;
+            }
+            row.iter().all(|w| w.is_finite())
+        }
+    }
+}
+
+/// Barycentric coordinates of the point's projection onto the triangle's plane, from the
+/// corner offsets `v_k - x` and the unit normal; `None` if the projection is outside.
+fn projected_barycentrics(offsets: &[DVec3; 3], normal: DVec3) -> Option<[f64; 3]> {
+    let areas = [0, 1, 2].map(|k| offsets[(k + 1) % 3].cross(offsets[(k + 2) % 3]).dot(normal));
+    let total = areas[0] + areas[1] + areas[2];
+    let inside = total > 0.0 && areas.iter().all(|&a| a >= -INSIDE_TOLERANCE * total);
+    inside.then(|| areas.map(|a| a / total))
+}
+
+/// `2 lambda_i` of a flattened spherical triangle seen from outside its plane, to rounding.
+///
+/// Ju's numerator for corner `i` is `N_i = theta_i - cos(alpha_{i+1}) theta_{i-1} -
+/// cos(alpha_{i-1}) theta_{i+1}` with corner angles `alpha`, and `2 lambda_i = N_i sin
+/// theta_i / det`. Let `theta_j` be the largest arc, `p = j+1`, `q = j+2`, `h` the half
+/// perimeter, `S = sin h`, `t_k = sin(h - theta_k)`. The half-angle formulas give, exactly,
+/// `cos alpha_j = -1 + t_j E_j`, `cos alpha_p = 1 - t_j E_p`, `cos alpha_q = 1 - t_j E_q`
+/// with `E_j = 2 S / (sin theta_p sin theta_q)`, `E_p = 2 t_q / (sin theta_q sin theta_j)`,
+/// `E_q = 2 t_p / (sin theta_j sin theta_p)`, and `h - theta_j = asin t_j`, so every
+/// `N_i = t_j M_i` with
+/// `M_j = -2A + theta_p E_q + theta_q E_p`, `M_p = 2A + theta_j E_q - theta_q E_j`,
+/// `M_q = 2A + theta_j E_p - theta_p E_j`, `A = asin(t_j) / t_j`.
+/// The small `t_j` comes from `det^2 = 4 S t_j t_p t_q`, so `2 lambda_i = R M_i sin
+/// theta_i` with `R = det / (4 S t_p t_q)`: no cancellation. `None` when `S`, `t_p` or
+/// `t_q` is too small for this to be well conditioned (then the point is above the
+/// triangle's inside, where the general formula is accurate).
+fn outside_plane_weights(det: f64, angles: [f64; 3], sines: [f64; 3]) -> Option<[f64; 3]> {
+    let j = if angles[0] >= angles[1] && angles[0] >= angles[2] {
+        0
+    } else if angles[1] >= angles[2] {
+        1
+    } else {
+        2
+    };
+    let (p, q) = ((j + 1) % 3, (j + 2) % 3);
+    let half_perimeter = 0.5 * (angles[0] + angles[1] + angles[2]);
+    let s = half_perimeter.sin();
+    let t_p = (half_perimeter - angles[p]).sin();
+    let t_q = (half_perimeter - angles[q]).sin();
+    let floor = OUTSIDE_FORMULA_FLOOR * angles[j];
+    if !(s > floor && t_p > floor && t_q > floor) {
+        return None;
+    }
+    let r = det / (4.0 * s * t_p * t_q);
+    let t_j = (det * r).min(1.0);
+    let a = if t_j > 0.0 { t_j.asin() / t_j } else { 1.0 };
+    let e_j = 2.0 * s / (sines[p] * sines[q]);
+    let e_p = 2.0 * t_q / (sines[q] * sines[j]);
+    let e_q = 2.0 * t_p / (sines[j] * sines[p]);
+    let mut twice_lambda = [0.0; 3];
+    twice_lambda[j] = r * (-2.0 * a + angles[p] * e_q + angles[q] * e_p) * sines[j];
+    twice_lambda[p] = r * (2.0 * a + angles[j] * e_q - angles[q] * e_j) * sines[p];
+    twice_lambda[q] = r * (2.0 * a + angles[j] * e_p - angles[p] * e_j) * sines[q];
+    twice_lambda.iter().all(|w| w.is_finite()).then_some(twice_lambda)
+}
+
+/// Normalised mean value weights of `point` with respect to a closed triangle cage, written
+/// into `weights` (one per cage vertex).
+///
+/// Convenience form that validates and prepares the cage on every call; for many points
+/// build an [`MvcCage`] and an [`MvcScratch`] once and call [`MvcCage::weights`].
+pub fn mean_value_weights(
+    cage_positions: &[DVec3],
+    cage_triangles: &[[u32; 3]],
+    point: DVec3,
+    weights: &mut [f64],
+) -> Result<(), MvcError> {
+    let cage = MvcCage::new(cage_positions, cage_triangles)?;
+    cage.weights(point, &mut MvcScratch::new(&cage), weights)
+}
+
+#[cfg(test)]
+#[path = "weights_tests.rs"]
+mod tests;
