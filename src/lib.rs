@@ -11,6 +11,7 @@ pub mod ffi;
 pub mod io;
 pub mod mesh;
 pub mod metrics;
+pub mod mvc;
 pub mod progress;
 mod random;
 pub mod raycast;
