@@ -2,6 +2,8 @@
 
 use crate::cage::CageError;
 use crate::mesh::MeshError;
+use crate::metrics::MetricsError;
+use crate::mvc::MvcError;
 use crate::skeleton::SkeletonError;
 
 /// Any failure of a cagecast call. The message of each variant says what is wrong with the
@@ -11,6 +13,10 @@ pub enum Error {
     Mesh(MeshError),
     Skeleton(SkeletonError),
     Cage(CageError),
+    Mvc(MvcError),
+    Metrics(MetricsError),
+    /// A progress callback cancelled the call; no output was produced.
+    Cancelled,
     /// A caller error that is not about geometry: a NULL pointer, a short buffer, a bad option.
     Argument(String),
 }
@@ -21,6 +27,9 @@ impl std::fmt::Display for Error {
             Error::Mesh(e) => e.fmt(f),
             Error::Skeleton(e) => e.fmt(f),
             Error::Cage(e) => e.fmt(f),
+            Error::Mvc(e) => e.fmt(f),
+            Error::Metrics(e) => e.fmt(f),
+            Error::Cancelled => f.write_str("cancelled by the progress callback; no output was produced"),
             Error::Argument(message) => f.write_str(message),
         }
     }
@@ -42,12 +51,33 @@ impl From<SkeletonError> for Error {
 
 impl From<CageError> for Error {
     fn from(e: CageError) -> Self {
-        Error::Cage(e)
+        match e {
+            CageError::Cancelled => Error::Cancelled,
+            e => Error::Cage(e),
+        }
+    }
+}
+
+impl From<MvcError> for Error {
+    fn from(e: MvcError) -> Self {
+        match e {
+            MvcError::Cancelled => Error::Cancelled,
+            e => Error::Mvc(e),
+        }
+    }
+}
+
+impl From<MetricsError> for Error {
+    fn from(e: MetricsError) -> Self {
+        match e {
+            MetricsError::Cancelled => Error::Cancelled,
+            e => Error::Metrics(e),
+        }
     }
 }
 
 impl From<crate::progress::Cancelled> for Error {
     fn from(_: crate::progress::Cancelled) -> Self {
-        Error::Cage(CageError::Cancelled)
+        Error::Cancelled
     }
 }

@@ -245,5 +245,5 @@ fn cancelling_returns_cancelled() {
     let cancel = |_: &str, fraction: f64| fraction < 0.3;
     let ends = rig.find_all(&END_JOINTS).unwrap();
     let error = build_cage_for_rig(&skin, &rig, &ends, &CageOptions::default(), Progress::new(&cancel)).unwrap_err();
-    assert_eq!(error, cagecast::Error::Cage(CageError::Cancelled));
+    assert_eq!(error, cagecast::Error::Cancelled);
 }

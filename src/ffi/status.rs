@@ -2,6 +2,8 @@
 
 use crate::cage::CageError;
 use crate::mesh::MeshError;
+use crate::metrics::MetricsError;
+use crate::mvc::MvcError;
 use crate::skeleton::SkeletonError;
 use crate::Error;
 
@@ -51,6 +53,18 @@ pub enum cagecast_status {
     CAGECAST_JOINT_OUTSIDE_SKIN = 40,
     /// A cage ray found no skin: the skin does not enclose the skeleton there.
     CAGECAST_RAY_MISSED_SKIN = 41,
+    /// The skin is not genus 0 (it has handles); the message gives their number.
+    CAGECAST_NOT_GENUS_ZERO = 50,
+    /// Two cages (or a cage and a binding) have different vertex counts or triangles.
+    CAGECAST_CONNECTIVITY_MISMATCH = 60,
+    /// A point to bind, map or measure has a NaN or infinite coordinate.
+    CAGECAST_NON_FINITE_POINT = 61,
+    /// There are no points to bind, map or measure.
+    CAGECAST_EMPTY_POINTS = 62,
+    /// Cage positions or triangles handed in are unusable (non-finite, out of range, open).
+    CAGECAST_MALFORMED_CAGE = 63,
+    /// Mean value weights are undefined at a point (far beyond f64 range from the cage).
+    CAGECAST_WEIGHTS_UNDEFINED = 64,
     /// The progress callback returned false; no output was produced.
     CAGECAST_CANCELLED = 90,
     /// An internal error was caught at the API boundary; please report it with the input.
@@ -97,6 +111,28 @@ impl cagecast_status {
                 CageError::RayMissedSkin { .. } => CAGECAST_RAY_MISSED_SKIN,
                 CageError::Cancelled => CAGECAST_CANCELLED,
             },
+            Error::Mvc(e) => match e {
+                MvcError::EmptyPoints => CAGECAST_EMPTY_POINTS,
+                MvcError::NonFinitePoint { .. } => CAGECAST_NON_FINITE_POINT,
+                MvcError::WeightsUndefined { .. } => CAGECAST_WEIGHTS_UNDEFINED,
+                MvcError::CageVertexCountMismatch { .. }
+                | MvcError::CageTriangleCountMismatch { .. }
+                | MvcError::CageTriangleMismatch { .. } => CAGECAST_CONNECTIVITY_MISMATCH,
+                MvcError::OutputLengthMismatch { .. } => CAGECAST_BUFFER_TOO_SMALL,
+                MvcError::Cancelled => CAGECAST_CANCELLED,
+                MvcError::EmptyCage
+                | MvcError::DegenerateCage
+                | MvcError::NonFiniteCageVertex { .. }
+                | MvcError::TriangleIndexOutOfRange { .. }
+                | MvcError::RepeatedTriangleVertex { .. }
+                | MvcError::OpenCage { .. } => CAGECAST_MALFORMED_CAGE,
+            },
+            Error::Metrics(e) => match e {
+                MetricsError::NonFinitePoint { .. } => CAGECAST_NON_FINITE_POINT,
+                MetricsError::Cancelled => CAGECAST_CANCELLED,
+                _ => CAGECAST_INVALID_ARGUMENT,
+            },
+            Error::Cancelled => CAGECAST_CANCELLED,
             Error::Argument(_) => CAGECAST_INVALID_ARGUMENT,
         }
     }
@@ -125,13 +161,19 @@ impl cagecast_status {
             CAGECAST_BAD_END_JOINTS => "CAGECAST_BAD_END_JOINTS",
             CAGECAST_JOINT_OUTSIDE_SKIN => "CAGECAST_JOINT_OUTSIDE_SKIN",
             CAGECAST_RAY_MISSED_SKIN => "CAGECAST_RAY_MISSED_SKIN",
+            CAGECAST_NOT_GENUS_ZERO => "CAGECAST_NOT_GENUS_ZERO",
+            CAGECAST_CONNECTIVITY_MISMATCH => "CAGECAST_CONNECTIVITY_MISMATCH",
+            CAGECAST_NON_FINITE_POINT => "CAGECAST_NON_FINITE_POINT",
+            CAGECAST_EMPTY_POINTS => "CAGECAST_EMPTY_POINTS",
+            CAGECAST_MALFORMED_CAGE => "CAGECAST_MALFORMED_CAGE",
+            CAGECAST_WEIGHTS_UNDEFINED => "CAGECAST_WEIGHTS_UNDEFINED",
             CAGECAST_CANCELLED => "CAGECAST_CANCELLED",
             CAGECAST_INTERNAL_ERROR => "CAGECAST_INTERNAL_ERROR",
         }
     }
 
     /// All codes, for `cagecast_status_name` lookups by number.
-    pub const ALL: [cagecast_status; 22] = {
+    pub const ALL: [cagecast_status; 28] = {
         use cagecast_status::*;
         [
             CAGECAST_OK,
@@ -154,6 +196,12 @@ impl cagecast_status {
             CAGECAST_BAD_END_JOINTS,
             CAGECAST_JOINT_OUTSIDE_SKIN,
             CAGECAST_RAY_MISSED_SKIN,
+            CAGECAST_NOT_GENUS_ZERO,
+            CAGECAST_CONNECTIVITY_MISMATCH,
+            CAGECAST_NON_FINITE_POINT,
+            CAGECAST_EMPTY_POINTS,
+            CAGECAST_MALFORMED_CAGE,
+            CAGECAST_WEIGHTS_UNDEFINED,
             CAGECAST_CANCELLED,
             CAGECAST_INTERNAL_ERROR,
         ]

@@ -1,13 +1,17 @@
 //! Reading the command line's inputs, with errors that name the file.
 
 use cagecast::cage::CageOptions;
-use cagecast::io::{obj::read_obj, skeleton_json::read_skeleton_json};
+use cagecast::io::obj::{read_obj, PolygonMesh};
+use cagecast::io::skeleton_json::read_skeleton_json;
 use cagecast::mesh::Mesh;
 use cagecast::skeleton::Skeleton;
 use std::path::Path;
 
 pub fn read_skin(path: &Path) -> Result<Mesh, String> {
-    let polygons = read_obj(path)?;
+    skin_from_polygons(&read_obj(path)?, path)
+}
+
+pub fn skin_from_polygons(polygons: &PolygonMesh, path: &Path) -> Result<Mesh, String> {
     Mesh::from_polygons(&polygons.positions, &polygons.face_counts, &polygons.face_indices)
         .map_err(|e| format!("{}: {e}", path.display()))
 }

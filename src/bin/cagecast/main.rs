@@ -4,8 +4,10 @@
 mod cage_command;
 mod demo;
 mod inputs;
+mod measure_command;
 #[allow(dead_code)]
 mod render;
+mod retarget_command;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -21,7 +23,11 @@ struct Cli {
 enum Command {
     /// Build the cage of one character.
     Cage(cage_command::CageArgs),
-    /// Build cages for the bundled sample characters and write them to a folder.
+    /// Map a template's skin and embedded geometry into a target character.
+    Retarget(retarget_command::RetargetArgs),
+    /// Metro-style surface distances between two meshes.
+    Measure(measure_command::MeasureArgs),
+    /// Cages, retargeted muscles and fit figures for the bundled sample characters.
     Demo(demo::DemoArgs),
 }
 
@@ -29,6 +35,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Cage(args) => cage_command::run(&args),
+        Command::Retarget(args) => retarget_command::run(&args),
+        Command::Measure(args) => measure_command::run(&args),
         Command::Demo(args) => demo::run(&args),
     };
     match result {
