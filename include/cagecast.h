@@ -34,6 +34,17 @@
 // Patch version of the library and header.
 #define CAGECAST_VERSION_PATCH 0
 
+// A point closer than this fraction of the cage's bounding box diagonal to a cage vertex
+// gets that vertex's weight 1.
+#define VERTEX_SNAP_TOLERANCE 1e-12
+
+// A point closer than this fraction of the cage diagonal to the plane of a triangle, and
+// projecting inside it, gets that triangle's barycentric coordinates.
+#define FACE_SNAP_TOLERANCE 1e-12
+
+// Face samples per Metro measure (vertices are sampled too), as in the independent checks.
+#define FIT_FACE_SAMPLES 200000
+
 // Result of every fallible cagecast call. `CAGECAST_OK` is 0; every other code has a
 // message from `cagecast_last_error()` on the calling thread that names the offending element.
 typedef enum cagecast_status {
@@ -77,6 +88,18 @@ typedef enum cagecast_status {
   CAGECAST_JOINT_OUTSIDE_SKIN = 40,
   // A cage ray found no skin: the skin does not enclose the skeleton there.
   CAGECAST_RAY_MISSED_SKIN = 41,
+  // The skin is not genus 0 (it has handles); the message gives their number.
+  CAGECAST_NOT_GENUS_ZERO = 50,
+  // Two cages (or a cage and a binding) have different vertex counts or triangles.
+  CAGECAST_CONNECTIVITY_MISMATCH = 60,
+  // A point to bind, map or measure has a NaN or infinite coordinate.
+  CAGECAST_NON_FINITE_POINT = 61,
+  // There are no points to bind, map or measure.
+  CAGECAST_EMPTY_POINTS = 62,
+  // Cage positions or triangles handed in are unusable (non-finite, out of range, open).
+  CAGECAST_MALFORMED_CAGE = 63,
+  // Mean value weights are undefined at a point (far beyond f64 range from the cage).
+  CAGECAST_WEIGHTS_UNDEFINED = 64,
   // The progress callback returned false; no output was produced.
   CAGECAST_CANCELLED = 90,
   // An internal error was caught at the API boundary; please report it with the input.
@@ -92,6 +115,10 @@ typedef struct DistanceStats DistanceStats;
 // radius bounding the group around the centre.
 typedef struct FarField FarField;
 
+// Stored mean value weights (f64, one row of cage-vertex weights per point). Immutable;
+// thread-safe to deform from any number of threads at once.
+typedef struct cagecast_binding cagecast_binding;
+
 // A built cage: positions, triangles and the provenance of each vertex. Immutable;
 // thread-safe to read from any number of threads.
 typedef struct cagecast_cage cagecast_cage;
@@ -101,6 +128,12 @@ typedef struct cagecast_mesh cagecast_mesh;
 
 // An immutable, validated joint hierarchy. Thread-safe to read from any number of threads.
 typedef struct cagecast_skeleton cagecast_skeleton;
+
+// Progress callback of long calls: `stage` names the stage ("cage", "bind", ...), `fraction`
+// is in [0, 1]. Return false to cancel; the call then returns `CAGECAST_CANCELLED` and writes
+// no output. It may be called from several worker threads at once, so it must be thread-safe.
+// `stage` is valid only during the call.
+typedef bool (*cagecast_progress_fn)(const char *stage, double fraction, void *user_data);
 
 // Cage densities and tuning; get defaults from `cagecast_cage_options_default()`.
 typedef struct cagecast_cage_options {
@@ -118,12 +151,6 @@ typedef struct cagecast_cage_options {
   double overshoot_distance_tolerance;
 } cagecast_cage_options;
 
-// Progress callback of long calls: `stage` names the stage ("cage", "bind", ...), `fraction`
-// is in [0, 1]. Return false to cancel; the call then returns `CAGECAST_CANCELLED` and writes
-// no output. It may be called from several worker threads at once, so it must be thread-safe.
-// `stage` is valid only during the call.
-typedef bool (*cagecast_progress_fn)(const char *stage, double fraction, void *user_data);
-
 // Counts from the construction.
 typedef struct cagecast_cage_stats {
   size_t vertex_count;
@@ -134,6 +161,16 @@ typedef struct cagecast_cage_stats {
   // Vertices where no ray met the over-shooting criterion.
   size_t unresolved;
 } cagecast_cage_stats;
+
+// Distance figures; the `_percent` fields are % of the surface's bounding-box diagonal.
+typedef struct cagecast_distance_stats {
+  size_t count;
+  double mean;
+  double rms;
+  double max;
+  double mean_percent;
+  double max_percent;
+} cagecast_distance_stats;
 
 
 
@@ -153,6 +190,54 @@ const char *cagecast_last_error(void);
 // The name of a status code ("CAGECAST_OPEN_SURFACE"), or "unknown status" for a number that
 // is not a status. The string is static; do not free it.
 const char *cagecast_status_name(int32_t status);
+
+// Binds `point_count` points (xyz triples) to `cage`: computes their mean value coordinates
+// (Ju, Schaefer and Warren 2005) in parallel. Points may lie outside the cage (weights stay
+// finite; some may be negative). Progress stage "bind", possibly from worker threads.
+// `out_binding` receives the binding (caller frees with `cagecast_binding_free`).
+// Errors: `CAGECAST_EMPTY_POINTS`, `CAGECAST_NON_FINITE_POINT`, `CAGECAST_CANCELLED`.
+// Memory: 8 * point_count * cage vertex count bytes.
+enum cagecast_status cagecast_binding_create(const struct cagecast_cage *cage,
+                                             const double *points,
+                                             size_t point_count,
+                                             cagecast_progress_fn progress,
+                                             void *user_data,
+                                             struct cagecast_binding **out_binding);
+
+// Frees a binding. NULL is accepted and ignored.
+void cagecast_binding_free(struct cagecast_binding *binding);
+
+// Number of bound points (0 for NULL).
+size_t cagecast_binding_point_count(const struct cagecast_binding *binding);
+
+// Moves the bound points with `target_cage`, which must have the bound cage's triangles
+// (`CAGECAST_CONNECTIVITY_MISMATCH` otherwise). `out_points` must hold 3 * point_count
+// doubles (`capacity` in doubles); written only on success.
+enum cagecast_status cagecast_binding_deform(const struct cagecast_binding *binding,
+                                             const struct cagecast_cage *target_cage,
+                                             double *out_points,
+                                             size_t capacity);
+
+// Moves the bound points with raw cage positions (`cage_vertex_count` xyz triples, the bound
+// cage's vertex order; `CAGECAST_CONNECTIVITY_MISMATCH` when the count differs), e.g. a cage
+// animated in the host. `out_points` as in `cagecast_binding_deform`.
+enum cagecast_status cagecast_binding_deform_positions(const struct cagecast_binding *binding,
+                                                       const double *cage_positions,
+                                                       size_t cage_vertex_count,
+                                                       double *out_points,
+                                                       size_t capacity);
+
+// One-shot map of `point_count` points from `template_cage` into `target_cage` (same
+// triangles) without storing weights: memory stays small for any number of points. The
+// result equals bind + deform bit for bit. Progress stage "map".
+enum cagecast_status cagecast_map_points(const struct cagecast_cage *template_cage,
+                                         const struct cagecast_cage *target_cage,
+                                         const double *points,
+                                         size_t point_count,
+                                         cagecast_progress_fn progress,
+                                         void *user_data,
+                                         double *out_points,
+                                         size_t capacity);
 
 // The default options: densities (8, 8, 4), the paper's working choice.
 struct cagecast_cage_options cagecast_cage_options_default(void);
@@ -213,6 +298,16 @@ enum cagecast_status cagecast_cage_copy_sources(const struct cagecast_cage *cage
 // Writes the construction counts to `out_stats`.
 enum cagecast_status cagecast_cage_get_stats(const struct cagecast_cage *cage,
                                              struct cagecast_cage_stats *out_stats);
+
+// Distances from `point_count` points (xyz triples, e.g. surface samples or the vertices of a
+// mapped mesh) to the nearest point of `surface`. Progress stage "measure".
+// Errors: `CAGECAST_EMPTY_POINTS`, `CAGECAST_NON_FINITE_POINT`, `CAGECAST_CANCELLED`.
+enum cagecast_status cagecast_measure_distance(const double *points,
+                                               size_t point_count,
+                                               const struct cagecast_mesh *surface,
+                                               cagecast_progress_fn progress,
+                                               void *user_data,
+                                               struct cagecast_distance_stats *out_stats);
 
 // Creates a mesh from polygons the way DCCs hand them over (Maya's MFnMesh, USD's
 // faceVertexCounts): validates and triangulates it.

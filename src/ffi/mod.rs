@@ -5,14 +5,18 @@
 //! errors into a `cagecast_status` and records the message for `cagecast_last_error()`.
 //! Out-parameters are written only on success.
 
+mod binding;
 mod cage;
+mod measure;
 mod mesh;
 mod skeleton;
 mod status;
 
-pub use cage::{cagecast_cage, cagecast_cage_options, cagecast_cage_stats};
-pub use mesh::cagecast_mesh;
-pub use skeleton::cagecast_skeleton;
+pub use binding::*;
+pub use cage::*;
+pub use measure::*;
+pub use mesh::*;
+pub use skeleton::*;
 pub use status::cagecast_status;
 
 use crate::progress::Progress;

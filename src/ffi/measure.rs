@@ -1,0 +1,51 @@
+//! Fit measurement through the C ABI: Metro-style point-to-surface distances.
+
+use super::{boundary, cagecast_progress_fn, cagecast_status, handle, mesh::cagecast_mesh, mesh::read_points, out_param, with_progress};
+use crate::metrics::one_sided_distance;
+use std::ffi::c_void;
+
+/// Distance figures; the `_percent` fields are % of the surface's bounding-box diagonal.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default)]
+pub struct cagecast_distance_stats {
+    pub count: usize,
+    pub mean: f64,
+    pub rms: f64,
+    pub max: f64,
+    pub mean_percent: f64,
+    pub max_percent: f64,
+}
+
+/// Distances from `point_count` points (xyz triples, e.g. surface samples or the vertices of a
+/// mapped mesh) to the nearest point of `surface`. Progress stage "measure".
+/// Errors: `CAGECAST_EMPTY_POINTS`, `CAGECAST_NON_FINITE_POINT`, `CAGECAST_CANCELLED`.
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_measure_distance(
+    points: *const f64,
+    point_count: usize,
+    surface: *const cagecast_mesh,
+    progress: cagecast_progress_fn,
+    user_data: *mut c_void,
+    out_stats: *mut cagecast_distance_stats,
+) -> cagecast_status {
+    boundary(|| {
+        let surface = &unsafe { handle(surface, "surface") }?.mesh;
+        let points = unsafe { read_points(points, point_count, "points") }?;
+        let out = unsafe { out_param(out_stats, "out_stats") }?;
+        if points.is_empty() {
+            return Err(crate::mvc::MvcError::EmptyPoints.into());
+        }
+        let stats = with_progress(progress, user_data, |p| one_sided_distance(&points, surface.bvh(), None, &p))?;
+        let diagonal = surface.diagonal();
+        *out = cagecast_distance_stats {
+            count: stats.count,
+            mean: stats.mean,
+            rms: stats.rms,
+            max: stats.max,
+            mean_percent: 100.0 * stats.mean / diagonal,
+            max_percent: 100.0 * stats.max / diagonal,
+        };
+        Ok(())
+    })
+}
