@@ -111,8 +111,9 @@ fn rotated_translated_scaled_character_gives_the_same_faces() {
     let (_, moved) = cage_of(&moved_skin, &moved_rig, (8, 8, 4));
     assert!(moved.triangles == cage.triangles);
     let tolerance = 1e-9 * moved_skin.diagonal();
-    for (a, b) in cage.positions.iter().zip(&moved.positions) {
-        assert!((transform(*a) - *b).length() <= tolerance, "{} vs {}", transform(*a), b);
+    for (v, (a, b)) in cage.positions.iter().zip(&moved.positions).enumerate() {
+        let o = &cage.origins[v];
+        assert!((transform(*a) - *b).length() <= tolerance, "vertex {v} ({:?} of node {}): {} vs {}", o.part, o.node, transform(*a), b);
     }
 }
 
@@ -247,3 +248,4 @@ fn cancelling_returns_cancelled() {
     let error = build_cage_for_rig(&skin, &rig, &ends, &CageOptions::default(), Progress::new(&cancel)).unwrap_err();
     assert_eq!(error, cagecast::Error::Cancelled);
 }
+

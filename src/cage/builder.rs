@@ -174,7 +174,8 @@ impl<'a> Builder<'a> {
     /// Casts a batch of rays in parallel and adds their vertices in batch order; returns their ids.
     fn cast_all(&mut self, rays: &[Ray]) -> Result<Vec<u32>, CageError> {
         let caster = self.caster();
-        let results: Vec<_> = rays.par_iter().map(|r| caster.cast(r.origin, r.direction, r.across, r.allowed)).collect();
+        let results: Vec<_> =
+            rays.par_iter().map(|r| caster.cast(r.origin, r.direction, r.across, r.part == VertexPart::Section, r.allowed)).collect();
         rays.iter().zip(results).map(|(ray, cast)| self.add_vertex(ray, cast)).collect()
     }
 
@@ -230,7 +231,11 @@ impl<'a> Builder<'a> {
         };
         let normal = self.frames[h].as_ref().map_or(DVec3::Z, |f| f.normal);
         let mut sections = self.plan_sections(&nodes, before, after, normal);
-        self.shift_junction_sections(&nodes, &mut sections, matches!(end, ChainEnd::Hub { .. }));
+        let end_centre = match end {
+            ChainEnd::Hub { hub, .. } => Some(self.hub_centre(hub)),
+            ChainEnd::Cap => None,
+        };
+        self.shift_junction_sections(&nodes, &mut sections, self.hub_centre(h), end_centre);
         self.assign_nearest_sources(&nodes, &mut sections);
         let rings = self.cast_sections(&sections)?;
         for pair in rings.windows(2) {
@@ -305,30 +310,40 @@ impl<'a> Builder<'a> {
     }
 
     /// Slides a chain's junction-side sections along their bone until every ray lands on the
-    /// chain's own limb, and spreads the first and last bone's inner sections accordingly.
-    fn shift_junction_sections(&self, nodes: &[usize], sections: &mut [Section], ends_at_hub: bool) {
+    /// chain's own limb, and spreads the first and last bone's inner sections accordingly. Only
+    /// links that turn away from the junction are slid (a limb leaving the torso sideways, like
+    /// the thighs and arms); a chain that continues the junction's direction (the spine, the
+    /// neck) keeps its sections at the joints. `start_centre` and `end_centre` are the centres
+    /// of the junctions at the chain's ends.
+    fn shift_junction_sections(&self, nodes: &[usize], sections: &mut [Section], start_centre: DVec3, end_centre: Option<DVec3>) {
         if nodes.len() < 2 {
             return;
         }
         let own = self.chain_bones(nodes);
         let d_b = self.options.bone_sections as usize;
         let last = sections.len() - 1;
-        let start = (sections[0].centre, sections[d_b].centre);
-        let t = self.free_shift(&sections[0], start.1 - start.0, &own);
-        respace(&mut sections[..=d_b], start.0.lerp(start.1, t), start.1);
-        if ends_at_hub {
+        let p = |i: usize| self.skeleton.position(nodes[i]);
+        if turns_away(start_centre, p(0), p(1)) {
+            let start = (sections[0].centre, sections[d_b].centre);
+            let t = self.free_shift(&sections[0], start.1 - start.0, &own);
+            respace(&mut sections[..=d_b], start.0.lerp(start.1, t), start.1);
+        }
+        let m = nodes.len() - 1;
+        if end_centre.is_some_and(|c| turns_away(c, p(m), p(m - 1))) {
             let end = (sections[last].centre, sections[last - d_b].centre);
             let t = self.free_shift(&sections[last], end.1 - end.0, &own);
             respace_reversed(&mut sections[last - d_b..], end.0.lerp(end.1, t), end.1);
         }
     }
 
-    /// Each section belongs to the chain joint nearest to its centre (after any shifts).
+    /// Each section belongs to the chain joint nearest to its centre (after any shifts); a
+    /// section midway between two joints belongs to the first, whatever the rounding.
     fn assign_nearest_sources(&self, nodes: &[usize], sections: &mut [Section]) {
         for section in sections.iter_mut() {
-            let distance = |n: &usize| (self.skeleton.position(*n) - section.centre).length();
-            if let Some(&nearest) = nodes.iter().min_by(|a, b| distance(a).total_cmp(&distance(b))) {
-                section.source = nearest;
+            let distance = |n: usize| (self.skeleton.position(n) - section.centre).length();
+            let nearest = nodes.iter().map(|&n| distance(n)).fold(f64::INFINITY, f64::min);
+            if let Some(&first) = nodes.iter().find(|&&n| distance(n) <= nearest * (1.0 + 1e-9)) {
+                section.source = first;
             }
         }
     }
@@ -450,6 +465,14 @@ impl<'a> Builder<'a> {
         faces::disk(&mut self.triangles, boundary, &inner, centre);
         Ok(())
     }
+}
+
+/// Whether the bone `ring -> next` turns by more than the absorb angle from the direction
+/// `centre -> ring` in which the link leaves its junction.
+fn turns_away(centre: DVec3, ring: DVec3, next: DVec3) -> bool {
+    let link = (ring - centre).normalize_or_zero();
+    let bone = (next - ring).normalize_or_zero();
+    link.dot(bone) < super::hub::ABSORB_TURN_DEGREES.to_radians().cos()
 }
 
 /// Moves the first section to `from` and spreads the following ones evenly up to `to`.

@@ -96,33 +96,39 @@ impl RayCaster<'_> {
     /// cast only when the nominal hit is rejected. `across` is any vector not parallel to
     /// `direction` taken from the skeleton's frames: the retry rays are laid out around it, so
     /// a rotated character gets correspondingly rotated retries.
-    pub fn cast(&self, origin: DVec3, direction: DVec3, across: DVec3, allowed: &[bool]) -> Option<CastResult> {
+    ///
+    /// With `in_plane`, the retries stay in the plane perpendicular to `across` (a
+    /// cross-section's plane), so neighbouring sections cannot cross each other.
+    pub fn cast(&self, origin: DVec3, direction: DVec3, across: DVec3, in_plane: bool, allowed: &[bool]) -> Option<CastResult> {
         let direction = direction.normalize();
         let u = (across - direction * across.dot(direction)).normalize_or(direction.any_orthonormal_vector());
-        let sideways = (u, direction.cross(u));
+        let sideways = if in_plane { (direction.cross(u), DVec3::ZERO) } else { (u, direction.cross(u)) };
         let nominal = self.exit(origin, direction);
         let mut retries = self.retry_ring(direction, sideways, 1);
         let mut retry_hits: Vec<Option<RayHit>> = retries.iter().map(|d| self.exit(origin, *d)).collect();
         let median = median_distance(retry_hits.iter().flatten().map(|h| h.t));
-        let acceptable = |h: &RayHit| self.bones.belongs(h.point, allowed, 0.0);
+        // Equal distances (a skin point nearest to a joint two bones share) count as its own.
+        let acceptable = |h: &RayHit| self.bones.belongs(h.point, allowed, 1e-9);
         let agrees = |h: &RayHit| median.is_none_or(|m| (h.t - m).abs() <= self.options.distance_tolerance * m);
         if let Some(hit) = nominal.filter(|h| acceptable(h) && agrees(h)) {
             return Some(CastResult { hit, direction, replaced: false, unresolved: false });
         }
-        for ring in 1..=RETRY_RINGS {
-            if ring > 1 {
-                let more = self.retry_ring(direction, sideways, ring);
-                retry_hits.extend(more.iter().map(|d| self.exit(origin, *d)));
-                retries.extend(more);
-            }
-            let candidates: Vec<(usize, RayHit)> =
-                retry_hits.iter().enumerate().filter_map(|(i, h)| h.filter(acceptable).map(|h| (i, h))).collect();
-            if let Some(target) = median_distance(candidates.iter().map(|(_, h)| h.t)) {
-                let (i, hit) = candidates
-                    .iter()
-                    .min_by(|(ia, a), (ib, b)| (a.t - target).abs().total_cmp(&(b.t - target).abs()).then(ia.cmp(ib)))
-                    .copied()?;
-                return Some(CastResult { hit, direction: retries[i], replaced: true, unresolved: false });
+        // Sections look in their own plane first and leave it only when that finds nothing.
+        let cone = (u, direction.cross(u));
+        let layouts: &[(DVec3, DVec3)] = if in_plane { &[sideways, cone] } else { &[cone] };
+        for (layout, &ring_layout) in layouts.iter().enumerate() {
+            for ring in 1..=RETRY_RINGS {
+                if layout > 0 || ring > 1 {
+                    let more = self.retry_ring(direction, ring_layout, ring);
+                    retry_hits.extend(more.iter().map(|d| self.exit(origin, *d)));
+                    retries.extend(more);
+                }
+                let candidates: Vec<(usize, RayHit)> =
+                    retry_hits.iter().enumerate().filter_map(|(i, h)| h.filter(acceptable).map(|h| (i, h))).collect();
+                if let Some(target) = median_distance(candidates.iter().map(|(_, h)| h.t)) {
+                    let (i, hit) = nearest_to(&candidates, target)?;
+                    return Some(CastResult { hit, direction: retries[i], replaced: true, unresolved: false });
+                }
             }
         }
         let fallback = nominal
@@ -132,18 +138,38 @@ impl RayCaster<'_> {
     }
 
     /// Deflected directions around `direction`: ring `k` at `k` times the deflection angle,
-    /// even rings rotated by half a step.
+    /// even rings rotated by half a step. When `v` is zero the ring is a fan in the plane of
+    /// `direction` and `u`: deflections spread over (k - 1, k] steps to either side.
     fn retry_ring(&self, direction: DVec3, (u, v): (DVec3, DVec3), ring: u32) -> Vec<DVec3> {
         let n = self.options.rays_per_ring;
-        let tilt = (self.options.deflection_degrees * ring as f64).to_radians();
+        let step = self.options.deflection_degrees.to_radians();
+        let tilted = |tilt: f64, sideways: DVec3| (direction * tilt.cos() + sideways * tilt.sin()).normalize();
+        if v == DVec3::ZERO {
+            let per_side = n.div_ceil(2);
+            return (0..n)
+                .map(|k| {
+                    let tilt = step * ((ring - 1) as f64 + (k / 2 + 1) as f64 / per_side as f64);
+                    tilted(tilt, if k % 2 == 0 { u } else { -u })
+                })
+                .collect();
+        }
+        let tilt = step * ring as f64;
         (0..n)
             .map(|k| {
                 let azimuth = std::f64::consts::TAU * (k as f64 + 0.5 * ((ring - 1) % 2) as f64) / n as f64;
-                let sideways = u * azimuth.cos() + v * azimuth.sin();
-                (direction * tilt.cos() + sideways * tilt.sin()).normalize()
+                tilted(tilt, u * azimuth.cos() + v * azimuth.sin())
             })
             .collect()
     }
+}
+
+/// The candidate whose distance is nearest to `target`; candidates within a rounding-level
+/// margin of the nearest count as tied and the first (least deflected) wins, so the choice
+/// does not depend on the last bits of the geometry (a rotated character chooses the same).
+fn nearest_to(candidates: &[(usize, RayHit)], target: f64) -> Option<(usize, RayHit)> {
+    let gap = |h: &RayHit| (h.t - target).abs();
+    let best = candidates.iter().map(|(_, h)| gap(h)).fold(f64::INFINITY, f64::min);
+    candidates.iter().find(|(_, h)| gap(h) <= best + 1e-9 * target).copied()
 }
 
 fn median_distance(values: impl Iterator<Item = f64>) -> Option<f64> {
