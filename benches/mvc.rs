@@ -1,13 +1,13 @@
 //! Mean value coordinates at the paper's scale: 76,561 muscle points bound to a closed
 //! cage of 508 vertices / 1,012 triangles. Prints bind, deform and streaming map times,
-//! time per point, stored weight memory, and the f32-storage alternative.
+//! time per point, stored weight memory, and the f64-storage alternative.
 //!
 //! Run: `cargo bench --bench mvc` (uses all rayon threads; set RAYON_NUM_THREADS to vary).
 //! Points: the 61,864 vertices of `data/makehuman/template_muscles.obj` plus 14,697
 //! deterministic jittered copies of them. Cage: an ellipsoid of 23 rings x 22 segments
 //! around the muscles' bounding box (a stand-in until real cages exist).
 
-use cagecast::mvc::{map_points, Binding};
+use cagecast::mvc::{map_points, Binding, MvcCage, MvcScratch};
 use cagecast::progress::Progress;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -22,67 +22,105 @@ fn main() {
     let (low, high) = bounding_box(&points);
     let (cage_positions, cage_triangles) = ellipsoid_cage((low + high) * 0.5, (high - low) * 0.5 * 1.8, 23, 22);
     let diagonal = (high - low).length();
+    let threads = rayon::current_num_threads();
     println!(
-        "points {}  cage {} vertices / {} triangles  threads {}",
+        "points {}  cage {} vertices / {} triangles  threads {threads}",
         points.len(),
         cage_positions.len(),
         cage_triangles.len(),
-        rayon::current_num_threads()
     );
+    println!("(wall times depend on other load on the machine; CPU times are of one thread on a 1-thread pool)");
 
     let start = Instant::now();
     let binding = Binding::new(&cage_positions, &cage_triangles, &points, Progress::none()).expect("bind");
     let bind_seconds = start.elapsed().as_secs_f64();
+    let sample = &points[..8192];
+    let bind_cpu = single_thread_cpu_seconds(|| {
+        Binding::new(&cage_positions, &cage_triangles, sample, Progress::none()).expect("bind");
+    });
     println!(
-        "bind: {:.3} s wall, {:.2} us per point wall, {:.2} us per point per thread",
-        bind_seconds,
+        "bind: {bind_seconds:.3} s wall, {:.2} us per point wall; CPU {:.2} us per point per thread (goal: 76,561 points <= 1 s on 2 cores = 26 us)",
         bind_seconds * 1e6 / points.len() as f64,
-        bind_seconds * 1e6 * rayon::current_num_threads() as f64 / points.len() as f64
+        bind_cpu * 1e6 / sample.len() as f64,
     );
-    println!("stored weights: {:.1} MB (f64)", binding.weight_bytes() as f64 / 1e6);
+    println!("stored weights: {:.1} MB (f32)", binding.weight_bytes() as f64 / 1e6);
 
     let mut out = vec![DVec3::ZERO; points.len()];
     let deform_ms = best_of(10, || binding.deform(&cage_positions, &mut out).expect("deform"));
     let reproduction = out.iter().zip(&points).map(|(a, b)| (*a - *b).length()).fold(0.0, f64::max);
-    println!("deform: {deform_ms:.2} ms (best of 10)  max |deform(template) - p| = {:.1e} of the diagonal", reproduction / diagonal);
+    let deform_cpu_ms = single_thread_cpu_seconds(|| binding.deform(&cage_positions, &mut out).expect("deform")) * 1e3;
+    println!(
+        "deform: {deform_ms:.2} ms wall (best of 10), CPU {deform_cpu_ms:.2} ms on one thread; max |deform(template) - p| = {:.1e} of the diagonal",
+        reproduction / diagonal
+    );
 
     let target: Vec<DVec3> = cage_positions.iter().map(|p| *p * DVec3::new(1.1, 0.95, 1.05)).collect();
     let start = Instant::now();
     let mapped = map_points(&cage_positions, &cage_triangles, &target, &points, Progress::none()).expect("map");
     let map_seconds = start.elapsed().as_secs_f64();
     binding.deform(&target, &mut out).expect("deform");
-    println!("streaming map: {map_seconds:.3} s  bit-identical to bind+deform: {}", mapped == out);
+    println!("streaming map: {map_seconds:.3} s wall  bit-identical to bind+deform: {}", mapped == out);
 
-    f32_storage_figures(&binding, &cage_positions, &points, diagonal);
+    let cage = MvcCage::new(&cage_positions, &cage_triangles).expect("cage");
+    f64_storage_figures(&cage, &cage_positions, &points, diagonal);
 }
 
-/// The f32 alternative: memory, deform time and the reproduction error it would cost.
-fn f32_storage_figures(binding: &Binding, cage_positions: &[DVec3], points: &[DVec3], diagonal: f64) {
-    let n = binding.cage_vertex_count();
-    let weights: Vec<f32> =
-        (0..binding.point_count()).flat_map(|i| binding.weights(i).unwrap().iter().map(|w| *w as f32)).collect();
+/// CPU seconds of `f` run on a one-thread rayon pool, from the worker's scheduler
+/// statistics (so other load on the machine does not count).
+fn single_thread_cpu_seconds(f: impl FnOnce() + Send) -> f64 {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("pool");
+    pool.install(|| {
+        let before = thread_cpu_nanoseconds();
+        f();
+        (thread_cpu_nanoseconds() - before) as f64 * 1e-9
+    })
+}
+
+fn thread_cpu_nanoseconds() -> u64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().and_then(|n| n.parse().ok()))
+        .unwrap_or(0)
+}
+
+/// The f64 alternative: memory, deform time and reproduction error of f64 rows (built
+/// here from the kernel's f64 weights, same product with 8 partial sums).
+fn f64_storage_figures(cage: &MvcCage, cage_positions: &[DVec3], points: &[DVec3], diagonal: f64) {
+    let n = cage.vertex_count();
+    let mut weights = vec![0.0f64; points.len() * n];
+    weights.par_chunks_mut(n).zip(points.par_iter()).for_each_init(
+        || MvcScratch::new(cage),
+        |scratch, (row, p)| cage.weights(*p, scratch, row).expect("weights"),
+    );
     let (xs, ys, zs): (Vec<f64>, Vec<f64>, Vec<f64>) =
         (cage_positions.iter().map(|p| p.x).collect(), cage_positions.iter().map(|p| p.y).collect(), cage_positions.iter().map(|p| p.z).collect());
     let mut out = vec![DVec3::ZERO; points.len()];
-    let deform_ms = best_of(10, || {
+    let product = |out: &mut [DVec3]| {
         out.par_chunks_mut(64).zip(weights.par_chunks(64 * n)).for_each(|(o, rows)| {
             for (p, row) in o.iter_mut().zip(rows.chunks_exact(n)) {
-                let mut s = [[0.0f64; 4]; 3];
-                for (k, w) in row.iter().enumerate() {
-                    let w = *w as f64;
-                    s[0][k % 4] += w * xs[k];
-                    s[1][k % 4] += w * ys[k];
-                    s[2][k % 4] += w * zs[k];
+                let mut s = [[0.0f64; 8]; 3];
+                for (start, w) in (0..n / 8 * 8).step_by(8).zip(row.chunks_exact(8)) {
+                    for l in 0..8 {
+                        s[0][l] += w[l] * xs[start + l];
+                        s[1][l] += w[l] * ys[start + l];
+                        s[2][l] += w[l] * zs[start + l];
+                    }
                 }
-                let t = |a: [f64; 4]| (a[0] + a[1]) + (a[2] + a[3]);
-                *p = DVec3::new(t(s[0]), t(s[1]), t(s[2]));
+                let mut tail = DVec3::ZERO;
+                for k in n / 8 * 8..n {
+                    tail += DVec3::new(xs[k], ys[k], zs[k]) * row[k];
+                }
+                let t = |a: [f64; 8]| a.iter().sum::<f64>();
+                *p = DVec3::new(t(s[0]), t(s[1]), t(s[2])) + tail;
             }
         })
-    });
+    };
+    let deform_ms = best_of(10, || product(&mut out));
+    let deform_cpu_ms = single_thread_cpu_seconds(|| product(&mut out)) * 1e3;
     let error = out.iter().zip(points).map(|(a, b)| (*a - *b).length()).fold(0.0, f64::max);
     println!(
-        "f32 storage alternative: {:.1} MB, deform {deform_ms:.2} ms, max reproduction error {:.1e} of the diagonal",
-        weights.len() as f64 * 4.0 / 1e6,
+        "f64 storage alternative: {:.1} MB, deform {deform_ms:.2} ms wall, CPU {deform_cpu_ms:.2} ms on one thread, max reproduction error {:.1e} of the diagonal",
+        weights.len() as f64 * 8.0 / 1e6,
         error / diagonal
     );
 }

@@ -33,7 +33,7 @@ pub fn map_points(
         1,
         "map",
         progress,
-        || (MvcScratch::new(&cage), vec![0.0; LANES * row_length]),
+        || (MvcScratch::new(&cage), vec![0.0f32; LANES * row_length]),
         |(scratch, rows), group, out| {
             let rows = &mut rows[..group.len() * row_length];
             let undefined = cage.fill_group(&points[group], scratch, rows);

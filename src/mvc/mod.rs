@@ -8,15 +8,22 @@
 //! (outside, or near reflex parts of a non-convex cage, some weights are negative). The
 //! module is built on plain slices (`&[DVec3]` positions, `&[[u32; 3]]` triangles).
 //!
-//! Determinism: every point's weights are computed by the same sequential code and written
-//! by index, and deformation sums each row in a fixed order, so results are bit-identical
-//! for any rayon thread count (`RAYON_NUM_THREADS=1` or `2`; tested with explicit pools).
+//! Determinism: each point's weights are computed by the same sequential code (points go
+//! through the kernel in groups of SIMD lanes, which never interact) and written by index;
+//! deformation sums each row in a fixed order. Results are therefore bit-identical for any
+//! rayon thread count (`RAYON_NUM_THREADS=1` or `2`; tested with explicit 1- and 2-thread
+//! pools), and the AVX-512, AVX2 and portable builds of the hot loops, chosen at run time,
+//! perform the same IEEE operations (no fused multiply-adds) and give the same bits (tested).
 //!
-//! Precision: weights are stored as f64. Measured with `cargo bench --bench mvc` (76,561
-//! points, 508-vertex cage): f32 storage would halve the memory (155 MB instead of 311 MB)
-//! and deform time, at a reproduction error of about 1e-7 of the cage diagonal; f64 keeps
-//! the kernel's 1e-13 and still deforms within the 20 ms goal on two cores (see the
-//! figures in `benches/mvc.rs`).
+//! Storage: a [`Binding`] keeps its weights as f32 (computed in f64) so that deforming the
+//! paper's 76,561 points with a 508-vertex cage streams 155 MB instead of 311 MB; the
+//! product divides by the stored weights' sum, so affine maps stay exact to f64 rounding
+//! and the measured reproduction error is 2e-9 of the cage diagonal (budget 1e-6). Single
+//! points get full f64 weights from [`MvcCage::weights`].
+//!
+//! Figures on the two-core development machine (`cargo bench --bench mvc`): binding
+//! 76,561 points to a 508-vertex / 1,012-triangle cage takes about 10 us of CPU per point
+//! (0.4 s wall on two idle cores), deforming them about 20 ms.
 
 mod binding;
 mod cage;

@@ -15,9 +15,9 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 pub(crate) const POINTS_PER_CHUNK: usize = 64;
 const _: () = assert!(POINTS_PER_CHUNK % LANES == 0);
 
-/// Partial sums in [`CagePositions::apply`]; fixed, so results never depend on the thread
-/// count.
-const PARTIAL_SUMS: usize = 4;
+/// Partial sums per coordinate in [`CagePositions::apply`]; fixed, so results never
+/// depend on the thread count or the instruction set.
+const PARTIAL_SUMS: usize = 8;
 
 /// `EmptyPoints` or the first non-finite point.
 pub(crate) fn check_points(points: &[DVec3]) -> Result<(), MvcError> {
@@ -57,27 +57,89 @@ impl CagePositions {
         })
     }
 
-    /// `sum_i row[i] * v_i`, with [`PARTIAL_SUMS`] interleaved partial sums added in a fixed order.
-    /// `row.len()` must equal the vertex count.
-    pub(crate) fn apply(&self, row: &[f64]) -> DVec3 {
-        let mut sum = [[0.0f64; PARTIAL_SUMS]; 3];
-        let full = row.len() / PARTIAL_SUMS * PARTIAL_SUMS;
-        for (start, w) in (0..full).step_by(PARTIAL_SUMS).zip(row.chunks_exact(PARTIAL_SUMS)) {
-            let (x, y, z) =
-                (&self.x[start..start + PARTIAL_SUMS], &self.y[start..start + PARTIAL_SUMS], &self.z[start..start + PARTIAL_SUMS]);
-            for lane in 0..PARTIAL_SUMS {
-                sum[0][lane] += w[lane] * x[lane];
-                sum[1][lane] += w[lane] * y[lane];
-                sum[2][lane] += w[lane] * z[lane];
+    /// `sum_i w_i v_i / sum_i w_i` in f64 for a stored f32 row (`row.len()` = vertex
+    /// count). Dividing by the sum of the rounded weights keeps affine maps exact to f64
+    /// rounding: only the rounding's effect on the barycentre, about 6e-8 of the point's
+    /// distances to the cage vertices, remains. Lane `l` of [`PARTIAL_SUMS`] partial sums
+    /// takes the vertices `i = l mod PARTIAL_SUMS` in order, and the lanes are added in a
+    /// fixed tree; the AVX2 version performs exactly these operations, so it gives the same
+    /// bits as the portable one.
+    pub(crate) fn apply(&self, row: &[f32]) -> DVec3 {
+        debug_assert_eq!(row.len(), self.x.len());
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            return unsafe { self.apply_avx2(row) };
+        }
+        self.apply_portable(row)
+    }
+
+    fn apply_portable(&self, row: &[f32]) -> DVec3 {
+        let mut sums = [[0.0f64; PARTIAL_SUMS]; 4];
+        let full = self.full_blocks(row) * PARTIAL_SUMS;
+        for (i, weight) in row[..full].iter().enumerate() {
+            let (lane, weight) = (i % PARTIAL_SUMS, *weight as f64);
+            sums[0][lane] += weight * self.x[i];
+            sums[1][lane] += weight * self.y[i];
+            sums[2][lane] += weight * self.z[i];
+            sums[3][lane] += weight;
+        }
+        self.finish(sums, row, full)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn apply_avx2(&self, row: &[f32]) -> DVec3 {
+        use std::arch::x86_64::*;
+        let blocks = self.full_blocks(row);
+        let mut acc = [_mm256_setzero_pd(); 8];
+        for block in 0..blocks {
+            let i = block * PARTIAL_SUMS;
+            // SAFETY: i + PARTIAL_SUMS <= full_blocks * PARTIAL_SUMS <= the length of `row`
+            // and of every coordinate array, so all loads are in bounds.
+            unsafe {
+                let w = [
+                    _mm256_cvtps_pd(_mm_loadu_ps(row.as_ptr().add(i))),
+                    _mm256_cvtps_pd(_mm_loadu_ps(row.as_ptr().add(i + 4))),
+                ];
+                for half in 0..2 {
+                    let offset = i + 4 * half;
+                    let x = _mm256_loadu_pd(self.x.as_ptr().add(offset));
+                    let y = _mm256_loadu_pd(self.y.as_ptr().add(offset));
+                    let z = _mm256_loadu_pd(self.z.as_ptr().add(offset));
+                    acc[half] = _mm256_add_pd(acc[half], _mm256_mul_pd(w[half], x));
+                    acc[2 + half] = _mm256_add_pd(acc[2 + half], _mm256_mul_pd(w[half], y));
+                    acc[4 + half] = _mm256_add_pd(acc[4 + half], _mm256_mul_pd(w[half], z));
+                    acc[6 + half] = _mm256_add_pd(acc[6 + half], w[half]);
+                }
             }
         }
-        for i in full..row.len() {
-            sum[0][0] += row[i] * self.x[i];
-            sum[1][0] += row[i] * self.y[i];
-            sum[2][0] += row[i] * self.z[i];
+        let mut sums = [[0.0f64; PARTIAL_SUMS]; 4];
+        for (quantity, lanes) in sums.iter_mut().enumerate() {
+            // SAFETY: each half of `lanes` holds exactly four f64.
+            unsafe {
+                _mm256_storeu_pd(lanes.as_mut_ptr(), acc[2 * quantity]);
+                _mm256_storeu_pd(lanes.as_mut_ptr().add(4), acc[2 * quantity + 1]);
+            }
         }
-        let total = |s: [f64; PARTIAL_SUMS]| (s[0] + s[1]) + (s[2] + s[3]);
-        DVec3::new(total(sum[0]), total(sum[1]), total(sum[2]))
+        self.finish(sums, row, blocks * PARTIAL_SUMS)
+    }
+
+    fn full_blocks(&self, row: &[f32]) -> usize {
+        row.len().min(self.x.len()) / PARTIAL_SUMS
+    }
+
+    /// Adds the vertices from `tail_start` on to the lanes in order, then sums the lanes.
+    fn finish(&self, mut sums: [[f64; PARTIAL_SUMS]; 4], row: &[f32], tail_start: usize) -> DVec3 {
+        for (lane, i) in (tail_start..row.len().min(self.x.len())).enumerate() {
+            let weight = row[i] as f64;
+            sums[0][lane] += weight * self.x[i];
+            sums[1][lane] += weight * self.y[i];
+            sums[2][lane] += weight * self.z[i];
+            sums[3][lane] += weight;
+        }
+        let total = |s: &[f64; PARTIAL_SUMS]| ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]));
+        DVec3::new(total(&sums[0]), total(&sums[1]), total(&sums[2])) / total(&sums[3])
     }
 }
 
@@ -145,14 +207,36 @@ mod tests {
     use super::*;
 
     #[test]
-    fn apply_matches_a_plain_sum_for_every_tail_length() {
-        for n in 1..12 {
+    fn apply_matches_a_plain_weighted_mean_for_every_tail_length() {
+        for n in 1..20 {
             let positions: Vec<DVec3> =
                 (0..n).map(|i| DVec3::new(i as f64, 2.0 * i as f64 + 1.0, -(i as f64))).collect();
-            let row: Vec<f64> = (0..n).map(|i| 0.5 + i as f64 * 0.25).collect();
-            let expected: DVec3 = positions.iter().zip(&row).map(|(p, w)| *p * *w).sum();
+            let row: Vec<f32> = (0..n).map(|i| 0.5 + i as f32 * 0.25).collect();
+            let total: f64 = row.iter().map(|w| *w as f64).sum();
+            let expected: DVec3 = positions.iter().zip(&row).map(|(p, w)| *p * (*w as f64 / total)).sum();
             let got = CagePositions::new(&positions, n).unwrap().apply(&row);
             assert!((got - expected).length() < 1e-12, "n = {n}: {got} vs {expected}");
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx2_and_portable_products_give_the_same_bits() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let mut state = 1u64;
+        let mut next = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.3
+        };
+        for n in [1, 7, 8, 9, 63, 508] {
+            let positions: Vec<DVec3> = (0..n).map(|_| DVec3::new(next(), next(), next()) * 10.0).collect();
+            let row: Vec<f32> = (0..n).map(|_| next() as f32).collect();
+            let cage = CagePositions::new(&positions, n).unwrap();
+            // SAFETY: AVX2 checked above.
+            let fast = unsafe { cage.apply_avx2(&row) };
+            assert_eq!(fast.to_array().map(f64::to_bits), cage.apply_portable(&row).to_array().map(f64::to_bits));
         }
     }
 

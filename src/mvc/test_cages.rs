@@ -6,6 +6,17 @@
 use glam::DVec3;
 use std::collections::{HashMap, HashSet};
 
+/// `full` in optimised builds, a tenth of it (at least 1) in debug builds: the accuracy
+/// tests evaluate tens of thousands of points, minutes of unoptimised code. Run
+/// `cargo test --release mvc` for the full sizes.
+pub fn test_size(full: usize) -> usize {
+    if cfg!(debug_assertions) {
+        (full / 10).max(1)
+    } else {
+        full
+    }
+}
+
 /// SplitMix64: small, deterministic, good enough for test sampling.
 pub struct TestRng(u64);
 

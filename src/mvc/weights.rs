@@ -44,11 +44,11 @@
 use super::cage::{KernelTriangle, MvcCage};
 use super::MvcError;
 use glam::DVec3;
-use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, FRAC_PI_8, PI};
 
 /// Points evaluated together, one per SIMD lane. Lanes never interact, so a point's
 /// weights are the same bits whichever points share its group.
-pub(crate) const LANES: usize = 4;
+pub(crate) const LANES: usize = 8;
 type Lanes = [f64; LANES];
 
 /// A spherical triangle whose smallest corner angle sine is below this counts as flattened.
@@ -58,6 +58,13 @@ const FLATTENED_SINE: f64 = 1e-3;
 const OUTSIDE_FORMULA_FLOOR: f64 = 1e-3;
 /// A projection counts as inside a triangle when no barycentric is below minus this.
 const INSIDE_TOLERANCE: f64 = 1e-12;
+
+/// One value per lane, each computed by `f(lane)`: written this way, one operation across
+/// all lanes at a time, the compiler turns each into one vector instruction.
+#[inline(always)]
+fn lanes(f: impl FnMut(usize) -> f64) -> Lanes {
+    std::array::from_fn(f)
+}
 
 /// What the kernel knows about one cage vertex, for each lane's point `x`.
 #[derive(Debug, Clone, Copy, Default)]
@@ -153,11 +160,11 @@ impl MvcCage {
     /// The kernel for up to [`LANES`] finite points at once: writes their weight rows one
     /// after the other into `rows` (`points.len() * vertex_count` values). Returns a bit
     /// mask of the points whose weights are undefined (sum zero or not finite).
-    pub(crate) fn fill_group(
+    pub(crate) fn fill_group<W: RowWeight>(
         &self,
         points: &[DVec3],
         scratch: &mut MvcScratch,
-        rows: &mut [f64],
+        rows: &mut [W],
     ) -> u32 {
         debug_assert!((1..=LANES).contains(&points.len()));
         debug_assert_eq!(rows.len(), points.len() * self.vertex_count());
@@ -178,11 +185,24 @@ impl MvcCage {
     /// IEEE operations in the same order (no fused multiply-adds), so they give the same bits.
     fn accumulate(&self, x: &[DVec3; LANES], scratch: &mut MvcScratch, capture: &mut [Capture; LANES]) {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            unsafe { self.accumulate_avx2(x, scratch, capture) };
-            return;
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                // SAFETY: the CPU supports AVX-512F, checked just above.
+                unsafe { self.accumulate_avx512(x, scratch, capture) };
+                return;
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU supports AVX2, checked just above.
+                unsafe { self.accumulate_avx2(x, scratch, capture) };
+                return;
+            }
         }
+        self.accumulate_portable(x, scratch, capture);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn accumulate_avx512(&self, x: &[DVec3; LANES], scratch: &mut MvcScratch, capture: &mut [Capture; LANES]) {
         self.accumulate_portable(x, scratch, capture);
     }
 
@@ -207,17 +227,19 @@ impl MvcCage {
     /// Unit vectors and inverse distances; captures lanes whose point is on a vertex.
     #[inline(always)]
     fn view_vertices(&self, x: &[DVec3; LANES], views: &mut [VertexLanes], capture: &mut [Capture; LANES]) {
+        let lane_x = lanes(|lane| x[lane].x);
+        let lane_y = lanes(|lane| x[lane].y);
+        let lane_z = lanes(|lane| x[lane].z);
         for (index, (view, position)) in views.iter_mut().zip(&self.positions).enumerate() {
-            let mut distance = [0.0; LANES];
-            for lane in 0..LANES {
-                let offset = *position - x[lane];
-                distance[lane] = offset.length();
-                let inverse_distance = 1.0 / distance[lane];
-                view.unit[0][lane] = offset.x * inverse_distance;
-                view.unit[1][lane] = offset.y * inverse_distance;
-                view.unit[2][lane] = offset.z * inverse_distance;
-                view.inverse_distance[lane] = inverse_distance;
-            }
+            let dx = lanes(|lane| position.x - lane_x[lane]);
+            let dy = lanes(|lane| position.y - lane_y[lane]);
+            let dz = lanes(|lane| position.z - lane_z[lane]);
+            let distance = lanes(|lane| (dx[lane] * dx[lane] + dy[lane] * dy[lane] + dz[lane] * dz[lane]).sqrt());
+            let inverse_distance = lanes(|lane| 1.0 / distance[lane]);
+            view.unit[0] = lanes(|lane| dx[lane] * inverse_distance[lane]);
+            view.unit[1] = lanes(|lane| dy[lane] * inverse_distance[lane]);
+            view.unit[2] = lanes(|lane| dz[lane] * inverse_distance[lane]);
+            view.inverse_distance = inverse_distance;
             if distance.iter().any(|&d| d <= self.vertex_tolerance) {
                 self.capture_by_vertex(index, &distance, capture);
             }
@@ -256,13 +278,16 @@ impl MvcCage {
             // det[u_0, u_1, u_2] up to the sign of the triangle's walk along edge 0.
             let det = unit.dot(cross[0]);
             let bound = FLATTENED_SINE * (sine[0] * sine[1]).max(sine[1] * sine[2]).max(sine[2] * sine[0]);
-            flattened[lane] = !(det.abs() > bound);
+            // Negated so that a NaN determinant (degenerate lanes) also takes the careful path.
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            let flat = !(det.abs() > bound);
+            flattened[lane] = flat;
             let twice_mean = cross[0] * (triangle.edge_sign[0] * edge[0].angle_over_sine[lane])
                 + cross[1] * (triangle.edge_sign[1] * edge[1].angle_over_sine[lane])
                 + cross[2] * (triangle.edge_sign[2] * edge[2].angle_over_sine[lane]);
             let inverse_det = 1.0 / det;
-            for k in 0..3 {
-                contribution[k][lane] = triangle.corner_sign[k] * twice_mean.dot(cross[k]) * inverse_det
+            for (k, corner_contribution) in contribution.iter_mut().enumerate() {
+                corner_contribution[lane] = triangle.corner_sign[k] * twice_mean.dot(cross[k]) * inverse_det
                     * corner[k].inverse_distance[lane];
             }
         }
@@ -272,10 +297,10 @@ impl MvcCage {
             let sine = edge.map(|e| e.sine);
             self.flattened_lanes(triangle, x, &flattened, &inverse_distance, &angle_over_sine, &sine, &mut contribution, capture);
         }
-        for k in 0..3 {
-            let sum = &mut scratch.sums[triangle.corners[k] as usize];
+        for (corner, corner_contribution) in triangle.corners.iter().zip(&contribution) {
+            let sum = &mut scratch.sums[*corner as usize];
             for lane in 0..LANES {
-                sum[lane] += contribution[k][lane];
+                sum[lane] += corner_contribution[lane];
             }
         }
     }
@@ -358,39 +383,38 @@ fn view_edges(edges: &[[u32; 2]], vertices: &[VertexLanes], views: &mut [EdgeLan
             let ub = DVec3::new(vb.unit[0][lane], vb.unit[1][lane], vb.unit[2][lane]);
             let cross = ua.cross(ub);
             let sine = cross.length();
-            let (angle, inverse_sine) = arc_and_inverse_sine(sine, ua.dot(ub));
             view.cross[0][lane] = cross.x;
             view.cross[1][lane] = cross.y;
             view.cross[2][lane] = cross.z;
             view.sine[lane] = sine;
-            view.angle_over_sine[lane] = angle * inverse_sine;
+            view.angle_over_sine[lane] = angle_over_sine(sine, ua.dot(ub));
         }
     }
 }
 
 const TAN_PI_16: f64 = 0.198912367379658;
 const TAN_3PI_16: f64 = 0.6681786379192989;
+/// `tan(pi / 8)` rounded; `atan(TAN_PI_8)` still rounds to `FRAC_PI_8` (they differ by
+/// 2.4e-17, less than half an ulp), so the reduction about pi/8 loses nothing.
 const TAN_PI_8: f64 = 0.41421356237309503;
-/// `atan(TAN_PI_8)` rounded to nearest (`TAN_PI_8` is itself rounded, so this is not
-/// exactly `pi / 8`).
-const ATAN_TAN_PI_8: f64 = 0.39269908169872414;
 
-/// `(atan2(sine, cosine), 1 / max(sine, MIN_POSITIVE))` for `sine >= 0`: the arc length in
-/// [0, pi] between two unit vectors from `|u_a x u_b|` and `u_a . u_b`, accurate at 0 and pi,
-/// without branches so that lanes vectorize, and with one division for both results.
+/// `atan2(sine, cosine) / max(sine, MIN_POSITIVE)` for `sine >= 0`, where the arc length
+/// `atan2(sine, cosine)` in [0, pi] between two unit vectors comes from `|u_a x u_b|` and
+/// `u_a . u_b`, accurate at 0 and pi; without branches so that lanes vectorize, and with one
+/// division for the reduction and the quotient.
 ///
 /// `atan(small / big)` is reduced to `|t| <= tan(pi / 16)` by `atan r = c + atan((r - tan c)
 /// / (1 + r tan c))` with `c` in {0, pi/8, pi/4}, then summed as the odd Taylor series to
 /// `t^21` (truncation below 1e-17 relative since `t^2 <= 0.0396`).
 #[inline(always)]
-fn arc_and_inverse_sine(sine: f64, cosine: f64) -> (f64, f64) {
+fn angle_over_sine(sine: f64, cosine: f64) -> f64 {
     let s = sine.max(f64::MIN_POSITIVE);
     let c = cosine.abs();
     let (small, big) = if s < c { (s, c) } else { (c, s) };
     let (numerator, denominator, base) = if small <= TAN_PI_16 * big {
         (small, big, 0.0)
     } else if small <= TAN_3PI_16 * big {
-        (small - TAN_PI_8 * big, big + TAN_PI_8 * small, ATAN_TAN_PI_8)
+        (small - TAN_PI_8 * big, big + TAN_PI_8 * small, FRAC_PI_8)
     } else {
         (small - big, big + small, FRAC_PI_4)
     };
@@ -405,7 +429,7 @@ fn arc_and_inverse_sine(sine: f64, cosine: f64) -> (f64, f64) {
     } else {
         PI - phi
     };
-    (angle, denominator * reciprocal)
+    angle * (denominator * reciprocal)
 }
 
 /// `sum_{k=1}^{10} (-1)^k z^{k-1} / (2k + 1)`, so that `atan t = t + t z atan_series(t^2)`.
@@ -422,18 +446,36 @@ fn atan_series(z: f64) -> f64 {
     p
 }
 
+/// A weight as a row stores it: f64 for single points, f32 in bindings and streaming.
+pub(crate) trait RowWeight: Copy {
+    /// The nearest value of this type.
+    fn from_f64(value: f64) -> Self;
+}
+
+impl RowWeight for f64 {
+    fn from_f64(value: f64) -> Self {
+        value
+    }
+}
+
+impl RowWeight for f32 {
+    fn from_f64(value: f64) -> Self {
+        value as f32
+    }
+}
+
 /// Writes one lane's normalised row; false if its weights are undefined.
-fn write_row(capture: Capture, sums: &[Lanes], lane: usize, row: &mut [f64]) -> bool {
+fn write_row<W: RowWeight>(capture: Capture, sums: &[Lanes], lane: usize, row: &mut [W]) -> bool {
     match capture {
         Capture::Vertex(vertex) => {
-            row.fill(0.0);
-            row[vertex] = 1.0;
+            row.fill(W::from_f64(0.0));
+            row[vertex] = W::from_f64(1.0);
             true
         }
         Capture::Face { corners, barycentric } => {
-            row.fill(0.0);
+            row.fill(W::from_f64(0.0));
             for k in 0..3 {
-                row[corners[k] as usize] = barycentric[k];
+                row[corners[k] as usize] = W::from_f64(barycentric[k]);
             }
             true
         }
@@ -443,10 +485,13 @@ fn write_row(capture: Capture, sums: &[Lanes], lane: usize, row: &mut [f64]) -> 
             if !(total.is_finite() && total != 0.0) {
                 return false;
             }
+            let mut finite = true;
             for (weight, sum) in row.iter_mut().zip(sums) {
-                *weight = sum[lane] / total;
+                let value = sum[lane] / total;
+                finite &= value.is_finite();
+                *weight = W::from_f64(value);
             }
-            row.iter().all(|w| w.is_finite())
+            finite
         }
     }
 }

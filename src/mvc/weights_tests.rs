@@ -2,7 +2,7 @@
 //! implementation of Ju et al.'s pseudocode, and points at and near cage features.
 
 use super::super::test_cages::{
-    icosphere, point_inside_star, star_cage, voxel_human, TestCage, TestRng,
+    icosphere, point_inside_star, star_cage, test_size, voxel_human, TestCage, TestRng,
 };
 use super::*;
 
@@ -170,7 +170,7 @@ fn test_cages_are_non_convex_and_sampled_inside() {
 #[test]
 fn star_cage_random_interior_points_reproduce_to_1e10_of_the_diagonal() {
     let cage = star_cage();
-    let (reproduction, sum) = check_random_interior(&cage, 10_000, |rng| point_inside_star(&cage, rng));
+    let (reproduction, sum) = check_random_interior(&cage, test_size(10_000), |rng| point_inside_star(&cage, rng));
     assert!(reproduction <= 1e-10, "worst reproduction {reproduction:e} of the diagonal");
     assert!(sum <= 1e-12, "worst |sum w - 1| {sum:e}");
 }
@@ -178,7 +178,7 @@ fn star_cage_random_interior_points_reproduce_to_1e10_of_the_diagonal() {
 #[test]
 fn voxel_human_random_interior_points_reproduce_to_1e10_of_the_diagonal() {
     let human = voxel_human();
-    let (reproduction, sum) = check_random_interior(&human.cage, 10_000, |rng| human.random_inside(rng));
+    let (reproduction, sum) = check_random_interior(&human.cage, test_size(10_000), |rng| human.random_inside(rng));
     assert!(reproduction <= 1e-10, "worst reproduction {reproduction:e} of the diagonal");
     assert!(sum <= 1e-12, "worst |sum w - 1| {sum:e}");
 }
@@ -192,7 +192,7 @@ fn jittered_voxel_human_reproduces_to_1e10_of_the_diagonal() {
         *p += rng.in_box(DVec3::splat(-0.05), DVec3::splat(0.05));
     }
     // Voxel interiors shrunk by more than the jitter stay inside.
-    let (reproduction, sum) = check_random_interior(&cage, 2_000, |rng| loop {
+    let (reproduction, sum) = check_random_interior(&cage, test_size(2_000), |rng| loop {
         let p = human.random_inside(rng);
         let fraction = p - p.floor();
         if fraction.min_element() > 0.1 && fraction.max_element() < 0.9 {
@@ -212,7 +212,7 @@ fn affine_cage_maps_carry_points_affinely() {
     let target: Vec<DVec3> = cage.positions.iter().map(|p| linear * *p + translation).collect();
     let target_diagonal = TestCage { positions: target.clone(), triangles: vec![] }.diagonal();
     let mut rng = TestRng::new(8);
-    for _ in 0..500 {
+    for _ in 0..test_size(500) {
         let x = point_inside_star(&cage, &mut rng);
         let w = evaluator.eval(x);
         let identity: DVec3 = w.iter().zip(&cage.positions).map(|(w, p)| *p * *w).sum();
@@ -228,7 +228,7 @@ fn weights_agree_with_the_literal_pseudocode_at_generic_points() {
         let mut evaluator = Evaluator::new(&cage);
         let mut rng = TestRng::new(11);
         let mut worst = 0.0f64;
-        for _ in 0..300 {
+        for _ in 0..test_size(300) {
             let x = if cage.positions.len() == 642 {
                 point_inside_star(&cage, &mut rng)
             } else {
@@ -247,7 +247,7 @@ fn weights_agree_with_the_literal_pseudocode_at_generic_points() {
 /// Points at `fraction` mean edge lengths from a feature point, along `direction`.
 fn near_feature_points(cage: &TestCage) -> Vec<(DVec3, DVec3)> {
     let mut features = Vec::new();
-    for t in (0..cage.triangles.len()).step_by(37) {
+    for t in (0..cage.triangles.len()).step_by(37 * 1000 / test_size(1000)) {
         let [a, b, c] = cage.corners(t);
         let normal = (b - a).cross(c - a).normalize();
         let tangent = (b - a).normalize();
@@ -324,7 +324,7 @@ fn outside_points_are_finite_and_still_reproduce() {
     let mut rng = TestRng::new(21);
     let diagonal = cage.diagonal();
     let mut negative_seen = false;
-    for _ in 0..300 {
+    for _ in 0..test_size(300) {
         let x = rng.unit_vector() * rng.range(1.5, 10.0);
         assert!(!star_contains(&cage, x));
         let (reproduction, sum) = evaluator.errors(x);
@@ -431,4 +431,85 @@ fn errors_name_the_problem() {
         mean_value_weights(&cage.positions, &cage.triangles, DVec3::splat(1e300), &mut w),
         Err(MvcError::WeightsUndefined { index: 0 })
     );
+}
+
+/// The AVX-512, AVX2 and portable builds of the hot loops must give the same bits.
+#[cfg(target_arch = "x86_64")]
+#[test]
+fn every_instruction_set_gives_the_same_bits() {
+    let cage = star_cage();
+    let prepared = MvcCage::new(&cage.positions, &cage.triangles).unwrap();
+    let mut rng = TestRng::new(123);
+    let corners = cage.corners(40);
+    let mut groups: Vec<[DVec3; LANES]> =
+        (0..20).map(|_| std::array::from_fn(|_| point_inside_star(&cage, &mut rng))).collect();
+    // A group with flattened and captured lanes: on a vertex, on a face, near planes.
+    groups.push(std::array::from_fn(|l| match l {
+        0 => corners[0],
+        1 => (corners[0] + corners[1] + corners[2]) / 3.0,
+        _ => corners[0].lerp(corners[1], 0.3 + l as f64 * 0.01) * (1.0 - 1e-7 * l as f64),
+    }));
+    let run = |which: usize, x: &[DVec3; LANES]| {
+        let mut scratch = MvcScratch::new(&prepared);
+        let mut capture = [Capture::Free; LANES];
+        match which {
+            // SAFETY: each build is only run when the CPU supports it.
+            0 => unsafe { prepared.accumulate_avx512(x, &mut scratch, &mut capture) },
+            1 => unsafe { prepared.accumulate_avx2(x, &mut scratch, &mut capture) },
+            _ => prepared.accumulate_portable(x, &mut scratch, &mut capture),
+        }
+        // Sums of captured lanes are never read (and hold NaNs of any payload).
+        let bits: Vec<u64> = scratch
+            .sums
+            .iter()
+            .flat_map(|s| (0..LANES).map(move |l| if capture[l] == Capture::Free { s[l].to_bits() } else { 0 }))
+            .collect();
+        (bits, capture)
+    };
+    let available = [
+        std::arch::is_x86_feature_detected!("avx512f"),
+        std::arch::is_x86_feature_detected!("avx2"),
+        true,
+    ];
+    for (group, x) in groups.iter().enumerate() {
+        let (reference, reference_capture) = run(2, x);
+        for which in (0..2).filter(|&w| available[w]) {
+            let (bits, capture) = run(which, x);
+            assert_eq!(capture, reference_capture, "build {which}, group {group}");
+            let first = bits.iter().zip(&reference).position(|(a, b)| a != b);
+            assert!(
+                first.is_none(),
+                "build {which}, group {group}: first difference at vertex {}, lane {}: {} vs {}",
+                first.unwrap() / LANES,
+                first.unwrap() % LANES,
+                f64::from_bits(bits[first.unwrap()]),
+                f64::from_bits(reference[first.unwrap()])
+            );
+        }
+    }
+}
+
+#[test]
+fn arc_length_matches_the_library_atan2_to_a_few_ulps() {
+    let mut rng = TestRng::new(77);
+    let mut worst_ulps = 0.0f64;
+    for i in 0..20_000 {
+        // Angles over [0, pi], densest near 0, pi/2 and pi and at the reduction boundaries.
+        let angle = match i % 4 {
+            0 => rng.range(0.0, std::f64::consts::PI),
+            1 => 10f64.powf(rng.range(-12.0, 0.0)),
+            2 => std::f64::consts::PI - 10f64.powf(rng.range(-12.0, 0.0)),
+            _ => (rng.range(0.0, 8.0).floor() * std::f64::consts::PI / 16.0 + rng.range(-1e-6, 1e-6)).abs(),
+        };
+        let (sine, cosine) = angle.sin_cos();
+        let sine = sine.abs();
+        let expected = sine.atan2(cosine);
+        let got = angle_over_sine(sine, cosine) * sine;
+        let ulp = f64::EPSILON * expected.abs().max(f64::MIN_POSITIVE);
+        worst_ulps = worst_ulps.max((got - expected).abs() / ulp);
+    }
+    // The product by `sine` adds up to an ulp of its own.
+    assert!(worst_ulps <= 4.0, "worst error {worst_ulps} ulps");
+    assert_eq!(angle_over_sine(0.0, 1.0), 0.0);
+    assert!(angle_over_sine(0.0, -1.0).is_finite());
 }
