@@ -62,17 +62,21 @@ fn main() {
     println!("streaming map: {map_seconds:.3} s wall  bit-identical to bind+deform: {}", mapped == out);
 
     let cage = MvcCage::new(&cage_positions, &cage_triangles).expect("cage");
-    f64_storage_figures(&cage, &cage_positions, &points, diagonal);
+    f64_storage_figures(&binding, &cage, &points, diagonal);
 }
 
-/// CPU seconds of `f` run on a one-thread rayon pool, from the worker's scheduler
-/// statistics (so other load on the machine does not count).
-fn single_thread_cpu_seconds(f: impl FnOnce() + Send) -> f64 {
+/// Least CPU seconds of three runs of `f` on a one-thread rayon pool, from the worker's
+/// scheduler statistics (so waiting for other load on the machine does not count).
+fn single_thread_cpu_seconds(mut f: impl FnMut() + Send) -> f64 {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("pool");
     pool.install(|| {
-        let before = thread_cpu_nanoseconds();
-        f();
-        (thread_cpu_nanoseconds() - before) as f64 * 1e-9
+        (0..3)
+            .map(|_| {
+                let before = thread_cpu_nanoseconds();
+                f();
+                (thread_cpu_nanoseconds() - before) as f64 * 1e-9
+            })
+            .fold(f64::INFINITY, f64::min)
     })
 }
 
@@ -83,20 +87,18 @@ fn thread_cpu_nanoseconds() -> u64 {
         .unwrap_or(0)
 }
 
-/// The f64 alternative: memory, deform time and reproduction error of f64 rows (built
-/// here from the kernel's f64 weights, same product with 8 partial sums).
-fn f64_storage_figures(cage: &MvcCage, cage_positions: &[DVec3], points: &[DVec3], diagonal: f64) {
-    let n = cage.vertex_count();
-    let mut weights = vec![0.0f64; points.len() * n];
-    weights.par_chunks_mut(n).zip(points.par_iter()).for_each_init(
-        || MvcScratch::new(cage),
-        |scratch, (row, p)| cage.weights(*p, scratch, row).expect("weights"),
-    );
+/// The f64 alternative: memory and deform time of f64 rows (the stored weights widened;
+/// the time does not depend on the values), and the reproduction error of exact f64 rows
+/// on a sample of the points.
+fn f64_storage_figures(binding: &Binding, cage: &MvcCage, points: &[DVec3], diagonal: f64) {
+    let n = binding.cage_vertex_count();
+    let weights: Vec<f64> =
+        (0..binding.point_count()).flat_map(|i| binding.weights(i).unwrap().iter().map(|w| *w as f64)).collect();
+    let positions = cage.positions();
     let (xs, ys, zs): (Vec<f64>, Vec<f64>, Vec<f64>) =
-        (cage_positions.iter().map(|p| p.x).collect(), cage_positions.iter().map(|p| p.y).collect(), cage_positions.iter().map(|p| p.z).collect());
-    let mut out = vec![DVec3::ZERO; points.len()];
-    let product = |out: &mut [DVec3]| {
-        out.par_chunks_mut(64).zip(weights.par_chunks(64 * n)).for_each(|(o, rows)| {
+        (positions.iter().map(|p| p.x).collect(), positions.iter().map(|p| p.y).collect(), positions.iter().map(|p| p.z).collect());
+    let product = |rows: &[f64], out: &mut [DVec3]| {
+        out.par_chunks_mut(64).zip(rows.par_chunks(64 * n)).for_each(|(o, rows)| {
             for (p, row) in o.iter_mut().zip(rows.chunks_exact(n)) {
                 let mut s = [[0.0f64; 8]; 3];
                 for (start, w) in (0..n / 8 * 8).step_by(8).zip(row.chunks_exact(8)) {
@@ -115,13 +117,20 @@ fn f64_storage_figures(cage: &MvcCage, cage_positions: &[DVec3], points: &[DVec3
             }
         })
     };
-    let deform_ms = best_of(10, || product(&mut out));
-    let deform_cpu_ms = single_thread_cpu_seconds(|| product(&mut out)) * 1e3;
-    let error = out.iter().zip(points).map(|(a, b)| (*a - *b).length()).fold(0.0, f64::max);
+    let mut out = vec![DVec3::ZERO; points.len()];
+    let deform_ms = best_of(10, || product(&weights, &mut out));
+    let deform_cpu_ms = single_thread_cpu_seconds(|| product(&weights, &mut out)) * 1e3;
+    let sample = &points[..4096];
+    let mut exact = vec![0.0f64; sample.len() * n];
+    cage.weights_for_points(sample, &mut MvcScratch::new(cage), &mut exact).expect("weights");
+    let mut sample_out = vec![DVec3::ZERO; sample.len()];
+    product(&exact, &mut sample_out);
+    let error = sample_out.iter().zip(sample).map(|(a, b)| (*a - *b).length()).fold(0.0, f64::max);
     println!(
-        "f64 storage alternative: {:.1} MB, deform {deform_ms:.2} ms wall, CPU {deform_cpu_ms:.2} ms on one thread, max reproduction error {:.1e} of the diagonal",
+        "f64 storage alternative: {:.1} MB, deform {deform_ms:.2} ms wall, CPU {deform_cpu_ms:.2} ms on one thread, max reproduction error {:.1e} of the diagonal ({} points)",
         weights.len() as f64 * 8.0 / 1e6,
-        error / diagonal
+        error / diagonal,
+        sample.len()
     );
 }
 

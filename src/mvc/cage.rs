@@ -21,6 +21,9 @@ struct OppositeEdges {
     sign: [f64; 3],
 }
 
+/// Triangles per block of the kernel's interleaved edge and triangle passes.
+pub(crate) const TRIANGLE_BLOCK: usize = 16;
+
 /// What the kernel reads per triangle of non-zero area: its corners, the edge opposite each
 /// corner with the sign of the triangle's walk along it, and `corner_sign[k] = edge_sign[k]
 /// * edge_sign[0]`.
@@ -47,8 +50,13 @@ pub struct MvcCage {
     pub(crate) referenced: Vec<bool>,
     /// Unique undirected edges `[a, b]` with `a < b`, in order of first use.
     pub(crate) edges: Vec<[u32; 2]>,
+    /// `v_b - v_a` per edge.
+    pub(crate) edge_vectors: Vec<DVec3>,
     /// The triangles with non-zero area, the only ones the kernel visits.
     pub(crate) kernel_triangles: Vec<KernelTriangle>,
+    /// Per block of [`TRIANGLE_BLOCK`] kernel triangles: one past the largest edge index
+    /// used by this block or any before it.
+    pub(crate) edge_frontier: Vec<u32>,
     /// Unit normal per triangle following its corner order; zero for zero-area triangles.
     pub(crate) normals: Vec<DVec3>,
     /// Twice the area of each triangle.
@@ -77,7 +85,7 @@ impl MvcCage {
         }
         let (normals, double_areas): (Vec<DVec3>, Vec<f64>) =
             triangles.iter().map(|t| normal_and_double_area(positions, *t)).unzip();
-        let kernel_triangles = (0..triangles.len())
+        let kernel_triangles: Vec<KernelTriangle> = (0..triangles.len())
             .filter(|&t| double_areas[t] > 0.0)
             .map(|t| {
                 let OppositeEdges { edge, sign } = opposite_edges[t];
@@ -90,6 +98,8 @@ impl MvcCage {
                 }
             })
             .collect();
+        let edge_frontier = edge_frontiers(&kernel_triangles);
+        let edge_vectors = edges.iter().map(|&[a, b]| positions[b as usize] - positions[a as usize]).collect();
         let mut referenced = vec![false; positions.len()];
         for corner in triangles.iter().flatten() {
             referenced[*corner as usize] = true;
@@ -99,7 +109,9 @@ impl MvcCage {
             triangles: triangles.to_vec(),
             referenced,
             edges,
+            edge_vectors,
             kernel_triangles,
+            edge_frontier,
             normals,
             double_areas,
             vertex_tolerance: VERTEX_SNAP_TOLERANCE * diagonal,
@@ -183,6 +195,18 @@ fn build_edge_tables(
         return Err(MvcError::OpenCage { edge: edges[open] });
     }
     Ok((edges, opposite_edges))
+}
+
+fn edge_frontiers(triangles: &[KernelTriangle]) -> Vec<u32> {
+    let mut frontier = 0;
+    triangles
+        .chunks(TRIANGLE_BLOCK)
+        .map(|block| {
+            let block_end = block.iter().flat_map(|t| t.edges).max().map_or(0, |e| e + 1);
+            frontier = frontier.max(block_end);
+            frontier
+        })
+        .collect()
 }
 
 fn bounding_box_diagonal(positions: &[DVec3]) -> f64 {

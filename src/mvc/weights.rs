@@ -5,8 +5,9 @@
 //!
 //! * Per point, the distances `d_i = |v_i - x|`, unit vectors `u_i` and inverse distances
 //!   are computed once per cage vertex, and the arc length `theta` of every cage edge once
-//!   per edge (`theta = atan2(|u_a x u_b|, u_a . u_b)`, accurate at 0 and pi), not once per
-//!   triangle corner.
+//!   per edge (`theta = atan2(|u_a x u_b|, u_a . u_b)`, accurate at 0 and pi, evaluated by
+//!   [`angle_over_sine`]'s branch-free polynomial to a few ulps), not once per triangle
+//!   corner. Points go through the kernel [`LANES`] at a time, one per SIMD lane.
 //! * The general case uses the paper's vector form of the same weights (its Section 3.2):
 //!   `lambda_i = (n_i . m) / (n_i . u_i)` with the mean vector `m = sum_k theta_k n_k / 2`,
 //!   written as `m2 . c_i / det` with `c_i = u_{i+1} x u_{i-1}`, `m2 = sum_k theta_k c_k /
@@ -41,7 +42,7 @@
 //! The weights are normalised by their sum, computed sequentially in vertex order; the
 //! result depends only on the cage and the point, never on threads.
 
-use super::cage::{KernelTriangle, MvcCage};
+use super::cage::{KernelTriangle, MvcCage, TRIANGLE_BLOCK};
 use super::MvcError;
 use glam::DVec3;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, FRAC_PI_8, PI};
@@ -135,7 +136,8 @@ impl MvcCage {
     ///
     /// `weights` must hold [`MvcCage::vertex_count`] values. Errors:
     /// [`MvcError::OutputLengthMismatch`], [`MvcError::NonFinitePoint`] and
-    /// [`MvcError::WeightsUndefined`] (both with index 0).
+    /// [`MvcError::WeightsUndefined`] (both with index 0). The kernel evaluates [`LANES`]
+    /// points at once, so for many points [`MvcCage::weights_for_points`] is much faster.
     pub fn weights(
         &self,
         point: DVec3,
@@ -155,6 +157,34 @@ impl MvcCage {
             0 => Ok(()),
             _ => Err(MvcError::WeightsUndefined { index: 0 }),
         }
+    }
+
+    /// [`MvcCage::weights`] for many points: `rows` (`points.len() * vertex_count` values)
+    /// receives their weight rows one after the other, the same bits as one call per
+    /// point, [`LANES`] times faster. Errors: [`MvcError::OutputLengthMismatch`], and
+    /// [`MvcError::NonFinitePoint`] / [`MvcError::WeightsUndefined`] with the lowest index
+    /// (`rows` is then partly written).
+    pub fn weights_for_points(
+        &self,
+        points: &[DVec3],
+        scratch: &mut MvcScratch,
+        rows: &mut [f64],
+    ) -> Result<(), MvcError> {
+        let expected = points.len() * self.vertex_count();
+        if rows.len() != expected {
+            return Err(MvcError::OutputLengthMismatch { expected, actual: rows.len() });
+        }
+        if let Some(index) = points.iter().position(|p| !p.is_finite()) {
+            return Err(MvcError::NonFinitePoint { index });
+        }
+        let group_rows = rows.chunks_mut(LANES * self.vertex_count().max(1));
+        for (group, (points, rows)) in points.chunks(LANES).zip(group_rows).enumerate() {
+            let undefined = self.fill_group(points, scratch, rows);
+            if undefined != 0 {
+                return Err(MvcError::WeightsUndefined { index: group * LANES + undefined.trailing_zeros() as usize });
+            }
+        }
+        Ok(())
     }
 
     /// The kernel for up to [`LANES`] finite points at once: writes their weight rows one
@@ -215,12 +245,20 @@ impl MvcCage {
     #[inline(always)]
     fn accumulate_portable(&self, x: &[DVec3; LANES], scratch: &mut MvcScratch, capture: &mut [Capture; LANES]) {
         self.view_vertices(x, &mut scratch.vertices, capture);
-        view_edges(&self.edges, &scratch.vertices, &mut scratch.edges);
         for sum in scratch.sums.iter_mut() {
             *sum = [0.0; LANES];
         }
-        for triangle in &self.kernel_triangles {
-            self.accumulate_triangle(triangle, x, scratch, capture);
+        // Edges are numbered by first use, so each block of triangles first views the edges
+        // it introduces; they are still in the L1 cache when the block (and, on strip-like
+        // cages, the next ring) reads them.
+        let mut viewed = 0;
+        for (triangles, &frontier) in self.kernel_triangles.chunks(TRIANGLE_BLOCK).zip(&self.edge_frontier) {
+            let frontier = frontier as usize;
+            view_edges(self, viewed..frontier, x, &scratch.vertices, &mut scratch.edges);
+            viewed = frontier;
+            for triangle in triangles {
+                self.accumulate_triangle(triangle, x, scratch, capture);
+            }
         }
     }
 
@@ -373,15 +411,24 @@ impl MvcCage {
     }
 }
 
-/// Per edge and lane: `u_a x u_b`, its length `sin theta` and `theta / sin theta`.
+/// Per edge and lane: `u_a x u_b`, its length `sin theta` and `theta / sin theta`. The
+/// cross product is taken as `(v_a - x) x (v_b - v_a) / (d_a d_b)`, which equals
+/// `u_a x u_b` but does not cancel when `u_a` and `u_b` nearly coincide (distant edges).
 #[inline(always)]
-fn view_edges(edges: &[[u32; 2]], vertices: &[VertexLanes], views: &mut [EdgeLanes]) {
-    for (view, &[a, b]) in views.iter_mut().zip(edges) {
+fn view_edges(cage: &MvcCage, edges: std::ops::Range<usize>, x: &[DVec3; LANES], vertices: &[VertexLanes], views: &mut [EdgeLanes]) {
+    let lane_x = lanes(|lane| x[lane].x);
+    let lane_y = lanes(|lane| x[lane].y);
+    let lane_z = lanes(|lane| x[lane].z);
+    for (view, edge) in views[edges.clone()].iter_mut().zip(edges) {
+        let [a, b] = cage.edges[edge];
         let (va, vb) = (&vertices[a as usize], &vertices[b as usize]);
+        let origin = cage.positions[a as usize];
+        let along = cage.edge_vectors[edge];
         for lane in 0..LANES {
             let ua = DVec3::new(va.unit[0][lane], va.unit[1][lane], va.unit[2][lane]);
             let ub = DVec3::new(vb.unit[0][lane], vb.unit[1][lane], vb.unit[2][lane]);
-            let cross = ua.cross(ub);
+            let offset = DVec3::new(origin.x - lane_x[lane], origin.y - lane_y[lane], origin.z - lane_z[lane]);
+            let cross = offset.cross(along) * (va.inverse_distance[lane] * vb.inverse_distance[lane]);
             let sine = cross.length();
             view.cross[0][lane] = cross.x;
             view.cross[1][lane] = cross.y;

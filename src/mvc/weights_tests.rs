@@ -513,3 +513,77 @@ fn arc_length_matches_the_library_atan2_to_a_few_ulps() {
     assert_eq!(angle_over_sine(0.0, 1.0), 0.0);
     assert!(angle_over_sine(0.0, -1.0).is_finite());
 }
+
+#[test]
+fn many_points_at_once_give_the_same_bits_as_one_at_a_time() {
+    let cage = star_cage();
+    let prepared = MvcCage::new(&cage.positions, &cage.triangles).unwrap();
+    let mut rng = TestRng::new(6);
+    let mut points: Vec<DVec3> = (0..19).map(|_| point_inside_star(&cage, &mut rng)).collect();
+    points[4] = cage.positions[10];
+    let n = prepared.vertex_count();
+    let mut scratch = MvcScratch::new(&prepared);
+    let mut rows = vec![0.0; points.len() * n];
+    prepared.weights_for_points(&points, &mut scratch, &mut rows).unwrap();
+    for (point, row) in points.iter().zip(rows.chunks_exact(n)) {
+        let mut single = vec![0.0; n];
+        prepared.weights(*point, &mut scratch, &mut single).unwrap();
+        assert_eq!(single.iter().map(|w| w.to_bits()).collect::<Vec<_>>(), row.iter().map(|w| w.to_bits()).collect::<Vec<_>>());
+    }
+    points[13].x = f64::NAN;
+    assert_eq!(
+        prepared.weights_for_points(&points, &mut scratch, &mut rows),
+        Err(MvcError::NonFinitePoint { index: 13 })
+    );
+    points[13] = DVec3::splat(1e300);
+    assert_eq!(
+        prepared.weights_for_points(&points, &mut scratch, &mut rows),
+        Err(MvcError::WeightsUndefined { index: 13 })
+    );
+    assert_eq!(
+        prepared.weights_for_points(&points, &mut scratch, &mut rows[1..]),
+        Err(MvcError::OutputLengthMismatch { expected: 19 * n, actual: 19 * n - 1 })
+    );
+}
+
+/// A closed cage with a zero-area triangle: a tetrahedron whose edge 0-1 is split by its
+/// exact midpoint 4 on one side only, closed by the collinear triangle (4, 0, 1).
+#[test]
+fn zero_area_triangles_are_harmless() {
+    let positions = vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z, DVec3::X * 0.5];
+    let triangles = vec![[0, 2, 1], [0, 4, 3], [4, 1, 3], [0, 3, 2], [1, 2, 3], [4, 0, 1]];
+    let cage = TestCage { positions, triangles };
+    let prepared = MvcCage::new(&cage.positions, &cage.triangles).unwrap();
+    assert_eq!(prepared.kernel_triangles.len(), 5);
+    let mut evaluator = Evaluator::new(&cage);
+    let mut rng = TestRng::new(2);
+    for _ in 0..50 {
+        let b = [rng.unit(), rng.unit(), rng.unit(), rng.unit()];
+        let total: f64 = b.iter().sum();
+        let x = (DVec3::X * b[1] + DVec3::Y * b[2] + DVec3::Z * b[3]) / total;
+        let (reproduction, sum) = evaluator.errors(x);
+        assert!(reproduction <= 1e-12 && sum <= 1e-12, "{reproduction:e} {sum:e}");
+    }
+    for x in [DVec3::X * 0.5, DVec3::X * 0.2, DVec3::X * 0.7, DVec3::new(0.3, 0.0, 1e-9)] {
+        let (reproduction, _) = evaluator.errors(x);
+        assert!(reproduction <= 1e-12, "{reproduction:e} at {x}");
+    }
+}
+
+/// Accuracy decays with distance (the mean vector of a distant triangle is a small
+/// difference of larger terms): for the star cage (diagonal 4.4) the measured worst
+/// reproduction error relative to the distance is 2e-15 at distance 3, 1e-12 at 100, 1e-9
+/// at 1,000 and 4e-7 at 10,000; the weights stay finite and sum to 1.
+#[test]
+fn far_points_stay_finite() {
+    let cage = star_cage();
+    let mut evaluator = Evaluator::new(&cage);
+    let mut rng = TestRng::new(31);
+    for (distance, tolerance) in [(3.0, 1e-14), (10.0, 1e-13), (1e2, 1e-11), (1e3, 1e-8), (1e4, 1e-5), (1e6, 10.0)] {
+        for _ in 0..20 {
+            let x = rng.unit_vector() * distance;
+            let (reproduction, sum) = evaluator.errors(x);
+            assert!(reproduction <= tolerance * distance && sum <= 1e-9, "at {distance:e}: {reproduction:e} {sum:e}");
+        }
+    }
+}
