@@ -20,12 +20,22 @@ use rayon::prelude::*;
 ///
 /// Memory: `4 * point_count * cage_vertex_count` bytes. For point sets too large to
 /// store, use [`super::map_points`], which gives the same bits without keeping the weights.
-#[derive(Debug, Clone)]
+#[derive(Clone)]
 pub struct Binding {
     triangles: Vec<[u32; 3]>,
     cage_vertex_count: usize,
     point_count: usize,
     weights: Vec<f32>,
+}
+
+impl std::fmt::Debug for Binding {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Binding")
+            .field("point_count", &self.point_count)
+            .field("cage_vertex_count", &self.cage_vertex_count)
+            .field("cage_triangle_count", &self.triangles.len())
+            .finish_non_exhaustive()
+    }
 }
 
 impl Binding {

@@ -21,9 +21,21 @@
 //! and the measured reproduction error is 2e-9 of the cage diagonal (budget 1e-6). Single
 //! points get full f64 weights from [`MvcCage::weights`].
 //!
-//! Figures on the two-core development machine (`cargo bench --bench mvc`): binding
-//! 76,561 points to a 508-vertex / 1,012-triangle cage takes about 10 us of CPU per point
-//! (0.4 s wall on two idle cores), deforming them about 20 ms.
+//! Figures on the two-core development machine (`cargo bench --bench mvc`: 76,561 points,
+//! a 508-vertex / 1,012-triangle cage): binding costs about 9-10 us of CPU per point per
+//! thread, 0.4 s wall on two idle cores (goal 1 s); deforming streams the 155 MB of weights
+//! once and is bound by memory bandwidth, 20 ms wall on two cores when the machine's memory
+//! is otherwise idle (goal 20 ms) and proportionally more under other load.
+//!
+//! Accuracy (tests in `weights_tests.rs`, full sizes with `cargo test --release mvc`):
+//! for random points inside a non-convex star-shaped cage and a voxel humanoid,
+//! `|sum w_i v_i - x|` stays below 1e-14 of the diagonal and `|sum w_i - 1|` below 1e-14;
+//! points from 1e-3 down to 1e-12 edge lengths from faces, edges and vertices reproduce to
+//! 1e-12 edge lengths; weights agree with a literal transcription of Ju's pseudocode to
+//! 2e-12 where that transcription is itself accurate.
+//!
+//! Known limits: accuracy decays for points far outside the cage (relative reproduction
+//! 1e-12 at 20 diagonals, 1e-9 at 200); cage coordinates beyond about 1e150 overflow.
 
 mod binding;
 mod cage;

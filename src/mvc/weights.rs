@@ -136,7 +136,7 @@ impl MvcCage {
     ///
     /// `weights` must hold [`MvcCage::vertex_count`] values. Errors:
     /// [`MvcError::OutputLengthMismatch`], [`MvcError::NonFinitePoint`] and
-    /// [`MvcError::WeightsUndefined`] (both with index 0). The kernel evaluates [`LANES`]
+    /// [`MvcError::WeightsUndefined`] (both with index 0). The kernel evaluates eight
     /// points at once, so for many points [`MvcCage::weights_for_points`] is much faster.
     pub fn weights(
         &self,
@@ -161,7 +161,7 @@ impl MvcCage {
 
     /// [`MvcCage::weights`] for many points: `rows` (`points.len() * vertex_count` values)
     /// receives their weight rows one after the other, the same bits as one call per
-    /// point, [`LANES`] times faster. Errors: [`MvcError::OutputLengthMismatch`], and
+    /// point, up to eight times faster. Errors: [`MvcError::OutputLengthMismatch`], and
     /// [`MvcError::NonFinitePoint`] / [`MvcError::WeightsUndefined`] with the lowest index
     /// (`rows` is then partly written).
     pub fn weights_for_points(
@@ -211,8 +211,9 @@ impl MvcCage {
         undefined
     }
 
-    /// The hot loops, compiled for AVX2 when the CPU has it. Both versions perform the same
-    /// IEEE operations in the same order (no fused multiply-adds), so they give the same bits.
+    /// The hot loops, run as the AVX-512F or AVX2 build when the CPU has one (checked at run
+    /// time). Every build performs the same IEEE operations in the same order (no fused
+    /// multiply-adds), so all give the same bits.
     fn accumulate(&self, x: &[DVec3; LANES], scratch: &mut MvcScratch, capture: &mut [Capture; LANES]) {
         #[cfg(target_arch = "x86_64")]
         {
