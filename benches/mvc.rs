@@ -2,7 +2,8 @@
 //! cage of 508 vertices / 1,012 triangles. Prints bind, deform and streaming map times,
 //! time per point, stored weight memory, and the f64-storage alternative.
 //!
-//! Run: `cargo bench --bench mvc` (uses all rayon threads; set RAYON_NUM_THREADS to vary).
+//! Run: `cargo bench --bench mvc` (uses all rayon threads; set RAYON_NUM_THREADS to vary);
+//! `cargo bench --bench mvc -- --bind-only` runs just one single-threaded bind, for profilers.
 //! Points: the 61,864 vertices of `data/makehuman/template_muscles.obj` plus 14,697
 //! deterministic jittered copies of them. Cage: an ellipsoid of 23 rings x 22 segments
 //! around the muscles' bounding box (a stand-in until real cages exist).
@@ -30,6 +31,14 @@ fn main() {
         cage_triangles.len(),
     );
     println!("(wall times depend on other load on the machine; CPU times are of one thread on a 1-thread pool)");
+    if std::env::args().any(|a| a == "--bind-only") {
+        // For profilers: one single-threaded bind of all points, nothing else.
+        let seconds = single_thread_cpu_seconds(|| {
+            Binding::new(&cage_positions, &cage_triangles, &points, Progress::none()).expect("bind");
+        });
+        println!("bind only: CPU {:.2} us per point", seconds * 1e6 / points.len() as f64);
+        return;
+    }
 
     let start = Instant::now();
     let binding = Binding::new(&cage_positions, &cage_triangles, &points, Progress::none()).expect("bind");

@@ -12,8 +12,8 @@
 //! through the kernel in groups of SIMD lanes, which never interact) and written by index;
 //! deformation sums each row in a fixed order. Results are therefore bit-identical for any
 //! rayon thread count (`RAYON_NUM_THREADS=1` or `2`; tested with explicit 1- and 2-thread
-//! pools), and the AVX-512, AVX2 and portable builds of the hot loops, chosen at run time,
-//! perform the same IEEE operations (no fused multiply-adds) and give the same bits (tested).
+//! pools), and the AVX2 and portable builds of the hot loops, chosen at run time, perform
+//! the same IEEE operations (no fused multiply-adds) and give the same bits (tested).
 //!
 //! Storage: a [`Binding`] keeps its weights as f32 (computed in f64) so that deforming the
 //! paper's 76,561 points with a 508-vertex cage streams 155 MB instead of 311 MB; the

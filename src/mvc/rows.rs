@@ -62,20 +62,14 @@ impl CagePositions {
     /// rounding: only the rounding's effect on the barycentre, about 6e-8 of the point's
     /// distances to the cage vertices, remains. Lane `l` of [`PARTIAL_SUMS`] partial sums
     /// takes the vertices `i = l mod PARTIAL_SUMS` in order, and the lanes are added in a
-    /// fixed tree; the AVX-512F and AVX2 versions, chosen at run time, perform exactly these
-    /// operations, so they give the same bits as the portable one.
+    /// fixed tree; the AVX2 version, chosen at run time, performs exactly these operations,
+    /// so it gives the same bits as the portable one.
     pub(crate) fn apply(&self, row: &[f32]) -> DVec3 {
         debug_assert_eq!(row.len(), self.x.len());
         #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx512f") {
-                // SAFETY: the CPU supports AVX-512F, checked just above.
-                return unsafe { self.apply_avx512(row) };
-            }
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU supports AVX2, checked just above.
-                return unsafe { self.apply_avx2(row) };
-            }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            return unsafe { self.apply_avx2(row) };
         }
         self.apply_portable(row)
     }
@@ -93,16 +87,19 @@ impl CagePositions {
         self.finish(sums, row, full)
     }
 
+    /// # Safety
+    /// The CPU must support AVX2.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn apply_avx2(&self, row: &[f32]) -> DVec3 {
+    unsafe fn apply_avx2(&self, row: &[f32]) -> DVec3 {
         use std::arch::x86_64::*;
         let blocks = self.full_blocks(row);
         let mut acc = [_mm256_setzero_pd(); 8];
         for block in 0..blocks {
             let i = block * PARTIAL_SUMS;
             // SAFETY: i + PARTIAL_SUMS <= full_blocks * PARTIAL_SUMS <= the length of `row`
-            // and of every coordinate array, so all loads are in bounds.
+            // and of every coordinate array, so all loads are in bounds; AVX2 is present
+            // (the caller's contract).
             unsafe {
                 let w = [
                     _mm256_cvtps_pd(_mm_loadu_ps(row.as_ptr().add(i))),
@@ -122,40 +119,11 @@ impl CagePositions {
         }
         let mut sums = [[0.0f64; PARTIAL_SUMS]; 4];
         for (quantity, lanes) in sums.iter_mut().enumerate() {
-            // SAFETY: each half of `lanes` holds exactly four f64.
+            // SAFETY: each half of `lanes` holds exactly four f64; AVX2 is present.
             unsafe {
                 _mm256_storeu_pd(lanes.as_mut_ptr(), acc[2 * quantity]);
                 _mm256_storeu_pd(lanes.as_mut_ptr().add(4), acc[2 * quantity + 1]);
             }
-        }
-        self.finish(sums, row, blocks * PARTIAL_SUMS)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f")]
-    fn apply_avx512(&self, row: &[f32]) -> DVec3 {
-        use std::arch::x86_64::*;
-        let blocks = self.full_blocks(row);
-        let mut acc = [_mm512_setzero_pd(); 4];
-        for block in 0..blocks {
-            let i = block * PARTIAL_SUMS;
-            // SAFETY: i + PARTIAL_SUMS <= full_blocks * PARTIAL_SUMS <= the length of `row`
-            // and of every coordinate array, so all loads are in bounds.
-            unsafe {
-                let w = _mm512_cvtps_pd(_mm256_loadu_ps(row.as_ptr().add(i)));
-                let x = _mm512_loadu_pd(self.x.as_ptr().add(i));
-                let y = _mm512_loadu_pd(self.y.as_ptr().add(i));
-                let z = _mm512_loadu_pd(self.z.as_ptr().add(i));
-                acc[0] = _mm512_add_pd(acc[0], _mm512_mul_pd(w, x));
-                acc[1] = _mm512_add_pd(acc[1], _mm512_mul_pd(w, y));
-                acc[2] = _mm512_add_pd(acc[2], _mm512_mul_pd(w, z));
-                acc[3] = _mm512_add_pd(acc[3], w);
-            }
-        }
-        let mut sums = [[0.0f64; PARTIAL_SUMS]; 4];
-        for (lanes, accumulator) in sums.iter_mut().zip(acc) {
-            // SAFETY: `lanes` holds exactly eight f64.
-            unsafe { _mm512_storeu_pd(lanes.as_mut_ptr(), accumulator) };
         }
         self.finish(sums, row, blocks * PARTIAL_SUMS)
     }
@@ -256,9 +224,8 @@ mod tests {
 
     #[cfg(target_arch = "x86_64")]
     #[test]
-    fn every_instruction_set_gives_the_same_product_bits() {
-        let (avx512, avx2) =
-            (std::arch::is_x86_feature_detected!("avx512f"), std::arch::is_x86_feature_detected!("avx2"));
+    fn avx2_and_portable_products_give_the_same_bits() {
+        let avx2 = std::arch::is_x86_feature_detected!("avx2");
         let mut state = 1u64;
         let mut next = || {
             state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
@@ -273,10 +240,6 @@ mod tests {
             if avx2 {
                 // SAFETY: AVX2 checked above.
                 assert_eq!(bits(unsafe { cage.apply_avx2(&row) }), portable);
-            }
-            if avx512 {
-                // SAFETY: AVX-512F checked above.
-                assert_eq!(bits(unsafe { cage.apply_avx512(&row) }), portable);
             }
         }
     }

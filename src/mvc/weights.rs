@@ -49,7 +49,7 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, FRAC_PI_8, PI};
 
 /// Points evaluated together, one per SIMD lane. Lanes never interact, so a point's
 /// weights are the same bits whichever points share its group.
-pub(crate) const LANES: usize = 8;
+pub(crate) const LANES: usize = 4;
 type Lanes = [f64; LANES];
 
 /// A spherical triangle whose smallest corner angle sine is below this counts as flattened.
@@ -136,7 +136,7 @@ impl MvcCage {
     ///
     /// `weights` must hold [`MvcCage::vertex_count`] values. Errors:
     /// [`MvcError::OutputLengthMismatch`], [`MvcError::NonFinitePoint`] and
-    /// [`MvcError::WeightsUndefined`] (both with index 0). The kernel evaluates eight
+    /// [`MvcError::WeightsUndefined`] (both with index 0). The kernel evaluates four
     /// points at once, so for many points [`MvcCage::weights_for_points`] is much faster.
     pub fn weights(
         &self,
@@ -161,7 +161,7 @@ impl MvcCage {
 
     /// [`MvcCage::weights`] for many points: `rows` (`points.len() * vertex_count` values)
     /// receives their weight rows one after the other, the same bits as one call per
-    /// point, up to eight times faster. Errors: [`MvcError::OutputLengthMismatch`], and
+    /// point, up to four times faster. Errors: [`MvcError::OutputLengthMismatch`], and
     /// [`MvcError::NonFinitePoint`] / [`MvcError::WeightsUndefined`] with the lowest index
     /// (`rows` is then partly written).
     pub fn weights_for_points(
@@ -211,35 +211,25 @@ impl MvcCage {
         undefined
     }
 
-    /// The hot loops, run as the AVX-512F or AVX2 build when the CPU has one (checked at run
-    /// time). Every build performs the same IEEE operations in the same order (no fused
-    /// multiply-adds), so all give the same bits.
+    /// The hot loops, run as the AVX2 build when the CPU has it (checked at run time). Both
+    /// builds perform the same IEEE operations in the same order (no fused multiply-adds),
+    /// so they give the same bits. (An AVX-512 build measured 25% faster still, but needs
+    /// Rust 1.89 for the `avx512f` target feature, above the crate's `rust-version`.)
     fn accumulate(&self, x: &[DVec3; LANES], scratch: &mut MvcScratch, capture: &mut [Capture; LANES]) {
         #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx512f") {
-                // SAFETY: the CPU supports AVX-512F, checked just above.
-                unsafe { self.accumulate_avx512(x, scratch, capture) };
-                return;
-            }
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU supports AVX2, checked just above.
-                unsafe { self.accumulate_avx2(x, scratch, capture) };
-                return;
-            }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            unsafe { self.accumulate_avx2(x, scratch, capture) };
+            return;
         }
         self.accumulate_portable(x, scratch, capture);
     }
 
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f")]
-    fn accumulate_avx512(&self, x: &[DVec3; LANES], scratch: &mut MvcScratch, capture: &mut [Capture; LANES]) {
-        self.accumulate_portable(x, scratch, capture);
-    }
-
+    /// # Safety
+    /// The CPU must support AVX2.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn accumulate_avx2(&self, x: &[DVec3; LANES], scratch: &mut MvcScratch, capture: &mut [Capture; LANES]) {
+    unsafe fn accumulate_avx2(&self, x: &[DVec3; LANES], scratch: &mut MvcScratch, capture: &mut [Capture; LANES]) {
         self.accumulate_portable(x, scratch, capture);
     }
 
@@ -452,8 +442,7 @@ const TAN_PI_8: f64 = 0.41421356237309503;
 /// division for the reduction and the quotient.
 ///
 /// `atan(small / big)` is reduced to `|t| <= tan(pi / 16)` by `atan r = c + atan((r - tan c)
-/// / (1 + r tan c))` with `c` in {0, pi/8, pi/4}, then summed as the odd Taylor series to
-/// `t^21` (truncation below 1e-17 relative since `t^2 <= 0.0396`).
+/// / (1 + r tan c))` with `c` in {0, pi/8, pi/4}, then evaluated by [`atan_series`].
 #[inline(always)]
 fn angle_over_sine(sine: f64, cosine: f64) -> f64 {
     let s = sine.max(f64::MIN_POSITIVE);
@@ -480,18 +469,28 @@ fn angle_over_sine(sine: f64, cosine: f64) -> f64 {
     angle * (denominator * reciprocal)
 }
 
-/// `sum_{k=1}^{10} (-1)^k z^{k-1} / (2k + 1)`, so that `atan t = t + t z atan_series(t^2)`.
+/// `P(z)` with `atan t = t + t z P(t^2)` for `t^2 <= tan^2(pi / 16)`: the degree-7
+/// interpolant of `(atan(sqrt z) / sqrt z - 1) / z` at the 8 Chebyshev nodes of
+/// `[0, tan^2(pi / 16)]`, computed in 50-digit arithmetic by `tools/atan_coefficients.py`;
+/// the relative error it adds to `atan t` is below 1e-18. Evaluated by Estrin's scheme
+/// (shorter dependency chains than Horner's).
 #[inline(always)]
 fn atan_series(z: f64) -> f64 {
-    const C: [f64; 10] = [
-        -1.0 / 3.0, 1.0 / 5.0, -1.0 / 7.0, 1.0 / 9.0, -1.0 / 11.0,
-        1.0 / 13.0, -1.0 / 15.0, 1.0 / 17.0, -1.0 / 19.0, 1.0 / 21.0,
+    const C: [f64; 8] = [
+        -0.3333333333333333,
+        0.1999999999999729,
+        -0.1428571428427355,
+        0.11111110818998077,
+        -0.0909087995193466,
+        0.07690724472468718,
+        -0.06618732486766733,
+        0.05115745967981171,
     ];
-    let mut p = C[9];
-    for k in (0..9).rev() {
-        p = p * z + C[k];
-    }
-    p
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let low = (C[0] + C[1] * z) + z2 * (C[2] + C[3] * z);
+    let high = (C[4] + C[5] * z) + z2 * (C[6] + C[7] * z);
+    low + z4 * high
 }
 
 /// A weight as a row stores it: f64 for single points, f32 in bindings and streaming.

@@ -433,10 +433,10 @@ fn errors_name_the_problem() {
     );
 }
 
-/// The AVX-512, AVX2 and portable builds of the hot loops must give the same bits.
+/// The AVX2 and portable builds of the hot loops must give the same bits.
 #[cfg(target_arch = "x86_64")]
 #[test]
-fn every_instruction_set_gives_the_same_bits() {
+fn avx2_and_portable_kernels_give_the_same_bits() {
     let cage = star_cage();
     let prepared = MvcCage::new(&cage.positions, &cage.triangles).unwrap();
     let mut rng = TestRng::new(123);
@@ -449,14 +449,14 @@ fn every_instruction_set_gives_the_same_bits() {
         1 => (corners[0] + corners[1] + corners[2]) / 3.0,
         _ => corners[0].lerp(corners[1], 0.3 + l as f64 * 0.01) * (1.0 - 1e-7 * l as f64),
     }));
-    let run = |which: usize, x: &[DVec3; LANES]| {
+    let run = |avx2: bool, x: &[DVec3; LANES]| {
         let mut scratch = MvcScratch::new(&prepared);
         let mut capture = [Capture::Free; LANES];
-        match which {
-            // SAFETY: each build is only run when the CPU supports it.
-            0 => unsafe { prepared.accumulate_avx512(x, &mut scratch, &mut capture) },
-            1 => unsafe { prepared.accumulate_avx2(x, &mut scratch, &mut capture) },
-            _ => prepared.accumulate_portable(x, &mut scratch, &mut capture),
+        if avx2 {
+            // SAFETY: only run when the CPU supports AVX2 (checked below).
+            unsafe { prepared.accumulate_avx2(x, &mut scratch, &mut capture) }
+        } else {
+            prepared.accumulate_portable(x, &mut scratch, &mut capture)
         }
         // Sums of captured lanes are never read (and hold NaNs of any payload).
         let bits: Vec<u64> = scratch
@@ -466,24 +466,20 @@ fn every_instruction_set_gives_the_same_bits() {
             .collect();
         (bits, capture)
     };
-    let available = [
-        std::arch::is_x86_feature_detected!("avx512f"),
-        std::arch::is_x86_feature_detected!("avx2"),
-        true,
-    ];
+    if !std::arch::is_x86_feature_detected!("avx2") {
+        return;
+    }
     for (group, x) in groups.iter().enumerate() {
-        let (reference, reference_capture) = run(2, x);
-        for which in (0..2).filter(|&w| available[w]) {
-            let (bits, capture) = run(which, x);
-            assert_eq!(capture, reference_capture, "build {which}, group {group}");
-            let first = bits.iter().zip(&reference).position(|(a, b)| a != b);
-            assert!(
-                first.is_none(),
-                "build {which}, group {group}: first difference at vertex {}, lane {}: {} vs {}",
-                first.unwrap() / LANES,
-                first.unwrap() % LANES,
-                f64::from_bits(bits[first.unwrap()]),
-                f64::from_bits(reference[first.unwrap()])
+        let (reference, reference_capture) = run(false, x);
+        let (bits, capture) = run(true, x);
+        assert_eq!(capture, reference_capture, "group {group}");
+        if let Some(first) = bits.iter().zip(&reference).position(|(a, b)| a != b) {
+            panic!(
+                "group {group}: first difference at vertex {}, lane {}: {} vs {}",
+                first / LANES,
+                first % LANES,
+                f64::from_bits(bits[first]),
+                f64::from_bits(reference[first])
             );
         }
     }
