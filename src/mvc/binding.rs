@@ -14,7 +14,7 @@ use rayon::prelude::*;
 /// (76,561 points, 508 cage vertices) f64 rows are 311 MB, which a two-core machine reading
 /// ~10 GB/s cannot stream in the 20 ms goal; f32 rows are 155 MB. Deformation divides by
 /// the sum of the stored weights, so affine maps stay exact to f64 rounding and the
-/// rounding only moves the weighted barycentre: measured 1e-8 of the cage diagonal
+/// rounding only moves the weighted barycentre: measured 2e-9 of the cage diagonal
 /// (`cargo bench --bench mvc`), far inside the 1e-6 budget. The weights of one point at
 /// full f64 precision come from [`super::MvcCage::weights`].
 ///

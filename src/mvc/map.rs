@@ -1,5 +1,5 @@
 //! [`map_points`]: carries points from a template cage to a target cage through their mean
-//! value weights, one point at a time, without storing the weight matrix.
+//! value weights, a few points at a time, without storing the weight matrix.
 
 use super::rows::{check_points, for_each_point_group, CagePositions};
 use super::weights::LANES;
@@ -9,7 +9,9 @@ use glam::DVec3;
 
 /// Maps `points`, given relative to the template cage, into the target cage of the same
 /// triangles: each point's weights go into a per-worker buffer and are applied at once, so
-/// memory stays at one weight row per worker whatever the number of points. The result is
+/// memory stays at the kernel's scratch and four weight rows per worker (about 330 KB for a
+/// 508-vertex cage) whatever the number of points. The weights are rounded to f32 before
+/// they are applied, exactly as a [`super::Binding`] stores them, so the result is
 /// bit-identical to [`super::Binding::new`] followed by [`super::Binding::deform`].
 ///
 /// Reports `progress.report("map", fraction)` at every whole percent, from worker threads.

@@ -583,3 +583,37 @@ fn far_points_stay_finite() {
         }
     }
 }
+
+/// Real data: the MakeHuman template skin (13,380 vertices, fan-triangulated quads) as a
+/// cage, and muscle vertices, which sit just under it (a thin fat layer).
+#[test]
+fn template_skin_as_a_cage_reproduces_muscle_points() {
+    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/makehuman");
+    let skin = crate::io::obj::read_obj(&data.join("template.obj")).unwrap();
+    let muscles = crate::io::obj::read_obj(&data.join("template_muscles.obj")).unwrap();
+    let mut triangles = Vec::new();
+    let mut start = 0;
+    for &count in &skin.face_counts {
+        let face = &skin.face_indices[start..start + count as usize];
+        for i in 1..face.len() - 1 {
+            triangles.push([face[0], face[i], face[i + 1]]);
+        }
+        start += count as usize;
+    }
+    let cage = TestCage { positions: skin.positions.clone(), triangles };
+    let prepared = MvcCage::new(&cage.positions, &cage.triangles).unwrap();
+    let step = muscles.positions.len() / test_size(200);
+    let points: Vec<DVec3> = muscles.positions.iter().step_by(step).copied().collect();
+    let n = prepared.vertex_count();
+    let mut rows = vec![0.0; points.len() * n];
+    prepared.weights_for_points(&points, &mut MvcScratch::new(&prepared), &mut rows).unwrap();
+    let diagonal = cage.diagonal();
+    let mut worst = 0.0f64;
+    for (point, row) in points.iter().zip(rows.chunks_exact(n)) {
+        let image: DVec3 = row.iter().zip(&cage.positions).map(|(w, p)| *p * *w).sum();
+        worst = worst.max((image - *point).length() / diagonal);
+        assert!((row.iter().sum::<f64>() - 1.0).abs() <= 1e-12);
+    }
+    println!("skin cage: {} points, worst reproduction {worst:e} of the diagonal", points.len());
+    assert!(worst <= 1e-10, "worst reproduction {worst:e} of the diagonal");
+}
