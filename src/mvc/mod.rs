@@ -22,10 +22,12 @@
 //! points get full f64 weights from [`MvcCage::weights`].
 //!
 //! Figures on the two-core development machine (`cargo bench --bench mvc`: 76,561 points,
-//! a 508-vertex / 1,012-triangle cage): binding costs about 9-10 us of CPU per point per
-//! thread, 0.4 s wall on two idle cores (goal 1 s); deforming streams the 155 MB of weights
-//! once and is bound by memory bandwidth, 20 ms wall on two cores when the machine's memory
-//! is otherwise idle (goal 20 ms) and proportionally more under other load.
+//! a 508-vertex / 1,012-triangle cage; the machine was shared, so CPU times are the firm
+//! figures): binding costs 12 us of CPU per point per thread with the AVX2 build, i.e.
+//! 0.47 s on two idle cores (goal 1 s; 1.5 s wall was measured while other jobs held the
+//! cores). Deforming streams the 155 MB of weights once and is bound by memory bandwidth:
+//! 20 ms wall on two cores with the memory otherwise quiet (goal 20 ms), 33 ms while other
+//! jobs used it.
 //!
 //! Accuracy (tests in `weights_tests.rs`, full sizes with `cargo test --release mvc`):
 //! for random points inside a non-convex star-shaped cage and a voxel humanoid,
@@ -34,8 +36,14 @@
 //! 1e-12 edge lengths; weights agree with a literal transcription of Ju's pseudocode to
 //! 2e-12 where that transcription is itself accurate.
 //!
-//! Known limits: accuracy decays for points far outside the cage (relative reproduction
-//! 1e-12 at 20 diagonals, 1e-9 at 200); cage coordinates beyond about 1e150 overflow.
+//! Known limits: the cage must be closed and consistently oriented (checked). Points
+//! within 1e-12 of the cage diagonal of a vertex or a face snap to its interpolation, and a
+//! triangle whose plane passes that close to a point outside it is skipped, so results may
+//! jump by that much. Accuracy decays for points far outside the cage (relative
+//! reproduction 1e-12 at 20 diagonals, 1e-9 at 200). Coordinates beyond about 1e150
+//! overflow. The single-point [`MvcCage::weights`] runs a whole SIMD group, so batch calls
+//! are four times cheaper per point. An AVX-512 build of the kernel was 25% faster but needs
+//! Rust 1.89, above the crate's `rust-version` (1.85).
 
 mod binding;
 mod cage;
