@@ -2,7 +2,7 @@
 //! implementation of Ju et al.'s pseudocode, and points at and near cage features.
 
 use super::super::test_cages::{
-    icosphere, point_inside_star, star_cage, voxel_human, TestCage, TestRng,
+    icosphere, point_inside_star, star_cage, test_size, voxel_human, TestCage, TestRng,
 };
 use super::*;
 
@@ -170,7 +170,7 @@ fn test_cages_are_non_convex_and_sampled_inside() {
 #[test]
 fn star_cage_random_interior_points_reproduce_to_1e10_of_the_diagonal() {
     let cage = star_cage();
-    let (reproduction, sum) = check_random_interior(&cage, 10_000, |rng| point_inside_star(&cage, rng));
+    let (reproduction, sum) = check_random_interior(&cage, test_size(10_000), |rng| point_inside_star(&cage, rng));
     assert!(reproduction <= 1e-10, "worst reproduction {reproduction:e} of the diagonal");
     assert!(sum <= 1e-12, "worst |sum w - 1| {sum:e}");
 }
@@ -178,7 +178,7 @@ fn star_cage_random_interior_points_reproduce_to_1e10_of_the_diagonal() {
 #[test]
 fn voxel_human_random_interior_points_reproduce_to_1e10_of_the_diagonal() {
     let human = voxel_human();
-    let (reproduction, sum) = check_random_interior(&human.cage, 10_000, |rng| human.random_inside(rng));
+    let (reproduction, sum) = check_random_interior(&human.cage, test_size(10_000), |rng| human.random_inside(rng));
     assert!(reproduction <= 1e-10, "worst reproduction {reproduction:e} of the diagonal");
     assert!(sum <= 1e-12, "worst |sum w - 1| {sum:e}");
 }
@@ -192,7 +192,7 @@ fn jittered_voxel_human_reproduces_to_1e10_of_the_diagonal() {
         *p += rng.in_box(DVec3::splat(-0.05), DVec3::splat(0.05));
     }
     // Voxel interiors shrunk by more than the jitter stay inside.
-    let (reproduction, sum) = check_random_interior(&cage, 2_000, |rng| loop {
+    let (reproduction, sum) = check_random_interior(&cage, test_size(2_000), |rng| loop {
         let p = human.random_inside(rng);
         let fraction = p - p.floor();
         if fraction.min_element() > 0.1 && fraction.max_element() < 0.9 {
@@ -212,7 +212,7 @@ fn affine_cage_maps_carry_points_affinely() {
     let target: Vec<DVec3> = cage.positions.iter().map(|p| linear * *p + translation).collect();
     let target_diagonal = TestCage { positions: target.clone(), triangles: vec![] }.diagonal();
     let mut rng = TestRng::new(8);
-    for _ in 0..500 {
+    for _ in 0..test_size(500) {
         let x = point_inside_star(&cage, &mut rng);
         let w = evaluator.eval(x);
         let identity: DVec3 = w.iter().zip(&cage.positions).map(|(w, p)| *p * *w).sum();
@@ -228,7 +228,7 @@ fn weights_agree_with_the_literal_pseudocode_at_generic_points() {
         let mut evaluator = Evaluator::new(&cage);
         let mut rng = TestRng::new(11);
         let mut worst = 0.0f64;
-        for _ in 0..300 {
+        for _ in 0..test_size(300) {
             let x = if cage.positions.len() == 642 {
                 point_inside_star(&cage, &mut rng)
             } else {
@@ -247,7 +247,7 @@ fn weights_agree_with_the_literal_pseudocode_at_generic_points() {
 /// Points at `fraction` mean edge lengths from a feature point, along `direction`.
 fn near_feature_points(cage: &TestCage) -> Vec<(DVec3, DVec3)> {
     let mut features = Vec::new();
-    for t in (0..cage.triangles.len()).step_by(37) {
+    for t in (0..cage.triangles.len()).step_by(37 * 1000 / test_size(1000)) {
         let [a, b, c] = cage.corners(t);
         let normal = (b - a).cross(c - a).normalize();
         let tangent = (b - a).normalize();
@@ -324,7 +324,7 @@ fn outside_points_are_finite_and_still_reproduce() {
     let mut rng = TestRng::new(21);
     let diagonal = cage.diagonal();
     let mut negative_seen = false;
-    for _ in 0..300 {
+    for _ in 0..test_size(300) {
         let x = rng.unit_vector() * rng.range(1.5, 10.0);
         assert!(!star_contains(&cage, x));
         let (reproduction, sum) = evaluator.errors(x);
@@ -431,4 +431,189 @@ fn errors_name_the_problem() {
         mean_value_weights(&cage.positions, &cage.triangles, DVec3::splat(1e300), &mut w),
         Err(MvcError::WeightsUndefined { index: 0 })
     );
+}
+
+/// The AVX2 and portable builds of the hot loops must give the same bits.
+#[cfg(target_arch = "x86_64")]
+#[test]
+fn avx2_and_portable_kernels_give_the_same_bits() {
+    let cage = star_cage();
+    let prepared = MvcCage::new(&cage.positions, &cage.triangles).unwrap();
+    let mut rng = TestRng::new(123);
+    let corners = cage.corners(40);
+    let mut groups: Vec<[DVec3; LANES]> =
+        (0..20).map(|_| std::array::from_fn(|_| point_inside_star(&cage, &mut rng))).collect();
+    // A group with flattened and captured lanes: on a vertex, on a face, near planes.
+    groups.push(std::array::from_fn(|l| match l {
+        0 => corners[0],
+        1 => (corners[0] + corners[1] + corners[2]) / 3.0,
+        _ => corners[0].lerp(corners[1], 0.3 + l as f64 * 0.01) * (1.0 - 1e-7 * l as f64),
+    }));
+    let run = |avx2: bool, x: &[DVec3; LANES]| {
+        let mut scratch = MvcScratch::new(&prepared);
+        let mut capture = [Capture::Free; LANES];
+        if avx2 {
+            // SAFETY: only run when the CPU supports AVX2 (checked below).
+            unsafe { prepared.accumulate_avx2(x, &mut scratch, &mut capture) }
+        } else {
+            prepared.accumulate_portable(x, &mut scratch, &mut capture)
+        }
+        // Sums of captured lanes are never read (and hold NaNs of any payload).
+        let bits: Vec<u64> = scratch
+            .sums
+            .iter()
+            .flat_map(|s| (0..LANES).map(move |l| if capture[l] == Capture::Free { s[l].to_bits() } else { 0 }))
+            .collect();
+        (bits, capture)
+    };
+    if !std::arch::is_x86_feature_detected!("avx2") {
+        return;
+    }
+    for (group, x) in groups.iter().enumerate() {
+        let (reference, reference_capture) = run(false, x);
+        let (bits, capture) = run(true, x);
+        assert_eq!(capture, reference_capture, "group {group}");
+        if let Some(first) = bits.iter().zip(&reference).position(|(a, b)| a != b) {
+            panic!(
+                "group {group}: first difference at vertex {}, lane {}: {} vs {}",
+                first / LANES,
+                first % LANES,
+                f64::from_bits(bits[first]),
+                f64::from_bits(reference[first])
+            );
+        }
+    }
+}
+
+#[test]
+fn arc_length_matches_the_library_atan2_to_a_few_ulps() {
+    let mut rng = TestRng::new(77);
+    let mut worst_ulps = 0.0f64;
+    for i in 0..20_000 {
+        // Angles over [0, pi], densest near 0, pi/2 and pi and at the reduction boundaries.
+        let angle = match i % 4 {
+            0 => rng.range(0.0, std::f64::consts::PI),
+            1 => 10f64.powf(rng.range(-12.0, 0.0)),
+            2 => std::f64::consts::PI - 10f64.powf(rng.range(-12.0, 0.0)),
+            _ => (rng.range(0.0, 8.0).floor() * std::f64::consts::PI / 16.0 + rng.range(-1e-6, 1e-6)).abs(),
+        };
+        let (sine, cosine) = angle.sin_cos();
+        let sine = sine.abs();
+        let expected = sine.atan2(cosine);
+        let got = angle_over_sine(sine, cosine) * sine;
+        let ulp = f64::EPSILON * expected.abs().max(f64::MIN_POSITIVE);
+        worst_ulps = worst_ulps.max((got - expected).abs() / ulp);
+    }
+    // The product by `sine` adds up to an ulp of its own.
+    assert!(worst_ulps <= 4.0, "worst error {worst_ulps} ulps");
+    assert_eq!(angle_over_sine(0.0, 1.0), 0.0);
+    assert!(angle_over_sine(0.0, -1.0).is_finite());
+}
+
+#[test]
+fn many_points_at_once_give_the_same_bits_as_one_at_a_time() {
+    let cage = star_cage();
+    let prepared = MvcCage::new(&cage.positions, &cage.triangles).unwrap();
+    let mut rng = TestRng::new(6);
+    let mut points: Vec<DVec3> = (0..19).map(|_| point_inside_star(&cage, &mut rng)).collect();
+    points[4] = cage.positions[10];
+    let n = prepared.vertex_count();
+    let mut scratch = MvcScratch::new(&prepared);
+    let mut rows = vec![0.0; points.len() * n];
+    prepared.weights_for_points(&points, &mut scratch, &mut rows).unwrap();
+    for (point, row) in points.iter().zip(rows.chunks_exact(n)) {
+        let mut single = vec![0.0; n];
+        prepared.weights(*point, &mut scratch, &mut single).unwrap();
+        assert_eq!(single.iter().map(|w| w.to_bits()).collect::<Vec<_>>(), row.iter().map(|w| w.to_bits()).collect::<Vec<_>>());
+    }
+    points[13].x = f64::NAN;
+    assert_eq!(
+        prepared.weights_for_points(&points, &mut scratch, &mut rows),
+        Err(MvcError::NonFinitePoint { index: 13 })
+    );
+    points[13] = DVec3::splat(1e300);
+    assert_eq!(
+        prepared.weights_for_points(&points, &mut scratch, &mut rows),
+        Err(MvcError::WeightsUndefined { index: 13 })
+    );
+    assert_eq!(
+        prepared.weights_for_points(&points, &mut scratch, &mut rows[1..]),
+        Err(MvcError::OutputLengthMismatch { expected: 19 * n, actual: 19 * n - 1 })
+    );
+}
+
+/// A closed cage with a zero-area triangle: a tetrahedron whose edge 0-1 is split by its
+/// exact midpoint 4 on one side only, closed by the collinear triangle (4, 0, 1).
+#[test]
+fn zero_area_triangles_are_harmless() {
+    let positions = vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z, DVec3::X * 0.5];
+    let triangles = vec![[0, 2, 1], [0, 4, 3], [4, 1, 3], [0, 3, 2], [1, 2, 3], [4, 0, 1]];
+    let cage = TestCage { positions, triangles };
+    let prepared = MvcCage::new(&cage.positions, &cage.triangles).unwrap();
+    assert_eq!(prepared.kernel_triangles.len(), 5);
+    let mut evaluator = Evaluator::new(&cage);
+    let mut rng = TestRng::new(2);
+    for _ in 0..50 {
+        let b = [rng.unit(), rng.unit(), rng.unit(), rng.unit()];
+        let total: f64 = b.iter().sum();
+        let x = (DVec3::X * b[1] + DVec3::Y * b[2] + DVec3::Z * b[3]) / total;
+        let (reproduction, sum) = evaluator.errors(x);
+        assert!(reproduction <= 1e-12 && sum <= 1e-12, "{reproduction:e} {sum:e}");
+    }
+    for x in [DVec3::X * 0.5, DVec3::X * 0.2, DVec3::X * 0.7, DVec3::new(0.3, 0.0, 1e-9)] {
+        let (reproduction, _) = evaluator.errors(x);
+        assert!(reproduction <= 1e-12, "{reproduction:e} at {x}");
+    }
+}
+
+/// Accuracy decays with distance (the mean vector of a distant triangle is a small
+/// difference of larger terms): for the star cage (diagonal 4.4) the measured worst
+/// reproduction error relative to the distance is 2e-15 at distance 3, 1e-12 at 100, 1e-9
+/// at 1,000 and 4e-7 at 10,000; the weights stay finite and sum to 1.
+#[test]
+fn far_points_stay_finite() {
+    let cage = star_cage();
+    let mut evaluator = Evaluator::new(&cage);
+    let mut rng = TestRng::new(31);
+    for (distance, tolerance) in [(3.0, 1e-14), (10.0, 1e-13), (1e2, 1e-11), (1e3, 1e-8), (1e4, 1e-5), (1e6, 10.0)] {
+        for _ in 0..20 {
+            let x = rng.unit_vector() * distance;
+            let (reproduction, sum) = evaluator.errors(x);
+            assert!(reproduction <= tolerance * distance && sum <= 1e-9, "at {distance:e}: {reproduction:e} {sum:e}");
+        }
+    }
+}
+
+/// Real data: the MakeHuman template skin (13,380 vertices, fan-triangulated quads) as a
+/// cage, and muscle vertices, which sit just under it (a thin fat layer).
+#[test]
+fn template_skin_as_a_cage_reproduces_muscle_points() {
+    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/makehuman");
+    let skin = crate::io::obj::read_obj(&data.join("template.obj")).unwrap();
+    let muscles = crate::io::obj::read_obj(&data.join("template_muscles.obj")).unwrap();
+    let mut triangles = Vec::new();
+    let mut start = 0;
+    for &count in &skin.face_counts {
+        let face = &skin.face_indices[start..start + count as usize];
+        for i in 1..face.len() - 1 {
+            triangles.push([face[0], face[i], face[i + 1]]);
+        }
+        start += count as usize;
+    }
+    let cage = TestCage { positions: skin.positions.clone(), triangles };
+    let prepared = MvcCage::new(&cage.positions, &cage.triangles).unwrap();
+    let step = muscles.positions.len() / test_size(200);
+    let points: Vec<DVec3> = muscles.positions.iter().step_by(step).copied().collect();
+    let n = prepared.vertex_count();
+    let mut rows = vec![0.0; points.len() * n];
+    prepared.weights_for_points(&points, &mut MvcScratch::new(&prepared), &mut rows).unwrap();
+    let diagonal = cage.diagonal();
+    let mut worst = 0.0f64;
+    for (point, row) in points.iter().zip(rows.chunks_exact(n)) {
+        let image: DVec3 = row.iter().zip(&cage.positions).map(|(w, p)| *p * *w).sum();
+        worst = worst.max((image - *point).length() / diagonal);
+        assert!((row.iter().sum::<f64>() - 1.0).abs() <= 1e-12);
+    }
+    println!("skin cage: {} points, worst reproduction {worst:e} of the diagonal", points.len());
+    assert!(worst <= 1e-10, "worst reproduction {worst:e} of the diagonal");
 }
