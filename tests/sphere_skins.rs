@@ -12,7 +12,9 @@ const SKINS: [&str; 5] = ["template", "muscular", "fat", "chubby", "slim_female"
 
 /// Positions and fan-triangulated faces of a sample skin.
 fn skin(name: &str) -> (Vec<DVec3>, Vec<[u32; 3]>) {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/makehuman").join(format!("{name}.obj"));
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("data/makehuman")
+        .join(format!("{name}.obj"));
     let mesh = read_obj(&path).unwrap();
     let mut triangles = Vec::new();
     let mut start = 0;
@@ -40,24 +42,47 @@ fn check_map(name: &str, map: &SphereMap, triangles: &[[u32; 3]]) {
     }
     assert_eq!(inverted, 0, "{name}: inverted spherical triangles");
     assert_eq!(map.inverted_triangles(), 0);
-    assert!((total / (4.0 * PI) - 1.0).abs() < 1e-9, "{name}: total area {total}");
+    assert!(
+        (total / (4.0 * PI) - 1.0).abs() < 1e-9,
+        "{name}: total area {total}"
+    );
     assert!((map.total_area() / (4.0 * PI) - 1.0).abs() < 1e-9);
     let smallest = map.smallest_relative_area();
     println!("{name}: smallest relative spherical triangle area {smallest:.3e}");
-    assert!(smallest > 1e-6, "{name}: smallest relative area {smallest:e}");
+    assert!(
+        smallest > 1e-6,
+        "{name}: smallest relative area {smallest:e}"
+    );
 }
 
 fn check_round_trip(name: &str, map: &SphereMap, face_count: usize) {
-    let weights = [[0.2, 0.3, 0.5], [0.6, 0.25, 0.15], [1.0 / 3.0; 3], [0.98, 0.01, 0.01]];
+    let weights = [
+        [0.2, 0.3, 0.5],
+        [0.6, 0.25, 0.15],
+        [1.0 / 3.0; 3],
+        [0.98, 0.01, 0.01],
+    ];
     for face in (0..face_count as u32).step_by(13) {
         for (k, w) in weights.iter().enumerate() {
-            let w = if face % 2 == 0 { *w } else { [w[(k + 1) % 3], w[(k + 2) % 3], w[k % 3]] };
-            let point = map.map(face, w);
-            let (found, back) = map.locate(point).unwrap_or_else(|| panic!("{name}: face {face} point not located"));
-            if found == face {
-                assert!((0..3).all(|i| (back[i] - w[i]).abs() < 1e-9), "{name}: face {face}: {back:?} vs {w:?}");
+            let w = if face % 2 == 0 {
+                *w
             } else {
-                assert!((map.map(found, back) - point).length() < 1e-9, "{name}: face {face} located in {found}");
+                [w[(k + 1) % 3], w[(k + 2) % 3], w[k % 3]]
+            };
+            let point = map.map(face, w);
+            let (found, back) = map
+                .locate(point)
+                .unwrap_or_else(|| panic!("{name}: face {face} point not located"));
+            if found == face {
+                assert!(
+                    (0..3).all(|i| (back[i] - w[i]).abs() < 1e-9),
+                    "{name}: face {face}: {back:?} vs {w:?}"
+                );
+            } else {
+                assert!(
+                    (map.map(found, back) - point).length() < 1e-9,
+                    "{name}: face {face} located in {found}"
+                );
             }
         }
     }
@@ -79,10 +104,18 @@ fn sample_skins_map_bijectively_onto_the_sphere() {
 fn map_does_not_depend_on_the_thread_count() {
     let (positions, triangles) = skin("template");
     let build = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| SphereMap::new(&positions, &triangles, Progress::none()).unwrap())
     };
     let (one, two) = (build(1), build(2));
-    let bits = |map: &SphereMap| map.vertices().iter().flat_map(|v| v.to_array().map(f64::to_bits)).collect::<Vec<u64>>();
+    let bits = |map: &SphereMap| {
+        map.vertices()
+            .iter()
+            .flat_map(|v| v.to_array().map(f64::to_bits))
+            .collect::<Vec<u64>>()
+    };
     assert_eq!(bits(&one), bits(&two));
 }

@@ -18,7 +18,9 @@
 //! sphere before its detail is inserted, and the energy's `‖J⁻¹‖²` term is a barrier against
 //! squeezing.
 
-use super::geometry::{kernel_centroid, local_model, star_energy, tangent_basis, ReferenceTriangle, StarFace};
+use super::geometry::{
+    kernel_centroid, local_model, star_energy, tangent_basis, ReferenceTriangle, StarFace,
+};
 use super::hierarchy::Hierarchy;
 use super::SphereError;
 use crate::progress::Progress;
@@ -31,18 +33,25 @@ const MIN_RELATIVE_TARGET_AREA: f64 = 1e-3;
 
 /// Relaxation sweeps over all vertices after each round of the hierarchy is restored:
 /// `SWEEP_WORK / vertices`, clamped to `MIN_SWEEPS..=MAX_SWEEPS`.
-const SWEEP_WORK: usize = 20_000;
-const MIN_SWEEPS: usize = 2;
+const SWEEP_WORK: usize = 10_000;
+const MIN_SWEEPS: usize = 1;
 const MAX_SWEEPS: usize = 30;
 /// Sweeps over the full mesh at the end.
-const FINAL_SWEEPS: usize = 8;
+const FINAL_SWEEPS: usize = 4;
+/// Relative decrease of a star's energy above which a relaxed vertex's neighbours are
+/// relaxed again.
+const ACTIVE_TOLERANCE: f64 = 1e-4;
+/// A Newton step shorter than this fraction of the star's reach is tried longer too.
+const DOUBLING_BELOW: f64 = 0.05;
 
 /// Unit-sphere positions for the vertices of a validated closed genus-0 mesh such that every
 /// spherical triangle is positively oriented (exact test).
-pub(crate) fn embed_on_sphere(positions: &[DVec3], triangles: &[[u32; 3]], progress: Progress) -> Result<Vec<DVec3>, SphereError> {
-    let clock = std::time::Instant::now();
+pub(crate) fn embed_on_sphere(
+    positions: &[DVec3],
+    triangles: &[[u32; 3]],
+    progress: Progress,
+) -> Result<Vec<DVec3>, SphereError> {
     let hierarchy = Hierarchy::build(positions, triangles, progress)?;
-    eprintln!("TIME build {:?}", clock.elapsed());
     let mut embedding = Embedding::new(positions, hierarchy);
     embedding.place_tetrahedron()?;
     let rounds = embedding.hierarchy.round_ends.clone();
@@ -53,23 +62,14 @@ pub(crate) fn embed_on_sphere(positions: &[DVec3], triangles: &[[u32; 3]], progr
             embedding.restore(index)?;
         }
         embedding.sweeps(embedding.sweep_count());
-        embedding.debug_stats(round);
-        progress.report("sphere: embed", embedding.hierarchy.level.alive_vertices as f64 / positions.len() as f64)?;
+        progress.report(
+            "sphere: embed",
+            embedding.hierarchy.level.alive_vertices as f64 / positions.len() as f64,
+        )?;
     }
-    eprintln!("TIME rounds {:?} relax calls {}", clock.elapsed(), embedding.relax_calls);
-    embedding.sweeps(std::env::var("FINAL").ok().and_then(|v| v.parse().ok()).unwrap_or(FINAL_SWEEPS));
-    eprintln!("TIME final {:?} relax calls {}", clock.elapsed(), embedding.relax_calls);
-    if let Ok(extra) = std::env::var("EXTRA") {
-        let extra: usize = extra.parse().unwrap();
-        for k in 0..4 {
-            embedding.sweeps(extra);
-            embedding.debug_stats(1000 + k);
-        }
-    }
+    embedding.sweeps(FINAL_SWEEPS);
     Ok(embedding.sphere)
 }
-
-fn face_energy_is_none(face: &StarFace, a: DVec3) -> bool { face.energy(a).is_none() }
 
 struct Embedding<'a> {
     positions: &'a [DVec3],
@@ -82,15 +82,22 @@ struct Embedding<'a> {
     /// Scratch: the star of the vertex being relaxed and its corner indices.
     star: Vec<StarFace>,
     star_corners: Vec<[u32; 2]>,
-    relax_calls: usize,
+    /// Vertices to relax in the next sweep.
+    active: Vec<bool>,
 }
 
 impl<'a> Embedding<'a> {
     fn new(positions: &'a [DVec3], hierarchy: Hierarchy) -> Embedding<'a> {
         let level = &hierarchy.level;
-        let total_mass: f64 = (0..level.faces.len()).filter(|&f| level.face_alive[f]).map(|f| level.mass[f]).sum();
+        let total_mass: f64 = (0..level.faces.len())
+            .filter(|&f| level.face_alive[f])
+            .map(|f| level.mass[f])
+            .sum();
         let face_count = level.faces.len();
-        let placeholder = ReferenceTriangle { cotangents: [0.0; 3], area: 0.0 };
+        let placeholder = ReferenceTriangle {
+            cotangents: [0.0; 3],
+            area: 0.0,
+        };
         let mut embedding = Embedding {
             positions,
             references: vec![placeholder; face_count],
@@ -100,7 +107,7 @@ impl<'a> Embedding<'a> {
             hierarchy,
             star: Vec::new(),
             star_corners: Vec::new(),
-            relax_calls: 0,
+            active: vec![true; positions.len()],
         };
         for f in 0..face_count {
             if embedding.hierarchy.level.face_alive[f] {
@@ -121,12 +128,21 @@ impl<'a> Embedding<'a> {
     /// the mesh.
     fn place_tetrahedron(&mut self) -> Result<(), SphereError> {
         let level = &self.hierarchy.level;
-        let alive: Vec<usize> = (0..level.vertex_alive.len()).filter(|&v| level.vertex_alive[v]).collect();
-        let corners = [DVec3::new(1.0, 1.0, 1.0), DVec3::new(1.0, -1.0, -1.0), DVec3::new(-1.0, 1.0, -1.0), DVec3::new(-1.0, -1.0, 1.0)];
+        let alive: Vec<usize> = (0..level.vertex_alive.len())
+            .filter(|&v| level.vertex_alive[v])
+            .collect();
+        let corners = [
+            DVec3::new(1.0, 1.0, 1.0),
+            DVec3::new(1.0, -1.0, -1.0),
+            DVec3::new(-1.0, 1.0, -1.0),
+            DVec3::new(-1.0, -1.0, 1.0),
+        ];
         for (&v, corner) in alive.iter().zip(corners) {
             self.sphere[v] = corner.normalize();
         }
-        let first_face = (0..level.faces.len()).find(|&f| level.face_alive[f]).unwrap_or(0);
+        let first_face = (0..level.faces.len())
+            .find(|&f| level.face_alive[f])
+            .unwrap_or(0);
         let [a, b, c] = level.faces[first_face].map(|v| self.sphere[v as usize]);
         if super::geometry::orientation(a, b, c) < 0.0 {
             self.sphere.swap(alive[0], alive[1]);
@@ -137,43 +153,37 @@ impl<'a> Embedding<'a> {
         }
     }
 
-    fn debug_stats(&self, round: usize) {
-        let level = &self.hierarchy.level;
-        let mut smallest = f64::INFINITY;
-        let mut worst = 0;
-        let mut energy = 0.0;
-        let mut count = 0;
-        for f in 0..level.faces.len() {
-            if !level.face_alive[f] { continue; }
-            count += 1;
-            let [a, b, c] = level.faces[f].map(|v| self.sphere[v as usize]);
-            let area = super::geometry::spherical_triangle_area(a, b, c);
-            let ratio = area / self.references[f].area;
-            if ratio < 0.0 || face_energy_is_none(&StarFace::new(b, c, &self.references[f], 0), a) {
-                eprintln!("  odd face {f}: exact {:e} triple {:e} den {:e} area {area:e} target {:e}", super::geometry::orientation(a, b, c), super::geometry::triple_product(a, b, c), 1.0 + a.dot(b) + b.dot(c) + c.dot(a), self.references[f].area);
-            }
-            if ratio < smallest { smallest = ratio; worst = f; }
-            let face = StarFace::new(b, c, &self.references[f], 0);
-            energy += face.energy(a).unwrap_or(f64::INFINITY);
-        }
-        let [a, b, c] = level.faces[worst].map(|v| self.positions[v as usize]);
-        eprintln!("   worst at {:?}", (a + b + c) / 3.0);
-        eprintln!("round {round}: alive {} faces {count} energy/4pi {:.4} min area/target {smallest:.3e} at face {worst}", level.alive_vertices, energy / (4.0 * PI));
-    }
-
     fn sweep_count(&self) -> usize {
-        let env = |name: &str, default: usize| std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default);
-        (env("WORK", SWEEP_WORK) / self.hierarchy.level.alive_vertices.max(1)).clamp(env("MINS", MIN_SWEEPS), env("MAXS", MAX_SWEEPS))
+        (SWEEP_WORK / self.hierarchy.level.alive_vertices.max(1)).clamp(MIN_SWEEPS, MAX_SWEEPS)
     }
 
-    /// Relaxes every alive vertex once, in index order, `count` times.
+    /// Up to `count` Gauss-Seidel sweeps in index order over the active vertices: a vertex is
+    /// relaxed when it or a neighbour moved enough since its last relaxation, so the work goes
+    /// where the map is still changing.
     fn sweeps(&mut self, count: usize) {
         for _ in 0..count {
+            let mut any = false;
             for v in 0..self.sphere.len() as u32 {
-                if self.hierarchy.level.vertex_alive[v as usize] {
+                if self.active[v as usize] && self.hierarchy.level.vertex_alive[v as usize] {
+                    any = true;
+                    self.active[v as usize] = false;
                     self.relax(v, 1);
                 }
             }
+            if !any {
+                break;
+            }
+        }
+    }
+
+    /// Marks `vertex` and its neighbours for relaxation.
+    fn activate_around(&mut self, vertex: u32) {
+        self.active[vertex as usize] = true;
+        let level = &self.hierarchy.level;
+        for &f in &level.vertex_faces[vertex as usize] {
+            level.faces[f as usize]
+                .iter()
+                .for_each(|&w| self.active[w as usize] = true);
         }
     }
 
@@ -183,22 +193,13 @@ impl<'a> Embedding<'a> {
         self.hierarchy.undo(index);
         let touched: Vec<u32> = self.hierarchy.faces_touched_by(index).collect();
         touched.into_iter().for_each(|f| self.update_reference(f));
-        let (vertex, kept) = (self.hierarchy.collapses[index].removed, self.hierarchy.collapses[index].kept);
+        let (vertex, kept) = (
+            self.hierarchy.collapses[index].removed,
+            self.hierarchy.collapses[index].kept,
+        );
         self.sphere[vertex as usize] = self.kernel_point(vertex, kept)?;
         self.relax(vertex, 4);
-        let mut ring: Vec<u32> = self.hierarchy.level.neighbours(vertex).collect();
-        ring.sort_unstable();
-        ring.dedup();
-        for w in ring {
-            self.relax(w, 1);
-        }
-        self.relax(vertex, 2);
-        self.gather_star(vertex);
-        let energy = star_energy(self.sphere[vertex as usize], &self.star).unwrap_or(f64::INFINITY);
-        let rest: f64 = self.star.iter().map(|f| 4.0 * f.reference_area).sum();
-        if energy > 100.0 * rest {
-            eprintln!("  restore {index} v={vertex}: star energy {energy:e} vs rest {rest:e}, valence {}", self.star.len());
-        }
+        self.activate_around(vertex);
         Ok(())
     }
 
@@ -210,19 +211,18 @@ impl<'a> Embedding<'a> {
     fn kernel_point(&mut self, vertex: u32, kept: u32) -> Result<DVec3, SphereError> {
         self.gather_star(vertex);
         let anchor = self.sphere[kept as usize];
-        let ring_centroid = self.star.iter().map(|face| face.b).sum::<DVec3>().normalize();
+        let ring_centroid = self
+            .star
+            .iter()
+            .map(|face| face.b)
+            .sum::<DVec3>()
+            .normalize();
         let candidates = [Some(ring_centroid), kernel_centroid(anchor, &self.star)];
         let best = candidates
             .into_iter()
             .flatten()
             .filter_map(|p| star_energy(p, &self.star).map(|energy| (energy, p)))
             .min_by(|x, y| x.0.total_cmp(&y.0));
-        if vertex == 10687 {
-            eprintln!("DEBUG v={vertex} kept={kept} ring centroid energy {:?} kernel {:?}", star_energy(ring_centroid, &self.star), kernel_centroid(anchor, &self.star).map(|p| star_energy(p, &self.star)));
-            for (face, &[b, c]) in self.star.iter().zip(&self.star_corners) {
-                eprintln!("   b={b} c={c} det(anchor)={:e} |b-c|={:e} |anchor-b|={:e} ref={:e} cot=({:.2},{:.2},{:.2})", super::geometry::orientation(anchor, face.b, face.c), face.b.distance(face.c), anchor.distance(face.b), face.reference_area, face.cot_p, face.cot_b, face.cot_c);
-            }
-        }
         if let Some((_, point)) = best {
             return Ok(point);
         }
@@ -234,7 +234,9 @@ impl<'a> Embedding<'a> {
             } else if c == kept {
                 direction += face.b.cross(anchor).normalize();
             } else {
-                reach = reach.min(anchor.distance(face.b)).min(anchor.distance(face.c));
+                reach = reach
+                    .min(anchor.distance(face.b))
+                    .min(anchor.distance(face.c));
             }
         }
         let direction = direction.normalize();
@@ -246,7 +248,9 @@ impl<'a> Embedding<'a> {
             }
             length *= 0.5;
         }
-        Err(SphereError::PlacementFailed { vertex: vertex as usize })
+        Err(SphereError::PlacementFailed {
+            vertex: vertex as usize,
+        })
     }
 
     fn gather_star(&mut self, vertex: u32) {
@@ -257,7 +261,12 @@ impl<'a> Embedding<'a> {
             let corner = level.corner_of(f, vertex);
             let corners = level.faces[f as usize];
             let (b, c) = (corners[(corner + 1) % 3], corners[(corner + 2) % 3]);
-            self.star.push(StarFace::new(self.sphere[b as usize], self.sphere[c as usize], &self.references[f as usize], corner));
+            self.star.push(StarFace::new(
+                self.sphere[b as usize],
+                self.sphere[c as usize],
+                &self.references[f as usize],
+                corner,
+            ));
             self.star_corners.push([b, c]);
         }
     }
@@ -269,22 +278,34 @@ impl<'a> Embedding<'a> {
 
     /// Up to `iterations` damped Newton steps on the energy of the star of `vertex`, each
     /// accepted only if all its spherical triangles stay positive and the energy decreases.
+    /// If the star energy drops by more than [`ACTIVE_TOLERANCE`], the neighbours are marked
+    /// for relaxation.
     fn relax(&mut self, vertex: u32, iterations: usize) {
-        self.relax_calls += 1;
         self.gather_star(vertex);
         let mut p = self.sphere[vertex as usize];
-        let reach = self.star.iter().map(|face| p.distance(face.b)).fold(0.0, f64::max);
+        let reach = self
+            .star
+            .iter()
+            .map(|face| p.distance(face.b))
+            .fold(0.0, f64::max);
+        let (mut start_energy, mut end_energy) = (None, 0.0);
         for _ in 0..iterations {
             let basis = tangent_basis(p);
-            let Some(model) = local_model(p, basis, &self.star) else { break };
+            let Some(model) = local_model(p, basis, &self.star) else {
+                break;
+            };
             let [h11, h12, h22] = model.hessian;
             let [g1, g2] = model.gradient;
             let determinant = h11 * h22 - h12 * h12;
-            if !(determinant > 0.0) {
+            if determinant.is_nan() || determinant <= 0.0 {
                 break;
             }
-            let (d1, d2) = ((h12 * g2 - h22 * g1) / determinant, (h12 * g1 - h11 * g2) / determinant);
-            if !(-(g1 * d1 + g2 * d2) > 1e-14 * model.energy) {
+            let (d1, d2) = (
+                (h12 * g2 - h22 * g1) / determinant,
+                (h12 * g1 - h11 * g2) / determinant,
+            );
+            let predicted_decrease = -(g1 * d1 + g2 * d2);
+            if predicted_decrease.is_nan() || predicted_decrease <= 1e-14 * model.energy {
                 break;
             }
             let mut step = d1 * basis[0] + d2 * basis[1];
@@ -292,30 +313,40 @@ impl<'a> Embedding<'a> {
                 step *= reach / step.length();
             }
             match self.line_search(p, step, model.energy, reach) {
-                Some(candidate) => p = candidate,
+                Some((energy, candidate)) => {
+                    p = candidate;
+                    start_energy.get_or_insert(model.energy);
+                    end_energy = energy;
+                }
                 None => break,
             }
         }
         self.sphere[vertex as usize] = p;
+        if start_energy.is_some_and(|start| start - end_energy > ACTIVE_TOLERANCE * start) {
+            self.activate_around(vertex);
+        }
     }
 
-    /// Backtracks from `p + step` until the star is valid with less energy than `energy`; if
-    /// the full step is accepted, keeps doubling it while the energy goes on decreasing (a
-    /// vertex pressed against an edge escapes the `1/area²` barrier in one search instead of
-    /// many Newton steps). The step never exceeds `reach`.
-    fn line_search(&self, p: DVec3, step: DVec3, energy: f64, reach: f64) -> Option<DVec3> {
+    /// Backtracks from `p + step` until the star is valid with less energy than `energy`, and
+    /// returns the new energy and position. If a full step much shorter than the star is
+    /// accepted, it keeps doubling the step while the energy goes on decreasing: a vertex
+    /// pressed against an edge escapes the `1/area²` barrier in one search instead of many
+    /// Newton steps. The step never exceeds `reach`.
+    fn line_search(&self, p: DVec3, step: DVec3, energy: f64, reach: f64) -> Option<(f64, DVec3)> {
         let evaluate = |step: DVec3| {
             let candidate = (p + step).normalize();
-            star_energy(candidate, &self.star).filter(|&e| e < energy).map(|e| (e, candidate))
+            star_energy(candidate, &self.star)
+                .filter(|&e| e < energy)
+                .map(|e| (e, candidate))
         };
         let mut step = step;
         for halving in 0..20 {
-            if let Some((mut best_energy, mut best)) = evaluate(step) {
-                if halving == 0 {
+            if let Some(mut best) = evaluate(step) {
+                if halving == 0 && step.length() < DOUBLING_BELOW * reach {
                     while 2.0 * step.length() <= reach {
                         step *= 2.0;
                         match evaluate(step) {
-                            Some((e, candidate)) if e < best_energy => (best_energy, best) = (e, candidate),
+                            Some(better) if better.0 < best.0 => best = better,
                             _ => break,
                         }
                     }
@@ -337,10 +368,22 @@ mod tests {
     fn check(positions: &[DVec3], triangles: &[[u32; 3]]) -> f64 {
         let sphere = embed_on_sphere(positions, triangles, Progress::none()).unwrap();
         assert!(sphere.iter().all(|p| (p.length() - 1.0).abs() < 1e-14));
-        let areas: Vec<f64> = triangles.iter().map(|f| spherical_triangle_area(sphere[f[0] as usize], sphere[f[1] as usize], sphere[f[2] as usize])).collect();
+        let areas: Vec<f64> = triangles
+            .iter()
+            .map(|f| {
+                spherical_triangle_area(
+                    sphere[f[0] as usize],
+                    sphere[f[1] as usize],
+                    sphere[f[2] as usize],
+                )
+            })
+            .collect();
         for (f, corners) in triangles.iter().enumerate() {
             let [a, b, c] = corners.map(|v| sphere[v as usize]);
-            assert!(orientation(a, b, c) > 0.0 && areas[f] > 0.0, "face {f} inverted");
+            assert!(
+                orientation(a, b, c) > 0.0 && areas[f] > 0.0,
+                "face {f} inverted"
+            );
         }
         let total: f64 = areas.iter().sum();
         assert!((total / (4.0 * PI) - 1.0).abs() < 1e-12, "{total}");

@@ -4,17 +4,32 @@
 use glam::DVec3;
 
 /// Sign-exact `det(a, b, c) = a · (b × c)`: positive when the geodesic triangle `a, b, c`
-/// is counter-clockwise seen from outside the sphere (Shewchuk's adaptive `orient3d` against
-/// the origin, through the `robust` crate), zero only when the three points and the origin
-/// are exactly coplanar. The magnitude is only approximate.
+/// is counter-clockwise seen from outside the sphere, zero only when the three points and the
+/// origin are exactly coplanar. The magnitude is only approximate.
+///
+/// Shewchuk's `orient3d` against the origin: the floating-point determinant is returned when
+/// it exceeds his static error bound (inlined here, the common case), otherwise the adaptive
+/// exact evaluation of the `robust` crate decides.
+#[inline]
 pub fn orientation(a: DVec3, b: DVec3, c: DVec3) -> f64 {
+    let (bc, ca, ab) = (b.x * c.y - c.x * b.y, c.x * a.y - a.x * c.y, a.x * b.y - b.x * a.y);
+    let determinant = a.z * bc + b.z * ca + c.z * ab;
+    let permanent = ((b.x * c.y).abs() + (c.x * b.y).abs()) * a.z.abs()
+        + ((c.x * a.y).abs() + (a.x * c.y).abs()) * b.z.abs()
+        + ((a.x * b.y).abs() + (b.x * a.y).abs()) * c.z.abs();
+    if determinant.abs() > ORIENT3D_ERROR_BOUND * permanent {
+        return determinant;
+    }
     let coord = |p: DVec3| robust::Coord3D { x: p.x, y: p.y, z: p.z };
     robust::orient3d(coord(a), coord(b), coord(c), coord(DVec3::ZERO))
 }
 
+/// Shewchuk's `o3derrboundA`, `(7 + 56ε)ε` with `ε = 2⁻⁵³`.
+const ORIENT3D_ERROR_BOUND: f64 = (7.0 + 56.0 * f64::EPSILON / 2.0) * f64::EPSILON / 2.0;
+
 /// `det(a, b, c)` computed from the edge vectors `b - a`, `c - a`, which keeps its relative
 /// precision for tiny triangles of nearby unit vectors (the plain triple product does not).
-pub fn triple_product(a: DVec3, b: DVec3, c: DVec3) -> f64 {
+pub(crate) fn triple_product(a: DVec3, b: DVec3, c: DVec3) -> f64 {
     a.dot((b - a).cross(c - a))
 }
 
@@ -70,7 +85,8 @@ impl ReferenceTriangle {
         }
         let unscaled_area = heron_area(blended);
         let cotangents = [0, 1, 2].map(|k| {
-            let (opposite, next, previous) = (blended[k], blended[(k + 1) % 3], blended[(k + 2) % 3]);
+            let (opposite, next, previous) =
+                (blended[k], blended[(k + 1) % 3], blended[(k + 2) % 3]);
             (next + previous - opposite) / (4.0 * unscaled_area)
         });
         ReferenceTriangle { cotangents, area }
@@ -143,6 +159,24 @@ impl StarFace {
     }
 }
 
+/// `atan2(y, x)` for `y > 0`, by its odd Taylor series when `y/x` is below 0.1 (where 8 terms
+/// are exact to rounding: the next one is below 1e-17 relative), which is the case for every
+/// face of a fine mesh and several times faster than the library call.
+fn positive_atan2(y: f64, x: f64) -> f64 {
+    if x > 10.0 * y {
+        let t = y / x;
+        let t2 = t * t;
+        let series = 1.0
+            + t2 * (-1.0 / 3.0
+                + t2 * (1.0 / 5.0
+                    + t2 * (-1.0 / 7.0
+                        + t2 * (1.0 / 9.0 + t2 * (-1.0 / 11.0 + t2 * (1.0 / 13.0 - t2 / 15.0))))));
+        t * series
+    } else {
+        y.atan2(x)
+    }
+}
+
 /// The measures of a positively oriented spherical triangle `p, b, c` that its energy uses.
 struct SphericalShape {
     determinant: f64,
@@ -183,17 +217,30 @@ impl SphericalShape {
         if !short_edges || orientation(p, b, c) <= 0.0 {
             return None;
         }
-        let determinant = triple_product(p, b, c);
-        let denominator = 1.0 + p.dot(b) + b.dot(c) + c.dot(p);
+        // The triple product from the edge vectors (see `triple_product`).
         let chordal_normal = (b - p).cross(c - p);
+        let determinant = p.dot(chordal_normal);
+        let denominator = 1.0 + cosines[0] + cosines[1] + cosines[2];
         let chordal_area = 0.5 * chordal_normal.length();
-        if !(determinant > 0.0 && chordal_area > 0.0) {
+        if determinant.is_nan() || determinant <= 0.0 || chordal_area <= 0.0 {
             return None;
         }
-        let area = 2.0 * determinant.atan2(denominator);
-        let barrier_area = 2.0 * determinant / determinant.hypot(denominator);
-        let edge_factor = cosines.iter().map(|&cosine| long_edge_penalty(cosine).0).product();
-        Some(SphericalShape { determinant, denominator, barrier_area, chordal_normal, chordal_area, scale: area / chordal_area, edge_factor })
+        let area = 2.0 * positive_atan2(determinant, denominator);
+        let barrier_area =
+            2.0 * determinant / (determinant * determinant + denominator * denominator).sqrt();
+        let edge_factor = cosines
+            .iter()
+            .map(|&cosine| long_edge_penalty(cosine).0)
+            .product();
+        Some(SphericalShape {
+            determinant,
+            denominator,
+            barrier_area,
+            chordal_normal,
+            chordal_area,
+            scale: area / chordal_area,
+            edge_factor,
+        })
     }
 }
 
@@ -218,13 +265,17 @@ pub(crate) fn local_model(p: DVec3, basis: [DVec3; 2], star: &[StarFace]) -> Opt
         let shape = SphericalShape::new(p, face.b, face.c)?;
         let (determinant, denominator) = (shape.determinant, shape.denominator);
         let hypot_squared = determinant * determinant + denominator * denominator;
-        let area_gradient = 2.0 * (denominator * face.b.cross(face.c) - determinant * (face.b + face.c)) / hypot_squared;
+        let area_gradient = 2.0
+            * (denominator * face.b.cross(face.c) - determinant * (face.b + face.c))
+            / hypot_squared;
         let barrier_gradient = area_gradient * (denominator / hypot_squared.sqrt());
-        let chordal_gradient = 0.5 * (shape.chordal_normal / (2.0 * shape.chordal_area)).cross(face.c - face.b);
+        let chordal_gradient =
+            0.5 * (shape.chordal_normal / (2.0 * shape.chordal_area)).cross(face.c - face.b);
         let scale_gradient = (area_gradient - shape.scale * chordal_gradient) / shape.chordal_area;
         let dirichlet = face.dirichlet(p) * shape.scale;
-        let dirichlet_gradient =
-            (face.cot_c * (p - face.b) + face.cot_b * (p - face.c)) * shape.scale + face.dirichlet(p) * scale_gradient;
+        let dirichlet_gradient = (face.cot_c * (p - face.b) + face.cot_b * (p - face.c))
+            * shape.scale
+            + face.dirichlet(p) * scale_gradient;
         let barrier_area = shape.barrier_area;
         let ratio_squared = (face.reference_area / barrier_area).powi(2);
         let factor = shape.edge_factor;
@@ -234,11 +285,16 @@ pub(crate) fn local_model(p: DVec3, basis: [DVec3; 2], star: &[StarFace]) -> Opt
             sum + q * (df / f)
         });
         energy += face_energy;
-        gradient += (dirichlet_gradient * (1.0 + ratio_squared) - 2.0 * dirichlet * ratio_squared / barrier_area * barrier_gradient) * factor
+        gradient += (dirichlet_gradient * (1.0 + ratio_squared)
+            - 2.0 * dirichlet * ratio_squared / barrier_area * barrier_gradient)
+            * factor
             + face_energy * log_factor_gradient;
         let curvature = factor * shape.scale * (face.cot_b + face.cot_c) * (1.0 + ratio_squared);
         let barrier = factor * 6.0 * dirichlet * ratio_squared / (barrier_area * barrier_area);
-        let (a1, a2) = (barrier_gradient.dot(basis[0]), barrier_gradient.dot(basis[1]));
+        let (a1, a2) = (
+            barrier_gradient.dot(basis[0]),
+            barrier_gradient.dot(basis[1]),
+        );
         h11 += curvature + barrier * a1 * a1;
         h12 += barrier * a1 * a2;
         h22 += curvature + barrier * a2 * a2;
@@ -252,7 +308,8 @@ pub(crate) fn local_model(p: DVec3, basis: [DVec3; 2], star: &[StarFace]) -> Opt
 
 /// Energy of the star at `p`, or `None` if any face is inverted there.
 pub(crate) fn star_energy(p: DVec3, star: &[StarFace]) -> Option<f64> {
-    star.iter().try_fold(0.0, |sum, face| face.energy(p).map(|e| sum + e))
+    star.iter()
+        .try_fold(0.0, |sum, face| face.energy(p).map(|e| sum + e))
 }
 
 /// Half-size of the square (in gnomonic coordinates around the anchor, i.e. up to about 84°
@@ -284,7 +341,10 @@ pub(crate) fn kernel_centroid(anchor: DVec3, star: &[StarFace]) -> Option<DVec3>
             }
             if (vc > 0.0) != (vn > 0.0) {
                 let t = vc / (vc - vn);
-                clipped.push([current[0] + t * (next[0] - current[0]), current[1] + t * (next[1] - current[1])]);
+                clipped.push([
+                    current[0] + t * (next[0] - current[0]),
+                    current[1] + t * (next[1] - current[1]),
+                ]);
             }
         }
         std::mem::swap(&mut polygon, &mut clipped);
@@ -295,13 +355,16 @@ pub(crate) fn kernel_centroid(anchor: DVec3, star: &[StarFace]) -> Option<DVec3>
     let (mut area, mut cx, mut cy) = (0.0, 0.0, 0.0);
     let origin = polygon[0];
     for k in 1..polygon.len() - 1 {
-        let (a, b) = ([polygon[k][0] - origin[0], polygon[k][1] - origin[1]], [polygon[k + 1][0] - origin[0], polygon[k + 1][1] - origin[1]]);
+        let (a, b) = (
+            [polygon[k][0] - origin[0], polygon[k][1] - origin[1]],
+            [polygon[k + 1][0] - origin[0], polygon[k + 1][1] - origin[1]],
+        );
         let twice = a[0] * b[1] - a[1] * b[0];
         area += twice;
         cx += twice * (a[0] + b[0]) / 3.0;
         cy += twice * (a[1] + b[1]) / 3.0;
     }
-    if !(area > 0.0) {
+    if area.is_nan() || area <= 0.0 {
         return None;
     }
     let (x, y) = (origin[0] + cx / area, origin[1] + cy / area);
@@ -330,6 +393,17 @@ mod tests {
     }
 
     #[test]
+    fn series_atan_matches_the_library() {
+        for t in [1e-12, 1e-6, 1e-3, 0.05, 0.0999, 0.1, 0.3, 3.0] {
+            let (y, x) = (t * 2.5, 2.5);
+            assert!(
+                (positive_atan2(y, x) / y.atan2(x) - 1.0).abs() < 4e-16,
+                "{t}"
+            );
+        }
+    }
+
+    #[test]
     fn tiny_triangle_area_keeps_relative_precision() {
         let a = DVec3::new(0.3, -0.4, 0.8).normalize();
         let [e1, e2] = tangent_basis(a);
@@ -339,6 +413,26 @@ mod tests {
         let area = spherical_triangle_area(a, b, c);
         // A right isosceles triangle of legs ~h: area h²/2 up to O(h⁴).
         assert!((area / (0.5 * h * h) - 1.0).abs() < 1e-9, "{area}");
+    }
+
+    #[test]
+    fn orientation_agrees_with_the_adaptive_predicate() {
+        let coord = |p: DVec3| robust::Coord3D { x: p.x, y: p.y, z: p.z };
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..10_000 {
+            let a = DVec3::new(next(), next(), next()).normalize();
+            // Nearly coplanar triples with the origin exercise the exact fallback.
+            let b = (a + 1e-3 * DVec3::new(next(), next(), next())).normalize();
+            let c = (a + (b - a) * (1.0 + next()) + 1e-17 * DVec3::new(next(), next(), next())).normalize();
+            let exact = robust::orient3d(coord(a), coord(b), coord(c), coord(DVec3::ZERO));
+            assert_eq!(orientation(a, b, c).signum(), exact.signum());
+        }
     }
 
     #[test]
@@ -354,13 +448,25 @@ mod tests {
     fn reference_keeps_good_shapes_and_fixes_slivers() {
         let right = ReferenceTriangle::new([DVec3::ZERO, DVec3::X, DVec3::Y], 2.0);
         assert!((right.cotangents[0]).abs() < 1e-12);
-        assert!((right.cotangents[1] - 1.0).abs() < 1e-12 && (right.cotangents[2] - 1.0).abs() < 1e-12);
+        assert!(
+            (right.cotangents[1] - 1.0).abs() < 1e-12 && (right.cotangents[2] - 1.0).abs() < 1e-12
+        );
         assert_eq!(right.area, 2.0);
-        let sliver = ReferenceTriangle::new([DVec3::ZERO, DVec3::X, DVec3::new(0.5, 1e-9, 0.0)], 1.0);
-        assert!(sliver.cotangents.iter().all(|c| c.is_finite() && c.abs() < 20.0), "{sliver:?}");
+        let sliver =
+            ReferenceTriangle::new([DVec3::ZERO, DVec3::X, DVec3::new(0.5, 1e-9, 0.0)], 1.0);
+        assert!(
+            sliver
+                .cotangents
+                .iter()
+                .all(|c| c.is_finite() && c.abs() < 20.0),
+            "{sliver:?}"
+        );
         let collapsed = ReferenceTriangle::new([DVec3::ONE; 3], 1.0);
         let equilateral = 1.0 / 3f64.sqrt();
-        assert!(collapsed.cotangents.iter().all(|c| (c - equilateral).abs() < 1e-12));
+        assert!(collapsed
+            .cotangents
+            .iter()
+            .all(|c| (c - equilateral).abs() < 1e-12));
     }
 
     #[test]
@@ -375,8 +481,16 @@ mod tests {
         let reference = ReferenceTriangle::new([a, b, c], area);
         let face = StarFace::new(b, c, &reference, 0);
         let at_rest = face.energy(a).unwrap();
-        assert!((at_rest / (4.0 * area) - 1.0).abs() < 1e-3, "{}", at_rest / area);
-        for moved in [corner(0.3), (a + 0.2 * h * e2).normalize(), (a - 0.3 * h * e1).normalize()] {
+        assert!(
+            (at_rest / (4.0 * area) - 1.0).abs() < 1e-3,
+            "{}",
+            at_rest / area
+        );
+        for moved in [
+            corner(0.3),
+            (a + 0.2 * h * e2).normalize(),
+            (a - 0.3 * h * e1).normalize(),
+        ] {
             assert!(face.energy(moved).unwrap() > at_rest);
         }
         // Beyond the edge b-c the face is inverted.
@@ -396,13 +510,25 @@ mod tests {
             })
             .collect();
         let reference = ReferenceTriangle::new([DVec3::ZERO, DVec3::X, DVec3::Y], 1e-13);
-        let star: Vec<StarFace> = (0..8).map(|k| StarFace::new(ring[k], ring[(k + 1) % 8], &reference, 0)).collect();
+        let star: Vec<StarFace> = (0..8)
+            .map(|k| StarFace::new(ring[k], ring[(k + 1) % 8], &reference, 0))
+            .collect();
         // Anchored at a ring vertex, as when a collapsed vertex is restored.
         let centre = kernel_centroid(ring[1], &star).unwrap();
         assert!(star_energy(centre, &star).is_some());
         // A point outside the ring has no kernel.
-        let outside: Vec<StarFace> = star.iter().map(|f| StarFace { b: f.c, c: f.b, ..*f }).collect();
-        assert!(kernel_centroid(p, &outside).is_none() || star_energy(kernel_centroid(p, &outside).unwrap(), &outside).is_none());
+        let outside: Vec<StarFace> = star
+            .iter()
+            .map(|f| StarFace {
+                b: f.c,
+                c: f.b,
+                ..*f
+            })
+            .collect();
+        assert!(
+            kernel_centroid(p, &outside).is_none()
+                || star_energy(kernel_centroid(p, &outside).unwrap(), &outside).is_none()
+        );
     }
 
     #[test]
@@ -412,13 +538,17 @@ mod tests {
         let ring: Vec<DVec3> = (0..5)
             .map(|k| {
                 let angle = k as f64 * 2.0 * PI / 5.0 + 0.1 * k as f64;
-                (p + 0.05 * (1.0 + 0.2 * k as f64) * (angle.cos() * e1 + angle.sin() * e2)).normalize()
+                (p + 0.05 * (1.0 + 0.2 * k as f64) * (angle.cos() * e1 + angle.sin() * e2))
+                    .normalize()
             })
             .collect();
         let star: Vec<StarFace> = (0..5)
             .map(|k| {
                 let (b, c) = (ring[k], ring[(k + 1) % 5]);
-                let reference = ReferenceTriangle::new([DVec3::ZERO, DVec3::X, DVec3::new(0.3, 0.8, 0.0)], 0.002);
+                let reference = ReferenceTriangle::new(
+                    [DVec3::ZERO, DVec3::X, DVec3::new(0.3, 0.8, 0.0)],
+                    0.002,
+                );
                 StarFace::new(b, c, &reference, k % 3)
             })
             .collect();
@@ -429,7 +559,10 @@ mod tests {
             let plus = star_energy((p + step * axis).normalize(), &star).unwrap();
             let minus = star_energy((p - step * axis).normalize(), &star).unwrap();
             let numeric = (plus - minus) / (2.0 * step);
-            assert!((numeric - analytic).abs() < 1e-5 * analytic.abs().max(1.0), "{numeric} vs {analytic}");
+            assert!(
+                (numeric - analytic).abs() < 1e-5 * analytic.abs().max(1.0),
+                "{numeric} vs {analytic}"
+            );
         }
         let [h11, h12, h22] = model.hessian;
         assert!(h11 > 0.0 && h22 > 0.0 && h11 * h22 > h12 * h12);

@@ -61,11 +61,18 @@ struct CollapseLimits {
     min_quality: f64,
 }
 
-const PREFERRED_LIMITS: CollapseLimits = CollapseLimits { max_valence: 12, min_quality: 0.0 };
+const PREFERRED_LIMITS: CollapseLimits = CollapseLimits {
+    max_valence: 12,
+    min_quality: 0.05,
+};
 
 impl Hierarchy {
     /// Collapses a validated closed genus-0 mesh down to a tetrahedron.
-    pub fn build(positions: &[DVec3], triangles: &[[u32; 3]], progress: Progress) -> Result<Hierarchy, Cancelled> {
+    pub fn build(
+        positions: &[DVec3],
+        triangles: &[[u32; 3]],
+        progress: Progress,
+    ) -> Result<Hierarchy, Cancelled> {
         let mut hierarchy = Hierarchy {
             level: LevelMesh::new(positions, triangles),
             collapses: Vec::new(),
@@ -81,7 +88,8 @@ impl Hierarchy {
                 hierarchy.collapse_round(positions, None);
             }
             hierarchy.round_ends.push(hierarchy.collapses.len());
-            let fraction = 1.0 - (hierarchy.level.alive_vertices - 4) as f64 / (vertex_count - 4).max(1) as f64;
+            let fraction = 1.0
+                - (hierarchy.level.alive_vertices - 4) as f64 / (vertex_count - 4).max(1) as f64;
             progress.report("sphere: simplify", fraction)?;
         }
         Ok(hierarchy)
@@ -94,7 +102,10 @@ impl Hierarchy {
         let mut candidates: Vec<(f64, u32)> = (0..positions.len() as u32)
             .filter(|&v| self.level.vertex_alive[v as usize])
             .map(|v| {
-                let shortest = self.level.neighbours(v).map(|w| positions[v as usize].distance_squared(positions[w as usize]));
+                let shortest = self
+                    .level
+                    .neighbours(v)
+                    .map(|w| positions[v as usize].distance_squared(positions[w as usize]));
                 (shortest.fold(f64::INFINITY, f64::min), v)
             })
             .collect();
@@ -114,11 +125,11 @@ impl Hierarchy {
             neighbours.dedup();
             let best = neighbours
                 .iter()
-                .filter_map(|&u| self.collapse_quality(positions, v, u, limits).map(|(quality, faces)| (quality, u, faces)))
-                .max_by(|x, y| if std::env::var("SHORTEST").is_ok() {
-                    let (dx, dy) = (positions[v as usize].distance_squared(positions[x.1 as usize]), positions[v as usize].distance_squared(positions[y.1 as usize]));
-                    dy.total_cmp(&dx).then(y.1.cmp(&x.1))
-                } else { x.0.total_cmp(&y.0).then(y.1.cmp(&x.1)) });
+                .filter_map(|&u| {
+                    self.collapse_quality(positions, v, u, limits)
+                        .map(|(quality, faces)| (quality, u, faces))
+                })
+                .max_by(|x, y| x.0.total_cmp(&y.0).then(y.1.cmp(&x.1)));
             if let Some((_, u, removed_faces)) = best {
                 self.collapse(positions, v, u, removed_faces);
                 neighbours.iter().for_each(|&w| blocked[w as usize] = true);
@@ -129,23 +140,45 @@ impl Hierarchy {
     /// If collapsing `v` into its neighbour `u` keeps a simplicial sphere (and meets `limits`),
     /// the smallest shape quality of the skin triangles it creates and the two faces it
     /// removes.
-    fn collapse_quality(&self, positions: &[DVec3], v: u32, u: u32, limits: Option<CollapseLimits>) -> Option<(f64, [u32; 2])> {
+    fn collapse_quality(
+        &self,
+        positions: &[DVec3],
+        v: u32,
+        u: u32,
+        limits: Option<CollapseLimits>,
+    ) -> Option<(f64, [u32; 2])> {
         let level = &self.level;
         let star = &level.vertex_faces[v as usize];
-        let shared: Vec<u32> = star.iter().copied().filter(|&f| level.faces[f as usize].contains(&u)).collect();
-        let [first, second] = shared[..] else { return None };
+        let shared: Vec<u32> = star
+            .iter()
+            .copied()
+            .filter(|&f| level.faces[f as usize].contains(&u))
+            .collect();
+        let [first, second] = shared[..] else {
+            return None;
+        };
         let wings = [first, second].map(|f| level.third_corner(f, u, v));
-        if limits.is_some_and(|l| level.vertex_faces[u as usize].len() + star.len() - 4 > l.max_valence) {
+        if limits
+            .is_some_and(|l| level.vertex_faces[u as usize].len() + star.len() - 4 > l.max_valence)
+        {
             return None;
         }
         let neighbours_u: Vec<u32> = level.neighbours(u).collect();
-        if level.neighbours(v).any(|w| w != u && !wings.contains(&w) && neighbours_u.contains(&w)) {
+        if level
+            .neighbours(v)
+            .any(|w| w != u && !wings.contains(&w) && neighbours_u.contains(&w))
+        {
             return None;
         }
         let quality = star
             .iter()
             .filter(|&&f| f != first && f != second)
-            .map(|&f| triangle_quality(positions, level.faces[f as usize].map(|c| if c == v { u } else { c })))
+            .map(|&f| {
+                triangle_quality(
+                    positions,
+                    level.faces[f as usize].map(|c| if c == v { u } else { c }),
+                )
+            })
             .fold(f64::INFINITY, f64::min);
         if limits.is_some_and(|l| quality < l.min_quality) {
             return None;
@@ -166,7 +199,11 @@ impl Hierarchy {
             }
         }
         let start = self.changed_faces.len();
-        let changed: Vec<u32> = star.iter().copied().filter(|f| !removed_faces.contains(f)).collect();
+        let changed: Vec<u32> = star
+            .iter()
+            .copied()
+            .filter(|f| !removed_faces.contains(f))
+            .collect();
         for &f in &changed {
             let corners = &mut level.faces[f as usize];
             corners.iter_mut().filter(|c| **c == v).for_each(|c| *c = u);
@@ -176,7 +213,10 @@ impl Hierarchy {
         }
         // Hand the star's mass to its new faces by their skin area, with a floor so that no
         // face of a degenerate coarse triangle is left without area.
-        let areas: Vec<f64> = changed.iter().map(|&f| face_area(positions, level.faces[f as usize])).collect();
+        let areas: Vec<f64> = changed
+            .iter()
+            .map(|&f| face_area(positions, level.faces[f as usize]))
+            .collect();
         let floor = 0.1 * areas.iter().sum::<f64>() / areas.len() as f64 + f64::MIN_POSITIVE;
         let weight_sum: f64 = areas.iter().map(|a| a + floor).sum();
         for (&f, area) in changed.iter().zip(&areas) {
@@ -184,15 +224,31 @@ impl Hierarchy {
         }
         level.vertex_alive[v as usize] = false;
         level.alive_vertices -= 1;
-        self.collapses.push(Collapse { removed: v, kept: u, removed_faces, changed: start..self.changed_faces.len() });
+        self.collapses.push(Collapse {
+            removed: v,
+            kept: u,
+            removed_faces,
+            changed: start..self.changed_faces.len(),
+        });
     }
 
     /// Undoes collapse `index`, which must be the most recent collapse not yet undone.
     pub fn undo(&mut self, index: usize) {
-        let Collapse { removed: v, kept: u, removed_faces, ref changed } = self.collapses[index];
+        let Collapse {
+            removed: v,
+            kept: u,
+            removed_faces,
+            ref changed,
+        } = self.collapses[index];
         let level = &mut self.level;
-        for (&f, &mass) in self.changed_faces[changed.clone()].iter().zip(&self.changed_old_mass[changed.clone()]) {
-            level.faces[f as usize].iter_mut().filter(|c| **c == u).for_each(|c| *c = v);
+        for (&f, &mass) in self.changed_faces[changed.clone()]
+            .iter()
+            .zip(&self.changed_old_mass[changed.clone()])
+        {
+            level.faces[f as usize]
+                .iter_mut()
+                .filter(|c| **c == u)
+                .for_each(|c| *c = v);
             level.mass[f as usize] = mass;
         }
         let changed_faces = &self.changed_faces[changed.clone()];
@@ -212,7 +268,10 @@ impl Hierarchy {
     /// The faces whose corners or mass the undo of collapse `index` changes (valid after it).
     pub fn faces_touched_by(&self, index: usize) -> impl Iterator<Item = u32> + '_ {
         let collapse = &self.collapses[index];
-        self.changed_faces[collapse.changed.clone()].iter().copied().chain(collapse.removed_faces)
+        self.changed_faces[collapse.changed.clone()]
+            .iter()
+            .copied()
+            .chain(collapse.removed_faces)
     }
 }
 
@@ -220,7 +279,9 @@ impl LevelMesh {
     fn new(positions: &[DVec3], triangles: &[[u32; 3]]) -> LevelMesh {
         let mut vertex_faces = vec![Vec::with_capacity(6); positions.len()];
         for (f, corners) in triangles.iter().enumerate() {
-            corners.iter().for_each(|&v| vertex_faces[v as usize].push(f as u32));
+            corners
+                .iter()
+                .for_each(|&v| vertex_faces[v as usize].push(f as u32));
         }
         LevelMesh {
             faces: triangles.to_vec(),
@@ -234,29 +295,50 @@ impl LevelMesh {
 
     /// The neighbours of `v`, each listed twice (once per face on either side of the edge).
     pub fn neighbours(&self, v: u32) -> impl Iterator<Item = u32> + '_ {
-        self.vertex_faces[v as usize].iter().flat_map(move |&f| self.faces[f as usize]).filter(move |&w| w != v)
+        self.vertex_faces[v as usize]
+            .iter()
+            .flat_map(move |&f| self.faces[f as usize])
+            .filter(move |&w| w != v)
     }
 
     fn third_corner(&self, face: u32, a: u32, b: u32) -> u32 {
-        self.faces[face as usize].into_iter().find(|&c| c != a && c != b).unwrap_or(a)
+        self.faces[face as usize]
+            .into_iter()
+            .find(|&c| c != a && c != b)
+            .unwrap_or(a)
     }
 
     /// Position of `vertex` among the corners of `face` (0 if it is not a corner).
     pub fn corner_of(&self, face: u32, vertex: u32) -> usize {
-        self.faces[face as usize].iter().position(|&c| c == vertex).unwrap_or(0)
+        self.faces[face as usize]
+            .iter()
+            .position(|&c| c == vertex)
+            .unwrap_or(0)
     }
 }
 
 /// `4√3·area / Σ edge²`: 1 for an equilateral triangle, 0 for a degenerate one.
 fn triangle_quality(positions: &[DVec3], [a, b, c]: [u32; 3]) -> f64 {
-    let (a, b, c) = (positions[a as usize], positions[b as usize], positions[c as usize]);
+    let (a, b, c) = (
+        positions[a as usize],
+        positions[b as usize],
+        positions[c as usize],
+    );
     let squares = a.distance_squared(b) + b.distance_squared(c) + c.distance_squared(a);
     let quality = 2.0 * 3f64.sqrt() * (b - a).cross(c - a).length() / squares;
-    if quality.is_finite() { quality } else { 0.0 }
+    if quality.is_finite() {
+        quality
+    } else {
+        0.0
+    }
 }
 
 pub(crate) fn face_area(positions: &[DVec3], [a, b, c]: [u32; 3]) -> f64 {
-    let (a, b, c) = (positions[a as usize], positions[b as usize], positions[c as usize]);
+    let (a, b, c) = (
+        positions[a as usize],
+        positions[b as usize],
+        positions[c as usize],
+    );
     0.5 * (b - a).cross(c - a).length()
 }
 
@@ -267,8 +349,13 @@ mod tests {
     use super::*;
 
     fn alive_mesh(level: &LevelMesh) -> (Vec<u32>, Vec<[u32; 3]>) {
-        let alive: Vec<u32> = (0..level.vertex_alive.len() as u32).filter(|&v| level.vertex_alive[v as usize]).collect();
-        let faces = (0..level.faces.len()).filter(|&f| level.face_alive[f]).map(|f| level.faces[f]).collect();
+        let alive: Vec<u32> = (0..level.vertex_alive.len() as u32)
+            .filter(|&v| level.vertex_alive[v as usize])
+            .collect();
+        let faces = (0..level.faces.len())
+            .filter(|&f| level.face_alive[f])
+            .map(|f| level.faces[f])
+            .collect();
         (alive, faces)
     }
 
@@ -279,7 +366,11 @@ mod tests {
         let mut hierarchy = Hierarchy::build(&positions, &triangles, Progress::none()).unwrap();
         assert_eq!(hierarchy.level.alive_vertices, 4);
         assert_eq!(hierarchy.collapses.len(), positions.len() - 4);
-        assert!(hierarchy.round_ends.len() < 60, "{} rounds", hierarchy.round_ends.len());
+        assert!(
+            hierarchy.round_ends.len() < 60,
+            "{} rounds",
+            hierarchy.round_ends.len()
+        );
         let (alive, faces) = alive_mesh(&hierarchy.level);
         assert_eq!(faces.len(), 4);
         // The coarsest mesh is a closed tetrahedron on its four vertices.
@@ -287,7 +378,10 @@ mod tests {
         let compact: Vec<[u32; 3]> = faces.iter().map(|f| f.map(remap)).collect();
         let corners: Vec<DVec3> = alive.iter().map(|&v| positions[v as usize]).collect();
         assert_eq!(validate_genus_zero(&corners, &compact), Ok(()));
-        let coarse_mass: f64 = (0..triangles.len()).filter(|&f| hierarchy.level.face_alive[f]).map(|f| hierarchy.level.mass[f]).sum();
+        let coarse_mass: f64 = (0..triangles.len())
+            .filter(|&f| hierarchy.level.face_alive[f])
+            .map(|f| hierarchy.level.mass[f])
+            .sum();
         assert!((coarse_mass / total - 1.0).abs() < 1e-12);
         for index in (0..hierarchy.collapses.len()).rev() {
             hierarchy.undo(index);
@@ -300,7 +394,9 @@ mod tests {
         for v in 0..positions.len() as u32 {
             let mut star = hierarchy.level.vertex_faces[v as usize].clone();
             star.sort_unstable();
-            let expected: Vec<u32> = (0..triangles.len() as u32).filter(|&f| triangles[f as usize].contains(&v)).collect();
+            let expected: Vec<u32> = (0..triangles.len() as u32)
+                .filter(|&f| triangles[f as usize].contains(&v))
+                .collect();
             assert_eq!(star, expected, "vertex {v}");
         }
     }
@@ -315,7 +411,11 @@ mod tests {
             let remap = |v: u32| alive.iter().position(|&a| a == v).unwrap() as u32;
             let compact: Vec<[u32; 3]> = faces.iter().map(|f| f.map(remap)).collect();
             let corners: Vec<DVec3> = alive.iter().map(|&v| positions[v as usize]).collect();
-            assert_eq!(validate_genus_zero(&corners, &compact), Ok(()), "after undoing {index}");
+            assert_eq!(
+                validate_genus_zero(&corners, &compact),
+                Ok(()),
+                "after undoing {index}"
+            );
         }
     }
 }

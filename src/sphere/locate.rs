@@ -28,17 +28,35 @@ pub(crate) struct TriangleLocator {
 impl TriangleLocator {
     /// Builds the hierarchy over positively oriented geodesic triangles.
     pub fn new(sphere: &[DVec3], triangles: &[[u32; 3]]) -> TriangleLocator {
-        let boxes: Vec<(DVec3, DVec3)> = triangles.iter().map(|f| geodesic_triangle_box(f.map(|v| sphere[v as usize]))).collect();
+        let boxes: Vec<(DVec3, DVec3)> = triangles
+            .iter()
+            .map(|f| geodesic_triangle_box(f.map(|v| sphere[v as usize])))
+            .collect();
         let centres: Vec<DVec3> = boxes.iter().map(|(lo, hi)| 0.5 * (*lo + *hi)).collect();
-        let mut locator = TriangleLocator { nodes: Vec::with_capacity(2 * triangles.len() / LEAF_SIZE + 1), order: (0..triangles.len() as u32).collect() };
-        locator.nodes.push(Node { min: DVec3::ZERO, max: DVec3::ZERO, first: 0, count: 0 });
+        let mut locator = TriangleLocator {
+            nodes: Vec::with_capacity(2 * triangles.len() / LEAF_SIZE + 1),
+            order: (0..triangles.len() as u32).collect(),
+        };
+        locator.nodes.push(Node {
+            min: DVec3::ZERO,
+            max: DVec3::ZERO,
+            first: 0,
+            count: 0,
+        });
         locator.build(0, 0, triangles.len(), &boxes, &centres);
         locator
     }
 
     /// Fills node `node` with faces `order[start..end]`, splitting at the median centre along
     /// the widest axis (ties broken by face index, so the tree is deterministic).
-    fn build(&mut self, node: usize, start: usize, end: usize, boxes: &[(DVec3, DVec3)], centres: &[DVec3]) {
+    fn build(
+        &mut self,
+        node: usize,
+        start: usize,
+        end: usize,
+        boxes: &[(DVec3, DVec3)],
+        centres: &[DVec3],
+    ) {
         let faces = &mut self.order[start..end];
         let (mut min, mut max) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
         let (mut centre_min, mut centre_max) = (min, max);
@@ -56,13 +74,28 @@ impl TriangleLocator {
             return;
         }
         let extent = centre_max - centre_min;
-        let axis = if extent.x >= extent.y && extent.x >= extent.z { 0 } else if extent.y >= extent.z { 1 } else { 2 };
+        let axis = if extent.x >= extent.y && extent.x >= extent.z {
+            0
+        } else if extent.y >= extent.z {
+            1
+        } else {
+            2
+        };
         let middle = faces.len() / 2;
-        faces.select_nth_unstable_by(middle, |&a, &b| centres[a as usize][axis].total_cmp(&centres[b as usize][axis]).then(a.cmp(&b)));
+        faces.select_nth_unstable_by(middle, |&a, &b| {
+            centres[a as usize][axis]
+                .total_cmp(&centres[b as usize][axis])
+                .then(a.cmp(&b))
+        });
         let children = self.nodes.len();
         self.nodes[node].first = children as u32;
         self.nodes[node].count = 0;
-        let empty = Node { min: DVec3::ZERO, max: DVec3::ZERO, first: 0, count: 0 };
+        let empty = Node {
+            min: DVec3::ZERO,
+            max: DVec3::ZERO,
+            first: 0,
+            count: 0,
+        };
         self.nodes.push(empty.clone());
         self.nodes.push(empty);
         self.build(children, start, start + middle, boxes, centres);
@@ -84,7 +117,10 @@ impl TriangleLocator {
                 continue;
             }
             let leaf = &self.order[node.first as usize..(node.first + node.count) as usize];
-            if let Some(&face) = leaf.iter().find(|&&f| contains(triangles[f as usize].map(|v| sphere[v as usize]), p)) {
+            if let Some(&face) = leaf
+                .iter()
+                .find(|&&f| contains(triangles[f as usize].map(|v| sphere[v as usize]), p))
+            {
                 return Some(face);
             }
         }
@@ -93,12 +129,13 @@ impl TriangleLocator {
 }
 
 /// A box around the geodesic triangle `a, b, c`: every point of it is `q / |q|` for `q` on
-/// the chordal triangle, at most `1 - h` from `q`, `h` the distance from the origin to the
-/// chordal plane. A small margin covers the rounding of the box itself.
+/// the chordal triangle, at most `1 - |q|` from `q`, and `|q| ≥ q·ĉ ≥ min(a·ĉ, b·ĉ, c·ĉ)` for
+/// the unit centroid direction `ĉ` (tight for slivers too, unlike the distance to the chordal
+/// plane). A small margin covers the rounding of the box itself.
 fn geodesic_triangle_box([a, b, c]: [DVec3; 3]) -> (DVec3, DVec3) {
-    let normal = (b - a).cross(c - a);
-    let height = a.dot(normal) / normal.length();
-    let bulge = if height.is_finite() && height > 0.0 { (1.0 - height).max(0.0) } else { 2.0 };
+    let centre = (a + b + c).normalize_or_zero();
+    let nearest = a.dot(centre).min(b.dot(centre)).min(c.dot(centre));
+    let bulge = 1.0 - nearest.clamp(0.0, 1.0);
     let margin = DVec3::splat(bulge + 1e-12);
     (a.min(b).min(c) - margin, a.max(b).max(c) + margin)
 }
@@ -120,7 +157,8 @@ pub(crate) fn barycentric([a, b, c]: [DVec3; 3], p: DVec3) -> [f64; 3] {
     let squared = normal.length_squared();
     let lb = offset.cross(ac).dot(normal) / squared;
     let lc = ab.cross(offset).dot(normal) / squared;
-    let weights = [1.0 - lb - lc, lb, lc].map(|w| if w.is_finite() { w.max(0.0) } else { 1.0 / 3.0 });
+    let weights =
+        [1.0 - lb - lc, lb, lc].map(|w| if w.is_finite() { w.max(0.0) } else { 1.0 / 3.0 });
     let sum: f64 = weights.iter().sum();
     weights.map(|w| w / sum)
 }
@@ -137,8 +175,13 @@ mod tests {
         for (f, corners) in triangles.iter().enumerate() {
             let [a, b, c] = corners.map(|v| sphere[v as usize]);
             for p in [a, b, (a + b).normalize(), (a + b + c).normalize()] {
-                let found = locator.find(&sphere, &triangles, p).expect("every point of the sphere is covered");
-                assert!(contains(triangles[found as usize].map(|v| sphere[v as usize]), p));
+                let found = locator
+                    .find(&sphere, &triangles, p)
+                    .expect("every point of the sphere is covered");
+                assert!(contains(
+                    triangles[found as usize].map(|v| sphere[v as usize]),
+                    p
+                ));
             }
             let centre = (a + b + c).normalize();
             assert_eq!(locator.find(&sphere, &triangles, centre), Some(f as u32));
@@ -148,7 +191,10 @@ mod tests {
     #[test]
     fn barycentric_inverts_normalised_interpolation_on_tiny_triangles() {
         let a = DVec3::new(0.2, 0.9, -0.3).normalize();
-        let (e1, e2) = (a.any_orthonormal_vector(), a.cross(a.any_orthonormal_vector()));
+        let (e1, e2) = (
+            a.any_orthonormal_vector(),
+            a.cross(a.any_orthonormal_vector()),
+        );
         for size in [1e-1, 1e-4, 1e-7] {
             let b = (a + size * e1).normalize();
             let c = (a + size * (0.3 * e1 + e2)).normalize();

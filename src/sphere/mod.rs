@@ -24,9 +24,9 @@ mod embedding;
 mod geometry;
 mod hierarchy;
 mod locate;
-mod topology;
 #[cfg(test)]
 mod test_meshes;
+mod topology;
 
 pub use geometry::{orientation, spherical_triangle_area};
 
@@ -45,7 +45,11 @@ pub enum SphereError {
     /// A vertex position has a NaN or infinite coordinate.
     NonFinitePosition { vertex: usize },
     /// A face refers to a vertex that does not exist.
-    IndexOutOfRange { face: usize, index: u32, vertex_count: usize },
+    IndexOutOfRange {
+        face: usize,
+        index: u32,
+        vertex_count: usize,
+    },
     /// A face uses one vertex twice.
     DegenerateFace { face: usize },
     /// An edge belongs to one face only: the skin has a hole.
@@ -69,7 +73,10 @@ pub enum SphereError {
     PlacementFailed { vertex: usize },
     /// The finished map failed its final check (an internal failure, reported rather than
     /// returned as a map that is not bijective).
-    DidNotConverge { inverted_triangles: usize, total_area: f64 },
+    DidNotConverge {
+        inverted_triangles: usize,
+        total_area: f64,
+    },
     /// The progress callback asked to stop.
     Cancelled,
 }
@@ -131,14 +138,35 @@ impl SphereMap {
     /// to the unit sphere. Reports progress as "sphere: simplify" and "sphere: embed".
     ///
     /// Errors name what makes the skin unsuitable (see [`SphereError`]), or `Cancelled`.
-    pub fn new(positions: &[DVec3], triangles: &[[u32; 3]], progress: Progress) -> Result<SphereMap, SphereError> {
+    pub fn new(
+        positions: &[DVec3],
+        triangles: &[[u32; 3]],
+        progress: Progress,
+    ) -> Result<SphereMap, SphereError> {
         topology::validate_genus_zero(positions, triangles)?;
         let vertices = embedding::embed_on_sphere(positions, triangles, progress)?;
-        let areas: Vec<f64> = triangles.iter().map(|f| spherical_triangle_area(vertices[f[0] as usize], vertices[f[1] as usize], vertices[f[2] as usize])).collect();
-        let map = SphereMap { locator: TriangleLocator::new(&vertices, triangles), vertices, triangles: triangles.to_vec(), areas };
+        let areas: Vec<f64> = triangles
+            .iter()
+            .map(|f| {
+                spherical_triangle_area(
+                    vertices[f[0] as usize],
+                    vertices[f[1] as usize],
+                    vertices[f[2] as usize],
+                )
+            })
+            .collect();
+        let map = SphereMap {
+            locator: TriangleLocator::new(&vertices, triangles),
+            vertices,
+            triangles: triangles.to_vec(),
+            areas,
+        };
         let (inverted_triangles, total_area) = (map.inverted_triangles(), map.total_area());
         if inverted_triangles > 0 || (total_area / (4.0 * PI) - 1.0).abs() > TOTAL_AREA_TOLERANCE {
-            return Err(SphereError::DidNotConverge { inverted_triangles, total_area });
+            return Err(SphereError::DidNotConverge {
+                inverted_triangles,
+                total_area,
+            });
         }
         Ok(map)
     }
@@ -218,9 +246,15 @@ mod tests {
         let (p, t) = torus(12, 6);
         let error = SphereMap::new(&p, &t, Progress::none()).unwrap_err();
         assert_eq!(error, SphereError::NotGenusZero { handles: 1 });
-        assert_eq!(error.to_string(), "skin has genus 1 (1 handle); spherical parameterization needs genus 0");
+        assert_eq!(
+            error.to_string(),
+            "skin has genus 1 (1 handle); spherical parameterization needs genus 0"
+        );
         let (p, t) = sphere_with_handle();
-        assert_eq!(SphereMap::new(&p, &t, Progress::none()).unwrap_err(), SphereError::NotGenusZero { handles: 1 });
+        assert_eq!(
+            SphereMap::new(&p, &t, Progress::none()).unwrap_err(),
+            SphereError::NotGenusZero { handles: 1 }
+        );
     }
 
     #[test]
@@ -249,7 +283,10 @@ mod tests {
     fn cancelling_returns_cancelled() {
         let (p, t) = icosphere(2);
         let stop = |_: &str, _: f64| false;
-        assert_eq!(SphereMap::new(&p, &t, Progress::new(&stop)).unwrap_err(), SphereError::Cancelled);
+        assert_eq!(
+            SphereMap::new(&p, &t, Progress::new(&stop)).unwrap_err(),
+            SphereError::Cancelled
+        );
     }
 
     #[test]
@@ -258,6 +295,9 @@ mod tests {
         let map = SphereMap::new(&p, &t, Progress::none()).unwrap();
         let smallest = map.smallest_relative_area();
         assert!(smallest > 0.7 && smallest <= 1.0, "{smallest}");
-        assert!(map.vertices().iter().all(|v| (v.length() - 1.0).abs() < 1e-14));
+        assert!(map
+            .vertices()
+            .iter()
+            .all(|v| (v.length() - 1.0).abs() < 1e-14));
     }
 }

@@ -8,17 +8,43 @@ use glam::DVec3;
 pub fn icosphere(levels: usize) -> (Vec<DVec3>, Vec<[u32; 3]>) {
     let t = (1.0 + 5f64.sqrt()) / 2.0;
     let mut positions: Vec<DVec3> = [
-        (-1.0, t, 0.0), (1.0, t, 0.0), (-1.0, -t, 0.0), (1.0, -t, 0.0),
-        (0.0, -1.0, t), (0.0, 1.0, t), (0.0, -1.0, -t), (0.0, 1.0, -t),
-        (t, 0.0, -1.0), (t, 0.0, 1.0), (-t, 0.0, -1.0), (-t, 0.0, 1.0),
+        (-1.0, t, 0.0),
+        (1.0, t, 0.0),
+        (-1.0, -t, 0.0),
+        (1.0, -t, 0.0),
+        (0.0, -1.0, t),
+        (0.0, 1.0, t),
+        (0.0, -1.0, -t),
+        (0.0, 1.0, -t),
+        (t, 0.0, -1.0),
+        (t, 0.0, 1.0),
+        (-t, 0.0, -1.0),
+        (-t, 0.0, 1.0),
     ]
     .iter()
     .map(|&(x, y, z)| DVec3::new(x, y, z).normalize())
     .collect();
     let mut triangles: Vec<[u32; 3]> = vec![
-        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4], [11, 10, 2],
-        [10, 7, 6], [7, 1, 8], [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9], [4, 9, 5],
-        [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
     ];
     for _ in 0..levels {
         let mut midpoints = std::collections::HashMap::new();
@@ -31,7 +57,11 @@ pub fn icosphere(levels: usize) -> (Vec<DVec3>, Vec<[u32; 3]>) {
         triangles = triangles
             .iter()
             .flat_map(|&[a, b, c]| {
-                let (ab, bc, ca) = (midpoint(a, b, &mut positions), midpoint(b, c, &mut positions), midpoint(c, a, &mut positions));
+                let (ab, bc, ca) = (
+                    midpoint(a, b, &mut positions),
+                    midpoint(b, c, &mut positions),
+                    midpoint(c, a, &mut positions),
+                );
                 [[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]
             })
             .collect();
@@ -41,12 +71,21 @@ pub fn icosphere(levels: usize) -> (Vec<DVec3>, Vec<[u32; 3]>) {
 
 /// A closed surface of revolution around +Z: `rings` circles of `around` vertices with the
 /// given (radius, height) profile, closed by a pole vertex below the first and above the last.
-pub fn revolution(around: usize, profile: &[(f64, f64)], bottom: f64, top: f64) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+pub fn revolution(
+    around: usize,
+    profile: &[(f64, f64)],
+    bottom: f64,
+    top: f64,
+) -> (Vec<DVec3>, Vec<[u32; 3]>) {
     let mut positions = vec![DVec3::new(0.0, 0.0, bottom)];
     for &(radius, height) in profile {
         for k in 0..around {
             let angle = k as f64 * std::f64::consts::TAU / around as f64;
-            positions.push(DVec3::new(radius * angle.cos(), radius * angle.sin(), height));
+            positions.push(DVec3::new(
+                radius * angle.cos(),
+                radius * angle.sin(),
+                height,
+            ));
         }
     }
     positions.push(DVec3::new(0.0, 0.0, top));
@@ -55,7 +94,11 @@ pub fn revolution(around: usize, profile: &[(f64, f64)], bottom: f64, top: f64) 
     let mut triangles = Vec::new();
     for k in 0..around {
         triangles.push([0, ring(0, k + 1), ring(0, k)]);
-        triangles.push([top_index, ring(profile.len() - 1, k), ring(profile.len() - 1, k + 1)]);
+        triangles.push([
+            top_index,
+            ring(profile.len() - 1, k),
+            ring(profile.len() - 1, k + 1),
+        ]);
         for r in 0..profile.len() - 1 {
             triangles.push([ring(r, k), ring(r, k + 1), ring(r + 1, k + 1)]);
             triangles.push([ring(r, k), ring(r + 1, k + 1), ring(r + 1, k)]);
@@ -88,7 +131,13 @@ pub fn capsule(around: usize, length: f64) -> (Vec<DVec3>, Vec<[u32; 3]>) {
 /// directions: a star-shaped body whose arm tips a conformal map would squeeze away.
 pub fn starfish(levels: usize, length: f64) -> (Vec<DVec3>, Vec<[u32; 3]>) {
     let (mut positions, triangles) = icosphere(levels);
-    let arms = [DVec3::X, DVec3::NEG_X, DVec3::Y, DVec3::new(0.3, -1.0, 0.2).normalize(), DVec3::Z];
+    let arms = [
+        DVec3::X,
+        DVec3::NEG_X,
+        DVec3::Y,
+        DVec3::new(0.3, -1.0, 0.2).normalize(),
+        DVec3::Z,
+    ];
     for p in positions.iter_mut() {
         let reach: f64 = arms.iter().map(|a| p.dot(*a).max(0.0).powi(24)).sum();
         *p *= 1.0 + length * reach;
@@ -111,7 +160,12 @@ pub fn torus(major: usize, minor: usize) -> (Vec<DVec3>, Vec<[u32; 3]>) {
     let mut triangles = Vec::new();
     for i in 0..major {
         for j in 0..minor {
-            let (a, b, c, d) = (index(i, j), index(i + 1, j), index(i + 1, j + 1), index(i, j + 1));
+            let (a, b, c, d) = (
+                index(i, j),
+                index(i + 1, j),
+                index(i + 1, j + 1),
+                index(i, j + 1),
+            );
             triangles.push([a, b, c]);
             triangles.push([a, c, d]);
         }
@@ -125,7 +179,11 @@ pub fn sphere_with_handle() -> (Vec<DVec3>, Vec<[u32; 3]>) {
     let centroid = |f: [u32; 3]| f.iter().map(|&v| positions[v as usize]).sum::<DVec3>();
     let first = triangles[0];
     let opposite = (1..triangles.len())
-        .min_by(|&x, &y| centroid(triangles[x]).dot(centroid(first)).total_cmp(&centroid(triangles[y]).dot(centroid(first))))
+        .min_by(|&x, &y| {
+            centroid(triangles[x])
+                .dot(centroid(first))
+                .total_cmp(&centroid(triangles[y]).dot(centroid(first)))
+        })
         .unwrap();
     let second = triangles[opposite];
     triangles.remove(opposite);

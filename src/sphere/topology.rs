@@ -8,7 +8,10 @@ use glam::DVec3;
 /// surface: finite positions, indices in range, no repeated corner, every edge shared by
 /// exactly two faces with opposite directions, one fan of faces around every vertex, every
 /// vertex used, one connected component, Euler characteristic `V - E + F = 2`.
-pub(crate) fn validate_genus_zero(positions: &[DVec3], triangles: &[[u32; 3]]) -> Result<(), SphereError> {
+pub(crate) fn validate_genus_zero(
+    positions: &[DVec3],
+    triangles: &[[u32; 3]],
+) -> Result<(), SphereError> {
     let vertex_count = positions.len();
     if let Some(vertex) = positions.iter().position(|p| !p.is_finite()) {
         return Err(SphereError::NonFinitePosition { vertex });
@@ -25,21 +28,31 @@ pub(crate) fn validate_genus_zero(positions: &[DVec3], triangles: &[[u32; 3]]) -
     let euler = vertex_count as i64 - edge_count as i64 + triangles.len() as i64;
     if euler != 2 {
         // A closed connected orientable surface has V - E + F = 2 - 2g.
-        return Err(SphereError::NotGenusZero { handles: ((2 - euler) / 2).max(0) as usize });
+        return Err(SphereError::NotGenusZero {
+            handles: ((2 - euler) / 2).max(0) as usize,
+        });
     }
     if vertex_count < 4 {
-        return Err(SphereError::TooFewVertices { vertices: vertex_count });
+        return Err(SphereError::TooFewVertices {
+            vertices: vertex_count,
+        });
     }
     Ok(())
 }
 
 fn check_faces(triangles: &[[u32; 3]], vertex_count: usize) -> Result<(), SphereError> {
     if triangles.is_empty() {
-        return Err(SphereError::TooFewVertices { vertices: vertex_count });
+        return Err(SphereError::TooFewVertices {
+            vertices: vertex_count,
+        });
     }
     for (face, corners) in triangles.iter().enumerate() {
         if let Some(&index) = corners.iter().find(|&&i| i as usize >= vertex_count) {
-            return Err(SphereError::IndexOutOfRange { face, index, vertex_count });
+            return Err(SphereError::IndexOutOfRange {
+                face,
+                index,
+                vertex_count,
+            });
         }
         let [a, b, c] = *corners;
         if a == b || b == c || c == a {
@@ -70,7 +83,12 @@ pub(crate) fn sorted_half_edges(triangles: &[[u32; 3]], vertex_count: usize) -> 
     for (face, corners) in triangles.iter().enumerate() {
         for k in 0..3 {
             let (from, to) = (corners[k], corners[(k + 1) % 3]);
-            edges.push(HalfEdge { key: undirected_key(from, to, vertex_count), from, to, face: face as u32 });
+            edges.push(HalfEdge {
+                key: undirected_key(from, to, vertex_count),
+                from,
+                to,
+                face: face as u32,
+            });
         }
     }
     edges.sort_unstable();
@@ -82,14 +100,25 @@ pub(crate) fn sorted_half_edges(triangles: &[[u32; 3]], vertex_count: usize) -> 
 fn check_edges_pair_up(edges: &[HalfEdge]) -> Result<usize, SphereError> {
     let mut count = 0;
     for group in edges.chunk_by(|x, y| x.key == y.key) {
-        let edge = [group[0].from.min(group[0].to), group[0].from.max(group[0].to)];
+        let edge = [
+            group[0].from.min(group[0].to),
+            group[0].from.max(group[0].to),
+        ];
         match group {
             [_] => return Err(SphereError::NotClosed { edge }),
             [first, second] if first.from == second.from => {
-                return Err(SphereError::InconsistentOrientation { edge, faces: [first.face, second.face] })
+                return Err(SphereError::InconsistentOrientation {
+                    edge,
+                    faces: [first.face, second.face],
+                })
             }
             [_, _] => count += 1,
-            _ => return Err(SphereError::NonManifoldEdge { edge, faces: group.len() }),
+            _ => {
+                return Err(SphereError::NonManifoldEdge {
+                    edge,
+                    faces: group.len(),
+                })
+            }
         }
     }
     Ok(count)
@@ -97,7 +126,10 @@ fn check_edges_pair_up(edges: &[HalfEdge]) -> Result<usize, SphereError> {
 
 fn check_vertices_used(triangles: &[[u32; 3]], vertex_count: usize) -> Result<(), SphereError> {
     let mut used = vec![false; vertex_count];
-    triangles.iter().flatten().for_each(|&v| used[v as usize] = true);
+    triangles
+        .iter()
+        .flatten()
+        .for_each(|&v| used[v as usize] = true);
     match used.iter().position(|&u| !u) {
         Some(vertex) => Err(SphereError::UnreferencedVertex { vertex }),
         None => Ok(()),
@@ -106,12 +138,19 @@ fn check_vertices_used(triangles: &[[u32; 3]], vertex_count: usize) -> Result<()
 
 /// Walks the faces around each vertex across its edges; a vertex whose faces do not form a
 /// single fan (two cones touching at a point) is not a manifold vertex.
-fn check_vertex_fans(triangles: &[[u32; 3]], edges: &[HalfEdge], vertex_count: usize) -> Result<(), SphereError> {
+fn check_vertex_fans(
+    triangles: &[[u32; 3]],
+    edges: &[HalfEdge],
+    vertex_count: usize,
+) -> Result<(), SphereError> {
     // The face across the edge `to → from` of each half-edge, indexed by face * 3 + corner.
     let mut across = vec![0u32; 3 * triangles.len()];
     for pair in edges.chunks_exact(2) {
         for (this, other) in [(pair[0], pair[1]), (pair[1], pair[0])] {
-            let corner = triangles[this.face as usize].iter().position(|&v| v == this.from).unwrap_or(0);
+            let corner = triangles[this.face as usize]
+                .iter()
+                .position(|&v| v == this.from)
+                .unwrap_or(0);
             across[3 * this.face as usize + corner] = other.face;
         }
     }
@@ -131,7 +170,10 @@ fn check_vertex_fans(triangles: &[[u32; 3]], edges: &[HalfEdge], vertex_count: u
         loop {
             // Leave `face` across its edge that starts at `vertex`.
             let corners = triangles[face as usize];
-            let corner = corners.iter().position(|&v| v as usize == vertex).unwrap_or(0);
+            let corner = corners
+                .iter()
+                .position(|&v| v as usize == vertex)
+                .unwrap_or(0);
             face = across[3 * face as usize + corner];
             steps += 1;
             if face == start || steps > incident[vertex] {
@@ -162,7 +204,9 @@ fn count_components(triangles: &[[u32; 3]], vertex_count: usize) -> usize {
             }
         }
     }
-    (0..vertex_count as u32).filter(|&v| root(&mut parent, v) == v).count()
+    (0..vertex_count as u32)
+        .filter(|&v| root(&mut parent, v) == v)
+        .count()
 }
 
 #[cfg(test)]
@@ -171,7 +215,12 @@ mod tests {
     use super::*;
 
     fn tetrahedron() -> (Vec<DVec3>, Vec<[u32; 3]>) {
-        let positions = vec![DVec3::new(1.0, 1.0, 1.0), DVec3::new(1.0, -1.0, -1.0), DVec3::new(-1.0, 1.0, -1.0), DVec3::new(-1.0, -1.0, 1.0)];
+        let positions = vec![
+            DVec3::new(1.0, 1.0, 1.0),
+            DVec3::new(1.0, -1.0, -1.0),
+            DVec3::new(-1.0, 1.0, -1.0),
+            DVec3::new(-1.0, -1.0, 1.0),
+        ];
         (positions, vec![[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]])
     }
 
@@ -186,29 +235,57 @@ mod tests {
     #[test]
     fn handles_are_counted() {
         let (p, t) = torus(8, 5);
-        assert_eq!(validate_genus_zero(&p, &t), Err(SphereError::NotGenusZero { handles: 1 }));
+        assert_eq!(
+            validate_genus_zero(&p, &t),
+            Err(SphereError::NotGenusZero { handles: 1 })
+        );
         let (p, t) = sphere_with_handle();
-        assert_eq!(validate_genus_zero(&p, &t), Err(SphereError::NotGenusZero { handles: 1 }));
+        assert_eq!(
+            validate_genus_zero(&p, &t),
+            Err(SphereError::NotGenusZero { handles: 1 })
+        );
     }
 
     #[test]
     fn each_defect_is_named() {
         let (p, t) = tetrahedron();
-        assert_eq!(validate_genus_zero(&p, &t[..3]), Err(SphereError::NotClosed { edge: [1, 2] }));
+        assert_eq!(
+            validate_genus_zero(&p, &t[..3]),
+            Err(SphereError::NotClosed { edge: [1, 2] })
+        );
         let mut flipped = t.clone();
         flipped[3] = [1, 2, 3];
-        assert!(matches!(validate_genus_zero(&p, &flipped), Err(SphereError::InconsistentOrientation { .. })));
+        assert!(matches!(
+            validate_genus_zero(&p, &flipped),
+            Err(SphereError::InconsistentOrientation { .. })
+        ));
         let mut bad = t.clone();
         bad[1] = [0, 2, 9];
-        assert_eq!(validate_genus_zero(&p, &bad), Err(SphereError::IndexOutOfRange { face: 1, index: 9, vertex_count: 4 }));
+        assert_eq!(
+            validate_genus_zero(&p, &bad),
+            Err(SphereError::IndexOutOfRange {
+                face: 1,
+                index: 9,
+                vertex_count: 4
+            })
+        );
         bad[1] = [0, 2, 2];
-        assert_eq!(validate_genus_zero(&p, &bad), Err(SphereError::DegenerateFace { face: 1 }));
+        assert_eq!(
+            validate_genus_zero(&p, &bad),
+            Err(SphereError::DegenerateFace { face: 1 })
+        );
         let mut nan = p.clone();
         nan[2].y = f64::NAN;
-        assert_eq!(validate_genus_zero(&nan, &t), Err(SphereError::NonFinitePosition { vertex: 2 }));
+        assert_eq!(
+            validate_genus_zero(&nan, &t),
+            Err(SphereError::NonFinitePosition { vertex: 2 })
+        );
         let mut extra = p.clone();
         extra.push(DVec3::ZERO);
-        assert_eq!(validate_genus_zero(&extra, &t), Err(SphereError::UnreferencedVertex { vertex: 4 }));
+        assert_eq!(
+            validate_genus_zero(&extra, &t),
+            Err(SphereError::UnreferencedVertex { vertex: 4 })
+        );
     }
 
     #[test]
@@ -218,11 +295,29 @@ mod tests {
         positions.extend(p.iter().map(|q| *q + DVec3::X * 5.0));
         let mut triangles = t.clone();
         triangles.extend(t.iter().map(|f| f.map(|v| v + 4)));
-        assert_eq!(validate_genus_zero(&positions, &triangles), Err(SphereError::NotConnected { components: 2 }));
+        assert_eq!(
+            validate_genus_zero(&positions, &triangles),
+            Err(SphereError::NotConnected { components: 2 })
+        );
         // Glue the second tetrahedron's vertex 4 onto vertex 0: two cones at one vertex.
-        let pinched: Vec<[u32; 3]> =
-            triangles.iter().map(|f| f.map(|v| if v == 4 { 0 } else if v > 4 { v - 1 } else { v })).collect();
+        let pinched: Vec<[u32; 3]> = triangles
+            .iter()
+            .map(|f| {
+                f.map(|v| {
+                    if v == 4 {
+                        0
+                    } else if v > 4 {
+                        v - 1
+                    } else {
+                        v
+                    }
+                })
+            })
+            .collect();
         positions.remove(4);
-        assert_eq!(validate_genus_zero(&positions, &pinched), Err(SphereError::NonManifoldVertex { vertex: 0 }));
+        assert_eq!(
+            validate_genus_zero(&positions, &pinched),
+            Err(SphereError::NonManifoldVertex { vertex: 0 })
+        );
     }
 }

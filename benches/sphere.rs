@@ -1,0 +1,85 @@
+//! Spherical parameterization of the five sample skins: time per skin (wall clock and, on
+//! Linux, the CPU time of this thread, which a loaded machine does not inflate), smallest
+//! relative spherical triangle area, inverted triangles, area error, and point location speed.
+//! Run with `cargo bench --bench sphere`.
+
+use cagecast::io::obj::read_obj;
+use cagecast::progress::Progress;
+use cagecast::sphere::SphereMap;
+use glam::DVec3;
+use std::f64::consts::PI;
+use std::path::Path;
+use std::time::Instant;
+
+const SKINS: [&str; 5] = ["template", "muscular", "fat", "chubby", "slim_female"];
+const LOCATE_QUERIES: usize = 100_000;
+
+fn skin(name: &str) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("data/makehuman")
+        .join(format!("{name}.obj"));
+    let mesh = read_obj(&path).unwrap_or_else(|e| panic!("{e}"));
+    let mut triangles = Vec::new();
+    let mut start = 0;
+    for &count in &mesh.face_counts {
+        let face = &mesh.face_indices[start..start + count as usize];
+        triangles.extend((1..face.len() - 1).map(|i| [face[0], face[i], face[i + 1]]));
+        start += count as usize;
+    }
+    (mesh.positions, triangles)
+}
+
+/// CPU time this thread has run, from `/proc/thread-self/schedstat` (Linux), in seconds.
+fn thread_cpu_seconds() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let nanoseconds: f64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(nanoseconds * 1e-9)
+}
+
+/// Deterministic points spread over the sphere (a Fibonacci lattice).
+fn query_points(count: usize) -> Vec<DVec3> {
+    let golden = PI * (3.0 - 5f64.sqrt());
+    (0..count)
+        .map(|i| {
+            let y = 1.0 - 2.0 * (i as f64 + 0.5) / count as f64;
+            let radius = (1.0 - y * y).sqrt();
+            let angle = golden * i as f64;
+            DVec3::new(radius * angle.cos(), y, radius * angle.sin())
+        })
+        .collect()
+}
+
+fn main() {
+    println!(
+        "{:<12} {:>8} {:>8} {:>11} {:>9} {:>11} {:>10} {:>10}",
+        "skin", "wall s", "cpu s", "min rel A", "inverted", "area error", "locate µs", "locate cpu"
+    );
+    let queries = query_points(LOCATE_QUERIES);
+    for name in SKINS {
+        let (positions, triangles) = skin(name);
+        let (start, cpu_start) = (Instant::now(), thread_cpu_seconds());
+        let map = SphereMap::new(&positions, &triangles, Progress::none())
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let (seconds, cpu) = (start.elapsed().as_secs_f64(), cpu_since(cpu_start));
+        let (start, cpu_start) = (Instant::now(), thread_cpu_seconds());
+        let found = queries.iter().filter(|&&q| map.locate(q).is_some()).count();
+        let per_query = 1e6 / queries.len() as f64;
+        let locate_micros = start.elapsed().as_secs_f64() * per_query;
+        let locate_cpu = cpu_since(cpu_start) * per_query;
+        assert_eq!(found, queries.len());
+        let area_error = map.total_area() / (4.0 * PI) - 1.0;
+        println!(
+            "{name:<12} {seconds:>8.3} {cpu:>8.3} {:>11.3e} {:>9} {area_error:>11.1e} {locate_micros:>10.2} {locate_cpu:>10.2}",
+            map.smallest_relative_area(),
+            map.inverted_triangles()
+        );
+    }
+}
+
+/// Thread CPU seconds since `start` (NaN where the platform does not tell).
+fn cpu_since(start: Option<f64>) -> f64 {
+    match (start, thread_cpu_seconds()) {
+        (Some(start), Some(now)) => now - start,
+        _ => f64::NAN,
+    }
+}
