@@ -51,6 +51,7 @@ pub(crate) fn embed_on_sphere(
     triangles: &[[u32; 3]],
     progress: Progress,
 ) -> Result<Vec<DVec3>, SphereError> {
+    let positions = &normalised(positions);
     let hierarchy = Hierarchy::build(positions, triangles, progress)?;
     let mut embedding = Embedding::new(positions, hierarchy);
     embedding.place_tetrahedron()?;
@@ -69,6 +70,24 @@ pub(crate) fn embed_on_sphere(
     }
     embedding.sweeps(FINAL_SWEEPS);
     Ok(embedding.sphere)
+}
+
+/// The skin moved and scaled into the box [-1/2, 1/2]³ centred at the origin, so areas and
+/// squared lengths can neither overflow nor underflow (only their ratios matter).
+fn normalised(positions: &[DVec3]) -> Vec<DVec3> {
+    let (low, high) = positions
+        .iter()
+        .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(*p), hi.max(*p))
+        });
+    let centre = 0.5 * low + 0.5 * high;
+    let size = (high - centre).max_element() * 2.0;
+    let scale = if size > 0.0 && size.is_finite() {
+        1.0 / size
+    } else {
+        1.0
+    };
+    positions.iter().map(|p| (*p - centre) * scale).collect()
 }
 
 struct Embedding<'a> {
@@ -362,54 +381,93 @@ impl<'a> Embedding<'a> {
 #[cfg(test)]
 mod tests {
     use super::super::geometry::{orientation, spherical_triangle_area};
+    use super::super::hierarchy::face_area;
     use super::super::test_meshes::{capsule, icosphere, starfish};
     use super::*;
 
-    fn check(positions: &[DVec3], triangles: &[[u32; 3]]) -> f64 {
+    /// Embeds, checks that the map is a bijection, and returns the smallest ratio of a face's
+    /// spherical area to its share of 4π by skin area.
+    fn smallest_area_ratio(positions: &[DVec3], triangles: &[[u32; 3]]) -> f64 {
         let sphere = embed_on_sphere(positions, triangles, Progress::none()).unwrap();
         assert!(sphere.iter().all(|p| (p.length() - 1.0).abs() < 1e-14));
+        let corners = |f: &[u32; 3]| f.map(|v| sphere[v as usize]);
         let areas: Vec<f64> = triangles
             .iter()
             .map(|f| {
-                spherical_triangle_area(
-                    sphere[f[0] as usize],
-                    sphere[f[1] as usize],
-                    sphere[f[2] as usize],
-                )
+                let [a, b, c] = corners(f);
+                assert!(orientation(a, b, c) > 0.0, "face {f:?} inverted");
+                spherical_triangle_area(a, b, c)
             })
             .collect();
-        for (f, corners) in triangles.iter().enumerate() {
-            let [a, b, c] = corners.map(|v| sphere[v as usize]);
-            assert!(
-                orientation(a, b, c) > 0.0 && areas[f] > 0.0,
-                "face {f} inverted"
-            );
-        }
+        assert!(areas.iter().all(|&a| a > 0.0));
         let total: f64 = areas.iter().sum();
         assert!((total / (4.0 * PI) - 1.0).abs() < 1e-12, "{total}");
-        areas.iter().copied().fold(f64::INFINITY, f64::min) / (4.0 * PI / triangles.len() as f64)
+        let skin: Vec<f64> = triangles.iter().map(|&f| face_area(positions, f)).collect();
+        let skin_total: f64 = skin.iter().sum();
+        areas
+            .iter()
+            .zip(&skin)
+            .map(|(area, skin_area)| area / (4.0 * PI * skin_area / skin_total))
+            .fold(f64::INFINITY, f64::min)
     }
 
     #[test]
     fn icosphere_maps_to_nearly_itself() {
         let (positions, triangles) = icosphere(3);
-        let smallest = check(&positions, &triangles);
-        assert!(smallest > 0.5, "{smallest}");
+        let smallest = smallest_area_ratio(&positions, &triangles);
+        assert!(smallest > 0.8, "{smallest}");
     }
 
     #[test]
     fn long_capsule_keeps_its_ends() {
         // A conformal map would shrink the end caps by about exp(-20) in area.
         let (positions, triangles) = capsule(24, 20.0);
-        let (full, _) = (positions.len(), triangles.len());
-        let smallest = check(&positions, &triangles);
-        assert!(smallest > 0.05, "{smallest} on {full} vertices");
+        let smallest = smallest_area_ratio(&positions, &triangles);
+        assert!(smallest > 0.1, "{smallest}");
     }
 
     #[test]
     fn starfish_arms_keep_their_share() {
         let (positions, triangles) = starfish(3, 4.0);
-        let smallest = check(&positions, &triangles);
-        assert!(smallest > 0.01, "{smallest}");
+        let smallest = smallest_area_ratio(&positions, &triangles);
+        assert!(smallest > 0.1, "{smallest}");
+    }
+
+    #[test]
+    fn degenerate_skin_triangles_still_get_a_bijection() {
+        // Collapse some vertices onto a neighbour's position: zero-area and repeated-point
+        // skin triangles (the topology stays a sphere).
+        let (mut positions, triangles) = icosphere(2);
+        for &[a, b, _] in triangles.iter().step_by(17) {
+            positions[b as usize] = positions[a as usize];
+        }
+        smallest_area_ratio(&positions, &triangles);
+        // All points at one place: every reference triangle is the regularised equilateral.
+        let same = vec![DVec3::new(1e300, -3.0, 0.0); positions.len()];
+        smallest_area_ratio(&same, &triangles);
+    }
+
+    #[test]
+    fn units_and_placement_of_the_skin_do_not_matter() {
+        let (positions, triangles) = starfish(2, 2.0);
+        let embed = |positions: &[DVec3]| {
+            let sphere = embed_on_sphere(positions, &triangles, Progress::none()).unwrap();
+            sphere
+                .iter()
+                .flat_map(|p| p.to_array().map(f64::to_bits))
+                .collect::<Vec<u64>>()
+        };
+        let original = embed(&positions);
+        // Scaling by powers of two is exact, so the map is bit for bit the same.
+        for factor in [2f64.powi(-500), 2f64.powi(500)] {
+            let scaled: Vec<DVec3> = positions.iter().map(|p| *p * factor).collect();
+            assert_eq!(embed(&scaled), original);
+        }
+        let far: Vec<DVec3> = positions
+            .iter()
+            .map(|p| *p + DVec3::new(1e6, -2e6, 5e5))
+            .collect();
+        smallest_area_ratio(&far, &triangles);
+        assert_eq!(embed(&positions), original, "deterministic");
     }
 }

@@ -12,7 +12,11 @@ use glam::DVec3;
 /// exact evaluation of the `robust` crate decides.
 #[inline]
 pub fn orientation(a: DVec3, b: DVec3, c: DVec3) -> f64 {
-    let (bc, ca, ab) = (b.x * c.y - c.x * b.y, c.x * a.y - a.x * c.y, a.x * b.y - b.x * a.y);
+    let (bc, ca, ab) = (
+        b.x * c.y - c.x * b.y,
+        c.x * a.y - a.x * c.y,
+        a.x * b.y - b.x * a.y,
+    );
     let determinant = a.z * bc + b.z * ca + c.z * ab;
     let permanent = ((b.x * c.y).abs() + (c.x * b.y).abs()) * a.z.abs()
         + ((c.x * a.y).abs() + (a.x * c.y).abs()) * b.z.abs()
@@ -20,7 +24,11 @@ pub fn orientation(a: DVec3, b: DVec3, c: DVec3) -> f64 {
     if determinant.abs() > ORIENT3D_ERROR_BOUND * permanent {
         return determinant;
     }
-    let coord = |p: DVec3| robust::Coord3D { x: p.x, y: p.y, z: p.z };
+    let coord = |p: DVec3| robust::Coord3D {
+        x: p.x,
+        y: p.y,
+        z: p.z,
+    };
     robust::orient3d(coord(a), coord(b), coord(c), coord(DVec3::ZERO))
 }
 
@@ -417,7 +425,11 @@ mod tests {
 
     #[test]
     fn orientation_agrees_with_the_adaptive_predicate() {
-        let coord = |p: DVec3| robust::Coord3D { x: p.x, y: p.y, z: p.z };
+        let coord = |p: DVec3| robust::Coord3D {
+            x: p.x,
+            y: p.y,
+            z: p.z,
+        };
         let mut seed = 0x2545_f491_4f6c_dd1du64;
         let mut next = || {
             seed ^= seed << 13;
@@ -429,7 +441,8 @@ mod tests {
             let a = DVec3::new(next(), next(), next()).normalize();
             // Nearly coplanar triples with the origin exercise the exact fallback.
             let b = (a + 1e-3 * DVec3::new(next(), next(), next())).normalize();
-            let c = (a + (b - a) * (1.0 + next()) + 1e-17 * DVec3::new(next(), next(), next())).normalize();
+            let c = (a + (b - a) * (1.0 + next()) + 1e-17 * DVec3::new(next(), next(), next()))
+                .normalize();
             let exact = robust::orient3d(coord(a), coord(b), coord(c), coord(DVec3::ZERO));
             assert_eq!(orientation(a, b, c).signum(), exact.signum());
         }

@@ -280,6 +280,33 @@ mod tests {
     }
 
     #[test]
+    fn the_checks_detect_a_broken_map() {
+        let (p, t) = icosphere(1);
+        let mut map = SphereMap::new(&p, &t, Progress::none()).unwrap();
+        assert_eq!(map.inverted_triangles(), 0);
+        // Swapping two neighbouring vertices folds the faces around them over.
+        let [a, b, _] = t[0];
+        map.vertices.swap(a as usize, b as usize);
+        assert!(map.inverted_triangles() > 0);
+    }
+
+    #[test]
+    fn errors_say_what_is_wrong_with_the_skin() {
+        let messages = [
+            (SphereError::NotGenusZero { handles: 2 }, "skin has genus 2 (2 handles); spherical parameterization needs genus 0"),
+            (SphereError::NotClosed { edge: [3, 7] }, "skin is not closed: edge 3-7 has a face on one side only; spherical parameterization needs a closed surface"),
+            (SphereError::NotConnected { components: 3 }, "skin has 3 separate pieces; spherical parameterization needs one"),
+            (SphereError::IndexOutOfRange { face: 4, index: 99, vertex_count: 10 }, "skin face 4 uses vertex 99, but there are only 10 vertices"),
+        ];
+        for (error, message) in messages {
+            assert_eq!(error.to_string(), message);
+        }
+        let (p, _) = icosphere(0);
+        let error = SphereMap::new(&p, &[], Progress::none()).unwrap_err();
+        assert_eq!(error, SphereError::TooFewVertices { vertices: 12 });
+    }
+
+    #[test]
     fn cancelling_returns_cancelled() {
         let (p, t) = icosphere(2);
         let stop = |_: &str, _: f64| false;

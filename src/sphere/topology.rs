@@ -289,6 +289,22 @@ mod tests {
     }
 
     #[test]
+    fn an_edge_with_three_faces_is_not_manifold() {
+        let (p, mut t) = tetrahedron();
+        let mut positions = p.clone();
+        positions.push(DVec3::new(0.0, 0.0, 3.0));
+        // A fin on edge 0-1 (used by faces [0,1,2]... and [0,3,1]).
+        t.push([0, 1, 4]);
+        assert_eq!(
+            validate_genus_zero(&positions, &t),
+            Err(SphereError::NonManifoldEdge {
+                edge: [0, 1],
+                faces: 3
+            })
+        );
+    }
+
+    #[test]
     fn two_spheres_are_two_components_and_a_pinched_pair_is_not_manifold() {
         let (p, t) = tetrahedron();
         let mut positions = p.clone();
