@@ -51,8 +51,16 @@ fn query_points(count: usize) -> Vec<DVec3> {
 
 fn main() {
     println!(
-        "{:<12} {:>8} {:>8} {:>11} {:>9} {:>11} {:>10} {:>10}",
-        "skin", "wall s", "cpu s", "min rel A", "inverted", "area error", "locate µs", "locate cpu"
+        "{:<12} {:>8} {:>8} {:>11} {:>15} {:>9} {:>11} {:>10} {:>10}",
+        "skin",
+        "wall s",
+        "cpu s",
+        "min rel A",
+        "A/share range",
+        "inverted",
+        "area error",
+        "locate µs",
+        "locate cpu"
     );
     let queries = query_points(LOCATE_QUERIES);
     for name in SKINS {
@@ -68,12 +76,33 @@ fn main() {
         let locate_cpu = cpu_since(cpu_start) * per_query;
         assert_eq!(found, queries.len());
         let area_error = map.total_area() / (4.0 * PI) - 1.0;
+        let (low, high) = area_share_range(&map, &positions, &triangles);
         println!(
-            "{name:<12} {seconds:>8.3} {cpu:>8.3} {:>11.3e} {:>9} {area_error:>11.1e} {locate_micros:>10.2} {locate_cpu:>10.2}",
+            "{name:<12} {seconds:>8.3} {cpu:>8.3} {:>11.3e} {low:>7.3}..{high:<6.1} {:>9} {area_error:>11.1e} {locate_micros:>10.2} {locate_cpu:>10.2}",
             map.smallest_relative_area(),
             map.inverted_triangles()
         );
     }
+}
+
+/// Smallest and largest ratio of a face's spherical area to its share of 4π by skin area.
+fn area_share_range(map: &SphereMap, positions: &[DVec3], triangles: &[[u32; 3]]) -> (f64, f64) {
+    let skin: Vec<f64> = triangles
+        .iter()
+        .map(|f| {
+            let [a, b, c] = f.map(|v| positions[v as usize]);
+            0.5 * (b - a).cross(c - a).length()
+        })
+        .collect();
+    let total: f64 = skin.iter().sum();
+    let ratios = map
+        .triangle_areas()
+        .iter()
+        .zip(&skin)
+        .map(|(sphere, skin)| sphere / (4.0 * PI * skin / total));
+    ratios.fold((f64::INFINITY, 0.0), |(low, high), r| {
+        (low.min(r), high.max(r))
+    })
 }
 
 /// Thread CPU seconds since `start` (NaN where the platform does not tell).

@@ -97,6 +97,7 @@ struct Embedding<'a> {
     references: Vec<ReferenceTriangle>,
     /// Steradians per unit of skin area.
     area_scale: f64,
+    /// Smallest mass a face's target area is computed from.
     mass_floor: f64,
     /// Scratch: the star of the vertex being relaxed and its corner indices.
     star: Vec<StarFace>,
@@ -113,6 +114,15 @@ impl<'a> Embedding<'a> {
             .map(|f| level.mass[f])
             .sum();
         let face_count = level.faces.len();
+        // A skin of zero area (all points in one place) gets equal targets for all faces.
+        let (area_scale, mass_floor) = if total_mass > 0.0 && total_mass.is_finite() {
+            (
+                4.0 * PI / total_mass,
+                MIN_RELATIVE_TARGET_AREA * total_mass / face_count as f64,
+            )
+        } else {
+            (4.0 * PI / face_count as f64, 1.0)
+        };
         let placeholder = ReferenceTriangle {
             cotangents: [0.0; 3],
             area: 0.0,
@@ -121,8 +131,8 @@ impl<'a> Embedding<'a> {
             positions,
             references: vec![placeholder; face_count],
             sphere: vec![DVec3::ZERO; positions.len()],
-            area_scale: 4.0 * PI / total_mass,
-            mass_floor: MIN_RELATIVE_TARGET_AREA * total_mass / face_count as f64,
+            area_scale,
+            mass_floor,
             hierarchy,
             star: Vec::new(),
             star_corners: Vec::new(),

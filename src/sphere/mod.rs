@@ -17,8 +17,17 @@
 //! orientation of the input is kept: a face counter-clockwise seen from outside the skin is
 //! counter-clockwise seen from outside the sphere.
 //!
-//! Known limits: the map is deterministic and independent of the thread count because it is
-//! computed on one thread; it takes about 0.2–1 s for a 13k-vertex skin.
+//! Known limits:
+//! - It runs on one thread (that is also what makes it independent of the thread count):
+//!   about 0.35 s of CPU for a 13k-vertex sample skin (`cargo bench --bench sphere`).
+//! - The map is a local optimum of its energy, reached by vertex-by-vertex relaxation: it is
+//!   always a bijection, but a tiny change of the input can change it noticeably, and where
+//!   the skin is long and thin (neck, toes, fingers) spherical triangles are strongly
+//!   stretched one way and squeezed the other. On the samples a face gets between about 1/40
+//!   and 200 times its share of 4π by skin area; the smallest relative area (spherical area
+//!   over 4π/F) is about 2e-4, set mostly by the smallest skin triangles.
+//! - Skin triangles below 1/1000 of the mean skin triangle area are given that much sphere
+//!   area instead (a degenerate skin triangle still gets a usable spherical triangle).
 
 mod embedding;
 mod geometry;
