@@ -31,8 +31,9 @@ use std::f64::consts::PI;
 /// that a degenerate skin triangle still gets a usable spherical triangle.
 const MIN_RELATIVE_TARGET_AREA: f64 = 1e-3;
 
-/// Relaxation sweeps over all vertices after each round of the hierarchy is restored:
-/// `SWEEP_WORK / vertices`, clamped to `MIN_SWEEPS..=MAX_SWEEPS`.
+/// Relaxation sweeps (over the active vertices) after each round of the hierarchy is
+/// restored: `SWEEP_WORK / vertices`, clamped to `MIN_SWEEPS..=MAX_SWEEPS`, so the small
+/// coarse levels, which set the global layout, get many and the large fine ones few.
 const SWEEP_WORK: usize = 10_000;
 const MIN_SWEEPS: usize = 1;
 const MAX_SWEEPS: usize = 30;
@@ -216,8 +217,8 @@ impl<'a> Embedding<'a> {
         }
     }
 
-    /// Undoes collapse `index`: the removed vertex comes back inside the kernel of its star,
-    /// then it and its neighbours are relaxed.
+    /// Undoes collapse `index`: the removed vertex comes back inside the kernel of its star
+    /// and is relaxed; it and its neighbours are marked for the next sweep.
     fn restore(&mut self, index: usize) -> Result<(), SphereError> {
         self.hierarchy.undo(index);
         let touched: Vec<u32> = self.hierarchy.faces_touched_by(index).collect();
@@ -245,7 +246,7 @@ impl<'a> Embedding<'a> {
             .iter()
             .map(|face| face.b)
             .sum::<DVec3>()
-            .normalize();
+            .normalize_or_zero();
         let candidates = [Some(ring_centroid), kernel_centroid(anchor, &self.star)];
         let best = candidates
             .into_iter()

@@ -2,8 +2,9 @@
 //! take it down to a tetrahedron, recorded so they can be undone one at a time.
 //!
 //! Collapses are done in rounds; in each round the removed vertices are independent (no two
-//! adjacent), shortest edges first, so every round thins the mesh evenly (as in Praun & Hoppe
-//! 2003, "Spherical parametrization and remeshing", and Kirkpatrick's hierarchy). A collapse
+//! adjacent), those with the shortest edges first, so every round thins the mesh evenly (as in
+//! Praun & Hoppe 2003, "Spherical parametrization and remeshing", and Kirkpatrick's
+//! hierarchy), each into the neighbour that leaves the best-shaped skin triangles. A collapse
 //! `v → u` is allowed only when it keeps the mesh a simplicial 2-sphere: the link condition
 //! `N(u) ∩ N(v) = {the two wing vertices}` (Dey et al. 1999). Every triangulated sphere other
 //! than the tetrahedron has such an edge (Steinitz), so the rounds always reach 4 vertices.
@@ -12,7 +13,8 @@
 //! removed vertex's star to the new faces of that star, so coarse faces know how much of the
 //! sphere their part of the skin should take.
 
-use crate::progress::{Cancelled, Progress};
+use super::SphereError;
+use crate::progress::Progress;
 use glam::DVec3;
 use std::ops::Range;
 
@@ -72,7 +74,7 @@ impl Hierarchy {
         positions: &[DVec3],
         triangles: &[[u32; 3]],
         progress: Progress,
-    ) -> Result<Hierarchy, Cancelled> {
+    ) -> Result<Hierarchy, SphereError> {
         let mut hierarchy = Hierarchy {
             level: LevelMesh::new(positions, triangles),
             collapses: Vec::new(),
@@ -86,6 +88,12 @@ impl Hierarchy {
             hierarchy.collapse_round(positions, Some(PREFERRED_LIMITS));
             if hierarchy.collapses.len() == before {
                 hierarchy.collapse_round(positions, None);
+            }
+            if hierarchy.collapses.len() == before {
+                // Cannot happen on a simplicial sphere (see the module notes).
+                return Err(SphereError::SimplificationFailed {
+                    vertices: hierarchy.level.alive_vertices,
+                });
             }
             hierarchy.round_ends.push(hierarchy.collapses.len());
             let fraction = 1.0

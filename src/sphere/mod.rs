@@ -77,6 +77,9 @@ pub enum SphereError {
     NotGenusZero { handles: usize },
     /// Fewer than the 4 vertices of the smallest closed triangle mesh.
     TooFewVertices { vertices: usize },
+    /// The skin could not be simplified below this many vertices (an internal failure; every
+    /// closed genus-0 triangle mesh can be simplified to a tetrahedron).
+    SimplificationFailed { vertices: usize },
     /// No position inside the star of a vertex restored during the embedding was found
     /// (an internal failure on degenerate input; it never leaves an invalid map behind).
     PlacementFailed { vertex: usize },
@@ -114,6 +117,10 @@ impl std::fmt::Display for SphereError {
                 write!(f, "skin has genus {handles} ({handles} handle{plural}); spherical parameterization needs genus 0")
             }
             TooFewVertices { vertices } => write!(f, "skin has {vertices} vertices; a closed triangle mesh needs at least 4"),
+            SimplificationFailed { vertices } => write!(
+                f,
+                "spherical embedding could not simplify the skin below {vertices} vertices (degenerate skin?)"
+            ),
             PlacementFailed { vertex } => write!(f, "spherical embedding found no valid place for skin vertex {vertex} (degenerate skin?)"),
             DidNotConverge { inverted_triangles, total_area } => write!(
                 f,
@@ -247,7 +254,7 @@ impl SphereMap {
 
 #[cfg(test)]
 mod tests {
-    use super::test_meshes::{capsule, icosphere, sphere_with_handle, torus};
+    use super::test_meshes::{capsule, icosphere, sphere_with_handles, torus};
     use super::*;
 
     #[test]
@@ -259,7 +266,7 @@ mod tests {
             error.to_string(),
             "skin has genus 1 (1 handle); spherical parameterization needs genus 0"
         );
-        let (p, t) = sphere_with_handle();
+        let (p, t) = sphere_with_handles(1);
         assert_eq!(
             SphereMap::new(&p, &t, Progress::none()).unwrap_err(),
             SphereError::NotGenusZero { handles: 1 }

@@ -173,28 +173,29 @@ pub fn torus(major: usize, minor: usize) -> (Vec<DVec3>, Vec<[u32; 3]>) {
     (positions, triangles)
 }
 
-/// An icosphere with two opposite faces replaced by a triangular tube between them (genus 1).
-pub fn sphere_with_handle() -> (Vec<DVec3>, Vec<[u32; 3]>) {
-    let (positions, mut triangles) = icosphere(1);
+/// An icosphere with `handles` (1 or 2) pairs of opposite faces, around ±X and ±Y, each
+/// replaced by a triangular tube between them: genus `handles`.
+pub fn sphere_with_handles(handles: usize) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+    let (positions, mut triangles) = icosphere(2);
     let centroid = |f: [u32; 3]| f.iter().map(|&v| positions[v as usize]).sum::<DVec3>();
-    let first = triangles[0];
-    let opposite = (1..triangles.len())
-        .min_by(|&x, &y| {
-            centroid(triangles[x])
-                .dot(centroid(first))
-                .total_cmp(&centroid(triangles[y]).dot(centroid(first)))
-        })
-        .unwrap();
-    let second = triangles[opposite];
-    triangles.remove(opposite);
-    triangles.remove(0);
-    let near = first;
-    let far = [second[0], second[2], second[1]];
-    for k in 0..3 {
-        let (a, b) = (near[k], near[(k + 1) % 3]);
-        let (c, d) = (far[k], far[(k + 1) % 3]);
-        triangles.push([a, b, d]);
-        triangles.push([a, d, c]);
+    let nearest = |triangles: &[[u32; 3]], direction: DVec3| {
+        (0..triangles.len())
+            .max_by(|&x, &y| {
+                let (cx, cy) = (centroid(triangles[x]), centroid(triangles[y]));
+                cx.dot(direction).total_cmp(&cy.dot(direction))
+            })
+            .unwrap()
+    };
+    for direction in [DVec3::X, DVec3::Y].into_iter().take(handles) {
+        let near = triangles.remove(nearest(&triangles, direction));
+        let second = triangles.remove(nearest(&triangles, -direction));
+        let far = [second[0], second[2], second[1]];
+        for k in 0..3 {
+            let (a, b) = (near[k], near[(k + 1) % 3]);
+            let (c, d) = (far[k], far[(k + 1) % 3]);
+            triangles.push([a, b, d]);
+            triangles.push([a, d, c]);
+        }
     }
     (positions, triangles)
 }

@@ -211,7 +211,7 @@ fn count_components(triangles: &[[u32; 3]], vertex_count: usize) -> usize {
 
 #[cfg(test)]
 mod tests {
-    use super::super::test_meshes::{icosphere, sphere_with_handle, torus};
+    use super::super::test_meshes::{icosphere, sphere_with_handles, torus};
     use super::*;
 
     fn tetrahedron() -> (Vec<DVec3>, Vec<[u32; 3]>) {
@@ -239,11 +239,13 @@ mod tests {
             validate_genus_zero(&p, &t),
             Err(SphereError::NotGenusZero { handles: 1 })
         );
-        let (p, t) = sphere_with_handle();
-        assert_eq!(
-            validate_genus_zero(&p, &t),
-            Err(SphereError::NotGenusZero { handles: 1 })
-        );
+        for handles in [1, 2] {
+            let (p, t) = sphere_with_handles(handles);
+            assert_eq!(
+                validate_genus_zero(&p, &t),
+                Err(SphereError::NotGenusZero { handles })
+            );
+        }
     }
 
     #[test]
