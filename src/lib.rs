@@ -18,6 +18,7 @@ pub mod raycast;
 pub mod retarget;
 pub mod sample_data;
 pub mod skeleton;
+pub mod sphere;
 
 pub use error::Error;
 
