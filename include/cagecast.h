@@ -90,6 +90,8 @@ typedef enum cagecast_status {
   CAGECAST_RAY_MISSED_SKIN = 41,
   // The skin is not genus 0 (it has handles); the message gives their number.
   CAGECAST_NOT_GENUS_ZERO = 50,
+  // The spherical parameterization of the skin could not be completed (the message says why).
+  CAGECAST_SPHERE_MAP_FAILED = 51,
   // Two cages (or a cage and a binding) have different vertex counts or triangles.
   CAGECAST_CONNECTIVITY_MISMATCH = 60,
   // A point to bind, map or measure has a NaN or infinite coordinate.
@@ -171,6 +173,43 @@ typedef struct cagecast_distance_stats {
   double mean_percent;
   double max_percent;
 } cagecast_distance_stats;
+
+// Repair tuning; get defaults from `cagecast_repair_options_default()`.
+typedef struct cagecast_repair_options {
+  // k_A, weight of the degeneracy penalty; negative for the paper's 4 pi / N sum of face areas. Default -1.
+  double k_area;
+  // k_R, weight of the ray-deviation term; negative for the paper's mean face area. Default -1.
+  double k_ray;
+  // Candidate positions per labelled vertex and round, 1..1024. Default 24.
+  uint32_t candidates_per_vertex;
+  // Largest deflection of a candidate ray from the vertex's original ray, in degrees, (0, 90]. Default 30.
+  double max_deflection_degrees;
+  // Limit on rounds of the greedy search. Default 100.
+  uint32_t max_iterations;
+  // Seed of the candidate rays (results are deterministic for a seed). Default 0x5eed.
+  uint64_t seed;
+} cagecast_repair_options;
+
+// What a repair found and did.
+typedef struct cagecast_repair_report {
+  // Cage faces whose patch on the skin's sphere is inverted, before and after.
+  size_t sphere_folds_before;
+  size_t sphere_folds_after;
+  // Pairs of cage faces sharing no vertex that intersect in 3D, before and after.
+  size_t intersecting_pairs_before;
+  size_t intersecting_pairs_after;
+  // Faces with (nearly) zero area, before and after.
+  size_t degenerate_faces_before;
+  size_t degenerate_faces_after;
+  size_t moved_vertices;
+  size_t iterations;
+  double energy_before;
+  double energy_after;
+  // Seconds spent, spherical parameterization included when it was computed by this call.
+  double seconds;
+  // Smallest sphere triangle area of the skin's parameterization relative to 4 pi / F.
+  double sphere_smallest_relative_area;
+} cagecast_repair_report;
 
 
 
@@ -350,6 +389,23 @@ enum cagecast_status cagecast_mesh_copy_triangles(const struct cagecast_mesh *me
 
 // Writes the number of handles of the closed surface (0 for a sphere-like skin) to `out_genus`.
 enum cagecast_status cagecast_mesh_genus(const struct cagecast_mesh *mesh, uint32_t *out_genus);
+
+// The default repair options (the paper's weights).
+struct cagecast_repair_options cagecast_repair_options_default(void);
+
+// Repairs `cage` (built on `skin`) in place: moves vertices along the skin until its folds on
+// the skin's spherical parameterization and its 3D self-intersections are gone, or no move
+// improves it. The triangles never change. The skin must be genus 0
+// (`CAGECAST_NOT_GENUS_ZERO` otherwise); its parameterization is computed on the first
+// repair and kept with the mesh. `options` may be NULL for the defaults. Progress stages
+// "sphere: simplify", "sphere: embed", "repair". On failure or cancel the cage is unchanged.
+// Not thread-safe for the same cage: no other call may use `cage` during the repair.
+enum cagecast_status cagecast_cage_repair(struct cagecast_cage *cage,
+                                          const struct cagecast_mesh *skin,
+                                          const struct cagecast_repair_options *options,
+                                          cagecast_progress_fn progress,
+                                          void *user_data,
+                                          struct cagecast_repair_report *out_report);
 
 // Creates a skeleton.
 //

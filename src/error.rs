@@ -4,6 +4,7 @@ use crate::cage::CageError;
 use crate::mesh::MeshError;
 use crate::metrics::MetricsError;
 use crate::mvc::MvcError;
+use crate::sphere::SphereError;
 use crate::skeleton::SkeletonError;
 
 /// Any failure of a cagecast call. The message of each variant says what is wrong with the
@@ -15,6 +16,7 @@ pub enum Error {
     Cage(CageError),
     Mvc(MvcError),
     Metrics(MetricsError),
+    Sphere(SphereError),
     /// A progress callback cancelled the call; no output was produced.
     Cancelled,
     /// A caller error that is not about geometry: a NULL pointer, a short buffer, a bad option.
@@ -29,6 +31,7 @@ impl std::fmt::Display for Error {
             Error::Cage(e) => e.fmt(f),
             Error::Mvc(e) => e.fmt(f),
             Error::Metrics(e) => e.fmt(f),
+            Error::Sphere(e) => e.fmt(f),
             Error::Cancelled => f.write_str("cancelled by the progress callback; no output was produced"),
             Error::Argument(message) => f.write_str(message),
         }
@@ -72,6 +75,15 @@ impl From<MetricsError> for Error {
         match e {
             MetricsError::Cancelled => Error::Cancelled,
             e => Error::Metrics(e),
+        }
+    }
+}
+
+impl From<SphereError> for Error {
+    fn from(e: SphereError) -> Self {
+        match e {
+            SphereError::Cancelled => Error::Cancelled,
+            e => Error::Sphere(e),
         }
     }
 }

@@ -15,6 +15,7 @@ pub mod mvc;
 pub mod progress;
 mod random;
 pub mod raycast;
+pub mod repair;
 pub mod retarget;
 pub mod sample_data;
 pub mod skeleton;

@@ -8,6 +8,8 @@ use glam::DVec3;
 #[allow(non_camel_case_types)]
 pub struct cagecast_mesh {
     pub(crate) mesh: Mesh,
+    /// The spherical parameterization, computed by the first repair that needs it.
+    pub(crate) sphere: std::sync::OnceLock<crate::sphere::SphereMap>,
 }
 
 /// Reads `count` xyz triples.
@@ -45,7 +47,7 @@ pub unsafe extern "C" fn cagecast_mesh_create(
         let counts = unsafe { input(face_counts, face_count, "face_counts") }?;
         let indices = unsafe { input(face_indices, index_count, "face_indices") }?;
         let mesh = Mesh::from_polygons(&points, counts, indices)?;
-        *out = Box::into_raw(Box::new(cagecast_mesh { mesh }));
+        *out = Box::into_raw(Box::new(cagecast_mesh { mesh, sphere: std::sync::OnceLock::new() }));
         Ok(())
     })
 }

@@ -9,6 +9,7 @@ mod binding;
 mod cage;
 mod measure;
 mod mesh;
+mod repair;
 mod skeleton;
 mod status;
 
@@ -16,6 +17,7 @@ pub use binding::*;
 pub use cage::*;
 pub use measure::*;
 pub use mesh::*;
+pub use repair::*;
 pub use skeleton::*;
 pub use status::cagecast_status;
 

@@ -4,6 +4,7 @@ use crate::cage::CageError;
 use crate::mesh::MeshError;
 use crate::metrics::MetricsError;
 use crate::mvc::MvcError;
+use crate::sphere::SphereError;
 use crate::skeleton::SkeletonError;
 use crate::Error;
 
@@ -55,6 +56,8 @@ pub enum cagecast_status {
     CAGECAST_RAY_MISSED_SKIN = 41,
     /// The skin is not genus 0 (it has handles); the message gives their number.
     CAGECAST_NOT_GENUS_ZERO = 50,
+    /// The spherical parameterization of the skin could not be completed (the message says why).
+    CAGECAST_SPHERE_MAP_FAILED = 51,
     /// Two cages (or a cage and a binding) have different vertex counts or triangles.
     CAGECAST_CONNECTIVITY_MISMATCH = 60,
     /// A point to bind, map or measure has a NaN or infinite coordinate.
@@ -132,6 +135,21 @@ impl cagecast_status {
                 MetricsError::Cancelled => CAGECAST_CANCELLED,
                 _ => CAGECAST_INVALID_ARGUMENT,
             },
+            Error::Sphere(e) => match e {
+                SphereError::NotGenusZero { .. } => CAGECAST_NOT_GENUS_ZERO,
+                SphereError::Cancelled => CAGECAST_CANCELLED,
+                SphereError::NotClosed { .. } => CAGECAST_OPEN_SURFACE,
+                SphereError::NonManifoldEdge { .. } | SphereError::NonManifoldVertex { .. } => CAGECAST_NON_MANIFOLD_EDGE,
+                SphereError::InconsistentOrientation { .. } => CAGECAST_INCONSISTENT_ORIENTATION,
+                SphereError::NotConnected { .. } => CAGECAST_DISCONNECTED_SURFACE,
+                SphereError::NonFinitePosition { .. } => CAGECAST_NON_FINITE_VERTEX,
+                SphereError::IndexOutOfRange { .. } => CAGECAST_INDEX_OUT_OF_RANGE,
+                SphereError::DegenerateFace { .. } => CAGECAST_DEGENERATE_FACE,
+                SphereError::UnreferencedVertex { .. } | SphereError::TooFewVertices { .. } => CAGECAST_MALFORMED_MESH,
+                SphereError::SimplificationFailed { .. } | SphereError::PlacementFailed { .. } | SphereError::DidNotConverge { .. } => {
+                    CAGECAST_SPHERE_MAP_FAILED
+                }
+            },
             Error::Cancelled => CAGECAST_CANCELLED,
             Error::Argument(_) => CAGECAST_INVALID_ARGUMENT,
         }
@@ -162,6 +180,7 @@ impl cagecast_status {
             CAGECAST_JOINT_OUTSIDE_SKIN => "CAGECAST_JOINT_OUTSIDE_SKIN",
             CAGECAST_RAY_MISSED_SKIN => "CAGECAST_RAY_MISSED_SKIN",
             CAGECAST_NOT_GENUS_ZERO => "CAGECAST_NOT_GENUS_ZERO",
+            CAGECAST_SPHERE_MAP_FAILED => "CAGECAST_SPHERE_MAP_FAILED",
             CAGECAST_CONNECTIVITY_MISMATCH => "CAGECAST_CONNECTIVITY_MISMATCH",
             CAGECAST_NON_FINITE_POINT => "CAGECAST_NON_FINITE_POINT",
             CAGECAST_EMPTY_POINTS => "CAGECAST_EMPTY_POINTS",
@@ -173,7 +192,7 @@ impl cagecast_status {
     }
 
     /// All codes, for `cagecast_status_name` lookups by number.
-    pub const ALL: [cagecast_status; 28] = {
+    pub const ALL: [cagecast_status; 29] = {
         use cagecast_status::*;
         [
             CAGECAST_OK,
@@ -197,6 +216,7 @@ impl cagecast_status {
             CAGECAST_JOINT_OUTSIDE_SKIN,
             CAGECAST_RAY_MISSED_SKIN,
             CAGECAST_NOT_GENUS_ZERO,
+            CAGECAST_SPHERE_MAP_FAILED,
             CAGECAST_CONNECTIVITY_MISMATCH,
             CAGECAST_NON_FINITE_POINT,
             CAGECAST_EMPTY_POINTS,

@@ -8,6 +8,7 @@ use crate::cage::{build_cage_for_rig, Cage, CageOptions};
 use crate::mesh::Mesh;
 use crate::mvc::{map_points, MvcError};
 use crate::progress::Progress;
+use crate::repair::{repair_on_skin, RepairOptions, RepairReport, SphereStats};
 use crate::skeleton::Skeleton;
 use crate::Error;
 use fit::{measure_fit, share_inside, FitReport};
@@ -37,6 +38,9 @@ pub struct Timings {
 pub struct Retargeted {
     pub template_cage: Cage,
     pub target_cage: Cage,
+    /// What the repair did to each cage, when asked for.
+    pub template_repair: Option<(RepairReport, SphereStats)>,
+    pub target_repair: Option<(RepairReport, SphereStats)>,
     /// The template skin's vertices mapped into the target (the template's topology).
     pub mapped_skin: Vec<DVec3>,
     /// The embedded points mapped into the target, in input order.
@@ -49,21 +53,23 @@ pub struct Retargeted {
     pub timings: Timings,
 }
 
-/// Builds both cages with `options`, maps the template skin and `embedded` into the target
-/// and measures the fit. The two rigs must give cages of the same connectivity.
+/// Builds both cages with `options` (and repairs them when `repair` is given), maps the
+/// template skin and `embedded` into the target and measures the fit. The two rigs must give
+/// cages of the same connectivity.
 pub fn retarget(
     template: Character,
     target: Character,
     embedded: &[DVec3],
     options: &CageOptions,
+    repair: Option<&RepairOptions>,
     progress: Progress,
 ) -> Result<Retargeted, Error> {
     let mut timings = Timings::default();
     let started = Instant::now();
-    let (_, template_cage) = build_cage_for_rig(template.skin, template.rig, template.end_joints, options, progress)?;
+    let (template_cage, template_repair) = cage_of(template, options, repair, progress)?;
     timings.template_cage = started.elapsed().as_secs_f64();
     let started = Instant::now();
-    let (_, target_cage) = build_cage_for_rig(target.skin, target.rig, target.end_joints, options, progress)?;
+    let (target_cage, target_repair) = cage_of(target, options, repair, progress)?;
     timings.target_cage = started.elapsed().as_secs_f64();
     check_same_connectivity(&template_cage, &target_cage)?;
     let started = Instant::now();
@@ -82,6 +88,8 @@ pub fn retarget(
     Ok(Retargeted {
         template_cage,
         target_cage,
+        template_repair,
+        target_repair,
         mapped_skin: mapped,
         mapped_embedded,
         fit,
@@ -89,6 +97,23 @@ pub fn retarget(
         embedded_inside_template,
         timings,
     })
+}
+
+/// A character's cage, repaired when `repair` is given.
+fn cage_of(
+    character: Character,
+    options: &CageOptions,
+    repair: Option<&RepairOptions>,
+    progress: Progress,
+) -> Result<(Cage, Option<(RepairReport, SphereStats)>), Error> {
+    let (_, cage) = build_cage_for_rig(character.skin, character.rig, character.end_joints, options, progress)?;
+    match repair {
+        None => Ok((cage, None)),
+        Some(repair) => {
+            let (repaired, report, sphere) = repair_on_skin(character.skin, &cage, repair, progress)?;
+            Ok((repaired, Some((report, sphere))))
+        }
+    }
 }
 
 /// The two cages must have the same triangles for their vertices to correspond.

@@ -6,6 +6,7 @@ use cagecast::io::{obj, write_atomically};
 use cagecast::mesh::Mesh;
 use cagecast::progress::Progress;
 use cagecast::raycast::TriangleBvh;
+use cagecast::repair::{repair_on_skin, RepairOptions, RepairReport, SphereStats};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -30,6 +31,9 @@ pub struct CageArgs {
     /// Optional JSON report: counts, per-stage times, skin-to-cage distances, over-shooting fixes.
     #[arg(long)]
     report: Option<PathBuf>,
+    /// Repair the cage's folds and self-intersections on the skin's spherical parameterization.
+    #[arg(long)]
+    repair: bool,
 }
 
 pub fn run(args: &CageArgs) -> Result<(), String> {
@@ -42,6 +46,14 @@ pub fn run(args: &CageArgs) -> Result<(), String> {
     let build_started = Instant::now();
     let (cage_skeleton, cage) = build_cage_for_rig(&skin, &rig, &ends, &options, Progress::none()).map_err(|e| e.to_string())?;
     let build_ms = elapsed_ms(build_started);
+    let repair_started = Instant::now();
+    let (cage, repair) = if args.repair {
+        let (repaired, report, sphere) = repair_on_skin(&skin, &cage, &RepairOptions::default(), Progress::none()).map_err(|e| e.to_string())?;
+        (repaired, Some(repair_json(&report, &sphere)))
+    } else {
+        (cage, None)
+    };
+    let repair_ms = elapsed_ms(repair_started);
     let measure_started = Instant::now();
     let distances = skin_to_cage(&skin, &cage)?;
     let measure_ms = elapsed_ms(measure_started);
@@ -56,7 +68,8 @@ pub fn run(args: &CageArgs) -> Result<(), String> {
         "overshoot": { "rays_cast": cage.stats.rays_cast, "rays_replaced": cage.stats.rays_replaced,
                        "unresolved": cage.stats.unresolved },
         "skin_to_cage": distances,
-        "times_ms": { "read": read_ms, "cage": build_ms, "measure": measure_ms, "total": elapsed_ms(started) },
+        "repair": repair,
+        "times_ms": { "read": read_ms, "cage": build_ms, "repair": repair_ms, "measure": measure_ms, "total": elapsed_ms(started) },
     });
     let report_text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
     write_atomically(&args.output, text.as_bytes()).map_err(|e| format!("{}: {e}", args.output.display()))?;
@@ -82,6 +95,19 @@ pub fn skin_to_cage(skin: &Mesh, cage: &Cage) -> Result<serde_json::Value, Strin
     let diagonal = skin.diagonal();
     Ok(json!({ "samples": "skin vertices", "mean": mean, "max": max,
                "mean_percent": 100.0 * mean / diagonal, "max_percent": 100.0 * max / diagonal }))
+}
+
+/// A repair's report as JSON.
+pub fn repair_json(r: &RepairReport, sphere: &SphereStats) -> serde_json::Value {
+    let problems = |p: &cagecast::repair::Problems| {
+        json!({ "sphere_folds": p.sphere_folds, "intersecting_pairs": p.intersecting_pairs, "degenerate_faces": p.degenerate_faces })
+    };
+    json!({ "before": problems(&r.before), "after": problems(&r.after),
+            "sphere_area_excess_before": r.sphere_area_excess_before, "sphere_area_excess_after": r.sphere_area_excess_after,
+            "labelled_vertices": r.labelled_vertices, "moved_vertices": r.moved_vertices, "moves": r.moves,
+            "iterations": r.iterations, "energy_before": r.energy_before, "energy_after": r.energy_after,
+            "seconds": r.seconds, "sphere_seconds": sphere.seconds,
+            "sphere_smallest_relative_area": sphere.smallest_relative_area, "sphere_inverted_triangles": sphere.inverted_triangles })
 }
 
 pub fn elapsed_ms(since: Instant) -> f64 {

@@ -6,6 +6,7 @@ use crate::inputs;
 use cagecast::io::obj::{self, PolygonMesh};
 use cagecast::io::write_atomically;
 use cagecast::progress::Progress;
+use cagecast::repair::RepairOptions;
 use cagecast::retarget::{retarget, Character, Retargeted};
 use serde_json::json;
 use std::path::PathBuf;
@@ -36,6 +37,9 @@ pub struct RetargetArgs {
     /// Optional JSON report: fit figures and timings.
     #[arg(long)]
     report: Option<PathBuf>,
+    /// Repair both cages' folds and self-intersections on the skins' spherical parameterization.
+    #[arg(long)]
+    repair: bool,
 }
 
 pub fn run(args: &RetargetArgs) -> Result<(), String> {
@@ -54,7 +58,8 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
     let read_ms = elapsed_ms(started);
     let template = Character { skin: &template_skin, rig: &template_rig, end_joints: &template_ends };
     let target = Character { skin: &target_skin, rig: &target_rig, end_joints: &target_ends };
-    let result = retarget(template, target, &points, &options, Progress::none()).map_err(|e| e.to_string())?;
+    let repair = args.repair.then(RepairOptions::default);
+    let result = retarget(template, target, &points, &options, repair.as_ref(), Progress::none()).map_err(|e| e.to_string())?;
     let mut files = vec![
         (args.output.join("template_cage.obj"), cage_obj(&result.template_cage, "template cage")),
         (args.output.join("target_cage.obj"), cage_obj(&result.target_cage, "target cage")),
@@ -142,6 +147,8 @@ fn report_json(args: &RetargetArgs, r: &Retargeted, read_ms: f64, total_ms: f64)
             "embedded_inside_target": r.embedded_inside,
             "embedded_inside_template": r.embedded_inside_template,
         },
+        "repair": { "template": r.template_repair.map(|(rep, s)| crate::cage_command::repair_json(&rep, &s)),
+                    "target": r.target_repair.map(|(rep, s)| crate::cage_command::repair_json(&rep, &s)) },
         "times_ms": { "read": read_ms, "template_cage": 1e3 * r.timings.template_cage, "target_cage": 1e3 * r.timings.target_cage,
                       "map": 1e3 * r.timings.map, "measure": 1e3 * r.timings.measure, "total": total_ms },
     })

@@ -1,0 +1,143 @@
+//! Cage self-intersection repair in parameter space (the paper's section 4 and Table 1),
+//! checked again in 3D.
+//!
+//! The cage's vertices are pinned to the skin through their skin face and barycentric
+//! coordinates and mapped to the skin's spherical parameterization ([`crate::sphere`]), so the
+//! cage becomes a spherical triangulation. A cage without folds maps to patches that tile the
+//! sphere once: every patch is positively oriented and their areas add up to 4 pi; a fold
+//! shows as inverted patches and an area sum above 4 pi. The greedy search of Table 1 moves
+//! one cage vertex per iteration to the best of several candidate positions, each found by
+//! casting a randomly deflected copy of the vertex's original ray onto the skin (seeded, so
+//! the result is deterministic), so vertices stay on the skin and connectivity never changes.
+//!
+//! Candidates are compared first by the number of problems their move leaves (inverted sphere
+//! patches, pairs of cage faces that intersect in 3D, degenerate faces) and then by the energy
+//! `E = E_S + k_A E_A + k_R E_R` ([`energy`]). The 3D test goes beyond the paper: the sphere
+//! does not see a cage face cutting through a fold of the skin, so exact triangle-triangle
+//! tests ([`intersect`]) keep the repair going until no two faces that share no vertex meet.
+//! The loop ends when no problem is left, when no candidate improves, or at the iteration limit.
+
+pub mod energy;
+mod greedy;
+pub mod intersect;
+
+pub use greedy::repair_cage;
+
+/// Tuning of the repair. `Default` follows the paper; every weight can be overridden.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RepairOptions {
+    /// `k_A`, the weight of the degeneracy penalty; `None` for the paper's `4 pi / N sum S^-1(A_T)`.
+    pub k_area: Option<f64>,
+    /// `k_R`, the weight of the ray-deviation term; `None` for the paper's `1 / N sum S^-1(A_T)`.
+    pub k_ray: Option<f64>,
+    /// Candidate positions tried per labelled vertex and iteration.
+    pub candidates_per_vertex: u32,
+    /// Largest deflection of a candidate ray from the vertex's original ray, in degrees.
+    pub max_deflection_degrees: f64,
+    /// Limit on rounds of the greedy search.
+    pub max_iterations: u32,
+    /// Seed of the candidate rays.
+    pub seed: u64,
+    /// Faces with less than this fraction of the mean face area count as degenerate.
+    pub degenerate_relative_area: f64,
+}
+
+impl Default for RepairOptions {
+    fn default() -> Self {
+        RepairOptions {
+            k_area: None,
+            k_ray: None,
+            candidates_per_vertex: 24,
+            max_deflection_degrees: 30.0,
+            max_iterations: 100,
+            seed: 0x5eed,
+            degenerate_relative_area: 1e-3,
+        }
+    }
+}
+
+impl RepairOptions {
+    pub fn validate(&self) -> Result<(), String> {
+        let weight_ok = |w: Option<f64>| w.is_none_or(|w| w.is_finite() && w >= 0.0);
+        if !weight_ok(self.k_area) || !weight_ok(self.k_ray) {
+            return Err("repair weights k_A and k_R must be finite and not negative".into());
+        }
+        if !(1..=1024).contains(&self.candidates_per_vertex) {
+            return Err(format!("candidates per vertex = {} must be within 1..=1024", self.candidates_per_vertex));
+        }
+        if !(self.max_deflection_degrees > 0.0 && self.max_deflection_degrees <= 90.0) {
+            return Err(format!("maximum deflection {} must be within (0, 90] degrees", self.max_deflection_degrees));
+        }
+        if !(self.degenerate_relative_area >= 0.0 && self.degenerate_relative_area < 1.0) {
+            return Err("degenerate relative area must be within [0, 1)".into());
+        }
+        Ok(())
+    }
+}
+
+/// Problems of a cage, counted.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Problems {
+    /// Cage faces whose sphere patch is inverted.
+    pub sphere_folds: usize,
+    /// Pairs of cage faces sharing no vertex that intersect in 3D.
+    pub intersecting_pairs: usize,
+    /// Faces with (nearly) no area.
+    pub degenerate_faces: usize,
+}
+
+impl Problems {
+    pub fn total(&self) -> usize {
+        self.sphere_folds + self.intersecting_pairs + self.degenerate_faces
+    }
+}
+
+/// What the repair did.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RepairReport {
+    pub before: Problems,
+    pub after: Problems,
+    /// Sum of the absolute sphere patch areas minus 4 pi, before and after (0 without folds).
+    pub sphere_area_excess_before: f64,
+    pub sphere_area_excess_after: f64,
+    /// Vertices labelled as taking part in a problem at the start.
+    pub labelled_vertices: usize,
+    /// Distinct vertices that moved.
+    pub moved_vertices: usize,
+    /// Vertex moves applied (a vertex may move more than once).
+    pub moves: usize,
+    /// Rounds of the greedy search.
+    pub iterations: usize,
+    pub energy_before: f64,
+    pub energy_after: f64,
+    pub seconds: f64,
+}
+
+#[cfg(test)]
+mod tests;
+
+/// The skin's spherical parameterization, built for a repair, and what it cost.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SphereStats {
+    pub seconds: f64,
+    pub smallest_relative_area: f64,
+    pub inverted_triangles: usize,
+}
+
+/// Builds the skin's spherical parameterization and repairs `cage` on it.
+pub fn repair_on_skin(
+    skin: &crate::mesh::Mesh,
+    cage: &crate::cage::Cage,
+    options: &RepairOptions,
+    progress: crate::progress::Progress,
+) -> Result<(crate::cage::Cage, RepairReport, SphereStats), crate::Error> {
+    let started = std::time::Instant::now();
+    let sphere = crate::sphere::SphereMap::new(skin.positions(), skin.triangles(), progress)?;
+    let stats = SphereStats {
+        seconds: started.elapsed().as_secs_f64(),
+        smallest_relative_area: sphere.smallest_relative_area(),
+        inverted_triangles: sphere.inverted_triangles(),
+    };
+    let (repaired, report) = repair_cage(skin, &sphere, cage, options, progress)?;
+    Ok((repaired, report, stats))
+}
