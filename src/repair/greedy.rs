@@ -23,16 +23,27 @@ struct Candidate {
     barycentric: [f64; 3],
 }
 
-/// How good a cage (or a move) is: fewer problems first, then lower energy.
+/// How good a cage (or a move) is: fewer 3D problems (intersecting face pairs, degenerate
+/// faces) first, then fewer sphere folds, then lower energy.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Score {
-    problems: usize,
+    solid: usize,
+    folds: usize,
     energy: f64,
 }
 
 impl Score {
+    fn of(problems: &Problems, energy: f64) -> Score {
+        Score { solid: problems.intersecting_pairs + problems.degenerate_faces, folds: problems.sphere_folds, energy }
+    }
+
     fn better_than(&self, other: &Score) -> bool {
-        self.problems < other.problems || (self.problems == other.problems && self.energy < other.energy - 1e-12 * other.energy.abs())
+        (self.solid, self.folds) < (other.solid, other.folds)
+            || ((self.solid, self.folds) == (other.solid, other.folds) && self.energy < other.energy - 1e-12 * other.energy.abs())
+    }
+
+    fn done(&self, options: &RepairOptions) -> bool {
+        self.solid == 0 && (options.stop_when_solid || self.folds == 0)
     }
 }
 
@@ -41,6 +52,7 @@ struct State<'a> {
     sphere: &'a SphereMap,
     triangles: &'a [[u32; 3]],
     initial: Vec<VertexOrigin>,
+    initial_positions: Vec<DVec3>,
     positions: Vec<DVec3>,
     sphere_points: Vec<DVec3>,
     origins: Vec<VertexOrigin>,
@@ -57,6 +69,14 @@ struct State<'a> {
     widest: f64,
 }
 
+/// One cage to repair: the skin it was built on, the skin's spherical parameterization, the cage.
+#[derive(Clone, Copy)]
+pub struct CageOnSkin<'a> {
+    pub skin: &'a Mesh,
+    pub sphere: &'a SphereMap,
+    pub cage: &'a Cage,
+}
+
 /// Repairs the folds and self-intersections of `cage`, built on `skin` whose spherical
 /// parameterization is `sphere`. Returns the repaired cage (same triangles, vertices moved on
 /// the skin) and the report. A cage without problems comes back unchanged.
@@ -67,58 +87,128 @@ pub fn repair_cage(
     options: &RepairOptions,
     progress: Progress,
 ) -> Result<(Cage, RepairReport), Error> {
+    let mut repaired = repair_together(&[CageOnSkin { skin, sphere, cage }], options, progress)?;
+    Ok(repaired.remove(0))
+}
+
+/// Repairs cages of the same connectivity together (a template's and a target's): every move
+/// deflects the same vertex's ray by the same angles, measured in a frame each cage takes from
+/// its own structure, in every cage at once, and is judged by the problems and energy of all
+/// of them. The cages keep corresponding vertex for vertex, which a mean value mapping from one
+/// to the other needs: repaired one by one, their vertices would move differently.
+pub fn repair_together(cages: &[CageOnSkin], options: &RepairOptions, progress: Progress) -> Result<Vec<(Cage, RepairReport)>, Error> {
     options.validate().map_err(Error::Argument)?;
+    let first = cages.first().ok_or_else(|| Error::Argument("no cage to repair".into()))?;
+    for other in &cages[1..] {
+        crate::retarget::check_same_connectivity(first.cage, other.cage)?;
+    }
     let started = Instant::now();
     progress.report("repair", 0.0)?;
-    let mut state = State::new(skin, sphere, cage, options);
-    let mut report = RepairReport {
-        before: state.problems(),
-        sphere_area_excess_before: state.area_excess(),
-        energy_before: state.total_energy(),
-        ..RepairReport::default()
-    };
-    let mut moved = vec![false; cage.positions.len()];
-    let mut current = state.score();
-    report.labelled_vertices = state.labelled().len();
+    let mut states: Vec<State> = cages.iter().map(|c| State::new(c.skin, c.sphere, c.cage, options)).collect();
+    let mut reports: Vec<RepairReport> = states
+        .iter()
+        .map(|s| RepairReport {
+            before: s.problems(),
+            sphere_area_excess_before: s.area_excess(),
+            energy_before: s.total_energy(),
+            labelled_vertices: s.labelled(options).len(),
+            ..RepairReport::default()
+        })
+        .collect();
+    let mut moved = vec![false; first.cage.positions.len()];
+    let mut current = combined(states.iter().map(State::score));
+    let mut rounds = 0usize;
+    let mut moves = 0usize;
     // Table 1, with every vertex's best move of a round proposed at once: proposals are
-    // applied best first, each re-scored against the cage as it is by then and kept only if
-    // it still improves it, so a round moves many vertices and never makes the cage worse.
-    while current.problems > 0 && report.iterations < options.max_iterations as usize {
-        let iteration = report.iterations as u64;
-        let mut proposals: Vec<(u32, Candidate, Score)> = state
-            .labelled()
+    // applied best first, each re-scored against the cages as they are by then and kept only
+    // if it still improves them, so a round moves many vertices and never makes things worse.
+    while !current.done(options) && rounds < options.max_iterations as usize {
+        let labelled = union_of_labelled(&states, options);
+        let mut proposals: Vec<(u32, Vec<Candidate>, Score)> = labelled
             .par_iter()
-            .filter_map(|&v| state.best_move(v, iteration, options))
+            .filter_map(|&v| best_move(&states, v, rounds as u64, options))
             .collect::<Vec<_>>()
             .into_iter()
             .filter(|m| m.2.better_than(&current))
             .collect();
-        proposals.sort_by(|a, b| a.2.problems.cmp(&b.2.problems).then(a.2.energy.total_cmp(&b.2.energy)).then(a.0.cmp(&b.0)));
-        report.iterations += 1;
+        proposals.sort_by(|a, b| {
+            (a.2.solid, a.2.folds).cmp(&(b.2.solid, b.2.folds)).then(a.2.energy.total_cmp(&b.2.energy)).then(a.0.cmp(&b.0))
+        });
+        rounds += 1;
         let mut applied = 0;
-        for (v, candidate, _) in proposals {
-            let score = state.score_after(v, &candidate, &state.score_parts());
+        for (v, candidates, _) in proposals {
+            let score = combined(states.iter().zip(&candidates).map(|(s, c)| s.score_after(v, c, &s.score_parts())));
             if score.better_than(&current) {
-                state.apply(v, candidate);
+                states.iter_mut().zip(candidates).for_each(|(s, c)| s.apply(v, c));
                 moved[v as usize] = true;
-                current = state.score();
+                current = combined(states.iter().map(State::score));
                 applied += 1;
             }
         }
-        report.moves += applied;
+        moves += applied;
         if applied == 0 {
             break;
         }
-        progress.report("repair", report.iterations as f64 / options.max_iterations as f64)?;
+        progress.report("repair", rounds as f64 / options.max_iterations as f64)?;
     }
-    report.after = state.problems();
-    report.sphere_area_excess_after = state.area_excess();
-    report.energy_after = state.total_energy();
-    report.moved_vertices = moved.iter().filter(|&&m| m).count();
-    report.seconds = started.elapsed().as_secs_f64();
     progress.report("repair", 1.0)?;
-    let repaired = Cage { positions: state.positions, triangles: cage.triangles.clone(), origins: state.origins, stats: cage.stats };
-    Ok((repaired, report))
+    let seconds = started.elapsed().as_secs_f64();
+    let moved_vertices = moved.iter().filter(|&&m| m).count();
+    Ok(states
+        .into_iter()
+        .zip(reports.iter_mut())
+        .zip(cages)
+        .map(|((state, report), original)| {
+            report.after = state.problems();
+            report.sphere_area_excess_after = state.area_excess();
+            report.energy_after = state.total_energy();
+            (report.iterations, report.moves, report.moved_vertices, report.seconds) = (rounds, moves, moved_vertices, seconds);
+            let cage = Cage {
+                positions: state.positions,
+                triangles: original.cage.triangles.clone(),
+                origins: state.origins,
+                stats: original.cage.stats,
+            };
+            (cage, *report)
+        })
+        .collect())
+}
+
+fn combined(scores: impl Iterator<Item = Score>) -> Score {
+    scores.fold(Score { solid: 0, folds: 0, energy: 0.0 }, |a, b| Score { solid: a.solid + b.solid, folds: a.folds + b.folds, energy: a.energy + b.energy })
+}
+
+fn union_of_labelled(states: &[State], options: &RepairOptions) -> Vec<u32> {
+    let mut all: Vec<u32> = states.iter().flat_map(|s| s.labelled(options)).collect();
+    all.sort_unstable();
+    all.dedup();
+    all
+}
+
+/// The best deflection of `v`'s ray for all cages at once, with the combined score after it.
+fn best_move(states: &[State], v: u32, round: u64, options: &RepairOptions) -> Option<(u32, Vec<Candidate>, Score)> {
+    let parts: Vec<_> = states.iter().map(State::score_parts).collect();
+    deflections(v, round, options)
+        .into_iter()
+        .filter_map(|(tilt, azimuth)| {
+            let candidates: Vec<Candidate> = states.iter().map(|s| s.candidate(v, tilt, azimuth)).collect::<Option<_>>()?;
+            let score = combined(states.iter().zip(&candidates).zip(&parts).map(|((s, c), p)| s.score_after(v, c, p)));
+            Some((v, candidates, score))
+        })
+        .fold(None, |best: Option<(u32, Vec<Candidate>, Score)>, m| match best {
+            Some(b) if !m.2.better_than(&b.2) => Some(b),
+            _ => Some(m),
+        })
+}
+
+/// Seeded random deflections (tilt from the original ray, azimuth around it) of vertex `v` in
+/// round `round`, the same for every cage.
+fn deflections(v: u32, round: u64, options: &RepairOptions) -> Vec<(f64, f64)> {
+    let mut random = SplitMix64::for_stream(options.seed ^ round.wrapping_mul(0x9e37_79b9_7f4a_7c15), v as u64);
+    let max_angle = options.max_deflection_degrees.to_radians();
+    (0..options.candidates_per_vertex)
+        .map(|_| (max_angle * random.next_unit().sqrt(), std::f64::consts::TAU * random.next_unit()))
+        .collect()
 }
 
 impl<'a> State<'a> {
@@ -137,6 +227,7 @@ impl<'a> State<'a> {
             sphere,
             triangles: &cage.triangles,
             initial: cage.origins.clone(),
+            initial_positions: cage.positions.clone(),
             positions: cage.positions.clone(),
             sphere_points,
             origins: cage.origins.clone(),
@@ -204,54 +295,42 @@ impl<'a> State<'a> {
     }
 
     fn score(&self) -> Score {
-        Score { problems: self.problems().total(), energy: self.total_energy() }
+        Score::of(&self.problems(), self.total_energy())
     }
 
-    /// Vertices of faces with a problem (the paper's "intersection vertices").
-    fn labelled(&self) -> Vec<u32> {
+    /// Vertices of faces with a problem (the paper's "intersection vertices"); sphere folds
+    /// count unless the repair stops at a clean 3D cage.
+    fn labelled(&self, options: &RepairOptions) -> Vec<u32> {
         let mut flagged = vec![false; self.positions.len()];
         for (f, &t) in self.triangles.iter().enumerate() {
-            if self.is_fold(t) || self.hits[f] > 0 || self.faces[f].area < self.degenerate_below {
+            let solid = self.hits[f] > 0 || self.faces[f].area < self.degenerate_below;
+            if solid || (!options.stop_when_solid && self.is_fold(t)) {
                 t.iter().for_each(|&v| flagged[v as usize] = true);
             }
         }
         (0..self.positions.len() as u32).filter(|&v| flagged[v as usize]).collect()
     }
 
-    /// Candidate positions of `v` at `iteration`: deflections of its original ray.
-    fn candidates(&self, v: u32, iteration: u64, options: &RepairOptions) -> Vec<Candidate> {
+    /// Where `v`'s original ray, deflected by `tilt` towards `azimuth`, leaves the skin. The
+    /// azimuth is measured from the direction to `v`'s first neighbour in its first face, so
+    /// corresponding cages deflect corresponding rays alike.
+    fn candidate(&self, v: u32, tilt: f64, azimuth: f64) -> Option<Candidate> {
         let origin = &self.initial[v as usize];
         let axis = origin.ray_direction.normalize();
-        let (u, w) = axis.any_orthonormal_pair();
-        let mut random = SplitMix64::for_stream(options.seed ^ iteration.wrapping_mul(0x9e37_79b9_7f4a_7c15), v as u64);
-        let max_angle = options.max_deflection_degrees.to_radians();
-        (0..options.candidates_per_vertex)
-            .filter_map(|_| {
-                let tilt = max_angle * random.next_unit().sqrt();
-                let azimuth = std::f64::consts::TAU * random.next_unit();
-                let direction = axis * tilt.cos() + (u * azimuth.cos() + w * azimuth.sin()) * tilt.sin();
-                let hit = self.skin.bvh().first_hit(origin.ray_origin, direction, f64::INFINITY).filter(|h| h.facing > 0.0)?;
-                Some(Candidate {
-                    position: hit.point,
-                    sphere_point: self.sphere.map(hit.face, hit.barycentric),
-                    direction,
-                    face: hit.face,
-                    barycentric: hit.barycentric,
-                })
-            })
-            .collect()
-    }
-
-    /// The best candidate move of `v`, with the score the cage would have after it.
-    fn best_move(&self, v: u32, iteration: u64, options: &RepairOptions) -> Option<(u32, Candidate, Score)> {
-        let base = self.score_parts();
-        self.candidates(v, iteration, options)
-            .into_iter()
-            .map(|c| (v, c, self.score_after(v, &c, &base)))
-            .fold(None, |best: Option<(u32, Candidate, Score)>, m| match best {
-                Some(b) if !m.2.better_than(&b.2) => Some(b),
-                _ => Some(m),
-            })
+        let face = self.triangles[*self.incident[v as usize].first()? as usize];
+        let k = face.iter().position(|&w| w == v)?;
+        let towards = self.initial_positions[face[(k + 1) % 3] as usize] - self.initial_positions[v as usize];
+        let u = (towards - axis * towards.dot(axis)).normalize_or(axis.any_orthonormal_vector());
+        let w = axis.cross(u);
+        let direction = axis * tilt.cos() + (u * azimuth.cos() + w * azimuth.sin()) * tilt.sin();
+        let hit = self.skin.bvh().first_hit(origin.ray_origin, direction, f64::INFINITY).filter(|h| h.facing > 0.0)?;
+        Some(Candidate {
+            position: hit.point,
+            sphere_point: self.sphere.map(hit.face, hit.barycentric),
+            direction,
+            face: hit.face,
+            barycentric: hit.barycentric,
+        })
     }
 
     fn score_parts(&self) -> (Problems, f64, f64) {
@@ -282,7 +361,7 @@ impl<'a> State<'a> {
             problems.intersecting_pairs = problems.intersecting_pairs + hits - self.hits[f as usize] as usize;
         }
         rays += self.deviation(v as usize, c.position) - self.deviation(v as usize, self.positions[v as usize]);
-        Score { problems: problems.total(), energy: sphere + self.energy.k_area * sums.degeneracy() + self.energy.k_ray * rays }
+        Score::of(&problems, sphere + self.energy.k_area * sums.degeneracy() + self.energy.k_ray * rays)
     }
 
     /// Faces sharing no vertex with face `f` that intersect it when its corners are `own`.

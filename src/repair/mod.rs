@@ -10,18 +10,19 @@
 //! casting a randomly deflected copy of the vertex's original ray onto the skin (seeded, so
 //! the result is deterministic), so vertices stay on the skin and connectivity never changes.
 //!
-//! Candidates are compared first by the number of problems their move leaves (inverted sphere
-//! patches, pairs of cage faces that intersect in 3D, degenerate faces) and then by the energy
+//! Candidates are compared first by the 3D problems their move leaves (pairs of cage faces that
+//! intersect, degenerate faces), then by inverted sphere patches, and then by the energy
 //! `E = E_S + k_A E_A + k_R E_R` ([`energy`]). The 3D test goes beyond the paper: the sphere
 //! does not see a cage face cutting through a fold of the skin, so exact triangle-triangle
 //! tests ([`intersect`]) keep the repair going until no two faces that share no vertex meet.
-//! The loop ends when no problem is left, when no candidate improves, or at the iteration limit.
+//! The loop ends when no problem is left (by default: no 3D problem, see
+//! [`RepairOptions::stop_when_solid`]), when no candidate improves, or at the round limit.
 
 pub mod energy;
 mod greedy;
 pub mod intersect;
 
-pub use greedy::repair_cage;
+pub use greedy::{repair_cage, repair_together, CageOnSkin};
 
 /// Tuning of the repair. `Default` follows the paper; every weight can be overridden.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,6 +41,14 @@ pub struct RepairOptions {
     pub seed: u64,
     /// Faces with less than this fraction of the mean face area count as degenerate.
     pub degenerate_relative_area: f64,
+    /// Stop once no faces intersect in 3D and none is degenerate, even if sphere folds remain.
+    /// The sphere criterion compares geodesic triangles through the mapped vertices, which
+    /// over-counts folds where the parameterization is strongly distorted (measured on the fat
+    /// character at (8,8,4): 301 "folds" and a patch-area excess of 22 on a sphere of 4 pi);
+    /// repairing them all moved 37% of the vertices and worsened the muscular retarget's fit
+    /// (Metro mean 0.092% -> 0.132%), so by default only the 3D problems that break the mean
+    /// value mapping drive the search. `false` runs the paper's criterion to the end.
+    pub stop_when_solid: bool,
 }
 
 impl Default for RepairOptions {
@@ -52,6 +61,7 @@ impl Default for RepairOptions {
             max_iterations: 100,
             seed: 0x5eed,
             degenerate_relative_area: 1e-3,
+            stop_when_solid: true,
         }
     }
 }

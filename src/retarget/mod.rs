@@ -8,7 +8,8 @@ use crate::cage::{build_cage_for_rig, Cage, CageOptions};
 use crate::mesh::Mesh;
 use crate::mvc::{map_points, MvcError};
 use crate::progress::Progress;
-use crate::repair::{repair_on_skin, RepairOptions, RepairReport, SphereStats};
+use crate::repair::{repair_together, CageOnSkin, RepairOptions, RepairReport, SphereStats};
+use crate::sphere::SphereMap;
 use crate::skeleton::Skeleton;
 use crate::Error;
 use fit::{measure_fit, share_inside, FitReport};
@@ -29,6 +30,8 @@ pub struct Character<'a> {
 pub struct Timings {
     pub template_cage: f64,
     pub target_cage: f64,
+    /// Spherical parameterizations and the joint repair, when asked for.
+    pub repair: f64,
     pub map: f64,
     pub measure: f64,
 }
@@ -66,11 +69,21 @@ pub fn retarget(
 ) -> Result<Retargeted, Error> {
     let mut timings = Timings::default();
     let started = Instant::now();
-    let (template_cage, template_repair) = cage_of(template, options, repair, progress)?;
+    let (_, template_cage) = build_cage_for_rig(template.skin, template.rig, template.end_joints, options, progress)?;
     timings.template_cage = started.elapsed().as_secs_f64();
     let started = Instant::now();
-    let (target_cage, target_repair) = cage_of(target, options, repair, progress)?;
+    let (_, target_cage) = build_cage_for_rig(target.skin, target.rig, target.end_joints, options, progress)?;
     timings.target_cage = started.elapsed().as_secs_f64();
+    check_same_connectivity(&template_cage, &target_cage)?;
+    let started = Instant::now();
+    let (template_cage, target_cage, template_repair, target_repair) = match repair {
+        None => (template_cage, target_cage, None, None),
+        Some(repair) => {
+            let [(t, tr, ts), (g, gr, gs)] = repair_pair(template.skin, &template_cage, target.skin, &target_cage, repair, progress)?;
+            (t, g, Some((tr, ts)), Some((gr, gs)))
+        }
+    };
+    timings.repair = started.elapsed().as_secs_f64();
     check_same_connectivity(&template_cage, &target_cage)?;
     let started = Instant::now();
     let points: Vec<DVec3> = template.skin.positions().iter().chain(embedded).copied().collect();
@@ -99,21 +112,35 @@ pub fn retarget(
     })
 }
 
-/// A character's cage, repaired when `repair` is given.
-fn cage_of(
-    character: Character,
-    options: &CageOptions,
-    repair: Option<&RepairOptions>,
+/// Repairs a template's and a target's cages together so they keep corresponding (see
+/// [`crate::repair::repair_together`]).
+fn repair_pair(
+    template_skin: &Mesh,
+    template_cage: &Cage,
+    target_skin: &Mesh,
+    target_cage: &Cage,
+    options: &RepairOptions,
     progress: Progress,
-) -> Result<(Cage, Option<(RepairReport, SphereStats)>), Error> {
-    let (_, cage) = build_cage_for_rig(character.skin, character.rig, character.end_joints, options, progress)?;
-    match repair {
-        None => Ok((cage, None)),
-        Some(repair) => {
-            let (repaired, report, sphere) = repair_on_skin(character.skin, &cage, repair, progress)?;
-            Ok((repaired, Some((report, sphere))))
-        }
-    }
+) -> Result<[(Cage, RepairReport, SphereStats); 2], Error> {
+    let sphere_of = |skin: &Mesh| -> Result<(SphereMap, SphereStats), Error> {
+        let started = Instant::now();
+        let sphere = SphereMap::new(skin.positions(), skin.triangles(), progress)?;
+        let stats = SphereStats {
+            seconds: started.elapsed().as_secs_f64(),
+            smallest_relative_area: sphere.smallest_relative_area(),
+            inverted_triangles: sphere.inverted_triangles(),
+        };
+        Ok((sphere, stats))
+    };
+    let (template_sphere, template_stats) = sphere_of(template_skin)?;
+    let (target_sphere, target_stats) = sphere_of(target_skin)?;
+    let cages = [
+        CageOnSkin { skin: template_skin, sphere: &template_sphere, cage: template_cage },
+        CageOnSkin { skin: target_skin, sphere: &target_sphere, cage: target_cage },
+    ];
+    let mut repaired = repair_together(&cages, options, progress)?.into_iter();
+    let mut next = |stats| repaired.next().map(|(cage, report)| (cage, report, stats)).ok_or_else(|| Error::Argument("repair lost a cage".into()));
+    Ok([next(template_stats)?, next(target_stats)?])
 }
 
 /// The two cages must have the same triangles for their vertices to correspond.

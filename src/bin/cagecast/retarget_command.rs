@@ -150,7 +150,7 @@ fn report_json(args: &RetargetArgs, r: &Retargeted, read_ms: f64, total_ms: f64)
         "repair": { "template": r.template_repair.map(|(rep, s)| crate::cage_command::repair_json(&rep, &s)),
                     "target": r.target_repair.map(|(rep, s)| crate::cage_command::repair_json(&rep, &s)) },
         "times_ms": { "read": read_ms, "template_cage": 1e3 * r.timings.template_cage, "target_cage": 1e3 * r.timings.target_cage,
-                      "map": 1e3 * r.timings.map, "measure": 1e3 * r.timings.measure, "total": total_ms },
+                      "repair": 1e3 * r.timings.repair, "map": 1e3 * r.timings.map, "measure": 1e3 * r.timings.measure, "total": total_ms },
     })
 }
 

@@ -1,0 +1,51 @@
+//! Acceptance of retargeting on the bundled characters at (8,8,4), template = `template`:
+//! fit of the mapped template skin (paper's Table 2 measure), the identity baseline, the share
+//! of mapped muscle vertices inside the target skin, determinism over thread counts.
+//! Heavy: run with `cargo test --release`.
+
+use cagecast::cage::CageOptions;
+use cagecast::io::obj::read_obj;
+use cagecast::progress::Progress;
+use cagecast::repair::RepairOptions;
+use cagecast::retarget::{retarget, Character, Retargeted};
+use cagecast::sample_data::{character, folder, END_JOINTS};
+
+fn run(name: &str, repair: bool, threads: usize) -> Retargeted {
+    let (template_skin, template_rig) = character("template").unwrap();
+    let (skin, rig) = character(name).unwrap();
+    let (ends_t, ends) = (template_rig.find_all(&END_JOINTS).unwrap(), rig.find_all(&END_JOINTS).unwrap());
+    let muscles = read_obj(&folder().join("template_muscles.obj")).unwrap().positions;
+    let template = Character { skin: &template_skin, rig: &template_rig, end_joints: &ends_t };
+    let target = Character { skin: &skin, rig: &rig, end_joints: &ends };
+    let repair = repair.then(RepairOptions::default);
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    pool.install(|| retarget(template, target, &muscles, &CageOptions::with_density(8, 8, 4), repair.as_ref(), Progress::none())).unwrap()
+}
+
+#[test]
+fn repaired_retargets_fit_every_character() {
+    for name in ["muscular", "fat", "chubby", "slim_female"] {
+        let r = run(name, true, 2);
+        let f = &r.fit;
+        let (mean, max) = (f.percent(f.mapped_to_target.mean), f.percent(f.mapped_to_target.max));
+        let identity = f.percent(f.identity_to_target.mean);
+        let inside = 100.0 * r.embedded_inside.unwrap();
+        println!("{name}: Metro mean {mean:.3}% max {max:.3}% (identity {identity:.3}%), muscles inside {inside:.2}%");
+        assert!(mean <= 0.30, "{name}: mean {mean}% of the diagonal");
+        assert!(max <= 2.5, "{name}: max {max}% of the diagonal");
+        assert!(mean < identity, "{name}: the mapping must beat leaving the template unchanged");
+        assert_eq!(r.embedded_inside_template, Some(1.0), "the muscle pack lies inside the template");
+        // Regression guard; the goal is 99.5%, met on fat only so far (see the notes).
+        assert!(inside >= 97.5, "{name}: {inside}% of the muscle vertices inside");
+        assert_eq!(r.target_repair.unwrap().0.after.degenerate_faces, 0);
+    }
+}
+
+#[test]
+fn output_is_the_same_on_one_and_two_threads() {
+    let (one, two) = (run("chubby", true, 1), run("chubby", true, 2));
+    assert_eq!(one.target_cage.positions, two.target_cage.positions);
+    assert_eq!(one.mapped_skin, two.mapped_skin);
+    assert_eq!(one.mapped_embedded, two.mapped_embedded);
+    assert_eq!(one.fit, two.fit);
+}
