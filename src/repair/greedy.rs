@@ -13,6 +13,9 @@ use glam::DVec3;
 use rayon::prelude::*;
 use std::time::Instant;
 
+/// Rounds in a row without an improving move after which the search stops.
+const PATIENCE_ROUNDS: usize = 6;
+
 /// A place a vertex could move to: where a deflected copy of its original ray leaves the skin.
 #[derive(Debug, Clone, Copy)]
 struct Candidate {
@@ -119,6 +122,7 @@ pub fn repair_together(cages: &[CageOnSkin], options: &RepairOptions, progress: 
     let mut current = combined(states.iter().map(State::score));
     let mut rounds = 0usize;
     let mut moves = 0usize;
+    let mut idle_rounds = 0usize;
     // Table 1, with every vertex's best move of a round proposed at once: proposals are
     // applied best first, each re-scored against the cages as they are by then and kept only
     // if it still improves them, so a round moves many vertices and never makes things worse.
@@ -146,7 +150,9 @@ pub fn repair_together(cages: &[CageOnSkin], options: &RepairOptions, progress: 
             }
         }
         moves += applied;
-        if applied == 0 {
+        // Each round draws new candidates, so a round without a move is retried a few times.
+        idle_rounds = if applied == 0 { idle_rounds + 1 } else { 0 };
+        if idle_rounds >= PATIENCE_ROUNDS {
             break;
         }
         progress.report("repair", rounds as f64 / options.max_iterations as f64)?;
