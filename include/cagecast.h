@@ -407,6 +407,23 @@ enum cagecast_status cagecast_cage_repair(struct cagecast_cage *cage,
                                           void *user_data,
                                           struct cagecast_repair_report *out_report);
 
+// Repairs a template's and a target's cages together, in place, so they keep corresponding
+// vertex for vertex (repaired one at a time their vertices move differently and a mean value
+// mapping between them breaks). Both cages must have the same triangles
+// (`CAGECAST_CONNECTIVITY_MISMATCH`); each move deflects the same vertex's ray by the same
+// angles in both. Use this before binding with the template cage and deforming with the
+// target cage. Reports go to `out_template_report` and `out_target_report`. On failure or
+// cancel neither cage changes. Not thread-safe for the same cages.
+enum cagecast_status cagecast_cage_repair_pair(struct cagecast_cage *template_cage,
+                                               const struct cagecast_mesh *template_skin,
+                                               struct cagecast_cage *target_cage,
+                                               const struct cagecast_mesh *target_skin,
+                                               const struct cagecast_repair_options *options,
+                                               cagecast_progress_fn progress,
+                                               void *user_data,
+                                               struct cagecast_repair_report *out_template_report,
+                                               struct cagecast_repair_report *out_target_report);
+
 // Creates a skeleton.
 //
 // - `positions`: `joint_count` xyz triples, the joints' rest positions (copied).

@@ -1,7 +1,7 @@
 //! `cagecast_cage_repair`: removes a cage's folds and self-intersections on its skin.
 
 use super::{boundary, cage::cagecast_cage, cagecast_progress_fn, cagecast_status, handle, mesh::cagecast_mesh, out_param, with_progress};
-use crate::repair::{repair_cage, RepairOptions};
+use crate::repair::{repair_cage, repair_together, CageOnSkin, RepairOptions, RepairReport};
 use crate::sphere::SphereMap;
 use std::ffi::c_void;
 
@@ -102,31 +102,92 @@ pub unsafe extern "C" fn cagecast_cage_repair(
         let started = std::time::Instant::now();
         let (repaired, report, sphere_smallest) = with_progress(progress, user_data, |p| -> Result<_, crate::Error> {
             let mesh = &skin_handle.mesh;
-            let sphere = match skin_handle.sphere.get() {
-                Some(sphere) => sphere,
-                None => {
-                    let sphere = SphereMap::new(mesh.positions(), mesh.triangles(), p)?;
-                    skin_handle.sphere.get_or_init(|| sphere)
-                }
-            };
+            let sphere = sphere_of(skin_handle, p)?;
             let (repaired, report) = repair_cage(mesh, sphere, &cage_handle.cage, &options, p)?;
             Ok((repaired, report, sphere.smallest_relative_area()))
         })?;
-        *out = cagecast_repair_report {
-            sphere_folds_before: report.before.sphere_folds,
-            sphere_folds_after: report.after.sphere_folds,
-            intersecting_pairs_before: report.before.intersecting_pairs,
-            intersecting_pairs_after: report.after.intersecting_pairs,
-            degenerate_faces_before: report.before.degenerate_faces,
-            degenerate_faces_after: report.after.degenerate_faces,
-            moved_vertices: report.moved_vertices,
-            iterations: report.iterations,
-            energy_before: report.energy_before,
-            energy_after: report.energy_after,
-            seconds: started.elapsed().as_secs_f64(),
-            sphere_smallest_relative_area: sphere_smallest,
-        };
+        *out = report_of(&report, started.elapsed().as_secs_f64(), sphere_smallest);
         cage_handle.cage = repaired;
+        Ok(())
+    })
+}
+
+/// The skin's spherical parameterization, computed on first use and kept with the mesh.
+fn sphere_of<'a>(skin: &'a cagecast_mesh, progress: crate::progress::Progress) -> Result<&'a SphereMap, crate::Error> {
+    if let Some(sphere) = skin.sphere.get() {
+        return Ok(sphere);
+    }
+    let sphere = SphereMap::new(skin.mesh.positions(), skin.mesh.triangles(), progress)?;
+    Ok(skin.sphere.get_or_init(|| sphere))
+}
+
+fn report_of(report: &RepairReport, seconds: f64, sphere_smallest: f64) -> cagecast_repair_report {
+    cagecast_repair_report {
+        sphere_folds_before: report.before.sphere_folds,
+        sphere_folds_after: report.after.sphere_folds,
+        intersecting_pairs_before: report.before.intersecting_pairs,
+        intersecting_pairs_after: report.after.intersecting_pairs,
+        degenerate_faces_before: report.before.degenerate_faces,
+        degenerate_faces_after: report.after.degenerate_faces,
+        moved_vertices: report.moved_vertices,
+        iterations: report.iterations,
+        energy_before: report.energy_before,
+        energy_after: report.energy_after,
+        seconds,
+        sphere_smallest_relative_area: sphere_smallest,
+    }
+}
+
+/// Repairs a template's and a target's cages together, in place, so they keep corresponding
+/// vertex for vertex (repaired one at a time their vertices move differently and a mean value
+/// mapping between them breaks). Both cages must have the same triangles
+/// (`CAGECAST_CONNECTIVITY_MISMATCH`); each move deflects the same vertex's ray by the same
+/// angles in both. Use this before binding with the template cage and deforming with the
+/// target cage. Reports go to `out_template_report` and `out_target_report`. On failure or
+/// cancel neither cage changes. Not thread-safe for the same cages.
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_cage_repair_pair(
+    template_cage: *mut cagecast_cage,
+    template_skin: *const cagecast_mesh,
+    target_cage: *mut cagecast_cage,
+    target_skin: *const cagecast_mesh,
+    options: *const cagecast_repair_options,
+    progress: cagecast_progress_fn,
+    user_data: *mut c_void,
+    out_template_report: *mut cagecast_repair_report,
+    out_target_report: *mut cagecast_repair_report,
+) -> cagecast_status {
+    boundary(|| {
+        let template_skin = unsafe { handle(template_skin, "template_skin") }?;
+        let target_skin = unsafe { handle(target_skin, "target_skin") }?;
+        if std::ptr::eq(template_cage, target_cage) {
+            return Err(super::failure(cagecast_status::CAGECAST_INVALID_ARGUMENT, "template_cage and target_cage are the same cage"));
+        }
+        // SAFETY: distinct non-NULL cage handles created by this library (the contract).
+        let template = unsafe { template_cage.as_mut() }
+            .ok_or_else(|| super::failure(cagecast_status::CAGECAST_NULL_ARGUMENT, "template_cage is NULL"))?;
+        let target = unsafe { target_cage.as_mut() }
+            .ok_or_else(|| super::failure(cagecast_status::CAGECAST_NULL_ARGUMENT, "target_cage is NULL"))?;
+        let options = unsafe { options.as_ref() }.map_or_else(RepairOptions::default, RepairOptions::from);
+        let out_template = unsafe { out_param(out_template_report, "out_template_report") }?;
+        let out_target = unsafe { out_param(out_target_report, "out_target_report") }?;
+        let started = std::time::Instant::now();
+        let (repaired, smallest) = with_progress(progress, user_data, |p| -> Result<_, crate::Error> {
+            let spheres = [sphere_of(template_skin, p)?, sphere_of(target_skin, p)?];
+            let cages = [
+                CageOnSkin { skin: &template_skin.mesh, sphere: spheres[0], cage: &template.cage },
+                CageOnSkin { skin: &target_skin.mesh, sphere: spheres[1], cage: &target.cage },
+            ];
+            Ok((repair_together(&cages, &options, p)?, spheres.map(SphereMap::smallest_relative_area)))
+        })?;
+        let seconds = started.elapsed().as_secs_f64();
+        let mut repaired = repaired.into_iter();
+        if let (Some((t, tr)), Some((g, gr))) = (repaired.next(), repaired.next()) {
+            *out_template = report_of(&tr, seconds, smallest[0]);
+            *out_target = report_of(&gr, seconds, smallest[1]);
+            template.cage = t;
+            target.cage = g;
+        }
         Ok(())
     })
 }
