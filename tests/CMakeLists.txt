@@ -1,0 +1,43 @@
+# C and C++ tests of the C API, the header checks, the export check and the downstream
+# package test. Test names: c_*, header_*, exports_*, downstream_*, (openmesh_* in openmesh/).
+set(cagecast_data_dir "${PROJECT_SOURCE_DIR}/data/makehuman")
+set(cagecast_test_work "${CMAKE_CURRENT_BINARY_DIR}/work")
+
+# Shared OBJ / skeleton JSON readers of the test programs and the plugin host.
+add_library(cagecast_sample_io STATIC c/sample_io.c)
+target_include_directories(cagecast_sample_io PUBLIC c)
+target_link_libraries(cagecast_sample_io PRIVATE cagecast_strict)
+set_target_properties(cagecast_sample_io PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+                                                    POSITION_INDEPENDENT_CODE ON)
+
+function(cagecast_c_program name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE cagecast::cagecast cagecast_sample_io cagecast_strict m)
+  set_target_properties(${name} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+endfunction()
+
+function(cagecast_cxx_program name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE cagecast::cagecast cagecast_sample_io cagecast_strict)
+  set_target_properties(${name} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+endfunction()
+
+cagecast_c_program(cage_build c/cage_build.c)
+cagecast_c_program(obj_compare c/obj_compare.c)
+cagecast_c_program(header_c99 c/header_c99.c)
+cagecast_cxx_program(header_cpp17 cpp/header_cpp17.cpp)
+
+add_test(NAME header_c99 COMMAND header_c99)
+add_test(NAME header_cpp17 COMMAND header_cpp17)
+add_test(NAME c_cage_build_matches_cli
+  COMMAND "${CMAKE_COMMAND}" "-DCLI=${CAGECAST_CLI}" "-DPROGRAM=$<TARGET_FILE:cage_build>"
+          "-DCOMPARE=$<TARGET_FILE:obj_compare>" "-DDATA=${cagecast_data_dir}" "-DWORK=${cagecast_test_work}/cage_build"
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/cmake/cage_matches_cli.cmake")
+add_test(NAME exports_only_cagecast_symbols
+  COMMAND "${CMAKE_COMMAND}" "-DNM=${CMAKE_NM}" "-DLIBRARY=${CAGECAST_LIBRARY_FILE}"
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/cmake/exports_only_cagecast.cmake")
+add_test(NAME downstream_find_package
+  COMMAND "${CMAKE_COMMAND}" "-DBUILD_DIR=${PROJECT_BINARY_DIR}" "-DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/downstream"
+          "-DWORK=${cagecast_test_work}/downstream" "-DGENERATOR=${CMAKE_GENERATOR}"
+          "-DC_COMPILER=${CMAKE_C_COMPILER}" "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/cmake/downstream.cmake")
