@@ -89,7 +89,7 @@ endif()
 
 # ---------------------------------------------------------------- install and package
 install(PROGRAMS "${CAGECAST_LIBRARY_FILE}" DESTINATION "${CMAKE_INSTALL_LIBDIR}")
-install(FILES include/cagecast.h DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
+install(FILES include/cagecast.h include/cagecast.hpp DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
 set(cagecast_package_dir "${CMAKE_INSTALL_LIBDIR}/cmake/cagecast")
 configure_package_config_file(cmake/cagecastConfig.cmake.in "${CMAKE_CURRENT_BINARY_DIR}/cagecastConfig.cmake"
   INSTALL_DESTINATION "${cagecast_package_dir}"

@@ -1,5 +1,5 @@
 # C and C++ tests of the C API, the header checks, the export check and the downstream
-# package test. Test names: c_*, header_*, exports_*, downstream_*, (openmesh_* in openmesh/).
+# package test. Test names: c_*, cpp_*, header_*, exports_*, downstream_*, (openmesh_* in openmesh/).
 set(cagecast_data_dir "${PROJECT_SOURCE_DIR}/data/makehuman")
 set(cagecast_test_work "${CMAKE_CURRENT_BINARY_DIR}/work")
 
@@ -26,9 +26,11 @@ cagecast_c_program(cage_build c/cage_build.c)
 cagecast_c_program(obj_compare c/obj_compare.c)
 cagecast_c_program(header_c99 c/header_c99.c)
 cagecast_cxx_program(header_cpp17 cpp/header_cpp17.cpp)
+cagecast_cxx_program(raii_test cpp/raii_test.cpp)
 
 add_test(NAME header_c99 COMMAND header_c99)
 add_test(NAME header_cpp17 COMMAND header_cpp17)
+add_test(NAME cpp_raii_wrapper COMMAND raii_test "${cagecast_data_dir}/template.obj" "${cagecast_data_dir}/template.skeleton.json")
 add_test(NAME c_cage_build_matches_cli
   COMMAND "${CMAKE_COMMAND}" "-DCLI=${CAGECAST_CLI}" "-DPROGRAM=$<TARGET_FILE:cage_build>"
           "-DCOMPARE=$<TARGET_FILE:obj_compare>" "-DDATA=${cagecast_data_dir}" "-DWORK=${cagecast_test_work}/cage_build"

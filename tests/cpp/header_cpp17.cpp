@@ -1,6 +1,7 @@
-// cagecast.h compiles as strict C++17 (-std=c++17 -pedantic -Wall -Wextra -Werror) and links;
-// the version macros agree with the library.
+// cagecast.h and cagecast.hpp compile as strict C++17 (-std=c++17 -pedantic -Wall -Wextra
+// -Werror) and link; the version macros agree with the library.
 #include "cagecast.h"
+#include "cagecast.hpp"
 
 #include <cstdio>
 #include <string>

@@ -1,14 +1,9 @@
-// Downstream C++17 module: uses the installed C API from C++ and reports through a C entry point.
-#include <cagecast.h>
+// Downstream C++17 module: uses the installed cagecast.hpp and reports through a C entry point.
+#include <cagecast.hpp>
 
 #include <cstdio>
-#include <memory>
 
 namespace {
-
-struct MeshDeleter {
-    void operator()(cagecast_mesh* mesh) const noexcept { cagecast_mesh_free(mesh); }
-};
 
 const double positions[12] = {1, 1, 1, 1, -1, -1, -1, 1, -1, -1, -1, 1};
 const uint32_t counts[4] = {3, 3, 3, 3};
@@ -16,13 +11,19 @@ const uint32_t indices[12] = {0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2};
 
 }  // namespace
 
+// 0 when a closed tetrahedron is accepted and an open one is refused with CAGECAST_OPEN_SURFACE.
 extern "C" __attribute__((visibility("default"))) int downstream_module_check() {
-    cagecast_mesh* raw = nullptr;
-    if (cagecast_mesh_create(positions, 4, counts, 4, indices, 12, &raw) != CAGECAST_OK) {
-        std::fprintf(stderr, "module: %s\n", cagecast_last_error());
-        return 1;
+    try {
+        const cagecast::Mesh mesh = cagecast::Mesh::create(positions, counts, indices);
+        if (mesh.genus() != 0) {
+            return 1;
+        }
+        cagecast::Mesh::create(positions, cagecast::Span<uint32_t>(counts, 3), cagecast::Span<uint32_t>(indices, 9));
+    } catch (const cagecast::Error& error) {
+        if (error.status() == CAGECAST_OPEN_SURFACE) {
+            return 0;
+        }
+        std::fprintf(stderr, "module: %s\n", error.what());
     }
-    std::unique_ptr<cagecast_mesh, MeshDeleter> mesh(raw);
-    uint32_t genus = 1;
-    return cagecast_mesh_genus(mesh.get(), &genus) == CAGECAST_OK && genus == 0 ? 0 : 1;
+    return 1;
 }

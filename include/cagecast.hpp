@@ -1,0 +1,327 @@
+// cagecast.hpp: a header-only C++17 layer over the C API of cagecast.h.
+//
+// - One move-only owner per handle (Mesh, Skeleton, Cage): it frees its handle in its
+//   destructor, so nothing leaks when an exception unwinds the stack.
+// - Every failing call throws cagecast::Error, carrying the cagecast_status and the message of
+//   cagecast_last_error() (which names the offending element).
+// - Inputs are Span<const T> views (pointer + element count; built from std::vector,
+//   std::array, C arrays or a pointer and a size); outputs are std::vector.
+// - Progress: a std::function<bool(const char* stage, double fraction)>; return false to
+//   cancel (the call throws Error with CAGECAST_CANCELLED). It may be called from several
+//   worker threads at once and must be thread-safe. An exception it throws cancels the call
+//   and is rethrown to the caller once the library has returned.
+//
+// Handles are immutable and may be read from any number of threads at once, like the C
+// objects they own.
+#ifndef CAGECAST_HPP
+#define CAGECAST_HPP
+
+#include "cagecast.h"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace cagecast {
+
+// A failed cagecast call: its status and the library's message.
+class Error : public std::runtime_error {
+public:
+    Error(cagecast_status status, const std::string& message)
+        : std::runtime_error(std::string(cagecast_status_name(static_cast<int32_t>(status))) + ": " + message),
+          status_(status) {}
+
+    cagecast_status status() const noexcept { return status_; }
+
+    // "CAGECAST_OPEN_SURFACE", ...; static storage.
+    const char* status_name() const noexcept { return cagecast_status_name(static_cast<int32_t>(status_)); }
+
+private:
+    cagecast_status status_;
+};
+
+// Throws Error for any status but CAGECAST_OK, with this thread's cagecast_last_error().
+inline void check(cagecast_status status) {
+    if (status != CAGECAST_OK) {
+        throw Error(status, cagecast_last_error());
+    }
+}
+
+// A read-only view of `size` contiguous elements (C++20's std::span, reduced to what the API needs).
+template <class T>
+class Span {
+public:
+    constexpr Span() noexcept = default;
+    constexpr Span(const T* data, std::size_t size) noexcept : data_(data), size_(size) {}
+    template <class Allocator>
+    Span(const std::vector<T, Allocator>& values) noexcept : data_(values.data()), size_(values.size()) {}  // NOLINT: implicit
+    template <std::size_t N>
+    constexpr Span(const std::array<T, N>& values) noexcept : data_(values.data()), size_(N) {}  // NOLINT: implicit
+    template <std::size_t N>
+    constexpr Span(const T (&values)[N]) noexcept : data_(values), size_(N) {}  // NOLINT: implicit
+
+    constexpr const T* data() const noexcept { return data_; }
+    constexpr std::size_t size() const noexcept { return size_; }
+    constexpr bool empty() const noexcept { return size_ == 0; }
+    constexpr const T* begin() const noexcept { return data_; }
+    constexpr const T* end() const noexcept { return data_ + size_; }
+    constexpr const T& operator[](std::size_t i) const noexcept { return data_[i]; }
+
+private:
+    const T* data_ = nullptr;
+    std::size_t size_ = 0;
+};
+
+// Progress callback: stage name, fraction in [0, 1]; return false to cancel. Thread-safe.
+using ProgressFn = std::function<bool(const char* stage, double fraction)>;
+
+namespace detail {
+
+// Sole owner of a C handle, freed with `Free`; move-only.
+template <class T, void (*Free)(T*)>
+class Handle {
+public:
+    Handle() noexcept = default;
+    explicit Handle(T* raw) noexcept : raw_(raw) {}
+    Handle(const Handle&) = delete;
+    Handle& operator=(const Handle&) = delete;
+    Handle(Handle&& other) noexcept : raw_(std::exchange(other.raw_, nullptr)) {}
+    Handle& operator=(Handle&& other) noexcept {
+        if (this != &other) {
+            Free(raw_);
+            raw_ = std::exchange(other.raw_, nullptr);
+        }
+        return *this;
+    }
+    ~Handle() { Free(raw_); }
+
+    T* get() const noexcept { return raw_; }
+    explicit operator bool() const noexcept { return raw_ != nullptr; }
+
+private:
+    T* raw_ = nullptr;
+};
+
+// Carries a ProgressFn through the C callback; keeps the first exception it threw.
+class ProgressBridge {
+public:
+    explicit ProgressBridge(const ProgressFn& progress) noexcept : progress_(progress) {}
+
+    cagecast_progress_fn callback() const noexcept { return progress_ ? &ProgressBridge::report : nullptr; }
+    void* user_data() noexcept { return this; }
+
+    // After the C call: rethrows what the callback threw, else throws for a failed status.
+    void finish(cagecast_status status) {
+        if (error_) {
+            std::rethrow_exception(error_);
+        }
+        check(status);
+    }
+
+private:
+    static bool report(const char* stage, double fraction, void* user_data) noexcept {
+        auto* self = static_cast<ProgressBridge*>(user_data);
+        try {
+            return self->progress_(stage, fraction);
+        } catch (...) {
+            std::lock_guard<std::mutex> lock(self->mutex_);
+            if (!self->error_) {
+                self->error_ = std::current_exception();
+            }
+            return false;
+        }
+    }
+
+    const ProgressFn& progress_;
+    std::mutex mutex_;
+    std::exception_ptr error_;
+};
+
+template <class T>
+const T* data_or_null(Span<T> values) noexcept {
+    return values.empty() ? nullptr : values.data();
+}
+
+}  // namespace detail
+
+// A validated, triangulated closed surface (cagecast_mesh).
+class Mesh {
+public:
+    Mesh() noexcept = default;
+    explicit Mesh(cagecast_mesh* owned) noexcept : handle_(owned) {}
+
+    // Validates and triangulates polygons: `positions` xyz triples, `face_counts` corners per
+    // face, `face_indices` zero-based vertex indices face after face. Throws Error naming the
+    // problem (open surface, NaN vertex, index out of range, ...).
+    static Mesh create(Span<double> positions, Span<uint32_t> face_counts, Span<uint32_t> face_indices) {
+        if (positions.size() % 3 != 0) {
+            throw Error(CAGECAST_INVALID_ARGUMENT, "positions must hold xyz triples");
+        }
+        cagecast_mesh* raw = nullptr;
+        check(cagecast_mesh_create(detail::data_or_null(positions), positions.size() / 3, detail::data_or_null(face_counts),
+                                   face_counts.size(), detail::data_or_null(face_indices), face_indices.size(), &raw));
+        return Mesh(raw);
+    }
+
+    std::size_t vertex_count() const noexcept { return cagecast_mesh_vertex_count(get()); }
+    std::size_t triangle_count() const noexcept { return cagecast_mesh_triangle_count(get()); }
+
+    // Outward-oriented triangles, 3 indices each.
+    std::vector<uint32_t> triangles() const {
+        std::vector<uint32_t> out(3 * triangle_count());
+        check(cagecast_mesh_copy_triangles(get(), out.data(), out.size(), nullptr));
+        return out;
+    }
+
+    // The input polygon each triangle came from.
+    std::vector<uint32_t> triangle_polygons() const {
+        std::vector<uint32_t> triangles(3 * triangle_count()), polygons(triangle_count());
+        check(cagecast_mesh_copy_triangles(get(), triangles.data(), triangles.size(), polygons.data()));
+        return polygons;
+    }
+
+    uint32_t genus() const {
+        uint32_t genus = 0;
+        check(cagecast_mesh_genus(get(), &genus));
+        return genus;
+    }
+
+    const cagecast_mesh* get() const noexcept { return handle_.get(); }
+    explicit operator bool() const noexcept { return static_cast<bool>(handle_); }
+
+private:
+    detail::Handle<cagecast_mesh, cagecast_mesh_free> handle_;
+};
+
+// A validated joint hierarchy (cagecast_skeleton).
+class Skeleton {
+public:
+    Skeleton() noexcept = default;
+    explicit Skeleton(cagecast_skeleton* owned) noexcept : handle_(owned) {}
+
+    // `positions` xyz triples, `parents` one per joint (-1 for the root), `names` empty or one
+    // per joint. Throws Error on cycles, parents out of range, several roots, NaN positions.
+    static Skeleton create(Span<double> positions, Span<int32_t> parents, const std::vector<std::string>& names = {}) {
+        if (positions.size() != 3 * parents.size()) {
+            throw Error(CAGECAST_MALFORMED_SKELETON, "positions must hold one xyz triple per parent entry");
+        }
+        if (!names.empty() && names.size() != parents.size()) {
+            throw Error(CAGECAST_MALFORMED_SKELETON, "names must be empty or hold one name per joint");
+        }
+        std::vector<const char*> name_pointers;
+        name_pointers.reserve(names.size());
+        for (const std::string& name : names) {
+            name_pointers.push_back(name.c_str());
+        }
+        cagecast_skeleton* raw = nullptr;
+        check(cagecast_skeleton_create(detail::data_or_null(positions), detail::data_or_null(parents), parents.size(),
+                                       names.empty() ? nullptr : name_pointers.data(), &raw));
+        return Skeleton(raw);
+    }
+
+    std::size_t joint_count() const noexcept { return cagecast_skeleton_joint_count(get()); }
+
+    // The index of the joint called `name`; throws Error (CAGECAST_UNKNOWN_END_JOINT) if none.
+    uint32_t find_joint(const std::string& name) const {
+        uint32_t index = 0;
+        check(cagecast_skeleton_find_joint(get(), name.c_str(), &index));
+        return index;
+    }
+
+    std::vector<uint32_t> find_joints(const std::vector<std::string>& names) const {
+        std::vector<uint32_t> indices;
+        indices.reserve(names.size());
+        for (const std::string& name : names) {
+            indices.push_back(find_joint(name));
+        }
+        return indices;
+    }
+
+    const cagecast_skeleton* get() const noexcept { return handle_.get(); }
+    explicit operator bool() const noexcept { return static_cast<bool>(handle_); }
+
+private:
+    detail::Handle<cagecast_skeleton, cagecast_skeleton_free> handle_;
+};
+
+// The default cage options with the densities d_c, d_b, d_r.
+inline cagecast_cage_options cage_options(uint32_t cross_section, uint32_t bone_sections, uint32_t rings) noexcept {
+    cagecast_cage_options options = cagecast_cage_options_default();
+    options.cross_section = cross_section;
+    options.bone_sections = bone_sections;
+    options.rings = rings;
+    return options;
+}
+
+// Where a cage vertex comes from: its rig joint, skin triangle and barycentrics on it.
+struct CageSources {
+    std::vector<uint32_t> joints;
+    std::vector<uint32_t> faces;
+    std::vector<double> barycentrics;  // 3 per vertex
+};
+
+// A cage built around a skin (cagecast_cage).
+class Cage {
+public:
+    Cage() noexcept = default;
+    explicit Cage(cagecast_cage* owned) noexcept : handle_(owned) {}
+
+    // Builds the cage of `skin` around `skeleton`, capped at `end_joints`.
+    static Cage build(const Mesh& skin, const Skeleton& skeleton, Span<uint32_t> end_joints,
+                      const cagecast_cage_options& options = cagecast_cage_options_default(), const ProgressFn& progress = {}) {
+        detail::ProgressBridge bridge(progress);
+        cagecast_cage* raw = nullptr;
+        const cagecast_status status = cagecast_cage_build(skin.get(), skeleton.get(), detail::data_or_null(end_joints), end_joints.size(),
+                                                           &options, bridge.callback(), bridge.user_data(), &raw);
+        Cage cage(raw);
+        bridge.finish(status);
+        return cage;
+    }
+
+    std::size_t vertex_count() const noexcept { return cagecast_cage_vertex_count(get()); }
+    std::size_t triangle_count() const noexcept { return cagecast_cage_triangle_count(get()); }
+
+    // xyz triples.
+    std::vector<double> positions() const {
+        std::vector<double> out(3 * vertex_count());
+        check(cagecast_cage_copy_positions(get(), out.data(), out.size()));
+        return out;
+    }
+
+    // Counter-clockwise seen from outside, 3 indices each.
+    std::vector<uint32_t> triangles() const {
+        std::vector<uint32_t> out(3 * triangle_count());
+        check(cagecast_cage_copy_triangles(get(), out.data(), out.size()));
+        return out;
+    }
+
+    CageSources sources() const {
+        CageSources out{std::vector<uint32_t>(vertex_count()), std::vector<uint32_t>(vertex_count()),
+                        std::vector<double>(3 * vertex_count())};
+        check(cagecast_cage_copy_sources(get(), out.joints.data(), out.faces.data(), out.barycentrics.data(), vertex_count()));
+        return out;
+    }
+
+    cagecast_cage_stats stats() const {
+        cagecast_cage_stats stats{};
+        check(cagecast_cage_get_stats(get(), &stats));
+        return stats;
+    }
+
+    const cagecast_cage* get() const noexcept { return handle_.get(); }
+    explicit operator bool() const noexcept { return static_cast<bool>(handle_); }
+
+private:
+    detail::Handle<cagecast_cage, cagecast_cage_free> handle_;
+};
+
+}  // namespace cagecast
+
+#endif  // CAGECAST_HPP

@@ -1,0 +1,162 @@
+// cagecast.hpp: owners free their handles, errors carry status and message, exceptions thrown
+// by a progress callback cancel the call and reach the caller, and nothing leaks on the way
+// (run under ASan/LSan in the sanitizer build).
+//
+//   raii_test SKIN.obj SKELETON.json
+#include "cagecast.hpp"
+#include "sample_io.h"
+
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+namespace {
+
+int failures = 0;
+
+void expect(bool condition, const char* what) {
+    if (!condition) {
+        std::fprintf(stderr, "FAIL %s\n", what);
+        ++failures;
+    } else {
+        std::printf("ok   %s\n", what);
+    }
+}
+
+// Runs `body` and returns the status of the cagecast::Error it throws (CAGECAST_OK if none).
+template <class Body>
+cagecast_status status_thrown_by(Body&& body, std::string* message = nullptr) {
+    try {
+        body();
+    } catch (const cagecast::Error& error) {
+        if (message != nullptr) {
+            *message = error.what();
+        }
+        return error.status();
+    }
+    return CAGECAST_OK;
+}
+
+static_assert(!std::is_copy_constructible_v<cagecast::Mesh> && !std::is_copy_assignable_v<cagecast::Cage>, "owners are move-only");
+static_assert(std::is_nothrow_move_constructible_v<cagecast::Skeleton> && std::is_nothrow_move_assignable_v<cagecast::Cage>,
+              "moves never throw");
+
+const double tetra_positions[12] = {1, 1, 1, 1, -1, -1, -1, 1, -1, -1, -1, 1};
+const uint32_t tetra_counts[4] = {3, 3, 3, 3};
+const uint32_t tetra_indices[12] = {0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2};
+
+void check_errors_and_moves() {
+    std::string message;
+    const cagecast_status open = status_thrown_by(
+        [] { cagecast::Mesh::create(tetra_positions, cagecast::Span<uint32_t>(tetra_counts, 3), cagecast::Span<uint32_t>(tetra_indices, 9)); },
+        &message);
+    expect(open == CAGECAST_OPEN_SURFACE, "open mesh throws CAGECAST_OPEN_SURFACE");
+    expect(message.find("CAGECAST_OPEN_SURFACE: ") == 0 && message.find("boundary") != std::string::npos,
+           "the message holds the status name and the library's explanation");
+    expect(status_thrown_by([] { cagecast::Mesh::create(cagecast::Span<double>(tetra_positions, 11), tetra_counts, tetra_indices); }) ==
+               CAGECAST_INVALID_ARGUMENT,
+           "positions that are not triples are refused");
+
+    cagecast::Mesh first = cagecast::Mesh::create(tetra_positions, tetra_counts, tetra_indices);
+    cagecast::Mesh second = std::move(first);
+    expect(!first && second && second.triangle_count() == 4 && second.genus() == 0, "a moved mesh keeps its handle");
+    first = std::move(second);
+    expect(first && !second && first.triangles().size() == 12, "move assignment transfers the handle");
+    first = cagecast::Mesh();
+    expect(!first, "assigning an empty owner frees the handle");
+
+    const double joints[9] = {0, 0, 0, 0, 1, 0, 0, 2, 0};
+    const int32_t parents[3] = {-1, 0, 1};
+    const cagecast::Skeleton chain = cagecast::Skeleton::create(joints, parents, {"root", "middle", "tip"});
+    expect(chain.find_joint("tip") == 2, "find_joint");
+    expect(status_thrown_by([&] { chain.find_joints({"root", "wrist"}); }, &message) == CAGECAST_UNKNOWN_END_JOINT &&
+               message.find("wrist") != std::string::npos,
+           "an unknown joint throws CAGECAST_UNKNOWN_END_JOINT naming it");
+    expect(status_thrown_by([&] { cagecast::Skeleton::create(joints, parents, {"root"}); }) == CAGECAST_MALFORMED_SKELETON,
+           "a wrong number of names is refused");
+}
+
+struct Character {
+    cagecast::Mesh skin;
+    cagecast::Skeleton skeleton;
+};
+
+Character read_character(const char* skin_path, const char* skeleton_path) {
+    char error[512];
+    sample_polygons polygons{};
+    sample_skeleton rig{};
+    if (sample_read_obj(skin_path, &polygons, error, sizeof error) != 0 || sample_read_skeleton(skeleton_path, &rig, error, sizeof error) != 0) {
+        sample_polygons_free(&polygons);
+        throw std::runtime_error(error);
+    }
+    std::vector<std::string> names(rig.names, rig.names + rig.joint_count);
+    Character character;
+    try {
+        character.skin = cagecast::Mesh::create(cagecast::Span<double>(polygons.positions, 3 * polygons.vertex_count),
+                                                cagecast::Span<uint32_t>(polygons.face_counts, polygons.face_count),
+                                                cagecast::Span<uint32_t>(polygons.face_indices, polygons.index_count));
+        character.skeleton = cagecast::Skeleton::create(cagecast::Span<double>(rig.positions, 3 * rig.joint_count),
+                                                        cagecast::Span<int32_t>(rig.parents, rig.joint_count), names);
+    } catch (...) {
+        sample_polygons_free(&polygons);
+        sample_skeleton_free(&rig);
+        throw;
+    }
+    sample_polygons_free(&polygons);
+    sample_skeleton_free(&rig);
+    return character;
+}
+
+void check_cage(const Character& character) {
+    const std::vector<uint32_t> ends = character.skeleton.find_joints({"hand_l", "hand_r", "foot_l", "foot_r", "head"});
+    const cagecast::Cage cage = cagecast::Cage::build(character.skin, character.skeleton, ends, cagecast::cage_options(8, 4, 2));
+    expect(cage.vertex_count() == cage.stats().vertex_count && 2 * cage.vertex_count() == cage.triangle_count() + 4,
+           "the cage is a closed triangle mesh");
+    expect(cage.positions().size() == 3 * cage.vertex_count() && cage.sources().barycentrics.size() == 3 * cage.vertex_count(),
+           "positions and sources come out whole");
+
+    expect(status_thrown_by([&] {
+               cagecast::Cage::build(character.skin, character.skeleton, ends, cagecast::cage_options(8, 4, 2),
+                                     [](const char*, double) { return false; });
+           }) == CAGECAST_CANCELLED,
+           "a progress callback returning false cancels with CAGECAST_CANCELLED");
+
+    for (int round = 0; round < 20; ++round) {
+        bool caught = false;
+        try {
+            cagecast::Cage::build(character.skin, character.skeleton, ends, cagecast::cage_options(8, 4, 2),
+                                  [](const char* stage, double) -> bool { throw std::runtime_error(std::string("interrupted in ") + stage); });
+        } catch (const std::runtime_error& error) {
+            caught = std::strcmp(error.what(), "interrupted in cage") == 0;
+        }
+        if (!caught) {
+            expect(false, "the progress callback's own exception reaches the caller");
+            return;
+        }
+    }
+    expect(true, "the progress callback's own exception reaches the caller (20 rounds)");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc != 3) {
+        std::fprintf(stderr, "usage: %s SKIN.obj SKELETON.json\n", argv[0]);
+        return 2;
+    }
+    try {
+        check_errors_and_moves();
+        check_cage(read_character(argv[1], argv[2]));
+    } catch (const std::exception& error) {
+        std::fprintf(stderr, "FAIL unexpected exception: %s\n", error.what());
+        return 1;
+    }
+    if (failures != 0) {
+        std::fprintf(stderr, "%d check(s) failed\n", failures);
+        return 1;
+    }
+    std::printf("all checks passed\n");
+    return 0;
+}
