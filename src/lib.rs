@@ -11,9 +11,11 @@ pub mod ffi;
 pub mod io;
 pub mod mesh;
 pub mod metrics;
+pub mod mvc;
 pub mod progress;
 mod random;
 pub mod raycast;
+pub mod retarget;
 pub mod sample_data;
 pub mod skeleton;
 
