@@ -1,5 +1,5 @@
 # C and C++ tests of the C API, the header checks, the export check and the downstream
-# package test. Test names: c_*, cpp_*, header_*, exports_*, downstream_*, (openmesh_* in openmesh/).
+# package test. Test names: c_*, cpp_*, header_*, exports_*, downstream_*, openmesh_* (openmesh/).
 set(cagecast_data_dir "${PROJECT_SOURCE_DIR}/data/makehuman")
 set(cagecast_test_work "${CMAKE_CURRENT_BINARY_DIR}/work")
 
@@ -43,3 +43,16 @@ add_test(NAME downstream_find_package
           "-DWORK=${cagecast_test_work}/downstream" "-DGENERATOR=${CMAKE_GENERATOR}"
           "-DC_COMPILER=${CMAKE_C_COMPILER}" "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
           -P "${CMAKE_CURRENT_SOURCE_DIR}/cmake/downstream.cmake")
+
+if(CAGECAST_OPENMESH_TESTS)
+  find_package(OpenMesh CONFIG QUIET)
+  if(OpenMesh_FOUND)
+    add_subdirectory(openmesh)
+  else()
+    message(WARNING "OpenMesh not found (Debian: apt-get install libopenmesh-dev): the openmesh_* tests are not built")
+  endif()
+endif()
+
+# No test may hang the suite.
+get_property(cagecast_tests DIRECTORY PROPERTY TESTS)
+set_tests_properties(${cagecast_tests} PROPERTIES TIMEOUT 300)

@@ -1,0 +1,20 @@
+# The OpenMesh harness (Debian: libopenmesh-dev). OpenMesh's package defines the targets
+# OpenMeshCore and OpenMeshTools, without a namespace or a version file.
+add_executable(openmesh_harness openmesh_harness.cpp)
+target_link_libraries(openmesh_harness PRIVATE cagecast::cagecast cagecast_sample_io cagecast_strict OpenMeshCore)
+set_target_properties(openmesh_harness PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+# GCC 12 reports a false -Wmaybe-uninitialized inside OpenMesh's PropertyT<Vec3d>::push_back
+# (a std::vector of default-constructed points, inlined from the system headers).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(openmesh_harness PRIVATE -Wno-maybe-uninitialized)
+endif()
+
+file(MAKE_DIRECTORY "${cagecast_test_work}/openmesh")
+add_test(NAME openmesh_characters COMMAND openmesh_harness characters "${cagecast_data_dir}")
+add_test(NAME openmesh_muscle_pack COMMAND openmesh_harness muscles "${cagecast_data_dir}")
+# Disabled while data/makehuman/template_muscles.obj has inconsistently wound triangles in every
+# muscle (e.g. 116 of deltoid_l's 4640): OpenMesh has to split them off and the C API refuses
+# each muscle with CAGECAST_INCONSISTENT_ORIENTATION. Enable it with the fixed data.
+set_tests_properties(openmesh_muscle_pack PROPERTIES DISABLED TRUE)
+add_test(NAME openmesh_broken_meshes COMMAND openmesh_harness broken "${cagecast_test_work}/openmesh")
+set_tests_properties(openmesh_characters openmesh_muscle_pack openmesh_broken_meshes PROPERTIES TIMEOUT 300)
