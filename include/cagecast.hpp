@@ -1,11 +1,12 @@
 // cagecast.hpp: a header-only C++17 layer over the C API of cagecast.h.
 //
-// - One move-only owner per handle (Mesh, Skeleton, Cage): it frees its handle in its
+// - One move-only owner per handle (Mesh, Skeleton, Cage, Binding): it frees its handle in its
 //   destructor, so nothing leaks when an exception unwinds the stack.
 // - Every failing call throws cagecast::Error, carrying the cagecast_status and the message of
 //   cagecast_last_error() (which names the offending element).
-// - Inputs are Span<const T> views (pointer + element count; built from std::vector,
-//   std::array, C arrays or a pointer and a size); outputs are std::vector.
+// - Inputs are Span<T> read-only views (pointer + element count; built from std::vector,
+//   std::array, C arrays or a pointer and a size); outputs are std::vector, or an OutSpan<T>
+//   over the caller's buffer where a host owns the memory (deformer output).
 // - Progress: a std::function<bool(const char* stage, double fraction)>; return false to
 //   cancel (the call throws Error with CAGECAST_CANCELLED). It may be called from several
 //   worker threads at once and must be thread-safe. An exception it throws cancels the call
@@ -76,6 +77,23 @@ public:
 
 private:
     const T* data_ = nullptr;
+    std::size_t size_ = 0;
+};
+
+// A writable view of `size` contiguous elements owned by the caller.
+template <class T>
+class OutSpan {
+public:
+    constexpr OutSpan() noexcept = default;
+    constexpr OutSpan(T* data, std::size_t size) noexcept : data_(data), size_(size) {}
+    template <class Allocator>
+    OutSpan(std::vector<T, Allocator>& values) noexcept : data_(values.data()), size_(values.size()) {}  // NOLINT: implicit
+
+    constexpr T* data() const noexcept { return data_; }
+    constexpr std::size_t size() const noexcept { return size_; }
+
+private:
+    T* data_ = nullptr;
     std::size_t size_ = 0;
 };
 
@@ -321,6 +339,81 @@ public:
 private:
     detail::Handle<cagecast_cage, cagecast_cage_free> handle_;
 };
+
+// Mean value coordinates of points with respect to a cage (cagecast_binding).
+class Binding {
+public:
+    Binding() noexcept = default;
+    explicit Binding(cagecast_binding* owned) noexcept : handle_(owned) {}
+
+    // Binds `points` (xyz triples) to `cage`. Throws Error with CAGECAST_EMPTY_POINTS,
+    // CAGECAST_NON_FINITE_POINT or CAGECAST_CANCELLED. Memory: 8 * points * cage vertices bytes.
+    static Binding create(const Cage& cage, Span<double> points, const ProgressFn& progress = {}) {
+        if (points.size() % 3 != 0) {
+            throw Error(CAGECAST_INVALID_ARGUMENT, "points must hold xyz triples");
+        }
+        detail::ProgressBridge bridge(progress);
+        cagecast_binding* raw = nullptr;
+        const cagecast_status status =
+            cagecast_binding_create(cage.get(), detail::data_or_null(points), points.size() / 3, bridge.callback(), bridge.user_data(), &raw);
+        Binding binding(raw);
+        bridge.finish(status);
+        return binding;
+    }
+
+    std::size_t point_count() const noexcept { return cagecast_binding_point_count(get()); }
+
+    // The bound points moved with `target` (same triangles as the bound cage), xyz triples.
+    std::vector<double> deform(const Cage& target) const {
+        std::vector<double> out(3 * point_count());
+        deform(target, out);
+        return out;
+    }
+
+    // As above, into the caller's buffer of at least 3 * point_count() doubles.
+    void deform(const Cage& target, OutSpan<double> out) const {
+        check(cagecast_binding_deform(get(), target.get(), out.data(), out.size()));
+    }
+
+    // The bound points moved with raw cage positions (xyz triples in the bound cage's order).
+    std::vector<double> deform_positions(Span<double> cage_positions) const {
+        std::vector<double> out(3 * point_count());
+        check(cagecast_binding_deform_positions(get(), detail::data_or_null(cage_positions), cage_positions.size() / 3, out.data(), out.size()));
+        return out;
+    }
+
+    const cagecast_binding* get() const noexcept { return handle_.get(); }
+    explicit operator bool() const noexcept { return static_cast<bool>(handle_); }
+
+private:
+    detail::Handle<cagecast_binding, cagecast_binding_free> handle_;
+};
+
+// Maps `points` from `template_cage` into `target_cage` (same triangles) without storing
+// weights; equals Binding::create + deform bit for bit.
+inline std::vector<double> map_points(const Cage& template_cage, const Cage& target_cage, Span<double> points,
+                                      const ProgressFn& progress = {}) {
+    if (points.size() % 3 != 0) {
+        throw Error(CAGECAST_INVALID_ARGUMENT, "points must hold xyz triples");
+    }
+    detail::ProgressBridge bridge(progress);
+    std::vector<double> out(points.size());
+    bridge.finish(cagecast_map_points(template_cage.get(), target_cage.get(), detail::data_or_null(points), points.size() / 3,
+                                      bridge.callback(), bridge.user_data(), out.data(), out.size()));
+    return out;
+}
+
+// Distances from `points` (xyz triples) to the nearest point of `surface`.
+inline cagecast_distance_stats measure_distance(Span<double> points, const Mesh& surface, const ProgressFn& progress = {}) {
+    if (points.size() % 3 != 0) {
+        throw Error(CAGECAST_INVALID_ARGUMENT, "points must hold xyz triples");
+    }
+    detail::ProgressBridge bridge(progress);
+    cagecast_distance_stats stats{};
+    bridge.finish(cagecast_measure_distance(detail::data_or_null(points), points.size() / 3, surface.get(), bridge.callback(),
+                                            bridge.user_data(), &stats));
+    return stats;
+}
 
 }  // namespace cagecast
 

@@ -10,6 +10,8 @@
  * 2. Builds the cage of SKIN around SKELETON at densities (8, 4, 2) with end joints
  *    hand_l, hand_r, foot_l, foot_r, head, and writes it to OUT_CAGE.obj ("%.17g" coordinates)
  *    so that a caller can compare it with `cagecast cage ... --density 8,4,2`.
+ * 3. Binds the skin's vertices to that cage and checks deformation, mapping and measurement
+ *    (the rest cage reproduces the points; bad points, short buffers, mismatched cages).
  *
  * Exit status 0 when every check passed.
  */
@@ -235,6 +237,69 @@ static int write_cage(const cagecast_cage *cage, const char *path) {
     return written;
 }
 
+/* Largest |a - b| over n doubles. */
+static double max_difference(const double *a, const double *b, size_t n) {
+    double worst = 0;
+    size_t i;
+    for (i = 0; i < n; ++i) {
+        worst = fmax(worst, fabs(a[i] - b[i]));
+    }
+    return worst;
+}
+
+/* Binding, deformation, the streaming map and measurement, on the skin's own vertices. */
+static void check_binding(const cagecast_cage *cage, const cagecast_mesh *skin, const double *points, size_t point_count) {
+    cagecast_binding *binding = (cagecast_binding *)UNTOUCHED;
+    cagecast_distance_stats stats;
+    size_t n = 3 * point_count, cage_values = 3 * cagecast_cage_vertex_count(cage);
+    double *deformed = (double *)malloc(n * sizeof(double));
+    double *mapped = (double *)malloc(n * sizeof(double));
+    double *cage_positions = (double *)malloc(cage_values * sizeof(double));
+    double bad_points[6] = {0, 1, 0, 0, 0, 0};
+    int calls = 0;
+    if (deformed == NULL || mapped == NULL || cage_positions == NULL) {
+        fprintf(stderr, "out of memory\n");
+        failures += 1;
+        free(deformed);
+        free(mapped);
+        free(cage_positions);
+        return;
+    }
+    bad_points[4] = nan("");
+    expect_status("binding_create: no points", cagecast_binding_create(cage, points, 0, NULL, NULL, &binding), CAGECAST_EMPTY_POINTS);
+    expect_status("binding_create: NaN point", cagecast_binding_create(cage, bad_points, 2, NULL, NULL, &binding),
+                  CAGECAST_NON_FINITE_POINT);
+    expect_status("binding_create: NULL cage", cagecast_binding_create(NULL, points, point_count, NULL, NULL, &binding),
+                  CAGECAST_NULL_ARGUMENT);
+    expect_status("binding_create: cancelled", cagecast_binding_create(cage, points, point_count, cancel_at_once, &calls, &binding),
+                  CAGECAST_CANCELLED);
+    expect_true("binding_create: out_binding untouched by failures", binding == (cagecast_binding *)UNTOUCHED);
+    expect_status("binding_create: skin vertices", cagecast_binding_create(cage, points, point_count, NULL, NULL, &binding), CAGECAST_OK);
+    expect_true("binding_point_count", cagecast_binding_point_count(binding) == point_count && cagecast_binding_point_count(NULL) == 0);
+    expect_status("binding_deform: buffer one short", cagecast_binding_deform(binding, cage, deformed, n - 1), CAGECAST_BUFFER_TOO_SMALL);
+    expect_status("binding_deform: rest cage", cagecast_binding_deform(binding, cage, deformed, n), CAGECAST_OK);
+    expect_true("binding_deform: the rest cage reproduces the points (1e-9)", max_difference(deformed, points, n) < 1e-9);
+    expect_status("cage_copy_positions", cagecast_cage_copy_positions(cage, cage_positions, cage_values), CAGECAST_OK);
+    expect_status("binding_deform_positions: one vertex short",
+                  cagecast_binding_deform_positions(binding, cage_positions, cage_values / 3 - 1, deformed, n),
+                  CAGECAST_CONNECTIVITY_MISMATCH);
+    expect_status("binding_deform_positions: rest positions",
+                  cagecast_binding_deform_positions(binding, cage_positions, cage_values / 3, deformed, n), CAGECAST_OK);
+    expect_status("map_points: rest cage to itself", cagecast_map_points(cage, cage, points, point_count, NULL, NULL, mapped, n),
+                  CAGECAST_OK);
+    expect_true("map_points equals bind + deform bit for bit", memcmp(mapped, deformed, n * sizeof(double)) == 0);
+    expect_status("measure_distance: the skin's vertices to the skin",
+                  cagecast_measure_distance(points, point_count, skin, NULL, NULL, &stats), CAGECAST_OK);
+    expect_true("measure_distance: vertices lie on their surface", stats.count == point_count && stats.max < 1e-9);
+    expect_status("measure_distance: NaN point", cagecast_measure_distance(bad_points, 2, skin, NULL, NULL, &stats),
+                  CAGECAST_NON_FINITE_POINT);
+    cagecast_binding_free(binding);
+    cagecast_binding_free(NULL);
+    free(deformed);
+    free(mapped);
+    free(cage_positions);
+}
+
 static const char *const end_joint_names[5] = {"hand_l", "hand_r", "foot_l", "foot_r", "head"};
 
 int main(int argc, char **argv) {
@@ -277,6 +342,7 @@ int main(int argc, char **argv) {
         cage = build_cage(skin, skeleton, ends, 5);
         if (cage != NULL) {
             write_cage(cage, argv[3]);
+            check_binding(cage, skin, polygons.positions, polygons.vertex_count);
         }
     }
     cagecast_cage_free(cage);

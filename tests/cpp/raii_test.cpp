@@ -123,6 +123,29 @@ void check_cage(const Character& character) {
            }) == CAGECAST_CANCELLED,
            "a progress callback returning false cancels with CAGECAST_CANCELLED");
 
+    // Points halfway between the cage's vertices and their centroid.
+    std::vector<double> points = cage.positions();
+    double centroid[3] = {0, 0, 0};
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        centroid[i % 3] += points[i] / static_cast<double>(cage.vertex_count());
+    }
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        points[i] = 0.5 * (points[i] + centroid[i % 3]);
+    }
+    cagecast::Binding binding = cagecast::Binding::create(cage, points);
+    const cagecast::Binding moved = std::move(binding);
+    expect(!binding && moved.point_count() == cage.vertex_count(), "a binding moves like the other owners");
+    const std::vector<double> deformed = moved.deform(cage);
+    expect(cagecast::map_points(cage, cage, points) == deformed && moved.deform_positions(cage.positions()) == deformed,
+           "map_points and deform_positions equal deform bit for bit");
+    std::vector<double> short_buffer(deformed.size() - 1);
+    expect(status_thrown_by([&] { moved.deform(cage, short_buffer); }) == CAGECAST_BUFFER_TOO_SMALL,
+           "deform into a short buffer throws CAGECAST_BUFFER_TOO_SMALL");
+    expect(status_thrown_by([&] { cagecast::Binding::create(cage, cagecast::Span<double>()); }) == CAGECAST_EMPTY_POINTS,
+           "binding no points throws CAGECAST_EMPTY_POINTS");
+    const cagecast_distance_stats distance = cagecast::measure_distance(points, character.skin);
+    expect(distance.count == cage.vertex_count() && distance.mean > 0 && distance.max >= distance.mean, "measure_distance");
+
     for (int round = 0; round < 20; ++round) {
         bool caught = false;
         try {
