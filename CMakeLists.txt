@@ -82,9 +82,18 @@ if(CAGECAST_SANITIZE)
 endif()
 
 # ---------------------------------------------------------------- tests and plugins
+set(cagecast_data_dir "${PROJECT_SOURCE_DIR}/data/makehuman")
+set(cagecast_test_work "${PROJECT_BINARY_DIR}/test-work")
 if(CAGECAST_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(CAGECAST_BUILD_PLUGINS)
+  if(NOT CAGECAST_BUILD_TESTS)
+    message(FATAL_ERROR "CAGECAST_BUILD_PLUGINS needs CAGECAST_BUILD_TESTS (the host shares the test readers)")
+  endif()
+  find_package(Threads REQUIRED)
+  add_subdirectory(plugins)
 endif()
 
 # ---------------------------------------------------------------- install and package

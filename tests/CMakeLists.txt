@@ -1,7 +1,5 @@
 # C and C++ tests of the C API, the header checks, the export check and the downstream
 # package test. Test names: c_*, cpp_*, header_*, exports_*, downstream_*, openmesh_* (openmesh/).
-set(cagecast_data_dir "${PROJECT_SOURCE_DIR}/data/makehuman")
-set(cagecast_test_work "${CMAKE_CURRENT_BINARY_DIR}/work")
 
 # Shared OBJ / skeleton JSON readers of the test programs and the plugin host.
 add_library(cagecast_sample_io STATIC c/sample_io.c)

@@ -332,6 +332,50 @@ int sample_write_triangles_obj(const char *path, const double *positions, size_t
     return (fclose(file) != 0 || failed) ? -1 : 0;
 }
 
+static void write_faces(FILE *file, const sample_polygons *polygons, const size_t *offsets, size_t first, size_t count) {
+    size_t face;
+    uint32_t k;
+    for (face = first; face < first + count; ++face) {
+        fputc('f', file);
+        for (k = 0; k < polygons->face_counts[face]; ++k) {
+            fprintf(file, " %lu", (unsigned long)polygons->face_indices[offsets[face] + k] + 1);
+        }
+        fputc('\n', file);
+    }
+}
+
+int sample_write_polygons_obj(const char *path, const sample_polygons *polygons, const double *positions) {
+    FILE *file;
+    size_t *offsets = (size_t *)malloc((polygons->face_count + 1) * sizeof(size_t));
+    size_t i;
+    int failed;
+    if (offsets == NULL) {
+        return -1;
+    }
+    offsets[0] = 0;
+    for (i = 0; i < polygons->face_count; ++i) {
+        offsets[i + 1] = offsets[i] + polygons->face_counts[i];
+    }
+    file = fopen(path, "w");
+    if (file == NULL) {
+        free(offsets);
+        return -1;
+    }
+    for (i = 0; i < polygons->vertex_count; ++i) {
+        fprintf(file, "v %.17g %.17g %.17g\n", positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]);
+    }
+    if (polygons->object_count == 0) {
+        write_faces(file, polygons, offsets, 0, polygons->face_count);
+    }
+    for (i = 0; i < polygons->object_count; ++i) {
+        fprintf(file, "o %s\n", polygons->objects[i].name);
+        write_faces(file, polygons, offsets, polygons->objects[i].first_face, polygons->objects[i].face_count);
+    }
+    free(offsets);
+    failed = ferror(file);
+    return (fclose(file) != 0 || failed) ? -1 : 0;
+}
+
 /* ---------------------------------------------------------------- skeleton JSON */
 
 typedef struct json_reader {

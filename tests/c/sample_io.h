@@ -58,6 +58,11 @@ void sample_skeleton_free(sample_skeleton *skeleton);
 int sample_write_triangles_obj(const char *path, const double *positions, size_t vertex_count,
                                const uint32_t *triangles, size_t triangle_count);
 
+/* Writes `polygons`' faces and objects with `positions` (3 * polygons->vertex_count doubles, e.g.
+ * the polygons' own or deformed ones) as OBJ, coordinates printed with "%.17g". Returns 0, or -1
+ * when the file cannot be written. */
+int sample_write_polygons_obj(const char *path, const sample_polygons *polygons, const double *positions);
+
 #ifdef __cplusplus
 }
 #endif

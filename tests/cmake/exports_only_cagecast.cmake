@@ -1,5 +1,8 @@
-# ctest driver: the shared library exports only cagecast_* symbols.
-#   cmake -DNM=<nm> -DLIBRARY=<libcagecast.so> -P exports_only_cagecast.cmake
+# ctest driver: a shared library exports only the symbols PATTERN matches (default: cagecast_*).
+#   cmake -DNM=<nm> -DLIBRARY=<libcagecast.so> [-DPATTERN=<regex>] -P exports_only_cagecast.cmake
+if(NOT DEFINED PATTERN)
+  set(PATTERN "^cagecast_")
+endif()
 execute_process(COMMAND "${NM}" -D --defined-only "${LIBRARY}" OUTPUT_VARIABLE symbols RESULT_VARIABLE result)
 if(NOT result EQUAL 0)
   message(FATAL_ERROR "${NM} failed on ${LIBRARY}")
@@ -13,16 +16,17 @@ foreach(line IN LISTS lines)
   endif()
   # "<address> <type> <name>[@version]"
   string(REGEX REPLACE "^[0-9a-fA-F]* *[A-Za-z] " "" name "${line}")
-  if(name MATCHES "^cagecast_")
+  string(REGEX REPLACE "@.*$" "" name "${name}")
+  if(name MATCHES "${PATTERN}")
     math(EXPR exported "${exported} + 1")
   else()
     list(APPEND foreign "${name}")
   endif()
 endforeach()
 if(foreign)
-  message(FATAL_ERROR "${LIBRARY} exports symbols without the cagecast_ prefix: ${foreign}")
+  message(FATAL_ERROR "${LIBRARY} exports symbols not matching ${PATTERN}: ${foreign}")
 endif()
 if(exported EQUAL 0)
-  message(FATAL_ERROR "${LIBRARY} exports no cagecast_ symbol")
+  message(FATAL_ERROR "${LIBRARY} exports no symbol matching ${PATTERN}")
 endif()
-message(STATUS "${exported} exported symbols, all cagecast_*")
+message(STATUS "${exported} exported symbols, all matching ${PATTERN}")

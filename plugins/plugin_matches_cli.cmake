@@ -1,0 +1,18 @@
+# ctest driver: the plug-in's deformed muscle pack equals `cagecast retarget --embed` (1e-12).
+#   cmake -DCLI=... -DHOST=... -DMODULE=... -DCOMPARE=... -DDATA=... -DWORK=... -DTARGET=muscular -P plugin_matches_cli.cmake
+file(REMOVE_RECURSE "${WORK}")
+file(MAKE_DIRECTORY "${WORK}/cli")
+
+function(run_checked what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE result)
+  if(NOT result EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${result}): ${ARGN}")
+  endif()
+endfunction()
+
+run_checked("cagecast retarget" "${CLI}" retarget
+  --template-skin "${DATA}/template.obj" --template-skeleton "${DATA}/template.skeleton.json"
+  --target-skin "${DATA}/${TARGET}.obj" --target-skeleton "${DATA}/${TARGET}.skeleton.json"
+  --end-joints hand_l,hand_r,foot_l,foot_r,head --embed "${DATA}/template_muscles.obj" -o "${WORK}/cli")
+run_checked("the plug-in" "${HOST}" "${MODULE}" retarget "${DATA}" "${TARGET}" "${WORK}/plugin_muscles.obj")
+run_checked("the comparison" "${COMPARE}" "${WORK}/plugin_muscles.obj" "${WORK}/cli/template_muscles.obj" 1e-12)
