@@ -7,6 +7,10 @@
 //                                          of closed oriented surfaces; the C API must accept each
 //   openmesh_harness broken WORK_DIR       write open, non-manifold and NaN meshes as OBJ, OFF and
 //                                          PLY, read them with OpenMesh, expect the C API's statuses
+//   openmesh_harness distances DATA_DIR    map the template skin into each character through the C
+//                                          API; a brute-force point-to-triangle distance over a
+//                                          sample of mapped points must agree with the library's
+//                                          cagecast_measure_distance mean (2% relative)
 //
 // Note on precision: OpenMesh's OBJ reader parses coordinates as float, so positions read here
 // differ from cagecast's own reader in the 8th digit; the checks are topological or use the
@@ -18,6 +22,7 @@
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -250,6 +255,97 @@ void check_muscles(const std::string& data) {
     sample_polygons_free(&pack);
 }
 
+// ---------------------------------------------------------------- distances
+
+using Vec3 = OpenMesh::Vec3d;
+
+// Closest point of triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 ab = b - a, ac = c - a, ap = p - a;
+    const double d1 = OpenMesh::dot(ab, ap), d2 = OpenMesh::dot(ac, ap);
+    if (d1 <= 0 && d2 <= 0) {
+        return a;
+    }
+    const Vec3 bp = p - b;
+    const double d3 = OpenMesh::dot(ab, bp), d4 = OpenMesh::dot(ac, bp);
+    if (d3 >= 0 && d4 <= d3) {
+        return b;
+    }
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+        return a + ab * (d1 / (d1 - d3));
+    }
+    const Vec3 cp = p - c;
+    const double d5 = OpenMesh::dot(ab, cp), d6 = OpenMesh::dot(ac, cp);
+    if (d6 >= 0 && d5 <= d6) {
+        return c;
+    }
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+        return a + ac * (d2 / (d2 - d6));
+    }
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+        return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+    }
+    const double denominator = 1 / (va + vb + vc);
+    return a + ab * (vb * denominator) + ac * (vc * denominator);
+}
+
+// Mean distance from each point to the nearest of all triangles, by trying every triangle.
+double brute_force_mean_distance(const std::vector<double>& points, const std::vector<double>& positions, const std::vector<uint32_t>& triangles) {
+    const auto vertex = [&](uint32_t i) { return Vec3(positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]); };
+    double sum = 0;
+    for (std::size_t i = 0; i < points.size(); i += 3) {
+        const Vec3 p(points[i], points[i + 1], points[i + 2]);
+        double nearest = std::numeric_limits<double>::infinity();
+        for (std::size_t t = 0; t < triangles.size(); t += 3) {
+            const Vec3 q = closest_point_on_triangle(p, vertex(triangles[t]), vertex(triangles[t + 1]), vertex(triangles[t + 2]));
+            nearest = std::min(nearest, (p - q).sqrnorm());
+        }
+        sum += std::sqrt(nearest);
+    }
+    return sum / static_cast<double>(points.size() / 3);
+}
+
+struct LoadedCharacter {
+    Polygons polygons;
+    cagecast::Mesh skin;
+    cagecast::Cage cage;
+};
+
+LoadedCharacter load_character(const std::string& data, const std::string& name) {
+    const PolyMesh mesh = read_with_openmesh(data + "/" + name + ".obj");
+    Polygons polygons = polygons_of(mesh);
+    cagecast::Mesh skin = cagecast::Mesh::create(polygons.positions, polygons.face_counts, polygons.face_indices);
+    const cagecast::Skeleton skeleton = read_skeleton(data + "/" + name + ".skeleton.json");
+    cagecast::Cage cage = cagecast::Cage::build(skin, skeleton, skeleton.find_joints({"hand_l", "hand_r", "foot_l", "foot_r", "head"}));
+    return LoadedCharacter{std::move(polygons), std::move(skin), std::move(cage)};
+}
+
+void check_distances(const std::string& data) {
+    const LoadedCharacter template_character = load_character(data, "template");
+    const std::size_t step = 24;
+    for (const char* name : characters) {
+        if (std::strcmp(name, "template") == 0) {
+            continue;
+        }
+        const LoadedCharacter target = load_character(data, name);
+        const std::vector<double> mapped = cagecast::map_points(template_character.cage, target.cage, template_character.polygons.positions);
+        std::vector<double> sample;
+        for (std::size_t v = 0; v < mapped.size() / 3; v += step) {
+            sample.insert(sample.end(), mapped.begin() + static_cast<long>(3 * v), mapped.begin() + static_cast<long>(3 * v + 3));
+        }
+        const cagecast_distance_stats library = cagecast::measure_distance(sample, target.skin);
+        const double brute_force = brute_force_mean_distance(sample, target.polygons.positions, target.skin.triangles());
+        const double relative = std::fabs(library.mean - brute_force) / brute_force;
+        char figures[160];
+        std::snprintf(figures, sizeof figures, "library mean %.9g, brute force %.9g, relative difference %.2e over %zu points", library.mean,
+                      brute_force, relative, sample.size() / 3);
+        expect(library.count == sample.size() / 3 && relative <= 0.02, std::string("template skin mapped into ") + name + ": " + figures);
+    }
+}
+
 // ---------------------------------------------------------------- broken meshes
 
 // A small polygon mesh that the test writes in several formats.
@@ -465,7 +561,7 @@ bool little_endian() {
 
 int main(int argc, char** argv) {
     if (argc != 3) {
-        std::fprintf(stderr, "usage: %s characters|muscles DATA_DIR | broken WORK_DIR\n", argv[0]);
+        std::fprintf(stderr, "usage: %s characters|muscles|distances DATA_DIR | broken WORK_DIR\n", argv[0]);
         return 2;
     }
     const std::string command = argv[1];
@@ -474,6 +570,8 @@ int main(int argc, char** argv) {
             check_characters(argv[2]);
         } else if (command == "muscles") {
             check_muscles(argv[2]);
+        } else if (command == "distances") {
+            check_distances(argv[2]);
         } else if (command == "broken" && little_endian()) {
             check_broken_meshes(argv[2]);
         } else {
