@@ -5,8 +5,9 @@
 //!
 //! * Per point, the distances `d_i = |v_i - x|`, unit vectors `u_i` and inverse distances
 //!   are computed once per cage vertex, and the arc length `theta` of every cage edge once
-//!   per edge (`theta = atan2(|u_a x u_b|, u_a . u_b)`, accurate at 0 and pi), not once per
-//!   triangle corner.
+//!   per edge (`theta = atan2(|u_a x u_b|, u_a . u_b)`, accurate at 0 and pi, evaluated by
+//!   [`angle_over_sine`]'s branch-free polynomial to a few ulps), not once per triangle
+//!   corner. Points go through the kernel [`LANES`] at a time, one per SIMD lane.
 //! * The general case uses the paper's vector form of the same weights (its Section 3.2):
 //!   `lambda_i = (n_i . m) / (n_i . u_i)` with the mean vector `m = sum_k theta_k n_k / 2`,
 //!   written as `m2 . c_i / det` with `c_i = u_{i+1} x u_{i-1}`, `m2 = sum_k theta_k c_k /
@@ -41,10 +42,10 @@
 //! The weights are normalised by their sum, computed sequentially in vertex order; the
 //! result depends only on the cage and the point, never on threads.
 
-use super::cage::{KernelTriangle, MvcCage};
+use super::cage::{KernelTriangle, MvcCage, TRIANGLE_BLOCK};
 use super::MvcError;
 use glam::DVec3;
-use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, FRAC_PI_8, PI};
 
 /// Points evaluated together, one per SIMD lane. Lanes never interact, so a point's
 /// weights are the same bits whichever points share its group.
@@ -58,6 +59,13 @@ const FLATTENED_SINE: f64 = 1e-3;
 const OUTSIDE_FORMULA_FLOOR: f64 = 1e-3;
 /// A projection counts as inside a triangle when no barycentric is below minus this.
 const INSIDE_TOLERANCE: f64 = 1e-12;
+
+/// One value per lane, each computed by `f(lane)`: written this way, one operation across
+/// all lanes at a time, the compiler turns each into one vector instruction.
+#[inline(always)]
+fn lanes(f: impl FnMut(usize) -> f64) -> Lanes {
+    std::array::from_fn(f)
+}
 
 /// What the kernel knows about one cage vertex, for each lane's point `x`.
 #[derive(Debug, Clone, Copy, Default)]
@@ -128,7 +136,8 @@ impl MvcCage {
     ///
     /// `weights` must hold [`MvcCage::vertex_count`] values. Errors:
     /// [`MvcError::OutputLengthMismatch`], [`MvcError::NonFinitePoint`] and
-    /// [`MvcError::WeightsUndefined`] (both with index 0).
+    /// [`MvcError::WeightsUndefined`] (both with index 0). The kernel evaluates four
+    /// points at once, so for many points [`MvcCage::weights_for_points`] is much faster.
     pub fn weights(
         &self,
         point: DVec3,
@@ -150,14 +159,42 @@ impl MvcCage {
         }
     }
 
-    /// The kernel for up to [`LANES`] finite points at once: writes their weight rows one
-    /// after the other into `rows` (`points.len() * vertex_count` values). Returns a bit
-    /// mask of the points whose weights are undefined (sum zero or not finite).
-    pub(crate) fn fill_group(
+    /// [`MvcCage::weights`] for many points: `rows` (`points.len() * vertex_count` values)
+    /// receives their weight rows one after the other, the same bits as one call per
+    /// point, up to four times faster. Errors: [`MvcError::OutputLengthMismatch`], and
+    /// [`MvcError::NonFinitePoint`] / [`MvcError::WeightsUndefined`] with the lowest index
+    /// (`rows` is then partly written).
+    pub fn weights_for_points(
         &self,
         points: &[DVec3],
         scratch: &mut MvcScratch,
         rows: &mut [f64],
+    ) -> Result<(), MvcError> {
+        let expected = points.len() * self.vertex_count();
+        if rows.len() != expected {
+            return Err(MvcError::OutputLengthMismatch { expected, actual: rows.len() });
+        }
+        if let Some(index) = points.iter().position(|p| !p.is_finite()) {
+            return Err(MvcError::NonFinitePoint { index });
+        }
+        let group_rows = rows.chunks_mut(LANES * self.vertex_count().max(1));
+        for (group, (points, rows)) in points.chunks(LANES).zip(group_rows).enumerate() {
+            let undefined = self.fill_group(points, scratch, rows);
+            if undefined != 0 {
+                return Err(MvcError::WeightsUndefined { index: group * LANES + undefined.trailing_zeros() as usize });
+            }
+        }
+        Ok(())
+    }
+
+    /// The kernel for up to [`LANES`] finite points at once: writes their weight rows one
+    /// after the other into `rows` (`points.len() * vertex_count` values). Returns a bit
+    /// mask of the points whose weights are undefined (sum zero or not finite).
+    pub(crate) fn fill_group<W: RowWeight>(
+        &self,
+        points: &[DVec3],
+        scratch: &mut MvcScratch,
+        rows: &mut [W],
     ) -> u32 {
         debug_assert!((1..=LANES).contains(&points.len()));
         debug_assert_eq!(rows.len(), points.len() * self.vertex_count());
@@ -174,8 +211,10 @@ impl MvcCage {
         undefined
     }
 
-    /// The hot loops, compiled for AVX2 when the CPU has it. Both versions perform the same
-    /// IEEE operations in the same order (no fused multiply-adds), so they give the same bits.
+    /// The hot loops, run as the AVX2 build when the CPU has it (checked at run time). Both
+    /// builds perform the same IEEE operations in the same order (no fused multiply-adds),
+    /// so they give the same bits. (An AVX-512 build measured 25% faster still, but needs
+    /// Rust 1.89 for the `avx512f` target feature, above the crate's `rust-version`.)
     fn accumulate(&self, x: &[DVec3; LANES], scratch: &mut MvcScratch, capture: &mut [Capture; LANES]) {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
@@ -186,38 +225,50 @@ impl MvcCage {
         self.accumulate_portable(x, scratch, capture);
     }
 
+    /// # Safety
+    /// The CPU must support AVX2.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn accumulate_avx2(&self, x: &[DVec3; LANES], scratch: &mut MvcScratch, capture: &mut [Capture; LANES]) {
+    unsafe fn accumulate_avx2(&self, x: &[DVec3; LANES], scratch: &mut MvcScratch, capture: &mut [Capture; LANES]) {
         self.accumulate_portable(x, scratch, capture);
     }
 
     #[inline(always)]
     fn accumulate_portable(&self, x: &[DVec3; LANES], scratch: &mut MvcScratch, capture: &mut [Capture; LANES]) {
         self.view_vertices(x, &mut scratch.vertices, capture);
-        view_edges(&self.edges, &scratch.vertices, &mut scratch.edges);
         for sum in scratch.sums.iter_mut() {
             *sum = [0.0; LANES];
         }
-        for triangle in &self.kernel_triangles {
-            self.accumulate_triangle(triangle, x, scratch, capture);
+        // Edges are numbered by first use, so each block of triangles first views the edges
+        // it introduces; they are still in the L1 cache when the block (and, on strip-like
+        // cages, the next ring) reads them.
+        let mut viewed = 0;
+        for (triangles, &frontier) in self.kernel_triangles.chunks(TRIANGLE_BLOCK).zip(&self.edge_frontier) {
+            let frontier = frontier as usize;
+            view_edges(self, viewed..frontier, x, &scratch.vertices, &mut scratch.edges);
+            viewed = frontier;
+            for triangle in triangles {
+                self.accumulate_triangle(triangle, x, scratch, capture);
+            }
         }
     }
 
     /// Unit vectors and inverse distances; captures lanes whose point is on a vertex.
     #[inline(always)]
     fn view_vertices(&self, x: &[DVec3; LANES], views: &mut [VertexLanes], capture: &mut [Capture; LANES]) {
+        let lane_x = lanes(|lane| x[lane].x);
+        let lane_y = lanes(|lane| x[lane].y);
+        let lane_z = lanes(|lane| x[lane].z);
         for (index, (view, position)) in views.iter_mut().zip(&self.positions).enumerate() {
-            let mut distance = [0.0; LANES];
-            for lane in 0..LANES {
-                let offset = *position - x[lane];
-                distance[lane] = offset.length();
-                let inverse_distance = 1.0 / distance[lane];
-                view.unit[0][lane] = offset.x * inverse_distance;
-                view.unit[1][lane] = offset.y * inverse_distance;
-                view.unit[2][lane] = offset.z * inverse_distance;
-                view.inverse_distance[lane] = inverse_distance;
-            }
+            let dx = lanes(|lane| position.x - lane_x[lane]);
+            let dy = lanes(|lane| position.y - lane_y[lane]);
+            let dz = lanes(|lane| position.z - lane_z[lane]);
+            let distance = lanes(|lane| (dx[lane] * dx[lane] + dy[lane] * dy[lane] + dz[lane] * dz[lane]).sqrt());
+            let inverse_distance = lanes(|lane| 1.0 / distance[lane]);
+            view.unit[0] = lanes(|lane| dx[lane] * inverse_distance[lane]);
+            view.unit[1] = lanes(|lane| dy[lane] * inverse_distance[lane]);
+            view.unit[2] = lanes(|lane| dz[lane] * inverse_distance[lane]);
+            view.inverse_distance = inverse_distance;
             if distance.iter().any(|&d| d <= self.vertex_tolerance) {
                 self.capture_by_vertex(index, &distance, capture);
             }
@@ -256,13 +307,16 @@ impl MvcCage {
             // det[u_0, u_1, u_2] up to the sign of the triangle's walk along edge 0.
             let det = unit.dot(cross[0]);
             let bound = FLATTENED_SINE * (sine[0] * sine[1]).max(sine[1] * sine[2]).max(sine[2] * sine[0]);
-            flattened[lane] = !(det.abs() > bound);
+            // Negated so that a NaN determinant (degenerate lanes) also takes the careful path.
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            let flat = !(det.abs() > bound);
+            flattened[lane] = flat;
             let twice_mean = cross[0] * (triangle.edge_sign[0] * edge[0].angle_over_sine[lane])
                 + cross[1] * (triangle.edge_sign[1] * edge[1].angle_over_sine[lane])
                 + cross[2] * (triangle.edge_sign[2] * edge[2].angle_over_sine[lane]);
             let inverse_det = 1.0 / det;
-            for k in 0..3 {
-                contribution[k][lane] = triangle.corner_sign[k] * twice_mean.dot(cross[k]) * inverse_det
+            for (k, corner_contribution) in contribution.iter_mut().enumerate() {
+                corner_contribution[lane] = triangle.corner_sign[k] * twice_mean.dot(cross[k]) * inverse_det
                     * corner[k].inverse_distance[lane];
             }
         }
@@ -272,10 +326,10 @@ impl MvcCage {
             let sine = edge.map(|e| e.sine);
             self.flattened_lanes(triangle, x, &flattened, &inverse_distance, &angle_over_sine, &sine, &mut contribution, capture);
         }
-        for k in 0..3 {
-            let sum = &mut scratch.sums[triangle.corners[k] as usize];
+        for (corner, corner_contribution) in triangle.corners.iter().zip(&contribution) {
+            let sum = &mut scratch.sums[*corner as usize];
             for lane in 0..LANES {
-                sum[lane] += contribution[k][lane];
+                sum[lane] += corner_contribution[lane];
             }
         }
     }
@@ -348,49 +402,56 @@ impl MvcCage {
     }
 }
 
-/// Per edge and lane: `u_a x u_b`, its length `sin theta` and `theta / sin theta`.
+/// Per edge and lane: `u_a x u_b`, its length `sin theta` and `theta / sin theta`. The
+/// cross product is taken as `(v_a - x) x (v_b - v_a) / (d_a d_b)`, which equals
+/// `u_a x u_b` but does not cancel when `u_a` and `u_b` nearly coincide (distant edges).
 #[inline(always)]
-fn view_edges(edges: &[[u32; 2]], vertices: &[VertexLanes], views: &mut [EdgeLanes]) {
-    for (view, &[a, b]) in views.iter_mut().zip(edges) {
+fn view_edges(cage: &MvcCage, edges: std::ops::Range<usize>, x: &[DVec3; LANES], vertices: &[VertexLanes], views: &mut [EdgeLanes]) {
+    let lane_x = lanes(|lane| x[lane].x);
+    let lane_y = lanes(|lane| x[lane].y);
+    let lane_z = lanes(|lane| x[lane].z);
+    for (view, edge) in views[edges.clone()].iter_mut().zip(edges) {
+        let [a, b] = cage.edges[edge];
         let (va, vb) = (&vertices[a as usize], &vertices[b as usize]);
+        let origin = cage.positions[a as usize];
+        let along = cage.edge_vectors[edge];
         for lane in 0..LANES {
             let ua = DVec3::new(va.unit[0][lane], va.unit[1][lane], va.unit[2][lane]);
             let ub = DVec3::new(vb.unit[0][lane], vb.unit[1][lane], vb.unit[2][lane]);
-            let cross = ua.cross(ub);
+            let offset = DVec3::new(origin.x - lane_x[lane], origin.y - lane_y[lane], origin.z - lane_z[lane]);
+            let cross = offset.cross(along) * (va.inverse_distance[lane] * vb.inverse_distance[lane]);
             let sine = cross.length();
-            let (angle, inverse_sine) = arc_and_inverse_sine(sine, ua.dot(ub));
             view.cross[0][lane] = cross.x;
             view.cross[1][lane] = cross.y;
             view.cross[2][lane] = cross.z;
             view.sine[lane] = sine;
-            view.angle_over_sine[lane] = angle * inverse_sine;
+            view.angle_over_sine[lane] = angle_over_sine(sine, ua.dot(ub));
         }
     }
 }
 
 const TAN_PI_16: f64 = 0.198912367379658;
 const TAN_3PI_16: f64 = 0.6681786379192989;
+/// `tan(pi / 8)` rounded; `atan(TAN_PI_8)` still rounds to `FRAC_PI_8` (they differ by
+/// 2.4e-17, less than half an ulp), so the reduction about pi/8 loses nothing.
 const TAN_PI_8: f64 = 0.41421356237309503;
-/// `atan(TAN_PI_8)` rounded to nearest (`TAN_PI_8` is itself rounded, so this is not
-/// exactly `pi / 8`).
-const ATAN_TAN_PI_8: f64 = 0.39269908169872414;
 
-/// `(atan2(sine, cosine), 1 / max(sine, MIN_POSITIVE))` for `sine >= 0`: the arc length in
-/// [0, pi] between two unit vectors from `|u_a x u_b|` and `u_a . u_b`, accurate at 0 and pi,
-/// without branches so that lanes vectorize, and with one division for both results.
+/// `atan2(sine, cosine) / max(sine, MIN_POSITIVE)` for `sine >= 0`, where the arc length
+/// `atan2(sine, cosine)` in [0, pi] between two unit vectors comes from `|u_a x u_b|` and
+/// `u_a . u_b`, accurate at 0 and pi; without branches so that lanes vectorize, and with one
+/// division for the reduction and the quotient.
 ///
 /// `atan(small / big)` is reduced to `|t| <= tan(pi / 16)` by `atan r = c + atan((r - tan c)
-/// / (1 + r tan c))` with `c` in {0, pi/8, pi/4}, then summed as the odd Taylor series to
-/// `t^21` (truncation below 1e-17 relative since `t^2 <= 0.0396`).
+/// / (1 + r tan c))` with `c` in {0, pi/8, pi/4}, then evaluated by [`atan_series`].
 #[inline(always)]
-fn arc_and_inverse_sine(sine: f64, cosine: f64) -> (f64, f64) {
+fn angle_over_sine(sine: f64, cosine: f64) -> f64 {
     let s = sine.max(f64::MIN_POSITIVE);
     let c = cosine.abs();
     let (small, big) = if s < c { (s, c) } else { (c, s) };
     let (numerator, denominator, base) = if small <= TAN_PI_16 * big {
         (small, big, 0.0)
     } else if small <= TAN_3PI_16 * big {
-        (small - TAN_PI_8 * big, big + TAN_PI_8 * small, ATAN_TAN_PI_8)
+        (small - TAN_PI_8 * big, big + TAN_PI_8 * small, FRAC_PI_8)
     } else {
         (small - big, big + small, FRAC_PI_4)
     };
@@ -405,35 +466,63 @@ fn arc_and_inverse_sine(sine: f64, cosine: f64) -> (f64, f64) {
     } else {
         PI - phi
     };
-    (angle, denominator * reciprocal)
+    angle * (denominator * reciprocal)
 }
 
-/// `sum_{k=1}^{10} (-1)^k z^{k-1} / (2k + 1)`, so that `atan t = t + t z atan_series(t^2)`.
+/// `P(z)` with `atan t = t + t z P(t^2)` for `t^2 <= tan^2(pi / 16)`: the degree-7
+/// interpolant of `(atan(sqrt z) / sqrt z - 1) / z` at the 8 Chebyshev nodes of
+/// `[0, tan^2(pi / 16)]`, computed in 50-digit arithmetic by `tools/atan_coefficients.py`;
+/// the relative error it adds to `atan t` is below 1e-18. Evaluated by Estrin's scheme
+/// (shorter dependency chains than Horner's).
 #[inline(always)]
 fn atan_series(z: f64) -> f64 {
-    const C: [f64; 10] = [
-        -1.0 / 3.0, 1.0 / 5.0, -1.0 / 7.0, 1.0 / 9.0, -1.0 / 11.0,
-        1.0 / 13.0, -1.0 / 15.0, 1.0 / 17.0, -1.0 / 19.0, 1.0 / 21.0,
+    const C: [f64; 8] = [
+        -0.3333333333333333,
+        0.1999999999999729,
+        -0.1428571428427355,
+        0.11111110818998077,
+        -0.0909087995193466,
+        0.07690724472468718,
+        -0.06618732486766733,
+        0.05115745967981171,
     ];
-    let mut p = C[9];
-    for k in (0..9).rev() {
-        p = p * z + C[k];
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let low = (C[0] + C[1] * z) + z2 * (C[2] + C[3] * z);
+    let high = (C[4] + C[5] * z) + z2 * (C[6] + C[7] * z);
+    low + z4 * high
+}
+
+/// A weight as a row stores it: f64 for single points, f32 in bindings and streaming.
+pub(crate) trait RowWeight: Copy {
+    /// The nearest value of this type.
+    fn from_f64(value: f64) -> Self;
+}
+
+impl RowWeight for f64 {
+    fn from_f64(value: f64) -> Self {
+        value
     }
-    p
+}
+
+impl RowWeight for f32 {
+    fn from_f64(value: f64) -> Self {
+        value as f32
+    }
 }
 
 /// Writes one lane's normalised row; false if its weights are undefined.
-fn write_row(capture: Capture, sums: &[Lanes], lane: usize, row: &mut [f64]) -> bool {
+fn write_row<W: RowWeight>(capture: Capture, sums: &[Lanes], lane: usize, row: &mut [W]) -> bool {
     match capture {
         Capture::Vertex(vertex) => {
-            row.fill(0.0);
-            row[vertex] = 1.0;
+            row.fill(W::from_f64(0.0));
+            row[vertex] = W::from_f64(1.0);
             true
         }
         Capture::Face { corners, barycentric } => {
-            row.fill(0.0);
+            row.fill(W::from_f64(0.0));
             for k in 0..3 {
-                row[corners[k] as usize] = barycentric[k];
+                row[corners[k] as usize] = W::from_f64(barycentric[k]);
             }
             true
         }
@@ -443,10 +532,13 @@ fn write_row(capture: Capture, sums: &[Lanes], lane: usize, row: &mut [f64]) -> 
             if !(total.is_finite() && total != 0.0) {
                 return false;
             }
+            let mut finite = true;
             for (weight, sum) in row.iter_mut().zip(sums) {
-                *weight = sum[lane] / total;
+                let value = sum[lane] / total;
+                finite &= value.is_finite();
+                *weight = W::from_f64(value);
             }
-            row.iter().all(|w| w.is_finite())
+            finite
         }
     }
 }
