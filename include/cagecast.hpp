@@ -285,6 +285,9 @@ struct CageSources {
     std::vector<double> barycentrics;  // 3 per vertex
 };
 
+// The default repair options (the paper's weights).
+inline cagecast_repair_options repair_options() noexcept { return cagecast_repair_options_default(); }
+
 // A cage built around a skin (cagecast_cage).
 class Cage {
 public:
@@ -331,6 +334,17 @@ public:
         cagecast_cage_stats stats{};
         check(cagecast_cage_get_stats(get(), &stats));
         return stats;
+    }
+
+    // Repairs the cage in place against the skin it was built on (same triangles, moved
+    // vertices). On failure or cancel the cage is unchanged. No other thread may use this cage
+    // meanwhile. The skin keeps its spherical parameterization for later repairs.
+    cagecast_repair_report repair(const Mesh& skin, const cagecast_repair_options& options = cagecast_repair_options_default(),
+                                  const ProgressFn& progress = {}) {
+        detail::ProgressBridge bridge(progress);
+        cagecast_repair_report report{};
+        bridge.finish(cagecast_cage_repair(handle_.get(), skin.get(), &options, bridge.callback(), bridge.user_data(), &report));
+        return report;
     }
 
     const cagecast_cage* get() const noexcept { return handle_.get(); }

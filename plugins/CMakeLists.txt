@@ -35,6 +35,10 @@ add_test(NAME plugin_matches_cli_retarget
   COMMAND "${CMAKE_COMMAND}" "-DCLI=${CAGECAST_CLI}" "-DHOST=$<TARGET_FILE:plugin_host>" "-DMODULE=${plugin_module}"
           "-DCOMPARE=$<TARGET_FILE:obj_compare>" "-DDATA=${cagecast_data_dir}" "-DWORK=${plugin_work}/retarget" -DTARGET=muscular
           -P "${CMAKE_CURRENT_SOURCE_DIR}/plugin_matches_cli.cmake")
+add_test(NAME plugin_matches_cli_retarget_repaired
+  COMMAND "${CMAKE_COMMAND}" "-DCLI=${CAGECAST_CLI}" "-DHOST=$<TARGET_FILE:plugin_host>" "-DMODULE=${plugin_module}"
+          "-DCOMPARE=$<TARGET_FILE:obj_compare>" "-DDATA=${cagecast_data_dir}" "-DWORK=${plugin_work}/retarget_repaired" -DTARGET=fat
+          -DDENSITY=8,4,2 -DREPAIR=ON -P "${CMAKE_CURRENT_SOURCE_DIR}/plugin_matches_cli.cmake")
 add_test(NAME plugin_concurrent_nodes COMMAND plugin_host "${plugin_module}" concurrent "${cagecast_data_dir}")
 add_test(NAME plugin_dirty_tracking COMMAND plugin_host "${plugin_module}" dirty "${cagecast_data_dir}")
 add_test(NAME plugin_cancel_during_bind COMMAND plugin_host "${plugin_module}" cancel "${cagecast_data_dir}")
@@ -67,7 +71,7 @@ endif()
 add_test(NAME plugin_exports_entry_points_only
   COMMAND "${CMAKE_COMMAND}" "-DNM=${CMAKE_NM}" "-DLIBRARY=${plugin_module}" "-DPATTERN=^(initializePlugin|uninitializePlugin)$"
           -P "${PROJECT_SOURCE_DIR}/tests/cmake/exports_only_cagecast.cmake")
-set_tests_properties(plugin_matches_cli_retarget plugin_concurrent_nodes plugin_dirty_tracking plugin_cancel_during_bind
+set_tests_properties(plugin_matches_cli_retarget plugin_matches_cli_retarget_repaired plugin_concurrent_nodes plugin_dirty_tracking plugin_cancel_during_bind
                      plugin_status_mapping plugin_reload_no_leaks plugin_exports_entry_points_only PROPERTIES TIMEOUT 300)
 add_test(NAME plugin_loads_from_install_tree
   COMMAND "${CMAKE_COMMAND}" "-DBUILD_DIR=${PROJECT_BINARY_DIR}" "-DWORK=${plugin_work}/install" "-DLIBDIR=${CMAKE_INSTALL_LIBDIR}"

@@ -1,6 +1,7 @@
 // plugin_host: loads the sample deformer module and runs one scenario against it.
 //
-//   plugin_host MODULE retarget DATA_DIR TARGET OUT.obj  template -> TARGET, muscle pack deformed,
+//   plugin_host MODULE retarget DATA_DIR TARGET OUT.obj [D_C,D_B,D_R [repair]]
+//                                                       template -> TARGET, muscle pack deformed,
 //                                                       written to OUT.obj
 //   plugin_host MODULE concurrent DATA_DIR              four nodes on four threads == sequential
 //   plugin_host MODULE dirty DATA_DIR                   what each input change recomputes
@@ -110,14 +111,26 @@ void deform_or_throw(Node& node, std::vector<double>& points, const Computation*
 
 // ---------------------------------------------------------------- scenarios
 
-void retarget(PluginHost& host, const std::string& data, const std::string& target_name, const std::string& output) {
+void retarget(PluginHost& host, const std::string& data, const std::string& target_name, const std::string& output, const std::string& density,
+              bool repair) {
     const Character template_character(data, "template");
     const Character target(data, target_name);
     const Polygons muscles(data + "/template_muscles.obj");
     Node node = host.create_node("cageRetarget");
     connect(node, template_character, target);
+    int d[3] = {8, 8, 4};
+    if (!density.empty() && std::sscanf(density.c_str(), "%d,%d,%d", &d[0], &d[1], &d[2]) != 3) {
+        throw HostError("density must read D_C,D_B,D_R, not " + density);
+    }
+    if (node.set_int3("density", d[0], d[1], d[2]) != HOST_SUCCESS || node.set_bool("repair", repair) != HOST_SUCCESS) {
+        throw HostError(std::string("setAttr failed: ") + node.last_error());
+    }
     std::vector<double> points = muscles.points();
     deform_or_throw(node, points);
+    if (repair) {
+        expect(node.output("templateIntersectionsLeft") == 0 && node.output("targetIntersectionsLeft") == 0,
+               "the repaired cages have no self-intersections left");
+    }
     expect(sample_write_polygons_obj(output.c_str(), &muscles.data, points.data()) == 0, "muscle pack deformed into " + target_name + " -> " + output);
 }
 
@@ -233,6 +246,12 @@ void dirty(PluginHost& host, const std::string& data) {
     std::vector<double> other_geometry = every_nth_point(muscles, 9);
     deform_or_throw(node, other_geometry);
     expect_counts(node, {3, 4, 4, 7}, "other input geometry rebinds, without rebuilding cages");
+
+    node.set_bool("repair", true);
+    deform_or_throw(node, other_geometry);
+    expect_counts(node, {4, 5, 5, 8}, "turning the repair on rebuilds (and repairs) both cages and the binding");
+    expect(node.output("templateIntersectionsLeft") == 0 && node.output("targetIntersectionsLeft") == 0,
+           "  the repaired cages have no self-intersections left");
 }
 
 void reload(const std::string& module, const std::string& data, int count) {
@@ -310,9 +329,6 @@ void statuses(PluginHost& host, const std::string& data) {
     bad[4] = std::numeric_limits<double>::quiet_NaN();
     expect_status(node.deform(bad), HOST_INVALID_PARAMETER, "a NaN in the input geometry (CAGECAST_NON_FINITE_POINT)", node);
 
-    node.set_bool("repair", true);
-    expect_status(node.deform(points), HOST_NOT_IMPLEMENTED, "repair on, before cagecast has repair", node);
-    node.set_bool("repair", false);
     expect_status(node.deform(points), HOST_SUCCESS, "all inputs fixed", node);
 }
 
@@ -331,8 +347,8 @@ int main(int argc, char** argv) {
             PluginHost host(module);
             expect(host.has_type("cageRetarget") && !host.messages().empty(), "initializePlugin registered cageRetarget: " +
                                                                                   (host.messages().empty() ? std::string() : host.messages()[0]));
-            if (command == "retarget" && argc == 6) {
-                retarget(host, data, argv[4], argv[5]);
+            if (command == "retarget" && argc >= 6 && argc <= 8) {
+                retarget(host, data, argv[4], argv[5], argc >= 7 ? argv[6] : "", argc == 8 && std::strcmp(argv[7], "repair") == 0);
             } else if (command == "concurrent") {
                 concurrent(host, data);
             } else if (command == "dirty") {

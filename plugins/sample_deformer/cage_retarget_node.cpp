@@ -105,6 +105,7 @@ host_status CageRetargetNode::set_input(const char* attribute, const host_value&
         }
         CharacterState& character = is(attribute, "templateSkin") ? template_ : target_;
         character.skin = mesh_input(value.as.mesh);
+        character.mesh_dirty = true;
         character.dirty = true;
     } else if (is(attribute, "templateSkeleton") || is(attribute, "targetSkeleton")) {
         if (expect_type(HOST_VALUE_SKELETON) != HOST_SUCCESS) {
@@ -156,6 +157,10 @@ host_status CageRetargetNode::get_output(const char* attribute, host_value* out_
         value = deformations_;
     } else if (is(attribute, "cageVertexCount")) {
         value = static_cast<int64_t>(template_.cage.vertex_count());
+    } else if (is(attribute, "templateIntersectionsLeft")) {
+        value = template_.intersections_left;
+    } else if (is(attribute, "targetIntersectionsLeft")) {
+        value = target_.intersections_left;
     } else {
         return fail(HOST_UNKNOWN_PARAMETER, std::string("cageRetarget has no output attribute ") + attribute);
     }
@@ -168,18 +173,24 @@ void CageRetargetNode::rebuild_cage(CharacterState& character, const char* role,
     if (!character.skin.connected || !character.skeleton.connected) {
         throw cagecast::Error(CAGECAST_NULL_ARGUMENT, std::string(role) + "Skin and " + role + "Skeleton must both be set");
     }
-    const cagecast::Mesh skin = cagecast::Mesh::create(character.skin.positions, character.skin.face_counts, character.skin.face_indices);
+    if (character.mesh_dirty) {
+        character.mesh = cagecast::Mesh::create(character.skin.positions, character.skin.face_counts, character.skin.face_indices);
+        character.mesh_dirty = false;
+    }
     const cagecast::Skeleton skeleton = cagecast::Skeleton::create(character.skeleton.positions, character.skeleton.parents, character.skeleton.names);
     const std::vector<uint32_t> ends = skeleton.find_joints(end_joints_);
-    character.cage = cagecast::Cage::build(skin, skeleton, ends, options_, progress);
+    cagecast::Cage cage = cagecast::Cage::build(character.mesh, skeleton, ends, options_, progress);
+    int64_t intersections_left = -1;
+    if (repair_) {
+        intersections_left = static_cast<int64_t>(cage.repair(character.mesh, cagecast::repair_options(), progress).intersecting_pairs_after);
+    }
+    character.cage = std::move(cage);
+    character.intersections_left = intersections_left;
     character.dirty = false;
     character.builds += 1;
 }
 
 host_status CageRetargetNode::evaluate(double* points, std::size_t point_count, const host_computation* computation) {
-    if (repair_) {
-        return fail(HOST_NOT_IMPLEMENTED, "cageRetarget: repair needs cagecast_cage_repair, which this cagecast does not have yet");
-    }
     const cagecast::ProgressFn progress = progress_for(computation);
     if (template_.dirty) {
         rebuild_cage(template_, "template", progress);

@@ -6,10 +6,11 @@
 //   templateSkeleton, targetSkeleton  HOST_VALUE_SKELETON  rest rigs
 //   endJoints                         HOST_VALUE_STRING    "hand_l,hand_r,foot_l,foot_r,head" (default)
 //   density                           HOST_VALUE_INT3      d_c, d_b, d_r (default 8, 8, 4)
-//   repair                            HOST_VALUE_BOOL      repair both cages (default off)
+//   repair                            HOST_VALUE_BOOL      repair both cages on their skins (default off)
 //   the geometry to deform            the points given to deform()
 // Outputs (get_output, HOST_VALUE_INT64): templateCageBuilds, targetCageBuilds,
-//   bindingComputations, deformations, cageVertexCount.
+//   bindingComputations, deformations, cageVertexCount, templateIntersectionsLeft and
+//   targetIntersectionsLeft (3D self-intersecting face pairs after the last repair; -1 without).
 //
 // Dependencies:
 //   template cage <- templateSkin, templateSkeleton, endJoints, density, repair
@@ -48,13 +49,17 @@ struct SkeletonInput {
     bool connected = false;
 };
 
-// One character's inputs and its cage.
+// One character's inputs, its validated skin (kept: it also caches the spherical
+// parameterization the repair needs) and its cage.
 struct CharacterState {
     MeshInput skin;
     SkeletonInput skeleton;
+    cagecast::Mesh mesh;
+    bool mesh_dirty = true;
     cagecast::Cage cage;
     bool dirty = true;
     int64_t builds = 0;
+    int64_t intersections_left = -1;
 };
 
 class CageRetargetNode {

@@ -9,8 +9,11 @@ namespace sample_deformer {
 
 // - problems with the caller's values (meshes, rigs, options, sizes) -> HOST_INVALID_PARAMETER
 // - a named joint that does not exist                                -> HOST_NOT_FOUND
-// - geometry the method cannot handle (a joint outside the skin,
-//   a ray missing the skin, a skin that is not a sphere)             -> HOST_FAILURE
+// - geometry the method cannot handle (a joint outside the skin, a
+//   ray missing the skin, a skin that is not a sphere or cannot be
+//   mapped onto one for the repair)                                  -> HOST_FAILURE
+// The switch lists every status without a default, so -Wswitch (-Werror) flags a status added
+// to cagecast.h until it is mapped here.
 // - the progress callback asked to stop                              -> HOST_INTERRUPTED
 inline host_status host_status_of(cagecast_status status) noexcept {
     switch (status) {
@@ -44,6 +47,7 @@ inline host_status host_status_of(cagecast_status status) noexcept {
         case CAGECAST_JOINT_OUTSIDE_SKIN:
         case CAGECAST_RAY_MISSED_SKIN:
         case CAGECAST_NOT_GENUS_ZERO:
+        case CAGECAST_SPHERE_MAP_FAILED:
         case CAGECAST_WEIGHTS_UNDEFINED:
         case CAGECAST_INTERNAL_ERROR:
             return HOST_FAILURE;

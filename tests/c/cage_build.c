@@ -11,7 +11,8 @@
  *    hand_l, hand_r, foot_l, foot_r, head, and writes it to OUT_CAGE.obj ("%.17g" coordinates)
  *    so that a caller can compare it with `cagecast cage ... --density 8,4,2`.
  * 3. Binds the skin's vertices to that cage and checks deformation, mapping and measurement
- *    (the rest cage reproduces the points; bad points, short buffers, mismatched cages).
+ *    (the rest cage reproduces the points; bad points, short buffers, mismatched cages), and
+ *    the repair's refusals (NULL arguments, bad options, a cancel that leaves the cage alone).
  *
  * Exit status 0 when every check passed.
  */
@@ -198,6 +199,31 @@ static void check_bad_cage_builds(const cagecast_mesh *skin, const cagecast_skel
     expect_true("cage_build: out_cage untouched by failures", cage == (cagecast_cage *)UNTOUCHED);
 }
 
+/* Repair's argument checks, and a cancel that must leave the cage as it was. */
+static void check_repair_refusals(cagecast_cage *cage, const cagecast_mesh *skin) {
+    cagecast_repair_report report;
+    cagecast_repair_options options = cagecast_repair_options_default();
+    size_t n = 3 * cagecast_cage_vertex_count(cage);
+    double *before = (double *)malloc(n * sizeof(double));
+    double *after = (double *)malloc(n * sizeof(double));
+    int calls = 0;
+    if (before == NULL || after == NULL) {
+        fprintf(stderr, "out of memory\n");
+        failures += 1;
+    } else {
+        expect_status("cage_repair: NULL cage", cagecast_cage_repair(NULL, skin, NULL, NULL, NULL, &report), CAGECAST_NULL_ARGUMENT);
+        expect_status("cage_repair: NULL skin", cagecast_cage_repair(cage, NULL, NULL, NULL, NULL, &report), CAGECAST_NULL_ARGUMENT);
+        options.candidates_per_vertex = 0;
+        expect_status("cage_repair: no candidates", cagecast_cage_repair(cage, skin, &options, NULL, NULL, &report), CAGECAST_INVALID_ARGUMENT);
+        expect_status("cage positions before", cagecast_cage_copy_positions(cage, before, n), CAGECAST_OK);
+        expect_status("cage_repair: cancelled", cagecast_cage_repair(cage, skin, NULL, cancel_at_once, &calls, &report), CAGECAST_CANCELLED);
+        expect_status("cage positions after", cagecast_cage_copy_positions(cage, after, n), CAGECAST_OK);
+        expect_true("cage_repair: a cancelled repair leaves the cage as it was", calls >= 1 && memcmp(before, after, n * sizeof(double)) == 0);
+    }
+    free(before);
+    free(after);
+}
+
 /* Copies the cage out and writes it as OBJ; also exercises the small-buffer checks. */
 static int write_cage(const cagecast_cage *cage, const char *path) {
     size_t vertices = cagecast_cage_vertex_count(cage), triangles = cagecast_cage_triangle_count(cage);
@@ -247,6 +273,26 @@ static double max_difference(const double *a, const double *b, size_t n) {
     return worst;
 }
 
+/* Length of the bounding box diagonal of n points. */
+static double diagonal_of(const double *points, size_t n) {
+    double low[3], high[3], sum = 0;
+    size_t i;
+    int k;
+    for (k = 0; k < 3; ++k) {
+        low[k] = high[k] = points[k];
+    }
+    for (i = 0; i < n; ++i) {
+        for (k = 0; k < 3; ++k) {
+            low[k] = fmin(low[k], points[3 * i + k]);
+            high[k] = fmax(high[k], points[3 * i + k]);
+        }
+    }
+    for (k = 0; k < 3; ++k) {
+        sum += (high[k] - low[k]) * (high[k] - low[k]);
+    }
+    return sqrt(sum);
+}
+
 /* Binding, deformation, the streaming map and measurement, on the skin's own vertices. */
 static void check_binding(const cagecast_cage *cage, const cagecast_mesh *skin, const double *points, size_t point_count) {
     cagecast_binding *binding = (cagecast_binding *)UNTOUCHED;
@@ -278,7 +324,10 @@ static void check_binding(const cagecast_cage *cage, const cagecast_mesh *skin, 
     expect_true("binding_point_count", cagecast_binding_point_count(binding) == point_count && cagecast_binding_point_count(NULL) == 0);
     expect_status("binding_deform: buffer one short", cagecast_binding_deform(binding, cage, deformed, n - 1), CAGECAST_BUFFER_TOO_SMALL);
     expect_status("binding_deform: rest cage", cagecast_binding_deform(binding, cage, deformed, n), CAGECAST_OK);
-    expect_true("binding_deform: the rest cage reproduces the points (1e-9)", max_difference(deformed, points, n) < 1e-9);
+    /* Bindings store f32 weights; the header's budget is 1e-6 of the cage's size. */
+    printf("     rest-cage reproduction error: %.3g of the skin's diagonal\n", max_difference(deformed, points, n) / diagonal_of(points, point_count));
+    expect_true("binding_deform: the rest cage reproduces the points (1e-6 of the diagonal)",
+                max_difference(deformed, points, n) < 1e-6 * diagonal_of(points, point_count));
     expect_status("cage_copy_positions", cagecast_cage_copy_positions(cage, cage_positions, cage_values), CAGECAST_OK);
     expect_status("binding_deform_positions: one vertex short",
                   cagecast_binding_deform_positions(binding, cage_positions, cage_values / 3 - 1, deformed, n),
@@ -343,6 +392,7 @@ int main(int argc, char **argv) {
         if (cage != NULL) {
             write_cage(cage, argv[3]);
             check_binding(cage, skin, polygons.positions, polygons.vertex_count);
+            check_repair_refusals(cage, skin);
         }
     }
     cagecast_cage_free(cage);

@@ -16,12 +16,12 @@ namespace {
 
 int failures = 0;
 
-void expect(bool condition, const char* what) {
+void expect(bool condition, const std::string& what) {
     if (!condition) {
-        std::fprintf(stderr, "FAIL %s\n", what);
+        std::fprintf(stderr, "FAIL %s\n", what.c_str());
         ++failures;
     } else {
-        std::printf("ok   %s\n", what);
+        std::printf("ok   %s\n", what.c_str());
     }
 }
 
@@ -145,6 +145,16 @@ void check_cage(const Character& character) {
            "binding no points throws CAGECAST_EMPTY_POINTS");
     const cagecast_distance_stats distance = cagecast::measure_distance(points, character.skin);
     expect(distance.count == cage.vertex_count() && distance.mean > 0 && distance.max >= distance.mean, "measure_distance");
+
+    cagecast::Cage repaired = cagecast::Cage::build(character.skin, character.skeleton, ends, cagecast::cage_options(8, 4, 2));
+    expect(status_thrown_by([&] { repaired.repair(character.skin, cagecast::repair_options(), [](const char*, double) { return false; }); }) ==
+                   CAGECAST_CANCELLED &&
+               repaired.positions() == cage.positions(),
+           "a cancelled repair throws CAGECAST_CANCELLED and leaves the cage as it was");
+    const cagecast_repair_report report = repaired.repair(character.skin);
+    expect(report.intersecting_pairs_before > 0 && report.intersecting_pairs_after == 0 && repaired.triangles() == cage.triangles() &&
+               repaired.positions() != cage.positions(),
+           "repair removes the self-intersections (" + std::to_string(report.intersecting_pairs_before) + " pairs), keeping the triangles");
 
     for (int round = 0; round < 20; ++round) {
         bool caught = false;

@@ -1,8 +1,8 @@
 // OpenMesh harness: cagecast's C API fed and checked by an independent mesh library.
 //
-//   openmesh_harness characters DATA_DIR   read each sample character with OpenMesh, build its
-//                                          cage through the C API, check the cage with OpenMesh's
-//                                          own topology queries
+//   openmesh_harness characters DATA_DIR   read each sample character with OpenMesh, build (and
+//                                          repair) its cage through the C API, check the cage with
+//                                          OpenMesh's own topology queries
 //   openmesh_harness muscles DATA_DIR      read the muscle pack with OpenMesh and check it is a set
 //                                          of closed oriented surfaces; the C API must accept each
 //   openmesh_harness broken WORK_DIR       write open, non-manifold and NaN meshes as OBJ, OFF and
@@ -172,6 +172,20 @@ cagecast::Skeleton read_skeleton(const std::string& path) {
 
 const char* const characters[] = {"template", "muscular", "fat", "chubby", "slim_female"};
 
+// The (8, 4, 2) cage repaired through the C API: same triangles, no 3D self-intersections,
+// and still closed and manifold for OpenMesh.
+void check_repaired_cage(const char* name, const cagecast::Mesh& skin, const cagecast::Skeleton& skeleton, const std::vector<uint32_t>& ends) {
+    cagecast::Cage cage = cagecast::Cage::build(skin, skeleton, ends, cagecast::cage_options(8, 4, 2));
+    const std::vector<uint32_t> triangles = cage.triangles();
+    const cagecast_repair_report report = cage.repair(skin);
+    Topology topology;
+    const TriMesh repaired = to_openmesh(cage, &topology);
+    expect(report.intersecting_pairs_after == 0 && cage.triangles() == triangles && closed_sphere(topology) && signed_volume6(repaired) > 0,
+           std::string(name) + ": repaired 8,4,2 cage (" + std::to_string(report.intersecting_pairs_before) + " -> " +
+               std::to_string(report.intersecting_pairs_after) + " intersecting pairs, " + std::to_string(report.moved_vertices) +
+               " vertices moved) keeps its triangles and stays closed and manifold (" + describe(topology) + ")");
+}
+
 void check_characters(const std::string& data) {
     std::vector<uint32_t> template_triangles;
     for (const char* name : characters) {
@@ -190,6 +204,7 @@ void check_characters(const std::string& data) {
                                                  " vertices is closed and manifold for OpenMesh (" + describe(cage_topology) + ")");
         expect(signed_volume6(cage_mesh) > 0, std::string(name) + ": cage faces point outward (positive volume)");
         const std::vector<uint32_t> triangles = cage.triangles();
+        check_repaired_cage(name, skin, skeleton, ends);
         if (template_triangles.empty()) {
             template_triangles = triangles;
         } else {
