@@ -6,7 +6,11 @@
 //   templateSkeleton, targetSkeleton  HOST_VALUE_SKELETON  rest rigs
 //   endJoints                         HOST_VALUE_STRING    "hand_l,hand_r,foot_l,foot_r,head" (default)
 //   density                           HOST_VALUE_INT3      d_c, d_b, d_r (default 8, 8, 4)
-//   repair                            HOST_VALUE_BOOL      repair both cages on their skins (default off)
+//   repair                            HOST_VALUE_BOOL      repair each cage on its skin (default off);
+//                                                          one cage at a time, as cagecast_cage_repair
+//                                                          does: unlike `cagecast retarget --repair`,
+//                                                          which repairs the pair together, the two
+//                                                          cages' vertices may then move differently
 //   the geometry to deform            the points given to deform()
 // Outputs (get_output, HOST_VALUE_INT64): templateCageBuilds, targetCageBuilds,
 //   bindingComputations, deformations, cageVertexCount, templateIntersectionsLeft and
