@@ -5,7 +5,6 @@ mod cage_command;
 mod demo;
 mod inputs;
 mod measure_command;
-#[allow(dead_code)]
 mod render;
 mod retarget_command;
 

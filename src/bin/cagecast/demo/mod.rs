@@ -1,0 +1,186 @@
+//! `cagecast demo`: the template's cage, the template's skin and muscles retargeted into each
+//! other bundled character, a cage density sweep, pictures of all of it and a page that shows
+//! them, written to one folder:
+//!
+//! - `<name>/{template_cage,target_cage,mapped_skin,template_muscles}.obj` per character, as
+//!   `cagecast retarget` writes them;
+//! - `pictures/*.png` (see [`pictures`]);
+//! - `index.html`, the tables and every picture.
+//!
+//! Progress goes to stderr ([`stages`]: bars on a terminal, one line per finished step
+//! otherwise, nothing with `--quiet`); the tables and the closing "wrote" line go to stdout
+//! whatever `--quiet` says, since they are the demo's result.
+
+mod characters;
+mod html;
+mod pictures;
+mod stages;
+mod subjects;
+mod sweep;
+mod table;
+
+use crate::inputs;
+use crate::render::raster::Image;
+use cagecast::cage::{build_cage_for_rig, Cage};
+use cagecast::progress::Progress;
+use cagecast::sample_data::CHARACTERS;
+use characters::{cage_table, fit_table, retarget_character, CharacterRun};
+use pictures::{render_all, Job, PLOT};
+use stages::{Display, Reporter};
+use std::path::PathBuf;
+use subjects::{Muscles, Subject};
+use sweep::{run_sweep, sweep_plot, sweep_table, SweepPoint, SWEEP_CHARACTER};
+use table::Table;
+
+/// The character the others are retargeted from.
+const TEMPLATE: &str = "template";
+
+#[derive(clap::Args)]
+pub struct DemoArgs {
+    /// Output folder.
+    #[arg(short = 'o', long = "output", default_value = "out/demo")]
+    output: PathBuf,
+    /// Cage densities d_c,d_b,d_r.
+    #[arg(long, default_value = "8,8,4")]
+    density: String,
+    /// No progress on stderr (the tables and the closing line still print on stdout).
+    #[arg(long)]
+    quiet: bool,
+    /// Only these characters (comma-separated), for quick runs and tests.
+    #[arg(long, hide = true)]
+    characters: Option<String>,
+    /// How many values of each density parameter the sweep tries (the first of each list); 0 skips it.
+    #[arg(long = "sweep-steps", hide = true, default_value_t = 5)]
+    sweep_steps: usize,
+}
+
+pub fn run(args: &DemoArgs) -> Result<(), String> {
+    let options = inputs::density(&args.density)?;
+    let names = target_names(args.characters.as_deref())?;
+    let reporter = Reporter::new(Display::for_stderr(args.quiet));
+    std::fs::create_dir_all(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
+
+    let stage = reporter.stage("load");
+    let template = Subject::load(TEMPLATE)?;
+    let muscles = Muscles::load()?;
+    let targets: Vec<Subject> = names.iter().map(|name| Subject::load(name)).collect::<Result<_, _>>()?;
+    stage.finish(&format!("{} characters, {} muscles", targets.len() + 1, muscles.objects.len()));
+
+    let stage = reporter.stage(TEMPLATE);
+    let callback = |step: &str, fraction: f64| stage.report(step, fraction);
+    let (_, template_cage) = build_cage_for_rig(&template.skin, &template.rig, &template.ends, &options, Progress::new(&callback))
+        .map_err(|e| format!("{TEMPLATE}: {e}"))?;
+    stage.finish(&format!("{} cage vertices", template_cage.positions.len()));
+
+    let mut runs = Vec::with_capacity(targets.len());
+    for target in &targets {
+        let stage = reporter.stage(&target.name);
+        let run = retarget_character(&template, target, &muscles, &options, &args.output, &stage)?;
+        let fit = &run.result.fit;
+        stage.finish(&format!("fit mean {:.3}%", fit.percent(fit.mapped_to_target.mean)));
+        runs.push(run);
+    }
+
+    let sweep_points = if args.sweep_steps > 0 {
+        let stage = reporter.stage("density sweep");
+        let loaded;
+        let target = match targets.iter().find(|t| t.name == SWEEP_CHARACTER) {
+            Some(target) => target,
+            None => {
+                loaded = Subject::load(SWEEP_CHARACTER)?;
+                &loaded
+            }
+        };
+        let points = run_sweep(&template, target, args.sweep_steps, &stage);
+        stage.finish(&format!("{} densities", points.len()));
+        points
+    } else {
+        Vec::new()
+    };
+
+    let stage = reporter.stage("pictures");
+    let jobs = picture_jobs(&template, &template_cage, &targets, &runs, &muscles, &sweep_points);
+    let pictures = render_all(&jobs, &args.output.join("pictures"), &stage)?;
+    stage.finish(&format!("{} pictures", pictures.len()));
+
+    let mut tables = vec![cage_table(&template, &template_cage, &runs), fit_table(&runs)];
+    if !sweep_points.is_empty() {
+        tables.push(sweep_table(&sweep_points));
+    }
+    let intro = format!(
+        "The template's skin and muscle pack retargeted into {} with cages of density d_c,d_b,d_r = {} \
+         (Yang et al., Automatic Cage Construction for Retargetted Muscle Fitting). Whole run: {:.1} s.",
+        names.join(", "),
+        args.density,
+        reporter.elapsed()
+    );
+    let page = args.output.join("index.html");
+    let tables_ref: Vec<&Table> = tables.iter().collect();
+    cagecast::io::write_atomically(&page, html::index_page(&intro, &tables_ref, &pictures).as_bytes())
+        .map_err(|e| format!("{}: {e}", page.display()))?;
+    for table in &tables {
+        println!("{}", table.to_text());
+    }
+    println!("demo took {:.1} s", reporter.elapsed());
+    println!("wrote {}", page.display());
+    Ok(())
+}
+
+/// The characters to retarget into: all but the template, or those `list` names.
+fn target_names(list: Option<&str>) -> Result<Vec<String>, String> {
+    let others: Vec<&str> = CHARACTERS.iter().copied().filter(|&n| n != TEMPLATE).collect();
+    let Some(list) = list else { return Ok(others.iter().map(|n| n.to_string()).collect()) };
+    let names: Vec<String> = list.split(',').map(str::trim).filter(|n| !n.is_empty()).map(String::from).collect();
+    match names.iter().find(|n| !others.contains(&n.as_str())) {
+        Some(unknown) => Err(format!("--characters: '{unknown}' is not one of {}", others.join(", "))),
+        None if names.is_empty() => Err("--characters names no character".into()),
+        None => Ok(names),
+    }
+}
+
+/// Every picture the demo draws, in page order.
+fn picture_jobs<'a>(
+    template: &'a Subject,
+    template_cage: &'a Cage,
+    targets: &'a [Subject],
+    runs: &'a [CharacterRun],
+    muscles: &'a Muscles,
+    sweep_points: &'a [SweepPoint],
+) -> Vec<Job<'a>> {
+    let mut jobs = vec![
+        Job::new("template_cage.png".into(), TEMPLATE, "The template's cage over its skin, with the cage skeleton (paper Fig. 9 c)".into(), || {
+            pictures::cage_on_skin(template, template_cage)
+        }),
+        Job::new("template_muscles.png".into(), TEMPLATE, "The template's muscle pack inside its skin (paper Fig. 9 b)".into(), || {
+            pictures::muscles_in_skin(template, muscles, &muscles.mesh.positions, "template muscles")
+        }),
+    ];
+    for (target, run) in targets.iter().zip(runs) {
+        let name = target.name.as_str();
+        let r = &run.result;
+        jobs.push(Job::new(format!("{name}_cage.png"), name, format!("The cage of {name} over its skin, with its cage skeleton"), move || {
+            pictures::cage_on_skin(target, &r.target_cage)
+        }));
+        jobs.push(Job::new(format!("{name}_muscles.png"), name, format!("The template's muscles retargeted into {name}"), move || {
+            pictures::muscles_in_skin(target, muscles, &r.mapped_embedded, &format!("muscles in {name}"))
+        }));
+        jobs.push(Job::new(
+            format!("{name}_fit.png"),
+            name,
+            format!("The template skin mapped into {name}, coloured by each vertex's distance to the skin of {name}"),
+            move || fit_picture(template, target, run),
+        ));
+    }
+    if !sweep_points.is_empty() {
+        jobs.push(Job::new("density.png".into(), "density", "Mean fit error against each cage density parameter (paper Fig. 12)".into(), || {
+            Ok(sweep_plot(sweep_points, PLOT.0, PLOT.1))
+        }));
+    }
+    jobs
+}
+
+fn fit_picture(template: &Subject, target: &Subject, run: &CharacterRun) -> Result<Image, String> {
+    let max = run.vertex_distances.iter().copied().fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+    let caption = format!("template skin mapped into {}", target.name);
+    pictures::fit_heatmap(&caption, &run.result.mapped_skin, template.skin.triangles(), &run.vertex_distances, max, target.skin.diagonal())
+}

@@ -1,0 +1,199 @@
+//! The demo's pictures, after the paper's figures: the template's cage with its skeleton
+//! (Fig. 9), each character's cage on its skin (Fig. 11 b, f), the retargeted muscles inside
+//! each skin (Fig. 11 c, g), the fit error of the mapped template skin as a heat map
+//! (Fig. 11 d, h) and the density sweep (Fig. 12). Each is rendered in parallel, encoded as
+//! PNG and written atomically; the same data always gives the same bytes.
+
+use super::stages::Stage;
+use super::subjects::{Muscles, Subject};
+use crate::render::camera::View;
+use crate::render::compose::side_by_side;
+use crate::render::raster::{Image, Rgb};
+use crate::render::scenes::{render_cage_on_skin, render_embedded_in_silhouette, render_heatmap};
+use crate::render::{MeshRef, RenderError};
+use cagecast::cage::Cage;
+use cagecast::io::write_atomically;
+use glam::DVec3;
+use rayon::prelude::*;
+use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Panel sizes (width, height) in pixels: a standing character from the front and the side,
+/// and the same with room for a colour bar.
+const FRONT: (u32, u32) = (560, 820);
+const SIDE: (u32, u32) = (300, 820);
+const HEAT_FRONT: (u32, u32) = (760, 820);
+const HEAT_SIDE: (u32, u32) = (520, 820);
+pub const PLOT: (u32, u32) = (900, 560);
+/// The sample characters' length unit.
+const UNIT: &str = "dm";
+
+/// A picture written to the pictures folder.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Picture {
+    /// File name inside the pictures folder.
+    pub file: String,
+    /// The part of the page it belongs to (a character's name, "density").
+    pub section: String,
+    pub title: String,
+    pub width: u32,
+    pub height: u32,
+}
+
+type Render<'a> = Box<dyn Fn() -> Result<Image, String> + Send + Sync + 'a>;
+
+/// A picture to render: its file name, where it goes on the page, its title and how to draw it.
+pub struct Job<'a> {
+    pub file: String,
+    pub section: String,
+    pub title: String,
+    render: Render<'a>,
+}
+
+impl<'a> Job<'a> {
+    pub fn new(
+        file: String,
+        section: &str,
+        title: String,
+        render: impl Fn() -> Result<Image, String> + Send + Sync + 'a,
+    ) -> Job<'a> {
+        Job { file, section: section.to_string(), title, render: Box::new(render) }
+    }
+}
+
+/// Renders every job (in parallel, results kept in job order) and writes each PNG to
+/// `folder`, reporting the count done to `stage`.
+pub fn render_all(jobs: &[Job], folder: &Path, stage: &Stage) -> Result<Vec<Picture>, String> {
+    std::fs::create_dir_all(folder).map_err(|e| format!("{}: {e}", folder.display()))?;
+    let done = AtomicUsize::new(0);
+    stage.count("render", 0, jobs.len());
+    let rendered: Vec<Result<(Vec<u8>, u32, u32), String>> = jobs
+        .par_iter()
+        .map(|job| {
+            let image = (job.render)().map_err(|e| format!("{}: {e}", job.file))?;
+            let bytes = image.to_png_bytes().map_err(|e| format!("{}: {e}", job.file))?;
+            stage.count("render", done.fetch_add(1, Ordering::Relaxed) + 1, jobs.len());
+            Ok((bytes, image.width(), image.height()))
+        })
+        .collect();
+    let mut pictures = Vec::with_capacity(jobs.len());
+    for (job, outcome) in jobs.iter().zip(rendered) {
+        let (bytes, width, height) = outcome?;
+        let path = folder.join(&job.file);
+        write_atomically(&path, &bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+        pictures.push(Picture { file: job.file.clone(), section: job.section.clone(), title: job.title.clone(), width, height });
+    }
+    Ok(pictures)
+}
+
+/// The front and side views side by side, captioned.
+fn front_and_side(
+    caption: &str,
+    (front, side): ((u32, u32), (u32, u32)),
+    render: impl Fn(View, (u32, u32)) -> Result<Image, RenderError>,
+) -> Result<Image, String> {
+    let front_image = render(View::Front, front).map_err(|e| e.to_string())?;
+    let side_image = render(View::Side, side).map_err(|e| e.to_string())?;
+    Ok(side_by_side(&[(&front_image, &format!("{caption}, front")), (&side_image, "side")]))
+}
+
+fn skin_ref(subject: &Subject) -> Result<MeshRef<'_>, RenderError> {
+    MeshRef::new("skin", subject.skin.positions(), subject.skin.triangles())
+}
+
+/// A cage over its character's skin with the cage skeleton's bones and joints (Fig. 9 c).
+pub fn cage_on_skin(subject: &Subject, cage: &Cage) -> Result<Image, String> {
+    let (bones, joints) = subject.cage_skeleton_lines()?;
+    let caption = format!("{}: {} cage vertices", subject.name, cage.positions.len());
+    front_and_side(&caption, (FRONT, SIDE), |view, size| {
+        let cage = MeshRef::new("cage", &cage.positions, &cage.triangles)?;
+        render_cage_on_skin(skin_ref(subject)?, cage, &bones, &joints, view, size)
+    })
+}
+
+/// Muscles (at `positions`, the muscle pack's vertex order) inside `subject`'s translucent
+/// skin, one colour per muscle (left and right of a pair alike).
+pub fn muscles_in_skin(subject: &Subject, muscles: &Muscles, positions: &[DVec3], caption: &str) -> Result<Image, String> {
+    let colours = muscle_colours(muscles.objects.iter().map(|(name, _)| name.as_str()));
+    front_and_side(caption, (FRONT, SIDE), |view, size| {
+        let parts = muscles
+            .objects
+            .iter()
+            .zip(&colours)
+            .map(|((name, triangles), &colour)| Ok((MeshRef::new(name, positions, triangles)?, colour)))
+            .collect::<Result<Vec<_>, RenderError>>()?;
+        render_embedded_in_silhouette(skin_ref(subject)?, &parts, view, size)
+    })
+}
+
+/// The mapped template skin (`mapped` positions, `triangles` of the template) coloured by
+/// each vertex's distance to the target skin, blue 0 to red at `max`, with a colour bar in
+/// the skin's unit and in % of the target's `diagonal` (Fig. 11 d).
+pub fn fit_heatmap(
+    caption: &str,
+    mapped: &[DVec3],
+    triangles: &[[u32; 3]],
+    distances: &[f64],
+    max: f64,
+    diagonal: f64,
+) -> Result<Image, String> {
+    front_and_side(caption, (HEAT_FRONT, HEAT_SIDE), |view, size| {
+        let mesh = MeshRef::new("mapped skin", mapped, triangles)?;
+        render_heatmap(mesh, distances, max, UNIT, diagonal, view, size)
+    })
+}
+
+/// A colour per muscle group (the name without its `_l` / `_r` side), hues spread by the
+/// golden angle so neighbouring muscles differ.
+pub fn muscle_colours<'n>(names: impl Iterator<Item = &'n str>) -> Vec<Rgb> {
+    let mut groups: Vec<&str> = Vec::new();
+    names
+        .map(|name| {
+            let group = name.strip_suffix("_l").or_else(|| name.strip_suffix("_r")).unwrap_or(name);
+            let index = groups.iter().position(|g| *g == group).unwrap_or_else(|| {
+                groups.push(group);
+                groups.len() - 1
+            });
+            hue_colour((index as f64 * 0.618_033_988_75).fract())
+        })
+        .collect()
+}
+
+/// A saturated colour of `hue` in [0, 1) (HSV with saturation 0.7, value 0.9).
+fn hue_colour(hue: f64) -> Rgb {
+    let (s, v) = (0.7, 0.9);
+    let h = hue * 6.0;
+    let f = h - h.floor();
+    let (p, q, t) = (v * (1.0 - s), v * (1.0 - s * f), v * (1.0 - s * (1.0 - f)));
+    let (r, g, b) = match h.floor() as u32 % 6 {
+        0 => (v, t, p),
+        1 => (q, v, p),
+        2 => (p, v, t),
+        3 => (p, q, v),
+        4 => (t, p, v),
+        _ => (v, p, q),
+    };
+    [r, g, b].map(|c| (255.0 * c).round() as u8)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mirrored_muscles_share_a_colour_and_others_differ() {
+        let names = ["deltoid_l", "biceps_l", "deltoid_r", "trapezius", "biceps_r"];
+        let colours = muscle_colours(names.into_iter());
+        assert_eq!(colours[0], colours[2]);
+        assert_eq!(colours[1], colours[4]);
+        assert_ne!(colours[0], colours[1]);
+        assert_ne!(colours[1], colours[3]);
+    }
+
+    #[test]
+    fn hues_run_round_the_colour_wheel() {
+        assert_eq!(hue_colour(0.0), [230, 69, 69]);
+        assert_eq!(hue_colour(1.0 / 3.0), [69, 230, 69]);
+        assert_eq!(hue_colour(2.0 / 3.0), [69, 69, 230]);
+    }
+}

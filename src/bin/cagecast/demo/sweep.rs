@@ -1,0 +1,155 @@
+//! How cage density affects the fit, as in the paper's Figure 12: the template skin alone (no
+//! muscles, to keep it quick) retargeted into one character at densities that vary one
+//! parameter at a time around (8, 8, 4).
+
+use super::stages::Stage;
+use super::subjects::Subject;
+use super::table::{figure, Table};
+use crate::render::plot::line_plot;
+use crate::render::raster::Image;
+use cagecast::cage::CageOptions;
+use cagecast::progress::Progress;
+use cagecast::retarget::retarget;
+use std::time::Instant;
+
+/// The character the sweep retargets into.
+pub const SWEEP_CHARACTER: &str = "fat";
+
+/// A density parameter and the values it takes, the others held at (8, 8, 4).
+pub struct Parameter {
+    pub name: &'static str,
+    pub label: &'static str,
+    pub values: [u32; 5],
+    density: fn(u32) -> (u32, u32, u32),
+}
+
+pub const PARAMETERS: [Parameter; 3] = [
+    Parameter { name: "d_c", label: "d_c (cross-section)", values: [4, 6, 8, 10, 12], density: |v| (v, 8, 4) },
+    Parameter { name: "d_b", label: "d_b (bone sections)", values: [2, 4, 6, 8, 10], density: |v| (8, v, 4) },
+    Parameter { name: "d_r", label: "d_r (junction rings)", values: [1, 2, 3, 4, 5], density: |v| (8, 8, v) },
+];
+
+/// The fit at one density.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepFit {
+    pub cage_vertices: usize,
+    pub mean_percent: f64,
+    pub max_percent: f64,
+    pub truth_mean_percent: Option<f64>,
+    pub seconds: f64,
+}
+
+/// One point of the sweep: which parameter, its value, the density used and the fit (or why
+/// the cage or the mapping failed at that density).
+pub struct SweepPoint {
+    pub parameter: &'static str,
+    pub value: u32,
+    pub density: (u32, u32, u32),
+    pub outcome: Result<SweepFit, String>,
+}
+
+/// The densities of the sweep, the first `steps` values of each parameter, in table order.
+pub fn plan(steps: usize) -> Vec<(&'static str, u32, (u32, u32, u32))> {
+    PARAMETERS.iter().flat_map(|p| p.values.iter().take(steps).map(move |&v| (p.name, v, (p.density)(v)))).collect()
+}
+
+/// Retargets the template skin into `target` at every density of [`plan`]; a density shared
+/// by several parameters is computed once.
+pub fn run_sweep(template: &Subject, target: &Subject, steps: usize, stage: &Stage) -> Vec<SweepPoint> {
+    let planned = plan(steps);
+    let mut unique: Vec<(u32, u32, u32)> = planned.iter().map(|p| p.2).collect();
+    unique.sort_unstable();
+    unique.dedup();
+    let fits: Vec<((u32, u32, u32), Result<SweepFit, String>)> = unique
+        .iter()
+        .enumerate()
+        .map(|(k, &density)| {
+            stage.count(&format!("{},{},{}", density.0, density.1, density.2), k, unique.len());
+            (density, fit_at(template, target, density))
+        })
+        .collect();
+    planned
+        .into_iter()
+        .map(|(parameter, value, density)| {
+            let outcome = fits.iter().find(|f| f.0 == density).map_or_else(|| Err("not run".to_string()), |f| f.1.clone());
+            SweepPoint { parameter, value, density, outcome }
+        })
+        .collect()
+}
+
+fn fit_at(template: &Subject, target: &Subject, (d_c, d_b, d_r): (u32, u32, u32)) -> Result<SweepFit, String> {
+    let started = Instant::now();
+    let options = CageOptions::with_density(d_c, d_b, d_r);
+    let result = retarget(template.character(), target.character(), &[], &options, Progress::none()).map_err(|e| e.to_string())?;
+    let fit = result.fit;
+    Ok(SweepFit {
+        cage_vertices: result.target_cage.positions.len(),
+        mean_percent: fit.percent(fit.mapped_to_target.mean),
+        max_percent: fit.percent(fit.mapped_to_target.max),
+        truth_mean_percent: fit.ground_truth.map(|s| fit.percent(s.mean)),
+        seconds: started.elapsed().as_secs_f64(),
+    })
+}
+
+pub fn sweep_table(points: &[SweepPoint]) -> Table {
+    let mut table = Table::new(
+        &format!("Cage density sweep: template skin into {SWEEP_CHARACTER}, fit in % of the diagonal (paper Fig. 12)"),
+        &["parameter", "value", "density", "cage v", "mean %", "max %", "truth mean %", "s"],
+    );
+    for p in points {
+        let density = format!("{},{},{}", p.density.0, p.density.1, p.density.2);
+        let mut row = vec![p.parameter.to_string(), p.value.to_string(), density];
+        match &p.outcome {
+            Ok(f) => row.extend([
+                f.cage_vertices.to_string(),
+                figure(Some(f.mean_percent), 3),
+                figure(Some(f.max_percent), 3),
+                figure(f.truth_mean_percent, 3),
+                figure(Some(f.seconds), 2),
+            ]),
+            Err(message) => row.push(format!("failed: {message}")),
+        }
+        table.push(row);
+    }
+    table.note("Each parameter varies with the other two at 8, 8, 4; skin only (no muscles); Metro with 200k samples.");
+    table
+}
+
+/// The sweep as a line plot: one line per parameter, x its value, y the mean fit %.
+pub fn sweep_plot(points: &[SweepPoint], width: u32, height: u32) -> Image {
+    let series: Vec<(&str, Vec<(f64, f64)>)> = PARAMETERS
+        .iter()
+        .map(|parameter| {
+            let line = points
+                .iter()
+                .filter(|p| p.parameter == parameter.name)
+                .filter_map(|p| p.outcome.as_ref().ok().map(|f| (f64::from(p.value), f.mean_percent)))
+                .collect();
+            (parameter.label, line)
+        })
+        .collect();
+    line_plot(
+        &series,
+        "density parameter value (others at 8, 8, 4)",
+        "mean fit error (% of diagonal)",
+        &format!("Fit of the mapped template skin to {SWEEP_CHARACTER} vs cage density"),
+        width,
+        height,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_plan_varies_one_parameter_at_a_time() {
+        let full = plan(5);
+        assert_eq!(full.len(), 15);
+        assert_eq!(full[0], ("d_c", 4, (4, 8, 4)));
+        assert_eq!(full[9], ("d_b", 10, (8, 10, 4)));
+        assert_eq!(full[14], ("d_r", 5, (8, 8, 5)));
+        assert!(full.iter().all(|&(_, _, d)| CageOptions::with_density(d.0, d.1, d.2).validate().is_ok()));
+        assert_eq!(plan(2).len(), 6);
+    }
+}
