@@ -7,6 +7,7 @@ use super::subjects::{Muscles, Subject};
 use super::table::{figure, Table};
 use crate::retarget_command::{cage_obj, with_positions, write_all};
 use cagecast::cage::{Cage, CageOptions};
+use cagecast::mesh::Mesh;
 use cagecast::metrics::DistanceStats;
 use cagecast::progress::Progress;
 use cagecast::retarget::{retarget, Retargeted};
@@ -49,14 +50,14 @@ pub fn retarget_character(
         (folder.join(Muscles::FILE), with_positions(&muscles.mesh, &result.mapped_embedded, "mapped into the target by cagecast")),
     ])?;
     stage.report("distances", 0.0);
-    let vertex_distances = distances_to_surface(&result.mapped_skin, target);
+    let vertex_distances = distances_to_surface(&result.mapped_skin, &target.skin);
     stage.report("distances", 1.0);
     Ok(CharacterRun { name: target.name.clone(), result, vertex_distances, seconds: started.elapsed().as_secs_f64() })
 }
 
-/// Distance from each point to the closest point of the subject's skin.
-fn distances_to_surface(points: &[DVec3], subject: &Subject) -> Vec<f64> {
-    let bvh = subject.skin.bvh();
+/// Distance from each point to the closest point of `surface` (in parallel, in point order).
+pub fn distances_to_surface(points: &[DVec3], surface: &Mesh) -> Vec<f64> {
+    let bvh = surface.bvh();
     points.par_iter().map(|&p| bvh.closest_point(p).map_or(f64::NAN, |c| c.distance)).collect()
 }
 

@@ -179,6 +179,65 @@ fn hue_colour(hue: f64) -> Rgb {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::demo::characters::distances_to_surface;
+    use crate::render::colormap::value_of_colour;
+    use cagecast::mesh::Mesh;
+
+    /// The closed box [-1, 1]^3, 12 triangles facing out.
+    fn unit_box() -> Mesh {
+        let positions: Vec<DVec3> =
+            (0..8).map(|i| DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64) * 2.0 - 1.0).collect();
+        let quads = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+        let triangles: Vec<[u32; 3]> = quads.iter().flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]]).collect();
+        Mesh::from_triangles(&positions, &triangles).unwrap()
+    }
+
+    /// A 9 x 9 grid over x, y in [-0.9, 0.9] in front of the box, leaning away from its front
+    /// face (z = 1) so its distance to the box grows linearly with x: 0.05 at the left edge,
+    /// 0.5 at the right.
+    fn leaning_grid() -> (Vec<DVec3>, Vec<[u32; 3]>) {
+        let n = 9u32;
+        let at = |k: u32| -0.9 + 1.8 * f64::from(k) / f64::from(n - 1);
+        let positions =
+            (0..n * n).map(|i| (at(i % n), at(i / n))).map(|(x, y)| DVec3::new(x, y, 1.05 + 0.25 * (x + 0.9))).collect();
+        let triangles = (0..n - 1)
+            .flat_map(|row| (0..n - 1).map(move |col| row * n + col))
+            .flat_map(|i| [[i, i + 1, i + n + 1], [i, i + n + 1, i + n]])
+            .collect();
+        (positions, triangles)
+    }
+
+    #[test]
+    fn heatmap_colours_follow_the_measured_distances() {
+        let (grid, triangles) = leaning_grid();
+        let distances = distances_to_surface(&grid, &unit_box());
+        for (p, d) in grid.iter().zip(&distances) {
+            assert!((d - (p.z - 1.0)).abs() < 1e-12, "{p}: {d}");
+        }
+        let max = distances.iter().copied().fold(0.0, f64::max);
+        let image = fit_heatmap("grid", &grid, &triangles, &distances, max, 10.0).unwrap();
+        // The front panel's middle row: the first run of rainbow pixels is the grid, whose
+        // distance runs linearly from 0.05 to 0.5 across it.
+        let row = image.height() / 2;
+        let read: Vec<Option<f64>> = (0..image.width()).map(|x| image.pixel(x, row).and_then(value_of_colour)).collect();
+        let start = read.iter().position(Option::is_some).unwrap();
+        let length = read[start..].iter().take_while(|v| v.is_some()).count();
+        assert!(length > 300, "the grid spans {length} pixels");
+        let (lo, hi) = (0.05, 0.5);
+        for x in start + 4..start + length - 4 {
+            let expected = lo + (hi - lo) * ((x - start) as f64 + 0.5) / length as f64;
+            let shown = read[x].unwrap() * max;
+            assert!((shown - expected).abs() < 0.02 * max, "pixel {x}: shows {shown}, the distance there is {expected}");
+        }
+    }
+
+    #[test]
+    fn pictures_render_to_the_same_bytes_twice() {
+        let (grid, triangles) = leaning_grid();
+        let distances: Vec<f64> = grid.iter().map(|p| p.x + 1.0).collect();
+        let render = || fit_heatmap("grid", &grid, &triangles, &distances, 2.0, 10.0).unwrap().to_png_bytes().unwrap();
+        assert_eq!(render(), render());
+    }
 
     #[test]
     fn mirrored_muscles_share_a_colour_and_others_differ() {

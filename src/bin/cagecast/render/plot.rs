@@ -195,7 +195,11 @@ pub fn line_plot<S: AsRef<str>>(
             );
         }
     }
-    draw_legend(&mut image, &finite, right, top, s);
+    let drawn: Vec<Vec<DVec3>> = finite
+        .iter()
+        .map(|(_, points)| points.iter().map(|&(x, y)| DVec3::new(px(x), py(y), 0.0)).collect())
+        .collect();
+    draw_legend(&mut image, &finite, (left, top, right, bottom), &drawn, s);
     image
 }
 
@@ -240,12 +244,44 @@ fn draw_grid_and_ticks(
     }
 }
 
-/// The legend box in the plot's top-right corner: a line sample and the label per series.
+/// Points sampled every few pixels along the polyline through `points`, to test what a
+/// box would hide.
+fn along_lines(points: &[DVec3], spacing: f64) -> Vec<DVec3> {
+    let mut samples: Vec<DVec3> = points.to_vec();
+    for pair in points.windows(2) {
+        let steps = ((pair[1] - pair[0]).length() / spacing).ceil().max(1.0) as usize;
+        samples.extend((1..steps).map(|k| pair[0].lerp(pair[1], k as f64 / steps as f64)));
+    }
+    samples
+}
+
+/// Of the plot's four inner corners, where a `width` x `height` box covers the fewest
+/// `samples` (ties go to top-right, top-left, bottom-right, bottom-left, in that order): the
+/// box's top-left corner.
+fn legend_corner(
+    (left, top, right, bottom): (i64, i64, i64, i64),
+    (width, height): (i64, i64),
+    inset: i64,
+    samples: &[DVec3],
+) -> (i64, i64) {
+    let (x_right, x_left) = (right - width - inset, left + inset);
+    let (y_top, y_bottom) = (top + inset, bottom - height - inset);
+    let candidates = [(x_right, y_top), (x_left, y_top), (x_right, y_bottom), (x_left, y_bottom)];
+    let covered = |&(x0, y0): &(i64, i64)| {
+        let (x0, y0, x1, y1) = (x0 as f64, y0 as f64, (x0 + width) as f64, (y0 + height) as f64);
+        samples.iter().filter(|p| p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1).count()
+    };
+    // min_by_key keeps the first of equal minima, so the order above breaks ties.
+    candidates.into_iter().min_by_key(covered).unwrap_or((x_right, y_top))
+}
+
+/// The legend box, a line sample and the label per series, in the inner corner of the plot
+/// area that hides the least of the `drawn` lines (screen positions of each series' points).
 fn draw_legend(
     image: &mut Image,
     series: &[(&str, Vec<(f64, f64)>)],
-    right: i64,
-    top: i64,
+    area: (i64, i64, i64, i64),
+    drawn: &[Vec<DVec3>],
     s: u32,
 ) {
     if series.is_empty() {
@@ -263,7 +299,8 @@ fn draw_legend(
         sample + label_width + 12 * s64,
         row * series.len() as i64 + 4 * s64,
     );
-    let (x0, y0) = (right - box_w - 6 * s64, top + 6 * s64);
+    let samples: Vec<DVec3> = drawn.iter().flat_map(|line| along_lines(line, f64::from(s))).collect();
+    let (x0, y0) = legend_corner(area, (box_w, box_h), 6 * s64, &samples);
     image.fill_rect(x0, y0, x0 + box_w, y0 + box_h, PLOT_FILL);
     image.stroke_rect(x0, y0, x0 + box_w, y0 + box_h, [160, 160, 160]);
     for (k, (label, _)) in series.iter().enumerate() {
@@ -329,6 +366,22 @@ mod tests {
             image,
             line_plot(&series, "density", "error (%)", "Fit error", 480, 320)
         );
+    }
+
+    #[test]
+    fn the_legend_moves_off_the_data() {
+        let area = (0, 0, 400, 300);
+        let box_size = (100, 50);
+        // Nothing drawn: top-right.
+        assert_eq!(legend_corner(area, box_size, 5, &[]), (295, 5));
+        // A line rising to the top-right corner pushes the legend to the top-left.
+        let rising = along_lines(&[DVec3::new(0.0, 300.0, 0.0), DVec3::new(400.0, 0.0, 0.0)], 1.0);
+        assert_eq!(legend_corner(area, box_size, 5, &rising), (5, 5));
+        // A peak under both top corners' boxes too: a bottom corner is freer.
+        let mut busy = rising.clone();
+        busy.extend(along_lines(&[DVec3::new(0.0, 0.0, 0.0), DVec3::new(110.0, 40.0, 0.0)], 1.0));
+        let (_, y) = legend_corner(area, box_size, 5, &busy);
+        assert_eq!(y, 300 - 50 - 5);
     }
 
     #[test]
