@@ -29,7 +29,7 @@ use pictures::{render_all, Job, PLOT};
 use stages::{Display, Reporter};
 use std::path::PathBuf;
 use subjects::{Muscles, Subject};
-use sweep::{run_sweep, sweep_plot, sweep_table, SweepPoint, SWEEP_CHARACTER};
+use sweep::{run_sweep, sweep_plot, sweep_table, SweepFit, SweepPoint, SWEEP_CHARACTER};
 use table::Table;
 
 /// The character the others are retargeted from.
@@ -91,7 +91,12 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
                 &loaded
             }
         };
-        let points = run_sweep(&template, target, args.sweep_steps, &stage);
+        let known: Vec<_> = runs
+            .iter()
+            .filter(|run| run.name == SWEEP_CHARACTER)
+            .map(|run| ((options.cross_section, options.bone_sections, options.rings), SweepFit::of(&run.result, run.seconds)))
+            .collect();
+        let points = run_sweep(&template, target, args.sweep_steps, &known, &stage);
         stage.finish(&format!("{} densities", points.len()));
         points
     } else {

@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 
 /// Bar positions run 0..=BAR_STEPS for a step's fraction 0..=1.
 const BAR_STEPS: u64 = 1000;
-const BAR_TEMPLATE: &str = "{prefix:<14} {msg:<12} [{bar:32}] {percent:>3}% {elapsed:>4}";
+const BAR_TEMPLATE: &str = "{prefix:<14} [{bar:32}] {percent:>3}% {elapsed:>4}  {msg}";
 /// How often a bar redraws by itself, so the elapsed time moves between reports.
 const TICK: Duration = Duration::from_millis(120);
 

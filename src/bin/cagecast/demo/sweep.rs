@@ -9,7 +9,7 @@ use crate::render::plot::line_plot;
 use crate::render::raster::Image;
 use cagecast::cage::CageOptions;
 use cagecast::progress::Progress;
-use cagecast::retarget::retarget;
+use cagecast::retarget::{retarget, Retargeted};
 use std::time::Instant;
 
 /// The character the sweep retargets into.
@@ -54,20 +54,25 @@ pub fn plan(steps: usize) -> Vec<(&'static str, u32, (u32, u32, u32))> {
 }
 
 /// Retargets the template skin into `target` at every density of [`plan`]; a density shared
-/// by several parameters is computed once.
-pub fn run_sweep(template: &Subject, target: &Subject, steps: usize, stage: &Stage) -> Vec<SweepPoint> {
+/// by several parameters is computed once, and one in `known` (fits already measured, such
+/// as the main run's: the skin maps alike with or without muscles) not at all.
+pub fn run_sweep(
+    template: &Subject,
+    target: &Subject,
+    steps: usize,
+    known: &[((u32, u32, u32), SweepFit)],
+    stage: &Stage,
+) -> Vec<SweepPoint> {
     let planned = plan(steps);
-    let mut unique: Vec<(u32, u32, u32)> = planned.iter().map(|p| p.2).collect();
+    let mut unique: Vec<(u32, u32, u32)> =
+        planned.iter().map(|p| p.2).filter(|d| !known.iter().any(|k| k.0 == *d)).collect();
     unique.sort_unstable();
     unique.dedup();
-    let fits: Vec<((u32, u32, u32), Result<SweepFit, String>)> = unique
-        .iter()
-        .enumerate()
-        .map(|(k, &density)| {
-            stage.count(&format!("{},{},{}", density.0, density.1, density.2), k, unique.len());
-            (density, fit_at(template, target, density))
-        })
-        .collect();
+    let mut fits: Vec<((u32, u32, u32), Result<SweepFit, String>)> = known.iter().map(|&(d, fit)| (d, Ok(fit))).collect();
+    fits.extend(unique.iter().enumerate().map(|(k, &density)| {
+        stage.count(&format!("{},{},{}", density.0, density.1, density.2), k, unique.len());
+        (density, fit_at(template, target, density))
+    }));
     planned
         .into_iter()
         .map(|(parameter, value, density)| {
@@ -77,18 +82,25 @@ pub fn run_sweep(template: &Subject, target: &Subject, steps: usize, stage: &Sta
         .collect()
 }
 
+impl SweepFit {
+    /// The skin's fit figures of a retarget that took `seconds`.
+    pub fn of(result: &Retargeted, seconds: f64) -> SweepFit {
+        let fit = &result.fit;
+        SweepFit {
+            cage_vertices: result.target_cage.positions.len(),
+            mean_percent: fit.percent(fit.mapped_to_target.mean),
+            max_percent: fit.percent(fit.mapped_to_target.max),
+            truth_mean_percent: fit.ground_truth.map(|s| fit.percent(s.mean)),
+            seconds,
+        }
+    }
+}
+
 fn fit_at(template: &Subject, target: &Subject, (d_c, d_b, d_r): (u32, u32, u32)) -> Result<SweepFit, String> {
     let started = Instant::now();
     let options = CageOptions::with_density(d_c, d_b, d_r);
     let result = retarget(template.character(), target.character(), &[], &options, Progress::none()).map_err(|e| e.to_string())?;
-    let fit = result.fit;
-    Ok(SweepFit {
-        cage_vertices: result.target_cage.positions.len(),
-        mean_percent: fit.percent(fit.mapped_to_target.mean),
-        max_percent: fit.percent(fit.mapped_to_target.max),
-        truth_mean_percent: fit.ground_truth.map(|s| fit.percent(s.mean)),
-        seconds: started.elapsed().as_secs_f64(),
-    })
+    Ok(SweepFit::of(&result, started.elapsed().as_secs_f64()))
 }
 
 pub fn sweep_table(points: &[SweepPoint]) -> Table {
@@ -112,6 +124,7 @@ pub fn sweep_table(points: &[SweepPoint]) -> Table {
         table.push(row);
     }
     table.note("Each parameter varies with the other two at 8, 8, 4; skin only (no muscles); Metro with 200k samples.");
+    table.note("A density the main run used is taken from it (its time includes the muscles).");
     table
 }
 
