@@ -143,25 +143,45 @@ pub fn fit_heatmap(
     })
 }
 
-/// A colour per muscle group (the name without its `_l` / `_r` side), hues spread by the
-/// golden angle so neighbouring muscles differ.
+/// A colour per muscle group (the name without its `_l` / `_r` side, so the two of a pair
+/// match): the groups' hues spread evenly round the colour wheel, consecutive groups (in the
+/// pack's order, roughly neighbours on the body) about 0.4 of a turn apart, and alternate
+/// groups darker.
 pub fn muscle_colours<'n>(names: impl Iterator<Item = &'n str>) -> Vec<Rgb> {
     let mut groups: Vec<&str> = Vec::new();
-    names
+    let group_of: Vec<usize> = names
         .map(|name| {
             let group = name.strip_suffix("_l").or_else(|| name.strip_suffix("_r")).unwrap_or(name);
-            let index = groups.iter().position(|g| *g == group).unwrap_or_else(|| {
+            groups.iter().position(|g| *g == group).unwrap_or_else(|| {
                 groups.push(group);
                 groups.len() - 1
-            });
-            hue_colour((index as f64 * 0.618_033_988_75).fract())
+            })
         })
+        .collect();
+    let count = groups.len().max(1);
+    let step = hue_step(count);
+    group_of
+        .iter()
+        .map(|&g| hue_colour(((g * step) % count) as f64 / count as f64, if g % 2 == 0 { 0.92 } else { 0.72 }))
         .collect()
 }
 
-/// A saturated colour of `hue` in [0, 1) (HSV with saturation 0.7, value 0.9).
-fn hue_colour(hue: f64) -> Rgb {
-    let (s, v) = (0.7, 0.9);
+/// The smallest step of at least 0.4 `count` that is coprime with `count`, so that stepping
+/// by it visits every one of `count` evenly spaced hues once.
+fn hue_step(count: usize) -> usize {
+    let gcd = |mut a: usize, mut b: usize| {
+        while b != 0 {
+            (a, b) = (b, a % b);
+        }
+        a
+    };
+    let first = (2 * count).div_ceil(5).max(1);
+    (first..).find(|&k| gcd(k, count) == 1).unwrap_or(1)
+}
+
+/// A saturated colour of `hue` in [0, 1) (HSV with saturation 0.7 and the given `value`).
+fn hue_colour(hue: f64, value: f64) -> Rgb {
+    let (s, v) = (0.7, value);
     let h = hue * 6.0;
     let f = h - h.floor();
     let (p, q, t) = (v * (1.0 - s), v * (1.0 - s * f), v * (1.0 - s * (1.0 - f)));
@@ -240,19 +260,34 @@ mod tests {
     }
 
     #[test]
-    fn mirrored_muscles_share_a_colour_and_others_differ() {
+    fn mirrored_muscles_share_a_colour_and_every_group_has_its_own() {
         let names = ["deltoid_l", "biceps_l", "deltoid_r", "trapezius", "biceps_r"];
         let colours = muscle_colours(names.into_iter());
         assert_eq!(colours[0], colours[2]);
         assert_eq!(colours[1], colours[4]);
-        assert_ne!(colours[0], colours[1]);
-        assert_ne!(colours[1], colours[3]);
+        let muscles = Muscles::load().unwrap();
+        let colours = muscle_colours(muscles.objects.iter().map(|(n, _)| n.as_str()));
+        let mut distinct = colours.clone();
+        distinct.sort_unstable();
+        distinct.dedup();
+        assert_eq!(distinct.len(), 17, "one colour per muscle group of the pack");
+    }
+
+    #[test]
+    fn hue_steps_visit_every_hue_once() {
+        for count in 1..40 {
+            let step = hue_step(count);
+            let mut seen: Vec<usize> = (0..count).map(|g| (g * step) % count).collect();
+            seen.sort_unstable();
+            assert_eq!(seen, (0..count).collect::<Vec<_>>(), "{count} groups, step {step}");
+        }
+        assert_eq!(hue_step(17), 7);
     }
 
     #[test]
     fn hues_run_round_the_colour_wheel() {
-        assert_eq!(hue_colour(0.0), [230, 69, 69]);
-        assert_eq!(hue_colour(1.0 / 3.0), [69, 230, 69]);
-        assert_eq!(hue_colour(2.0 / 3.0), [69, 69, 230]);
+        assert_eq!(hue_colour(0.0, 0.9), [230, 69, 69]);
+        assert_eq!(hue_colour(1.0 / 3.0, 0.9), [69, 230, 69]);
+        assert_eq!(hue_colour(2.0 / 3.0, 0.9), [69, 69, 230]);
     }
 }
