@@ -83,7 +83,8 @@ impl Camera {
         self.toward_viewer
     }
 
-    /// Pixels per world unit.
+    /// Pixels per world unit (for tests).
+    #[cfg(test)]
     pub fn pixels_per_unit(&self) -> f64 {
         self.scale
     }

@@ -15,6 +15,7 @@ const RAINBOW_STOPS: [Rgb; 5] = [
 ];
 
 /// Farthest (in 8-bit RGB units) a colour may lie from the rainbow to be read back as a value.
+#[cfg(test)]
 const RAINBOW_READ_TOLERANCE: f64 = 24.0;
 
 /// Distinct colours for categories (the common "tab10" set), in order.
@@ -46,7 +47,8 @@ pub fn rainbow(t: f64) -> Rgb {
 
 /// The inverse of [`rainbow`]: the `t` in `[0, 1]` whose rainbow colour is nearest to
 /// `colour`, or `None` when `colour` is farther than a quantisation tolerance from every
-/// rainbow colour (a background, outline or label pixel).
+/// rainbow colour (a background, outline or label pixel). For tests that read pictures back.
+#[cfg(test)]
 pub fn value_of_colour(colour: Rgb) -> Option<f64> {
     let c = colour.map(f64::from);
     let mut best: Option<(f64, f64)> = None; // (distance, t)
@@ -67,6 +69,7 @@ pub fn value_of_colour(colour: Rgb) -> Option<f64> {
         .map(|(_, t)| t)
 }
 
+#[cfg(test)]
 fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }

@@ -1,5 +1,5 @@
 //! Drawing checked triangle meshes through a camera: Lambert-shaded surfaces (flat or
-//! Gouraud, uniform, per-vertex or per-face colours), unlit per-vertex scalar fields through
+//! Gouraud, uniform or per-face colours), unlit per-vertex scalar fields through
 //! the rainbow map, and wireframes.
 //!
 //! Lighting is two-sided (`|n . l|`), so meshes of either winding, or of mixed winding as
@@ -30,8 +30,6 @@ pub enum Shading {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Colouring<'a> {
     Uniform(Rgb),
-    /// One colour per vertex, interpolated across triangles.
-    PerVertex(&'a [Rgb]),
     /// One colour per triangle.
     PerFace(&'a [Rgb]),
 }
@@ -63,7 +61,7 @@ pub fn vertex_normals(mesh: MeshRef) -> Vec<DVec3> {
 
 /// Draws `mesh` opaque with depth, lit by the camera's key light.
 ///
-/// Errors when a per-vertex or per-face colour list does not match the mesh.
+/// Errors when a per-face colour list does not match the mesh.
 pub fn draw_shaded(
     image: &mut Image,
     camera: &Camera,
@@ -71,22 +69,14 @@ pub fn draw_shaded(
     colouring: Colouring,
     shading: Shading,
 ) -> Result<(), RenderError> {
-    match colouring {
-        Colouring::PerVertex(c) if c.len() != mesh.positions().len() => {
-            return Err(RenderError::CountMismatch {
-                what: "vertex colours",
-                given: c.len(),
-                expected: mesh.positions().len(),
-            })
-        }
-        Colouring::PerFace(c) if c.len() != mesh.triangles().len() => {
+    if let Colouring::PerFace(c) = colouring {
+        if c.len() != mesh.triangles().len() {
             return Err(RenderError::CountMismatch {
                 what: "face colours",
                 given: c.len(),
                 expected: mesh.triangles().len(),
-            })
+            });
         }
-        _ => {}
     }
     let light = camera.light_direction();
     let vertex_light: Vec<f64> = match shading {
@@ -103,27 +93,20 @@ pub fn draw_shaded(
         .collect();
     for (t, corners) in mesh.triangles().iter().enumerate() {
         let screen = corners.map(|i| projected[i as usize]);
-        let base = |weights: [f64; 3]| -> [f64; 3] {
-            match colouring {
-                Colouring::Uniform(c) => c.map(f64::from),
-                Colouring::PerFace(c) => c[t].map(f64::from),
-                Colouring::PerVertex(c) => std::array::from_fn(|k| {
-                    (0..3)
-                        .map(|j| weights[j] * f64::from(c[corners[j] as usize][k]))
-                        .sum()
-                }),
-            }
+        let base: [f64; 3] = match colouring {
+            Colouring::Uniform(c) => c.map(f64::from),
+            Colouring::PerFace(c) => c[t].map(f64::from),
         };
         match shading {
             Shading::Flat => {
                 let brightness = lambert(face_normal(mesh.corners(t)), light);
-                image.fill_triangle(screen, |w| lit(base(w), brightness));
+                image.fill_triangle(screen, |_| lit(base, brightness));
             }
             Shading::Gouraud => {
                 let corner_light = corners.map(|i| vertex_light[i as usize]);
                 image.fill_triangle(screen, |w| {
                     lit(
-                        base(w),
+                        base,
                         w[0] * corner_light[0] + w[1] * corner_light[1] + w[2] * corner_light[2],
                     )
                 });
@@ -345,43 +328,6 @@ mod tests {
             mesh,
             Colouring::PerFace(&colours[..1]),
             Shading::Flat
-        )
-        .is_err());
-    }
-
-    #[test]
-    fn per_vertex_colours_interpolate_across_the_mesh() {
-        let (positions, triangles) = quad();
-        let mesh = MeshRef::new("quad", &positions, &triangles).unwrap();
-        let camera = camera_for(32);
-        let mut image = Image::new(32, 32, WHITE);
-        // Red on the left edge, blue on the right.
-        let colours: Vec<Rgb> = positions
-            .iter()
-            .map(|p| if p.x == 0.0 { [200, 0, 0] } else { [0, 0, 200] })
-            .collect();
-        draw_shaded(
-            &mut image,
-            &camera,
-            mesh,
-            Colouring::PerVertex(&colours),
-            Shading::Gouraud,
-        )
-        .unwrap();
-        let brightness = lambert(DVec3::Z, camera.light_direction());
-        let [left, middle, right] = [1u32, 16, 30].map(|x| image.pixel(x, 16).unwrap());
-        assert!(left[0] > 150 && left[2] < 30, "{left:?}");
-        assert!(right[2] > 150 && right[0] < 30, "{right:?}");
-        let x = 16.5 / 32.0; // the middle pixel's centre in world units
-        let (red, blue) = (200.0 * (1.0 - x) * brightness, 200.0 * x * brightness);
-        assert!((f64::from(middle[0]) - red).abs() <= 1.0, "{middle:?}");
-        assert!((f64::from(middle[2]) - blue).abs() <= 1.0, "{middle:?}");
-        assert!(draw_shaded(
-            &mut image,
-            &camera,
-            mesh,
-            Colouring::PerVertex(&colours[..3]),
-            Shading::Gouraud
         )
         .is_err());
     }

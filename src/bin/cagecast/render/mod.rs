@@ -41,8 +41,9 @@ pub enum RenderError {
         index: u32,
         vertex_count: usize,
     },
-    /// Per-vertex values or colours do not match the vertex count.
+    /// Per-vertex values or per-face colours do not match the mesh.
     CountMismatch {
+        /// "values" (one per vertex) or "face colours" (one per triangle).
         what: &'static str,
         given: usize,
         expected: usize,
@@ -78,7 +79,7 @@ impl std::fmt::Display for RenderError {
                 "{mesh}: triangle {triangle} uses vertex {index}, but the mesh has only {vertex_count} vertices"
             ),
             RenderError::CountMismatch { what, given, expected } => {
-                write!(f, "{given} {what} given for {expected} vertices (one per vertex expected)")
+                write!(f, "{given} {what} given where the mesh needs {expected}")
             }
             RenderError::NonFiniteValue { vertex, value } => {
                 write!(f, "the value of vertex {vertex} is {value}; values must be finite")

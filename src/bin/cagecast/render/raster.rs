@@ -64,12 +64,14 @@ impl Image {
         &self.colour
     }
 
-    /// The colour at `(x, y)`, or `None` outside the image.
+    /// The colour at `(x, y)`, or `None` outside the image (for tests that read pictures).
+    #[cfg(test)]
     pub fn pixel(&self, x: u32, y: u32) -> Option<Rgb> {
         self.index(x, y).map(|i| self.colour[i])
     }
 
-    /// The depth at `(x, y)`, or `None` outside the image.
+    /// The depth at `(x, y)`, or `None` outside the image (for tests).
+    #[cfg(test)]
     pub fn depth(&self, x: u32, y: u32) -> Option<f32> {
         self.index(x, y).map(|i| self.depth[i])
     }
@@ -81,13 +83,6 @@ impl Image {
     /// Whether something was drawn with depth at pixel index `i`.
     fn covered(&self, i: usize) -> bool {
         self.depth[i] != EMPTY_DEPTH
-    }
-
-    /// Mixes `colour` over pixel `(x, y)` with opacity `alpha` in `[0, 1]`; ignored outside.
-    pub fn blend_pixel(&mut self, x: u32, y: u32, colour: Rgb, alpha: f32) {
-        if let Some(i) = self.index(x, y) {
-            self.colour[i] = mix(self.colour[i], colour, alpha);
-        }
     }
 
     /// Fills the pixels `x0..x1` x `y0..y1` (clipped to the image) with `colour`.
