@@ -49,9 +49,9 @@ pub fn retarget_character(
         (folder.join("mapped_skin.obj"), with_positions(&template.polygons, &result.mapped_skin, "template skin mapped into the target")),
         (folder.join(Muscles::FILE), with_positions(&muscles.mesh, &result.mapped_embedded, "mapped into the target by cagecast")),
     ])?;
-    stage.report("distances", 0.0);
+    stage.report("closest points", 0.0);
     let vertex_distances = distances_to_surface(&result.mapped_skin, &target.skin);
-    stage.report("distances", 1.0);
+    stage.report("closest points", 1.0);
     Ok(CharacterRun { name: target.name.clone(), result, vertex_distances, seconds: started.elapsed().as_secs_f64() })
 }
 
