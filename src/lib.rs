@@ -15,9 +15,11 @@ pub mod mvc;
 pub mod progress;
 mod random;
 pub mod raycast;
+pub mod repair;
 pub mod retarget;
 pub mod sample_data;
 pub mod skeleton;
+pub mod sphere;
 
 pub use error::Error;
 
