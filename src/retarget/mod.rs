@@ -27,6 +27,7 @@ pub struct Character<'a> {
 /// Wall-clock seconds of each stage.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Timings {
+    /// Building (and repairing) the template's cage; one build may serve several retargets.
     pub template_cage: f64,
     pub target_cage: f64,
     pub map: f64,
@@ -53,6 +54,35 @@ pub struct Retargeted {
     pub timings: Timings,
 }
 
+/// A character's cage as a retarget uses it: built, repaired when asked for, and what that took.
+#[derive(Debug, Clone)]
+pub struct BuiltCage {
+    pub cage: Cage,
+    /// What the repair did, when the cage was repaired.
+    pub repair: Option<(RepairReport, SphereStats)>,
+    /// Wall-clock seconds of the build and the repair.
+    pub seconds: f64,
+}
+
+/// Builds `character`'s cage with `options` and repairs it when `repair` is given.
+pub fn build_character_cage(
+    character: Character,
+    options: &CageOptions,
+    repair: Option<&RepairOptions>,
+    progress: Progress,
+) -> Result<BuiltCage, Error> {
+    let started = Instant::now();
+    let (_, cage) = build_cage_for_rig(character.skin, character.rig, character.end_joints, options, progress)?;
+    let (cage, repair) = match repair {
+        None => (cage, None),
+        Some(repair) => {
+            let (repaired, report, sphere) = repair_on_skin(character.skin, &cage, repair, progress)?;
+            (repaired, Some((report, sphere)))
+        }
+    };
+    Ok(BuiltCage { cage, repair, seconds: started.elapsed().as_secs_f64() })
+}
+
 /// Builds both cages with `options` (and repairs them when `repair` is given), maps the
 /// template skin and `embedded` into the target and measures the fit. The two rigs must give
 /// cages of the same connectivity.
@@ -64,13 +94,25 @@ pub fn retarget(
     repair: Option<&RepairOptions>,
     progress: Progress,
 ) -> Result<Retargeted, Error> {
-    let mut timings = Timings::default();
-    let started = Instant::now();
-    let (template_cage, template_repair) = cage_of(template, options, repair, progress)?;
-    timings.template_cage = started.elapsed().as_secs_f64();
-    let started = Instant::now();
-    let (target_cage, target_repair) = cage_of(target, options, repair, progress)?;
-    timings.target_cage = started.elapsed().as_secs_f64();
+    let template_cage = build_character_cage(template, options, repair, progress)?;
+    let target_cage = build_character_cage(target, options, repair, progress)?;
+    retarget_with_cages(template, template_cage, target, target_cage, embedded, progress)
+}
+
+/// [`retarget`] with both cages already built, so one template cage serves many targets:
+/// maps the template skin and `embedded` from `template_cage` into `target_cage` (which must
+/// have the same connectivity) and measures the fit.
+pub fn retarget_with_cages(
+    template: Character,
+    template_cage: BuiltCage,
+    target: Character,
+    target_cage: BuiltCage,
+    embedded: &[DVec3],
+    progress: Progress,
+) -> Result<Retargeted, Error> {
+    let mut timings = Timings { template_cage: template_cage.seconds, target_cage: target_cage.seconds, ..Timings::default() };
+    let (template_cage, template_repair) = (template_cage.cage, template_cage.repair);
+    let (target_cage, target_repair) = (target_cage.cage, target_cage.repair);
     check_same_connectivity(&template_cage, &target_cage)?;
     let started = Instant::now();
     let points: Vec<DVec3> = template.skin.positions().iter().chain(embedded).copied().collect();
@@ -99,23 +141,6 @@ pub fn retarget(
     })
 }
 
-/// A character's cage, repaired when `repair` is given.
-fn cage_of(
-    character: Character,
-    options: &CageOptions,
-    repair: Option<&RepairOptions>,
-    progress: Progress,
-) -> Result<(Cage, Option<(RepairReport, SphereStats)>), Error> {
-    let (_, cage) = build_cage_for_rig(character.skin, character.rig, character.end_joints, options, progress)?;
-    match repair {
-        None => Ok((cage, None)),
-        Some(repair) => {
-            let (repaired, report, sphere) = repair_on_skin(character.skin, &cage, repair, progress)?;
-            Ok((repaired, Some((report, sphere))))
-        }
-    }
-}
-
 /// The two cages must have the same triangles for their vertices to correspond.
 pub fn check_same_connectivity(template: &Cage, target: &Cage) -> Result<(), MvcError> {
     if template.positions.len() != target.positions.len() {
@@ -131,5 +156,28 @@ pub fn check_same_connectivity(template: &Cage, target: &Cage) -> Result<(), Mvc
             actual: target.triangles[index],
         }),
         None => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sample_data::{character, END_JOINTS};
+
+    #[test]
+    fn a_built_cage_serves_a_retarget_as_given() {
+        let (skin, rig) = character("template").unwrap();
+        let ends = rig.find_all(&END_JOINTS).unwrap();
+        let template = Character { skin: &skin, rig: &rig, end_joints: &ends };
+        let built = build_character_cage(template, &CageOptions::with_density(4, 2, 1), None, Progress::none()).unwrap();
+        assert!(built.repair.is_none() && built.seconds > 0.0);
+        let given = BuiltCage { seconds: 123.0, ..built.clone() };
+        // Into itself: mean value coordinates reproduce every point.
+        let result = retarget_with_cages(template, given.clone(), template, given, &[], Progress::none()).unwrap();
+        assert_eq!(result.template_cage.positions, built.cage.positions);
+        assert_eq!(result.timings.template_cage, 123.0);
+        let worst = skin.positions().iter().zip(&result.mapped_skin).map(|(a, b)| a.distance(*b)).fold(0.0, f64::max);
+        assert!(worst < 1e-6 * skin.diagonal(), "identity retarget moved a vertex by {worst}");
+        assert_eq!(result.embedded_inside, None);
     }
 }

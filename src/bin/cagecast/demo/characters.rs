@@ -39,7 +39,7 @@ pub fn retarget_character(
 ) -> Result<CharacterRun, String> {
     let started = Instant::now();
     let callback = |step: &str, fraction: f64| stage.report(step, fraction);
-    let result = retarget(template.character(), target.character(), &muscles.mesh.positions, options, Progress::new(&callback))
+    let result = retarget(template.character(), target.character(), &muscles.mesh.positions, options, None, Progress::new(&callback))
         .map_err(|e| format!("{}: {e}", target.name))?;
     let folder = output.join(&target.name);
     std::fs::create_dir_all(&folder).map_err(|e| format!("{}: {e}", folder.display()))?;

@@ -99,7 +99,7 @@ impl SweepFit {
 fn fit_at(template: &Subject, target: &Subject, (d_c, d_b, d_r): (u32, u32, u32)) -> Result<SweepFit, String> {
     let started = Instant::now();
     let options = CageOptions::with_density(d_c, d_b, d_r);
-    let result = retarget(template.character(), target.character(), &[], &options, Progress::none()).map_err(|e| e.to_string())?;
+    let result = retarget(template.character(), target.character(), &[], &options, None, Progress::none()).map_err(|e| e.to_string())?;
     Ok(SweepFit::of(&result, started.elapsed().as_secs_f64()))
 }
 
