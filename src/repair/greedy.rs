@@ -7,7 +7,7 @@ use crate::cage::{Cage, VertexOrigin};
 use crate::mesh::Mesh;
 use crate::progress::Progress;
 use crate::random::SplitMix64;
-use crate::sphere::{orientation, spherical_triangle_area, SphereMap};
+use crate::sphere::{spherical_triangle_area, SphereMap};
 use crate::Error;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -174,8 +174,7 @@ impl<'a> State<'a> {
     }
 
     fn is_fold(&self, t: [u32; 3]) -> bool {
-        let s = t.map(|v| self.sphere_points[v as usize]);
-        orientation(s[0], s[1], s[2]) <= 0.0
+        super::is_sphere_fold(t.map(|v| self.sphere_points[v as usize]))
     }
 
     fn problems(&self) -> Problems {
@@ -274,7 +273,7 @@ impl<'a> State<'a> {
             sphere += self.energy.sphere_term(f as usize, new) - self.energy.sphere_term(f as usize, old);
             sums = sums.with(old.area, new.area);
             let was_fold = self.is_fold(t);
-            let is_fold = orientation(s[0], s[1], s[2]) <= 0.0;
+            let is_fold = super::is_sphere_fold(s);
             problems.sphere_folds = problems.sphere_folds + usize::from(is_fold) - usize::from(was_fold);
             let (was_degenerate, is_degenerate) = (old.area < self.degenerate_below, new.area < self.degenerate_below);
             problems.degenerate_faces = problems.degenerate_faces + usize::from(is_degenerate) - usize::from(was_degenerate);

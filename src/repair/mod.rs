@@ -116,6 +116,20 @@ pub struct RepairReport {
 #[cfg(test)]
 mod tests;
 
+/// Whether the sphere patch of a cage face (its corners' sphere points, in face order) is
+/// inverted: a fold, counted in [`Problems::sphere_folds`].
+pub fn is_sphere_fold(corners: [glam::DVec3; 3]) -> bool {
+    crate::sphere::orientation(corners[0], corners[1], corners[2]) <= 0.0
+}
+
+/// The faces of `cage` (built on the skin whose parameterization is `sphere`) that fold on the
+/// sphere, in face order: each vertex is taken to the sphere through its skin face and
+/// barycentric coordinates, as the repair does.
+pub fn folded_faces(sphere: &crate::sphere::SphereMap, cage: &crate::cage::Cage) -> Vec<usize> {
+    let points: Vec<glam::DVec3> = cage.origins.iter().map(|o| sphere.map(o.face, o.barycentric)).collect();
+    (0..cage.triangles.len()).filter(|&f| is_sphere_fold(cage.triangles[f].map(|v| points[v as usize]))).collect()
+}
+
 /// The skin's spherical parameterization, built for a repair, and what it cost.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SphereStats {

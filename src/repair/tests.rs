@@ -25,6 +25,9 @@ fn repair_removes_3d_intersections_keeps_faces_and_stays_on_the_skin() {
     assert_eq!(report.after.degenerate_faces, 0);
     assert!(report.after.sphere_folds < report.before.sphere_folds);
     assert_eq!(intersect::intersecting_pairs(&fixed.positions, &fixed.triangles).len(), 0, "an independent recount agrees");
+    let sphere = SphereMap::new(skin.positions(), skin.triangles(), Progress::none()).unwrap();
+    assert_eq!(folded_faces(&sphere, &cage).len(), report.before.sphere_folds);
+    assert_eq!(folded_faces(&sphere, &fixed).len(), report.after.sphere_folds);
     assert_eq!(fixed.triangles, cage.triangles);
     assert_eq!(Topology::of_closed_surface(fixed.positions.len(), &fixed.triangles).unwrap().euler_characteristic(), 2);
     let tolerance = 1e-9 * skin.diagonal();
