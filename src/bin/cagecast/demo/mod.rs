@@ -14,6 +14,7 @@
 mod characters;
 mod html;
 mod pictures;
+mod repairs;
 mod stages;
 mod subjects;
 mod sweep;
@@ -21,15 +22,17 @@ mod table;
 
 use crate::inputs;
 use crate::render::raster::Image;
-use cagecast::cage::{build_cage_for_rig, Cage};
-use cagecast::progress::Progress;
+use cagecast::repair::RepairOptions;
+use cagecast::retarget::BuiltCage;
 use cagecast::sample_data::CHARACTERS;
-use characters::{cage_table, fit_table, retarget_character, CharacterRun};
+use characters::{build_and_repair, cage_table, fit_table, retarget_character, Cages, CharacterRun};
 use pictures::{render_all, Job, PLOT};
-use stages::{Display, Reporter};
+use repairs::REPAIR_CHARACTER;
+use rayon::prelude::*;
+use stages::{Display, Reporter, Stage};
 use std::path::PathBuf;
 use subjects::{Muscles, Subject};
-use sweep::{run_sweep, sweep_plot, sweep_table, SweepFit, SweepPoint, SWEEP_CHARACTER};
+use sweep::{run_sweep, sweep_plot, sweep_table, SweepPoint, SWEEP_CHARACTER};
 use table::Table;
 
 /// The character the others are retargeted from.
@@ -66,55 +69,67 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
     let targets: Vec<Subject> = names.iter().map(|name| Subject::load(name)).collect::<Result<_, _>>()?;
     stage.finish(&format!("{} characters, {} muscles", targets.len() + 1, muscles.objects.len()));
 
-    let stage = reporter.stage(TEMPLATE);
-    let callback = |step: &str, fraction: f64| stage.report(step, fraction);
-    let (_, template_cage) = build_cage_for_rig(&template.skin, &template.rig, &template.ends, &options, Progress::new(&callback))
-        .map_err(|e| format!("{TEMPLATE}: {e}"))?;
-    stage.finish(&format!("{} cage vertices", template_cage.positions.len()));
+    // The repair runs on one thread, the sweep's mapping and measures on all: the cages of
+    // all five characters are built and repaired in parallel with the sweep.
+    let repair = RepairOptions::default();
+    let sweep_target = match targets.iter().find(|t| t.name == SWEEP_CHARACTER) {
+        Some(_) => None,
+        None if args.sweep_steps > 0 => Some(Subject::load(SWEEP_CHARACTER)?),
+        None => None,
+    };
+    let subjects: Vec<&Subject> = std::iter::once(&template).chain(&targets).collect();
+    let cage_stages: Vec<Stage> = subjects.iter().map(|s| reporter.stage(&format!("{} cage", s.name))).collect();
+    let sweep_stage = (args.sweep_steps > 0).then(|| reporter.stage("density sweep"));
+    let (cages, sweep_points) = rayon::join(
+        || {
+            subjects
+                .par_iter()
+                .zip(&cage_stages)
+                .map(|(subject, stage)| {
+                    let cages = build_and_repair(subject, &options, &repair, stage)?;
+                    stage.finish(&repair_summary(&cages.repaired));
+                    Ok(cages)
+                })
+                .collect::<Vec<Result<Cages, String>>>()
+        },
+        || match &sweep_stage {
+            Some(stage) => {
+                let target = sweep_target.as_ref().or_else(|| targets.iter().find(|t| t.name == SWEEP_CHARACTER));
+                let points = target.map(|target| run_sweep(&template, target, args.sweep_steps, stage)).unwrap_or_default();
+                stage.finish(&format!("{} densities", points.len()));
+                points
+            }
+            None => Vec::new(),
+        },
+    );
+    let mut cages = cages.into_iter().collect::<Result<Vec<Cages>, String>>()?.into_iter();
+    let template_cages = cages.next().ok_or("no template cage")?;
 
     let mut runs = Vec::with_capacity(targets.len());
-    for target in &targets {
+    for (target, target_cages) in targets.iter().zip(cages) {
         let stage = reporter.stage(&target.name);
-        let run = retarget_character(&template, target, &muscles, &options, &args.output, &stage)?;
+        let run = retarget_character((&template, &template_cages), (target, target_cages), &muscles, &args.output, &stage)?;
         let fit = &run.result.fit;
-        stage.finish(&format!("fit mean {:.3}%", fit.percent(fit.mapped_to_target.mean)));
+        stage.finish(&format!("fit mean {:.3}%, max {:.3}%", fit.percent(fit.mapped_to_target.mean), fit.percent(fit.mapped_to_target.max)));
         runs.push(run);
     }
 
-    let sweep_points = if args.sweep_steps > 0 {
-        let stage = reporter.stage("density sweep");
-        let loaded;
-        let target = match targets.iter().find(|t| t.name == SWEEP_CHARACTER) {
-            Some(target) => target,
-            None => {
-                loaded = Subject::load(SWEEP_CHARACTER)?;
-                &loaded
-            }
-        };
-        let known: Vec<_> = runs
-            .iter()
-            .filter(|run| run.name == SWEEP_CHARACTER)
-            .map(|run| ((options.cross_section, options.bone_sections, options.rings), SweepFit::of(&run.result, run.seconds)))
-            .collect();
-        let points = run_sweep(&template, target, args.sweep_steps, &known, &stage);
-        stage.finish(&format!("{} densities", points.len()));
-        points
-    } else {
-        Vec::new()
-    };
-
     let stage = reporter.stage("pictures");
-    let jobs = picture_jobs(&template, &template_cage, &targets, &runs, &muscles, &sweep_points);
+    stage.report("sphere", 0.0);
+    let repaired = repair_pictures(&targets, &runs)?;
+    stage.report("sphere", 1.0);
+    let jobs = picture_jobs(&template, &template_cages, &targets, &runs, &muscles, repaired.as_ref(), &sweep_points);
     let pictures = render_all(&jobs, &args.output.join("pictures"), &stage)?;
     stage.finish(&format!("{} pictures", pictures.len()));
 
-    let mut tables = vec![cage_table(&template, &template_cage, &runs), fit_table(&runs)];
+    let mut tables = vec![cage_table(&template, &template_cages, &runs), fit_table(&runs)];
     if !sweep_points.is_empty() {
         tables.push(sweep_table(&sweep_points));
     }
     let intro = format!(
-        "The template's skin and muscle pack retargeted into {} with cages of density d_c,d_b,d_r = {} \
-         (Yang et al., Automatic Cage Construction for Retargetted Muscle Fitting). Whole run: {:.1} s.",
+        "The template's skin and muscle pack retargeted into {} with cages of density d_c,d_b,d_r = {}, \
+         repaired on each skin's spherical parameterization (Yang et al., Automatic Cage Construction for \
+         Retargetted Muscle Fitting). Whole run: {:.1} s.",
         names.join(", "),
         args.density,
         reporter.elapsed()
@@ -131,6 +146,18 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
     Ok(())
 }
 
+/// "N cage vertices, F -> F' folds, P -> P' intersecting pairs".
+fn repair_summary(built: &BuiltCage) -> String {
+    let vertices = format!("{} cage vertices", built.cage.positions.len());
+    match &built.repair {
+        Some((r, _)) => format!(
+            "{vertices}, folds {} -> {}, intersecting pairs {} -> {}",
+            r.before.sphere_folds, r.after.sphere_folds, r.before.intersecting_pairs, r.after.intersecting_pairs
+        ),
+        None => vertices,
+    }
+}
+
 /// The characters to retarget into: all but the template, or those `list` names.
 fn target_names(list: Option<&str>) -> Result<Vec<String>, String> {
     let others: Vec<&str> = CHARACTERS.iter().copied().filter(|&n| n != TEMPLATE).collect();
@@ -143,17 +170,34 @@ fn target_names(list: Option<&str>) -> Result<Vec<String>, String> {
     }
 }
 
+/// The problems of the pictured character's cage before and after the repair, when it is
+/// among the characters run.
+struct RepairPictures<'a> {
+    subject: &'a Subject,
+    run: &'a CharacterRun,
+    before: repairs::Problems,
+    after: repairs::Problems,
+}
+
+fn repair_pictures<'a>(targets: &'a [Subject], runs: &'a [CharacterRun]) -> Result<Option<RepairPictures<'a>>, String> {
+    let Some((subject, run)) = targets.iter().zip(runs).find(|(t, _)| t.name == REPAIR_CHARACTER) else { return Ok(None) };
+    let (before, after) = repairs::problems_before_and_after(subject, &run.raw_cage, &run.result.target_cage)?;
+    Ok(Some(RepairPictures { subject, run, before, after }))
+}
+
 /// Every picture the demo draws, in page order.
 fn picture_jobs<'a>(
     template: &'a Subject,
-    template_cage: &'a Cage,
+    template_cages: &'a Cages,
     targets: &'a [Subject],
     runs: &'a [CharacterRun],
     muscles: &'a Muscles,
+    repaired: Option<&'a RepairPictures<'a>>,
     sweep_points: &'a [SweepPoint],
 ) -> Vec<Job<'a>> {
+    let template_cage = &template_cages.repaired.cage;
     let mut jobs = vec![
-        Job::new("template_cage.png".into(), TEMPLATE, "The template's cage over its skin, with the cage skeleton (paper Fig. 9 c)".into(), || {
+        Job::new("template_cage.png".into(), TEMPLATE, "The template's repaired cage over its skin, with the cage skeleton (paper Fig. 9 c)".into(), || {
             pictures::cage_on_skin(template, template_cage)
         }),
         Job::new("template_muscles.png".into(), TEMPLATE, "The template's muscle pack inside its skin (paper Fig. 9 b)".into(), || {
@@ -163,7 +207,7 @@ fn picture_jobs<'a>(
     for (target, run) in targets.iter().zip(runs) {
         let name = target.name.as_str();
         let r = &run.result;
-        jobs.push(Job::new(format!("{name}_cage.png"), name, format!("The cage of {name} over its skin, with its cage skeleton"), move || {
+        jobs.push(Job::new(format!("{name}_cage.png"), name, format!("The repaired cage of {name} over its skin, with its cage skeleton"), move || {
             pictures::cage_on_skin(target, &r.target_cage)
         }));
         jobs.push(Job::new(format!("{name}_muscles.png"), name, format!("The template's muscles retargeted into {name}"), move || {
@@ -176,8 +220,26 @@ fn picture_jobs<'a>(
             move || fit_picture(template, target, run),
         ));
     }
+    if let Some(view) = repaired {
+        for (region, bounds) in repairs::regions(view.subject) {
+            let name = &view.subject.name;
+            jobs.push(Job::new(
+                format!("repair_{region}.png"),
+                "repair",
+                format!("The {region} of {name}: its cage before and after the repair, folded and intersecting faces in red (paper Fig. 10)"),
+                move || {
+                    pictures::repair_region(
+                        view.subject,
+                        bounds,
+                        (&view.run.raw_cage, &view.before.faces, &view.before.caption("before repair")),
+                        (&view.run.result.target_cage, &view.after.faces, &view.after.caption("after")),
+                    )
+                },
+            ));
+        }
+    }
     if !sweep_points.is_empty() {
-        jobs.push(Job::new("density.png".into(), "density", "Mean fit error against each cage density parameter (paper Fig. 12)".into(), || {
+        jobs.push(Job::new("density.png".into(), "density", "Mean fit error against each cage density parameter, unrepaired cages (paper Fig. 12)".into(), || {
             Ok(sweep_plot(sweep_points, PLOT.0, PLOT.1))
         }));
     }

@@ -1,7 +1,8 @@
 //! The demo's pictures, after the paper's figures: the template's cage with its skeleton
 //! (Fig. 9), each character's cage on its skin (Fig. 11 b, f), the retargeted muscles inside
 //! each skin (Fig. 11 c, g), the fit error of the mapped template skin as a heat map
-//! (Fig. 11 d, h) and the density sweep (Fig. 12). Each is rendered in parallel, encoded as
+//! (Fig. 11 d, h), zooms on the cage before and after the repair (Fig. 10) and the density
+//! sweep (Fig. 12). Each is rendered in parallel, encoded as
 //! PNG and written atomically; the same data always gives the same bytes.
 
 use super::stages::Stage;
@@ -9,7 +10,7 @@ use super::subjects::{Muscles, Subject};
 use crate::render::camera::View;
 use crate::render::compose::side_by_side;
 use crate::render::raster::{Image, Rgb};
-use crate::render::scenes::{render_cage_on_skin, render_embedded_in_silhouette, render_heatmap};
+use crate::render::scenes::{render_cage_on_skin, render_embedded_in_silhouette, render_heatmap, render_region};
 use crate::render::{MeshRef, RenderError};
 use cagecast::cage::Cage;
 use cagecast::io::write_atomically;
@@ -25,6 +26,8 @@ const SIDE: (u32, u32) = (300, 820);
 const HEAT_FRONT: (u32, u32) = (760, 820);
 const HEAT_SIDE: (u32, u32) = (520, 820);
 pub const PLOT: (u32, u32) = (900, 560);
+/// A zoomed region, before or after the repair.
+const REGION: (u32, u32) = (520, 520);
 /// The sample characters' length unit.
 const UNIT: &str = "dm";
 
@@ -141,6 +144,23 @@ pub fn fit_heatmap(
         let mesh = MeshRef::new("mapped skin", mapped, triangles)?;
         render_heatmap(mesh, distances, max, UNIT, diagonal, view, size)
     })
+}
+
+/// A zoom on a region of the body (paper Fig. 10): the cage before the repair and after,
+/// side by side, from the front, each with the faces of `before.1` / `after.1` (its folded and
+/// intersecting faces) in red, captioned with `before.2` / `after.2`.
+pub fn repair_region(
+    subject: &Subject,
+    region: (DVec3, DVec3),
+    before: (&Cage, &[usize], &str),
+    after: (&Cage, &[usize], &str),
+) -> Result<Image, String> {
+    let draw = |(cage, faces, _): (&Cage, &[usize], &str)| -> Result<Image, RenderError> {
+        let cage = MeshRef::new("cage", &cage.positions, &cage.triangles)?;
+        render_region(skin_ref(subject)?, cage, faces, region, View::Front, REGION)
+    };
+    let (left, right) = (draw(before).map_err(|e| e.to_string())?, draw(after).map_err(|e| e.to_string())?);
+    Ok(side_by_side(&[(&left, before.2), (&right, after.2)]))
 }
 
 /// A colour per muscle group (the name without its `_l` / `_r` side, so the two of a pair

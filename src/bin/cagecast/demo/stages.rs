@@ -5,14 +5,14 @@
 //! A [`Stage`] is fed by the library's [`cagecast::progress::Progress`] callback through
 //! [`Stage::report`], which worker threads may call at once; it never cancels.
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
-use std::sync::Mutex;
+use std::sync::{Mutex, OnceLock};
 use std::time::{Duration, Instant};
 
 /// Bar positions run 0..=BAR_STEPS for a step's fraction 0..=1.
 const BAR_STEPS: u64 = 1000;
-const BAR_TEMPLATE: &str = "{prefix:<14} [{bar:32}] {percent:>3}% {elapsed:>4}  {msg}";
+const BAR_TEMPLATE: &str = "{prefix:<18} [{bar:32}] {percent:>3}% {elapsed:>4}  {msg}";
 /// How often a bar redraws by itself, so the elapsed time moves between reports.
 const TICK: Duration = Duration::from_millis(120);
 
@@ -40,15 +40,18 @@ impl Display {
     }
 }
 
-/// The clock and display shared by every stage of one demo run.
+/// The clock and display shared by every stage of one demo run. Stages may run at once:
+/// their bars stack in the order the stages were started.
 pub struct Reporter {
     display: Display,
     started: Instant,
+    bars: Option<MultiProgress>,
 }
 
 impl Reporter {
     pub fn new(display: Display) -> Reporter {
-        Reporter { display, started: Instant::now() }
+        let bars = (display == Display::Bars).then(|| MultiProgress::with_draw_target(ProgressDrawTarget::stderr()));
+        Reporter { display, started: Instant::now(), bars }
     }
 
     /// Seconds since the run started.
@@ -58,17 +61,15 @@ impl Reporter {
 
     /// Starts showing the stage `name` (e.g. "fat", "pictures").
     pub fn stage(&self, name: &str) -> Stage<'_> {
-        let bar = (self.display == Display::Bars).then(|| {
+        let bar = self.bars.as_ref().map(|bars| {
             let style = ProgressStyle::with_template(BAR_TEMPLATE)
                 .unwrap_or_else(|_| ProgressStyle::default_bar())
                 .progress_chars("=> ");
-            let bar = ProgressBar::with_draw_target(Some(BAR_STEPS), ProgressDrawTarget::stderr())
-                .with_style(style)
-                .with_prefix(name.to_string());
+            let bar = bars.add(ProgressBar::new(BAR_STEPS).with_style(style).with_prefix(name.to_string()));
             bar.enable_steady_tick(TICK);
             bar
         });
-        Stage { reporter: self, name: name.to_string(), bar, step: Mutex::new(Step::default()), started: Instant::now() }
+        Stage { reporter: self, name: name.to_string(), bar, step: Mutex::new(Step::default()), started: OnceLock::new() }
     }
 
     fn log(&self, line: &str) {
@@ -92,7 +93,8 @@ pub struct Stage<'r> {
     name: String,
     bar: Option<ProgressBar>,
     step: Mutex<Step>,
-    started: Instant,
+    /// When the first report came: a stage may be shown before its work starts.
+    started: OnceLock<Instant>,
 }
 
 impl Stage<'_> {
@@ -100,6 +102,12 @@ impl Stage<'_> {
     /// or a fraction below the last one after the step was finished, starts a new step.
     /// Returns `true` (never cancels), so it serves as the library's progress callback.
     pub fn report(&self, step: &str, fraction: f64) -> bool {
+        self.started.get_or_init(|| {
+            if let Some(bar) = &self.bar {
+                bar.reset_elapsed();
+            }
+            Instant::now()
+        });
         let Ok(mut current) = self.step.lock() else { return true };
         let restarted = current.logged && fraction < current.fraction;
         if current.name != step || restarted {
@@ -124,13 +132,13 @@ impl Stage<'_> {
         self.report(step, done as f64 / total.max(1) as f64);
     }
 
-    /// Seconds since the stage started.
+    /// Seconds since the stage's first report (0 before it).
     pub fn elapsed(&self) -> f64 {
-        self.started.elapsed().as_secs_f64()
+        self.started.get().map_or(0.0, |t| t.elapsed().as_secs_f64())
     }
 
     /// Ends the stage, leaving `summary` on its line.
-    pub fn finish(self, summary: &str) {
+    pub fn finish(&self, summary: &str) {
         match &self.bar {
             Some(bar) => {
                 bar.set_position(BAR_STEPS);
@@ -165,6 +173,8 @@ mod tests {
         assert_eq!(state(&stage), ("map".into(), 0.2, false));
         stage.count("pictures", 3, 4);
         assert_eq!(state(&stage), ("pictures".into(), 0.75, false));
+        assert!(stage.elapsed() > 0.0);
+        assert_eq!(reporter.stage("not started").elapsed(), 0.0);
         stage.finish("done");
     }
 

@@ -9,7 +9,11 @@ use crate::render::plot::line_plot;
 use crate::render::raster::Image;
 use cagecast::cage::CageOptions;
 use cagecast::progress::Progress;
-use cagecast::retarget::{retarget, Retargeted};
+use cagecast::metrics::per_vertex_error;
+use cagecast::mvc::map_points;
+use cagecast::retarget::fit::region_distance;
+use cagecast::retarget::region::body_region;
+use cagecast::retarget::{build_character_cage, check_same_connectivity};
 use std::time::Instant;
 
 /// The character the sweep retargets into.
@@ -53,26 +57,23 @@ pub fn plan(steps: usize) -> Vec<(&'static str, u32, (u32, u32, u32))> {
     PARAMETERS.iter().flat_map(|p| p.values.iter().take(steps).map(move |&v| (p.name, v, (p.density)(v)))).collect()
 }
 
-/// Retargets the template skin into `target` at every density of [`plan`]; a density shared
-/// by several parameters is computed once, and one in `known` (fits already measured, such
-/// as the main run's: the skin maps alike with or without muscles) not at all.
-pub fn run_sweep(
-    template: &Subject,
-    target: &Subject,
-    steps: usize,
-    known: &[((u32, u32, u32), SweepFit)],
-    stage: &Stage,
-) -> Vec<SweepPoint> {
+/// Retargets the template skin into `target` at every density of [`plan`] with the cages as
+/// built (no repair: it would take most of a minute per density); a density shared by
+/// several parameters is computed once.
+pub fn run_sweep(template: &Subject, target: &Subject, steps: usize, stage: &Stage) -> Vec<SweepPoint> {
     let planned = plan(steps);
-    let mut unique: Vec<(u32, u32, u32)> =
-        planned.iter().map(|p| p.2).filter(|d| !known.iter().any(|k| k.0 == *d)).collect();
+    let mut unique: Vec<(u32, u32, u32)> = planned.iter().map(|p| p.2).collect();
     unique.sort_unstable();
     unique.dedup();
-    let mut fits: Vec<((u32, u32, u32), Result<SweepFit, String>)> = known.iter().map(|&(d, fit)| (d, Ok(fit))).collect();
-    fits.extend(unique.iter().enumerate().map(|(k, &density)| {
-        stage.count(&format!("{},{},{}", density.0, density.1, density.2), k, unique.len());
-        (density, fit_at(template, target, density))
-    }));
+    let region = body_region(&template.rig, &template.ends, template.skin.positions());
+    let fits: Vec<((u32, u32, u32), Result<SweepFit, String>)> = unique
+        .iter()
+        .enumerate()
+        .map(|(k, &density)| {
+            stage.count(&format!("{},{},{}", density.0, density.1, density.2), k, unique.len());
+            (density, fit_at(template, target, &region, density))
+        })
+        .collect();
     planned
         .into_iter()
         .map(|(parameter, value, density)| {
@@ -82,30 +83,39 @@ pub fn run_sweep(
         .collect()
 }
 
-impl SweepFit {
-    /// The skin's fit figures of a retarget that took `seconds`.
-    pub fn of(result: &Retargeted, seconds: f64) -> SweepFit {
-        let fit = &result.fit;
-        SweepFit {
-            cage_vertices: result.target_cage.positions.len(),
-            mean_percent: fit.percent(fit.mapped_to_target.mean),
-            max_percent: fit.percent(fit.mapped_to_target.max),
-            truth_mean_percent: fit.ground_truth.map(|s| fit.percent(s.mean)),
-            seconds,
-        }
-    }
-}
-
-fn fit_at(template: &Subject, target: &Subject, (d_c, d_b, d_r): (u32, u32, u32)) -> Result<SweepFit, String> {
+/// Maps the template skin into `target` through cages of `density` as built (no repair) and
+/// measures what the main table shows: the Metro distance (200k samples) from the mapped
+/// skin's torso, arms and legs to the target skin, and the per-vertex ground truth. The other
+/// two distances a full retarget measures (target to mapped, identity) are left out: the
+/// sweep does not show them, and they would double its time.
+fn fit_at(template: &Subject, target: &Subject, region: &[bool], (d_c, d_b, d_r): (u32, u32, u32)) -> Result<SweepFit, String> {
     let started = Instant::now();
     let options = CageOptions::with_density(d_c, d_b, d_r);
-    let result = retarget(template.character(), target.character(), &[], &options, None, Progress::none()).map_err(|e| e.to_string())?;
-    Ok(SweepFit::of(&result, started.elapsed().as_secs_f64()))
+    let cage_of = |subject: &Subject| {
+        build_character_cage(subject.character(), &options, None, Progress::none()).map(|built| built.cage).map_err(|e| format!("{}: {e}", subject.name))
+    };
+    let (from, into) = (cage_of(template)?, cage_of(target)?);
+    check_same_connectivity(&from, &into).map_err(|e| e.to_string())?;
+    let mapped =
+        map_points(&from.positions, &from.triangles, &into.positions, template.skin.positions(), Progress::none()).map_err(|e| e.to_string())?;
+    let fit = region_distance(&mapped, template.skin.triangles(), region, target.skin.bvh(), &Progress::none()).map_err(|e| e.to_string())?;
+    let truth = (mapped.len() == target.skin.positions().len())
+        .then(|| per_vertex_error(&mapped, target.skin.positions(), Some(region)))
+        .transpose()
+        .map_err(|e| e.to_string())?;
+    let percent = |value: f64| 100.0 * value / target.skin.diagonal();
+    Ok(SweepFit {
+        cage_vertices: into.positions.len(),
+        mean_percent: percent(fit.mean),
+        max_percent: percent(fit.max),
+        truth_mean_percent: truth.map(|t| percent(t.mean)),
+        seconds: started.elapsed().as_secs_f64(),
+    })
 }
 
 pub fn sweep_table(points: &[SweepPoint]) -> Table {
     let mut table = Table::new(
-        &format!("Cage density sweep: template skin into {SWEEP_CHARACTER}, fit in % of the diagonal (paper Fig. 12)"),
+        &format!("Cage density sweep (unrepaired cages): template skin into {SWEEP_CHARACTER}, fit in % of the diagonal (paper Fig. 12)"),
         &["parameter", "value", "density", "cage v", "mean %", "max %", "truth mean %", "s"],
     );
     for p in points {
@@ -124,7 +134,7 @@ pub fn sweep_table(points: &[SweepPoint]) -> Table {
         table.push(row);
     }
     table.note("Each parameter varies with the other two at 8, 8, 4; skin only (no muscles); Metro with 200k samples.");
-    table.note("A density the main run used is taken from it (its time includes the muscles).");
+    table.note("Cages as built, not repaired: where a cage folds, a few skin points map far off and the mean and max show it.");
     table
 }
 
@@ -145,7 +155,7 @@ pub fn sweep_plot(points: &[SweepPoint], width: u32, height: u32) -> Image {
         &series,
         "density parameter value (others at 8, 8, 4)",
         "mean fit error (% of diagonal)",
-        &format!("Fit of the mapped template skin to {SWEEP_CHARACTER} vs cage density"),
+        &format!("Fit of the template skin mapped into {SWEEP_CHARACTER} vs cage density (unrepaired cages)"),
         width,
         height,
     )
@@ -164,5 +174,19 @@ mod tests {
         assert_eq!(full[14], ("d_r", 5, (8, 8, 5)));
         assert!(full.iter().all(|&(_, _, d)| CageOptions::with_density(d.0, d.1, d.2).validate().is_ok()));
         assert_eq!(plan(2).len(), 6);
+    }
+
+    #[test]
+    fn the_sweep_measures_what_a_retarget_does() {
+        let (template, fat) = (Subject::load("template").unwrap(), Subject::load(SWEEP_CHARACTER).unwrap());
+        let region = body_region(&template.rig, &template.ends, template.skin.positions());
+        let sweep = fit_at(&template, &fat, &region, (4, 2, 1)).unwrap();
+        let options = CageOptions::with_density(4, 2, 1);
+        let full = cagecast::retarget::retarget(template.character(), fat.character(), &[], &options, None, Progress::none()).unwrap();
+        let f = &full.fit;
+        assert_eq!(sweep.cage_vertices, full.target_cage.positions.len());
+        assert_eq!(sweep.mean_percent, f.percent(f.mapped_to_target.mean));
+        assert_eq!(sweep.max_percent, f.percent(f.mapped_to_target.max));
+        assert_eq!(sweep.truth_mean_percent, f.ground_truth.map(|t| f.percent(t.mean)));
     }
 }

@@ -1,0 +1,90 @@
+//! What the pictures of the repair show (the paper's Figure 10): on one character, the cage
+//! faces that fold on the skin's spherical parameterization or cut through another face,
+//! before and after the repair, and the regions of the body to zoom on.
+
+use super::subjects::Subject;
+use cagecast::cage::Cage;
+use cagecast::progress::Progress;
+use cagecast::repair::folded_faces;
+use cagecast::repair::intersect::intersecting_pairs;
+use cagecast::sphere::SphereMap;
+use glam::DVec3;
+
+/// The character whose repair is pictured, as in the paper (its fat model's shoulder).
+pub const REPAIR_CHARACTER: &str = "fat";
+
+/// The regions zoomed on: a name, the joint at the centre and the box's half size in dm.
+const REGIONS: [(&str, &str, DVec3); 2] =
+    [("shoulder", "upperarm_l", DVec3::new(1.7, 1.7, 1.7)), ("pelvis", "pelvis", DVec3::new(2.8, 2.2, 2.8))];
+
+/// A cage's problem faces and what they are.
+pub struct Problems {
+    /// Faces that fold on the sphere or take part in an intersecting pair, ascending.
+    pub faces: Vec<usize>,
+    pub folded: usize,
+    pub intersecting_pairs: usize,
+}
+
+impl Problems {
+    /// Finds the problems of `cage`, built on the skin that `sphere` parameterizes.
+    pub fn of(sphere: &SphereMap, cage: &Cage) -> Problems {
+        let folded = folded_faces(sphere, cage);
+        let pairs = intersecting_pairs(&cage.positions, &cage.triangles);
+        let mut faces: Vec<usize> = folded.iter().copied().chain(pairs.iter().flatten().map(|&f| f as usize)).collect();
+        faces.sort_unstable();
+        faces.dedup();
+        Problems { folded: folded.len(), intersecting_pairs: pairs.len(), faces }
+    }
+
+    /// "before repair: 301 folded faces, 473 intersecting pairs".
+    pub fn caption(&self, when: &str) -> String {
+        format!("{when}: {} folded faces, {} intersecting pairs", self.folded, self.intersecting_pairs)
+    }
+}
+
+/// The problems of a character's cage before and after the repair.
+pub fn problems_before_and_after(subject: &Subject, before: &Cage, after: &Cage) -> Result<(Problems, Problems), String> {
+    let sphere = SphereMap::new(subject.skin.positions(), subject.skin.triangles(), Progress::none())
+        .map_err(|e| format!("{}: spherical parameterization: {e}", subject.name))?;
+    Ok((Problems::of(&sphere, before), Problems::of(&sphere, after)))
+}
+
+/// The boxes to zoom on in `subject`, named; a region whose joint the rig lacks is left out.
+pub fn regions(subject: &Subject) -> Vec<(&'static str, (DVec3, DVec3))> {
+    REGIONS
+        .iter()
+        .filter_map(|&(name, joint, half)| {
+            let centre = subject.rig.position(subject.rig.find(joint)?);
+            Some((name, (centre - half, centre + half)))
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cagecast::cage::{build_cage_for_rig, CageOptions};
+
+    #[test]
+    fn problems_list_every_folded_and_intersecting_face_once() {
+        let subject = Subject::load(REPAIR_CHARACTER).unwrap();
+        let (_, cage) = build_cage_for_rig(&subject.skin, &subject.rig, &subject.ends, &CageOptions::default(), Progress::none()).unwrap();
+        let sphere = SphereMap::new(subject.skin.positions(), subject.skin.triangles(), Progress::none()).unwrap();
+        let problems = Problems::of(&sphere, &cage);
+        assert!(problems.folded > 0 && problems.intersecting_pairs > 0, "the unrepaired (8,8,4) cage folds");
+        assert!(problems.faces.windows(2).all(|w| w[0] < w[1]));
+        assert!(problems.faces.len() >= problems.folded);
+        assert!(problems.faces.iter().all(|&f| f < cage.triangles.len()));
+        assert_eq!(problems.caption("before"), format!("before: {} folded faces, {} intersecting pairs", problems.folded, problems.intersecting_pairs));
+    }
+
+    #[test]
+    fn regions_sit_on_the_rig() {
+        let subject = Subject::load(REPAIR_CHARACTER).unwrap();
+        let boxes = regions(&subject);
+        assert_eq!(boxes.iter().map(|r| r.0).collect::<Vec<_>>(), ["shoulder", "pelvis"]);
+        let pelvis = subject.rig.position(subject.rig.find("pelvis").unwrap());
+        let (lo, hi) = boxes[1].1;
+        assert!(lo.cmplt(pelvis).all() && hi.cmpgt(pelvis).all());
+    }
+}
