@@ -1,5 +1,5 @@
 //! `cagecast demo` on a reduced set (one character, a coarse cage, one value per density
-//! parameter): every picture is written at its size, the page shows every picture, a second
+//! parameter; the cages are repaired as in the full run): every picture is written at its size, the page shows every picture, a second
 //! run draws the same bytes. Heavy (it retargets the 62k-vertex muscle pack): skipped in
 //! debug builds; `cargo test --release --test demo` (tests/run_all.sh) runs it.
 
@@ -44,7 +44,7 @@ fn pictures_in(dir: &Path) -> Vec<String> {
 fn demo_writes_every_picture_and_a_page_that_shows_them() {
     let first = scratch("first");
     let stdout = run_demo(&first, "1");
-    for heading in ["Cages", "Fit of the mapped template skin", "Cage density sweep"] {
+    for heading in ["Cages: construction and repair", "Fit of the mapped template skin", "Cage density sweep"] {
         assert!(stdout.contains(heading), "the '{heading}' table is missing:\n{stdout}");
     }
     assert!(stdout.contains(&format!("wrote {}", first.join("index.html").display())), "{stdout}");
@@ -57,6 +57,8 @@ fn demo_writes_every_picture_and_a_page_that_shows_them() {
         ("fat_cage.png", (896, 872)),
         ("fat_fit.png", (1316, 872)),
         ("fat_muscles.png", (896, 872)),
+        ("repair_pelvis.png", (1076, 572)),
+        ("repair_shoulder.png", (1076, 572)),
         ("template_cage.png", (896, 872)),
         ("template_muscles.png", (896, 872)),
     ];

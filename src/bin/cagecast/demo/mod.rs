@@ -226,12 +226,15 @@ fn picture_jobs<'a>(
             jobs.push(Job::new(
                 format!("repair_{region}.png"),
                 "repair",
-                format!("The {region} of {name}: its cage before and after the repair, folded and intersecting faces in red (paper Fig. 10)"),
+                format!(
+                    "The {region} of {name}: its cage before and after the repair (paper Fig. 10). In red: folds (faces whose patch \
+                     on the skin's spherical parameterization is inverted) and faces of intersecting pairs; the counts are of the whole cage."
+                ),
                 move || {
                     pictures::repair_region(
                         view.subject,
                         bounds,
-                        (&view.run.raw_cage, &view.before.faces, &view.before.caption("before repair")),
+                        (&view.run.raw_cage, &view.before.faces, &view.before.caption("before")),
                         (&view.run.result.target_cage, &view.after.faces, &view.after.caption("after")),
                     )
                 },

@@ -36,9 +36,9 @@ impl Problems {
         Problems { folded: folded.len(), intersecting_pairs: pairs.len(), faces }
     }
 
-    /// "before repair: 301 folded faces, 473 intersecting pairs".
+    /// "before: 301 folds, 473 pairs" (short enough to sit over a zoomed panel).
     pub fn caption(&self, when: &str) -> String {
-        format!("{when}: {} folded faces, {} intersecting pairs", self.folded, self.intersecting_pairs)
+        format!("{when}: {} folds, {} pairs", self.folded, self.intersecting_pairs)
     }
 }
 
@@ -75,7 +75,7 @@ mod tests {
         assert!(problems.faces.windows(2).all(|w| w[0] < w[1]));
         assert!(problems.faces.len() >= problems.folded);
         assert!(problems.faces.iter().all(|&f| f < cage.triangles.len()));
-        assert_eq!(problems.caption("before"), format!("before: {} folded faces, {} intersecting pairs", problems.folded, problems.intersecting_pairs));
+        assert_eq!(problems.caption("before"), format!("before: {} folds, {} pairs", problems.folded, problems.intersecting_pairs));
     }
 
     #[test]
