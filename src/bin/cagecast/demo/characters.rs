@@ -102,8 +102,7 @@ pub fn cage_table(template: &Subject, template_cages: &Cages, runs: &[CharacterR
     let mut table = Table::new(
         "Cages: construction and repair",
         &[
-            "character", "skin v", "cage v", "cage t", "rays replaced", "folds before", "folds after", "pairs before", "pairs after",
-            "moved v", "sphere s", "repair s", "total s",
+            "character", "skin v", "cage v", "cage t", "rays replaced", "folds", "pairs", "moved v", "sphere s", "repair s", "total s",
         ],
     );
     let row = |name: &str, skin_vertices: usize, built: (&Cage, Option<&(RepairReport, SphereStats)>, f64)| {
@@ -117,15 +116,13 @@ pub fn cage_table(template: &Subject, template_cages: &Cages, runs: &[CharacterR
         ];
         cells.extend(match repair {
             Some((r, sphere)) => vec![
-                r.before.sphere_folds.to_string(),
-                r.after.sphere_folds.to_string(),
-                r.before.intersecting_pairs.to_string(),
-                r.after.intersecting_pairs.to_string(),
+                format!("{} -> {}", r.before.sphere_folds, r.after.sphere_folds),
+                format!("{} -> {}", r.before.intersecting_pairs, r.after.intersecting_pairs),
                 r.moved_vertices.to_string(),
                 figure(Some(sphere.seconds), 2),
                 figure(Some(r.seconds), 2),
             ],
-            None => vec!["-".to_string(); 7],
+            None => vec!["-".to_string(); 5],
         });
         cells.push(figure(Some(seconds), 2));
         cells
@@ -137,7 +134,7 @@ pub fn cage_table(template: &Subject, template_cages: &Cages, runs: &[CharacterR
         table.push(row(&run.name, r.mapped_skin.len(), (&r.target_cage, r.target_repair.as_ref(), r.timings.target_cage)));
     }
     table.note("rays replaced: cage vertices whose ray the over-shooting fix (paper section 4) replaced by a deflected one.");
-    table.note("folds: cage faces whose patch on the skin's spherical parameterization is inverted; pairs: pairs of cage faces that intersect in 3D; before and after the repair (paper section 4, Table 1).");
+    table.note("folds: cage faces whose patch on the skin's spherical parameterization is inverted; pairs: pairs of cage faces that intersect in 3D; before -> after the repair (paper section 4, Table 1).");
     table.note("moved v: cage vertices the repair moved along the skin; total s: cage, sphere map and repair.");
     table
 }

@@ -13,6 +13,8 @@ use std::time::{Duration, Instant};
 /// Bar positions run 0..=BAR_STEPS for a step's fraction 0..=1.
 const BAR_STEPS: u64 = 1000;
 const BAR_TEMPLATE: &str = "{prefix:<18} [{bar:32}] {percent:>3}% {elapsed:>4}  {msg}";
+/// A stage shown before its work starts.
+const WAITING_TEMPLATE: &str = "{prefix:<18} waiting";
 /// How often a bar redraws by itself, so the elapsed time moves between reports.
 const TICK: Duration = Duration::from_millis(120);
 
@@ -62,10 +64,8 @@ impl Reporter {
     /// Starts showing the stage `name` (e.g. "fat", "pictures").
     pub fn stage(&self, name: &str) -> Stage<'_> {
         let bar = self.bars.as_ref().map(|bars| {
-            let style = ProgressStyle::with_template(BAR_TEMPLATE)
-                .unwrap_or_else(|_| ProgressStyle::default_bar())
-                .progress_chars("=> ");
-            let bar = bars.add(ProgressBar::new(BAR_STEPS).with_style(style).with_prefix(name.to_string()));
+            let waiting = ProgressStyle::with_template(WAITING_TEMPLATE).unwrap_or_else(|_| ProgressStyle::default_bar());
+            let bar = bars.add(ProgressBar::new(BAR_STEPS).with_style(waiting).with_prefix(name.to_string()));
             bar.enable_steady_tick(TICK);
             bar
         });
@@ -77,6 +77,11 @@ impl Reporter {
             eprintln!("[{:>6.1}s] {line}", self.elapsed());
         }
     }
+}
+
+/// A running stage's bar.
+fn running_style() -> ProgressStyle {
+    ProgressStyle::with_template(BAR_TEMPLATE).unwrap_or_else(|_| ProgressStyle::default_bar()).progress_chars("=> ")
 }
 
 /// The library step a stage is in and how far it got.
@@ -104,6 +109,7 @@ impl Stage<'_> {
     pub fn report(&self, step: &str, fraction: f64) -> bool {
         self.started.get_or_init(|| {
             if let Some(bar) = &self.bar {
+                bar.set_style(running_style());
                 bar.reset_elapsed();
             }
             Instant::now()
@@ -139,8 +145,10 @@ impl Stage<'_> {
 
     /// Ends the stage, leaving `summary` on its line.
     pub fn finish(&self, summary: &str) {
+        self.started.get_or_init(Instant::now);
         match &self.bar {
             Some(bar) => {
+                bar.set_style(running_style());
                 bar.set_position(BAR_STEPS);
                 bar.finish_with_message(summary.to_string());
             }
