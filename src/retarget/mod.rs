@@ -28,6 +28,7 @@ pub struct Character<'a> {
 /// Wall-clock seconds of each stage.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Timings {
+    /// Building (and repairing) the template's cage; one build may serve several retargets.
     pub template_cage: f64,
     pub target_cage: f64,
     /// Spherical parameterizations and the joint repair, when asked for.
@@ -56,6 +57,23 @@ pub struct Retargeted {
     pub timings: Timings,
 }
 
+/// A character's cage as a retarget uses it: built, repaired when asked for, and what that took.
+#[derive(Debug, Clone)]
+pub struct BuiltCage {
+    pub cage: Cage,
+    /// What the repair did, when the cage was repaired.
+    pub repair: Option<(RepairReport, SphereStats)>,
+    /// Wall-clock seconds of the build and the repair.
+    pub seconds: f64,
+}
+
+/// Builds `character`'s cage with `options` (to repair it for a retarget, use [`repair_pair`]).
+pub fn build_character_cage(character: Character, options: &CageOptions, progress: Progress) -> Result<BuiltCage, Error> {
+    let started = Instant::now();
+    let (_, cage) = build_cage_for_rig(character.skin, character.rig, character.end_joints, options, progress)?;
+    Ok(BuiltCage { cage, repair: None, seconds: started.elapsed().as_secs_f64() })
+}
+
 /// Builds both cages with `options` (and repairs them when `repair` is given), maps the
 /// template skin and `embedded` into the target and measures the fit. The two rigs must give
 /// cages of the same connectivity.
@@ -67,23 +85,37 @@ pub fn retarget(
     repair: Option<&RepairOptions>,
     progress: Progress,
 ) -> Result<Retargeted, Error> {
-    let mut timings = Timings::default();
-    let started = Instant::now();
-    let (_, template_cage) = build_cage_for_rig(template.skin, template.rig, template.end_joints, options, progress)?;
-    timings.template_cage = started.elapsed().as_secs_f64();
-    let started = Instant::now();
-    let (_, target_cage) = build_cage_for_rig(target.skin, target.rig, target.end_joints, options, progress)?;
-    timings.target_cage = started.elapsed().as_secs_f64();
-    check_same_connectivity(&template_cage, &target_cage)?;
-    let started = Instant::now();
-    let (template_cage, target_cage, template_repair, target_repair) = match repair {
-        None => (template_cage, target_cage, None, None),
+    let template_cage = build_character_cage(template, options, progress)?;
+    let target_cage = build_character_cage(target, options, progress)?;
+    let (template_cage, target_cage) = match repair {
+        None => (template_cage, target_cage),
         Some(repair) => {
-            let [(t, tr, ts), (g, gr, gs)] = repair_pair(template.skin, &template_cage, target.skin, &target_cage, repair, progress)?;
-            (t, g, Some((tr, ts)), Some((gr, gs)))
+            let (repaired_template, repaired_target) = repair_pair(template, &template_cage.cage, target, &target_cage.cage, repair, progress)?;
+            // Keep the build times; the repair's own time is in its report.
+            (BuiltCage { seconds: template_cage.seconds, ..repaired_template }, BuiltCage { seconds: target_cage.seconds, ..repaired_target })
         }
     };
-    timings.repair = started.elapsed().as_secs_f64();
+    retarget_with_cages(template, template_cage, target, target_cage, embedded, progress)
+}
+
+/// [`retarget`] with both cages already built (and, if wanted, repaired together with
+/// [`repair_pair`]), so one template cage serves many unrepaired targets: maps the template
+/// skin and `embedded` from `template_cage` into `target_cage` (which must have the same
+/// connectivity) and measures the fit.
+pub fn retarget_with_cages(
+    template: Character,
+    template_cage: BuiltCage,
+    target: Character,
+    target_cage: BuiltCage,
+    embedded: &[DVec3],
+    progress: Progress,
+) -> Result<Retargeted, Error> {
+    let mut timings = Timings { template_cage: template_cage.seconds, target_cage: target_cage.seconds, ..Timings::default() };
+    let (template_cage, template_repair) = (template_cage.cage, template_cage.repair);
+    let (target_cage, target_repair) = (target_cage.cage, target_cage.repair);
+    let sphere_seconds = |r: &Option<(RepairReport, SphereStats)>| r.as_ref().map_or(0.0, |(_, s)| s.seconds);
+    let repair_seconds = template_repair.as_ref().or(target_repair.as_ref()).map_or(0.0, |(r, _)| r.seconds);
+    timings.repair = repair_seconds + sphere_seconds(&template_repair) + sphere_seconds(&target_repair);
     check_same_connectivity(&template_cage, &target_cage)?;
     let started = Instant::now();
     let points: Vec<DVec3> = template.skin.positions().iter().chain(embedded).copied().collect();
@@ -112,16 +144,19 @@ pub fn retarget(
     })
 }
 
-/// Repairs a template's and a target's cages together so they keep corresponding (see
-/// [`crate::repair::repair_together`]).
-fn repair_pair(
-    template_skin: &Mesh,
+/// Repairs a template's and a target's cages together so they keep corresponding vertex for
+/// vertex (see [`crate::repair::repair_together`]); repaired one by one they would not, and a
+/// mean value mapping between them breaks. The seconds of each result include both skins'
+/// spherical parameterizations and the joint repair.
+pub fn repair_pair(
+    template: Character,
     template_cage: &Cage,
-    target_skin: &Mesh,
+    target: Character,
     target_cage: &Cage,
     options: &RepairOptions,
     progress: Progress,
-) -> Result<[(Cage, RepairReport, SphereStats); 2], Error> {
+) -> Result<(BuiltCage, BuiltCage), Error> {
+    let started = Instant::now();
     let sphere_of = |skin: &Mesh| -> Result<(SphereMap, SphereStats), Error> {
         let started = Instant::now();
         let sphere = SphereMap::new(skin.positions(), skin.triangles(), progress)?;
@@ -132,15 +167,21 @@ fn repair_pair(
         };
         Ok((sphere, stats))
     };
-    let (template_sphere, template_stats) = sphere_of(template_skin)?;
-    let (target_sphere, target_stats) = sphere_of(target_skin)?;
+    let (template_sphere, template_stats) = sphere_of(template.skin)?;
+    let (target_sphere, target_stats) = sphere_of(target.skin)?;
     let cages = [
-        CageOnSkin { skin: template_skin, sphere: &template_sphere, cage: template_cage },
-        CageOnSkin { skin: target_skin, sphere: &target_sphere, cage: target_cage },
+        CageOnSkin { skin: template.skin, sphere: &template_sphere, cage: template_cage },
+        CageOnSkin { skin: target.skin, sphere: &target_sphere, cage: target_cage },
     ];
     let mut repaired = repair_together(&cages, options, progress)?.into_iter();
-    let mut next = |stats| repaired.next().map(|(cage, report)| (cage, report, stats)).ok_or_else(|| Error::Argument("repair lost a cage".into()));
-    Ok([next(template_stats)?, next(target_stats)?])
+    let seconds = started.elapsed().as_secs_f64();
+    let mut next = |stats| {
+        repaired
+            .next()
+            .map(|(cage, report)| BuiltCage { cage, repair: Some((report, stats)), seconds })
+            .ok_or_else(|| Error::Argument("the repair returned fewer cages than it was given".into()))
+    };
+    Ok((next(template_stats)?, next(target_stats)?))
 }
 
 /// The two cages must have the same triangles for their vertices to correspond.
@@ -158,5 +199,28 @@ pub fn check_same_connectivity(template: &Cage, target: &Cage) -> Result<(), Mvc
             actual: target.triangles[index],
         }),
         None => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sample_data::{character, END_JOINTS};
+
+    #[test]
+    fn a_built_cage_serves_a_retarget_as_given() {
+        let (skin, rig) = character("template").unwrap();
+        let ends = rig.find_all(&END_JOINTS).unwrap();
+        let template = Character { skin: &skin, rig: &rig, end_joints: &ends };
+        let built = build_character_cage(template, &CageOptions::with_density(4, 2, 1), Progress::none()).unwrap();
+        assert!(built.repair.is_none() && built.seconds > 0.0);
+        let given = BuiltCage { seconds: 123.0, ..built.clone() };
+        // Into itself: mean value coordinates reproduce every point.
+        let result = retarget_with_cages(template, given.clone(), template, given, &[], Progress::none()).unwrap();
+        assert_eq!(result.template_cage.positions, built.cage.positions);
+        assert_eq!(result.timings.template_cage, 123.0);
+        let worst = skin.positions().iter().zip(&result.mapped_skin).map(|(a, b)| a.distance(*b)).fold(0.0, f64::max);
+        assert!(worst < 1e-6 * skin.diagonal(), "identity retarget moved a vertex by {worst}");
+        assert_eq!(result.embedded_inside, None);
     }
 }

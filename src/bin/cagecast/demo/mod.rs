@@ -1,0 +1,256 @@
+//! `cagecast demo`: the template's cage, the template's skin and muscles retargeted into each
+//! other bundled character, a cage density sweep, pictures of all of it and a page that shows
+//! them, written to one folder:
+//!
+//! - `<name>/{template_cage,target_cage,mapped_skin,template_muscles}.obj` per character, as
+//!   `cagecast retarget` writes them;
+//! - `pictures/*.png` (see [`pictures`]);
+//! - `index.html`, the tables and every picture.
+//!
+//! Progress goes to stderr ([`stages`]: bars on a terminal, one line per finished step
+//! otherwise, nothing with `--quiet`); the tables and the closing "wrote" line go to stdout
+//! whatever `--quiet` says, since they are the demo's result.
+
+mod characters;
+mod html;
+mod pictures;
+mod repairs;
+mod stages;
+mod subjects;
+mod sweep;
+mod table;
+
+use crate::inputs;
+use crate::render::raster::Image;
+use cagecast::repair::RepairOptions;
+use cagecast::retarget::BuiltCage;
+use cagecast::sample_data::CHARACTERS;
+use characters::{build_and_repair, cage_table, fit_table, retarget_character, Cages, CharacterRun};
+use pictures::{render_all, Job, PLOT};
+use repairs::REPAIR_CHARACTER;
+use rayon::prelude::*;
+use stages::{Display, Reporter, Stage};
+use std::path::PathBuf;
+use subjects::{Muscles, Subject};
+use sweep::{run_sweep, sweep_plot, sweep_table, SweepPoint, SWEEP_CHARACTER};
+use table::Table;
+
+/// The character the others are retargeted from.
+const TEMPLATE: &str = "template";
+
+#[derive(clap::Args)]
+pub struct DemoArgs {
+    /// Output folder.
+    #[arg(short = 'o', long = "output", default_value = "out/demo")]
+    output: PathBuf,
+    /// Cage densities d_c,d_b,d_r.
+    #[arg(long, default_value = "8,8,4")]
+    density: String,
+    /// No progress on stderr (the tables and the closing line still print on stdout).
+    #[arg(long)]
+    quiet: bool,
+    /// Only these characters (comma-separated), for quick runs and tests.
+    #[arg(long, hide = true)]
+    characters: Option<String>,
+    /// How many values of each density parameter the sweep tries (the first of each list); 0 skips it.
+    #[arg(long = "sweep-steps", hide = true, default_value_t = 5)]
+    sweep_steps: usize,
+}
+
+pub fn run(args: &DemoArgs) -> Result<(), String> {
+    let options = inputs::density(&args.density)?;
+    let names = target_names(args.characters.as_deref())?;
+    let reporter = Reporter::new(Display::for_stderr(args.quiet));
+    std::fs::create_dir_all(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
+
+    let stage = reporter.stage("load");
+    let template = Subject::load(TEMPLATE)?;
+    let muscles = Muscles::load()?;
+    let targets: Vec<Subject> = names.iter().map(|name| Subject::load(name)).collect::<Result<_, _>>()?;
+    stage.finish(&format!("{} characters, {} muscles", targets.len() + 1, muscles.objects.len()));
+
+    // The repair runs on one thread, the sweep's mapping and measures on all: the cages of
+    // all five characters are built and repaired in parallel with the sweep.
+    let repair = RepairOptions::default();
+    let sweep_target = match targets.iter().find(|t| t.name == SWEEP_CHARACTER) {
+        Some(_) => None,
+        None if args.sweep_steps > 0 => Some(Subject::load(SWEEP_CHARACTER)?),
+        None => None,
+    };
+    let subjects: Vec<&Subject> = std::iter::once(&template).chain(&targets).collect();
+    let cage_stages: Vec<Stage> = subjects.iter().map(|s| reporter.stage(&format!("{} cage", s.name))).collect();
+    let sweep_stage = (args.sweep_steps > 0).then(|| reporter.stage("density sweep"));
+    let (cages, sweep_points) = rayon::join(
+        || {
+            subjects
+                .par_iter()
+                .zip(&cage_stages)
+                .map(|(subject, stage)| {
+                    let cages = build_and_repair(subject, &options, &repair, stage)?;
+                    stage.finish(&repair_summary(&cages.repaired));
+                    Ok(cages)
+                })
+                .collect::<Vec<Result<Cages, String>>>()
+        },
+        || match &sweep_stage {
+            Some(stage) => {
+                let target = sweep_target.as_ref().or_else(|| targets.iter().find(|t| t.name == SWEEP_CHARACTER));
+                let points = target.map(|target| run_sweep(&template, target, args.sweep_steps, stage)).unwrap_or_default();
+                stage.finish(&format!("{} densities", points.len()));
+                points
+            }
+            None => Vec::new(),
+        },
+    );
+    let mut cages = cages.into_iter().collect::<Result<Vec<Cages>, String>>()?.into_iter();
+    let template_cages = cages.next().ok_or("no template cage")?;
+
+    let mut runs = Vec::with_capacity(targets.len());
+    for (target, target_cages) in targets.iter().zip(cages) {
+        let stage = reporter.stage(&target.name);
+        let run = retarget_character((&template, &template_cages), (target, target_cages), &muscles, &args.output, &stage)?;
+        let fit = &run.result.fit;
+        stage.finish(&format!("fit mean {:.3}%, max {:.3}%", fit.percent(fit.mapped_to_target.mean), fit.percent(fit.mapped_to_target.max)));
+        runs.push(run);
+    }
+
+    let stage = reporter.stage("pictures");
+    stage.report("sphere", 0.0);
+    let repaired = repair_pictures(&targets, &runs)?;
+    stage.report("sphere", 1.0);
+    let jobs = picture_jobs(&template, &template_cages, &targets, &runs, &muscles, repaired.as_ref(), &sweep_points);
+    let pictures = render_all(&jobs, &args.output.join("pictures"), &stage)?;
+    stage.finish(&format!("{} pictures", pictures.len()));
+
+    let mut tables = vec![cage_table(&template, &template_cages, &runs), fit_table(&runs)];
+    if !sweep_points.is_empty() {
+        tables.push(sweep_table(&sweep_points));
+    }
+    let intro = format!(
+        "The template's skin and muscle pack retargeted into {} with cages of density d_c,d_b,d_r = {}, \
+         repaired on each skin's spherical parameterization (Yang et al., Automatic Cage Construction for \
+         Retargetted Muscle Fitting). Whole run: {:.1} s.",
+        names.join(", "),
+        args.density,
+        reporter.elapsed()
+    );
+    let page = args.output.join("index.html");
+    let tables_ref: Vec<&Table> = tables.iter().collect();
+    cagecast::io::write_atomically(&page, html::index_page(&intro, &tables_ref, &pictures).as_bytes())
+        .map_err(|e| format!("{}: {e}", page.display()))?;
+    for table in &tables {
+        println!("{}", table.to_text());
+    }
+    println!("demo took {:.1} s", reporter.elapsed());
+    println!("wrote {}", page.display());
+    Ok(())
+}
+
+/// "N cage vertices, F -> F' folds, P -> P' intersecting pairs".
+fn repair_summary(built: &BuiltCage) -> String {
+    let vertices = format!("{} cage vertices", built.cage.positions.len());
+    match &built.repair {
+        Some((r, _)) => format!(
+            "{vertices}, folds {} -> {}, intersecting pairs {} -> {}",
+            r.before.sphere_folds, r.after.sphere_folds, r.before.intersecting_pairs, r.after.intersecting_pairs
+        ),
+        None => vertices,
+    }
+}
+
+/// The characters to retarget into: all but the template, or those `list` names.
+fn target_names(list: Option<&str>) -> Result<Vec<String>, String> {
+    let others: Vec<&str> = CHARACTERS.iter().copied().filter(|&n| n != TEMPLATE).collect();
+    let Some(list) = list else { return Ok(others.iter().map(|n| n.to_string()).collect()) };
+    let names: Vec<String> = list.split(',').map(str::trim).filter(|n| !n.is_empty()).map(String::from).collect();
+    match names.iter().find(|n| !others.contains(&n.as_str())) {
+        Some(unknown) => Err(format!("--characters: '{unknown}' is not one of {}", others.join(", "))),
+        None if names.is_empty() => Err("--characters names no character".into()),
+        None => Ok(names),
+    }
+}
+
+/// The problems of the pictured character's cage before and after the repair, when it is
+/// among the characters run.
+struct RepairPictures<'a> {
+    subject: &'a Subject,
+    run: &'a CharacterRun,
+    before: repairs::Problems,
+    after: repairs::Problems,
+}
+
+fn repair_pictures<'a>(targets: &'a [Subject], runs: &'a [CharacterRun]) -> Result<Option<RepairPictures<'a>>, String> {
+    let Some((subject, run)) = targets.iter().zip(runs).find(|(t, _)| t.name == REPAIR_CHARACTER) else { return Ok(None) };
+    let (before, after) = repairs::problems_before_and_after(subject, &run.raw_cage, &run.result.target_cage)?;
+    Ok(Some(RepairPictures { subject, run, before, after }))
+}
+
+/// Every picture the demo draws, in page order.
+fn picture_jobs<'a>(
+    template: &'a Subject,
+    template_cages: &'a Cages,
+    targets: &'a [Subject],
+    runs: &'a [CharacterRun],
+    muscles: &'a Muscles,
+    repaired: Option<&'a RepairPictures<'a>>,
+    sweep_points: &'a [SweepPoint],
+) -> Vec<Job<'a>> {
+    let template_cage = &template_cages.repaired.cage;
+    let mut jobs = vec![
+        Job::new("template_cage.png".into(), TEMPLATE, "The template's repaired cage over its skin, with the cage skeleton (paper Fig. 9 c)".into(), || {
+            pictures::cage_on_skin(template, template_cage)
+        }),
+        Job::new("template_muscles.png".into(), TEMPLATE, "The template's muscle pack inside its skin (paper Fig. 9 b)".into(), || {
+            pictures::muscles_in_skin(template, muscles, &muscles.mesh.positions, "template muscles")
+        }),
+    ];
+    for (target, run) in targets.iter().zip(runs) {
+        let name = target.name.as_str();
+        let r = &run.result;
+        jobs.push(Job::new(format!("{name}_cage.png"), name, format!("The repaired cage of {name} over its skin, with its cage skeleton"), move || {
+            pictures::cage_on_skin(target, &r.target_cage)
+        }));
+        jobs.push(Job::new(format!("{name}_muscles.png"), name, format!("The template's muscles retargeted into {name}"), move || {
+            pictures::muscles_in_skin(target, muscles, &r.mapped_embedded, &format!("muscles in {name}"))
+        }));
+        jobs.push(Job::new(
+            format!("{name}_fit.png"),
+            name,
+            format!("The template skin mapped into {name}, coloured by each vertex's distance to the skin of {name}"),
+            move || fit_picture(template, target, run),
+        ));
+    }
+    if let Some(view) = repaired {
+        for (region, bounds) in repairs::regions(view.subject) {
+            let name = &view.subject.name;
+            jobs.push(Job::new(
+                format!("repair_{region}.png"),
+                "repair",
+                format!(
+                    "The {region} of {name}: its cage before and after the repair (paper Fig. 10). In red: folds (faces whose patch \
+                     on the skin's spherical parameterization is inverted) and faces of intersecting pairs; the counts are of the whole cage."
+                ),
+                move || {
+                    pictures::repair_region(
+                        view.subject,
+                        bounds,
+                        (&view.run.raw_cage, &view.before.faces, &view.before.caption("before")),
+                        (&view.run.result.target_cage, &view.after.faces, &view.after.caption("after")),
+                    )
+                },
+            ));
+        }
+    }
+    if !sweep_points.is_empty() {
+        jobs.push(Job::new("density.png".into(), "density", "Mean fit error against each cage density parameter, unrepaired cages (paper Fig. 12)".into(), || {
+            Ok(sweep_plot(sweep_points, PLOT.0, PLOT.1))
+        }));
+    }
+    jobs
+}
+
+fn fit_picture(template: &Subject, target: &Subject, run: &CharacterRun) -> Result<Image, String> {
+    let max = run.vertex_distances.iter().copied().fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+    let caption = format!("template skin mapped into {}", target.name);
+    pictures::fit_heatmap(&caption, &run.result.mapped_skin, template.skin.triangles(), &run.vertex_distances, max, target.skin.diagonal())
+}
