@@ -11,7 +11,7 @@ use cagecast::repair::{repair_on_skin, RepairOptions, RepairReport, SphereStats}
 use cagecast::mesh::Mesh;
 use cagecast::metrics::DistanceStats;
 use cagecast::progress::Progress;
-use cagecast::retarget::{build_character_cage, retarget_with_cages, BuiltCage, Retargeted};
+use cagecast::retarget::{build_character_cage, repair_pair, retarget_with_cages, BuiltCage, Retargeted};
 use glam::DVec3;
 use rayon::prelude::*;
 use std::path::Path;
@@ -49,27 +49,26 @@ pub struct CharacterRun {
     pub seconds: f64,
 }
 
-/// Retargets `template`'s skin and `muscles` from the template's repaired cage into
-/// `target`'s, writes `<output>/<target>/{template_cage,target_cage,mapped_skin}.obj` and the
+/// Retargets `template`'s skin and `muscles` into `target`: the two cages as built are
+/// repaired together (so they keep corresponding; each character's own repair in `Cages` is
+/// for the cage table and pictures), then the template skin and muscles are mapped; writes `<output>/<target>/{template_cage,target_cage,mapped_skin}.obj` and the
 /// mapped muscles, and measures each mapped skin vertex's distance to the target skin.
 pub fn retarget_character(
     (template, template_cages): (&Subject, &Cages),
     (target, target_cages): (&Subject, Cages),
     muscles: &Muscles,
+    repair: &RepairOptions,
     output: &Path,
     stage: &Stage,
 ) -> Result<CharacterRun, String> {
     let started = Instant::now();
     let callback = |step: &str, fraction: f64| stage.report(step, fraction);
-    let result = retarget_with_cages(
-        template.character(),
-        template_cages.repaired.clone(),
-        target.character(),
-        target_cages.repaired,
-        &muscles.mesh.positions,
-        Progress::new(&callback),
-    )
-    .map_err(|e| format!("{}: {e}", target.name))?;
+    let progress = Progress::new(&callback);
+    let (template_cage, target_cage) =
+        repair_pair(template.character(), &template_cages.raw, target.character(), &target_cages.raw, repair, progress)
+            .map_err(|e| format!("{}: repair: {e}", target.name))?;
+    let result = retarget_with_cages(template.character(), template_cage, target.character(), target_cage, &muscles.mesh.positions, progress)
+        .map_err(|e| format!("{}: {e}", target.name))?;
     let folder = output.join(&target.name);
     std::fs::create_dir_all(&folder).map_err(|e| format!("{}: {e}", folder.display()))?;
     write_all(&[

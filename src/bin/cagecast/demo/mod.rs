@@ -108,7 +108,7 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
     let mut runs = Vec::with_capacity(targets.len());
     for (target, target_cages) in targets.iter().zip(cages) {
         let stage = reporter.stage(&target.name);
-        let run = retarget_character((&template, &template_cages), (target, target_cages), &muscles, &args.output, &stage)?;
+        let run = retarget_character((&template, &template_cages), (target, target_cages), &muscles, &repair, &args.output, &stage)?;
         let fit = &run.result.fit;
         stage.finish(&format!("fit mean {:.3}%, max {:.3}%", fit.percent(fit.mapped_to_target.mean), fit.percent(fit.mapped_to_target.max)));
         runs.push(run);
