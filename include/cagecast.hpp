@@ -343,16 +343,36 @@ public:
                                   const ProgressFn& progress = {}) {
         detail::ProgressBridge bridge(progress);
         cagecast_repair_report report{};
-        bridge.finish(cagecast_cage_repair(handle_.get(), skin.get(), &options, bridge.callback(), bridge.user_data(), &report));
+        bridge.finish(cagecast_cage_repair(get(), skin.get(), &options, bridge.callback(), bridge.user_data(), &report));
         return report;
     }
 
     const cagecast_cage* get() const noexcept { return handle_.get(); }
+    cagecast_cage* get() noexcept { return handle_.get(); }
     explicit operator bool() const noexcept { return static_cast<bool>(handle_); }
 
 private:
     detail::Handle<cagecast_cage, cagecast_cage_free> handle_;
 };
+
+// What repair_pair did to each cage.
+struct PairRepairReport {
+    cagecast_repair_report template_report;
+    cagecast_repair_report target_report;
+};
+
+// Repairs a template's and a target's cages (same triangles) together, in place, so that they
+// keep corresponding vertex for vertex; use before binding with the template cage and
+// deforming with the target cage. On failure or cancel neither cage changes.
+inline PairRepairReport repair_pair(Cage& template_cage, const Mesh& template_skin, Cage& target_cage, const Mesh& target_skin,
+                                    const cagecast_repair_options& options = cagecast_repair_options_default(),
+                                    const ProgressFn& progress = {}) {
+    detail::ProgressBridge bridge(progress);
+    PairRepairReport report{};
+    bridge.finish(cagecast_cage_repair_pair(template_cage.get(), template_skin.get(), target_cage.get(), target_skin.get(), &options,
+                                            bridge.callback(), bridge.user_data(), &report.template_report, &report.target_report));
+    return report;
+}
 
 // Mean value coordinates of points with respect to a cage (cagecast_binding).
 class Binding {
@@ -361,7 +381,8 @@ public:
     explicit Binding(cagecast_binding* owned) noexcept : handle_(owned) {}
 
     // Binds `points` (xyz triples) to `cage`. Throws Error with CAGECAST_EMPTY_POINTS,
-    // CAGECAST_NON_FINITE_POINT or CAGECAST_CANCELLED. Memory: 8 * points * cage vertices bytes.
+    // CAGECAST_NON_FINITE_POINT or CAGECAST_CANCELLED. Memory: 4 bytes per point and cage vertex
+    // (f32 weights; cagecast.h says 8).
     static Binding create(const Cage& cage, Span<double> points, const ProgressFn& progress = {}) {
         if (points.size() % 3 != 0) {
             throw Error(CAGECAST_INVALID_ARGUMENT, "points must hold xyz triples");

@@ -39,10 +39,6 @@ add_test(NAME plugin_matches_cli_retarget_repaired
   COMMAND "${CMAKE_COMMAND}" "-DCLI=${CAGECAST_CLI}" "-DHOST=$<TARGET_FILE:plugin_host>" "-DMODULE=${plugin_module}"
           "-DCOMPARE=$<TARGET_FILE:obj_compare>" "-DDATA=${cagecast_data_dir}" "-DWORK=${plugin_work}/retarget_repaired" -DTARGET=fat
           -DDENSITY=8,4,2 -DREPAIR=ON -P "${CMAKE_CURRENT_SOURCE_DIR}/plugin_matches_cli.cmake")
-# Disabled: `cagecast retarget --repair` now repairs the two cages together (so their vertices
-# keep corresponding); the C API repairs one cage at a time, so the node cannot match it until
-# a C call repairs a template/target pair.
-set_tests_properties(plugin_matches_cli_retarget_repaired PROPERTIES DISABLED TRUE)
 add_test(NAME plugin_concurrent_nodes COMMAND plugin_host "${plugin_module}" concurrent "${cagecast_data_dir}")
 add_test(NAME plugin_dirty_tracking COMMAND plugin_host "${plugin_module}" dirty "${cagecast_data_dir}")
 add_test(NAME plugin_cancel_during_bind COMMAND plugin_host "${plugin_module}" cancel "${cagecast_data_dir}")

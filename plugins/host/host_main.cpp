@@ -252,6 +252,10 @@ void dirty(PluginHost& host, const std::string& data) {
     expect_counts(node, {4, 5, 5, 8}, "turning the repair on rebuilds (and repairs) both cages and the binding");
     expect(node.output("templateIntersectionsLeft") == 0 && node.output("targetIntersectionsLeft") == 0,
            "  the repaired cages have no self-intersections left");
+
+    node.set_mesh("targetSkin", fat.skin.data);
+    deform_or_throw(node, other_geometry);
+    expect_counts(node, {5, 6, 6, 9}, "with the repair on, a new target skin re-repairs the pair, so the binding is recomputed");
 }
 
 void reload(const std::string& module, const std::string& data, int count) {

@@ -179,25 +179,36 @@ void CageRetargetNode::rebuild_cage(CharacterState& character, const char* role,
     }
     const cagecast::Skeleton skeleton = cagecast::Skeleton::create(character.skeleton.positions, character.skeleton.parents, character.skeleton.names);
     const std::vector<uint32_t> ends = skeleton.find_joints(end_joints_);
-    cagecast::Cage cage = cagecast::Cage::build(character.mesh, skeleton, ends, options_, progress);
-    int64_t intersections_left = -1;
-    if (repair_) {
-        intersections_left = static_cast<int64_t>(cage.repair(character.mesh, cagecast::repair_options(), progress).intersecting_pairs_after);
-    }
-    character.cage = std::move(cage);
-    character.intersections_left = intersections_left;
+    character.cage = cagecast::Cage::build(character.mesh, skeleton, ends, options_, progress);
+    character.intersections_left = -1;
     character.dirty = false;
     character.builds += 1;
+    pair_repaired_ = false;
+}
+
+void CageRetargetNode::repair_cages(const cagecast::ProgressFn& progress) {
+    const cagecast::PairRepairReport report =
+        cagecast::repair_pair(template_.cage, template_.mesh, target_.cage, target_.mesh, cagecast::repair_options(), progress);
+    template_.intersections_left = static_cast<int64_t>(report.template_report.intersecting_pairs_after);
+    target_.intersections_left = static_cast<int64_t>(report.target_report.intersecting_pairs_after);
+    pair_repaired_ = true;
+    binding_dirty_ = true;
 }
 
 host_status CageRetargetNode::evaluate(double* points, std::size_t point_count, const host_computation* computation) {
     const cagecast::ProgressFn progress = progress_for(computation);
+    if (repair_ && (template_.dirty || target_.dirty)) {
+        mark_both_cages_dirty();  // repaired together, each cage depends on the other
+    }
     if (template_.dirty) {
         rebuild_cage(template_, "template", progress);
         binding_dirty_ = true;
     }
     if (target_.dirty) {
         rebuild_cage(target_, "target", progress);
+    }
+    if (repair_ && !pair_repaired_) {
+        repair_cages(progress);
     }
     const cagecast::Span<double> input(points, 3 * point_count);
     const bool geometry_changed = bound_points_.size() != input.size() || !std::equal(input.begin(), input.end(), bound_points_.begin());

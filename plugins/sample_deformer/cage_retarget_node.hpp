@@ -6,11 +6,8 @@
 //   templateSkeleton, targetSkeleton  HOST_VALUE_SKELETON  rest rigs
 //   endJoints                         HOST_VALUE_STRING    "hand_l,hand_r,foot_l,foot_r,head" (default)
 //   density                           HOST_VALUE_INT3      d_c, d_b, d_r (default 8, 8, 4)
-//   repair                            HOST_VALUE_BOOL      repair each cage on its skin (default off);
-//                                                          one cage at a time, as cagecast_cage_repair
-//                                                          does: unlike `cagecast retarget --repair`,
-//                                                          which repairs the pair together, the two
-//                                                          cages' vertices may then move differently
+//   repair                            HOST_VALUE_BOOL      repair the two cages together on their skins
+//                                                          (cagecast_cage_repair_pair; default off)
 //   the geometry to deform            the points given to deform()
 // Outputs (get_output, HOST_VALUE_INT64): templateCageBuilds, targetCageBuilds,
 //   bindingComputations, deformations, cageVertexCount, templateIntersectionsLeft and
@@ -19,10 +16,13 @@
 // Dependencies:
 //   template cage <- templateSkin, templateSkeleton, endJoints, density, repair
 //   target cage   <- targetSkin, targetSkeleton, endJoints, density, repair
+//   with repair on, each cage also <- the other cage (the pair is repaired together)
 //   binding       <- template cage, input geometry (the points deform() receives)
 //   output points <- binding, target cage
-// deform() recomputes only what is dirty: changing the target rebuilds the target cage and
-// re-deforms, reusing the binding (the expensive part: 8 bytes per point and cage vertex).
+// deform() recomputes only what is dirty: without repair, changing the target rebuilds the
+// target cage and re-deforms, reusing the binding (the expensive part: 4 bytes per point and
+// cage vertex). With repair on, a new target moves the repaired template cage as well, so
+// both cages are rebuilt and repaired and the binding is recomputed.
 // A failed or interrupted evaluation keeps everything it completed and leaves the points as
 // they were.
 #ifndef CAGECAST_SAMPLE_DEFORMER_CAGE_RETARGET_NODE_HPP
@@ -63,7 +63,7 @@ struct CharacterState {
     cagecast::Cage cage;
     bool dirty = true;
     int64_t builds = 0;
-    int64_t intersections_left = -1;
+    int64_t intersections_left = -1;  // after the last repair of this cage; -1 when not repaired
 };
 
 class CageRetargetNode {
@@ -80,6 +80,7 @@ private:
     host_status fail(host_status status, std::string message);
     host_status evaluate(double* points, std::size_t point_count, const host_computation* computation);
     void rebuild_cage(CharacterState& character, const char* role, const cagecast::ProgressFn& progress);
+    void repair_cages(const cagecast::ProgressFn& progress);
     void mark_both_cages_dirty() noexcept;
 
     CharacterState template_;
@@ -87,6 +88,7 @@ private:
     std::vector<std::string> end_joints_{"hand_l", "hand_r", "foot_l", "foot_r", "head"};
     cagecast_cage_options options_ = cagecast_cage_options_default();
     bool repair_ = false;
+    bool pair_repaired_ = false;  // the current cages have been repaired together
 
     cagecast::Binding binding_;
     std::vector<double> bound_points_;  // the input geometry binding_ was computed for

@@ -156,6 +156,15 @@ void check_cage(const Character& character) {
                repaired.positions() != cage.positions(),
            "repair removes the self-intersections (" + std::to_string(report.intersecting_pairs_before) + " pairs), keeping the triangles");
 
+    cagecast::Cage first = cagecast::Cage::build(character.skin, character.skeleton, ends, cagecast::cage_options(8, 4, 2));
+    cagecast::Cage second = cagecast::Cage::build(character.skin, character.skeleton, ends, cagecast::cage_options(8, 4, 2));
+    const cagecast::PairRepairReport pair = cagecast::repair_pair(first, character.skin, second, character.skin);
+    expect(pair.template_report.intersecting_pairs_after == 0 && first.positions() == second.positions() && first.positions() != cage.positions(),
+           "repair_pair of a cage with its twin repairs both alike");
+    cagecast::Cage coarse = cagecast::Cage::build(character.skin, character.skeleton, ends, cagecast::cage_options(4, 1, 1));
+    expect(status_thrown_by([&] { cagecast::repair_pair(first, character.skin, coarse, character.skin); }) == CAGECAST_CONNECTIVITY_MISMATCH,
+           "repair_pair of cages with different triangles throws CAGECAST_CONNECTIVITY_MISMATCH");
+
     for (int round = 0; round < 20; ++round) {
         bool caught = false;
         try {
