@@ -108,16 +108,7 @@ typedef enum cagecast_status {
   CAGECAST_INTERNAL_ERROR = 99,
 } cagecast_status;
 
-// Summary of a set of distances, each counting with the same weight.
-typedef struct DistanceStats DistanceStats;
-
-// Far-field data of a group of triangles about its expansion centre `center` (the
-// area-weighted centroid): total vector area `N = sum a_t n_t`, first moment
-// `M = sum (c_t - center) (a_t n_t)^T` (c_t the triangle centroids), total area, and a
-// radius bounding the group around the centre.
-typedef struct FarField FarField;
-
-// Stored mean value weights (f64, one row of cage-vertex weights per point). Immutable;
+// Stored mean value weights (computed in f64, stored as f32: one row of cage-vertex weights per point). Immutable;
 // thread-safe to deform from any number of threads at once.
 typedef struct cagecast_binding cagecast_binding;
 
@@ -235,7 +226,7 @@ const char *cagecast_status_name(int32_t status);
 // finite; some may be negative). Progress stage "bind", possibly from worker threads.
 // `out_binding` receives the binding (caller frees with `cagecast_binding_free`).
 // Errors: `CAGECAST_EMPTY_POINTS`, `CAGECAST_NON_FINITE_POINT`, `CAGECAST_CANCELLED`.
-// Memory: 8 * point_count * cage vertex count bytes.
+// Memory: 4 * point_count * cage vertex count bytes (weights are stored as f32; see the mvc module).
 enum cagecast_status cagecast_binding_create(const struct cagecast_cage *cage,
                                              const double *points,
                                              size_t point_count,

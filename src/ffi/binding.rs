@@ -9,7 +9,7 @@ use crate::mvc::{map_points, Binding};
 use glam::DVec3;
 use std::ffi::c_void;
 
-/// Stored mean value weights (f64, one row of cage-vertex weights per point). Immutable;
+/// Stored mean value weights (computed in f64, stored as f32: one row of cage-vertex weights per point). Immutable;
 /// thread-safe to deform from any number of threads at once.
 #[allow(non_camel_case_types)]
 pub struct cagecast_binding {
@@ -29,7 +29,7 @@ fn write_points(points: &[DVec3], out: *mut f64, capacity: usize) -> CallResult 
 /// finite; some may be negative). Progress stage "bind", possibly from worker threads.
 /// `out_binding` receives the binding (caller frees with `cagecast_binding_free`).
 /// Errors: `CAGECAST_EMPTY_POINTS`, `CAGECAST_NON_FINITE_POINT`, `CAGECAST_CANCELLED`.
-/// Memory: 8 * point_count * cage vertex count bytes.
+/// Memory: 4 * point_count * cage vertex count bytes (weights are stored as f32; see the mvc module).
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_binding_create(
     cage: *const cagecast_cage,
