@@ -22,10 +22,11 @@ mod table;
 
 use crate::inputs;
 use crate::render::raster::Image;
+use cagecast::cage::{build_cage_for_rig, Cage};
+use cagecast::progress::Progress;
 use cagecast::repair::RepairOptions;
-use cagecast::retarget::BuiltCage;
 use cagecast::sample_data::CHARACTERS;
-use characters::{build_and_repair, cage_table, fit_table, retarget_character, Cages, CharacterRun};
+use characters::{cage_table, fit_table, retarget_character, CharacterRun};
 use pictures::{render_all, Job, PLOT};
 use repairs::REPAIR_CHARACTER;
 use rayon::prelude::*;
@@ -69,28 +70,33 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
     let targets: Vec<Subject> = names.iter().map(|name| Subject::load(name)).collect::<Result<_, _>>()?;
     stage.finish(&format!("{} characters, {} muscles", targets.len() + 1, muscles.objects.len()));
 
-    // The repair runs on one thread, the sweep's mapping and measures on all: the cages of
-    // all five characters are built and repaired in parallel with the sweep.
+    let stage = reporter.stage(TEMPLATE);
+    let callback = |step: &str, fraction: f64| stage.report(step, fraction);
+    let (_, template_cage) = build_cage_for_rig(&template.skin, &template.rig, &template.ends, &options, Progress::new(&callback))
+        .map_err(|e| format!("{TEMPLATE}: {e}"))?;
+    stage.finish(&format!("{} cage vertices", template_cage.positions.len()));
+
+    // The repair runs mostly on one thread, the mapping and the measures on all: the
+    // characters are retargeted side by side, and beside them the sweep.
     let repair = RepairOptions::default();
     let sweep_target = match targets.iter().find(|t| t.name == SWEEP_CHARACTER) {
-        Some(_) => None,
         None if args.sweep_steps > 0 => Some(Subject::load(SWEEP_CHARACTER)?),
-        None => None,
+        _ => None,
     };
-    let subjects: Vec<&Subject> = std::iter::once(&template).chain(&targets).collect();
-    let cage_stages: Vec<Stage> = subjects.iter().map(|s| reporter.stage(&format!("{} cage", s.name))).collect();
+    let stages: Vec<Stage> = targets.iter().map(|t| reporter.stage(&t.name)).collect();
     let sweep_stage = (args.sweep_steps > 0).then(|| reporter.stage("density sweep"));
-    let (cages, sweep_points) = rayon::join(
+    let (runs, sweep_points) = rayon::join(
         || {
-            subjects
+            targets
                 .par_iter()
-                .zip(&cage_stages)
-                .map(|(subject, stage)| {
-                    let cages = build_and_repair(subject, &options, &repair, stage)?;
-                    stage.finish(&repair_summary(&cages.repaired));
-                    Ok(cages)
+                .zip(&stages)
+                .map(|(target, stage)| {
+                    let run = retarget_character(&template, target, &muscles, (&options, &repair), &args.output, stage)?;
+                    let fit = &run.result.fit;
+                    stage.finish(&format!("fit mean {:.3}%, max {:.3}%", fit.percent(fit.mapped_to_target.mean), fit.percent(fit.mapped_to_target.max)));
+                    Ok(run)
                 })
-                .collect::<Vec<Result<Cages, String>>>()
+                .collect::<Vec<Result<CharacterRun, String>>>()
         },
         || match &sweep_stage {
             Some(stage) => {
@@ -102,33 +108,23 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
             None => Vec::new(),
         },
     );
-    let mut cages = cages.into_iter().collect::<Result<Vec<Cages>, String>>()?.into_iter();
-    let template_cages = cages.next().ok_or("no template cage")?;
-
-    let mut runs = Vec::with_capacity(targets.len());
-    for (target, target_cages) in targets.iter().zip(cages) {
-        let stage = reporter.stage(&target.name);
-        let run = retarget_character((&template, &template_cages), (target, target_cages), &muscles, &args.output, &stage)?;
-        let fit = &run.result.fit;
-        stage.finish(&format!("fit mean {:.3}%, max {:.3}%", fit.percent(fit.mapped_to_target.mean), fit.percent(fit.mapped_to_target.max)));
-        runs.push(run);
-    }
+    let runs = runs.into_iter().collect::<Result<Vec<CharacterRun>, String>>()?;
 
     let stage = reporter.stage("pictures");
     stage.report("sphere", 0.0);
     let repaired = repair_pictures(&targets, &runs)?;
     stage.report("sphere", 1.0);
-    let jobs = picture_jobs(&template, &template_cages, &targets, &runs, &muscles, repaired.as_ref(), &sweep_points);
+    let jobs = picture_jobs(&template, &template_cage, &targets, &runs, &muscles, repaired.as_ref(), &sweep_points);
     let pictures = render_all(&jobs, &args.output.join("pictures"), &stage)?;
     stage.finish(&format!("{} pictures", pictures.len()));
 
-    let mut tables = vec![cage_table(&template, &template_cages, &runs), fit_table(&runs)];
+    let mut tables = vec![cage_table(&template, &template_cage, &runs), fit_table(&runs)];
     if !sweep_points.is_empty() {
         tables.push(sweep_table(&sweep_points));
     }
     let intro = format!(
         "The template's skin and muscle pack retargeted into {} with cages of density d_c,d_b,d_r = {}, \
-         repaired on each skin's spherical parameterization (Yang et al., Automatic Cage Construction for \
+         each target's repaired together with the template's on the skins' spherical parameterizations (Yang et al., Automatic Cage Construction for \
          Retargetted Muscle Fitting). Whole run: {:.1} s.",
         names.join(", "),
         args.density,
@@ -144,18 +140,6 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
     println!("demo took {:.1} s", reporter.elapsed());
     println!("wrote {}", page.display());
     Ok(())
-}
-
-/// "N cage vertices, F -> F' folds, P -> P' intersecting pairs".
-fn repair_summary(built: &BuiltCage) -> String {
-    let vertices = format!("{} cage vertices", built.cage.positions.len());
-    match &built.repair {
-        Some((r, _)) => format!(
-            "{vertices}, folds {} -> {}, intersecting pairs {} -> {}",
-            r.before.sphere_folds, r.after.sphere_folds, r.before.intersecting_pairs, r.after.intersecting_pairs
-        ),
-        None => vertices,
-    }
 }
 
 /// The characters to retarget into: all but the template, or those `list` names.
@@ -188,16 +172,15 @@ fn repair_pictures<'a>(targets: &'a [Subject], runs: &'a [CharacterRun]) -> Resu
 /// Every picture the demo draws, in page order.
 fn picture_jobs<'a>(
     template: &'a Subject,
-    template_cages: &'a Cages,
+    template_cage: &'a Cage,
     targets: &'a [Subject],
     runs: &'a [CharacterRun],
     muscles: &'a Muscles,
     repaired: Option<&'a RepairPictures<'a>>,
     sweep_points: &'a [SweepPoint],
 ) -> Vec<Job<'a>> {
-    let template_cage = &template_cages.repaired.cage;
     let mut jobs = vec![
-        Job::new("template_cage.png".into(), TEMPLATE, "The template's repaired cage over its skin, with the cage skeleton (paper Fig. 9 c)".into(), || {
+        Job::new("template_cage.png".into(), TEMPLATE, "The template's cage as built, over its skin, with the cage skeleton (paper Fig. 9 c)".into(), || {
             pictures::cage_on_skin(template, template_cage)
         }),
         Job::new("template_muscles.png".into(), TEMPLATE, "The template's muscle pack inside its skin (paper Fig. 9 b)".into(), || {
@@ -207,7 +190,7 @@ fn picture_jobs<'a>(
     for (target, run) in targets.iter().zip(runs) {
         let name = target.name.as_str();
         let r = &run.result;
-        jobs.push(Job::new(format!("{name}_cage.png"), name, format!("The repaired cage of {name} over its skin, with its cage skeleton"), move || {
+        jobs.push(Job::new(format!("{name}_cage.png"), name, format!("The cage of {name}, repaired, over its skin, with its cage skeleton"), move || {
             pictures::cage_on_skin(target, &r.target_cage)
         }));
         jobs.push(Job::new(format!("{name}_muscles.png"), name, format!("The template's muscles retargeted into {name}"), move || {

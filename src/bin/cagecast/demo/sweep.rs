@@ -7,13 +7,13 @@ use super::subjects::Subject;
 use super::table::{figure, Table};
 use crate::render::plot::line_plot;
 use crate::render::raster::Image;
-use cagecast::cage::CageOptions;
+use cagecast::cage::{build_cage_for_rig, CageOptions};
 use cagecast::progress::Progress;
 use cagecast::metrics::per_vertex_error;
 use cagecast::mvc::map_points;
 use cagecast::retarget::fit::region_distance;
 use cagecast::retarget::region::body_region;
-use cagecast::retarget::{build_character_cage, check_same_connectivity};
+use cagecast::retarget::check_same_connectivity;
 use std::time::Instant;
 
 /// The character the sweep retargets into.
@@ -58,8 +58,8 @@ pub fn plan(steps: usize) -> Vec<(&'static str, u32, (u32, u32, u32))> {
 }
 
 /// Retargets the template skin into `target` at every density of [`plan`] with the cages as
-/// built (no repair: it would take most of a minute per density); a density shared by
-/// several parameters is computed once.
+/// built (no repair: it takes several seconds per density); a density shared by several
+/// parameters is computed once.
 pub fn run_sweep(template: &Subject, target: &Subject, steps: usize, stage: &Stage) -> Vec<SweepPoint> {
     let planned = plan(steps);
     let mut unique: Vec<(u32, u32, u32)> = planned.iter().map(|p| p.2).collect();
@@ -92,7 +92,9 @@ fn fit_at(template: &Subject, target: &Subject, region: &[bool], (d_c, d_b, d_r)
     let started = Instant::now();
     let options = CageOptions::with_density(d_c, d_b, d_r);
     let cage_of = |subject: &Subject| {
-        build_character_cage(subject.character(), &options, None, Progress::none()).map(|built| built.cage).map_err(|e| format!("{}: {e}", subject.name))
+        build_cage_for_rig(&subject.skin, &subject.rig, &subject.ends, &options, Progress::none())
+            .map(|(_, cage)| cage)
+            .map_err(|e| format!("{}: {e}", subject.name))
     };
     let (from, into) = (cage_of(template)?, cage_of(target)?);
     check_same_connectivity(&from, &into).map_err(|e| e.to_string())?;
