@@ -210,15 +210,15 @@ fn picture_jobs<'a>(
                 format!("repair_{region}.png"),
                 "repair",
                 format!(
-                    "The {region} of {name}: its cage before and after the repair (paper Fig. 10). In red: folds (faces whose patch \
-                     on the skin's spherical parameterization is inverted) and faces of intersecting pairs; the counts are of the whole cage."
+                    "The {region} of {name}: its cage before and after the repair (paper Fig. 10). Red: faces that intersect another \
+                     face; amber: folds (faces whose patch on the skin's spherical parameterization is inverted). The counts are of the whole cage."
                 ),
                 move || {
                     pictures::repair_region(
                         view.subject,
                         bounds,
-                        (&view.run.raw_cage, &view.before.faces, &view.before.caption("before")),
-                        (&view.run.result.target_cage, &view.after.faces, &view.after.caption("after")),
+                        (&view.run.raw_cage, (&view.before.intersecting, &view.before.folded), &view.before.caption("before")),
+                        (&view.run.result.target_cage, (&view.after.intersecting, &view.after.folded), &view.after.caption("after")),
                     )
                 },
             ));

@@ -146,16 +146,14 @@ pub fn fit_heatmap(
     })
 }
 
+/// A cage, its faces to show red (intersecting) and amber (folded), and its caption.
+pub type MarkedCage<'a> = (&'a Cage, (&'a [usize], &'a [usize]), &'a str);
+
 /// A zoom on a region of the body (paper Fig. 10): the cage before the repair and after,
-/// side by side, from the front, each with the faces of `before.1` / `after.1` (its folded and
-/// intersecting faces) in red, captioned with `before.2` / `after.2`.
-pub fn repair_region(
-    subject: &Subject,
-    region: (DVec3, DVec3),
-    before: (&Cage, &[usize], &str),
-    after: (&Cage, &[usize], &str),
-) -> Result<Image, String> {
-    let draw = |(cage, faces, _): (&Cage, &[usize], &str)| -> Result<Image, RenderError> {
+/// side by side, from the front, each with its intersecting faces in red and its folded ones
+/// in amber.
+pub fn repair_region(subject: &Subject, region: (DVec3, DVec3), before: MarkedCage, after: MarkedCage) -> Result<Image, String> {
+    let draw = |(cage, faces, _): MarkedCage| -> Result<Image, RenderError> {
         let cage = MeshRef::new("cage", &cage.positions, &cage.triangles)?;
         render_region(skin_ref(subject)?, cage, faces, region, View::Front, REGION)
     };

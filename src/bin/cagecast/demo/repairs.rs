@@ -13,32 +13,35 @@ use glam::DVec3;
 /// The character whose repair is pictured, as in the paper (its fat model's shoulder).
 pub const REPAIR_CHARACTER: &str = "fat";
 
-/// The regions zoomed on: a name, the joint at the centre and the box's half size in dm.
-const REGIONS: [(&str, &str, DVec3); 2] =
-    [("shoulder", "upperarm_l", DVec3::new(1.7, 1.7, 1.7)), ("pelvis", "pelvis", DVec3::new(2.8, 2.2, 2.8))];
+/// The regions zoomed on: a name, the joint the box is placed by, the box centre's offset
+/// from it and the box's half size, in dm (the shoulder box reaches down to the armpit).
+const REGIONS: [(&str, &str, DVec3, DVec3); 2] = [
+    ("shoulder", "upperarm_l", DVec3::new(0.0, -0.7, 0.0), DVec3::new(2.0, 2.0, 2.0)),
+    ("pelvis", "pelvis", DVec3::ZERO, DVec3::new(2.8, 2.2, 2.8)),
+];
 
-/// A cage's problem faces and what they are.
+/// A cage's problem faces.
 pub struct Problems {
-    /// Faces that fold on the sphere or take part in an intersecting pair, ascending.
-    pub faces: Vec<usize>,
-    pub folded: usize,
+    /// Faces that take part in an intersecting pair, ascending.
+    pub intersecting: Vec<usize>,
+    /// Faces that fold on the sphere, ascending.
+    pub folded: Vec<usize>,
     pub intersecting_pairs: usize,
 }
 
 impl Problems {
     /// Finds the problems of `cage`, built on the skin that `sphere` parameterizes.
     pub fn of(sphere: &SphereMap, cage: &Cage) -> Problems {
-        let folded = folded_faces(sphere, cage);
         let pairs = intersecting_pairs(&cage.positions, &cage.triangles);
-        let mut faces: Vec<usize> = folded.iter().copied().chain(pairs.iter().flatten().map(|&f| f as usize)).collect();
-        faces.sort_unstable();
-        faces.dedup();
-        Problems { folded: folded.len(), intersecting_pairs: pairs.len(), faces }
+        let mut intersecting: Vec<usize> = pairs.iter().flatten().map(|&f| f as usize).collect();
+        intersecting.sort_unstable();
+        intersecting.dedup();
+        Problems { intersecting, folded: folded_faces(sphere, cage), intersecting_pairs: pairs.len() }
     }
 
     /// "before: 301 folds, 473 pairs" (short enough to sit over a zoomed panel).
     pub fn caption(&self, when: &str) -> String {
-        format!("{when}: {} folds, {} pairs", self.folded, self.intersecting_pairs)
+        format!("{when}: {} folds, {} pairs", self.folded.len(), self.intersecting_pairs)
     }
 }
 
@@ -53,8 +56,8 @@ pub fn problems_before_and_after(subject: &Subject, before: &Cage, after: &Cage)
 pub fn regions(subject: &Subject) -> Vec<(&'static str, (DVec3, DVec3))> {
     REGIONS
         .iter()
-        .filter_map(|&(name, joint, half)| {
-            let centre = subject.rig.position(subject.rig.find(joint)?);
+        .filter_map(|&(name, joint, offset, half)| {
+            let centre = subject.rig.position(subject.rig.find(joint)?) + offset;
             Some((name, (centre - half, centre + half)))
         })
         .collect()
@@ -66,16 +69,18 @@ mod tests {
     use cagecast::cage::{build_cage_for_rig, CageOptions};
 
     #[test]
-    fn problems_list_every_folded_and_intersecting_face_once() {
+    fn problems_list_the_folded_and_the_intersecting_faces_once() {
         let subject = Subject::load(REPAIR_CHARACTER).unwrap();
         let (_, cage) = build_cage_for_rig(&subject.skin, &subject.rig, &subject.ends, &CageOptions::default(), Progress::none()).unwrap();
         let sphere = SphereMap::new(subject.skin.positions(), subject.skin.triangles(), Progress::none()).unwrap();
         let problems = Problems::of(&sphere, &cage);
-        assert!(problems.folded > 0 && problems.intersecting_pairs > 0, "the unrepaired (8,8,4) cage folds");
-        assert!(problems.faces.windows(2).all(|w| w[0] < w[1]));
-        assert!(problems.faces.len() >= problems.folded);
-        assert!(problems.faces.iter().all(|&f| f < cage.triangles.len()));
-        assert_eq!(problems.caption("before"), format!("before: {} folds, {} pairs", problems.folded, problems.intersecting_pairs));
+        assert!(!problems.folded.is_empty() && problems.intersecting_pairs > 0, "the unrepaired (8,8,4) cage folds");
+        for faces in [&problems.intersecting, &problems.folded] {
+            assert!(faces.windows(2).all(|w| w[0] < w[1]));
+            assert!(faces.iter().all(|&f| f < cage.triangles.len()));
+        }
+        assert!(problems.intersecting.len() <= 2 * problems.intersecting_pairs);
+        assert_eq!(problems.caption("before"), format!("before: {} folds, {} pairs", problems.folded.len(), problems.intersecting_pairs));
     }
 
     #[test]

@@ -263,13 +263,13 @@ fn sample_pictures() {
     let before = render_region(
         skin,
         tubes,
-        &faces_in_shoulder,
+        (&faces_in_shoulder, &[]),
         shoulder,
         View::Front,
         (420, 420),
     )
     .unwrap();
-    let after = render_region(skin, tubes, &[], shoulder, View::Front, (420, 420)).unwrap();
+    let after = render_region(skin, tubes, (&[], &[]), shoulder, View::Front, (420, 420)).unwrap();
     write(
         &dir,
         "region_shoulder.png",

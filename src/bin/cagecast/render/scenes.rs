@@ -30,6 +30,8 @@ const BONE: Rgb = [235, 120, 20];
 const JOINT: Rgb = [255, 225, 70];
 const JOINT_RIM: Rgb = [90, 50, 10];
 const HIGHLIGHT: Rgb = [225, 25, 25];
+/// Faces marked less strongly than highlighted ones (e.g. folds seen only on the sphere).
+const MARK: Rgb = [245, 170, 40];
 const HEAT_OUTLINE: Rgb = [30, 30, 30];
 
 /// Opacity of the skin over what lies inside it.
@@ -289,13 +291,14 @@ fn extent_along(points: &[DVec3], axis: DVec3) -> (f64, f64) {
 /// the view) are drawn, so nothing in front of or behind the region hides or clutters it.
 /// The cage's `highlighted_faces` (indices into its triangles, e.g. the faces a repair
 /// moved, or the ones that pierce the skin) are filled translucent red, seen through the
-/// faces in front of them, with their edges drawn red on top of everything; the other faces
-/// are faint blue with dark blue visible edges, over a translucent skin, as in the paper's
-/// Figure 10.
+/// faces in front of them, with their edges drawn red on top of everything; its
+/// `marked_faces` that are not highlighted are filled amber, seen through less strongly and
+/// without the red edges; the other faces are faint blue with dark blue visible
+/// edges, over a translucent skin, as in the paper's Figure 10.
 pub fn render_region(
     skin: MeshRef,
     cage: MeshRef,
-    highlighted_faces: &[usize],
+    (highlighted_faces, marked_faces): (&[usize], &[usize]),
     region: (DVec3, DVec3),
     view: View,
     size: (u32, u32),
@@ -306,12 +309,14 @@ pub fn render_region(
         return Err(RenderError::InvalidRegion { min: lo, max: hi });
     }
     let face_count = cage.triangles().len();
-    let mut highlighted = vec![false; face_count];
-    for &face in highlighted_faces {
-        *highlighted
-            .get_mut(face)
-            .ok_or(RenderError::FaceOutOfRange { face, face_count })? = true;
-    }
+    let flags = |faces: &[usize]| -> Result<Vec<bool>, RenderError> {
+        let mut flags = vec![false; face_count];
+        for &face in faces {
+            *flags.get_mut(face).ok_or(RenderError::FaceOutOfRange { face, face_count })? = true;
+        }
+        Ok(flags)
+    };
+    let (highlighted, marked) = (flags(highlighted_faces)?, flags(marked_faces)?);
     let frame = Frame::fit(view, region, size.0, size.1);
     let toward = frame.camera.toward_viewer();
     let box_corners: Vec<DVec3> = (0..8)
@@ -334,13 +339,13 @@ pub fn render_region(
     let cage_faces: Vec<[u32; 3]> = cage_kept.iter().map(|&t| cage.triangles()[t]).collect();
     let cage_colours: Vec<Rgb> = cage_kept
         .iter()
-        .map(|&t| if highlighted[t] { HIGHLIGHT } else { CAGE_FACE })
+        .map(|&t| if highlighted[t] { HIGHLIGHT } else if marked[t] { MARK } else { CAGE_FACE })
         .collect();
-    let red_faces: Vec<[u32; 3]> = cage_kept
-        .iter()
-        .filter(|&&t| highlighted[t])
-        .map(|&t| cage.triangles()[t])
-        .collect();
+    let kept_where = |keep: &dyn Fn(usize) -> bool| -> Vec<[u32; 3]> {
+        cage_kept.iter().filter(|&&t| keep(t)).map(|&t| cage.triangles()[t]).collect()
+    };
+    let red_faces = kept_where(&|t| highlighted[t]);
+    let amber_faces = kept_where(&|t| marked[t] && !highlighted[t]);
     let (skin_near, cage_near) = (
         skin.with_triangles_of_self(&skin_faces),
         cage.with_triangles_of_self(&cage_faces),
@@ -349,15 +354,16 @@ pub fn render_region(
     let skin_layer = frame.surface_layer(skin_near, Colouring::Uniform(SKIN), Shading::Gouraud)?;
     let cage_layer =
         frame.surface_layer(cage_near, Colouring::PerFace(&cage_colours), Shading::Flat)?;
-    // The highlighted faces again on their own, so they show through the cage's front.
-    let red_layer = frame.surface_layer(
-        cage.with_triangles_of_self(&red_faces),
-        Colouring::Uniform(HIGHLIGHT),
-        Shading::Flat,
-    )?;
+    // The highlighted and marked faces again on their own, so they show through the cage's
+    // front, the marked ones fainter.
+    let layer_of = |faces: &[[u32; 3]], colour: Rgb| {
+        frame.surface_layer(cage.with_triangles_of_self(faces), Colouring::Uniform(colour), Shading::Flat)
+    };
+    let (red_layer, amber_layer) = (layer_of(&red_faces, HIGHLIGHT)?, layer_of(&amber_faces, MARK)?);
     image.blend_layers(&[
         (&skin_layer, SKIN_OVER_CAGE),
         (&cage_layer, 0.5),
+        (&amber_layer, 0.6),
         (&red_layer, 0.6),
     ]);
     frame.outline(&mut image, &skin_layer, SKIN_OUTLINE);
@@ -530,11 +536,11 @@ mod tests {
         let cage = MeshRef::new("cage", &cage_p, &cage_t).unwrap();
         let region = (DVec3::splat(-1.2), DVec3::splat(1.2));
         // Faces 2 and 3 are the cage's +Z side, facing the front camera.
-        let image = render_region(skin, cage, &[2, 3], region, View::Front, (80, 80)).unwrap();
+        let image = render_region(skin, cage, (&[2, 3], &[]), region, View::Front, (80, 80)).unwrap();
         let centre = image.pixel(40, 40).unwrap();
         assert!(centre[0] > centre[2] + 60, "red front face: {centre:?}");
         assert_eq!(
-            render_region(skin, cage, &[12], region, View::Front, (80, 80)),
+            render_region(skin, cage, (&[12], &[]), region, View::Front, (80, 80)),
             Err(RenderError::FaceOutOfRange {
                 face: 12,
                 face_count: 12
@@ -544,12 +550,34 @@ mod tests {
             render_region(
                 skin,
                 cage,
-                &[],
+                (&[], &[]),
                 (DVec3::ONE, DVec3::ZERO),
                 View::Front,
                 (80, 80)
             ),
             Err(RenderError::InvalidRegion { .. })
+        ));
+    }
+
+    #[test]
+    fn marked_faces_are_amber_and_highlighted_ones_win() {
+        let (skin_p, skin_t) = cube(DVec3::ZERO, 2.0);
+        let (cage_p, cage_t) = cube(DVec3::ZERO, 1.8);
+        let skin = MeshRef::new("skin", &skin_p, &skin_t).unwrap();
+        let cage = MeshRef::new("cage", &cage_p, &cage_t).unwrap();
+        let region = (DVec3::splat(-1.2), DVec3::splat(1.2));
+        let marked = render_region(skin, cage, (&[], &[2, 3]), region, View::Front, (80, 80)).unwrap();
+        // Off the front face's diagonal edge (x + y = 80 here).
+        let [r, g, b] = marked.pixel(25, 35).unwrap();
+        assert!(r > b + 60 && g > b + 30, "amber front face: {:?}", [r, g, b]);
+        let both = render_region(skin, cage, (&[2, 3], &[2, 3]), region, View::Front, (80, 80)).unwrap();
+        let highlighted = render_region(skin, cage, (&[2, 3], &[]), region, View::Front, (80, 80)).unwrap();
+        assert!(both == highlighted, "a highlighted face is red whether or not it is marked");
+        let red = highlighted.pixel(25, 35).unwrap();
+        assert!(red[0] > red[2] + 60 && g > red[1] + 30, "red {red:?} against amber {:?}", [r, g, b]);
+        assert!(matches!(
+            render_region(skin, cage, (&[], &[12]), region, View::Front, (80, 80)),
+            Err(RenderError::FaceOutOfRange { face: 12, .. })
         ));
     }
 
@@ -562,7 +590,7 @@ mod tests {
         let plain = render_region(
             MeshRef::new("skin", &skin_p, &skin_t).unwrap(),
             cage,
-            &[2],
+            (&[2], &[]),
             region,
             View::Front,
             (80, 80),
@@ -584,7 +612,7 @@ mod tests {
         let occluded = render_region(
             MeshRef::new("skin", &skin_p, &skin_t).unwrap(),
             cage,
-            &[2],
+            (&[2], &[]),
             region,
             View::Front,
             (80, 80),
