@@ -54,6 +54,7 @@ fn demo_writes_every_picture_and_a_page_that_shows_them() {
 
     let expected = [
         ("density.png", (900, 560)),
+        ("density_truth.png", (900, 560)),
         ("fat_cage.png", (896, 872)),
         ("fat_fit.png", (1316, 872)),
         ("fat_muscles.png", (896, 872)),
@@ -81,7 +82,7 @@ fn demo_writes_every_picture_and_a_page_that_shows_them() {
     let second = scratch("second");
     run_demo(&second, "0");
     let again = pictures_in(&second);
-    assert_eq!(again, names.iter().filter(|n| **n != "density.png").map(|n| n.to_string()).collect::<Vec<_>>());
+    assert_eq!(again, names.iter().filter(|n| !n.starts_with("density")).map(|n| n.to_string()).collect::<Vec<_>>());
     for file in again {
         let (a, b) = (std::fs::read(first.join("pictures").join(&file)).unwrap(), std::fs::read(second.join("pictures").join(&file)).unwrap());
         assert!(a == b, "{file} differs between two runs");

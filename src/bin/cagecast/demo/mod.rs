@@ -33,7 +33,7 @@ use rayon::prelude::*;
 use stages::{Display, Reporter, Stage};
 use std::path::PathBuf;
 use subjects::{Muscles, Subject};
-use sweep::{run_sweep, sweep_plot, sweep_table, SweepPoint, SWEEP_CHARACTER};
+use sweep::{run_sweep, sweep_plot, sweep_table, Measure, SweepPoint, SWEEP_CHARACTER};
 use table::Table;
 
 /// The character the others are retargeted from.
@@ -225,9 +225,18 @@ fn picture_jobs<'a>(
         }
     }
     if !sweep_points.is_empty() {
-        jobs.push(Job::new("density.png".into(), "density", "Mean fit error against each cage density parameter, unrepaired cages (paper Fig. 12)".into(), || {
-            Ok(sweep_plot(sweep_points, PLOT.0, PLOT.1))
-        }));
+        jobs.push(Job::new(
+            "density.png".into(),
+            "density",
+            "Metro mean fit error against each cage density parameter, unrepaired cages (paper Fig. 12): a fold maps a few skin points far off".into(),
+            || Ok(sweep_plot(sweep_points, Measure::Metro, PLOT.0, PLOT.1)),
+        ));
+        jobs.push(Job::new(
+            "density_truth.png".into(),
+            "density",
+            "Mean per-vertex (ground-truth) error against each cage density parameter, unrepaired cages: hardly moved by the few far-off points".into(),
+            || Ok(sweep_plot(sweep_points, Measure::Truth, PLOT.0, PLOT.1)),
+        ));
     }
     jobs
 }

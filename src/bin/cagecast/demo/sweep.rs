@@ -140,27 +140,38 @@ pub fn sweep_table(points: &[SweepPoint]) -> Table {
     table
 }
 
-/// The sweep as a line plot: one line per parameter, x its value, y the mean fit %.
-pub fn sweep_plot(points: &[SweepPoint], width: u32, height: u32) -> Image {
+/// What a sweep plot shows on its y axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Measure {
+    /// The Metro mean of the mapped skin to the target skin.
+    Metro,
+    /// The per-vertex ground truth mean.
+    Truth,
+}
+
+/// The sweep as a line plot: one line per parameter, x its value, y the mean fit % that
+/// `measure` names.
+pub fn sweep_plot(points: &[SweepPoint], measure: Measure, width: u32, height: u32) -> Image {
+    let value = |f: &SweepFit| match measure {
+        Measure::Metro => Some(f.mean_percent),
+        Measure::Truth => f.truth_mean_percent,
+    };
     let series: Vec<(&str, Vec<(f64, f64)>)> = PARAMETERS
         .iter()
         .map(|parameter| {
             let line = points
                 .iter()
                 .filter(|p| p.parameter == parameter.name)
-                .filter_map(|p| p.outcome.as_ref().ok().map(|f| (f64::from(p.value), f.mean_percent)))
+                .filter_map(|p| p.outcome.as_ref().ok().and_then(value).map(|y| (f64::from(p.value), y)))
                 .collect();
             (parameter.label, line)
         })
         .collect();
-    line_plot(
-        &series,
-        "density parameter value (others at 8, 8, 4)",
-        "mean fit error (% of diagonal)",
-        &format!("Fit of the template skin mapped into {SWEEP_CHARACTER} vs cage density (unrepaired cages)"),
-        width,
-        height,
-    )
+    let (y_label, title) = match measure {
+        Measure::Metro => ("Metro mean (% of diagonal)", format!("Fit into {SWEEP_CHARACTER} vs cage density, unrepaired")),
+        Measure::Truth => ("ground-truth mean (% of diagonal)", format!("Per-vertex error in {SWEEP_CHARACTER} vs cage density, unrepaired")),
+    };
+    line_plot(&series, "density parameter value (others at 8, 8, 4)", y_label, &title, width, height)
 }
 
 #[cfg(test)]
@@ -176,6 +187,18 @@ mod tests {
         assert_eq!(full[14], ("d_r", 5, (8, 8, 5)));
         assert!(full.iter().all(|&(_, _, d)| CageOptions::with_density(d.0, d.1, d.2).validate().is_ok()));
         assert_eq!(plan(2).len(), 6);
+    }
+
+    #[test]
+    fn plots_show_the_measure_asked_for_and_skip_failures() {
+        let fit = |mean: f64, truth: f64| Ok(SweepFit { cage_vertices: 1, mean_percent: mean, max_percent: 1.0, truth_mean_percent: Some(truth), seconds: 0.0 });
+        let point = |value: u32, outcome: Result<SweepFit, String>| SweepPoint { parameter: "d_c", value, density: (value, 8, 4), outcome };
+        let points = vec![point(4, fit(0.3, 0.42)), point(6, fit(9.0, 0.41)), point(8, Err("cage failed".into()))];
+        let (metro, truth) = (sweep_plot(&points, Measure::Metro, 400, 300), sweep_plot(&points, Measure::Truth, 400, 300));
+        assert_eq!((metro.width(), metro.height()), (400, 300));
+        assert!(metro != truth);
+        let without_failure = sweep_plot(&points[..2], Measure::Metro, 400, 300);
+        assert!(metro == without_failure, "a failed density draws nothing");
     }
 
     #[test]
