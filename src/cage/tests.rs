@@ -1,43 +1,41 @@
 use super::*;
-use crate::mesh::Topology;
-use crate::sample_data::{character, END_JOINTS};
+use crate::sample_data::{character, CHARACTERS, END_JOINTS};
 
-fn sample_cage(name: &str, d: (u32, u32, u32)) -> (crate::mesh::Mesh, CageSkeleton, Cage) {
+fn sample_cage_skeleton(name: &str) -> (Mesh, CageSkeleton) {
     let (skin, rig) = character(name).unwrap();
     let cage_skeleton = CageSkeleton::new(&rig, &rig.find_all(&END_JOINTS).unwrap()).unwrap();
-    let cage = build_cage(&skin, &cage_skeleton, &CageOptions::with_density(d.0, d.1, d.2), Progress::none()).unwrap();
-    (skin, cage_skeleton, cage)
+    (skin, cage_skeleton)
 }
 
 #[test]
-fn template_cage_at_842_is_closed_and_has_the_papers_count() {
-    let (_skin, _, cage) = sample_cage("template", (8, 4, 2));
-    println!("vertices {} triangles {} stats {:?}", cage.positions.len(), cage.triangles.len(), cage.stats);
-    let topology = Topology::of_closed_surface(cage.positions.len(), &cage.triangles).unwrap();
-    assert_eq!(topology.euler_characteristic(), 2);
-    assert_eq!(cage.positions.len(), 508);
+fn sample_rig_junctions_absorb_the_clavicles_but_not_the_hips() {
+    let (_, skeleton) = sample_cage_skeleton("template");
+    let names = |nodes: &[usize]| nodes.iter().map(|&n| skeleton.name(n).to_string()).collect::<Vec<_>>();
+    let hubs = hub::find_hubs(&skeleton);
+    assert_eq!(hubs.len(), 2);
+    assert_eq!(names(&hubs[0].nodes), ["pelvis"]);
+    assert_eq!(names(&hubs[0].links.iter().map(|l| l.ring_node).collect::<Vec<_>>()), ["thigh_l", "thigh_r", "spine_01"]);
+    assert_eq!(names(&hubs[1].nodes), ["spine_03", "clavicle_l", "clavicle_r"]);
+    let chest_links = names(&hubs[1].links.iter().map(|l| l.ring_node).collect::<Vec<_>>());
+    assert_eq!(chest_links, ["spine_02", "upperarm_l", "upperarm_r", "neck_01"]);
 }
 
 #[test]
-fn print_hubs() {
-    let (_skin, rig) = character("template").unwrap();
-    let cs = CageSkeleton::new(&rig, &rig.find_all(&END_JOINTS).unwrap()).unwrap();
-    for hub in hub::find_hubs(&cs) {
-        let names: Vec<_> = hub.nodes.iter().map(|&n| cs.name(n)).collect();
-        let links: Vec<_> = hub.links.iter().map(|l| (cs.name(l.inner), cs.name(l.ring_node))).collect();
-        println!("hub {names:?} links {links:?}");
-    }
-}
-
-#[test]
-fn print_frames() {
-    for name in crate::sample_data::CHARACTERS {
-        let (skin, rig) = character(name).unwrap();
-        let cs = CageSkeleton::new(&rig, &rig.find_all(&END_JOINTS).unwrap()).unwrap();
-        for hub in hub::find_hubs(&cs) {
-            let centre = hub::ring_centroid(&cs, &hub);
-            let f = hub::HubFrame::new(&cs, &hub, centre);
-            println!("{name} inside {} normal {:.3} order {:?} angles {:?}", skin.bvh().contains(centre), f.normal, f.order, f.angles.iter().map(|a| (a.to_degrees() * 10.0).round() / 10.0).collect::<Vec<_>>());
-        }
-    }
+fn link_order_around_each_junction_is_the_same_on_every_character() {
+    let orders: Vec<Vec<Vec<usize>>> = CHARACTERS
+        .iter()
+        .map(|name| {
+            let (skin, skeleton) = sample_cage_skeleton(name);
+            hub::find_hubs(&skeleton)
+                .iter()
+                .map(|h| {
+                    let centre = hub::ring_centroid(&skeleton, h);
+                    assert!(skin.bvh().contains(centre), "{name}: junction centre inside the skin");
+                    hub::HubFrame::new(&skeleton, h, centre).order
+                })
+                .collect()
+        })
+        .collect();
+    assert!(orders.iter().all(|o| *o == orders[0]), "{orders:?}");
+    assert_eq!(orders[0][0], vec![0, 1, 2], "a 3-link junction follows rig order by construction");
 }

@@ -53,25 +53,3 @@ fn a_torus_is_not_genus_zero() {
     assert!(error.to_string().contains("1 handle"), "{error}");
     assert_eq!(crate::ffi::cagecast_status::of(&error), crate::ffi::cagecast_status::CAGECAST_NOT_GENUS_ZERO);
 }
-
-#[test]
-#[ignore]
-fn where_are_the_problems() {
-    let (skin, rig) = character("template").unwrap();
-    let ends = rig.find_all(&END_JOINTS).unwrap();
-    let (cs, cage) = build_cage_for_rig(&skin, &rig, &ends, &CageOptions::with_density(8, 8, 4), Progress::none()).unwrap();
-    let pairs = intersect::intersecting_pairs(&cage.positions, &cage.triangles);
-    let mut histogram = std::collections::BTreeMap::new();
-    for [a, b] in &pairs {
-        let label = |f: u32| {
-            let o = &cage.origins[cage.triangles[f as usize][0] as usize];
-            format!("{}:{:?}", cs.name(o.node), o.part)
-        };
-        let mut key = [label(*a), label(*b)];
-        key.sort();
-        *histogram.entry(key).or_insert(0) += 1;
-    }
-    for (k, n) in histogram {
-        println!("{n:4} {k:?}");
-    }
-}
