@@ -23,6 +23,7 @@ fn run(name: &str, repair: bool, threads: usize) -> Retargeted {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "minutes in a debug build; run with cargo test --release")]
 fn repaired_retargets_fit_every_character() {
     for name in ["muscular", "fat", "chubby", "slim_female"] {
         let r = run(name, true, 2);
@@ -42,6 +43,7 @@ fn repaired_retargets_fit_every_character() {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "minutes in a debug build; run with cargo test --release")]
 fn output_is_the_same_on_one_and_two_threads() {
     let (one, two) = (run("chubby", true, 1), run("chubby", true, 2));
     assert_eq!(one.target_cage.positions, two.target_cage.positions);

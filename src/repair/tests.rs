@@ -17,6 +17,7 @@ fn repaired(name: &str, density: (u32, u32, u32), threads: usize) -> (crate::mes
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "slow in a debug build; run with cargo test --release")]
 fn repair_removes_3d_intersections_keeps_faces_and_stays_on_the_skin() {
     let (skin, cage, fixed, report) = repaired("fat", (8, 8, 4), 2);
     println!("fat (8,8,4): {report:?}");
@@ -38,6 +39,7 @@ fn repair_removes_3d_intersections_keeps_faces_and_stays_on_the_skin() {
 }
 
 #[test]
+#[cfg_attr(debug_assertions, ignore = "slow in a debug build; run with cargo test --release")]
 fn repair_is_the_same_on_one_and_two_threads() {
     let (_, _, one, a) = repaired("template", (8, 4, 2), 1);
     let (_, _, two, b) = repaired("template", (8, 4, 2), 2);
