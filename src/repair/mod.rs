@@ -96,12 +96,6 @@ pub struct Problems {
     pub degenerate_faces: usize,
 }
 
-impl Problems {
-    pub fn total(&self) -> usize {
-        self.sphere_folds + self.intersecting_pairs + self.degenerate_faces
-    }
-}
-
 /// What the repair did.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct RepairReport {
