@@ -24,6 +24,13 @@ pub struct FaceTerms {
     pub area: f64,
 }
 
+impl FaceTerms {
+    /// Whether the face's sphere patch is inverted (or has no area): a fold.
+    pub fn is_fold(&self) -> bool {
+        self.patch_area <= 0.0
+    }
+}
+
 /// The fixed parts of the energy: weights and coefficients.
 #[derive(Debug, Clone)]
 pub struct Energy {

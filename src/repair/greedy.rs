@@ -1,13 +1,15 @@
 //! The greedy search of the paper's Table 1, over problems first and energy second.
 
 use super::energy::{ray_deviation, triangle_area, AreaSums, Energy, FaceTerms};
+use super::face_grid::{Aabb, FaceGrid};
 use super::intersect::{corners, intersecting_pairs, triangles_intersect};
+use super::patch::{PatchCorner, Patches};
 use super::{Problems, RepairOptions, RepairReport};
 use crate::cage::{Cage, VertexOrigin};
 use crate::mesh::Mesh;
 use crate::progress::Progress;
 use crate::random::SplitMix64;
-use crate::sphere::{spherical_triangle_area, SphereMap};
+use crate::sphere::SphereMap;
 use crate::Error;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -53,6 +55,7 @@ impl Score {
 struct State<'a> {
     skin: &'a Mesh,
     sphere: &'a SphereMap,
+    patches: Patches<'a>,
     triangles: &'a [[u32; 3]],
     initial: Vec<VertexOrigin>,
     initial_positions: Vec<DVec3>,
@@ -66,10 +69,9 @@ struct State<'a> {
     degenerate_below: f64,
     hits: Vec<u32>,
     pairs: usize,
-    /// Face boxes, and faces sorted by their box's lowest x, for overlap queries.
-    boxes: Vec<(DVec3, DVec3)>,
-    by_x: Vec<u32>,
-    widest: f64,
+    /// Face boxes, and a grid over them for overlap queries.
+    boxes: Vec<Aabb>,
+    grid: FaceGrid,
 }
 
 /// One cage to repair: the skin it was built on, the skin's spherical parameterization, the cage.
@@ -128,13 +130,9 @@ pub fn repair_together(cages: &[CageOnSkin], options: &RepairOptions, progress: 
     // if it still improves them, so a round moves many vertices and never makes things worse.
     while !current.done(options) && rounds < options.max_iterations as usize {
         let labelled = union_of_labelled(&states, options);
-        let mut proposals: Vec<(u32, Vec<Candidate>, Score)> = labelled
-            .par_iter()
-            .filter_map(|&v| best_move(&states, v, rounds as u64, options))
-            .collect::<Vec<_>>()
-            .into_iter()
-            .filter(|m| m.2.better_than(&current))
-            .collect();
+        let parts: Vec<_> = states.iter().map(State::score_parts).collect();
+        let mut proposals: Vec<(u32, Vec<Candidate>, Score)> =
+            labelled.par_iter().filter_map(|&v| best_move(&states, &parts, v, rounds as u64, current, options)).collect();
         proposals.sort_by(|a, b| {
             (a.2.solid, a.2.folds).cmp(&(b.2.solid, b.2.folds)).then(a.2.energy.total_cmp(&b.2.energy)).then(a.0.cmp(&b.0))
         });
@@ -191,20 +189,28 @@ fn union_of_labelled(states: &[State], options: &RepairOptions) -> Vec<u32> {
     all
 }
 
-/// The best deflection of `v`'s ray for all cages at once, with the combined score after it.
-fn best_move(states: &[State], v: u32, round: u64, options: &RepairOptions) -> Option<(u32, Vec<Candidate>, Score)> {
-    let parts: Vec<_> = states.iter().map(State::score_parts).collect();
-    deflections(v, round, options)
-        .into_iter()
-        .filter_map(|(tilt, azimuth)| {
-            let candidates: Vec<Candidate> = states.iter().map(|s| s.candidate(v, tilt, azimuth)).collect::<Option<_>>()?;
-            let score = combined(states.iter().zip(&candidates).zip(&parts).map(|((s, c), p)| s.score_after(v, c, p)));
-            Some((v, candidates, score))
-        })
-        .fold(None, |best: Option<(u32, Vec<Candidate>, Score)>, m| match best {
-            Some(b) if !m.2.better_than(&b.2) => Some(b),
-            _ => Some(m),
-        })
+/// The best deflection of `v`'s ray for all cages at once, with the combined score after it,
+/// if it beats `current`. `parts` are each cage's [`State::score_parts`]. A candidate that
+/// leaves more 3D problems than `current` or the best so far cannot win, so its sphere
+/// patches (the costly part) are not computed.
+fn best_move(states: &[State], parts: &[(Problems, f64, f64)], v: u32, round: u64, current: Score, options: &RepairOptions) -> Option<(u32, Vec<Candidate>, Score)> {
+    let mut best: Option<(u32, Vec<Candidate>, Score)> = None;
+    for (tilt, azimuth) in deflections(v, round, options) {
+        let Some(candidates) = states.iter().map(|s| s.candidate(v, tilt, azimuth)).collect::<Option<Vec<Candidate>>>() else {
+            continue;
+        };
+        let solids: Vec<Problems> = states.iter().zip(&candidates).zip(parts).map(|((s, c), p)| s.solid_after(v, c, p.0)).collect();
+        let solid: usize = solids.iter().map(|p| p.intersecting_pairs + p.degenerate_faces).sum();
+        let bound = best.as_ref().map_or(current.solid, |b| b.2.solid.min(current.solid));
+        if solid > bound {
+            continue;
+        }
+        let score = combined(states.iter().zip(&candidates).zip(parts).zip(solids).map(|(((s, c), p), solid)| s.score_with(v, c, p, solid)));
+        if score.better_than(&current) && best.as_ref().is_none_or(|b| score.better_than(&b.2)) {
+            best = Some((v, candidates, score));
+        }
+    }
+    best
 }
 
 /// Seeded random deflections (tilt from the original ray, azimuth around it) of vertex `v` in
@@ -224,13 +230,16 @@ impl<'a> State<'a> {
         for (f, t) in cage.triangles.iter().enumerate() {
             t.iter().for_each(|&v| incident[v as usize].push(f as u32));
         }
-        let faces: Vec<FaceTerms> = (0..cage.triangles.len()).map(|f| face_terms(&cage.positions, &sphere_points, cage.triangles[f])).collect();
+        let patches = Patches { skin, sphere, subdivision: options.patch_subdivision as usize };
+        let corner = |v: u32| PatchCorner { vertex: v, ray_origin: cage.origins[v as usize].ray_origin, position: cage.positions[v as usize], sphere_point: sphere_points[v as usize] };
+        let faces: Vec<FaceTerms> = cage.triangles.par_iter().map(|t| face_terms(&patches, t.map(corner))).collect();
         let energy = Energy::new(&faces, options.k_area, options.k_ray);
         let sums = AreaSums::of(&faces);
         let degenerate_below = options.degenerate_relative_area * sums.sum / sums.count.max(1.0);
         let mut state = State {
             skin,
             sphere,
+            patches,
             triangles: &cage.triangles,
             initial: cage.origins.clone(),
             initial_positions: cage.positions.clone(),
@@ -245,8 +254,7 @@ impl<'a> State<'a> {
             hits: Vec::new(),
             pairs: 0,
             boxes: Vec::new(),
-            by_x: Vec::new(),
-            widest: 0.0,
+            grid: FaceGrid::new(&[]),
         };
         state.recount_intersections();
         state
@@ -254,9 +262,7 @@ impl<'a> State<'a> {
 
     fn index_boxes(&mut self) {
         self.boxes = self.triangles.iter().map(|t| bounds(corners(&self.positions, t))).collect();
-        self.by_x = (0..self.triangles.len() as u32).collect();
-        self.by_x.sort_by(|&a, &b| self.boxes[a as usize].0.x.total_cmp(&self.boxes[b as usize].0.x));
-        self.widest = self.boxes.iter().map(|b| b.1.x - b.0.x).fold(0.0, f64::max);
+        self.grid = FaceGrid::new(&self.boxes);
     }
 
     fn recount_intersections(&mut self) {
@@ -270,13 +276,22 @@ impl<'a> State<'a> {
         self.pairs = pairs.len();
     }
 
-    fn is_fold(&self, t: [u32; 3]) -> bool {
-        super::is_sphere_fold(t.map(|v| self.sphere_points[v as usize]))
+    fn is_fold(&self, f: usize) -> bool {
+        self.faces[f].is_fold()
+    }
+
+    /// The patch corner of vertex `v`, at `moved` if it is the vertex that moves.
+    fn corner(&self, v: u32, moved: Option<(u32, &Candidate)>) -> PatchCorner {
+        let (position, sphere_point) = match moved {
+            Some((m, c)) if m == v => (c.position, c.sphere_point),
+            _ => (self.positions[v as usize], self.sphere_points[v as usize]),
+        };
+        PatchCorner { vertex: v, ray_origin: self.initial[v as usize].ray_origin, position, sphere_point }
     }
 
     fn problems(&self) -> Problems {
         Problems {
-            sphere_folds: self.triangles.iter().filter(|&&t| self.is_fold(t)).count(),
+            sphere_folds: self.faces.iter().filter(|f| f.is_fold()).count(),
             intersecting_pairs: self.pairs,
             degenerate_faces: self.faces.iter().filter(|f| f.area < self.degenerate_below).count(),
         }
@@ -309,24 +324,30 @@ impl<'a> State<'a> {
         let mut flagged = vec![false; self.positions.len()];
         for (f, &t) in self.triangles.iter().enumerate() {
             let solid = self.hits[f] > 0 || self.faces[f].area < self.degenerate_below;
-            if solid || (!options.stop_when_solid && self.is_fold(t)) {
+            if solid || (!options.stop_when_solid && self.is_fold(f)) {
                 t.iter().for_each(|&v| flagged[v as usize] = true);
             }
         }
         (0..self.positions.len() as u32).filter(|&v| flagged[v as usize]).collect()
     }
 
-    /// Where `v`'s original ray, deflected by `tilt` towards `azimuth`, leaves the skin. The
-    /// azimuth is measured from the direction to `v`'s first neighbour in its first face, so
+    /// The frame deflections of `v`'s ray are measured in: its original ray's direction and
+    /// two directions across it, the first towards `v`'s first neighbour in its first face, so
     /// corresponding cages deflect corresponding rays alike.
-    fn candidate(&self, v: u32, tilt: f64, azimuth: f64) -> Option<Candidate> {
-        let origin = &self.initial[v as usize];
-        let axis = origin.ray_direction.normalize();
+    fn deflection_frame(&self, v: u32) -> Option<[DVec3; 3]> {
+        let axis = self.initial[v as usize].ray_direction.normalize();
         let face = self.triangles[*self.incident[v as usize].first()? as usize];
         let k = face.iter().position(|&w| w == v)?;
         let towards = self.initial_positions[face[(k + 1) % 3] as usize] - self.initial_positions[v as usize];
         let u = (towards - axis * towards.dot(axis)).normalize_or(axis.any_orthonormal_vector());
-        let w = axis.cross(u);
+        Some([axis, u, axis.cross(u)])
+    }
+
+    /// Where `v`'s original ray, deflected by `tilt` towards `azimuth` in its
+    /// [`Self::deflection_frame`], leaves the skin.
+    fn candidate(&self, v: u32, tilt: f64, azimuth: f64) -> Option<Candidate> {
+        let origin = &self.initial[v as usize];
+        let [axis, u, w] = self.deflection_frame(v)?;
         let direction = axis * tilt.cos() + (u * azimuth.cos() + w * azimuth.sin()) * tilt.sin();
         let hit = self.skin.bvh().first_hit(origin.ray_origin, direction, f64::INFINITY).filter(|h| h.facing > 0.0)?;
         Some(Candidate {
@@ -345,25 +366,34 @@ impl<'a> State<'a> {
 
     /// The score if `v` moved to `c`: only its faces change.
     fn score_after(&self, v: u32, c: &Candidate, base: &(Problems, f64, f64)) -> Score {
-        let (mut problems, mut sphere, mut rays) = (base.0, base.1, base.2);
-        let mut sums = self.sums;
-        let mut positions_override = |i: u32| if i == v { c.position } else { self.positions[i as usize] };
-        let sphere_override = |i: u32| if i == v { c.sphere_point } else { self.sphere_points[i as usize] };
+        let problems = self.solid_after(v, c, base.0);
+        self.score_with(v, c, base, problems)
+    }
+
+    /// `problems` with the 3D counts (intersecting pairs, degenerate faces) as they would be
+    /// if `v` moved to `c`: only its faces change.
+    fn solid_after(&self, v: u32, c: &Candidate, mut problems: Problems) -> Problems {
         for &f in &self.incident[v as usize] {
             let t = self.triangles[f as usize];
-            let old = self.faces[f as usize];
-            let corners_now = t.map(&mut positions_override);
-            let s = t.map(sphere_override);
-            let new = FaceTerms { patch_area: spherical_triangle_area(s[0], s[1], s[2]), area: triangle_area(corners_now) };
-            sphere += self.energy.sphere_term(f as usize, new) - self.energy.sphere_term(f as usize, old);
-            sums = sums.with(old.area, new.area);
-            let was_fold = self.is_fold(t);
-            let is_fold = super::is_sphere_fold(s);
-            problems.sphere_folds = problems.sphere_folds + usize::from(is_fold) - usize::from(was_fold);
-            let (was_degenerate, is_degenerate) = (old.area < self.degenerate_below, new.area < self.degenerate_below);
+            let corners_now = t.map(|w| if w == v { c.position } else { self.positions[w as usize] });
+            let (was_degenerate, is_degenerate) = (self.faces[f as usize].area < self.degenerate_below, triangle_area(corners_now) < self.degenerate_below);
             problems.degenerate_faces = problems.degenerate_faces + usize::from(is_degenerate) - usize::from(was_degenerate);
             let hits = self.hits_of(f as usize, corners_now);
             problems.intersecting_pairs = problems.intersecting_pairs + hits - self.hits[f as usize] as usize;
+        }
+        problems
+    }
+
+    /// The score if `v` moved to `c`, given the 3D counts after the move from [`Self::solid_after`].
+    fn score_with(&self, v: u32, c: &Candidate, base: &(Problems, f64, f64), mut problems: Problems) -> Score {
+        let (mut sphere, mut rays) = (base.1, base.2);
+        let mut sums = self.sums;
+        for &f in &self.incident[v as usize] {
+            let old = self.faces[f as usize];
+            let new = face_terms(&self.patches, self.triangles[f as usize].map(|w| self.corner(w, Some((v, c)))));
+            sphere += self.energy.sphere_term(f as usize, new) - self.energy.sphere_term(f as usize, old);
+            sums = sums.with(old.area, new.area);
+            problems.sphere_folds = problems.sphere_folds + usize::from(new.is_fold()) - usize::from(old.is_fold());
         }
         rays += self.deviation(v as usize, c.position) - self.deviation(v as usize, self.positions[v as usize]);
         Score::of(&problems, sphere + self.energy.k_area * sums.degeneracy() + self.energy.k_ray * rays)
@@ -374,20 +404,14 @@ impl<'a> State<'a> {
     /// them: they share the vertex with `f` and are skipped anyway.
     fn hits_of(&self, f: usize, own: [DVec3; 3]) -> usize {
         let t = self.triangles[f];
-        let own_box = bounds(own);
-        let start = self.by_x.partition_point(|&g| self.boxes[g as usize].0.x < own_box.0.x - self.widest);
-        self.by_x[start..]
-            .iter()
-            .take_while(|&&g| self.boxes[g as usize].0.x <= own_box.1.x)
-            .filter(|&&g| {
-                let u = self.triangles[g as usize];
-                let b = self.boxes[g as usize];
-                !u.iter().any(|w| t.contains(w))
-                    && own_box.0.cmple(b.1).all()
-                    && b.0.cmple(own_box.1).all()
-                    && triangles_intersect(own, corners(&self.positions, &u))
-            })
-            .count()
+        let mut hits = 0;
+        self.grid.for_each_overlapping(&self.boxes, bounds(own), |g| {
+            let u = self.triangles[g as usize];
+            if !u.iter().any(|w| t.contains(w)) && triangles_intersect(own, corners(&self.positions, &u)) {
+                hits += 1;
+            }
+        });
+        hits
     }
 
     fn apply(&mut self, v: u32, c: Candidate) {
@@ -399,7 +423,7 @@ impl<'a> State<'a> {
         self.origins[i].barycentric = c.barycentric;
         for &f in &self.incident[i] {
             let old = self.faces[f as usize];
-            let new = face_terms(&self.positions, &self.sphere_points, self.triangles[f as usize]);
+            let new = face_terms(&self.patches, self.triangles[f as usize].map(|w| self.corner(w, None)));
             self.sums = self.sums.with(old.area, new.area);
             self.faces[f as usize] = new;
         }
@@ -407,11 +431,10 @@ impl<'a> State<'a> {
     }
 }
 
-fn bounds(c: [DVec3; 3]) -> (DVec3, DVec3) {
+fn bounds(c: [DVec3; 3]) -> Aabb {
     (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]))
 }
 
-fn face_terms(positions: &[DVec3], sphere_points: &[DVec3], t: [u32; 3]) -> FaceTerms {
-    let s = t.map(|v| sphere_points[v as usize]);
-    FaceTerms { patch_area: spherical_triangle_area(s[0], s[1], s[2]), area: triangle_area(corners(positions, &t)) }
+fn face_terms(patches: &Patches, corners: [PatchCorner; 3]) -> FaceTerms {
+    FaceTerms { patch_area: patches.signed_area(corners), area: triangle_area(corners.map(|c| c.position)) }
 }

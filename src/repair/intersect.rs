@@ -95,22 +95,6 @@ pub fn intersecting_pairs(positions: &[DVec3], triangles: &[[u32; 3]]) -> Vec<[u
     pairs
 }
 
-/// Faces among `all` that intersect face `face`, sharing no vertex with it.
-pub fn faces_hit_by(positions: &[DVec3], triangles: &[[u32; 3]], face: usize) -> usize {
-    let own = corners(positions, &triangles[face]);
-    let own_box = bounds(own);
-    triangles
-        .iter()
-        .enumerate()
-        .filter(|&(other, t)| {
-            other != face
-                && !share_vertex(triangles[face], *t)
-                && overlap(own_box, bounds(corners(positions, t)))
-                && triangles_intersect(own, corners(positions, t))
-        })
-        .count()
-}
-
 pub fn corners(positions: &[DVec3], t: &[u32; 3]) -> [DVec3; 3] {
     t.map(|v| positions[v as usize])
 }

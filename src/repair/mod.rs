@@ -2,8 +2,10 @@
 //! checked again in 3D.
 //!
 //! The cage's vertices are pinned to the skin through their skin face and barycentric
-//! coordinates and mapped to the skin's spherical parameterization ([`crate::sphere`]), so the
-//! cage becomes a spherical triangulation. A cage without folds maps to patches that tile the
+//! coordinates and mapped to the skin's spherical parameterization ([`crate::sphere`]), so each
+//! cage face becomes a patch on the sphere ([`patch`]: the face subdivided and carried to the
+//! skin along its corners' interpolated rays, then to the sphere; the paper's geodesic triangle
+//! through the corners is subdivision 1). A cage without folds maps to patches that tile the
 //! sphere once: every patch is positively oriented and their areas add up to 4 pi; a fold
 //! shows as inverted patches and an area sum above 4 pi. The greedy search of Table 1 moves
 //! one cage vertex per iteration to the best of several candidate positions, each found by
@@ -19,8 +21,10 @@
 //! [`RepairOptions::stop_when_solid`]), when no candidate improves, or at the round limit.
 
 pub mod energy;
+mod face_grid;
 mod greedy;
 pub mod intersect;
+pub mod patch;
 
 pub use greedy::{repair_cage, repair_together, CageOnSkin};
 
@@ -42,13 +46,18 @@ pub struct RepairOptions {
     /// Faces with less than this fraction of the mean face area count as degenerate.
     pub degenerate_relative_area: f64,
     /// Stop once no faces intersect in 3D and none is degenerate, even if sphere folds remain.
-    /// The sphere criterion compares geodesic triangles through the mapped vertices, which
-    /// over-counts folds where the parameterization is strongly distorted (measured on the fat
-    /// character at (8,8,4): 301 "folds" and a patch-area excess of 22 on a sphere of 4 pi);
-    /// repairing them all moved 37% of the vertices and worsened the muscular retarget's fit
-    /// (Metro mean 0.092% -> 0.132%), so by default only the 3D problems that break the mean
-    /// value mapping drive the search. `false` runs the paper's criterion to the end.
+    /// Measured on the five sample characters at (8,8,4), single cages: stopping at a clean 3D
+    /// cage takes 0.4-1.5 s and leaves 30-49 of the 75-100 folds; running the fold criterion to
+    /// the end takes 1.0-5.5 s and leaves 5-14, all where the pelvis fan meets the spine (the
+    /// fan's side rays, cast from the low junction centre, climb above the spine's first
+    /// section); the retarget fit is slightly better stopping early (chubby: Metro max 1.13%
+    /// vs 1.79% of the diagonal). The 3D problems are the ones that break the mean
+    /// value mapping, so they alone stop the search by default; `false` runs the paper's
+    /// criterion to the end.
     pub stop_when_solid: bool,
+    /// Subdivisions per cage face edge of the sphere patches ([`patch`]); 1 is the paper's
+    /// geodesic triangle through the corners.
+    pub patch_subdivision: u32,
 }
 
 impl Default for RepairOptions {
@@ -62,6 +71,7 @@ impl Default for RepairOptions {
             seed: 0x5eed,
             degenerate_relative_area: 1e-3,
             stop_when_solid: true,
+            patch_subdivision: 4,
         }
     }
 }
@@ -77,6 +87,9 @@ impl RepairOptions {
         }
         if !(self.max_deflection_degrees > 0.0 && self.max_deflection_degrees <= 90.0) {
             return Err(format!("maximum deflection {} must be within (0, 90] degrees", self.max_deflection_degrees));
+        }
+        if !(1..=16).contains(&self.patch_subdivision) {
+            return Err(format!("patch subdivision = {} must be within 1..=16", self.patch_subdivision));
         }
         if !(self.degenerate_relative_area >= 0.0 && self.degenerate_relative_area < 1.0) {
             return Err("degenerate relative area must be within [0, 1)".into());
@@ -120,18 +133,17 @@ pub struct RepairReport {
 #[cfg(test)]
 mod tests;
 
-/// Whether the sphere patch of a cage face (its corners' sphere points, in face order) is
-/// inverted: a fold, counted in [`Problems::sphere_folds`].
-pub fn is_sphere_fold(corners: [glam::DVec3; 3]) -> bool {
-    crate::sphere::orientation(corners[0], corners[1], corners[2]) <= 0.0
-}
-
-/// The faces of `cage` (built on the skin whose parameterization is `sphere`) that fold on the
-/// sphere, in face order: each vertex is taken to the sphere through its skin face and
-/// barycentric coordinates, as the repair does.
-pub fn folded_faces(sphere: &crate::sphere::SphereMap, cage: &crate::cage::Cage) -> Vec<usize> {
-    let points: Vec<glam::DVec3> = cage.origins.iter().map(|o| sphere.map(o.face, o.barycentric)).collect();
-    (0..cage.triangles.len()).filter(|&f| is_sphere_fold(cage.triangles[f].map(|v| points[v as usize]))).collect()
+/// The faces of `cage` (built on `skin`, whose parameterization is `sphere`) whose sphere
+/// patch at `subdivision` ([`patch`]) is inverted, in face order: the folds a repair counts.
+pub fn folded_faces(skin: &crate::mesh::Mesh, sphere: &crate::sphere::SphereMap, cage: &crate::cage::Cage, subdivision: u32) -> Vec<usize> {
+    use rayon::prelude::*;
+    let patches = patch::Patches { skin, sphere, subdivision: subdivision as usize };
+    let corner = |v: u32| {
+        let o = &cage.origins[v as usize];
+        patch::PatchCorner { vertex: v, ray_origin: o.ray_origin, position: cage.positions[v as usize], sphere_point: sphere.map(o.face, o.barycentric) }
+    };
+    let folded: Vec<bool> = cage.triangles.par_iter().map(|t| patches.signed_area(t.map(corner)) <= 0.0).collect();
+    (0..cage.triangles.len()).filter(|&f| folded[f]).collect()
 }
 
 /// The skin's spherical parameterization, built for a repair, and what it cost.

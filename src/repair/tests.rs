@@ -4,6 +4,7 @@ use crate::mesh::Topology;
 use crate::progress::Progress;
 use crate::sample_data::{character, END_JOINTS};
 use crate::sphere::SphereMap;
+use glam::DVec3;
 
 fn repaired(name: &str, density: (u32, u32, u32), threads: usize) -> (crate::mesh::Mesh, crate::cage::Cage, crate::cage::Cage, RepairReport) {
     let (skin, rig) = character(name).unwrap();
@@ -27,8 +28,8 @@ fn repair_removes_3d_intersections_keeps_faces_and_stays_on_the_skin() {
     assert!(report.after.sphere_folds <= report.before.sphere_folds);
     assert_eq!(intersect::intersecting_pairs(&fixed.positions, &fixed.triangles).len(), 0, "an independent recount agrees");
     let sphere = SphereMap::new(skin.positions(), skin.triangles(), Progress::none()).unwrap();
-    assert_eq!(folded_faces(&sphere, &cage).len(), report.before.sphere_folds);
-    assert_eq!(folded_faces(&sphere, &fixed).len(), report.after.sphere_folds);
+    assert_eq!(folded_faces(&skin, &sphere, &cage, 4).len(), report.before.sphere_folds);
+    assert_eq!(folded_faces(&skin, &sphere, &fixed, 4).len(), report.after.sphere_folds);
     assert_eq!(fixed.triangles, cage.triangles);
     assert_eq!(Topology::of_closed_surface(fixed.positions.len(), &fixed.triangles).unwrap().euler_characteristic(), 2);
     let tolerance = 1e-9 * skin.diagonal();
@@ -51,6 +52,87 @@ fn repair_is_the_same_on_one_and_two_threads() {
 fn a_torus_is_not_genus_zero() {
     let (positions, triangles) = crate::mesh::test_shapes::torus(24, 12, 2.0, 0.6);
     let error = SphereMap::new(&positions, &triangles, Progress::none()).unwrap_err();
+    let error = crate::Error::from(error);
+    assert!(error.to_string().contains("1 handle"), "{error}");
+    assert_eq!(crate::ffi::cagecast_status::of(&error), crate::ffi::cagecast_status::CAGECAST_NOT_GENUS_ZERO);
+}
+
+/// Deflects vertex `v`'s ray past its neighbour `towards` (by `beyond` times the angle between
+/// their rays, seen from `v`'s ray origin) and puts `v` where that ray leaves the skin, as if
+/// the cage had been built that way.
+fn deflect_past(skin: &crate::mesh::Mesh, cage: &mut crate::cage::Cage, v: usize, towards: usize, beyond: f64) {
+    let origin = cage.origins[v].ray_origin;
+    let (a, b) = ((cage.positions[v] - origin).normalize(), (cage.positions[towards] - origin).normalize());
+    let angle = a.angle_between(b);
+    let axis = a.cross(b).normalize();
+    let direction = glam::DQuat::from_axis_angle(axis, beyond * angle) * a;
+    let hit = skin.bvh().first_hit(origin, direction, f64::INFINITY).filter(|h| h.facing > 0.0).unwrap();
+    cage.positions[v] = hit.point;
+    cage.origins[v] = crate::cage::VertexOrigin { ray_direction: direction, face: hit.face, barycentric: hit.barycentric, ..cage.origins[v] };
+}
+
+/// A neighbour of `v` in the cage built by the same joint's rays.
+fn neighbour_of_same_part(cage: &crate::cage::Cage, v: usize) -> usize {
+    cage.triangles
+        .iter()
+        .filter(|t| t.contains(&(v as u32)))
+        .flatten()
+        .map(|&w| w as usize)
+        .find(|&w| w != v && cage.origins[w].part == cage.origins[v].part && cage.origins[w].joint == cage.origins[v].joint)
+        .unwrap()
+}
+
+#[test]
+#[cfg_attr(debug_assertions, ignore = "slow in a debug build; run with cargo test --release")]
+fn cages_folded_on_purpose_at_the_shoulder_and_the_pelvis_fan_are_repaired() {
+    use crate::cage::VertexPart;
+    let (skin, rig) = character("template").unwrap();
+    let sphere = SphereMap::new(skin.positions(), skin.triangles(), Progress::none()).unwrap();
+    let ends = rig.find_all(&END_JOINTS).unwrap();
+    let (_, built) = build_cage_for_rig(&skin, &rig, &ends, &CageOptions::with_density(8, 4, 2), Progress::none()).unwrap();
+    let find = |joint: &str, part: VertexPart| {
+        let joint = rig.find(joint).unwrap();
+        built.origins.iter().position(|o| o.joint == joint && o.part == part).unwrap()
+    };
+    let shoulder = find("upperarm_l", VertexPart::Section);
+    let fan = find("pelvis", VertexPart::JunctionRing);
+    let mut broken = built.clone();
+    for v in [shoulder, fan] {
+        let next = neighbour_of_same_part(&built, v);
+        deflect_past(&skin, &mut broken, v, next, 1.6);
+    }
+    let incident: Vec<usize> =
+        (0..broken.triangles.len()).filter(|&f| broken.triangles[f].iter().any(|&w| w as usize == shoulder || w as usize == fan)).collect();
+    let folded_before = folded_faces(&skin, &sphere, &broken, 4);
+    assert!(incident.iter().any(|f| folded_before.contains(f)), "breaking the rays folds the cage there");
+    let options = RepairOptions { stop_when_solid: false, ..RepairOptions::default() };
+    let (fixed, report) = repair_cage(&skin, &sphere, &broken, &options, Progress::none()).unwrap();
+    println!("broken template (8,4,2): {report:?}");
+    let folded_after = folded_faces(&skin, &sphere, &fixed, 4);
+    assert!(incident.iter().all(|f| !folded_after.contains(f)), "the faces broken on purpose unfold: {folded_after:?}");
+    assert_eq!(intersect::intersecting_pairs(&fixed.positions, &fixed.triangles).len(), 0);
+    assert_eq!(report.after.degenerate_faces, 0);
+    assert_eq!(fixed.triangles, built.triangles);
+}
+
+#[test]
+fn the_template_with_a_handle_bored_through_a_hand_is_not_genus_zero() {
+    let (skin, rig) = character("template").unwrap();
+    let hand = rig.position(rig.find("hand_l").unwrap());
+    // The faces where rays from the hand joint leave the palm and the back of the hand.
+    let exit = |d: DVec3| skin.bvh().first_hit(hand, d, f64::INFINITY).unwrap().face as usize;
+    let (palm, back) = (exit(DVec3::Y), exit(-DVec3::Y));
+    assert_ne!(palm, back);
+    let (a, b) = (skin.triangles()[palm], skin.triangles()[back]);
+    let mut triangles: Vec<[u32; 3]> = skin.triangles().iter().enumerate().filter(|&(f, _)| f != palm && f != back).map(|(_, t)| *t).collect();
+    // A tube from the palm's hole to the back's: c runs around the back's hole the other way.
+    let c = [b[0], b[2], b[1]];
+    for i in 0..3 {
+        let j = (i + 1) % 3;
+        triangles.push([a[i], a[j], c[j]]);
+        triangles.push([a[i], c[j], c[i]]);
+    }
+    let error = SphereMap::new(skin.positions(), &triangles, Progress::none()).unwrap_err();
     let error = crate::Error::from(error);
     assert!(error.to_string().contains("1 handle"), "{error}");
     assert_eq!(crate::ffi::cagecast_status::of(&error), crate::ffi::cagecast_status::CAGECAST_NOT_GENUS_ZERO);

@@ -5,7 +5,8 @@
 use super::subjects::Subject;
 use cagecast::cage::Cage;
 use cagecast::progress::Progress;
-use cagecast::repair::folded_faces;
+use cagecast::mesh::Mesh;
+use cagecast::repair::{folded_faces, RepairOptions};
 use cagecast::repair::intersect::intersecting_pairs;
 use cagecast::sphere::SphereMap;
 use glam::DVec3;
@@ -30,13 +31,14 @@ pub struct Problems {
 }
 
 impl Problems {
-    /// Finds the problems of `cage`, built on the skin that `sphere` parameterizes.
-    pub fn of(sphere: &SphereMap, cage: &Cage) -> Problems {
+    /// Finds the problems of `cage`, built on `skin`, which `sphere` parameterizes; folds as
+    /// the default repair counts them.
+    pub fn of(skin: &Mesh, sphere: &SphereMap, cage: &Cage) -> Problems {
         let pairs = intersecting_pairs(&cage.positions, &cage.triangles);
         let mut intersecting: Vec<usize> = pairs.iter().flatten().map(|&f| f as usize).collect();
         intersecting.sort_unstable();
         intersecting.dedup();
-        Problems { intersecting, folded: folded_faces(sphere, cage), intersecting_pairs: pairs.len() }
+        Problems { intersecting, folded: folded_faces(skin, sphere, cage, RepairOptions::default().patch_subdivision), intersecting_pairs: pairs.len() }
     }
 
     /// "before: 301 folds, 473 pairs" (short enough to sit over a zoomed panel).
@@ -49,7 +51,7 @@ impl Problems {
 pub fn problems_before_and_after(subject: &Subject, before: &Cage, after: &Cage) -> Result<(Problems, Problems), String> {
     let sphere = SphereMap::new(subject.skin.positions(), subject.skin.triangles(), Progress::none())
         .map_err(|e| format!("{}: spherical parameterization: {e}", subject.name))?;
-    Ok((Problems::of(&sphere, before), Problems::of(&sphere, after)))
+    Ok((Problems::of(&subject.skin, &sphere, before), Problems::of(&subject.skin, &sphere, after)))
 }
 
 /// The boxes to zoom on in `subject`, named; a region whose joint the rig lacks is left out.
@@ -73,7 +75,7 @@ mod tests {
         let subject = Subject::load(REPAIR_CHARACTER).unwrap();
         let (_, cage) = build_cage_for_rig(&subject.skin, &subject.rig, &subject.ends, &CageOptions::default(), Progress::none()).unwrap();
         let sphere = SphereMap::new(subject.skin.positions(), subject.skin.triangles(), Progress::none()).unwrap();
-        let problems = Problems::of(&sphere, &cage);
+        let problems = Problems::of(&subject.skin, &sphere, &cage);
         assert!(!problems.folded.is_empty() && problems.intersecting_pairs > 0, "the unrepaired (8,8,4) cage folds");
         for faces in [&problems.intersecting, &problems.folded] {
             assert!(faces.windows(2).all(|w| w[0] < w[1]));
