@@ -131,8 +131,10 @@ pub fn repair_together(cages: &[CageOnSkin], options: &RepairOptions, progress: 
     while !current.done(options) && rounds < options.max_iterations as usize {
         let labelled = union_of_labelled(&states, options);
         let parts: Vec<_> = states.iter().map(State::score_parts).collect();
+        // A round without a move is retried with more candidates.
+        let count = options.candidates_per_vertex.saturating_mul(1 + idle_rounds as u32);
         let mut proposals: Vec<(u32, Vec<Candidate>, Score)> =
-            labelled.par_iter().filter_map(|&v| best_move(&states, &parts, v, rounds as u64, current, options)).collect();
+            labelled.par_iter().filter_map(|&v| best_move(&states, &parts, v, rounds as u64, count, current, options)).collect();
         proposals.sort_by(|a, b| {
             (a.2.solid, a.2.folds).cmp(&(b.2.solid, b.2.folds)).then(a.2.energy.total_cmp(&b.2.energy)).then(a.0.cmp(&b.0))
         });
@@ -193,9 +195,9 @@ fn union_of_labelled(states: &[State], options: &RepairOptions) -> Vec<u32> {
 /// if it beats `current`. `parts` are each cage's [`State::score_parts`]. A candidate that
 /// leaves more 3D problems than `current` or the best so far cannot win, so its sphere
 /// patches (the costly part) are not computed.
-fn best_move(states: &[State], parts: &[(Problems, f64, f64)], v: u32, round: u64, current: Score, options: &RepairOptions) -> Option<(u32, Vec<Candidate>, Score)> {
+fn best_move(states: &[State], parts: &[(Problems, f64, f64)], v: u32, round: u64, count: u32, current: Score, options: &RepairOptions) -> Option<(u32, Vec<Candidate>, Score)> {
     let mut best: Option<(u32, Vec<Candidate>, Score)> = None;
-    for (tilt, azimuth) in deflections(v, round, options) {
+    for (tilt, azimuth) in deflections(v, round, count, options) {
         let Some(candidates) = states.iter().map(|s| s.candidate(v, tilt, azimuth)).collect::<Option<Vec<Candidate>>>() else {
             continue;
         };
@@ -213,12 +215,12 @@ fn best_move(states: &[State], parts: &[(Problems, f64, f64)], v: u32, round: u6
     best
 }
 
-/// Seeded random deflections (tilt from the original ray, azimuth around it) of vertex `v` in
-/// round `round`, the same for every cage.
-fn deflections(v: u32, round: u64, options: &RepairOptions) -> Vec<(f64, f64)> {
+/// `count` seeded random deflections (tilt from the original ray, azimuth around it) of
+/// vertex `v` in round `round`, the same for every cage.
+fn deflections(v: u32, round: u64, count: u32, options: &RepairOptions) -> Vec<(f64, f64)> {
     let mut random = SplitMix64::for_stream(options.seed ^ round.wrapping_mul(0x9e37_79b9_7f4a_7c15), v as u64);
     let max_angle = options.max_deflection_degrees.to_radians();
-    (0..options.candidates_per_vertex)
+    (0..count)
         .map(|_| (max_angle * random.next_unit().sqrt(), std::f64::consts::TAU * random.next_unit()))
         .collect()
 }

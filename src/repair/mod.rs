@@ -35,7 +35,8 @@ pub struct RepairOptions {
     pub k_area: Option<f64>,
     /// `k_R`, the weight of the ray-deviation term; `None` for the paper's `1 / N sum S^-1(A_T)`.
     pub k_ray: Option<f64>,
-    /// Candidate positions tried per labelled vertex and iteration.
+    /// Candidate positions tried per labelled vertex and iteration; after `k` rounds in a row
+    /// without a move, `(k + 1)` times as many.
     pub candidates_per_vertex: u32,
     /// Largest deflection of a candidate ray from the vertex's original ray, in degrees.
     pub max_deflection_degrees: f64,
