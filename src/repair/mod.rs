@@ -48,7 +48,7 @@ pub struct RepairOptions {
     pub degenerate_relative_area: f64,
     /// Stop once no faces intersect in 3D and none is degenerate, even if sphere folds remain.
     /// Measured on the five sample characters at (8,8,4), single cages: stopping at a clean 3D
-    /// cage takes 0.4-1.5 s and leaves 30-49 of the 75-100 folds; running the fold criterion to
+    /// cage takes 0.4-1.5 s and leaves 29-50 of the 75-100 folds; running the fold criterion to
     /// the end takes 1.0-5.5 s and leaves 5-14, all where the pelvis fan meets the spine (the
     /// fan's side rays, cast from the low junction centre, climb above the spine's first
     /// section); the retarget fit is slightly better stopping early (chubby: Metro max 1.13%
