@@ -67,6 +67,8 @@ struct State<'a> {
     energy: Energy,
     sums: AreaSums,
     degenerate_below: f64,
+    /// Per face, the faces sharing no vertex with it that it intersects.
+    partners: Vec<Vec<u32>>,
     hits: Vec<u32>,
     pairs: usize,
     /// Face boxes, and a grid over them for overlap queries.
@@ -201,9 +203,11 @@ fn best_move(states: &[State], parts: &[(Problems, f64, f64)], v: u32, round: u6
         let Some(candidates) = states.iter().map(|s| s.candidate(v, tilt, azimuth)).collect::<Option<Vec<Candidate>>>() else {
             continue;
         };
-        let solids: Vec<Problems> = states.iter().zip(&candidates).zip(parts).map(|((s, c), p)| s.solid_after(v, c, p.0)).collect();
-        let solid: usize = solids.iter().map(|p| p.intersecting_pairs + p.degenerate_faces).sum();
         let bound = best.as_ref().map_or(current.solid, |b| b.2.solid.min(current.solid));
+        let Some(solids) = states.iter().zip(&candidates).zip(parts).map(|((s, c), p)| s.solid_after(v, c, p.0, bound)).collect::<Option<Vec<Problems>>>() else {
+            continue;
+        };
+        let solid: usize = solids.iter().map(|p| p.intersecting_pairs + p.degenerate_faces).sum();
         if solid > bound {
             continue;
         }
@@ -253,6 +257,7 @@ impl<'a> State<'a> {
             energy,
             sums,
             degenerate_below,
+            partners: Vec::new(),
             hits: Vec::new(),
             pairs: 0,
             boxes: Vec::new(),
@@ -270,12 +275,44 @@ impl<'a> State<'a> {
     fn recount_intersections(&mut self) {
         self.index_boxes();
         let pairs = intersecting_pairs(&self.positions, self.triangles);
-        self.hits = vec![0; self.triangles.len()];
+        self.partners = vec![Vec::new(); self.triangles.len()];
         for [a, b] in &pairs {
-            self.hits[*a as usize] += 1;
-            self.hits[*b as usize] += 1;
+            self.partners[*a as usize].push(*b);
+            self.partners[*b as usize].push(*a);
         }
-        self.pairs = pairs.len();
+        self.count_hits();
+    }
+
+    fn count_hits(&mut self) {
+        self.hits = self.partners.iter().map(|p| p.len() as u32).collect();
+        self.pairs = self.hits.iter().map(|&h| h as usize).sum::<usize>() / 2;
+    }
+
+    /// Updates the intersecting pairs after vertex `v` moved: only its faces changed, and two
+    /// of them share `v`, so never count as a pair.
+    fn update_intersections(&mut self, v: u32) {
+        self.index_boxes();
+        for &f in &self.incident[v as usize] {
+            for g in std::mem::take(&mut self.partners[f as usize]) {
+                self.partners[g as usize].retain(|&x| x != f);
+            }
+        }
+        for &f in &self.incident[v as usize] {
+            let t = self.triangles[f as usize];
+            let own = corners(&self.positions, &t);
+            let mut found = Vec::new();
+            self.grid.for_each_overlapping(&self.boxes, bounds(own), |g| {
+                let u = self.triangles[g as usize];
+                if !u.iter().any(|w| t.contains(w)) && triangles_intersect(own, corners(&self.positions, &u)) {
+                    found.push(g);
+                }
+            });
+            for &g in &found {
+                self.partners[g as usize].push(f);
+            }
+            self.partners[f as usize] = found;
+        }
+        self.count_hits();
     }
 
     fn is_fold(&self, f: usize) -> bool {
@@ -368,22 +405,31 @@ impl<'a> State<'a> {
 
     /// The score if `v` moved to `c`: only its faces change.
     fn score_after(&self, v: u32, c: &Candidate, base: &(Problems, f64, f64)) -> Score {
-        let problems = self.solid_after(v, c, base.0);
+        let problems = self.solid_after(v, c, base.0, usize::MAX).unwrap_or(base.0);
         self.score_with(v, c, base, problems)
     }
 
     /// `problems` with the 3D counts (intersecting pairs, degenerate faces) as they would be
-    /// if `v` moved to `c`: only its faces change.
-    fn solid_after(&self, v: u32, c: &Candidate, mut problems: Problems) -> Problems {
-        for &f in &self.incident[v as usize] {
+    /// if `v` moved to `c`: only its faces change. `None` as soon as the count is sure to
+    /// exceed `bound` (a candidate that cannot win needs no exact count).
+    fn solid_after(&self, v: u32, c: &Candidate, mut problems: Problems, bound: usize) -> Option<Problems> {
+        let incident = &self.incident[v as usize];
+        let removed: usize = incident.iter().map(|&f| self.hits[f as usize] as usize).sum();
+        // A lower bound on the count after the move while the new hits are being added.
+        let mut lowest = (problems.intersecting_pairs + problems.degenerate_faces).saturating_sub(removed);
+        for &f in incident {
             let t = self.triangles[f as usize];
             let corners_now = t.map(|w| if w == v { c.position } else { self.positions[w as usize] });
             let (was_degenerate, is_degenerate) = (self.faces[f as usize].area < self.degenerate_below, triangle_area(corners_now) < self.degenerate_below);
             problems.degenerate_faces = problems.degenerate_faces + usize::from(is_degenerate) - usize::from(was_degenerate);
             let hits = self.hits_of(f as usize, corners_now);
             problems.intersecting_pairs = problems.intersecting_pairs + hits - self.hits[f as usize] as usize;
+            lowest += hits + usize::from(is_degenerate);
+            if lowest > bound {
+                return None;
+            }
         }
-        problems
+        Some(problems)
     }
 
     /// The score if `v` moved to `c`, given the 3D counts after the move from [`Self::solid_after`].
@@ -429,7 +475,7 @@ impl<'a> State<'a> {
             self.sums = self.sums.with(old.area, new.area);
             self.faces[f as usize] = new;
         }
-        self.recount_intersections();
+        self.update_intersections(v);
     }
 }
 
