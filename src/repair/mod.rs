@@ -48,9 +48,9 @@ pub struct RepairOptions {
     pub degenerate_relative_area: f64,
     /// Stop once no faces intersect in 3D and none is degenerate, even if sphere folds remain.
     /// Measured on the five sample characters at (8,8,4), single cages: stopping at a clean 3D
-    /// cage takes 0.4-1.5 s and leaves 29-50 of the 75-100 folds; running the fold criterion to
-    /// the end takes 1.0-5.5 s and leaves 5-14, all where the pelvis fan meets the spine (the
-    /// fan's side rays, cast from the low junction centre, climb above the spine's first
+    /// cage takes 0.16-0.58 s and leaves 29-50 of the 75-100 folds; running the fold criterion
+    /// to the end takes 0.37-1.15 s and leaves 1-14, all where the pelvis fan meets the spine
+    /// (the fan's side rays, cast from the low junction centre, climb above the spine's first
     /// section); the retarget fit is slightly better stopping early (chubby: Metro max 1.13%
     /// vs 1.79% of the diagonal). The 3D problems are the ones that break the mean
     /// value mapping, so they alone stop the search by default; `false` runs the paper's
