@@ -3,7 +3,7 @@
 use super::energy::{ray_deviation, triangle_area, AreaSums, Energy, FaceTerms};
 use super::face_grid::{Aabb, FaceGrid};
 use super::intersect::{corners, intersecting_pairs, triangles_intersect};
-use super::patch::{PatchCorner, Patches};
+use super::patch::{cage_corners, PatchCorner, Patches};
 use super::{Problems, RepairOptions, RepairReport};
 use crate::cage::{Cage, VertexOrigin};
 use crate::mesh::Mesh;
@@ -53,8 +53,6 @@ impl Score {
 }
 
 struct State<'a> {
-    skin: &'a Mesh,
-    sphere: &'a SphereMap,
     patches: Patches<'a>,
     triangles: &'a [[u32; 3]],
     initial: Vec<VertexOrigin>,
@@ -69,8 +67,6 @@ struct State<'a> {
     degenerate_below: f64,
     /// Per face, the faces sharing no vertex with it that it intersects.
     partners: Vec<Vec<u32>>,
-    hits: Vec<u32>,
-    pairs: usize,
     /// Face boxes, and a grid over them for overlap queries.
     boxes: Vec<Aabb>,
     grid: FaceGrid,
@@ -231,26 +227,23 @@ fn deflections(v: u32, round: u64, count: u32, options: &RepairOptions) -> Vec<(
 
 impl<'a> State<'a> {
     fn new(skin: &'a Mesh, sphere: &'a SphereMap, cage: &'a Cage, options: &RepairOptions) -> State<'a> {
-        let sphere_points: Vec<DVec3> = cage.origins.iter().map(|o| sphere.map(o.face, o.barycentric)).collect();
+        let corners = cage_corners(sphere, cage);
         let mut incident = vec![Vec::new(); cage.positions.len()];
         for (f, t) in cage.triangles.iter().enumerate() {
             t.iter().for_each(|&v| incident[v as usize].push(f as u32));
         }
         let patches = Patches { skin, sphere, subdivision: options.patch_subdivision as usize };
-        let corner = |v: u32| PatchCorner { vertex: v, ray_origin: cage.origins[v as usize].ray_origin, position: cage.positions[v as usize], sphere_point: sphere_points[v as usize] };
-        let faces: Vec<FaceTerms> = cage.triangles.par_iter().map(|t| face_terms(&patches, t.map(corner))).collect();
+        let faces: Vec<FaceTerms> = cage.triangles.par_iter().map(|t| face_terms(&patches, t.map(|v| corners[v as usize]))).collect();
         let energy = Energy::new(&faces, options.k_area, options.k_ray);
         let sums = AreaSums::of(&faces);
         let degenerate_below = options.degenerate_relative_area * sums.sum / sums.count.max(1.0);
         let mut state = State {
-            skin,
-            sphere,
             patches,
             triangles: &cage.triangles,
             initial: cage.origins.clone(),
             initial_positions: cage.positions.clone(),
             positions: cage.positions.clone(),
-            sphere_points,
+            sphere_points: corners.iter().map(|c| c.sphere_point).collect(),
             origins: cage.origins.clone(),
             incident,
             faces,
@@ -258,8 +251,6 @@ impl<'a> State<'a> {
             sums,
             degenerate_below,
             partners: Vec::new(),
-            hits: Vec::new(),
-            pairs: 0,
             boxes: Vec::new(),
             grid: FaceGrid::new(&[]),
         };
@@ -280,12 +271,11 @@ impl<'a> State<'a> {
             self.partners[*a as usize].push(*b);
             self.partners[*b as usize].push(*a);
         }
-        self.count_hits();
     }
 
-    fn count_hits(&mut self) {
-        self.hits = self.partners.iter().map(|p| p.len() as u32).collect();
-        self.pairs = self.hits.iter().map(|&h| h as usize).sum::<usize>() / 2;
+    /// How many faces face `f` intersects.
+    fn hits(&self, f: usize) -> usize {
+        self.partners[f].len()
     }
 
     /// Updates the intersecting pairs after vertex `v` moved: only its faces changed, and two
@@ -312,7 +302,6 @@ impl<'a> State<'a> {
             }
             self.partners[f as usize] = found;
         }
-        self.count_hits();
     }
 
     fn is_fold(&self, f: usize) -> bool {
@@ -331,7 +320,7 @@ impl<'a> State<'a> {
     fn problems(&self) -> Problems {
         Problems {
             sphere_folds: self.faces.iter().filter(|f| f.is_fold()).count(),
-            intersecting_pairs: self.pairs,
+            intersecting_pairs: self.partners.iter().map(Vec::len).sum::<usize>() / 2,
             degenerate_faces: self.faces.iter().filter(|f| f.area < self.degenerate_below).count(),
         }
     }
@@ -362,7 +351,7 @@ impl<'a> State<'a> {
     fn labelled(&self, options: &RepairOptions) -> Vec<u32> {
         let mut flagged = vec![false; self.positions.len()];
         for (f, &t) in self.triangles.iter().enumerate() {
-            let solid = self.hits[f] > 0 || self.faces[f].area < self.degenerate_below;
+            let solid = self.hits(f) > 0 || self.faces[f].area < self.degenerate_below;
             if solid || (!options.stop_when_solid && self.is_fold(f)) {
                 t.iter().for_each(|&v| flagged[v as usize] = true);
             }
@@ -388,10 +377,10 @@ impl<'a> State<'a> {
         let origin = &self.initial[v as usize];
         let [axis, u, w] = self.deflection_frame(v)?;
         let direction = axis * tilt.cos() + (u * azimuth.cos() + w * azimuth.sin()) * tilt.sin();
-        let hit = self.skin.bvh().first_hit(origin.ray_origin, direction, f64::INFINITY).filter(|h| h.facing > 0.0)?;
+        let hit = self.patches.skin.bvh().first_hit(origin.ray_origin, direction, f64::INFINITY).filter(|h| h.facing > 0.0)?;
         Some(Candidate {
             position: hit.point,
-            sphere_point: self.sphere.map(hit.face, hit.barycentric),
+            sphere_point: self.patches.sphere.map(hit.face, hit.barycentric),
             direction,
             face: hit.face,
             barycentric: hit.barycentric,
@@ -414,17 +403,18 @@ impl<'a> State<'a> {
     /// exceed `bound` (a candidate that cannot win needs no exact count).
     fn solid_after(&self, v: u32, c: &Candidate, mut problems: Problems, bound: usize) -> Option<Problems> {
         let incident = &self.incident[v as usize];
-        let removed: usize = incident.iter().map(|&f| self.hits[f as usize] as usize).sum();
-        // A lower bound on the count after the move while the new hits are being added.
+        let is_degenerate = |area: f64| area < self.degenerate_below;
+        let removed: usize = incident.iter().map(|&f| self.hits(f as usize) + usize::from(is_degenerate(self.faces[f as usize].area))).sum();
+        // A lower bound on the count after the move while the new counts of its faces are added.
         let mut lowest = (problems.intersecting_pairs + problems.degenerate_faces).saturating_sub(removed);
         for &f in incident {
             let t = self.triangles[f as usize];
             let corners_now = t.map(|w| if w == v { c.position } else { self.positions[w as usize] });
-            let (was_degenerate, is_degenerate) = (self.faces[f as usize].area < self.degenerate_below, triangle_area(corners_now) < self.degenerate_below);
-            problems.degenerate_faces = problems.degenerate_faces + usize::from(is_degenerate) - usize::from(was_degenerate);
+            let (was, now) = (is_degenerate(self.faces[f as usize].area), is_degenerate(triangle_area(corners_now)));
+            problems.degenerate_faces = problems.degenerate_faces + usize::from(now) - usize::from(was);
             let hits = self.hits_of(f as usize, corners_now);
-            problems.intersecting_pairs = problems.intersecting_pairs + hits - self.hits[f as usize] as usize;
-            lowest += hits + usize::from(is_degenerate);
+            problems.intersecting_pairs = problems.intersecting_pairs + hits - self.hits(f as usize);
+            lowest += hits + usize::from(now);
             if lowest > bound {
                 return None;
             }

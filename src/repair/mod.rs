@@ -139,11 +139,8 @@ mod tests;
 pub fn folded_faces(skin: &crate::mesh::Mesh, sphere: &crate::sphere::SphereMap, cage: &crate::cage::Cage, subdivision: u32) -> Vec<usize> {
     use rayon::prelude::*;
     let patches = patch::Patches { skin, sphere, subdivision: subdivision as usize };
-    let corner = |v: u32| {
-        let o = &cage.origins[v as usize];
-        patch::PatchCorner { vertex: v, ray_origin: o.ray_origin, position: cage.positions[v as usize], sphere_point: sphere.map(o.face, o.barycentric) }
-    };
-    let folded: Vec<bool> = cage.triangles.par_iter().map(|t| patches.signed_area(t.map(corner)) <= 0.0).collect();
+    let corners = patch::cage_corners(sphere, cage);
+    let folded: Vec<bool> = cage.triangles.par_iter().map(|t| patches.signed_area(t.map(|v| corners[v as usize])) <= 0.0).collect();
     (0..cage.triangles.len()).filter(|&f| folded[f]).collect()
 }
 

@@ -11,11 +11,11 @@
 //! Here a face is subdivided `n` times per edge. Each grid point is carried to the skin along
 //! the interpolation of its corners' rays (from the interpolated ray origin through the
 //! interpolated point of the cage face, to where that ray leaves the skin) and from there to
-//! the sphere; the patch is the resulting fan of `n²` small geodesic triangles and its signed
+//! the sphere; the patch is the resulting grid of `n²` small geodesic triangles and its signed
 //! area their sum. With `n = 1` this is the paper's patch. The patch follows the map across the
 //! face, so it is inverted only where the cage's projection onto the skin really runs
 //! backwards: on the template at `n = 4`, 77 faces, mostly where the pelvis fan meets the
-//! spine, and the excess of the absolute areas over 4 pi drops from 5.1 to 2.2.
+//! spine; the absolute areas of the small triangles exceed 4 pi by 2.2 instead of 5.1.
 //!
 //! Grid points on an edge are computed from the edge's lower-numbered vertex, so the two faces
 //! of an edge see bit-identical points and the patches of a cage tile the sphere exactly.
@@ -31,6 +31,14 @@ pub struct PatchCorner {
     pub ray_origin: DVec3,
     pub position: DVec3,
     pub sphere_point: DVec3,
+}
+
+/// The patch corners of a cage's vertices as built: each vertex with its ray origin, its
+/// position, and its skin point mapped to the sphere.
+pub fn cage_corners(sphere: &SphereMap, cage: &crate::cage::Cage) -> Vec<PatchCorner> {
+    (cage.origins.iter().zip(&cage.positions).enumerate())
+        .map(|(v, (o, &position))| PatchCorner { vertex: v as u32, ray_origin: o.ray_origin, position, sphere_point: sphere.map(o.face, o.barycentric) })
+        .collect()
 }
 
 /// Computes patches on one skin and its parameterization.
