@@ -3,7 +3,6 @@
 //! the inside test and the two-sided distance, on all threads and on one.
 //! Run with `cargo bench --bench metrics`.
 
-use cagecast::io::obj::read_obj;
 use cagecast::metrics::{
     inside_fraction, one_sided_distance, per_vertex_error, sample_points, sample_surface, two_sided_distance,
     SampleDensity, SampledSurface,
@@ -11,15 +10,13 @@ use cagecast::metrics::{
 use cagecast::progress::Progress;
 use cagecast::raycast::TriangleBvh;
 use glam::DVec3;
-use std::path::Path;
 use std::time::Instant;
 
 const FACE_SAMPLES: usize = 1_000_000;
 
 fn main() {
-    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/makehuman");
-    let (template, triangles) = fan_triangulated(&data.join("template.obj"));
-    let (fat, _) = fan_triangulated(&data.join("fat.obj"));
+    let (template, triangles) = sample_skin("template");
+    let (fat, _) = sample_skin("fat");
     let template_bvh = TriangleBvh::new(&template, &triangles).expect("valid template skin");
     let fat_bvh = TriangleBvh::new(&fat, &triangles).expect("valid fat skin");
     println!(
@@ -96,14 +93,7 @@ fn rate(what: &str, count: usize, start: Instant) {
     );
 }
 
-fn fan_triangulated(path: &Path) -> (Vec<DVec3>, Vec<[u32; 3]>) {
-    let mesh = read_obj(path).expect("sample skin");
-    let mut triangles = Vec::new();
-    let mut start = 0;
-    for &count in &mesh.face_counts {
-        let face = &mesh.face_indices[start..start + count as usize];
-        triangles.extend((1..face.len() - 1).map(|i| [face[0], face[i], face[i + 1]]));
-        start += count as usize;
-    }
-    (mesh.positions, triangles)
+fn sample_skin(name: &str) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+    let mesh = cagecast::sample_data::skin(name).expect("sample skin");
+    (mesh.positions().to_vec(), mesh.triangles().to_vec())
 }

@@ -2,18 +2,15 @@
 //! second from the pelvis joint in random directions, closest-point and inside queries per
 //! second. Run with `cargo bench --bench raycast`.
 
-use cagecast::io::obj::read_obj;
 use cagecast::io::skeleton_json::read_skeleton_json;
 use cagecast::raycast::TriangleBvh;
 use glam::DVec3;
 use std::hint::black_box;
-use std::path::Path;
 use std::time::{Duration, Instant};
 
 fn main() {
-    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/makehuman");
-    let (positions, triangles) = fan_triangulated(&data.join("template.obj"));
-    let skeleton = read_skeleton_json(&data.join("template.skeleton.json")).expect("template skeleton");
+    let (positions, triangles) = sample_skin("template");
+    let skeleton = read_skeleton_json(&cagecast::sample_data::folder().join("template.skeleton.json")).expect("template skeleton");
     let pelvis = skeleton
         .names
         .iter()
@@ -82,16 +79,9 @@ fn main() {
     );
 }
 
-fn fan_triangulated(path: &Path) -> (Vec<DVec3>, Vec<[u32; 3]>) {
-    let mesh = read_obj(path).expect("sample skin");
-    let mut triangles = Vec::new();
-    let mut start = 0;
-    for &count in &mesh.face_counts {
-        let face = &mesh.face_indices[start..start + count as usize];
-        triangles.extend((1..face.len() - 1).map(|i| [face[0], face[i], face[i + 1]]));
-        start += count as usize;
-    }
-    (mesh.positions, triangles)
+fn sample_skin(name: &str) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+    let mesh = cagecast::sample_data::skin(name).expect("sample skin");
+    (mesh.positions().to_vec(), mesh.triangles().to_vec())
 }
 
 fn median_of(runs: usize, mut work: impl FnMut()) -> Duration {

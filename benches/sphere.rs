@@ -3,30 +3,17 @@
 //! relative spherical triangle area, inverted triangles, area error, and point location speed.
 //! Run with `cargo bench --bench sphere`.
 
-use cagecast::io::obj::read_obj;
 use cagecast::progress::Progress;
 use cagecast::sphere::SphereMap;
 use glam::DVec3;
 use std::f64::consts::PI;
-use std::path::Path;
 use std::time::Instant;
 
-const SKINS: [&str; 5] = ["template", "muscular", "fat", "chubby", "slim_female"];
 const LOCATE_QUERIES: usize = 100_000;
 
 fn skin(name: &str) -> (Vec<DVec3>, Vec<[u32; 3]>) {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("data/makehuman")
-        .join(format!("{name}.obj"));
-    let mesh = read_obj(&path).unwrap_or_else(|e| panic!("{e}"));
-    let mut triangles = Vec::new();
-    let mut start = 0;
-    for &count in &mesh.face_counts {
-        let face = &mesh.face_indices[start..start + count as usize];
-        triangles.extend((1..face.len() - 1).map(|i| [face[0], face[i], face[i + 1]]));
-        start += count as usize;
-    }
-    (mesh.positions, triangles)
+    let mesh = cagecast::sample_data::skin(name).unwrap_or_else(|e| panic!("{e}"));
+    (mesh.positions().to_vec(), mesh.triangles().to_vec())
 }
 
 /// CPU time this thread has run, from `/proc/thread-self/schedstat` (Linux), in seconds.
@@ -63,7 +50,7 @@ fn main() {
         "locate cpu"
     );
     let queries = query_points(LOCATE_QUERIES);
-    for name in SKINS {
+    for name in cagecast::sample_data::CHARACTERS {
         let (positions, triangles) = skin(name);
         let (start, cpu_start) = (Instant::now(), thread_cpu_seconds());
         let map = SphereMap::new(&positions, &triangles, Progress::none())

@@ -4,7 +4,6 @@
 use crate::random::SplitMix64;
 use glam::DVec3;
 use std::collections::HashMap;
-use std::path::PathBuf;
 
 /// A triangle mesh as plain arrays.
 pub struct TriangleMesh {
@@ -98,28 +97,15 @@ pub fn icosphere(subdivisions: u32) -> TriangleMesh {
     TriangleMesh { positions, triangles }
 }
 
-fn sample_path(file: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data/makehuman").join(file)
-}
-
-/// A bundled sample skin (`"template"`, `"fat"`, ...) with each polygon split as a fan.
+/// A bundled sample skin (`"template"`, `"fat"`, ...), triangulated as the library does.
 pub fn sample_skin(name: &str) -> TriangleMesh {
-    let mesh = crate::io::obj::read_obj(&sample_path(&format!("{name}.obj"))).expect("bundled sample skin");
-    let mut triangles = Vec::new();
-    let mut start = 0;
-    for &count in &mesh.face_counts {
-        let face = &mesh.face_indices[start..start + count as usize];
-        for i in 1..face.len() - 1 {
-            triangles.push([face[0], face[i], face[i + 1]]);
-        }
-        start += count as usize;
-    }
-    TriangleMesh { positions: mesh.positions, triangles }
+    let mesh = crate::sample_data::skin(name).expect("bundled sample skin");
+    TriangleMesh { positions: mesh.positions().to_vec(), triangles: mesh.triangles().to_vec() }
 }
 
 /// Joints of a bundled sample skeleton as (name, position).
 pub fn sample_joints(name: &str) -> Vec<(String, DVec3)> {
-    let file = crate::io::skeleton_json::read_skeleton_json(&sample_path(&format!("{name}.skeleton.json")))
+    let file = crate::io::skeleton_json::read_skeleton_json(&crate::sample_data::folder().join(format!("{name}.skeleton.json")))
         .expect("bundled sample skeleton");
     file.names.into_iter().zip(file.positions).collect()
 }

@@ -1,31 +1,15 @@
 //! Acceptance of the spherical parameterization on the five MakeHuman sample skins.
 //! Heavy: ignored in debug builds, run with `cargo test --release --test sphere_skins -- --nocapture`.
 
-use cagecast::io::obj::read_obj;
 use cagecast::progress::Progress;
 use cagecast::sphere::{orientation, spherical_triangle_area, SphereMap};
 use glam::DVec3;
 use std::f64::consts::PI;
-use std::path::Path;
 
-const SKINS: [&str; 5] = ["template", "muscular", "fat", "chubby", "slim_female"];
-
-/// Positions and fan-triangulated faces of a sample skin.
+/// Positions and triangles of a sample skin, triangulated as the library does.
 fn skin(name: &str) -> (Vec<DVec3>, Vec<[u32; 3]>) {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("data/makehuman")
-        .join(format!("{name}.obj"));
-    let mesh = read_obj(&path).unwrap();
-    let mut triangles = Vec::new();
-    let mut start = 0;
-    for &count in &mesh.face_counts {
-        let face = &mesh.face_indices[start..start + count as usize];
-        for i in 1..face.len() - 1 {
-            triangles.push([face[0], face[i], face[i + 1]]);
-        }
-        start += count as usize;
-    }
-    (mesh.positions, triangles)
+    let mesh = cagecast::sample_data::skin(name).unwrap();
+    (mesh.positions().to_vec(), mesh.triangles().to_vec())
 }
 
 fn check_map(name: &str, map: &SphereMap, triangles: &[[u32; 3]]) {
@@ -91,7 +75,7 @@ fn check_round_trip(name: &str, map: &SphereMap, face_count: usize) {
 #[test]
 #[cfg_attr(debug_assertions, ignore = "heavy: run with cargo test --release")]
 fn sample_skins_map_bijectively_onto_the_sphere() {
-    for name in SKINS {
+    for name in cagecast::sample_data::CHARACTERS {
         let (positions, triangles) = skin(name);
         let map = SphereMap::new(&positions, &triangles, Progress::none()).unwrap();
         check_map(name, &map, &triangles);

@@ -584,23 +584,13 @@ fn far_points_stay_finite() {
     }
 }
 
-/// Real data: the MakeHuman template skin (13,380 vertices, fan-triangulated quads) as a
+/// Real data: the MakeHuman template skin (13,380 vertices, triangulated quads) as a
 /// cage, and muscle vertices, which sit just under it (a thin fat layer).
 #[test]
 fn template_skin_as_a_cage_reproduces_muscle_points() {
-    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/makehuman");
-    let skin = crate::io::obj::read_obj(&data.join("template.obj")).unwrap();
-    let muscles = crate::io::obj::read_obj(&data.join("template_muscles.obj")).unwrap();
-    let mut triangles = Vec::new();
-    let mut start = 0;
-    for &count in &skin.face_counts {
-        let face = &skin.face_indices[start..start + count as usize];
-        for i in 1..face.len() - 1 {
-            triangles.push([face[0], face[i], face[i + 1]]);
-        }
-        start += count as usize;
-    }
-    let cage = TestCage { positions: skin.positions.clone(), triangles };
+    let skin = crate::test_meshes::sample_skin("template");
+    let muscles = crate::io::obj::read_obj(&crate::sample_data::folder().join("template_muscles.obj")).unwrap();
+    let cage = TestCage { positions: skin.positions, triangles: skin.triangles };
     let prepared = MvcCage::new(&cage.positions, &cage.triangles).unwrap();
     let step = muscles.positions.len() / test_size(200);
     let points: Vec<DVec3> = muscles.positions.iter().step_by(step).copied().collect();
