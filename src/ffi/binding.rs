@@ -2,7 +2,7 @@
 //! one-shot streaming map.
 
 use super::{
-    boundary, cage::cagecast_cage, cagecast_progress_fn, cagecast_status, handle, mesh::read_points, out_param, output,
+    free_handle, new_handle, boundary, cage::cagecast_cage, cagecast_progress_fn, cagecast_status, handle, mesh::read_points, out_param, output,
     with_progress, CallResult,
 };
 use crate::mvc::{map_points, Binding};
@@ -44,7 +44,7 @@ pub unsafe extern "C" fn cagecast_binding_create(
         let points = unsafe { read_points(points, point_count, "points") }?;
         let out = unsafe { out_param(out_binding, "out_binding") }?;
         let binding = with_progress(progress, user_data, |p| Binding::new(&cage.positions, &cage.triangles, &points, p))?;
-        *out = Box::into_raw(Box::new(cagecast_binding { binding }));
+        *out = new_handle(cagecast_binding { binding });
         Ok(())
     })
 }
@@ -52,10 +52,7 @@ pub unsafe extern "C" fn cagecast_binding_create(
 /// Frees a binding. NULL is accepted and ignored.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_binding_free(binding: *mut cagecast_binding) {
-    if !binding.is_null() {
-        // SAFETY: created by cagecast_binding_create and not freed before (the contract).
-        drop(unsafe { Box::from_raw(binding) });
-    }
+    unsafe { free_handle(binding) }
 }
 
 /// Number of bound points (0 for NULL).

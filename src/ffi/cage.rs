@@ -1,7 +1,7 @@
 //! `cagecast_cage`: a cage built around a skin from its skeleton.
 
 use super::{
-    boundary, cagecast_progress_fn, cagecast_status, handle, input, out_param, output, with_progress,
+    free_handle, new_handle, boundary, cagecast_progress_fn, cagecast_status, handle, input, out_param, output, with_progress,
     mesh::cagecast_mesh, skeleton::cagecast_skeleton,
 };
 use crate::cage::{build_cage, Cage, CageOptions, OvershootOptions};
@@ -108,7 +108,7 @@ pub unsafe extern "C" fn cagecast_cage_build(
         let out = unsafe { out_param(out_cage, "out_cage") }?;
         let cage_skeleton = CageSkeleton::new(skeleton, &ends)?;
         let cage = with_progress(progress, user_data, |p| build_cage(skin, &cage_skeleton, &options, p))?;
-        *out = Box::into_raw(Box::new(cagecast_cage { cage }));
+        *out = new_handle(cagecast_cage { cage });
         Ok(())
     })
 }
@@ -116,10 +116,7 @@ pub unsafe extern "C" fn cagecast_cage_build(
 /// Frees a cage. NULL is accepted and ignored.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_cage_free(cage: *mut cagecast_cage) {
-    if !cage.is_null() {
-        // SAFETY: created by this library and not freed before (the contract).
-        drop(unsafe { Box::from_raw(cage) });
-    }
+    unsafe { free_handle(cage) }
 }
 
 /// Number of cage vertices (0 for NULL).

@@ -1,6 +1,6 @@
 //! `cagecast_mesh`: a validated, triangulated closed surface (a skin).
 
-use super::{boundary, handle, input, out_param, output, cagecast_status};
+use super::{free_handle, new_handle, boundary, handle, input, out_param, output, cagecast_status};
 use crate::mesh::Mesh;
 use glam::DVec3;
 
@@ -47,7 +47,7 @@ pub unsafe extern "C" fn cagecast_mesh_create(
         let counts = unsafe { input(face_counts, face_count, "face_counts") }?;
         let indices = unsafe { input(face_indices, index_count, "face_indices") }?;
         let mesh = Mesh::from_polygons(&points, counts, indices)?;
-        *out = Box::into_raw(Box::new(cagecast_mesh { mesh, sphere: std::sync::OnceLock::new() }));
+        *out = new_handle(cagecast_mesh { mesh, sphere: std::sync::OnceLock::new() });
         Ok(())
     })
 }
@@ -55,10 +55,7 @@ pub unsafe extern "C" fn cagecast_mesh_create(
 /// Frees a mesh. NULL is accepted and ignored. Cages built from the mesh stay valid.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_mesh_free(mesh: *mut cagecast_mesh) {
-    if !mesh.is_null() {
-        // SAFETY: created by cagecast_mesh_create and not freed before (the contract).
-        drop(unsafe { Box::from_raw(mesh) });
-    }
+    unsafe { free_handle(mesh) }
 }
 
 /// Number of vertex positions the mesh was created with (0 for NULL).

@@ -142,6 +142,19 @@ pub(crate) unsafe fn handle<'a, T>(ptr: *const T, name: &str) -> Result<&'a T, B
     unsafe { ptr.as_ref() }.ok_or_else(|| failure(cagecast_status::CAGECAST_NULL_ARGUMENT, format!("{name} is NULL")))
 }
 
+/// Hands `value` to the caller as a new handle, which it frees with the type's `*_free`.
+pub(crate) fn new_handle<T>(value: T) -> *mut T {
+    Box::into_raw(Box::new(value))
+}
+
+/// Frees a handle made by [`new_handle`]; NULL is accepted and ignored.
+pub(crate) unsafe fn free_handle<T>(ptr: *mut T) {
+    if !ptr.is_null() {
+        // SAFETY: created by `new_handle` and not freed before (the contract).
+        drop(unsafe { Box::from_raw(ptr) });
+    }
+}
+
 /// A required out-parameter.
 pub(crate) unsafe fn out_param<'a, T>(ptr: *mut T, name: &str) -> Result<&'a mut T, Box<Failure>> {
     // SAFETY: the caller passes a valid, writable pointer or NULL.

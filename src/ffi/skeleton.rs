@@ -1,6 +1,6 @@
 //! `cagecast_skeleton`: a validated rest skeleton (joint positions, parents, names).
 
-use super::{boundary, cagecast_status, failure, handle, input, mesh::read_points, out_param};
+use super::{free_handle, new_handle, boundary, cagecast_status, failure, handle, input, mesh::read_points, out_param};
 use crate::skeleton::Skeleton;
 use std::ffi::{c_char, CStr};
 
@@ -34,7 +34,7 @@ pub unsafe extern "C" fn cagecast_skeleton_create(
         let parents: Vec<i64> = unsafe { input(parents, joint_count, "parents") }?.iter().map(|&p| p as i64).collect();
         let names = if names.is_null() { Vec::new() } else { unsafe { read_names(names, joint_count) }? };
         let skeleton = Skeleton::new(&points, &parents, names)?;
-        *out = Box::into_raw(Box::new(cagecast_skeleton { skeleton }));
+        *out = new_handle(cagecast_skeleton { skeleton });
         Ok(())
     })
 }
@@ -57,10 +57,7 @@ unsafe fn read_names(names: *const *const c_char, count: usize) -> Result<Vec<St
 /// Frees a skeleton. NULL is accepted and ignored.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_skeleton_free(skeleton: *mut cagecast_skeleton) {
-    if !skeleton.is_null() {
-        // SAFETY: created by cagecast_skeleton_create and not freed before (the contract).
-        drop(unsafe { Box::from_raw(skeleton) });
-    }
+    unsafe { free_handle(skeleton) }
 }
 
 /// Number of joints (0 for NULL).
