@@ -19,7 +19,7 @@ use super::raster::{Image, Rgb};
 use super::scenes::{
     render_cage_on_skin, render_embedded_in_silhouette, render_heatmap, render_region,
 };
-use super::MeshRef;
+use super::{MeshRef, RenderError};
 
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -73,6 +73,24 @@ fn write(dir: &Path, name: &str, image: &Image) {
     cagecast::io::write_atomically(&dir.join(name), &bytes).unwrap();
 }
 
+/// Writes `scene` from the front (`widths.0` pixels wide, captioned `caption`) beside the
+/// same from the side (`widths.1` wide), both 820 pixels high, as `name`.
+fn write_front_and_side(
+    dir: &Path,
+    name: &str,
+    caption: &str,
+    widths: (u32, u32),
+    scene: impl Fn(View, (u32, u32)) -> Result<Image, RenderError>,
+) {
+    let front = scene(View::Front, (widths.0, 820)).unwrap();
+    let side = scene(View::Side, (widths.1, 820)).unwrap();
+    write(
+        dir,
+        name,
+        &side_by_side(&[(&front, caption), (&side, "side")]),
+    );
+}
+
 /// Muscles on both sides share a colour: the name without its `_l` / `_r` suffix picks it.
 fn muscle_colour(name: &str, groups: &mut Vec<String>) -> Rgb {
     let group = name
@@ -114,12 +132,12 @@ fn sample_pictures() {
         .iter()
         .map(|(t, c)| (MeshRef::new("muscle", &muscles.positions, t).unwrap(), *c))
         .collect();
-    let front = render_embedded_in_silhouette(skin, &embedded, View::Front, (560, 820)).unwrap();
-    let side = render_embedded_in_silhouette(skin, &embedded, View::Side, (300, 820)).unwrap();
-    write(
+    write_front_and_side(
         &dir,
         "muscles_front_side.png",
-        &side_by_side(&[(&front, "template muscles, front"), (&side, "side")]),
+        "template muscles, front",
+        (560, 300),
+        |view, size| render_embedded_in_silhouette(skin, &embedded, view, size),
     );
 
     let skeleton = read_skeleton_json(&data("template.skeleton.json")).unwrap();
@@ -135,31 +153,14 @@ fn sample_pictures() {
         .collect();
     let coarse: Vec<[u32; 3]> = skin_triangles.iter().step_by(80).copied().collect(); // every 40th quad
     let stand_in_cage = MeshRef::new("cage", &template.positions, &coarse).unwrap();
-    let front = render_cage_on_skin(
-        skin,
-        stand_in_cage,
-        &bones,
-        &skeleton.positions,
-        View::Front,
-        (560, 820),
-    )
-    .unwrap();
-    let side = render_cage_on_skin(
-        skin,
-        stand_in_cage,
-        &bones,
-        &skeleton.positions,
-        View::Side,
-        (300, 820),
-    )
-    .unwrap();
-    write(
+    write_front_and_side(
         &dir,
         "cage_on_skin_sparse.png",
-        &side_by_side(&[
-            (&front, "skin, every 40th face as cage, skeleton"),
-            (&side, "side"),
-        ]),
+        "skin, every 40th face as cage, skeleton",
+        (560, 300),
+        |view, size| {
+            render_cage_on_skin(skin, stand_in_cage, &bones, &skeleton.positions, view, size)
+        },
     );
 
     // A closed stand-in cage: prisms around the limb and spine bones.
@@ -185,31 +186,12 @@ fn sample_pictures() {
         }
     }
     let tubes = MeshRef::new("cage", &tube_positions, &tube_triangles).unwrap();
-    let front = render_cage_on_skin(
-        skin,
-        tubes,
-        &bones,
-        &skeleton.positions,
-        View::Front,
-        (560, 820),
-    )
-    .unwrap();
-    let side = render_cage_on_skin(
-        skin,
-        tubes,
-        &bones,
-        &skeleton.positions,
-        View::Side,
-        (300, 820),
-    )
-    .unwrap();
-    write(
+    write_front_and_side(
         &dir,
         "cage_on_skin_tubes.png",
-        &side_by_side(&[
-            (&front, "skin, tube stand-in cage, skeleton"),
-            (&side, "side"),
-        ]),
+        "skin, tube stand-in cage, skeleton",
+        (560, 300),
+        |view, size| render_cage_on_skin(skin, tubes, &bones, &skeleton.positions, view, size),
     );
 
     let fat = read_obj(&data("fat.obj")).unwrap();
@@ -221,33 +203,12 @@ fn sample_pictures() {
         .collect();
     let max = distances.iter().copied().fold(0.0, f64::max);
     let (lo, hi) = bounding_box([&template.positions[..]]).unwrap();
-    let heat_front = render_heatmap(
-        skin,
-        &distances,
-        max,
-        "dm",
-        (hi - lo).length(),
-        View::Front,
-        (760, 820),
-    )
-    .unwrap();
-    let heat_side = render_heatmap(
-        skin,
-        &distances,
-        max,
-        "dm",
-        (hi - lo).length(),
-        View::Side,
-        (500, 820),
-    )
-    .unwrap();
-    write(
+    write_front_and_side(
         &dir,
         "heatmap_template_to_fat.png",
-        &side_by_side(&[
-            (&heat_front, "template vs fat, per-vertex distance"),
-            (&heat_side, "side"),
-        ]),
+        "template vs fat, per-vertex distance",
+        (760, 500),
+        |view, size| render_heatmap(skin, &distances, max, "dm", (hi - lo).length(), view, size),
     );
 
     let shoulder = (DVec3::new(0.6, 3.6, -1.2), DVec3::new(3.6, 6.8, 2.0));
