@@ -206,18 +206,9 @@ mod tests {
     use super::*;
     use crate::render::camera::View;
     use crate::render::colormap::value_of_colour;
+    use crate::render::tests::unit_quad;
 
     const WHITE: Rgb = [255, 255, 255];
-
-    fn quad() -> (Vec<DVec3>, Vec<[u32; 3]>) {
-        let positions = vec![
-            DVec3::new(0.0, 0.0, 0.0),
-            DVec3::new(1.0, 0.0, 0.0),
-            DVec3::new(1.0, 1.0, 0.0),
-            DVec3::new(0.0, 1.0, 0.0),
-        ];
-        (positions, vec![[0, 1, 2], [0, 2, 3]])
-    }
 
     fn camera_for(size: u32) -> Camera {
         Camera::fit(
@@ -232,7 +223,7 @@ mod tests {
 
     #[test]
     fn value_mapped_quad_reads_back_its_interpolated_values() {
-        let (positions, triangles) = quad();
+        let (positions, triangles) = unit_quad();
         let mesh = MeshRef::new("quad", &positions, &triangles).unwrap();
         // Value = 2 * x: 0 on the left edge, 2 (the maximum) on the right.
         let values: Vec<f64> = positions.iter().map(|p| 2.0 * p.x).collect();
@@ -252,7 +243,7 @@ mod tests {
 
     #[test]
     fn values_are_checked() {
-        let (positions, triangles) = quad();
+        let (positions, triangles) = unit_quad();
         let mesh = MeshRef::new("quad", &positions, &triangles).unwrap();
         assert_eq!(
             check_values(mesh, &[0.0; 3], 1.0),
@@ -274,7 +265,7 @@ mod tests {
 
     #[test]
     fn gouraud_lighting_brightens_faces_toward_the_light() {
-        let (positions, triangles) = quad();
+        let (positions, triangles) = unit_quad();
         let mesh = MeshRef::new("quad", &positions, &triangles).unwrap();
         let camera = camera_for(16);
         let mut image = Image::new(16, 16, WHITE);
@@ -305,7 +296,7 @@ mod tests {
 
     #[test]
     fn per_face_colours_are_used_and_checked() {
-        let (positions, triangles) = quad();
+        let (positions, triangles) = unit_quad();
         let mesh = MeshRef::new("quad", &positions, &triangles).unwrap();
         let camera = camera_for(16);
         let mut image = Image::new(16, 16, WHITE);

@@ -185,6 +185,17 @@ pub fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
 mod tests {
     use super::*;
 
+    /// The unit square in the z = 0 plane, as two triangles sharing its (0,0)-(1,1) diagonal.
+    pub(super) fn unit_quad() -> (Vec<DVec3>, Vec<[u32; 3]>) {
+        let positions = vec![
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(1.0, 1.0, 0.0),
+            DVec3::new(0.0, 1.0, 0.0),
+        ];
+        (positions, vec![[0, 1, 2], [0, 2, 3]])
+    }
+
     #[test]
     fn mesh_ref_names_the_bad_vertex_and_triangle() {
         let positions = [DVec3::ZERO, DVec3::X, DVec3::new(f64::NAN, 0.0, 0.0)];

@@ -393,6 +393,7 @@ pub fn render_region(
 mod tests {
     use super::*;
     use crate::render::colormap::value_of_colour;
+    use crate::render::tests::unit_quad;
 
     /// A unit cube around `centre` scaled by `size`, 12 triangles.
     fn cube(centre: DVec3, size: f64) -> (Vec<DVec3>, Vec<[u32; 3]>) {
@@ -417,16 +418,6 @@ mod tests {
             .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
             .collect();
         (positions, triangles)
-    }
-
-    fn quad_xy() -> (Vec<DVec3>, Vec<[u32; 3]>) {
-        let positions = vec![
-            DVec3::new(0.0, 0.0, 0.0),
-            DVec3::new(1.0, 0.0, 0.0),
-            DVec3::new(1.0, 1.0, 0.0),
-            DVec3::new(0.0, 1.0, 0.0),
-        ];
-        (positions, vec![[0, 1, 2], [0, 2, 3]])
     }
 
     #[test]
@@ -456,7 +447,7 @@ mod tests {
 
     #[test]
     fn heatmap_pixels_read_back_the_interpolated_values() {
-        let (positions, triangles) = quad_xy();
+        let (positions, triangles) = unit_quad();
         let mesh = MeshRef::new("quad", &positions, &triangles).unwrap();
         let max = 0.5;
         let values: Vec<f64> = positions.iter().map(|p| max * p.x).collect();
@@ -486,7 +477,7 @@ mod tests {
 
     #[test]
     fn heatmap_rejects_bad_inputs() {
-        let (positions, triangles) = quad_xy();
+        let (positions, triangles) = unit_quad();
         let mesh = MeshRef::new("quad", &positions, &triangles).unwrap();
         let values = [0.0; 4];
         assert_eq!(
