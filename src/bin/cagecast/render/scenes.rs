@@ -420,6 +420,17 @@ mod tests {
         (positions, triangles)
     }
 
+    /// The region tests' picture: the box from -1.2 to 1.2 on each axis, seen from the
+    /// front at 80 x 80 pixels.
+    fn front_region(
+        skin: MeshRef,
+        cage: MeshRef,
+        faces: (&[usize], &[usize]),
+    ) -> Result<Image, RenderError> {
+        let region = (DVec3::splat(-1.2), DVec3::splat(1.2));
+        render_region(skin, cage, faces, region, View::Front, (80, 80))
+    }
+
     #[test]
     fn cage_on_skin_is_deterministic_and_sized() {
         let (skin_p, skin_t) = cube(DVec3::ZERO, 2.0);
@@ -525,13 +536,12 @@ mod tests {
         let (cage_p, cage_t) = cube(DVec3::ZERO, 1.8);
         let skin = MeshRef::new("skin", &skin_p, &skin_t).unwrap();
         let cage = MeshRef::new("cage", &cage_p, &cage_t).unwrap();
-        let region = (DVec3::splat(-1.2), DVec3::splat(1.2));
         // Faces 2 and 3 are the cage's +Z side, facing the front camera.
-        let image = render_region(skin, cage, (&[2, 3], &[]), region, View::Front, (80, 80)).unwrap();
+        let image = front_region(skin, cage, (&[2, 3], &[])).unwrap();
         let centre = image.pixel(40, 40).unwrap();
         assert!(centre[0] > centre[2] + 60, "red front face: {centre:?}");
         assert_eq!(
-            render_region(skin, cage, (&[12], &[]), region, View::Front, (80, 80)),
+            front_region(skin, cage, (&[12], &[])),
             Err(RenderError::FaceOutOfRange {
                 face: 12,
                 face_count: 12
@@ -556,18 +566,17 @@ mod tests {
         let (cage_p, cage_t) = cube(DVec3::ZERO, 1.8);
         let skin = MeshRef::new("skin", &skin_p, &skin_t).unwrap();
         let cage = MeshRef::new("cage", &cage_p, &cage_t).unwrap();
-        let region = (DVec3::splat(-1.2), DVec3::splat(1.2));
-        let marked = render_region(skin, cage, (&[], &[2, 3]), region, View::Front, (80, 80)).unwrap();
+        let marked = front_region(skin, cage, (&[], &[2, 3])).unwrap();
         // Off the front face's diagonal edge (x + y = 80 here).
         let [r, g, b] = marked.pixel(25, 35).unwrap();
         assert!(r > b + 60 && g > b + 30, "amber front face: {:?}", [r, g, b]);
-        let both = render_region(skin, cage, (&[2, 3], &[2, 3]), region, View::Front, (80, 80)).unwrap();
-        let highlighted = render_region(skin, cage, (&[2, 3], &[]), region, View::Front, (80, 80)).unwrap();
+        let both = front_region(skin, cage, (&[2, 3], &[2, 3])).unwrap();
+        let highlighted = front_region(skin, cage, (&[2, 3], &[])).unwrap();
         assert!(both == highlighted, "a highlighted face is red whether or not it is marked");
         let red = highlighted.pixel(25, 35).unwrap();
         assert!(red[0] > red[2] + 60 && g > red[1] + 30, "red {red:?} against amber {:?}", [r, g, b]);
         assert!(matches!(
-            render_region(skin, cage, (&[], &[12]), region, View::Front, (80, 80)),
+            front_region(skin, cage, (&[], &[12])),
             Err(RenderError::FaceOutOfRange { face: 12, .. })
         ));
     }
@@ -577,14 +586,10 @@ mod tests {
         let (mut skin_p, mut skin_t) = cube(DVec3::ZERO, 2.0);
         let (cage_p, cage_t) = cube(DVec3::ZERO, 1.8);
         let cage = MeshRef::new("cage", &cage_p, &cage_t).unwrap();
-        let region = (DVec3::splat(-1.2), DVec3::splat(1.2));
-        let plain = render_region(
+        let plain = front_region(
             MeshRef::new("skin", &skin_p, &skin_t).unwrap(),
             cage,
             (&[2], &[]),
-            region,
-            View::Front,
-            (80, 80),
         )
         .unwrap();
         // A big triangle in front of the region (z = 5, outside its depth range) and one
@@ -600,13 +605,10 @@ mod tests {
             DVec3::new(20.0, 1.0, 0.0),
         ]);
         skin_t.extend([[8, 9, 10], [11, 12, 13]]);
-        let occluded = render_region(
+        let occluded = front_region(
             MeshRef::new("skin", &skin_p, &skin_t).unwrap(),
             cage,
             (&[2], &[]),
-            region,
-            View::Front,
-            (80, 80),
         )
         .unwrap();
         assert!(occluded == plain, "the region picture changed");
