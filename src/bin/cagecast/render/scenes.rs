@@ -393,6 +393,7 @@ pub fn render_region(
 mod tests {
     use super::*;
     use crate::render::colormap::value_of_colour;
+    use crate::render::tests::unit_quad;
 
     /// A unit cube around `centre` scaled by `size`, 12 triangles.
     fn cube(centre: DVec3, size: f64) -> (Vec<DVec3>, Vec<[u32; 3]>) {
@@ -419,14 +420,15 @@ mod tests {
         (positions, triangles)
     }
 
-    fn quad_xy() -> (Vec<DVec3>, Vec<[u32; 3]>) {
-        let positions = vec![
-            DVec3::new(0.0, 0.0, 0.0),
-            DVec3::new(1.0, 0.0, 0.0),
-            DVec3::new(1.0, 1.0, 0.0),
-            DVec3::new(0.0, 1.0, 0.0),
-        ];
-        (positions, vec![[0, 1, 2], [0, 2, 3]])
+    /// The region tests' picture: the box from -1.2 to 1.2 on each axis, seen from the
+    /// front at 80 x 80 pixels.
+    fn front_region(
+        skin: MeshRef,
+        cage: MeshRef,
+        faces: (&[usize], &[usize]),
+    ) -> Result<Image, RenderError> {
+        let region = (DVec3::splat(-1.2), DVec3::splat(1.2));
+        render_region(skin, cage, faces, region, View::Front, (80, 80))
     }
 
     #[test]
@@ -456,7 +458,7 @@ mod tests {
 
     #[test]
     fn heatmap_pixels_read_back_the_interpolated_values() {
-        let (positions, triangles) = quad_xy();
+        let (positions, triangles) = unit_quad();
         let mesh = MeshRef::new("quad", &positions, &triangles).unwrap();
         let max = 0.5;
         let values: Vec<f64> = positions.iter().map(|p| max * p.x).collect();
@@ -486,7 +488,7 @@ mod tests {
 
     #[test]
     fn heatmap_rejects_bad_inputs() {
-        let (positions, triangles) = quad_xy();
+        let (positions, triangles) = unit_quad();
         let mesh = MeshRef::new("quad", &positions, &triangles).unwrap();
         let values = [0.0; 4];
         assert_eq!(
@@ -534,13 +536,12 @@ mod tests {
         let (cage_p, cage_t) = cube(DVec3::ZERO, 1.8);
         let skin = MeshRef::new("skin", &skin_p, &skin_t).unwrap();
         let cage = MeshRef::new("cage", &cage_p, &cage_t).unwrap();
-        let region = (DVec3::splat(-1.2), DVec3::splat(1.2));
         // Faces 2 and 3 are the cage's +Z side, facing the front camera.
-        let image = render_region(skin, cage, (&[2, 3], &[]), region, View::Front, (80, 80)).unwrap();
+        let image = front_region(skin, cage, (&[2, 3], &[])).unwrap();
         let centre = image.pixel(40, 40).unwrap();
         assert!(centre[0] > centre[2] + 60, "red front face: {centre:?}");
         assert_eq!(
-            render_region(skin, cage, (&[12], &[]), region, View::Front, (80, 80)),
+            front_region(skin, cage, (&[12], &[])),
             Err(RenderError::FaceOutOfRange {
                 face: 12,
                 face_count: 12
@@ -565,18 +566,17 @@ mod tests {
         let (cage_p, cage_t) = cube(DVec3::ZERO, 1.8);
         let skin = MeshRef::new("skin", &skin_p, &skin_t).unwrap();
         let cage = MeshRef::new("cage", &cage_p, &cage_t).unwrap();
-        let region = (DVec3::splat(-1.2), DVec3::splat(1.2));
-        let marked = render_region(skin, cage, (&[], &[2, 3]), region, View::Front, (80, 80)).unwrap();
+        let marked = front_region(skin, cage, (&[], &[2, 3])).unwrap();
         // Off the front face's diagonal edge (x + y = 80 here).
         let [r, g, b] = marked.pixel(25, 35).unwrap();
         assert!(r > b + 60 && g > b + 30, "amber front face: {:?}", [r, g, b]);
-        let both = render_region(skin, cage, (&[2, 3], &[2, 3]), region, View::Front, (80, 80)).unwrap();
-        let highlighted = render_region(skin, cage, (&[2, 3], &[]), region, View::Front, (80, 80)).unwrap();
+        let both = front_region(skin, cage, (&[2, 3], &[2, 3])).unwrap();
+        let highlighted = front_region(skin, cage, (&[2, 3], &[])).unwrap();
         assert!(both == highlighted, "a highlighted face is red whether or not it is marked");
         let red = highlighted.pixel(25, 35).unwrap();
         assert!(red[0] > red[2] + 60 && g > red[1] + 30, "red {red:?} against amber {:?}", [r, g, b]);
         assert!(matches!(
-            render_region(skin, cage, (&[], &[12]), region, View::Front, (80, 80)),
+            front_region(skin, cage, (&[], &[12])),
             Err(RenderError::FaceOutOfRange { face: 12, .. })
         ));
     }
@@ -586,14 +586,10 @@ mod tests {
         let (mut skin_p, mut skin_t) = cube(DVec3::ZERO, 2.0);
         let (cage_p, cage_t) = cube(DVec3::ZERO, 1.8);
         let cage = MeshRef::new("cage", &cage_p, &cage_t).unwrap();
-        let region = (DVec3::splat(-1.2), DVec3::splat(1.2));
-        let plain = render_region(
+        let plain = front_region(
             MeshRef::new("skin", &skin_p, &skin_t).unwrap(),
             cage,
             (&[2], &[]),
-            region,
-            View::Front,
-            (80, 80),
         )
         .unwrap();
         // A big triangle in front of the region (z = 5, outside its depth range) and one
@@ -609,13 +605,10 @@ mod tests {
             DVec3::new(20.0, 1.0, 0.0),
         ]);
         skin_t.extend([[8, 9, 10], [11, 12, 13]]);
-        let occluded = render_region(
+        let occluded = front_region(
             MeshRef::new("skin", &skin_p, &skin_t).unwrap(),
             cage,
             (&[2], &[]),
-            region,
-            View::Front,
-            (80, 80),
         )
         .unwrap();
         assert!(occluded == plain, "the region picture changed");
