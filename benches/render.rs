@@ -11,21 +11,10 @@ mod render;
 use std::path::Path;
 use std::time::Instant;
 
-use cagecast::io::obj::{face_offsets, read_obj, PolygonMesh};
+use cagecast::io::obj::read_obj;
 use glam::DVec3;
 use render::camera::View;
 use render::MeshRef;
-
-fn fan_triangles(mesh: &PolygonMesh) -> Vec<[u32; 3]> {
-    let offsets = face_offsets(&mesh.face_counts);
-    (0..mesh.face_counts.len())
-        .flat_map(|f| {
-            let corners = &mesh.face_indices[offsets[f]..offsets[f + 1]];
-            (1..corners.len().saturating_sub(1))
-                .map(move |i| [corners[0], corners[i], corners[i + 1]])
-        })
-        .collect()
-}
 
 /// Median wall time of `runs` calls, in milliseconds.
 fn median_ms(runs: usize, mut f: impl FnMut()) -> f64 {
@@ -45,7 +34,7 @@ fn main() {
     let skin_obj = read_obj(&data.join("template.obj")).expect("template.obj");
     let muscles_obj = read_obj(&data.join("template_muscles.obj")).expect("template_muscles.obj");
     let fat_obj = read_obj(&data.join("fat.obj")).expect("fat.obj");
-    let (skin_t, muscle_t) = (fan_triangles(&skin_obj), fan_triangles(&muscles_obj));
+    let (skin_t, muscle_t) = (skin_obj.fan_triangles(0..skin_obj.face_counts.len()), muscles_obj.fan_triangles(0..muscles_obj.face_counts.len()));
     let skin = MeshRef::new("skin", &skin_obj.positions, &skin_t).expect("skin");
     let muscles = MeshRef::new("muscles", &muscles_obj.positions, &muscle_t).expect("muscles");
     let coarse: Vec<[u32; 3]> = skin_t.iter().step_by(80).copied().collect();

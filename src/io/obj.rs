@@ -16,6 +16,20 @@ pub struct PolygonMesh {
     pub objects: Vec<ObjObject>,
 }
 
+impl PolygonMesh {
+    /// The triangles of faces `faces`, each polygon split as a fan from its first corner (for
+    /// drawing; a skin is triangulated by [`crate::mesh::Mesh::from_polygons`]).
+    pub fn fan_triangles(&self, faces: std::ops::Range<usize>) -> Vec<[u32; 3]> {
+        let offsets = face_offsets(&self.face_counts);
+        faces
+            .flat_map(|f| {
+                let corners = &self.face_indices[offsets[f]..offsets[f + 1]];
+                (1..corners.len().saturating_sub(1)).map(move |i| [corners[0], corners[i], corners[i + 1]])
+            })
+            .collect()
+    }
+}
+
 /// A named, contiguous range of faces.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ObjObject {
@@ -189,6 +203,13 @@ pub fn triangles_to_polygons(positions: &[DVec3], triangles: &[[u32; 3]]) -> Pol
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fan_triangles_split_the_faces_of_a_range_from_their_first_corner() {
+        let mesh = parse_obj("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nf 1 2 3 4\nf 2 5 3\n").unwrap();
+        assert_eq!(mesh.fan_triangles(0..2), vec![[0, 1, 2], [0, 2, 3], [1, 4, 2]]);
+        assert_eq!(mesh.fan_triangles(1..2), vec![[1, 4, 2]]);
+    }
 
     #[test]
     fn reads_index_forms_negative_indices_and_objects() {

@@ -1,7 +1,7 @@
 //! The bundled characters and the template's muscle pack, loaded once for the whole demo.
 
 use crate::inputs;
-use cagecast::io::obj::{face_offsets, read_obj, PolygonMesh};
+use cagecast::io::obj::{read_obj, PolygonMesh};
 use cagecast::mesh::Mesh;
 use cagecast::retarget::Character;
 use cagecast::sample_data::{folder, END_JOINTS};
@@ -54,20 +54,10 @@ impl Muscles {
 
     pub fn load() -> Result<Muscles, String> {
         let mesh = read_obj(&folder().join(Self::FILE))?;
-        let offsets = face_offsets(&mesh.face_counts);
         let objects = mesh
             .objects
             .iter()
-            .map(|object| {
-                let faces = object.first_face..object.first_face + object.face_count;
-                let triangles = faces
-                    .flat_map(|f| {
-                        let corners = &mesh.face_indices[offsets[f]..offsets[f + 1]];
-                        (1..corners.len().saturating_sub(1)).map(move |k| [corners[0], corners[k], corners[k + 1]])
-                    })
-                    .collect();
-                (object.name.clone(), triangles)
-            })
+            .map(|object| (object.name.clone(), mesh.fan_triangles(object.first_face..object.first_face + object.face_count)))
             .collect();
         Ok(Muscles { mesh, objects })
     }

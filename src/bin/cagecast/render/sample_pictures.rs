@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use glam::DVec3;
 
-use cagecast::io::obj::{face_offsets, read_obj, PolygonMesh};
+use cagecast::io::obj::read_obj;
 use cagecast::io::skeleton_json::read_skeleton_json;
 
 use super::camera::{bounding_box, View};
@@ -25,18 +25,6 @@ fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("data/makehuman")
         .join(name)
-}
-
-/// Fan triangles of faces `range` of a polygon mesh.
-fn fan_triangles(mesh: &PolygonMesh, faces: std::ops::Range<usize>) -> Vec<[u32; 3]> {
-    let offsets = face_offsets(&mesh.face_counts);
-    faces
-        .flat_map(|f| {
-            let corners = &mesh.face_indices[offsets[f]..offsets[f + 1]];
-            (1..corners.len().saturating_sub(1))
-                .map(move |i| [corners[0], corners[i], corners[i + 1]])
-        })
-        .collect()
 }
 
 /// A closed 8-sided prism of `radius` around the segment `a`-`b`, appended to a mesh.
@@ -113,7 +101,7 @@ fn sample_pictures() {
     std::fs::create_dir_all(&dir).unwrap();
 
     let template = read_obj(&data("template.obj")).unwrap();
-    let skin_triangles = fan_triangles(&template, 0..template.face_counts.len());
+    let skin_triangles = template.fan_triangles(0..template.face_counts.len());
     let skin = MeshRef::new("skin", &template.positions, &skin_triangles).unwrap();
 
     let muscles = read_obj(&data("template_muscles.obj")).unwrap();
@@ -123,7 +111,7 @@ fn sample_pictures() {
         .iter()
         .map(|o| {
             (
-                fan_triangles(&muscles, o.first_face..o.first_face + o.face_count),
+                muscles.fan_triangles(o.first_face..o.first_face + o.face_count),
                 muscle_colour(&o.name, &mut groups),
             )
         })
