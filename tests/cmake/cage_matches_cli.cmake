@@ -9,12 +9,7 @@ file(MAKE_DIRECTORY "${WORK}")
 set(skin "${DATA}/template.obj")
 set(skeleton "${DATA}/template.skeleton.json")
 
-function(run_checked what)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE result)
-  if(NOT result EQUAL 0)
-    message(FATAL_ERROR "${what} failed (${result}): ${ARGN}")
-  endif()
-endfunction()
+include("${CMAKE_CURRENT_LIST_DIR}/run_checked.cmake")
 
 run_checked("the C program" "${PROGRAM}" "${skin}" "${skeleton}" "${WORK}/cage_from_c.obj")
 run_checked("cagecast cage" "${CLI}" cage --skin "${skin}" --skeleton "${skeleton}"
