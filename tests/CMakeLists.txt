@@ -8,6 +8,10 @@ target_link_libraries(cagecast_sample_io PRIVATE cagecast_strict)
 set_target_properties(cagecast_sample_io PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
                                                     POSITION_INDEPENDENT_CODE ON)
 
+# The check counter and report lines of the C++ test programs (cpp/checks.hpp, header only).
+add_library(cagecast_test_checks INTERFACE)
+target_include_directories(cagecast_test_checks INTERFACE cpp)
+
 function(cagecast_c_program name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE cagecast::cagecast cagecast_sample_io cagecast_strict m)
@@ -25,6 +29,7 @@ cagecast_c_program(obj_compare c/obj_compare.c)
 cagecast_c_program(header_c99 c/header_c99.c)
 cagecast_cxx_program(header_cpp17 cpp/header_cpp17.cpp)
 cagecast_cxx_program(raii_test cpp/raii_test.cpp)
+target_link_libraries(raii_test PRIVATE cagecast_test_checks)
 
 add_test(NAME header_c99 COMMAND header_c99)
 add_test(NAME header_cpp17 COMMAND header_cpp17)

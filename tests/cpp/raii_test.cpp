@@ -4,6 +4,7 @@
 //
 //   raii_test SKIN.obj SKELETON.json
 #include "cagecast.hpp"
+#include "checks.hpp"
 #include "sample_io.h"
 
 #include <cstdio>
@@ -14,16 +15,8 @@
 
 namespace {
 
-int failures = 0;
-
-void expect(bool condition, const std::string& what) {
-    if (!condition) {
-        std::fprintf(stderr, "FAIL %s\n", what.c_str());
-        ++failures;
-    } else {
-        std::printf("ok   %s\n", what.c_str());
-    }
-}
+// Failures go to stderr, apart from the "ok" lines.
+void expect(bool condition, const std::string& what) { checks::expect(condition, what, stderr); }
 
 // Runs `body` and returns the status of the cagecast::Error it throws (CAGECAST_OK if none).
 template <class Body>
@@ -195,10 +188,5 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "FAIL unexpected exception: %s\n", error.what());
         return 1;
     }
-    if (failures != 0) {
-        std::fprintf(stderr, "%d check(s) failed\n", failures);
-        return 1;
-    }
-    std::printf("all checks passed\n");
-    return 0;
+    return checks::summary();
 }

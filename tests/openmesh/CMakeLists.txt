@@ -1,7 +1,7 @@
 # The OpenMesh harness (Debian: libopenmesh-dev). OpenMesh's package defines the targets
 # OpenMeshCore and OpenMeshTools, without a namespace or a version file.
 add_executable(openmesh_harness openmesh_harness.cpp)
-target_link_libraries(openmesh_harness PRIVATE cagecast::cagecast cagecast_sample_io cagecast_strict OpenMeshCore)
+target_link_libraries(openmesh_harness PRIVATE cagecast::cagecast cagecast_sample_io cagecast_test_checks cagecast_strict OpenMeshCore)
 set_target_properties(openmesh_harness PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
 # GCC 12 reports a false -Wmaybe-uninitialized inside OpenMesh's PropertyT<Vec3d>::push_back
 # (a std::vector of default-constructed points, inlined from the system headers).

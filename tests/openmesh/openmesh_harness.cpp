@@ -16,6 +16,7 @@
 // differ from cagecast's own reader in the 8th digit; the checks are topological or use the
 // positions as OpenMesh delivers them.
 #include "cagecast.hpp"
+#include "checks.hpp"
 #include "sample_io.h"
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
@@ -41,12 +42,7 @@ struct DoubleTraits : public OpenMesh::DefaultTraits {
 using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<DoubleTraits>;
 using TriMesh = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
 
-int failures = 0;
-
-void expect(bool condition, const std::string& what) {
-    std::printf("%s %s\n", condition ? "ok  " : "FAIL", what.c_str());
-    failures += condition ? 0 : 1;
-}
+using checks::expect;
 
 PolyMesh read_with_openmesh(const std::string& path) {
     PolyMesh mesh;
@@ -597,10 +593,5 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "FAIL %s\n", error.what());
         return 1;
     }
-    if (failures != 0) {
-        std::fprintf(stderr, "%d check(s) failed\n", failures);
-        return 1;
-    }
-    std::printf("all checks passed\n");
-    return 0;
+    return checks::summary();
 }
