@@ -547,41 +547,66 @@ static int parse_position(json_reader *r, double position[3]) {
     return expect(r, ']');
 }
 
-static int parse_joint(json_reader *r, joint *out) {
-    int has_parent = 0, has_position = 0;
-    out->name = NULL;
+/* Reads the value of the member `key` of an object; returns 0, or -1 after json_fail. */
+typedef int (*member_reader)(json_reader *r, const char *key, void *context);
+
+/* A JSON object, `{"key": value, ...}`: `read_member` reads each value, with `context`.
+ * `{}` is accepted only when `allow_empty`. */
+static int parse_object(json_reader *r, int allow_empty, member_reader read_member, void *context) {
     if (expect(r, '{') != 0) {
         return -1;
     }
-    if (!accept(r, '}')) {
-        do {
-            char *key;
-            int status;
-            if (parse_string(r, &key) != 0 || expect(r, ':') != 0) {
-                return -1;
-            }
-            if (strcmp(key, "name") == 0) {
-                free(out->name);
-                status = parse_string(r, &out->name);
-            } else if (strcmp(key, "parent") == 0) {
-                status = parse_number(r, &out->parent);
-                has_parent = 1;
-            } else if (strcmp(key, "position") == 0) {
-                status = parse_position(r, out->position);
-                has_position = 1;
-            } else {
-                status = skip_value(r);
-            }
-            free(key);
-            if (status != 0) {
-                return -1;
-            }
-        } while (accept(r, ','));
-        if (expect(r, '}') != 0) {
+    if (allow_empty && accept(r, '}')) {
+        return 0;
+    }
+    do {
+        char *key;
+        int status;
+        if (parse_string(r, &key) != 0) {
             return -1;
         }
+        status = expect(r, ':') == 0 ? read_member(r, key, context) : -1;
+        free(key);
+        if (status != 0) {
+            return -1;
+        }
+    } while (accept(r, ','));
+    return expect(r, '}');
+}
+
+typedef struct joint_fields {
+    joint *out;
+    int has_parent;
+    int has_position;
+} joint_fields;
+
+static int read_joint_member(json_reader *r, const char *key, void *context) {
+    joint_fields *fields = (joint_fields *)context;
+    if (strcmp(key, "name") == 0) {
+        free(fields->out->name);
+        return parse_string(r, &fields->out->name);
     }
-    if (out->name == NULL || !has_parent || !has_position) {
+    if (strcmp(key, "parent") == 0) {
+        fields->has_parent = 1;
+        return parse_number(r, &fields->out->parent);
+    }
+    if (strcmp(key, "position") == 0) {
+        fields->has_position = 1;
+        return parse_position(r, fields->out->position);
+    }
+    return skip_value(r);
+}
+
+static int parse_joint(json_reader *r, joint *out) {
+    joint_fields fields;
+    out->name = NULL;
+    fields.out = out;
+    fields.has_parent = 0;
+    fields.has_position = 0;
+    if (parse_object(r, 1, read_joint_member, &fields) != 0) {
+        return -1;
+    }
+    if (out->name == NULL || !fields.has_parent || !fields.has_position) {
         return json_fail(r, "a joint needs a name, a parent and a position");
     }
     if (out->parent != (double)(int32_t)out->parent) {
@@ -611,32 +636,28 @@ static int parse_joints(json_reader *r, growable *joints) {
     return expect(r, ']');
 }
 
+typedef struct skeleton_fields {
+    growable *joints;
+    int has_joints;
+} skeleton_fields;
+
+static int read_skeleton_member(json_reader *r, const char *key, void *context) {
+    skeleton_fields *fields = (skeleton_fields *)context;
+    if (strcmp(key, "joints") == 0) {
+        fields->has_joints = 1;
+        return parse_joints(r, fields->joints);
+    }
+    return skip_value(r);
+}
+
 static int parse_skeleton_document(json_reader *r, growable *joints) {
-    int has_joints = 0;
-    if (expect(r, '{') != 0) {
+    skeleton_fields fields;
+    fields.joints = joints;
+    fields.has_joints = 0;
+    if (parse_object(r, 0, read_skeleton_member, &fields) != 0) {
         return -1;
     }
-    do {
-        char *key;
-        int status;
-        if (parse_string(r, &key) != 0 || expect(r, ':') != 0) {
-            return -1;
-        }
-        if (strcmp(key, "joints") == 0) {
-            status = parse_joints(r, joints);
-            has_joints = 1;
-        } else {
-            status = skip_value(r);
-        }
-        free(key);
-        if (status != 0) {
-            return -1;
-        }
-    } while (accept(r, ','));
-    if (expect(r, '}') != 0) {
-        return -1;
-    }
-    return has_joints ? 0 : json_fail(r, "no \"joints\" array");
+    return fields.has_joints ? 0 : json_fail(r, "no \"joints\" array");
 }
 
 static int fill_skeleton(const joint *joints, size_t count, sample_skeleton *out) {
