@@ -583,7 +583,9 @@ typedef struct joint_fields {
 static int read_joint_member(json_reader *r, const char *key, void *context) {
     joint_fields *fields = (joint_fields *)context;
     if (strcmp(key, "name") == 0) {
+        /* A repeated "name": the later one wins; the pointer must not dangle if it fails. */
         free(fields->out->name);
+        fields->out->name = NULL;
         return parse_string(r, &fields->out->name);
     }
     if (strcmp(key, "parent") == 0) {
