@@ -336,6 +336,32 @@ impl<'a> Builder<'a> {
         }
     }
 
+    /// The direction from the junction centre to a side's centre vertex: the side's `normal`,
+    /// tilted so that the centre vertex sits over the centroid of the side's loop. A loop that
+    /// lies off to one side of the junction (a big belly tilts the spine's sections so that
+    /// their front reaches down to the pelvis) would otherwise get its centre vertex outside
+    /// it.
+    fn fan_axis(&self, frame: &HubFrame, boundary: &[Spoke], normal: DVec3) -> DVec3 {
+        let Some(depth) = self.caster().exit(frame.centre, normal).map(|hit| (hit.point - frame.centre).length()) else {
+            return normal;
+        };
+        let centroid = boundary.iter().map(|s| self.positions[s.id as usize]).sum::<DVec3>() / boundary.len().max(1) as f64 - frame.centre;
+        let offset = centroid - normal * centroid.dot(normal);
+        (normal * depth + offset).normalize_or(normal)
+    }
+
+    /// Whether link `link` of hub `h` continues the junction's direction (the spine, the neck)
+    /// instead of turning away from it (see [`Builder::shift_junction_sections`]).
+    fn link_continues(&self, h: usize, link: usize) -> bool {
+        let start = self.hubs[h].links[link];
+        let (nodes, _) = self.walk_chain(start.inner, start.ring_node);
+        let p = |n: usize| self.skeleton.position(n);
+        match nodes.get(1) {
+            Some(&next) => !turns_away(self.hub_centre(h), p(nodes[0]), p(next)),
+            None => false,
+        }
+    }
+
     /// Each section belongs to the chain joint nearest to its centre (after any shifts); a
     /// section midway between two joints belongs to the first, whatever the rounding.
     fn assign_nearest_sources(&self, nodes: &[usize], sections: &mut [Section]) {
@@ -406,51 +432,64 @@ impl<'a> Builder<'a> {
         let allowed = self.bones_near(&hub.nodes);
         let source = hub.primary();
         let d_c = self.d_c();
+        let views: Vec<RingView> =
+            frame.order.iter().map(|&link| self.views[h][link].unwrap_or(RingView { first: 0, reversed: false })).collect();
         let half_angle_rays: Vec<Ray> = (0..frame.order.len())
-            .map(|k| Ray {
-                origin: frame.centre,
-                direction: frame.in_plane(frame.gap_bisector(k)),
-                across: frame.normal,
-                allowed: &allowed,
-                source,
-                part: VertexPart::JunctionHalfAngle,
+            .map(|k| {
+                let last = self.positions[views[k].id(0, d_c) as usize];
+                let first = self.positions[views[(k + 1) % views.len()].id(d_c / 2, d_c) as usize];
+                Ray {
+                    origin: frame.centre,
+                    direction: frame.in_plane(frame.ring_gap_bisector(k, last, first)),
+                    across: frame.normal,
+                    allowed: &allowed,
+                    source,
+                    part: VertexPart::JunctionHalfAngle,
+                }
             })
             .collect();
         let half_angles = self.cast_all(&half_angle_rays)?;
-        let views: Vec<RingView> =
-            frame.order.iter().map(|&link| self.views[h][link].unwrap_or(RingView { first: 0, reversed: false })).collect();
+        let continues: Vec<bool> = frame.order.iter().map(|&link| self.link_continues(h, link)).collect();
+        let spoke = |id: u32, own: bool| Spoke { id, origin: if own { self.origins[id as usize].ray_origin } else { frame.centre } };
         let mut front = Vec::new();
         let mut back_counter_clockwise = Vec::new();
-        for (view, &half_angle) in views.iter().zip(&half_angles) {
-            front.extend((0..=d_c / 2).rev().map(|j| view.id(j, d_c)));
-            front.push(half_angle);
-            back_counter_clockwise.extend((d_c / 2..=d_c).map(|j| view.id(j, d_c)));
-            back_counter_clockwise.push(half_angle);
+        for ((view, &half_angle), &own) in views.iter().zip(&half_angles).zip(&continues) {
+            front.extend((0..=d_c / 2).rev().map(|j| spoke(view.id(j, d_c), own)));
+            front.push(spoke(half_angle, false));
+            back_counter_clockwise.extend((d_c / 2..=d_c).map(|j| spoke(view.id(j, d_c), own)));
+            back_counter_clockwise.push(spoke(half_angle, false));
         }
-        let back: Vec<u32> = back_counter_clockwise.into_iter().rev().collect();
+        let back: Vec<Spoke> = back_counter_clockwise.into_iter().rev().collect();
         self.build_hub_side(&frame, &front, frame.normal, &allowed, source)?;
         self.build_hub_side(&frame, &back, -frame.normal, &allowed, source)?;
         Ok(())
     }
 
-    /// Fills one side of a junction: `d_r - 1` rings of rays slerped from the loop towards
-    /// `normal`, then the centre.
+    /// Fills one side of a junction: `d_r - 1` rings, then the centre vertex. Each loop vertex
+    /// has a spoke of ring rays whose directions are slerped from the loop vertex's towards the
+    /// side's axis (see [`Builder::fan_axis`]) and whose origins run from the spoke's origin to
+    /// the junction centre. A link that continues the junction (the spine above a pelvis)
+    /// starts its spokes at its own section centres: cast from a low junction centre, they
+    /// would climb up the flanks past the link's first section and fold over its tube.
     fn build_hub_side(
         &mut self,
         frame: &HubFrame,
-        boundary: &[u32],
+        boundary: &[Spoke],
         normal: DVec3,
         allowed: &[bool],
         source: usize,
     ) -> Result<(), CageError> {
         let d_r = self.options.rings;
-        let loop_directions: Vec<DVec3> =
-            boundary.iter().map(|&q| (self.positions[q as usize] - frame.centre).normalize_or(normal)).collect();
+        let normal = self.fan_axis(frame, boundary, normal);
+        let loop_directions: Vec<(DVec3, DVec3)> = boundary
+            .iter()
+            .map(|s| (s.origin, (self.positions[s.id as usize] - s.origin).normalize_or(normal)))
+            .collect();
         let mut rays = Vec::with_capacity((d_r as usize - 1) * boundary.len() + 1);
         for level in 1..d_r {
             let t = level as f64 / d_r as f64;
-            rays.extend(loop_directions.iter().map(|&d| Ray {
-                origin: frame.centre,
+            rays.extend(loop_directions.iter().map(|&(o, d)| Ray {
+                origin: o.lerp(frame.centre, t),
                 direction: slerp(d, normal, t),
                 across: normal.cross(d).normalize_or(frame.reference),
                 allowed,
@@ -462,9 +501,17 @@ impl<'a> Builder<'a> {
         let mut ids = self.cast_all(&rays)?;
         let centre = ids.pop().unwrap_or_default();
         let inner: Vec<Vec<u32>> = ids.chunks(boundary.len().max(1)).map(<[u32]>::to_vec).collect();
-        faces::disk(&mut self.triangles, boundary, &inner, centre);
+        let boundary: Vec<u32> = boundary.iter().map(|s| s.id).collect();
+        faces::disk(&mut self.triangles, &boundary, &inner, centre);
         Ok(())
     }
+}
+
+/// A loop vertex of a junction side and the point its spoke of ring rays starts from.
+#[derive(Debug, Clone, Copy)]
+struct Spoke {
+    id: u32,
+    origin: DVec3,
 }
 
 /// Whether the bone `ring -> next` turns by more than the absorb angle from the direction

@@ -173,15 +173,37 @@ impl HubFrame {
         self.reference * angle.cos() + self.normal.cross(self.reference) * angle.sin()
     }
 
-    /// The angle halfway through the gap that follows sorted link `k` (counter-clockwise).
-    pub fn gap_bisector(&self, k: usize) -> f64 {
+    /// The angle of `direction` around the normal, in [0, 2 pi).
+    pub fn angle_of(&self, direction: DVec3) -> f64 {
+        let side = self.normal.cross(self.reference);
+        direction.dot(side).atan2(direction.dot(self.reference)).rem_euclid(std::f64::consts::TAU)
+    }
+
+    /// The angle halfway between the ring vertices that bound the gap after sorted link `k`,
+    /// seen from the centre: `last` on link `k`'s ring and `first` on the next link's. The
+    /// half-angle vertex then lands between the two rings on the skin even where a ring sits
+    /// far from its joint (a waist above a low pelvis, a thigh section slid down its bone).
+    /// Falls back to the middle of the links' gap when the vertices do not bound part of it.
+    pub fn ring_gap_bisector(&self, k: usize, last: DVec3, first: DVec3) -> f64 {
         let here = self.angles[self.order[k]];
-        let next = self.angles[self.order[(k + 1) % self.order.len()]];
-        let mut gap = (next - here).rem_euclid(std::f64::consts::TAU);
-        if gap == 0.0 {
-            gap = std::f64::consts::TAU;
+        let gap = counter_clockwise_gap(here, self.angles[self.order[(k + 1) % self.order.len()]]);
+        let from = self.angle_of(last - self.centre);
+        let middle = from + 0.5 * counter_clockwise_gap(from, self.angle_of(first - self.centre));
+        if counter_clockwise_gap(here, middle) < gap {
+            middle
+        } else {
+            here + 0.5 * gap
         }
-        here + 0.5 * gap
+    }
+}
+
+/// The counter-clockwise angle from `from` to `to`, in (0, 2 pi]: a full turn when they coincide.
+fn counter_clockwise_gap(from: f64, to: f64) -> f64 {
+    let gap = (to - from).rem_euclid(std::f64::consts::TAU);
+    if gap == 0.0 {
+        std::f64::consts::TAU
+    } else {
+        gap
     }
 }
 
@@ -273,7 +295,7 @@ mod tests {
     }
 
     #[test]
-    fn gap_bisector_wraps_around() {
+    fn half_angle_rays_bisect_the_neighbouring_ring_vertices() {
         let frame = HubFrame {
             centre: DVec3::ZERO,
             normal: DVec3::Z,
@@ -281,7 +303,14 @@ mod tests {
             order: vec![0, 1],
             angles: vec![0.5, 2.0],
         };
-        assert!((frame.gap_bisector(0) - 1.25).abs() < 1e-12);
-        assert!((frame.gap_bisector(1) - (2.0 + 0.5 * (std::f64::consts::TAU - 1.5))).abs() < 1e-12);
+        let at = |angle: f64| DVec3::new(angle.cos(), angle.sin(), 0.3);
+        // A ring vertex may lie outside its link's angle; the middle is still in the gap.
+        assert!((frame.ring_gap_bisector(0, at(0.3), at(2.3)) - 1.3).abs() < 1e-12);
+        // The gap after the last link wraps around.
+        let middle = frame.ring_gap_bisector(1, at(2.5), at(0.2)).rem_euclid(std::f64::consts::TAU);
+        assert!((middle - (2.5 + 0.5 * (0.2 - 2.5 + std::f64::consts::TAU))).abs() < 1e-12);
+        // Vertices that do not bound the gap fall back to the middle of the links' gap.
+        assert!((frame.ring_gap_bisector(0, at(1.0), at(0.7)) - 1.25).abs() < 1e-12);
+        assert!((frame.ring_gap_bisector(1, at(0.3), at(2.1)) - (2.0 + 0.5 * (std::f64::consts::TAU - 1.5))).abs() < 1e-12);
     }
 }

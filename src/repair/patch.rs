@@ -14,8 +14,8 @@
 //! the sphere; the patch is the resulting grid of `n²` small geodesic triangles and its signed
 //! area their sum. With `n = 1` this is the paper's patch. The patch follows the map across the
 //! face, so it is inverted only where the cage's projection onto the skin really runs
-//! backwards: on the template at `n = 4`, 77 faces, mostly where the pelvis fan meets the
-//! spine; the absolute areas of the small triangles exceed 4 pi by 2.2 instead of 5.1.
+//! backwards: on the template's (8,8,4) cage at `n = 4`, 77 faces, most of them inside the
+//! pelvis and chest fans.
 //!
 //! Grid points on an edge are computed from the edge's lower-numbered vertex, so the two faces
 //! of an edge see bit-identical points and the patches of a cage tile the sphere exactly.
