@@ -336,18 +336,30 @@ impl<'a> Builder<'a> {
         }
     }
 
-    /// The direction from the junction centre to a side's centre vertex: the side's `normal`,
-    /// tilted so that the centre vertex sits over the centroid of the side's loop. A loop that
-    /// lies off to one side of the junction (a big belly tilts the spine's sections so that
-    /// their front reaches down to the pelvis) would otherwise get its centre vertex outside
-    /// it.
+    /// The direction from the junction centre to a side's centre vertex: the direction
+    /// deep inside the side's loop as seen from the centre (in the loop's azimuthal projection
+    /// around `normal`, see [`deepest_point`]), so the rings slerped
+    /// towards it nest around it. A loop need not be centred on `normal`: a big belly tilts
+    /// the spine's sections so that their front dips down to the pelvis, and the loop of the
+    /// pelvis front is notched there.
     fn fan_axis(&self, frame: &HubFrame, boundary: &[Spoke], normal: DVec3) -> DVec3 {
-        let Some(depth) = self.caster().exit(frame.centre, normal).map(|hit| (hit.point - frame.centre).length()) else {
-            return normal;
-        };
-        let centroid = boundary.iter().map(|s| self.positions[s.id as usize]).sum::<DVec3>() / boundary.len().max(1) as f64 - frame.centre;
-        let offset = centroid - normal * centroid.dot(normal);
-        (normal * depth + offset).normalize_or(normal)
+        let across = (frame.reference - normal * frame.reference.dot(normal)).normalize_or(normal.any_orthonormal_vector());
+        let (e1, e2) = (across, normal.cross(across));
+        let polygon: Vec<[f64; 2]> = boundary
+            .iter()
+            .map(|s| {
+                let d = (self.positions[s.id as usize] - frame.centre).normalize_or(normal);
+                let (polar, azimuth) = (d.dot(normal).clamp(-1.0, 1.0).acos(), d.dot(e2).atan2(d.dot(e1)));
+                [polar * azimuth.cos(), polar * azimuth.sin()]
+            })
+            .collect();
+        match deepest_point(&polygon) {
+            Some([x, y]) => {
+                let (polar, azimuth) = (x.hypot(y), y.atan2(x));
+                (normal * polar.cos() + (e1 * azimuth.cos() + e2 * azimuth.sin()) * polar.sin()).normalize_or(normal)
+            }
+            None => normal,
+        }
     }
 
     /// Whether link `link` of hub `h` continues the junction's direction (the spine, the neck)
@@ -505,6 +517,46 @@ impl<'a> Builder<'a> {
         faces::disk(&mut self.triangles, &boundary, &inner, centre);
         Ok(())
     }
+}
+
+/// Samples per axis of the search for the point deepest inside a polygon.
+const DEEPEST_POINT_SAMPLES: usize = 64;
+
+/// A point deep inside `polygon`: the mean of the samples of a regular grid over its box that
+/// lie inside it (even-odd rule), weighted by the fourth power of their distance to its edges.
+/// Unlike the single deepest sample it moves continuously with the polygon, so a rotated
+/// character gets the same point. The deepest sample if that mean falls outside (a strongly
+/// bent polygon); `None` if no sample is inside.
+fn deepest_point(polygon: &[[f64; 2]]) -> Option<[f64; 2]> {
+    let (low, high) = polygon.iter().fold(([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]), |(lo, hi), p| {
+        ([lo[0].min(p[0]), lo[1].min(p[1])], [hi[0].max(p[0]), hi[1].max(p[1])])
+    });
+    let edges = || (0..polygon.len()).map(|i| (polygon[i], polygon[(i + 1) % polygon.len()]));
+    let inside = |q: [f64; 2]| {
+        edges().filter(|(a, b)| (a[1] > q[1]) != (b[1] > q[1]) && q[0] < a[0] + (q[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0])).count() % 2 == 1
+    };
+    let clearance = |q: [f64; 2]| edges().map(|(a, b)| segment_distance(q, a, b)).fold(f64::INFINITY, f64::min);
+    let step = |k: usize, axis: usize| low[axis] + (high[axis] - low[axis]) * (k as f64 + 0.5) / DEEPEST_POINT_SAMPLES as f64;
+    let samples: Vec<(f64, [f64; 2])> = (0..DEEPEST_POINT_SAMPLES)
+        .flat_map(|i| (0..DEEPEST_POINT_SAMPLES).map(move |j| [step(i, 0), step(j, 1)]))
+        .filter(|&q| inside(q))
+        .map(|q| (clearance(q), q))
+        .collect();
+    let weight: f64 = samples.iter().map(|(c, _)| c.powi(4)).sum();
+    let mean = samples.iter().fold([0.0; 2], |m, (c, q)| [m[0] + c.powi(4) * q[0], m[1] + c.powi(4) * q[1]]);
+    let mean = [mean[0] / weight, mean[1] / weight];
+    if weight > 0.0 && inside(mean) {
+        return Some(mean);
+    }
+    samples.iter().fold(None, |best: Option<(f64, [f64; 2])>, &c| if best.is_some_and(|b| b.0 >= c.0) { best } else { Some(c) }).map(|(_, q)| q)
+}
+
+/// Distance from `q` to the segment `a b` in the plane.
+fn segment_distance(q: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (ab, aq) = ([b[0] - a[0], b[1] - a[1]], [q[0] - a[0], q[1] - a[1]]);
+    let length = ab[0] * ab[0] + ab[1] * ab[1];
+    let t = if length > 0.0 { ((aq[0] * ab[0] + aq[1] * ab[1]) / length).clamp(0.0, 1.0) } else { 0.0 };
+    (aq[0] - t * ab[0]).hypot(aq[1] - t * ab[1])
 }
 
 /// A loop vertex of a junction side and the point its spoke of ring rays starts from.
