@@ -171,7 +171,7 @@ typedef struct cagecast_repair_options {
   double k_area;
   // k_R, weight of the ray-deviation term; negative for the paper's mean face area. Default -1.
   double k_ray;
-  // Candidate positions per labelled vertex and round, 1..1024 (k + 1 times as many after k rounds without a move). Default 24.
+  // Candidate positions per labelled vertex and round, 1..1024 (k + 1 times as many after k rounds without a move). Default 48.
   uint32_t candidates_per_vertex;
   // Largest deflection of a candidate ray from the vertex's original ray, in degrees, (0, 90]. Default 30.
   double max_deflection_degrees;

@@ -14,7 +14,7 @@ pub struct cagecast_repair_options {
     pub k_area: f64,
     /// k_R, weight of the ray-deviation term; negative for the paper's mean face area. Default -1.
     pub k_ray: f64,
-    /// Candidate positions per labelled vertex and round, 1..1024 (k + 1 times as many after k rounds without a move). Default 24.
+    /// Candidate positions per labelled vertex and round, 1..1024 (k + 1 times as many after k rounds without a move). Default 48.
     pub candidates_per_vertex: u32,
     /// Largest deflection of a candidate ray from the vertex's original ray, in degrees, (0, 90]. Default 30.
     pub max_deflection_degrees: f64,

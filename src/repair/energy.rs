@@ -29,6 +29,11 @@ impl FaceTerms {
     pub fn is_fold(&self) -> bool {
         self.patch_area <= 0.0
     }
+
+    /// How far the patch is inverted: its area if negative, else 0.
+    pub fn inverted_area(&self) -> f64 {
+        (-self.patch_area).max(0.0)
+    }
 }
 
 /// The fixed parts of the energy: weights and coefficients.

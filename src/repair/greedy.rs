@@ -13,6 +13,7 @@ use crate::sphere::SphereMap;
 use crate::Error;
 use glam::DVec3;
 use rayon::prelude::*;
+use std::cmp::Ordering;
 use std::time::Instant;
 
 /// Rounds in a row without an improving move after which the search stops.
@@ -29,28 +30,43 @@ struct Candidate {
 }
 
 /// How good a cage (or a move) is: fewer 3D problems (intersecting face pairs, degenerate
-/// faces) first, then fewer sphere folds, then lower energy.
+/// faces) first, then fewer sphere folds, then less inverted patch area, then lower energy.
+/// The inverted area lets a fold that no single move can undo be undone a step at a time.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Score {
     solid: usize,
     folds: usize,
+    inverted: f64,
     energy: f64,
 }
 
 impl Score {
-    fn of(problems: &Problems, energy: f64) -> Score {
-        Score { solid: problems.intersecting_pairs + problems.degenerate_faces, folds: problems.sphere_folds, energy }
+    fn of(problems: &Problems, inverted: f64, energy: f64) -> Score {
+        Score { solid: problems.intersecting_pairs + problems.degenerate_faces, folds: problems.sphere_folds, inverted, energy }
     }
 
     fn better_than(&self, other: &Score) -> bool {
-        (self.solid, self.folds) < (other.solid, other.folds)
-            || ((self.solid, self.folds) == (other.solid, other.folds) && self.energy < other.energy - 1e-12 * other.energy.abs())
+        let less = |a: f64, b: f64| a < b - 1e-12 * b.abs();
+        match (self.solid, self.folds).cmp(&(other.solid, other.folds)) {
+            Ordering::Less => true,
+            Ordering::Greater => false,
+            Ordering::Equal if less(self.inverted, other.inverted) => true,
+            Ordering::Equal => !less(other.inverted, self.inverted) && less(self.energy, other.energy),
+        }
+    }
+
+    /// Best first, in the order of [`Score::better_than`].
+    fn rank(&self, other: &Score) -> Ordering {
+        (self.solid, self.folds).cmp(&(other.solid, other.folds)).then(self.inverted.total_cmp(&other.inverted)).then(self.energy.total_cmp(&other.energy))
     }
 
     fn done(&self, options: &RepairOptions) -> bool {
         self.solid == 0 && (options.stop_when_solid || self.folds == 0)
     }
 }
+
+/// A cage's score in parts a move updates: problems, sphere term, ray term, inverted area.
+type Parts = (Problems, f64, f64, f64);
 
 struct State<'a> {
     patches: Patches<'a>,
@@ -70,6 +86,39 @@ struct State<'a> {
     /// Face boxes, and a grid over them for overlap queries.
     boxes: Vec<Aabb>,
     grid: FaceGrid,
+    edges: CageEdges,
+    /// Per edge, its sphere image ([`Patches::edge_image`]): a move recomputes only the
+    /// images of the moving vertex's edges.
+    edge_images: Vec<Vec<DVec3>>,
+}
+
+/// A cage's edges, lower-numbered vertex first, and how faces and vertices refer to them.
+struct CageEdges {
+    ends: Vec<[u32; 2]>,
+    /// Per face, the edges `t0 t1`, `t1 t2`, `t2 t0`.
+    of_face: Vec<[u32; 3]>,
+    of_vertex: Vec<Vec<u32>>,
+}
+
+impl CageEdges {
+    fn new(triangles: &[[u32; 3]], vertex_count: usize) -> CageEdges {
+        let mut index = std::collections::HashMap::new();
+        let mut edges = CageEdges { ends: Vec::new(), of_face: Vec::with_capacity(triangles.len()), of_vertex: vec![Vec::new(); vertex_count] };
+        for t in triangles {
+            let of_face = [0, 1, 2].map(|k| {
+                let (a, b) = (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]));
+                *index.entry((a, b)).or_insert_with(|| {
+                    let e = edges.ends.len() as u32;
+                    edges.ends.push([a, b]);
+                    edges.of_vertex[a as usize].push(e);
+                    edges.of_vertex[b as usize].push(e);
+                    e
+                })
+            });
+            edges.of_face.push(of_face);
+        }
+        edges
+    }
 }
 
 /// One cage to repair: the skin it was built on, the skin's spherical parameterization, the cage.
@@ -133,9 +182,7 @@ pub fn repair_together(cages: &[CageOnSkin], options: &RepairOptions, progress: 
         let count = options.candidates_per_vertex.saturating_mul(1 + idle_rounds as u32);
         let mut proposals: Vec<(u32, Vec<Candidate>, Score)> =
             labelled.par_iter().filter_map(|&v| best_move(&states, &parts, v, rounds as u64, count, current, options)).collect();
-        proposals.sort_by(|a, b| {
-            (a.2.solid, a.2.folds).cmp(&(b.2.solid, b.2.folds)).then(a.2.energy.total_cmp(&b.2.energy)).then(a.0.cmp(&b.0))
-        });
+        proposals.sort_by(|a, b| a.2.rank(&b.2).then(a.0.cmp(&b.0)));
         rounds += 1;
         let mut applied = 0;
         for (v, candidates, _) in proposals {
@@ -179,7 +226,12 @@ pub fn repair_together(cages: &[CageOnSkin], options: &RepairOptions, progress: 
 }
 
 fn combined(scores: impl Iterator<Item = Score>) -> Score {
-    scores.fold(Score { solid: 0, folds: 0, energy: 0.0 }, |a, b| Score { solid: a.solid + b.solid, folds: a.folds + b.folds, energy: a.energy + b.energy })
+    scores.fold(Score { solid: 0, folds: 0, inverted: 0.0, energy: 0.0 }, |a, b| Score {
+        solid: a.solid + b.solid,
+        folds: a.folds + b.folds,
+        inverted: a.inverted + b.inverted,
+        energy: a.energy + b.energy,
+    })
 }
 
 fn union_of_labelled(states: &[State], options: &RepairOptions) -> Vec<u32> {
@@ -193,7 +245,7 @@ fn union_of_labelled(states: &[State], options: &RepairOptions) -> Vec<u32> {
 /// if it beats `current`. `parts` are each cage's [`State::score_parts`]. A candidate that
 /// leaves more 3D problems than `current` or the best so far cannot win, so its sphere
 /// patches (the costly part) are not computed.
-fn best_move(states: &[State], parts: &[(Problems, f64, f64)], v: u32, round: u64, count: u32, current: Score, options: &RepairOptions) -> Option<(u32, Vec<Candidate>, Score)> {
+fn best_move(states: &[State], parts: &[Parts], v: u32, round: u64, count: u32, current: Score, options: &RepairOptions) -> Option<(u32, Vec<Candidate>, Score)> {
     let mut best: Option<(u32, Vec<Candidate>, Score)> = None;
     for (tilt, azimuth) in deflections(v, round, count, options) {
         let Some(candidates) = states.iter().map(|s| s.candidate(v, tilt, azimuth)).collect::<Option<Vec<Candidate>>>() else {
@@ -233,7 +285,11 @@ impl<'a> State<'a> {
             t.iter().for_each(|&v| incident[v as usize].push(f as u32));
         }
         let patches = Patches { skin, sphere, subdivision: options.patch_subdivision as usize };
-        let faces: Vec<FaceTerms> = cage.triangles.par_iter().map(|t| face_terms(&patches, t.map(|v| corners[v as usize]))).collect();
+        let edges = CageEdges::new(&cage.triangles, cage.positions.len());
+        let edge_images: Vec<Vec<DVec3>> = edges.ends.par_iter().map(|&[a, b]| patches.edge_image(corners[a as usize], corners[b as usize])).collect();
+        let faces: Vec<FaceTerms> = (cage.triangles.par_iter().zip(&edges.of_face))
+            .map(|(t, e)| face_terms(&patches, t.map(|v| corners[v as usize]), e.map(|e| edge_images[e as usize].as_slice())))
+            .collect();
         let energy = Energy::new(&faces, options.k_area, options.k_ray);
         let sums = AreaSums::of(&faces);
         let degenerate_below = options.degenerate_relative_area * sums.sum / sums.count.max(1.0);
@@ -253,6 +309,8 @@ impl<'a> State<'a> {
             partners: Vec::new(),
             boxes: Vec::new(),
             grid: FaceGrid::new(&[]),
+            edges,
+            edge_images,
         };
         state.recount_intersections();
         state
@@ -343,16 +401,21 @@ impl<'a> State<'a> {
     }
 
     fn score(&self) -> Score {
-        Score::of(&self.problems(), self.total_energy())
+        Score::of(&self.problems(), self.faces.iter().map(FaceTerms::inverted_area).sum(), self.total_energy())
     }
 
-    /// Vertices of faces with a problem (the paper's "intersection vertices"); sphere folds
-    /// count unless the repair stops at a clean 3D cage.
+    /// Whether face `f` intersects another, is degenerate or (unless the repair stops at a
+    /// clean 3D cage) is folded.
+    fn has_problem(&self, f: usize, options: &RepairOptions) -> bool {
+        let solid = self.hits(f) > 0 || self.faces[f].area < self.degenerate_below;
+        solid || (!options.stop_when_solid && self.is_fold(f))
+    }
+
+    /// Vertices of faces with a problem (the paper's "intersection vertices").
     fn labelled(&self, options: &RepairOptions) -> Vec<u32> {
         let mut flagged = vec![false; self.positions.len()];
         for (f, &t) in self.triangles.iter().enumerate() {
-            let solid = self.hits(f) > 0 || self.faces[f].area < self.degenerate_below;
-            if solid || (!options.stop_when_solid && self.is_fold(f)) {
+            if self.has_problem(f, options) {
                 t.iter().for_each(|&v| flagged[v as usize] = true);
             }
         }
@@ -387,13 +450,14 @@ impl<'a> State<'a> {
         })
     }
 
-    fn score_parts(&self) -> (Problems, f64, f64) {
+    fn score_parts(&self) -> Parts {
         let sphere: f64 = self.faces.iter().enumerate().map(|(f, t)| self.energy.sphere_term(f, *t)).sum();
-        (self.problems(), sphere, self.ray_term())
+        let inverted = self.faces.iter().map(FaceTerms::inverted_area).sum();
+        (self.problems(), sphere, self.ray_term(), inverted)
     }
 
     /// The score if `v` moved to `c`: only its faces change.
-    fn score_after(&self, v: u32, c: &Candidate, base: &(Problems, f64, f64)) -> Score {
+    fn score_after(&self, v: u32, c: &Candidate, base: &Parts) -> Score {
         let problems = self.solid_after(v, c, base.0, usize::MAX).unwrap_or(base.0);
         self.score_with(v, c, base, problems)
     }
@@ -423,18 +487,21 @@ impl<'a> State<'a> {
     }
 
     /// The score if `v` moved to `c`, given the 3D counts after the move from [`Self::solid_after`].
-    fn score_with(&self, v: u32, c: &Candidate, base: &(Problems, f64, f64), mut problems: Problems) -> Score {
-        let (mut sphere, mut rays) = (base.1, base.2);
+    fn score_with(&self, v: u32, c: &Candidate, base: &Parts, mut problems: Problems) -> Score {
+        let (mut sphere, mut rays, mut inverted) = (base.1, base.2, base.3);
         let mut sums = self.sums;
+        let moved: Vec<(u32, Vec<DVec3>)> = self.edges.of_vertex[v as usize].iter().map(|&e| (e, self.image_of(e, Some((v, c))))).collect();
+        let image = |e: u32| moved.iter().find(|m| m.0 == e).map_or(self.edge_images[e as usize].as_slice(), |m| m.1.as_slice());
         for &f in &self.incident[v as usize] {
             let old = self.faces[f as usize];
-            let new = face_terms(&self.patches, self.triangles[f as usize].map(|w| self.corner(w, Some((v, c)))));
+            let new = self.terms_of(f as usize, Some((v, c)), image);
             sphere += self.energy.sphere_term(f as usize, new) - self.energy.sphere_term(f as usize, old);
+            inverted += new.inverted_area() - old.inverted_area();
             sums = sums.with(old.area, new.area);
             problems.sphere_folds = problems.sphere_folds + usize::from(new.is_fold()) - usize::from(old.is_fold());
         }
         rays += self.deviation(v as usize, c.position) - self.deviation(v as usize, self.positions[v as usize]);
-        Score::of(&problems, sphere + self.energy.k_area * sums.degeneracy() + self.energy.k_ray * rays)
+        Score::of(&problems, inverted, sphere + self.energy.k_area * sums.degeneracy() + self.energy.k_ray * rays)
     }
 
     /// Faces sharing no vertex with face `f` that intersect it when its corners are `own`.
@@ -452,6 +519,18 @@ impl<'a> State<'a> {
         hits
     }
 
+    /// The sphere image of edge `e`, with `moved`'s vertex at its candidate position.
+    fn image_of(&self, e: u32, moved: Option<(u32, &Candidate)>) -> Vec<DVec3> {
+        let [a, b] = self.edges.ends[e as usize];
+        self.patches.edge_image(self.corner(a, moved), self.corner(b, moved))
+    }
+
+    /// The terms of face `f` with `moved`'s vertex at its candidate position and the edge
+    /// images that `image` gives.
+    fn terms_of<'i>(&self, f: usize, moved: Option<(u32, &Candidate)>, image: impl Fn(u32) -> &'i [DVec3]) -> FaceTerms {
+        face_terms(&self.patches, self.triangles[f].map(|w| self.corner(w, moved)), self.edges.of_face[f].map(image))
+    }
+
     fn apply(&mut self, v: u32, c: Candidate) {
         let i = v as usize;
         self.positions[i] = c.position;
@@ -459,9 +538,13 @@ impl<'a> State<'a> {
         self.origins[i].ray_direction = c.direction;
         self.origins[i].face = c.face;
         self.origins[i].barycentric = c.barycentric;
+        for k in 0..self.edges.of_vertex[i].len() {
+            let e = self.edges.of_vertex[i][k];
+            self.edge_images[e as usize] = self.image_of(e, None);
+        }
         for &f in &self.incident[i] {
             let old = self.faces[f as usize];
-            let new = face_terms(&self.patches, self.triangles[f as usize].map(|w| self.corner(w, None)));
+            let new = self.terms_of(f as usize, None, |e| self.edge_images[e as usize].as_slice());
             self.sums = self.sums.with(old.area, new.area);
             self.faces[f as usize] = new;
         }
@@ -473,6 +556,6 @@ fn bounds(c: [DVec3; 3]) -> Aabb {
     (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]))
 }
 
-fn face_terms(patches: &Patches, corners: [PatchCorner; 3]) -> FaceTerms {
-    FaceTerms { patch_area: patches.signed_area(corners), area: triangle_area(corners.map(|c| c.position)) }
+fn face_terms(patches: &Patches, corners: [PatchCorner; 3], edge_images: [&[DVec3]; 3]) -> FaceTerms {
+    FaceTerms { patch_area: patches.area_within(corners, edge_images), area: triangle_area(corners.map(|c| c.position)) }
 }

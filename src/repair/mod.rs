@@ -3,8 +3,8 @@
 //!
 //! The cage's vertices are pinned to the skin through their skin face and barycentric
 //! coordinates and mapped to the skin's spherical parameterization ([`crate::sphere`]), so each
-//! cage face becomes a patch on the sphere ([`patch`]: the face subdivided and carried to the
-//! skin along its corners' interpolated rays, then to the sphere; the paper's geodesic triangle
+//! cage face becomes a patch on the sphere ([`patch`]: the polygon of its edges carried to the
+//! skin along their ends' interpolated rays, then to the sphere; the paper's geodesic triangle
 //! through the corners is subdivision 1). A cage without folds maps to patches that tile the
 //! sphere once: every patch is positively oriented and their areas add up to 4 pi; a fold
 //! shows as inverted patches and an area sum above 4 pi. The greedy search of Table 1 moves
@@ -13,12 +13,13 @@
 //! the result is deterministic), so vertices stay on the skin and connectivity never changes.
 //!
 //! Candidates are compared first by the 3D problems their move leaves (pairs of cage faces that
-//! intersect, degenerate faces), then by inverted sphere patches, and then by the energy
-//! `E = E_S + k_A E_A + k_R E_R` ([`energy`]). The 3D test goes beyond the paper: the sphere
+//! intersect, degenerate faces), then by inverted sphere patches (their number, then their
+//! inverted area, so a fold no single move undoes shrinks a move at a time), and then by the
+//! energy `E = E_S + k_A E_A + k_R E_R` ([`energy`]). The 3D test goes beyond the paper: the sphere
 //! does not see a cage face cutting through a fold of the skin, so exact triangle-triangle
 //! tests ([`intersect`]) keep the repair going until no two faces that share no vertex meet.
-//! The loop ends when no problem is left (by default: no 3D problem, see
-//! [`RepairOptions::stop_when_solid`]), when no candidate improves, or at the round limit.
+//! The loop ends when no problem is left (or, with [`RepairOptions::stop_when_solid`], no 3D
+//! problem), when no candidate improves, or at the round limit.
 
 pub mod energy;
 mod face_grid;
@@ -46,18 +47,12 @@ pub struct RepairOptions {
     pub seed: u64,
     /// Faces with less than this fraction of the mean face area count as degenerate.
     pub degenerate_relative_area: f64,
-    /// Stop once no faces intersect in 3D and none is degenerate, even if sphere folds remain.
-    /// Measured on the five sample characters at (8,8,4), single cages: stopping at a clean 3D
-    /// cage takes 0.16-0.58 s and leaves 29-50 of the 75-100 folds; running the fold criterion
-    /// to the end takes 0.37-1.15 s and leaves 1-14, all where the pelvis fan meets the spine
-    /// (the fan's side rays, cast from the low junction centre, climb above the spine's first
-    /// section); the retarget fit is slightly better stopping early (chubby: Metro max 1.13%
-    /// vs 1.79% of the diagonal). The 3D problems are the ones that break the mean
-    /// value mapping, so they alone stop the search by default; `false` runs the paper's
-    /// criterion to the end.
+    /// Stop once no faces intersect in 3D and none is degenerate, even if sphere folds remain:
+    /// faster, and the 3D problems are the ones that break a mean value mapping. By default
+    /// the search runs until the sphere folds are gone too.
     pub stop_when_solid: bool,
-    /// Subdivisions per cage face edge of the sphere patches ([`patch`]); 1 is the paper's
-    /// geodesic triangle through the corners.
+    /// Steps per cage edge of the sphere patches ([`patch`]); 1 is the paper's geodesic
+    /// triangle through the corners.
     pub patch_subdivision: u32,
 }
 
@@ -66,13 +61,13 @@ impl Default for RepairOptions {
         RepairOptions {
             k_area: None,
             k_ray: None,
-            candidates_per_vertex: 24,
+            candidates_per_vertex: 48,
             max_deflection_degrees: 30.0,
             max_iterations: 100,
             seed: 0x5eed,
             degenerate_relative_area: 1e-3,
-            stop_when_solid: true,
-            patch_subdivision: 4,
+            stop_when_solid: false,
+            patch_subdivision: 16,
         }
     }
 }
@@ -89,8 +84,8 @@ impl RepairOptions {
         if !(self.max_deflection_degrees > 0.0 && self.max_deflection_degrees <= 90.0) {
             return Err(format!("maximum deflection {} must be within (0, 90] degrees", self.max_deflection_degrees));
         }
-        if !(1..=16).contains(&self.patch_subdivision) {
-            return Err(format!("patch subdivision = {} must be within 1..=16", self.patch_subdivision));
+        if !(1..=64).contains(&self.patch_subdivision) {
+            return Err(format!("patch subdivision = {} must be within 1..=64", self.patch_subdivision));
         }
         if !(self.degenerate_relative_area >= 0.0 && self.degenerate_relative_area < 1.0) {
             return Err("degenerate relative area must be within [0, 1)".into());

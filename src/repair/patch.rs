@@ -8,17 +8,22 @@
 //! percentile), so the geodesic triangle of a clean cage face is often inverted (251 of the
 //! 1,988 faces of the template's (8,8,4) cage, most of them on plain limb tubes).
 //!
-//! Here a face is subdivided `n` times per edge. Each grid point is carried to the skin along
-//! the interpolation of its corners' rays (from the interpolated ray origin through the
-//! interpolated point of the cage face, to where that ray leaves the skin) and from there to
-//! the sphere; the patch is the resulting grid of `n²` small geodesic triangles and its signed
-//! area their sum. With `n = 1` this is the paper's patch. The patch follows the map across the
-//! face, so it is inverted only where the cage's projection onto the skin really runs
-//! backwards: on the template's (8,8,4) cage at `n = 4`, 77 faces, most of them inside the
-//! pelvis and chest fans.
+//! Here a patch is the spherical polygon bounded by the images of the face's three edges. An
+//! edge is split into `n` steps; each inner point of the straight edge is carried to the skin
+//! along the interpolation of its ends' rays (from the interpolated ray origin through the
+//! point, to where that ray leaves the skin, following the sheet of skin the previous point
+//! lay on) and from there to the sphere. With `n = 1` this is the paper's patch. A face's
+//! interior does not enter: for a continuous map, the signed area of a patch depends only on
+//! its boundary, and an interior grid carried by first exits jumps where a ray grazes one sheet
+//! of skin over another, which made the fold count change with the grid (measured: a cage
+//! repaired at a 4 x 4 grid showed 24-32 folds at 8 x 8).
 //!
-//! Grid points on an edge are computed from the edge's lower-numbered vertex, so the two faces
-//! of an edge see bit-identical points and the patches of a cage tile the sphere exactly.
+//! Edge images are computed from the edge's lower-numbered vertex, so the two faces of an edge
+//! see bit-identical points and the patches of a cage tile the sphere exactly; a repair keeps
+//! them per edge and recomputes only the moving vertex's edges ([`Patches::edge_image`]).
+//! On the template's (8,8,4) cage at the default `n = 16`, 17 faces are folded as built. A
+//! fold count measured at 32 or 64 steps per edge may still differ by a few faces whose
+//! patches are within 1% of the mean patch area of zero.
 
 use crate::mesh::Mesh;
 use crate::sphere::{spherical_triangle_area, SphereMap};
@@ -53,58 +58,65 @@ pub struct Patches<'a> {
 impl Patches<'_> {
     /// Signed area of the patch of the face with corners `c` (counter-clockwise from outside).
     pub fn signed_area(&self, c: [PatchCorner; 3]) -> f64 {
-        let n = self.subdivision.max(1);
-        if n == 1 {
+        let edges = [0, 1, 2].map(|k| self.edge_image(c[k], c[(k + 1) % 3]));
+        self.area_within(c, [&edges[0], &edges[1], &edges[2]])
+    }
+
+    /// Signed area of the patch of the face with corners `c`, given the images of its edges
+    /// `c0 c1`, `c1 c2` and `c2 c0` from [`Patches::edge_image`]: the spherical polygon
+    /// through the corners and the edge images, triangulated from its centre.
+    pub fn area_within(&self, c: [PatchCorner; 3], edges: [&[DVec3]; 3]) -> f64 {
+        if self.subdivision <= 1 {
             return spherical_triangle_area(c[0].sphere_point, c[1].sphere_point, c[2].sphere_point);
         }
-        // grid[i][j]: weights (i, j, n - i - j) / n of corners 0, 1, 2.
-        let mut grid = vec![vec![DVec3::ZERO; n + 1]; n + 1];
-        for (i, row) in grid.iter_mut().enumerate() {
-            for (j, point) in row.iter_mut().enumerate().take(n + 1 - i) {
-                *point = self.grid_point(c, [i, j, n - i - j], n);
+        let mut boundary = Vec::with_capacity(3 * self.subdivision);
+        for k in 0..3 {
+            boundary.push(c[k].sphere_point);
+            if c[k].vertex < c[(k + 1) % 3].vertex {
+                boundary.extend(edges[k].iter());
+            } else {
+                boundary.extend(edges[k].iter().rev());
             }
         }
-        let mut area = 0.0;
-        for i in 0..n {
-            for j in 0..n - i {
-                area += spherical_triangle_area(grid[i + 1][j], grid[i][j + 1], grid[i][j]);
-                if i + j + 1 < n {
-                    area += spherical_triangle_area(grid[i + 1][j], grid[i + 1][j + 1], grid[i][j + 1]);
-                }
-            }
-        }
-        area
+        let centre = boundary.iter().sum::<DVec3>().normalize_or(c[0].sphere_point);
+        (0..boundary.len()).map(|i| spherical_triangle_area(centre, boundary[i], boundary[(i + 1) % boundary.len()])).sum()
     }
 
-    fn grid_point(&self, c: [PatchCorner; 3], weights: [usize; 3], n: usize) -> DVec3 {
-        if let Some(k) = weights.iter().position(|&w| w == n) {
-            return c[k].sphere_point;
-        }
-        if let Some(zero) = weights.iter().position(|&w| w == 0) {
-            let (a, b) = ((zero + 1) % 3, (zero + 2) % 3);
-            let (from, to, steps) = if c[a].vertex < c[b].vertex { (c[a], c[b], weights[b]) } else { (c[b], c[a], weights[a]) };
-            let t = steps as f64 / n as f64;
-            return self.carry(from.ray_origin.lerp(to.ray_origin, t), from.position.lerp(to.position, t));
-        }
-        let w = weights.map(|w| w as f64 / n as f64);
-        let origin = c[0].ray_origin * w[0] + c[1].ray_origin * w[1] + c[2].ray_origin * w[2];
-        let point = c[0].position * w[0] + c[1].position * w[1] + c[2].position * w[2];
-        self.carry(origin, point)
+    /// The image of the cage edge between `a` and `b`: the sphere points of its `n - 1` inner
+    /// points, from the lower-numbered vertex to the higher, whichever order they are given
+    /// in (so both faces of an edge see bit-identical points). Each inner point of the straight
+    /// edge is carried along the interpolation of its ends' rays to the skin.
+    pub fn edge_image(&self, a: PatchCorner, b: PatchCorner) -> Vec<DVec3> {
+        let (low, high) = if a.vertex < b.vertex { (a, b) } else { (b, a) };
+        let n = self.subdivision.max(1);
+        let mut previous = low.position;
+        (1..n)
+            .map(|step| {
+                let t = step as f64 / n as f64;
+                let (skin_point, sphere_point) = self.follow(low.ray_origin.lerp(high.ray_origin, t), low.position.lerp(high.position, t), previous);
+                previous = skin_point;
+                sphere_point
+            })
+            .collect()
     }
 
-    /// The sphere point of where the ray from `origin` through `point` leaves the skin; the
-    /// skin point nearest `point` if that ray does not leave it (an origin outside the skin).
-    fn carry(&self, origin: DVec3, point: DVec3) -> DVec3 {
+    /// Where the ray from `origin` through `point` leaves the skin nearest to `previous` (the
+    /// edge's last point), on the skin and on the sphere: following one sheet of skin keeps
+    /// the edge's image continuous where the first exit would jump to another sheet (a ray
+    /// grazing the belly over the groin, a cheek over the jaw). The skin point nearest `point`
+    /// if the ray does not leave the skin.
+    fn follow(&self, origin: DVec3, point: DVec3, previous: DVec3) -> (DVec3, DVec3) {
         let bvh = self.skin.bvh();
-        let exit = bvh.first_hit(origin, point - origin, f64::INFINITY).filter(|h| h.facing > 0.0);
-        match exit {
-            Some(hit) => self.sphere.map(hit.face, hit.barycentric),
+        let exits = bvh.all_hits(origin, point - origin).into_iter().filter(|h| h.facing > 0.0);
+        match exits.min_by(|a, b| (a.point - previous).length_squared().total_cmp(&(b.point - previous).length_squared())) {
+            Some(hit) => (hit.point, self.sphere.map(hit.face, hit.barycentric)),
             None => match bvh.closest_point(point) {
-                Some(near) => self.sphere.map(near.face, near.barycentric),
-                None => point.normalize_or(DVec3::X),
+                Some(near) => (near.point, self.sphere.map(near.face, near.barycentric)),
+                None => (point, point.normalize_or(DVec3::X)),
             },
         }
     }
+
 }
 
 #[cfg(test)]
@@ -157,7 +169,7 @@ mod tests {
         let skin = globe(24, 48);
         let sphere = SphereMap::new(skin.positions(), skin.triangles(), Progress::none()).unwrap();
         let corners = octahedron_corners(&skin, &sphere);
-        for subdivision in [1, 2, 4, 7] {
+        for subdivision in [1, 2, 4, 7, 16] {
             let patches = Patches { skin: &skin, sphere: &sphere, subdivision };
             let areas: Vec<f64> = OCTAHEDRON.iter().map(|f| patches.signed_area(f.map(|v| corners[v]))).collect();
             assert!(areas.iter().all(|&a| a > 0.0), "n = {subdivision}: {areas:?}");

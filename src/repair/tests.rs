@@ -25,11 +25,13 @@ fn repair_removes_3d_intersections_keeps_faces_and_stays_on_the_skin() {
     assert!(report.before.intersecting_pairs > 0, "the unrepaired dense cage intersects itself");
     assert_eq!(report.after.intersecting_pairs, 0);
     assert_eq!(report.after.degenerate_faces, 0);
-    assert!(report.after.sphere_folds <= report.before.sphere_folds);
+    assert!(report.before.sphere_folds > 0, "the unrepaired dense cage folds on the sphere");
+    assert_eq!(report.after.sphere_folds, 0);
     assert_eq!(intersect::intersecting_pairs(&fixed.positions, &fixed.triangles).len(), 0, "an independent recount agrees");
     let sphere = SphereMap::new(skin.positions(), skin.triangles(), Progress::none()).unwrap();
-    assert_eq!(folded_faces(&skin, &sphere, &cage, 4).len(), report.before.sphere_folds);
-    assert_eq!(folded_faces(&skin, &sphere, &fixed, 4).len(), report.after.sphere_folds);
+    let steps = RepairOptions::default().patch_subdivision;
+    assert_eq!(folded_faces(&skin, &sphere, &cage, steps).len(), report.before.sphere_folds, "an independent recount agrees");
+    assert_eq!(folded_faces(&skin, &sphere, &fixed, steps).len(), 0);
     assert_eq!(fixed.triangles, cage.triangles);
     assert_eq!(Topology::of_closed_surface(fixed.positions.len(), &fixed.triangles).unwrap().euler_characteristic(), 2);
     let tolerance = 1e-9 * skin.diagonal();
@@ -103,13 +105,13 @@ fn cages_folded_on_purpose_at_the_shoulder_and_the_pelvis_fan_are_repaired() {
     }
     let incident: Vec<usize> =
         (0..broken.triangles.len()).filter(|&f| broken.triangles[f].iter().any(|&w| w as usize == shoulder || w as usize == fan)).collect();
-    let folded_before = folded_faces(&skin, &sphere, &broken, 4);
+    let steps = RepairOptions::default().patch_subdivision;
+    let folded_before = folded_faces(&skin, &sphere, &broken, steps);
     assert!(incident.iter().any(|f| folded_before.contains(f)), "breaking the rays folds the cage there");
-    let options = RepairOptions { stop_when_solid: false, ..RepairOptions::default() };
-    let (fixed, report) = repair_cage(&skin, &sphere, &broken, &options, Progress::none()).unwrap();
+    let (fixed, report) = repair_cage(&skin, &sphere, &broken, &RepairOptions::default(), Progress::none()).unwrap();
     println!("broken template (8,4,2): {report:?}");
-    let folded_after = folded_faces(&skin, &sphere, &fixed, 4);
-    assert!(incident.iter().all(|f| !folded_after.contains(f)), "the faces broken on purpose unfold: {folded_after:?}");
+    assert_eq!(folded_faces(&skin, &sphere, &fixed, steps), Vec::<usize>::new(), "no fold is left");
+    assert_eq!(report.after.sphere_folds, 0);
     assert_eq!(intersect::intersecting_pairs(&fixed.positions, &fixed.triangles).len(), 0);
     assert_eq!(report.after.degenerate_faces, 0);
     assert_eq!(fixed.triangles, built.triangles);
