@@ -9,7 +9,7 @@ use cagecast::cage::{build_cage_for_rig, CageOptions};
 use cagecast::io::obj::read_obj;
 use cagecast::mvc::{map_points, Binding};
 use cagecast::progress::Progress;
-use cagecast::retarget::{retarget, Character};
+use cagecast::retarget::{retarget, skin_fit, Character};
 use cagecast::sample_data::{character, folder, END_JOINTS};
 use glam::DVec3;
 use std::time::Instant;
@@ -47,13 +47,14 @@ fn main() {
     let started = Instant::now();
     let template = Character { skin: &template_skin, rig: &template_rig, end_joints: &ends_t };
     let target = Character { skin: &fat_skin, rig: &fat_rig, end_joints: &ends_f };
-    let r = retarget(template, target, &muscles, &options, None, Progress::none()).expect("retarget");
+    let r = retarget(template, target, &muscles, &options, None, Some(skin_fit::DEFAULT_RADIUS), Progress::none()).expect("retarget");
     println!(
-        "whole retarget:  {:8.1} ms (cages {:.1} + {:.1} ms, map {:.1} ms, measure {:.1} ms)",
+        "whole retarget:  {:8.1} ms (cages {:.1} + {:.1} ms, map {:.1} ms, skin fit {:.1} ms, measure {:.1} ms)",
         ms(started),
         1e3 * r.timings.template_cage,
         1e3 * r.timings.target_cage,
         1e3 * r.timings.map,
+        1e3 * r.timings.skin_fit,
         1e3 * r.timings.measure
     );
     println!("peak memory:     {:8.1} MB (VmHWM)", peak_memory_mb());

@@ -77,3 +77,63 @@ fn bad_inputs_fail_with_a_message_and_no_output() {
     expect_failure("cycle", &data("template.obj"), &cycle, ENDS, "root");
     expect_failure("missing file", &dir.join("nothing.obj"), &data("template.skeleton.json"), ENDS, "nothing.obj");
 }
+
+fn retarget_command(output: &Path, extra: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_cagecast"))
+        .arg("retarget")
+        .arg("--template-skin")
+        .arg(data("template.obj"))
+        .arg("--template-skeleton")
+        .arg(data("template.skeleton.json"))
+        .arg("--target-skin")
+        .arg(data("chubby.obj"))
+        .arg("--target-skeleton")
+        .arg(data("chubby.skeleton.json"))
+        .args(["--end-joints", ENDS, "--density", "8,4,2", "--embed"])
+        .arg(data("template_muscles.obj"))
+        .arg("-o")
+        .arg(output)
+        .arg("--report")
+        .arg(output.join("report.json"))
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+fn report_of(output: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(output.join("report.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn retarget_writes_cages_mapped_skin_and_muscles_and_reports_the_skin_fit() {
+    let dir = scratch("retarget");
+    let fitted = dir.join("fitted");
+    let out = retarget_command(&fitted, &[]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for file in ["template_cage.obj", "target_cage.obj", "mapped_skin.obj", "template_muscles.obj"] {
+        assert!(fitted.join(file).exists(), "{file}");
+    }
+    let muscles = cagecast::io::obj::read_obj(&fitted.join("template_muscles.obj")).unwrap();
+    let pack = cagecast::io::obj::read_obj(&data("template_muscles.obj")).unwrap();
+    assert_eq!(muscles.objects.iter().map(|o| &o.name).collect::<Vec<_>>(), pack.objects.iter().map(|o| &o.name).collect::<Vec<_>>());
+    let report = report_of(&fitted);
+    let (inside, mapped) = (report["fit"]["embedded_inside_target"].as_f64().unwrap(), report["fit"]["embedded_inside_target_mapped"].as_f64().unwrap());
+    assert!(inside >= mapped, "the skin fit keeps muscles in: {inside} < {mapped}");
+    assert!((report["skin_fit"]["radius_fraction"].as_f64().unwrap() - 0.02).abs() < 1e-12);
+    assert!(report["skin_fit"]["moved_points"].as_u64().unwrap() > 0);
+    assert!(report["times_ms"]["skin_fit"].as_f64().unwrap() > 0.0);
+
+    let plain = dir.join("plain");
+    let out = retarget_command(&plain, &["--no-skin-fit"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let report = report_of(&plain);
+    assert!(report["skin_fit"].is_null());
+    assert_eq!(report["fit"]["embedded_inside_target"], report["fit"]["embedded_inside_target_mapped"]);
+    assert_eq!(std::fs::read(plain.join("mapped_skin.obj")).unwrap(), std::fs::read(fitted.join("mapped_skin.obj")).unwrap(), "the skin fit leaves the measured skin alone");
+
+    let refused = dir.join("refused");
+    let out = retarget_command(&refused, &["--skin-fit", "0"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("skin fit radius 0"), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(!refused.exists(), "no output on a refused radius");
+}

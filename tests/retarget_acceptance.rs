@@ -1,13 +1,14 @@
 //! Acceptance of retargeting on the bundled characters at (8,8,4), template = `template`:
 //! fit of the mapped template skin (paper's Table 2 measure), the identity baseline, the share
-//! of mapped muscle vertices inside the target skin, determinism over thread counts.
+//! of mapped muscle vertices inside the target skin (after the skin fit; the share straight
+//! from the mean value mapping is printed beside it), determinism over thread counts.
 //! Heavy: run with `cargo test --release`.
 
 use cagecast::cage::CageOptions;
 use cagecast::io::obj::read_obj;
 use cagecast::progress::Progress;
 use cagecast::repair::RepairOptions;
-use cagecast::retarget::{retarget, Character, Retargeted};
+use cagecast::retarget::{retarget, skin_fit, Character, Retargeted};
 use cagecast::sample_data::{character, folder, END_JOINTS};
 
 fn run(name: &str, repair: bool, threads: usize) -> Retargeted {
@@ -19,7 +20,7 @@ fn run(name: &str, repair: bool, threads: usize) -> Retargeted {
     let target = Character { skin: &skin, rig: &rig, end_joints: &ends };
     let repair = repair.then(RepairOptions::default);
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-    pool.install(|| retarget(template, target, &muscles, &CageOptions::with_density(8, 8, 4), repair.as_ref(), Progress::none())).unwrap()
+    pool.install(|| retarget(template, target, &muscles, &CageOptions::with_density(8, 8, 4), repair.as_ref(), Some(skin_fit::DEFAULT_RADIUS), Progress::none())).unwrap()
 }
 
 #[test]
@@ -31,14 +32,22 @@ fn repaired_retargets_fit_every_character() {
         let (mean, max) = (f.percent(f.mapped_to_target.mean), f.percent(f.mapped_to_target.max));
         let identity = f.percent(f.identity_to_target.mean);
         let inside = 100.0 * r.embedded_inside.unwrap();
-        println!("{name}: Metro mean {mean:.3}% max {max:.3}% (identity {identity:.3}%), muscles inside {inside:.2}%");
+        let mapped_inside = 100.0 * r.embedded_inside_mapped.unwrap();
+        let largest_move = f.percent(r.skin_fit.unwrap().largest_move);
+        println!(
+            "{name}: Metro mean {mean:.3}% max {max:.3}% (identity {identity:.3}%), muscles inside {inside:.2}% \
+             ({mapped_inside:.2}% before the skin fit, largest move {largest_move:.3}%)"
+        );
         assert!(mean <= 0.30, "{name}: mean {mean}% of the diagonal");
         assert!(max <= 2.5, "{name}: max {max}% of the diagonal");
         assert!(mean < identity, "{name}: the mapping must beat leaving the template unchanged");
         assert_eq!(r.embedded_inside_template, Some(1.0), "the muscle pack lies inside the template");
-        // Regression guard; the issue's goal is 99.5%, met on fat only so far (see the notes).
-        assert!(inside >= 97.5, "{name}: {inside}% of the muscle vertices inside");
-        assert_eq!(r.target_repair.unwrap().0.after.degenerate_faces, 0);
+        assert!(inside >= 99.5, "{name}: {inside}% of the muscle vertices inside");
+        assert!(inside >= mapped_inside, "{name}: the skin fit must not push muscles out");
+        assert!(largest_move <= 1.0, "{name}: the skin fit is a correction, not a reshaping ({largest_move}% of the diagonal)");
+        let (target_repair, _) = r.target_repair.unwrap();
+        assert_eq!((target_repair.after.sphere_folds, target_repair.after.intersecting_pairs), (0, 0), "{name}: the joint repair leaves a clean target cage");
+        assert_eq!(target_repair.after.degenerate_faces, 0);
     }
 }
 

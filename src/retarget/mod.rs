@@ -1,8 +1,10 @@
 //! Retargeting: cages for a template and a target built with the same options, embedded
-//! geometry carried from one to the other with mean value coordinates, and the fit measured.
+//! geometry carried from one to the other with mean value coordinates (then, if asked for,
+//! fitted to the target's skin, see [`skin_fit`]), and the fit measured.
 
 pub mod fit;
 pub mod region;
+pub mod skin_fit;
 
 use crate::cage::{build_cage_for_rig, Cage, CageOptions};
 use crate::mesh::Mesh;
@@ -15,6 +17,7 @@ use crate::Error;
 use fit::{measure_fit, share_inside, FitReport};
 use glam::DVec3;
 use region::body_region;
+use skin_fit::{fit_to_skin, SkinFitReport};
 use std::time::Instant;
 
 /// A character: its skin, its rest skeleton and the end joints its cage is capped at.
@@ -34,6 +37,7 @@ pub struct Timings {
     /// Spherical parameterizations and the joint repair, when asked for.
     pub repair: f64,
     pub map: f64,
+    pub skin_fit: f64,
     pub measure: f64,
 }
 
@@ -47,11 +51,16 @@ pub struct Retargeted {
     pub target_repair: Option<(RepairReport, SphereStats)>,
     /// The template skin's vertices mapped into the target (the template's topology).
     pub mapped_skin: Vec<DVec3>,
-    /// The embedded points mapped into the target, in input order.
+    /// The embedded points mapped into the target (and fitted to its skin, when asked for),
+    /// in input order.
     pub mapped_embedded: Vec<DVec3>,
     pub fit: FitReport,
     /// Share of the mapped embedded points inside the target skin (None without embedded points).
     pub embedded_inside: Option<f64>,
+    /// The same share straight from the mean value mapping, before the skin fit.
+    pub embedded_inside_mapped: Option<f64>,
+    /// What the skin fit did, when asked for.
+    pub skin_fit: Option<SkinFitReport>,
     /// Share of the embedded points inside the template skin, before mapping.
     pub embedded_inside_template: Option<f64>,
     pub timings: Timings,
@@ -83,8 +92,10 @@ pub fn retarget(
     embedded: &[DVec3],
     options: &CageOptions,
     repair: Option<&RepairOptions>,
+    skin_fit: Option<f64>,
     progress: Progress,
 ) -> Result<Retargeted, Error> {
+    check_skin_fit(skin_fit)?;
     let template_cage = build_character_cage(template, options, progress)?;
     let target_cage = build_character_cage(target, options, progress)?;
     let (template_cage, target_cage) = match repair {
@@ -95,21 +106,25 @@ pub fn retarget(
             (BuiltCage { seconds: template_cage.seconds, ..repaired_template }, BuiltCage { seconds: target_cage.seconds, ..repaired_target })
         }
     };
-    retarget_with_cages(template, template_cage, target, target_cage, embedded, progress)
+    retarget_with_cages(template, template_cage, target, target_cage, embedded, skin_fit, progress)
 }
 
 /// [`retarget`] with both cages already built (and, if wanted, repaired together with
 /// [`repair_pair`]), so one template cage serves many unrepaired targets: maps the template
 /// skin and `embedded` from `template_cage` into `target_cage` (which must have the same
-/// connectivity) and measures the fit.
+/// connectivity) and measures the fit. With `skin_fit`, a radius as a fraction of the target
+/// skin's diagonal, the mapped embedded points are then fitted to the target's skin
+/// ([`skin_fit`]; [`skin_fit::DEFAULT_RADIUS`] is the usual choice).
 pub fn retarget_with_cages(
     template: Character,
     template_cage: BuiltCage,
     target: Character,
     target_cage: BuiltCage,
     embedded: &[DVec3],
+    skin_fit: Option<f64>,
     progress: Progress,
 ) -> Result<Retargeted, Error> {
+    check_skin_fit(skin_fit)?;
     let mut timings = Timings { template_cage: template_cage.seconds, target_cage: target_cage.seconds, ..Timings::default() };
     let (template_cage, template_repair) = (template_cage.cage, template_cage.repair);
     let (target_cage, target_repair) = (target_cage.cage, target_cage.repair);
@@ -122,13 +137,24 @@ pub fn retarget_with_cages(
     let mut mapped = map_points(&template_cage.positions, &template_cage.triangles, &target_cage.positions, &points, progress)?;
     let mapped_embedded = mapped.split_off(template.skin.positions().len());
     timings.map = started.elapsed().as_secs_f64();
+    let has_embedded = !embedded.is_empty();
+    let started = Instant::now();
+    let fitted = skin_fit.filter(|_| has_embedded).map(|radius| fit_to_skin(&mapped, target.skin, &mapped_embedded, radius * target.skin.diagonal()));
+    timings.skin_fit = started.elapsed().as_secs_f64();
     let started = Instant::now();
     let template_region = body_region(template.rig, template.end_joints, template.skin.positions());
     let target_region = body_region(target.rig, target.end_joints, target.skin.positions());
     let fit = measure_fit(template.skin, &template_region, &mapped, target.skin, &target_region, &progress)?;
-    let has_embedded = !embedded.is_empty();
-    let embedded_inside = has_embedded.then(|| share_inside(&mapped_embedded, target.skin));
+    let embedded_inside_mapped = has_embedded.then(|| share_inside(&mapped_embedded, target.skin));
+    let embedded_inside = match &fitted {
+        Some((points, _)) => Some(share_inside(points, target.skin)),
+        None => embedded_inside_mapped,
+    };
     let embedded_inside_template = has_embedded.then(|| share_inside(embedded, template.skin));
+    let (mapped_embedded, skin_fit) = match fitted {
+        Some((points, report)) => (points, Some(report)),
+        None => (mapped_embedded, None),
+    };
     timings.measure = started.elapsed().as_secs_f64();
     Ok(Retargeted {
         template_cage,
@@ -139,6 +165,8 @@ pub fn retarget_with_cages(
         mapped_embedded,
         fit,
         embedded_inside,
+        embedded_inside_mapped,
+        skin_fit,
         embedded_inside_template,
         timings,
     })
@@ -184,6 +212,13 @@ pub fn repair_pair(
     Ok((next(template_stats)?, next(target_stats)?))
 }
 
+fn check_skin_fit(radius: Option<f64>) -> Result<(), Error> {
+    match radius {
+        Some(r) if !(r.is_finite() && r > 0.0) => Err(Error::Argument(format!("skin fit radius {r} must be a positive fraction of the diagonal"))),
+        _ => Ok(()),
+    }
+}
+
 /// The two cages must have the same triangles for their vertices to correspond.
 pub fn check_same_connectivity(template: &Cage, target: &Cage) -> Result<(), MvcError> {
     if template.positions.len() != target.positions.len() {
@@ -216,7 +251,7 @@ mod tests {
         assert!(built.repair.is_none() && built.seconds > 0.0);
         let given = BuiltCage { seconds: 123.0, ..built.clone() };
         // Into itself: mean value coordinates reproduce every point.
-        let result = retarget_with_cages(template, given.clone(), template, given, &[], Progress::none()).unwrap();
+        let result = retarget_with_cages(template, given.clone(), template, given, &[], Some(skin_fit::DEFAULT_RADIUS), Progress::none()).unwrap();
         assert_eq!(result.template_cage.positions, built.cage.positions);
         assert_eq!(result.timings.template_cage, 123.0);
         let worst = skin.positions().iter().zip(&result.mapped_skin).map(|(a, b)| a.distance(*b)).fold(0.0, f64::max);

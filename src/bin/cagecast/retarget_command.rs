@@ -7,7 +7,7 @@ use cagecast::io::obj::{self, PolygonMesh};
 use cagecast::io::write_atomically;
 use cagecast::progress::Progress;
 use cagecast::repair::RepairOptions;
-use cagecast::retarget::{retarget, Character, Retargeted};
+use cagecast::retarget::{retarget, skin_fit, Character, Retargeted};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -40,6 +40,13 @@ pub struct RetargetArgs {
     /// Repair both cages' folds and self-intersections on the skins' spherical parameterization.
     #[arg(long)]
     repair: bool,
+    /// Radius of the skin fit of the embedded geometry, as a fraction of the target's diagonal:
+    /// points near the skin move with the mapped template skin's miss of the target skin.
+    #[arg(long = "skin-fit", default_value_t = skin_fit::DEFAULT_RADIUS)]
+    skin_fit: f64,
+    /// Write the embedded geometry straight from the mean value mapping, without the skin fit.
+    #[arg(long = "no-skin-fit")]
+    no_skin_fit: bool,
 }
 
 pub fn run(args: &RetargetArgs) -> Result<(), String> {
@@ -59,7 +66,8 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
     let template = Character { skin: &template_skin, rig: &template_rig, end_joints: &template_ends };
     let target = Character { skin: &target_skin, rig: &target_rig, end_joints: &target_ends };
     let repair = args.repair.then(RepairOptions::default);
-    let result = retarget(template, target, &points, &options, repair.as_ref(), Progress::none()).map_err(|e| e.to_string())?;
+    let fit = (!args.no_skin_fit).then_some(args.skin_fit);
+    let result = retarget(template, target, &points, &options, repair.as_ref(), fit, Progress::none()).map_err(|e| e.to_string())?;
     let mut files = vec![
         (args.output.join("template_cage.obj"), cage_obj(&result.template_cage, "template cage")),
         (args.output.join("target_cage.obj"), cage_obj(&result.target_cage, "target cage")),
@@ -145,12 +153,15 @@ fn report_json(args: &RetargetArgs, r: &Retargeted, read_ms: f64, total_ms: f64)
             "ground_truth": r.fit.ground_truth.map(|s| stats_json(&s, d)),
             "identity_ground_truth": r.fit.identity_ground_truth.map(|s| stats_json(&s, d)),
             "embedded_inside_target": r.embedded_inside,
+            "embedded_inside_target_mapped": r.embedded_inside_mapped,
             "embedded_inside_template": r.embedded_inside_template,
         },
+        "skin_fit": r.skin_fit.map(|s| json!({ "radius": s.radius, "radius_fraction": s.radius / d, "moved_points": s.moved_points,
+                                                "largest_move": s.largest_move, "largest_move_percent": 100.0 * s.largest_move / d })),
         "repair": { "template": r.template_repair.map(|(rep, s)| crate::cage_command::repair_json(&rep, &s)),
                     "target": r.target_repair.map(|(rep, s)| crate::cage_command::repair_json(&rep, &s)) },
         "times_ms": { "read": read_ms, "template_cage": 1e3 * r.timings.template_cage, "target_cage": 1e3 * r.timings.target_cage,
-                      "repair": 1e3 * r.timings.repair, "map": 1e3 * r.timings.map, "measure": 1e3 * r.timings.measure, "total": total_ms },
+                      "repair": 1e3 * r.timings.repair, "map": 1e3 * r.timings.map, "skin_fit": 1e3 * r.timings.skin_fit, "measure": 1e3 * r.timings.measure, "total": total_ms },
     })
 }
 
@@ -163,8 +174,16 @@ fn print_summary(r: &Retargeted) {
         f.percent(f.identity_to_target.mean),
         f.percent(f.identity_to_target.max)
     );
-    if let Some(inside) = r.embedded_inside {
-        println!("embedded vertices inside the target skin: {:.2}%", 100.0 * inside);
+    if let (Some(inside), Some(mapped)) = (r.embedded_inside, r.embedded_inside_mapped) {
+        match r.skin_fit {
+            Some(fit) => println!(
+                "embedded vertices inside the target skin: {:.2}% after the skin fit (largest move {:.3}% of the diagonal), {:.2}% as mapped",
+                100.0 * inside,
+                f.percent(fit.largest_move),
+                100.0 * mapped
+            ),
+            None => println!("embedded vertices inside the target skin: {:.2}%", 100.0 * inside),
+        }
     }
 }
 

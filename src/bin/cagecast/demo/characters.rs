@@ -11,7 +11,7 @@ use cagecast::repair::RepairOptions;
 use cagecast::mesh::Mesh;
 use cagecast::metrics::DistanceStats;
 use cagecast::progress::Progress;
-use cagecast::retarget::{retarget, Retargeted};
+use cagecast::retarget::{retarget, skin_fit, Retargeted};
 use glam::DVec3;
 use rayon::prelude::*;
 use std::path::Path;
@@ -47,7 +47,7 @@ pub fn retarget_character(
     // The same build retarget starts from (the build is deterministic), kept for the pictures.
     let (_, raw_cage) = build_cage_for_rig(&target.skin, &target.rig, &target.ends, options, Progress::none())
         .map_err(|e| format!("{}: {e}", target.name))?;
-    let result = retarget(template.character(), target.character(), &muscles.mesh.positions, options, Some(repair), progress)
+    let result = retarget(template.character(), target.character(), &muscles.mesh.positions, options, Some(repair), Some(skin_fit::DEFAULT_RADIUS), progress)
         .map_err(|e| format!("{}: {e}", target.name))?;
     let folder = output.join(&target.name);
     std::fs::create_dir_all(&folder).map_err(|e| format!("{}: {e}", folder.display()))?;
@@ -125,7 +125,7 @@ pub fn fit_table(runs: &[CharacterRun]) -> Table {
     let mut table = Table::new(
         "Fit of the mapped template skin (torso, arms, legs), % of the target's bounding-box diagonal",
         &[
-            "character", "cage v", "mean %", "max %", "identity mean %", "identity max %", "truth mean %", "inside %", "cages s", "repair s",
+            "character", "cage v", "mean %", "max %", "identity mean %", "identity max %", "truth mean %", "inside MVC %", "inside %", "cages s", "repair s",
             "map s", "measure s", "total s",
         ],
     );
@@ -140,6 +140,7 @@ pub fn fit_table(runs: &[CharacterRun]) -> Table {
             percent(&f.identity_to_target, |s| s.mean),
             percent(&f.identity_to_target, |s| s.max),
             figure(f.ground_truth.map(|s| f.percent(s.mean)), 3),
+            figure(r.embedded_inside_mapped.map(|share| 100.0 * share), 2),
             figure(r.embedded_inside.map(|share| 100.0 * share), 2),
             figure(Some(r.timings.template_cage + r.timings.target_cage), 2),
             figure(Some(r.timings.repair), 2),
@@ -151,7 +152,7 @@ pub fn fit_table(runs: &[CharacterRun]) -> Table {
     table.note("mean %, max %: Metro distance (200k samples) from the mapped template skin to the target skin.");
     table.note("identity: the same for the template skin left where it is, the baseline a mapping must beat.");
     table.note("truth: mean distance from each mapped skin vertex to the same vertex of the target (the skins share topology).");
-    table.note("inside %: share of the mapped muscle vertices inside the target skin.");
+    table.note("inside MVC %: share of the muscle vertices mapped with mean value coordinates inside the target skin; inside %: the same after the skin fit (muscles near the skin moved with the mapped skin's miss, radius 2% of the diagonal).");
     table.note("Both cages repaired together. cages s: building both; repair s: both spherical parameterizations and the repair; total s: the whole character.");
     table
 }

@@ -207,7 +207,7 @@ mod tests {
         let region = body_region(&template.rig, &template.ends, template.skin.positions());
         let sweep = fit_at(&template, &fat, &region, (4, 2, 1)).unwrap();
         let options = CageOptions::with_density(4, 2, 1);
-        let full = cagecast::retarget::retarget(template.character(), fat.character(), &[], &options, None, Progress::none()).unwrap();
+        let full = cagecast::retarget::retarget(template.character(), fat.character(), &[], &options, None, None, Progress::none()).unwrap();
         let f = &full.fit;
         assert_eq!(sweep.cage_vertices, full.target_cage.positions.len());
         assert_eq!(sweep.mean_percent, f.percent(f.mapped_to_target.mean));
