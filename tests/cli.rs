@@ -45,6 +45,7 @@ fn cage_writes_the_cage_and_a_report() {
         assert!(report["skin_to_cage"][key].as_f64().unwrap() > 0.0, "{key}");
     }
     assert!(report["overshoot"]["rays_replaced"].is_u64());
+    assert!(report["overshoot"]["rays_through_cavities"].as_u64().unwrap() > 0, "the template's mouth");
     assert!(report["times_ms"]["cage"].as_f64().unwrap() > 0.0);
 }
 

@@ -6,7 +6,7 @@
 
 use super::faces;
 use super::hub::{find_hubs, ring_centroid, Hub, HubFrame};
-use super::rays::{BoneSegments, RayCaster};
+use super::rays::{BoneSegments, CastResult, RayCaster};
 use super::{Cage, CageError, CageOptions, CageStats, VertexOrigin, VertexPart};
 use crate::progress::Progress;
 use crate::raycast::TriangleBvh;
@@ -179,7 +179,7 @@ impl<'a> Builder<'a> {
         rays.iter().zip(results).map(|(ray, cast)| self.add_vertex(ray, cast)).collect()
     }
 
-    fn add_vertex(&mut self, ray: &Ray, cast: Option<super::rays::CastResult>) -> Result<u32, CageError> {
+    fn add_vertex(&mut self, ray: &Ray, cast: Option<CastResult>) -> Result<u32, CageError> {
         let cast = cast.ok_or_else(|| CageError::RayMissedSkin { joint: self.skeleton.name(ray.source).to_string(), part: ray.part })?;
         self.stats.rays_cast += 1;
         self.stats.rays_replaced += usize::from(cast.replaced);
@@ -216,7 +216,12 @@ impl<'a> Builder<'a> {
                 })
             })
             .collect();
-        let ids = self.cast_all(&rays)?;
+        let caster = self.caster();
+        let mut results: Vec<Option<CastResult>> = rays.par_iter().map(|r| caster.cast(r.origin, r.direction, r.across, true, r.allowed)).collect();
+        let skipped: usize =
+            sections.iter().zip(&masks).zip(results.chunks_mut(d_c as usize)).map(|((section, mask), casts)| caster.skip_cavities(section.centre, casts, mask)).sum();
+        self.stats.rays_through_cavities += skipped;
+        let ids = rays.iter().zip(results).map(|(ray, cast)| self.add_vertex(ray, cast)).collect::<Result<Vec<u32>, _>>()?;
         Ok(ids.chunks(d_c as usize).map(<[u32]>::to_vec).collect())
     }
 

@@ -8,14 +8,20 @@
 //!   `d_b` intervals;
 //! - **junctions** ([`hub`]): where `k >= 3` links meet, each link's first cross-section is
 //!   split by the junction plane into a front half and a back half; between neighbouring links
-//!   a half-angle vertex is cast in the plane; the front halves and half-angle vertices form one
-//!   closed loop around the front centre point, filled with `d_r - 1` concentric rings of rays
-//!   slerped from the loop directions towards the plane normal and a fan to the front centre;
-//!   the same at the back. The first cross-section of each link slides along its bone (up to
+//!   a half-angle vertex is cast in the plane, halfway between the two rings' neighbouring
+//!   vertices; the front halves and half-angle vertices form one closed loop around the front
+//!   centre point (cast towards the direction deepest inside the loop), filled with `d_r - 1`
+//!   concentric rings of rays slerped from the loop directions towards the centre's and a fan
+//!   to the front centre; the same at the back. Links that continue the junction (the spine)
+//!   cast their part of the rings from their own sections. The first cross-section of each link slides along its bone (up to
 //!   45% of it) until all its rays land on the link's own limb, which puts the thigh's first
 //!   section below the crotch and the arm's below the armpit;
 //! - **caps** at end joints: a ring of `d_c` rays tilted 45 degrees from the end cross-section
 //!   towards the last bone's direction, and a tip ray along it.
+//!
+//! A section ray that leaves the skin into a cavity (the mouth behind the lips: an exit much
+//! nearer than the section's other rays', with the skin behind it still on the same bones)
+//! moves on to that skin ([`rays::RayCaster::skip_cavities`]).
 //!
 //! Connectivity depends only on the cage skeleton's structure, the angular order of each
 //! junction's links and `(d_c, d_b, d_r)`; frames come from the skeleton (junction planes,
@@ -130,6 +136,8 @@ pub struct CageStats {
     pub rays_replaced: usize,
     /// Vertices for which no ray met the bone criterion.
     pub unresolved: usize,
+    /// Section vertices moved on along their ray out of a cavity of the skin (a mouth).
+    pub rays_through_cavities: usize,
 }
 
 /// A closed, outward-oriented genus-0 triangle cage whose vertices lie on the skin.

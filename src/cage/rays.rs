@@ -14,6 +14,13 @@ use glam::DVec3;
 
 /// Retry rings tried, each deflected by one more step, before a vertex is left unresolved.
 const RETRY_RINGS: u32 = 4;
+/// A section ray that leaves the skin nearer than this fraction of its section's median exit
+/// distance, and leaves it again on its own bones within [`CAVITY_FAR`] times that median, has
+/// left it into a cavity (measured on the sample heads: the mouth's first exits at 0.42-0.71 of
+/// the median, the face behind it at 1.6-2.4; a calf ray that meets the other leg leaves its
+/// own bones).
+const CAVITY_SHORT: f64 = 0.75;
+const CAVITY_FAR: f64 = 2.5;
 
 /// Tuning of the over-shooting fix.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -137,6 +144,27 @@ impl RayCaster<'_> {
         Some(CastResult { hit: fallback.0, direction: fallback.1, replaced: nominal.is_none(), unresolved: true })
     }
 
+    /// Moves the vertices of one cross-section (rays from `origin`) that left the skin into a
+    /// cavity (a mouth, a nostril: an exit nearer than [`CAVITY_SHORT`] of the section's
+    /// median exit distance) on along their ray to the next exit that is at least that far, at
+    /// most [`CAVITY_FAR`] times the median and still on their own bones (`allowed`). Returns
+    /// how many moved.
+    pub fn skip_cavities(&self, origin: DVec3, casts: &mut [Option<CastResult>], allowed: &[bool]) -> usize {
+        let Some(median) = median_distance(casts.iter().flatten().map(|c| c.hit.t)) else {
+            return 0;
+        };
+        let (near, far) = (CAVITY_SHORT * median, CAVITY_FAR * median);
+        let mut moved = 0;
+        for cast in casts.iter_mut().flatten().filter(|c| c.hit.t < near) {
+            let beyond = self.bvh.all_hits(origin, cast.direction).into_iter().find(|h| h.facing > 0.0 && h.t >= near && h.t <= far && self.bones.belongs(h.point, allowed, 1e-9));
+            if let Some(hit) = beyond {
+                cast.hit = hit;
+                moved += 1;
+            }
+        }
+        moved
+    }
+
     /// Deflected directions around `direction`: ring `k` at `k` times the deflection angle,
     /// even rings rotated by half a step. When `v` is zero the ring is a fan in the plane of
     /// `direction` and `u`: deflections spread over (k - 1, k] steps to either side.
@@ -191,6 +219,34 @@ mod tests {
         assert!((point_segment_distance(DVec3::new(0.5, 2.0, 0.0), a, b) - 2.0).abs() < 1e-15);
         assert!((point_segment_distance(DVec3::new(-3.0, 4.0, 0.0), a, b) - 5.0).abs() < 1e-15);
         assert_eq!(point_segment_distance(DVec3::Y, a, a), 1.0);
+    }
+
+    #[test]
+    fn a_section_ray_that_leaves_into_a_cavity_moves_on_to_the_skin_behind_it() {
+        // A unit ball with an air pocket (an inward-facing box) between the centre and +x.
+        let ball = crate::test_meshes::icosphere(3);
+        let pocket = crate::test_meshes::unit_cube();
+        let mut positions = ball.positions.clone();
+        let offset = positions.len() as u32;
+        positions.extend(pocket.positions.iter().map(|&p| DVec3::new(0.3, -0.1, -0.1) + (p - DVec3::splat(-0.5)) * DVec3::new(0.2, 0.2, 0.2)));
+        let mut triangles = ball.triangles.clone();
+        triangles.extend(pocket.triangles.iter().map(|t| [t[0] + offset, t[2] + offset, t[1] + offset]));
+        let bvh = TriangleBvh::new(&positions, &triangles).unwrap();
+        let bones = BoneSegments { segments: vec![[-DVec3::Z, DVec3::Z]] };
+        let caster = RayCaster { bvh: &bvh, bones: &bones, options: OvershootOptions::default() };
+        let directions: Vec<DVec3> = (0..8).map(|k| DVec3::new((k as f64 * 0.785).cos(), (k as f64 * 0.785).sin(), 0.0)).collect();
+        let mut casts: Vec<Option<CastResult>> = directions
+            .iter()
+            .map(|&d| caster.exit(DVec3::ZERO, d).map(|hit| CastResult { hit, direction: d, replaced: false, unresolved: false }))
+            .collect();
+        assert!((casts[0].unwrap().hit.t - 0.3).abs() < 1e-9, "the +x ray first leaves into the pocket");
+        let before: Vec<RayHit> = casts.iter().map(|c| c.unwrap().hit).collect();
+        assert_eq!(caster.skip_cavities(DVec3::ZERO, &mut casts, &[true]), 1);
+        assert!(casts[0].unwrap().hit.t > 0.95, "it moves on to the ball's surface: {}", casts[0].unwrap().hit.t);
+        assert!(casts[1..].iter().zip(&before[1..]).all(|(c, b)| c.unwrap().hit == *b), "the other rays keep their hits");
+        // The same pocket on another limb's bone (nothing allowed here) keeps the first exit.
+        let mut casts: Vec<Option<CastResult>> = before.iter().zip(&directions).map(|(&hit, &direction)| Some(CastResult { hit, direction, replaced: false, unresolved: false })).collect();
+        assert_eq!(caster.skip_cavities(DVec3::ZERO, &mut casts, &[false]), 0);
     }
 
     #[test]

@@ -435,12 +435,17 @@ impl<'a> State<'a> {
     }
 
     /// Where `v`'s original ray, deflected by `tilt` towards `azimuth` in its
-    /// [`Self::deflection_frame`], leaves the skin.
+    /// [`Self::deflection_frame`], leaves the skin: of all its exits, the one nearest to `v`'s
+    /// current distance from the ray origin, so a vertex stays on its sheet of skin (a vertex
+    /// on the face does not fall into the mouth behind it, one on the torso does not jump to
+    /// an arm).
     fn candidate(&self, v: u32, tilt: f64, azimuth: f64) -> Option<Candidate> {
         let origin = &self.initial[v as usize];
         let [axis, u, w] = self.deflection_frame(v)?;
         let direction = axis * tilt.cos() + (u * azimuth.cos() + w * azimuth.sin()) * tilt.sin();
-        let hit = self.patches.skin.bvh().first_hit(origin.ray_origin, direction, f64::INFINITY).filter(|h| h.facing > 0.0)?;
+        let depth = self.positions[v as usize].distance(origin.ray_origin);
+        let exits = self.patches.skin.bvh().all_hits(origin.ray_origin, direction).into_iter().filter(|h| h.facing > 0.0);
+        let hit = exits.min_by(|a, b| (a.t - depth).abs().total_cmp(&(b.t - depth).abs()))?;
         Some(Candidate {
             position: hit.point,
             sphere_point: self.patches.sphere.map(hit.face, hit.barycentric),

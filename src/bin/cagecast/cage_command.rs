@@ -66,7 +66,7 @@ pub fn run(args: &CageArgs) -> Result<(), String> {
         "density": { "d_c": options.cross_section, "d_b": options.bone_sections, "d_r": options.rings },
         "cage": { "vertices": cage.positions.len(), "triangles": cage.triangles.len() },
         "overshoot": { "rays_cast": cage.stats.rays_cast, "rays_replaced": cage.stats.rays_replaced,
-                       "unresolved": cage.stats.unresolved },
+                       "unresolved": cage.stats.unresolved, "rays_through_cavities": cage.stats.rays_through_cavities },
         "skin_to_cage": distances,
         "repair": repair,
         "times_ms": { "read": read_ms, "cage": build_ms, "repair": repair_ms, "measure": measure_ms, "total": elapsed_ms(started) },
@@ -77,10 +77,11 @@ pub fn run(args: &CageArgs) -> Result<(), String> {
         write_atomically(path, report_text.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
     }
     println!(
-        "cage: {} vertices, {} triangles ({} rays replaced by the over-shooting fix) -> {}",
+        "cage: {} vertices, {} triangles ({} rays replaced by the over-shooting fix, {} moved out of a cavity) -> {}",
         cage.positions.len(),
         cage.triangles.len(),
         cage.stats.rays_replaced,
+        cage.stats.rays_through_cavities,
         args.output.display()
     );
     Ok(())
