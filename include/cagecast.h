@@ -34,6 +34,10 @@
 // Patch version of the library and header.
 #define CAGECAST_VERSION_PATCH 0
 
+// The radius the retarget command uses, as a fraction of the target skin's bounding-box
+// diagonal.
+#define CAGECAST_SKIN_FIT_DEFAULT_RADIUS 0.02
+
 // A point closer than this fraction of the cage's bounding box diagonal to a cage vertex
 // gets that vertex's weight 1.
 #define VERTEX_SNAP_TOLERANCE 1e-12
@@ -201,6 +205,15 @@ typedef struct cagecast_repair_report {
   // Smallest sphere triangle area of the skin's parameterization relative to 4 pi / F.
   double sphere_smallest_relative_area;
 } cagecast_repair_report;
+
+// What `cagecast_skin_fit` did.
+typedef struct cagecast_skin_fit_report {
+  // The radius used, in the target's units.
+  double radius;
+  // Points that moved, and the longest move (target units).
+  size_t moved_points;
+  double largest_move;
+} cagecast_skin_fit_report;
 
 
 
@@ -442,6 +455,32 @@ size_t cagecast_skeleton_joint_count(const struct cagecast_skeleton *skeleton);
 enum cagecast_status cagecast_skeleton_find_joint(const struct cagecast_skeleton *skeleton,
                                                   const char *name,
                                                   uint32_t *out_index);
+
+// Fits points mapped into a target to the target's skin, as `cagecast retarget` does after
+// its mean value mapping: every point within `radius_fraction` of the target skin's
+// bounding-box diagonal from the mapped template skin moves by that skin's smoothed miss of
+// `target_skin`, fading out with depth (`CAGECAST_SKIN_FIT_DEFAULT_RADIUS` is the usual
+// radius). Deep points do not move.
+//
+// - `mapped_skin`: the template skin's `mapped_skin_count` vertices (xyz triples) mapped the
+//   same way as the points (e.g. bound to the template cage and deformed with the target cage).
+// - `points`: `point_count` mapped points (xyz triples); `out_points` receives the fitted
+//   points (3 * point_count doubles of `capacity`) and may be `points` itself.
+// - `out_report`: may be NULL.
+//
+// Errors: `CAGECAST_EMPTY_POINTS` (no points or no skin vertices), `CAGECAST_NON_FINITE_POINT`
+// (naming the point or skin vertex), `CAGECAST_INVALID_ARGUMENT` (radius not positive and
+// finite), `CAGECAST_BUFFER_TOO_SMALL`. Nothing is written on failure. The result does not
+// depend on the thread count. Thread-safe.
+enum cagecast_status cagecast_skin_fit(const struct cagecast_mesh *target_skin,
+                                       const double *mapped_skin,
+                                       size_t mapped_skin_count,
+                                       double radius_fraction,
+                                       const double *points,
+                                       size_t point_count,
+                                       double *out_points,
+                                       size_t capacity,
+                                       struct cagecast_skin_fit_report *out_report);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -450,6 +450,21 @@ inline cagecast_distance_stats measure_distance(Span<double> points, const Mesh&
     return stats;
 }
 
+// Fits `points` (xyz triples mapped into the target, changed in place) to `target_skin` with
+// the mapped template skin `mapped_skin` (xyz triples, mapped the same way): the skin fit of
+// `cagecast retarget`. `radius_fraction` of the target's diagonal, usually
+// CAGECAST_SKIN_FIT_DEFAULT_RADIUS. Throws Error with the status of cagecast_skin_fit;
+// `points` is unchanged then.
+inline cagecast_skin_fit_report skin_fit(const Mesh& target_skin, Span<double> mapped_skin, double radius_fraction, OutSpan<double> points) {
+    if (mapped_skin.size() % 3 != 0 || points.size() % 3 != 0) {
+        throw Error(CAGECAST_INVALID_ARGUMENT, "mapped_skin and points must hold xyz triples");
+    }
+    cagecast_skin_fit_report report{};
+    check(cagecast_skin_fit(target_skin.get(), detail::data_or_null(mapped_skin), mapped_skin.size() / 3, radius_fraction, points.data(),
+                            points.size() / 3, points.data(), points.size(), &report));
+    return report;
+}
+
 }  // namespace cagecast
 
 #endif  // CAGECAST_HPP

@@ -138,6 +138,11 @@ host_status CageRetargetNode::set_input(const char* attribute, const host_value&
         }
         repair_ = value.as.boolean;
         mark_both_cages_dirty();
+    } else if (is(attribute, "skinFit")) {
+        if (expect_type(HOST_VALUE_BOOL) != HOST_SUCCESS) {
+            return HOST_INVALID_PARAMETER;
+        }
+        skin_fit_ = value.as.boolean;
     } else {
         return fail(HOST_UNKNOWN_PARAMETER, std::string("cageRetarget has no input attribute ") + attribute);
     }
@@ -161,6 +166,8 @@ host_status CageRetargetNode::get_output(const char* attribute, host_value* out_
         value = template_.intersections_left;
     } else if (is(attribute, "targetIntersectionsLeft")) {
         value = target_.intersections_left;
+    } else if (is(attribute, "skinFitMovedPoints")) {
+        value = skin_fit_moved_points_;
     } else {
         return fail(HOST_UNKNOWN_PARAMETER, std::string("cageRetarget has no output attribute ") + attribute);
     }
@@ -184,6 +191,7 @@ void CageRetargetNode::rebuild_cage(CharacterState& character, const char* role,
     character.dirty = false;
     character.builds += 1;
     pair_repaired_ = false;
+    mapped_skin_dirty_ = true;
 }
 
 void CageRetargetNode::repair_cages(const cagecast::ProgressFn& progress) {
@@ -193,6 +201,7 @@ void CageRetargetNode::repair_cages(const cagecast::ProgressFn& progress) {
     target_.intersections_left = static_cast<int64_t>(report.target_report.intersecting_pairs_after);
     pair_repaired_ = true;
     binding_dirty_ = true;
+    mapped_skin_dirty_ = true;
 }
 
 host_status CageRetargetNode::evaluate(double* points, std::size_t point_count, const host_computation* computation) {
@@ -218,7 +227,17 @@ host_status CageRetargetNode::evaluate(double* points, std::size_t point_count, 
         binding_dirty_ = false;
         binding_computations_ += 1;
     }
-    binding_.deform(target_.cage, cagecast::OutSpan<double>(points, 3 * point_count));
+    std::vector<double> deformed = binding_.deform(target_.cage);
+    int64_t moved = -1;
+    if (skin_fit_) {
+        if (mapped_skin_dirty_) {
+            mapped_skin_ = cagecast::map_points(template_.cage, target_.cage, template_.skin.positions, progress);
+            mapped_skin_dirty_ = false;
+        }
+        moved = static_cast<int64_t>(cagecast::skin_fit(target_.mesh, mapped_skin_, CAGECAST_SKIN_FIT_DEFAULT_RADIUS, deformed).moved_points);
+    }
+    std::copy(deformed.begin(), deformed.end(), points);
+    skin_fit_moved_points_ = moved;
     deformations_ += 1;
     return HOST_SUCCESS;
 }

@@ -8,17 +8,22 @@
 //   density                           HOST_VALUE_INT3      d_c, d_b, d_r (default 8, 8, 4)
 //   repair                            HOST_VALUE_BOOL      repair the two cages together on their skins
 //                                                          (cagecast_cage_repair_pair; default off)
+//   skinFit                           HOST_VALUE_BOOL      fit the deformed points to the target skin
+//                                                          (cagecast_skin_fit, as `cagecast retarget`
+//                                                          does; default on)
 //   the geometry to deform            the points given to deform()
 // Outputs (get_output, HOST_VALUE_INT64): templateCageBuilds, targetCageBuilds,
 //   bindingComputations, deformations, cageVertexCount, templateIntersectionsLeft and
-//   targetIntersectionsLeft (3D self-intersecting face pairs after the last repair; -1 without).
+//   targetIntersectionsLeft (3D self-intersecting face pairs after the last repair; -1 without),
+//   skinFitMovedPoints (points the last skin fit moved; -1 without).
 //
 // Dependencies:
 //   template cage <- templateSkin, templateSkeleton, endJoints, density, repair
 //   target cage   <- targetSkin, targetSkeleton, endJoints, density, repair
 //   with repair on, each cage also <- the other cage (the pair is repaired together)
 //   binding       <- template cage, input geometry (the points deform() receives)
-//   output points <- binding, target cage
+//   mapped skin   <- template cage, target cage (the template skin mapped, for the skin fit)
+//   output points <- binding, target cage, skinFit, mapped skin
 // deform() recomputes only what is dirty: without repair, changing the target rebuilds the
 // target cage and re-deforms, reusing the binding (the expensive part: 4 bytes per point and
 // cage vertex). With repair on, a new target moves the repaired template cage as well, so
@@ -89,6 +94,10 @@ private:
     cagecast_cage_options options_ = cagecast_cage_options_default();
     bool repair_ = false;
     bool pair_repaired_ = false;  // the current cages have been repaired together
+    bool skin_fit_ = true;
+    std::vector<double> mapped_skin_;  // the template skin mapped with the current cages
+    bool mapped_skin_dirty_ = true;
+    int64_t skin_fit_moved_points_ = -1;
 
     cagecast::Binding binding_;
     std::vector<double> bound_points_;  // the input geometry binding_ was computed for

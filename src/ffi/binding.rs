@@ -16,7 +16,7 @@ pub struct cagecast_binding {
     pub(crate) binding: Binding,
 }
 
-fn write_points(points: &[DVec3], out: *mut f64, capacity: usize) -> CallResult {
+pub(crate) fn write_points(points: &[DVec3], out: *mut f64, capacity: usize) -> CallResult {
     let target = unsafe { output(out, capacity, points.len() * 3, "out_points") }?;
     for (chunk, p) in target.chunks_exact_mut(3).zip(points) {
         chunk.copy_from_slice(&p.to_array());

@@ -11,6 +11,7 @@ mod measure;
 mod mesh;
 mod repair;
 mod skeleton;
+mod skin_fit;
 mod status;
 
 pub use binding::*;

@@ -349,6 +349,56 @@ static void check_binding(const cagecast_cage *cage, const cagecast_mesh *skin, 
     free(cage_positions);
 }
 
+/* The skin fit: refusals, and a mapped skin that is the skin itself moves nothing. The points
+   are the skin's vertices pushed 1% of the way out from their centroid, then fitted in place. */
+static void check_skin_fit(const cagecast_mesh *skin, const double *vertices, size_t vertex_count) {
+    size_t n = 3 * vertex_count, i, k;
+    double *points = (double *)malloc(n * sizeof(double));
+    double *fitted = (double *)malloc(n * sizeof(double));
+    double centre[3] = {0, 0, 0}, bad_points[6] = {0, 1, 0, 0, 0, 0};
+    cagecast_skin_fit_report report = {0, 0, 0};
+    cagecast_distance_stats before, after;
+    if (points == NULL || fitted == NULL) {
+        fprintf(stderr, "out of memory\n");
+        failures += 1;
+        free(points);
+        free(fitted);
+        return;
+    }
+    bad_points[4] = nan("");
+    for (i = 0; i < n; ++i) {
+        centre[i % 3] += vertices[i] / (double)vertex_count;
+    }
+    for (i = 0; i < vertex_count; ++i) {
+        for (k = 0; k < 3; ++k) {
+            points[3 * i + k] = centre[k] + 1.01 * (vertices[3 * i + k] - centre[k]);
+        }
+    }
+    expect_status("skin_fit: NULL skin", cagecast_skin_fit(NULL, vertices, vertex_count, 0.02, points, vertex_count, fitted, n, NULL),
+                  CAGECAST_NULL_ARGUMENT);
+    expect_status("skin_fit: no points", cagecast_skin_fit(skin, vertices, vertex_count, 0.02, points, 0, fitted, n, NULL), CAGECAST_EMPTY_POINTS);
+    expect_status("skin_fit: NaN point", cagecast_skin_fit(skin, vertices, vertex_count, 0.02, bad_points, 2, fitted, n, NULL),
+                  CAGECAST_NON_FINITE_POINT);
+    expect_status("skin_fit: zero radius", cagecast_skin_fit(skin, vertices, vertex_count, 0.0, points, vertex_count, fitted, n, NULL),
+                  CAGECAST_INVALID_ARGUMENT);
+    expect_status("skin_fit: buffer one short",
+                  cagecast_skin_fit(skin, vertices, vertex_count, 0.02, points, vertex_count, fitted, n - 1, NULL), CAGECAST_BUFFER_TOO_SMALL);
+    expect_status("skin_fit: a mapped skin on the skin",
+                  cagecast_skin_fit(skin, vertices, vertex_count, CAGECAST_SKIN_FIT_DEFAULT_RADIUS, points, vertex_count, fitted, n, &report),
+                  CAGECAST_OK);
+    expect_true("skin_fit: nothing moves when the mapped skin lies on the skin",
+                report.largest_move <= 1e-12 * diagonal_of(vertices, vertex_count) &&
+                    max_difference(points, fitted, n) <= 1e-12 * diagonal_of(vertices, vertex_count));
+    expect_status("skin_fit: pushed vertices to the skin", cagecast_measure_distance(points, vertex_count, skin, NULL, NULL, &before), CAGECAST_OK);
+    expect_status("skin_fit: in place", cagecast_skin_fit(skin, points, vertex_count, 0.02, points, vertex_count, points, n, &report), CAGECAST_OK);
+    expect_status("skin_fit: fitted vertices to the skin", cagecast_measure_distance(points, vertex_count, skin, NULL, NULL, &after), CAGECAST_OK);
+    printf("     skin fit of a skin pushed out by 1%%: mean distance %.3g -> %.3g, %zu points moved\n", before.mean, after.mean, report.moved_points);
+    expect_true("skin_fit: a mapped skin 1% too big pulls its own vertices more than halfway back to the skin",
+                report.moved_points > 0 && after.mean < 0.5 * before.mean);
+    free(points);
+    free(fitted);
+}
+
 static const char *const end_joint_names[5] = {"hand_l", "hand_r", "foot_l", "foot_r", "head"};
 
 int main(int argc, char **argv) {
@@ -392,6 +442,7 @@ int main(int argc, char **argv) {
         if (cage != NULL) {
             write_cage(cage, argv[3]);
             check_binding(cage, skin, polygons.positions, polygons.vertex_count);
+            check_skin_fit(skin, polygons.positions, polygons.vertex_count);
             check_repair_refusals(cage, skin);
         }
     }

@@ -1,0 +1,92 @@
+//! `cagecast_skin_fit`: the retarget's skin fit of mapped geometry, for hosts that map with
+//! their own bindings.
+
+use super::{binding::write_points, boundary, cagecast_status, failure, handle, mesh::cagecast_mesh, mesh::read_points, CallResult};
+use crate::retarget::skin_fit::fit_to_skin;
+use glam::DVec3;
+
+/// The radius the retarget command uses, as a fraction of the target skin's bounding-box
+/// diagonal.
+#[allow(dead_code)] // for C callers (cbindgen exports it); a test ties it to the retarget's radius
+pub const CAGECAST_SKIN_FIT_DEFAULT_RADIUS: f64 = 0.02;
+
+/// What `cagecast_skin_fit` did.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default)]
+pub struct cagecast_skin_fit_report {
+    /// The radius used, in the target's units.
+    pub radius: f64,
+    /// Points that moved, and the longest move (target units).
+    pub moved_points: usize,
+    pub largest_move: f64,
+}
+
+fn first_non_finite(points: &[DVec3]) -> Option<usize> {
+    points.iter().position(|p| !p.is_finite())
+}
+
+/// Fits points mapped into a target to the target's skin, as `cagecast retarget` does after
+/// its mean value mapping: every point within `radius_fraction` of the target skin's
+/// bounding-box diagonal from the mapped template skin moves by that skin's smoothed miss of
+/// `target_skin`, fading out with depth (`CAGECAST_SKIN_FIT_DEFAULT_RADIUS` is the usual
+/// radius). Deep points do not move.
+///
+/// - `mapped_skin`: the template skin's `mapped_skin_count` vertices (xyz triples) mapped the
+///   same way as the points (e.g. bound to the template cage and deformed with the target cage).
+/// - `points`: `point_count` mapped points (xyz triples); `out_points` receives the fitted
+///   points (3 * point_count doubles of `capacity`) and may be `points` itself.
+/// - `out_report`: may be NULL.
+///
+/// Errors: `CAGECAST_EMPTY_POINTS` (no points or no skin vertices), `CAGECAST_NON_FINITE_POINT`
+/// (naming the point or skin vertex), `CAGECAST_INVALID_ARGUMENT` (radius not positive and
+/// finite), `CAGECAST_BUFFER_TOO_SMALL`. Nothing is written on failure. The result does not
+/// depend on the thread count. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_skin_fit(
+    target_skin: *const cagecast_mesh,
+    mapped_skin: *const f64,
+    mapped_skin_count: usize,
+    radius_fraction: f64,
+    points: *const f64,
+    point_count: usize,
+    out_points: *mut f64,
+    capacity: usize,
+    out_report: *mut cagecast_skin_fit_report,
+) -> cagecast_status {
+    boundary(|| {
+        let target = &unsafe { handle(target_skin, "target_skin") }?.mesh;
+        let skin = unsafe { read_points(mapped_skin, mapped_skin_count, "mapped_skin") }?;
+        let moving = unsafe { read_points(points, point_count, "points") }?;
+        check_inputs(&skin, &moving, radius_fraction)?;
+        let (fitted, report) = fit_to_skin(&skin, target, &moving, radius_fraction * target.diagonal());
+        write_points(&fitted, out_points, capacity)?;
+        if let Some(out) = unsafe { out_report.as_mut() } {
+            *out = cagecast_skin_fit_report { radius: report.radius, moved_points: report.moved_points, largest_move: report.largest_move };
+        }
+        Ok(())
+    })
+}
+
+fn check_inputs(skin: &[DVec3], points: &[DVec3], radius_fraction: f64) -> CallResult {
+    if skin.is_empty() || points.is_empty() {
+        return Err(failure(cagecast_status::CAGECAST_EMPTY_POINTS, "the skin fit needs mapped skin vertices and points to move"));
+    }
+    if let Some(i) = first_non_finite(skin) {
+        return Err(failure(cagecast_status::CAGECAST_NON_FINITE_POINT, format!("mapped skin vertex {i} has a NaN or infinite coordinate")));
+    }
+    if let Some(i) = first_non_finite(points) {
+        return Err(failure(cagecast_status::CAGECAST_NON_FINITE_POINT, format!("point {i} has a NaN or infinite coordinate")));
+    }
+    if !(radius_fraction.is_finite() && radius_fraction > 0.0) {
+        return Err(failure(cagecast_status::CAGECAST_INVALID_ARGUMENT, format!("skin fit radius {radius_fraction} must be a positive fraction of the diagonal")));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_default_radius_is_the_retargets() {
+        assert_eq!(super::CAGECAST_SKIN_FIT_DEFAULT_RADIUS, crate::retarget::skin_fit::DEFAULT_RADIUS);
+    }
+}
