@@ -465,13 +465,15 @@ enum cagecast_status cagecast_skeleton_find_joint(const struct cagecast_skeleton
 // - `mapped_skin`: the template skin's `mapped_skin_count` vertices (xyz triples) mapped the
 //   same way as the points (e.g. bound to the template cage and deformed with the target cage).
 // - `points`: `point_count` mapped points (xyz triples); `out_points` receives the fitted
-//   points (3 * point_count doubles of `capacity`) and may be `points` itself.
+//   points (3 * point_count doubles of `capacity`).
 // - `out_report`: may be NULL.
 //
-// Errors: `CAGECAST_EMPTY_POINTS` (no points or no skin vertices), `CAGECAST_NON_FINITE_POINT`
-// (naming the point or skin vertex), `CAGECAST_INVALID_ARGUMENT` (radius not positive and
-// finite), `CAGECAST_BUFFER_TOO_SMALL`. Nothing is written on failure. The result does not
-// depend on the thread count. Thread-safe.
+// The inputs are copied before anything is written, so `out_points` may alias `points` or
+// `mapped_skin`. Errors: `CAGECAST_NULL_ARGUMENT` (`target_skin` NULL, or an array NULL with a
+// non-zero count), `CAGECAST_EMPTY_POINTS` (no points or no skin vertices),
+// `CAGECAST_NON_FINITE_POINT` (naming the point or skin vertex), `CAGECAST_INVALID_ARGUMENT`
+// (radius not within (1e-9, 1]), `CAGECAST_BUFFER_TOO_SMALL`. Nothing is written on failure.
+// The result does not depend on the thread count. Thread-safe.
 enum cagecast_status cagecast_skin_fit(const struct cagecast_mesh *target_skin,
                                        const double *mapped_skin,
                                        size_t mapped_skin_count,

@@ -135,6 +135,6 @@ fn retarget_writes_cages_mapped_skin_and_muscles_and_reports_the_skin_fit() {
     let refused = dir.join("refused");
     let out = retarget_command(&refused, &["--skin-fit", "0"]);
     assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("skin fit radius 0"), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("skin fit radius 0 must be a fraction"), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(!refused.exists(), "no output on a refused radius");
 }

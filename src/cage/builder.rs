@@ -173,9 +173,16 @@ impl<'a> Builder<'a> {
 
     /// Casts a batch of rays in parallel and adds their vertices in batch order; returns their ids.
     fn cast_all(&mut self, rays: &[Ray]) -> Result<Vec<u32>, CageError> {
+        let results = self.cast_rays(rays);
+        self.add_vertices(rays, results)
+    }
+
+    fn cast_rays(&self, rays: &[Ray]) -> Vec<Option<CastResult>> {
         let caster = self.caster();
-        let results: Vec<_> =
-            rays.par_iter().map(|r| caster.cast(r.origin, r.direction, r.across, r.part == VertexPart::Section, r.allowed)).collect();
+        rays.par_iter().map(|r| caster.cast(r.origin, r.direction, r.across, r.part == VertexPart::Section, r.allowed)).collect()
+    }
+
+    fn add_vertices(&mut self, rays: &[Ray], results: Vec<Option<CastResult>>) -> Result<Vec<u32>, CageError> {
         rays.iter().zip(results).map(|(ray, cast)| self.add_vertex(ray, cast)).collect()
     }
 
@@ -216,12 +223,12 @@ impl<'a> Builder<'a> {
                 })
             })
             .collect();
+        let mut results = self.cast_rays(&rays);
         let caster = self.caster();
-        let mut results: Vec<Option<CastResult>> = rays.par_iter().map(|r| caster.cast(r.origin, r.direction, r.across, true, r.allowed)).collect();
         let skipped: usize =
             sections.iter().zip(&masks).zip(results.chunks_mut(d_c as usize)).map(|((section, mask), casts)| caster.skip_cavities(section.centre, casts, mask)).sum();
         self.stats.rays_through_cavities += skipped;
-        let ids = rays.iter().zip(results).map(|(ray, cast)| self.add_vertex(ray, cast)).collect::<Result<Vec<u32>, _>>()?;
+        let ids = self.add_vertices(&rays, results)?;
         Ok(ids.chunks(d_c as usize).map(<[u32]>::to_vec).collect())
     }
 
@@ -368,15 +375,13 @@ impl<'a> Builder<'a> {
     }
 
     /// Whether link `link` of hub `h` continues the junction's direction (the spine, the neck)
-    /// instead of turning away from it (see [`Builder::shift_junction_sections`]).
+    /// instead of turning away from it: the links whose first section
+    /// [`Builder::shift_junction_sections`] leaves at its joint (a one-node chain included).
     fn link_continues(&self, h: usize, link: usize) -> bool {
         let start = self.hubs[h].links[link];
         let (nodes, _) = self.walk_chain(start.inner, start.ring_node);
         let p = |n: usize| self.skeleton.position(n);
-        match nodes.get(1) {
-            Some(&next) => !turns_away(self.hub_centre(h), p(nodes[0]), p(next)),
-            None => false,
-        }
+        nodes.get(1).is_none_or(|&next| !turns_away(self.hub_centre(h), p(nodes[0]), p(next)))
     }
 
     /// Each section belongs to the chain joint nearest to its centre (after any shifts); a

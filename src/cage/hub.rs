@@ -124,7 +124,8 @@ fn flood(skeleton: &CageSkeleton, in_hub: &[bool], start: usize) -> Vec<usize> {
 /// Where a hub sits and how its links are arranged around it.
 #[derive(Debug, Clone)]
 pub struct HubFrame {
-    /// Origin of the hub's rays.
+    /// Origin of the hub's rays (the ring rays of links that continue the junction start
+    /// from their own sections and run towards it).
     pub centre: DVec3,
     /// Unit normal of the junction plane; its sign is chosen by the caller (see [`HubFrame::flip`]).
     pub normal: DVec3,
@@ -183,7 +184,7 @@ impl HubFrame {
     /// seen from the centre: `last` on link `k`'s ring and `first` on the next link's. The
     /// half-angle vertex then lands between the two rings on the skin even where a ring sits
     /// far from its joint (a waist above a low pelvis, a thigh section slid down its bone).
-    /// Falls back to the middle of the links' gap when the vertices do not bound part of it.
+    /// Falls back to the middle of the links' gap when the vertices' middle lies outside it.
     pub fn ring_gap_bisector(&self, k: usize, last: DVec3, first: DVec3) -> f64 {
         let here = self.angles[self.order[k]];
         let gap = counter_clockwise_gap(here, self.angles[self.order[(k + 1) % self.order.len()]]);

@@ -13,9 +13,10 @@
 //!   centre point (cast towards the direction deepest inside the loop), filled with `d_r - 1`
 //!   concentric rings of rays slerped from the loop directions towards the centre's and a fan
 //!   to the front centre; the same at the back. Links that continue the junction (the spine)
-//!   cast their part of the rings from their own sections. The first cross-section of each link slides along its bone (up to
-//!   45% of it) until all its rays land on the link's own limb, which puts the thigh's first
-//!   section below the crotch and the arm's below the armpit;
+//!   cast their part of the rings from their own sections. The first cross-section of a link
+//!   that turns away from the junction slides along its bone (up to 45% of it) until all its
+//!   rays land on the link's own limb, which puts the thigh's first section below the crotch
+//!   and the arm's below the armpit;
 //! - **caps** at end joints: a ring of `d_c` rays tilted 45 degrees from the end cross-section
 //!   towards the last bone's direction, and a tip ray along it.
 //!

@@ -20,6 +20,7 @@ const RETRY_RINGS: u32 = 4;
 /// the median, the face behind it at 1.6-2.4; a calf ray that meets the other leg leaves its
 /// own bones).
 const CAVITY_SHORT: f64 = 0.75;
+/// How far, in medians, the skin behind a cavity may lie.
 const CAVITY_FAR: f64 = 2.5;
 
 /// Tuning of the over-shooting fix.

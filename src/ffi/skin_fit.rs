@@ -34,13 +34,15 @@ fn first_non_finite(points: &[DVec3]) -> Option<usize> {
 /// - `mapped_skin`: the template skin's `mapped_skin_count` vertices (xyz triples) mapped the
 ///   same way as the points (e.g. bound to the template cage and deformed with the target cage).
 /// - `points`: `point_count` mapped points (xyz triples); `out_points` receives the fitted
-///   points (3 * point_count doubles of `capacity`) and may be `points` itself.
+///   points (3 * point_count doubles of `capacity`).
 /// - `out_report`: may be NULL.
 ///
-/// Errors: `CAGECAST_EMPTY_POINTS` (no points or no skin vertices), `CAGECAST_NON_FINITE_POINT`
-/// (naming the point or skin vertex), `CAGECAST_INVALID_ARGUMENT` (radius not positive and
-/// finite), `CAGECAST_BUFFER_TOO_SMALL`. Nothing is written on failure. The result does not
-/// depend on the thread count. Thread-safe.
+/// The inputs are copied before anything is written, so `out_points` may alias `points` or
+/// `mapped_skin`. Errors: `CAGECAST_NULL_ARGUMENT` (`target_skin` NULL, or an array NULL with a
+/// non-zero count), `CAGECAST_EMPTY_POINTS` (no points or no skin vertices),
+/// `CAGECAST_NON_FINITE_POINT` (naming the point or skin vertex), `CAGECAST_INVALID_ARGUMENT`
+/// (radius not within (1e-9, 1]), `CAGECAST_BUFFER_TOO_SMALL`. Nothing is written on failure.
+/// The result does not depend on the thread count. Thread-safe.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_skin_fit(
     target_skin: *const cagecast_mesh,
@@ -77,8 +79,11 @@ fn check_inputs(skin: &[DVec3], points: &[DVec3], radius_fraction: f64) -> CallR
     if let Some(i) = first_non_finite(points) {
         return Err(failure(cagecast_status::CAGECAST_NON_FINITE_POINT, format!("point {i} has a NaN or infinite coordinate")));
     }
-    if !(radius_fraction.is_finite() && radius_fraction > 0.0) {
-        return Err(failure(cagecast_status::CAGECAST_INVALID_ARGUMENT, format!("skin fit radius {radius_fraction} must be a positive fraction of the diagonal")));
+    if !(radius_fraction > 1e-9 && radius_fraction <= 1.0) {
+        return Err(failure(
+            cagecast_status::CAGECAST_INVALID_ARGUMENT,
+            format!("skin fit radius {radius_fraction} must be a fraction of the diagonal within (1e-9, 1]"),
+        ));
     }
     Ok(())
 }

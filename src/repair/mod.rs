@@ -29,7 +29,9 @@ pub mod patch;
 
 pub use greedy::{repair_cage, repair_together, CageOnSkin};
 
-/// Tuning of the repair. `Default` follows the paper; every weight can be overridden.
+/// Tuning of the repair. `Default` has the paper's energy weights and this library's search
+/// settings (48 candidates, 16 patch steps per edge, folds repaired too); every one can be
+/// overridden.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RepairOptions {
     /// `k_A`, the weight of the degeneracy penalty; `None` for the paper's `4 pi / N sum S^-1(A_T)`.

@@ -51,7 +51,7 @@ pub fn cage_corners(sphere: &SphereMap, cage: &crate::cage::Cage) -> Vec<PatchCo
 pub struct Patches<'a> {
     pub skin: &'a Mesh,
     pub sphere: &'a SphereMap,
-    /// Subdivisions per face edge, at least 1.
+    /// Steps per cage edge, at least 1.
     pub subdivision: usize,
 }
 
@@ -116,7 +116,6 @@ impl Patches<'_> {
             },
         }
     }
-
 }
 
 #[cfg(test)]

@@ -59,7 +59,7 @@ pub struct Retargeted {
     pub embedded_inside: Option<f64>,
     /// The same share straight from the mean value mapping, before the skin fit.
     pub embedded_inside_mapped: Option<f64>,
-    /// What the skin fit did, when asked for.
+    /// What the skin fit did, when asked for and there were embedded points.
     pub skin_fit: Option<SkinFitReport>,
     /// Share of the embedded points inside the template skin, before mapping.
     pub embedded_inside_template: Option<f64>,
@@ -84,8 +84,9 @@ pub fn build_character_cage(character: Character, options: &CageOptions, progres
 }
 
 /// Builds both cages with `options` (and repairs them when `repair` is given), maps the
-/// template skin and `embedded` into the target and measures the fit. The two rigs must give
-/// cages of the same connectivity.
+/// template skin and `embedded` into the target, fits the mapped `embedded` to the target's
+/// skin when `skin_fit` gives a radius (see [`retarget_with_cages`]) and measures the fit. The
+/// two rigs must give cages of the same connectivity.
 pub fn retarget(
     template: Character,
     target: Character,
@@ -212,9 +213,12 @@ pub fn repair_pair(
     Ok((next(template_stats)?, next(target_stats)?))
 }
 
+/// A skin fit radius must be a fraction of the diagonal in (1e-9, 1].
 fn check_skin_fit(radius: Option<f64>) -> Result<(), Error> {
     match radius {
-        Some(r) if !(r.is_finite() && r > 0.0) => Err(Error::Argument(format!("skin fit radius {r} must be a positive fraction of the diagonal"))),
+        Some(r) if !(r > 1e-9 && r <= 1.0) => {
+            Err(Error::Argument(format!("skin fit radius {r} must be a fraction of the diagonal within (1e-9, 1]")))
+        }
         _ => Ok(()),
     }
 }

@@ -7,8 +7,11 @@
 //! vertices is `residual` away from the nearest point of the target skin. The skin fit moves
 //! every embedded point near the mapped skin by the residuals of the mapped skin vertices
 //! within `radius`, averaged with compactly supported weights (Wendland's
-//! `(1 - d)^4 (4 d + 1)`, `d` = distance / radius) and faded out with the point's depth under
-//! the mapped skin, so deep geometry keeps its mean value mapping and the correction is smooth.
+//! `(1 - d)^4 (4 d + 1)`, `d` = distance / radius) and faded out with the point's distance to
+//! the nearest mapped skin vertex (`(1 - d)^2`), so deep geometry keeps its mean value mapping
+//! and the correction is smooth. Points just outside the mapped skin move alike. The radius
+//! should exceed the mapped skin's edge lengths, or points over the middle of a large face
+//! are out of every vertex's reach and keep their mapping.
 //! The mapped template skin itself is not corrected: it is what the fit is measured on.
 
 use crate::mesh::Mesh;
@@ -50,7 +53,7 @@ pub fn fit_to_skin(mapped_skin: &[DVec3], target: &Mesh, points: &[DVec3], radiu
 }
 
 /// The move of point `p`: the weighted mean residual of the skin vertices within `radius`,
-/// times `(1 - depth / radius)^2` with `depth` the distance to the nearest of them.
+/// times `(1 - nearest / radius)^2` with `nearest` the distance to the nearest of them.
 fn correction(p: DVec3, skin: &[DVec3], residuals: &[DVec3], grid: &PointGrid, radius: f64) -> DVec3 {
     let (mut weight, mut sum, mut nearest) = (0.0, DVec3::ZERO, f64::INFINITY);
     grid.for_each_near(p, |i| {
@@ -69,6 +72,10 @@ fn correction(p: DVec3, skin: &[DVec3], residuals: &[DVec3], grid: &PointGrid, r
     }
 }
 
+/// The largest cell coordinate a point may have: far from `i64`'s limits, so neighbouring cells
+/// can be addressed without overflow.
+const MAX_CELL: f64 = (1u64 << 52) as f64;
+
 /// Points hashed into cubic cells of side `cell`, each cell's points in index order.
 struct PointGrid {
     cell: f64,
@@ -86,9 +93,11 @@ impl PointGrid {
         grid
     }
 
+    /// The cell of `p`; `None` for a non-finite point or one beyond `MAX_CELL` cells (a
+    /// radius far below the geometry's size), whose neighbours could not be addressed.
     fn key(&self, p: DVec3) -> Option<[i64; 3]> {
         let k = (p / self.cell).floor();
-        k.is_finite().then(|| [k.x as i64, k.y as i64, k.z as i64])
+        (k.is_finite() && k.abs().max_element() <= MAX_CELL).then_some([k.x as i64, k.y as i64, k.z as i64])
     }
 
     /// Calls `f` with every point in the 27 cells around `p`'s, in a fixed order.
@@ -131,6 +140,19 @@ mod tests {
         assert_eq!(moved[1], deep);
         assert_eq!(report.moved_points, 1);
         assert!((report.largest_move - shallow.distance(moved[0])).abs() < 1e-15);
+    }
+
+    #[test]
+    fn points_beyond_the_addressable_cells_are_left_alone() {
+        // With a radius 1e-300 of a unit-sized skin, cell coordinates pass i64's range.
+        let grid = PointGrid::new(&[DVec3::ONE, DVec3::NAN], 1e-300);
+        assert!(grid.cells.is_empty());
+        let mut visited = 0;
+        grid.for_each_near(DVec3::ONE, |_| visited += 1);
+        assert_eq!(visited, 0);
+        let (target, skin) = sphere(1.0);
+        let (moved, report) = fit_to_skin(&skin, &target, &[DVec3::new(0.0, 0.0, 0.99)], 1e-300);
+        assert_eq!((moved[0], report.moved_points), (DVec3::new(0.0, 0.0, 0.99), 0));
     }
 
     #[test]

@@ -45,7 +45,7 @@ pub struct RetargetArgs {
     #[arg(long = "skin-fit", default_value_t = skin_fit::DEFAULT_RADIUS)]
     skin_fit: f64,
     /// Write the embedded geometry straight from the mean value mapping, without the skin fit.
-    #[arg(long = "no-skin-fit")]
+    #[arg(long = "no-skin-fit", conflicts_with = "skin_fit")]
     no_skin_fit: bool,
 }
 
