@@ -29,7 +29,7 @@
 #define CAGECAST_VERSION_MAJOR 0
 
 // Minor version of the library and header.
-#define CAGECAST_VERSION_MINOR 1
+#define CAGECAST_VERSION_MINOR 2
 
 // Patch version of the library and header.
 #define CAGECAST_VERSION_PATCH 0
@@ -157,6 +157,8 @@ typedef struct cagecast_cage_stats {
   size_t rays_replaced;
   // Vertices where no ray met the over-shooting criterion.
   size_t unresolved;
+  // Section vertices moved on along their ray out of a cavity of the skin (a mouth). (Since 0.2.)
+  size_t rays_through_cavities;
 } cagecast_cage_stats;
 
 // Distance figures; the `_percent` fields are % of the surface's bounding-box diagonal.
@@ -183,6 +185,12 @@ typedef struct cagecast_repair_options {
   uint32_t max_iterations;
   // Seed of the candidate rays (results are deterministic for a seed). Default 0x5eed.
   uint64_t seed;
+  // Steps per cage edge of the faces' patches on the sphere, 1..64 (1: the paper's geodesic
+  // triangle through the corners). Default 16. (Since 0.2.)
+  uint32_t patch_steps;
+  // Stop as soon as no faces intersect in 3D and none is degenerate, even if sphere folds
+  // remain: faster. Default false: the folds are repaired too. (Since 0.2.)
+  bool stop_when_solid;
 } cagecast_repair_options;
 
 // What a repair found and did.

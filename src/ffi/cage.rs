@@ -61,6 +61,8 @@ pub struct cagecast_cage_stats {
     pub rays_replaced: usize,
     /// Vertices where no ray met the over-shooting criterion.
     pub unresolved: usize,
+    /// Section vertices moved on along their ray out of a cavity of the skin (a mouth). (Since 0.2.)
+    pub rays_through_cavities: usize,
 }
 
 /// The default options: densities (8, 8, 4), the paper's working choice.
@@ -200,6 +202,7 @@ pub unsafe extern "C" fn cagecast_cage_get_stats(cage: *const cagecast_cage, out
             rays_cast: cage.stats.rays_cast,
             rays_replaced: cage.stats.rays_replaced,
             unresolved: cage.stats.unresolved,
+            rays_through_cavities: cage.stats.rays_through_cavities,
         };
         Ok(())
     })

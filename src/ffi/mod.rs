@@ -30,7 +30,7 @@ use std::ffi::{c_char, c_void, CStr, CString};
 /// Major version of the library and header.
 pub const CAGECAST_VERSION_MAJOR: u32 = 0;
 /// Minor version of the library and header.
-pub const CAGECAST_VERSION_MINOR: u32 = 1;
+pub const CAGECAST_VERSION_MINOR: u32 = 2;
 /// Patch version of the library and header.
 pub const CAGECAST_VERSION_PATCH: u32 = 0;
 
@@ -192,7 +192,7 @@ unsafe impl Sync for UserData {}
 /// The library version as "MAJOR.MINOR.PATCH". The string is static; do not free it.
 #[no_mangle]
 pub extern "C" fn cagecast_version() -> *const c_char {
-    static VERSION: &CStr = c"0.1.0";
+    static VERSION: &CStr = c"0.2.0";
     VERSION.as_ptr()
 }
 

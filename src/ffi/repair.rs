@@ -22,6 +22,12 @@ pub struct cagecast_repair_options {
     pub max_iterations: u32,
     /// Seed of the candidate rays (results are deterministic for a seed). Default 0x5eed.
     pub seed: u64,
+    /// Steps per cage edge of the faces' patches on the sphere, 1..64 (1: the paper's geodesic
+    /// triangle through the corners). Default 16. (Since 0.2.)
+    pub patch_steps: u32,
+    /// Stop as soon as no faces intersect in 3D and none is degenerate, even if sphere folds
+    /// remain: faster. Default false: the folds are repaired too. (Since 0.2.)
+    pub stop_when_solid: bool,
 }
 
 /// What a repair found and did.
@@ -59,6 +65,8 @@ pub extern "C" fn cagecast_repair_options_default() -> cagecast_repair_options {
         max_deflection_degrees: d.max_deflection_degrees,
         max_iterations: d.max_iterations,
         seed: d.seed,
+        patch_steps: d.patch_subdivision,
+        stop_when_solid: d.stop_when_solid,
     }
 }
 
@@ -71,6 +79,8 @@ impl From<&cagecast_repair_options> for RepairOptions {
             max_deflection_degrees: o.max_deflection_degrees,
             max_iterations: o.max_iterations,
             seed: o.seed,
+            patch_subdivision: o.patch_steps,
+            stop_when_solid: o.stop_when_solid,
             ..RepairOptions::default()
         }
     }

@@ -87,7 +87,7 @@ impl RepairOptions {
             return Err(format!("maximum deflection {} must be within (0, 90] degrees", self.max_deflection_degrees));
         }
         if !(1..=64).contains(&self.patch_subdivision) {
-            return Err(format!("patch subdivision = {} must be within 1..=64", self.patch_subdivision));
+            return Err(format!("patch steps per edge = {} must be within 1..=64", self.patch_subdivision));
         }
         if !(self.degenerate_relative_area >= 0.0 && self.degenerate_relative_area < 1.0) {
             return Err("degenerate relative area must be within [0, 1)".into());

@@ -213,6 +213,10 @@ static void check_repair_refusals(cagecast_cage *cage, const cagecast_mesh *skin
     } else {
         expect_status("cage_repair: NULL cage", cagecast_cage_repair(NULL, skin, NULL, NULL, NULL, &report), CAGECAST_NULL_ARGUMENT);
         expect_status("cage_repair: NULL skin", cagecast_cage_repair(cage, NULL, NULL, NULL, NULL, &report), CAGECAST_NULL_ARGUMENT);
+        expect_true("repair_options_default: 16 patch steps, folds repaired too", options.patch_steps == 16 && !options.stop_when_solid);
+        options.patch_steps = 0;
+        expect_status("cage_repair: no patch steps", cagecast_cage_repair(cage, skin, &options, NULL, NULL, &report), CAGECAST_INVALID_ARGUMENT);
+        options = cagecast_repair_options_default();
         options.candidates_per_vertex = 0;
         expect_status("cage_repair: no candidates", cagecast_cage_repair(cage, skin, &options, NULL, NULL, &report), CAGECAST_INVALID_ARGUMENT);
         expect_status("cage positions before", cagecast_cage_copy_positions(cage, before, n), CAGECAST_OK);
@@ -253,8 +257,9 @@ static int write_cage(const cagecast_cage *cage, const char *path) {
             fprintf(stderr, "FAIL cannot write %s\n", path);
             failures += 1;
         } else {
-            printf("cage: %lu vertices, %lu triangles, %lu rays cast, %lu replaced -> %s\n", (unsigned long)vertices,
-                   (unsigned long)triangles, (unsigned long)stats.rays_cast, (unsigned long)stats.rays_replaced, path);
+            printf("cage: %lu vertices, %lu triangles, %lu rays cast, %lu replaced, %lu out of a cavity -> %s\n", (unsigned long)vertices,
+                   (unsigned long)triangles, (unsigned long)stats.rays_cast, (unsigned long)stats.rays_replaced,
+                   (unsigned long)stats.rays_through_cavities, path);
         }
     }
     free(positions);
