@@ -155,18 +155,17 @@ impl HubFrame {
 
     fn with_normal(directions: &[DVec3], centre: DVec3, normal: DVec3) -> HubFrame {
         let reference = (directions[0] - normal * directions[0].dot(normal)).normalize_or(normal.any_orthonormal_vector());
-        let side = normal.cross(reference);
-        let angles: Vec<f64> = directions
-            .iter()
-            .map(|d| d.dot(side).atan2(d.dot(reference)).rem_euclid(std::f64::consts::TAU))
-            .collect();
+        let mut frame = HubFrame { centre, normal, reference, order: Vec::new(), angles: Vec::new() };
+        frame.angles = directions.iter().map(|&d| frame.angle_of(d)).collect();
+        let angles = &frame.angles;
         let mut order: Vec<usize> = (0..directions.len()).collect();
         order.sort_by(|&a, &b| angles[a].total_cmp(&angles[b]).then(a.cmp(&b)));
         // Link 0 defines the reference, so its angle is 0 up to rounding (which may wrap it to
         // just below 2 pi): start the cyclic order at link 0 so rounding cannot rotate it.
         let first = order.iter().position(|&l| l == 0).unwrap_or(0);
         order.rotate_left(first);
-        HubFrame { centre, normal, reference, order, angles }
+        frame.order = order;
+        frame
     }
 
     /// Unit direction in the junction plane at `angle` around the normal.

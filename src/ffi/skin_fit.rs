@@ -2,6 +2,7 @@
 //! their own bindings.
 
 use super::{binding::write_points, boundary, cagecast_status, failure, handle, mesh::cagecast_mesh, mesh::read_points, CallResult};
+use crate::mvc::{check_points, MvcError};
 use crate::retarget::skin_fit::fit_to_skin;
 use glam::DVec3;
 
@@ -19,10 +20,6 @@ pub struct cagecast_skin_fit_report {
     /// Points that moved, and the longest move (target units).
     pub moved_points: usize,
     pub largest_move: f64,
-}
-
-fn first_non_finite(points: &[DVec3]) -> Option<usize> {
-    points.iter().position(|p| !p.is_finite())
 }
 
 /// Fits points mapped into a target to the target's skin, as `cagecast retarget` does after
@@ -70,15 +67,14 @@ pub unsafe extern "C" fn cagecast_skin_fit(
 }
 
 fn check_inputs(skin: &[DVec3], points: &[DVec3], radius_fraction: f64) -> CallResult {
-    if skin.is_empty() || points.is_empty() {
-        return Err(failure(cagecast_status::CAGECAST_EMPTY_POINTS, "the skin fit needs mapped skin vertices and points to move"));
+    match check_points(skin) {
+        Err(MvcError::NonFinitePoint { index }) => {
+            return Err(failure(cagecast_status::CAGECAST_NON_FINITE_POINT, format!("mapped skin vertex {index} has a NaN or infinite coordinate")));
+        }
+        Err(MvcError::EmptyPoints) => return Err(failure(cagecast_status::CAGECAST_EMPTY_POINTS, "the skin fit needs mapped skin vertices")),
+        _ => {}
     }
-    if let Some(i) = first_non_finite(skin) {
-        return Err(failure(cagecast_status::CAGECAST_NON_FINITE_POINT, format!("mapped skin vertex {i} has a NaN or infinite coordinate")));
-    }
-    if let Some(i) = first_non_finite(points) {
-        return Err(failure(cagecast_status::CAGECAST_NON_FINITE_POINT, format!("point {i} has a NaN or infinite coordinate")));
-    }
+    check_points(points)?;
     if !(radius_fraction > 1e-9 && radius_fraction <= 1.0) {
         return Err(failure(
             cagecast_status::CAGECAST_INVALID_ARGUMENT,

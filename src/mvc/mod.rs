@@ -59,4 +59,5 @@ pub use binding::Binding;
 pub use cage::{MvcCage, FACE_SNAP_TOLERANCE, VERTEX_SNAP_TOLERANCE};
 pub use error::MvcError;
 pub use map::map_points;
+pub(crate) use rows::check_points;
 pub use weights::{mean_value_weights, MvcScratch};

@@ -65,6 +65,9 @@ impl Score {
     }
 }
 
+/// The new sphere images of a moving vertex's edges, by edge.
+type MovedImages = Vec<(u32, Vec<DVec3>)>;
+
 /// A cage's score in parts a move updates: problems, sphere term, ray term, inverted area.
 type Parts = (Problems, f64, f64, f64);
 
@@ -186,9 +189,10 @@ pub fn repair_together(cages: &[CageOnSkin], options: &RepairOptions, progress: 
         rounds += 1;
         let mut applied = 0;
         for (v, candidates, _) in proposals {
-            let score = combined(states.iter().zip(&candidates).map(|(s, c)| s.score_after(v, c, &s.score_parts())));
+            let images: Vec<MovedImages> = states.iter().zip(&candidates).map(|(s, c)| s.moved_images(v, c)).collect();
+            let score = combined(states.iter().zip(&candidates).zip(&images).map(|((s, c), m)| s.score_after(v, c, &s.score_parts(), m)));
             if score.better_than(&current) {
-                states.iter_mut().zip(candidates).for_each(|(s, c)| s.apply(v, c));
+                states.iter_mut().zip(candidates).zip(images).for_each(|((s, c), m)| s.apply(v, c, m));
                 moved[v as usize] = true;
                 current = combined(states.iter().map(State::score));
                 applied += 1;
@@ -259,7 +263,9 @@ fn best_move(states: &[State], parts: &[Parts], v: u32, round: u64, count: u32, 
         if solid > bound {
             continue;
         }
-        let score = combined(states.iter().zip(&candidates).zip(parts).zip(solids).map(|(((s, c), p), solid)| s.score_with(v, c, p, solid)));
+        let score = combined(
+            states.iter().zip(&candidates).zip(parts).zip(solids).map(|(((s, c), p), solid)| s.score_with(v, c, p, solid, &s.moved_images(v, c))),
+        );
         if score.better_than(&current) && best.as_ref().is_none_or(|b| score.better_than(&b.2)) {
             best = Some((v, candidates, score));
         }
@@ -462,9 +468,14 @@ impl<'a> State<'a> {
     }
 
     /// The score if `v` moved to `c`: only its faces change.
-    fn score_after(&self, v: u32, c: &Candidate, base: &Parts) -> Score {
+    fn score_after(&self, v: u32, c: &Candidate, base: &Parts, moved: &MovedImages) -> Score {
         let problems = self.solid_after(v, c, base.0, usize::MAX).unwrap_or(base.0);
-        self.score_with(v, c, base, problems)
+        self.score_with(v, c, base, problems, moved)
+    }
+
+    /// The sphere images of `v`'s edges with `v` at candidate `c`.
+    fn moved_images(&self, v: u32, c: &Candidate) -> MovedImages {
+        self.edges.of_vertex[v as usize].iter().map(|&e| (e, self.image_of(e, (v, c)))).collect()
     }
 
     /// `problems` with the 3D counts (intersecting pairs, degenerate faces) as they would be
@@ -492,10 +503,9 @@ impl<'a> State<'a> {
     }
 
     /// The score if `v` moved to `c`, given the 3D counts after the move from [`Self::solid_after`].
-    fn score_with(&self, v: u32, c: &Candidate, base: &Parts, mut problems: Problems) -> Score {
+    fn score_with(&self, v: u32, c: &Candidate, base: &Parts, mut problems: Problems, moved: &MovedImages) -> Score {
         let (mut sphere, mut rays, mut inverted) = (base.1, base.2, base.3);
         let mut sums = self.sums;
-        let moved: Vec<(u32, Vec<DVec3>)> = self.edges.of_vertex[v as usize].iter().map(|&e| (e, self.image_of(e, Some((v, c))))).collect();
         let image = |e: u32| moved.iter().find(|m| m.0 == e).map_or(self.edge_images[e as usize].as_slice(), |m| m.1.as_slice());
         for &f in &self.incident[v as usize] {
             let old = self.faces[f as usize];
@@ -524,10 +534,10 @@ impl<'a> State<'a> {
         hits
     }
 
-    /// The sphere image of edge `e`, with `moved`'s vertex at its candidate position.
-    fn image_of(&self, e: u32, moved: Option<(u32, &Candidate)>) -> Vec<DVec3> {
+    /// The sphere image of edge `e` with `moved`'s vertex at its candidate position.
+    fn image_of(&self, e: u32, moved: (u32, &Candidate)) -> Vec<DVec3> {
         let [a, b] = self.edges.ends[e as usize];
-        self.patches.edge_image(self.corner(a, moved), self.corner(b, moved))
+        self.patches.edge_image(self.corner(a, Some(moved)), self.corner(b, Some(moved)))
     }
 
     /// The terms of face `f` with `moved`'s vertex at its candidate position and the edge
@@ -536,16 +546,16 @@ impl<'a> State<'a> {
         face_terms(&self.patches, self.triangles[f].map(|w| self.corner(w, moved)), self.edges.of_face[f].map(image))
     }
 
-    fn apply(&mut self, v: u32, c: Candidate) {
+    /// Moves `v` to `c`; `moved` are its edges' images there ([`Self::moved_images`]).
+    fn apply(&mut self, v: u32, c: Candidate, moved: MovedImages) {
         let i = v as usize;
         self.positions[i] = c.position;
         self.sphere_points[i] = c.sphere_point;
         self.origins[i].ray_direction = c.direction;
         self.origins[i].face = c.face;
         self.origins[i].barycentric = c.barycentric;
-        for k in 0..self.edges.of_vertex[i].len() {
-            let e = self.edges.of_vertex[i][k];
-            self.edge_images[e as usize] = self.image_of(e, None);
+        for (e, image) in moved {
+            self.edge_images[e as usize] = image;
         }
         for &f in &self.incident[i] {
             let old = self.faces[f as usize];
