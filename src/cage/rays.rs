@@ -16,9 +16,9 @@ use glam::DVec3;
 const RETRY_RINGS: u32 = 4;
 /// A section ray that leaves the skin nearer than this fraction of its section's median exit
 /// distance, and leaves it again on its own bones within [`CAVITY_FAR`] times that median, has
-/// left it into a cavity (measured on the sample heads: the mouth's first exits at 0.42-0.71 of
-/// the median, the face behind it at 1.6-2.4; a calf ray that meets the other leg leaves its
-/// own bones).
+/// left it into a cavity (measured on the template's and slim_female's heads: the mouth's
+/// first exits at 0.15-0.71 of the median, the face behind it at 1.0-2.4; a calf ray that
+/// meets the other leg leaves its own bones).
 const CAVITY_SHORT: f64 = 0.75;
 /// How far, in medians, the skin behind a cavity may lie.
 const CAVITY_FAR: f64 = 2.5;

@@ -21,9 +21,10 @@
 //! Edge images are computed from the edge's lower-numbered vertex, so the two faces of an edge
 //! see bit-identical points and the patches of a cage tile the sphere exactly; a repair keeps
 //! them per edge and recomputes only the moving vertex's edges ([`Patches::edge_image`]).
-//! On the template's (8,8,4) cage at the default `n = 16`, 17 faces are folded as built. A
-//! fold count measured at 32 or 64 steps per edge may still differ by a few faces whose
-//! patches are within 1% of the mean patch area of zero.
+//! On the template's (8,8,4) cage at the default `n = 16`, 17 faces are folded as built. The
+//! count still depends on `n`: the sample cages repaired to no fold at 16 steps show 0-4
+//! inverted patches at 32 or 64 steps (the worst -0.8 of the mean patch area, on slim_female
+//! at (12,12,6); at (8,8,4) at most -0.15).
 
 use crate::mesh::Mesh;
 use crate::sphere::{spherical_triangle_area, SphereMap};
