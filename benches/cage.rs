@@ -13,16 +13,27 @@ fn main() {
     let polygons = read_obj(&folder().join("template.obj")).expect("template skin");
     let (_, rig) = character("template").expect("template rig");
     let ends = rig.find_all(&END_JOINTS).expect("sample end joints");
-    println!("template skin: {} vertices, {} polygons; {} threads", polygons.positions.len(), polygons.face_counts.len(), rayon::current_num_threads());
+    println!(
+        "template skin: {} vertices, {} polygons; {} threads",
+        polygons.positions.len(),
+        polygons.face_counts.len(),
+        rayon::current_num_threads()
+    );
     for (d_c, d_b, d_r) in [(8, 4, 2), (8, 8, 4), (12, 12, 6)] {
         let options = CageOptions::with_density(d_c, d_b, d_r);
         let mut times = Vec::new();
         let mut vertices = 0;
         for _ in 0..21 {
             let started = Instant::now();
-            let skin = Mesh::from_polygons(&polygons.positions, &polygons.face_counts, &polygons.face_indices).expect("valid skin");
+            let skin = Mesh::from_polygons(
+                &polygons.positions,
+                &polygons.face_counts,
+                &polygons.face_indices,
+            )
+            .expect("valid skin");
             let mesh_ms = started.elapsed().as_secs_f64() * 1e3;
-            let (_, cage) = build_cage_for_rig(&skin, &rig, &ends, &options, Progress::none()).expect("cage");
+            let (_, cage) =
+                build_cage_for_rig(&skin, &rig, &ends, &options, Progress::none()).expect("cage");
             vertices = cage.positions.len();
             times.push((started.elapsed().as_secs_f64() * 1e3, mesh_ms));
         }

@@ -4,8 +4,8 @@
 //! Run with `cargo bench --bench metrics`.
 
 use cagecast::metrics::{
-    inside_fraction, one_sided_distance, per_vertex_error, sample_points, sample_surface, two_sided_distance,
-    SampleDensity, SampledSurface,
+    inside_fraction, one_sided_distance, per_vertex_error, sample_points, sample_surface,
+    two_sided_distance, SampleDensity, SampledSurface,
 };
 use cagecast::progress::Progress;
 use cagecast::raycast::TriangleBvh;
@@ -25,8 +25,20 @@ fn main() {
         rayon::current_num_threads()
     );
     for threads in [rayon::current_num_threads(), 1] {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
-        pool.install(|| measure(&template, &fat, &triangles, &template_bvh, &fat_bvh, threads));
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("thread pool");
+        pool.install(|| {
+            measure(
+                &template,
+                &fat,
+                &triangles,
+                &template_bvh,
+                &fat_bvh,
+                threads,
+            )
+        });
     }
 }
 
@@ -40,8 +52,8 @@ fn measure(
 ) {
     println!("-- {threads} thread(s)");
     let start = Instant::now();
-    let samples =
-        sample_surface(template, triangles, SampleDensity::Total(FACE_SAMPLES), 1).expect("sampling");
+    let samples = sample_surface(template, triangles, SampleDensity::Total(FACE_SAMPLES), 1)
+        .expect("sampling");
     let points = sample_points(&samples);
     rate("sampling", points.len(), start);
 
@@ -63,25 +75,42 @@ fn measure(
     let start = Instant::now();
     let inside = inside_fraction(&points, fat_bvh);
     rate("inside test", points.len(), start);
-    println!("   {:.2}% of template samples inside the fat skin", inside * 100.0);
+    println!(
+        "   {:.2}% of template samples inside the fat skin",
+        inside * 100.0
+    );
 
     let fat_points = sample_points(
         &sample_surface(fat, triangles, SampleDensity::Total(FACE_SAMPLES), 2).expect("sampling"),
     );
     let start = Instant::now();
     let two_sided = two_sided_distance(
-        SampledSurface { samples: &points, surface: template_bvh, filter: None },
-        SampledSurface { samples: &fat_points, surface: fat_bvh, filter: None },
+        SampledSurface {
+            samples: &points,
+            surface: template_bvh,
+            filter: None,
+        },
+        SampledSurface {
+            samples: &fat_points,
+            surface: fat_bvh,
+            filter: None,
+        },
         &Progress::none(),
     )
     .expect("two-sided distance");
     rate("two-sided distance", points.len() + fat_points.len(), start);
     println!(
         "   fat -> template mean {:.5} max {:.5}; pooled mean {:.5} max {:.5}",
-        two_sided.b_to_a.mean, two_sided.b_to_a.max, two_sided.combined.mean, two_sided.combined.max
+        two_sided.b_to_a.mean,
+        two_sided.b_to_a.max,
+        two_sided.combined.mean,
+        two_sided.combined.max
     );
     let ground_truth = per_vertex_error(template, fat, None).expect("same topology");
-    println!("   per-vertex error mean {:.5} max {:.5}", ground_truth.mean, ground_truth.max);
+    println!(
+        "   per-vertex error mean {:.5} max {:.5}",
+        ground_truth.mean, ground_truth.max
+    );
 }
 
 fn rate(what: &str, count: usize, start: Instant) {

@@ -10,7 +10,9 @@ use std::time::{Duration, Instant};
 
 fn main() {
     let (positions, triangles) = sample_skin("template");
-    let skeleton = read_skeleton_json(&cagecast::sample_data::folder().join("template.skeleton.json")).expect("template skeleton");
+    let skeleton =
+        read_skeleton_json(&cagecast::sample_data::folder().join("template.skeleton.json"))
+            .expect("template skeleton");
     let pelvis = skeleton
         .names
         .iter()
@@ -29,7 +31,10 @@ fn main() {
     let directions: Vec<DVec3> = (0..3000).map(|_| random.unit_vector()).collect();
     let rays = median_of(15, || {
         for &dir in &directions {
-            black_box(bvh.first_hit(pelvis, dir, f64::INFINITY).expect("ray from the pelvis hits"));
+            black_box(
+                bvh.first_hit(pelvis, dir, f64::INFINITY)
+                    .expect("ray from the pelvis hits"),
+            );
         }
     });
     println!(
@@ -46,9 +51,14 @@ fn main() {
     });
     println!("3,000 all-hits rays:  {:8.3} ms", ms(all));
 
-    let (low, high) =
-        positions.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(l, h), &p| (l.min(p), h.max(p)));
-    let points: Vec<DVec3> = (0..10_000).map(|_| random.point_in_box(low, high)).collect();
+    let (low, high) = positions
+        .iter()
+        .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(l, h), &p| {
+            (l.min(p), h.max(p))
+        });
+    let points: Vec<DVec3> = (0..10_000)
+        .map(|_| random.point_in_box(low, high))
+        .collect();
     let closest = median_of(5, || {
         for &p in &points {
             black_box(bvh.closest_point(p));
@@ -58,7 +68,11 @@ fn main() {
         "closest point:        {:8.3} M queries/s (random points in the bounding box)",
         1e4 / closest.as_secs_f64() / 1e6
     );
-    let on_surface: Vec<DVec3> = positions.iter().step_by(2).map(|&p| p + DVec3::splat(1e-3)).collect();
+    let on_surface: Vec<DVec3> = positions
+        .iter()
+        .step_by(2)
+        .map(|&p| p + DVec3::splat(1e-3))
+        .collect();
     let near = median_of(5, || {
         for &p in &on_surface {
             black_box(bvh.closest_point(p));

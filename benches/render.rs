@@ -34,7 +34,10 @@ fn main() {
     let skin_obj = read_obj(&data.join("template.obj")).expect("template.obj");
     let muscles_obj = read_obj(&data.join("template_muscles.obj")).expect("template_muscles.obj");
     let fat_obj = read_obj(&data.join("fat.obj")).expect("fat.obj");
-    let (skin_t, muscle_t) = (skin_obj.fan_triangles(0..skin_obj.face_counts.len()), muscles_obj.fan_triangles(0..muscles_obj.face_counts.len()));
+    let (skin_t, muscle_t) = (
+        skin_obj.fan_triangles(0..skin_obj.face_counts.len()),
+        muscles_obj.fan_triangles(0..muscles_obj.face_counts.len()),
+    );
     let skin = MeshRef::new("skin", &skin_obj.positions, &skin_t).expect("skin");
     let muscles = MeshRef::new("muscles", &muscles_obj.positions, &muscle_t).expect("muscles");
     let coarse: Vec<[u32; 3]> = skin_t.iter().step_by(80).copied().collect();

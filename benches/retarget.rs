@@ -20,16 +20,50 @@ fn main() {
     let ends_t = template_rig.find_all(&END_JOINTS).expect("ends");
     let ends_f = fat_rig.find_all(&END_JOINTS).expect("ends");
     let options = CageOptions::with_density(8, 4, 2);
-    let (_, cage_t) = build_cage_for_rig(&template_skin, &template_rig, &ends_t, &options, Progress::none()).expect("cage");
-    let (_, cage_f) = build_cage_for_rig(&fat_skin, &fat_rig, &ends_f, &options, Progress::none()).expect("cage");
-    let muscles = read_obj(&folder().join("template_muscles.obj")).expect("muscles").positions;
+    let (_, cage_t) = build_cage_for_rig(
+        &template_skin,
+        &template_rig,
+        &ends_t,
+        &options,
+        Progress::none(),
+    )
+    .expect("cage");
+    let (_, cage_f) =
+        build_cage_for_rig(&fat_skin, &fat_rig, &ends_f, &options, Progress::none()).expect("cage");
+    let muscles = read_obj(&folder().join("template_muscles.obj"))
+        .expect("muscles")
+        .positions;
     let mut points = muscles.clone();
-    let jitter = |i: usize| DVec3::new(((i * 7919) % 1000) as f64, ((i * 104_729) % 1000) as f64, ((i * 1_299_709) % 1000) as f64) * 2e-5 - 0.01;
-    points.extend((0..76_561 - muscles.len()).map(|i| muscles[(i * 4) % muscles.len()] + jitter(i)));
-    println!("{} points, cage {} vertices / {} triangles, {} threads", points.len(), cage_t.positions.len(), cage_t.triangles.len(), rayon::current_num_threads());
+    let jitter = |i: usize| {
+        DVec3::new(
+            ((i * 7919) % 1000) as f64,
+            ((i * 104_729) % 1000) as f64,
+            ((i * 1_299_709) % 1000) as f64,
+        ) * 2e-5
+            - 0.01
+    };
+    points
+        .extend((0..76_561 - muscles.len()).map(|i| muscles[(i * 4) % muscles.len()] + jitter(i)));
+    println!(
+        "{} points, cage {} vertices / {} triangles, {} threads",
+        points.len(),
+        cage_t.positions.len(),
+        cage_t.triangles.len(),
+        rayon::current_num_threads()
+    );
     let started = Instant::now();
-    let binding = Binding::new(&cage_t.positions, &cage_t.triangles, &points, Progress::none()).expect("bind");
-    println!("bind:            {:8.1} ms ({:.1} us per point per core)", ms(started), 2e3 * ms(started) / points.len() as f64);
+    let binding = Binding::new(
+        &cage_t.positions,
+        &cage_t.triangles,
+        &points,
+        Progress::none(),
+    )
+    .expect("bind");
+    println!(
+        "bind:            {:8.1} ms ({:.1} us per point per core)",
+        ms(started),
+        2e3 * ms(started) / points.len() as f64
+    );
     let mut out = vec![DVec3::ZERO; points.len()];
     let mut deform_times: Vec<f64> = (0..11)
         .map(|_| {
@@ -39,15 +73,43 @@ fn main() {
         })
         .collect();
     deform_times.sort_by(f64::total_cmp);
-    println!("deform:          {:8.1} ms (median of 11), weights {:.1} MB", deform_times[5], binding.weight_bytes() as f64 / 1e6);
+    println!(
+        "deform:          {:8.1} ms (median of 11), weights {:.1} MB",
+        deform_times[5],
+        binding.weight_bytes() as f64 / 1e6
+    );
     let started = Instant::now();
-    map_points(&cage_t.positions, &cage_t.triangles, &cage_f.positions, &points, Progress::none()).expect("map");
+    map_points(
+        &cage_t.positions,
+        &cage_t.triangles,
+        &cage_f.positions,
+        &points,
+        Progress::none(),
+    )
+    .expect("map");
     println!("streaming map:   {:8.1} ms", ms(started));
     drop(binding);
     let started = Instant::now();
-    let template = Character { skin: &template_skin, rig: &template_rig, end_joints: &ends_t };
-    let target = Character { skin: &fat_skin, rig: &fat_rig, end_joints: &ends_f };
-    let r = retarget(template, target, &muscles, &options, None, Some(skin_fit::DEFAULT_RADIUS), Progress::none()).expect("retarget");
+    let template = Character {
+        skin: &template_skin,
+        rig: &template_rig,
+        end_joints: &ends_t,
+    };
+    let target = Character {
+        skin: &fat_skin,
+        rig: &fat_rig,
+        end_joints: &ends_f,
+    };
+    let r = retarget(
+        template,
+        target,
+        &muscles,
+        &options,
+        None,
+        Some(skin_fit::DEFAULT_RADIUS),
+        Progress::none(),
+    )
+    .expect("retarget");
     println!(
         "whole retarget:  {:8.1} ms (cages {:.1} + {:.1} ms, map {:.1} ms, skin fit {:.1} ms, measure {:.1} ms)",
         ms(started),
@@ -67,6 +129,10 @@ fn ms(since: Instant) -> f64 {
 fn peak_memory_mb() -> f64 {
     std::fs::read_to_string("/proc/self/status")
         .ok()
-        .and_then(|s| s.lines().find(|l| l.starts_with("VmHWM:")).and_then(|l| l.split_whitespace().nth(1)?.parse::<f64>().ok()))
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1)?.parse::<f64>().ok())
+        })
         .map_or(f64::NAN, |kb| kb / 1024.0)
 }

@@ -4,8 +4,8 @@ use crate::cage::CageError;
 use crate::mesh::MeshError;
 use crate::metrics::MetricsError;
 use crate::mvc::MvcError;
-use crate::sphere::SphereError;
 use crate::skeleton::SkeletonError;
+use crate::sphere::SphereError;
 
 /// Any failure of a cagecast call. The message of each variant says what is wrong with the
 /// caller's mesh, rig or arguments.
@@ -32,7 +32,9 @@ impl std::fmt::Display for Error {
             Error::Mvc(e) => e.fmt(f),
             Error::Metrics(e) => e.fmt(f),
             Error::Sphere(e) => e.fmt(f),
-            Error::Cancelled => f.write_str("cancelled by the progress callback; no output was produced"),
+            Error::Cancelled => {
+                f.write_str("cancelled by the progress callback; no output was produced")
+            }
             Error::Argument(message) => f.write_str(message),
         }
     }

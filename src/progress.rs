@@ -31,7 +31,9 @@ impl<'a> Progress<'a> {
 
     /// Reports through `callback(stage, fraction)`; returning `false` cancels.
     pub fn new(callback: &'a (dyn Fn(&str, f64) -> bool + Sync)) -> Self {
-        Progress { callback: Some(callback) }
+        Progress {
+            callback: Some(callback),
+        }
     }
 
     /// Reports that `stage` is `fraction` done; `Err(Cancelled)` if the callback asks to stop.
@@ -62,6 +64,9 @@ mod tests {
         let progress = Progress::new(&callback);
         assert_eq!(progress.report("bind", -3.0), Ok(()));
         assert_eq!(progress.report("bind", 7.0), Err(Cancelled));
-        assert_eq!(*seen.lock().unwrap(), vec![("bind".to_string(), 0.0), ("bind".to_string(), 1.0)]);
+        assert_eq!(
+            *seen.lock().unwrap(),
+            vec![("bind".to_string(), 0.0), ("bind".to_string(), 1.0)]
+        );
     }
 }

@@ -26,7 +26,9 @@ impl SplitMix64 {
 
     /// Generator number `stream` of the family named by `seed` (e.g. one per triangle).
     pub fn for_stream(seed: u64, stream: u64) -> SplitMix64 {
-        SplitMix64 { state: mix(seed ^ mix(stream.wrapping_mul(GOLDEN_GAMMA).wrapping_add(GOLDEN_GAMMA))) }
+        SplitMix64 {
+            state: mix(seed ^ mix(stream.wrapping_mul(GOLDEN_GAMMA).wrapping_add(GOLDEN_GAMMA))),
+        }
     }
 
     /// The next 64 random bits.
@@ -64,6 +66,8 @@ mod tests {
     #[test]
     fn unit_values_stay_in_range() {
         let mut random = SplitMix64::new(3);
-        assert!((0..10_000).map(|_| random.next_unit()).all(|u| (0.0..1.0).contains(&u)));
+        assert!((0..10_000)
+            .map(|_| random.next_unit())
+            .all(|u| (0.0..1.0).contains(&u)));
     }
 }

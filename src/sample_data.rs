@@ -19,13 +19,19 @@ pub fn folder() -> PathBuf {
 /// A bundled character's skin, triangulated as every skin is ([`Mesh::from_polygons`]).
 pub fn skin(name: &str) -> Result<Mesh, String> {
     let polygons = read_obj(&folder().join(format!("{name}.obj")))?;
-    Mesh::from_polygons(&polygons.positions, &polygons.face_counts, &polygons.face_indices).map_err(|e| format!("{name}.obj: {e}"))
+    Mesh::from_polygons(
+        &polygons.positions,
+        &polygons.face_counts,
+        &polygons.face_indices,
+    )
+    .map_err(|e| format!("{name}.obj: {e}"))
 }
 
 /// A bundled character's skin and rig.
 pub fn character(name: &str) -> Result<(Mesh, Skeleton), String> {
     let skin = skin(name)?;
     let file = read_skeleton_json(&folder().join(format!("{name}.skeleton.json")))?;
-    let rig = Skeleton::new(&file.positions, &file.parents, file.names).map_err(|e| format!("{name}.skeleton.json: {e}"))?;
+    let rig = Skeleton::new(&file.positions, &file.parents, file.names)
+        .map_err(|e| format!("{name}.skeleton.json: {e}"))?;
     Ok((skin, rig))
 }

@@ -15,7 +15,10 @@ pub struct TriangleMesh {
 /// Vertex `i` has coordinates given by its bits (x = bit 0, y = bit 1, z = bit 2).
 pub fn unit_cube() -> TriangleMesh {
     let positions = (0..8)
-        .map(|i| DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64) - DVec3::splat(0.5))
+        .map(|i| {
+            DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64)
+                - DVec3::splat(0.5)
+        })
         .collect();
     let triangles = vec![
         [0, 2, 3],
@@ -31,7 +34,10 @@ pub fn unit_cube() -> TriangleMesh {
         [1, 3, 7],
         [1, 7, 5],
     ];
-    TriangleMesh { positions, triangles }
+    TriangleMesh {
+        positions,
+        triangles,
+    }
 }
 
 /// Unit-radius icosphere after `subdivisions` 1-to-4 splits, counter-clockwise from outside.
@@ -94,19 +100,27 @@ pub fn icosphere(subdivisions: u32) -> TriangleMesh {
             })
             .collect();
     }
-    TriangleMesh { positions, triangles }
+    TriangleMesh {
+        positions,
+        triangles,
+    }
 }
 
 /// A bundled sample skin (`"template"`, `"fat"`, ...), triangulated as the library does.
 pub fn sample_skin(name: &str) -> TriangleMesh {
     let mesh = crate::sample_data::skin(name).expect("bundled sample skin");
-    TriangleMesh { positions: mesh.positions().to_vec(), triangles: mesh.triangles().to_vec() }
+    TriangleMesh {
+        positions: mesh.positions().to_vec(),
+        triangles: mesh.triangles().to_vec(),
+    }
 }
 
 /// Joints of a bundled sample skeleton as (name, position).
 pub fn sample_joints(name: &str) -> Vec<(String, DVec3)> {
-    let file = crate::io::skeleton_json::read_skeleton_json(&crate::sample_data::folder().join(format!("{name}.skeleton.json")))
-        .expect("bundled sample skeleton");
+    let file = crate::io::skeleton_json::read_skeleton_json(
+        &crate::sample_data::folder().join(format!("{name}.skeleton.json")),
+    )
+    .expect("bundled sample skeleton");
     file.names.into_iter().zip(file.positions).collect()
 }
 

@@ -19,9 +19,16 @@ fn manifest_dir() -> &'static Path {
 fn static_library() -> PathBuf {
     let exe = std::env::current_exe().expect("test executable path");
     let deps = exe.parent().expect("deps directory");
-    let candidates = [deps.join("libcagecast.a"), deps.parent().expect("profile directory").join("libcagecast.a")];
+    let candidates = [
+        deps.join("libcagecast.a"),
+        deps.parent()
+            .expect("profile directory")
+            .join("libcagecast.a"),
+    ];
     let found = candidates.iter().find(|path| path.is_file());
-    found.cloned().unwrap_or_else(|| panic!("libcagecast.a not found in {candidates:?}; the crate's staticlib type builds it"))
+    found.cloned().unwrap_or_else(|| {
+        panic!("libcagecast.a not found in {candidates:?}; the crate's staticlib type builds it")
+    })
 }
 
 /// Compiles and links C sources into `output` with the C compiler the `cc` crate picks.
@@ -59,18 +66,32 @@ fn compile_c_program(sources: &[PathBuf], output: &Path) {
 fn run(command: &mut Command) -> String {
     let result = command.output().expect("start the program");
     let stdout = String::from_utf8_lossy(&result.stdout).into_owned();
-    assert!(result.status.success(), "{command:?} failed:\n{stdout}{}", String::from_utf8_lossy(&result.stderr));
+    assert!(
+        result.status.success(),
+        "{command:?} failed:\n{stdout}{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
     stdout
 }
 
 /// Same faces, and every coordinate equal to 1e-15 relative.
 fn assert_same_cage(c_cage: &PolygonMesh, cli_cage: &PolygonMesh) {
-    assert_eq!(c_cage.face_counts, cli_cage.face_counts, "face sizes differ");
+    assert_eq!(
+        c_cage.face_counts, cli_cage.face_counts,
+        "face sizes differ"
+    );
     assert_eq!(c_cage.face_indices, cli_cage.face_indices, "faces differ");
-    assert_eq!(c_cage.positions.len(), cli_cage.positions.len(), "vertex counts differ");
+    assert_eq!(
+        c_cage.positions.len(),
+        cli_cage.positions.len(),
+        "vertex counts differ"
+    );
     for (vertex, (a, b)) in c_cage.positions.iter().zip(&cli_cage.positions).enumerate() {
         for (x, y) in a.to_array().into_iter().zip(b.to_array()) {
-            assert!((x - y).abs() <= 1e-15 * x.abs().max(y.abs()), "vertex {vertex}: C {a} vs CLI {b}");
+            assert!(
+                (x - y).abs() <= 1e-15 * x.abs().max(y.abs()),
+                "vertex {vertex}: C {a} vs CLI {b}"
+            );
         }
     }
 }
@@ -81,12 +102,21 @@ fn c_program_builds_the_same_cage_as_the_cli() {
     std::fs::create_dir_all(&work).expect("scratch directory");
     let program = work.join("cage_build");
     let c_dir = manifest_dir().join("tests/c");
-    compile_c_program(&[c_dir.join("cage_build.c"), c_dir.join("sample_io.c")], &program);
+    compile_c_program(
+        &[c_dir.join("cage_build.c"), c_dir.join("sample_io.c")],
+        &program,
+    );
 
     let data = manifest_dir().join("data/makehuman");
-    let (skin, skeleton) = (data.join("template.obj"), data.join("template.skeleton.json"));
+    let (skin, skeleton) = (
+        data.join("template.obj"),
+        data.join("template.skeleton.json"),
+    );
     let c_output = work.join("cage_from_c.obj");
-    let report = run(Command::new(&program).arg(&skin).arg(&skeleton).arg(&c_output));
+    let report = run(Command::new(&program)
+        .arg(&skin)
+        .arg(&skeleton)
+        .arg(&c_output));
     assert!(report.contains("all checks passed"), "{report}");
 
     let cli_output = work.join("cage_from_cli.obj");

@@ -5,7 +5,9 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("data/makehuman").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("data/makehuman")
+        .join(name)
 }
 
 fn scratch(test: &str) -> PathBuf {
@@ -15,7 +17,13 @@ fn scratch(test: &str) -> PathBuf {
     dir
 }
 
-fn cage_command(skin: &Path, skeleton: &Path, ends: &str, output: &Path, report: &Path) -> std::process::Output {
+fn cage_command(
+    skin: &Path,
+    skeleton: &Path,
+    ends: &str,
+    output: &Path,
+    report: &Path,
+) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_cagecast"))
         .args(["cage", "--skin"])
         .arg(skin)
@@ -35,17 +43,34 @@ const ENDS: &str = "hand_l,hand_r,foot_l,foot_r,head";
 fn cage_writes_the_cage_and_a_report() {
     let dir = scratch("good");
     let (cage, report) = (dir.join("cage.obj"), dir.join("report.json"));
-    let out = cage_command(&data("template.obj"), &data("template.skeleton.json"), ENDS, &cage, &report);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = cage_command(
+        &data("template.obj"),
+        &data("template.skeleton.json"),
+        ENDS,
+        &cage,
+        &report,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let mesh = cagecast::io::obj::read_obj(&cage).unwrap();
     assert_eq!(mesh.positions.len(), 508);
-    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
     assert_eq!(report["cage"]["vertices"], 508);
     for key in ["mean", "max", "mean_percent", "max_percent"] {
         assert!(report["skin_to_cage"][key].as_f64().unwrap() > 0.0, "{key}");
     }
     assert!(report["overshoot"]["rays_replaced"].is_u64());
-    assert!(report["overshoot"]["rays_through_cavities"].as_u64().unwrap() > 0, "the template's mouth");
+    assert!(
+        report["overshoot"]["rays_through_cavities"]
+            .as_u64()
+            .unwrap()
+            > 0,
+        "the template's mouth"
+    );
     assert!(report["times_ms"]["cage"].as_f64().unwrap() > 0.0);
 }
 
@@ -55,9 +80,16 @@ fn expect_failure(test: &str, skin: &Path, skeleton: &Path, ends: &str, message:
     let out = cage_command(skin, skeleton, ends, &cage, &report);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success(), "{test}: should fail");
-    assert!(stderr.contains(message), "{test}: '{stderr}' lacks '{message}'");
+    assert!(
+        stderr.contains(message),
+        "{test}: '{stderr}' lacks '{message}'"
+    );
     assert!(!cage.exists() && !report.exists(), "{test}: wrote output");
-    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "{test}: left files behind");
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        0,
+        "{test}: left files behind"
+    );
 }
 
 #[test]
@@ -67,16 +99,40 @@ fn bad_inputs_fail_with_a_message_and_no_output() {
     let last_face = text.rfind("\nf ").unwrap();
     let open = dir.join("open.obj");
     std::fs::write(&open, &text[..last_face + 1]).unwrap();
-    expect_failure("open", &open, &data("template.skeleton.json"), ENDS, "boundary loop");
+    expect_failure(
+        "open",
+        &open,
+        &data("template.skeleton.json"),
+        ENDS,
+        "boundary loop",
+    );
     let nan = dir.join("nan.obj");
     std::fs::write(&nan, text.replacen("v -0.337867", "v nan", 1)).unwrap();
-    expect_failure("nan", &nan, &data("template.skeleton.json"), ENDS, "vertex 0");
-    expect_failure("unknown end joint", &data("template.obj"), &data("template.skeleton.json"), "hand_l,tail", "'tail'");
+    expect_failure(
+        "nan",
+        &nan,
+        &data("template.skeleton.json"),
+        ENDS,
+        "vertex 0",
+    );
+    expect_failure(
+        "unknown end joint",
+        &data("template.obj"),
+        &data("template.skeleton.json"),
+        "hand_l,tail",
+        "'tail'",
+    );
     let rig = std::fs::read_to_string(data("template.skeleton.json")).unwrap();
     let cycle = dir.join("cycle.json");
     std::fs::write(&cycle, rig.replacen("\"parent\": -1", "\"parent\": 1", 1)).unwrap();
     expect_failure("cycle", &data("template.obj"), &cycle, ENDS, "root");
-    expect_failure("missing file", &dir.join("nothing.obj"), &data("template.skeleton.json"), ENDS, "nothing.obj");
+    expect_failure(
+        "missing file",
+        &dir.join("nothing.obj"),
+        &data("template.skeleton.json"),
+        ENDS,
+        "nothing.obj",
+    );
 }
 
 fn retarget_command(output: &Path, extra: &[&str]) -> std::process::Output {
@@ -110,31 +166,66 @@ fn retarget_writes_cages_mapped_skin_and_muscles_and_reports_the_skin_fit() {
     let dir = scratch("retarget");
     let fitted = dir.join("fitted");
     let out = retarget_command(&fitted, &[]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    for file in ["template_cage.obj", "target_cage.obj", "mapped_skin.obj", "template_muscles.obj"] {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for file in [
+        "template_cage.obj",
+        "target_cage.obj",
+        "mapped_skin.obj",
+        "template_muscles.obj",
+    ] {
         assert!(fitted.join(file).exists(), "{file}");
     }
     let muscles = cagecast::io::obj::read_obj(&fitted.join("template_muscles.obj")).unwrap();
     let pack = cagecast::io::obj::read_obj(&data("template_muscles.obj")).unwrap();
-    assert_eq!(muscles.objects.iter().map(|o| &o.name).collect::<Vec<_>>(), pack.objects.iter().map(|o| &o.name).collect::<Vec<_>>());
+    assert_eq!(
+        muscles.objects.iter().map(|o| &o.name).collect::<Vec<_>>(),
+        pack.objects.iter().map(|o| &o.name).collect::<Vec<_>>()
+    );
     let report = report_of(&fitted);
-    let (inside, mapped) = (report["fit"]["embedded_inside_target"].as_f64().unwrap(), report["fit"]["embedded_inside_target_mapped"].as_f64().unwrap());
-    assert!(inside >= mapped, "the skin fit keeps muscles in: {inside} < {mapped}");
+    let (inside, mapped) = (
+        report["fit"]["embedded_inside_target"].as_f64().unwrap(),
+        report["fit"]["embedded_inside_target_mapped"]
+            .as_f64()
+            .unwrap(),
+    );
+    assert!(
+        inside >= mapped,
+        "the skin fit keeps muscles in: {inside} < {mapped}"
+    );
     assert!((report["skin_fit"]["radius_fraction"].as_f64().unwrap() - 0.02).abs() < 1e-12);
     assert!(report["skin_fit"]["moved_points"].as_u64().unwrap() > 0);
     assert!(report["times_ms"]["skin_fit"].as_f64().unwrap() > 0.0);
 
     let plain = dir.join("plain");
     let out = retarget_command(&plain, &["--no-skin-fit"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let report = report_of(&plain);
     assert!(report["skin_fit"].is_null());
-    assert_eq!(report["fit"]["embedded_inside_target"], report["fit"]["embedded_inside_target_mapped"]);
-    assert_eq!(std::fs::read(plain.join("mapped_skin.obj")).unwrap(), std::fs::read(fitted.join("mapped_skin.obj")).unwrap(), "the skin fit leaves the measured skin alone");
+    assert_eq!(
+        report["fit"]["embedded_inside_target"],
+        report["fit"]["embedded_inside_target_mapped"]
+    );
+    assert_eq!(
+        std::fs::read(plain.join("mapped_skin.obj")).unwrap(),
+        std::fs::read(fitted.join("mapped_skin.obj")).unwrap(),
+        "the skin fit leaves the measured skin alone"
+    );
 
     let refused = dir.join("refused");
     let out = retarget_command(&refused, &["--skin-fit", "0"]);
     assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("skin fit radius 0 must be a fraction"), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("skin fit radius 0 must be a fraction"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(!refused.exists(), "no output on a refused radius");
 }

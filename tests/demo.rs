@@ -14,13 +14,31 @@ fn scratch(name: &str) -> PathBuf {
 
 fn run_demo(output: &Path, sweep_steps: &str) -> String {
     let out = Command::new(env!("CARGO_BIN_EXE_cagecast"))
-        .args(["demo", "--quiet", "--characters", "fat", "--density", "4,2,1", "--sweep-steps", sweep_steps, "-o"])
+        .args([
+            "demo",
+            "--quiet",
+            "--characters",
+            "fat",
+            "--density",
+            "4,2,1",
+            "--sweep-steps",
+            sweep_steps,
+            "-o",
+        ])
         .arg(output)
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
-    assert!(out.status.success(), "demo failed: {}\n{stdout}", String::from_utf8_lossy(&out.stderr));
-    assert!(out.stderr.is_empty(), "--quiet still wrote progress: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "demo failed: {}\n{stdout}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        out.stderr.is_empty(),
+        "--quiet still wrote progress: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     stdout
 }
 
@@ -33,8 +51,10 @@ fn png_size(bytes: &[u8]) -> (u32, u32) {
 }
 
 fn pictures_in(dir: &Path) -> Vec<String> {
-    let mut files: Vec<String> =
-        std::fs::read_dir(dir.join("pictures")).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let mut files: Vec<String> = std::fs::read_dir(dir.join("pictures"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
     files.sort();
     files
 }
@@ -44,11 +64,26 @@ fn pictures_in(dir: &Path) -> Vec<String> {
 fn demo_writes_every_picture_and_a_page_that_shows_them() {
     let first = scratch("first");
     let stdout = run_demo(&first, "1");
-    for heading in ["Cages: construction and repair", "Fit of the mapped template skin", "Cage density sweep"] {
-        assert!(stdout.contains(heading), "the '{heading}' table is missing:\n{stdout}");
+    for heading in [
+        "Cages: construction and repair",
+        "Fit of the mapped template skin",
+        "Cage density sweep",
+    ] {
+        assert!(
+            stdout.contains(heading),
+            "the '{heading}' table is missing:\n{stdout}"
+        );
     }
-    assert!(stdout.contains(&format!("wrote {}", first.join("index.html").display())), "{stdout}");
-    for file in ["template_cage.obj", "target_cage.obj", "mapped_skin.obj", "template_muscles.obj"] {
+    assert!(
+        stdout.contains(&format!("wrote {}", first.join("index.html").display())),
+        "{stdout}"
+    );
+    for file in [
+        "template_cage.obj",
+        "target_cage.obj",
+        "mapped_skin.obj",
+        "template_muscles.obj",
+    ] {
         assert!(first.join("fat").join(file).is_file(), "fat/{file} missing");
     }
 
@@ -72,23 +107,43 @@ fn demo_writes_every_picture_and_a_page_that_shows_them() {
 
     let page = std::fs::read_to_string(first.join("index.html")).unwrap();
     for file in pictures_in(&first) {
-        assert!(page.contains(&format!("src=\"pictures/{file}\"")), "index.html does not show {file}");
+        assert!(
+            page.contains(&format!("src=\"pictures/{file}\"")),
+            "index.html does not show {file}"
+        );
     }
     let shown = page.matches("<img src=\"pictures/").count();
-    assert_eq!(shown, expected.len(), "index.html shows a picture that was not written");
+    assert_eq!(
+        shown,
+        expected.len(),
+        "index.html shows a picture that was not written"
+    );
     assert!(!page.contains("<script"));
 
     // A second run (no sweep) draws the same pictures to the same bytes.
     let second = scratch("second");
     run_demo(&second, "0");
     let again = pictures_in(&second);
-    assert_eq!(again, names.iter().filter(|n| !n.starts_with("density")).map(|n| n.to_string()).collect::<Vec<_>>());
+    assert_eq!(
+        again,
+        names
+            .iter()
+            .filter(|n| !n.starts_with("density"))
+            .map(|n| n.to_string())
+            .collect::<Vec<_>>()
+    );
     for file in again {
-        let (a, b) = (std::fs::read(first.join("pictures").join(&file)).unwrap(), std::fs::read(second.join("pictures").join(&file)).unwrap());
+        let (a, b) = (
+            std::fs::read(first.join("pictures").join(&file)).unwrap(),
+            std::fs::read(second.join("pictures").join(&file)).unwrap(),
+        );
         assert!(a == b, "{file} differs between two runs");
     }
     let page = std::fs::read_to_string(second.join("index.html")).unwrap();
-    assert!(!page.contains("density.png") && !page.contains("Cage density sweep"), "no sweep, no sweep on the page");
+    assert!(
+        !page.contains("density.png") && !page.contains("Cage density sweep"),
+        "no sweep, no sweep on the page"
+    );
     let _ = std::fs::remove_dir_all(&first);
     let _ = std::fs::remove_dir_all(&second);
 }
@@ -103,6 +158,9 @@ fn unknown_characters_are_refused_before_any_work() {
         .unwrap();
     assert!(!out.status.success());
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains("'dragon' is not one of muscular, fat, chubby, slim_female"), "{stderr}");
+    assert!(
+        stderr.contains("'dragon' is not one of muscular, fat, chubby, slim_female"),
+        "{stderr}"
+    );
     assert!(!dir.exists(), "wrote output for a refused run");
 }

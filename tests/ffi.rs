@@ -6,7 +6,9 @@ use std::ffi::{c_char, c_void, CStr, CString};
 use std::ptr;
 
 fn last_error() -> String {
-    unsafe { CStr::from_ptr(cagecast_last_error()) }.to_string_lossy().into_owned()
+    unsafe { CStr::from_ptr(cagecast_last_error()) }
+        .to_string_lossy()
+        .into_owned()
 }
 
 struct Handles {
@@ -22,26 +24,53 @@ fn handles(name: &str) -> Handles {
     let counts = vec![3u32; skin.triangles().len()];
     let mut mesh = ptr::null_mut();
     let status = unsafe {
-        cagecast_mesh_create(positions.as_ptr(), skin.positions().len(), counts.as_ptr(), counts.len(), indices.as_ptr(), indices.len(), &mut mesh)
+        cagecast_mesh_create(
+            positions.as_ptr(),
+            skin.positions().len(),
+            counts.as_ptr(),
+            counts.len(),
+            indices.as_ptr(),
+            indices.len(),
+            &mut mesh,
+        )
     };
     assert_eq!(status, cagecast_status::CAGECAST_OK, "{}", last_error());
     let joints: Vec<f64> = rig.positions().iter().flat_map(|p| p.to_array()).collect();
-    let parents: Vec<i32> = (0..rig.len()).map(|j| rig.parent(j).map_or(-1, |p| p as i32)).collect();
-    let names: Vec<CString> = (0..rig.len()).map(|j| CString::new(rig.name(j)).unwrap()).collect();
+    let parents: Vec<i32> = (0..rig.len())
+        .map(|j| rig.parent(j).map_or(-1, |p| p as i32))
+        .collect();
+    let names: Vec<CString> = (0..rig.len())
+        .map(|j| CString::new(rig.name(j)).unwrap())
+        .collect();
     let name_ptrs: Vec<*const c_char> = names.iter().map(|n| n.as_ptr()).collect();
     let mut skeleton = ptr::null_mut();
-    let status = unsafe { cagecast_skeleton_create(joints.as_ptr(), parents.as_ptr(), rig.len(), name_ptrs.as_ptr(), &mut skeleton) };
+    let status = unsafe {
+        cagecast_skeleton_create(
+            joints.as_ptr(),
+            parents.as_ptr(),
+            rig.len(),
+            name_ptrs.as_ptr(),
+            &mut skeleton,
+        )
+    };
     assert_eq!(status, cagecast_status::CAGECAST_OK);
     let ends = END_JOINTS
         .iter()
         .map(|n| {
             let mut index = u32::MAX;
             let name = CString::new(*n).unwrap();
-            assert_eq!(unsafe { cagecast_skeleton_find_joint(skeleton, name.as_ptr(), &mut index) }, cagecast_status::CAGECAST_OK);
+            assert_eq!(
+                unsafe { cagecast_skeleton_find_joint(skeleton, name.as_ptr(), &mut index) },
+                cagecast_status::CAGECAST_OK
+            );
             index
         })
         .collect();
-    Handles { skin: mesh, skeleton, ends }
+    Handles {
+        skin: mesh,
+        skeleton,
+        ends,
+    }
 }
 
 fn build(h: &Handles, density: (u32, u32, u32)) -> *mut cagecast_cage {
@@ -49,7 +78,16 @@ fn build(h: &Handles, density: (u32, u32, u32)) -> *mut cagecast_cage {
     (options.cross_section, options.bone_sections, options.rings) = density;
     let mut cage = ptr::null_mut();
     let status = unsafe {
-        cagecast_cage_build(h.skin, h.skeleton, h.ends.as_ptr(), h.ends.len(), &options, None, ptr::null_mut(), &mut cage)
+        cagecast_cage_build(
+            h.skin,
+            h.skeleton,
+            h.ends.as_ptr(),
+            h.ends.len(),
+            &options,
+            None,
+            ptr::null_mut(),
+            &mut cage,
+        )
     };
     assert_eq!(status, cagecast_status::CAGECAST_OK, "{}", last_error());
     cage
@@ -68,23 +106,66 @@ fn bind_deform_and_map_agree_and_reject_other_connectivity() {
     let (cage_t, cage_f) = (build(&template, (8, 4, 2)), build(&target, (8, 4, 2)));
     let other = build(&target, (8, 8, 4));
     // A column of points up the body's midline, from the thighs to the chest.
-    let points: Vec<f64> = (0..300).flat_map(|i| [0.0, -2.0 + 0.02 * i as f64, 0.05]).collect();
+    let points: Vec<f64> = (0..300)
+        .flat_map(|i| [0.0, -2.0 + 0.02 * i as f64, 0.05])
+        .collect();
     let n = points.len() / 3;
     let mut binding = ptr::null_mut();
-    assert_eq!(unsafe { cagecast_binding_create(cage_t, points.as_ptr(), n, None, ptr::null_mut(), &mut binding) }, cagecast_status::CAGECAST_OK);
+    assert_eq!(
+        unsafe {
+            cagecast_binding_create(
+                cage_t,
+                points.as_ptr(),
+                n,
+                None,
+                ptr::null_mut(),
+                &mut binding,
+            )
+        },
+        cagecast_status::CAGECAST_OK
+    );
     assert_eq!(unsafe { cagecast_binding_point_count(binding) }, n);
     let mut deformed = vec![0.0; 3 * n];
-    assert_eq!(unsafe { cagecast_binding_deform(binding, cage_f, deformed.as_mut_ptr(), deformed.len()) }, cagecast_status::CAGECAST_OK);
+    assert_eq!(
+        unsafe { cagecast_binding_deform(binding, cage_f, deformed.as_mut_ptr(), deformed.len()) },
+        cagecast_status::CAGECAST_OK
+    );
     let mut mapped = vec![0.0; 3 * n];
-    let status = unsafe { cagecast_map_points(cage_t, cage_f, points.as_ptr(), n, None, ptr::null_mut(), mapped.as_mut_ptr(), mapped.len()) };
+    let status = unsafe {
+        cagecast_map_points(
+            cage_t,
+            cage_f,
+            points.as_ptr(),
+            n,
+            None,
+            ptr::null_mut(),
+            mapped.as_mut_ptr(),
+            mapped.len(),
+        )
+    };
     assert_eq!(status, cagecast_status::CAGECAST_OK);
-    assert_eq!(deformed, mapped, "streaming map equals bind + deform bit for bit");
+    assert_eq!(
+        deformed, mapped,
+        "streaming map equals bind + deform bit for bit"
+    );
     let mut untouched = vec![7.0; 3 * n];
-    let status = unsafe { cagecast_binding_deform(binding, other, untouched.as_mut_ptr(), untouched.len()) };
+    let status =
+        unsafe { cagecast_binding_deform(binding, other, untouched.as_mut_ptr(), untouched.len()) };
     assert_eq!(status, cagecast_status::CAGECAST_CONNECTIVITY_MISMATCH);
     assert!(last_error().contains("triangles"), "{}", last_error());
     assert!(untouched.iter().all(|&v| v == 7.0), "no partial output");
-    let status = unsafe { cagecast_map_points(cage_t, other, points.as_ptr(), n, None, ptr::null_mut(), untouched.as_mut_ptr(), untouched.len()) };
+    let status = unsafe {
+        cagecast_map_points(
+            cage_t,
+            other,
+            points.as_ptr(),
+            n,
+            None,
+            ptr::null_mut(),
+            untouched.as_mut_ptr(),
+            untouched.len(),
+        )
+    };
     assert_eq!(status, cagecast_status::CAGECAST_CONNECTIVITY_MISMATCH);
     let short = unsafe { cagecast_binding_deform(binding, cage_f, deformed.as_mut_ptr(), 5) };
     assert_eq!(short, cagecast_status::CAGECAST_BUFFER_TOO_SMALL);
@@ -98,7 +179,11 @@ fn bind_deform_and_map_agree_and_reject_other_connectivity() {
     free(target);
 }
 
-unsafe extern "C" fn cancel_at_half(_stage: *const c_char, fraction: f64, _user: *mut c_void) -> bool {
+unsafe extern "C" fn cancel_at_half(
+    _stage: *const c_char,
+    fraction: f64,
+    _user: *mut c_void,
+) -> bool {
     fraction < 0.5
 }
 
@@ -107,20 +192,57 @@ fn bad_points_and_cancel_have_their_own_statuses() {
     let template = handles("template");
     let cage = build(&template, (8, 4, 2));
     let mut binding = ptr::null_mut();
-    let empty = unsafe { cagecast_binding_create(cage, ptr::null(), 0, None, ptr::null_mut(), &mut binding) };
+    let empty = unsafe {
+        cagecast_binding_create(cage, ptr::null(), 0, None, ptr::null_mut(), &mut binding)
+    };
     assert_eq!(empty, cagecast_status::CAGECAST_EMPTY_POINTS);
     let nan = [0.0, 1.0, 0.0, f64::NAN, 1.0, 0.0];
-    let status = unsafe { cagecast_binding_create(cage, nan.as_ptr(), 2, None, ptr::null_mut(), &mut binding) };
+    let status = unsafe {
+        cagecast_binding_create(cage, nan.as_ptr(), 2, None, ptr::null_mut(), &mut binding)
+    };
     assert_eq!(status, cagecast_status::CAGECAST_NON_FINITE_POINT);
-    assert!(last_error().contains('1'), "names the point: {}", last_error());
-    let many: Vec<f64> = (0..20_000).flat_map(|i| [0.0, 1.0 + 1e-5 * i as f64, 0.0]).collect();
-    let status = unsafe { cagecast_binding_create(cage, many.as_ptr(), 20_000, Some(cancel_at_half), ptr::null_mut(), &mut binding) };
+    assert!(
+        last_error().contains('1'),
+        "names the point: {}",
+        last_error()
+    );
+    let many: Vec<f64> = (0..20_000)
+        .flat_map(|i| [0.0, 1.0 + 1e-5 * i as f64, 0.0])
+        .collect();
+    let status = unsafe {
+        cagecast_binding_create(
+            cage,
+            many.as_ptr(),
+            20_000,
+            Some(cancel_at_half),
+            ptr::null_mut(),
+            &mut binding,
+        )
+    };
     assert_eq!(status, cagecast_status::CAGECAST_CANCELLED);
     assert!(binding.is_null(), "no binding on cancel");
-    let null_cage = unsafe { cagecast_binding_create(ptr::null(), many.as_ptr(), 1, None, ptr::null_mut(), &mut binding) };
+    let null_cage = unsafe {
+        cagecast_binding_create(
+            ptr::null(),
+            many.as_ptr(),
+            1,
+            None,
+            ptr::null_mut(),
+            &mut binding,
+        )
+    };
     assert_eq!(null_cage, cagecast_status::CAGECAST_NULL_ARGUMENT);
     let mut stats = cagecast_distance_stats::default();
-    let status = unsafe { cagecast_measure_distance(many.as_ptr(), 3, template.skin, None, ptr::null_mut(), &mut stats) };
+    let status = unsafe {
+        cagecast_measure_distance(
+            many.as_ptr(),
+            3,
+            template.skin,
+            None,
+            ptr::null_mut(),
+            &mut stats,
+        )
+    };
     assert_eq!(status, cagecast_status::CAGECAST_OK);
     assert!(stats.mean > 0.0 && stats.max >= stats.mean && stats.count == 3);
     unsafe { cagecast_cage_free(cage) };
@@ -134,22 +256,51 @@ fn bad_meshes_get_distinct_statuses_with_messages() {
     let counts = [3u32; 4];
     let create = |p: &[f64], c: &[u32], i: &[u32]| {
         let mut mesh = ptr::null_mut();
-        let status = unsafe { cagecast_mesh_create(p.as_ptr(), p.len() / 3, c.as_ptr(), c.len(), i.as_ptr(), i.len(), &mut mesh) };
+        let status = unsafe {
+            cagecast_mesh_create(
+                p.as_ptr(),
+                p.len() / 3,
+                c.as_ptr(),
+                c.len(),
+                i.as_ptr(),
+                i.len(),
+                &mut mesh,
+            )
+        };
         unsafe { cagecast_mesh_free(mesh) };
         (status, mesh.is_null(), last_error())
     };
-    assert_eq!(create(&positions, &counts, &tetra).0, cagecast_status::CAGECAST_OK);
+    assert_eq!(
+        create(&positions, &counts, &tetra).0,
+        cagecast_status::CAGECAST_OK
+    );
     let (status, null, message) = create(&positions, &counts[..3], &tetra[..9]);
-    assert_eq!((status, null), (cagecast_status::CAGECAST_OPEN_SURFACE, true));
+    assert_eq!(
+        (status, null),
+        (cagecast_status::CAGECAST_OPEN_SURFACE, true)
+    );
     assert!(message.contains("1 boundary loop"), "{message}");
     let mut nan = positions;
     nan[4] = f64::NAN;
-    assert_eq!(create(&nan, &counts, &tetra).0, cagecast_status::CAGECAST_NON_FINITE_VERTEX);
+    assert_eq!(
+        create(&nan, &counts, &tetra).0,
+        cagecast_status::CAGECAST_NON_FINITE_VERTEX
+    );
     let mut out_of_range = tetra;
     out_of_range[5] = 40;
     let (status, _, message) = create(&positions, &counts, &out_of_range);
     assert_eq!(status, cagecast_status::CAGECAST_INDEX_OUT_OF_RANGE);
     assert!(message.contains("40"), "{message}");
-    let status = unsafe { cagecast_mesh_create(ptr::null(), 4, counts.as_ptr(), 4, tetra.as_ptr(), 12, &mut ptr::null_mut()) };
+    let status = unsafe {
+        cagecast_mesh_create(
+            ptr::null(),
+            4,
+            counts.as_ptr(),
+            4,
+            tetra.as_ptr(),
+            12,
+            &mut ptr::null_mut(),
+        )
+    };
     assert_eq!(status, cagecast_status::CAGECAST_NULL_ARGUMENT);
 }

@@ -24,12 +24,17 @@ fn checked_in_header_matches_cbindgen() {
         std::fs::write(&path, &fresh).expect("write include/cagecast.h");
     }
     let checked_in = std::fs::read_to_string(&path).unwrap_or_default();
-    assert!(checked_in == fresh, "include/cagecast.h is stale; run CAGECAST_BLESS=1 cargo test --test header");
+    assert!(
+        checked_in == fresh,
+        "include/cagecast.h is stale; run CAGECAST_BLESS=1 cargo test --test header"
+    );
 }
 
 #[test]
 fn header_version_macros_match_cargo_toml() {
-    let header = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("include/cagecast.h")).unwrap();
+    let header =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("include/cagecast.h"))
+            .unwrap();
     let version: Vec<&str> = env!("CARGO_PKG_VERSION").split('.').collect();
     for (name, value) in ["MAJOR", "MINOR", "PATCH"].iter().zip(version) {
         let line = format!("#define CAGECAST_VERSION_{name} {value}");

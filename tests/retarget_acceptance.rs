@@ -14,22 +14,55 @@ use cagecast::sample_data::{character, folder, END_JOINTS};
 fn run(name: &str, repair: bool, threads: usize) -> Retargeted {
     let (template_skin, template_rig) = character("template").unwrap();
     let (skin, rig) = character(name).unwrap();
-    let (ends_t, ends) = (template_rig.find_all(&END_JOINTS).unwrap(), rig.find_all(&END_JOINTS).unwrap());
-    let muscles = read_obj(&folder().join("template_muscles.obj")).unwrap().positions;
-    let template = Character { skin: &template_skin, rig: &template_rig, end_joints: &ends_t };
-    let target = Character { skin: &skin, rig: &rig, end_joints: &ends };
+    let (ends_t, ends) = (
+        template_rig.find_all(&END_JOINTS).unwrap(),
+        rig.find_all(&END_JOINTS).unwrap(),
+    );
+    let muscles = read_obj(&folder().join("template_muscles.obj"))
+        .unwrap()
+        .positions;
+    let template = Character {
+        skin: &template_skin,
+        rig: &template_rig,
+        end_joints: &ends_t,
+    };
+    let target = Character {
+        skin: &skin,
+        rig: &rig,
+        end_joints: &ends,
+    };
     let repair = repair.then(RepairOptions::default);
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-    pool.install(|| retarget(template, target, &muscles, &CageOptions::with_density(8, 8, 4), repair.as_ref(), Some(skin_fit::DEFAULT_RADIUS), Progress::none())).unwrap()
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        retarget(
+            template,
+            target,
+            &muscles,
+            &CageOptions::with_density(8, 8, 4),
+            repair.as_ref(),
+            Some(skin_fit::DEFAULT_RADIUS),
+            Progress::none(),
+        )
+    })
+    .unwrap()
 }
 
 #[test]
-#[cfg_attr(debug_assertions, ignore = "minutes in a debug build; run with cargo test --release")]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "minutes in a debug build; run with cargo test --release"
+)]
 fn repaired_retargets_fit_every_character() {
     for name in ["muscular", "fat", "chubby", "slim_female"] {
         let r = run(name, true, 2);
         let f = &r.fit;
-        let (mean, max) = (f.percent(f.mapped_to_target.mean), f.percent(f.mapped_to_target.max));
+        let (mean, max) = (
+            f.percent(f.mapped_to_target.mean),
+            f.percent(f.mapped_to_target.max),
+        );
         let identity = f.percent(f.identity_to_target.mean);
         let inside = 100.0 * r.embedded_inside.unwrap();
         let mapped_inside = 100.0 * r.embedded_inside_mapped.unwrap();
@@ -40,19 +73,42 @@ fn repaired_retargets_fit_every_character() {
         );
         assert!(mean <= 0.30, "{name}: mean {mean}% of the diagonal");
         assert!(max <= 2.5, "{name}: max {max}% of the diagonal");
-        assert!(mean < identity, "{name}: the mapping must beat leaving the template unchanged");
-        assert_eq!(r.embedded_inside_template, Some(1.0), "the muscle pack lies inside the template");
-        assert!(inside >= 99.5, "{name}: {inside}% of the muscle vertices inside");
-        assert!(inside >= mapped_inside, "{name}: the skin fit must not push muscles out");
+        assert!(
+            mean < identity,
+            "{name}: the mapping must beat leaving the template unchanged"
+        );
+        assert_eq!(
+            r.embedded_inside_template,
+            Some(1.0),
+            "the muscle pack lies inside the template"
+        );
+        assert!(
+            inside >= 99.5,
+            "{name}: {inside}% of the muscle vertices inside"
+        );
+        assert!(
+            inside >= mapped_inside,
+            "{name}: the skin fit must not push muscles out"
+        );
         assert!(largest_move <= 1.0, "{name}: the skin fit is a correction, not a reshaping ({largest_move}% of the diagonal)");
         let (target_repair, _) = r.target_repair.unwrap();
-        assert_eq!((target_repair.after.sphere_folds, target_repair.after.intersecting_pairs), (0, 0), "{name}: the joint repair leaves a clean target cage");
+        assert_eq!(
+            (
+                target_repair.after.sphere_folds,
+                target_repair.after.intersecting_pairs
+            ),
+            (0, 0),
+            "{name}: the joint repair leaves a clean target cage"
+        );
         assert_eq!(target_repair.after.degenerate_faces, 0);
     }
 }
 
 #[test]
-#[cfg_attr(debug_assertions, ignore = "minutes in a debug build; run with cargo test --release")]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "minutes in a debug build; run with cargo test --release"
+)]
 fn output_is_the_same_on_one_and_two_threads() {
     let (one, two) = (run("chubby", true, 1), run("chubby", true, 2));
     assert_eq!(one.target_cage.positions, two.target_cage.positions);

@@ -33,7 +33,11 @@ impl Frame {
     fn around(axis: DVec3, towards: DVec3) -> Frame {
         let axis = axis.normalize_or(DVec3::Z);
         let w = (towards - axis * towards.dot(axis)).normalize_or(axis.any_orthonormal_vector());
-        Frame { axis, u: w.cross(axis), w }
+        Frame {
+            axis,
+            u: w.cross(axis),
+            w,
+        }
     }
 
     fn direction(&self, j: u32, count: u32) -> DVec3 {
@@ -53,7 +57,12 @@ struct RingView {
 impl RingView {
     fn id(&self, j: u32, count: u32) -> u32 {
         let j = j % count;
-        self.first + if self.reversed { (count - j) % count } else { j }
+        self.first
+            + if self.reversed {
+                (count - j) % count
+            } else {
+                j
+            }
     }
 }
 
@@ -101,7 +110,10 @@ pub struct Builder<'a> {
 impl<'a> Builder<'a> {
     pub fn new(bvh: &'a TriangleBvh, skeleton: &'a CageSkeleton, options: &'a CageOptions) -> Self {
         let bone_nodes = skeleton.bones();
-        let segments = bone_nodes.iter().map(|&[a, b]| [skeleton.position(a), skeleton.position(b)]).collect();
+        let segments = bone_nodes
+            .iter()
+            .map(|&[a, b]| [skeleton.position(a), skeleton.position(b)])
+            .collect();
         let hubs = find_hubs(skeleton);
         let mut hub_of = vec![None; skeleton.len()];
         for (h, hub) in hubs.iter().enumerate() {
@@ -126,7 +138,11 @@ impl<'a> Builder<'a> {
     }
 
     pub fn build(mut self, progress: &Progress) -> Result<Cage, CageError> {
-        self.frames[0] = Some(HubFrame::new(self.skeleton, &self.hubs[0], self.hub_centre(0)));
+        self.frames[0] = Some(HubFrame::new(
+            self.skeleton,
+            &self.hubs[0],
+            self.hub_centre(0),
+        ));
         for h in 0..self.hubs.len() {
             for link in 0..self.hubs[h].links.len() {
                 if self.views[h][link].is_none() {
@@ -139,7 +155,12 @@ impl<'a> Builder<'a> {
             self.build_hub(h)?;
             progress.report("cage", 0.5 + 0.5 * (h + 1) as f64 / self.hubs.len() as f64)?;
         }
-        Ok(Cage { positions: self.positions, triangles: self.triangles, origins: self.origins, stats: self.stats })
+        Ok(Cage {
+            positions: self.positions,
+            triangles: self.triangles,
+            origins: self.origins,
+            stats: self.stats,
+        })
     }
 
     fn d_c(&self) -> u32 {
@@ -162,13 +183,23 @@ impl<'a> Builder<'a> {
         let mut near = vec![false; self.skeleton.len()];
         for &n in nodes {
             near[n] = true;
-            self.skeleton.neighbours(n).into_iter().for_each(|m| near[m] = true);
+            self.skeleton
+                .neighbours(n)
+                .into_iter()
+                .for_each(|m| near[m] = true);
         }
-        self.bone_nodes.iter().map(|&[a, b]| near[a] || near[b]).collect()
+        self.bone_nodes
+            .iter()
+            .map(|&[a, b]| near[a] || near[b])
+            .collect()
     }
 
     fn caster(&self) -> RayCaster<'_> {
-        RayCaster { bvh: self.bvh, bones: &self.bones, options: self.options.overshoot }
+        RayCaster {
+            bvh: self.bvh,
+            bones: &self.bones,
+            options: self.options.overshoot,
+        }
     }
 
     /// Casts a batch of rays in parallel and adds their vertices in batch order; returns their ids.
@@ -179,15 +210,35 @@ impl<'a> Builder<'a> {
 
     fn cast_rays(&self, rays: &[Ray]) -> Vec<Option<CastResult>> {
         let caster = self.caster();
-        rays.par_iter().map(|r| caster.cast(r.origin, r.direction, r.across, r.part == VertexPart::Section, r.allowed)).collect()
+        rays.par_iter()
+            .map(|r| {
+                caster.cast(
+                    r.origin,
+                    r.direction,
+                    r.across,
+                    r.part == VertexPart::Section,
+                    r.allowed,
+                )
+            })
+            .collect()
     }
 
-    fn add_vertices(&mut self, rays: &[Ray], results: Vec<Option<CastResult>>) -> Result<Vec<u32>, CageError> {
-        rays.iter().zip(results).map(|(ray, cast)| self.add_vertex(ray, cast)).collect()
+    fn add_vertices(
+        &mut self,
+        rays: &[Ray],
+        results: Vec<Option<CastResult>>,
+    ) -> Result<Vec<u32>, CageError> {
+        rays.iter()
+            .zip(results)
+            .map(|(ray, cast)| self.add_vertex(ray, cast))
+            .collect()
     }
 
     fn add_vertex(&mut self, ray: &Ray, cast: Option<CastResult>) -> Result<u32, CageError> {
-        let cast = cast.ok_or_else(|| CageError::RayMissedSkin { joint: self.skeleton.name(ray.source).to_string(), part: ray.part })?;
+        let cast = cast.ok_or_else(|| CageError::RayMissedSkin {
+            joint: self.skeleton.name(ray.source).to_string(),
+            part: ray.part,
+        })?;
         self.stats.rays_cast += 1;
         self.stats.rays_replaced += usize::from(cast.replaced);
         self.stats.unresolved += usize::from(cast.unresolved);
@@ -208,7 +259,10 @@ impl<'a> Builder<'a> {
     /// Casts every section's rays; returns each section's ring of ids.
     fn cast_sections(&mut self, sections: &[Section]) -> Result<Vec<Vec<u32>>, CageError> {
         let d_c = self.d_c();
-        let masks: Vec<Vec<bool>> = sections.iter().map(|s| self.bones_near(&[s.source])).collect();
+        let masks: Vec<Vec<bool>> = sections
+            .iter()
+            .map(|s| self.bones_near(&[s.source]))
+            .collect();
         let rays: Vec<Ray> = sections
             .iter()
             .zip(&masks)
@@ -225,8 +279,12 @@ impl<'a> Builder<'a> {
             .collect();
         let mut results = self.cast_rays(&rays);
         let caster = self.caster();
-        let skipped: usize =
-            sections.iter().zip(&masks).zip(results.chunks_mut(d_c as usize)).map(|((section, mask), casts)| caster.skip_cavities(section.centre, casts, mask)).sum();
+        let skipped: usize = sections
+            .iter()
+            .zip(&masks)
+            .zip(results.chunks_mut(d_c as usize))
+            .map(|((section, mask), casts)| caster.skip_cavities(section.centre, casts, mask))
+            .sum();
         self.stats.rays_through_cavities += skipped;
         let ids = self.add_vertices(&rays, results)?;
         Ok(ids.chunks(d_c as usize).map(<[u32]>::to_vec).collect())
@@ -238,7 +296,9 @@ impl<'a> Builder<'a> {
         let (nodes, end) = self.walk_chain(start.inner, start.ring_node);
         let before = self.skeleton.position(start.inner);
         let after = match end {
-            ChainEnd::Hub { hub, link } => Some(self.skeleton.position(self.hubs[hub].links[link].inner)),
+            ChainEnd::Hub { hub, link } => {
+                Some(self.skeleton.position(self.hubs[hub].links[link].inner))
+            }
             ChainEnd::Cap => None,
         };
         let normal = self.frames[h].as_ref().map_or(DVec3::Z, |f| f.normal);
@@ -253,13 +313,19 @@ impl<'a> Builder<'a> {
         for pair in rings.windows(2) {
             faces::strip(&mut self.triangles, &pair[0], &pair[1]);
         }
-        self.views[h][link] = Some(RingView { first: rings[0][0], reversed: false });
+        self.views[h][link] = Some(RingView {
+            first: rings[0][0],
+            reversed: false,
+        });
         let last = sections[sections.len() - 1];
         let last_ring = rings[rings.len() - 1].clone();
         match end {
             ChainEnd::Cap => self.build_cap(nodes[nodes.len() - 1], &last, &last_ring),
             ChainEnd::Hub { hub, link } => {
-                self.views[hub][link] = Some(RingView { first: last_ring[0], reversed: true });
+                self.views[hub][link] = Some(RingView {
+                    first: last_ring[0],
+                    reversed: true,
+                });
                 let mut frame = HubFrame::new(self.skeleton, &self.hubs[hub], self.hub_centre(hub));
                 // The junction sees the chain's last ring from the other side: its w is -w.
                 if frame.normal.dot(-last.frame.w) < 0.0 {
@@ -278,10 +344,24 @@ impl<'a> Builder<'a> {
             if self.skeleton.kind(current) == JointKind::End {
                 return (nodes, ChainEnd::Cap);
             }
-            let next = self.skeleton.neighbours(current).into_iter().find(|&m| m != previous).unwrap_or(previous);
+            let next = self
+                .skeleton
+                .neighbours(current)
+                .into_iter()
+                .find(|&m| m != previous)
+                .unwrap_or(previous);
             if let Some(hub) = self.hub_of[next] {
-                let link = self.hubs[hub].links.iter().position(|l| l.inner == next && l.ring_node == current);
-                return (nodes, ChainEnd::Hub { hub, link: link.unwrap_or(0) });
+                let link = self.hubs[hub]
+                    .links
+                    .iter()
+                    .position(|l| l.inner == next && l.ring_node == current);
+                return (
+                    nodes,
+                    ChainEnd::Hub {
+                        hub,
+                        link: link.unwrap_or(0),
+                    },
+                );
             }
             nodes.push(next);
             (previous, current) = (current, next);
@@ -290,7 +370,13 @@ impl<'a> Builder<'a> {
 
     /// Sections at every chain node and `d_b - 1` inside every bone, with frames carried along
     /// the chain from the junction plane's normal.
-    fn plan_sections(&self, nodes: &[usize], before: DVec3, after: Option<DVec3>, normal: DVec3) -> Vec<Section> {
+    fn plan_sections(
+        &self,
+        nodes: &[usize],
+        before: DVec3,
+        after: Option<DVec3>,
+        normal: DVec3,
+    ) -> Vec<Section> {
         let p: Vec<DVec3> = nodes.iter().map(|&n| self.skeleton.position(n)).collect();
         let m = p.len() - 1;
         let d_b = self.options.bone_sections;
@@ -308,15 +394,27 @@ impl<'a> Builder<'a> {
         };
         let mut sections = Vec::with_capacity(m * d_b as usize + 1);
         let mut frame = Frame::around(node_axis(0), normal);
-        sections.push(Section { centre: p[0], frame, source: nodes[0] });
+        sections.push(Section {
+            centre: p[0],
+            frame,
+            source: nodes[0],
+        });
         for i in 0..m {
             for s in 1..d_b {
                 let t = s as f64 / d_b as f64;
                 frame = Frame::around(p[i + 1] - p[i], frame.w);
-                sections.push(Section { centre: p[i].lerp(p[i + 1], t), frame, source: nodes[i] });
+                sections.push(Section {
+                    centre: p[i].lerp(p[i + 1], t),
+                    frame,
+                    source: nodes[i],
+                });
             }
             frame = Frame::around(node_axis(i + 1), frame.w);
-            sections.push(Section { centre: p[i + 1], frame, source: nodes[i + 1] });
+            sections.push(Section {
+                centre: p[i + 1],
+                frame,
+                source: nodes[i + 1],
+            });
         }
         sections
     }
@@ -327,7 +425,13 @@ impl<'a> Builder<'a> {
     /// the thighs and arms); a chain that continues the junction's direction (the spine, the
     /// neck) keeps its sections at the joints. `start_centre` and `end_centre` are the centres
     /// of the junctions at the chain's ends.
-    fn shift_junction_sections(&self, nodes: &[usize], sections: &mut [Section], start_centre: DVec3, end_centre: Option<DVec3>) {
+    fn shift_junction_sections(
+        &self,
+        nodes: &[usize],
+        sections: &mut [Section],
+        start_centre: DVec3,
+        end_centre: Option<DVec3>,
+    ) {
         if nodes.len() < 2 {
             return;
         }
@@ -355,20 +459,25 @@ impl<'a> Builder<'a> {
     /// the spine's sections so that their front dips down to the pelvis, and the loop of the
     /// pelvis front is notched there.
     fn fan_axis(&self, frame: &HubFrame, boundary: &[Spoke], normal: DVec3) -> DVec3 {
-        let across = (frame.reference - normal * frame.reference.dot(normal)).normalize_or(normal.any_orthonormal_vector());
+        let across = (frame.reference - normal * frame.reference.dot(normal))
+            .normalize_or(normal.any_orthonormal_vector());
         let (e1, e2) = (across, normal.cross(across));
         let polygon: Vec<[f64; 2]> = boundary
             .iter()
             .map(|s| {
                 let d = (self.positions[s.id as usize] - frame.centre).normalize_or(normal);
-                let (polar, azimuth) = (d.dot(normal).clamp(-1.0, 1.0).acos(), d.dot(e2).atan2(d.dot(e1)));
+                let (polar, azimuth) = (
+                    d.dot(normal).clamp(-1.0, 1.0).acos(),
+                    d.dot(e2).atan2(d.dot(e1)),
+                );
                 [polar * azimuth.cos(), polar * azimuth.sin()]
             })
             .collect();
         match deepest_point(&polygon) {
             Some([x, y]) => {
                 let (polar, azimuth) = (x.hypot(y), y.atan2(x));
-                (normal * polar.cos() + (e1 * azimuth.cos() + e2 * azimuth.sin()) * polar.sin()).normalize_or(normal)
+                (normal * polar.cos() + (e1 * azimuth.cos() + e2 * azimuth.sin()) * polar.sin())
+                    .normalize_or(normal)
             }
             None => normal,
         }
@@ -381,7 +490,9 @@ impl<'a> Builder<'a> {
         let start = self.hubs[h].links[link];
         let (nodes, _) = self.walk_chain(start.inner, start.ring_node);
         let p = |n: usize| self.skeleton.position(n);
-        nodes.get(1).is_none_or(|&next| !turns_away(self.hub_centre(h), p(nodes[0]), p(next)))
+        nodes
+            .get(1)
+            .is_none_or(|&next| !turns_away(self.hub_centre(h), p(nodes[0]), p(next)))
     }
 
     /// Each section belongs to the chain joint nearest to its centre (after any shifts); a
@@ -389,8 +500,14 @@ impl<'a> Builder<'a> {
     fn assign_nearest_sources(&self, nodes: &[usize], sections: &mut [Section]) {
         for section in sections.iter_mut() {
             let distance = |n: usize| (self.skeleton.position(n) - section.centre).length();
-            let nearest = nodes.iter().map(|&n| distance(n)).fold(f64::INFINITY, f64::min);
-            if let Some(&first) = nodes.iter().find(|&&n| distance(n) <= nearest * (1.0 + 1e-9)) {
+            let nearest = nodes
+                .iter()
+                .map(|&n| distance(n))
+                .fold(f64::INFINITY, f64::min);
+            if let Some(&first) = nodes
+                .iter()
+                .find(|&&n| distance(n) <= nearest * (1.0 + 1e-9))
+            {
                 section.source = first;
             }
         }
@@ -399,7 +516,11 @@ impl<'a> Builder<'a> {
     fn chain_bones(&self, nodes: &[usize]) -> Vec<bool> {
         self.bone_nodes
             .iter()
-            .map(|&[a, b]| nodes.windows(2).any(|w| (w[0] == a && w[1] == b) || (w[0] == b && w[1] == a)))
+            .map(|&[a, b]| {
+                nodes
+                    .windows(2)
+                    .any(|w| (w[0] == a && w[1] == b) || (w[0] == b && w[1] == a))
+            })
             .collect()
     }
 
@@ -427,7 +548,12 @@ impl<'a> Builder<'a> {
     }
 
     /// A cap at end node `end`: a ring tilted 45 degrees towards the last bone, and a tip.
-    fn build_cap(&mut self, end: usize, last: &Section, last_ring: &[u32]) -> Result<(), CageError> {
+    fn build_cap(
+        &mut self,
+        end: usize,
+        last: &Section,
+        last_ring: &[u32],
+    ) -> Result<(), CageError> {
         let origin = self.skeleton.position(end);
         let allowed = self.bones_near(&[end]);
         let frame = last.frame;
@@ -436,10 +562,24 @@ impl<'a> Builder<'a> {
             .map(|j| {
                 let radial = frame.direction(j, d_c);
                 let direction = radial + frame.axis;
-                Ray { origin, direction, across: frame.axis.cross(radial), allowed: &allowed, source: end, part: VertexPart::CapRing }
+                Ray {
+                    origin,
+                    direction,
+                    across: frame.axis.cross(radial),
+                    allowed: &allowed,
+                    source: end,
+                    part: VertexPart::CapRing,
+                }
             })
             .collect();
-        rays.push(Ray { origin, direction: frame.axis, across: frame.u, allowed: &allowed, source: end, part: VertexPart::CapTip });
+        rays.push(Ray {
+            origin,
+            direction: frame.axis,
+            across: frame.u,
+            allowed: &allowed,
+            source: end,
+            part: VertexPart::CapTip,
+        });
         let mut cap_ring = self.cast_all(&rays)?;
         let tip = cap_ring.pop().unwrap_or_default();
         faces::strip(&mut self.triangles, last_ring, &cap_ring);
@@ -449,13 +589,23 @@ impl<'a> Builder<'a> {
 
     /// The junction's half-angle vertices, its front and back loops, rings and centres.
     fn build_hub(&mut self, h: usize) -> Result<(), CageError> {
-        let frame = self.frames[h].clone().unwrap_or_else(|| HubFrame::new(self.skeleton, &self.hubs[h], self.hub_centre(h)));
+        let frame = self.frames[h]
+            .clone()
+            .unwrap_or_else(|| HubFrame::new(self.skeleton, &self.hubs[h], self.hub_centre(h)));
         let hub = self.hubs[h].clone();
         let allowed = self.bones_near(&hub.nodes);
         let source = hub.primary();
         let d_c = self.d_c();
-        let views: Vec<RingView> =
-            frame.order.iter().map(|&link| self.views[h][link].unwrap_or(RingView { first: 0, reversed: false })).collect();
+        let views: Vec<RingView> = frame
+            .order
+            .iter()
+            .map(|&link| {
+                self.views[h][link].unwrap_or(RingView {
+                    first: 0,
+                    reversed: false,
+                })
+            })
+            .collect();
         let half_angle_rays: Vec<Ray> = (0..frame.order.len())
             .map(|k| {
                 let last = self.positions[views[k].id(0, d_c) as usize];
@@ -471,8 +621,19 @@ impl<'a> Builder<'a> {
             })
             .collect();
         let half_angles = self.cast_all(&half_angle_rays)?;
-        let continues: Vec<bool> = frame.order.iter().map(|&link| self.link_continues(h, link)).collect();
-        let spoke = |id: u32, own: bool| Spoke { id, origin: if own { self.origins[id as usize].ray_origin } else { frame.centre } };
+        let continues: Vec<bool> = frame
+            .order
+            .iter()
+            .map(|&link| self.link_continues(h, link))
+            .collect();
+        let spoke = |id: u32, own: bool| Spoke {
+            id,
+            origin: if own {
+                self.origins[id as usize].ray_origin
+            } else {
+                frame.centre
+            },
+        };
         let mut front = Vec::new();
         let mut back_counter_clockwise = Vec::new();
         for ((view, &half_angle), &own) in views.iter().zip(&half_angles).zip(&continues) {
@@ -505,7 +666,12 @@ impl<'a> Builder<'a> {
         let normal = self.fan_axis(frame, boundary, normal);
         let loop_directions: Vec<(DVec3, DVec3)> = boundary
             .iter()
-            .map(|s| (s.origin, (self.positions[s.id as usize] - s.origin).normalize_or(normal)))
+            .map(|s| {
+                (
+                    s.origin,
+                    (self.positions[s.id as usize] - s.origin).normalize_or(normal),
+                )
+            })
             .collect();
         let mut rays = Vec::with_capacity((d_r as usize - 1) * boundary.len() + 1);
         for level in 1..d_r {
@@ -519,10 +685,20 @@ impl<'a> Builder<'a> {
                 part: VertexPart::JunctionRing,
             }));
         }
-        rays.push(Ray { origin: frame.centre, direction: normal, across: frame.reference, allowed, source, part: VertexPart::JunctionCentre });
+        rays.push(Ray {
+            origin: frame.centre,
+            direction: normal,
+            across: frame.reference,
+            allowed,
+            source,
+            part: VertexPart::JunctionCentre,
+        });
         let mut ids = self.cast_all(&rays)?;
         let centre = ids.pop().unwrap_or_default();
-        let inner: Vec<Vec<u32>> = ids.chunks(boundary.len().max(1)).map(<[u32]>::to_vec).collect();
+        let inner: Vec<Vec<u32>> = ids
+            .chunks(boundary.len().max(1))
+            .map(<[u32]>::to_vec)
+            .collect();
         let boundary: Vec<u32> = boundary.iter().map(|s| s.id).collect();
         faces::disk(&mut self.triangles, &boundary, &inner, centre);
         Ok(())
@@ -538,34 +714,68 @@ const DEEPEST_POINT_SAMPLES: usize = 64;
 /// character gets the same point. The deepest sample if that mean falls outside (a strongly
 /// bent polygon); `None` if no sample is inside.
 fn deepest_point(polygon: &[[f64; 2]]) -> Option<[f64; 2]> {
-    let (low, high) = polygon.iter().fold(([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]), |(lo, hi), p| {
-        ([lo[0].min(p[0]), lo[1].min(p[1])], [hi[0].max(p[0]), hi[1].max(p[1])])
-    });
+    let (low, high) = polygon.iter().fold(
+        ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
+        |(lo, hi), p| {
+            (
+                [lo[0].min(p[0]), lo[1].min(p[1])],
+                [hi[0].max(p[0]), hi[1].max(p[1])],
+            )
+        },
+    );
     let edges = || (0..polygon.len()).map(|i| (polygon[i], polygon[(i + 1) % polygon.len()]));
     let inside = |q: [f64; 2]| {
-        edges().filter(|(a, b)| (a[1] > q[1]) != (b[1] > q[1]) && q[0] < a[0] + (q[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0])).count() % 2 == 1
+        edges()
+            .filter(|(a, b)| {
+                (a[1] > q[1]) != (b[1] > q[1])
+                    && q[0] < a[0] + (q[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0])
+            })
+            .count()
+            % 2
+            == 1
     };
-    let clearance = |q: [f64; 2]| edges().map(|(a, b)| segment_distance(q, a, b)).fold(f64::INFINITY, f64::min);
-    let step = |k: usize, axis: usize| low[axis] + (high[axis] - low[axis]) * (k as f64 + 0.5) / DEEPEST_POINT_SAMPLES as f64;
+    let clearance = |q: [f64; 2]| {
+        edges()
+            .map(|(a, b)| segment_distance(q, a, b))
+            .fold(f64::INFINITY, f64::min)
+    };
+    let step = |k: usize, axis: usize| {
+        low[axis] + (high[axis] - low[axis]) * (k as f64 + 0.5) / DEEPEST_POINT_SAMPLES as f64
+    };
     let samples: Vec<(f64, [f64; 2])> = (0..DEEPEST_POINT_SAMPLES)
         .flat_map(|i| (0..DEEPEST_POINT_SAMPLES).map(move |j| [step(i, 0), step(j, 1)]))
         .filter(|&q| inside(q))
         .map(|q| (clearance(q), q))
         .collect();
     let weight: f64 = samples.iter().map(|(c, _)| c.powi(4)).sum();
-    let mean = samples.iter().fold([0.0; 2], |m, (c, q)| [m[0] + c.powi(4) * q[0], m[1] + c.powi(4) * q[1]]);
+    let mean = samples.iter().fold([0.0; 2], |m, (c, q)| {
+        [m[0] + c.powi(4) * q[0], m[1] + c.powi(4) * q[1]]
+    });
     let mean = [mean[0] / weight, mean[1] / weight];
     if weight > 0.0 && inside(mean) {
         return Some(mean);
     }
-    samples.iter().fold(None, |best: Option<(f64, [f64; 2])>, &c| if best.is_some_and(|b| b.0 >= c.0) { best } else { Some(c) }).map(|(_, q)| q)
+    samples
+        .iter()
+        .fold(None, |best: Option<(f64, [f64; 2])>, &c| {
+            if best.is_some_and(|b| b.0 >= c.0) {
+                best
+            } else {
+                Some(c)
+            }
+        })
+        .map(|(_, q)| q)
 }
 
 /// Distance from `q` to the segment `a b` in the plane.
 fn segment_distance(q: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     let (ab, aq) = ([b[0] - a[0], b[1] - a[1]], [q[0] - a[0], q[1] - a[1]]);
     let length = ab[0] * ab[0] + ab[1] * ab[1];
-    let t = if length > 0.0 { ((aq[0] * ab[0] + aq[1] * ab[1]) / length).clamp(0.0, 1.0) } else { 0.0 };
+    let t = if length > 0.0 {
+        ((aq[0] * ab[0] + aq[1] * ab[1]) / length).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     (aq[0] - t * ab[0]).hypot(aq[1] - t * ab[1])
 }
 
@@ -610,7 +820,8 @@ fn slerp(a: DVec3, b: DVec3, t: f64) -> DVec3 {
     let sin = angle.sin();
     if sin < 1e-9 {
         let side = a.any_orthonormal_vector();
-        return (a * (std::f64::consts::PI * t).cos() + side * (std::f64::consts::PI * t).sin()).normalize();
+        return (a * (std::f64::consts::PI * t).cos() + side * (std::f64::consts::PI * t).sin())
+            .normalize();
     }
     (a * ((1.0 - t) * angle).sin() / sin + b * (t * angle).sin() / sin).normalize()
 }

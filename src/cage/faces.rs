@@ -76,6 +76,11 @@ mod tests {
         disk(&mut faces, &boundary, &inner, 15);
         let reversed: Vec<u32> = boundary.iter().rev().copied().collect();
         disk(&mut faces, &reversed, &[], 16);
-        assert_eq!(Topology::of_closed_surface(17, &faces).unwrap().euler_characteristic(), 2);
+        assert_eq!(
+            Topology::of_closed_surface(17, &faces)
+                .unwrap()
+                .euler_characteristic(),
+            2
+        );
     }
 }

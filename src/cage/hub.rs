@@ -62,7 +62,11 @@ pub fn find_hubs(skeleton: &CageSkeleton) -> Vec<Hub> {
         let mut links: Vec<Link> = nodes
             .iter()
             .flat_map(|&inner| {
-                skeleton.neighbours(inner).into_iter().filter(|&m| !in_hub[m]).map(move |ring_node| Link { inner, ring_node })
+                skeleton
+                    .neighbours(inner)
+                    .into_iter()
+                    .filter(|&m| !in_hub[m])
+                    .map(move |ring_node| Link { inner, ring_node })
             })
             .collect();
         links.sort_by_key(|l| l.ring_node);
@@ -90,10 +94,15 @@ fn hub_membership(skeleton: &CageSkeleton) -> Vec<bool> {
 
 /// Whether the bone `junction -> node` leaves nearly parallel to another bone of the junction.
 fn runs_alongside_another_link(skeleton: &CageSkeleton, junction: usize, node: usize) -> bool {
-    let direction = |m: usize| (skeleton.position(m) - skeleton.position(junction)).normalize_or_zero();
+    let direction =
+        |m: usize| (skeleton.position(m) - skeleton.position(junction)).normalize_or_zero();
     let own = direction(node);
     let limit = ABSORB_PARALLEL_DEGREES.to_radians().cos();
-    skeleton.neighbours(junction).into_iter().filter(|&m| m != node).any(|m| own.dot(direction(m)) > limit)
+    skeleton
+        .neighbours(junction)
+        .into_iter()
+        .filter(|&m| m != node)
+        .any(|m| own.dot(direction(m)) > limit)
 }
 
 /// Whether the bone after `from -> node` turns by more than the absorb angle.
@@ -150,12 +159,23 @@ impl HubFrame {
 
     /// The same hub seen from the other side.
     pub fn flip(&self, skeleton: &CageSkeleton, hub: &Hub) -> HubFrame {
-        HubFrame::with_normal(&link_directions(skeleton, hub, self.centre), self.centre, -self.normal)
+        HubFrame::with_normal(
+            &link_directions(skeleton, hub, self.centre),
+            self.centre,
+            -self.normal,
+        )
     }
 
     fn with_normal(directions: &[DVec3], centre: DVec3, normal: DVec3) -> HubFrame {
-        let reference = (directions[0] - normal * directions[0].dot(normal)).normalize_or(normal.any_orthonormal_vector());
-        let mut frame = HubFrame { centre, normal, reference, order: Vec::new(), angles: Vec::new() };
+        let reference = (directions[0] - normal * directions[0].dot(normal))
+            .normalize_or(normal.any_orthonormal_vector());
+        let mut frame = HubFrame {
+            centre,
+            normal,
+            reference,
+            order: Vec::new(),
+            angles: Vec::new(),
+        };
         frame.angles = directions.iter().map(|&d| frame.angle_of(d)).collect();
         let angles = &frame.angles;
         let mut order: Vec<usize> = (0..directions.len()).collect();
@@ -176,7 +196,10 @@ impl HubFrame {
     /// The angle of `direction` around the normal, in [0, 2 pi).
     pub fn angle_of(&self, direction: DVec3) -> f64 {
         let side = self.normal.cross(self.reference);
-        direction.dot(side).atan2(direction.dot(self.reference)).rem_euclid(std::f64::consts::TAU)
+        direction
+            .dot(side)
+            .atan2(direction.dot(self.reference))
+            .rem_euclid(std::f64::consts::TAU)
     }
 
     /// The angle halfway between the ring vertices that bound the gap after sorted link `k`,
@@ -209,7 +232,11 @@ fn counter_clockwise_gap(from: f64, to: f64) -> f64 {
 
 /// The centroid of a hub's ring nodes.
 pub fn ring_centroid(skeleton: &CageSkeleton, hub: &Hub) -> DVec3 {
-    hub.links.iter().map(|l| skeleton.position(l.ring_node)).sum::<DVec3>() / hub.links.len() as f64
+    hub.links
+        .iter()
+        .map(|l| skeleton.position(l.ring_node))
+        .sum::<DVec3>()
+        / hub.links.len() as f64
 }
 
 fn link_directions(skeleton: &CageSkeleton, hub: &Hub, centre: DVec3) -> Vec<DVec3> {
@@ -217,7 +244,10 @@ fn link_directions(skeleton: &CageSkeleton, hub: &Hub, centre: DVec3) -> Vec<DVe
         .iter()
         .map(|l| {
             let d = skeleton.position(l.ring_node) - centre;
-            d.normalize_or((skeleton.position(l.ring_node) - skeleton.position(l.inner)).normalize_or(DVec3::X))
+            d.normalize_or(
+                (skeleton.position(l.ring_node) - skeleton.position(l.inner))
+                    .normalize_or(DVec3::X),
+            )
         })
         .collect()
 }
@@ -225,13 +255,21 @@ fn link_directions(skeleton: &CageSkeleton, hub: &Hub, centre: DVec3) -> Vec<DVe
 /// How the links turn around `normal` in rig order: the sum of cross products of consecutive
 /// directions. Positive when rig order runs counter-clockwise.
 fn signed_turn(directions: &[DVec3], normal: DVec3) -> f64 {
-    (0..directions.len()).map(|i| directions[i].cross(directions[(i + 1) % directions.len()]).dot(normal)).sum()
+    (0..directions.len())
+        .map(|i| {
+            directions[i]
+                .cross(directions[(i + 1) % directions.len()])
+                .dot(normal)
+        })
+        .sum()
 }
 
 /// Normal of the best-fit plane through the origin of unit directions: the eigenvector of the
 /// smallest eigenvalue of sum(d d^T).
 fn plane_normal(directions: &[DVec3]) -> DVec3 {
-    let scatter = directions.iter().fold(DMat3::ZERO, |m, d| m + DMat3::from_cols(*d * d.x, *d * d.y, *d * d.z));
+    let scatter = directions.iter().fold(DMat3::ZERO, |m, d| {
+        m + DMat3::from_cols(*d * d.x, *d * d.y, *d * d.z)
+    });
     smallest_eigenvector(scatter)
 }
 
@@ -256,7 +294,9 @@ pub fn smallest_eigenvector(m: DMat3) -> DVec3 {
             rotate(&mut a, &mut v, p, q, c, s);
         }
     }
-    let smallest = (0..3).min_by(|&i, &j| a[i][i].total_cmp(&a[j][j])).unwrap_or(0);
+    let smallest = (0..3)
+        .min_by(|&i, &j| a[i][i].total_cmp(&a[j][j]))
+        .unwrap_or(0);
     DVec3::new(v[smallest][0], v[smallest][1], v[smallest][2]).normalize()
 }
 
@@ -286,7 +326,11 @@ mod tests {
 
     #[test]
     fn eigenvector_of_a_flat_scatter_is_its_normal() {
-        let dirs = [DVec3::X, DVec3::new(-0.5, 0.8, 0.0).normalize(), DVec3::new(-0.3, -0.9, 0.0).normalize()];
+        let dirs = [
+            DVec3::X,
+            DVec3::new(-0.5, 0.8, 0.0).normalize(),
+            DVec3::new(-0.3, -0.9, 0.0).normalize(),
+        ];
         let n = plane_normal(&dirs);
         assert!((n.z.abs() - 1.0).abs() < 1e-12, "{n}");
         let tilted = DMat3::from_rotation_x(0.7) * DMat3::from_rotation_y(-1.1);
@@ -307,10 +351,17 @@ mod tests {
         // A ring vertex may lie outside its link's angle; the middle is still in the gap.
         assert!((frame.ring_gap_bisector(0, at(0.3), at(2.3)) - 1.3).abs() < 1e-12);
         // The gap after the last link wraps around.
-        let middle = frame.ring_gap_bisector(1, at(2.5), at(0.2)).rem_euclid(std::f64::consts::TAU);
+        let middle = frame
+            .ring_gap_bisector(1, at(2.5), at(0.2))
+            .rem_euclid(std::f64::consts::TAU);
         assert!((middle - (2.5 + 0.5 * (0.2 - 2.5 + std::f64::consts::TAU))).abs() < 1e-12);
         // Vertices that do not bound the gap fall back to the middle of the links' gap.
         assert!((frame.ring_gap_bisector(0, at(1.0), at(0.7)) - 1.25).abs() < 1e-12);
-        assert!((frame.ring_gap_bisector(1, at(0.3), at(2.1)) - (2.0 + 0.5 * (std::f64::consts::TAU - 1.5))).abs() < 1e-12);
+        assert!(
+            (frame.ring_gap_bisector(1, at(0.3), at(2.1))
+                - (2.0 + 0.5 * (std::f64::consts::TAU - 1.5)))
+                .abs()
+                < 1e-12
+        );
     }
 }

@@ -61,25 +61,44 @@ pub struct CageOptions {
 
 impl Default for CageOptions {
     fn default() -> Self {
-        CageOptions { cross_section: 8, bone_sections: 8, rings: 4, overshoot: OvershootOptions::default() }
+        CageOptions {
+            cross_section: 8,
+            bone_sections: 8,
+            rings: 4,
+            overshoot: OvershootOptions::default(),
+        }
     }
 }
 
 impl CageOptions {
     pub fn with_density(cross_section: u32, bone_sections: u32, rings: u32) -> Self {
-        CageOptions { cross_section, bone_sections, rings, ..CageOptions::default() }
+        CageOptions {
+            cross_section,
+            bone_sections,
+            rings,
+            ..CageOptions::default()
+        }
     }
 
     pub fn validate(&self) -> Result<(), CageError> {
         let d = (self.cross_section, self.bone_sections, self.rings);
         if !(4..=64).contains(&d.0) || d.0 % 2 != 0 {
-            return Err(CageError::InvalidOptions(format!("d_c = {} must be even and within 4..=64", d.0)));
+            return Err(CageError::InvalidOptions(format!(
+                "d_c = {} must be even and within 4..=64",
+                d.0
+            )));
         }
         if !(1..=64).contains(&d.1) {
-            return Err(CageError::InvalidOptions(format!("d_b = {} must be within 1..=64", d.1)));
+            return Err(CageError::InvalidOptions(format!(
+                "d_b = {} must be within 1..=64",
+                d.1
+            )));
         }
         if !(1..=32).contains(&d.2) {
-            return Err(CageError::InvalidOptions(format!("d_r = {} must be within 1..=32", d.2)));
+            return Err(CageError::InvalidOptions(format!(
+                "d_r = {} must be within 1..=32",
+                d.2
+            )));
         }
         let o = &self.overshoot;
         let tuning_ok = o.deflection_degrees.is_finite()
@@ -195,7 +214,9 @@ pub fn build_cage(
     progress.report("cage", 0.0)?;
     let bvh = skin.bvh();
     if let Some(node) = (0..skeleton.len()).find(|&n| !bvh.contains(skeleton.position(n))) {
-        return Err(CageError::JointOutsideSkin { joint: skeleton.name(node).to_string() });
+        return Err(CageError::JointOutsideSkin {
+            joint: skeleton.name(node).to_string(),
+        });
     }
     let cage = builder::Builder::new(bvh, skeleton, options).build(&progress)?;
     progress.report("cage", 1.0)?;

@@ -36,7 +36,11 @@ pub struct OvershootOptions {
 
 impl Default for OvershootOptions {
     fn default() -> Self {
-        OvershootOptions { deflection_degrees: 6.0, rays_per_ring: 8, distance_tolerance: 0.3 }
+        OvershootOptions {
+            deflection_degrees: 6.0,
+            rays_per_ring: 8,
+            distance_tolerance: 0.3,
+        }
     }
 }
 
@@ -82,7 +86,11 @@ impl BoneSegments {
 
 pub fn point_segment_distance(p: DVec3, a: DVec3, b: DVec3) -> f64 {
     let ab = b - a;
-    let t = if ab.length_squared() > 0.0 { ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0) } else { 0.0 };
+    let t = if ab.length_squared() > 0.0 {
+        ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     (p - (a + ab * t)).length()
 }
 
@@ -96,7 +104,9 @@ pub struct RayCaster<'a> {
 impl RayCaster<'_> {
     /// First exit of the ray from inside the skin: a hit whose face the ray leaves through.
     pub fn exit(&self, origin: DVec3, direction: DVec3) -> Option<RayHit> {
-        self.bvh.first_hit(origin, direction, f64::INFINITY).filter(|h| h.facing > 0.0)
+        self.bvh
+            .first_hit(origin, direction, f64::INFINITY)
+            .filter(|h| h.facing > 0.0)
     }
 
     /// Casts `direction` from `origin` for a vertex whose own bones are `allowed`.
@@ -107,19 +117,39 @@ impl RayCaster<'_> {
     ///
     /// With `in_plane`, the retries stay in the plane perpendicular to `across` (a
     /// cross-section's plane), so neighbouring sections cannot cross each other.
-    pub fn cast(&self, origin: DVec3, direction: DVec3, across: DVec3, in_plane: bool, allowed: &[bool]) -> Option<CastResult> {
+    pub fn cast(
+        &self,
+        origin: DVec3,
+        direction: DVec3,
+        across: DVec3,
+        in_plane: bool,
+        allowed: &[bool],
+    ) -> Option<CastResult> {
         let direction = direction.normalize();
-        let u = (across - direction * across.dot(direction)).normalize_or(direction.any_orthonormal_vector());
-        let sideways = if in_plane { (direction.cross(u), DVec3::ZERO) } else { (u, direction.cross(u)) };
+        let u = (across - direction * across.dot(direction))
+            .normalize_or(direction.any_orthonormal_vector());
+        let sideways = if in_plane {
+            (direction.cross(u), DVec3::ZERO)
+        } else {
+            (u, direction.cross(u))
+        };
         let nominal = self.exit(origin, direction);
         let mut retries = self.retry_ring(direction, sideways, 1);
-        let mut retry_hits: Vec<Option<RayHit>> = retries.iter().map(|d| self.exit(origin, *d)).collect();
+        let mut retry_hits: Vec<Option<RayHit>> =
+            retries.iter().map(|d| self.exit(origin, *d)).collect();
         let median = median_distance(retry_hits.iter().flatten().map(|h| h.t));
         // Equal distances (a skin point nearest to a joint two bones share) count as its own.
         let acceptable = |h: &RayHit| self.bones.belongs(h.point, allowed, 1e-9);
-        let agrees = |h: &RayHit| median.is_none_or(|m| (h.t - m).abs() <= self.options.distance_tolerance * m);
+        let agrees = |h: &RayHit| {
+            median.is_none_or(|m| (h.t - m).abs() <= self.options.distance_tolerance * m)
+        };
         if let Some(hit) = nominal.filter(|h| acceptable(h) && agrees(h)) {
-            return Some(CastResult { hit, direction, replaced: false, unresolved: false });
+            return Some(CastResult {
+                hit,
+                direction,
+                replaced: false,
+                unresolved: false,
+            });
         }
         // Sections look in their own plane first and leave it only when that finds nothing.
         let cone = (u, direction.cross(u));
@@ -131,18 +161,34 @@ impl RayCaster<'_> {
                     retry_hits.extend(more.iter().map(|d| self.exit(origin, *d)));
                     retries.extend(more);
                 }
-                let candidates: Vec<(usize, RayHit)> =
-                    retry_hits.iter().enumerate().filter_map(|(i, h)| h.filter(acceptable).map(|h| (i, h))).collect();
+                let candidates: Vec<(usize, RayHit)> = retry_hits
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(i, h)| h.filter(acceptable).map(|h| (i, h)))
+                    .collect();
                 if let Some(target) = median_distance(candidates.iter().map(|(_, h)| h.t)) {
                     let (i, hit) = nearest_to(&candidates, target)?;
-                    return Some(CastResult { hit, direction: retries[i], replaced: true, unresolved: false });
+                    return Some(CastResult {
+                        hit,
+                        direction: retries[i],
+                        replaced: true,
+                        unresolved: false,
+                    });
                 }
             }
         }
-        let fallback = nominal
-            .map(|h| (h, direction))
-            .or_else(|| retry_hits.iter().zip(&retries).find_map(|(h, d)| h.map(|h| (h, *d))))?;
-        Some(CastResult { hit: fallback.0, direction: fallback.1, replaced: nominal.is_none(), unresolved: true })
+        let fallback = nominal.map(|h| (h, direction)).or_else(|| {
+            retry_hits
+                .iter()
+                .zip(&retries)
+                .find_map(|(h, d)| h.map(|h| (h, *d)))
+        })?;
+        Some(CastResult {
+            hit: fallback.0,
+            direction: fallback.1,
+            replaced: nominal.is_none(),
+            unresolved: true,
+        })
     }
 
     /// Moves the vertices of one cross-section (rays from `origin`) that left the skin into a
@@ -150,14 +196,28 @@ impl RayCaster<'_> {
     /// median exit distance) on along their ray to the next exit that is at least that far, at
     /// most [`CAVITY_FAR`] times the median and still on their own bones (`allowed`). Returns
     /// how many moved.
-    pub fn skip_cavities(&self, origin: DVec3, casts: &mut [Option<CastResult>], allowed: &[bool]) -> usize {
+    pub fn skip_cavities(
+        &self,
+        origin: DVec3,
+        casts: &mut [Option<CastResult>],
+        allowed: &[bool],
+    ) -> usize {
         let Some(median) = median_distance(casts.iter().flatten().map(|c| c.hit.t)) else {
             return 0;
         };
         let (near, far) = (CAVITY_SHORT * median, CAVITY_FAR * median);
         let mut moved = 0;
         for cast in casts.iter_mut().flatten().filter(|c| c.hit.t < near) {
-            let beyond = self.bvh.all_hits(origin, cast.direction).into_iter().find(|h| h.facing > 0.0 && h.t >= near && h.t <= far && self.bones.belongs(h.point, allowed, 1e-9));
+            let beyond = self
+                .bvh
+                .all_hits(origin, cast.direction)
+                .into_iter()
+                .find(|h| {
+                    h.facing > 0.0
+                        && h.t >= near
+                        && h.t <= far
+                        && self.bones.belongs(h.point, allowed, 1e-9)
+                });
             if let Some(hit) = beyond {
                 cast.hit = hit;
                 moved += 1;
@@ -172,7 +232,9 @@ impl RayCaster<'_> {
     fn retry_ring(&self, direction: DVec3, (u, v): (DVec3, DVec3), ring: u32) -> Vec<DVec3> {
         let n = self.options.rays_per_ring;
         let step = self.options.deflection_degrees.to_radians();
-        let tilted = |tilt: f64, sideways: DVec3| (direction * tilt.cos() + sideways * tilt.sin()).normalize();
+        let tilted = |tilt: f64, sideways: DVec3| {
+            (direction * tilt.cos() + sideways * tilt.sin()).normalize()
+        };
         if v == DVec3::ZERO {
             let per_side = n.div_ceil(2);
             return (0..n)
@@ -185,7 +247,8 @@ impl RayCaster<'_> {
         let tilt = step * ring as f64;
         (0..n)
             .map(|k| {
-                let azimuth = std::f64::consts::TAU * (k as f64 + 0.5 * ((ring - 1) % 2) as f64) / n as f64;
+                let azimuth =
+                    std::f64::consts::TAU * (k as f64 + 0.5 * ((ring - 1) % 2) as f64) / n as f64;
                 tilted(tilt, u * azimuth.cos() + v * azimuth.sin())
             })
             .collect()
@@ -197,8 +260,14 @@ impl RayCaster<'_> {
 /// does not depend on the last bits of the geometry (a rotated character chooses the same).
 fn nearest_to(candidates: &[(usize, RayHit)], target: f64) -> Option<(usize, RayHit)> {
     let gap = |h: &RayHit| (h.t - target).abs();
-    let best = candidates.iter().map(|(_, h)| gap(h)).fold(f64::INFINITY, f64::min);
-    candidates.iter().find(|(_, h)| gap(h) <= best + 1e-9 * target).copied()
+    let best = candidates
+        .iter()
+        .map(|(_, h)| gap(h))
+        .fold(f64::INFINITY, f64::min);
+    candidates
+        .iter()
+        .find(|(_, h)| gap(h) <= best + 1e-9 * target)
+        .copied()
 }
 
 fn median_distance(values: impl Iterator<Item = f64>) -> Option<f64> {
@@ -229,30 +298,81 @@ mod tests {
         let pocket = crate::test_meshes::unit_cube();
         let mut positions = ball.positions.clone();
         let offset = positions.len() as u32;
-        positions.extend(pocket.positions.iter().map(|&p| DVec3::new(0.3, -0.1, -0.1) + (p - DVec3::splat(-0.5)) * DVec3::new(0.2, 0.2, 0.2)));
+        positions.extend(pocket.positions.iter().map(|&p| {
+            DVec3::new(0.3, -0.1, -0.1) + (p - DVec3::splat(-0.5)) * DVec3::new(0.2, 0.2, 0.2)
+        }));
         let mut triangles = ball.triangles.clone();
-        triangles.extend(pocket.triangles.iter().map(|t| [t[0] + offset, t[2] + offset, t[1] + offset]));
+        triangles.extend(
+            pocket
+                .triangles
+                .iter()
+                .map(|t| [t[0] + offset, t[2] + offset, t[1] + offset]),
+        );
         let bvh = TriangleBvh::new(&positions, &triangles).unwrap();
-        let bones = BoneSegments { segments: vec![[-DVec3::Z, DVec3::Z]] };
-        let caster = RayCaster { bvh: &bvh, bones: &bones, options: OvershootOptions::default() };
-        let directions: Vec<DVec3> = (0..8).map(|k| DVec3::new((k as f64 * 0.785).cos(), (k as f64 * 0.785).sin(), 0.0)).collect();
+        let bones = BoneSegments {
+            segments: vec![[-DVec3::Z, DVec3::Z]],
+        };
+        let caster = RayCaster {
+            bvh: &bvh,
+            bones: &bones,
+            options: OvershootOptions::default(),
+        };
+        let directions: Vec<DVec3> = (0..8)
+            .map(|k| DVec3::new((k as f64 * 0.785).cos(), (k as f64 * 0.785).sin(), 0.0))
+            .collect();
         let mut casts: Vec<Option<CastResult>> = directions
             .iter()
-            .map(|&d| caster.exit(DVec3::ZERO, d).map(|hit| CastResult { hit, direction: d, replaced: false, unresolved: false }))
+            .map(|&d| {
+                caster.exit(DVec3::ZERO, d).map(|hit| CastResult {
+                    hit,
+                    direction: d,
+                    replaced: false,
+                    unresolved: false,
+                })
+            })
             .collect();
-        assert!((casts[0].unwrap().hit.t - 0.3).abs() < 1e-9, "the +x ray first leaves into the pocket");
+        assert!(
+            (casts[0].unwrap().hit.t - 0.3).abs() < 1e-9,
+            "the +x ray first leaves into the pocket"
+        );
         let before: Vec<RayHit> = casts.iter().map(|c| c.unwrap().hit).collect();
         assert_eq!(caster.skip_cavities(DVec3::ZERO, &mut casts, &[true]), 1);
-        assert!(casts[0].unwrap().hit.t > 0.95, "it moves on to the ball's surface: {}", casts[0].unwrap().hit.t);
-        assert!(casts[1..].iter().zip(&before[1..]).all(|(c, b)| c.unwrap().hit == *b), "the other rays keep their hits");
+        assert!(
+            casts[0].unwrap().hit.t > 0.95,
+            "it moves on to the ball's surface: {}",
+            casts[0].unwrap().hit.t
+        );
+        assert!(
+            casts[1..]
+                .iter()
+                .zip(&before[1..])
+                .all(|(c, b)| c.unwrap().hit == *b),
+            "the other rays keep their hits"
+        );
         // The same pocket on another limb's bone (nothing allowed here) keeps the first exit.
-        let mut casts: Vec<Option<CastResult>> = before.iter().zip(&directions).map(|(&hit, &direction)| Some(CastResult { hit, direction, replaced: false, unresolved: false })).collect();
+        let mut casts: Vec<Option<CastResult>> = before
+            .iter()
+            .zip(&directions)
+            .map(|(&hit, &direction)| {
+                Some(CastResult {
+                    hit,
+                    direction,
+                    replaced: false,
+                    unresolved: false,
+                })
+            })
+            .collect();
         assert_eq!(caster.skip_cavities(DVec3::ZERO, &mut casts, &[false]), 0);
     }
 
     #[test]
     fn nearest_splits_allowed_and_other_bones() {
-        let bones = BoneSegments { segments: vec![[DVec3::ZERO, DVec3::X], [DVec3::new(0.0, 5.0, 0.0), DVec3::new(1.0, 5.0, 0.0)]] };
+        let bones = BoneSegments {
+            segments: vec![
+                [DVec3::ZERO, DVec3::X],
+                [DVec3::new(0.0, 5.0, 0.0), DVec3::new(1.0, 5.0, 0.0)],
+            ],
+        };
         let p = DVec3::new(0.5, 1.0, 0.0);
         assert_eq!(bones.nearest(p, &[true, false]), (1.0, 4.0));
         assert!(bones.belongs(p, &[true, false], 0.0));

@@ -2,8 +2,8 @@
 //! one-shot streaming map.
 
 use super::{
-    free_handle, new_handle, boundary, cage::cagecast_cage, cagecast_progress_fn, cagecast_status, handle, mesh::read_points, out_param, output,
-    with_progress, CallResult,
+    boundary, cage::cagecast_cage, cagecast_progress_fn, cagecast_status, free_handle, handle,
+    mesh::read_points, new_handle, out_param, output, with_progress, CallResult,
 };
 use crate::mvc::{map_points, Binding};
 use glam::DVec3;
@@ -43,7 +43,9 @@ pub unsafe extern "C" fn cagecast_binding_create(
         let cage = &unsafe { handle(cage, "cage") }?.cage;
         let points = unsafe { read_points(points, point_count, "points") }?;
         let out = unsafe { out_param(out_binding, "out_binding") }?;
-        let binding = with_progress(progress, user_data, |p| Binding::new(&cage.positions, &cage.triangles, &points, p))?;
+        let binding = with_progress(progress, user_data, |p| {
+            Binding::new(&cage.positions, &cage.triangles, &points, p)
+        })?;
         *out = new_handle(cagecast_binding { binding });
         Ok(())
     })
@@ -93,7 +95,8 @@ pub unsafe extern "C" fn cagecast_binding_deform_positions(
 ) -> cagecast_status {
     boundary(|| {
         let binding = &unsafe { handle(binding, "binding") }?.binding;
-        let positions = unsafe { read_points(cage_positions, cage_vertex_count, "cage_positions") }?;
+        let positions =
+            unsafe { read_points(cage_positions, cage_vertex_count, "cage_positions") }?;
         let mut moved = vec![DVec3::ZERO; binding.point_count()];
         binding.deform(&positions, &mut moved)?;
         write_points(&moved, out_points, capacity)
@@ -121,7 +124,13 @@ pub unsafe extern "C" fn cagecast_map_points(
         unsafe { output(out_points, capacity, point_count * 3, "out_points") }?;
         crate::retarget::check_same_connectivity(template, target)?;
         let mapped = with_progress(progress, user_data, |p| {
-            map_points(&template.positions, &template.triangles, &target.positions, &points, p)
+            map_points(
+                &template.positions,
+                &template.triangles,
+                &target.positions,
+                &points,
+                p,
+            )
         })?;
         write_points(&mapped, out_points, capacity)
     })

@@ -1,8 +1,8 @@
 //! `cagecast_cage`: a cage built around a skin from its skeleton.
 
 use super::{
-    free_handle, new_handle, boundary, cagecast_progress_fn, cagecast_status, handle, input, out_param, output, with_progress,
-    mesh::cagecast_mesh, skeleton::cagecast_skeleton,
+    boundary, cagecast_progress_fn, cagecast_status, free_handle, handle, input,
+    mesh::cagecast_mesh, new_handle, out_param, output, skeleton::cagecast_skeleton, with_progress,
 };
 use crate::cage::{build_cage, Cage, CageOptions, OvershootOptions};
 use crate::skeleton::CageSkeleton;
@@ -105,11 +105,17 @@ pub unsafe extern "C" fn cagecast_cage_build(
     boundary(|| {
         let skin = &unsafe { handle(skin, "skin") }?.mesh;
         let skeleton = &unsafe { handle(skeleton, "skeleton") }?.skeleton;
-        let ends: Vec<usize> = unsafe { input(end_joints, end_joint_count, "end_joints") }?.iter().map(|&e| e as usize).collect();
-        let options = unsafe { options.as_ref() }.map_or_else(CageOptions::default, CageOptions::from);
+        let ends: Vec<usize> = unsafe { input(end_joints, end_joint_count, "end_joints") }?
+            .iter()
+            .map(|&e| e as usize)
+            .collect();
+        let options =
+            unsafe { options.as_ref() }.map_or_else(CageOptions::default, CageOptions::from);
         let out = unsafe { out_param(out_cage, "out_cage") }?;
         let cage_skeleton = CageSkeleton::new(skeleton, &ends)?;
-        let cage = with_progress(progress, user_data, |p| build_cage(skin, &cage_skeleton, &options, p))?;
+        let cage = with_progress(progress, user_data, |p| {
+            build_cage(skin, &cage_skeleton, &options, p)
+        })?;
         *out = new_handle(cagecast_cage { cage });
         Ok(())
     })
@@ -136,7 +142,11 @@ pub unsafe extern "C" fn cagecast_cage_triangle_count(cage: *const cagecast_cage
 /// Copies the vertex positions as xyz triples into `out`, which must hold
 /// `3 * cagecast_cage_vertex_count(cage)` doubles (`capacity` is its size in doubles).
 #[no_mangle]
-pub unsafe extern "C" fn cagecast_cage_copy_positions(cage: *const cagecast_cage, out: *mut f64, capacity: usize) -> cagecast_status {
+pub unsafe extern "C" fn cagecast_cage_copy_positions(
+    cage: *const cagecast_cage,
+    out: *mut f64,
+    capacity: usize,
+) -> cagecast_status {
     boundary(|| {
         let cage = &unsafe { handle(cage, "cage") }?.cage;
         let target = unsafe { output(out, capacity, cage.positions.len() * 3, "out") }?;
@@ -150,7 +160,11 @@ pub unsafe extern "C" fn cagecast_cage_copy_positions(cage: *const cagecast_cage
 /// Copies the triangles (3 vertex indices each, counter-clockwise seen from outside) into
 /// `out`, which must hold `3 * cagecast_cage_triangle_count(cage)` elements.
 #[no_mangle]
-pub unsafe extern "C" fn cagecast_cage_copy_triangles(cage: *const cagecast_cage, out: *mut u32, capacity: usize) -> cagecast_status {
+pub unsafe extern "C" fn cagecast_cage_copy_triangles(
+    cage: *const cagecast_cage,
+    out: *mut u32,
+    capacity: usize,
+) -> cagecast_status {
     boundary(|| {
         let cage = &unsafe { handle(cage, "cage") }?.cage;
         let target = unsafe { output(out, capacity, cage.triangles.len() * 3, "out") }?;
@@ -177,15 +191,31 @@ pub unsafe extern "C" fn cagecast_cage_copy_sources(
         let n = cage.origins.len();
         if !out_joints.is_null() {
             let joints = unsafe { output(out_joints, capacity, n, "out_joints") }?;
-            joints.iter_mut().zip(&cage.origins).for_each(|(o, v)| *o = v.joint as u32);
+            joints
+                .iter_mut()
+                .zip(&cage.origins)
+                .for_each(|(o, v)| *o = v.joint as u32);
         }
         if !out_faces.is_null() {
             let faces = unsafe { output(out_faces, capacity, n, "out_faces") }?;
-            faces.iter_mut().zip(&cage.origins).for_each(|(o, v)| *o = v.face);
+            faces
+                .iter_mut()
+                .zip(&cage.origins)
+                .for_each(|(o, v)| *o = v.face);
         }
         if !out_barycentrics.is_null() {
-            let weights = unsafe { output(out_barycentrics, capacity.saturating_mul(3), 3 * n, "out_barycentrics") }?;
-            weights.chunks_exact_mut(3).zip(&cage.origins).for_each(|(o, v)| o.copy_from_slice(&v.barycentric));
+            let weights = unsafe {
+                output(
+                    out_barycentrics,
+                    capacity.saturating_mul(3),
+                    3 * n,
+                    "out_barycentrics",
+                )
+            }?;
+            weights
+                .chunks_exact_mut(3)
+                .zip(&cage.origins)
+                .for_each(|(o, v)| o.copy_from_slice(&v.barycentric));
         }
         Ok(())
     })
@@ -193,7 +223,10 @@ pub unsafe extern "C" fn cagecast_cage_copy_sources(
 
 /// Writes the construction counts to `out_stats`.
 #[no_mangle]
-pub unsafe extern "C" fn cagecast_cage_get_stats(cage: *const cagecast_cage, out_stats: *mut cagecast_cage_stats) -> cagecast_status {
+pub unsafe extern "C" fn cagecast_cage_get_stats(
+    cage: *const cagecast_cage,
+    out_stats: *mut cagecast_cage_stats,
+) -> cagecast_status {
     boundary(|| {
         let cage = &unsafe { handle(cage, "cage") }?.cage;
         *unsafe { out_param(out_stats, "out_stats") }? = cagecast_cage_stats {

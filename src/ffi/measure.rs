@@ -1,6 +1,9 @@
 //! Fit measurement through the C ABI: Metro-style point-to-surface distances.
 
-use super::{boundary, cagecast_progress_fn, cagecast_status, handle, mesh::cagecast_mesh, mesh::read_points, out_param, with_progress};
+use super::{
+    boundary, cagecast_progress_fn, cagecast_status, handle, mesh::cagecast_mesh,
+    mesh::read_points, out_param, with_progress,
+};
 use crate::metrics::one_sided_distance;
 use std::ffi::c_void;
 
@@ -36,7 +39,9 @@ pub unsafe extern "C" fn cagecast_measure_distance(
         if points.is_empty() {
             return Err(crate::mvc::MvcError::EmptyPoints.into());
         }
-        let stats = with_progress(progress, user_data, |p| one_sided_distance(&points, surface.bvh(), None, &p))?;
+        let stats = with_progress(progress, user_data, |p| {
+            one_sided_distance(&points, surface.bvh(), None, &p)
+        })?;
         let diagonal = surface.diagonal();
         *out = cagecast_distance_stats {
             count: stats.count,

@@ -1,6 +1,6 @@
 //! `cagecast_mesh`: a validated, triangulated closed surface (a skin).
 
-use super::{free_handle, new_handle, boundary, handle, input, out_param, output, cagecast_status};
+use super::{boundary, cagecast_status, free_handle, handle, input, new_handle, out_param, output};
 use crate::mesh::Mesh;
 use glam::DVec3;
 
@@ -13,9 +13,16 @@ pub struct cagecast_mesh {
 }
 
 /// Reads `count` xyz triples.
-pub(crate) unsafe fn read_points(ptr: *const f64, count: usize, name: &str) -> Result<Vec<DVec3>, Box<super::Failure>> {
+pub(crate) unsafe fn read_points(
+    ptr: *const f64,
+    count: usize,
+    name: &str,
+) -> Result<Vec<DVec3>, Box<super::Failure>> {
     let flat = unsafe { input(ptr, count.saturating_mul(3), name) }?;
-    Ok(flat.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect())
+    Ok(flat
+        .chunks_exact(3)
+        .map(|c| DVec3::new(c[0], c[1], c[2]))
+        .collect())
 }
 
 /// Creates a mesh from polygons the way DCCs hand them over (Maya's MFnMesh, USD's
@@ -47,7 +54,10 @@ pub unsafe extern "C" fn cagecast_mesh_create(
         let counts = unsafe { input(face_counts, face_count, "face_counts") }?;
         let indices = unsafe { input(face_indices, index_count, "face_indices") }?;
         let mesh = Mesh::from_polygons(&points, counts, indices)?;
-        *out = new_handle(cagecast_mesh { mesh, sphere: std::sync::OnceLock::new() });
+        *out = new_handle(cagecast_mesh {
+            mesh,
+            sphere: std::sync::OnceLock::new(),
+        });
         Ok(())
     })
 }
@@ -87,7 +97,14 @@ pub unsafe extern "C" fn cagecast_mesh_copy_triangles(
         let target = unsafe { output(out, capacity, triangles.len() * 3, "out") }?;
         target.copy_from_slice(triangles.as_flattened());
         if !out_polygons.is_null() {
-            let polygons = unsafe { output(out_polygons, triangles.len(), triangles.len(), "out_polygons") }?;
+            let polygons = unsafe {
+                output(
+                    out_polygons,
+                    triangles.len(),
+                    triangles.len(),
+                    "out_polygons",
+                )
+            }?;
             polygons.copy_from_slice(mesh.triangle_polygon());
         }
         Ok(())
@@ -96,7 +113,10 @@ pub unsafe extern "C" fn cagecast_mesh_copy_triangles(
 
 /// Writes the number of handles of the closed surface (0 for a sphere-like skin) to `out_genus`.
 #[no_mangle]
-pub unsafe extern "C" fn cagecast_mesh_genus(mesh: *const cagecast_mesh, out_genus: *mut u32) -> cagecast_status {
+pub unsafe extern "C" fn cagecast_mesh_genus(
+    mesh: *const cagecast_mesh,
+    out_genus: *mut u32,
+) -> cagecast_status {
     boundary(|| {
         let mesh = &unsafe { handle(mesh, "mesh") }?.mesh;
         *unsafe { out_param(out_genus, "out_genus") }? = mesh.genus() as u32;

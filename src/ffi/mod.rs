@@ -39,7 +39,9 @@ pub const CAGECAST_VERSION_PATCH: u32 = 0;
 /// no output. It may be called from several worker threads at once, so it must be thread-safe.
 /// `stage` is valid only during the call.
 #[allow(non_camel_case_types)]
-pub type cagecast_progress_fn = Option<unsafe extern "C" fn(stage: *const c_char, fraction: f64, user_data: *mut c_void) -> bool>;
+pub type cagecast_progress_fn = Option<
+    unsafe extern "C" fn(stage: *const c_char, fraction: f64, user_data: *mut c_void) -> bool,
+>;
 
 thread_local! {
     static LAST_ERROR: RefCell<CString> = RefCell::new(CString::default());
@@ -59,7 +61,10 @@ pub(crate) struct Failure {
 
 impl From<Error> for Failure {
     fn from(error: Error) -> Self {
-        Failure { status: cagecast_status::of(&error), message: error.to_string() }
+        Failure {
+            status: cagecast_status::of(&error),
+            message: error.to_string(),
+        }
     }
 }
 
@@ -72,7 +77,10 @@ impl<E: Into<Error>> From<E> for Box<Failure> {
 pub(crate) type CallResult = Result<(), Box<Failure>>;
 
 pub(crate) fn failure(status: cagecast_status, message: impl Into<String>) -> Box<Failure> {
-    Box::new(Failure { status, message: message.into() })
+    Box::new(Failure {
+        status,
+        message: message.into(),
+    })
 }
 
 /// Runs an exported function's body: catches panics, maps errors to a status and records the
@@ -93,22 +101,37 @@ pub(crate) fn boundary(body: impl FnOnce() -> CallResult) -> cagecast_status {
                 .map(|s| s.to_string())
                 .or_else(|| panic.downcast_ref::<String>().cloned())
                 .unwrap_or_default();
-            set_last_error(&format!("internal error in cagecast (please report with the input): {detail}"));
+            set_last_error(&format!(
+                "internal error in cagecast (please report with the input): {detail}"
+            ));
             cagecast_status::CAGECAST_INTERNAL_ERROR
         }
     }
 }
 
 /// A borrowed input array: NULL is accepted only when `len` is 0.
-pub(crate) unsafe fn input<'a, T>(ptr: *const T, len: usize, name: &str) -> Result<&'a [T], Box<Failure>> {
+pub(crate) unsafe fn input<'a, T>(
+    ptr: *const T,
+    len: usize,
+    name: &str,
+) -> Result<&'a [T], Box<Failure>> {
     if len == 0 {
         return Ok(&[]);
     }
     if ptr.is_null() {
-        return Err(failure(cagecast_status::CAGECAST_NULL_ARGUMENT, format!("{name} is NULL but {len} elements were promised")));
+        return Err(failure(
+            cagecast_status::CAGECAST_NULL_ARGUMENT,
+            format!("{name} is NULL but {len} elements were promised"),
+        ));
     }
-    if len.checked_mul(std::mem::size_of::<T>()).is_none_or(|bytes| bytes > isize::MAX as usize) {
-        return Err(failure(cagecast_status::CAGECAST_INVALID_ARGUMENT, format!("{name}: {len} elements is too many")));
+    if len
+        .checked_mul(std::mem::size_of::<T>())
+        .is_none_or(|bytes| bytes > isize::MAX as usize)
+    {
+        return Err(failure(
+            cagecast_status::CAGECAST_INVALID_ARGUMENT,
+            format!("{name}: {len} elements is too many"),
+        ));
     }
     // SAFETY: the caller promises `len` readable elements at `ptr` (the header's contract).
     Ok(unsafe { std::slice::from_raw_parts(ptr, len) })
@@ -125,7 +148,10 @@ pub(crate) unsafe fn output<'a, T>(
         return Ok(&mut []);
     }
     if ptr.is_null() {
-        return Err(failure(cagecast_status::CAGECAST_NULL_ARGUMENT, format!("{name} is NULL")));
+        return Err(failure(
+            cagecast_status::CAGECAST_NULL_ARGUMENT,
+            format!("{name} is NULL"),
+        ));
     }
     if capacity < needed {
         return Err(failure(
@@ -140,7 +166,12 @@ pub(crate) unsafe fn output<'a, T>(
 /// A borrowed handle that must not be NULL.
 pub(crate) unsafe fn handle<'a, T>(ptr: *const T, name: &str) -> Result<&'a T, Box<Failure>> {
     // SAFETY: a non-NULL handle was created by this library and not yet freed (the contract).
-    unsafe { ptr.as_ref() }.ok_or_else(|| failure(cagecast_status::CAGECAST_NULL_ARGUMENT, format!("{name} is NULL")))
+    unsafe { ptr.as_ref() }.ok_or_else(|| {
+        failure(
+            cagecast_status::CAGECAST_NULL_ARGUMENT,
+            format!("{name} is NULL"),
+        )
+    })
 }
 
 /// Hands `value` to the caller as a new handle, which it frees with the type's `*_free`.
@@ -159,14 +190,25 @@ pub(crate) unsafe fn free_handle<T>(ptr: *mut T) {
 /// A required out-parameter.
 pub(crate) unsafe fn out_param<'a, T>(ptr: *mut T, name: &str) -> Result<&'a mut T, Box<Failure>> {
     // SAFETY: the caller passes a valid, writable pointer or NULL.
-    unsafe { ptr.as_mut() }.ok_or_else(|| failure(cagecast_status::CAGECAST_NULL_ARGUMENT, format!("{name} is NULL")))
+    unsafe { ptr.as_mut() }.ok_or_else(|| {
+        failure(
+            cagecast_status::CAGECAST_NULL_ARGUMENT,
+            format!("{name} is NULL"),
+        )
+    })
 }
 
 /// Wraps a C progress callback as a [`Progress`] for the duration of `body`.
-pub(crate) fn with_progress<R>(callback: cagecast_progress_fn, user_data: *mut c_void, body: impl FnOnce(Progress) -> R) -> R {
+pub(crate) fn with_progress<R>(
+    callback: cagecast_progress_fn,
+    user_data: *mut c_void,
+    body: impl FnOnce(Progress) -> R,
+) -> R {
     let user_data = UserData(user_data);
     let report = move |stage: &str, fraction: f64| -> bool {
-        let Some(callback) = callback else { return true };
+        let Some(callback) = callback else {
+            return true;
+        };
         let stage = CString::new(stage).unwrap_or_default();
         // SAFETY: the header requires the callback to be callable from any thread with this user data.
         unsafe { callback(stage.as_ptr(), fraction, user_data.pointer()) }
@@ -209,9 +251,15 @@ pub extern "C" fn cagecast_last_error() -> *const c_char {
 pub extern "C" fn cagecast_status_name(status: i32) -> *const c_char {
     static NAMES: std::sync::OnceLock<Vec<(i32, CString)>> = std::sync::OnceLock::new();
     let names = NAMES.get_or_init(|| {
-        cagecast_status::ALL.iter().map(|&s| (s as i32, CString::new(s.name()).unwrap_or_default())).collect()
+        cagecast_status::ALL
+            .iter()
+            .map(|&s| (s as i32, CString::new(s.name()).unwrap_or_default()))
+            .collect()
     });
-    names.iter().find(|(code, _)| *code == status).map_or(c"unknown status".as_ptr(), |(_, name)| name.as_ptr())
+    names
+        .iter()
+        .find(|(code, _)| *code == status)
+        .map_or(c"unknown status".as_ptr(), |(_, name)| name.as_ptr())
 }
 
 #[cfg(test)]
@@ -222,20 +270,41 @@ mod tests {
     fn boundary_catches_panics_and_records_messages() {
         let status = boundary(|| panic!("boom"));
         assert_eq!(status, cagecast_status::CAGECAST_INTERNAL_ERROR);
-        let message = unsafe { CStr::from_ptr(cagecast_last_error()) }.to_str().unwrap().to_string();
+        let message = unsafe { CStr::from_ptr(cagecast_last_error()) }
+            .to_str()
+            .unwrap()
+            .to_string();
         assert!(message.contains("boom"), "{message}");
         assert_eq!(boundary(|| Ok(())), cagecast_status::CAGECAST_OK);
-        assert_eq!(unsafe { CStr::from_ptr(cagecast_last_error()) }.to_bytes(), b"");
+        assert_eq!(
+            unsafe { CStr::from_ptr(cagecast_last_error()) }.to_bytes(),
+            b""
+        );
     }
 
     #[test]
     fn input_and_output_checks() {
-        assert!(unsafe { input::<f64>(std::ptr::null(), 0, "x") }.unwrap().is_empty());
-        assert_eq!(unsafe { input::<f64>(std::ptr::null(), 3, "x") }.err().unwrap().status, cagecast_status::CAGECAST_NULL_ARGUMENT);
+        assert!(unsafe { input::<f64>(std::ptr::null(), 0, "x") }
+            .unwrap()
+            .is_empty());
+        assert_eq!(
+            unsafe { input::<f64>(std::ptr::null(), 3, "x") }
+                .err()
+                .unwrap()
+                .status,
+            cagecast_status::CAGECAST_NULL_ARGUMENT
+        );
         let mut buffer = [0u32; 2];
-        let short = unsafe { output(buffer.as_mut_ptr(), 2, 3, "out") }.err().unwrap();
+        let short = unsafe { output(buffer.as_mut_ptr(), 2, 3, "out") }
+            .err()
+            .unwrap();
         assert_eq!(short.status, cagecast_status::CAGECAST_BUFFER_TOO_SMALL);
-        assert_eq!(unsafe { output(buffer.as_mut_ptr(), 2, 2, "out") }.unwrap().len(), 2);
+        assert_eq!(
+            unsafe { output(buffer.as_mut_ptr(), 2, 2, "out") }
+                .unwrap()
+                .len(),
+            2
+        );
     }
 
     #[test]
@@ -247,14 +316,20 @@ mod tests {
             let name = unsafe { CStr::from_ptr(cagecast_status_name(status as i32)) };
             assert_eq!(name.to_str().unwrap(), status.name());
         }
-        assert_eq!(unsafe { CStr::from_ptr(cagecast_status_name(12345)) }.to_bytes(), b"unknown status");
+        assert_eq!(
+            unsafe { CStr::from_ptr(cagecast_status_name(12345)) }.to_bytes(),
+            b"unknown status"
+        );
     }
 
     #[test]
     fn version_matches_the_crate() {
-        let version = unsafe { CStr::from_ptr(cagecast_version()) }.to_str().unwrap();
+        let version = unsafe { CStr::from_ptr(cagecast_version()) }
+            .to_str()
+            .unwrap();
         assert_eq!(version, env!("CARGO_PKG_VERSION"));
-        let macros = format!("{CAGECAST_VERSION_MAJOR}.{CAGECAST_VERSION_MINOR}.{CAGECAST_VERSION_PATCH}");
+        let macros =
+            format!("{CAGECAST_VERSION_MAJOR}.{CAGECAST_VERSION_MINOR}.{CAGECAST_VERSION_PATCH}");
         assert_eq!(macros, env!("CARGO_PKG_VERSION"));
     }
 }

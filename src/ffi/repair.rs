@@ -1,6 +1,9 @@
 //! `cagecast_cage_repair`: removes a cage's folds and self-intersections on its skin.
 
-use super::{boundary, cage::cagecast_cage, cagecast_progress_fn, cagecast_status, handle, mesh::cagecast_mesh, out_param, with_progress};
+use super::{
+    boundary, cage::cagecast_cage, cagecast_progress_fn, cagecast_status, handle,
+    mesh::cagecast_mesh, out_param, with_progress,
+};
 use crate::repair::{repair_cage, repair_together, CageOnSkin, RepairOptions, RepairReport};
 use crate::sphere::SphereMap;
 use std::ffi::c_void;
@@ -105,17 +108,20 @@ pub unsafe extern "C" fn cagecast_cage_repair(
     boundary(|| {
         let skin_handle = unsafe { handle(skin, "skin") }?;
         // SAFETY: a non-NULL cage handle created by this library (the contract).
-        let cage_handle = unsafe { cage.as_mut() }
-            .ok_or_else(|| super::failure(cagecast_status::CAGECAST_NULL_ARGUMENT, "cage is NULL"))?;
-        let options = unsafe { options.as_ref() }.map_or_else(RepairOptions::default, RepairOptions::from);
+        let cage_handle = unsafe { cage.as_mut() }.ok_or_else(|| {
+            super::failure(cagecast_status::CAGECAST_NULL_ARGUMENT, "cage is NULL")
+        })?;
+        let options =
+            unsafe { options.as_ref() }.map_or_else(RepairOptions::default, RepairOptions::from);
         let out = unsafe { out_param(out_report, "out_report") }?;
         let started = std::time::Instant::now();
-        let (repaired, report, sphere_smallest) = with_progress(progress, user_data, |p| -> Result<_, crate::Error> {
-            let mesh = &skin_handle.mesh;
-            let sphere = sphere_of(skin_handle, p)?;
-            let (repaired, report) = repair_cage(mesh, sphere, &cage_handle.cage, &options, p)?;
-            Ok((repaired, report, sphere.smallest_relative_area()))
-        })?;
+        let (repaired, report, sphere_smallest) =
+            with_progress(progress, user_data, |p| -> Result<_, crate::Error> {
+                let mesh = &skin_handle.mesh;
+                let sphere = sphere_of(skin_handle, p)?;
+                let (repaired, report) = repair_cage(mesh, sphere, &cage_handle.cage, &options, p)?;
+                Ok((repaired, report, sphere.smallest_relative_area()))
+            })?;
         *out = report_of(&report, started.elapsed().as_secs_f64(), sphere_smallest);
         cage_handle.cage = repaired;
         Ok(())
@@ -123,7 +129,10 @@ pub unsafe extern "C" fn cagecast_cage_repair(
 }
 
 /// The skin's spherical parameterization, computed on first use and kept with the mesh.
-fn sphere_of<'a>(skin: &'a cagecast_mesh, progress: crate::progress::Progress) -> Result<&'a SphereMap, crate::Error> {
+fn sphere_of<'a>(
+    skin: &'a cagecast_mesh,
+    progress: crate::progress::Progress,
+) -> Result<&'a SphereMap, crate::Error> {
     if let Some(sphere) = skin.sphere.get() {
         return Ok(sphere);
     }
@@ -171,25 +180,49 @@ pub unsafe extern "C" fn cagecast_cage_repair_pair(
         let template_skin = unsafe { handle(template_skin, "template_skin") }?;
         let target_skin = unsafe { handle(target_skin, "target_skin") }?;
         if std::ptr::eq(template_cage, target_cage) {
-            return Err(super::failure(cagecast_status::CAGECAST_INVALID_ARGUMENT, "template_cage and target_cage are the same cage"));
+            return Err(super::failure(
+                cagecast_status::CAGECAST_INVALID_ARGUMENT,
+                "template_cage and target_cage are the same cage",
+            ));
         }
         // SAFETY: distinct non-NULL cage handles created by this library (the contract).
-        let template = unsafe { template_cage.as_mut() }
-            .ok_or_else(|| super::failure(cagecast_status::CAGECAST_NULL_ARGUMENT, "template_cage is NULL"))?;
-        let target = unsafe { target_cage.as_mut() }
-            .ok_or_else(|| super::failure(cagecast_status::CAGECAST_NULL_ARGUMENT, "target_cage is NULL"))?;
-        let options = unsafe { options.as_ref() }.map_or_else(RepairOptions::default, RepairOptions::from);
+        let template = unsafe { template_cage.as_mut() }.ok_or_else(|| {
+            super::failure(
+                cagecast_status::CAGECAST_NULL_ARGUMENT,
+                "template_cage is NULL",
+            )
+        })?;
+        let target = unsafe { target_cage.as_mut() }.ok_or_else(|| {
+            super::failure(
+                cagecast_status::CAGECAST_NULL_ARGUMENT,
+                "target_cage is NULL",
+            )
+        })?;
+        let options =
+            unsafe { options.as_ref() }.map_or_else(RepairOptions::default, RepairOptions::from);
         let out_template = unsafe { out_param(out_template_report, "out_template_report") }?;
         let out_target = unsafe { out_param(out_target_report, "out_target_report") }?;
         let started = std::time::Instant::now();
-        let (repaired, smallest) = with_progress(progress, user_data, |p| -> Result<_, crate::Error> {
-            let spheres = [sphere_of(template_skin, p)?, sphere_of(target_skin, p)?];
-            let cages = [
-                CageOnSkin { skin: &template_skin.mesh, sphere: spheres[0], cage: &template.cage },
-                CageOnSkin { skin: &target_skin.mesh, sphere: spheres[1], cage: &target.cage },
-            ];
-            Ok((repair_together(&cages, &options, p)?, spheres.map(SphereMap::smallest_relative_area)))
-        })?;
+        let (repaired, smallest) =
+            with_progress(progress, user_data, |p| -> Result<_, crate::Error> {
+                let spheres = [sphere_of(template_skin, p)?, sphere_of(target_skin, p)?];
+                let cages = [
+                    CageOnSkin {
+                        skin: &template_skin.mesh,
+                        sphere: spheres[0],
+                        cage: &template.cage,
+                    },
+                    CageOnSkin {
+                        skin: &target_skin.mesh,
+                        sphere: spheres[1],
+                        cage: &target.cage,
+                    },
+                ];
+                Ok((
+                    repair_together(&cages, &options, p)?,
+                    spheres.map(SphereMap::smallest_relative_area),
+                ))
+            })?;
         let seconds = started.elapsed().as_secs_f64();
         let mut repaired = repaired.into_iter();
         if let (Some((t, tr)), Some((g, gr))) = (repaired.next(), repaired.next()) {

@@ -1,6 +1,9 @@
 //! `cagecast_skeleton`: a validated rest skeleton (joint positions, parents, names).
 
-use super::{free_handle, new_handle, boundary, cagecast_status, failure, handle, input, mesh::read_points, out_param};
+use super::{
+    boundary, cagecast_status, failure, free_handle, handle, input, mesh::read_points, new_handle,
+    out_param,
+};
 use crate::skeleton::Skeleton;
 use std::ffi::{c_char, CStr};
 
@@ -31,22 +34,35 @@ pub unsafe extern "C" fn cagecast_skeleton_create(
     boundary(|| {
         let out = unsafe { out_param(out_skeleton, "out_skeleton") }?;
         let points = unsafe { read_points(positions, joint_count, "positions") }?;
-        let parents: Vec<i64> = unsafe { input(parents, joint_count, "parents") }?.iter().map(|&p| p as i64).collect();
-        let names = if names.is_null() { Vec::new() } else { unsafe { read_names(names, joint_count) }? };
+        let parents: Vec<i64> = unsafe { input(parents, joint_count, "parents") }?
+            .iter()
+            .map(|&p| p as i64)
+            .collect();
+        let names = if names.is_null() {
+            Vec::new()
+        } else {
+            unsafe { read_names(names, joint_count) }?
+        };
         let skeleton = Skeleton::new(&points, &parents, names)?;
         *out = new_handle(cagecast_skeleton { skeleton });
         Ok(())
     })
 }
 
-unsafe fn read_names(names: *const *const c_char, count: usize) -> Result<Vec<String>, Box<super::Failure>> {
+unsafe fn read_names(
+    names: *const *const c_char,
+    count: usize,
+) -> Result<Vec<String>, Box<super::Failure>> {
     let pointers = unsafe { input(names, count, "names") }?;
     pointers
         .iter()
         .enumerate()
         .map(|(j, &p)| {
             if p.is_null() {
-                return Err(failure(cagecast_status::CAGECAST_NULL_ARGUMENT, format!("names[{j}] is NULL")));
+                return Err(failure(
+                    cagecast_status::CAGECAST_NULL_ARGUMENT,
+                    format!("names[{j}] is NULL"),
+                ));
             }
             // SAFETY: the caller promises NUL-terminated strings.
             Ok(unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
@@ -62,7 +78,9 @@ pub unsafe extern "C" fn cagecast_skeleton_free(skeleton: *mut cagecast_skeleton
 
 /// Number of joints (0 for NULL).
 #[no_mangle]
-pub unsafe extern "C" fn cagecast_skeleton_joint_count(skeleton: *const cagecast_skeleton) -> usize {
+pub unsafe extern "C" fn cagecast_skeleton_joint_count(
+    skeleton: *const cagecast_skeleton,
+) -> usize {
     unsafe { skeleton.as_ref() }.map_or(0, |s| s.skeleton.len())
 }
 
@@ -77,7 +95,10 @@ pub unsafe extern "C" fn cagecast_skeleton_find_joint(
     boundary(|| {
         let skeleton = &unsafe { handle(skeleton, "skeleton") }?.skeleton;
         if name.is_null() {
-            return Err(failure(cagecast_status::CAGECAST_NULL_ARGUMENT, "name is NULL"));
+            return Err(failure(
+                cagecast_status::CAGECAST_NULL_ARGUMENT,
+                "name is NULL",
+            ));
         }
         // SAFETY: the caller promises a NUL-terminated string.
         let name = unsafe { CStr::from_ptr(name) }.to_string_lossy();

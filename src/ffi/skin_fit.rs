@@ -1,7 +1,10 @@
 //! `cagecast_skin_fit`: the retarget's skin fit of mapped geometry, for hosts that map with
 //! their own bindings.
 
-use super::{binding::write_points, boundary, cagecast_status, failure, handle, mesh::cagecast_mesh, mesh::read_points, CallResult};
+use super::{
+    binding::write_points, boundary, cagecast_status, failure, handle, mesh::cagecast_mesh,
+    mesh::read_points, CallResult,
+};
 use crate::mvc::{check_points, MvcError};
 use crate::retarget::skin_fit::fit_to_skin;
 use glam::DVec3;
@@ -57,10 +60,15 @@ pub unsafe extern "C" fn cagecast_skin_fit(
         let skin = unsafe { read_points(mapped_skin, mapped_skin_count, "mapped_skin") }?;
         let moving = unsafe { read_points(points, point_count, "points") }?;
         check_inputs(&skin, &moving, radius_fraction)?;
-        let (fitted, report) = fit_to_skin(&skin, target, &moving, radius_fraction * target.diagonal());
+        let (fitted, report) =
+            fit_to_skin(&skin, target, &moving, radius_fraction * target.diagonal());
         write_points(&fitted, out_points, capacity)?;
         if let Some(out) = unsafe { out_report.as_mut() } {
-            *out = cagecast_skin_fit_report { radius: report.radius, moved_points: report.moved_points, largest_move: report.largest_move };
+            *out = cagecast_skin_fit_report {
+                radius: report.radius,
+                moved_points: report.moved_points,
+                largest_move: report.largest_move,
+            };
         }
         Ok(())
     })
@@ -69,9 +77,17 @@ pub unsafe extern "C" fn cagecast_skin_fit(
 fn check_inputs(skin: &[DVec3], points: &[DVec3], radius_fraction: f64) -> CallResult {
     match check_points(skin) {
         Err(MvcError::NonFinitePoint { index }) => {
-            return Err(failure(cagecast_status::CAGECAST_NON_FINITE_POINT, format!("mapped skin vertex {index} has a NaN or infinite coordinate")));
+            return Err(failure(
+                cagecast_status::CAGECAST_NON_FINITE_POINT,
+                format!("mapped skin vertex {index} has a NaN or infinite coordinate"),
+            ));
         }
-        Err(MvcError::EmptyPoints) => return Err(failure(cagecast_status::CAGECAST_EMPTY_POINTS, "the skin fit needs mapped skin vertices")),
+        Err(MvcError::EmptyPoints) => {
+            return Err(failure(
+                cagecast_status::CAGECAST_EMPTY_POINTS,
+                "the skin fit needs mapped skin vertices",
+            ))
+        }
         _ => {}
     }
     check_points(points)?;
@@ -88,6 +104,9 @@ fn check_inputs(skin: &[DVec3], points: &[DVec3], radius_fraction: f64) -> CallR
 mod tests {
     #[test]
     fn the_default_radius_is_the_retargets() {
-        assert_eq!(super::CAGECAST_SKIN_FIT_DEFAULT_RADIUS, crate::retarget::skin_fit::DEFAULT_RADIUS);
+        assert_eq!(
+            super::CAGECAST_SKIN_FIT_DEFAULT_RADIUS,
+            crate::retarget::skin_fit::DEFAULT_RADIUS
+        );
     }
 }

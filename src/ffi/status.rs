@@ -4,8 +4,8 @@ use crate::cage::CageError;
 use crate::mesh::MeshError;
 use crate::metrics::MetricsError;
 use crate::mvc::MvcError;
-use crate::sphere::SphereError;
 use crate::skeleton::SkeletonError;
+use crate::sphere::SphereError;
 use crate::Error;
 
 /// Result of every fallible cagecast call. `CAGECAST_OK` is 0; every other code has a
@@ -93,15 +93,14 @@ impl cagecast_status {
                 MeshError::Disconnected { .. } => CAGECAST_DISCONNECTED_SURFACE,
             },
             Error::Skeleton(e) => match e {
-                SkeletonError::Empty | SkeletonError::LengthMismatch { .. } | SkeletonError::NonFiniteJoint { .. } => {
-                    CAGECAST_MALFORMED_SKELETON
-                }
+                SkeletonError::Empty
+                | SkeletonError::LengthMismatch { .. }
+                | SkeletonError::NonFiniteJoint { .. } => CAGECAST_MALFORMED_SKELETON,
                 SkeletonError::ParentOutOfRange { .. } => CAGECAST_PARENT_OUT_OF_RANGE,
                 SkeletonError::Cycle { .. } => CAGECAST_SKELETON_CYCLE,
                 SkeletonError::NoRoot | SkeletonError::MultipleRoots { .. } => CAGECAST_ROOT_COUNT,
-                SkeletonError::UnknownEndJoint { .. } | SkeletonError::EndJointOutOfRange { .. } => {
-                    CAGECAST_UNKNOWN_END_JOINT
-                }
+                SkeletonError::UnknownEndJoint { .. }
+                | SkeletonError::EndJointOutOfRange { .. } => CAGECAST_UNKNOWN_END_JOINT,
                 SkeletonError::NoEndJoints
                 | SkeletonError::DuplicateEndJoint { .. }
                 | SkeletonError::EndJointOnPath { .. }
@@ -139,16 +138,20 @@ impl cagecast_status {
                 SphereError::NotGenusZero { .. } => CAGECAST_NOT_GENUS_ZERO,
                 SphereError::Cancelled => CAGECAST_CANCELLED,
                 SphereError::NotClosed { .. } => CAGECAST_OPEN_SURFACE,
-                SphereError::NonManifoldEdge { .. } | SphereError::NonManifoldVertex { .. } => CAGECAST_NON_MANIFOLD_EDGE,
+                SphereError::NonManifoldEdge { .. } | SphereError::NonManifoldVertex { .. } => {
+                    CAGECAST_NON_MANIFOLD_EDGE
+                }
                 SphereError::InconsistentOrientation { .. } => CAGECAST_INCONSISTENT_ORIENTATION,
                 SphereError::NotConnected { .. } => CAGECAST_DISCONNECTED_SURFACE,
                 SphereError::NonFinitePosition { .. } => CAGECAST_NON_FINITE_VERTEX,
                 SphereError::IndexOutOfRange { .. } => CAGECAST_INDEX_OUT_OF_RANGE,
                 SphereError::DegenerateFace { .. } => CAGECAST_DEGENERATE_FACE,
-                SphereError::UnreferencedVertex { .. } | SphereError::TooFewVertices { .. } => CAGECAST_MALFORMED_MESH,
-                SphereError::SimplificationFailed { .. } | SphereError::PlacementFailed { .. } | SphereError::DidNotConverge { .. } => {
-                    CAGECAST_SPHERE_MAP_FAILED
+                SphereError::UnreferencedVertex { .. } | SphereError::TooFewVertices { .. } => {
+                    CAGECAST_MALFORMED_MESH
                 }
+                SphereError::SimplificationFailed { .. }
+                | SphereError::PlacementFailed { .. }
+                | SphereError::DidNotConverge { .. } => CAGECAST_SPHERE_MAP_FAILED,
             },
             Error::Cancelled => CAGECAST_CANCELLED,
             Error::Argument(_) => CAGECAST_INVALID_ARGUMENT,

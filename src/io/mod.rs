@@ -13,7 +13,10 @@ pub fn write_atomically(path: &Path, contents: &[u8]) -> std::io::Result<()> {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => std::path::PathBuf::from("."),
     };
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let temporary = folder.join(format!(".{name}.{}.tmp", std::process::id()));
     let result = (|| {
         let mut file = std::fs::File::create(&temporary)?;
@@ -46,7 +49,9 @@ mod tests {
 
     #[test]
     fn atomic_write_into_missing_folder_fails_cleanly() {
-        let path = std::env::temp_dir().join("cagecast-no-such-folder-xyz").join("out.txt");
+        let path = std::env::temp_dir()
+            .join("cagecast-no-such-folder-xyz")
+            .join("out.txt");
         assert!(write_atomically(&path, b"x").is_err());
         assert!(!path.exists());
     }

@@ -24,7 +24,8 @@ impl PolygonMesh {
         faces
             .flat_map(|f| {
                 let corners = &self.face_indices[offsets[f]..offsets[f + 1]];
-                (1..corners.len().saturating_sub(1)).map(move |i| [corners[0], corners[i], corners[i + 1]])
+                (1..corners.len().saturating_sub(1))
+                    .map(move |i| [corners[0], corners[i], corners[i + 1]])
             })
             .collect()
     }
@@ -80,16 +81,23 @@ pub fn read_obj(path: &std::path::Path) -> Result<PolygonMesh, String> {
     parse_obj(&text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-fn parse_position<'a>(words: impl Iterator<Item = &'a str>, line: usize) -> Result<DVec3, ObjError> {
+fn parse_position<'a>(
+    words: impl Iterator<Item = &'a str>,
+    line: usize,
+) -> Result<DVec3, ObjError> {
     let values: Vec<&str> = words.take(3).collect();
     if values.len() < 3 {
-        return Err(ObjError { line, message: "a vertex needs three coordinates".into() });
+        return Err(ObjError {
+            line,
+            message: "a vertex needs three coordinates".into(),
+        });
     }
     let mut xyz = [0.0; 3];
     for (slot, word) in xyz.iter_mut().zip(&values) {
-        *slot = word
-            .parse::<f64>()
-            .map_err(|_| ObjError { line, message: format!("'{word}' is not a number") })?;
+        *slot = word.parse::<f64>().map_err(|_| ObjError {
+            line,
+            message: format!("'{word}' is not a number"),
+        })?;
     }
     Ok(DVec3::from_array(xyz))
 }
@@ -102,16 +110,22 @@ fn parse_face<'a>(
     let mut count = 0u32;
     for word in words {
         let index_text = word.split('/').next().unwrap_or("");
-        let index: i64 = index_text
-            .parse()
-            .map_err(|_| ObjError { line, message: format!("'{word}' is not a vertex index") })?;
-        let resolved = resolve_index(index, mesh.positions.len())
-            .ok_or_else(|| ObjError { line, message: format!("vertex index {index} is out of range") })?;
+        let index: i64 = index_text.parse().map_err(|_| ObjError {
+            line,
+            message: format!("'{word}' is not a vertex index"),
+        })?;
+        let resolved = resolve_index(index, mesh.positions.len()).ok_or_else(|| ObjError {
+            line,
+            message: format!("vertex index {index} is out of range"),
+        })?;
         mesh.face_indices.push(resolved);
         count += 1;
     }
     if count < 3 {
-        return Err(ObjError { line, message: format!("a face needs at least 3 corners, this one has {count}") });
+        return Err(ObjError {
+            line,
+            message: format!("a face needs at least 3 corners, this one has {count}"),
+        });
     }
     mesh.face_counts.push(count);
     Ok(())
@@ -133,7 +147,11 @@ fn resolve_index(index: i64, vertices_so_far: usize) -> Option<u32> {
 fn start_object(mesh: &mut PolygonMesh, name: String) {
     close_last_object(mesh);
     let first_face = mesh.face_counts.len();
-    mesh.objects.push(ObjObject { name, first_face, face_count: 0 });
+    mesh.objects.push(ObjObject {
+        name,
+        first_face,
+        face_count: 0,
+    });
 }
 
 fn close_last_object(mesh: &mut PolygonMesh) {
@@ -172,7 +190,10 @@ pub fn format_obj(mesh: &PolygonMesh, header: &str) -> String {
     } else {
         for object in &mesh.objects {
             let _ = writeln!(text, "o {}", object.name);
-            write_faces(&mut text, object.first_face..object.first_face + object.face_count);
+            write_faces(
+                &mut text,
+                object.first_face..object.first_face + object.face_count,
+            );
         }
     }
     text
@@ -206,8 +227,12 @@ mod tests {
 
     #[test]
     fn fan_triangles_split_the_faces_of_a_range_from_their_first_corner() {
-        let mesh = parse_obj("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nf 1 2 3 4\nf 2 5 3\n").unwrap();
-        assert_eq!(mesh.fan_triangles(0..2), vec![[0, 1, 2], [0, 2, 3], [1, 4, 2]]);
+        let mesh =
+            parse_obj("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nf 1 2 3 4\nf 2 5 3\n").unwrap();
+        assert_eq!(
+            mesh.fan_triangles(0..2),
+            vec![[0, 1, 2], [0, 2, 3], [1, 4, 2]]
+        );
         assert_eq!(mesh.fan_triangles(1..2), vec![[1, 4, 2]]);
     }
 
@@ -221,8 +246,16 @@ mod tests {
         assert_eq!(
             mesh.objects,
             vec![
-                ObjObject { name: "first".into(), first_face: 0, face_count: 1 },
-                ObjObject { name: "second".into(), first_face: 1, face_count: 1 },
+                ObjObject {
+                    name: "first".into(),
+                    first_face: 0,
+                    face_count: 1
+                },
+                ObjObject {
+                    name: "second".into(),
+                    first_face: 1,
+                    face_count: 1
+                },
             ]
         );
     }
@@ -230,15 +263,26 @@ mod tests {
     #[test]
     fn reports_bad_lines_with_their_number() {
         assert_eq!(parse_obj("v 0 0\n").unwrap_err().line, 1);
-        assert_eq!(parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n").unwrap_err().line, 4);
-        assert!(parse_obj("v 0 0 0\nf 1 1\n").unwrap_err().message.contains("at least 3"));
+        assert_eq!(
+            parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n")
+                .unwrap_err()
+                .line,
+            4
+        );
+        assert!(parse_obj("v 0 0 0\nf 1 1\n")
+            .unwrap_err()
+            .message
+            .contains("at least 3"));
         assert!(parse_obj("v a 0 0\n").unwrap_err().message.contains("'a'"));
         assert!(parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n").is_err());
     }
 
     #[test]
     fn format_then_parse_round_trips_exactly() {
-        let mut mesh = parse_obj("v 0.1 0.2 0.3\nv 1e-17 -5 7\nv 3 2 1\nv 9 9 9\no a\nf 1 2 3\no b\nf 1 3 4 2\n").unwrap();
+        let mut mesh = parse_obj(
+            "v 0.1 0.2 0.3\nv 1e-17 -5 7\nv 3 2 1\nv 9 9 9\no a\nf 1 2 3\no b\nf 1 3 4 2\n",
+        )
+        .unwrap();
         mesh.positions[0].x = 1.0 / 3.0;
         let again = parse_obj(&format_obj(&mesh, "header")).unwrap();
         assert_eq!(again, mesh);
@@ -246,7 +290,8 @@ mod tests {
 
     #[test]
     fn reads_the_bundled_template() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/makehuman/template.obj");
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/makehuman/template.obj");
         let mesh = read_obj(&path).unwrap();
         assert_eq!(mesh.positions.len(), 13_380);
         assert_eq!(mesh.face_counts.len(), 13_378);

@@ -31,13 +31,19 @@ pub fn parse_skeleton_json(text: &str) -> Result<SkeletonFile, String> {
     let raw: RawFile = serde_json::from_str(text).map_err(|e| format!("skeleton JSON: {e}"))?;
     if let Some(format) = &raw.format {
         if format != "skeleton/v1" {
-            return Err(format!("skeleton JSON: format '{format}' is not 'skeleton/v1'"));
+            return Err(format!(
+                "skeleton JSON: format '{format}' is not 'skeleton/v1'"
+            ));
         }
     }
     Ok(SkeletonFile {
         names: raw.joints.iter().map(|j| j.name.clone()).collect(),
         parents: raw.joints.iter().map(|j| j.parent).collect(),
-        positions: raw.joints.iter().map(|j| DVec3::from_array(j.position)).collect(),
+        positions: raw
+            .joints
+            .iter()
+            .map(|j| DVec3::from_array(j.position))
+            .collect(),
     })
 }
 
@@ -64,15 +70,20 @@ mod tests {
 
     #[test]
     fn rejects_other_formats_and_missing_fields() {
-        assert!(parse_skeleton_json(r#"{"format":"bvh","joints":[]}"#).unwrap_err().contains("bvh"));
-        assert!(parse_skeleton_json(r#"{"joints":[{"name":"a","position":[0,0,0]}]}"#)
+        assert!(parse_skeleton_json(r#"{"format":"bvh","joints":[]}"#)
             .unwrap_err()
-            .contains("parent"));
+            .contains("bvh"));
+        assert!(
+            parse_skeleton_json(r#"{"joints":[{"name":"a","position":[0,0,0]}]}"#)
+                .unwrap_err()
+                .contains("parent")
+        );
     }
 
     #[test]
     fn reads_the_bundled_template_rig() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/makehuman/template.skeleton.json");
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("data/makehuman/template.skeleton.json");
         let file = read_skeleton_json(&path).unwrap();
         assert_eq!(file.names.len(), 65);
         assert_eq!(file.names[0], "pelvis");

@@ -19,16 +19,43 @@ use glam::DVec3;
 #[derive(Debug, Clone, PartialEq)]
 pub enum MeshError {
     Empty,
-    FaceCountsMismatch { declared: usize, supplied: usize },
-    FaceTooSmall { face: usize, corners: u32 },
-    IndexOutOfRange { face: usize, index: u64, vertex_count: usize },
-    NonFiniteVertex { vertex: usize },
-    DegenerateFace { face: usize },
-    Open { boundary_loops: usize, boundary_edges: usize, example_edge: [u32; 2] },
-    NonManifoldEdge { edge: [u32; 2], faces: usize },
-    InconsistentOrientation { edge: [u32; 2] },
-    Disconnected { components: usize },
-    TooLarge { triangles: usize },
+    FaceCountsMismatch {
+        declared: usize,
+        supplied: usize,
+    },
+    FaceTooSmall {
+        face: usize,
+        corners: u32,
+    },
+    IndexOutOfRange {
+        face: usize,
+        index: u64,
+        vertex_count: usize,
+    },
+    NonFiniteVertex {
+        vertex: usize,
+    },
+    DegenerateFace {
+        face: usize,
+    },
+    Open {
+        boundary_loops: usize,
+        boundary_edges: usize,
+        example_edge: [u32; 2],
+    },
+    NonManifoldEdge {
+        edge: [u32; 2],
+        faces: usize,
+    },
+    InconsistentOrientation {
+        edge: [u32; 2],
+    },
+    Disconnected {
+        components: usize,
+    },
+    TooLarge {
+        triangles: usize,
+    },
 }
 
 impl std::fmt::Display for MeshError {
@@ -95,16 +122,23 @@ impl Mesh {
     /// Validates and triangulates a polygon mesh.
     ///
     /// `face_counts[f]` corners of face `f` are read in order from `face_indices`.
-    pub fn from_polygons(positions: &[DVec3], face_counts: &[u32], face_indices: &[u32]) -> Result<Mesh, MeshError> {
+    pub fn from_polygons(
+        positions: &[DVec3],
+        face_counts: &[u32],
+        face_indices: &[u32],
+    ) -> Result<Mesh, MeshError> {
         check_faces(positions.len(), face_counts, face_indices)?;
         check_positions(positions, face_indices)?;
-        let (mut triangles, triangle_polygon) = triangulate::triangulate(positions, face_counts, face_indices)?;
+        let (mut triangles, triangle_polygon) =
+            triangulate::triangulate(positions, face_counts, face_indices)?;
         let topology = Topology::of_closed_surface(positions.len(), &triangles)?;
         let turned_outward = signed_volume(positions, &triangles) < 0.0;
         if turned_outward {
             triangles.iter_mut().for_each(|t| t.swap(1, 2));
         }
-        let bvh = TriangleBvh::new(positions, &triangles).map_err(|_| MeshError::TooLarge { triangles: triangles.len() })?;
+        let bvh = TriangleBvh::new(positions, &triangles).map_err(|_| MeshError::TooLarge {
+            triangles: triangles.len(),
+        })?;
         Ok(Mesh {
             positions: positions.to_vec(),
             triangles,
@@ -151,7 +185,12 @@ impl Mesh {
 
     /// Length of the diagonal of the axis-aligned bounding box of the referenced vertices.
     pub fn diagonal(&self) -> f64 {
-        let (lo, hi) = bounds(self.triangles.iter().flatten().map(|&i| self.positions[i as usize]));
+        let (lo, hi) = bounds(
+            self.triangles
+                .iter()
+                .flatten()
+                .map(|&i| self.positions[i as usize]),
+        );
         (hi - lo).length()
     }
 
@@ -163,13 +202,17 @@ impl Mesh {
     /// The point with barycentric coordinates `b` on triangle `face`.
     pub fn point_on(&self, face: u32, b: [f64; 3]) -> DVec3 {
         let [i, j, k] = self.triangles[face as usize];
-        self.positions[i as usize] * b[0] + self.positions[j as usize] * b[1] + self.positions[k as usize] * b[2]
+        self.positions[i as usize] * b[0]
+            + self.positions[j as usize] * b[1]
+            + self.positions[k as usize] * b[2]
     }
 }
 
 /// Axis-aligned bounds of a point set; (inf, -inf) when empty.
 pub fn bounds(points: impl Iterator<Item = DVec3>) -> (DVec3, DVec3) {
-    points.fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| (lo.min(p), hi.max(p)))
+    points.fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| {
+        (lo.min(p), hi.max(p))
+    })
 }
 
 /// Volume enclosed by a closed triangle surface, positive when faces point outward.
@@ -177,20 +220,31 @@ pub fn signed_volume(positions: &[DVec3], triangles: &[[u32; 3]]) -> f64 {
     triangles
         .iter()
         .map(|&[a, b, c]| {
-            let (a, b, c) = (positions[a as usize], positions[b as usize], positions[c as usize]);
+            let (a, b, c) = (
+                positions[a as usize],
+                positions[b as usize],
+                positions[c as usize],
+            );
             a.dot(b.cross(c))
         })
         .sum::<f64>()
         / 6.0
 }
 
-fn check_faces(vertex_count: usize, face_counts: &[u32], face_indices: &[u32]) -> Result<(), MeshError> {
+fn check_faces(
+    vertex_count: usize,
+    face_counts: &[u32],
+    face_indices: &[u32],
+) -> Result<(), MeshError> {
     if face_counts.is_empty() {
         return Err(MeshError::Empty);
     }
     let declared: usize = face_counts.iter().map(|&c| c as usize).sum();
     if declared != face_indices.len() {
-        return Err(MeshError::FaceCountsMismatch { declared, supplied: face_indices.len() });
+        return Err(MeshError::FaceCountsMismatch {
+            declared,
+            supplied: face_indices.len(),
+        });
     }
     let mut start = 0usize;
     for (face, &corners) in face_counts.iter().enumerate() {
@@ -199,7 +253,11 @@ fn check_faces(vertex_count: usize, face_counts: &[u32], face_indices: &[u32]) -
         }
         let corner_indices = &face_indices[start..start + corners as usize];
         if let Some(&index) = corner_indices.iter().find(|&&i| i as usize >= vertex_count) {
-            return Err(MeshError::IndexOutOfRange { face, index: index as u64, vertex_count });
+            return Err(MeshError::IndexOutOfRange {
+                face,
+                index: index as u64,
+                vertex_count,
+            });
         }
         start += corners as usize;
     }
@@ -210,7 +268,11 @@ fn check_faces(vertex_count: usize, face_counts: &[u32], face_indices: &[u32]) -
 fn check_positions(positions: &[DVec3], face_indices: &[u32]) -> Result<(), MeshError> {
     let mut used = vec![false; positions.len()];
     face_indices.iter().for_each(|&i| used[i as usize] = true);
-    match positions.iter().enumerate().find(|(i, p)| used[*i] && !p.is_finite()) {
+    match positions
+        .iter()
+        .enumerate()
+        .find(|(i, p)| used[*i] && !p.is_finite())
+    {
         Some((vertex, _)) => Err(MeshError::NonFiniteVertex { vertex }),
         None => Ok(()),
     }
@@ -250,7 +312,17 @@ mod tests {
         counts.pop();
         indices.truncate(indices.len() - 4);
         let error = Mesh::from_polygons(&positions, &counts, &indices).unwrap_err();
-        assert!(matches!(error, MeshError::Open { boundary_loops: 1, boundary_edges: 4, .. }), "{error:?}");
+        assert!(
+            matches!(
+                error,
+                MeshError::Open {
+                    boundary_loops: 1,
+                    boundary_edges: 4,
+                    ..
+                }
+            ),
+            "{error:?}"
+        );
         assert!(error.to_string().contains("1 boundary loop"));
     }
 
@@ -258,7 +330,10 @@ mod tests {
     fn nan_vertex_is_named() {
         let (mut positions, counts, indices) = cube_quads();
         positions[5].y = f64::NAN;
-        assert_eq!(Mesh::from_polygons(&positions, &counts, &indices).unwrap_err(), MeshError::NonFiniteVertex { vertex: 5 });
+        assert_eq!(
+            Mesh::from_polygons(&positions, &counts, &indices).unwrap_err(),
+            MeshError::NonFiniteVertex { vertex: 5 }
+        );
     }
 
     #[test]
@@ -267,7 +342,11 @@ mod tests {
         indices[9] = 99;
         assert_eq!(
             Mesh::from_polygons(&positions, &counts, &indices).unwrap_err(),
-            MeshError::IndexOutOfRange { face: 2, index: 99, vertex_count: 8 }
+            MeshError::IndexOutOfRange {
+                face: 2,
+                index: 99,
+                vertex_count: 8
+            }
         );
     }
 
@@ -278,7 +357,10 @@ mod tests {
         positions[6] = positions[4];
         positions[7] = positions[5];
         let error = Mesh::from_polygons(&positions, &counts, &indices).unwrap_err();
-        assert!(matches!(error, MeshError::DegenerateFace { .. }), "{error:?}");
+        assert!(
+            matches!(error, MeshError::DegenerateFace { .. }),
+            "{error:?}"
+        );
     }
 
     #[test]
@@ -292,9 +374,18 @@ mod tests {
     fn counts_must_match_indices() {
         let (positions, counts, mut indices) = cube_quads();
         indices.pop();
-        assert!(matches!(Mesh::from_polygons(&positions, &counts, &indices), Err(MeshError::FaceCountsMismatch { .. })));
-        assert_eq!(Mesh::from_polygons(&positions, &[], &[]).unwrap_err(), MeshError::Empty);
-        assert!(matches!(Mesh::from_polygons(&positions, &[2], &[0, 1]), Err(MeshError::FaceTooSmall { .. })));
+        assert!(matches!(
+            Mesh::from_polygons(&positions, &counts, &indices),
+            Err(MeshError::FaceCountsMismatch { .. })
+        ));
+        assert_eq!(
+            Mesh::from_polygons(&positions, &[], &[]).unwrap_err(),
+            MeshError::Empty
+        );
+        assert!(matches!(
+            Mesh::from_polygons(&positions, &[2], &[0, 1]),
+            Err(MeshError::FaceTooSmall { .. })
+        ));
     }
 
     #[test]
@@ -304,7 +395,10 @@ mod tests {
         counts.push(3);
         indices.extend([0, 1, 8]);
         let error = Mesh::from_polygons(&positions, &counts, &indices).unwrap_err();
-        assert!(matches!(error, MeshError::NonManifoldEdge { faces: 3, .. }), "{error:?}");
+        assert!(
+            matches!(error, MeshError::NonManifoldEdge { faces: 3, .. }),
+            "{error:?}"
+        );
     }
 
     #[test]
@@ -312,7 +406,10 @@ mod tests {
         let (positions, counts, mut indices) = cube_quads();
         indices[0..4].reverse();
         let error = Mesh::from_polygons(&positions, &counts, &indices).unwrap_err();
-        assert!(matches!(error, MeshError::InconsistentOrientation { .. }), "{error:?}");
+        assert!(
+            matches!(error, MeshError::InconsistentOrientation { .. }),
+            "{error:?}"
+        );
     }
 
     #[test]
@@ -322,12 +419,20 @@ mod tests {
         positions.extend(p2.iter().map(|p| *p + DVec3::splat(5.0)));
         counts.extend(c2);
         indices.extend(i2.iter().map(|i| i + 8));
-        assert_eq!(Mesh::from_polygons(&positions, &counts, &indices).unwrap_err(), MeshError::Disconnected { components: 2 });
+        assert_eq!(
+            Mesh::from_polygons(&positions, &counts, &indices).unwrap_err(),
+            MeshError::Disconnected { components: 2 }
+        );
     }
 
     #[test]
     fn torus_has_genus_one() {
         let (positions, triangles) = torus(12, 8, 2.0, 0.5);
-        assert_eq!(Mesh::from_triangles(&positions, &triangles).unwrap().genus(), 1);
+        assert_eq!(
+            Mesh::from_triangles(&positions, &triangles)
+                .unwrap()
+                .genus(),
+            1
+        );
     }
 }

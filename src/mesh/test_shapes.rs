@@ -34,7 +34,12 @@ pub fn torus(major: u32, minor: u32, radius: f64, tube: f64) -> (Vec<DVec3>, Vec
     let mut triangles = Vec::new();
     for i in 0..major {
         for j in 0..minor {
-            let (a, b, c, d) = (index(i, j), index(i + 1, j), index(i + 1, j + 1), index(i, j + 1));
+            let (a, b, c, d) = (
+                index(i, j),
+                index(i + 1, j),
+                index(i + 1, j + 1),
+                index(i, j + 1),
+            );
             triangles.push([a, b, c]);
             triangles.push([a, c, d]);
         }

@@ -13,13 +13,23 @@ pub struct Topology {
 impl Topology {
     /// Checks that `triangles` form one closed, edge-manifold, consistently oriented surface.
     /// Vertices no triangle uses are not counted.
-    pub fn of_closed_surface(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<Topology, MeshError> {
+    pub fn of_closed_surface(
+        vertex_count: usize,
+        triangles: &[[u32; 3]],
+    ) -> Result<Topology, MeshError> {
         let edges = edge_uses(triangles);
         check_edges(&edges)?;
         check_connected(vertex_count, triangles)?;
         let mut used = vec![false; vertex_count];
-        triangles.iter().flatten().for_each(|&v| used[v as usize] = true);
-        Ok(Topology { vertices: used.iter().filter(|&&u| u).count(), edges: edges.len(), faces: triangles.len() })
+        triangles
+            .iter()
+            .flatten()
+            .for_each(|&v| used[v as usize] = true);
+        Ok(Topology {
+            vertices: used.iter().filter(|&&u| u).count(),
+            edges: edges.len(),
+            faces: triangles.len(),
+        })
     }
 
     /// V - E + F.
@@ -46,7 +56,11 @@ fn edge_uses(triangles: &[[u32; 3]]) -> Vec<((u32, u32), (u32, u32))> {
     for (a, b, forward) in directed {
         match uses.last_mut() {
             Some((edge, count)) if *edge == (a, b) => {
-                if forward { count.0 += 1 } else { count.1 += 1 }
+                if forward {
+                    count.0 += 1
+                } else {
+                    count.1 += 1
+                }
             }
             _ => uses.push(((a, b), if forward { (1, 0) } else { (0, 1) })),
         }
@@ -56,9 +70,16 @@ fn edge_uses(triangles: &[[u32; 3]]) -> Vec<((u32, u32), (u32, u32))> {
 
 fn check_edges(edges: &[((u32, u32), (u32, u32))]) -> Result<(), MeshError> {
     if let Some(((a, b), (f, r))) = edges.iter().find(|(_, (f, r))| f + r > 2) {
-        return Err(MeshError::NonManifoldEdge { edge: [*a, *b], faces: (f + r) as usize });
+        return Err(MeshError::NonManifoldEdge {
+            edge: [*a, *b],
+            faces: (f + r) as usize,
+        });
     }
-    let boundary: Vec<(u32, u32)> = edges.iter().filter(|(_, (f, r))| f + r == 1).map(|(e, _)| *e).collect();
+    let boundary: Vec<(u32, u32)> = edges
+        .iter()
+        .filter(|(_, (f, r))| f + r == 1)
+        .map(|(e, _)| *e)
+        .collect();
     if let Some(&(a, b)) = boundary.first() {
         return Err(MeshError::Open {
             boundary_loops: count_loops(&boundary),
@@ -74,7 +95,11 @@ fn check_edges(edges: &[((u32, u32), (u32, u32))]) -> Result<(), MeshError> {
 
 /// Boundary loops = connected components of the graph of boundary edges.
 fn count_loops(boundary: &[(u32, u32)]) -> usize {
-    let size = boundary.iter().map(|&(_, b)| b as usize + 1).max().unwrap_or(0);
+    let size = boundary
+        .iter()
+        .map(|&(_, b)| b as usize + 1)
+        .max()
+        .unwrap_or(0);
     let mut sets = DisjointSets::new(size);
     boundary.iter().for_each(|&(a, b)| sets.union(a, b));
     let mut roots: Vec<u32> = boundary.iter().map(|&(a, _)| sets.find(a)).collect();
@@ -105,7 +130,9 @@ struct DisjointSets {
 
 impl DisjointSets {
     fn new(size: usize) -> Self {
-        DisjointSets { parent: (0..size as u32).collect() }
+        DisjointSets {
+            parent: (0..size as u32).collect(),
+        }
     }
 
     fn find(&mut self, x: u32) -> u32 {

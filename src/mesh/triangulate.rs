@@ -26,7 +26,9 @@ pub fn triangulate(
         start += count as usize;
         let before = triangles.len();
         split_polygon(positions, corners, &mut triangles);
-        let degenerate = triangles[before..].iter().any(|t| is_degenerate(positions, *t, min_area));
+        let degenerate = triangles[before..]
+            .iter()
+            .any(|t| is_degenerate(positions, *t, min_area));
         if degenerate {
             return Err(MeshError::DegenerateFace { face });
         }
@@ -51,7 +53,11 @@ fn split_polygon(positions: &[DVec3], corners: &[u32], out: &mut Vec<[u32; 3]>) 
 }
 
 fn triangle_area(positions: &[DVec3], [a, b, c]: [u32; 3]) -> f64 {
-    let (a, b, c) = (positions[a as usize], positions[b as usize], positions[c as usize]);
+    let (a, b, c) = (
+        positions[a as usize],
+        positions[b as usize],
+        positions[c as usize],
+    );
     0.5 * (b - a).cross(c - a).length()
 }
 
@@ -66,9 +72,17 @@ mod tests {
     #[test]
     fn quad_is_a_fan_unless_that_makes_a_sliver() {
         let square = vec![DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::Y];
-        assert_eq!(triangulate(&square, &[4], &[0, 1, 2, 3]).unwrap().0, vec![[0, 1, 2], [0, 2, 3]]);
+        assert_eq!(
+            triangulate(&square, &[4], &[0, 1, 2, 3]).unwrap().0,
+            vec![[0, 1, 2], [0, 2, 3]]
+        );
         // Corner 1 sits on the a-c diagonal: the fan's first triangle would have no area.
-        let positions = vec![DVec3::ZERO, DVec3::new(1.0, 1.0, 0.0), DVec3::new(2.0, 2.0, 0.0), DVec3::new(0.0, 1.0, 0.0)];
+        let positions = vec![
+            DVec3::ZERO,
+            DVec3::new(1.0, 1.0, 0.0),
+            DVec3::new(2.0, 2.0, 0.0),
+            DVec3::new(0.0, 1.0, 0.0),
+        ];
         let (triangles, polygons) = triangulate(&positions, &[4], &[0, 1, 2, 3]).unwrap();
         assert_eq!(triangles, vec![[0, 1, 3], [1, 2, 3]]);
         assert_eq!(polygons, vec![0, 0]);

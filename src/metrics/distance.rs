@@ -46,11 +46,18 @@ pub fn distances_to_surface(
     check_finite(points)?;
     let mut distances = Vec::with_capacity(points.len());
     for (block, block_points) in points.chunks(POINTS_PER_REPORT).enumerate() {
-        progress.report("distances", (block * POINTS_PER_REPORT) as f64 / points.len() as f64)?;
+        progress.report(
+            "distances",
+            (block * POINTS_PER_REPORT) as f64 / points.len() as f64,
+        )?;
         let block_distances: Vec<f64> = block_points
             .par_iter()
             .with_min_len(256)
-            .map(|&p| surface.closest_point(p).map_or(f64::INFINITY, |closest| closest.distance))
+            .map(|&p| {
+                surface
+                    .closest_point(p)
+                    .map_or(f64::INFINITY, |closest| closest.distance)
+            })
             .collect();
         distances.extend(block_distances);
     }
@@ -86,7 +93,9 @@ pub fn two_sided_distance(
     let pooled_filter: Option<Vec<bool>> = match (a.filter, b.filter) {
         (None, None) => None,
         _ => Some(
-            flags_or_all(a.filter, a.samples.len()).chain(flags_or_all(b.filter, b.samples.len())).collect(),
+            flags_or_all(a.filter, a.samples.len())
+                .chain(flags_or_all(b.filter, b.samples.len()))
+                .collect(),
         ),
     };
     Ok(TwoSidedDistance {
@@ -104,12 +113,20 @@ pub fn per_vertex_error(
     filter: Option<&[bool]>,
 ) -> Result<DistanceStats, MetricsError> {
     if a.len() != b.len() {
-        return Err(MetricsError::LengthMismatch { first: a.len(), second: b.len() });
+        return Err(MetricsError::LengthMismatch {
+            first: a.len(),
+            second: b.len(),
+        });
     }
     check_filter(filter, a.len())?;
     check_finite(a)?;
     check_finite(b)?;
-    let distances: Vec<f64> = a.par_iter().zip(b).with_min_len(1024).map(|(p, q)| p.distance(*q)).collect();
+    let distances: Vec<f64> = a
+        .par_iter()
+        .zip(b)
+        .with_min_len(1024)
+        .map(|(p, q)| p.distance(*q))
+        .collect();
     DistanceStats::from_distances(&distances, filter)
 }
 
@@ -120,7 +137,10 @@ fn flags_or_all(filter: Option<&[bool]>, count: usize) -> impl Iterator<Item = b
 /// The first non-finite point is an error.
 fn check_finite(points: &[DVec3]) -> Result<(), MetricsError> {
     match points.iter().position(|p| !p.is_finite()) {
-        Some(index) => Err(MetricsError::NonFinitePoint { index, position: points[index].to_array() }),
+        Some(index) => Err(MetricsError::NonFinitePoint {
+            index,
+            position: points[index].to_array(),
+        }),
         None => Ok(()),
     }
 }

@@ -40,7 +40,11 @@ pub enum MetricsError {
     /// Samples per area must be finite and not negative.
     InvalidDensity { samples_per_area: f64 },
     /// A sample lies on a face the per-face mask does not cover.
-    SampleFaceOutsideMask { sample: usize, face: u32, mask_length: usize },
+    SampleFaceOutsideMask {
+        sample: usize,
+        face: u32,
+        mask_length: usize,
+    },
     /// The progress callback cancelled the measurement.
     Cancelled,
 }
@@ -105,16 +109,28 @@ pub struct DistanceStats {
 
 impl DistanceStats {
     /// Statistics with no distances: every field is zero.
-    pub const EMPTY: DistanceStats = DistanceStats { count: 0, mean: 0.0, rms: 0.0, variance: 0.0, max: 0.0 };
+    pub const EMPTY: DistanceStats = DistanceStats {
+        count: 0,
+        mean: 0.0,
+        rms: 0.0,
+        variance: 0.0,
+        max: 0.0,
+    };
 
     /// Statistics of the `distances` whose `filter` flag is true (all when `None`). Each
     /// must be finite and non-negative. No distance counted gives [`DistanceStats::EMPTY`].
-    pub fn from_distances(distances: &[f64], filter: Option<&[bool]>) -> Result<DistanceStats, MetricsError> {
+    pub fn from_distances(
+        distances: &[f64],
+        filter: Option<&[bool]>,
+    ) -> Result<DistanceStats, MetricsError> {
         check_filter(filter, distances.len())?;
         if let Some(index) =
             (0..distances.len()).find(|&i| counts(filter, i) && !is_valid_distance(distances[i]))
         {
-            return Err(MetricsError::InvalidDistance { index, value: distances[index] });
+            return Err(MetricsError::InvalidDistance {
+                index,
+                value: distances[index],
+            });
         }
         let sums = chunked_sums(distances, filter, |d| [1.0, d, d * d]);
         let count = sums[0] as usize;
@@ -123,9 +139,17 @@ impl DistanceStats {
         }
         let mean = sums[1] / sums[0];
         let deviation = chunked_sums(distances, filter, |d| [(d - mean) * (d - mean), 0.0, 0.0])[0];
-        let max =
-            (0..distances.len()).filter(|&i| counts(filter, i)).map(|i| distances[i]).fold(0.0, f64::max);
-        Ok(DistanceStats { count, mean, rms: (sums[2] / sums[0]).sqrt(), variance: deviation / sums[0], max })
+        let max = (0..distances.len())
+            .filter(|&i| counts(filter, i))
+            .map(|i| distances[i])
+            .fold(0.0, f64::max);
+        Ok(DistanceStats {
+            count,
+            mean,
+            rms: (sums[2] / sums[0]).sqrt(),
+            variance: deviation / sums[0],
+            max,
+        })
     }
 
     /// The same statistics with distances in percent of `diagonal` (e.g. the bounding-box
@@ -153,16 +177,21 @@ fn counts(filter: Option<&[bool]>, index: usize) -> bool {
 
 fn check_filter(filter: Option<&[bool]>, expected: usize) -> Result<(), MetricsError> {
     match filter {
-        Some(flags) if flags.len() != expected => {
-            Err(MetricsError::FilterLength { expected, found: flags.len() })
-        }
+        Some(flags) if flags.len() != expected => Err(MetricsError::FilterLength {
+            expected,
+            found: flags.len(),
+        }),
         _ => Ok(()),
     }
 }
 
 /// Sums of `terms(value)` over the counted values: each fixed chunk in parallel, then the
 /// chunk partials in chunk order, so the bits do not depend on the thread count.
-fn chunked_sums(values: &[f64], filter: Option<&[bool]>, terms: impl Fn(f64) -> [f64; 3] + Sync) -> [f64; 3] {
+fn chunked_sums(
+    values: &[f64],
+    filter: Option<&[bool]>,
+    terms: impl Fn(f64) -> [f64; 3] + Sync,
+) -> [f64; 3] {
     let partials: Vec<[f64; 3]> = values
         .par_chunks(POINTS_PER_CHUNK)
         .enumerate()
@@ -177,7 +206,9 @@ fn chunked_sums(values: &[f64], filter: Option<&[bool]>, terms: impl Fn(f64) -> 
             sum
         })
         .collect();
-    partials.iter().fold([0.0; 3], |total, part| [total[0] + part[0], total[1] + part[1], total[2] + part[2]])
+    partials.iter().fold([0.0; 3], |total, part| {
+        [total[0] + part[0], total[1] + part[1], total[2] + part[2]]
+    })
 }
 
 #[cfg(test)]

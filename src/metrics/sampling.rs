@@ -46,7 +46,10 @@ pub fn sample_surface(
     seed: u64,
 ) -> Result<Vec<SurfaceSample>, MetricsError> {
     let corners = triangle_corners(positions, triangles)?;
-    let areas: Vec<f64> = corners.iter().map(|[a, b, c]| 0.5 * (*b - *a).cross(*c - *a).length()).collect();
+    let areas: Vec<f64> = corners
+        .iter()
+        .map(|[a, b, c]| 0.5 * (*b - *a).cross(*c - *a).length())
+        .collect();
     let per_area = samples_per_area(density, areas.iter().sum())?;
     let first_sample = cumulative_sample_counts(&areas, per_area);
     let mut samples = vertex_samples(positions, triangles);
@@ -74,16 +77,21 @@ pub fn sample_points(samples: &[SurfaceSample]) -> Vec<DVec3> {
 
 /// A per-sample filter from a per-face mask: sample `i` counts when `face_mask[samples[i].face]`.
 /// Fails when a sample names a face beyond the mask.
-pub fn samples_on_faces(samples: &[SurfaceSample], face_mask: &[bool]) -> Result<Vec<bool>, MetricsError> {
+pub fn samples_on_faces(
+    samples: &[SurfaceSample],
+    face_mask: &[bool],
+) -> Result<Vec<bool>, MetricsError> {
     samples
         .iter()
         .enumerate()
         .map(|(index, sample)| {
-            face_mask.get(sample.face as usize).copied().ok_or(MetricsError::SampleFaceOutsideMask {
-                sample: index,
-                face: sample.face,
-                mask_length: face_mask.len(),
-            })
+            face_mask.get(sample.face as usize).copied().ok_or(
+                MetricsError::SampleFaceOutsideMask {
+                    sample: index,
+                    face: sample.face,
+                    mask_length: face_mask.len(),
+                },
+            )
         })
         .collect()
 }
@@ -93,7 +101,9 @@ fn samples_per_area(density: SampleDensity, total_area: f64) -> Result<f64, Metr
         SampleDensity::Total(count) if total_area > 0.0 => Ok(count as f64 / total_area),
         SampleDensity::Total(_) => Ok(0.0),
         SampleDensity::PerArea(per_area) if per_area.is_finite() && per_area >= 0.0 => Ok(per_area),
-        SampleDensity::PerArea(per_area) => Err(MetricsError::InvalidDensity { samples_per_area: per_area }),
+        SampleDensity::PerArea(per_area) => Err(MetricsError::InvalidDensity {
+            samples_per_area: per_area,
+        }),
     }
 }
 
@@ -126,13 +136,22 @@ fn vertex_samples(positions: &[DVec3], triangles: &[[u32; 3]]) -> Vec<SurfaceSam
             let mut barycentric = [0.0; 3];
             barycentric[corner] = 1.0;
             let point = positions[triangles[face as usize][corner] as usize];
-            SurfaceSample { point, face, barycentric }
+            SurfaceSample {
+                point,
+                face,
+                barycentric,
+            }
         })
         .collect()
 }
 
 /// `count` points uniform in the triangle, from the generator of `(seed, face)`.
-fn samples_in_triangle(corners: &[DVec3; 3], face: u32, count: usize, seed: u64) -> Vec<SurfaceSample> {
+fn samples_in_triangle(
+    corners: &[DVec3; 3],
+    face: u32,
+    count: usize,
+    seed: u64,
+) -> Vec<SurfaceSample> {
     let mut random = SplitMix64::for_stream(seed, u64::from(face));
     (0..count)
         .map(|_| {
@@ -140,9 +159,14 @@ fn samples_in_triangle(corners: &[DVec3; 3], face: u32, count: usize, seed: u64)
             let s = random.next_unit().sqrt();
             let r = random.next_unit();
             let barycentric = [1.0 - s, s * (1.0 - r), s * r];
-            let point =
-                corners[0] * barycentric[0] + corners[1] * barycentric[1] + corners[2] * barycentric[2];
-            SurfaceSample { point, face, barycentric }
+            let point = corners[0] * barycentric[0]
+                + corners[1] * barycentric[1]
+                + corners[2] * barycentric[2];
+            SurfaceSample {
+                point,
+                face,
+                barycentric,
+            }
         })
         .collect()
 }

@@ -16,7 +16,13 @@ fn transformed(mesh: &TriangleMesh, map: impl Fn(DVec3) -> DVec3) -> TriangleMes
 }
 
 fn samples_of(mesh: &TriangleMesh, count: usize) -> Vec<SurfaceSample> {
-    sample_surface(&mesh.positions, &mesh.triangles, SampleDensity::Total(count), 1).unwrap()
+    sample_surface(
+        &mesh.positions,
+        &mesh.triangles,
+        SampleDensity::Total(count),
+        1,
+    )
+    .unwrap()
 }
 
 fn area(mesh: &TriangleMesh, face: usize) -> f64 {
@@ -43,15 +49,25 @@ fn sampling_gives_every_vertex_and_each_face_its_share() {
     }
     for (face, &count) in per_face.iter().enumerate() {
         let share = area(&sphere, face) / total_area * 10_000.0;
-        assert!((count as f64 - share).abs() < 1.0 + 1e-9, "face {face}: {count} samples for share {share}");
+        assert!(
+            (count as f64 - share).abs() < 1.0 + 1e-9,
+            "face {face}: {count} samples for share {share}"
+        );
     }
 }
 
 #[test]
 fn sampling_depends_on_the_seed_only() {
     let cube = unit_cube();
-    let sample =
-        |seed| sample_surface(&cube.positions, &cube.triangles, SampleDensity::PerArea(50.0), seed).unwrap();
+    let sample = |seed| {
+        sample_surface(
+            &cube.positions,
+            &cube.triangles,
+            SampleDensity::PerArea(50.0),
+            seed,
+        )
+        .unwrap()
+    };
     assert_eq!(sample(3), sample(3));
     assert_ne!(sample(3), sample(4));
     assert_eq!(sample(3).len(), 8 + 300);
@@ -66,7 +82,11 @@ fn sphere_to_scaled_sphere_is_one_percent_of_the_radius() {
     // Flat faces sit up to 1 - cos(edge / 2) ≈ 8e-4 inside the unit sphere, so the gap
     // between the parallel faces is 0.01 times that depth.
     assert!((stats.mean - 0.01).abs() < 1e-5, "mean {}", stats.mean);
-    assert!(stats.max <= 0.01 + 1e-12 && stats.max > 0.0099, "max {}", stats.max);
+    assert!(
+        stats.max <= 0.01 + 1e-12 && stats.max > 0.0099,
+        "max {}",
+        stats.max
+    );
     assert!(stats.variance < 1e-10);
 }
 
@@ -87,8 +107,16 @@ fn cube_to_translated_cube_matches_the_analytic_mean() {
     let b_points = sample_points(&samples_of(&shifted, 400_000));
     let (a_bvh, b_bvh) = (bvh_of(&cube), bvh_of(&shifted));
     let result = two_sided_distance(
-        SampledSurface { samples: &a_points, surface: &a_bvh, filter: None },
-        SampledSurface { samples: &b_points, surface: &b_bvh, filter: None },
+        SampledSurface {
+            samples: &a_points,
+            surface: &a_bvh,
+            filter: None,
+        },
+        SampledSurface {
+            samples: &b_points,
+            surface: &b_bvh,
+            filter: None,
+        },
         &Progress::none(),
     )
     .unwrap();
@@ -97,7 +125,11 @@ fn cube_to_translated_cube_matches_the_analytic_mean() {
     // distance min(0.1, 0.5 - |y|, 0.5 - |z|) (4 * (0.5^3 - 0.4^3) / 3).
     let analytic = (0.1 + 0.02 + 4.0 * (0.125 - 0.064) / 3.0) / 6.0;
     for stats in [result.a_to_b, result.b_to_a, result.combined] {
-        assert!((stats.mean - analytic).abs() < 3e-4, "mean {} vs {analytic}", stats.mean);
+        assert!(
+            (stats.mean - analytic).abs() < 3e-4,
+            "mean {} vs {analytic}",
+            stats.mean
+        );
         assert!((stats.max - 0.1).abs() < 1e-12, "max {}", stats.max);
     }
     assert_eq!(result.combined.count, a_points.len() + b_points.len());
@@ -110,8 +142,16 @@ fn pooled_statistics_weigh_each_sample_once() {
     let a = [DVec3::new(0.0, 0.0, 0.7), DVec3::new(0.0, 0.0, 0.9)];
     let b = [DVec3::new(0.0, 0.0, 0.6)];
     let result = two_sided_distance(
-        SampledSurface { samples: &a, surface: &bvh, filter: Some(&[true, false]) },
-        SampledSurface { samples: &b, surface: &bvh, filter: None },
+        SampledSurface {
+            samples: &a,
+            surface: &bvh,
+            filter: Some(&[true, false]),
+        },
+        SampledSurface {
+            samples: &b,
+            surface: &bvh,
+            filter: None,
+        },
         &Progress::none(),
     )
     .unwrap();
@@ -124,7 +164,11 @@ fn pooled_statistics_weigh_each_sample_once() {
 #[test]
 fn per_vertex_error_has_exact_values() {
     let a = [DVec3::ZERO, DVec3::X, DVec3::Y];
-    let b = [DVec3::new(0.0, 0.0, 3.0), DVec3::new(1.0, 4.0, 0.0), DVec3::Y];
+    let b = [
+        DVec3::new(0.0, 0.0, 3.0),
+        DVec3::new(1.0, 4.0, 0.0),
+        DVec3::Y,
+    ];
     let stats = per_vertex_error(&a, &b, None).unwrap();
     assert_eq!(
         stats,
@@ -139,18 +183,38 @@ fn per_vertex_error_has_exact_values() {
     let filtered = per_vertex_error(&a, &b, Some(&[true, true, false])).unwrap();
     assert_eq!(
         filtered,
-        DistanceStats { count: 2, mean: 3.5, rms: 12.5f64.sqrt(), variance: 0.25, max: 4.0 }
+        DistanceStats {
+            count: 2,
+            mean: 3.5,
+            rms: 12.5f64.sqrt(),
+            variance: 0.25,
+            max: 4.0
+        }
     );
     let percent = filtered.in_percent_of(50.0);
-    assert_eq!((percent.mean, percent.max, percent.variance), (7.0, 8.0, 1.0));
-    assert_eq!(per_vertex_error(&a, &b, Some(&[false; 3])).unwrap(), DistanceStats::EMPTY);
+    assert_eq!(
+        (percent.mean, percent.max, percent.variance),
+        (7.0, 8.0, 1.0)
+    );
+    assert_eq!(
+        per_vertex_error(&a, &b, Some(&[false; 3])).unwrap(),
+        DistanceStats::EMPTY
+    );
 }
 
 #[test]
 fn inside_fraction_counts_points_in_the_closed_surface() {
     let sphere = bvh_of(&icosphere(3));
-    let points = [DVec3::ZERO, DVec3::new(0.5, 0.2, 0.1), DVec3::new(2.0, 0.0, 0.0), DVec3::splat(0.9)];
-    assert_eq!(points_inside(&points, &sphere), vec![true, true, false, false]);
+    let points = [
+        DVec3::ZERO,
+        DVec3::new(0.5, 0.2, 0.1),
+        DVec3::new(2.0, 0.0, 0.0),
+        DVec3::splat(0.9),
+    ];
+    assert_eq!(
+        points_inside(&points, &sphere),
+        vec![true, true, false, false]
+    );
     assert_eq!(inside_fraction(&points, &sphere), 0.5);
     assert_eq!(inside_fraction(&[], &sphere), 0.0);
 }
@@ -158,12 +222,16 @@ fn inside_fraction_counts_points_in_the_closed_surface() {
 #[test]
 fn template_muscles_lie_inside_the_template_skin() {
     let skin = bvh_of(&sample_skin("template"));
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/makehuman/template_muscles.obj");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("data/makehuman/template_muscles.obj");
     let muscles = crate::io::obj::read_obj(&path).unwrap();
     let step = if cfg!(debug_assertions) { 13 } else { 1 };
     let points: Vec<DVec3> = muscles.positions.iter().step_by(step).copied().collect();
     assert_eq!(inside_fraction(&points, &skin), 1.0);
-    let outside: Vec<DVec3> = points.iter().map(|p| *p + DVec3::new(0.0, 0.0, 30.0)).collect();
+    let outside: Vec<DVec3> = points
+        .iter()
+        .map(|p| *p + DVec3::new(0.0, 0.0, 30.0))
+        .collect();
     assert_eq!(inside_fraction(&outside, &skin), 0.0);
 }
 
@@ -173,13 +241,22 @@ fn results_are_bit_identical_on_one_and_two_threads() {
     let fat = sample_skin("fat");
     let fat_bvh = bvh_of(&fat);
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| {
-            let samples =
-                sample_surface(&skin.positions, &skin.triangles, SampleDensity::Total(30_000), 9).unwrap();
+            let samples = sample_surface(
+                &skin.positions,
+                &skin.triangles,
+                SampleDensity::Total(30_000),
+                9,
+            )
+            .unwrap();
             let points = sample_points(&samples);
             let filter: Vec<bool> = (0..points.len()).map(|i| i % 3 != 0).collect();
-            let stats = one_sided_distance(&points, &fat_bvh, Some(&filter), &Progress::none()).unwrap();
+            let stats =
+                one_sided_distance(&points, &fat_bvh, Some(&filter), &Progress::none()).unwrap();
             let ground_truth = per_vertex_error(&skin.positions, &fat.positions, None).unwrap();
             let inside = points_inside(&points, &fat_bvh);
             (samples, stats, ground_truth, inside)
@@ -205,27 +282,48 @@ fn bad_inputs_name_the_offending_element() {
     ));
     assert_eq!(
         one_sided_distance(&points[..1], &bvh, Some(&[true, true]), &Progress::none()),
-        Err(MetricsError::FilterLength { expected: 1, found: 2 })
+        Err(MetricsError::FilterLength {
+            expected: 1,
+            found: 2
+        })
     );
     assert_eq!(
         per_vertex_error(&points, &points[..1], None),
-        Err(MetricsError::LengthMismatch { first: 2, second: 1 })
+        Err(MetricsError::LengthMismatch {
+            first: 2,
+            second: 1
+        })
     );
     assert_eq!(
-        sample_surface(&cube.positions, &cube.triangles, SampleDensity::PerArea(-1.0), 0),
-        Err(MetricsError::InvalidDensity { samples_per_area: -1.0 })
+        sample_surface(
+            &cube.positions,
+            &cube.triangles,
+            SampleDensity::PerArea(-1.0),
+            0
+        ),
+        Err(MetricsError::InvalidDensity {
+            samples_per_area: -1.0
+        })
     );
     assert!(matches!(
         sample_surface(&cube.positions, &[[0, 1, 9]], SampleDensity::Total(5), 0),
-        Err(MetricsError::Mesh(crate::raycast::RaycastError::VertexIndexOutOfRange { index: 9, .. }))
+        Err(MetricsError::Mesh(
+            crate::raycast::RaycastError::VertexIndexOutOfRange { index: 9, .. }
+        ))
     ));
     assert_eq!(
         DistanceStats::from_distances(&[1.0, -2.0], None),
-        Err(MetricsError::InvalidDistance { index: 1, value: -2.0 })
+        Err(MetricsError::InvalidDistance {
+            index: 1,
+            value: -2.0
+        })
     );
     let samples = samples_of(&cube, 10);
     let error = samples_on_faces(&samples, &[true; 4]).unwrap_err();
-    assert!(matches!(error, MetricsError::SampleFaceOutsideMask { mask_length: 4, .. }));
+    assert!(matches!(
+        error,
+        MetricsError::SampleFaceOutsideMask { mask_length: 4, .. }
+    ));
     assert!(error.to_string().contains("face mask"));
 }
 
@@ -235,8 +333,12 @@ fn face_mask_selects_samples_by_face() {
     let samples = samples_of(&cube, 1200);
     let mask: Vec<bool> = (0..12).map(|f| f < 2).collect();
     let filter = samples_on_faces(&samples, &mask).unwrap();
-    let selected: Vec<&SurfaceSample> =
-        samples.iter().zip(&filter).filter(|(_, &keep)| keep).map(|(s, _)| s).collect();
+    let selected: Vec<&SurfaceSample> = samples
+        .iter()
+        .zip(&filter)
+        .filter(|(_, &keep)| keep)
+        .map(|(s, _)| s)
+        .collect();
     assert!(selected.iter().all(|s| s.face < 2));
     assert!(selected.len() >= 200);
 }

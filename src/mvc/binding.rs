@@ -80,12 +80,21 @@ impl Binding {
     pub fn deform(&self, cage_positions: &[DVec3], out: &mut [DVec3]) -> Result<(), MvcError> {
         let cage = CagePositions::new(cage_positions, self.cage_vertex_count)?;
         if out.len() != self.point_count {
-            return Err(MvcError::OutputLengthMismatch { expected: self.point_count, actual: out.len() });
+            return Err(MvcError::OutputLengthMismatch {
+                expected: self.point_count,
+                actual: out.len(),
+            });
         }
         out.par_chunks_mut(POINTS_PER_CHUNK)
-            .zip(self.weights.par_chunks(POINTS_PER_CHUNK * self.cage_vertex_count))
+            .zip(
+                self.weights
+                    .par_chunks(POINTS_PER_CHUNK * self.cage_vertex_count),
+            )
             .for_each(|(points, rows)| {
-                for (point, row) in points.iter_mut().zip(rows.chunks_exact(self.cage_vertex_count)) {
+                for (point, row) in points
+                    .iter_mut()
+                    .zip(rows.chunks_exact(self.cage_vertex_count))
+                {
                     *point = cage.apply(row);
                 }
             });
@@ -112,7 +121,12 @@ impl Binding {
                 actual: cage_triangles.len(),
             });
         }
-        match self.triangles.iter().zip(cage_triangles).position(|(a, b)| a != b) {
+        match self
+            .triangles
+            .iter()
+            .zip(cage_triangles)
+            .position(|(a, b)| a != b)
+        {
             Some(index) => Err(MvcError::CageTriangleMismatch {
                 index,
                 expected: self.triangles[index],
@@ -151,18 +165,25 @@ impl Binding {
 #[cfg(test)]
 mod tests {
     use super::super::map_points;
-    use super::super::test_cages::{point_inside_star, star_cage, test_size, voxel_human, TestCage, TestRng};
+    use super::super::test_cages::{
+        point_inside_star, star_cage, test_size, voxel_human, TestCage, TestRng,
+    };
     use super::*;
 
     fn star_points(count: usize) -> (TestCage, Vec<DVec3>) {
         let cage = star_cage();
         let mut rng = TestRng::new(99);
-        let points = (0..count).map(|_| point_inside_star(&cage, &mut rng)).collect();
+        let points = (0..count)
+            .map(|_| point_inside_star(&cage, &mut rng))
+            .collect();
         (cage, points)
     }
 
     fn max_distance(a: &[DVec3], b: &[DVec3]) -> f64 {
-        a.iter().zip(b).map(|(p, q)| (*p - *q).length()).fold(0.0, f64::max)
+        a.iter()
+            .zip(b)
+            .map(|(p, q)| (*p - *q).length())
+            .fold(0.0, f64::max)
     }
 
     #[test]
@@ -170,10 +191,13 @@ mod tests {
         for (cage, points) in [star_points(test_size(500)), {
             let human = voxel_human();
             let mut rng = TestRng::new(4);
-            let points = (0..test_size(500)).map(|_| human.random_inside(&mut rng)).collect();
+            let points = (0..test_size(500))
+                .map(|_| human.random_inside(&mut rng))
+                .collect();
             (human.cage, points)
         }] {
-            let binding = Binding::new(&cage.positions, &cage.triangles, &points, Progress::none()).unwrap();
+            let binding =
+                Binding::new(&cage.positions, &cage.triangles, &points, Progress::none()).unwrap();
             let mut out = vec![DVec3::ZERO; points.len()];
             binding.deform(&cage.positions, &mut out).unwrap();
             assert!(max_distance(&out, &points) <= 1e-6 * cage.diagonal());
@@ -183,7 +207,8 @@ mod tests {
     #[test]
     fn affine_cage_motions_move_points_affinely() {
         let (cage, points) = star_points(test_size(300));
-        let binding = Binding::new(&cage.positions, &cage.triangles, &points, Progress::none()).unwrap();
+        let binding =
+            Binding::new(&cage.positions, &cage.triangles, &points, Progress::none()).unwrap();
         let linear = glam::DMat3::from_cols_array(&[0.9, 0.3, 0.0, -0.2, 1.1, 0.1, 0.05, 0.0, 1.4]);
         let shift = DVec3::new(1e3, -250.0, 40.0);
         let target: Vec<DVec3> = cage.positions.iter().map(|p| linear * *p + shift).collect();
@@ -197,15 +222,30 @@ mod tests {
     #[test]
     fn results_are_bit_identical_on_one_and_two_threads() {
         let (cage, points) = star_points(test_size(1000));
-        let target: Vec<DVec3> = cage.positions.iter().map(|p| *p * DVec3::new(1.2, 0.8, 1.0) + DVec3::X).collect();
+        let target: Vec<DVec3> = cage
+            .positions
+            .iter()
+            .map(|p| *p * DVec3::new(1.2, 0.8, 1.0) + DVec3::X)
+            .collect();
         let run = |threads: usize| {
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
             pool.install(|| {
-                let binding = Binding::new(&cage.positions, &cage.triangles, &points, Progress::none()).unwrap();
+                let binding =
+                    Binding::new(&cage.positions, &cage.triangles, &points, Progress::none())
+                        .unwrap();
                 let mut deformed = vec![DVec3::ZERO; points.len()];
                 binding.deform(&target, &mut deformed).unwrap();
-                let mapped =
-                    map_points(&cage.positions, &cage.triangles, &target, &points, Progress::none()).unwrap();
+                let mapped = map_points(
+                    &cage.positions,
+                    &cage.triangles,
+                    &target,
+                    &points,
+                    Progress::none(),
+                )
+                .unwrap();
                 (binding.weights.clone(), deformed, mapped)
             })
         };
@@ -215,37 +255,63 @@ mod tests {
         assert_eq!(bits(&weights_1), bits(&weights_2));
         assert_eq!(deformed_1, deformed_2);
         assert_eq!(mapped_1, mapped_2);
-        assert_eq!(mapped_1, deformed_1, "streaming map must equal bind + deform bit for bit");
+        assert_eq!(
+            mapped_1, deformed_1,
+            "streaming map must equal bind + deform bit for bit"
+        );
     }
 
     #[test]
     fn connectivity_and_sizes_are_checked() {
         let (cage, points) = star_points(10);
-        let binding = Binding::new(&cage.positions, &cage.triangles, &points, Progress::none()).unwrap();
+        let binding =
+            Binding::new(&cage.positions, &cage.triangles, &points, Progress::none()).unwrap();
         let mut out = vec![DVec3::ZERO; points.len()];
         assert_eq!(
             binding.deform(&cage.positions[1..], &mut out),
-            Err(MvcError::CageVertexCountMismatch { expected: 642, actual: 641 })
+            Err(MvcError::CageVertexCountMismatch {
+                expected: 642,
+                actual: 641
+            })
         );
         let mut bad = cage.positions.clone();
         bad[5].z = f64::NAN;
-        assert_eq!(binding.deform(&bad, &mut out), Err(MvcError::NonFiniteCageVertex { index: 5 }));
+        assert_eq!(
+            binding.deform(&bad, &mut out),
+            Err(MvcError::NonFiniteCageVertex { index: 5 })
+        );
         assert_eq!(
             binding.deform(&cage.positions, &mut out[1..]),
-            Err(MvcError::OutputLengthMismatch { expected: 10, actual: 9 })
+            Err(MvcError::OutputLengthMismatch {
+                expected: 10,
+                actual: 9
+            })
         );
         let mut other = cage.triangles.clone();
         other[7] = [other[7][1], other[7][2], other[7][0]];
         assert_eq!(
             binding.deform_with_triangles(&cage.positions, &other, &mut out),
-            Err(MvcError::CageTriangleMismatch { index: 7, expected: cage.triangles[7], actual: other[7] })
+            Err(MvcError::CageTriangleMismatch {
+                index: 7,
+                expected: cage.triangles[7],
+                actual: other[7]
+            })
         );
         assert_eq!(
             binding.deform_with_triangles(&cage.positions, &cage.triangles[1..], &mut out),
-            Err(MvcError::CageTriangleCountMismatch { expected: 1280, actual: 1279 })
+            Err(MvcError::CageTriangleCountMismatch {
+                expected: 1280,
+                actual: 1279
+            })
         );
-        assert_eq!(binding.deform_with_triangles(&cage.positions, &cage.triangles, &mut out), Ok(()));
-        assert_eq!((binding.point_count(), binding.cage_vertex_count()), (10, 642));
+        assert_eq!(
+            binding.deform_with_triangles(&cage.positions, &cage.triangles, &mut out),
+            Ok(())
+        );
+        assert_eq!(
+            (binding.point_count(), binding.cage_vertex_count()),
+            (10, 642)
+        );
         assert_eq!(binding.weight_bytes(), 10 * 642 * 4);
         assert!(binding.weights(9).is_some() && binding.weights(10).is_none());
         assert_eq!(binding.triangles(), &cage.triangles[..]);
@@ -254,19 +320,43 @@ mod tests {
     #[test]
     fn bad_points_and_cages_are_rejected() {
         let (cage, mut points) = star_points(10);
-        let bind = |points: &[DVec3]| Binding::new(&cage.positions, &cage.triangles, points, Progress::none()).err();
+        let bind = |points: &[DVec3]| {
+            Binding::new(&cage.positions, &cage.triangles, points, Progress::none()).err()
+        };
         assert_eq!(bind(&[]), Some(MvcError::EmptyPoints));
         points[3] = DVec3::new(0.0, f64::INFINITY, 0.0);
         assert_eq!(bind(&points), Some(MvcError::NonFinitePoint { index: 3 }));
         assert_eq!(
-            Binding::new(&cage.positions, &cage.triangles[1..], &points, Progress::none()).err().map(|e| matches!(e, MvcError::OpenCage { .. })),
+            Binding::new(
+                &cage.positions,
+                &cage.triangles[1..],
+                &points,
+                Progress::none()
+            )
+            .err()
+            .map(|e| matches!(e, MvcError::OpenCage { .. })),
             Some(true)
         );
         points[3] = DVec3::ZERO;
         points[6] = DVec3::splat(1e300);
         assert_eq!(bind(&points), Some(MvcError::WeightsUndefined { index: 6 }));
-        let map = |target: &[DVec3]| map_points(&cage.positions, &cage.triangles, target, &points, Progress::none()).err();
-        assert_eq!(map(&cage.positions[..3]), Some(MvcError::CageVertexCountMismatch { expected: 642, actual: 3 }));
+        let map = |target: &[DVec3]| {
+            map_points(
+                &cage.positions,
+                &cage.triangles,
+                target,
+                &points,
+                Progress::none(),
+            )
+            .err()
+        };
+        assert_eq!(
+            map(&cage.positions[..3]),
+            Some(MvcError::CageVertexCountMismatch {
+                expected: 642,
+                actual: 3
+            })
+        );
     }
 
     #[test]
@@ -278,22 +368,44 @@ mod tests {
             seen.lock().unwrap().push((stage.to_string(), fraction));
             true
         };
-        Binding::new(&cage.positions, &cage.triangles, &points, Progress::new(&record)).unwrap();
+        Binding::new(
+            &cage.positions,
+            &cage.triangles,
+            &points,
+            Progress::new(&record),
+        )
+        .unwrap();
         let seen = seen.into_inner().unwrap();
         assert!(seen.iter().all(|(stage, _)| stage == "bind"));
         assert_eq!(seen.len(), 11, "{seen:?}");
         assert_eq!(seen.first().map(|s| s.1), Some(0.0));
         let mut fractions: Vec<f64> = seen.iter().map(|s| s.1).collect();
         fractions.sort_by(f64::total_cmp);
-        assert_eq!(fractions, (0..=10).map(|i| i as f64 / 10.0).collect::<Vec<_>>());
+        assert_eq!(
+            fractions,
+            (0..=10).map(|i| i as f64 / 10.0).collect::<Vec<_>>()
+        );
         let cancel = |_: &str, fraction: f64| fraction < 0.3;
         assert_eq!(
-            Binding::new(&cage.positions, &cage.triangles, &points, Progress::new(&cancel)).err(),
+            Binding::new(
+                &cage.positions,
+                &cage.triangles,
+                &points,
+                Progress::new(&cancel)
+            )
+            .err(),
             Some(MvcError::Cancelled)
         );
         let target = cage.positions.clone();
         assert_eq!(
-            map_points(&cage.positions, &cage.triangles, &target, &points, Progress::new(&cancel)).err(),
+            map_points(
+                &cage.positions,
+                &cage.triangles,
+                &target,
+                &points,
+                Progress::new(&cancel)
+            )
+            .err(),
             Some(MvcError::Cancelled)
         );
     }

@@ -83,8 +83,10 @@ impl MvcCage {
         if diagonal <= 0.0 || !diagonal.is_finite() {
             return Err(MvcError::DegenerateCage);
         }
-        let (normals, double_areas): (Vec<DVec3>, Vec<f64>) =
-            triangles.iter().map(|t| normal_and_double_area(positions, *t)).unzip();
+        let (normals, double_areas): (Vec<DVec3>, Vec<f64>) = triangles
+            .iter()
+            .map(|t| normal_and_double_area(positions, *t))
+            .unzip();
         let kernel_triangles: Vec<KernelTriangle> = (0..triangles.len())
             .filter(|&t| double_areas[t] > 0.0)
             .map(|t| {
@@ -99,7 +101,10 @@ impl MvcCage {
             })
             .collect();
         let edge_frontier = edge_frontiers(&kernel_triangles);
-        let edge_vectors = edges.iter().map(|&[a, b]| positions[b as usize] - positions[a as usize]).collect();
+        let edge_vectors = edges
+            .iter()
+            .map(|&[a, b]| positions[b as usize] - positions[a as usize])
+            .collect();
         let mut referenced = vec![false; positions.len()];
         for corner in triangles.iter().flatten() {
             referenced[*corner as usize] = true;
@@ -150,14 +155,24 @@ fn check_finite_vertices(positions: &[DVec3]) -> Result<(), MvcError> {
 fn check_triangle_indices(triangles: &[[u32; 3]], vertex_count: usize) -> Result<(), MvcError> {
     for (triangle, corners) in triangles.iter().enumerate() {
         if let Some(&vertex) = corners.iter().find(|&&v| v as usize >= vertex_count) {
-            return Err(MvcError::TriangleIndexOutOfRange { triangle, vertex, vertex_count });
+            return Err(MvcError::TriangleIndexOutOfRange {
+                triangle,
+                vertex,
+                vertex_count,
+            });
         }
         let [a, b, c] = *corners;
         if a == b || a == c {
-            return Err(MvcError::RepeatedTriangleVertex { triangle, vertex: a });
+            return Err(MvcError::RepeatedTriangleVertex {
+                triangle,
+                vertex: a,
+            });
         }
         if b == c {
-            return Err(MvcError::RepeatedTriangleVertex { triangle, vertex: b });
+            return Err(MvcError::RepeatedTriangleVertex {
+                triangle,
+                vertex: b,
+            });
         }
     }
     Ok(())
@@ -173,7 +188,10 @@ fn build_edge_tables(
     let mut balance: Vec<i64> = Vec::with_capacity(triangles.len() * 3 / 2);
     let mut opposite_edges = Vec::with_capacity(triangles.len());
     for corners in triangles {
-        let mut entry = OppositeEdges { edge: [0; 3], sign: [1.0; 3] };
+        let mut entry = OppositeEdges {
+            edge: [0; 3],
+            sign: [1.0; 3],
+        };
         for k in 0..3 {
             let from = corners[(k + 1) % 3];
             let to = corners[(k + 2) % 3];
@@ -202,7 +220,11 @@ fn edge_frontiers(triangles: &[KernelTriangle]) -> Vec<u32> {
     triangles
         .chunks(TRIANGLE_BLOCK)
         .map(|block| {
-            let block_end = block.iter().flat_map(|t| t.edges).max().map_or(0, |e| e + 1);
+            let block_end = block
+                .iter()
+                .flat_map(|t| t.edges)
+                .max()
+                .map_or(0, |e| e + 1);
             frontier = frontier.max(block_end);
             frontier
         })
@@ -212,14 +234,20 @@ fn edge_frontiers(triangles: &[KernelTriangle]) -> Vec<u32> {
 fn bounding_box_diagonal(positions: &[DVec3]) -> f64 {
     let (low, high) = positions
         .iter()
-        .fold((positions[0], positions[0]), |(low, high), p| (low.min(*p), high.max(*p)));
+        .fold((positions[0], positions[0]), |(low, high), p| {
+            (low.min(*p), high.max(*p))
+        });
     (high - low).length()
 }
 
 /// Unit normal of a triangle in corner order and twice its area, or zeros if the area is
 /// exactly zero.
 fn normal_and_double_area(positions: &[DVec3], [a, b, c]: [u32; 3]) -> (DVec3, f64) {
-    let (a, b, c) = (positions[a as usize], positions[b as usize], positions[c as usize]);
+    let (a, b, c) = (
+        positions[a as usize],
+        positions[b as usize],
+        positions[c as usize],
+    );
     let doubled_area_vector = (b - a).cross(c - a);
     let length = doubled_area_vector.length();
     if length > 0.0 && length.is_finite() {
@@ -248,7 +276,10 @@ mod tests {
             let entry = cage.kernel_triangles[t];
             assert_eq!(entry.corners, *corners);
             for k in 0..3 {
-                assert_eq!(entry.corner_sign[k], entry.edge_sign[k] * entry.edge_sign[0]);
+                assert_eq!(
+                    entry.corner_sign[k],
+                    entry.edge_sign[k] * entry.edge_sign[0]
+                );
                 let [a, b] = cage.edges[entry.edges[k] as usize];
                 let (from, to) = (corners[(k + 1) % 3], corners[(k + 2) % 3]);
                 if entry.edge_sign[k] > 0.0 {
@@ -265,30 +296,48 @@ mod tests {
     fn open_cage_names_a_boundary_edge() {
         let (positions, triangles) = tetrahedron();
         let err = MvcCage::new(&positions, &triangles[..3]).unwrap_err();
-        assert!(matches!(err, MvcError::OpenCage { edge } if [[1, 2], [2, 3], [1, 3]].contains(&edge)));
+        assert!(
+            matches!(err, MvcError::OpenCage { edge } if [[1, 2], [2, 3], [1, 3]].contains(&edge))
+        );
     }
 
     #[test]
     fn flipped_triangle_is_an_orientation_error() {
         let (positions, mut triangles) = tetrahedron();
         triangles[3] = [1, 3, 2];
-        assert!(matches!(MvcCage::new(&positions, &triangles), Err(MvcError::OpenCage { .. })));
+        assert!(matches!(
+            MvcCage::new(&positions, &triangles),
+            Err(MvcError::OpenCage { .. })
+        ));
     }
 
     #[test]
     fn bad_input_gives_precise_errors() {
         let (mut positions, mut triangles) = tetrahedron();
-        assert_eq!(MvcCage::new(&[], &triangles).unwrap_err(), MvcError::EmptyCage);
-        assert_eq!(MvcCage::new(&positions, &[]).unwrap_err(), MvcError::EmptyCage);
+        assert_eq!(
+            MvcCage::new(&[], &triangles).unwrap_err(),
+            MvcError::EmptyCage
+        );
+        assert_eq!(
+            MvcCage::new(&positions, &[]).unwrap_err(),
+            MvcError::EmptyCage
+        );
         triangles[2] = [0, 3, 9];
         assert_eq!(
             MvcCage::new(&positions, &triangles).unwrap_err(),
-            MvcError::TriangleIndexOutOfRange { triangle: 2, vertex: 9, vertex_count: 4 }
+            MvcError::TriangleIndexOutOfRange {
+                triangle: 2,
+                vertex: 9,
+                vertex_count: 4
+            }
         );
         triangles[2] = [0, 3, 3];
         assert_eq!(
             MvcCage::new(&positions, &triangles).unwrap_err(),
-            MvcError::RepeatedTriangleVertex { triangle: 2, vertex: 3 }
+            MvcError::RepeatedTriangleVertex {
+                triangle: 2,
+                vertex: 3
+            }
         );
         positions[1].y = f64::NAN;
         assert_eq!(
@@ -296,7 +345,10 @@ mod tests {
             MvcError::NonFiniteCageVertex { index: 1 }
         );
         let (_, triangles) = tetrahedron();
-        assert_eq!(MvcCage::new(&[DVec3::ONE; 4], &triangles).unwrap_err(), MvcError::DegenerateCage);
+        assert_eq!(
+            MvcCage::new(&[DVec3::ONE; 4], &triangles).unwrap_err(),
+            MvcError::DegenerateCage
+        );
     }
 
     #[test]

@@ -13,7 +13,11 @@ pub enum MvcError {
     /// A cage vertex coordinate is NaN or infinite.
     NonFiniteCageVertex { index: usize },
     /// A triangle refers to a vertex that does not exist.
-    TriangleIndexOutOfRange { triangle: usize, vertex: u32, vertex_count: usize },
+    TriangleIndexOutOfRange {
+        triangle: usize,
+        vertex: u32,
+        vertex_count: usize,
+    },
     /// A triangle uses the same vertex twice.
     RepeatedTriangleVertex { triangle: usize, vertex: u32 },
     /// The triangles do not form a closed, consistently oriented surface: the edge between
@@ -32,7 +36,11 @@ pub enum MvcError {
     /// A deformation cage has a different number of triangles than the bound cage.
     CageTriangleCountMismatch { expected: usize, actual: usize },
     /// A deformation cage's triangle differs from the bound cage's triangle at this index.
-    CageTriangleMismatch { index: usize, expected: [u32; 3], actual: [u32; 3] },
+    CageTriangleMismatch {
+        index: usize,
+        expected: [u32; 3],
+        actual: [u32; 3],
+    },
     /// An output slice has the wrong length.
     OutputLengthMismatch { expected: usize, actual: usize },
     /// The progress callback cancelled the call; no output was produced.

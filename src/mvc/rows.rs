@@ -2,11 +2,11 @@
 //! `sum_i w_i v_i`, and the chunked parallel loop over points with progress, cancellation
 //! and deterministic error reporting.
 
+use super::weights::LANES;
 use super::MvcError;
 use crate::progress::Progress;
 use glam::DVec3;
 use rayon::prelude::*;
-use super::weights::LANES;
 use std::ops::Range;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
@@ -141,7 +141,9 @@ impl CagePositions {
             sums[2][lane] += weight * self.z[i];
             sums[3][lane] += weight;
         }
-        let total = |s: &[f64; PARTIAL_SUMS]| ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]));
+        let total = |s: &[f64; PARTIAL_SUMS]| {
+            ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]))
+        };
         DVec3::new(total(&sums[0]), total(&sums[1]), total(&sums[2])) / total(&sums[3])
     }
 }
@@ -170,9 +172,10 @@ where
     let completed = AtomicUsize::new(0);
     let first_undefined = AtomicUsize::new(usize::MAX);
     let cancelled = AtomicBool::new(false);
-    let outcome = out.par_chunks_mut(POINTS_PER_CHUNK * outputs_per_point).enumerate().try_for_each_init(
-        init,
-        |state, (chunk_index, chunk)| {
+    let outcome = out
+        .par_chunks_mut(POINTS_PER_CHUNK * outputs_per_point)
+        .enumerate()
+        .try_for_each_init(init, |state, (chunk_index, chunk)| {
             if cancelled.load(Ordering::Relaxed) {
                 return Err(());
             }
@@ -182,20 +185,24 @@ where
                 let points = start..start + outputs.len() / outputs_per_point;
                 let undefined = work(state, points, outputs);
                 if undefined != 0 {
-                    first_undefined.fetch_min(start + undefined.trailing_zeros() as usize, Ordering::Relaxed);
+                    first_undefined.fetch_min(
+                        start + undefined.trailing_zeros() as usize,
+                        Ordering::Relaxed,
+                    );
                 }
             }
             let points = chunk.len() / outputs_per_point;
             let done = completed.fetch_add(points, Ordering::Relaxed) + points;
             if (done - points) * 100 / point_count != done * 100 / point_count
-                && progress.report(stage, done as f64 / point_count as f64).is_err()
+                && progress
+                    .report(stage, done as f64 / point_count as f64)
+                    .is_err()
             {
                 cancelled.store(true, Ordering::Relaxed);
                 return Err(());
             }
             Ok(())
-        },
-    );
+        });
     if outcome.is_err() || cancelled.load(Ordering::Relaxed) {
         return Err(MvcError::Cancelled);
     }
@@ -212,13 +219,21 @@ mod tests {
     #[test]
     fn apply_matches_a_plain_weighted_mean_for_every_tail_length() {
         for n in 1..20 {
-            let positions: Vec<DVec3> =
-                (0..n).map(|i| DVec3::new(i as f64, 2.0 * i as f64 + 1.0, -(i as f64))).collect();
+            let positions: Vec<DVec3> = (0..n)
+                .map(|i| DVec3::new(i as f64, 2.0 * i as f64 + 1.0, -(i as f64)))
+                .collect();
             let row: Vec<f32> = (0..n).map(|i| 0.5 + i as f32 * 0.25).collect();
             let total: f64 = row.iter().map(|w| *w as f64).sum();
-            let expected: DVec3 = positions.iter().zip(&row).map(|(p, w)| *p * (*w as f64 / total)).sum();
+            let expected: DVec3 = positions
+                .iter()
+                .zip(&row)
+                .map(|(p, w)| *p * (*w as f64 / total))
+                .sum();
             let got = CagePositions::new(&positions, n).unwrap().apply(&row);
-            assert!((got - expected).length() < 1e-12, "n = {n}: {got} vs {expected}");
+            assert!(
+                (got - expected).length() < 1e-12,
+                "n = {n}: {got} vs {expected}"
+            );
         }
     }
 
@@ -228,11 +243,15 @@ mod tests {
         let avx2 = std::arch::is_x86_feature_detected!("avx2");
         let mut state = 1u64;
         let mut next = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (state >> 11) as f64 / (1u64 << 53) as f64 - 0.3
         };
         for n in [1, 7, 8, 9, 63, 508] {
-            let positions: Vec<DVec3> = (0..n).map(|_| DVec3::new(next(), next(), next()) * 10.0).collect();
+            let positions: Vec<DVec3> = (0..n)
+                .map(|_| DVec3::new(next(), next(), next()) * 10.0)
+                .collect();
             let row: Vec<f32> = (0..n).map(|_| next() as f32).collect();
             let cage = CagePositions::new(&positions, n).unwrap();
             let bits = |p: DVec3| p.to_array().map(f64::to_bits);
@@ -249,7 +268,10 @@ mod tests {
         let positions = [DVec3::ZERO, DVec3::new(0.0, f64::INFINITY, 0.0)];
         assert_eq!(
             CagePositions::new(&positions, 3).err(),
-            Some(MvcError::CageVertexCountMismatch { expected: 3, actual: 2 })
+            Some(MvcError::CageVertexCountMismatch {
+                expected: 3,
+                actual: 2
+            })
         );
         assert_eq!(
             CagePositions::new(&positions, 2).err(),
@@ -269,17 +291,24 @@ mod tests {
     #[test]
     fn groups_cover_every_point_once_and_report_the_lowest_undefined_index() {
         let mut out = vec![0.0; 1001];
-        let err = for_each_point_group(&mut out, 1, "t", Progress::none(), || (), |_, points, o| {
-            assert!(points.len() <= LANES && points.len() == o.len());
-            let mut undefined = 0;
-            for (lane, (i, slot)) in points.zip(o.iter_mut()).enumerate() {
-                *slot += i as f64;
-                if i == 700 || i == 333 {
-                    undefined |= 1 << lane;
+        let err = for_each_point_group(
+            &mut out,
+            1,
+            "t",
+            Progress::none(),
+            || (),
+            |_, points, o| {
+                assert!(points.len() <= LANES && points.len() == o.len());
+                let mut undefined = 0;
+                for (lane, (i, slot)) in points.zip(o.iter_mut()).enumerate() {
+                    *slot += i as f64;
+                    if i == 700 || i == 333 {
+                        undefined |= 1 << lane;
+                    }
                 }
-            }
-            undefined
-        });
+                undefined
+            },
+        );
         assert_eq!(err, Err(MvcError::WeightsUndefined { index: 333 }));
         assert!(out.iter().enumerate().all(|(i, v)| *v == i as f64));
     }

@@ -43,7 +43,11 @@ impl TestRng {
     }
 
     pub fn in_box(&mut self, low: DVec3, high: DVec3) -> DVec3 {
-        DVec3::new(self.range(low.x, high.x), self.range(low.y, high.y), self.range(low.z, high.z))
+        DVec3::new(
+            self.range(low.x, high.x),
+            self.range(low.y, high.y),
+            self.range(low.z, high.z),
+        )
     }
 
     pub fn unit_vector(&mut self) -> DVec3 {
@@ -65,8 +69,14 @@ pub struct TestCage {
 
 impl TestCage {
     pub fn diagonal(&self) -> f64 {
-        let low = self.positions.iter().fold(DVec3::INFINITY, |a, p| a.min(*p));
-        let high = self.positions.iter().fold(DVec3::NEG_INFINITY, |a, p| a.max(*p));
+        let low = self
+            .positions
+            .iter()
+            .fold(DVec3::INFINITY, |a, p| a.min(*p));
+        let high = self
+            .positions
+            .iter()
+            .fold(DVec3::NEG_INFINITY, |a, p| a.max(*p));
         (high - low).length()
     }
 
@@ -89,18 +99,43 @@ impl TestCage {
 pub fn icosphere(subdivisions: usize) -> TestCage {
     let g = (1.0 + 5f64.sqrt()) / 2.0;
     let mut positions: Vec<DVec3> = [
-        [-1.0, g, 0.0], [1.0, g, 0.0], [-1.0, -g, 0.0], [1.0, -g, 0.0],
-        [0.0, -1.0, g], [0.0, 1.0, g], [0.0, -1.0, -g], [0.0, 1.0, -g],
-        [g, 0.0, -1.0], [g, 0.0, 1.0], [-g, 0.0, -1.0], [-g, 0.0, 1.0],
+        [-1.0, g, 0.0],
+        [1.0, g, 0.0],
+        [-1.0, -g, 0.0],
+        [1.0, -g, 0.0],
+        [0.0, -1.0, g],
+        [0.0, 1.0, g],
+        [0.0, -1.0, -g],
+        [0.0, 1.0, -g],
+        [g, 0.0, -1.0],
+        [g, 0.0, 1.0],
+        [-g, 0.0, -1.0],
+        [-g, 0.0, 1.0],
     ]
     .iter()
     .map(|p| DVec3::from_array(*p).normalize())
     .collect();
     let mut triangles: Vec<[u32; 3]> = vec![
-        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11],
-        [1, 5, 9], [5, 11, 4], [11, 10, 2], [10, 7, 6], [7, 1, 8],
-        [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9],
-        [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
     ];
     for _ in 0..subdivisions {
         let mut midpoints: HashMap<[u32; 2], u32> = HashMap::new();
@@ -120,7 +155,10 @@ pub fn icosphere(subdivisions: usize) -> TestCage {
         }
         triangles = finer;
     }
-    TestCage { positions, triangles }
+    TestCage {
+        positions,
+        triangles,
+    }
 }
 
 /// Radius of the star cage in direction `u` (unit): strongly non-convex, always >= 0.45.
@@ -164,7 +202,8 @@ pub struct VoxelHuman {
 impl VoxelHuman {
     /// Whether `p` lies inside a filled voxel (points on voxel boundaries are ambiguous).
     pub fn contains(&self, p: DVec3) -> bool {
-        self.voxels.contains(&[p.x.floor() as i32, p.y.floor() as i32, p.z.floor() as i32])
+        self.voxels
+            .contains(&[p.x.floor() as i32, p.y.floor() as i32, p.z.floor() as i32])
     }
 
     pub fn random_inside(&self, rng: &mut TestRng) -> DVec3 {
@@ -179,9 +218,9 @@ impl VoxelHuman {
 
 pub fn voxel_human() -> VoxelHuman {
     let boxes: [([i32; 3], [i32; 3]); 9] = [
-        ([1, 0, 0], [3, 6, 2]),   // left leg
-        ([4, 0, 0], [6, 6, 2]),   // right leg
-        ([1, 6, 0], [6, 12, 2]),  // torso
+        ([1, 0, 0], [3, 6, 2]),    // left leg
+        ([4, 0, 0], [6, 6, 2]),    // right leg
+        ([1, 6, 0], [6, 12, 2]),   // torso
         ([-2, 11, 0], [1, 12, 2]), // left shoulder bar
         ([-2, 5, 0], [-1, 11, 2]), // left arm
         ([6, 11, 0], [9, 12, 2]),  // right shoulder bar
@@ -200,7 +239,12 @@ pub fn voxel_human() -> VoxelHuman {
         }
     }
     let cage = voxel_boundary(&voxels);
-    VoxelHuman { cage, voxels, low: DVec3::new(-2.0, 0.0, 0.0), high: DVec3::new(9.0, 16.0, 2.0) }
+    VoxelHuman {
+        cage,
+        voxels,
+        low: DVec3::new(-2.0, 0.0, 0.0),
+        high: DVec3::new(9.0, 16.0, 2.0),
+    }
 }
 
 /// The outward-oriented boundary of a voxel set, two triangles per exposed voxel face.
@@ -245,5 +289,8 @@ fn voxel_boundary(voxels: &HashSet<[i32; 3]>) -> TestCage {
             }
         }
     }
-    TestCage { positions, triangles }
+    TestCage {
+        positions,
+        triangles,
+    }
 }

@@ -104,7 +104,8 @@ impl MvcScratch {
     }
 
     fn fit(&mut self, cage: &MvcCage) {
-        self.vertices.resize(cage.vertex_count(), VertexLanes::default());
+        self.vertices
+            .resize(cage.vertex_count(), VertexLanes::default());
         self.edges.resize(cage.edge_count(), EdgeLanes::default());
         self.sums.resize(cage.vertex_count(), [0.0; LANES]);
     }
@@ -115,7 +116,10 @@ impl MvcScratch {
 enum Capture {
     Free,
     Vertex(usize),
-    Face { corners: [u32; 3], barycentric: [f64; 3] },
+    Face {
+        corners: [u32; 3],
+        barycentric: [f64; 3],
+    },
 }
 
 /// How a flattened triangle takes part in the weights of one point.
@@ -172,7 +176,10 @@ impl MvcCage {
     ) -> Result<(), MvcError> {
         let expected = points.len() * self.vertex_count();
         if rows.len() != expected {
-            return Err(MvcError::OutputLengthMismatch { expected, actual: rows.len() });
+            return Err(MvcError::OutputLengthMismatch {
+                expected,
+                actual: rows.len(),
+            });
         }
         if let Some(index) = points.iter().position(|p| !p.is_finite()) {
             return Err(MvcError::NonFinitePoint { index });
@@ -181,7 +188,9 @@ impl MvcCage {
         for (group, (points, rows)) in points.chunks(LANES).zip(group_rows).enumerate() {
             let undefined = self.fill_group(points, scratch, rows);
             if undefined != 0 {
-                return Err(MvcError::WeightsUndefined { index: group * LANES + undefined.trailing_zeros() as usize });
+                return Err(MvcError::WeightsUndefined {
+                    index: group * LANES + undefined.trailing_zeros() as usize,
+                });
             }
         }
         Ok(())
@@ -215,7 +224,12 @@ impl MvcCage {
     /// builds perform the same IEEE operations in the same order (no fused multiply-adds),
     /// so they give the same bits. (An AVX-512 build measured 25% faster still, but needs
     /// Rust 1.89 for the `avx512f` target feature, above the crate's `rust-version`.)
-    fn accumulate(&self, x: &[DVec3; LANES], scratch: &mut MvcScratch, capture: &mut [Capture; LANES]) {
+    fn accumulate(
+        &self,
+        x: &[DVec3; LANES],
+        scratch: &mut MvcScratch,
+        capture: &mut [Capture; LANES],
+    ) {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU supports AVX2, checked just above.
@@ -229,12 +243,22 @@ impl MvcCage {
     /// The CPU must support AVX2.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    unsafe fn accumulate_avx2(&self, x: &[DVec3; LANES], scratch: &mut MvcScratch, capture: &mut [Capture; LANES]) {
+    unsafe fn accumulate_avx2(
+        &self,
+        x: &[DVec3; LANES],
+        scratch: &mut MvcScratch,
+        capture: &mut [Capture; LANES],
+    ) {
         self.accumulate_portable(x, scratch, capture);
     }
 
     #[inline(always)]
-    fn accumulate_portable(&self, x: &[DVec3; LANES], scratch: &mut MvcScratch, capture: &mut [Capture; LANES]) {
+    fn accumulate_portable(
+        &self,
+        x: &[DVec3; LANES],
+        scratch: &mut MvcScratch,
+        capture: &mut [Capture; LANES],
+    ) {
         self.view_vertices(x, &mut scratch.vertices, capture);
         for sum in scratch.sums.iter_mut() {
             *sum = [0.0; LANES];
@@ -243,9 +267,19 @@ impl MvcCage {
         // it introduces; they are still in the L1 cache when the block (and, on strip-like
         // cages, the next ring) reads them.
         let mut viewed = 0;
-        for (triangles, &frontier) in self.kernel_triangles.chunks(TRIANGLE_BLOCK).zip(&self.edge_frontier) {
+        for (triangles, &frontier) in self
+            .kernel_triangles
+            .chunks(TRIANGLE_BLOCK)
+            .zip(&self.edge_frontier)
+        {
             let frontier = frontier as usize;
-            view_edges(self, viewed..frontier, x, &scratch.vertices, &mut scratch.edges);
+            view_edges(
+                self,
+                viewed..frontier,
+                x,
+                &scratch.vertices,
+                &mut scratch.edges,
+            );
             viewed = frontier;
             for triangle in triangles {
                 self.accumulate_triangle(triangle, x, scratch, capture);
@@ -255,7 +289,12 @@ impl MvcCage {
 
     /// Unit vectors and inverse distances; captures lanes whose point is on a vertex.
     #[inline(always)]
-    fn view_vertices(&self, x: &[DVec3; LANES], views: &mut [VertexLanes], capture: &mut [Capture; LANES]) {
+    fn view_vertices(
+        &self,
+        x: &[DVec3; LANES],
+        views: &mut [VertexLanes],
+        capture: &mut [Capture; LANES],
+    ) {
         let lane_x = lanes(|lane| x[lane].x);
         let lane_y = lanes(|lane| x[lane].y);
         let lane_z = lanes(|lane| x[lane].z);
@@ -263,7 +302,9 @@ impl MvcCage {
             let dx = lanes(|lane| position.x - lane_x[lane]);
             let dy = lanes(|lane| position.y - lane_y[lane]);
             let dz = lanes(|lane| position.z - lane_z[lane]);
-            let distance = lanes(|lane| (dx[lane] * dx[lane] + dy[lane] * dy[lane] + dz[lane] * dz[lane]).sqrt());
+            let distance = lanes(|lane| {
+                (dx[lane] * dx[lane] + dy[lane] * dy[lane] + dz[lane] * dz[lane]).sqrt()
+            });
             let inverse_distance = lanes(|lane| 1.0 / distance[lane]);
             view.unit[0] = lanes(|lane| dx[lane] * inverse_distance[lane]);
             view.unit[1] = lanes(|lane| dy[lane] * inverse_distance[lane]);
@@ -278,7 +319,10 @@ impl MvcCage {
     #[cold]
     fn capture_by_vertex(&self, index: usize, distance: &Lanes, capture: &mut [Capture; LANES]) {
         for lane in 0..LANES {
-            if distance[lane] <= self.vertex_tolerance && self.referenced[index] && capture[lane] == Capture::Free {
+            if distance[lane] <= self.vertex_tolerance
+                && self.referenced[index]
+                && capture[lane] == Capture::Free
+            {
                 capture[lane] = Capture::Vertex(index);
             }
         }
@@ -300,13 +344,24 @@ impl MvcCage {
         let mut flattened = [false; LANES];
         for lane in 0..LANES {
             let cross = [0, 1, 2].map(|k| {
-                DVec3::new(edge[k].cross[0][lane], edge[k].cross[1][lane], edge[k].cross[2][lane])
+                DVec3::new(
+                    edge[k].cross[0][lane],
+                    edge[k].cross[1][lane],
+                    edge[k].cross[2][lane],
+                )
             });
             let sine = [0, 1, 2].map(|k| edge[k].sine[lane]);
-            let unit = DVec3::new(corner[0].unit[0][lane], corner[0].unit[1][lane], corner[0].unit[2][lane]);
+            let unit = DVec3::new(
+                corner[0].unit[0][lane],
+                corner[0].unit[1][lane],
+                corner[0].unit[2][lane],
+            );
             // det[u_0, u_1, u_2] up to the sign of the triangle's walk along edge 0.
             let det = unit.dot(cross[0]);
-            let bound = FLATTENED_SINE * (sine[0] * sine[1]).max(sine[1] * sine[2]).max(sine[2] * sine[0]);
+            let bound = FLATTENED_SINE
+                * (sine[0] * sine[1])
+                    .max(sine[1] * sine[2])
+                    .max(sine[2] * sine[0]);
             // Negated so that a NaN determinant (degenerate lanes) also takes the careful path.
             #[allow(clippy::neg_cmp_op_on_partial_ord)]
             let flat = !(det.abs() > bound);
@@ -316,7 +371,9 @@ impl MvcCage {
                 + cross[2] * (triangle.edge_sign[2] * edge[2].angle_over_sine[lane]);
             let inverse_det = 1.0 / det;
             for (k, corner_contribution) in contribution.iter_mut().enumerate() {
-                corner_contribution[lane] = triangle.corner_sign[k] * twice_mean.dot(cross[k]) * inverse_det
+                corner_contribution[lane] = triangle.corner_sign[k]
+                    * twice_mean.dot(cross[k])
+                    * inverse_det
                     * corner[k].inverse_distance[lane];
             }
         }
@@ -324,7 +381,16 @@ impl MvcCage {
             let inverse_distance = corner.map(|c| c.inverse_distance);
             let angle_over_sine = edge.map(|e| e.angle_over_sine);
             let sine = edge.map(|e| e.sine);
-            self.flattened_lanes(triangle, x, &flattened, &inverse_distance, &angle_over_sine, &sine, &mut contribution, capture);
+            self.flattened_lanes(
+                triangle,
+                x,
+                &flattened,
+                &inverse_distance,
+                &angle_over_sine,
+                &sine,
+                &mut contribution,
+                capture,
+            );
         }
         for (corner, corner_contribution) in triangle.corners.iter().zip(&contribution) {
             let sum = &mut scratch.sums[*corner as usize];
@@ -353,16 +419,26 @@ impl MvcCage {
                 continue;
             }
             let lane_sine = [0, 1, 2].map(|k| sine[k][lane]);
-            let angle = [0, 1, 2].map(|k| angle_over_sine[k][lane] * lane_sine[k].max(f64::MIN_POSITIVE));
+            let angle =
+                [0, 1, 2].map(|k| angle_over_sine[k][lane] * lane_sine[k].max(f64::MIN_POSITIVE));
             let lane_inverse_distance = [0, 1, 2].map(|k| inverse_distance[k][lane]);
-            match self.flattened_triangle(triangle, x[lane], &lane_inverse_distance, angle, lane_sine) {
+            match self.flattened_triangle(
+                triangle,
+                x[lane],
+                &lane_inverse_distance,
+                angle,
+                lane_sine,
+            ) {
                 Flattened::OnFace(barycentric) => {
-                    capture[lane] = Capture::Face { corners: triangle.corners, barycentric }
+                    capture[lane] = Capture::Face {
+                        corners: triangle.corners,
+                        barycentric,
+                    }
                 }
                 Flattened::Skip => (0..3).for_each(|k| contribution[k][lane] = 0.0),
-                Flattened::Weights(twice_lambda) => {
-                    (0..3).for_each(|k| contribution[k][lane] = twice_lambda[k] * lane_inverse_distance[k])
-                }
+                Flattened::Weights(twice_lambda) => (0..3).for_each(|k| {
+                    contribution[k][lane] = twice_lambda[k] * lane_inverse_distance[k]
+                }),
                 Flattened::General => {}
             }
         }
@@ -406,7 +482,13 @@ impl MvcCage {
 /// cross product is taken as `(v_a - x) x (v_b - v_a) / (d_a d_b)`, which equals
 /// `u_a x u_b` but does not cancel when `u_a` and `u_b` nearly coincide (distant edges).
 #[inline(always)]
-fn view_edges(cage: &MvcCage, edges: std::ops::Range<usize>, x: &[DVec3; LANES], vertices: &[VertexLanes], views: &mut [EdgeLanes]) {
+fn view_edges(
+    cage: &MvcCage,
+    edges: std::ops::Range<usize>,
+    x: &[DVec3; LANES],
+    vertices: &[VertexLanes],
+    views: &mut [EdgeLanes],
+) {
     let lane_x = lanes(|lane| x[lane].x);
     let lane_y = lanes(|lane| x[lane].y);
     let lane_z = lanes(|lane| x[lane].z);
@@ -418,8 +500,13 @@ fn view_edges(cage: &MvcCage, edges: std::ops::Range<usize>, x: &[DVec3; LANES],
         for lane in 0..LANES {
             let ua = DVec3::new(va.unit[0][lane], va.unit[1][lane], va.unit[2][lane]);
             let ub = DVec3::new(vb.unit[0][lane], vb.unit[1][lane], vb.unit[2][lane]);
-            let offset = DVec3::new(origin.x - lane_x[lane], origin.y - lane_y[lane], origin.z - lane_z[lane]);
-            let cross = offset.cross(along) * (va.inverse_distance[lane] * vb.inverse_distance[lane]);
+            let offset = DVec3::new(
+                origin.x - lane_x[lane],
+                origin.y - lane_y[lane],
+                origin.z - lane_z[lane],
+            );
+            let cross =
+                offset.cross(along) * (va.inverse_distance[lane] * vb.inverse_distance[lane]);
             let sine = cross.length();
             view.cross[0][lane] = cross.x;
             view.cross[1][lane] = cross.y;
@@ -460,7 +547,11 @@ fn angle_over_sine(sine: f64, cosine: f64) -> f64 {
     let z = t * t;
     let phi = base + (t + t * z * atan_series(z));
     let angle = if s > c {
-        if cosine >= 0.0 { FRAC_PI_2 - phi } else { FRAC_PI_2 + phi }
+        if cosine >= 0.0 {
+            FRAC_PI_2 - phi
+        } else {
+            FRAC_PI_2 + phi
+        }
     } else if cosine >= 0.0 {
         phi
     } else {
@@ -519,7 +610,10 @@ fn write_row<W: RowWeight>(capture: Capture, sums: &[Lanes], lane: usize, row: &
             row[vertex] = W::from_f64(1.0);
             true
         }
-        Capture::Face { corners, barycentric } => {
+        Capture::Face {
+            corners,
+            barycentric,
+        } => {
             row.fill(W::from_f64(0.0));
             for k in 0..3 {
                 row[corners[k] as usize] = W::from_f64(barycentric[k]);
@@ -595,7 +689,10 @@ fn outside_plane_weights(det: f64, angles: [f64; 3], sines: [f64; 3]) -> Option<
     twice_lambda[j] = r * (-2.0 * a + angles[p] * e_q + angles[q] * e_p) * sines[j];
     twice_lambda[p] = r * (2.0 * a + angles[j] * e_q - angles[q] * e_j) * sines[p];
     twice_lambda[q] = r * (2.0 * a + angles[j] * e_p - angles[p] * e_j) * sines[q];
-    twice_lambda.iter().all(|w| w.is_finite()).then_some(twice_lambda)
+    twice_lambda
+        .iter()
+        .all(|w| w.is_finite())
+        .then_some(twice_lambda)
 }
 
 /// Normalised mean value weights of `point` with respect to a closed triangle cage, written

@@ -75,11 +75,17 @@ impl Evaluator {
         let cage = MvcCage::new(&cage.positions, &cage.triangles).unwrap();
         let scratch = MvcScratch::new(&cage);
         let weights = vec![0.0; cage.vertex_count()];
-        Evaluator { cage, scratch, weights }
+        Evaluator {
+            cage,
+            scratch,
+            weights,
+        }
     }
 
     fn eval(&mut self, x: DVec3) -> &[f64] {
-        self.cage.weights(x, &mut self.scratch, &mut self.weights).unwrap();
+        self.cage
+            .weights(x, &mut self.scratch, &mut self.weights)
+            .unwrap();
         &self.weights
     }
 
@@ -123,7 +129,10 @@ fn reflex_edge_count(cage: &TestCage) -> usize {
     let mut by_edge = std::collections::HashMap::new();
     for (t, corners) in cage.triangles.iter().enumerate() {
         for k in 0..3 {
-            by_edge.insert([corners[k], corners[(k + 1) % 3]], (t, corners[(k + 2) % 3]));
+            by_edge.insert(
+                [corners[k], corners[(k + 1) % 3]],
+                (t, corners[(k + 2) % 3]),
+            );
         }
     }
     let mut count = 0;
@@ -163,23 +172,37 @@ fn test_cages_are_non_convex_and_sampled_inside() {
     for _ in 0..200 {
         assert!(star_contains(&cage, point_inside_star(&cage, &mut rng)));
     }
-    assert!(reflex_edge_count(&cage) > 100, "{}", reflex_edge_count(&cage));
+    assert!(
+        reflex_edge_count(&cage) > 100,
+        "{}",
+        reflex_edge_count(&cage)
+    );
     assert!(reflex_edge_count(&voxel_human().cage) > 10);
 }
 
 #[test]
 fn star_cage_random_interior_points_reproduce_to_1e10_of_the_diagonal() {
     let cage = star_cage();
-    let (reproduction, sum) = check_random_interior(&cage, test_size(10_000), |rng| point_inside_star(&cage, rng));
-    assert!(reproduction <= 1e-10, "worst reproduction {reproduction:e} of the diagonal");
+    let (reproduction, sum) = check_random_interior(&cage, test_size(10_000), |rng| {
+        point_inside_star(&cage, rng)
+    });
+    assert!(
+        reproduction <= 1e-10,
+        "worst reproduction {reproduction:e} of the diagonal"
+    );
     assert!(sum <= 1e-12, "worst |sum w - 1| {sum:e}");
 }
 
 #[test]
 fn voxel_human_random_interior_points_reproduce_to_1e10_of_the_diagonal() {
     let human = voxel_human();
-    let (reproduction, sum) = check_random_interior(&human.cage, test_size(10_000), |rng| human.random_inside(rng));
-    assert!(reproduction <= 1e-10, "worst reproduction {reproduction:e} of the diagonal");
+    let (reproduction, sum) = check_random_interior(&human.cage, test_size(10_000), |rng| {
+        human.random_inside(rng)
+    });
+    assert!(
+        reproduction <= 1e-10,
+        "worst reproduction {reproduction:e} of the diagonal"
+    );
     assert!(sum <= 1e-12, "worst |sum w - 1| {sum:e}");
 }
 
@@ -187,7 +210,10 @@ fn voxel_human_random_interior_points_reproduce_to_1e10_of_the_diagonal() {
 fn jittered_voxel_human_reproduces_to_1e10_of_the_diagonal() {
     let human = voxel_human();
     let mut rng = TestRng::new(5);
-    let mut cage = TestCage { positions: human.cage.positions.clone(), triangles: human.cage.triangles.clone() };
+    let mut cage = TestCage {
+        positions: human.cage.positions.clone(),
+        triangles: human.cage.triangles.clone(),
+    };
     for p in &mut cage.positions {
         *p += rng.in_box(DVec3::splat(-0.05), DVec3::splat(0.05));
     }
@@ -209,8 +235,16 @@ fn affine_cage_maps_carry_points_affinely() {
     let mut evaluator = Evaluator::new(&cage);
     let linear = glam::DMat3::from_cols_array(&[1.3, 0.2, -0.4, 0.1, 0.7, 0.3, -0.5, 0.25, 1.9]);
     let translation = DVec3::new(4.0, -2.5, 7.0);
-    let target: Vec<DVec3> = cage.positions.iter().map(|p| linear * *p + translation).collect();
-    let target_diagonal = TestCage { positions: target.clone(), triangles: vec![] }.diagonal();
+    let target: Vec<DVec3> = cage
+        .positions
+        .iter()
+        .map(|p| linear * *p + translation)
+        .collect();
+    let target_diagonal = TestCage {
+        positions: target.clone(),
+        triangles: vec![],
+    }
+    .diagonal();
     let mut rng = TestRng::new(8);
     for _ in 0..test_size(500) {
         let x = point_inside_star(&cage, &mut rng);
@@ -253,7 +287,10 @@ fn near_feature_points(cage: &TestCage) -> Vec<(DVec3, DVec3)> {
         let tangent = (b - a).normalize();
         features.push((a * 0.2 + b * 0.3 + c * 0.5, normal)); // face interior
         features.push((a.lerp(b, 0.37), normal)); // edge
-        features.push((a.lerp(b, 0.37), (normal + tangent.cross(normal) * 0.5).normalize()));
+        features.push((
+            a.lerp(b, 0.37),
+            (normal + tangent.cross(normal) * 0.5).normalize(),
+        ));
         features.push((a, normal)); // vertex
         features.push((a, (normal - tangent).normalize()));
     }
@@ -281,7 +318,10 @@ fn check_near_features(cage: &TestCage) -> f64 {
 fn points_near_and_on_features_stay_finite_and_reproduce() {
     let star = check_near_features(&star_cage());
     let human = check_near_features(&voxel_human().cage);
-    assert!(star <= 1e-8 && human <= 1e-8, "worst reproduction: star {star:e}, human {human:e} edge lengths");
+    assert!(
+        star <= 1e-8 && human <= 1e-8,
+        "worst reproduction: star {star:e}, human {human:e} edge lengths"
+    );
 }
 
 #[test]
@@ -294,9 +334,16 @@ fn exact_vertex_edge_and_face_points_get_their_interpolation_weights() {
     assert_eq!(w[ia], 1.0);
     assert_eq!(w.iter().filter(|w| **w != 0.0).count(), 1);
     let w = evaluator.eval(a.lerp(b, 0.25)).to_vec();
-    assert!((w[ia] - 0.75).abs() < 1e-12 && (w[ib] - 0.25).abs() < 1e-12, "{} {}", w[ia], w[ib]);
+    assert!(
+        (w[ia] - 0.75).abs() < 1e-12 && (w[ib] - 0.25).abs() < 1e-12,
+        "{} {}",
+        w[ia],
+        w[ib]
+    );
     let w = evaluator.eval(a * 0.2 + b * 0.3 + c * 0.5).to_vec();
-    assert!((w[ia] - 0.2).abs() < 1e-12 && (w[ib] - 0.3).abs() < 1e-12 && (w[ic] - 0.5).abs() < 1e-12);
+    assert!(
+        (w[ia] - 0.2).abs() < 1e-12 && (w[ib] - 0.3).abs() < 1e-12 && (w[ic] - 0.5).abs() < 1e-12
+    );
 }
 
 /// The planes of the voxel human's shoulder bars (y = 11) and of its crotch (y = 6) cut
@@ -305,13 +352,24 @@ fn exact_vertex_edge_and_face_points_get_their_interpolation_weights() {
 fn crossing_the_plane_of_a_face_outside_it_is_continuous() {
     let human = voxel_human();
     let mut evaluator = Evaluator::new(&human.cage);
-    for base in [DVec3::new(3.3, 11.0, 1.1), DVec3::new(2.2, 6.0, 0.7), DVec3::new(1.5, 8.25, 1.0)] {
+    for base in [
+        DVec3::new(3.3, 11.0, 1.1),
+        DVec3::new(2.2, 6.0, 0.7),
+        DVec3::new(1.5, 8.25, 1.0),
+    ] {
         let on_plane = evaluator.eval(base).to_vec();
         for offset in [1e-15, 1e-13, 1e-11, 1e-9, 1e-7, 1e-5, 1e-3] {
             for side in [1.0, -1.0] {
                 let moved = evaluator.eval(base + DVec3::Y * (side * offset)).to_vec();
-                let change = moved.iter().zip(&on_plane).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-                assert!(change <= 2.0 * offset + 1e-13, "weights jump by {change:e} at offset {offset:e} from {base}");
+                let change = moved
+                    .iter()
+                    .zip(&on_plane)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
+                assert!(
+                    change <= 2.0 * offset + 1e-13,
+                    "weights jump by {change:e} at offset {offset:e} from {base}"
+                );
             }
         }
     }
@@ -328,7 +386,10 @@ fn outside_points_are_finite_and_still_reproduce() {
         let x = rng.unit_vector() * rng.range(1.5, 10.0);
         assert!(!star_contains(&cage, x));
         let (reproduction, sum) = evaluator.errors(x);
-        assert!(reproduction <= 1e-9 * x.length().max(diagonal), "reproduction {reproduction:e} at {x}");
+        assert!(
+            reproduction <= 1e-9 * x.length().max(diagonal),
+            "reproduction {reproduction:e} at {x}"
+        );
         assert!(sum <= 1e-12);
         negative_seen |= evaluator.eval(x).iter().any(|w| *w < 0.0);
     }
@@ -338,8 +399,16 @@ fn outside_points_are_finite_and_still_reproduce() {
 #[test]
 fn orientation_and_triangle_order_do_not_change_the_weights() {
     let cage = icosphere(2);
-    let flipped: Vec<[u32; 3]> = cage.triangles.iter().rev().map(|&[a, b, c]| [a, c, b]).collect();
-    let flipped = TestCage { positions: cage.positions.clone(), triangles: flipped };
+    let flipped: Vec<[u32; 3]> = cage
+        .triangles
+        .iter()
+        .rev()
+        .map(|&[a, b, c]| [a, c, b])
+        .collect();
+    let flipped = TestCage {
+        positions: cage.positions.clone(),
+        triangles: flipped,
+    };
     let x = DVec3::new(0.2, -0.3, 0.1);
     for (a, b) in weights_of(&cage, x).iter().zip(&weights_of(&flipped, x)) {
         assert!((a - b).abs() < 1e-14);
@@ -354,7 +423,10 @@ fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
             loop {
                 let (mut p0, mut p1) = (1.0, x);
                 for k in 2..=n {
-                    (p0, p1) = (p1, ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64);
+                    (p0, p1) = (
+                        p1,
+                        ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64,
+                    );
                 }
                 let derivative = n as f64 * (x * p1 - p0) / (x * x - 1.0);
                 let step = p1 / derivative;
@@ -382,7 +454,8 @@ fn quadrature_twice_lambda(corners: [DVec3; 3], x: DVec3) -> [f64; 3] {
             let y = a + ((b - a) + (c - b) * t) * s;
             let phi = [1.0 - s, s * (1.0 - t), s * t];
             let r = y - x;
-            let kernel = normal.dot(r) / r.length_squared().powi(2) * area_vector.length() * s * ws * wt;
+            let kernel =
+                normal.dot(r) / r.length_squared().powi(2) * area_vector.length() * s * ws * wt;
             for k in 0..3 {
                 w[k] += phi[k] * kernel;
             }
@@ -393,9 +466,17 @@ fn quadrature_twice_lambda(corners: [DVec3; 3], x: DVec3) -> [f64; 3] {
 
 #[test]
 fn outside_formula_is_accurate_to_rounding_down_to_the_plane() {
-    let corners = [DVec3::new(0.0, 0.0, 0.0), DVec3::new(1.0, 0.0, 0.0), DVec3::new(0.3, 0.8, 0.0)];
+    let corners = [
+        DVec3::new(0.0, 0.0, 0.0),
+        DVec3::new(1.0, 0.0, 0.0),
+        DVec3::new(0.3, 0.8, 0.0),
+    ];
     let area_vector = (corners[1] - corners[0]).cross(corners[2] - corners[0]);
-    for in_plane in [DVec3::new(2.0, 0.5, 0.0), DVec3::new(-0.7, -0.9, 0.0), DVec3::new(0.5, 1.8, 0.0)] {
+    for in_plane in [
+        DVec3::new(2.0, 0.5, 0.0),
+        DVec3::new(-0.7, -0.9, 0.0),
+        DVec3::new(0.5, 1.8, 0.0),
+    ] {
         for height in [1e-2, 1e-4, 1e-6, 1e-9, 1e-12, -1e-3, -1e-8] {
             let x = in_plane + DVec3::Z * height;
             let d = corners.map(|c| (c - x).length());
@@ -408,7 +489,10 @@ fn outside_formula_is_accurate_to_rounding_down_to_the_plane() {
             let reference = quadrature_twice_lambda(corners, x);
             for k in 0..3 {
                 let error = (outside[k] - reference[k]).abs() / reference[k].abs();
-                assert!(error <= 1e-12, "height {height:e}: {outside:?} vs {reference:?}");
+                assert!(
+                    error <= 1e-12,
+                    "height {height:e}: {outside:?} vs {reference:?}"
+                );
             }
         }
     }
@@ -419,16 +503,29 @@ fn errors_name_the_problem() {
     let cage = icosphere(1);
     let mut w = vec![0.0; cage.positions.len()];
     assert_eq!(
-        mean_value_weights(&cage.positions, &cage.triangles, DVec3::new(0.0, f64::NAN, 0.0), &mut w),
+        mean_value_weights(
+            &cage.positions,
+            &cage.triangles,
+            DVec3::new(0.0, f64::NAN, 0.0),
+            &mut w
+        ),
         Err(MvcError::NonFinitePoint { index: 0 })
     );
     let mut short = vec![0.0; 3];
     assert_eq!(
         mean_value_weights(&cage.positions, &cage.triangles, DVec3::ZERO, &mut short),
-        Err(MvcError::OutputLengthMismatch { expected: cage.positions.len(), actual: 3 })
+        Err(MvcError::OutputLengthMismatch {
+            expected: cage.positions.len(),
+            actual: 3
+        })
     );
     assert_eq!(
-        mean_value_weights(&cage.positions, &cage.triangles, DVec3::splat(1e300), &mut w),
+        mean_value_weights(
+            &cage.positions,
+            &cage.triangles,
+            DVec3::splat(1e300),
+            &mut w
+        ),
         Err(MvcError::WeightsUndefined { index: 0 })
     );
 }
@@ -441,8 +538,9 @@ fn avx2_and_portable_kernels_give_the_same_bits() {
     let prepared = MvcCage::new(&cage.positions, &cage.triangles).unwrap();
     let mut rng = TestRng::new(123);
     let corners = cage.corners(40);
-    let mut groups: Vec<[DVec3; LANES]> =
-        (0..20).map(|_| std::array::from_fn(|_| point_inside_star(&cage, &mut rng))).collect();
+    let mut groups: Vec<[DVec3; LANES]> = (0..20)
+        .map(|_| std::array::from_fn(|_| point_inside_star(&cage, &mut rng)))
+        .collect();
     // A group with flattened and captured lanes: on a vertex, on a face, near planes.
     groups.push(std::array::from_fn(|l| match l {
         0 => corners[0],
@@ -462,7 +560,15 @@ fn avx2_and_portable_kernels_give_the_same_bits() {
         let bits: Vec<u64> = scratch
             .sums
             .iter()
-            .flat_map(|s| (0..LANES).map(move |l| if capture[l] == Capture::Free { s[l].to_bits() } else { 0 }))
+            .flat_map(|s| {
+                (0..LANES).map(move |l| {
+                    if capture[l] == Capture::Free {
+                        s[l].to_bits()
+                    } else {
+                        0
+                    }
+                })
+            })
             .collect();
         (bits, capture)
     };
@@ -495,7 +601,9 @@ fn arc_length_matches_the_library_atan2_to_a_few_ulps() {
             0 => rng.range(0.0, std::f64::consts::PI),
             1 => 10f64.powf(rng.range(-12.0, 0.0)),
             2 => std::f64::consts::PI - 10f64.powf(rng.range(-12.0, 0.0)),
-            _ => (rng.range(0.0, 8.0).floor() * std::f64::consts::PI / 16.0 + rng.range(-1e-6, 1e-6)).abs(),
+            _ => (rng.range(0.0, 8.0).floor() * std::f64::consts::PI / 16.0
+                + rng.range(-1e-6, 1e-6))
+            .abs(),
         };
         let (sine, cosine) = angle.sin_cos();
         let sine = sine.abs();
@@ -515,16 +623,23 @@ fn many_points_at_once_give_the_same_bits_as_one_at_a_time() {
     let cage = star_cage();
     let prepared = MvcCage::new(&cage.positions, &cage.triangles).unwrap();
     let mut rng = TestRng::new(6);
-    let mut points: Vec<DVec3> = (0..19).map(|_| point_inside_star(&cage, &mut rng)).collect();
+    let mut points: Vec<DVec3> = (0..19)
+        .map(|_| point_inside_star(&cage, &mut rng))
+        .collect();
     points[4] = cage.positions[10];
     let n = prepared.vertex_count();
     let mut scratch = MvcScratch::new(&prepared);
     let mut rows = vec![0.0; points.len() * n];
-    prepared.weights_for_points(&points, &mut scratch, &mut rows).unwrap();
+    prepared
+        .weights_for_points(&points, &mut scratch, &mut rows)
+        .unwrap();
     for (point, row) in points.iter().zip(rows.chunks_exact(n)) {
         let mut single = vec![0.0; n];
         prepared.weights(*point, &mut scratch, &mut single).unwrap();
-        assert_eq!(single.iter().map(|w| w.to_bits()).collect::<Vec<_>>(), row.iter().map(|w| w.to_bits()).collect::<Vec<_>>());
+        assert_eq!(
+            single.iter().map(|w| w.to_bits()).collect::<Vec<_>>(),
+            row.iter().map(|w| w.to_bits()).collect::<Vec<_>>()
+        );
     }
     points[13].x = f64::NAN;
     assert_eq!(
@@ -538,7 +653,10 @@ fn many_points_at_once_give_the_same_bits_as_one_at_a_time() {
     );
     assert_eq!(
         prepared.weights_for_points(&points, &mut scratch, &mut rows[1..]),
-        Err(MvcError::OutputLengthMismatch { expected: 19 * n, actual: 19 * n - 1 })
+        Err(MvcError::OutputLengthMismatch {
+            expected: 19 * n,
+            actual: 19 * n - 1
+        })
     );
 }
 
@@ -547,8 +665,18 @@ fn many_points_at_once_give_the_same_bits_as_one_at_a_time() {
 #[test]
 fn zero_area_triangles_are_harmless() {
     let positions = vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z, DVec3::X * 0.5];
-    let triangles = vec![[0, 2, 1], [0, 4, 3], [4, 1, 3], [0, 3, 2], [1, 2, 3], [4, 0, 1]];
-    let cage = TestCage { positions, triangles };
+    let triangles = vec![
+        [0, 2, 1],
+        [0, 4, 3],
+        [4, 1, 3],
+        [0, 3, 2],
+        [1, 2, 3],
+        [4, 0, 1],
+    ];
+    let cage = TestCage {
+        positions,
+        triangles,
+    };
     let prepared = MvcCage::new(&cage.positions, &cage.triangles).unwrap();
     assert_eq!(prepared.kernel_triangles.len(), 5);
     let mut evaluator = Evaluator::new(&cage);
@@ -558,9 +686,17 @@ fn zero_area_triangles_are_harmless() {
         let total: f64 = b.iter().sum();
         let x = (DVec3::X * b[1] + DVec3::Y * b[2] + DVec3::Z * b[3]) / total;
         let (reproduction, sum) = evaluator.errors(x);
-        assert!(reproduction <= 1e-12 && sum <= 1e-12, "{reproduction:e} {sum:e}");
+        assert!(
+            reproduction <= 1e-12 && sum <= 1e-12,
+            "{reproduction:e} {sum:e}"
+        );
     }
-    for x in [DVec3::X * 0.5, DVec3::X * 0.2, DVec3::X * 0.7, DVec3::new(0.3, 0.0, 1e-9)] {
+    for x in [
+        DVec3::X * 0.5,
+        DVec3::X * 0.2,
+        DVec3::X * 0.7,
+        DVec3::new(0.3, 0.0, 1e-9),
+    ] {
         let (reproduction, _) = evaluator.errors(x);
         assert!(reproduction <= 1e-12, "{reproduction:e} at {x}");
     }
@@ -575,11 +711,21 @@ fn far_points_stay_finite() {
     let cage = star_cage();
     let mut evaluator = Evaluator::new(&cage);
     let mut rng = TestRng::new(31);
-    for (distance, tolerance) in [(3.0, 1e-14), (10.0, 1e-13), (1e2, 1e-11), (1e3, 1e-8), (1e4, 1e-5), (1e6, 10.0)] {
+    for (distance, tolerance) in [
+        (3.0, 1e-14),
+        (10.0, 1e-13),
+        (1e2, 1e-11),
+        (1e3, 1e-8),
+        (1e4, 1e-5),
+        (1e6, 10.0),
+    ] {
         for _ in 0..20 {
             let x = rng.unit_vector() * distance;
             let (reproduction, sum) = evaluator.errors(x);
-            assert!(reproduction <= tolerance * distance && sum <= 1e-9, "at {distance:e}: {reproduction:e} {sum:e}");
+            assert!(
+                reproduction <= tolerance * distance && sum <= 1e-9,
+                "at {distance:e}: {reproduction:e} {sum:e}"
+            );
         }
     }
 }
@@ -589,14 +735,21 @@ fn far_points_stay_finite() {
 #[test]
 fn template_skin_as_a_cage_reproduces_muscle_points() {
     let skin = crate::test_meshes::sample_skin("template");
-    let muscles = crate::io::obj::read_obj(&crate::sample_data::folder().join("template_muscles.obj")).unwrap();
-    let cage = TestCage { positions: skin.positions, triangles: skin.triangles };
+    let muscles =
+        crate::io::obj::read_obj(&crate::sample_data::folder().join("template_muscles.obj"))
+            .unwrap();
+    let cage = TestCage {
+        positions: skin.positions,
+        triangles: skin.triangles,
+    };
     let prepared = MvcCage::new(&cage.positions, &cage.triangles).unwrap();
     let step = muscles.positions.len() / test_size(200);
     let points: Vec<DVec3> = muscles.positions.iter().step_by(step).copied().collect();
     let n = prepared.vertex_count();
     let mut rows = vec![0.0; points.len() * n];
-    prepared.weights_for_points(&points, &mut MvcScratch::new(&prepared), &mut rows).unwrap();
+    prepared
+        .weights_for_points(&points, &mut MvcScratch::new(&prepared), &mut rows)
+        .unwrap();
     let diagonal = cage.diagonal();
     let mut worst = 0.0f64;
     for (point, row) in points.iter().zip(rows.chunks_exact(n)) {
@@ -604,6 +757,12 @@ fn template_skin_as_a_cage_reproduces_muscle_points() {
         worst = worst.max((image - *point).length() / diagonal);
         assert!((row.iter().sum::<f64>() - 1.0).abs() <= 1e-12);
     }
-    println!("skin cage: {} points, worst reproduction {worst:e} of the diagonal", points.len());
-    assert!(worst <= 1e-10, "worst reproduction {worst:e} of the diagonal");
+    println!(
+        "skin cage: {} points, worst reproduction {worst:e} of the diagonal",
+        points.len()
+    );
+    assert!(
+        worst <= 1e-10,
+        "worst reproduction {worst:e} of the diagonal"
+    );
 }

@@ -101,8 +101,11 @@ fn closest_parameter_on_segment(p: DVec3, a: DVec3, b: DVec3) -> f64 {
 mod tests {
     use super::*;
 
-    const TRIANGLE: [DVec3; 3] =
-        [DVec3::new(0.0, 0.0, 0.0), DVec3::new(2.0, 0.0, 0.0), DVec3::new(0.0, 2.0, 0.0)];
+    const TRIANGLE: [DVec3; 3] = [
+        DVec3::new(0.0, 0.0, 0.0),
+        DVec3::new(2.0, 0.0, 0.0),
+        DVec3::new(0.0, 2.0, 0.0),
+    ];
 
     fn closest(p: DVec3, corners: &[DVec3; 3]) -> DVec3 {
         interpolate(corners, closest_point_weights(p, corners))
@@ -121,7 +124,10 @@ mod tests {
         ];
         for (query, expected) in cases {
             let got = closest(query, &TRIANGLE);
-            assert!(got.distance(expected) < 1e-14, "{query} -> {got}, expected {expected}");
+            assert!(
+                got.distance(expected) < 1e-14,
+                "{query} -> {got}, expected {expected}"
+            );
         }
     }
 

@@ -33,7 +33,12 @@ pub enum RaycastError {
     /// The mesh has no triangles.
     NoTriangles,
     /// A triangle corner names a vertex that does not exist.
-    VertexIndexOutOfRange { triangle: usize, corner: usize, index: u32, vertex_count: usize },
+    VertexIndexOutOfRange {
+        triangle: usize,
+        corner: usize,
+        index: u32,
+        vertex_count: usize,
+    },
     /// A vertex used by a triangle has a NaN or infinite coordinate.
     NonFiniteVertex { vertex: usize, position: [f64; 3] },
     /// More triangles than a `u32` face index can name.
@@ -132,7 +137,10 @@ impl Node {
     }
 
     fn distance_squared_to(&self, p: DVec3) -> f64 {
-        (self.min - p).max(p - self.max).max(DVec3::ZERO).length_squared()
+        (self.min - p)
+            .max(p - self.max)
+            .max(DVec3::ZERO)
+            .length_squared()
     }
 }
 
@@ -145,9 +153,14 @@ impl TriangleBvh {
         let corners = triangle_corners(positions, triangles)?;
         let (lower, upper) = bounds_of(&corners);
         let diagonal = lower.distance(upper);
-        let scale = diagonal.max(lower.abs().max_element()).max(upper.abs().max_element());
+        let scale = diagonal
+            .max(lower.abs().max_element())
+            .max(upper.abs().max_element());
         let (nodes, leaf_faces) = build_tree_shape(&corners);
-        let leaf_corners: Vec<[DVec3; 3]> = leaf_faces.iter().map(|&face| corners[face as usize]).collect();
+        let leaf_corners: Vec<[DVec3; 3]> = leaf_faces
+            .iter()
+            .map(|&face| corners[face as usize])
+            .collect();
         let mut bvh = TriangleBvh {
             positions: positions.to_vec(),
             triangles: triangles.to_vec(),
@@ -261,14 +274,25 @@ impl TriangleBvh {
                 }
                 continue;
             }
-            let [near, far] = node.children().map(|child| (child, self.nodes[child].distance_squared_to(p)));
-            let (near, far) = if near.1 <= far.1 { (near, far) } else { (far, near) };
+            let [near, far] = node
+                .children()
+                .map(|child| (child, self.nodes[child].distance_squared_to(p)));
+            let (near, far) = if near.1 <= far.1 {
+                (near, far)
+            } else {
+                (far, near)
+            };
             stack.push(far);
             stack.push(near);
         }
         best.map(|(entry, barycentric, _)| {
             let point = interpolate(&self.leaf_corners[entry], barycentric);
-            ClosestPoint { point, face: self.leaf_faces[entry], barycentric, distance: p.distance(point) }
+            ClosestPoint {
+                point,
+                face: self.leaf_faces[entry],
+                barycentric,
+                distance: p.distance(point),
+            }
         })
     }
 
@@ -287,8 +311,10 @@ impl TriangleBvh {
             if far_field.is_far_from(p) {
                 total += far_field.winding(p);
             } else if node.is_leaf() {
-                total +=
-                    node.entries().map(|entry| triangle_winding(p, &self.leaf_corners[entry])).sum::<f64>();
+                total += node
+                    .entries()
+                    .map(|entry| triangle_winding(p, &self.leaf_corners[entry]))
+                    .sum::<f64>();
             } else {
                 stack.extend(node.children());
             }
@@ -337,7 +363,11 @@ impl TriangleBvh {
             });
             match (first, second) {
                 ((a, Some(ta)), (b, Some(tb))) => {
-                    let (near, far) = if ta <= tb { ((a, ta), (b, tb)) } else { ((b, tb), (a, ta)) };
+                    let (near, far) = if ta <= tb {
+                        ((a, ta), (b, tb))
+                    } else {
+                        ((b, tb), (a, ta))
+                    };
                     stack.push(far);
                     stack.push(near);
                 }
@@ -349,7 +379,9 @@ impl TriangleBvh {
 
     fn ray_hit(&self, ray: &ShearedRay, entry: usize, crossing: TriangleCrossing) -> RayHit {
         let corners = &self.leaf_corners[entry];
-        let normal = (corners[1] - corners[0]).cross(corners[2] - corners[0]).normalize_or_zero();
+        let normal = (corners[1] - corners[0])
+            .cross(corners[2] - corners[0])
+            .normalize_or_zero();
         RayHit {
             t: crossing.t,
             face: self.leaf_faces[entry],
@@ -373,7 +405,11 @@ impl TriangleBvh {
                 let [a, b] = node.children();
                 let (left, right) = (self.nodes[a], self.nodes[b]);
                 let (min, max) = (left.min.min(right.min), left.max.max(right.max));
-                (min, max, FarField::merge(&self.far_fields[a], &self.far_fields[b], min, max))
+                (
+                    min,
+                    max,
+                    FarField::merge(&self.far_fields[a], &self.far_fields[b], min, max),
+                )
             };
             // Children are already padded; pad leaves only so padding does not grow per level.
             let pad = if node.is_leaf() { padding } else { 0.0 };
@@ -399,28 +435,37 @@ impl TriangleBvh {
 
 /// The ray, or `None` when its origin or direction is not finite or the direction is zero.
 fn prepared_ray(origin: DVec3, dir: DVec3) -> Option<ShearedRay> {
-    (origin.is_finite() && dir.is_finite() && dir != DVec3::ZERO).then(|| ShearedRay::new(origin, dir))
+    (origin.is_finite() && dir.is_finite() && dir != DVec3::ZERO)
+        .then(|| ShearedRay::new(origin, dir))
 }
 
 /// The corner positions of every triangle, after checking indices and coordinates.
-pub(crate) fn triangle_corners(positions: &[DVec3], triangles: &[[u32; 3]]) -> Result<Vec<[DVec3; 3]>, RaycastError> {
+pub(crate) fn triangle_corners(
+    positions: &[DVec3],
+    triangles: &[[u32; 3]],
+) -> Result<Vec<[DVec3; 3]>, RaycastError> {
     if triangles.is_empty() {
         return Err(RaycastError::NoTriangles);
     }
     if u32::try_from(triangles.len()).is_err() {
-        return Err(RaycastError::TooManyTriangles { count: triangles.len() });
+        return Err(RaycastError::TooManyTriangles {
+            count: triangles.len(),
+        });
     }
     let vertex_count = positions.len();
     let mut corners = Vec::with_capacity(triangles.len());
     for (triangle, indices) in triangles.iter().enumerate() {
         let mut triangle_corners = [DVec3::ZERO; 3];
         for (corner, (&index, slot)) in indices.iter().zip(&mut triangle_corners).enumerate() {
-            let position = *positions.get(index as usize).ok_or(RaycastError::VertexIndexOutOfRange {
-                triangle,
-                corner,
-                index,
-                vertex_count,
-            })?;
+            let position =
+                *positions
+                    .get(index as usize)
+                    .ok_or(RaycastError::VertexIndexOutOfRange {
+                        triangle,
+                        corner,
+                        index,
+                        vertex_count,
+                    })?;
             if !position.is_finite() {
                 return Err(RaycastError::NonFiniteVertex {
                     vertex: index as usize,
@@ -439,7 +484,9 @@ fn bounds_of(corners: &[[DVec3; 3]]) -> (DVec3, DVec3) {
     corners
         .iter()
         .flatten()
-        .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), &c| (lo.min(c), hi.max(c)))
+        .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), &c| {
+            (lo.min(c), hi.max(c))
+        })
 }
 
 /// The tree shape from the obvhs PLOC builder: nodes (boxes still to be refitted in f64)
@@ -452,7 +499,11 @@ fn build_tree_shape(corners: &[[DVec3; 3]]) -> (Vec<Node>, Vec<u32>) {
             Aabb::new(min.as_vec3a(), max.as_vec3a())
         })
         .collect();
-    let bvh = build_bvh2(&boxes, BvhBuildParams::fast_build(), &mut std::time::Duration::default());
+    let bvh = build_bvh2(
+        &boxes,
+        BvhBuildParams::fast_build(),
+        &mut std::time::Duration::default(),
+    );
     let nodes = bvh
         .nodes
         .iter()

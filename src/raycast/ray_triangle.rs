@@ -37,8 +37,11 @@ impl ShearedRay {
         if direction[kz] < 0.0 {
             std::mem::swap(&mut kx, &mut ky);
         }
-        let shear =
-            DVec3::new(direction[kx] / direction[kz], direction[ky] / direction[kz], 1.0 / direction[kz]);
+        let shear = DVec3::new(
+            direction[kx] / direction[kz],
+            direction[ky] / direction[kz],
+            1.0 / direction[kz],
+        );
         ShearedRay {
             origin,
             direction,
@@ -56,7 +59,11 @@ impl ShearedRay {
         let [kx, ky, kz] = self.axes;
         let relative = corners.map(|c| c - self.origin);
         let sheared = relative.map(|r| {
-            DVec3::new(r[kx] - self.shear.x * r[kz], r[ky] - self.shear.y * r[kz], self.shear.z * r[kz])
+            DVec3::new(
+                r[kx] - self.shear.x * r[kz],
+                r[ky] - self.shear.y * r[kz],
+                self.shear.z * r[kz],
+            )
         });
         let [a, b, c] = sheared;
         let u = c.x * b.y - c.y * b.x;
@@ -84,8 +91,12 @@ impl ShearedRay {
         let mut t_enter = 0.0_f64;
         let mut t_exit = t_limit;
         for axis in 0..3 {
-            let (near, far) =
-                slab_interval(min[axis], max[axis], self.origin[axis], self.inverse_direction[axis]);
+            let (near, far) = slab_interval(
+                min[axis],
+                max[axis],
+                self.origin[axis],
+                self.inverse_direction[axis],
+            );
             t_enter = t_enter.max(near);
             t_exit = t_exit.min(far);
         }
@@ -112,8 +123,11 @@ fn slab_interval(low: f64, high: f64, origin: f64, inverse: f64) -> (f64, f64) {
 mod tests {
     use super::*;
 
-    const TRIANGLE: [DVec3; 3] =
-        [DVec3::new(0.0, 0.0, 0.0), DVec3::new(1.0, 0.0, 0.0), DVec3::new(0.0, 1.0, 0.0)];
+    const TRIANGLE: [DVec3; 3] = [
+        DVec3::new(0.0, 0.0, 0.0),
+        DVec3::new(1.0, 0.0, 0.0),
+        DVec3::new(0.0, 1.0, 0.0),
+    ];
 
     #[test]
     fn crossing_gives_parameter_and_weights() {
@@ -138,14 +152,26 @@ mod tests {
 
     #[test]
     fn ray_through_shared_edge_hits_at_least_one_side() {
-        let quad_a = [DVec3::new(0.0, 0.0, 0.0), DVec3::new(1.0, 0.0, 0.0), DVec3::new(1.0, 1.0, 0.0)];
-        let quad_b = [DVec3::new(0.0, 0.0, 0.0), DVec3::new(1.0, 1.0, 0.0), DVec3::new(0.0, 1.0, 0.0)];
+        let quad_a = [
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(1.0, 1.0, 0.0),
+        ];
+        let quad_b = [
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(1.0, 1.0, 0.0),
+            DVec3::new(0.0, 1.0, 0.0),
+        ];
         for i in 0..1000 {
             let s = i as f64 / 999.0;
-            let origin = DVec3::new(s * 0.3 + 0.1, s * 0.3 + 0.1, 1.0) + DVec3::new(0.37, 0.0, 0.0) * s;
+            let origin =
+                DVec3::new(s * 0.3 + 0.1, s * 0.3 + 0.1, 1.0) + DVec3::new(0.37, 0.0, 0.0) * s;
             let target = DVec3::new(s, s, 0.0);
             let ray = ShearedRay::new(origin, target - origin);
-            assert!(ray.cross(&quad_a).is_some() || ray.cross(&quad_b).is_some(), "lost ray {i}");
+            assert!(
+                ray.cross(&quad_a).is_some() || ray.cross(&quad_b).is_some(),
+                "lost ray {i}"
+            );
         }
     }
 
@@ -167,7 +193,10 @@ mod tests {
         for direction in [DVec3::X, DVec3::new(1.0, -0.0, 0.0)] {
             for y in [0.0, 1.0] {
                 let on_plane = ShearedRay::new(DVec3::new(-2.0, y, 0.5), direction);
-                assert_eq!(on_plane.enters_box(DVec3::ZERO, DVec3::ONE, 10.0), Some(2.0));
+                assert_eq!(
+                    on_plane.enters_box(DVec3::ZERO, DVec3::ONE, 10.0),
+                    Some(2.0)
+                );
             }
             let beside = ShearedRay::new(DVec3::new(-2.0, 1.5, 0.5), direction);
             assert_eq!(beside.enters_box(DVec3::ZERO, DVec3::ONE, 10.0), None);

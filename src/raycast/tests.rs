@@ -24,7 +24,12 @@ fn assert_consistent_hit(hit: &RayHit, origin: DVec3, dir: DVec3, tolerance: f64
         on_ray.distance(hit.point)
     );
     assert!((hit.barycentric.iter().sum::<f64>() - 1.0).abs() < 1e-12);
-    assert!(hit.barycentric.iter().all(|&w| (-1e-12..=1.0 + 1e-12).contains(&w)), "{hit:?}");
+    assert!(
+        hit.barycentric
+            .iter()
+            .all(|&w| (-1e-12..=1.0 + 1e-12).contains(&w)),
+        "{hit:?}"
+    );
 }
 
 #[test]
@@ -35,9 +40,14 @@ fn cube_rays_from_inside_always_hit_the_surface() {
     for _ in 0..2000 {
         let origin = rng.point_in_box(DVec3::splat(-0.4), DVec3::splat(0.4));
         let dir = rng.unit_vector() * (0.1 + rng.unit() * 3.0);
-        let hit = bvh.first_hit(origin, dir, f64::INFINITY).expect("a ray from inside must hit");
+        let hit = bvh
+            .first_hit(origin, dir, f64::INFINITY)
+            .expect("a ray from inside must hit");
         assert_consistent_hit(&hit, origin, dir, 1e-12);
-        assert!((hit.point.abs().max_element() - 0.5).abs() < 1e-12, "{hit:?} not on the cube");
+        assert!(
+            (hit.point.abs().max_element() - 0.5).abs() < 1e-12,
+            "{hit:?} not on the cube"
+        );
         assert!(hit.facing > 0.0, "leaving an outward cube must face out");
     }
 }
@@ -59,11 +69,20 @@ fn rays_exactly_through_cube_vertices_and_edges_hit() {
     for origin in [DVec3::ZERO, DVec3::new(0.1, -0.2, 0.05)] {
         for &target in &targets {
             let dir = target - origin;
-            let hit =
-                bvh.first_hit(origin, dir, f64::INFINITY).unwrap_or_else(|| panic!("lost ray to {target}"));
-            assert!(hit.point.distance(target) < 1e-12, "ray to {target} hit {}", hit.point);
+            let hit = bvh
+                .first_hit(origin, dir, f64::INFINITY)
+                .unwrap_or_else(|| panic!("lost ray to {target}"));
+            assert!(
+                hit.point.distance(target) < 1e-12,
+                "ray to {target} hit {}",
+                hit.point
+            );
             assert!((hit.t - 1.0).abs() < 1e-12);
-            assert_eq!(bvh.all_hits(origin, dir).len(), 1, "one crossing through {target}");
+            assert_eq!(
+                bvh.all_hits(origin, dir).len(),
+                1,
+                "one crossing through {target}"
+            );
         }
     }
 }
@@ -78,9 +97,15 @@ fn icosphere_rays_through_vertices_and_edges_cross_once_from_inside() {
         let [pa, pb, pc] = [a, b, c].map(|i| sphere.positions[i as usize]);
         for target in [pa, pa.lerp(pb, 0.5), pb.lerp(pc, 0.3)] {
             let dir = target - origin;
-            let hit = bvh.first_hit(origin, dir, 2.0).unwrap_or_else(|| panic!("lost ray to {target}"));
+            let hit = bvh
+                .first_hit(origin, dir, 2.0)
+                .unwrap_or_else(|| panic!("lost ray to {target}"));
             assert!(hit.point.distance(target) < 1e-12);
-            assert_eq!(bvh.all_hits(origin, dir).len(), 1, "one crossing through {target}");
+            assert_eq!(
+                bvh.all_hits(origin, dir).len(),
+                1,
+                "one crossing through {target}"
+            );
             checked += 1;
         }
     }
@@ -94,11 +119,16 @@ fn rays_from_outside_cross_twice_and_t_max_clips() {
     assert_eq!(hits.len(), 2);
     assert!(hits[0].t < hits[1].t && hits[0].facing < 0.0 && hits[1].facing > 0.0);
     assert_eq!(
-        bvh.first_hit(DVec3::new(-3.0, 0.1, 0.2), DVec3::X, hits[0].t).map(|h| h.face),
+        bvh.first_hit(DVec3::new(-3.0, 0.1, 0.2), DVec3::X, hits[0].t)
+            .map(|h| h.face),
         Some(hits[0].face)
     );
-    assert!(bvh.first_hit(DVec3::new(-3.0, 0.1, 0.2), DVec3::X, hits[0].t * 0.999).is_none());
-    assert!(bvh.first_hit(DVec3::new(-3.0, 0.1, 0.2), -DVec3::X, f64::INFINITY).is_none());
+    assert!(bvh
+        .first_hit(DVec3::new(-3.0, 0.1, 0.2), DVec3::X, hits[0].t * 0.999)
+        .is_none());
+    assert!(bvh
+        .first_hit(DVec3::new(-3.0, 0.1, 0.2), -DVec3::X, f64::INFINITY)
+        .is_none());
 }
 
 #[test]
@@ -106,7 +136,9 @@ fn invalid_rays_and_points_give_nothing_instead_of_nan() {
     let bvh = bvh_of(&unit_cube());
     assert!(bvh.first_hit(DVec3::ZERO, DVec3::ZERO, 1.0).is_none());
     assert!(bvh.first_hit(DVec3::NAN, DVec3::X, 1.0).is_none());
-    assert!(bvh.all_hits(DVec3::ZERO, DVec3::new(f64::INFINITY, 0.0, 0.0)).is_empty());
+    assert!(bvh
+        .all_hits(DVec3::ZERO, DVec3::new(f64::INFINITY, 0.0, 0.0))
+        .is_empty());
     assert!(bvh.closest_point(DVec3::NAN).is_none());
     assert!(!bvh.contains(DVec3::NAN));
 }
@@ -120,7 +152,9 @@ fn sample_skin_rays_from_the_pelvis_always_hit() {
     let mut rng = TestRng::new(7);
     for _ in 0..3000 {
         let dir = rng.unit_vector();
-        let hit = bvh.first_hit(pelvis, dir, f64::INFINITY).expect("a ray from the pelvis must hit the skin");
+        let hit = bvh
+            .first_hit(pelvis, dir, f64::INFINITY)
+            .expect("a ray from the pelvis must hit the skin");
         assert_consistent_hit(&hit, pelvis, dir, 1e-12 * bvh.diagonal());
         let closest = bvh.closest_point(hit.point).unwrap();
         assert!(closest.distance < 1e-12 * bvh.diagonal());
@@ -132,7 +166,11 @@ fn closest_point_equals_brute_force_scan() {
     for mesh in [icosphere(2), sample_skin("template")] {
         let bvh = bvh_of(&mesh);
         let (min, max) = bounds_of(
-            &mesh.triangles.iter().map(|t| t.map(|i| mesh.positions[i as usize])).collect::<Vec<_>>(),
+            &mesh
+                .triangles
+                .iter()
+                .map(|t| t.map(|i| mesh.positions[i as usize]))
+                .collect::<Vec<_>>(),
         );
         let margin = (max - min) * 0.2;
         let mut rng = TestRng::new(3);
@@ -196,10 +234,17 @@ fn hierarchical_winding_number_is_close_to_the_exact_sum() {
     let (min, max) = (DVec3::new(-5.0, 0.0, -2.0), DVec3::new(5.0, 17.0, 2.0));
     for _ in 0..40 {
         let p = rng.point_in_box(min, max);
-        let exact: f64 =
-            skin.triangles.iter().map(|t| triangle_winding(p, &t.map(|i| skin.positions[i as usize]))).sum();
+        let exact: f64 = skin
+            .triangles
+            .iter()
+            .map(|t| triangle_winding(p, &t.map(|i| skin.positions[i as usize])))
+            .sum();
         // Measured worst case over 300 such points: 0.024.
-        assert!((bvh.winding_number(p) - exact).abs() < 0.05, "{p}: {} vs {exact}", bvh.winding_number(p));
+        assert!(
+            (bvh.winding_number(p) - exact).abs() < 0.05,
+            "{p}: {} vs {exact}",
+            bvh.winding_number(p)
+        );
     }
 }
 
@@ -208,10 +253,17 @@ fn template_joints_are_inside_the_skin_and_far_points_outside() {
     let bvh = bvh_of(&sample_skin("template"));
     for (name, position) in sample_joints("template") {
         if !name.ends_with("_end") {
-            assert!(bvh.contains(position), "joint {name} at {position} should be inside");
+            assert!(
+                bvh.contains(position),
+                "joint {name} at {position} should be inside"
+            );
         }
     }
-    for p in [DVec3::new(0.0, 20.0, 0.0), DVec3::new(10.0, 10.0, 0.0), DVec3::new(0.0, 8.0, 5.0)] {
+    for p in [
+        DVec3::new(0.0, 20.0, 0.0),
+        DVec3::new(10.0, 10.0, 0.0),
+        DVec3::new(0.0, 8.0, 5.0),
+    ] {
         assert!(!bvh.contains(p), "{p} should be outside");
     }
 }
@@ -223,16 +275,27 @@ fn skin_points_pushed_along_the_normal_flip_inside_outside() {
     let offset = 1e-3 * bvh.diagonal();
     for (face, t) in skin.triangles.iter().enumerate().step_by(211) {
         let corners = t.map(|i| skin.positions[i as usize]);
-        let normal = (corners[1] - corners[0]).cross(corners[2] - corners[0]).normalize();
+        let normal = (corners[1] - corners[0])
+            .cross(corners[2] - corners[0])
+            .normalize();
         let center = (corners[0] + corners[1] + corners[2]) / 3.0;
         let near_other_sheet = [1.0, -1.0].iter().any(|side| {
-            bvh.closest_point(center + normal * (side * offset)).unwrap().distance < 0.9 * offset
+            bvh.closest_point(center + normal * (side * offset))
+                .unwrap()
+                .distance
+                < 0.9 * offset
         });
         if near_other_sheet {
             continue; // thin parts (fingers, ears) or a fold: another sheet is nearer than the offset
         }
-        assert!(!bvh.contains(center + normal * offset), "face {face}: outside point taken as inside");
-        assert!(bvh.contains(center - normal * offset), "face {face}: inside point taken as outside");
+        assert!(
+            !bvh.contains(center + normal * offset),
+            "face {face}: outside point taken as inside"
+        );
+        assert!(
+            bvh.contains(center - normal * offset),
+            "face {face}: inside point taken as outside"
+        );
     }
 }
 
@@ -240,29 +303,48 @@ fn skin_points_pushed_along_the_normal_flip_inside_outside() {
 fn single_triangle_and_degenerate_triangles_work() {
     let positions = vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::X * 2.0];
     let single = TriangleBvh::new(&positions, &[[0, 1, 2]]).unwrap();
-    let hit = single.first_hit(DVec3::new(0.2, 0.2, 1.0), -DVec3::Z, 5.0).unwrap();
+    let hit = single
+        .first_hit(DVec3::new(0.2, 0.2, 1.0), -DVec3::Z, 5.0)
+        .unwrap();
     assert_eq!(hit.face, 0);
     let with_degenerate = TriangleBvh::new(&positions, &[[0, 1, 3], [0, 1, 2], [2, 2, 2]]).unwrap();
-    let hit = with_degenerate.first_hit(DVec3::new(0.5, 0.0, 1.0), -DVec3::Z, 5.0).unwrap();
+    let hit = with_degenerate
+        .first_hit(DVec3::new(0.5, 0.0, 1.0), -DVec3::Z, 5.0)
+        .unwrap();
     assert_eq!(hit.face, 1);
-    let closest = with_degenerate.closest_point(DVec3::new(1.5, -1.0, 0.0)).unwrap();
+    let closest = with_degenerate
+        .closest_point(DVec3::new(1.5, -1.0, 0.0))
+        .unwrap();
     assert_eq!(closest.face, 0);
     assert!((closest.distance - 1.0).abs() < 1e-15);
-    assert!(with_degenerate.winding_number(DVec3::new(0.3, 0.3, 0.5)).is_finite());
+    assert!(with_degenerate
+        .winding_number(DVec3::new(0.3, 0.3, 0.5))
+        .is_finite());
 }
 
 #[test]
 fn bad_meshes_are_rejected_with_the_offending_index() {
     let positions = vec![DVec3::ZERO, DVec3::X, DVec3::new(f64::NAN, 0.0, 0.0)];
-    assert_eq!(TriangleBvh::new(&positions, &[]).unwrap_err(), RaycastError::NoTriangles);
+    assert_eq!(
+        TriangleBvh::new(&positions, &[]).unwrap_err(),
+        RaycastError::NoTriangles
+    );
     let out_of_range = TriangleBvh::new(&positions, &[[0, 1, 7]]).unwrap_err();
     assert_eq!(
         out_of_range,
-        RaycastError::VertexIndexOutOfRange { triangle: 0, corner: 2, index: 7, vertex_count: 3 }
+        RaycastError::VertexIndexOutOfRange {
+            triangle: 0,
+            corner: 2,
+            index: 7,
+            vertex_count: 3
+        }
     );
     assert!(out_of_range.to_string().contains("vertex 7"));
     let non_finite = TriangleBvh::new(&positions, &[[0, 1, 2]]).unwrap_err();
-    assert!(matches!(non_finite, RaycastError::NonFiniteVertex { vertex: 2, .. }));
+    assert!(matches!(
+        non_finite,
+        RaycastError::NonFiniteVertex { vertex: 2, .. }
+    ));
 }
 
 #[test]

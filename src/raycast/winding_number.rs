@@ -50,7 +50,13 @@ impl FarField {
         let parts = corners.iter().map(|[a, b, c]| {
             let vector_area = 0.5 * (*b - *a).cross(*c - *a);
             let area = vector_area.length();
-            FarField { center: (*a + *b + *c) / 3.0, vector_area, moment: DMat3::ZERO, area, radius: 0.0 }
+            FarField {
+                center: (*a + *b + *c) / 3.0,
+                vector_area,
+                moment: DMat3::ZERO,
+                area,
+                radius: 0.0,
+            }
         });
         Self::combine(parts, min, max)
     }
@@ -75,7 +81,13 @@ impl FarField {
             vector_area += group.vector_area;
             moment += group.moment + outer(group.center - center, group.vector_area);
         }
-        FarField { center, vector_area, moment, area, radius: radius_around(center, min, max) }
+        FarField {
+            center,
+            vector_area,
+            moment,
+            area,
+            radius: radius_around(center, min, max),
+        }
     }
 
     /// True when `p` is far enough for [`FarField::winding`] to stand for the exact sum.
@@ -111,8 +123,11 @@ fn radius_around(center: DVec3, min: DVec3, max: DVec3) -> f64 {
 mod tests {
     use super::*;
 
-    const TRIANGLE: [DVec3; 3] =
-        [DVec3::new(0.0, 0.0, 0.0), DVec3::new(1.0, 0.0, 0.0), DVec3::new(0.0, 1.0, 0.0)];
+    const TRIANGLE: [DVec3; 3] = [
+        DVec3::new(0.0, 0.0, 0.0),
+        DVec3::new(1.0, 0.0, 0.0),
+        DVec3::new(0.0, 1.0, 0.0),
+    ];
 
     #[test]
     fn octant_triangle_subtends_an_eighth_of_the_sphere() {
@@ -125,13 +140,22 @@ mod tests {
     #[test]
     fn degenerate_and_corner_cases_are_zero() {
         assert_eq!(triangle_winding(DVec3::ZERO, &TRIANGLE), 0.0);
-        assert_eq!(triangle_winding(DVec3::new(5.0, 1.0, 2.0), &[DVec3::ONE; 3]), 0.0);
+        assert_eq!(
+            triangle_winding(DVec3::new(5.0, 1.0, 2.0), &[DVec3::ONE; 3]),
+            0.0
+        );
     }
 
     #[test]
     fn far_field_error_falls_with_the_square_of_the_distance() {
-        let patch =
-            [TRIANGLE, [DVec3::new(1.0, 0.0, 0.0), DVec3::new(1.0, 1.0, 0.5), DVec3::new(0.0, 1.0, 0.0)]];
+        let patch = [
+            TRIANGLE,
+            [
+                DVec3::new(1.0, 0.0, 0.0),
+                DVec3::new(1.0, 1.0, 0.5),
+                DVec3::new(0.0, 1.0, 0.0),
+            ],
+        ];
         let far_field = FarField::of_triangles(&patch, DVec3::ZERO, DVec3::new(1.0, 1.0, 0.5));
         let error_at = |distance: f64| {
             let p = DVec3::new(0.3, -0.4, 0.2) * distance;
@@ -141,12 +165,19 @@ mod tests {
         };
         let (near, far) = (error_at(10.0), error_at(20.0));
         assert!(near < 1e-2, "relative error {near}");
-        assert!(far < near / 3.5, "relative error should fall faster than linearly: {near} then {far}");
+        assert!(
+            far < near / 3.5,
+            "relative error should fall faster than linearly: {near} then {far}"
+        );
     }
 
     #[test]
     fn merged_far_field_equals_one_built_at_once() {
-        let second = [DVec3::new(1.0, 0.0, 0.0), DVec3::new(1.0, 1.0, 0.5), DVec3::new(0.0, 1.0, 0.0)];
+        let second = [
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(1.0, 1.0, 0.5),
+            DVec3::new(0.0, 1.0, 0.0),
+        ];
         let (min, max) = (DVec3::ZERO, DVec3::new(1.0, 1.0, 0.5));
         let at_once = FarField::of_triangles(&[TRIANGLE, second], min, max);
         let merged = FarField::merge(

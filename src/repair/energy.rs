@@ -50,7 +50,10 @@ impl Energy {
         let n = faces.len().max(1) as f64;
         let total_area: f64 = faces.iter().map(|f| f.area).sum();
         let floor = 1e-12 * 4.0 * std::f64::consts::PI / n;
-        let weights = faces.iter().map(|f| f.area / f.patch_area.abs().max(floor)).collect();
+        let weights = faces
+            .iter()
+            .map(|f| f.area / f.patch_area.abs().max(floor))
+            .collect();
         Energy {
             weights,
             k_area: k_area.unwrap_or(4.0 * std::f64::consts::PI / n * total_area),
@@ -74,12 +77,22 @@ pub struct AreaSums {
 
 impl AreaSums {
     pub fn of(faces: &[FaceTerms]) -> AreaSums {
-        faces.iter().fold(AreaSums { count: faces.len() as f64, ..AreaSums::default() }, |s, f| s.with(0.0, f.area))
+        faces.iter().fold(
+            AreaSums {
+                count: faces.len() as f64,
+                ..AreaSums::default()
+            },
+            |s, f| s.with(0.0, f.area),
+        )
     }
 
     /// The sums with one face's area changed from `old` to `new`.
     pub fn with(self, old: f64, new: f64) -> AreaSums {
-        AreaSums { sum: self.sum - old + new, sum_of_squares: self.sum_of_squares - old * old + new * new, ..self }
+        AreaSums {
+            sum: self.sum - old + new,
+            sum_of_squares: self.sum_of_squares - old * old + new * new,
+            ..self
+        }
     }
 
     pub fn degeneracy(&self) -> f64 {
@@ -94,7 +107,10 @@ impl AreaSums {
 /// `1 - cos` of the angle between a vertex's original ray and the ray to its position.
 pub fn ray_deviation(ray_origin: DVec3, original_direction: DVec3, position: DVec3) -> f64 {
     let now = (position - ray_origin).normalize_or(original_direction);
-    1.0 - original_direction.normalize_or(now).dot(now).clamp(-1.0, 1.0)
+    1.0 - original_direction
+        .normalize_or(now)
+        .dot(now)
+        .clamp(-1.0, 1.0)
 }
 
 /// 3D area of a triangle.
@@ -108,20 +124,32 @@ mod tests {
 
     #[test]
     fn degeneracy_from_sums_matches_the_definition() {
-        let faces: Vec<FaceTerms> = [1.0, 2.0, 4.0, 0.5].iter().map(|&a| FaceTerms { patch_area: 0.1, area: a }).collect();
+        let faces: Vec<FaceTerms> = [1.0, 2.0, 4.0, 0.5]
+            .iter()
+            .map(|&a| FaceTerms {
+                patch_area: 0.1,
+                area: a,
+            })
+            .collect();
         let mean = 7.5 / 4.0;
         let direct: f64 = faces.iter().map(|f| ((f.area - mean) / mean).powi(2)).sum();
         assert!((AreaSums::of(&faces).degeneracy() - direct).abs() < 1e-12);
         let changed = AreaSums::of(&faces).with(4.0, 1.0);
         let mean = 4.5 / 4.0;
-        let direct: f64 = [1.0, 2.0, 1.0, 0.5].iter().map(|a: &f64| ((a - mean) / mean).powi(2)).sum();
+        let direct: f64 = [1.0, 2.0, 1.0, 0.5]
+            .iter()
+            .map(|a: &f64| ((a - mean) / mean).powi(2))
+            .sum();
         assert!((changed.degeneracy() - direct).abs() < 1e-12);
     }
 
     #[test]
     fn ray_deviation_is_zero_on_the_ray_and_grows() {
         let origin = DVec3::ZERO;
-        assert_eq!(ray_deviation(origin, DVec3::X, DVec3::new(3.0, 0.0, 0.0)), 0.0);
+        assert_eq!(
+            ray_deviation(origin, DVec3::X, DVec3::new(3.0, 0.0, 0.0)),
+            0.0
+        );
         let small = ray_deviation(origin, DVec3::X, DVec3::new(3.0, 0.3, 0.0));
         let large = ray_deviation(origin, DVec3::X, DVec3::new(3.0, 3.0, 0.0));
         assert!(0.0 < small && small < large);

@@ -25,14 +25,30 @@ pub struct FaceGrid {
 
 impl FaceGrid {
     pub fn new(boxes: &[Aabb]) -> FaceGrid {
-        let (low, high) = boxes.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(l, h), b| (l.min(b.0), h.max(b.1)));
+        let (low, high) = boxes
+            .iter()
+            .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(l, h), b| {
+                (l.min(b.0), h.max(b.1))
+            });
         let extent = (high - low).max(DVec3::splat(0.0));
-        let mean_size = boxes.iter().map(|b| (b.1 - b.0).max_element()).sum::<f64>() / boxes.len().max(1) as f64;
+        let mean_size = boxes.iter().map(|b| (b.1 - b.0).max_element()).sum::<f64>()
+            / boxes.len().max(1) as f64;
         let floor = extent.max_element() / MAX_CELLS_PER_AXIS as f64;
         let cell = mean_size.max(floor);
-        let cell = if cell > 0.0 && cell.is_finite() { cell } else { 1.0 };
-        let dims = [0, 1, 2].map(|a| ((extent[a] / cell).floor() as usize + 1).min(MAX_CELLS_PER_AXIS));
-        let mut grid = FaceGrid { low: if low.is_finite() { low } else { DVec3::ZERO }, cell, dims, cells: vec![Vec::new(); dims[0] * dims[1] * dims[2]], low_cells: Vec::with_capacity(boxes.len()) };
+        let cell = if cell > 0.0 && cell.is_finite() {
+            cell
+        } else {
+            1.0
+        };
+        let dims =
+            [0, 1, 2].map(|a| ((extent[a] / cell).floor() as usize + 1).min(MAX_CELLS_PER_AXIS));
+        let mut grid = FaceGrid {
+            low: if low.is_finite() { low } else { DVec3::ZERO },
+            cell,
+            dims,
+            cells: vec![Vec::new(); dims[0] * dims[1] * dims[2]],
+            low_cells: Vec::with_capacity(boxes.len()),
+        };
         for (f, b) in boxes.iter().enumerate() {
             let (from, to) = (grid.cell_of(b.0), grid.cell_of(b.1));
             grid.low_cells.push(from);
@@ -51,7 +67,11 @@ impl FaceGrid {
     fn cell_of(&self, p: DVec3) -> [usize; 3] {
         [0, 1, 2].map(|a| {
             let c = ((p[a] - self.low[a]) / self.cell).floor();
-            if c.is_nan() || c < 0.0 { 0 } else { (c as usize).min(self.dims[a] - 1) }
+            if c.is_nan() || c < 0.0 {
+                0
+            } else {
+                (c as usize).min(self.dims[a] - 1)
+            }
         })
     }
 
@@ -70,7 +90,9 @@ impl FaceGrid {
                     for &f in &self.cells[self.index([x, y, z])] {
                         let b = boxes[f as usize];
                         let low = self.low_cells[f as usize];
-                        let first = from[0].max(low[0]) == x && from[1].max(low[1]) == y && from[2].max(low[2]) == z;
+                        let first = from[0].max(low[0]) == x
+                            && from[1].max(low[1]) == y
+                            && from[2].max(low[2]) == z;
                         if first && query.0.cmple(b.1).all() && b.0.cmple(query.1).all() {
                             visit(f);
                         }
@@ -97,7 +119,8 @@ mod tests {
         let boxes: Vec<Aabb> = (0..500)
             .map(|_| {
                 let low = DVec3::new(next(), next(), next()) * 10.0;
-                let size = DVec3::new(next(), next(), next()) * if next() < 0.05 { 8.0 } else { 0.8 };
+                let size =
+                    DVec3::new(next(), next(), next()) * if next() < 0.05 { 8.0 } else { 0.8 };
                 (low, low + size)
             })
             .collect();
@@ -106,7 +129,10 @@ mod tests {
             let mut found = Vec::new();
             grid.for_each_overlapping(&boxes, *query, |f| found.push(f));
             let mut expected: Vec<u32> = (0..boxes.len() as u32)
-                .filter(|&f| query.0.cmple(boxes[f as usize].1).all() && boxes[f as usize].0.cmple(query.1).all())
+                .filter(|&f| {
+                    query.0.cmple(boxes[f as usize].1).all()
+                        && boxes[f as usize].0.cmple(query.1).all()
+                })
                 .collect();
             found.sort_unstable();
             expected.sort_unstable();

@@ -42,7 +42,12 @@ struct Score {
 
 impl Score {
     fn of(problems: &Problems, inverted: f64, energy: f64) -> Score {
-        Score { solid: problems.intersecting_pairs + problems.degenerate_faces, folds: problems.sphere_folds, inverted, energy }
+        Score {
+            solid: problems.intersecting_pairs + problems.degenerate_faces,
+            folds: problems.sphere_folds,
+            inverted,
+            energy,
+        }
     }
 
     fn better_than(&self, other: &Score) -> bool {
@@ -51,13 +56,18 @@ impl Score {
             Ordering::Less => true,
             Ordering::Greater => false,
             Ordering::Equal if less(self.inverted, other.inverted) => true,
-            Ordering::Equal => !less(other.inverted, self.inverted) && less(self.energy, other.energy),
+            Ordering::Equal => {
+                !less(other.inverted, self.inverted) && less(self.energy, other.energy)
+            }
         }
     }
 
     /// Best first, in the order of [`Score::better_than`].
     fn rank(&self, other: &Score) -> Ordering {
-        (self.solid, self.folds).cmp(&(other.solid, other.folds)).then(self.inverted.total_cmp(&other.inverted)).then(self.energy.total_cmp(&other.energy))
+        (self.solid, self.folds)
+            .cmp(&(other.solid, other.folds))
+            .then(self.inverted.total_cmp(&other.inverted))
+            .then(self.energy.total_cmp(&other.energy))
     }
 
     fn done(&self, options: &RepairOptions) -> bool {
@@ -106,7 +116,11 @@ struct CageEdges {
 impl CageEdges {
     fn new(triangles: &[[u32; 3]], vertex_count: usize) -> CageEdges {
         let mut index = std::collections::HashMap::new();
-        let mut edges = CageEdges { ends: Vec::new(), of_face: Vec::with_capacity(triangles.len()), of_vertex: vec![Vec::new(); vertex_count] };
+        let mut edges = CageEdges {
+            ends: Vec::new(),
+            of_face: Vec::with_capacity(triangles.len()),
+            of_vertex: vec![Vec::new(); vertex_count],
+        };
         for t in triangles {
             let of_face = [0, 1, 2].map(|k| {
                 let (a, b) = (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]));
@@ -151,15 +165,24 @@ pub fn repair_cage(
 /// its own structure, in every cage at once, and is judged by the problems and energy of all
 /// of them. The cages keep corresponding vertex for vertex, which a mean value mapping from one
 /// to the other needs: repaired one by one, their vertices would move differently.
-pub fn repair_together(cages: &[CageOnSkin], options: &RepairOptions, progress: Progress) -> Result<Vec<(Cage, RepairReport)>, Error> {
+pub fn repair_together(
+    cages: &[CageOnSkin],
+    options: &RepairOptions,
+    progress: Progress,
+) -> Result<Vec<(Cage, RepairReport)>, Error> {
     options.validate().map_err(Error::Argument)?;
-    let first = cages.first().ok_or_else(|| Error::Argument("no cage to repair".into()))?;
+    let first = cages
+        .first()
+        .ok_or_else(|| Error::Argument("no cage to repair".into()))?;
     for other in &cages[1..] {
         crate::retarget::check_same_connectivity(first.cage, other.cage)?;
     }
     let started = Instant::now();
     progress.report("repair", 0.0)?;
-    let mut states: Vec<State> = cages.iter().map(|c| State::new(c.skin, c.sphere, c.cage, options)).collect();
+    let mut states: Vec<State> = cages
+        .iter()
+        .map(|c| State::new(c.skin, c.sphere, c.cage, options))
+        .collect();
     let mut reports: Vec<RepairReport> = states
         .iter()
         .map(|s| RepairReport {
@@ -182,17 +205,35 @@ pub fn repair_together(cages: &[CageOnSkin], options: &RepairOptions, progress: 
         let labelled = union_of_labelled(&states, options);
         let parts: Vec<_> = states.iter().map(State::score_parts).collect();
         // A round without a move is retried with more candidates.
-        let count = options.candidates_per_vertex.saturating_mul(1 + idle_rounds as u32);
-        let mut proposals: Vec<(u32, Vec<Candidate>, Score)> =
-            labelled.par_iter().filter_map(|&v| best_move(&states, &parts, v, rounds as u64, count, current, options)).collect();
+        let count = options
+            .candidates_per_vertex
+            .saturating_mul(1 + idle_rounds as u32);
+        let mut proposals: Vec<(u32, Vec<Candidate>, Score)> = labelled
+            .par_iter()
+            .filter_map(|&v| best_move(&states, &parts, v, rounds as u64, count, current, options))
+            .collect();
         proposals.sort_by(|a, b| a.2.rank(&b.2).then(a.0.cmp(&b.0)));
         rounds += 1;
         let mut applied = 0;
         for (v, candidates, _) in proposals {
-            let images: Vec<MovedImages> = states.iter().zip(&candidates).map(|(s, c)| s.moved_images(v, c)).collect();
-            let score = combined(states.iter().zip(&candidates).zip(&images).map(|((s, c), m)| s.score_after(v, c, &s.score_parts(), m)));
+            let images: Vec<MovedImages> = states
+                .iter()
+                .zip(&candidates)
+                .map(|(s, c)| s.moved_images(v, c))
+                .collect();
+            let score = combined(
+                states
+                    .iter()
+                    .zip(&candidates)
+                    .zip(&images)
+                    .map(|((s, c), m)| s.score_after(v, c, &s.score_parts(), m)),
+            );
             if score.better_than(&current) {
-                states.iter_mut().zip(candidates).zip(images).for_each(|((s, c), m)| s.apply(v, c, m));
+                states
+                    .iter_mut()
+                    .zip(candidates)
+                    .zip(images)
+                    .for_each(|((s, c), m)| s.apply(v, c, m));
                 moved[v as usize] = true;
                 current = combined(states.iter().map(State::score));
                 applied += 1;
@@ -217,7 +258,12 @@ pub fn repair_together(cages: &[CageOnSkin], options: &RepairOptions, progress: 
             report.after = state.problems();
             report.sphere_area_excess_after = state.area_excess();
             report.energy_after = state.total_energy();
-            (report.iterations, report.moves, report.moved_vertices, report.seconds) = (rounds, moves, moved_vertices, seconds);
+            (
+                report.iterations,
+                report.moves,
+                report.moved_vertices,
+                report.seconds,
+            ) = (rounds, moves, moved_vertices, seconds);
             let cage = Cage {
                 positions: state.positions,
                 triangles: original.cage.triangles.clone(),
@@ -230,12 +276,20 @@ pub fn repair_together(cages: &[CageOnSkin], options: &RepairOptions, progress: 
 }
 
 fn combined(scores: impl Iterator<Item = Score>) -> Score {
-    scores.fold(Score { solid: 0, folds: 0, inverted: 0.0, energy: 0.0 }, |a, b| Score {
-        solid: a.solid + b.solid,
-        folds: a.folds + b.folds,
-        inverted: a.inverted + b.inverted,
-        energy: a.energy + b.energy,
-    })
+    scores.fold(
+        Score {
+            solid: 0,
+            folds: 0,
+            inverted: 0.0,
+            energy: 0.0,
+        },
+        |a, b| Score {
+            solid: a.solid + b.solid,
+            folds: a.folds + b.folds,
+            inverted: a.inverted + b.inverted,
+            energy: a.energy + b.energy,
+        },
+    )
 }
 
 fn union_of_labelled(states: &[State], options: &RepairOptions) -> Vec<u32> {
@@ -249,23 +303,49 @@ fn union_of_labelled(states: &[State], options: &RepairOptions) -> Vec<u32> {
 /// if it beats `current`. `parts` are each cage's [`State::score_parts`]. A candidate that
 /// leaves more 3D problems than `current` or the best so far cannot win, so its sphere
 /// patches (the costly part) are not computed.
-fn best_move(states: &[State], parts: &[Parts], v: u32, round: u64, count: u32, current: Score, options: &RepairOptions) -> Option<(u32, Vec<Candidate>, Score)> {
+fn best_move(
+    states: &[State],
+    parts: &[Parts],
+    v: u32,
+    round: u64,
+    count: u32,
+    current: Score,
+    options: &RepairOptions,
+) -> Option<(u32, Vec<Candidate>, Score)> {
     let mut best: Option<(u32, Vec<Candidate>, Score)> = None;
     for (tilt, azimuth) in deflections(v, round, count, options) {
-        let Some(candidates) = states.iter().map(|s| s.candidate(v, tilt, azimuth)).collect::<Option<Vec<Candidate>>>() else {
+        let Some(candidates) = states
+            .iter()
+            .map(|s| s.candidate(v, tilt, azimuth))
+            .collect::<Option<Vec<Candidate>>>()
+        else {
             continue;
         };
-        let bound = best.as_ref().map_or(current.solid, |b| b.2.solid.min(current.solid));
-        let Some(solids) = states.iter().zip(&candidates).zip(parts).map(|((s, c), p)| s.solid_after(v, c, p.0, bound)).collect::<Option<Vec<Problems>>>() else {
+        let bound = best
+            .as_ref()
+            .map_or(current.solid, |b| b.2.solid.min(current.solid));
+        let Some(solids) = states
+            .iter()
+            .zip(&candidates)
+            .zip(parts)
+            .map(|((s, c), p)| s.solid_after(v, c, p.0, bound))
+            .collect::<Option<Vec<Problems>>>()
+        else {
             continue;
         };
-        let solid: usize = solids.iter().map(|p| p.intersecting_pairs + p.degenerate_faces).sum();
+        let solid: usize = solids
+            .iter()
+            .map(|p| p.intersecting_pairs + p.degenerate_faces)
+            .sum();
         if solid > bound {
             continue;
         }
-        let score = combined(
-            states.iter().zip(&candidates).zip(parts).zip(solids).map(|(((s, c), p), solid)| s.score_with(v, c, p, solid, &s.moved_images(v, c))),
-        );
+        let score =
+            combined(
+                states.iter().zip(&candidates).zip(parts).zip(solids).map(
+                    |(((s, c), p), solid)| s.score_with(v, c, p, solid, &s.moved_images(v, c)),
+                ),
+            );
         if score.better_than(&current) && best.as_ref().is_none_or(|b| score.better_than(&b.2)) {
             best = Some((v, candidates, score));
         }
@@ -276,25 +356,52 @@ fn best_move(states: &[State], parts: &[Parts], v: u32, round: u64, count: u32, 
 /// `count` seeded random deflections (tilt from the original ray, azimuth around it) of
 /// vertex `v` in round `round`, the same for every cage.
 fn deflections(v: u32, round: u64, count: u32, options: &RepairOptions) -> Vec<(f64, f64)> {
-    let mut random = SplitMix64::for_stream(options.seed ^ round.wrapping_mul(0x9e37_79b9_7f4a_7c15), v as u64);
+    let mut random = SplitMix64::for_stream(
+        options.seed ^ round.wrapping_mul(0x9e37_79b9_7f4a_7c15),
+        v as u64,
+    );
     let max_angle = options.max_deflection_degrees.to_radians();
     (0..count)
-        .map(|_| (max_angle * random.next_unit().sqrt(), std::f64::consts::TAU * random.next_unit()))
+        .map(|_| {
+            (
+                max_angle * random.next_unit().sqrt(),
+                std::f64::consts::TAU * random.next_unit(),
+            )
+        })
         .collect()
 }
 
 impl<'a> State<'a> {
-    fn new(skin: &'a Mesh, sphere: &'a SphereMap, cage: &'a Cage, options: &RepairOptions) -> State<'a> {
+    fn new(
+        skin: &'a Mesh,
+        sphere: &'a SphereMap,
+        cage: &'a Cage,
+        options: &RepairOptions,
+    ) -> State<'a> {
         let corners = cage_corners(sphere, cage);
         let mut incident = vec![Vec::new(); cage.positions.len()];
         for (f, t) in cage.triangles.iter().enumerate() {
             t.iter().for_each(|&v| incident[v as usize].push(f as u32));
         }
-        let patches = Patches { skin, sphere, subdivision: options.patch_subdivision as usize };
+        let patches = Patches {
+            skin,
+            sphere,
+            subdivision: options.patch_subdivision as usize,
+        };
         let edges = CageEdges::new(&cage.triangles, cage.positions.len());
-        let edge_images: Vec<Vec<DVec3>> = edges.ends.par_iter().map(|&[a, b]| patches.edge_image(corners[a as usize], corners[b as usize])).collect();
+        let edge_images: Vec<Vec<DVec3>> = edges
+            .ends
+            .par_iter()
+            .map(|&[a, b]| patches.edge_image(corners[a as usize], corners[b as usize]))
+            .collect();
         let faces: Vec<FaceTerms> = (cage.triangles.par_iter().zip(&edges.of_face))
-            .map(|(t, e)| face_terms(&patches, t.map(|v| corners[v as usize]), e.map(|e| edge_images[e as usize].as_slice())))
+            .map(|(t, e)| {
+                face_terms(
+                    &patches,
+                    t.map(|v| corners[v as usize]),
+                    e.map(|e| edge_images[e as usize].as_slice()),
+                )
+            })
             .collect();
         let energy = Energy::new(&faces, options.k_area, options.k_ray);
         let sums = AreaSums::of(&faces);
@@ -323,7 +430,11 @@ impl<'a> State<'a> {
     }
 
     fn index_boxes(&mut self) {
-        self.boxes = self.triangles.iter().map(|t| bounds(corners(&self.positions, t))).collect();
+        self.boxes = self
+            .triangles
+            .iter()
+            .map(|t| bounds(corners(&self.positions, t)))
+            .collect();
         self.grid = FaceGrid::new(&self.boxes);
     }
 
@@ -355,12 +466,15 @@ impl<'a> State<'a> {
             let t = self.triangles[f as usize];
             let own = corners(&self.positions, &t);
             let mut found = Vec::new();
-            self.grid.for_each_overlapping(&self.boxes, bounds(own), |g| {
-                let u = self.triangles[g as usize];
-                if !u.iter().any(|w| t.contains(w)) && triangles_intersect(own, corners(&self.positions, &u)) {
-                    found.push(g);
-                }
-            });
+            self.grid
+                .for_each_overlapping(&self.boxes, bounds(own), |g| {
+                    let u = self.triangles[g as usize];
+                    if !u.iter().any(|w| t.contains(w))
+                        && triangles_intersect(own, corners(&self.positions, &u))
+                    {
+                        found.push(g);
+                    }
+                });
             for &g in &found {
                 self.partners[g as usize].push(f);
             }
@@ -378,14 +492,23 @@ impl<'a> State<'a> {
             Some((m, c)) if m == v => (c.position, c.sphere_point),
             _ => (self.positions[v as usize], self.sphere_points[v as usize]),
         };
-        PatchCorner { vertex: v, ray_origin: self.initial[v as usize].ray_origin, position, sphere_point }
+        PatchCorner {
+            vertex: v,
+            ray_origin: self.initial[v as usize].ray_origin,
+            position,
+            sphere_point,
+        }
     }
 
     fn problems(&self) -> Problems {
         Problems {
             sphere_folds: self.faces.iter().filter(|f| f.is_fold()).count(),
             intersecting_pairs: self.partners.iter().map(Vec::len).sum::<usize>() / 2,
-            degenerate_faces: self.faces.iter().filter(|f| f.area < self.degenerate_below).count(),
+            degenerate_faces: self
+                .faces
+                .iter()
+                .filter(|f| f.area < self.degenerate_below)
+                .count(),
         }
     }
 
@@ -394,20 +517,35 @@ impl<'a> State<'a> {
     }
 
     fn ray_term(&self) -> f64 {
-        (0..self.positions.len()).map(|v| self.deviation(v, self.positions[v])).sum()
+        (0..self.positions.len())
+            .map(|v| self.deviation(v, self.positions[v]))
+            .sum()
     }
 
     fn deviation(&self, v: usize, position: DVec3) -> f64 {
-        ray_deviation(self.initial[v].ray_origin, self.initial[v].ray_direction, position)
+        ray_deviation(
+            self.initial[v].ray_origin,
+            self.initial[v].ray_direction,
+            position,
+        )
     }
 
     fn total_energy(&self) -> f64 {
-        let sphere: f64 = self.faces.iter().enumerate().map(|(f, t)| self.energy.sphere_term(f, *t)).sum();
+        let sphere: f64 = self
+            .faces
+            .iter()
+            .enumerate()
+            .map(|(f, t)| self.energy.sphere_term(f, *t))
+            .sum();
         sphere + self.energy.k_area * self.sums.degeneracy() + self.energy.k_ray * self.ray_term()
     }
 
     fn score(&self) -> Score {
-        Score::of(&self.problems(), self.faces.iter().map(FaceTerms::inverted_area).sum(), self.total_energy())
+        Score::of(
+            &self.problems(),
+            self.faces.iter().map(FaceTerms::inverted_area).sum(),
+            self.total_energy(),
+        )
     }
 
     /// Whether face `f` intersects another, is degenerate or (unless the repair stops at a
@@ -425,7 +563,9 @@ impl<'a> State<'a> {
                 t.iter().for_each(|&v| flagged[v as usize] = true);
             }
         }
-        (0..self.positions.len() as u32).filter(|&v| flagged[v as usize]).collect()
+        (0..self.positions.len() as u32)
+            .filter(|&v| flagged[v as usize])
+            .collect()
     }
 
     /// The frame deflections of `v`'s ray are measured in: its original ray's direction and
@@ -435,7 +575,8 @@ impl<'a> State<'a> {
         let axis = self.initial[v as usize].ray_direction.normalize();
         let face = self.triangles[*self.incident[v as usize].first()? as usize];
         let k = face.iter().position(|&w| w == v)?;
-        let towards = self.initial_positions[face[(k + 1) % 3] as usize] - self.initial_positions[v as usize];
+        let towards =
+            self.initial_positions[face[(k + 1) % 3] as usize] - self.initial_positions[v as usize];
         let u = (towards - axis * towards.dot(axis)).normalize_or(axis.any_orthonormal_vector());
         Some([axis, u, axis.cross(u)])
     }
@@ -450,7 +591,13 @@ impl<'a> State<'a> {
         let [axis, u, w] = self.deflection_frame(v)?;
         let direction = axis * tilt.cos() + (u * azimuth.cos() + w * azimuth.sin()) * tilt.sin();
         let depth = self.positions[v as usize].distance(origin.ray_origin);
-        let exits = self.patches.skin.bvh().all_hits(origin.ray_origin, direction).into_iter().filter(|h| h.facing > 0.0);
+        let exits = self
+            .patches
+            .skin
+            .bvh()
+            .all_hits(origin.ray_origin, direction)
+            .into_iter()
+            .filter(|h| h.facing > 0.0);
         let hit = exits.min_by(|a, b| (a.t - depth).abs().total_cmp(&(b.t - depth).abs()))?;
         Some(Candidate {
             position: hit.point,
@@ -462,7 +609,12 @@ impl<'a> State<'a> {
     }
 
     fn score_parts(&self) -> Parts {
-        let sphere: f64 = self.faces.iter().enumerate().map(|(f, t)| self.energy.sphere_term(f, *t)).sum();
+        let sphere: f64 = self
+            .faces
+            .iter()
+            .enumerate()
+            .map(|(f, t)| self.energy.sphere_term(f, *t))
+            .sum();
         let inverted = self.faces.iter().map(FaceTerms::inverted_area).sum();
         (self.problems(), sphere, self.ray_term(), inverted)
     }
@@ -475,25 +627,51 @@ impl<'a> State<'a> {
 
     /// The sphere images of `v`'s edges with `v` at candidate `c`.
     fn moved_images(&self, v: u32, c: &Candidate) -> MovedImages {
-        self.edges.of_vertex[v as usize].iter().map(|&e| (e, self.image_of(e, (v, c)))).collect()
+        self.edges.of_vertex[v as usize]
+            .iter()
+            .map(|&e| (e, self.image_of(e, (v, c))))
+            .collect()
     }
 
     /// `problems` with the 3D counts (intersecting pairs, degenerate faces) as they would be
     /// if `v` moved to `c`: only its faces change. `None` as soon as the count is sure to
     /// exceed `bound` (a candidate that cannot win needs no exact count).
-    fn solid_after(&self, v: u32, c: &Candidate, mut problems: Problems, bound: usize) -> Option<Problems> {
+    fn solid_after(
+        &self,
+        v: u32,
+        c: &Candidate,
+        mut problems: Problems,
+        bound: usize,
+    ) -> Option<Problems> {
         let incident = &self.incident[v as usize];
         let is_degenerate = |area: f64| area < self.degenerate_below;
-        let removed: usize = incident.iter().map(|&f| self.hits(f as usize) + usize::from(is_degenerate(self.faces[f as usize].area))).sum();
+        let removed: usize = incident
+            .iter()
+            .map(|&f| {
+                self.hits(f as usize) + usize::from(is_degenerate(self.faces[f as usize].area))
+            })
+            .sum();
         // A lower bound on the count after the move while the new counts of its faces are added.
-        let mut lowest = (problems.intersecting_pairs + problems.degenerate_faces).saturating_sub(removed);
+        let mut lowest =
+            (problems.intersecting_pairs + problems.degenerate_faces).saturating_sub(removed);
         for &f in incident {
             let t = self.triangles[f as usize];
-            let corners_now = t.map(|w| if w == v { c.position } else { self.positions[w as usize] });
-            let (was, now) = (is_degenerate(self.faces[f as usize].area), is_degenerate(triangle_area(corners_now)));
-            problems.degenerate_faces = problems.degenerate_faces + usize::from(now) - usize::from(was);
+            let corners_now = t.map(|w| {
+                if w == v {
+                    c.position
+                } else {
+                    self.positions[w as usize]
+                }
+            });
+            let (was, now) = (
+                is_degenerate(self.faces[f as usize].area),
+                is_degenerate(triangle_area(corners_now)),
+            );
+            problems.degenerate_faces =
+                problems.degenerate_faces + usize::from(now) - usize::from(was);
             let hits = self.hits_of(f as usize, corners_now);
-            problems.intersecting_pairs = problems.intersecting_pairs + hits - self.hits(f as usize);
+            problems.intersecting_pairs =
+                problems.intersecting_pairs + hits - self.hits(f as usize);
             lowest += hits + usize::from(now);
             if lowest > bound {
                 return None;
@@ -503,20 +681,39 @@ impl<'a> State<'a> {
     }
 
     /// The score if `v` moved to `c`, given the 3D counts after the move from [`Self::solid_after`].
-    fn score_with(&self, v: u32, c: &Candidate, base: &Parts, mut problems: Problems, moved: &MovedImages) -> Score {
+    fn score_with(
+        &self,
+        v: u32,
+        c: &Candidate,
+        base: &Parts,
+        mut problems: Problems,
+        moved: &MovedImages,
+    ) -> Score {
         let (mut sphere, mut rays, mut inverted) = (base.1, base.2, base.3);
         let mut sums = self.sums;
-        let image = |e: u32| moved.iter().find(|m| m.0 == e).map_or(self.edge_images[e as usize].as_slice(), |m| m.1.as_slice());
+        let image = |e: u32| {
+            moved
+                .iter()
+                .find(|m| m.0 == e)
+                .map_or(self.edge_images[e as usize].as_slice(), |m| m.1.as_slice())
+        };
         for &f in &self.incident[v as usize] {
             let old = self.faces[f as usize];
             let new = self.terms_of(f as usize, Some((v, c)), image);
-            sphere += self.energy.sphere_term(f as usize, new) - self.energy.sphere_term(f as usize, old);
+            sphere +=
+                self.energy.sphere_term(f as usize, new) - self.energy.sphere_term(f as usize, old);
             inverted += new.inverted_area() - old.inverted_area();
             sums = sums.with(old.area, new.area);
-            problems.sphere_folds = problems.sphere_folds + usize::from(new.is_fold()) - usize::from(old.is_fold());
+            problems.sphere_folds =
+                problems.sphere_folds + usize::from(new.is_fold()) - usize::from(old.is_fold());
         }
-        rays += self.deviation(v as usize, c.position) - self.deviation(v as usize, self.positions[v as usize]);
-        Score::of(&problems, inverted, sphere + self.energy.k_area * sums.degeneracy() + self.energy.k_ray * rays)
+        rays += self.deviation(v as usize, c.position)
+            - self.deviation(v as usize, self.positions[v as usize]);
+        Score::of(
+            &problems,
+            inverted,
+            sphere + self.energy.k_area * sums.degeneracy() + self.energy.k_ray * rays,
+        )
     }
 
     /// Faces sharing no vertex with face `f` that intersect it when its corners are `own`.
@@ -525,25 +722,38 @@ impl<'a> State<'a> {
     fn hits_of(&self, f: usize, own: [DVec3; 3]) -> usize {
         let t = self.triangles[f];
         let mut hits = 0;
-        self.grid.for_each_overlapping(&self.boxes, bounds(own), |g| {
-            let u = self.triangles[g as usize];
-            if !u.iter().any(|w| t.contains(w)) && triangles_intersect(own, corners(&self.positions, &u)) {
-                hits += 1;
-            }
-        });
+        self.grid
+            .for_each_overlapping(&self.boxes, bounds(own), |g| {
+                let u = self.triangles[g as usize];
+                if !u.iter().any(|w| t.contains(w))
+                    && triangles_intersect(own, corners(&self.positions, &u))
+                {
+                    hits += 1;
+                }
+            });
         hits
     }
 
     /// The sphere image of edge `e` with `moved`'s vertex at its candidate position.
     fn image_of(&self, e: u32, moved: (u32, &Candidate)) -> Vec<DVec3> {
         let [a, b] = self.edges.ends[e as usize];
-        self.patches.edge_image(self.corner(a, Some(moved)), self.corner(b, Some(moved)))
+        self.patches
+            .edge_image(self.corner(a, Some(moved)), self.corner(b, Some(moved)))
     }
 
     /// The terms of face `f` with `moved`'s vertex at its candidate position and the edge
     /// images that `image` gives.
-    fn terms_of<'i>(&self, f: usize, moved: Option<(u32, &Candidate)>, image: impl Fn(u32) -> &'i [DVec3]) -> FaceTerms {
-        face_terms(&self.patches, self.triangles[f].map(|w| self.corner(w, moved)), self.edges.of_face[f].map(image))
+    fn terms_of<'i>(
+        &self,
+        f: usize,
+        moved: Option<(u32, &Candidate)>,
+        image: impl Fn(u32) -> &'i [DVec3],
+    ) -> FaceTerms {
+        face_terms(
+            &self.patches,
+            self.triangles[f].map(|w| self.corner(w, moved)),
+            self.edges.of_face[f].map(image),
+        )
     }
 
     /// Moves `v` to `c`; `moved` are its edges' images there ([`Self::moved_images`]).
@@ -559,7 +769,9 @@ impl<'a> State<'a> {
         }
         for &f in &self.incident[i] {
             let old = self.faces[f as usize];
-            let new = self.terms_of(f as usize, None, |e| self.edge_images[e as usize].as_slice());
+            let new = self.terms_of(f as usize, None, |e| {
+                self.edge_images[e as usize].as_slice()
+            });
             self.sums = self.sums.with(old.area, new.area);
             self.faces[f as usize] = new;
         }
@@ -571,6 +783,13 @@ fn bounds(c: [DVec3; 3]) -> Aabb {
     (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]))
 }
 
-fn face_terms(patches: &Patches, corners: [PatchCorner; 3], edge_images: [&[DVec3]; 3]) -> FaceTerms {
-    FaceTerms { patch_area: patches.area_within(corners, edge_images), area: triangle_area(corners.map(|c| c.position)) }
+fn face_terms(
+    patches: &Patches,
+    corners: [PatchCorner; 3],
+    edge_images: [&[DVec3]; 3],
+) -> FaceTerms {
+    FaceTerms {
+        patch_area: patches.area_within(corners, edge_images),
+        area: triangle_area(corners.map(|c| c.position)),
+    }
 }

@@ -9,7 +9,11 @@ use glam::DVec3;
 use robust::{orient2d, orient3d, Coord, Coord3D};
 
 fn c3(p: DVec3) -> Coord3D<f64> {
-    Coord3D { x: p.x, y: p.y, z: p.z }
+    Coord3D {
+        x: p.x,
+        y: p.y,
+        z: p.z,
+    }
 }
 
 fn orient(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> f64 {
@@ -26,16 +30,28 @@ fn segment_meets_triangle(a: DVec3, b: DVec3, t: [DVec3; 3]) -> bool {
     if (sa > 0.0 && sb > 0.0) || (sa < 0.0 && sb < 0.0) || (sa == 0.0 && sb == 0.0) {
         return false;
     }
-    same_side_or_touching([orient(a, b, t[0], t[1]), orient(a, b, t[1], t[2]), orient(a, b, t[2], t[0])])
+    same_side_or_touching([
+        orient(a, b, t[0], t[1]),
+        orient(a, b, t[1], t[2]),
+        orient(a, b, t[2], t[0]),
+    ])
 }
 
 /// Whether two triangles share at least one point.
 pub fn triangles_intersect(t: [DVec3; 3], u: [DVec3; 3]) -> bool {
-    let side_u = [orient(t[0], t[1], t[2], u[0]), orient(t[0], t[1], t[2], u[1]), orient(t[0], t[1], t[2], u[2])];
+    let side_u = [
+        orient(t[0], t[1], t[2], u[0]),
+        orient(t[0], t[1], t[2], u[1]),
+        orient(t[0], t[1], t[2], u[2]),
+    ];
     if side_u.iter().all(|&s| s > 0.0) || side_u.iter().all(|&s| s < 0.0) {
         return false;
     }
-    let side_t = [orient(u[0], u[1], u[2], t[0]), orient(u[0], u[1], u[2], t[1]), orient(u[0], u[1], u[2], t[2])];
+    let side_t = [
+        orient(u[0], u[1], u[2], t[0]),
+        orient(u[0], u[1], u[2], t[1]),
+        orient(u[0], u[1], u[2], t[2]),
+    ];
     if side_t.iter().all(|&s| s > 0.0) || side_t.iter().all(|&s| s < 0.0) {
         return false;
     }
@@ -43,13 +59,24 @@ pub fn triangles_intersect(t: [DVec3; 3], u: [DVec3; 3]) -> bool {
         return coplanar_intersect(t, u);
     }
     let edges = |x: [DVec3; 3]| [(x[0], x[1]), (x[1], x[2]), (x[2], x[0])];
-    edges(t).iter().any(|&(a, b)| segment_meets_triangle(a, b, u)) || edges(u).iter().any(|&(a, b)| segment_meets_triangle(a, b, t))
+    edges(t)
+        .iter()
+        .any(|&(a, b)| segment_meets_triangle(a, b, u))
+        || edges(u)
+            .iter()
+            .any(|&(a, b)| segment_meets_triangle(a, b, t))
 }
 
 /// Coplanar triangles, tested in the coordinate plane where their normal is largest.
 fn coplanar_intersect(t: [DVec3; 3], u: [DVec3; 3]) -> bool {
     let normal = (t[1] - t[0]).cross(t[2] - t[0]).abs();
-    let drop = if normal.x >= normal.y && normal.x >= normal.z { 0 } else if normal.y >= normal.z { 1 } else { 2 };
+    let drop = if normal.x >= normal.y && normal.x >= normal.z {
+        0
+    } else if normal.y >= normal.z {
+        1
+    } else {
+        2
+    };
     let flat = |p: DVec3| {
         let (x, y) = match drop {
             0 => (p.y, p.z),
@@ -75,7 +102,10 @@ fn coplanar_intersect(t: [DVec3; 3], u: [DVec3; 3]) -> bool {
 
 /// Pairs of faces that share no vertex and intersect, smaller index first, sorted.
 pub fn intersecting_pairs(positions: &[DVec3], triangles: &[[u32; 3]]) -> Vec<[u32; 2]> {
-    let boxes: Vec<(DVec3, DVec3)> = triangles.iter().map(|t| bounds(corners(positions, t))).collect();
+    let boxes: Vec<(DVec3, DVec3)> = triangles
+        .iter()
+        .map(|t| bounds(corners(positions, t)))
+        .collect();
     let mut order: Vec<usize> = (0..triangles.len()).collect();
     order.sort_by(|&a, &b| boxes[a].0.x.total_cmp(&boxes[b].0.x));
     let mut pairs = Vec::new();
@@ -85,7 +115,10 @@ pub fn intersecting_pairs(positions: &[DVec3], triangles: &[[u32; 3]]) -> Vec<[u
                 break;
             }
             if overlap(boxes[a], boxes[b]) && !share_vertex(triangles[a], triangles[b]) {
-                if triangles_intersect(corners(positions, &triangles[a]), corners(positions, &triangles[b])) {
+                if triangles_intersect(
+                    corners(positions, &triangles[a]),
+                    corners(positions, &triangles[b]),
+                ) {
                     pairs.push([a.min(b) as u32, a.max(b) as u32]);
                 }
             }
@@ -115,11 +148,19 @@ fn share_vertex(a: [u32; 3], b: [u32; 3]) -> bool {
 mod tests {
     use super::*;
 
-    const T: [DVec3; 3] = [DVec3::new(0.0, 0.0, 0.0), DVec3::new(1.0, 0.0, 0.0), DVec3::new(0.0, 1.0, 0.0)];
+    const T: [DVec3; 3] = [
+        DVec3::new(0.0, 0.0, 0.0),
+        DVec3::new(1.0, 0.0, 0.0),
+        DVec3::new(0.0, 1.0, 0.0),
+    ];
 
     #[test]
     fn piercing_and_separate_triangles() {
-        let pierce = [DVec3::new(0.2, 0.2, -1.0), DVec3::new(0.3, 0.2, 1.0), DVec3::new(0.2, 0.3, 1.0)];
+        let pierce = [
+            DVec3::new(0.2, 0.2, -1.0),
+            DVec3::new(0.3, 0.2, 1.0),
+            DVec3::new(0.2, 0.3, 1.0),
+        ];
         assert!(triangles_intersect(T, pierce));
         let above = pierce.map(|p| p + DVec3::new(0.0, 0.0, 3.0));
         assert!(!triangles_intersect(T, above));
@@ -129,7 +170,11 @@ mod tests {
 
     #[test]
     fn touching_at_a_point_counts_and_coplanar_overlap_is_found() {
-        let touching = [DVec3::new(0.25, 0.25, 0.0), DVec3::new(0.3, 0.2, 1.0), DVec3::new(0.2, 0.3, 1.0)];
+        let touching = [
+            DVec3::new(0.25, 0.25, 0.0),
+            DVec3::new(0.3, 0.2, 1.0),
+            DVec3::new(0.2, 0.3, 1.0),
+        ];
         assert!(triangles_intersect(T, touching));
         let coplanar = T.map(|p| p * 0.5 + DVec3::new(0.2, 0.2, 0.0));
         assert!(triangles_intersect(T, coplanar));

@@ -81,13 +81,22 @@ impl RepairOptions {
             return Err("repair weights k_A and k_R must be finite and not negative".into());
         }
         if !(1..=1024).contains(&self.candidates_per_vertex) {
-            return Err(format!("candidates per vertex = {} must be within 1..=1024", self.candidates_per_vertex));
+            return Err(format!(
+                "candidates per vertex = {} must be within 1..=1024",
+                self.candidates_per_vertex
+            ));
         }
         if !(self.max_deflection_degrees > 0.0 && self.max_deflection_degrees <= 90.0) {
-            return Err(format!("maximum deflection {} must be within (0, 90] degrees", self.max_deflection_degrees));
+            return Err(format!(
+                "maximum deflection {} must be within (0, 90] degrees",
+                self.max_deflection_degrees
+            ));
         }
         if !(1..=64).contains(&self.patch_subdivision) {
-            return Err(format!("patch steps per edge = {} must be within 1..=64", self.patch_subdivision));
+            return Err(format!(
+                "patch steps per edge = {} must be within 1..=64",
+                self.patch_subdivision
+            ));
         }
         if !(self.degenerate_relative_area >= 0.0 && self.degenerate_relative_area < 1.0) {
             return Err("degenerate relative area must be within [0, 1)".into());
@@ -133,11 +142,24 @@ mod tests;
 
 /// The faces of `cage` (built on `skin`, whose parameterization is `sphere`) whose sphere
 /// patch at `subdivision` ([`patch`]) is inverted, in face order: the folds a repair counts.
-pub fn folded_faces(skin: &crate::mesh::Mesh, sphere: &crate::sphere::SphereMap, cage: &crate::cage::Cage, subdivision: u32) -> Vec<usize> {
+pub fn folded_faces(
+    skin: &crate::mesh::Mesh,
+    sphere: &crate::sphere::SphereMap,
+    cage: &crate::cage::Cage,
+    subdivision: u32,
+) -> Vec<usize> {
     use rayon::prelude::*;
-    let patches = patch::Patches { skin, sphere, subdivision: subdivision as usize };
+    let patches = patch::Patches {
+        skin,
+        sphere,
+        subdivision: subdivision as usize,
+    };
     let corners = patch::cage_corners(sphere, cage);
-    let folded: Vec<bool> = cage.triangles.par_iter().map(|t| patches.signed_area(t.map(|v| corners[v as usize])) <= 0.0).collect();
+    let folded: Vec<bool> = cage
+        .triangles
+        .par_iter()
+        .map(|t| patches.signed_area(t.map(|v| corners[v as usize])) <= 0.0)
+        .collect();
     (0..cage.triangles.len()).filter(|&f| folded[f]).collect()
 }
 

@@ -43,7 +43,12 @@ pub struct PatchCorner {
 /// position, and its skin point mapped to the sphere.
 pub fn cage_corners(sphere: &SphereMap, cage: &crate::cage::Cage) -> Vec<PatchCorner> {
     (cage.origins.iter().zip(&cage.positions).enumerate())
-        .map(|(v, (o, &position))| PatchCorner { vertex: v as u32, ray_origin: o.ray_origin, position, sphere_point: sphere.map(o.face, o.barycentric) })
+        .map(|(v, (o, &position))| PatchCorner {
+            vertex: v as u32,
+            ray_origin: o.ray_origin,
+            position,
+            sphere_point: sphere.map(o.face, o.barycentric),
+        })
         .collect()
 }
 
@@ -68,7 +73,11 @@ impl Patches<'_> {
     /// through the corners and the edge images, triangulated from its centre.
     pub fn area_within(&self, c: [PatchCorner; 3], edges: [&[DVec3]; 3]) -> f64 {
         if self.subdivision <= 1 {
-            return spherical_triangle_area(c[0].sphere_point, c[1].sphere_point, c[2].sphere_point);
+            return spherical_triangle_area(
+                c[0].sphere_point,
+                c[1].sphere_point,
+                c[2].sphere_point,
+            );
         }
         let mut boundary = Vec::with_capacity(3 * self.subdivision);
         for k in 0..3 {
@@ -79,8 +88,15 @@ impl Patches<'_> {
                 boundary.extend(edges[k].iter().rev());
             }
         }
-        let centre = boundary.iter().sum::<DVec3>().normalize_or(c[0].sphere_point);
-        (0..boundary.len()).map(|i| spherical_triangle_area(centre, boundary[i], boundary[(i + 1) % boundary.len()])).sum()
+        let centre = boundary
+            .iter()
+            .sum::<DVec3>()
+            .normalize_or(c[0].sphere_point);
+        (0..boundary.len())
+            .map(|i| {
+                spherical_triangle_area(centre, boundary[i], boundary[(i + 1) % boundary.len()])
+            })
+            .sum()
     }
 
     /// The image of the cage edge between `a` and `b`: the sphere points of its `n - 1` inner
@@ -94,7 +110,11 @@ impl Patches<'_> {
         (1..n)
             .map(|step| {
                 let t = step as f64 / n as f64;
-                let (skin_point, sphere_point) = self.follow(low.ray_origin.lerp(high.ray_origin, t), low.position.lerp(high.position, t), previous);
+                let (skin_point, sphere_point) = self.follow(
+                    low.ray_origin.lerp(high.ray_origin, t),
+                    low.position.lerp(high.position, t),
+                    previous,
+                );
                 previous = skin_point;
                 sphere_point
             })
@@ -108,8 +128,15 @@ impl Patches<'_> {
     /// if the ray does not leave the skin.
     fn follow(&self, origin: DVec3, point: DVec3, previous: DVec3) -> (DVec3, DVec3) {
         let bvh = self.skin.bvh();
-        let exits = bvh.all_hits(origin, point - origin).into_iter().filter(|h| h.facing > 0.0);
-        match exits.min_by(|a, b| (a.point - previous).length_squared().total_cmp(&(b.point - previous).length_squared())) {
+        let exits = bvh
+            .all_hits(origin, point - origin)
+            .into_iter()
+            .filter(|h| h.facing > 0.0);
+        match exits.min_by(|a, b| {
+            (a.point - previous)
+                .length_squared()
+                .total_cmp(&(b.point - previous).length_squared())
+        }) {
             Some(hit) => (hit.point, self.sphere.map(hit.face, hit.barycentric)),
             None => match bvh.closest_point(point) {
                 Some(near) => (near.point, self.sphere.map(near.face, near.barycentric)),
@@ -132,7 +159,13 @@ mod tests {
             let theta = PI * r as f64 / rings as f64;
             for a in 0..around {
                 let phi = 2.0 * PI * a as f64 / around as f64;
-                positions.push(2.0 * DVec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos()));
+                positions.push(
+                    2.0 * DVec3::new(
+                        theta.sin() * phi.cos(),
+                        theta.sin() * phi.sin(),
+                        theta.cos(),
+                    ),
+                );
             }
         }
         positions.push(DVec3::new(0.0, 0.0, -2.0));
@@ -152,17 +185,45 @@ mod tests {
 
     /// The octahedron's six vertices as cage corners placed by rays from the centre.
     fn octahedron_corners(skin: &Mesh, sphere: &SphereMap) -> Vec<PatchCorner> {
-        [DVec3::X, DVec3::Y, DVec3::Z, -DVec3::X, -DVec3::Y, -DVec3::Z]
-            .iter()
-            .enumerate()
-            .map(|(v, &d)| {
-                let hit = skin.bvh().first_hit(DVec3::new(0.01, 0.02, 0.03), d + DVec3::new(0.011, 0.007, 0.003), f64::INFINITY).unwrap();
-                PatchCorner { vertex: v as u32, ray_origin: DVec3::new(0.01, 0.02, 0.03), position: hit.point, sphere_point: sphere.map(hit.face, hit.barycentric) }
-            })
-            .collect()
+        [
+            DVec3::X,
+            DVec3::Y,
+            DVec3::Z,
+            -DVec3::X,
+            -DVec3::Y,
+            -DVec3::Z,
+        ]
+        .iter()
+        .enumerate()
+        .map(|(v, &d)| {
+            let hit = skin
+                .bvh()
+                .first_hit(
+                    DVec3::new(0.01, 0.02, 0.03),
+                    d + DVec3::new(0.011, 0.007, 0.003),
+                    f64::INFINITY,
+                )
+                .unwrap();
+            PatchCorner {
+                vertex: v as u32,
+                ray_origin: DVec3::new(0.01, 0.02, 0.03),
+                position: hit.point,
+                sphere_point: sphere.map(hit.face, hit.barycentric),
+            }
+        })
+        .collect()
     }
 
-    const OCTAHEDRON: [[usize; 3]; 8] = [[0, 1, 2], [1, 3, 2], [3, 4, 2], [4, 0, 2], [1, 0, 5], [3, 1, 5], [4, 3, 5], [0, 4, 5]];
+    const OCTAHEDRON: [[usize; 3]; 8] = [
+        [0, 1, 2],
+        [1, 3, 2],
+        [3, 4, 2],
+        [4, 0, 2],
+        [1, 0, 5],
+        [3, 1, 5],
+        [4, 3, 5],
+        [0, 4, 5],
+    ];
 
     #[test]
     fn patches_of_a_clean_cage_tile_the_sphere_and_a_flipped_face_is_inverted() {
@@ -170,13 +231,29 @@ mod tests {
         let sphere = SphereMap::new(skin.positions(), skin.triangles(), Progress::none()).unwrap();
         let corners = octahedron_corners(&skin, &sphere);
         for subdivision in [1, 2, 4, 7, 16] {
-            let patches = Patches { skin: &skin, sphere: &sphere, subdivision };
-            let areas: Vec<f64> = OCTAHEDRON.iter().map(|f| patches.signed_area(f.map(|v| corners[v]))).collect();
-            assert!(areas.iter().all(|&a| a > 0.0), "n = {subdivision}: {areas:?}");
+            let patches = Patches {
+                skin: &skin,
+                sphere: &sphere,
+                subdivision,
+            };
+            let areas: Vec<f64> = OCTAHEDRON
+                .iter()
+                .map(|f| patches.signed_area(f.map(|v| corners[v])))
+                .collect();
+            assert!(
+                areas.iter().all(|&a| a > 0.0),
+                "n = {subdivision}: {areas:?}"
+            );
             let total: f64 = areas.iter().sum();
-            assert!((total - 4.0 * PI).abs() < 1e-9, "n = {subdivision}: {total}");
+            assert!(
+                (total - 4.0 * PI).abs() < 1e-9,
+                "n = {subdivision}: {total}"
+            );
             let [a, b, c] = OCTAHEDRON[0].map(|v| corners[v]);
-            assert!((patches.signed_area([a, c, b]) + areas[0]).abs() < 1e-9 * areas[0], "a flipped face has the opposite area");
+            assert!(
+                (patches.signed_area([a, c, b]) + areas[0]).abs() < 1e-9 * areas[0],
+                "a flipped face has the opposite area"
+            );
         }
     }
 }

@@ -5,8 +5,8 @@
 use super::region::face_region;
 use crate::mesh::Mesh;
 use crate::metrics::{
-    inside_fraction, one_sided_distance, per_vertex_error, sample_points, sample_surface, samples_on_faces, DistanceStats,
-    MetricsError, SampleDensity,
+    inside_fraction, one_sided_distance, per_vertex_error, sample_points, sample_surface,
+    samples_on_faces, DistanceStats, MetricsError, SampleDensity,
 };
 use crate::progress::Progress;
 use crate::raycast::TriangleBvh;
@@ -48,7 +48,12 @@ pub fn region_distance(
     target: &TriangleBvh,
     progress: &Progress,
 ) -> Result<DistanceStats, MetricsError> {
-    let samples = sample_surface(positions, triangles, SampleDensity::Total(FIT_FACE_SAMPLES), FIT_SEED)?;
+    let samples = sample_surface(
+        positions,
+        triangles,
+        SampleDensity::Total(FIT_FACE_SAMPLES),
+        FIT_SEED,
+    )?;
     let filter = samples_on_faces(&samples, &face_region(triangles, vertex_region))?;
     one_sided_distance(&sample_points(&samples), target, Some(&filter), progress)
 }
@@ -66,14 +71,35 @@ pub fn measure_fit(
     // The mapped skin keeps the template's triangles; a mapping may fold it, so it is measured
     // against as it is, not validated as a skin.
     let mapped_surface = TriangleBvh::new(mapped, triangles).map_err(MetricsError::Mesh)?;
-    let mapped_to_target = region_distance(mapped, triangles, template_region, target.bvh(), progress)?;
-    let target_to_mapped =
-        region_distance(target.positions(), target.triangles(), target_region, &mapped_surface, progress)?;
-    let identity_to_target = region_distance(template.positions(), triangles, template_region, target.bvh(), progress)?;
+    let mapped_to_target =
+        region_distance(mapped, triangles, template_region, target.bvh(), progress)?;
+    let target_to_mapped = region_distance(
+        target.positions(),
+        target.triangles(),
+        target_region,
+        &mapped_surface,
+        progress,
+    )?;
+    let identity_to_target = region_distance(
+        template.positions(),
+        triangles,
+        template_region,
+        target.bvh(),
+        progress,
+    )?;
     let same_topology = mapped.len() == target.positions().len();
-    let ground_truth = same_topology.then(|| per_vertex_error(mapped, target.positions(), Some(template_region))).transpose()?;
-    let identity_ground_truth =
-        same_topology.then(|| per_vertex_error(template.positions(), target.positions(), Some(template_region))).transpose()?;
+    let ground_truth = same_topology
+        .then(|| per_vertex_error(mapped, target.positions(), Some(template_region)))
+        .transpose()?;
+    let identity_ground_truth = same_topology
+        .then(|| {
+            per_vertex_error(
+                template.positions(),
+                target.positions(),
+                Some(template_region),
+            )
+        })
+        .transpose()?;
     Ok(FitReport {
         diagonal: target.diagonal(),
         mapped_to_target,

@@ -11,8 +11,8 @@ use crate::mesh::Mesh;
 use crate::mvc::{map_points, MvcError};
 use crate::progress::Progress;
 use crate::repair::{repair_together, CageOnSkin, RepairOptions, RepairReport, SphereStats};
-use crate::sphere::SphereMap;
 use crate::skeleton::Skeleton;
+use crate::sphere::SphereMap;
 use crate::Error;
 use fit::{measure_fit, share_inside, FitReport};
 use glam::DVec3;
@@ -77,10 +77,24 @@ pub struct BuiltCage {
 }
 
 /// Builds `character`'s cage with `options` (to repair it for a retarget, use [`repair_pair`]).
-pub fn build_character_cage(character: Character, options: &CageOptions, progress: Progress) -> Result<BuiltCage, Error> {
+pub fn build_character_cage(
+    character: Character,
+    options: &CageOptions,
+    progress: Progress,
+) -> Result<BuiltCage, Error> {
     let started = Instant::now();
-    let (_, cage) = build_cage_for_rig(character.skin, character.rig, character.end_joints, options, progress)?;
-    Ok(BuiltCage { cage, repair: None, seconds: started.elapsed().as_secs_f64() })
+    let (_, cage) = build_cage_for_rig(
+        character.skin,
+        character.rig,
+        character.end_joints,
+        options,
+        progress,
+    )?;
+    Ok(BuiltCage {
+        cage,
+        repair: None,
+        seconds: started.elapsed().as_secs_f64(),
+    })
 }
 
 /// Builds both cages with `options` (and repairs them when `repair` is given), maps the
@@ -102,12 +116,36 @@ pub fn retarget(
     let (template_cage, target_cage) = match repair {
         None => (template_cage, target_cage),
         Some(repair) => {
-            let (repaired_template, repaired_target) = repair_pair(template, &template_cage.cage, target, &target_cage.cage, repair, progress)?;
+            let (repaired_template, repaired_target) = repair_pair(
+                template,
+                &template_cage.cage,
+                target,
+                &target_cage.cage,
+                repair,
+                progress,
+            )?;
             // Keep the build times; the repair's own time is in its report.
-            (BuiltCage { seconds: template_cage.seconds, ..repaired_template }, BuiltCage { seconds: target_cage.seconds, ..repaired_target })
+            (
+                BuiltCage {
+                    seconds: template_cage.seconds,
+                    ..repaired_template
+                },
+                BuiltCage {
+                    seconds: target_cage.seconds,
+                    ..repaired_target
+                },
+            )
         }
     };
-    retarget_with_cages(template, template_cage, target, target_cage, embedded, skin_fit, progress)
+    retarget_with_cages(
+        template,
+        template_cage,
+        target,
+        target_cage,
+        embedded,
+        skin_fit,
+        progress,
+    )
 }
 
 /// [`retarget`] with both cages already built (and, if wanted, repaired together with
@@ -126,26 +164,61 @@ pub fn retarget_with_cages(
     progress: Progress,
 ) -> Result<Retargeted, Error> {
     check_skin_fit(skin_fit)?;
-    let mut timings = Timings { template_cage: template_cage.seconds, target_cage: target_cage.seconds, ..Timings::default() };
+    let mut timings = Timings {
+        template_cage: template_cage.seconds,
+        target_cage: target_cage.seconds,
+        ..Timings::default()
+    };
     let (template_cage, template_repair) = (template_cage.cage, template_cage.repair);
     let (target_cage, target_repair) = (target_cage.cage, target_cage.repair);
-    let sphere_seconds = |r: &Option<(RepairReport, SphereStats)>| r.as_ref().map_or(0.0, |(_, s)| s.seconds);
-    let repair_seconds = template_repair.as_ref().or(target_repair.as_ref()).map_or(0.0, |(r, _)| r.seconds);
-    timings.repair = repair_seconds + sphere_seconds(&template_repair) + sphere_seconds(&target_repair);
+    let sphere_seconds =
+        |r: &Option<(RepairReport, SphereStats)>| r.as_ref().map_or(0.0, |(_, s)| s.seconds);
+    let repair_seconds = template_repair
+        .as_ref()
+        .or(target_repair.as_ref())
+        .map_or(0.0, |(r, _)| r.seconds);
+    timings.repair =
+        repair_seconds + sphere_seconds(&template_repair) + sphere_seconds(&target_repair);
     check_same_connectivity(&template_cage, &target_cage)?;
     let started = Instant::now();
-    let points: Vec<DVec3> = template.skin.positions().iter().chain(embedded).copied().collect();
-    let mut mapped = map_points(&template_cage.positions, &template_cage.triangles, &target_cage.positions, &points, progress)?;
+    let points: Vec<DVec3> = template
+        .skin
+        .positions()
+        .iter()
+        .chain(embedded)
+        .copied()
+        .collect();
+    let mut mapped = map_points(
+        &template_cage.positions,
+        &template_cage.triangles,
+        &target_cage.positions,
+        &points,
+        progress,
+    )?;
     let mapped_embedded = mapped.split_off(template.skin.positions().len());
     timings.map = started.elapsed().as_secs_f64();
     let has_embedded = !embedded.is_empty();
     let started = Instant::now();
-    let fitted = skin_fit.filter(|_| has_embedded).map(|radius| fit_to_skin(&mapped, target.skin, &mapped_embedded, radius * target.skin.diagonal()));
+    let fitted = skin_fit.filter(|_| has_embedded).map(|radius| {
+        fit_to_skin(
+            &mapped,
+            target.skin,
+            &mapped_embedded,
+            radius * target.skin.diagonal(),
+        )
+    });
     timings.skin_fit = started.elapsed().as_secs_f64();
     let started = Instant::now();
     let template_region = body_region(template.rig, template.end_joints, template.skin.positions());
     let target_region = body_region(target.rig, target.end_joints, target.skin.positions());
-    let fit = measure_fit(template.skin, &template_region, &mapped, target.skin, &target_region, &progress)?;
+    let fit = measure_fit(
+        template.skin,
+        &template_region,
+        &mapped,
+        target.skin,
+        &target_region,
+        &progress,
+    )?;
     let embedded_inside_mapped = has_embedded.then(|| share_inside(&mapped_embedded, target.skin));
     let embedded_inside = match &fitted {
         Some((points, _)) => Some(share_inside(points, target.skin)),
@@ -199,16 +272,30 @@ pub fn repair_pair(
     let (template_sphere, template_stats) = sphere_of(template.skin)?;
     let (target_sphere, target_stats) = sphere_of(target.skin)?;
     let cages = [
-        CageOnSkin { skin: template.skin, sphere: &template_sphere, cage: template_cage },
-        CageOnSkin { skin: target.skin, sphere: &target_sphere, cage: target_cage },
+        CageOnSkin {
+            skin: template.skin,
+            sphere: &template_sphere,
+            cage: template_cage,
+        },
+        CageOnSkin {
+            skin: target.skin,
+            sphere: &target_sphere,
+            cage: target_cage,
+        },
     ];
     let mut repaired = repair_together(&cages, options, progress)?.into_iter();
     let seconds = started.elapsed().as_secs_f64();
     let mut next = |stats| {
         repaired
             .next()
-            .map(|(cage, report)| BuiltCage { cage, repair: Some((report, stats)), seconds })
-            .ok_or_else(|| Error::Argument("the repair returned fewer cages than it was given".into()))
+            .map(|(cage, report)| BuiltCage {
+                cage,
+                repair: Some((report, stats)),
+                seconds,
+            })
+            .ok_or_else(|| {
+                Error::Argument("the repair returned fewer cages than it was given".into())
+            })
     };
     Ok((next(template_stats)?, next(target_stats)?))
 }
@@ -216,9 +303,9 @@ pub fn repair_pair(
 /// A skin fit radius must be a fraction of the diagonal in (1e-9, 1].
 fn check_skin_fit(radius: Option<f64>) -> Result<(), Error> {
     match radius {
-        Some(r) if !(r > 1e-9 && r <= 1.0) => {
-            Err(Error::Argument(format!("skin fit radius {r} must be a fraction of the diagonal within (1e-9, 1]")))
-        }
+        Some(r) if !(r > 1e-9 && r <= 1.0) => Err(Error::Argument(format!(
+            "skin fit radius {r} must be a fraction of the diagonal within (1e-9, 1]"
+        ))),
         _ => Ok(()),
     }
 }
@@ -226,12 +313,23 @@ fn check_skin_fit(radius: Option<f64>) -> Result<(), Error> {
 /// The two cages must have the same triangles for their vertices to correspond.
 pub fn check_same_connectivity(template: &Cage, target: &Cage) -> Result<(), MvcError> {
     if template.positions.len() != target.positions.len() {
-        return Err(MvcError::CageVertexCountMismatch { expected: template.positions.len(), actual: target.positions.len() });
+        return Err(MvcError::CageVertexCountMismatch {
+            expected: template.positions.len(),
+            actual: target.positions.len(),
+        });
     }
     if template.triangles.len() != target.triangles.len() {
-        return Err(MvcError::CageTriangleCountMismatch { expected: template.triangles.len(), actual: target.triangles.len() });
+        return Err(MvcError::CageTriangleCountMismatch {
+            expected: template.triangles.len(),
+            actual: target.triangles.len(),
+        });
     }
-    match template.triangles.iter().zip(&target.triangles).position(|(a, b)| a != b) {
+    match template
+        .triangles
+        .iter()
+        .zip(&target.triangles)
+        .position(|(a, b)| a != b)
+    {
         Some(index) => Err(MvcError::CageTriangleMismatch {
             index,
             expected: template.triangles[index],
@@ -250,16 +348,45 @@ mod tests {
     fn a_built_cage_serves_a_retarget_as_given() {
         let (skin, rig) = character("template").unwrap();
         let ends = rig.find_all(&END_JOINTS).unwrap();
-        let template = Character { skin: &skin, rig: &rig, end_joints: &ends };
-        let built = build_character_cage(template, &CageOptions::with_density(4, 2, 1), Progress::none()).unwrap();
+        let template = Character {
+            skin: &skin,
+            rig: &rig,
+            end_joints: &ends,
+        };
+        let built = build_character_cage(
+            template,
+            &CageOptions::with_density(4, 2, 1),
+            Progress::none(),
+        )
+        .unwrap();
         assert!(built.repair.is_none() && built.seconds > 0.0);
-        let given = BuiltCage { seconds: 123.0, ..built.clone() };
+        let given = BuiltCage {
+            seconds: 123.0,
+            ..built.clone()
+        };
         // Into itself: mean value coordinates reproduce every point.
-        let result = retarget_with_cages(template, given.clone(), template, given, &[], Some(skin_fit::DEFAULT_RADIUS), Progress::none()).unwrap();
+        let result = retarget_with_cages(
+            template,
+            given.clone(),
+            template,
+            given,
+            &[],
+            Some(skin_fit::DEFAULT_RADIUS),
+            Progress::none(),
+        )
+        .unwrap();
         assert_eq!(result.template_cage.positions, built.cage.positions);
         assert_eq!(result.timings.template_cage, 123.0);
-        let worst = skin.positions().iter().zip(&result.mapped_skin).map(|(a, b)| a.distance(*b)).fold(0.0, f64::max);
-        assert!(worst < 1e-6 * skin.diagonal(), "identity retarget moved a vertex by {worst}");
+        let worst = skin
+            .positions()
+            .iter()
+            .zip(&result.mapped_skin)
+            .map(|(a, b)| a.distance(*b))
+            .fold(0.0, f64::max);
+        assert!(
+            worst < 1e-6 * skin.diagonal(),
+            "identity retarget moved a vertex by {worst}"
+        );
         assert_eq!(result.embedded_inside, None);
     }
 }

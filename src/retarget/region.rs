@@ -9,12 +9,17 @@ use glam::DVec3;
 pub fn body_region(rig: &Skeleton, end_joints: &[usize], points: &[DVec3]) -> Vec<bool> {
     let beyond = beyond_end_joints(rig, end_joints);
     let bones: Vec<(DVec3, DVec3, bool)> = (0..rig.len())
-        .filter_map(|j| rig.parent(j).map(|p| (rig.position(p), rig.position(j), !beyond[p])))
+        .filter_map(|j| {
+            rig.parent(j)
+                .map(|p| (rig.position(p), rig.position(j), !beyond[p]))
+        })
         .collect();
     points
         .iter()
         .map(|&p| {
-            let nearest = bones.iter().min_by(|a, b| segment_distance(p, a.0, a.1).total_cmp(&segment_distance(p, b.0, b.1)));
+            let nearest = bones.iter().min_by(|a, b| {
+                segment_distance(p, a.0, a.1).total_cmp(&segment_distance(p, b.0, b.1))
+            });
             nearest.is_some_and(|bone| bone.2)
         })
         .collect()
@@ -22,7 +27,10 @@ pub fn body_region(rig: &Skeleton, end_joints: &[usize], points: &[DVec3]) -> Ve
 
 /// Faces of `triangles` whose three corners are all in `vertex_region`.
 pub fn face_region(triangles: &[[u32; 3]], vertex_region: &[bool]) -> Vec<bool> {
-    triangles.iter().map(|t| t.iter().all(|&v| vertex_region[v as usize])).collect()
+    triangles
+        .iter()
+        .map(|t| t.iter().all(|&v| vertex_region[v as usize]))
+        .collect()
 }
 
 /// Joints that are end joints or below one.
@@ -43,7 +51,11 @@ fn beyond_end_joints(rig: &Skeleton, end_joints: &[usize]) -> Vec<bool> {
 
 fn segment_distance(p: DVec3, a: DVec3, b: DVec3) -> f64 {
     let ab = b - a;
-    let t = if ab.length_squared() > 0.0 { ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0) } else { 0.0 };
+    let t = if ab.length_squared() > 0.0 {
+        ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     (p - (a + ab * t)).length()
 }
 
@@ -60,12 +72,30 @@ mod tests {
         let inside = region.iter().filter(|&&r| r).count();
         let fraction = inside as f64 / region.len() as f64;
         assert!((0.3..0.9).contains(&fraction), "{fraction}");
-        let top = skin.positions().iter().enumerate().max_by(|a, b| a.1.y.total_cmp(&b.1.y)).unwrap().0;
-        let lowest = skin.positions().iter().enumerate().min_by(|a, b| a.1.y.total_cmp(&b.1.y)).unwrap().0;
+        let top = skin
+            .positions()
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.y.total_cmp(&b.1.y))
+            .unwrap()
+            .0;
+        let lowest = skin
+            .positions()
+            .iter()
+            .enumerate()
+            .min_by(|a, b| a.1.y.total_cmp(&b.1.y))
+            .unwrap()
+            .0;
         assert!(!region[top], "the top of the head is out");
         assert!(!region[lowest], "the sole is out");
-        let belly = skin.positions().iter().enumerate()
-            .filter(|(_, p)| p.x.abs() < 0.2 && (1.5..2.5).contains(&p.y) && p.z > 0.0).map(|(i, _)| i).next().unwrap();
+        let belly = skin
+            .positions()
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| p.x.abs() < 0.2 && (1.5..2.5).contains(&p.y) && p.z > 0.0)
+            .map(|(i, _)| i)
+            .next()
+            .unwrap();
         assert!(region[belly], "the belly is in");
     }
 }

@@ -38,11 +38,22 @@ pub struct SkinFitReport {
 /// template skin mapped the same way) from `target`'s skin; see the module comment. Points
 /// farther than `radius` from every mapped skin vertex do not move. The result does not depend
 /// on the thread count.
-pub fn fit_to_skin(mapped_skin: &[DVec3], target: &Mesh, points: &[DVec3], radius: f64) -> (Vec<DVec3>, SkinFitReport) {
+pub fn fit_to_skin(
+    mapped_skin: &[DVec3],
+    target: &Mesh,
+    points: &[DVec3],
+    radius: f64,
+) -> (Vec<DVec3>, SkinFitReport) {
     let bvh = target.bvh();
-    let residuals: Vec<DVec3> = mapped_skin.par_iter().map(|&s| bvh.closest_point(s).map_or(DVec3::ZERO, |c| c.point - s)).collect();
+    let residuals: Vec<DVec3> = mapped_skin
+        .par_iter()
+        .map(|&s| bvh.closest_point(s).map_or(DVec3::ZERO, |c| c.point - s))
+        .collect();
     let grid = PointGrid::new(mapped_skin, radius);
-    let moved: Vec<DVec3> = points.par_iter().map(|&p| p + correction(p, mapped_skin, &residuals, &grid, radius)).collect();
+    let moved: Vec<DVec3> = points
+        .par_iter()
+        .map(|&p| p + correction(p, mapped_skin, &residuals, &grid, radius))
+        .collect();
     let moves = points.iter().zip(&moved).map(|(a, b)| a.distance(*b));
     let report = SkinFitReport {
         radius,
@@ -54,7 +65,13 @@ pub fn fit_to_skin(mapped_skin: &[DVec3], target: &Mesh, points: &[DVec3], radiu
 
 /// The move of point `p`: the weighted mean residual of the skin vertices within `radius`,
 /// times `(1 - nearest / radius)^2` with `nearest` the distance to the nearest of them.
-fn correction(p: DVec3, skin: &[DVec3], residuals: &[DVec3], grid: &PointGrid, radius: f64) -> DVec3 {
+fn correction(
+    p: DVec3,
+    skin: &[DVec3],
+    residuals: &[DVec3],
+    grid: &PointGrid,
+    radius: f64,
+) -> DVec3 {
     let (mut weight, mut sum, mut nearest) = (0.0, DVec3::ZERO, f64::INFINITY);
     grid.for_each_near(p, |i| {
         let d = skin[i].distance(p) / radius;
@@ -84,7 +101,10 @@ struct PointGrid {
 
 impl PointGrid {
     fn new(points: &[DVec3], cell: f64) -> PointGrid {
-        let mut grid = PointGrid { cell, cells: HashMap::new() };
+        let mut grid = PointGrid {
+            cell,
+            cells: HashMap::new(),
+        };
         for (i, &p) in points.iter().enumerate() {
             if let Some(key) = grid.key(p) {
                 grid.cells.entry(key).or_default().push(i);
@@ -97,7 +117,8 @@ impl PointGrid {
     /// radius far below the geometry's size), whose neighbours could not be addressed.
     fn key(&self, p: DVec3) -> Option<[i64; 3]> {
         let k = (p / self.cell).floor();
-        (k.is_finite() && k.abs().max_element() <= MAX_CELL).then_some([k.x as i64, k.y as i64, k.z as i64])
+        (k.is_finite() && k.abs().max_element() <= MAX_CELL)
+            .then_some([k.x as i64, k.y as i64, k.z as i64])
     }
 
     /// Calls `f` with every point in the 27 cells around `p`'s, in a fixed order.
@@ -108,7 +129,11 @@ impl PointGrid {
         for dx in -1..=1 {
             for dy in -1..=1 {
                 for dz in -1..=1 {
-                    self.cells.get(&[x + dx, y + dy, z + dz]).into_iter().flatten().for_each(|&i| f(i));
+                    self.cells
+                        .get(&[x + dx, y + dy, z + dz])
+                        .into_iter()
+                        .flatten()
+                        .for_each(|&i| f(i));
                 }
             }
         }
@@ -123,7 +148,10 @@ mod tests {
     fn sphere(radius: f64) -> (Mesh, Vec<DVec3>) {
         let mesh = icosphere(4);
         let positions: Vec<DVec3> = mesh.positions.iter().map(|&p| p * radius).collect();
-        (Mesh::from_triangles(&positions, &mesh.triangles).unwrap(), positions)
+        (
+            Mesh::from_triangles(&positions, &mesh.triangles).unwrap(),
+            positions,
+        )
     }
 
     #[test]
@@ -134,9 +162,21 @@ mod tests {
         let shallow = DVec3::new(0.0, 0.0, 1.015);
         let deep = DVec3::new(0.0, 0.0, 0.5);
         let (moved, report) = fit_to_skin(&mapped_skin, &target, &[shallow, deep], 0.1);
-        assert!(!target.bvh().contains(shallow) && target.bvh().contains(moved[0]), "a point under the mapped skin ends inside the target: {}", moved[0]);
-        assert!((moved[0].z - (shallow.z - 0.02)).abs() < 0.005, "it moves by about the miss: {}", moved[0]);
-        assert!((moved[0] - shallow).normalize().dot(-DVec3::Z) > 0.99, "straight in: {}", moved[0]);
+        assert!(
+            !target.bvh().contains(shallow) && target.bvh().contains(moved[0]),
+            "a point under the mapped skin ends inside the target: {}",
+            moved[0]
+        );
+        assert!(
+            (moved[0].z - (shallow.z - 0.02)).abs() < 0.005,
+            "it moves by about the miss: {}",
+            moved[0]
+        );
+        assert!(
+            (moved[0] - shallow).normalize().dot(-DVec3::Z) > 0.99,
+            "straight in: {}",
+            moved[0]
+        );
         assert_eq!(moved[1], deep);
         assert_eq!(report.moved_points, 1);
         assert!((report.largest_move - shallow.distance(moved[0])).abs() < 1e-15);
@@ -152,20 +192,34 @@ mod tests {
         assert_eq!(visited, 0);
         let (target, skin) = sphere(1.0);
         let (moved, report) = fit_to_skin(&skin, &target, &[DVec3::new(0.0, 0.0, 0.99)], 1e-300);
-        assert_eq!((moved[0], report.moved_points), (DVec3::new(0.0, 0.0, 0.99), 0));
+        assert_eq!(
+            (moved[0], report.moved_points),
+            (DVec3::new(0.0, 0.0, 0.99), 0)
+        );
     }
 
     #[test]
     fn a_mapped_skin_on_the_target_moves_nothing_and_threads_do_not_matter() {
         let (target, skin) = sphere(1.0);
-        let points: Vec<DVec3> = (0..200).map(|i| DVec3::new((i as f64 * 0.37).sin(), (i as f64 * 0.91).cos(), (i as f64 * 0.13).sin()) * 0.99).collect();
+        let points: Vec<DVec3> = (0..200)
+            .map(|i| {
+                DVec3::new(
+                    (i as f64 * 0.37).sin(),
+                    (i as f64 * 0.91).cos(),
+                    (i as f64 * 0.13).sin(),
+                ) * 0.99
+            })
+            .collect();
         let (moved, _) = fit_to_skin(&skin, &target, &points, 0.2);
         for (a, b) in points.iter().zip(&moved) {
             assert!(a.distance(*b) < 1e-12, "{a} moved to {b}");
         }
         let (_, bigger) = sphere(1.05);
         let run = |threads: usize| {
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
             pool.install(|| fit_to_skin(&bigger, &target, &points, 0.2).0)
         };
         assert_eq!(run(1), run(2));

@@ -42,7 +42,13 @@ impl CageSkeleton {
         let on_path = mark_paths(skeleton, end_joints, &is_end)?;
         let rig_children = children_on_path(skeleton, &on_path);
         let root = cage_root(skeleton, &rig_children, &is_end)?;
-        let mut cage = CageSkeleton { joints: Vec::new(), names: Vec::new(), positions: Vec::new(), parents: Vec::new(), children: Vec::new() };
+        let mut cage = CageSkeleton {
+            joints: Vec::new(),
+            names: Vec::new(),
+            positions: Vec::new(),
+            parents: Vec::new(),
+            children: Vec::new(),
+        };
         let tolerance = COINCIDENT_RELATIVE_DISTANCE * rig_diagonal(skeleton);
         cage.add_subtree(skeleton, &rig_children, root, None, tolerance);
         if (0..cage.len()).all(|n| cage.kind(n) != JointKind::Junction) {
@@ -89,7 +95,10 @@ impl CageSkeleton {
 
     /// Parent first, then children in order.
     pub fn neighbours(&self, node: usize) -> Vec<usize> {
-        self.parents[node].into_iter().chain(self.children[node].iter().copied()).collect()
+        self.parents[node]
+            .into_iter()
+            .chain(self.children[node].iter().copied())
+            .collect()
     }
 
     pub fn degree(&self, node: usize) -> usize {
@@ -106,12 +115,16 @@ impl CageSkeleton {
 
     /// Bones as (parent node, child node), in node order of the child.
     pub fn bones(&self) -> Vec<[usize; 2]> {
-        (0..self.len()).filter_map(|n| self.parents[n].map(|p| [p, n])).collect()
+        (0..self.len())
+            .filter_map(|n| self.parents[n].map(|p| [p, n]))
+            .collect()
     }
 
     /// The node that stands for a rig joint, if that joint is part of the cage skeleton.
     pub fn node_of_joint(&self, joint: usize) -> Option<usize> {
-        self.joints.iter().position(|merged| merged.contains(&joint))
+        self.joints
+            .iter()
+            .position(|merged| merged.contains(&joint))
     }
 
     /// A structural fingerprint: equal for rigs whose cage skeletons have the same shape.
@@ -127,7 +140,8 @@ impl CageSkeleton {
         parent: Option<usize>,
         tolerance: f64,
     ) {
-        let coincident = parent.filter(|&p| (skeleton.position(joint) - self.positions[p]).length() <= tolerance);
+        let coincident = parent
+            .filter(|&p| (skeleton.position(joint) - self.positions[p]).length() <= tolerance);
         let node = match coincident {
             Some(p) => {
                 self.joints[p].push(joint);
@@ -159,16 +173,25 @@ fn mark_end_joints(skeleton: &Skeleton, end_joints: &[usize]) -> Result<Vec<bool
     let mut is_end = vec![false; skeleton.len()];
     for &e in end_joints {
         if e >= skeleton.len() {
-            return Err(SkeletonError::EndJointOutOfRange { index: e as i64, joint_count: skeleton.len() });
+            return Err(SkeletonError::EndJointOutOfRange {
+                index: e as i64,
+                joint_count: skeleton.len(),
+            });
         }
         if std::mem::replace(&mut is_end[e], true) {
-            return Err(SkeletonError::DuplicateEndJoint { joint: skeleton.name(e).to_string() });
+            return Err(SkeletonError::DuplicateEndJoint {
+                joint: skeleton.name(e).to_string(),
+            });
         }
     }
     Ok(is_end)
 }
 
-fn mark_paths(skeleton: &Skeleton, end_joints: &[usize], is_end: &[bool]) -> Result<Vec<bool>, SkeletonError> {
+fn mark_paths(
+    skeleton: &Skeleton,
+    end_joints: &[usize],
+    is_end: &[bool],
+) -> Result<Vec<bool>, SkeletonError> {
     let mut on_path = vec![false; skeleton.len()];
     for &e in end_joints {
         on_path[e] = true;
@@ -198,10 +221,18 @@ fn children_on_path(skeleton: &Skeleton, on_path: &[bool]) -> Vec<Vec<usize>> {
 }
 
 /// Walks down from the rig root while the path does not branch.
-fn cage_root(skeleton: &Skeleton, rig_children: &[Vec<usize>], is_end: &[bool]) -> Result<usize, SkeletonError> {
-    let mut joint = (0..skeleton.len()).find(|&j| skeleton.parent(j).is_none()).ok_or(SkeletonError::NoRoot)?;
+fn cage_root(
+    skeleton: &Skeleton,
+    rig_children: &[Vec<usize>],
+    is_end: &[bool],
+) -> Result<usize, SkeletonError> {
+    let mut joint = (0..skeleton.len())
+        .find(|&j| skeleton.parent(j).is_none())
+        .ok_or(SkeletonError::NoRoot)?;
     if is_end[joint] {
-        return Err(SkeletonError::EndJointIsRoot { joint: skeleton.name(joint).to_string() });
+        return Err(SkeletonError::EndJointIsRoot {
+            joint: skeleton.name(joint).to_string(),
+        });
     }
     while let [only_child] = rig_children[joint][..] {
         if is_end[only_child] {
@@ -223,7 +254,8 @@ mod tests {
     use crate::io::skeleton_json::read_skeleton_json;
 
     fn sample_rig(name: &str) -> Skeleton {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("data/makehuman/{name}.skeleton.json"));
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join(format!("data/makehuman/{name}.skeleton.json"));
         let file = read_skeleton_json(&path).unwrap();
         Skeleton::new(&file.positions, &file.parents, file.names).unwrap()
     }
@@ -234,15 +266,25 @@ mod tests {
     fn sample_rig_has_pelvis_and_chest_junctions() {
         let rig = sample_rig("template");
         let cage = CageSkeleton::new(&rig, &rig.find_all(&SAMPLE_ENDS).unwrap()).unwrap();
-        let junctions: Vec<&str> =
-            (0..cage.len()).filter(|&n| cage.kind(n) == JointKind::Junction).map(|n| rig.name(cage.joint(n))).collect();
+        let junctions: Vec<&str> = (0..cage.len())
+            .filter(|&n| cage.kind(n) == JointKind::Junction)
+            .map(|n| rig.name(cage.joint(n)))
+            .collect();
         assert_eq!(junctions, vec!["pelvis", "spine_03"]);
         assert_eq!(cage.degree(0), 3);
-        assert_eq!(cage.degree(cage.node_of_joint(rig.find("spine_03").unwrap()).unwrap()), 4);
-        let ends: Vec<&str> = (0..cage.len()).filter(|&n| cage.kind(n) == JointKind::End).map(|n| rig.name(cage.joint(n))).collect();
+        assert_eq!(
+            cage.degree(cage.node_of_joint(rig.find("spine_03").unwrap()).unwrap()),
+            4
+        );
+        let ends: Vec<&str> = (0..cage.len())
+            .filter(|&n| cage.kind(n) == JointKind::End)
+            .map(|n| rig.name(cage.joint(n)))
+            .collect();
         assert_eq!(ends, vec!["foot_l", "foot_r", "hand_l", "hand_r", "head"]);
         assert_eq!(cage.len(), 20, "fingers, toes and *_end joints are ignored");
-        assert!(cage.node_of_joint(rig.find("index_01_l").unwrap()).is_none());
+        assert!(cage
+            .node_of_joint(rig.find("index_01_l").unwrap())
+            .is_none());
     }
 
     #[test]
@@ -250,23 +292,44 @@ mod tests {
         let rig = sample_rig("template");
         let ends = rig.find_all(&["hand_l", "lowerarm_l", "foot_l"]).unwrap();
         let error = CageSkeleton::new(&rig, &ends).unwrap_err();
-        assert_eq!(error, SkeletonError::EndJointOnPath { end: "lowerarm_l".into(), beyond: "hand_l".into() });
+        assert_eq!(
+            error,
+            SkeletonError::EndJointOnPath {
+                end: "lowerarm_l".into(),
+                beyond: "hand_l".into()
+            }
+        );
     }
 
     #[test]
     fn single_chain_has_no_junction() {
         let rig = sample_rig("template");
         let ends = rig.find_all(&["hand_l"]).unwrap();
-        assert_eq!(CageSkeleton::new(&rig, &ends).unwrap_err(), SkeletonError::NoJunction);
+        assert_eq!(
+            CageSkeleton::new(&rig, &ends).unwrap_err(),
+            SkeletonError::NoJunction
+        );
     }
 
     #[test]
     fn bad_end_joint_lists() {
         let rig = sample_rig("template");
-        assert_eq!(CageSkeleton::new(&rig, &[]).unwrap_err(), SkeletonError::NoEndJoints);
-        assert!(matches!(CageSkeleton::new(&rig, &[3, 3]), Err(SkeletonError::DuplicateEndJoint { .. })));
-        assert!(matches!(CageSkeleton::new(&rig, &[999]), Err(SkeletonError::EndJointOutOfRange { index: 999, .. })));
-        assert!(matches!(CageSkeleton::new(&rig, &[0]), Err(SkeletonError::EndJointIsRoot { .. })));
+        assert_eq!(
+            CageSkeleton::new(&rig, &[]).unwrap_err(),
+            SkeletonError::NoEndJoints
+        );
+        assert!(matches!(
+            CageSkeleton::new(&rig, &[3, 3]),
+            Err(SkeletonError::DuplicateEndJoint { .. })
+        ));
+        assert!(matches!(
+            CageSkeleton::new(&rig, &[999]),
+            Err(SkeletonError::EndJointOutOfRange { index: 999, .. })
+        ));
+        assert!(matches!(
+            CageSkeleton::new(&rig, &[0]),
+            Err(SkeletonError::EndJointIsRoot { .. })
+        ));
     }
 
     #[test]
@@ -276,7 +339,9 @@ mod tests {
         // A floor-level root above the pelvis, and a zero-length "hip" joint between pelvis and spine.
         let mut names: Vec<String> = (0..rig.len()).map(|j| rig.name(j).to_string()).collect();
         let mut positions = rig.positions().to_vec();
-        let mut parents: Vec<i64> = (0..rig.len()).map(|j| rig.parent(j).map_or(-1, |p| p as i64 + 1)).collect();
+        let mut parents: Vec<i64> = (0..rig.len())
+            .map(|j| rig.parent(j).map_or(-1, |p| p as i64 + 1))
+            .collect();
         names.insert(0, "root".into());
         positions.insert(0, DVec3::new(0.0, -9.0, 0.0));
         parents.insert(0, -1);

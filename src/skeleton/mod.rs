@@ -11,18 +11,45 @@ use glam::DVec3;
 #[derive(Debug, Clone, PartialEq)]
 pub enum SkeletonError {
     Empty,
-    LengthMismatch { positions: usize, parents: usize, names: usize },
-    NonFiniteJoint { joint: String },
-    ParentOutOfRange { joint: String, parent: i64, joint_count: usize },
+    LengthMismatch {
+        positions: usize,
+        parents: usize,
+        names: usize,
+    },
+    NonFiniteJoint {
+        joint: String,
+    },
+    ParentOutOfRange {
+        joint: String,
+        parent: i64,
+        joint_count: usize,
+    },
     NoRoot,
-    MultipleRoots { first: String, second: String },
-    Cycle { joint: String },
+    MultipleRoots {
+        first: String,
+        second: String,
+    },
+    Cycle {
+        joint: String,
+    },
     NoEndJoints,
-    UnknownEndJoint { name: String },
-    EndJointOutOfRange { index: i64, joint_count: usize },
-    DuplicateEndJoint { joint: String },
-    EndJointOnPath { end: String, beyond: String },
-    EndJointIsRoot { joint: String },
+    UnknownEndJoint {
+        name: String,
+    },
+    EndJointOutOfRange {
+        index: i64,
+        joint_count: usize,
+    },
+    DuplicateEndJoint {
+        joint: String,
+    },
+    EndJointOnPath {
+        end: String,
+        beyond: String,
+    },
+    EndJointIsRoot {
+        joint: String,
+    },
     NoJunction,
 }
 
@@ -78,8 +105,16 @@ pub struct Skeleton {
 impl Skeleton {
     /// Validates joints: `parents[j]` is the parent index of joint `j`, `-1` for the root.
     /// `names` may be empty, in which case joints are named `joint <index>`.
-    pub fn new(positions: &[DVec3], parents: &[i64], names: Vec<String>) -> Result<Skeleton, SkeletonError> {
-        let names = if names.is_empty() { (0..positions.len()).map(|j| format!("joint {j}")).collect() } else { names };
+    pub fn new(
+        positions: &[DVec3],
+        parents: &[i64],
+        names: Vec<String>,
+    ) -> Result<Skeleton, SkeletonError> {
+        let names = if names.is_empty() {
+            (0..positions.len()).map(|j| format!("joint {j}")).collect()
+        } else {
+            names
+        };
         if positions.is_empty() {
             return Err(SkeletonError::Empty);
         }
@@ -91,12 +126,18 @@ impl Skeleton {
             });
         }
         if let Some(j) = positions.iter().position(|p| !p.is_finite()) {
-            return Err(SkeletonError::NonFiniteJoint { joint: names[j].clone() });
+            return Err(SkeletonError::NonFiniteJoint {
+                joint: names[j].clone(),
+            });
         }
         let parents = resolve_parents(parents, &names)?;
         check_single_root(&parents, &names)?;
         check_acyclic(&parents, &names)?;
-        Ok(Skeleton { names, parents, positions: positions.to_vec() })
+        Ok(Skeleton {
+            names,
+            parents,
+            positions: positions.to_vec(),
+        })
     }
 
     pub fn len(&self) -> usize {
@@ -132,7 +173,12 @@ impl Skeleton {
     pub fn find_all(&self, names: &[&str]) -> Result<Vec<usize>, SkeletonError> {
         names
             .iter()
-            .map(|n| self.find(n.trim()).ok_or_else(|| SkeletonError::UnknownEndJoint { name: n.trim().to_string() }))
+            .map(|n| {
+                self.find(n.trim())
+                    .ok_or_else(|| SkeletonError::UnknownEndJoint {
+                        name: n.trim().to_string(),
+                    })
+            })
             .collect()
     }
 }
@@ -144,16 +190,27 @@ fn resolve_parents(parents: &[i64], names: &[String]) -> Result<Vec<Option<u32>>
         .map(|(j, &p)| match p {
             -1 => Ok(None),
             p if p >= 0 && (p as usize) < parents.len() => Ok(Some(p as u32)),
-            p => Err(SkeletonError::ParentOutOfRange { joint: names[j].clone(), parent: p, joint_count: parents.len() }),
+            p => Err(SkeletonError::ParentOutOfRange {
+                joint: names[j].clone(),
+                parent: p,
+                joint_count: parents.len(),
+            }),
         })
         .collect()
 }
 
 fn check_single_root(parents: &[Option<u32>], names: &[String]) -> Result<(), SkeletonError> {
-    let mut roots = parents.iter().enumerate().filter(|(_, p)| p.is_none()).map(|(j, _)| j);
+    let mut roots = parents
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.is_none())
+        .map(|(j, _)| j);
     match (roots.next(), roots.next()) {
         (None, _) => Err(SkeletonError::NoRoot),
-        (Some(a), Some(b)) => Err(SkeletonError::MultipleRoots { first: names[a].clone(), second: names[b].clone() }),
+        (Some(a), Some(b)) => Err(SkeletonError::MultipleRoots {
+            first: names[a].clone(),
+            second: names[b].clone(),
+        }),
         _ => Ok(()),
     }
 }
@@ -169,7 +226,9 @@ fn check_acyclic(parents: &[Option<u32>], names: &[String]) -> Result<(), Skelet
                 break;
             }
             if path.len() > parents.len() {
-                return Err(SkeletonError::Cycle { joint: names[start].clone() });
+                return Err(SkeletonError::Cycle {
+                    joint: names[start].clone(),
+                });
             }
             path.push(joint);
             match parents[joint] {
@@ -195,30 +254,55 @@ mod tests {
         let s = Skeleton::new(&[DVec3::ZERO, DVec3::Y], &[-1, 0], names(2)).unwrap();
         assert_eq!(s.parent(1), Some(0));
         assert_eq!(s.find("j1"), Some(1));
-        assert_eq!(s.find_all(&["j1", "x"]).unwrap_err(), SkeletonError::UnknownEndJoint { name: "x".into() });
+        assert_eq!(
+            s.find_all(&["j1", "x"]).unwrap_err(),
+            SkeletonError::UnknownEndJoint { name: "x".into() }
+        );
     }
 
     #[test]
     fn cycle_is_named() {
-        let error = Skeleton::new(&[DVec3::ZERO, DVec3::Y, DVec3::X], &[-1, 2, 1], names(3)).unwrap_err();
+        let error =
+            Skeleton::new(&[DVec3::ZERO, DVec3::Y, DVec3::X], &[-1, 2, 1], names(3)).unwrap_err();
         assert_eq!(error, SkeletonError::Cycle { joint: "j1".into() });
     }
 
     #[test]
     fn parent_out_of_range_is_named() {
         let error = Skeleton::new(&[DVec3::ZERO, DVec3::Y], &[-1, 7], names(2)).unwrap_err();
-        assert_eq!(error, SkeletonError::ParentOutOfRange { joint: "j1".into(), parent: 7, joint_count: 2 });
+        assert_eq!(
+            error,
+            SkeletonError::ParentOutOfRange {
+                joint: "j1".into(),
+                parent: 7,
+                joint_count: 2
+            }
+        );
         assert!(error.to_string().contains("j1"));
     }
 
     #[test]
     fn roots_and_finiteness() {
-        assert_eq!(Skeleton::new(&[DVec3::ZERO, DVec3::Y], &[0, 0], names(2)).unwrap_err(), SkeletonError::NoRoot);
-        assert!(matches!(Skeleton::new(&[DVec3::ZERO, DVec3::Y], &[-1, -1], names(2)), Err(SkeletonError::MultipleRoots { .. })));
         assert_eq!(
-            Skeleton::new(&[DVec3::ZERO, DVec3::new(0.0, f64::INFINITY, 0.0)], &[-1, 0], names(2)).unwrap_err(),
+            Skeleton::new(&[DVec3::ZERO, DVec3::Y], &[0, 0], names(2)).unwrap_err(),
+            SkeletonError::NoRoot
+        );
+        assert!(matches!(
+            Skeleton::new(&[DVec3::ZERO, DVec3::Y], &[-1, -1], names(2)),
+            Err(SkeletonError::MultipleRoots { .. })
+        ));
+        assert_eq!(
+            Skeleton::new(
+                &[DVec3::ZERO, DVec3::new(0.0, f64::INFINITY, 0.0)],
+                &[-1, 0],
+                names(2)
+            )
+            .unwrap_err(),
             SkeletonError::NonFiniteJoint { joint: "j1".into() }
         );
-        assert_eq!(Skeleton::new(&[], &[], vec![]).unwrap_err(), SkeletonError::Empty);
+        assert_eq!(
+            Skeleton::new(&[], &[], vec![]).unwrap_err(),
+            SkeletonError::Empty
+        );
     }
 }

@@ -44,11 +44,14 @@ pub fn run(args: &CageArgs) -> Result<(), String> {
     let ends = inputs::end_joints(&rig, &args.end_joints)?;
     let read_ms = elapsed_ms(started);
     let build_started = Instant::now();
-    let (cage_skeleton, cage) = build_cage_for_rig(&skin, &rig, &ends, &options, Progress::none()).map_err(|e| e.to_string())?;
+    let (cage_skeleton, cage) = build_cage_for_rig(&skin, &rig, &ends, &options, Progress::none())
+        .map_err(|e| e.to_string())?;
     let build_ms = elapsed_ms(build_started);
     let repair_started = Instant::now();
     let (cage, repair) = if args.repair {
-        let (repaired, report, sphere) = repair_on_skin(&skin, &cage, &RepairOptions::default(), Progress::none()).map_err(|e| e.to_string())?;
+        let (repaired, report, sphere) =
+            repair_on_skin(&skin, &cage, &RepairOptions::default(), Progress::none())
+                .map_err(|e| e.to_string())?;
         (repaired, Some(repair_json(&report, &sphere)))
     } else {
         (cage, None)
@@ -57,7 +60,10 @@ pub fn run(args: &CageArgs) -> Result<(), String> {
     let measure_started = Instant::now();
     let distances = skin_to_cage(&skin, &cage)?;
     let measure_ms = elapsed_ms(measure_started);
-    let text = obj::format_obj(&obj::triangles_to_polygons(&cage.positions, &cage.triangles), "cagecast cage");
+    let text = obj::format_obj(
+        &obj::triangles_to_polygons(&cage.positions, &cage.triangles),
+        "cagecast cage",
+    );
     let report = json!({
         "skin": { "path": args.skin, "vertices": skin.positions().len(), "triangles": skin.triangles().len(),
                   "genus": skin.genus(), "diagonal": skin.diagonal() },
@@ -72,9 +78,11 @@ pub fn run(args: &CageArgs) -> Result<(), String> {
         "times_ms": { "read": read_ms, "cage": build_ms, "repair": repair_ms, "measure": measure_ms, "total": elapsed_ms(started) },
     });
     let report_text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
-    write_atomically(&args.output, text.as_bytes()).map_err(|e| format!("{}: {e}", args.output.display()))?;
+    write_atomically(&args.output, text.as_bytes())
+        .map_err(|e| format!("{}: {e}", args.output.display()))?;
     if let Some(path) = &args.report {
-        write_atomically(path, report_text.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
+        write_atomically(path, report_text.as_bytes())
+            .map_err(|e| format!("{}: {e}", path.display()))?;
     }
     println!(
         "cage: {} vertices, {} triangles ({} rays replaced by the over-shooting fix, {} moved out of a cavity) -> {}",
@@ -90,19 +98,24 @@ pub fn run(args: &CageArgs) -> Result<(), String> {
 /// Distances from the skin's vertices to the cage surface, absolute and in % of the skin's diagonal.
 pub fn skin_to_cage(skin: &Mesh, cage: &Cage) -> Result<serde_json::Value, String> {
     let bvh = TriangleBvh::new(&cage.positions, &cage.triangles).map_err(|e| e.to_string())?;
-    let distances: Vec<f64> = skin.positions().iter().filter_map(|&p| bvh.closest_point(p)).map(|c| c.distance).collect();
+    let distances: Vec<f64> = skin
+        .positions()
+        .iter()
+        .filter_map(|&p| bvh.closest_point(p))
+        .map(|c| c.distance)
+        .collect();
     let mean = distances.iter().sum::<f64>() / distances.len().max(1) as f64;
     let max = distances.iter().copied().fold(0.0, f64::max);
     let diagonal = skin.diagonal();
-    Ok(json!({ "samples": "skin vertices", "mean": mean, "max": max,
-               "mean_percent": 100.0 * mean / diagonal, "max_percent": 100.0 * max / diagonal }))
+    Ok(
+        json!({ "samples": "skin vertices", "mean": mean, "max": max,
+               "mean_percent": 100.0 * mean / diagonal, "max_percent": 100.0 * max / diagonal }),
+    )
 }
 
 /// A repair's report as JSON.
 pub fn repair_json(r: &RepairReport, sphere: &SphereStats) -> serde_json::Value {
-    let problems = |p: &cagecast::repair::Problems| {
-        json!({ "sphere_folds": p.sphere_folds, "intersecting_pairs": p.intersecting_pairs, "degenerate_faces": p.degenerate_faces })
-    };
+    let problems = |p: &cagecast::repair::Problems| json!({ "sphere_folds": p.sphere_folds, "intersecting_pairs": p.intersecting_pairs, "degenerate_faces": p.degenerate_faces });
     json!({ "before": problems(&r.before), "after": problems(&r.after),
             "sphere_area_excess_before": r.sphere_area_excess_before, "sphere_area_excess_after": r.sphere_area_excess_after,
             "labelled_vertices": r.labelled_vertices, "moved_vertices": r.moved_vertices, "moves": r.moves,

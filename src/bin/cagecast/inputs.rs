@@ -12,18 +12,27 @@ pub fn read_skin(path: &Path) -> Result<Mesh, String> {
 }
 
 pub fn skin_from_polygons(polygons: &PolygonMesh, path: &Path) -> Result<Mesh, String> {
-    Mesh::from_polygons(&polygons.positions, &polygons.face_counts, &polygons.face_indices)
-        .map_err(|e| format!("{}: {e}", path.display()))
+    Mesh::from_polygons(
+        &polygons.positions,
+        &polygons.face_counts,
+        &polygons.face_indices,
+    )
+    .map_err(|e| format!("{}: {e}", path.display()))
 }
 
 pub fn read_rig(path: &Path) -> Result<Skeleton, String> {
     let file = read_skeleton_json(path)?;
-    Skeleton::new(&file.positions, &file.parents, file.names).map_err(|e| format!("{}: {e}", path.display()))
+    Skeleton::new(&file.positions, &file.parents, file.names)
+        .map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// End joint names separated by commas, resolved to joint indices.
 pub fn end_joints(rig: &Skeleton, list: &str) -> Result<Vec<usize>, String> {
-    let names: Vec<&str> = list.split(',').map(str::trim).filter(|n| !n.is_empty()).collect();
+    let names: Vec<&str> = list
+        .split(',')
+        .map(str::trim)
+        .filter(|n| !n.is_empty())
+        .collect();
     rig.find_all(&names).map_err(|e| e.to_string())
 }
 
@@ -33,9 +42,13 @@ pub fn density(text: &str) -> Result<CageOptions, String> {
         .split(',')
         .map(|p| p.trim().parse::<u32>())
         .collect::<Result<_, _>>()
-        .map_err(|_| format!("--density '{text}' must be three whole numbers d_c,d_b,d_r such as 8,4,2"))?;
+        .map_err(|_| {
+            format!("--density '{text}' must be three whole numbers d_c,d_b,d_r such as 8,4,2")
+        })?;
     let [d_c, d_b, d_r] = parts[..] else {
-        return Err(format!("--density '{text}' must have three numbers d_c,d_b,d_r"));
+        return Err(format!(
+            "--density '{text}' must have three numbers d_c,d_b,d_r"
+        ));
     };
     let options = CageOptions::with_density(d_c, d_b, d_r);
     options.validate().map_err(|e| e.to_string())?;

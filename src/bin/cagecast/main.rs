@@ -12,7 +12,11 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "cagecast", version, about = "Skeleton-driven deformation cages and mean value coordinate retargeting")]
+#[command(
+    name = "cagecast",
+    version,
+    about = "Skeleton-driven deformation cages and mean value coordinate retargeting"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -59,30 +59,73 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
     let target_rig = inputs::read_rig(&args.target_skeleton)?;
     let template_ends = inputs::end_joints(&template_rig, &args.end_joints)?;
     let target_ends = inputs::end_joints(&target_rig, &args.end_joints)?;
-    let embedded: Vec<PolygonMesh> = args.embed.iter().map(|p| obj::read_obj(p)).collect::<Result<_, _>>()?;
+    let embedded: Vec<PolygonMesh> = args
+        .embed
+        .iter()
+        .map(|p| obj::read_obj(p))
+        .collect::<Result<_, _>>()?;
     check_embed_names(&args.embed)?;
-    let points: Vec<_> = embedded.iter().flat_map(|m| m.positions.iter().copied()).collect();
+    let points: Vec<_> = embedded
+        .iter()
+        .flat_map(|m| m.positions.iter().copied())
+        .collect();
     let read_ms = elapsed_ms(started);
-    let template = Character { skin: &template_skin, rig: &template_rig, end_joints: &template_ends };
-    let target = Character { skin: &target_skin, rig: &target_rig, end_joints: &target_ends };
+    let template = Character {
+        skin: &template_skin,
+        rig: &template_rig,
+        end_joints: &template_ends,
+    };
+    let target = Character {
+        skin: &target_skin,
+        rig: &target_rig,
+        end_joints: &target_ends,
+    };
     let repair = args.repair.then(RepairOptions::default);
     let fit = (!args.no_skin_fit).then_some(args.skin_fit);
-    let result = retarget(template, target, &points, &options, repair.as_ref(), fit, Progress::none()).map_err(|e| e.to_string())?;
+    let result = retarget(
+        template,
+        target,
+        &points,
+        &options,
+        repair.as_ref(),
+        fit,
+        Progress::none(),
+    )
+    .map_err(|e| e.to_string())?;
     let mut files = vec![
-        (args.output.join("template_cage.obj"), cage_obj(&result.template_cage, "template cage")),
-        (args.output.join("target_cage.obj"), cage_obj(&result.target_cage, "target cage")),
-        (args.output.join("mapped_skin.obj"), with_positions(&template_polygons, &result.mapped_skin, "template skin mapped into the target")),
+        (
+            args.output.join("template_cage.obj"),
+            cage_obj(&result.template_cage, "template cage"),
+        ),
+        (
+            args.output.join("target_cage.obj"),
+            cage_obj(&result.target_cage, "target cage"),
+        ),
+        (
+            args.output.join("mapped_skin.obj"),
+            with_positions(
+                &template_polygons,
+                &result.mapped_skin,
+                "template skin mapped into the target",
+            ),
+        ),
     ];
     let mut offset = 0;
     for (path, mesh) in args.embed.iter().zip(&embedded) {
         let mapped = &result.mapped_embedded[offset..offset + mesh.positions.len()];
         offset += mesh.positions.len();
         let name = path.file_name().map(PathBuf::from).unwrap_or_default();
-        files.push((args.output.join(name), with_positions(mesh, mapped, "mapped into the target by cagecast")));
+        files.push((
+            args.output.join(name),
+            with_positions(mesh, mapped, "mapped into the target by cagecast"),
+        ));
     }
     let report = report_json(args, &result, read_ms, elapsed_ms(started));
     if let Some(path) = &args.report {
-        files.push((path.clone(), serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?));
+        files.push((
+            path.clone(),
+            serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?,
+        ));
     }
     std::fs::create_dir_all(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
     write_all(&files)?;
@@ -98,11 +141,15 @@ fn check_embed_names(paths: &[PathBuf]) -> Result<(), String> {
     names.dedup();
     for reserved in ["template_cage.obj", "target_cage.obj", "mapped_skin.obj"] {
         if names.iter().any(|n| *n == reserved) {
-            return Err(format!("--embed file name {reserved} would overwrite a retarget output; rename it"));
+            return Err(format!(
+                "--embed file name {reserved} would overwrite a retarget output; rename it"
+            ));
         }
     }
     if names.len() != count {
-        return Err("two --embed files have the same name; their outputs would overwrite each other".into());
+        return Err(
+            "two --embed files have the same name; their outputs would overwrite each other".into(),
+        );
     }
     Ok(())
 }
@@ -121,12 +168,18 @@ pub fn write_all(files: &[(PathBuf, String)]) -> Result<(), String> {
 }
 
 pub fn cage_obj(cage: &cagecast::cage::Cage, header: &str) -> String {
-    obj::format_obj(&obj::triangles_to_polygons(&cage.positions, &cage.triangles), &format!("cagecast {header}"))
+    obj::format_obj(
+        &obj::triangles_to_polygons(&cage.positions, &cage.triangles),
+        &format!("cagecast {header}"),
+    )
 }
 
 /// The same faces and objects with new positions.
 pub fn with_positions(mesh: &PolygonMesh, positions: &[glam::DVec3], header: &str) -> String {
-    let moved = PolygonMesh { positions: positions.to_vec(), ..mesh.clone() };
+    let moved = PolygonMesh {
+        positions: positions.to_vec(),
+        ..mesh.clone()
+    };
     obj::format_obj(&moved, header)
 }
 
@@ -136,7 +189,12 @@ fn stats_json(stats: &cagecast::metrics::DistanceStats, diagonal: f64) -> serde_
             "max_percent": 100.0 * stats.max / diagonal })
 }
 
-fn report_json(args: &RetargetArgs, r: &Retargeted, read_ms: f64, total_ms: f64) -> serde_json::Value {
+fn report_json(
+    args: &RetargetArgs,
+    r: &Retargeted,
+    read_ms: f64,
+    total_ms: f64,
+) -> serde_json::Value {
     let d = r.fit.diagonal;
     json!({
         "template": { "skin": args.template_skin, "skeleton": args.template_skeleton },
@@ -186,4 +244,3 @@ fn print_summary(r: &Retargeted) {
         }
     }
 }
-

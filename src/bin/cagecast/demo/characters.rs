@@ -7,10 +7,10 @@ use super::subjects::{Muscles, Subject};
 use super::table::{figure, Table};
 use crate::retarget_command::{cage_obj, with_positions, write_all};
 use cagecast::cage::{build_cage_for_rig, Cage, CageOptions};
-use cagecast::repair::RepairOptions;
 use cagecast::mesh::Mesh;
 use cagecast::metrics::DistanceStats;
 use cagecast::progress::Progress;
+use cagecast::repair::RepairOptions;
 use cagecast::retarget::{retarget, skin_fit, Retargeted};
 use glam::DVec3;
 use rayon::prelude::*;
@@ -45,28 +45,77 @@ pub fn retarget_character(
     let callback = |step: &str, fraction: f64| stage.report(step, fraction);
     let progress = Progress::new(&callback);
     // The same build retarget starts from (the build is deterministic), kept for the pictures.
-    let (_, raw_cage) = build_cage_for_rig(&target.skin, &target.rig, &target.ends, options, Progress::none())
-        .map_err(|e| format!("{}: {e}", target.name))?;
-    let result = retarget(template.character(), target.character(), &muscles.mesh.positions, options, Some(repair), Some(skin_fit::DEFAULT_RADIUS), progress)
-        .map_err(|e| format!("{}: {e}", target.name))?;
+    let (_, raw_cage) = build_cage_for_rig(
+        &target.skin,
+        &target.rig,
+        &target.ends,
+        options,
+        Progress::none(),
+    )
+    .map_err(|e| format!("{}: {e}", target.name))?;
+    let result = retarget(
+        template.character(),
+        target.character(),
+        &muscles.mesh.positions,
+        options,
+        Some(repair),
+        Some(skin_fit::DEFAULT_RADIUS),
+        progress,
+    )
+    .map_err(|e| format!("{}: {e}", target.name))?;
     let folder = output.join(&target.name);
     std::fs::create_dir_all(&folder).map_err(|e| format!("{}: {e}", folder.display()))?;
     write_all(&[
-        (folder.join("template_cage.obj"), cage_obj(&result.template_cage, &format!("template cage, repaired with the cage of {}", target.name))),
-        (folder.join("target_cage.obj"), cage_obj(&result.target_cage, &format!("cage of {}, repaired with the template's", target.name))),
-        (folder.join("mapped_skin.obj"), with_positions(&template.polygons, &result.mapped_skin, "template skin mapped into the target")),
-        (folder.join(Muscles::FILE), with_positions(&muscles.mesh, &result.mapped_embedded, "mapped into the target by cagecast")),
+        (
+            folder.join("template_cage.obj"),
+            cage_obj(
+                &result.template_cage,
+                &format!("template cage, repaired with the cage of {}", target.name),
+            ),
+        ),
+        (
+            folder.join("target_cage.obj"),
+            cage_obj(
+                &result.target_cage,
+                &format!("cage of {}, repaired with the template's", target.name),
+            ),
+        ),
+        (
+            folder.join("mapped_skin.obj"),
+            with_positions(
+                &template.polygons,
+                &result.mapped_skin,
+                "template skin mapped into the target",
+            ),
+        ),
+        (
+            folder.join(Muscles::FILE),
+            with_positions(
+                &muscles.mesh,
+                &result.mapped_embedded,
+                "mapped into the target by cagecast",
+            ),
+        ),
     ])?;
     stage.report("closest points", 0.0);
     let vertex_distances = distances_to_surface(&result.mapped_skin, &target.skin);
     stage.report("closest points", 1.0);
-    Ok(CharacterRun { name: target.name.clone(), raw_cage, result, vertex_distances, seconds: started.elapsed().as_secs_f64() })
+    Ok(CharacterRun {
+        name: target.name.clone(),
+        raw_cage,
+        result,
+        vertex_distances,
+        seconds: started.elapsed().as_secs_f64(),
+    })
 }
 
 /// Distance from each point to the closest point of `surface` (in parallel, in point order).
 pub fn distances_to_surface(points: &[DVec3], surface: &Mesh) -> Vec<f64> {
     let bvh = surface.bvh();
-    points.par_iter().map(|&p| bvh.closest_point(p).map_or(f64::NAN, |c| c.distance)).collect()
+    points
+        .par_iter()
+        .map(|&p| bvh.closest_point(p).map_or(f64::NAN, |c| c.distance))
+        .collect()
 }
 
 /// "before -> after" of a repair count.
@@ -80,11 +129,23 @@ pub fn cage_table(template: &Subject, template_cage: &Cage, runs: &[CharacterRun
     let mut table = Table::new(
         "Cages: construction and repair (each target's cage repaired together with the template's)",
         &[
-            "character", "cage v", "cage t", "rays replaced", "folds", "pairs", "template folds", "template pairs", "moved v", "sphere s",
+            "character",
+            "cage v",
+            "cage t",
+            "rays replaced",
+            "folds",
+            "pairs",
+            "template folds",
+            "template pairs",
+            "moved v",
+            "sphere s",
             "repair s",
         ],
     );
-    let before = runs.first().and_then(|r| r.result.template_repair.as_ref()).map(|(r, _)| r.before);
+    let before = runs
+        .first()
+        .and_then(|r| r.result.template_repair.as_ref())
+        .map(|(r, _)| r.before);
     table.push(vec![
         format!("{} (as built)", template.name),
         template_cage.positions.len().to_string(),
@@ -101,12 +162,20 @@ pub fn cage_table(template: &Subject, template_cage: &Cage, runs: &[CharacterRun
             r.target_cage.triangles.len().to_string(),
             r.target_cage.stats.rays_replaced.to_string(),
         ];
-        if let (Some((target, target_sphere)), Some((template, template_sphere))) = (&r.target_repair, &r.template_repair) {
+        if let (Some((target, target_sphere)), Some((template, template_sphere))) =
+            (&r.target_repair, &r.template_repair)
+        {
             row.extend([
                 change(target.before.sphere_folds, target.after.sphere_folds),
-                change(target.before.intersecting_pairs, target.after.intersecting_pairs),
+                change(
+                    target.before.intersecting_pairs,
+                    target.after.intersecting_pairs,
+                ),
                 change(template.before.sphere_folds, template.after.sphere_folds),
-                change(template.before.intersecting_pairs, template.after.intersecting_pairs),
+                change(
+                    template.before.intersecting_pairs,
+                    template.after.intersecting_pairs,
+                ),
                 (target.moved_vertices + template.moved_vertices).to_string(),
                 figure(Some(target_sphere.seconds + template_sphere.seconds), 2),
                 figure(Some(target.seconds), 2),
@@ -131,7 +200,9 @@ pub fn fit_table(runs: &[CharacterRun]) -> Table {
     );
     for run in runs {
         let (r, f) = (&run.result, &run.result.fit);
-        let percent = |stats: &DistanceStats, value: fn(&DistanceStats) -> f64| figure(Some(f.percent(value(stats))), 3);
+        let percent = |stats: &DistanceStats, value: fn(&DistanceStats) -> f64| {
+            figure(Some(f.percent(value(stats))), 3)
+        };
         table.push(vec![
             run.name.clone(),
             r.target_cage.positions.len().to_string(),

@@ -45,17 +45,30 @@ mod tests {
     use super::*;
 
     fn picture(file: &str, section: &str) -> Picture {
-        Picture { file: file.into(), section: section.into(), title: format!("the {file}"), width: 10, height: 20 }
+        Picture {
+            file: file.into(),
+            section: section.into(),
+            title: format!("the {file}"),
+            width: 10,
+            height: 20,
+        }
     }
 
     #[test]
     fn every_picture_and_table_is_on_the_page_without_scripts() {
         let mut table = Table::new("Fit", &["character", "mean %"]);
         table.push(vec!["fat".into(), "0.15".into()]);
-        let pictures = [picture("a.png", "fat"), picture("b.png", "fat"), picture("c.png", "density")];
+        let pictures = [
+            picture("a.png", "fat"),
+            picture("b.png", "fat"),
+            picture("c.png", "density"),
+        ];
         let html = index_page("intro & more", &[&table], &pictures);
         for p in &pictures {
-            assert!(html.contains(&format!("<img src=\"pictures/{}\" width=\"10\" height=\"20\"", p.file)));
+            assert!(html.contains(&format!(
+                "<img src=\"pictures/{}\" width=\"10\" height=\"20\"",
+                p.file
+            )));
         }
         assert_eq!(html.matches("<h2>fat</h2>").count(), 1);
         assert!(html.contains("<h2>density</h2>"));

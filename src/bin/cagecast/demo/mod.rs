@@ -28,8 +28,8 @@ use cagecast::repair::RepairOptions;
 use cagecast::sample_data::CHARACTERS;
 use characters::{cage_table, fit_table, retarget_character, CharacterRun};
 use pictures::{render_all, Job, PLOT};
-use repairs::REPAIR_CHARACTER;
 use rayon::prelude::*;
+use repairs::REPAIR_CHARACTER;
 use stages::{Display, Reporter, Stage};
 use std::path::PathBuf;
 use subjects::{Muscles, Subject};
@@ -67,13 +67,26 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
     let stage = reporter.stage("load");
     let template = Subject::load(TEMPLATE)?;
     let muscles = Muscles::load()?;
-    let targets: Vec<Subject> = names.iter().map(|name| Subject::load(name)).collect::<Result<_, _>>()?;
-    stage.finish(&format!("{} characters, {} muscles", targets.len() + 1, muscles.objects.len()));
+    let targets: Vec<Subject> = names
+        .iter()
+        .map(|name| Subject::load(name))
+        .collect::<Result<_, _>>()?;
+    stage.finish(&format!(
+        "{} characters, {} muscles",
+        targets.len() + 1,
+        muscles.objects.len()
+    ));
 
     let stage = reporter.stage(TEMPLATE);
     let callback = |step: &str, fraction: f64| stage.report(step, fraction);
-    let (_, template_cage) = build_cage_for_rig(&template.skin, &template.rig, &template.ends, &options, Progress::new(&callback))
-        .map_err(|e| format!("{TEMPLATE}: {e}"))?;
+    let (_, template_cage) = build_cage_for_rig(
+        &template.skin,
+        &template.rig,
+        &template.ends,
+        &options,
+        Progress::new(&callback),
+    )
+    .map_err(|e| format!("{TEMPLATE}: {e}"))?;
     stage.finish(&format!("{} cage vertices", template_cage.positions.len()));
 
     // The repair runs mostly on one thread, the mapping and the measures on all: the
@@ -91,34 +104,62 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
                 .par_iter()
                 .zip(&stages)
                 .map(|(target, stage)| {
-                    let run = retarget_character(&template, target, &muscles, (&options, &repair), &args.output, stage)?;
+                    let run = retarget_character(
+                        &template,
+                        target,
+                        &muscles,
+                        (&options, &repair),
+                        &args.output,
+                        stage,
+                    )?;
                     let fit = &run.result.fit;
-                    stage.finish(&format!("fit mean {:.3}%, max {:.3}%", fit.percent(fit.mapped_to_target.mean), fit.percent(fit.mapped_to_target.max)));
+                    stage.finish(&format!(
+                        "fit mean {:.3}%, max {:.3}%",
+                        fit.percent(fit.mapped_to_target.mean),
+                        fit.percent(fit.mapped_to_target.max)
+                    ));
                     Ok(run)
                 })
                 .collect::<Vec<Result<CharacterRun, String>>>()
         },
         || match &sweep_stage {
             Some(stage) => {
-                let target = sweep_target.as_ref().or_else(|| targets.iter().find(|t| t.name == SWEEP_CHARACTER));
-                let points = target.map(|target| run_sweep(&template, target, args.sweep_steps, stage)).unwrap_or_default();
+                let target = sweep_target
+                    .as_ref()
+                    .or_else(|| targets.iter().find(|t| t.name == SWEEP_CHARACTER));
+                let points = target
+                    .map(|target| run_sweep(&template, target, args.sweep_steps, stage))
+                    .unwrap_or_default();
                 stage.finish(&format!("{} densities", points.len()));
                 points
             }
             None => Vec::new(),
         },
     );
-    let runs = runs.into_iter().collect::<Result<Vec<CharacterRun>, String>>()?;
+    let runs = runs
+        .into_iter()
+        .collect::<Result<Vec<CharacterRun>, String>>()?;
 
     let stage = reporter.stage("pictures");
     stage.report("sphere", 0.0);
     let repaired = repair_pictures(&targets, &runs)?;
     stage.report("sphere", 1.0);
-    let jobs = picture_jobs(&template, &template_cage, &targets, &runs, &muscles, repaired.as_ref(), &sweep_points);
+    let jobs = picture_jobs(
+        &template,
+        &template_cage,
+        &targets,
+        &runs,
+        &muscles,
+        repaired.as_ref(),
+        &sweep_points,
+    );
     let pictures = render_all(&jobs, &args.output.join("pictures"), &stage)?;
     stage.finish(&format!("{} pictures", pictures.len()));
 
-    let mut tables = vec![cage_table(&template, &template_cage, &runs), fit_table(&runs)];
+    let mut tables = vec![
+        cage_table(&template, &template_cage, &runs),
+        fit_table(&runs),
+    ];
     if !sweep_points.is_empty() {
         tables.push(sweep_table(&sweep_points));
     }
@@ -132,8 +173,11 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
     );
     let page = args.output.join("index.html");
     let tables_ref: Vec<&Table> = tables.iter().collect();
-    cagecast::io::write_atomically(&page, html::index_page(&intro, &tables_ref, &pictures).as_bytes())
-        .map_err(|e| format!("{}: {e}", page.display()))?;
+    cagecast::io::write_atomically(
+        &page,
+        html::index_page(&intro, &tables_ref, &pictures).as_bytes(),
+    )
+    .map_err(|e| format!("{}: {e}", page.display()))?;
     for table in &tables {
         println!("{}", table.to_text());
     }
@@ -144,11 +188,25 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
 
 /// The characters to retarget into: all but the template, or those `list` names.
 fn target_names(list: Option<&str>) -> Result<Vec<String>, String> {
-    let others: Vec<&str> = CHARACTERS.iter().copied().filter(|&n| n != TEMPLATE).collect();
-    let Some(list) = list else { return Ok(others.iter().map(|n| n.to_string()).collect()) };
-    let names: Vec<String> = list.split(',').map(str::trim).filter(|n| !n.is_empty()).map(String::from).collect();
+    let others: Vec<&str> = CHARACTERS
+        .iter()
+        .copied()
+        .filter(|&n| n != TEMPLATE)
+        .collect();
+    let Some(list) = list else {
+        return Ok(others.iter().map(|n| n.to_string()).collect());
+    };
+    let names: Vec<String> = list
+        .split(',')
+        .map(str::trim)
+        .filter(|n| !n.is_empty())
+        .map(String::from)
+        .collect();
     match names.iter().find(|n| !others.contains(&n.as_str())) {
-        Some(unknown) => Err(format!("--characters: '{unknown}' is not one of {}", others.join(", "))),
+        Some(unknown) => Err(format!(
+            "--characters: '{unknown}' is not one of {}",
+            others.join(", ")
+        )),
         None if names.is_empty() => Err("--characters names no character".into()),
         None => Ok(names),
     }
@@ -163,10 +221,25 @@ struct RepairPictures<'a> {
     after: repairs::Problems,
 }
 
-fn repair_pictures<'a>(targets: &'a [Subject], runs: &'a [CharacterRun]) -> Result<Option<RepairPictures<'a>>, String> {
-    let Some((subject, run)) = targets.iter().zip(runs).find(|(t, _)| t.name == REPAIR_CHARACTER) else { return Ok(None) };
-    let (before, after) = repairs::problems_before_and_after(subject, &run.raw_cage, &run.result.target_cage)?;
-    Ok(Some(RepairPictures { subject, run, before, after }))
+fn repair_pictures<'a>(
+    targets: &'a [Subject],
+    runs: &'a [CharacterRun],
+) -> Result<Option<RepairPictures<'a>>, String> {
+    let Some((subject, run)) = targets
+        .iter()
+        .zip(runs)
+        .find(|(t, _)| t.name == REPAIR_CHARACTER)
+    else {
+        return Ok(None);
+    };
+    let (before, after) =
+        repairs::problems_before_and_after(subject, &run.raw_cage, &run.result.target_cage)?;
+    Ok(Some(RepairPictures {
+        subject,
+        run,
+        before,
+        after,
+    }))
 }
 
 /// Every picture the demo draws, in page order.
@@ -180,22 +253,49 @@ fn picture_jobs<'a>(
     sweep_points: &'a [SweepPoint],
 ) -> Vec<Job<'a>> {
     let mut jobs = vec![
-        Job::new("template_cage.png".into(), TEMPLATE, "The template's cage as built, over its skin, with the cage skeleton (paper Fig. 9 c)".into(), || {
-            pictures::cage_on_skin(template, template_cage)
-        }),
-        Job::new("template_muscles.png".into(), TEMPLATE, "The template's muscle pack inside its skin (paper Fig. 9 b)".into(), || {
-            pictures::muscles_in_skin(template, muscles, &muscles.mesh.positions, "template muscles")
-        }),
+        Job::new(
+            "template_cage.png".into(),
+            TEMPLATE,
+            "The template's cage as built, over its skin, with the cage skeleton (paper Fig. 9 c)"
+                .into(),
+            || pictures::cage_on_skin(template, template_cage),
+        ),
+        Job::new(
+            "template_muscles.png".into(),
+            TEMPLATE,
+            "The template's muscle pack inside its skin (paper Fig. 9 b)".into(),
+            || {
+                pictures::muscles_in_skin(
+                    template,
+                    muscles,
+                    &muscles.mesh.positions,
+                    "template muscles",
+                )
+            },
+        ),
     ];
     for (target, run) in targets.iter().zip(runs) {
         let name = target.name.as_str();
         let r = &run.result;
-        jobs.push(Job::new(format!("{name}_cage.png"), name, format!("The cage of {name}, repaired, over its skin, with its cage skeleton"), move || {
-            pictures::cage_on_skin(target, &r.target_cage)
-        }));
-        jobs.push(Job::new(format!("{name}_muscles.png"), name, format!("The template's muscles retargeted into {name}"), move || {
-            pictures::muscles_in_skin(target, muscles, &r.mapped_embedded, &format!("muscles in {name}"))
-        }));
+        jobs.push(Job::new(
+            format!("{name}_cage.png"),
+            name,
+            format!("The cage of {name}, repaired, over its skin, with its cage skeleton"),
+            move || pictures::cage_on_skin(target, &r.target_cage),
+        ));
+        jobs.push(Job::new(
+            format!("{name}_muscles.png"),
+            name,
+            format!("The template's muscles retargeted into {name}"),
+            move || {
+                pictures::muscles_in_skin(
+                    target,
+                    muscles,
+                    &r.mapped_embedded,
+                    &format!("muscles in {name}"),
+                )
+            },
+        ));
         jobs.push(Job::new(
             format!("{name}_fit.png"),
             name,
@@ -242,7 +342,19 @@ fn picture_jobs<'a>(
 }
 
 fn fit_picture(template: &Subject, target: &Subject, run: &CharacterRun) -> Result<Image, String> {
-    let max = run.vertex_distances.iter().copied().fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+    let max = run
+        .vertex_distances
+        .iter()
+        .copied()
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
     let caption = format!("template skin mapped into {}", target.name);
-    pictures::fit_heatmap(&caption, &run.result.mapped_skin, template.skin.triangles(), &run.vertex_distances, max, target.skin.diagonal())
+    pictures::fit_heatmap(
+        &caption,
+        &run.result.mapped_skin,
+        template.skin.triangles(),
+        &run.vertex_distances,
+        max,
+        target.skin.diagonal(),
+    )
 }

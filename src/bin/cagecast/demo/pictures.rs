@@ -10,7 +10,9 @@ use super::subjects::{Muscles, Subject};
 use crate::render::camera::View;
 use crate::render::compose::side_by_side;
 use crate::render::raster::{Image, Rgb};
-use crate::render::scenes::{render_cage_on_skin, render_embedded_in_silhouette, render_heatmap, render_region};
+use crate::render::scenes::{
+    render_cage_on_skin, render_embedded_in_silhouette, render_heatmap, render_region,
+};
 use crate::render::{MeshRef, RenderError};
 use cagecast::cage::Cage;
 use cagecast::io::write_atomically;
@@ -60,7 +62,12 @@ impl<'a> Job<'a> {
         title: String,
         render: impl Fn() -> Result<Image, String> + Send + Sync + 'a,
     ) -> Job<'a> {
-        Job { file, section: section.to_string(), title, render: Box::new(render) }
+        Job {
+            file,
+            section: section.to_string(),
+            title,
+            render: Box::new(render),
+        }
     }
 }
 
@@ -74,8 +81,14 @@ pub fn render_all(jobs: &[Job], folder: &Path, stage: &Stage) -> Result<Vec<Pict
         .par_iter()
         .map(|job| {
             let image = (job.render)().map_err(|e| format!("{}: {e}", job.file))?;
-            let bytes = image.to_png_bytes().map_err(|e| format!("{}: {e}", job.file))?;
-            stage.count("render", done.fetch_add(1, Ordering::Relaxed) + 1, jobs.len());
+            let bytes = image
+                .to_png_bytes()
+                .map_err(|e| format!("{}: {e}", job.file))?;
+            stage.count(
+                "render",
+                done.fetch_add(1, Ordering::Relaxed) + 1,
+                jobs.len(),
+            );
             Ok((bytes, image.width(), image.height()))
         })
         .collect();
@@ -84,7 +97,13 @@ pub fn render_all(jobs: &[Job], folder: &Path, stage: &Stage) -> Result<Vec<Pict
         let (bytes, width, height) = outcome?;
         let path = folder.join(&job.file);
         write_atomically(&path, &bytes).map_err(|e| format!("{}: {e}", path.display()))?;
-        pictures.push(Picture { file: job.file.clone(), section: job.section.clone(), title: job.title.clone(), width, height });
+        pictures.push(Picture {
+            file: job.file.clone(),
+            section: job.section.clone(),
+            title: job.title.clone(),
+            width,
+            height,
+        });
     }
     Ok(pictures)
 }
@@ -97,7 +116,10 @@ fn front_and_side(
 ) -> Result<Image, String> {
     let front_image = render(View::Front, front).map_err(|e| e.to_string())?;
     let side_image = render(View::Side, side).map_err(|e| e.to_string())?;
-    Ok(side_by_side(&[(&front_image, &format!("{caption}, front")), (&side_image, "side")]))
+    Ok(side_by_side(&[
+        (&front_image, &format!("{caption}, front")),
+        (&side_image, "side"),
+    ]))
 }
 
 fn skin_ref(subject: &Subject) -> Result<MeshRef<'_>, RenderError> {
@@ -116,14 +138,21 @@ pub fn cage_on_skin(subject: &Subject, cage: &Cage) -> Result<Image, String> {
 
 /// Muscles (at `positions`, the muscle pack's vertex order) inside `subject`'s translucent
 /// skin, one colour per muscle (left and right of a pair alike).
-pub fn muscles_in_skin(subject: &Subject, muscles: &Muscles, positions: &[DVec3], caption: &str) -> Result<Image, String> {
+pub fn muscles_in_skin(
+    subject: &Subject,
+    muscles: &Muscles,
+    positions: &[DVec3],
+    caption: &str,
+) -> Result<Image, String> {
     let colours = muscle_colours(muscles.objects.iter().map(|(name, _)| name.as_str()));
     front_and_side(caption, (FRONT, SIDE), |view, size| {
         let parts = muscles
             .objects
             .iter()
             .zip(&colours)
-            .map(|((name, triangles), &colour)| Ok((MeshRef::new(name, positions, triangles)?, colour)))
+            .map(|((name, triangles), &colour)| {
+                Ok((MeshRef::new(name, positions, triangles)?, colour))
+            })
             .collect::<Result<Vec<_>, RenderError>>()?;
         render_embedded_in_silhouette(skin_ref(subject)?, &parts, view, size)
     })
@@ -152,12 +181,20 @@ pub type MarkedCage<'a> = (&'a Cage, (&'a [usize], &'a [usize]), &'a str);
 /// A zoom on a region of the body (paper Fig. 10): the cage before the repair and after,
 /// side by side, from the front, each with its intersecting faces in red and its folded ones
 /// in amber.
-pub fn repair_region(subject: &Subject, region: (DVec3, DVec3), before: MarkedCage, after: MarkedCage) -> Result<Image, String> {
+pub fn repair_region(
+    subject: &Subject,
+    region: (DVec3, DVec3),
+    before: MarkedCage,
+    after: MarkedCage,
+) -> Result<Image, String> {
     let draw = |(cage, faces, _): MarkedCage| -> Result<Image, RenderError> {
         let cage = MeshRef::new("cage", &cage.positions, &cage.triangles)?;
         render_region(skin_ref(subject)?, cage, faces, region, View::Front, REGION)
     };
-    let (left, right) = (draw(before).map_err(|e| e.to_string())?, draw(after).map_err(|e| e.to_string())?);
+    let (left, right) = (
+        draw(before).map_err(|e| e.to_string())?,
+        draw(after).map_err(|e| e.to_string())?,
+    );
     Ok(side_by_side(&[(&left, before.2), (&right, after.2)]))
 }
 
@@ -169,7 +206,10 @@ pub fn muscle_colours<'n>(names: impl Iterator<Item = &'n str>) -> Vec<Rgb> {
     let mut groups: Vec<&str> = Vec::new();
     let group_of: Vec<usize> = names
         .map(|name| {
-            let group = name.strip_suffix("_l").or_else(|| name.strip_suffix("_r")).unwrap_or(name);
+            let group = name
+                .strip_suffix("_l")
+                .or_else(|| name.strip_suffix("_r"))
+                .unwrap_or(name);
             groups.iter().position(|g| *g == group).unwrap_or_else(|| {
                 groups.push(group);
                 groups.len() - 1
@@ -180,7 +220,12 @@ pub fn muscle_colours<'n>(names: impl Iterator<Item = &'n str>) -> Vec<Rgb> {
     let step = hue_step(count);
     group_of
         .iter()
-        .map(|&g| hue_colour(((g * step) % count) as f64 / count as f64, if g % 2 == 0 { 0.92 } else { 0.72 }))
+        .map(|&g| {
+            hue_colour(
+                ((g * step) % count) as f64 / count as f64,
+                if g % 2 == 0 { 0.92 } else { 0.72 },
+            )
+        })
         .collect()
 }
 
@@ -223,10 +268,23 @@ mod tests {
 
     /// The closed box [-1, 1]^3, 12 triangles facing out.
     fn unit_box() -> Mesh {
-        let positions: Vec<DVec3> =
-            (0..8).map(|i| DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64) * 2.0 - 1.0).collect();
-        let quads = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
-        let triangles: Vec<[u32; 3]> = quads.iter().flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]]).collect();
+        let positions: Vec<DVec3> = (0..8)
+            .map(|i| {
+                DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64) * 2.0 - 1.0
+            })
+            .collect();
+        let quads = [
+            [0, 2, 3, 1],
+            [4, 5, 7, 6],
+            [0, 1, 5, 4],
+            [2, 6, 7, 3],
+            [0, 4, 6, 2],
+            [1, 3, 7, 5],
+        ];
+        let triangles: Vec<[u32; 3]> = quads
+            .iter()
+            .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
+            .collect();
         Mesh::from_triangles(&positions, &triangles).unwrap()
     }
 
@@ -236,8 +294,10 @@ mod tests {
     fn leaning_grid() -> (Vec<DVec3>, Vec<[u32; 3]>) {
         let n = 9u32;
         let at = |k: u32| -0.9 + 1.8 * f64::from(k) / f64::from(n - 1);
-        let positions =
-            (0..n * n).map(|i| (at(i % n), at(i / n))).map(|(x, y)| DVec3::new(x, y, 1.05 + 0.25 * (x + 0.9))).collect();
+        let positions = (0..n * n)
+            .map(|i| (at(i % n), at(i / n)))
+            .map(|(x, y)| DVec3::new(x, y, 1.05 + 0.25 * (x + 0.9)))
+            .collect();
         let triangles = (0..n - 1)
             .flat_map(|row| (0..n - 1).map(move |col| row * n + col))
             .flat_map(|i| [[i, i + 1, i + n + 1], [i, i + n + 1, i + n]])
@@ -257,7 +317,9 @@ mod tests {
         // The front panel's middle row: the first run of rainbow pixels is the grid, whose
         // distance runs linearly from 0.05 to 0.5 across it.
         let row = image.height() / 2;
-        let read: Vec<Option<f64>> = (0..image.width()).map(|x| image.pixel(x, row).and_then(value_of_colour)).collect();
+        let read: Vec<Option<f64>> = (0..image.width())
+            .map(|x| image.pixel(x, row).and_then(value_of_colour))
+            .collect();
         let start = read.iter().position(Option::is_some).unwrap();
         let length = read[start..].iter().take_while(|v| v.is_some()).count();
         assert!(length > 300, "the grid spans {length} pixels");
@@ -265,7 +327,10 @@ mod tests {
         for x in start + 4..start + length - 4 {
             let expected = lo + (hi - lo) * ((x - start) as f64 + 0.5) / length as f64;
             let shown = read[x].unwrap() * max;
-            assert!((shown - expected).abs() < 0.02 * max, "pixel {x}: shows {shown}, the distance there is {expected}");
+            assert!(
+                (shown - expected).abs() < 0.02 * max,
+                "pixel {x}: shows {shown}, the distance there is {expected}"
+            );
         }
     }
 
@@ -273,13 +338,24 @@ mod tests {
     fn pictures_render_to_the_same_bytes_twice() {
         let (grid, triangles) = leaning_grid();
         let distances: Vec<f64> = grid.iter().map(|p| p.x + 1.0).collect();
-        let render = || fit_heatmap("grid", &grid, &triangles, &distances, 2.0, 10.0).unwrap().to_png_bytes().unwrap();
+        let render = || {
+            fit_heatmap("grid", &grid, &triangles, &distances, 2.0, 10.0)
+                .unwrap()
+                .to_png_bytes()
+                .unwrap()
+        };
         assert_eq!(render(), render());
     }
 
     #[test]
     fn mirrored_muscles_share_a_colour_and_every_group_has_its_own() {
-        let names = ["deltoid_l", "biceps_l", "deltoid_r", "trapezius", "biceps_r"];
+        let names = [
+            "deltoid_l",
+            "biceps_l",
+            "deltoid_r",
+            "trapezius",
+            "biceps_r",
+        ];
         let colours = muscle_colours(names.into_iter());
         assert_eq!(colours[0], colours[2]);
         assert_eq!(colours[1], colours[4]);
@@ -288,7 +364,11 @@ mod tests {
         let mut distinct = colours.clone();
         distinct.sort_unstable();
         distinct.dedup();
-        assert_eq!(distinct.len(), 17, "one colour per muscle group of the pack");
+        assert_eq!(
+            distinct.len(),
+            17,
+            "one colour per muscle group of the pack"
+        );
     }
 
     #[test]
@@ -297,7 +377,11 @@ mod tests {
             let step = hue_step(count);
             let mut seen: Vec<usize> = (0..count).map(|g| (g * step) % count).collect();
             seen.sort_unstable();
-            assert_eq!(seen, (0..count).collect::<Vec<_>>(), "{count} groups, step {step}");
+            assert_eq!(
+                seen,
+                (0..count).collect::<Vec<_>>(),
+                "{count} groups, step {step}"
+            );
         }
         assert_eq!(hue_step(17), 7);
     }

@@ -52,8 +52,13 @@ pub struct Reporter {
 
 impl Reporter {
     pub fn new(display: Display) -> Reporter {
-        let bars = (display == Display::Bars).then(|| MultiProgress::with_draw_target(ProgressDrawTarget::stderr()));
-        Reporter { display, started: Instant::now(), bars }
+        let bars = (display == Display::Bars)
+            .then(|| MultiProgress::with_draw_target(ProgressDrawTarget::stderr()));
+        Reporter {
+            display,
+            started: Instant::now(),
+            bars,
+        }
     }
 
     /// Seconds since the run started.
@@ -64,12 +69,23 @@ impl Reporter {
     /// Starts showing the stage `name` (e.g. "fat", "pictures").
     pub fn stage(&self, name: &str) -> Stage<'_> {
         let bar = self.bars.as_ref().map(|bars| {
-            let waiting = ProgressStyle::with_template(WAITING_TEMPLATE).unwrap_or_else(|_| ProgressStyle::default_bar());
-            let bar = bars.add(ProgressBar::new(BAR_STEPS).with_style(waiting).with_prefix(name.to_string()));
+            let waiting = ProgressStyle::with_template(WAITING_TEMPLATE)
+                .unwrap_or_else(|_| ProgressStyle::default_bar());
+            let bar = bars.add(
+                ProgressBar::new(BAR_STEPS)
+                    .with_style(waiting)
+                    .with_prefix(name.to_string()),
+            );
             bar.enable_steady_tick(TICK);
             bar
         });
-        Stage { reporter: self, name: name.to_string(), bar, step: Mutex::new(Step::default()), started: OnceLock::new() }
+        Stage {
+            reporter: self,
+            name: name.to_string(),
+            bar,
+            step: Mutex::new(Step::default()),
+            started: OnceLock::new(),
+        }
     }
 
     fn log(&self, line: &str) {
@@ -81,7 +97,9 @@ impl Reporter {
 
 /// A running stage's bar.
 fn running_style() -> ProgressStyle {
-    ProgressStyle::with_template(BAR_TEMPLATE).unwrap_or_else(|_| ProgressStyle::default_bar()).progress_chars("=> ")
+    ProgressStyle::with_template(BAR_TEMPLATE)
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> ")
 }
 
 /// The library step a stage is in and how far it got.
@@ -114,10 +132,16 @@ impl Stage<'_> {
             }
             Instant::now()
         });
-        let Ok(mut current) = self.step.lock() else { return true };
+        let Ok(mut current) = self.step.lock() else {
+            return true;
+        };
         let restarted = current.logged && fraction < current.fraction;
         if current.name != step || restarted {
-            *current = Step { name: step.to_string(), fraction: 0.0, logged: false };
+            *current = Step {
+                name: step.to_string(),
+                fraction: 0.0,
+                logged: false,
+            };
             if let Some(bar) = &self.bar {
                 bar.set_message(step.to_string());
             }
@@ -140,7 +164,9 @@ impl Stage<'_> {
 
     /// Seconds since the stage's first report (0 before it).
     pub fn elapsed(&self) -> f64 {
-        self.started.get().map_or(0.0, |t| t.elapsed().as_secs_f64())
+        self.started
+            .get()
+            .map_or(0.0, |t| t.elapsed().as_secs_f64())
     }
 
     /// Ends the stage, leaving `summary` on its line.
@@ -152,7 +178,11 @@ impl Stage<'_> {
                 bar.set_position(BAR_STEPS);
                 bar.finish_with_message(summary.to_string());
             }
-            None => self.reporter.log(&format!("{}: {summary} ({:.1} s)", self.name, self.elapsed())),
+            None => self.reporter.log(&format!(
+                "{}: {summary} ({:.1} s)",
+                self.name,
+                self.elapsed()
+            )),
         }
     }
 }

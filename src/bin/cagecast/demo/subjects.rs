@@ -25,19 +25,38 @@ impl Subject {
         let polygons = read_obj(&skin_path)?;
         let skin = inputs::skin_from_polygons(&polygons, &skin_path)?;
         let rig = inputs::read_rig(&folder().join(format!("{name}.skeleton.json")))?;
-        let ends = rig.find_all(&END_JOINTS).map_err(|e| format!("{name}.skeleton.json: {e}"))?;
-        Ok(Subject { name: name.to_string(), polygons, skin, rig, ends })
+        let ends = rig
+            .find_all(&END_JOINTS)
+            .map_err(|e| format!("{name}.skeleton.json: {e}"))?;
+        Ok(Subject {
+            name: name.to_string(),
+            polygons,
+            skin,
+            rig,
+            ends,
+        })
     }
 
     pub fn character(&self) -> Character<'_> {
-        Character { skin: &self.skin, rig: &self.rig, end_joints: &self.ends }
+        Character {
+            skin: &self.skin,
+            rig: &self.rig,
+            end_joints: &self.ends,
+        }
     }
 
     /// The cage skeleton's bones (pairs of joint positions) and joints, to draw.
     pub fn cage_skeleton_lines(&self) -> Result<(Vec<[DVec3; 2]>, Vec<DVec3>), String> {
-        let skeleton = CageSkeleton::new(&self.rig, &self.ends).map_err(|e| format!("{}: {e}", self.name))?;
-        let bones = skeleton.bones().iter().map(|&[a, b]| [skeleton.position(a), skeleton.position(b)]).collect();
-        let joints = (0..skeleton.len()).map(|node| skeleton.position(node)).collect();
+        let skeleton =
+            CageSkeleton::new(&self.rig, &self.ends).map_err(|e| format!("{}: {e}", self.name))?;
+        let bones = skeleton
+            .bones()
+            .iter()
+            .map(|&[a, b]| [skeleton.position(a), skeleton.position(b)])
+            .collect();
+        let joints = (0..skeleton.len())
+            .map(|node| skeleton.position(node))
+            .collect();
         Ok((bones, joints))
     }
 }
@@ -57,7 +76,12 @@ impl Muscles {
         let objects = mesh
             .objects
             .iter()
-            .map(|object| (object.name.clone(), mesh.fan_triangles(object.first_face..object.first_face + object.face_count)))
+            .map(|object| {
+                (
+                    object.name.clone(),
+                    mesh.fan_triangles(object.first_face..object.first_face + object.face_count),
+                )
+            })
             .collect();
         Ok(Muscles { mesh, objects })
     }
@@ -72,8 +96,16 @@ mod tests {
         let muscles = Muscles::load().unwrap();
         assert!(muscles.objects.len() >= 30);
         assert!(muscles.objects.iter().any(|(name, _)| name == "deltoid_l"));
-        let quads_and_more: usize = muscles.mesh.face_counts.iter().map(|&c| c as usize - 2).sum();
-        assert_eq!(muscles.objects.iter().map(|(_, t)| t.len()).sum::<usize>(), quads_and_more);
+        let quads_and_more: usize = muscles
+            .mesh
+            .face_counts
+            .iter()
+            .map(|&c| c as usize - 2)
+            .sum();
+        assert_eq!(
+            muscles.objects.iter().map(|(_, t)| t.len()).sum::<usize>(),
+            quads_and_more
+        );
     }
 
     #[test]

@@ -8,12 +8,12 @@ use super::table::{figure, Table};
 use crate::render::plot::line_plot;
 use crate::render::raster::Image;
 use cagecast::cage::{build_cage_for_rig, CageOptions};
-use cagecast::progress::Progress;
 use cagecast::metrics::per_vertex_error;
 use cagecast::mvc::map_points;
+use cagecast::progress::Progress;
+use cagecast::retarget::check_same_connectivity;
 use cagecast::retarget::fit::region_distance;
 use cagecast::retarget::region::body_region;
-use cagecast::retarget::check_same_connectivity;
 use std::time::Instant;
 
 /// The character the sweep retargets into.
@@ -28,9 +28,24 @@ pub struct Parameter {
 }
 
 pub const PARAMETERS: [Parameter; 3] = [
-    Parameter { name: "d_c", label: "d_c (cross-section)", values: [4, 6, 8, 10, 12], density: |v| (v, 8, 4) },
-    Parameter { name: "d_b", label: "d_b (bone sections)", values: [2, 4, 6, 8, 10], density: |v| (8, v, 4) },
-    Parameter { name: "d_r", label: "d_r (junction rings)", values: [1, 2, 3, 4, 5], density: |v| (8, 8, v) },
+    Parameter {
+        name: "d_c",
+        label: "d_c (cross-section)",
+        values: [4, 6, 8, 10, 12],
+        density: |v| (v, 8, 4),
+    },
+    Parameter {
+        name: "d_b",
+        label: "d_b (bone sections)",
+        values: [2, 4, 6, 8, 10],
+        density: |v| (8, v, 4),
+    },
+    Parameter {
+        name: "d_r",
+        label: "d_r (junction rings)",
+        values: [1, 2, 3, 4, 5],
+        density: |v| (8, 8, v),
+    },
 ];
 
 /// The fit at one density.
@@ -54,13 +69,26 @@ pub struct SweepPoint {
 
 /// The densities of the sweep, the first `steps` values of each parameter, in table order.
 pub fn plan(steps: usize) -> Vec<(&'static str, u32, (u32, u32, u32))> {
-    PARAMETERS.iter().flat_map(|p| p.values.iter().take(steps).map(move |&v| (p.name, v, (p.density)(v)))).collect()
+    PARAMETERS
+        .iter()
+        .flat_map(|p| {
+            p.values
+                .iter()
+                .take(steps)
+                .map(move |&v| (p.name, v, (p.density)(v)))
+        })
+        .collect()
 }
 
 /// Retargets the template skin into `target` at every density of [`plan`] with the cages as
 /// built (no repair: it takes several seconds per density); a density shared by several
 /// parameters is computed once.
-pub fn run_sweep(template: &Subject, target: &Subject, steps: usize, stage: &Stage) -> Vec<SweepPoint> {
+pub fn run_sweep(
+    template: &Subject,
+    target: &Subject,
+    steps: usize,
+    stage: &Stage,
+) -> Vec<SweepPoint> {
     let planned = plan(steps);
     let mut unique: Vec<(u32, u32, u32)> = planned.iter().map(|p| p.2).collect();
     unique.sort_unstable();
@@ -70,15 +98,27 @@ pub fn run_sweep(template: &Subject, target: &Subject, steps: usize, stage: &Sta
         .iter()
         .enumerate()
         .map(|(k, &density)| {
-            stage.count(&format!("{},{},{}", density.0, density.1, density.2), k, unique.len());
+            stage.count(
+                &format!("{},{},{}", density.0, density.1, density.2),
+                k,
+                unique.len(),
+            );
             (density, fit_at(template, target, &region, density))
         })
         .collect();
     planned
         .into_iter()
         .map(|(parameter, value, density)| {
-            let outcome = fits.iter().find(|f| f.0 == density).map_or_else(|| Err("not run".to_string()), |f| f.1.clone());
-            SweepPoint { parameter, value, density, outcome }
+            let outcome = fits
+                .iter()
+                .find(|f| f.0 == density)
+                .map_or_else(|| Err("not run".to_string()), |f| f.1.clone());
+            SweepPoint {
+                parameter,
+                value,
+                density,
+                outcome,
+            }
         })
         .collect()
 }
@@ -88,19 +128,43 @@ pub fn run_sweep(template: &Subject, target: &Subject, steps: usize, stage: &Sta
 /// skin's torso, arms and legs to the target skin, and the per-vertex ground truth. The other
 /// two distances a full retarget measures (target to mapped, identity) are left out: the
 /// sweep does not show them, and they would double its time.
-fn fit_at(template: &Subject, target: &Subject, region: &[bool], (d_c, d_b, d_r): (u32, u32, u32)) -> Result<SweepFit, String> {
+fn fit_at(
+    template: &Subject,
+    target: &Subject,
+    region: &[bool],
+    (d_c, d_b, d_r): (u32, u32, u32),
+) -> Result<SweepFit, String> {
     let started = Instant::now();
     let options = CageOptions::with_density(d_c, d_b, d_r);
     let cage_of = |subject: &Subject| {
-        build_cage_for_rig(&subject.skin, &subject.rig, &subject.ends, &options, Progress::none())
-            .map(|(_, cage)| cage)
-            .map_err(|e| format!("{}: {e}", subject.name))
+        build_cage_for_rig(
+            &subject.skin,
+            &subject.rig,
+            &subject.ends,
+            &options,
+            Progress::none(),
+        )
+        .map(|(_, cage)| cage)
+        .map_err(|e| format!("{}: {e}", subject.name))
     };
     let (from, into) = (cage_of(template)?, cage_of(target)?);
     check_same_connectivity(&from, &into).map_err(|e| e.to_string())?;
-    let mapped =
-        map_points(&from.positions, &from.triangles, &into.positions, template.skin.positions(), Progress::none()).map_err(|e| e.to_string())?;
-    let fit = region_distance(&mapped, template.skin.triangles(), region, target.skin.bvh(), &Progress::none()).map_err(|e| e.to_string())?;
+    let mapped = map_points(
+        &from.positions,
+        &from.triangles,
+        &into.positions,
+        template.skin.positions(),
+        Progress::none(),
+    )
+    .map_err(|e| e.to_string())?;
+    let fit = region_distance(
+        &mapped,
+        template.skin.triangles(),
+        region,
+        target.skin.bvh(),
+        &Progress::none(),
+    )
+    .map_err(|e| e.to_string())?;
     let truth = (mapped.len() == target.skin.positions().len())
         .then(|| per_vertex_error(&mapped, target.skin.positions(), Some(region)))
         .transpose()
@@ -162,16 +226,35 @@ pub fn sweep_plot(points: &[SweepPoint], measure: Measure, width: u32, height: u
             let line = points
                 .iter()
                 .filter(|p| p.parameter == parameter.name)
-                .filter_map(|p| p.outcome.as_ref().ok().and_then(value).map(|y| (f64::from(p.value), y)))
+                .filter_map(|p| {
+                    p.outcome
+                        .as_ref()
+                        .ok()
+                        .and_then(value)
+                        .map(|y| (f64::from(p.value), y))
+                })
                 .collect();
             (parameter.label, line)
         })
         .collect();
     let (y_label, title) = match measure {
-        Measure::Metro => ("Metro mean (% of diagonal)", format!("Fit into {SWEEP_CHARACTER} vs cage density, unrepaired")),
-        Measure::Truth => ("ground-truth mean (% of diagonal)", format!("Per-vertex error in {SWEEP_CHARACTER} vs cage density, unrepaired")),
+        Measure::Metro => (
+            "Metro mean (% of diagonal)",
+            format!("Fit into {SWEEP_CHARACTER} vs cage density, unrepaired"),
+        ),
+        Measure::Truth => (
+            "ground-truth mean (% of diagonal)",
+            format!("Per-vertex error in {SWEEP_CHARACTER} vs cage density, unrepaired"),
+        ),
     };
-    line_plot(&series, "density parameter value (others at 8, 8, 4)", y_label, &title, width, height)
+    line_plot(
+        &series,
+        "density parameter value (others at 8, 8, 4)",
+        y_label,
+        &title,
+        width,
+        height,
+    )
 }
 
 #[cfg(test)]
@@ -185,16 +268,38 @@ mod tests {
         assert_eq!(full[0], ("d_c", 4, (4, 8, 4)));
         assert_eq!(full[9], ("d_b", 10, (8, 10, 4)));
         assert_eq!(full[14], ("d_r", 5, (8, 8, 5)));
-        assert!(full.iter().all(|&(_, _, d)| CageOptions::with_density(d.0, d.1, d.2).validate().is_ok()));
+        assert!(full
+            .iter()
+            .all(|&(_, _, d)| CageOptions::with_density(d.0, d.1, d.2).validate().is_ok()));
         assert_eq!(plan(2).len(), 6);
     }
 
     #[test]
     fn plots_show_the_measure_asked_for_and_skip_failures() {
-        let fit = |mean: f64, truth: f64| Ok(SweepFit { cage_vertices: 1, mean_percent: mean, max_percent: 1.0, truth_mean_percent: Some(truth), seconds: 0.0 });
-        let point = |value: u32, outcome: Result<SweepFit, String>| SweepPoint { parameter: "d_c", value, density: (value, 8, 4), outcome };
-        let points = vec![point(4, fit(0.3, 0.42)), point(6, fit(9.0, 0.41)), point(8, Err("cage failed".into()))];
-        let (metro, truth) = (sweep_plot(&points, Measure::Metro, 400, 300), sweep_plot(&points, Measure::Truth, 400, 300));
+        let fit = |mean: f64, truth: f64| {
+            Ok(SweepFit {
+                cage_vertices: 1,
+                mean_percent: mean,
+                max_percent: 1.0,
+                truth_mean_percent: Some(truth),
+                seconds: 0.0,
+            })
+        };
+        let point = |value: u32, outcome: Result<SweepFit, String>| SweepPoint {
+            parameter: "d_c",
+            value,
+            density: (value, 8, 4),
+            outcome,
+        };
+        let points = vec![
+            point(4, fit(0.3, 0.42)),
+            point(6, fit(9.0, 0.41)),
+            point(8, Err("cage failed".into())),
+        ];
+        let (metro, truth) = (
+            sweep_plot(&points, Measure::Metro, 400, 300),
+            sweep_plot(&points, Measure::Truth, 400, 300),
+        );
         assert_eq!((metro.width(), metro.height()), (400, 300));
         assert!(metro != truth);
         let without_failure = sweep_plot(&points[..2], Measure::Metro, 400, 300);
@@ -203,15 +308,30 @@ mod tests {
 
     #[test]
     fn the_sweep_measures_what_a_retarget_does() {
-        let (template, fat) = (Subject::load("template").unwrap(), Subject::load(SWEEP_CHARACTER).unwrap());
+        let (template, fat) = (
+            Subject::load("template").unwrap(),
+            Subject::load(SWEEP_CHARACTER).unwrap(),
+        );
         let region = body_region(&template.rig, &template.ends, template.skin.positions());
         let sweep = fit_at(&template, &fat, &region, (4, 2, 1)).unwrap();
         let options = CageOptions::with_density(4, 2, 1);
-        let full = cagecast::retarget::retarget(template.character(), fat.character(), &[], &options, None, None, Progress::none()).unwrap();
+        let full = cagecast::retarget::retarget(
+            template.character(),
+            fat.character(),
+            &[],
+            &options,
+            None,
+            None,
+            Progress::none(),
+        )
+        .unwrap();
         let f = &full.fit;
         assert_eq!(sweep.cage_vertices, full.target_cage.positions.len());
         assert_eq!(sweep.mean_percent, f.percent(f.mapped_to_target.mean));
         assert_eq!(sweep.max_percent, f.percent(f.mapped_to_target.max));
-        assert_eq!(sweep.truth_mean_percent, f.ground_truth.map(|t| f.percent(t.mean)));
+        assert_eq!(
+            sweep.truth_mean_percent,
+            f.ground_truth.map(|t| f.percent(t.mean))
+        );
     }
 }

@@ -13,7 +13,12 @@ pub struct Table {
 
 impl Table {
     pub fn new(title: &str, headers: &[&str]) -> Table {
-        Table { title: title.to_string(), headers: headers.iter().map(|h| h.to_string()).collect(), rows: Vec::new(), notes: Vec::new() }
+        Table {
+            title: title.to_string(),
+            headers: headers.iter().map(|h| h.to_string()).collect(),
+            rows: Vec::new(),
+            notes: Vec::new(),
+        }
     }
 
     /// Adds a row; missing cells are left blank and extra ones dropped.
@@ -30,14 +35,27 @@ impl Table {
     /// then the notes.
     pub fn to_text(&self) -> String {
         let widths: Vec<usize> = (0..self.headers.len())
-            .map(|c| self.rows.iter().map(|r| r[c].chars().count()).chain([self.headers[c].chars().count()]).max().unwrap_or(0))
+            .map(|c| {
+                self.rows
+                    .iter()
+                    .map(|r| r[c].chars().count())
+                    .chain([self.headers[c].chars().count()])
+                    .max()
+                    .unwrap_or(0)
+            })
             .collect();
         let line = |cells: &[String]| {
             let parts: Vec<String> = cells
                 .iter()
                 .zip(&widths)
                 .enumerate()
-                .map(|(c, (cell, &w))| if c == 0 { format!("{cell:<w$}") } else { format!("{cell:>w$}") })
+                .map(|(c, (cell, &w))| {
+                    if c == 0 {
+                        format!("{cell:<w$}")
+                    } else {
+                        format!("{cell:>w$}")
+                    }
+                })
                 .collect();
             parts.join("  ").trim_end().to_string()
         };
@@ -55,16 +73,25 @@ impl Table {
     /// An HTML `<table>` with the title as its caption and the notes in a paragraph after it.
     pub fn to_html(&self) -> String {
         let cells = |tag: &str, row: &[String]| -> String {
-            row.iter().map(|c| format!("<{tag}>{}</{tag}>", escape(c))).collect()
+            row.iter()
+                .map(|c| format!("<{tag}>{}</{tag}>", escape(c)))
+                .collect()
         };
-        let mut html = format!("<table>\n<caption>{}</caption>\n<thead><tr>{}</tr></thead>\n<tbody>\n", escape(&self.title), cells("th", &self.headers));
+        let mut html = format!(
+            "<table>\n<caption>{}</caption>\n<thead><tr>{}</tr></thead>\n<tbody>\n",
+            escape(&self.title),
+            cells("th", &self.headers)
+        );
         for row in &self.rows {
             html.push_str(&format!("<tr>{}</tr>\n", cells("td", row)));
         }
         html.push_str("</tbody>\n</table>\n");
         if !self.notes.is_empty() {
             let notes: Vec<String> = self.notes.iter().map(|n| escape(n)).collect();
-            html.push_str(&format!("<p class=\"notes\">{}</p>\n", notes.join("<br>\n")));
+            html.push_str(&format!(
+                "<p class=\"notes\">{}</p>\n",
+                notes.join("<br>\n")
+            ));
         }
         html
     }
@@ -72,7 +99,10 @@ impl Table {
 
 /// `text` with the characters HTML gives a meaning to replaced by entities.
 pub fn escape(text: &str) -> String {
-    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 /// A figure with `decimals` decimals, or "-" when it is missing or not finite.
@@ -97,7 +127,10 @@ mod tests {
 
     #[test]
     fn text_aligns_columns() {
-        assert_eq!(sample().to_text(), "Fit\ncharacter    mean %\nfat           0.152\nslim_female\n  a <note>\n");
+        assert_eq!(
+            sample().to_text(),
+            "Fit\ncharacter    mean %\nfat           0.152\nslim_female\n  a <note>\n"
+        );
     }
 
     #[test]

@@ -197,7 +197,12 @@ pub fn line_plot<S: AsRef<str>>(
     }
     let drawn: Vec<Vec<DVec3>> = finite
         .iter()
-        .map(|(_, points)| points.iter().map(|&(x, y)| DVec3::new(px(x), py(y), 0.0)).collect())
+        .map(|(_, points)| {
+            points
+                .iter()
+                .map(|&(x, y)| DVec3::new(px(x), py(y), 0.0))
+                .collect()
+        })
         .collect();
     draw_legend(&mut image, &finite, (left, top, right, bottom), &drawn, s);
     image
@@ -266,13 +271,29 @@ fn legend_corner(
 ) -> (i64, i64) {
     let (x_right, x_left) = (right - width - inset, left + inset);
     let (y_top, y_bottom) = (top + inset, bottom - height - inset);
-    let candidates = [(x_right, y_top), (x_left, y_top), (x_right, y_bottom), (x_left, y_bottom)];
+    let candidates = [
+        (x_right, y_top),
+        (x_left, y_top),
+        (x_right, y_bottom),
+        (x_left, y_bottom),
+    ];
     let covered = |&(x0, y0): &(i64, i64)| {
-        let (x0, y0, x1, y1) = (x0 as f64, y0 as f64, (x0 + width) as f64, (y0 + height) as f64);
-        samples.iter().filter(|p| p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1).count()
+        let (x0, y0, x1, y1) = (
+            x0 as f64,
+            y0 as f64,
+            (x0 + width) as f64,
+            (y0 + height) as f64,
+        );
+        samples
+            .iter()
+            .filter(|p| p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1)
+            .count()
     };
     // min_by_key keeps the first of equal minima, so the order above breaks ties.
-    candidates.into_iter().min_by_key(covered).unwrap_or((x_right, y_top))
+    candidates
+        .into_iter()
+        .min_by_key(covered)
+        .unwrap_or((x_right, y_top))
 }
 
 /// The legend box, a line sample and the label per series, in the inner corner of the plot
@@ -299,7 +320,10 @@ fn draw_legend(
         sample + label_width + 12 * s64,
         row * series.len() as i64 + 4 * s64,
     );
-    let samples: Vec<DVec3> = drawn.iter().flat_map(|line| along_lines(line, f64::from(s))).collect();
+    let samples: Vec<DVec3> = drawn
+        .iter()
+        .flat_map(|line| along_lines(line, f64::from(s)))
+        .collect();
     let (x0, y0) = legend_corner(area, (box_w, box_h), 6 * s64, &samples);
     image.fill_rect(x0, y0, x0 + box_w, y0 + box_h, PLOT_FILL);
     image.stroke_rect(x0, y0, x0 + box_w, y0 + box_h, [160, 160, 160]);
@@ -375,11 +399,17 @@ mod tests {
         // Nothing drawn: top-right.
         assert_eq!(legend_corner(area, box_size, 5, &[]), (295, 5));
         // A line rising to the top-right corner pushes the legend to the top-left.
-        let rising = along_lines(&[DVec3::new(0.0, 300.0, 0.0), DVec3::new(400.0, 0.0, 0.0)], 1.0);
+        let rising = along_lines(
+            &[DVec3::new(0.0, 300.0, 0.0), DVec3::new(400.0, 0.0, 0.0)],
+            1.0,
+        );
         assert_eq!(legend_corner(area, box_size, 5, &rising), (5, 5));
         // A peak under both top corners' boxes too: a bottom corner is freer.
         let mut busy = rising.clone();
-        busy.extend(along_lines(&[DVec3::new(0.0, 0.0, 0.0), DVec3::new(110.0, 40.0, 0.0)], 1.0));
+        busy.extend(along_lines(
+            &[DVec3::new(0.0, 0.0, 0.0), DVec3::new(110.0, 40.0, 0.0)],
+            1.0,
+        ));
         let (_, y) = legend_corner(area, box_size, 5, &busy);
         assert_eq!(y, 300 - 50 - 5);
     }

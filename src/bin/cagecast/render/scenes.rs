@@ -312,7 +312,9 @@ pub fn render_region(
     let flags = |faces: &[usize]| -> Result<Vec<bool>, RenderError> {
         let mut flags = vec![false; face_count];
         for &face in faces {
-            *flags.get_mut(face).ok_or(RenderError::FaceOutOfRange { face, face_count })? = true;
+            *flags
+                .get_mut(face)
+                .ok_or(RenderError::FaceOutOfRange { face, face_count })? = true;
         }
         Ok(flags)
     };
@@ -339,10 +341,22 @@ pub fn render_region(
     let cage_faces: Vec<[u32; 3]> = cage_kept.iter().map(|&t| cage.triangles()[t]).collect();
     let cage_colours: Vec<Rgb> = cage_kept
         .iter()
-        .map(|&t| if highlighted[t] { HIGHLIGHT } else if marked[t] { MARK } else { CAGE_FACE })
+        .map(|&t| {
+            if highlighted[t] {
+                HIGHLIGHT
+            } else if marked[t] {
+                MARK
+            } else {
+                CAGE_FACE
+            }
+        })
         .collect();
     let kept_where = |keep: &dyn Fn(usize) -> bool| -> Vec<[u32; 3]> {
-        cage_kept.iter().filter(|&&t| keep(t)).map(|&t| cage.triangles()[t]).collect()
+        cage_kept
+            .iter()
+            .filter(|&&t| keep(t))
+            .map(|&t| cage.triangles()[t])
+            .collect()
     };
     let red_faces = kept_where(&|t| highlighted[t]);
     let amber_faces = kept_where(&|t| marked[t] && !highlighted[t]);
@@ -357,9 +371,16 @@ pub fn render_region(
     // The highlighted and marked faces again on their own, so they show through the cage's
     // front, the marked ones fainter.
     let layer_of = |faces: &[[u32; 3]], colour: Rgb| {
-        frame.surface_layer(cage.with_triangles_of_self(faces), Colouring::Uniform(colour), Shading::Flat)
+        frame.surface_layer(
+            cage.with_triangles_of_self(faces),
+            Colouring::Uniform(colour),
+            Shading::Flat,
+        )
     };
-    let (red_layer, amber_layer) = (layer_of(&red_faces, HIGHLIGHT)?, layer_of(&amber_faces, MARK)?);
+    let (red_layer, amber_layer) = (
+        layer_of(&red_faces, HIGHLIGHT)?,
+        layer_of(&amber_faces, MARK)?,
+    );
     image.blend_layers(&[
         (&skin_layer, SKIN_OVER_CAGE),
         (&cage_layer, 0.5),
@@ -569,12 +590,23 @@ mod tests {
         let marked = front_region(skin, cage, (&[], &[2, 3])).unwrap();
         // Off the front face's diagonal edge (x + y = 80 here).
         let [r, g, b] = marked.pixel(25, 35).unwrap();
-        assert!(r > b + 60 && g > b + 30, "amber front face: {:?}", [r, g, b]);
+        assert!(
+            r > b + 60 && g > b + 30,
+            "amber front face: {:?}",
+            [r, g, b]
+        );
         let both = front_region(skin, cage, (&[2, 3], &[2, 3])).unwrap();
         let highlighted = front_region(skin, cage, (&[2, 3], &[])).unwrap();
-        assert!(both == highlighted, "a highlighted face is red whether or not it is marked");
+        assert!(
+            both == highlighted,
+            "a highlighted face is red whether or not it is marked"
+        );
         let red = highlighted.pixel(25, 35).unwrap();
-        assert!(red[0] > red[2] + 60 && g > red[1] + 30, "red {red:?} against amber {:?}", [r, g, b]);
+        assert!(
+            red[0] > red[2] + 60 && g > red[1] + 30,
+            "red {red:?} against amber {:?}",
+            [r, g, b]
+        );
         assert!(matches!(
             front_region(skin, cage, (&[], &[12])),
             Err(RenderError::FaceOutOfRange { face: 12, .. })
