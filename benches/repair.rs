@@ -1,11 +1,14 @@
-//! Repair figures per bundled character at (8,8,4): spherical parameterization time, repair
-//! time, folds and 3D intersecting face pairs before and after. Goal: repair <= 1 s.
-//! Run with `cargo bench --bench repair`.
+//! Repair figures per bundled character at (8,8,4) and (12,12,6) with the paper's end joints,
+//! then whole-body cages (`whole_body_end_joints`: fingers, toes, head) at (8,4,2) and (8,8,4):
+//! spherical parameterization time, repair time, folds and 3D intersecting face pairs (contact
+//! included) before and after. Goals: repair <= 1 s (paper's end joints), <= 2 s (whole body),
+//! 0 pairs after. Run with `cargo bench --bench repair` (`-- whole-body` for those cages only).
 
 use cagecast::cage::{build_cage_for_rig, CageOptions};
 use cagecast::progress::Progress;
 use cagecast::repair::{repair_cage, RepairOptions};
 use cagecast::sample_data::{character, CHARACTERS, END_JOINTS};
+use cagecast::skeleton::whole_body_end_joints;
 use cagecast::sphere::SphereMap;
 use std::time::Instant;
 
@@ -14,11 +17,30 @@ fn main() {
         "{:<12} {:>9} {:>9} {:>15} {:>15} {:>7} {:>9}",
         "character", "sphere s", "repair s", "folds b->a", "pairs b->a", "moved", "rounds"
     );
-    for density in [(8, 8, 4), (12, 12, 6)] {
-        println!("density {density:?}");
+    let whole_body_only = std::env::args().any(|a| a == "whole-body");
+    let runs = [
+        (false, (8, 8, 4)),
+        (false, (12, 12, 6)),
+        (true, (8, 4, 2)),
+        (true, (8, 8, 4)),
+    ];
+    for (whole_body, density) in runs {
+        if whole_body_only && !whole_body {
+            continue;
+        }
+        let which = if whole_body {
+            "whole body"
+        } else {
+            "paper's end joints"
+        };
+        println!("{which}, density {density:?}");
         for name in CHARACTERS {
             let (skin, rig) = character(name).expect("character");
-            let ends = rig.find_all(&END_JOINTS).expect("ends");
+            let ends = if whole_body {
+                whole_body_end_joints(&rig)
+            } else {
+                rig.find_all(&END_JOINTS).expect("ends")
+            };
             let (_, cage) = build_cage_for_rig(
                 &skin,
                 &rig,

@@ -46,6 +46,13 @@
 // projecting inside it, gets that triangle's barycentric coordinates.
 #define FACE_SNAP_TOLERANCE 1e-12
 
+// Pairs named at most in an incomplete repair's message; the rest are counted.
+#define NAMED_PAIRS 12
+
+// Two cage faces closer than this fraction of the cage's bounding-box diagonal touch, and
+// touching counts as intersecting.
+#define CONTACT_RELATIVE_TOLERANCE 1e-12
+
 // Face samples per Metro measure (vertices are sampled too), as in the independent checks.
 #define FIT_FACE_SAMPLES 200000
 
@@ -96,6 +103,11 @@ typedef enum cagecast_status {
   CAGECAST_NOT_GENUS_ZERO = 50,
   // The spherical parameterization of the skin could not be completed (the message says why).
   CAGECAST_SPHERE_MAP_FAILED = 51,
+  // A repair ended with cage faces that still intersect or touch (or degenerate faces): the
+  // repaired cage and the report are written all the same (the best cage found, for a host
+  // to show) and the message names the remaining pairs (0-based face indices, 0-based rig
+  // joint indices of their vertices). Not a success: the cage is not fit for a mapping.
+  CAGECAST_REPAIR_INCOMPLETE = 52,
   // Two cages (or a cage and a binding) have different vertex counts or triangles.
   CAGECAST_CONNECTIVITY_MISMATCH = 60,
   // A point to bind, map or measure has a NaN or infinite coordinate.
@@ -181,7 +193,9 @@ typedef struct cagecast_repair_options {
   uint32_t candidates_per_vertex;
   // Largest deflection of a candidate ray from the vertex's original ray, in degrees, (0, 90]. Default 30.
   double max_deflection_degrees;
-  // Limit on rounds of the greedy search. Default 100.
+  // Limit on rounds of the greedy search. Default 0xFFFFFFFF: no limit, rounds go on while
+  // the problems fall. A repair stopped by a limit with problems left returns
+  // CAGECAST_REPAIR_INCOMPLETE. (Default 100 before 0.3.)
   uint32_t max_iterations;
   // Seed of the candidate rays (results are deterministic for a seed). Default 0x5eed.
   uint64_t seed;
@@ -406,12 +420,18 @@ enum cagecast_status cagecast_mesh_genus(const struct cagecast_mesh *mesh, uint3
 struct cagecast_repair_options cagecast_repair_options_default(void);
 
 // Repairs `cage` (built on `skin`) in place: moves vertices along the skin until its folds on
-// the skin's spherical parameterization and its 3D self-intersections are gone, or no move
-// improves it. The triangles never change. The skin must be genus 0
+// the skin's spherical parameterization and its 3D self-intersections are gone, or the
+// problems stop falling. The triangles never change. Contact counts as intersection (a
+// vertex within 1e-12 of the cage's diagonal of another face). The skin must be genus 0
 // (`CAGECAST_NOT_GENUS_ZERO` otherwise); its parameterization is computed on the first
 // repair and kept with the mesh. `options` may be NULL for the defaults. Progress stages
-// "sphere: simplify", "sphere: embed", "repair". On failure or cancel the cage is unchanged.
-// Not thread-safe for the same cage: no other call may use `cage` during the repair.
+// "sphere: simplify", "sphere: embed", "repair".
+// Returns CAGECAST_OK when no two faces meet and none is degenerate;
+// CAGECAST_REPAIR_INCOMPLETE when some still do: the cage and `out_report` are then written
+// all the same (the best cage found) and the message names the pairs; CAGECAST_NULL_ARGUMENT,
+// CAGECAST_INVALID_ARGUMENT (options), CAGECAST_NOT_GENUS_ZERO, CAGECAST_SPHERE_MAP_FAILED,
+// CAGECAST_CANCELLED: the cage is unchanged. Not thread-safe for the same cage: no other call
+// may use `cage` during the repair.
 enum cagecast_status cagecast_cage_repair(struct cagecast_cage *cage,
                                           const struct cagecast_mesh *skin,
                                           const struct cagecast_repair_options *options,
@@ -424,8 +444,12 @@ enum cagecast_status cagecast_cage_repair(struct cagecast_cage *cage,
 // mapping between them breaks). Both cages must have the same triangles
 // (`CAGECAST_CONNECTIVITY_MISMATCH`); each move deflects the same vertex's ray by the same
 // angles in both. Use this before binding with the template cage and deforming with the
-// target cage. Reports go to `out_template_report` and `out_target_report`. On failure or
-// cancel neither cage changes. Not thread-safe for the same cages.
+// target cage. Reports go to `out_template_report` and `out_target_report`. Returns
+// CAGECAST_OK when neither cage has faces that meet or degenerate faces;
+// CAGECAST_REPAIR_INCOMPLETE when one has: both cages and reports are written all the same and
+// the message names the pairs of each; otherwise (NULL or equal cages, bad options, skins not
+// genus 0, CAGECAST_CONNECTIVITY_MISMATCH, cancel) neither cage changes. Not thread-safe for
+// the same cages.
 enum cagecast_status cagecast_cage_repair_pair(struct cagecast_cage *template_cage,
                                                const struct cagecast_mesh *template_skin,
                                                struct cagecast_cage *target_cage,

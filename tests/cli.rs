@@ -229,3 +229,57 @@ fn retarget_writes_cages_mapped_skin_and_muscles_and_reports_the_skin_fit() {
     );
     assert!(!refused.exists(), "no output on a refused radius");
 }
+
+/// `cage --repair` on the template at (8,4,2), stopped after `rounds` rounds.
+fn repair_command(output: &Path, rounds: &str, extra: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_cagecast"))
+        .args(["cage", "--skin"])
+        .arg(data("template.obj"))
+        .arg("--skeleton")
+        .arg(data("template.skeleton.json"))
+        .args(["--end-joints", ENDS, "--density", "8,4,2", "--repair"])
+        .args(["--repair-rounds", rounds])
+        .args(extra)
+        .arg("-o")
+        .arg(output)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn a_repair_that_leaves_pairs_fails_and_names_them_unless_residuals_are_allowed() {
+    let dir = scratch("residual");
+    let cage = dir.join("cage.obj");
+    // No round at all: the template's (8,4,2) cage keeps the pairs it was built with.
+    let out = repair_command(&cage, "0", &[]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("repair incomplete: cage: the repair left")
+            && stderr.contains("pairs of cage faces that intersect or touch: faces ")
+            && stderr.contains("(joints "),
+        "{stderr}"
+    );
+    assert!(!cage.exists(), "an incomplete repair writes no cage");
+    let out = repair_command(&cage, "0", &["--allow-residual"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("warning: cage: the repair left"),
+        "{stderr}"
+    );
+    assert!(cage.exists(), "--allow-residual writes the cage");
+}
+
+#[test]
+fn a_retarget_whose_repair_leaves_pairs_fails_without_output() {
+    let dir = scratch("retarget-residual");
+    let out = retarget_command(&dir, &["--repair", "--repair-rounds", "0"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("repair incomplete: template cage: the repair left"),
+        "{stderr}"
+    );
+    assert!(!dir.join("target_cage.obj").exists() && !dir.join("report.json").exists());
+}

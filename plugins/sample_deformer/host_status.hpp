@@ -48,6 +48,7 @@ inline host_status host_status_of(cagecast_status status) noexcept {
         case CAGECAST_RAY_MISSED_SKIN:
         case CAGECAST_NOT_GENUS_ZERO:
         case CAGECAST_SPHERE_MAP_FAILED:
+        case CAGECAST_REPAIR_INCOMPLETE:
         case CAGECAST_WEIGHTS_UNDEFINED:
         case CAGECAST_INTERNAL_ERROR:
             return HOST_FAILURE;

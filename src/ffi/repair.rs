@@ -4,7 +4,11 @@ use super::{
     boundary, cage::cagecast_cage, cagecast_progress_fn, cagecast_status, handle,
     mesh::cagecast_mesh, out_param, with_progress,
 };
-use crate::repair::{repair_cage, repair_together, CageOnSkin, RepairOptions, RepairReport};
+use crate::cage::Cage;
+use crate::repair::{
+    describe_residual, repair_cage, repair_together, residual_pairs, CageOnSkin, RepairOptions,
+    RepairReport,
+};
 use crate::sphere::SphereMap;
 use std::ffi::c_void;
 
@@ -21,7 +25,9 @@ pub struct cagecast_repair_options {
     pub candidates_per_vertex: u32,
     /// Largest deflection of a candidate ray from the vertex's original ray, in degrees, (0, 90]. Default 30.
     pub max_deflection_degrees: f64,
-    /// Limit on rounds of the greedy search. Default 100.
+    /// Limit on rounds of the greedy search. Default 0xFFFFFFFF: no limit, rounds go on while
+    /// the problems fall. A repair stopped by a limit with problems left returns
+    /// CAGECAST_REPAIR_INCOMPLETE. (Default 100 before 0.3.)
     pub max_iterations: u32,
     /// Seed of the candidate rays (results are deterministic for a seed). Default 0x5eed.
     pub seed: u64,
@@ -90,12 +96,18 @@ impl From<&cagecast_repair_options> for RepairOptions {
 }
 
 /// Repairs `cage` (built on `skin`) in place: moves vertices along the skin until its folds on
-/// the skin's spherical parameterization and its 3D self-intersections are gone, or no move
-/// improves it. The triangles never change. The skin must be genus 0
+/// the skin's spherical parameterization and its 3D self-intersections are gone, or the
+/// problems stop falling. The triangles never change. Contact counts as intersection (a
+/// vertex within 1e-12 of the cage's diagonal of another face). The skin must be genus 0
 /// (`CAGECAST_NOT_GENUS_ZERO` otherwise); its parameterization is computed on the first
 /// repair and kept with the mesh. `options` may be NULL for the defaults. Progress stages
-/// "sphere: simplify", "sphere: embed", "repair". On failure or cancel the cage is unchanged.
-/// Not thread-safe for the same cage: no other call may use `cage` during the repair.
+/// "sphere: simplify", "sphere: embed", "repair".
+/// Returns CAGECAST_OK when no two faces meet and none is degenerate;
+/// CAGECAST_REPAIR_INCOMPLETE when some still do: the cage and `out_report` are then written
+/// all the same (the best cage found) and the message names the pairs; CAGECAST_NULL_ARGUMENT,
+/// CAGECAST_INVALID_ARGUMENT (options), CAGECAST_NOT_GENUS_ZERO, CAGECAST_SPHERE_MAP_FAILED,
+/// CAGECAST_CANCELLED: the cage is unchanged. Not thread-safe for the same cage: no other call
+/// may use `cage` during the repair.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_cage_repair(
     cage: *mut cagecast_cage,
@@ -123,9 +135,38 @@ pub unsafe extern "C" fn cagecast_cage_repair(
                 Ok((repaired, report, sphere.smallest_relative_area()))
             })?;
         *out = report_of(&report, started.elapsed().as_secs_f64(), sphere_smallest);
+        let outcome = outcome(&[residual(&repaired, &report, "")]);
         cage_handle.cage = repaired;
-        Ok(())
+        outcome
     })
+}
+
+/// What `cage` still has wrong after a repair, unless its `report` is complete.
+fn residual(cage: &Cage, report: &RepairReport, which: &str) -> Option<String> {
+    (!report.is_complete()).then(|| {
+        let text = describe_residual(
+            &residual_pairs(cage),
+            report.after.degenerate_faces,
+            &|joint| format!("#{joint}"),
+            &|face| face.to_string(),
+        );
+        format!("{which}{text}")
+    })
+}
+
+/// CAGECAST_REPAIR_INCOMPLETE with `residuals` as its message, unless there are none.
+fn outcome(residuals: &[Option<String>]) -> super::CallResult {
+    let found: Vec<&str> = residuals.iter().flatten().map(String::as_str).collect();
+    if found.is_empty() {
+        return Ok(());
+    }
+    Err(super::failure(
+        cagecast_status::CAGECAST_REPAIR_INCOMPLETE,
+        format!(
+            "{} (0-based face indices, rig joints by 0-based index)",
+            found.join("; ")
+        ),
+    ))
 }
 
 /// The skin's spherical parameterization, computed on first use and kept with the mesh.
@@ -162,8 +203,12 @@ fn report_of(report: &RepairReport, seconds: f64, sphere_smallest: f64) -> cagec
 /// mapping between them breaks). Both cages must have the same triangles
 /// (`CAGECAST_CONNECTIVITY_MISMATCH`); each move deflects the same vertex's ray by the same
 /// angles in both. Use this before binding with the template cage and deforming with the
-/// target cage. Reports go to `out_template_report` and `out_target_report`. On failure or
-/// cancel neither cage changes. Not thread-safe for the same cages.
+/// target cage. Reports go to `out_template_report` and `out_target_report`. Returns
+/// CAGECAST_OK when neither cage has faces that meet or degenerate faces;
+/// CAGECAST_REPAIR_INCOMPLETE when one has: both cages and reports are written all the same and
+/// the message names the pairs of each; otherwise (NULL or equal cages, bad options, skins not
+/// genus 0, CAGECAST_CONNECTIVITY_MISMATCH, cancel) neither cage changes. Not thread-safe for
+/// the same cages.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_cage_repair_pair(
     template_cage: *mut cagecast_cage,
@@ -228,8 +273,13 @@ pub unsafe extern "C" fn cagecast_cage_repair_pair(
         if let (Some((t, tr)), Some((g, gr))) = (repaired.next(), repaired.next()) {
             *out_template = report_of(&tr, seconds, smallest[0]);
             *out_target = report_of(&gr, seconds, smallest[1]);
+            let outcome = outcome(&[
+                residual(&t, &tr, "template cage: "),
+                residual(&g, &gr, "target cage: "),
+            ]);
             template.cage = t;
             target.cage = g;
+            return outcome;
         }
         Ok(())
     })

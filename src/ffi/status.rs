@@ -58,6 +58,11 @@ pub enum cagecast_status {
     CAGECAST_NOT_GENUS_ZERO = 50,
     /// The spherical parameterization of the skin could not be completed (the message says why).
     CAGECAST_SPHERE_MAP_FAILED = 51,
+    /// A repair ended with cage faces that still intersect or touch (or degenerate faces): the
+    /// repaired cage and the report are written all the same (the best cage found, for a host
+    /// to show) and the message names the remaining pairs (0-based face indices, 0-based rig
+    /// joint indices of their vertices). Not a success: the cage is not fit for a mapping.
+    CAGECAST_REPAIR_INCOMPLETE = 52,
     /// Two cages (or a cage and a binding) have different vertex counts or triangles.
     CAGECAST_CONNECTIVITY_MISMATCH = 60,
     /// A point to bind, map or measure has a NaN or infinite coordinate.
@@ -184,6 +189,7 @@ impl cagecast_status {
             CAGECAST_RAY_MISSED_SKIN => "CAGECAST_RAY_MISSED_SKIN",
             CAGECAST_NOT_GENUS_ZERO => "CAGECAST_NOT_GENUS_ZERO",
             CAGECAST_SPHERE_MAP_FAILED => "CAGECAST_SPHERE_MAP_FAILED",
+            CAGECAST_REPAIR_INCOMPLETE => "CAGECAST_REPAIR_INCOMPLETE",
             CAGECAST_CONNECTIVITY_MISMATCH => "CAGECAST_CONNECTIVITY_MISMATCH",
             CAGECAST_NON_FINITE_POINT => "CAGECAST_NON_FINITE_POINT",
             CAGECAST_EMPTY_POINTS => "CAGECAST_EMPTY_POINTS",
@@ -195,7 +201,7 @@ impl cagecast_status {
     }
 
     /// All codes, for `cagecast_status_name` lookups by number.
-    pub const ALL: [cagecast_status; 29] = {
+    pub const ALL: [cagecast_status; 30] = {
         use cagecast_status::*;
         [
             CAGECAST_OK,
@@ -220,6 +226,7 @@ impl cagecast_status {
             CAGECAST_RAY_MISSED_SKIN,
             CAGECAST_NOT_GENUS_ZERO,
             CAGECAST_SPHERE_MAP_FAILED,
+            CAGECAST_REPAIR_INCOMPLETE,
             CAGECAST_CONNECTIVITY_MISMATCH,
             CAGECAST_NON_FINITE_POINT,
             CAGECAST_EMPTY_POINTS,

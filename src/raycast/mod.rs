@@ -19,6 +19,12 @@ use obvhs::{aabb::Aabb, bvh2::builder::build_bvh2, BvhBuildParams};
 use ray_triangle::{ShearedRay, TriangleCrossing};
 use winding_number::{triangle_winding, FarField};
 
+/// The point of the triangle `corners` nearest to `p` (Ericson's exact method), for the
+/// contact test of cage faces ([`crate::repair::intersect`]).
+pub(crate) fn closest_point_on_triangle(p: DVec3, corners: &[DVec3; 3]) -> DVec3 {
+    interpolate(corners, closest_point_weights(p, corners))
+}
+
 /// Box padding relative to the larger of the bounding-box diagonal and the largest
 /// coordinate magnitude: far above f64 rounding in the slab tests, far below any feature.
 const RELATIVE_BOX_PADDING: f64 = 1e-9;

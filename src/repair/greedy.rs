@@ -2,7 +2,9 @@
 
 use super::energy::{ray_deviation, triangle_area, AreaSums, Energy, FaceTerms};
 use super::face_grid::{Aabb, FaceGrid};
-use super::intersect::{corners, intersecting_pairs, triangles_intersect};
+use super::intersect::{
+    contact_tolerance, corners, faces_meet, intersecting_pairs, padded_bounds, share_vertex,
+};
 use super::patch::{cage_corners, PatchCorner, Patches};
 use super::{Problems, RepairOptions, RepairReport};
 use crate::cage::{Cage, VertexOrigin};
@@ -16,10 +18,68 @@ use rayon::prelude::*;
 use std::cmp::Ordering;
 use std::time::Instant;
 
-/// Rounds in a row without an improving move after which the search stops.
+/// Rounds in a row in which the problems did not fall after which the search stops.
 const PATIENCE_ROUNDS: usize = 6;
 
-/// A place a vertex could move to: where a deflected copy of its original ray leaves the skin.
+/// Whether the search still makes progress: the problems of the best cage so far (3D
+/// problems, folds, inverted area) and how many rounds ago they last fell.
+struct Stall {
+    start: Score,
+    best: Score,
+    rounds: usize,
+}
+
+impl Stall {
+    fn new(start: Score) -> Stall {
+        Stall {
+            start,
+            best: start,
+            rounds: 0,
+        }
+    }
+
+    /// Records the score after a round; true once the problems have not fallen for
+    /// [`PATIENCE_ROUNDS`] rounds in a row (lower energy alone is no progress).
+    fn after_round(&mut self, now: Score) -> bool {
+        let fell = (now.solid, now.folds) < (self.best.solid, self.best.folds)
+            || ((now.solid, now.folds) == (self.best.solid, self.best.folds)
+                && now.inverted < self.best.inverted * (1.0 - 1e-9));
+        if fell {
+            self.best = now;
+            self.rounds = 0;
+        } else {
+            self.rounds += 1;
+        }
+        self.rounds >= PATIENCE_ROUNDS
+    }
+
+    /// The share of the starting problems gone, below 1 until none is left.
+    fn fraction_done(&self, now: Score) -> f64 {
+        let count = |s: Score| (s.solid + s.folds) as f64;
+        if count(self.start) == 0.0 {
+            return 0.0;
+        }
+        (1.0 - count(now) / count(self.start)).clamp(0.0, 0.99)
+    }
+}
+
+/// Blends of a vertex's position towards its neighbours' centroid tried as moves each round
+/// ([`Move::Toward`]): a tangle of thin faces (a junction between fingers) often unfolds when
+/// a vertex slides along the skin between its neighbours, where no deflected ray lands.
+const TOWARD_NEIGHBOURS: [f64; 3] = [1.0, 0.5, 0.25];
+
+/// One way to move a vertex, the same in every cage repaired together.
+#[derive(Debug, Clone, Copy)]
+enum Move {
+    /// Its original ray deflected by `tilt` towards `azimuth` ([`State::deflection_frame`]).
+    Deflect { tilt: f64, azimuth: f64 },
+    /// To the skin point nearest the blend, by this weight, of its position and the centroid
+    /// of its neighbours.
+    Toward(f64),
+}
+
+/// A place a vertex could move to: where a deflected copy of its original ray leaves the
+/// skin, or a skin point between its neighbours.
 #[derive(Debug, Clone, Copy)]
 struct Candidate {
     position: DVec3,
@@ -96,7 +156,9 @@ struct State<'a> {
     degenerate_below: f64,
     /// Per face, the faces sharing no vertex with it that it intersects.
     partners: Vec<Vec<u32>>,
-    /// Face boxes, and a grid over them for overlap queries.
+    /// The distance below which two faces touch ([`contact_tolerance`] of the cage as built).
+    tolerance: f64,
+    /// Face boxes grown by the tolerance, and a grid over them for overlap queries.
     boxes: Vec<Aabb>,
     grid: FaceGrid,
     edges: CageEdges,
@@ -197,24 +259,24 @@ pub fn repair_together(
     let mut current = combined(states.iter().map(State::score));
     let mut rounds = 0usize;
     let mut moves = 0usize;
-    let mut idle_rounds = 0usize;
+    let mut stall = Stall::new(current);
     // Table 1, with every vertex's best move of a round proposed at once: proposals are
     // applied best first, each re-scored against the cages as they are by then and kept only
     // if it still improves them, so a round moves many vertices and never makes things worse.
+    // No round budget decides the outcome: rounds go on while the problems keep falling.
     while !current.done(options) && rounds < options.max_iterations as usize {
         let labelled = union_of_labelled(&states, options);
         let parts: Vec<_> = states.iter().map(State::score_parts).collect();
-        // A round without a move is retried with more candidates.
+        // A round that did not lower the problems is retried with more candidates.
         let count = options
             .candidates_per_vertex
-            .saturating_mul(1 + idle_rounds as u32);
+            .saturating_mul(1 + stall.rounds as u32);
         let mut proposals: Vec<(u32, Vec<Candidate>, Score)> = labelled
             .par_iter()
             .filter_map(|&v| best_move(&states, &parts, v, rounds as u64, count, current, options))
             .collect();
         proposals.sort_by(|a, b| a.2.rank(&b.2).then(a.0.cmp(&b.0)));
         rounds += 1;
-        let mut applied = 0;
         for (v, candidates, _) in proposals {
             let images: Vec<MovedImages> = states
                 .iter()
@@ -236,18 +298,15 @@ pub fn repair_together(
                     .for_each(|((s, c), m)| s.apply(v, c, m));
                 moved[v as usize] = true;
                 current = combined(states.iter().map(State::score));
-                applied += 1;
+                moves += 1;
             }
         }
-        moves += applied;
-        // Each round draws new candidates, so a round without a move is retried a few times.
-        idle_rounds = if applied == 0 { idle_rounds + 1 } else { 0 };
-        if idle_rounds >= PATIENCE_ROUNDS {
+        if stall.after_round(current) {
             break;
         }
-        progress.report("repair", rounds as f64 / options.max_iterations as f64)?;
+        progress.report("repair", stall.fraction_done(current))?;
     }
-    progress.report("repair", 1.0)?;
+    states.iter_mut().for_each(State::recount_intersections);
     let seconds = started.elapsed().as_secs_f64();
     let moved_vertices = moved.iter().filter(|&&m| m).count();
     Ok(states
@@ -313,10 +372,14 @@ fn best_move(
     options: &RepairOptions,
 ) -> Option<(u32, Vec<Candidate>, Score)> {
     let mut best: Option<(u32, Vec<Candidate>, Score)> = None;
-    for (tilt, azimuth) in deflections(v, round, count, options) {
+    let moves = deflections(v, round, count, options)
+        .into_iter()
+        .map(|(tilt, azimuth)| Move::Deflect { tilt, azimuth })
+        .chain(TOWARD_NEIGHBOURS.map(Move::Toward));
+    for m in moves {
         let Some(candidates) = states
             .iter()
-            .map(|s| s.candidate(v, tilt, azimuth))
+            .map(|s| s.candidate(v, m))
             .collect::<Option<Vec<Candidate>>>()
         else {
             continue;
@@ -420,6 +483,7 @@ impl<'a> State<'a> {
             sums,
             degenerate_below,
             partners: Vec::new(),
+            tolerance: contact_tolerance(&cage.positions),
             boxes: Vec::new(),
             grid: FaceGrid::new(&[]),
             edges,
@@ -433,12 +497,15 @@ impl<'a> State<'a> {
         self.boxes = self
             .triangles
             .iter()
-            .map(|t| bounds(corners(&self.positions, t)))
+            .map(|t| padded_bounds(corners(&self.positions, t), self.tolerance))
             .collect();
         self.grid = FaceGrid::new(&self.boxes);
     }
 
+    /// Counts the intersecting pairs from scratch with the one cage check
+    /// ([`intersecting_pairs`]), at the tolerance of the cage as it is now.
     fn recount_intersections(&mut self) {
+        self.tolerance = contact_tolerance(&self.positions);
         self.index_boxes();
         let pairs = intersecting_pairs(&self.positions, self.triangles);
         self.partners = vec![Vec::new(); self.triangles.len()];
@@ -467,10 +534,10 @@ impl<'a> State<'a> {
             let own = corners(&self.positions, &t);
             let mut found = Vec::new();
             self.grid
-                .for_each_overlapping(&self.boxes, bounds(own), |g| {
+                .for_each_overlapping(&self.boxes, padded_bounds(own, self.tolerance), |g| {
                     let u = self.triangles[g as usize];
-                    if !u.iter().any(|w| t.contains(w))
-                        && triangles_intersect(own, corners(&self.positions, &u))
+                    if !share_vertex(t, u)
+                        && faces_meet(own, corners(&self.positions, &u), self.tolerance)
                     {
                         found.push(g);
                     }
@@ -581,12 +648,47 @@ impl<'a> State<'a> {
         Some([axis, u, axis.cross(u)])
     }
 
+    /// Where move `m` takes `v`. A deflected ray lands at the exit nearest to `v`'s current
+    /// distance from the ray origin, so a vertex stays on its sheet of skin (a vertex on the
+    /// face does not fall into the mouth behind it, one on the torso does not jump to an arm).
+    fn candidate(&self, v: u32, m: Move) -> Option<Candidate> {
+        match m {
+            Move::Deflect { tilt, azimuth } => self.deflected(v, tilt, azimuth),
+            Move::Toward(weight) => self.toward_neighbours(v, weight),
+        }
+    }
+
+    /// The skin point nearest the blend by `weight` of `v`'s position and its neighbours'
+    /// centroid, its ray taken from `v`'s original ray origin.
+    fn toward_neighbours(&self, v: u32, weight: f64) -> Option<Candidate> {
+        let edges = &self.edges.of_vertex[v as usize];
+        let centroid = edges
+            .iter()
+            .map(|&e| {
+                let [a, b] = self.edges.ends[e as usize];
+                self.positions[if a == v { b } else { a } as usize]
+            })
+            .sum::<DVec3>()
+            / edges.len().max(1) as f64;
+        let here = self.positions[v as usize];
+        let near = self
+            .patches
+            .skin
+            .bvh()
+            .closest_point(here.lerp(centroid, weight))?;
+        let origin = &self.initial[v as usize];
+        Some(Candidate {
+            position: near.point,
+            sphere_point: self.patches.sphere.map(near.face, near.barycentric),
+            direction: (near.point - origin.ray_origin).normalize_or(origin.ray_direction),
+            face: near.face,
+            barycentric: near.barycentric,
+        })
+    }
+
     /// Where `v`'s original ray, deflected by `tilt` towards `azimuth` in its
-    /// [`Self::deflection_frame`], leaves the skin: of all its exits, the one nearest to `v`'s
-    /// current distance from the ray origin, so a vertex stays on its sheet of skin (a vertex
-    /// on the face does not fall into the mouth behind it, one on the torso does not jump to
-    /// an arm).
-    fn candidate(&self, v: u32, tilt: f64, azimuth: f64) -> Option<Candidate> {
+    /// [`Self::deflection_frame`], leaves the skin (see [`Self::candidate`]).
+    fn deflected(&self, v: u32, tilt: f64, azimuth: f64) -> Option<Candidate> {
         let origin = &self.initial[v as usize];
         let [axis, u, w] = self.deflection_frame(v)?;
         let direction = axis * tilt.cos() + (u * azimuth.cos() + w * azimuth.sin()) * tilt.sin();
@@ -723,10 +825,10 @@ impl<'a> State<'a> {
         let t = self.triangles[f];
         let mut hits = 0;
         self.grid
-            .for_each_overlapping(&self.boxes, bounds(own), |g| {
+            .for_each_overlapping(&self.boxes, padded_bounds(own, self.tolerance), |g| {
                 let u = self.triangles[g as usize];
-                if !u.iter().any(|w| t.contains(w))
-                    && triangles_intersect(own, corners(&self.positions, &u))
+                if !share_vertex(t, u)
+                    && faces_meet(own, corners(&self.positions, &u), self.tolerance)
                 {
                     hits += 1;
                 }
@@ -777,10 +879,6 @@ impl<'a> State<'a> {
         }
         self.update_intersections(v);
     }
-}
-
-fn bounds(c: [DVec3; 3]) -> Aabb {
-    (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]))
 }
 
 fn face_terms(

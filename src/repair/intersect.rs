@@ -1,9 +1,18 @@
 //! Exact triangle-triangle intersection in 3D with robust orientation predicates (Shewchuk's
-//! adaptive `orient3d` through the `robust` crate), and the self-intersection check of a cage.
+//! adaptive `orient3d` through the `robust` crate), and the self-intersection check of a cage:
+//! the one test the repair, its report, the C API and the CLI all count with.
 //!
 //! Two non-coplanar triangles intersect exactly when an edge of one crosses the other, so the
 //! test runs the six edge-triangle tests; touching counts as intersecting. Coplanar pairs are
 //! tested in the plane with `orient2d`.
+//!
+//! **Contact counts as intersection.** A cage whose faces only touch (a vertex lying on another
+//! face, two faces overlapping in a common plane, two edges crossing) is as unusable for a mean
+//! value mapping as one that cuts through itself, and rounding decides on which side of the
+//! touch an exact test falls (a low-poly skin's flat triangles put a cage vertex 2e-17 off
+//! another face's plane). So two faces sharing no vertex *meet* when they share a point or come
+//! closer than [`contact_tolerance`], [`CONTACT_RELATIVE_TOLERANCE`] of the cage's bounding-box
+//! diagonal: a corner of one within it of the other face, or two edges within it of each other.
 
 use glam::DVec3;
 use robust::{orient2d, orient3d, Coord, Coord3D};
@@ -67,6 +76,96 @@ pub fn triangles_intersect(t: [DVec3; 3], u: [DVec3; 3]) -> bool {
             .any(|&(a, b)| segment_meets_triangle(a, b, t))
 }
 
+/// Two cage faces closer than this fraction of the cage's bounding-box diagonal touch, and
+/// touching counts as intersecting.
+pub const CONTACT_RELATIVE_TOLERANCE: f64 = 1e-12;
+
+/// The contact tolerance of a cage with these vertex positions: [`CONTACT_RELATIVE_TOLERANCE`]
+/// times their bounding-box diagonal.
+pub fn contact_tolerance(positions: &[DVec3]) -> f64 {
+    let (low, high) = positions
+        .iter()
+        .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(l, h), &p| {
+            (l.min(p), h.max(p))
+        });
+    let diagonal = (high - low).length();
+    if diagonal.is_finite() {
+        CONTACT_RELATIVE_TOLERANCE * diagonal
+    } else {
+        0.0
+    }
+}
+
+/// Whether two triangles meet: they share a point ([`triangles_intersect`], exact) or come
+/// within `tolerance` of each other (a corner of one near the other, an edge near an edge).
+pub fn faces_meet(t: [DVec3; 3], u: [DVec3; 3], tolerance: f64) -> bool {
+    triangles_intersect(t, u) || (tolerance > 0.0 && within_distance(t, u, tolerance))
+}
+
+/// Whether the distance between two triangles that do not intersect is at most `tolerance`:
+/// it is then reached at a corner of one or between two edges.
+fn within_distance(t: [DVec3; 3], u: [DVec3; 3], tolerance: f64) -> bool {
+    if beyond_plane(t, u, tolerance) || beyond_plane(u, t, tolerance) {
+        return false;
+    }
+    let near_face = |p: DVec3, x: &[DVec3; 3]| {
+        p.distance_squared(crate::raycast::closest_point_on_triangle(p, x)) <= tolerance * tolerance
+    };
+    if t.iter().any(|&p| near_face(p, &u)) || u.iter().any(|&p| near_face(p, &t)) {
+        return true;
+    }
+    (0..3).any(|i| {
+        (0..3).any(|j| {
+            segment_distance_squared((t[i], t[(i + 1) % 3]), (u[j], u[(j + 1) % 3]))
+                <= tolerance * tolerance
+        })
+    })
+}
+
+/// Whether every corner of `u` lies farther than `tolerance` from `t`'s plane, on one side.
+fn beyond_plane(t: [DVec3; 3], u: [DVec3; 3], tolerance: f64) -> bool {
+    let Some(normal) = (t[1] - t[0]).cross(t[2] - t[0]).try_normalize() else {
+        return false;
+    };
+    let d = u.map(|p| (p - t[0]).dot(normal));
+    d.iter().all(|&x| x > tolerance) || d.iter().all(|&x| x < -tolerance)
+}
+
+/// Squared distance between segments `p` and `q` (Ericson, Real-Time Collision Detection,
+/// section 5.1.9), degenerate segments included.
+fn segment_distance_squared(p: (DVec3, DVec3), q: (DVec3, DVec3)) -> f64 {
+    let (d1, d2, r) = (p.1 - p.0, q.1 - q.0, p.0 - q.0);
+    let (a, e, f) = (d1.length_squared(), d2.length_squared(), d2.dot(r));
+    let (s, t) = if a <= f64::MIN_POSITIVE && e <= f64::MIN_POSITIVE {
+        (0.0, 0.0)
+    } else if a <= f64::MIN_POSITIVE {
+        (0.0, (f / e).clamp(0.0, 1.0))
+    } else {
+        let c = d1.dot(r);
+        if e <= f64::MIN_POSITIVE {
+            ((-c / a).clamp(0.0, 1.0), 0.0)
+        } else {
+            let b = d1.dot(d2);
+            let denominator = a * e - b * b;
+            let mut s = if denominator > 0.0 {
+                ((b * f - c * e) / denominator).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let mut t = (b * s + f) / e;
+            if t < 0.0 {
+                t = 0.0;
+                s = (-c / a).clamp(0.0, 1.0);
+            } else if t > 1.0 {
+                t = 1.0;
+                s = ((b - c) / a).clamp(0.0, 1.0);
+            }
+            (s, t)
+        }
+    };
+    (p.0 + d1 * s).distance_squared(q.0 + d2 * t)
+}
+
 /// Coplanar triangles, tested in the coordinate plane where their normal is largest.
 fn coplanar_intersect(t: [DVec3; 3], u: [DVec3; 3]) -> bool {
     let normal = (t[1] - t[0]).cross(t[2] - t[0]).abs();
@@ -100,11 +199,13 @@ fn coplanar_intersect(t: [DVec3; 3], u: [DVec3; 3]) -> bool {
         || inside(u2[0], t2)
 }
 
-/// Pairs of faces that share no vertex and intersect, smaller index first, sorted.
+/// Pairs of faces that share no vertex and meet ([`faces_meet`] at the cage's
+/// [`contact_tolerance`]), smaller index first, sorted.
 pub fn intersecting_pairs(positions: &[DVec3], triangles: &[[u32; 3]]) -> Vec<[u32; 2]> {
+    let tolerance = contact_tolerance(positions);
     let boxes: Vec<(DVec3, DVec3)> = triangles
         .iter()
-        .map(|t| bounds(corners(positions, t)))
+        .map(|t| padded_bounds(corners(positions, t), tolerance))
         .collect();
     let mut order: Vec<usize> = (0..triangles.len()).collect();
     order.sort_by(|&a, &b| boxes[a].0.x.total_cmp(&boxes[b].0.x));
@@ -114,13 +215,15 @@ pub fn intersecting_pairs(positions: &[DVec3], triangles: &[[u32; 3]]) -> Vec<[u
             if boxes[b].0.x > boxes[a].1.x {
                 break;
             }
-            if overlap(boxes[a], boxes[b]) && !share_vertex(triangles[a], triangles[b]) {
-                if triangles_intersect(
+            if overlap(boxes[a], boxes[b])
+                && !share_vertex(triangles[a], triangles[b])
+                && faces_meet(
                     corners(positions, &triangles[a]),
                     corners(positions, &triangles[b]),
-                ) {
-                    pairs.push([a.min(b) as u32, a.max(b) as u32]);
-                }
+                    tolerance,
+                )
+            {
+                pairs.push([a.min(b) as u32, a.max(b) as u32]);
             }
         }
     }
@@ -132,15 +235,19 @@ pub fn corners(positions: &[DVec3], t: &[u32; 3]) -> [DVec3; 3] {
     t.map(|v| positions[v as usize])
 }
 
-fn bounds(c: [DVec3; 3]) -> (DVec3, DVec3) {
-    (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]))
+/// The bounding box of a triangle, grown by `pad` on every side (a contact tolerance).
+pub fn padded_bounds(c: [DVec3; 3], pad: f64) -> (DVec3, DVec3) {
+    (
+        c[0].min(c[1]).min(c[2]) - DVec3::splat(pad),
+        c[0].max(c[1]).max(c[2]) + DVec3::splat(pad),
+    )
 }
 
 fn overlap(a: (DVec3, DVec3), b: (DVec3, DVec3)) -> bool {
     a.0.cmple(b.1).all() && b.0.cmple(a.1).all()
 }
 
-fn share_vertex(a: [u32; 3], b: [u32; 3]) -> bool {
+pub fn share_vertex(a: [u32; 3], b: [u32; 3]) -> bool {
     a.iter().any(|v| b.contains(v))
 }
 
@@ -180,6 +287,57 @@ mod tests {
         assert!(triangles_intersect(T, coplanar));
         let coplanar_apart = T.map(|p| p + DVec3::new(3.0, 0.0, 0.0));
         assert!(!triangles_intersect(T, coplanar_apart));
+    }
+
+    #[test]
+    fn a_corner_just_off_another_face_and_a_near_coplanar_overlap_count_as_contact() {
+        let tolerance = 1e-12;
+        // A corner 2e-17 above the face's interior (the low-poly case): no exact contact.
+        let resting = [
+            DVec3::new(0.25, 0.25, 2e-17),
+            DVec3::new(0.3, 0.2, 1.0),
+            DVec3::new(0.2, 0.3, 1.0),
+        ];
+        assert!(!triangles_intersect(T, resting));
+        assert!(faces_meet(T, resting, tolerance));
+        let lifted = resting.map(|p| p + DVec3::new(0.0, 0.0, 1e-9));
+        assert!(!faces_meet(T, lifted, tolerance));
+        // Two faces in (nearly) one plane, crossing like a star.
+        let star = [
+            DVec3::new(0.1, -0.2, 1e-17),
+            DVec3::new(0.5, 0.6, 1e-17),
+            DVec3::new(-0.3, 0.6, 1e-17),
+        ];
+        assert!(faces_meet(T, star, tolerance));
+        let apart = star.map(|p| p + DVec3::new(0.0, 0.0, 1e-6));
+        assert!(!faces_meet(T, apart, tolerance));
+        // Edges crossing at a distance below the tolerance, corners far from the other face.
+        let edge = [
+            DVec3::new(0.5, 0.5, 1e-15),
+            DVec3::new(-0.5, -0.5, 1e-15),
+            DVec3::new(0.0, 0.0, 1.0) + DVec3::new(-0.2, 0.2, 0.0),
+        ];
+        assert!(faces_meet(
+            T,
+            edge.map(|p| p + DVec3::new(0.3, 0.3, 0.0)),
+            tolerance
+        ));
+    }
+
+    #[test]
+    fn segment_distance_of_crossing_parallel_and_point_segments() {
+        let d = |a: [f64; 3], b: [f64; 3], c: [f64; 3], e: [f64; 3]| {
+            segment_distance_squared(
+                (DVec3::from(a), DVec3::from(b)),
+                (DVec3::from(c), DVec3::from(e)),
+            )
+            .sqrt()
+        };
+        assert!((d([0., 0., 0.], [1., 0., 0.], [0.5, -1., 2.], [0.5, 1., 2.]) - 2.0).abs() < 1e-15);
+        assert!(
+            (d([0., 0., 0.], [1., 0., 0.], [2., 1., 0.], [3., 1., 0.]) - 2f64.sqrt()).abs() < 1e-15
+        );
+        assert!((d([0., 0., 0.], [0., 0., 0.], [1., -1., 0.], [1., 1., 0.]) - 1.0).abs() < 1e-15);
     }
 
     #[test]

@@ -19,7 +19,14 @@
 //! does not see a cage face cutting through a fold of the skin, so exact triangle-triangle
 //! tests ([`intersect`]) keep the repair going until no two faces that share no vertex meet.
 //! The loop ends when no problem is left (or, with [`RepairOptions::stop_when_solid`], no 3D
-//! problem), when no candidate improves, or at the round limit.
+//! problem), or when the problems have not fallen for a few rounds in a row (each retried with
+//! more candidates); no fixed round budget decides it (a host may still set one). Contact counts
+//! as intersection ([`intersect`]).
+//!
+//! **The outcome is part of the result.** A repair that leaves any 3D problem (a pair of faces
+//! that meet, a degenerate face) is incomplete ([`RepairReport::is_complete`]): the repaired
+//! cage is still returned, the best found, and [`residual_pairs`] names what is left; the C API
+//! returns `CAGECAST_REPAIR_INCOMPLETE` and the CLI exits non-zero unless asked to accept it.
 
 pub mod energy;
 mod face_grid;
@@ -43,7 +50,8 @@ pub struct RepairOptions {
     pub candidates_per_vertex: u32,
     /// Largest deflection of a candidate ray from the vertex's original ray, in degrees.
     pub max_deflection_degrees: f64,
-    /// Limit on rounds of the greedy search.
+    /// Limit on rounds of the greedy search; by default none (`u32::MAX`): rounds go on while
+    /// the problems fall. A repair stopped by the limit with problems left is incomplete.
     pub max_iterations: u32,
     /// Seed of the candidate rays.
     pub seed: u64,
@@ -65,7 +73,7 @@ impl Default for RepairOptions {
             k_ray: None,
             candidates_per_vertex: 48,
             max_deflection_degrees: 30.0,
-            max_iterations: 100,
+            max_iterations: u32::MAX,
             seed: 0x5eed,
             degenerate_relative_area: 1e-3,
             stop_when_solid: false,
@@ -135,6 +143,88 @@ pub struct RepairReport {
     pub energy_before: f64,
     pub energy_after: f64,
     pub seconds: f64,
+}
+
+impl RepairReport {
+    /// Whether the repaired cage is free of 3D problems: no two faces sharing no vertex meet
+    /// (contact included, [`intersect::faces_meet`]) and no face is degenerate. Sphere folds
+    /// left by a repair with [`RepairOptions::stop_when_solid`] do not make it incomplete.
+    pub fn is_complete(&self) -> bool {
+        self.after.intersecting_pairs == 0 && self.after.degenerate_faces == 0
+    }
+}
+
+/// A pair of cage faces that still meet after a repair, with the rig joints their vertices
+/// belong to (ascending, each once).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ResidualPair {
+    /// Cage face indices, 0-based, smaller first.
+    pub faces: [u32; 2],
+    pub joints: [Vec<usize>; 2],
+}
+
+/// The pairs of faces of `cage` that meet ([`intersect::intersecting_pairs`]), each with its
+/// faces' source joints.
+pub fn residual_pairs(cage: &crate::cage::Cage) -> Vec<ResidualPair> {
+    let joints_of = |f: u32| {
+        let mut joints: Vec<usize> = cage.triangles[f as usize]
+            .iter()
+            .map(|&v| cage.origins[v as usize].joint)
+            .collect();
+        joints.sort_unstable();
+        joints.dedup();
+        joints
+    };
+    intersect::intersecting_pairs(&cage.positions, &cage.triangles)
+        .into_iter()
+        .map(|faces| ResidualPair {
+            faces,
+            joints: faces.map(joints_of),
+        })
+        .collect()
+}
+
+/// Pairs named at most in an incomplete repair's message; the rest are counted.
+pub const NAMED_PAIRS: usize = 12;
+
+/// "the repair left 3 pairs of cage faces that intersect or touch: faces 12 and 345 (joints
+/// hand_l / thigh_l), ..." with `name` naming a joint; faces are given as `face(f)` shows them
+/// (0-based for the C API, 1-based for a cage written to OBJ).
+pub fn describe_residual(
+    pairs: &[ResidualPair],
+    degenerate_faces: usize,
+    name: &dyn Fn(usize) -> String,
+    face: &dyn Fn(u32) -> String,
+) -> String {
+    let joints = |j: &[usize]| j.iter().map(|&j| name(j)).collect::<Vec<_>>().join(", ");
+    let mut listed: Vec<String> = pairs
+        .iter()
+        .take(NAMED_PAIRS)
+        .map(|p| {
+            format!(
+                "faces {} and {} (joints {} / {})",
+                face(p.faces[0]),
+                face(p.faces[1]),
+                joints(&p.joints[0]),
+                joints(&p.joints[1])
+            )
+        })
+        .collect();
+    if pairs.len() > NAMED_PAIRS {
+        listed.push(format!("and {} more", pairs.len() - NAMED_PAIRS));
+    }
+    let mut text = format!(
+        "the repair left {} pair{} of cage faces that intersect or touch",
+        pairs.len(),
+        if pairs.len() == 1 { "" } else { "s" }
+    );
+    if !listed.is_empty() {
+        text += &format!(": {}", listed.join("; "));
+    }
+    if degenerate_faces > 0 {
+        text += &format!(" and {degenerate_faces} degenerate faces");
+    }
+    text
 }
 
 #[cfg(test)]

@@ -2,8 +2,10 @@
 //! from it (see [`CageSkeleton`]).
 
 mod cage_skeleton;
+mod whole_body;
 
 pub use cage_skeleton::{CageSkeleton, JointKind};
+pub use whole_body::whole_body_end_joints;
 
 use glam::DVec3;
 

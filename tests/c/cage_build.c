@@ -12,7 +12,9 @@
  *    so that a caller can compare it with `cagecast cage ... --density 8,4,2`.
  * 3. Binds the skin's vertices to that cage and checks deformation, mapping and measurement
  *    (the rest cage reproduces the points; bad points, short buffers, mismatched cages), and
- *    the repair's refusals (NULL arguments, bad options, a cancel that leaves the cage alone).
+ *    the repair's refusals (NULL arguments, bad options, a cancel that leaves the cage alone)
+ *    and an incomplete repair (no rounds allowed): CAGECAST_REPAIR_INCOMPLETE, the pairs named,
+ *    the report written.
  *
  * Exit status 0 when every check passed.
  */
@@ -223,6 +225,16 @@ static void check_repair_refusals(cagecast_cage *cage, const cagecast_mesh *skin
         expect_status("cage_repair: cancelled", cagecast_cage_repair(cage, skin, NULL, cancel_at_once, &calls, &report), CAGECAST_CANCELLED);
         expect_status("cage positions after", cagecast_cage_copy_positions(cage, after, n), CAGECAST_OK);
         expect_true("cage_repair: a cancelled repair leaves the cage as it was", calls >= 1 && memcmp(before, after, n * sizeof(double)) == 0);
+        options = cagecast_repair_options_default();
+        expect_true("repair_options_default: no round limit", options.max_iterations == 0xFFFFFFFFu);
+        options.max_iterations = 0;
+        memset(&report, 0, sizeof report);
+        expect_status("cage_repair: no rounds allowed", cagecast_cage_repair(cage, skin, &options, NULL, NULL, &report),
+                      CAGECAST_REPAIR_INCOMPLETE);
+        expect_true("cage_repair: an incomplete repair names the pairs",
+                    strstr(cagecast_last_error(), "pairs of cage faces that intersect or touch: faces ") != NULL);
+        expect_true("cage_repair: an incomplete repair writes its report",
+                    report.intersecting_pairs_after > 0 && report.intersecting_pairs_after == report.intersecting_pairs_before);
     }
     free(before);
     free(after);

@@ -6,7 +6,10 @@ use cagecast::io::{obj, write_atomically};
 use cagecast::mesh::Mesh;
 use cagecast::progress::Progress;
 use cagecast::raycast::TriangleBvh;
-use cagecast::repair::{repair_on_skin, RepairOptions, RepairReport, SphereStats};
+use cagecast::repair::{
+    describe_residual, repair_on_skin, residual_pairs, RepairOptions, RepairReport, SphereStats,
+};
+use cagecast::skeleton::Skeleton;
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -20,8 +23,12 @@ pub struct CageArgs {
     #[arg(long)]
     skeleton: PathBuf,
     /// Comma-separated end joints where the cage is capped, e.g. hand_l,hand_r,foot_l,foot_r,head.
-    #[arg(long = "end-joints")]
-    end_joints: String,
+    #[arg(long = "end-joints", required_unless_present = "whole_body")]
+    end_joints: Option<String>,
+    /// Cap the cage at the tips of the limbs instead: the last finger joints, the toes and the
+    /// head (every leaf of the rig, or its nearest joint inside the skin).
+    #[arg(long = "whole-body", conflicts_with = "end_joints")]
+    whole_body: bool,
     /// Cage densities d_c,d_b,d_r.
     #[arg(long, default_value = "8,8,4")]
     density: String,
@@ -34,6 +41,60 @@ pub struct CageArgs {
     /// Repair the cage's folds and self-intersections on the skin's spherical parameterization.
     #[arg(long)]
     repair: bool,
+    #[command(flatten)]
+    outcome: RepairOutcomeArgs,
+}
+
+/// How a repair that leaves faces meeting is taken.
+#[derive(clap::Args)]
+pub struct RepairOutcomeArgs {
+    /// Accept a repair that leaves pairs of cage faces intersecting or touching: write the
+    /// outputs, warn, and exit 0. Without it such a repair is an error (exit code 1, no output).
+    #[arg(long = "allow-residual")]
+    pub allow_residual: bool,
+    /// Stop the repair after this many rounds (default: no limit; rounds go on while the
+    /// problems fall).
+    #[arg(long = "repair-rounds")]
+    pub repair_rounds: Option<u32>,
+}
+
+impl RepairOutcomeArgs {
+    pub fn options(&self) -> RepairOptions {
+        RepairOptions {
+            max_iterations: self.repair_rounds.unwrap_or(u32::MAX),
+            ..RepairOptions::default()
+        }
+    }
+
+    /// `Err` naming the remaining pairs (1-based faces of the written cage OBJ, their joints)
+    /// when `report` is incomplete and residuals are not allowed; with `--allow-residual` the
+    /// same text as a warning on stderr.
+    pub fn check(
+        &self,
+        which: &str,
+        cage: &Cage,
+        report: &RepairReport,
+        rig: &Skeleton,
+    ) -> Result<(), String> {
+        if report.is_complete() {
+            return Ok(());
+        }
+        let text = describe_residual(
+            &residual_pairs(cage),
+            report.after.degenerate_faces,
+            &|joint| rig.name(joint).to_string(),
+            &|face| (face + 1).to_string(),
+        );
+        let text = format!("{which}: {text} (faces numbered from 1 as in the cage OBJ)");
+        if self.allow_residual {
+            eprintln!("cagecast: warning: {text}; written anyway (--allow-residual)");
+            Ok(())
+        } else {
+            Err(format!(
+                "repair incomplete: {text}; nothing was written (--allow-residual writes the cage anyway)"
+            ))
+        }
+    }
 }
 
 pub fn run(args: &CageArgs) -> Result<(), String> {
@@ -41,7 +102,8 @@ pub fn run(args: &CageArgs) -> Result<(), String> {
     let options = inputs::density(&args.density)?;
     let skin = inputs::read_skin(&args.skin)?;
     let rig = inputs::read_rig(&args.skeleton)?;
-    let ends = inputs::end_joints(&rig, &args.end_joints)?;
+    let end_joints = inputs::end_joint_list(args.end_joints.as_deref(), args.whole_body, &rig)?;
+    let ends = inputs::end_joints(&rig, &end_joints)?;
     let read_ms = elapsed_ms(started);
     let build_started = Instant::now();
     let (cage_skeleton, cage) = build_cage_for_rig(&skin, &rig, &ends, &options, Progress::none())
@@ -50,8 +112,9 @@ pub fn run(args: &CageArgs) -> Result<(), String> {
     let repair_started = Instant::now();
     let (cage, repair) = if args.repair {
         let (repaired, report, sphere) =
-            repair_on_skin(&skin, &cage, &RepairOptions::default(), Progress::none())
+            repair_on_skin(&skin, &cage, &args.outcome.options(), Progress::none())
                 .map_err(|e| e.to_string())?;
+        args.outcome.check("cage", &repaired, &report, &rig)?;
         (repaired, Some(repair_json(&report, &sphere)))
     } else {
         (cage, None)
@@ -68,7 +131,7 @@ pub fn run(args: &CageArgs) -> Result<(), String> {
         "skin": { "path": args.skin, "vertices": skin.positions().len(), "triangles": skin.triangles().len(),
                   "genus": skin.genus(), "diagonal": skin.diagonal() },
         "skeleton": { "path": args.skeleton, "joints": rig.len(), "cage_joints": cage_skeleton.len(),
-                      "end_joints": args.end_joints },
+                      "end_joints": end_joints, "whole_body": args.whole_body },
         "density": { "d_c": options.cross_section, "d_b": options.bone_sections, "d_r": options.rings },
         "cage": { "vertices": cage.positions.len(), "triangles": cage.triangles.len() },
         "overshoot": { "rays_cast": cage.stats.rays_cast, "rays_replaced": cage.stats.rays_replaced,
@@ -119,7 +182,7 @@ pub fn repair_json(r: &RepairReport, sphere: &SphereStats) -> serde_json::Value 
     json!({ "before": problems(&r.before), "after": problems(&r.after),
             "sphere_area_excess_before": r.sphere_area_excess_before, "sphere_area_excess_after": r.sphere_area_excess_after,
             "labelled_vertices": r.labelled_vertices, "moved_vertices": r.moved_vertices, "moves": r.moves,
-            "iterations": r.iterations, "energy_before": r.energy_before, "energy_after": r.energy_after,
+            "iterations": r.iterations, "complete": r.is_complete(), "energy_before": r.energy_before, "energy_after": r.energy_after,
             "seconds": r.seconds, "sphere_seconds": sphere.seconds,
             "sphere_smallest_relative_area": sphere.smallest_relative_area, "sphere_inverted_triangles": sphere.inverted_triangles })
 }

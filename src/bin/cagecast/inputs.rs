@@ -36,6 +36,27 @@ pub fn end_joints(rig: &Skeleton, list: &str) -> Result<Vec<usize>, String> {
     rig.find_all(&names).map_err(|e| e.to_string())
 }
 
+/// The end joints as a comma-separated list: `--end-joints` as given, or with `--whole-body`
+/// the rig's whole-body end joints ([`cagecast::skeleton::whole_body_end_joints`]).
+pub fn end_joint_list(
+    given: Option<&str>,
+    whole_body: bool,
+    rig: &Skeleton,
+) -> Result<String, String> {
+    match (given, whole_body) {
+        (Some(list), false) => Ok(list.to_string()),
+        (None, true) => {
+            let ends = cagecast::skeleton::whole_body_end_joints(rig);
+            Ok(ends
+                .iter()
+                .map(|&j| rig.name(j))
+                .collect::<Vec<_>>()
+                .join(","))
+        }
+        _ => Err("give either --end-joints or --whole-body".into()),
+    }
+}
+
 /// `d_c,d_b,d_r`, e.g. `8,4,2`.
 pub fn density(text: &str) -> Result<CageOptions, String> {
     let parts: Vec<u32> = text

@@ -6,7 +6,7 @@ use crate::inputs;
 use cagecast::io::obj::{self, PolygonMesh};
 use cagecast::io::write_atomically;
 use cagecast::progress::Progress;
-use cagecast::repair::RepairOptions;
+use cagecast::retarget::fit::region_distance;
 use cagecast::retarget::{retarget, skin_fit, Character, Retargeted};
 use serde_json::json;
 use std::path::PathBuf;
@@ -23,8 +23,12 @@ pub struct RetargetArgs {
     #[arg(long = "target-skeleton")]
     target_skeleton: PathBuf,
     /// Comma-separated end joints (the same names in both rigs).
-    #[arg(long = "end-joints")]
-    end_joints: String,
+    #[arg(long = "end-joints", required_unless_present = "whole_body")]
+    end_joints: Option<String>,
+    /// Cap the cages at the tips of the limbs instead (the template's whole-body end joints,
+    /// found by name in the target's rig): the fit is then also measured over the whole skin.
+    #[arg(long = "whole-body", conflicts_with = "end_joints")]
+    whole_body: bool,
     /// Cage densities d_c,d_b,d_r.
     #[arg(long, default_value = "8,8,4")]
     density: String,
@@ -40,6 +44,8 @@ pub struct RetargetArgs {
     /// Repair both cages' folds and self-intersections on the skins' spherical parameterization.
     #[arg(long)]
     repair: bool,
+    #[command(flatten)]
+    outcome: crate::cage_command::RepairOutcomeArgs,
     /// Radius of the skin fit of the embedded geometry, as a fraction of the target's diagonal:
     /// points near the skin move with the mapped template skin's miss of the target skin.
     #[arg(long = "skin-fit", default_value_t = skin_fit::DEFAULT_RADIUS)]
@@ -57,8 +63,10 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
     let template_rig = inputs::read_rig(&args.template_skeleton)?;
     let target_skin = inputs::read_skin(&args.target_skin)?;
     let target_rig = inputs::read_rig(&args.target_skeleton)?;
-    let template_ends = inputs::end_joints(&template_rig, &args.end_joints)?;
-    let target_ends = inputs::end_joints(&target_rig, &args.end_joints)?;
+    let end_joints =
+        inputs::end_joint_list(args.end_joints.as_deref(), args.whole_body, &template_rig)?;
+    let template_ends = inputs::end_joints(&template_rig, &end_joints)?;
+    let target_ends = inputs::end_joints(&target_rig, &end_joints)?;
     let embedded: Vec<PolygonMesh> = args
         .embed
         .iter()
@@ -80,7 +88,7 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
         rig: &target_rig,
         end_joints: &target_ends,
     };
-    let repair = args.repair.then(RepairOptions::default);
+    let repair = args.repair.then(|| args.outcome.options());
     let fit = (!args.no_skin_fit).then_some(args.skin_fit);
     let result = retarget(
         template,
@@ -92,6 +100,24 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
         Progress::none(),
     )
     .map_err(|e| e.to_string())?;
+    for (which, cage, repair, rig) in [
+        (
+            "template cage",
+            &result.template_cage,
+            &result.template_repair,
+            &template_rig,
+        ),
+        (
+            "target cage",
+            &result.target_cage,
+            &result.target_repair,
+            &target_rig,
+        ),
+    ] {
+        if let Some((report, _)) = repair {
+            args.outcome.check(which, cage, report, rig)?;
+        }
+    }
     let mut files = vec![
         (
             args.output.join("template_cage.obj"),
@@ -120,7 +146,8 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
             with_positions(mesh, mapped, "mapped into the target by cagecast"),
         ));
     }
-    let report = report_json(args, &result, read_ms, elapsed_ms(started));
+    let whole_skin = whole_skin_fit(&template_skin, &target_skin, &result)?;
+    let report = report_json(args, &result, &whole_skin, read_ms, elapsed_ms(started));
     if let Some(path) = &args.report {
         files.push((
             path.clone(),
@@ -130,6 +157,15 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
     std::fs::create_dir_all(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
     write_all(&files)?;
     print_summary(&result);
+    println!(
+        "fit (whole skin): mapped->target mean {:.3}% max {:.3}% of the diagonal",
+        whole_skin["mapped_to_target"]["mean_percent"]
+            .as_f64()
+            .unwrap_or(f64::NAN),
+        whole_skin["mapped_to_target"]["max_percent"]
+            .as_f64()
+            .unwrap_or(f64::NAN)
+    );
     println!("written to {}", args.output.display());
     Ok(())
 }
@@ -189,9 +225,40 @@ fn stats_json(stats: &cagecast::metrics::DistanceStats, diagonal: f64) -> serde_
             "max_percent": 100.0 * stats.max / diagonal })
 }
 
+/// The Metro distances of the mapped template skin to the target and back over the whole skin
+/// (hands, feet and head included), beside the paper's region.
+fn whole_skin_fit(
+    template: &cagecast::mesh::Mesh,
+    target: &cagecast::mesh::Mesh,
+    r: &Retargeted,
+) -> Result<serde_json::Value, String> {
+    let (triangles, d) = (template.triangles(), r.fit.diagonal);
+    let mapped = cagecast::raycast::TriangleBvh::new(&r.mapped_skin, triangles)
+        .map_err(|e| e.to_string())?;
+    let everything = |n: usize| vec![true; n];
+    let measure = |points: &[glam::DVec3], faces: &[[u32; 3]], onto| {
+        region_distance(
+            points,
+            faces,
+            &everything(points.len()),
+            onto,
+            &Progress::none(),
+        )
+        .map_err(|e| e.to_string())
+    };
+    let mapped_to_target = measure(&r.mapped_skin, triangles, target.bvh())?;
+    let target_to_mapped = measure(target.positions(), target.triangles(), &mapped)?;
+    Ok(json!({
+        "region": "the whole skin",
+        "mapped_to_target": stats_json(&mapped_to_target, d),
+        "target_to_mapped": stats_json(&target_to_mapped, d),
+    }))
+}
+
 fn report_json(
     args: &RetargetArgs,
     r: &Retargeted,
+    whole_skin: &serde_json::Value,
     read_ms: f64,
     total_ms: f64,
 ) -> serde_json::Value {
@@ -214,6 +281,7 @@ fn report_json(
             "embedded_inside_target_mapped": r.embedded_inside_mapped,
             "embedded_inside_template": r.embedded_inside_template,
         },
+        "fit_whole_skin": whole_skin,
         "skin_fit": r.skin_fit.map(|s| json!({ "radius": s.radius, "radius_fraction": s.radius / d, "moved_points": s.moved_points,
                                                 "largest_move": s.largest_move, "largest_move_percent": 100.0 * s.largest_move / d })),
         "repair": { "template": r.template_repair.map(|(rep, s)| crate::cage_command::repair_json(&rep, &s)),

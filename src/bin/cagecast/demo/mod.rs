@@ -24,7 +24,6 @@ use crate::inputs;
 use crate::render::raster::Image;
 use cagecast::cage::{build_cage_for_rig, Cage};
 use cagecast::progress::Progress;
-use cagecast::repair::RepairOptions;
 use cagecast::sample_data::CHARACTERS;
 use characters::{cage_table, fit_table, retarget_character, CharacterRun};
 use pictures::{render_all, Job, PLOT};
@@ -56,6 +55,8 @@ pub struct DemoArgs {
     /// How many values of each density parameter the sweep tries (the first of each list); 0 skips it.
     #[arg(long = "sweep-steps", hide = true, default_value_t = 5)]
     sweep_steps: usize,
+    #[command(flatten)]
+    outcome: crate::cage_command::RepairOutcomeArgs,
 }
 
 pub fn run(args: &DemoArgs) -> Result<(), String> {
@@ -91,7 +92,7 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
 
     // The repair runs mostly on one thread, the mapping and the measures on all: the
     // characters are retargeted side by side, and beside them the sweep.
-    let repair = RepairOptions::default();
+    let repair = args.outcome.options();
     let sweep_target = match targets.iter().find(|t| t.name == SWEEP_CHARACTER) {
         None if args.sweep_steps > 0 => Some(Subject::load(SWEEP_CHARACTER)?),
         _ => None,
@@ -112,6 +113,7 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
                         &args.output,
                         stage,
                     )?;
+                    check_repairs(&args.outcome, &template, target, &run)?;
                     let fit = &run.result.fit;
                     stage.finish(&format!(
                         "fit mean {:.3}%, max {:.3}%",
@@ -210,6 +212,30 @@ fn target_names(list: Option<&str>) -> Result<Vec<String>, String> {
         None if names.is_empty() => Err("--characters names no character".into()),
         None => Ok(names),
     }
+}
+
+/// The repair of `run` is an error unless it left no faces meeting (or residuals are allowed).
+fn check_repairs(
+    outcome: &crate::cage_command::RepairOutcomeArgs,
+    template: &Subject,
+    target: &Subject,
+    run: &CharacterRun,
+) -> Result<(), String> {
+    let r = &run.result;
+    for (which, cage, repair, rig) in [
+        (
+            "template cage",
+            &r.template_cage,
+            &r.template_repair,
+            &template.rig,
+        ),
+        ("cage", &r.target_cage, &r.target_repair, &target.rig),
+    ] {
+        if let Some((report, _)) = repair {
+            outcome.check(&format!("{}: {which}", target.name), cage, report, rig)?;
+        }
+    }
+    Ok(())
 }
 
 /// The problems of the pictured character's cage before and after the repair, when it is
