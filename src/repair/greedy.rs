@@ -359,9 +359,9 @@ fn union_of_labelled(states: &[State], options: &RepairOptions) -> Vec<u32> {
 }
 
 /// The best deflection of `v`'s ray for all cages at once, with the combined score after it,
-/// if it beats `current`. `parts` are each cage's [`State::score_parts`]. A candidate that
-/// leaves more 3D problems than `current` or the best so far cannot win, so its sphere
-/// patches (the costly part) are not computed.
+/// if it beats `current`. `parts` are each cage's [`State::score_parts`]. While 3D problems
+/// are left, only candidates that lower them count; a candidate that leaves more than the best
+/// so far cannot win either, so its sphere patches (the costly part) are not computed.
 fn best_move(
     states: &[State],
     parts: &[Parts],
@@ -384,9 +384,9 @@ fn best_move(
         else {
             continue;
         };
-        let bound = best
-            .as_ref()
-            .map_or(current.solid, |b| b.2.solid.min(current.solid));
+        // While faces meet, only a move that lowers their count is worth its sphere patches.
+        let limit = current.solid.saturating_sub(1);
+        let bound = best.as_ref().map_or(limit, |b| b.2.solid.min(limit));
         let Some(solids) = states
             .iter()
             .zip(&candidates)
@@ -615,18 +615,24 @@ impl<'a> State<'a> {
         )
     }
 
-    /// Whether face `f` intersects another, is degenerate or (unless the repair stops at a
-    /// clean 3D cage) is folded.
-    fn has_problem(&self, f: usize, options: &RepairOptions) -> bool {
-        let solid = self.hits(f) > 0 || self.faces[f].area < self.degenerate_below;
-        solid || (!options.stop_when_solid && self.is_fold(f))
+    /// Whether face `f` intersects or touches another or is degenerate.
+    fn has_solid_problem(&self, f: usize) -> bool {
+        self.hits(f) > 0 || self.faces[f].area < self.degenerate_below
     }
 
-    /// Vertices of faces with a problem (the paper's "intersection vertices").
+    /// Vertices of faces with a problem (the paper's "intersection vertices"): while any face
+    /// meets another or is degenerate, only theirs (the 3D problems come first in the score,
+    /// and trying the fold vertices too multiplied the work of a round on whole-body cages);
+    /// then those of folded faces, unless the repair stops at a clean 3D cage.
     fn labelled(&self, options: &RepairOptions) -> Vec<u32> {
+        let solid_left = (0..self.triangles.len()).any(|f| self.has_solid_problem(f));
+        let has_problem = |f: usize| {
+            self.has_solid_problem(f)
+                || (!solid_left && !options.stop_when_solid && self.is_fold(f))
+        };
         let mut flagged = vec![false; self.positions.len()];
         for (f, &t) in self.triangles.iter().enumerate() {
-            if self.has_problem(f, options) {
+            if has_problem(f) {
                 t.iter().for_each(|&v| flagged[v as usize] = true);
             }
         }
