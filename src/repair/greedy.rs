@@ -18,15 +18,21 @@ use rayon::prelude::*;
 use std::cmp::Ordering;
 use std::time::Instant;
 
-/// Rounds in a row in which the problems did not fall after which the search stops.
+/// Rounds in a row without any improving move after which the search stops.
 const PATIENCE_ROUNDS: usize = 6;
 
+/// Rounds in a row in which the problems did not fall after which the search stops even if
+/// moves still lower the energy.
+const PROGRESS_ROUNDS: usize = 8 * PATIENCE_ROUNDS;
+
 /// Whether the search still makes progress: the problems of the best cage so far (3D
-/// problems, folds, inverted area) and how many rounds ago they last fell.
+/// problems, folds, inverted area), how many rounds ago they last fell, and how many rounds in
+/// a row moved nothing.
 struct Stall {
     start: Score,
     best: Score,
     rounds: usize,
+    idle: usize,
 }
 
 impl Stall {
@@ -35,12 +41,14 @@ impl Stall {
             start,
             best: start,
             rounds: 0,
+            idle: 0,
         }
     }
 
-    /// Records the score after a round; true once the problems have not fallen for
-    /// [`PATIENCE_ROUNDS`] rounds in a row (lower energy alone is no progress).
-    fn after_round(&mut self, now: Score) -> bool {
+    /// Records the score after a round that applied `moves`; true once no move was found for
+    /// [`PATIENCE_ROUNDS`] rounds in a row, or the problems have not fallen for
+    /// [`PROGRESS_ROUNDS`] (energy moves may still reshape the cage so a fold can go).
+    fn after_round(&mut self, now: Score, moves: usize) -> bool {
         let fell = (now.solid, now.folds) < (self.best.solid, self.best.folds)
             || ((now.solid, now.folds) == (self.best.solid, self.best.folds)
                 && now.inverted < self.best.inverted * (1.0 - 1e-9));
@@ -50,7 +58,8 @@ impl Stall {
         } else {
             self.rounds += 1;
         }
-        self.rounds >= PATIENCE_ROUNDS
+        self.idle = if moves == 0 { self.idle + 1 } else { 0 };
+        self.idle >= PATIENCE_ROUNDS || self.rounds >= PROGRESS_ROUNDS
     }
 
     /// The share of the starting problems gone, below 1 until none is left.
@@ -267,16 +276,28 @@ pub fn repair_together(
     while !current.done(options) && rounds < options.max_iterations as usize {
         let labelled = union_of_labelled(&states, options);
         let parts: Vec<_> = states.iter().map(State::score_parts).collect();
-        // A round that did not lower the problems is retried with more candidates.
+        // A round without a move is retried with more candidates.
         let count = options
             .candidates_per_vertex
-            .saturating_mul(1 + stall.rounds as u32);
+            .saturating_mul(1 + stall.idle as u32);
         let mut proposals: Vec<(u32, Vec<Candidate>, Score)> = labelled
             .par_iter()
-            .filter_map(|&v| best_move(&states, &parts, v, rounds as u64, count, current, options))
+            .filter_map(|&v| {
+                let strict = stall.rounds == 0;
+                best_move(
+                    &states,
+                    &parts,
+                    v,
+                    (rounds as u64, count),
+                    current,
+                    strict,
+                    options,
+                )
+            })
             .collect();
         proposals.sort_by(|a, b| a.2.rank(&b.2).then(a.0.cmp(&b.0)));
         rounds += 1;
+        let mut applied = 0;
         for (v, candidates, _) in proposals {
             let images: Vec<MovedImages> = states
                 .iter()
@@ -298,10 +319,11 @@ pub fn repair_together(
                     .for_each(|((s, c), m)| s.apply(v, c, m));
                 moved[v as usize] = true;
                 current = combined(states.iter().map(State::score));
-                moves += 1;
+                applied += 1;
             }
         }
-        if stall.after_round(current) {
+        moves += applied;
+        if stall.after_round(current, applied) {
             break;
         }
         progress.report("repair", stall.fraction_done(current))?;
@@ -359,16 +381,17 @@ fn union_of_labelled(states: &[State], options: &RepairOptions) -> Vec<u32> {
 }
 
 /// The best deflection of `v`'s ray for all cages at once, with the combined score after it,
-/// if it beats `current`. `parts` are each cage's [`State::score_parts`]. While 3D problems
-/// are left, only candidates that lower them count; a candidate that leaves more than the best
-/// so far cannot win either, so its sphere patches (the costly part) are not computed.
+/// if it beats `current`. `parts` are each cage's [`State::score_parts`]. With `strict`, while
+/// 3D problems are left only candidates that lower them count; a candidate that leaves more
+/// than the best so far cannot win either, so its sphere patches (the costly part) are not
+/// computed.
 fn best_move(
     states: &[State],
     parts: &[Parts],
     v: u32,
-    round: u64,
-    count: u32,
+    (round, count): (u64, u32),
     current: Score,
+    strict: bool,
     options: &RepairOptions,
 ) -> Option<(u32, Vec<Candidate>, Score)> {
     let mut best: Option<(u32, Vec<Candidate>, Score)> = None;
@@ -384,8 +407,13 @@ fn best_move(
         else {
             continue;
         };
-        // While faces meet, only a move that lowers their count is worth its sphere patches.
-        let limit = current.solid.saturating_sub(1);
+        // While faces meet and the count falls, only a move that lowers it is worth its sphere
+        // patches; once it stalls, moves that keep it are tried too (they may open the way).
+        let limit = if strict {
+            current.solid.saturating_sub(1)
+        } else {
+            current.solid
+        };
         let bound = best.as_ref().map_or(limit, |b| b.2.solid.min(limit));
         let Some(solids) = states
             .iter()
@@ -620,16 +648,11 @@ impl<'a> State<'a> {
         self.hits(f) > 0 || self.faces[f].area < self.degenerate_below
     }
 
-    /// Vertices of faces with a problem (the paper's "intersection vertices"): while any face
-    /// meets another or is degenerate, only theirs (the 3D problems come first in the score,
-    /// and trying the fold vertices too multiplied the work of a round on whole-body cages);
-    /// then those of folded faces, unless the repair stops at a clean 3D cage.
+    /// Vertices of faces with a problem (the paper's "intersection vertices"): faces that meet
+    /// another or are degenerate, and folded faces unless the repair stops at a clean 3D cage.
     fn labelled(&self, options: &RepairOptions) -> Vec<u32> {
-        let solid_left = (0..self.triangles.len()).any(|f| self.has_solid_problem(f));
-        let has_problem = |f: usize| {
-            self.has_solid_problem(f)
-                || (!solid_left && !options.stop_when_solid && self.is_fold(f))
-        };
+        let has_problem =
+            |f: usize| self.has_solid_problem(f) || (!options.stop_when_solid && self.is_fold(f));
         let mut flagged = vec![false; self.positions.len()];
         for (f, &t) in self.triangles.iter().enumerate() {
             if has_problem(f) {
