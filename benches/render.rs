@@ -14,6 +14,8 @@ use std::time::Instant;
 use cagecast::io::obj::read_obj;
 use glam::DVec3;
 use render::camera::View;
+use render::colormap::ColourRange;
+use render::mesh_draw::Field;
 use render::MeshRef;
 
 /// Median wall time of `runs` calls, in milliseconds.
@@ -65,6 +67,7 @@ fn main() {
         drop(render::scenes::render_embedded_in_silhouette(
             skin,
             &embedded,
+            &[],
             View::Front,
             size,
         ))
@@ -81,21 +84,27 @@ fn main() {
         ))
     });
     println!("  cage on skin (front):          {t:8.1} ms");
+    let field = Field {
+        values: &values,
+        measured: None,
+    };
+    let range = ColourRange {
+        max,
+        unit_label: "dm",
+        diagonal: 21.22,
+    };
     let t = median_ms(runs, || {
         drop(render::scenes::render_heatmap(
             skin,
-            &values,
-            max,
-            "dm",
-            21.22,
+            field,
+            range,
             View::Front,
             size,
         ))
     });
     println!("  heat map (front):              {t:8.1} ms");
     let picture =
-        render::scenes::render_heatmap(skin, &values, max, "dm", 21.22, View::Front, size)
-            .expect("heat map");
+        render::scenes::render_heatmap(skin, field, range, View::Front, size).expect("heat map");
     let t = median_ms(runs, || drop(picture.to_png_bytes()));
     let bytes = picture.to_png_bytes().expect("png").len();
     println!("  PNG encoding of the heat map:  {t:8.1} ms ({bytes} bytes)");

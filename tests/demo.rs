@@ -1,7 +1,9 @@
 //! `cagecast demo` on a reduced set (one character, a coarse cage, one value per density
-//! parameter; the cages are repaired as in the full run): every picture is written at its size, the page shows every picture, a second
-//! run draws the same bytes. Heavy (it retargets the 62k-vertex muscle pack): skipped in
-//! debug builds; `cargo test --release --test demo` (tests/run_all.sh) runs it.
+//! parameter; the cages are repaired as in the full run): every picture is written at its
+//! size, the page shows every picture, the tables fit 120 columns, the heat map's colour range
+//! is the fit table's maximum, piped progress lines say where in the run they are, and a
+//! second run draws the same bytes. Heavy (it retargets the 62k-vertex muscle pack): skipped
+//! in debug builds; `cargo test --release --test demo` (tests/run_all.sh) runs it.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -12,34 +14,45 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-fn run_demo(output: &Path, sweep_steps: &str) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_cagecast"))
-        .args([
-            "demo",
-            "--quiet",
-            "--characters",
-            "fat",
-            "--density",
-            "4,2,1",
-            "--sweep-steps",
-            sweep_steps,
-            "-o",
-        ])
-        .arg(output)
-        .output()
-        .unwrap();
+/// Runs the reduced demo into `output`; returns its stdout and stderr. With `quiet`, stderr
+/// must stay empty.
+fn run_demo(output: &Path, sweep_steps: &str, quiet: bool) -> (String, String) {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_cagecast"));
+    command.args([
+        "demo",
+        "--characters",
+        "fat",
+        "--density",
+        "4,2,1",
+        "--sweep-steps",
+        sweep_steps,
+        "-o",
+    ]);
+    command.arg(output);
+    if quiet {
+        command.arg("--quiet");
+    }
+    let out = command.output().unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "demo failed: {stderr}\n{stdout}");
     assert!(
-        out.status.success(),
-        "demo failed: {}\n{stdout}",
-        String::from_utf8_lossy(&out.stderr)
+        !quiet || stderr.is_empty(),
+        "--quiet still wrote progress: {stderr}"
     );
-    assert!(
-        out.stderr.is_empty(),
-        "--quiet still wrote progress: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    stdout
+    (stdout, stderr)
+}
+
+/// The cells of the row of `character` in the table titled `title` in the demo's text.
+fn table_row<'a>(stdout: &'a str, title: &str, character: &str) -> Vec<&'a str> {
+    let table = &stdout[stdout
+        .find(title)
+        .unwrap_or_else(|| panic!("no '{title}' table"))..];
+    let row = table
+        .lines()
+        .find(|line| line.split_whitespace().next() == Some(character))
+        .unwrap_or_else(|| panic!("no row for {character} in '{title}'"));
+    row.split_whitespace().collect()
 }
 
 /// Width and height from a PNG's IHDR chunk.
@@ -63,7 +76,14 @@ fn pictures_in(dir: &Path) -> Vec<String> {
 #[cfg_attr(debug_assertions, ignore = "heavy: run with cargo test --release")]
 fn demo_writes_every_picture_and_a_page_that_shows_them() {
     let first = scratch("first");
-    let stdout = run_demo(&first, "1");
+    let (stdout, _) = run_demo(&first, "1", true);
+    for line in stdout.lines() {
+        assert!(
+            line.chars().count() <= 120,
+            "{} columns: {line}",
+            line.chars().count()
+        );
+    }
     for heading in [
         "Cages: construction and repair",
         "Fit of the mapped template skin",
@@ -92,11 +112,11 @@ fn demo_writes_every_picture_and_a_page_that_shows_them() {
         ("density_truth.png", (900, 560)),
         ("fat_cage.png", (896, 872)),
         ("fat_fit.png", (1316, 872)),
-        ("fat_muscles.png", (896, 872)),
+        ("fat_muscles.png", (1382, 872)),
         ("repair_pelvis.png", (1076, 572)),
         ("repair_shoulder.png", (1076, 572)),
         ("template_cage.png", (896, 872)),
-        ("template_muscles.png", (896, 872)),
+        ("template_muscles.png", (1382, 872)),
     ];
     let names: Vec<&str> = expected.iter().map(|e| e.0).collect();
     assert_eq!(pictures_in(&first), names);
@@ -120,9 +140,50 @@ fn demo_writes_every_picture_and_a_page_that_shows_them() {
     );
     assert!(!page.contains("<script"));
 
-    // A second run (no sweep) draws the same pictures to the same bytes.
+    // The heat map's colour range is the fit table's maximum, in the table's own digits.
+    let fit = table_row(&stdout, "Fit of the mapped template skin", "fat");
+    let max_percent = fit[3];
+    assert!(
+        stdout.contains(&format!(
+            "one colour range for every character, 0 to {max_percent}% of the diagonal"
+        )),
+        "{stdout}"
+    );
+    assert!(
+        page.contains(&format!(
+            "Colour range 0 to {max_percent}% of the diagonal for every character"
+        )),
+        "the fat_fit.png caption does not give the table's max {max_percent}%"
+    );
+
+    // A second run (no sweep, progress piped) draws the same pictures to the same bytes and
+    // says on each progress line which of the run's stages it is about.
     let second = scratch("second");
-    run_demo(&second, "0");
+    let (_, progress) = run_demo(&second, "0", false);
+    let stages = ["load", "template", "fat", "pictures"];
+    for line in progress.lines() {
+        let (position, rest) = line
+            .strip_prefix('[')
+            .and_then(|l| l.split_once("] "))
+            .unwrap_or_else(|| panic!("no [k/N] position: {line}"));
+        let (k, total) = position.split_once('/').unwrap();
+        let k: usize = k.parse().unwrap();
+        assert_eq!(total, stages.len().to_string(), "{line}");
+        assert!(
+            rest.starts_with(stages[k - 1]),
+            "stage {k} is {}: {line}",
+            stages[k - 1]
+        );
+    }
+    assert!(
+        progress.contains("[3/4] fat: repair done in "),
+        "{progress}"
+    );
+    assert!(
+        progress.contains("[4/4] pictures finished in ")
+            && progress.contains("(4 of 4 stages done, "),
+        "{progress}"
+    );
     let again = pictures_in(&second);
     assert_eq!(
         again,

@@ -55,6 +55,9 @@ pub struct Retargeted {
     /// in input order.
     pub mapped_embedded: Vec<DVec3>,
     pub fit: FitReport,
+    /// Per template skin vertex: whether it is in the region `fit` measures the mapped skin on
+    /// (torso, arms and legs), so pictures of the fit can show the same region.
+    pub fit_region: Vec<bool>,
     /// Share of the mapped embedded points inside the target skin (None without embedded points).
     pub embedded_inside: Option<f64>,
     /// The same share straight from the mean value mapping, before the skin fit.
@@ -238,6 +241,7 @@ pub fn retarget_with_cages(
         mapped_skin: mapped,
         mapped_embedded,
         fit,
+        fit_region: template_region,
         embedded_inside,
         embedded_inside_mapped,
         skin_fit,

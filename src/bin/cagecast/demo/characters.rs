@@ -1,19 +1,16 @@
 //! The demo's main run: the template's skin and muscle pack retargeted into each other
 //! character, the files `cagecast retarget` writes, per-vertex fit distances for the heat
-//! maps, and the tables of cages and fit figures.
+//! maps and the one colour range they share, and the tables of cages, fit figures and times.
 
 use super::stages::Stage;
 use super::subjects::{Muscles, Subject};
 use super::table::{figure, Table};
 use crate::retarget_command::{cage_obj, with_positions, write_all};
 use cagecast::cage::{build_cage_for_rig, Cage, CageOptions};
-use cagecast::mesh::Mesh;
-use cagecast::metrics::DistanceStats;
+use cagecast::metrics::{distances_to_surface, DistanceStats};
 use cagecast::progress::Progress;
-use cagecast::repair::RepairOptions;
+use cagecast::repair::{RepairOptions, RepairReport, SphereStats};
 use cagecast::retarget::{retarget, skin_fit, Retargeted};
-use glam::DVec3;
-use rayon::prelude::*;
 use std::path::Path;
 use std::time::Instant;
 
@@ -97,9 +94,9 @@ pub fn retarget_character(
             ),
         ),
     ])?;
-    stage.report("closest points", 0.0);
-    let vertex_distances = distances_to_surface(&result.mapped_skin, &target.skin);
-    stage.report("closest points", 1.0);
+    let vertex_distances =
+        distances_to_surface(&result.mapped_skin, target.skin.bvh(), &Progress::none())
+            .map_err(|e| format!("{}: mapped skin: {e}", target.name))?;
     Ok(CharacterRun {
         name: target.name.clone(),
         raw_cage,
@@ -109,13 +106,17 @@ pub fn retarget_character(
     })
 }
 
-/// Distance from each point to the closest point of `surface` (in parallel, in point order).
-pub fn distances_to_surface(points: &[DVec3], surface: &Mesh) -> Vec<f64> {
-    let bvh = surface.bvh();
-    points
-        .par_iter()
-        .map(|&p| bvh.closest_point(p).map_or(f64::NAN, |c| c.distance))
-        .collect()
+/// The colour range every fit heat map shares, so that one colour means one error on every
+/// character: the largest "max %" of the [`fit_table`] (the Metro maximum over the measured
+/// region, in % of each target's diagonal), with the character it comes from. None without
+/// runs.
+pub fn fit_colour_range(runs: &[CharacterRun]) -> Option<(f64, &str)> {
+    runs.iter()
+        .map(|run| {
+            let fit = &run.result.fit;
+            (fit.percent(fit.mapped_to_target.max), run.name.as_str())
+        })
+        .max_by(|a, b| a.0.total_cmp(&b.0))
 }
 
 /// "before -> after" of a repair count.
@@ -138,8 +139,6 @@ pub fn cage_table(template: &Subject, template_cage: &Cage, runs: &[CharacterRun
             "template folds",
             "template pairs",
             "moved v",
-            "sphere s",
-            "repair s",
         ],
     );
     let before = runs
@@ -162,9 +161,7 @@ pub fn cage_table(template: &Subject, template_cage: &Cage, runs: &[CharacterRun
             r.target_cage.triangles.len().to_string(),
             r.target_cage.stats.rays_replaced.to_string(),
         ];
-        if let (Some((target, target_sphere)), Some((template, template_sphere))) =
-            (&r.target_repair, &r.template_repair)
-        {
+        if let (Some((target, _)), Some((template, _))) = (&r.target_repair, &r.template_repair) {
             row.extend([
                 change(target.before.sphere_folds, target.after.sphere_folds),
                 change(
@@ -177,25 +174,31 @@ pub fn cage_table(template: &Subject, template_cage: &Cage, runs: &[CharacterRun
                     template.after.intersecting_pairs,
                 ),
                 (target.moved_vertices + template.moved_vertices).to_string(),
-                figure(Some(target_sphere.seconds + template_sphere.seconds), 2),
-                figure(Some(target.seconds), 2),
             ]);
         }
         table.push(row);
     }
     table.note("rays replaced: cage vertices whose ray the over-shooting fix (paper section 4) replaced by a deflected one.");
     table.note("folds: cage faces whose patch on the skin's spherical parameterization is inverted; pairs: pairs of cage faces that intersect in 3D; before -> after the repair (paper section 4, Table 1).");
-    table.note("template folds, pairs: the template's cage in that joint repair; moved v: vertices moved in both cages; sphere s: both skins' parameterizations.");
+    table.note("template folds, pairs: the template's cage in that joint repair; moved v: vertices moved in both cages.");
     table
 }
 
-/// The fit of each mapped template skin to its target, in % of the target's diagonal.
+/// The fit of each mapped template skin to its target, in % of the target's diagonal, and
+/// the colour range the heat maps share.
 pub fn fit_table(runs: &[CharacterRun]) -> Table {
     let mut table = Table::new(
         "Fit of the mapped template skin (torso, arms, legs), % of the target's bounding-box diagonal",
         &[
-            "character", "cage v", "mean %", "max %", "identity mean %", "identity max %", "truth mean %", "inside MVC %", "inside %", "cages s", "repair s",
-            "map s", "measure s", "total s",
+            "character",
+            "cage v",
+            "mean %",
+            "max %",
+            "identity mean %",
+            "identity max %",
+            "truth mean %",
+            "inside MVC %",
+            "inside %",
         ],
     );
     for run in runs {
@@ -213,17 +216,59 @@ pub fn fit_table(runs: &[CharacterRun]) -> Table {
             figure(f.ground_truth.map(|s| f.percent(s.mean)), 3),
             figure(r.embedded_inside_mapped.map(|share| 100.0 * share), 2),
             figure(r.embedded_inside.map(|share| 100.0 * share), 2),
-            figure(Some(r.timings.template_cage + r.timings.target_cage), 2),
-            figure(Some(r.timings.repair), 2),
-            figure(Some(r.timings.map), 2),
-            figure(Some(r.timings.measure), 2),
-            figure(Some(run.seconds), 2),
         ]);
     }
     table.note("mean %, max %: Metro distance (200k samples) from the mapped template skin to the target skin.");
     table.note("identity: the same for the template skin left where it is, the baseline a mapping must beat.");
     table.note("truth: mean distance from each mapped skin vertex to the same vertex of the target (the skins share topology).");
     table.note("inside MVC %: share of the muscle vertices mapped with mean value coordinates inside the target skin; inside %: the same after the skin fit (muscles near the skin moved with the mapped skin's miss, radius 2% of the diagonal).");
-    table.note("Both cages repaired together. cages s: building both; repair s: both spherical parameterizations and the repair; total s: the whole character.");
+    if let Some((range, name)) = fit_colour_range(runs) {
+        table.note(&format!(
+            "Heat maps: one colour range for every character, {}, the largest max % above ({name}).",
+            range_text(range)
+        ));
+    }
+    table
+}
+
+/// How the pictures and the table name the shared colour range.
+pub fn range_text(percent: f64) -> String {
+    format!("0 to {}% of the diagonal", figure(Some(percent), 3))
+}
+
+/// Where each character's time went, in seconds.
+pub fn time_table(runs: &[CharacterRun]) -> Table {
+    let mut table = Table::new(
+        "Times per character, s",
+        &[
+            "character",
+            "cages s",
+            "sphere s",
+            "repair s",
+            "map s",
+            "measure s",
+            "total s",
+        ],
+    );
+    for run in runs {
+        let (r, t) = (&run.result, &run.result.timings);
+        let sphere = |repair: &Option<(RepairReport, SphereStats)>| {
+            repair.as_ref().map(|(_, stats)| stats.seconds)
+        };
+        let spheres = sphere(&r.target_repair).zip(sphere(&r.template_repair));
+        table.push(vec![
+            run.name.clone(),
+            figure(Some(t.template_cage + t.target_cage), 2),
+            figure(spheres.map(|(a, b)| a + b), 2),
+            figure(
+                r.target_repair.as_ref().map(|(report, _)| report.seconds),
+                2,
+            ),
+            figure(Some(t.map), 2),
+            figure(Some(t.measure), 2),
+            figure(Some(run.seconds), 2),
+        ]);
+    }
+    table.note("Both cages repaired together. cages s: building both; sphere s: both skins' spherical parameterizations; repair s: the joint repair; map s: the mean value mapping of skin and muscles; measure s: fit figures and inside shares; total s: the whole character, files and distances for the heat map included.");
     table
 }

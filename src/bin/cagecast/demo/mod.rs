@@ -8,8 +8,8 @@
 //! - `index.html`, the tables and every picture.
 //!
 //! Progress goes to stderr ([`stages`]: bars on a terminal, one line per finished step
-//! otherwise, nothing with `--quiet`); the tables and the closing "wrote" line go to stdout
-//! whatever `--quiet` says, since they are the demo's result.
+//! otherwise, nothing with `--quiet`); the tables (at most 120 columns wide) and the closing
+//! "wrote" line go to stdout whatever `--quiet` says, since they are the demo's result.
 
 mod characters;
 mod html;
@@ -21,12 +21,16 @@ mod sweep;
 mod table;
 
 use crate::inputs;
+use crate::render::colormap::ColourRange;
 use crate::render::raster::Image;
 use cagecast::cage::{build_cage_for_rig, Cage};
 use cagecast::progress::Progress;
 use cagecast::repair::RepairOptions;
 use cagecast::sample_data::CHARACTERS;
-use characters::{cage_table, fit_table, retarget_character, CharacterRun};
+use characters::{
+    cage_table, fit_colour_range, fit_table, range_text, retarget_character, time_table,
+    CharacterRun,
+};
 use pictures::{render_all, Job, PLOT};
 use rayon::prelude::*;
 use repairs::REPAIR_CHARACTER;
@@ -63,8 +67,15 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
     let names = target_names(args.characters.as_deref())?;
     let reporter = Reporter::new(Display::for_stderr(args.quiet));
     std::fs::create_dir_all(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
+    // Every stage is shown from the start, so each progress line can say where in the whole
+    // run it is.
+    let load_stage = reporter.stage("load");
+    let template_stage = reporter.stage(TEMPLATE);
+    let stages: Vec<Stage> = names.iter().map(|name| reporter.stage(name)).collect();
+    let sweep_stage = (args.sweep_steps > 0).then(|| reporter.stage("density sweep"));
+    let pictures_stage = reporter.stage("pictures");
 
-    let stage = reporter.stage("load");
+    let stage = load_stage;
     let template = Subject::load(TEMPLATE)?;
     let muscles = Muscles::load()?;
     let targets: Vec<Subject> = names
@@ -77,7 +88,7 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
         muscles.objects.len()
     ));
 
-    let stage = reporter.stage(TEMPLATE);
+    let stage = template_stage;
     let callback = |step: &str, fraction: f64| stage.report(step, fraction);
     let (_, template_cage) = build_cage_for_rig(
         &template.skin,
@@ -96,8 +107,6 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
         None if args.sweep_steps > 0 => Some(Subject::load(SWEEP_CHARACTER)?),
         _ => None,
     };
-    let stages: Vec<Stage> = targets.iter().map(|t| reporter.stage(&t.name)).collect();
-    let sweep_stage = (args.sweep_steps > 0).then(|| reporter.stage("density sweep"));
     let (runs, sweep_points) = rayon::join(
         || {
             targets
@@ -140,7 +149,7 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
         .into_iter()
         .collect::<Result<Vec<CharacterRun>, String>>()?;
 
-    let stage = reporter.stage("pictures");
+    let stage = pictures_stage;
     stage.report("sphere", 0.0);
     let repaired = repair_pictures(&targets, &runs)?;
     stage.report("sphere", 1.0);
@@ -159,6 +168,7 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
     let mut tables = vec![
         cage_table(&template, &template_cage, &runs),
         fit_table(&runs),
+        time_table(&runs),
     ];
     if !sweep_points.is_empty() {
         tables.push(sweep_table(&sweep_points));
@@ -263,7 +273,7 @@ fn picture_jobs<'a>(
         Job::new(
             "template_muscles.png".into(),
             TEMPLATE,
-            "The template's muscle pack inside its skin (paper Fig. 9 b)".into(),
+            "The template's muscle pack inside its skin (paper Fig. 9 b), with a key to their colours; red dots: muscle vertices outside the skin".into(),
             || {
                 pictures::muscles_in_skin(
                     template,
@@ -274,6 +284,7 @@ fn picture_jobs<'a>(
             },
         ),
     ];
+    let range = fit_colour_range(runs);
     for (target, run) in targets.iter().zip(runs) {
         let name = target.name.as_str();
         let r = &run.result;
@@ -286,7 +297,9 @@ fn picture_jobs<'a>(
         jobs.push(Job::new(
             format!("{name}_muscles.png"),
             name,
-            format!("The template's muscles retargeted into {name}"),
+            format!(
+                "The template's muscles retargeted into {name}, with a key to their colours; red dots: muscle vertices outside the skin of {name}"
+            ),
             move || {
                 pictures::muscles_in_skin(
                     target,
@@ -296,12 +309,18 @@ fn picture_jobs<'a>(
                 )
             },
         ));
-        jobs.push(Job::new(
-            format!("{name}_fit.png"),
-            name,
-            format!("The template skin mapped into {name}, coloured by each vertex's distance to the skin of {name}"),
-            move || fit_picture(template, target, run),
-        ));
+        if let Some((percent, widest)) = range {
+            jobs.push(Job::new(
+                format!("{name}_fit.png"),
+                name,
+                format!(
+                    "The template skin mapped into {name}, coloured by each vertex's distance to the skin of {name}. Colour range {} \
+                     for every character: the largest max % of the fit table ({widest}). Faded: outside the region the table measures.",
+                    range_text(percent)
+                ),
+                move || fit_picture(template, target, run, percent),
+            ));
+        }
     }
     if let Some(view) = repaired {
         for (region, bounds) in repairs::regions(view.subject) {
@@ -341,20 +360,26 @@ fn picture_jobs<'a>(
     jobs
 }
 
-fn fit_picture(template: &Subject, target: &Subject, run: &CharacterRun) -> Result<Image, String> {
-    let max = run
-        .vertex_distances
-        .iter()
-        .copied()
-        .fold(0.0, f64::max)
-        .max(f64::MIN_POSITIVE);
+/// The fit heat map of one character over the shared colour range, `percent` of the target's
+/// diagonal, fading what lies outside the region the fit was measured on.
+fn fit_picture(
+    template: &Subject,
+    target: &Subject,
+    run: &CharacterRun,
+    percent: f64,
+) -> Result<Image, String> {
+    let diagonal = target.skin.diagonal();
+    let range = ColourRange {
+        max: (percent / 100.0 * diagonal).max(f64::MIN_POSITIVE),
+        unit_label: pictures::UNIT,
+        diagonal,
+    };
     let caption = format!("template skin mapped into {}", target.name);
     pictures::fit_heatmap(
         &caption,
-        &run.result.mapped_skin,
-        template.skin.triangles(),
+        (&run.result.mapped_skin, template.skin.triangles()),
         &run.vertex_distances,
-        max,
-        target.skin.diagonal(),
+        &run.result.fit_region,
+        range,
     )
 }

@@ -1,21 +1,26 @@
 //! The demo's pictures, after the paper's figures: the template's cage with its skeleton
 //! (Fig. 9), each character's cage on its skin (Fig. 11 b, f), the retargeted muscles inside
-//! each skin (Fig. 11 c, g), the fit error of the mapped template skin as a heat map
-//! (Fig. 11 d, h), zooms on the cage before and after the repair (Fig. 10) and the density
-//! sweep (Fig. 12). Each is rendered in parallel, encoded as
-//! PNG and written atomically; the same data always gives the same bytes.
+//! each skin (Fig. 11 c, g) with a key naming them and the vertices outside the skin marked,
+//! the fit error of the mapped template skin as a heat map (Fig. 11 d, h) in viridis over one
+//! range for every character, zooms on the cage before and after the repair (Fig. 10) and
+//! the density sweep (Fig. 12). Each is rendered in parallel, encoded as PNG and written
+//! atomically; the same data always gives the same bytes.
 
 use super::stages::Stage;
 use super::subjects::{Muscles, Subject};
 use crate::render::camera::View;
+use crate::render::colormap::ColourRange;
 use crate::render::compose::side_by_side;
+use crate::render::legend::{legend, legend_width, Entry, Sample};
+use crate::render::mesh_draw::Field;
 use crate::render::raster::{Image, Rgb};
 use crate::render::scenes::{
-    render_cage_on_skin, render_embedded_in_silhouette, render_heatmap, render_region,
+    render_cage_on_skin, render_embedded_in_silhouette, render_heatmap, render_region, POINT_MARK,
 };
 use crate::render::{MeshRef, RenderError};
 use cagecast::cage::Cage;
 use cagecast::io::write_atomically;
+use cagecast::metrics::points_inside;
 use glam::DVec3;
 use rayon::prelude::*;
 use std::path::Path;
@@ -31,7 +36,7 @@ pub const PLOT: (u32, u32) = (900, 560);
 /// A zoomed region, before or after the repair.
 const REGION: (u32, u32) = (520, 520);
 /// The sample characters' length unit.
-const UNIT: &str = "dm";
+pub const UNIT: &str = "dm";
 
 /// A picture written to the pictures folder.
 #[derive(Debug, Clone, PartialEq)]
@@ -137,7 +142,9 @@ pub fn cage_on_skin(subject: &Subject, cage: &Cage) -> Result<Image, String> {
 }
 
 /// Muscles (at `positions`, the muscle pack's vertex order) inside `subject`'s translucent
-/// skin, one colour per muscle (left and right of a pair alike).
+/// skin, one colour per muscle (left and right of a pair alike), the muscle vertices outside
+/// the skin marked, and beside the views a key naming each muscle and counting the marked
+/// vertices (the share the demo's tables give as inside, counted the same way).
 pub fn muscles_in_skin(
     subject: &Subject,
     muscles: &Muscles,
@@ -145,7 +152,13 @@ pub fn muscles_in_skin(
     caption: &str,
 ) -> Result<Image, String> {
     let colours = muscle_colours(muscles.objects.iter().map(|(name, _)| name.as_str()));
-    front_and_side(caption, (FRONT, SIDE), |view, size| {
+    let outside: Vec<DVec3> = points_inside(positions, subject.skin.bvh())
+        .iter()
+        .zip(positions)
+        .filter(|(inside, _)| !**inside)
+        .map(|(_, &p)| p)
+        .collect();
+    let draw = |view, size| {
         let parts = muscles
             .objects
             .iter()
@@ -154,24 +167,75 @@ pub fn muscles_in_skin(
                 Ok((MeshRef::new(name, positions, triangles)?, colour))
             })
             .collect::<Result<Vec<_>, RenderError>>()?;
-        render_embedded_in_silhouette(skin_ref(subject)?, &parts, view, size)
-    })
+        render_embedded_in_silhouette(skin_ref(subject)?, &parts, &outside, view, size)
+    };
+    let front = draw(View::Front, FRONT).map_err(|e| e.to_string())?;
+    let side = draw(View::Side, SIDE).map_err(|e| e.to_string())?;
+    let mut key = muscle_key(muscles, &colours);
+    let outside_entry = |count| Entry {
+        sample: Sample::Disc(POINT_MARK),
+        label: outside_label(count, positions.len()),
+    };
+    // As wide as the widest count could make it, so every muscle picture has one size.
+    let widest = legend_width("muscles", &[outside_entry(positions.len())], FRONT.1);
+    key.push(outside_entry(outside.len()));
+    let key = legend("muscles", &key, widest, FRONT.1);
+    Ok(side_by_side(&[
+        (&front, &format!("{caption}, front")),
+        (&side, "side"),
+        (&key, "key"),
+    ]))
+}
+
+/// The key's entry for the vertices outside the skin: how many, and their share.
+fn outside_label(outside: usize, total: usize) -> String {
+    let share = 100.0 * outside as f64 / total.max(1) as f64;
+    format!("outside the skin: {outside} v ({share:.2}%)")
+}
+
+/// One key entry per muscle group, in the pack's order: its colour and its name without the
+/// side ("deltoid l+r" for a pair, "trapezius" for a single muscle), underscores as spaces.
+pub fn muscle_key(muscles: &Muscles, colours: &[Rgb]) -> Vec<Entry> {
+    let mut entries: Vec<(String, Rgb, bool)> = Vec::new();
+    for ((name, _), &colour) in muscles.objects.iter().zip(colours) {
+        let (group, sided) = match name.strip_suffix("_l").or_else(|| name.strip_suffix("_r")) {
+            Some(group) => (group, true),
+            None => (name.as_str(), false),
+        };
+        let group = group.replace('_', " ");
+        match entries.iter_mut().find(|e| e.0 == group) {
+            Some(entry) => entry.2 |= sided,
+            None => entries.push((group, colour, sided)),
+        }
+    }
+    entries
+        .into_iter()
+        .map(|(group, colour, sided)| Entry {
+            sample: Sample::Square(colour),
+            label: if sided { format!("{group} l+r") } else { group },
+        })
+        .collect()
 }
 
 /// The mapped template skin (`mapped` positions, `triangles` of the template) coloured by
-/// each vertex's distance to the target skin, blue 0 to red at `max`, with a colour bar in
-/// the skin's unit and in % of the target's `diagonal` (Fig. 11 d).
+/// each vertex's distance to the target skin through viridis over `range` (0 to
+/// `range.max`), the vertices outside the `measured` region (the template skin's vertices
+/// the fit figures cover) faded, with a colour bar in the skin's unit and in % of the
+/// target's diagonal (Fig. 11 d).
 pub fn fit_heatmap(
     caption: &str,
-    mapped: &[DVec3],
-    triangles: &[[u32; 3]],
+    (mapped, triangles): (&[DVec3], &[[u32; 3]]),
     distances: &[f64],
-    max: f64,
-    diagonal: f64,
+    measured: &[bool],
+    range: ColourRange,
 ) -> Result<Image, String> {
+    let field = Field {
+        values: distances,
+        measured: Some(measured),
+    };
     front_and_side(caption, (HEAT_FRONT, HEAT_SIDE), |view, size| {
         let mesh = MeshRef::new("mapped skin", mapped, triangles)?;
-        render_heatmap(mesh, distances, max, UNIT, diagonal, view, size)
+        render_heatmap(mesh, field, range, view, size)
     })
 }
 
@@ -262,9 +326,10 @@ fn hue_colour(hue: f64, value: f64) -> Rgb {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::demo::characters::distances_to_surface;
     use crate::render::colormap::value_of_colour;
     use cagecast::mesh::Mesh;
+    use cagecast::metrics::distances_to_surface;
+    use cagecast::progress::Progress;
 
     /// The closed box [-1, 1]^3, 12 triangles facing out.
     fn unit_box() -> Mesh {
@@ -305,16 +370,32 @@ mod tests {
         (positions, triangles)
     }
 
+    fn range(max: f64) -> ColourRange<'static> {
+        ColourRange {
+            max,
+            unit_label: UNIT,
+            diagonal: 10.0,
+        }
+    }
+
     #[test]
     fn heatmap_colours_follow_the_measured_distances() {
         let (grid, triangles) = leaning_grid();
-        let distances = distances_to_surface(&grid, &unit_box());
+        let distances = distances_to_surface(&grid, unit_box().bvh(), &Progress::none()).unwrap();
         for (p, d) in grid.iter().zip(&distances) {
             assert!((d - (p.z - 1.0)).abs() < 1e-12, "{p}: {d}");
         }
         let max = distances.iter().copied().fold(0.0, f64::max);
-        let image = fit_heatmap("grid", &grid, &triangles, &distances, max, 10.0).unwrap();
-        // The front panel's middle row: the first run of rainbow pixels is the grid, whose
+        let measured = vec![true; grid.len()];
+        let image = fit_heatmap(
+            "grid",
+            (&grid, &triangles),
+            &distances,
+            &measured,
+            range(max),
+        )
+        .unwrap();
+        // The front panel's middle row: the first run of map pixels is the grid, whose
         // distance runs linearly from 0.05 to 0.5 across it.
         let row = image.height() / 2;
         let read: Vec<Option<f64>> = (0..image.width())
@@ -338,11 +419,18 @@ mod tests {
     fn pictures_render_to_the_same_bytes_twice() {
         let (grid, triangles) = leaning_grid();
         let distances: Vec<f64> = grid.iter().map(|p| p.x + 1.0).collect();
+        let measured: Vec<bool> = grid.iter().map(|p| p.y < 0.5).collect();
         let render = || {
-            fit_heatmap("grid", &grid, &triangles, &distances, 2.0, 10.0)
-                .unwrap()
-                .to_png_bytes()
-                .unwrap()
+            fit_heatmap(
+                "grid",
+                (&grid, &triangles),
+                &distances,
+                &measured,
+                range(2.0),
+            )
+            .unwrap()
+            .to_png_bytes()
+            .unwrap()
         };
         assert_eq!(render(), render());
     }
@@ -369,6 +457,29 @@ mod tests {
             17,
             "one colour per muscle group of the pack"
         );
+    }
+
+    #[test]
+    fn the_key_names_every_muscle_of_the_pack_once_with_its_colour() {
+        let muscles = Muscles::load().unwrap();
+        let colours = muscle_colours(muscles.objects.iter().map(|(n, _)| n.as_str()));
+        let key = muscle_key(&muscles, &colours);
+        assert_eq!(key.len(), 17, "one entry per group");
+        for ((name, _), colour) in muscles.objects.iter().zip(&colours) {
+            let group = name
+                .strip_suffix("_l")
+                .or_else(|| name.strip_suffix("_r"))
+                .unwrap_or(name)
+                .replace('_', " ");
+            let entry = key
+                .iter()
+                .find(|e| e.label == group || e.label == format!("{group} l+r"))
+                .unwrap_or_else(|| panic!("{name} is not in the key"));
+            assert_eq!(entry.sample, Sample::Square(*colour), "{name}");
+        }
+        assert!(key.iter().any(|e| e.label == "deltoid l+r"));
+        assert!(key.iter().any(|e| e.label == "rectus abdominis"));
+        assert_eq!(outside_label(3, 400), "outside the skin: 3 v (0.75%)");
     }
 
     #[test]

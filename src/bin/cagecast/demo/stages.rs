@@ -1,12 +1,23 @@
 //! The demo's progress on stderr: a bar per stage (its name, the library step it is in, the
-//! step's share done and the stage's elapsed time) when stderr is a terminal, one plain line
-//! per finished step otherwise ("[  1.2s] fat: map 100%"), nothing with `--quiet`.
+//! step's share done and the stage's elapsed time) when stderr is a terminal, nothing with
+//! `--quiet`, and otherwise (piped) one plain line per finished step and per finished stage,
+//! each saying which stage of the run it is, what finished and how long it took:
+//!
+//! ```text
+//! [3/8] fat: repair done in 3.12 s
+//! [3/8] fat finished in 26.8 s: fit mean 0.226%, max 1.682% (4 of 8 stages done, 27.5 s)
+//! ```
+//!
+//! A stage's number is its place among the run's stages, in the order they were created; the
+//! total is the number created, so a run creates them all before the work starts. A step
+//! that comes again in a stage (both cages report "cage") is counted: "cage #2".
 //!
 //! A [`Stage`] is fed by the library's [`cagecast::progress::Progress`] callback through
 //! [`Stage::report`], which worker threads may call at once; it never cancels.
 
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Mutex, OnceLock};
 use std::time::{Duration, Instant};
 
@@ -48,6 +59,9 @@ pub struct Reporter {
     display: Display,
     started: Instant,
     bars: Option<MultiProgress>,
+    /// Stages created, and stages finished.
+    created: AtomicUsize,
+    finished: AtomicUsize,
 }
 
 impl Reporter {
@@ -58,6 +72,8 @@ impl Reporter {
             display,
             started: Instant::now(),
             bars,
+            created: AtomicUsize::new(0),
+            finished: AtomicUsize::new(0),
         }
     }
 
@@ -82,17 +98,41 @@ impl Reporter {
         Stage {
             reporter: self,
             name: name.to_string(),
+            number: self.created.fetch_add(1, Ordering::Relaxed) + 1,
             bar,
             step: Mutex::new(Step::default()),
             started: OnceLock::new(),
         }
     }
 
+    /// How many stages the run has (all created so far).
+    fn total(&self) -> usize {
+        self.created.load(Ordering::Relaxed)
+    }
+
     fn log(&self, line: &str) {
         if self.display == Display::Lines {
-            eprintln!("[{:>6.1}s] {line}", self.elapsed());
+            eprintln!("{line}");
         }
     }
+}
+
+/// The line for step `step` of stage `number` of `total`, `name`, finished after `seconds`.
+fn step_line((number, total): (usize, usize), name: &str, step: &str, seconds: f64) -> String {
+    format!("[{number}/{total}] {name}: {step} done in {seconds:.2} s")
+}
+
+/// The line for stage `number` of `total`, `name`, finished after `seconds` with `summary`,
+/// the `finished`-th stage to finish, `elapsed` seconds into the run.
+fn finish_line(
+    (number, total): (usize, usize),
+    name: &str,
+    (seconds, summary): (f64, &str),
+    (finished, elapsed): (usize, f64),
+) -> String {
+    format!(
+        "[{number}/{total}] {name} finished in {seconds:.1} s: {summary} ({finished} of {total} stages done, {elapsed:.1} s)"
+    )
 }
 
 /// A running stage's bar.
@@ -102,18 +142,22 @@ fn running_style() -> ProgressStyle {
         .progress_chars("=> ")
 }
 
-/// The library step a stage is in and how far it got.
+/// The library step a stage is in, how far it got and since when, and the steps it finished.
 #[derive(Default)]
 struct Step {
     name: String,
     fraction: f64,
     logged: bool,
+    started: Option<Instant>,
+    finished: Vec<String>,
 }
 
 /// One stage on the display; see the module documentation.
 pub struct Stage<'r> {
     reporter: &'r Reporter,
     name: String,
+    /// Place among the run's stages, from 1.
+    number: usize,
     bar: Option<ProgressBar>,
     step: Mutex<Step>,
     /// When the first report came: a stage may be shown before its work starts.
@@ -137,11 +181,10 @@ impl Stage<'_> {
         };
         let restarted = current.logged && fraction < current.fraction;
         if current.name != step || restarted {
-            *current = Step {
-                name: step.to_string(),
-                fraction: 0.0,
-                logged: false,
-            };
+            current.name = step.to_string();
+            current.fraction = 0.0;
+            current.logged = false;
+            current.started = Some(Instant::now());
             if let Some(bar) = &self.bar {
                 bar.set_message(step.to_string());
             }
@@ -152,9 +195,17 @@ impl Stage<'_> {
         }
         if fraction >= 1.0 && !current.logged {
             current.logged = true;
-            self.reporter.log(&format!("{}: {step} 100%", self.name));
+            let seconds = current.started.map_or(0.0, |t| t.elapsed().as_secs_f64());
+            let label = current.finish(step);
+            self.reporter
+                .log(&step_line(self.position(), &self.name, &label, seconds));
         }
         true
+    }
+
+    /// This stage's number and the run's number of stages.
+    fn position(&self) -> (usize, usize) {
+        (self.number, self.reporter.total())
     }
 
     /// Shows `done` of `total` items of the step `step` finished.
@@ -178,11 +229,27 @@ impl Stage<'_> {
                 bar.set_position(BAR_STEPS);
                 bar.finish_with_message(summary.to_string());
             }
-            None => self.reporter.log(&format!(
-                "{}: {summary} ({:.1} s)",
-                self.name,
-                self.elapsed()
-            )),
+            None => {
+                let finished = self.reporter.finished.fetch_add(1, Ordering::Relaxed) + 1;
+                self.reporter.log(&finish_line(
+                    self.position(),
+                    &self.name,
+                    (self.elapsed(), summary),
+                    (finished, self.reporter.elapsed()),
+                ));
+            }
+        }
+    }
+}
+
+impl Step {
+    /// Records `step` as finished; its label, numbered when the stage finished it before.
+    fn finish(&mut self, step: &str) -> String {
+        let before = self.finished.iter().filter(|s| *s == step).count();
+        self.finished.push(step.to_string());
+        match before {
+            0 => step.to_string(),
+            n => format!("{step} #{}", n + 1),
         }
     }
 }
@@ -214,6 +281,29 @@ mod tests {
         assert!(stage.elapsed() > 0.0);
         assert_eq!(reporter.stage("not started").elapsed(), 0.0);
         stage.finish("done");
+    }
+
+    #[test]
+    fn lines_say_which_stage_of_how_many_what_finished_and_how_long_it_took() {
+        assert_eq!(
+            step_line((3, 8), "fat", "repair", 3.1234),
+            "[3/8] fat: repair done in 3.12 s"
+        );
+        assert_eq!(
+            finish_line((3, 8), "fat", (26.84, "fit mean 0.226%"), (4, 27.51)),
+            "[3/8] fat finished in 26.8 s: fit mean 0.226% (4 of 8 stages done, 27.5 s)"
+        );
+        let reporter = Reporter::new(Display::Quiet);
+        let stages: Vec<Stage> = ["load", "template", "fat"]
+            .iter()
+            .map(|n| reporter.stage(n))
+            .collect();
+        assert_eq!(stages[0].position(), (1, 3));
+        assert_eq!(stages[2].position(), (3, 3));
+        let mut step = Step::default();
+        assert_eq!(step.finish("cage"), "cage");
+        assert_eq!(step.finish("map"), "map");
+        assert_eq!(step.finish("cage"), "cage #2");
     }
 
     #[test]

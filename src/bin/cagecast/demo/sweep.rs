@@ -82,7 +82,8 @@ pub fn plan(steps: usize) -> Vec<(&'static str, u32, (u32, u32, u32))> {
 
 /// Retargets the template skin into `target` at every density of [`plan`] with the cages as
 /// built (no repair: it takes several seconds per density); a density shared by several
-/// parameters is computed once.
+/// parameters is computed once. Each density is a step of `stage`, named after the target,
+/// the density and its place among the densities ("fat (8,8,4), 3 of 13").
 pub fn run_sweep(
     template: &Subject,
     target: &Subject,
@@ -98,12 +99,19 @@ pub fn run_sweep(
         .iter()
         .enumerate()
         .map(|(k, &density)| {
-            stage.count(
-                &format!("{},{},{}", density.0, density.1, density.2),
-                k,
-                unique.len(),
+            let step = format!(
+                "{} ({},{},{}), {} of {}",
+                target.name,
+                density.0,
+                density.1,
+                density.2,
+                k + 1,
+                unique.len()
             );
-            (density, fit_at(template, target, &region, density))
+            stage.report(&step, 0.0);
+            let fit = fit_at(template, target, &region, density);
+            stage.report(&step, 1.0);
+            (density, fit)
         })
         .collect();
     planned
@@ -184,6 +192,7 @@ pub fn sweep_table(points: &[SweepPoint]) -> Table {
         &format!("Cage density sweep (unrepaired cages): template skin into {SWEEP_CHARACTER}, fit in % of the diagonal (paper Fig. 12)"),
         &["parameter", "value", "density", "cage v", "mean %", "max %", "truth mean %", "s"],
     );
+    let mut failures = Vec::new();
     for p in points {
         let density = format!("{},{},{}", p.density.0, p.density.1, p.density.2);
         let mut row = vec![p.parameter.to_string(), p.value.to_string(), density];
@@ -195,9 +204,15 @@ pub fn sweep_table(points: &[SweepPoint]) -> Table {
                 figure(f.truth_mean_percent, 3),
                 figure(Some(f.seconds), 2),
             ]),
-            Err(message) => row.push(format!("failed: {message}")),
+            Err(message) => {
+                row.push("failed (see below)".into());
+                failures.push(format!("{} = {}: {message}", p.parameter, p.value));
+            }
         }
         table.push(row);
+    }
+    for failure in &failures {
+        table.note(&format!("failed at {failure}"));
     }
     table.note("Each parameter varies with the other two at 8, 8, 4; skin only (no muscles); Metro with 200k samples.");
     table.note("Cages as built, not repaired: where a cage folds, a few skin points map far off and the mean and max show it.");

@@ -1,5 +1,11 @@
 //! A table of figures, printed as aligned text on the terminal and as HTML in the page, from
-//! one source so both always show the same numbers.
+//! one source so both always show the same numbers. The text fits [`TEXT_WIDTH`] columns.
+
+/// Widest line of a table's text: columns beyond it continue in another block of the same
+/// rows, and titles and notes wrap at word boundaries.
+pub const TEXT_WIDTH: usize = 120;
+/// Between two columns of the text.
+const COLUMN_GAP: &str = "  ";
 
 /// A titled table; every row has one cell per header.
 #[derive(Debug, Clone, PartialEq)]
@@ -32,7 +38,9 @@ impl Table {
     }
 
     /// The title, then the columns aligned (the first to the left, the others to the right),
-    /// then the notes.
+    /// then the notes, every line at most [`TEXT_WIDTH`] characters (unless one cell alone is
+    /// wider): columns that do not fit continue in further blocks, each led by the first
+    /// column again, and the title and notes wrap.
     pub fn to_text(&self) -> String {
         let widths: Vec<usize> = (0..self.headers.len())
             .map(|c| {
@@ -44,12 +52,11 @@ impl Table {
                     .unwrap_or(0)
             })
             .collect();
-        let line = |cells: &[String]| {
-            let parts: Vec<String> = cells
+        let line = |cells: &[String], columns: &[usize]| {
+            let parts: Vec<String> = columns
                 .iter()
-                .zip(&widths)
-                .enumerate()
-                .map(|(c, (cell, &w))| {
+                .map(|&c| {
+                    let (cell, w) = (&cells[c], widths[c]);
                     if c == 0 {
                         format!("{cell:<w$}")
                     } else {
@@ -57,15 +64,22 @@ impl Table {
                     }
                 })
                 .collect();
-            parts.join("  ").trim_end().to_string()
+            parts.join(COLUMN_GAP).trim_end().to_string()
         };
-        let mut text = format!("{}\n{}\n", self.title, line(&self.headers));
-        for row in &self.rows {
-            text.push_str(&line(row));
+        let mut text = wrap(&self.title, "", "");
+        for (k, columns) in column_blocks(&widths).iter().enumerate() {
+            if k > 0 {
+                text.push('\n');
+            }
+            text.push_str(&line(&self.headers, columns));
             text.push('\n');
+            for row in &self.rows {
+                text.push_str(&line(row, columns));
+                text.push('\n');
+            }
         }
         for note in &self.notes {
-            text.push_str(&format!("  {note}\n"));
+            text.push_str(&wrap(note, "  ", "    "));
         }
         text
     }
@@ -95,6 +109,51 @@ impl Table {
         }
         html
     }
+}
+
+/// The columns of each text block: the first column, then as many of the others, in order,
+/// as fit in [`TEXT_WIDTH`] (at least one per block).
+fn column_blocks(widths: &[usize]) -> Vec<Vec<usize>> {
+    let Some(&first) = widths.first() else {
+        return vec![vec![]];
+    };
+    let mut blocks = vec![vec![0]];
+    let mut used = first;
+    for (c, &w) in widths.iter().enumerate().skip(1) {
+        let block = blocks.last_mut().expect("blocks start non-empty");
+        if block.len() > 1 && used + COLUMN_GAP.len() + w > TEXT_WIDTH {
+            blocks.push(vec![0, c]);
+            used = first + COLUMN_GAP.len() + w;
+        } else {
+            block.push(c);
+            used += COLUMN_GAP.len() + w;
+        }
+    }
+    blocks
+}
+
+/// `text` broken at spaces into lines of at most [`TEXT_WIDTH`] characters (a longer word
+/// stays whole), the first led by `first`, the others by `rest`, each ending in a newline.
+fn wrap(text: &str, first: &str, rest: &str) -> String {
+    let mut out = String::new();
+    let mut line = first.to_string();
+    let mut empty = true;
+    for word in text.split(' ').filter(|w| !w.is_empty()) {
+        if !empty && line.chars().count() + 1 + word.chars().count() > TEXT_WIDTH {
+            out.push_str(&line);
+            out.push('\n');
+            line = rest.to_string();
+            empty = true;
+        }
+        if !empty {
+            line.push(' ');
+        }
+        line.push_str(word);
+        empty = false;
+    }
+    out.push_str(&line);
+    out.push('\n');
+    out
 }
 
 /// `text` with the characters HTML gives a meaning to replaced by entities.
@@ -130,6 +189,40 @@ mod tests {
         assert_eq!(
             sample().to_text(),
             "Fit\ncharacter    mean %\nfat           0.152\nslim_female\n  a <note>\n"
+        );
+    }
+
+    #[test]
+    fn wide_tables_continue_in_blocks_that_fit_and_notes_wrap() {
+        let headers: Vec<String> = (0..14).map(|k| format!("column number {k}")).collect();
+        let header_refs: Vec<&str> = headers.iter().map(String::as_str).collect();
+        let mut table = Table::new(&"a long title ".repeat(12), &header_refs);
+        table.push((0..14).map(|k| format!("{}", k * 1000)).collect());
+        table.push(vec!["second row".into()]);
+        table.note(&"a note that goes on and on ".repeat(10));
+        let text = table.to_text();
+        for line in text.lines() {
+            assert!(
+                line.chars().count() <= TEXT_WIDTH,
+                "{} chars: {line}",
+                line.len()
+            );
+        }
+        // Every header and cell is still there, and each block starts with the first column.
+        for header in &headers {
+            assert!(text.contains(header.as_str()), "{header}");
+        }
+        assert!(text.contains("13000"));
+        let blocks = text.matches("column number 0").count();
+        assert!(blocks >= 2, "{text}");
+        assert_eq!(text.matches("second row").count(), blocks);
+        let note_lines: Vec<&str> = text.lines().filter(|l| l.contains("on and on")).collect();
+        assert!(note_lines.len() >= 2);
+        assert!(note_lines[0].starts_with("  a note") && note_lines[1].starts_with("    "));
+        assert_eq!(
+            sample().to_text().lines().count(),
+            5,
+            "a narrow table stays one block"
         );
     }
 

@@ -1,6 +1,6 @@
 //! Drawing checked triangle meshes through a camera: Lambert-shaded surfaces (flat or
 //! Gouraud, uniform or per-face colours), unlit per-vertex scalar fields through
-//! the rainbow map, and wireframes.
+//! the viridis map, and wireframes.
 //!
 //! Lighting is two-sided (`|n . l|`), so meshes of either winding, or of mixed winding as
 //! cages under repair may be, shade alike.
@@ -8,8 +8,8 @@
 use glam::DVec3;
 
 use super::camera::Camera;
-use super::colormap::rainbow;
-use super::raster::{scale_colour, DepthTest, Image, Rgb};
+use super::colormap::viridis;
+use super::raster::{mix, scale_colour, DepthTest, Image, Rgb};
 use super::{MeshRef, RenderError};
 
 /// Share of the base colour lit regardless of the light.
@@ -120,20 +120,41 @@ fn lit(base: [f64; 3], brightness: f64) -> Rgb {
     scale_colour(base.map(|c| c.round().clamp(0.0, 255.0) as u8), brightness)
 }
 
-/// Checks per-vertex scalars for [`draw_values`]: one finite value per vertex, and a finite
-/// positive maximum.
-pub fn check_values(mesh: MeshRef, values: &[f64], max: f64) -> Result<(), RenderError> {
-    if values.len() != mesh.positions().len() {
+/// The colour the parts of a scalar field outside its measured region fade toward.
+pub const FADED_TOWARD: Rgb = [236, 236, 232];
+/// How far (0 to 1) those parts fade toward [`FADED_TOWARD`].
+pub const FADE: f32 = 0.6;
+
+/// A per-vertex scalar field: one finite value per vertex, and optionally which vertices
+/// lie in the region the values were measured on (the rest are drawn faded).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Field<'a> {
+    pub values: &'a [f64],
+    pub measured: Option<&'a [bool]>,
+}
+
+/// Checks a field for [`draw_values`]: one finite value (and one region flag, if given) per
+/// vertex, and a finite positive maximum.
+pub fn check_values(mesh: MeshRef, field: Field, max: f64) -> Result<(), RenderError> {
+    let expected = mesh.positions().len();
+    if field.values.len() != expected {
         return Err(RenderError::CountMismatch {
             what: "values",
-            given: values.len(),
-            expected: mesh.positions().len(),
+            given: field.values.len(),
+            expected,
         });
     }
-    if let Some(vertex) = values.iter().position(|v| !v.is_finite()) {
+    if let Some(measured) = field.measured.filter(|m| m.len() != expected) {
+        return Err(RenderError::CountMismatch {
+            what: "region flags",
+            given: measured.len(),
+            expected,
+        });
+    }
+    if let Some(vertex) = field.values.iter().position(|v| !v.is_finite()) {
         return Err(RenderError::NonFiniteValue {
             vertex,
-            value: values[vertex],
+            value: field.values[vertex],
         });
     }
     if !(max.is_finite() && max > 0.0) {
@@ -142,23 +163,36 @@ pub fn check_values(mesh: MeshRef, values: &[f64], max: f64) -> Result<(), Rende
     Ok(())
 }
 
-/// Draws `mesh` unlit with depth, each pixel the rainbow colour of the per-vertex `values`
-/// interpolated to it, divided by `max` (0 blue, `max` and above red, below 0 blue), so a
-/// pixel's colour reads back as its value through [`super::colormap::value_of_colour`].
-/// Call [`check_values`] first; extra or missing values are otherwise an error.
+/// Draws `mesh` unlit with depth, each pixel the viridis colour of the field's values
+/// interpolated to it, divided by `max` (0 the dark end, `max` and above the light end, below
+/// 0 the dark end), so a pixel's colour reads back as its value through
+/// [`super::colormap::value_of_colour`]. Where the field has a measured region, the parts
+/// outside it (interpolated between the vertices) fade toward [`FADED_TOWARD`] by [`FADE`].
+/// Call [`check_values`] first; a field that does not match is otherwise an error.
 pub fn draw_values(
     image: &mut Image,
     camera: &Camera,
     mesh: MeshRef,
-    values: &[f64],
+    field: Field,
     max: f64,
 ) -> Result<(), RenderError> {
-    check_values(mesh, values, max)?;
+    check_values(mesh, field, max)?;
+    let outside = |i: u32| match field.measured {
+        Some(measured) if !measured[i as usize] => 1.0,
+        _ => 0.0,
+    };
     for corners in mesh.triangles() {
         let screen = corners.map(|i| camera.project(mesh.positions()[i as usize]));
-        let v = corners.map(|i| values[i as usize]);
+        let v = corners.map(|i| field.values[i as usize]);
+        let o = corners.map(outside);
         image.fill_triangle(screen, |w| {
-            rainbow((w[0] * v[0] + w[1] * v[1] + w[2] * v[2]) / max)
+            let colour = viridis((w[0] * v[0] + w[1] * v[1] + w[2] * v[2]) / max);
+            let fade = w[0] * o[0] + w[1] * o[1] + w[2] * o[2];
+            if fade > 0.0 {
+                mix(colour, FADED_TOWARD, FADE * fade as f32)
+            } else {
+                colour
+            }
         });
     }
     Ok(())
@@ -229,7 +263,11 @@ mod tests {
         let values: Vec<f64> = positions.iter().map(|p| 2.0 * p.x).collect();
         let camera = camera_for(64);
         let mut image = Image::new(64, 64, WHITE);
-        draw_values(&mut image, &camera, mesh, &values, 2.0).unwrap();
+        let field = Field {
+            values: &values,
+            measured: None,
+        };
+        draw_values(&mut image, &camera, mesh, field, 2.0).unwrap();
         for (x, y) in [(0u32, 0u32), (10, 50), (31, 31), (40, 3), (63, 63)] {
             let world_x = (f64::from(x) + 0.5) / 64.0;
             let read = value_of_colour(image.pixel(x, y).unwrap()).unwrap() * 2.0;
@@ -242,23 +280,63 @@ mod tests {
     }
 
     #[test]
+    fn parts_outside_the_measured_region_fade_and_the_rest_reads_back() {
+        let (positions, triangles) = unit_quad();
+        let mesh = MeshRef::new("quad", &positions, &triangles).unwrap();
+        let values: Vec<f64> = positions.iter().map(|p| p.x).collect();
+        // Vertex 3 (top left) is outside: triangle 1 (0, 2, 3) fades toward it, triangle 0
+        // (0, 1, 2, the lower right) is all measured.
+        let measured = [true, true, true, false];
+        let field = Field {
+            values: &values,
+            measured: Some(&measured),
+        };
+        let camera = camera_for(64);
+        let mut image = Image::new(64, 64, WHITE);
+        draw_values(&mut image, &camera, mesh, field, 1.0).unwrap();
+        let lower_right = image.pixel(48, 60).unwrap();
+        let read = value_of_colour(lower_right).unwrap();
+        assert!((read - 48.5 / 64.0).abs() < 0.01, "{read}");
+        let top_left = image.pixel(1, 1).unwrap();
+        assert_eq!(value_of_colour(top_left), None, "faded: {top_left:?}");
+        // Nearly all the way to vertex 3: about FADE of the way to the faded colour.
+        let expected = mix(viridis(1.5 / 64.0), FADED_TOWARD, FADE * 0.95);
+        for k in 0..3 {
+            assert!(
+                top_left[k].abs_diff(expected[k]) <= 3,
+                "{top_left:?} vs {expected:?}"
+            );
+        }
+    }
+
+    #[test]
     fn values_are_checked() {
         let (positions, triangles) = unit_quad();
         let mesh = MeshRef::new("quad", &positions, &triangles).unwrap();
+        let field =
+            |values: &'static [f64], measured: Option<&'static [bool]>| Field { values, measured };
         assert_eq!(
-            check_values(mesh, &[0.0; 3], 1.0),
+            check_values(mesh, field(&[0.0; 3], None), 1.0),
             Err(RenderError::CountMismatch {
                 what: "values",
                 given: 3,
                 expected: 4
             })
         );
+        assert_eq!(
+            check_values(mesh, field(&[0.0; 4], Some(&[true; 5])), 1.0),
+            Err(RenderError::CountMismatch {
+                what: "region flags",
+                given: 5,
+                expected: 4
+            })
+        );
         assert!(matches!(
-            check_values(mesh, &[0.0, f64::NAN, 0.0, 0.0], 1.0),
+            check_values(mesh, field(&[0.0, f64::NAN, 0.0, 0.0], None), 1.0),
             Err(RenderError::NonFiniteValue { vertex: 1, .. })
         ));
         assert_eq!(
-            check_values(mesh, &[0.0; 4], 0.0),
+            check_values(mesh, field(&[0.0; 4], None), 0.0),
             Err(RenderError::InvalidMaximum(0.0))
         );
     }

@@ -1,19 +1,22 @@
 //! Deterministic CPU pictures for the CLI: cages over skins, muscles inside a translucent
-//! skin, fit-error heat maps with a labelled colour bar, zoomed regions with highlighted cage
-//! faces, line plots, and side-by-side compositions, written as PNG.
+//! skin with marked points and a colour key, fit-error heat maps (viridis) with a labelled
+//! colour bar, zoomed regions with highlighted cage faces, line plots, and side-by-side
+//! compositions, written as PNG.
 //!
 //! Everything takes plain data (positions, triangles, per-vertex values, point pairs) and
 //! draws sequentially with fixed arithmetic, so the same inputs give the same PNG bytes on
 //! every run. Text uses a built-in bitmap font: no system fonts are needed.
 //!
 //! Entry points: [`scenes`] (`render_cage_on_skin`, `render_embedded_in_silhouette`,
-//! `render_heatmap`, `render_region`), [`compose::side_by_side`], [`plot::line_plot`], and
+//! `render_heatmap`, `render_region`), [`legend::legend`], [`compose::side_by_side`],
+//! [`plot::line_plot`], and
 //! [`raster::Image::to_png_bytes`]. Meshes come in as [`MeshRef`]s, checked once.
 
 pub mod camera;
 pub mod colormap;
 pub mod compose;
 pub mod font;
+pub mod legend;
 pub mod mesh_draw;
 pub mod plot;
 pub mod png_out;
@@ -43,7 +46,7 @@ pub enum RenderError {
     },
     /// Per-vertex values or per-face colours do not match the mesh.
     CountMismatch {
-        /// "values" (one per vertex) or "face colours" (one per triangle).
+        /// "values" or "region flags" (one per vertex) or "face colours" (one per triangle).
         what: &'static str,
         given: usize,
         expected: usize,

@@ -12,8 +12,9 @@ use cagecast::io::obj::read_obj;
 use cagecast::io::skeleton_json::read_skeleton_json;
 
 use super::camera::{bounding_box, View};
-use super::colormap::categorical;
+use super::colormap::{categorical, ColourRange};
 use super::compose::side_by_side;
+use super::mesh_draw::Field;
 use super::plot::line_plot;
 use super::raster::{Image, Rgb};
 use super::scenes::{
@@ -125,7 +126,7 @@ fn sample_pictures() {
         "muscles_front_side.png",
         "template muscles, front",
         (560, 300),
-        |view, size| render_embedded_in_silhouette(skin, &embedded, view, size),
+        |view, size| render_embedded_in_silhouette(skin, &embedded, &[], view, size),
     );
 
     let skeleton = read_skeleton_json(&data("template.skeleton.json")).unwrap();
@@ -196,7 +197,18 @@ fn sample_pictures() {
         "heatmap_template_to_fat.png",
         "template vs fat, per-vertex distance",
         (760, 500),
-        |view, size| render_heatmap(skin, &distances, max, "dm", (hi - lo).length(), view, size),
+        |view, size| {
+            let field = Field {
+                values: &distances,
+                measured: None,
+            };
+            let range = ColourRange {
+                max,
+                unit_label: "dm",
+                diagonal: (hi - lo).length(),
+            };
+            render_heatmap(skin, field, range, view, size)
+        },
     );
 
     let shoulder = (DVec3::new(0.6, 3.6, -1.2), DVec3::new(3.6, 6.8, 2.0));

@@ -10,12 +10,13 @@
 use glam::DVec3;
 
 use super::camera::{bounding_box, Camera, View};
-use super::colormap::ColourBar;
-use super::font::scale_for_height;
+use super::colormap::{viridis, ColourBar, ColourRange};
+use super::font::{draw_text, scale_for_height, text_height};
 use super::mesh_draw::{
-    check_values, draw_shaded, draw_values, draw_wireframe, unique_edges, Colouring, Shading,
+    check_values, draw_shaded, draw_values, draw_wireframe, unique_edges, Colouring, Field,
+    Shading, FADE, FADED_TOWARD,
 };
-use super::raster::{DepthTest, Image, Rgb};
+use super::raster::{mix, DepthTest, Image, Rgb};
 use super::{check_size, MeshRef, RenderError};
 
 /// Supersampling factor per axis.
@@ -33,6 +34,10 @@ const HIGHLIGHT: Rgb = [225, 25, 25];
 /// Faces marked less strongly than highlighted ones (e.g. folds seen only on the sphere).
 const MARK: Rgb = [245, 170, 40];
 const HEAT_OUTLINE: Rgb = [30, 30, 30];
+const LABEL: Rgb = [40, 40, 40];
+/// Marked points (e.g. muscle vertices outside the skin): a red disc with a dark rim.
+pub const POINT_MARK: Rgb = [235, 20, 60];
+const POINT_MARK_RIM: Rgb = [60, 0, 10];
 
 /// Opacity of the skin over what lies inside it.
 const SKIN_OVER_CAGE: f32 = 0.55;
@@ -196,14 +201,18 @@ fn draw_skeleton(
 }
 
 /// Embedded meshes (muscles), each shaded in its own colour, seen through a translucent skin
-/// with its outline, as in the paper's Figure 11(b, c). The view frames skin and meshes.
+/// with its outline, as in the paper's Figure 11(b, c), and the `marked` points (e.g. the
+/// embedded vertices that lie outside the skin) as small [`POINT_MARK`] discs on top of
+/// everything. The view frames skin and meshes.
 pub fn render_embedded_in_silhouette(
     skin: MeshRef,
     embedded: &[(MeshRef, Rgb)],
+    marked: &[DVec3],
     view: View,
     size: (u32, u32),
 ) -> Result<Image, RenderError> {
     check_size(size.0, size.1)?;
+    check_points("marked point", marked.iter().copied())?;
     let mut sets = vec![skin.positions()];
     sets.extend(embedded.iter().map(|(m, _)| m.positions()));
     let frame = Frame::fit(view, scene_box(sets)?, size.0, size.1);
@@ -220,36 +229,40 @@ pub fn render_embedded_in_silhouette(
     let skin_layer = frame.surface_layer(skin, Colouring::Uniform(SKIN), Shading::Gouraud)?;
     image.blend_layers(&[(&skin_layer, SKIN_OVER_MUSCLES)]);
     frame.outline(&mut image, &skin_layer, SKIN_OUTLINE);
+    for &point in marked {
+        image.fill_disc(
+            frame.project(point),
+            frame.px(2.2),
+            POINT_MARK,
+            Some((POINT_MARK_RIM, frame.px(0.6))),
+            DepthTest::Off,
+        );
+    }
     Ok(image.downsample(SUPERSAMPLE))
 }
 
-/// A mesh coloured by per-vertex `values` (one per vertex, finite) through the blue-to-red
-/// rainbow, 0 blue and `max` (and above) red, unlit so every pixel's colour reads back as
-/// its value, with dark outlines at the silhouette and folds; at the right a colour bar
-/// labelled in `unit_label` and in percent of `diagonal` (the mesh's bounding box diagonal,
-/// as the paper's Table 2 reports errors), as in the paper's Figure 11(d).
+/// A mesh coloured by its per-vertex `field` through viridis over the `range` (0 the dark
+/// end, `range.max` and above the light end), unlit so every pixel's colour reads back as its
+/// value, with dark outlines at the silhouette and folds; the parts outside the field's
+/// measured region (if it has one) faded, since the range was taken from the region alone. At
+/// the right a colour bar labelled in `range.unit_label` and in percent of `range.diagonal`
+/// (as the paper's Table 2 reports errors), as in the paper's Figure 11(d), and under it a
+/// key to the faded colour when some part is faded.
 pub fn render_heatmap(
     mesh: MeshRef,
-    values: &[f64],
-    max: f64,
-    unit_label: &str,
-    diagonal: f64,
+    field: Field,
+    range: ColourRange,
     view: View,
     size: (u32, u32),
 ) -> Result<Image, RenderError> {
     check_size(size.0, size.1)?;
-    check_values(mesh, values, max)?;
-    if !(diagonal.is_finite() && diagonal > 0.0) {
-        return Err(RenderError::InvalidDiagonal(diagonal));
+    check_values(mesh, field, range.max)?;
+    if !(range.diagonal.is_finite() && range.diagonal > 0.0) {
+        return Err(RenderError::InvalidDiagonal(range.diagonal));
     }
     let (width, height) = size;
     let text_scale = scale_for_height(height);
-    let bar = ColourBar {
-        max,
-        unit_label,
-        diagonal,
-        text_scale,
-    };
+    let bar = ColourBar { range, text_scale };
     let bar_width = 10 * text_scale;
     let bar_area = bar.total_width(bar_width) + 12 * text_scale;
     let mesh_width = width
@@ -258,7 +271,7 @@ pub fn render_heatmap(
         .max(super::MIN_SIDE);
     let frame = Frame::fit(view, scene_box([mesh.positions()])?, mesh_width, height);
     let mut canvas = frame.canvas();
-    draw_values(&mut canvas, &frame.camera, mesh, values, max)?;
+    draw_values(&mut canvas, &frame.camera, mesh, field, range.max)?;
     canvas.paint_mask(
         &canvas.outline_mask(frame.fold_jump(), SUPERSAMPLE),
         HEAT_OUTLINE,
@@ -267,15 +280,44 @@ pub fn render_heatmap(
     let mut image = Image::new(width, height, BACKGROUND);
     image.paste(&canvas.downsample(SUPERSAMPLE), 0, 0);
     let bar_height = height * 3 / 5;
-    bar.draw(
-        &mut image,
+    let (bar_left, bar_top) = (
         i64::from(mesh_width + 4 * text_scale),
         i64::from((height - bar_height) / 2),
-        bar_width,
-        bar_height,
     );
+    bar.draw(&mut image, bar_left, bar_top, bar_width, bar_height);
+    if field.measured.is_some_and(|m| m.contains(&false)) {
+        let key_top = bar_top + i64::from(bar_height + 8 * text_scale);
+        draw_faded_key(&mut image, (bar_left, key_top), bar_width, text_scale);
+    }
     Ok(image)
 }
+
+/// The key to the faded colours at `(left, top)`: a swatch of the faded map beside the lines
+/// of [`FADED_KEY`].
+fn draw_faded_key(image: &mut Image, (left, top): (i64, i64), swatch_width: u32, scale: u32) {
+    let line = i64::from(text_height(scale) + 3 * scale);
+    let swatch_height = line * FADED_KEY.len() as i64 - i64::from(3 * scale);
+    let w = i64::from(swatch_width);
+    for row in 0..swatch_height {
+        let t = 1.0 - row as f64 / (swatch_height - 1).max(1) as f64;
+        let colour = mix(viridis(t), FADED_TOWARD, FADE);
+        image.fill_rect(left, top + row, left + w, top + row + 1, colour);
+    }
+    image.stroke_rect(
+        left - 1,
+        top - 1,
+        left + w + 1,
+        top + swatch_height + 1,
+        LABEL,
+    );
+    for (k, text) in FADED_KEY.iter().enumerate() {
+        let text_left = left + w + i64::from(6 * scale);
+        draw_text(image, text_left, top + k as i64 * line, text, scale, LABEL);
+    }
+}
+
+/// What the faded colours mean.
+pub const FADED_KEY: [&str; 3] = ["faded: outside", "the measured", "region"];
 
 /// The range of `dot(p, axis)` over the points.
 fn extent_along(points: &[DVec3], axis: DVec3) -> (f64, f64) {
@@ -483,8 +525,12 @@ mod tests {
         let mesh = MeshRef::new("quad", &positions, &triangles).unwrap();
         let max = 0.5;
         let values: Vec<f64> = positions.iter().map(|p| max * p.x).collect();
-        let image = render_heatmap(mesh, &values, max, "dm", 1.5, View::Front, (400, 240)).unwrap();
-        // Along the middle row, the first run of rainbow pixels from the left is the quad.
+        let field = Field {
+            values: &values,
+            measured: None,
+        };
+        let image = render_heatmap(mesh, field, range(max, 1.5), View::Front, (400, 240)).unwrap();
+        // Along the middle row, the first run of map pixels from the left is the quad.
         let row = image.height() / 2;
         let read: Vec<Option<f64>> = (0..image.width())
             .map(|x| image.pixel(x, row).and_then(value_of_colour))
@@ -507,27 +553,81 @@ mod tests {
         }
     }
 
+    fn range(max: f64, diagonal: f64) -> ColourRange<'static> {
+        ColourRange {
+            max,
+            unit_label: "dm",
+            diagonal,
+        }
+    }
+
     #[test]
     fn heatmap_rejects_bad_inputs() {
         let (positions, triangles) = unit_quad();
         let mesh = MeshRef::new("quad", &positions, &triangles).unwrap();
         let values = [0.0; 4];
+        let field = Field {
+            values: &values,
+            measured: None,
+        };
+        let short = Field {
+            values: &values[..2],
+            measured: None,
+        };
+        let heatmap = |field, range, size| render_heatmap(mesh, field, range, View::Front, size);
         assert_eq!(
-            render_heatmap(mesh, &values, 1.0, "dm", 0.0, View::Front, (100, 100)),
+            heatmap(field, range(1.0, 0.0), (100, 100)),
             Err(RenderError::InvalidDiagonal(0.0))
         );
         assert_eq!(
-            render_heatmap(mesh, &values, -1.0, "dm", 1.0, View::Front, (100, 100)),
+            heatmap(field, range(-1.0, 1.0), (100, 100)),
             Err(RenderError::InvalidMaximum(-1.0))
         );
         assert!(matches!(
-            render_heatmap(mesh, &values[..2], 1.0, "dm", 1.0, View::Front, (100, 100)),
+            heatmap(short, range(1.0, 1.0), (100, 100)),
             Err(RenderError::CountMismatch { .. })
         ));
         assert!(matches!(
-            render_heatmap(mesh, &values, 1.0, "dm", 1.0, View::Front, (10, 100)),
+            heatmap(field, range(1.0, 1.0), (10, 100)),
             Err(RenderError::ImageSize { .. })
         ));
+    }
+
+    #[test]
+    fn the_faded_key_shows_only_when_a_part_is_faded() {
+        let (positions, triangles) = unit_quad();
+        let mesh = MeshRef::new("quad", &positions, &triangles).unwrap();
+        let values: Vec<f64> = positions.iter().map(|p| p.x).collect();
+        let draw = |measured: Option<&[bool]>| {
+            let field = Field {
+                values: &values,
+                measured,
+            };
+            render_heatmap(mesh, field, range(1.0, 2.0), View::Front, (400, 400)).unwrap()
+        };
+        let (plain, all_in, one_out) = (
+            draw(None),
+            draw(Some(&[true; 4])),
+            draw(Some(&[true, true, true, false])),
+        );
+        assert!(
+            plain == all_in,
+            "a region covering everything changes nothing"
+        );
+        // Beside the mesh (the right third: colour bar and key), only the key differs.
+        let keyed = (270..400)
+            .flat_map(|x| (0..400).map(move |y| (x, y)))
+            .filter(|&(x, y)| plain.pixel(x, y) != one_out.pixel(x, y))
+            .count();
+        assert!(keyed > 200, "the key is drawn: {keyed} pixels");
+        let swatch_colours = (270..400)
+            .flat_map(|x| (0..400).map(move |y| (x, y)))
+            .filter_map(|(x, y)| one_out.pixel(x, y))
+            .filter(|&p| {
+                (0..=100).any(|k| p == mix(viridis(f64::from(k) / 100.0), FADED_TOWARD, FADE))
+            })
+            .count();
+        assert!(swatch_colours > 0, "the swatch shows faded colours");
     }
 
     #[test]
@@ -536,9 +636,14 @@ mod tests {
         let (inner_p, inner_t) = cube(DVec3::ZERO, 1.0);
         let skin = MeshRef::new("skin", &skin_p, &skin_t).unwrap();
         let inner = MeshRef::new("muscle", &inner_p, &inner_t).unwrap();
-        let image =
-            render_embedded_in_silhouette(skin, &[(inner, [200, 0, 0])], View::Side, (100, 100))
-                .unwrap();
+        let image = render_embedded_in_silhouette(
+            skin,
+            &[(inner, [200, 0, 0])],
+            &[],
+            View::Side,
+            (100, 100),
+        )
+        .unwrap();
         let centre = image.pixel(50, 50).unwrap();
         assert!(
             centre[0] > centre[1] + 40 && centre[0] > centre[2] + 40,
@@ -548,6 +653,40 @@ mod tests {
         assert!(
             skin_only[0] > 150 && skin_only[0] < 248,
             "skin covers the rest: {skin_only:?}"
+        );
+    }
+
+    #[test]
+    fn marked_points_show_on_top_of_skin_and_meshes() {
+        let (skin_p, skin_t) = cube(DVec3::ZERO, 2.0);
+        let (inner_p, inner_t) = cube(DVec3::ZERO, 1.0);
+        let skin = MeshRef::new("skin", &skin_p, &skin_t).unwrap();
+        let inner = MeshRef::new("muscle", &inner_p, &inner_t).unwrap();
+        let point = DVec3::new(0.0, 0.3, 0.2);
+        let image = render_embedded_in_silhouette(
+            skin,
+            &[(inner, [200, 0, 0])],
+            &[point],
+            View::Front,
+            (100, 100),
+        )
+        .unwrap();
+        let at = Frame::fit(
+            View::Front,
+            (DVec3::splat(-1.0), DVec3::splat(1.0)),
+            100,
+            100,
+        )
+        .project(point)
+            / 2.0;
+        assert_eq!(image.pixel(at.x as u32, at.y as u32), Some(POINT_MARK));
+        let nan = [DVec3::splat(f64::NAN)];
+        assert_eq!(
+            render_embedded_in_silhouette(skin, &[], &nan, View::Front, (100, 100)),
+            Err(RenderError::NonFinitePoint {
+                what: "marked point",
+                index: 0
+            })
         );
     }
 
@@ -650,7 +789,7 @@ mod tests {
     fn empty_scenes_and_bad_points_are_errors() {
         let empty = MeshRef::new("skin", &[], &[]).unwrap();
         assert_eq!(
-            render_embedded_in_silhouette(empty, &[], View::Front, (64, 64)),
+            render_embedded_in_silhouette(empty, &[], &[], View::Front, (64, 64)),
             Err(RenderError::NothingToDraw)
         );
         let nan = [[DVec3::ZERO, DVec3::splat(f64::NAN)]];
