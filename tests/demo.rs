@@ -156,6 +156,23 @@ fn demo_writes_every_picture_and_a_page_that_shows_them() {
         "the fat_fit.png caption does not give the table's max {max_percent}%"
     );
 
+    // The muscle picture marks the muscle vertices the table counts as outside the skin.
+    let inside: f64 = fit[8].parse().unwrap();
+    let caption = page
+        .split("<figcaption>")
+        .find(|c| c.starts_with("The template's muscles retargeted into fat"))
+        .expect("the fat muscles picture's caption");
+    let share = caption
+        .split_once("outside the skin: ")
+        .and_then(|(_, rest)| rest.split_once(" v ("))
+        .and_then(|(_, rest)| rest.split_once("%)"))
+        .map(|(share, _)| share.parse::<f64>().unwrap())
+        .unwrap_or_else(|| panic!("no count of outside vertices: {caption}"));
+    assert!(
+        (share - (100.0 - inside)).abs() <= 0.011,
+        "the picture marks {share}% outside, the table says {inside}% inside"
+    );
+
     // A second run (no sweep, progress piped) draws the same pictures to the same bytes and
     // says on each progress line which of the run's stages it is about.
     let second = scratch("second");

@@ -262,6 +262,7 @@ fn picture_jobs<'a>(
     repaired: Option<&'a RepairPictures<'a>>,
     sweep_points: &'a [SweepPoint],
 ) -> Vec<Job<'a>> {
+    let template_outside = pictures::outside_skin(template, &muscles.mesh.positions);
     let mut jobs = vec![
         Job::new(
             "template_cage.png".into(),
@@ -273,12 +274,16 @@ fn picture_jobs<'a>(
         Job::new(
             "template_muscles.png".into(),
             TEMPLATE,
-            "The template's muscle pack inside its skin (paper Fig. 9 b), with a key to their colours; red dots: muscle vertices outside the skin".into(),
-            || {
+            muscles_title(
+                "The template's muscle pack inside its skin (paper Fig. 9 b)",
+                &template_outside,
+                muscles,
+            ),
+            move || {
                 pictures::muscles_in_skin(
                     template,
                     muscles,
-                    &muscles.mesh.positions,
+                    (&muscles.mesh.positions, &template_outside),
                     "template muscles",
                 )
             },
@@ -288,6 +293,7 @@ fn picture_jobs<'a>(
     for (target, run) in targets.iter().zip(runs) {
         let name = target.name.as_str();
         let r = &run.result;
+        let outside = pictures::outside_skin(target, &r.mapped_embedded);
         jobs.push(Job::new(
             format!("{name}_cage.png"),
             name,
@@ -297,14 +303,16 @@ fn picture_jobs<'a>(
         jobs.push(Job::new(
             format!("{name}_muscles.png"),
             name,
-            format!(
-                "The template's muscles retargeted into {name}, with a key to their colours; red dots: muscle vertices outside the skin of {name}"
+            muscles_title(
+                &format!("The template's muscles retargeted into {name}"),
+                &outside,
+                muscles,
             ),
             move || {
                 pictures::muscles_in_skin(
                     target,
                     muscles,
-                    &r.mapped_embedded,
+                    (&r.mapped_embedded, &outside),
                     &format!("muscles in {name}"),
                 )
             },
@@ -358,6 +366,12 @@ fn picture_jobs<'a>(
         ));
     }
     jobs
+}
+
+/// A muscle picture's title: `what`, then what its key and red dots show.
+fn muscles_title(what: &str, outside: &[glam::DVec3], muscles: &Muscles) -> String {
+    let label = pictures::outside_label(outside.len(), muscles.mesh.positions.len());
+    format!("{what}, with a key naming the muscles. Red dots: muscle vertices {label}.")
 }
 
 /// The fit heat map of one character over the shared colour range, `percent` of the target's

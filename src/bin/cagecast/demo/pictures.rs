@@ -141,23 +141,27 @@ pub fn cage_on_skin(subject: &Subject, cage: &Cage) -> Result<Image, String> {
     })
 }
 
-/// Muscles (at `positions`, the muscle pack's vertex order) inside `subject`'s translucent
-/// skin, one colour per muscle (left and right of a pair alike), the muscle vertices outside
-/// the skin marked, and beside the views a key naming each muscle and counting the marked
-/// vertices (the share the demo's tables give as inside, counted the same way).
-pub fn muscles_in_skin(
-    subject: &Subject,
-    muscles: &Muscles,
-    positions: &[DVec3],
-    caption: &str,
-) -> Result<Image, String> {
-    let colours = muscle_colours(muscles.objects.iter().map(|(name, _)| name.as_str()));
-    let outside: Vec<DVec3> = points_inside(positions, subject.skin.bvh())
+/// The points of `positions` outside `subject`'s skin, found as the tables' inside shares are.
+pub fn outside_skin(subject: &Subject, positions: &[DVec3]) -> Vec<DVec3> {
+    points_inside(positions, subject.skin.bvh())
         .iter()
         .zip(positions)
         .filter(|(inside, _)| !**inside)
         .map(|(_, &p)| p)
-        .collect();
+        .collect()
+}
+
+/// Muscles (at `positions`, the muscle pack's vertex order) inside `subject`'s translucent
+/// skin, one colour per muscle (left and right of a pair alike), the `outside` vertices (see
+/// [`outside_skin`]) marked, and beside the views a key naming each muscle and counting the
+/// marked vertices.
+pub fn muscles_in_skin(
+    subject: &Subject,
+    muscles: &Muscles,
+    (positions, outside): (&[DVec3], &[DVec3]),
+    caption: &str,
+) -> Result<Image, String> {
+    let colours = muscle_colours(muscles.objects.iter().map(|(name, _)| name.as_str()));
     let draw = |view, size| {
         let parts = muscles
             .objects
@@ -167,7 +171,7 @@ pub fn muscles_in_skin(
                 Ok((MeshRef::new(name, positions, triangles)?, colour))
             })
             .collect::<Result<Vec<_>, RenderError>>()?;
-        render_embedded_in_silhouette(skin_ref(subject)?, &parts, &outside, view, size)
+        render_embedded_in_silhouette(skin_ref(subject)?, &parts, outside, view, size)
     };
     let front = draw(View::Front, FRONT).map_err(|e| e.to_string())?;
     let side = draw(View::Side, SIDE).map_err(|e| e.to_string())?;
@@ -187,8 +191,9 @@ pub fn muscles_in_skin(
     ]))
 }
 
-/// The key's entry for the vertices outside the skin: how many, and their share.
-fn outside_label(outside: usize, total: usize) -> String {
+/// The key's entry for the vertices outside the skin, also in the picture's title: how
+/// many, and their share.
+pub fn outside_label(outside: usize, total: usize) -> String {
     let share = 100.0 * outside as f64 / total.max(1) as f64;
     format!("outside the skin: {outside} v ({share:.2}%)")
 }
