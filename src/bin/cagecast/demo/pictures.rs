@@ -51,6 +51,8 @@ pub struct Picture {
 }
 
 type Render<'a> = Box<dyn Fn() -> Result<Image, String> + Send + Sync + 'a>;
+/// A picture's PNG bytes, width and height.
+type Encoded = (Vec<u8>, u32, u32);
 
 /// A picture to render: its file name, where it goes on the page, its title and how to draw it.
 pub struct Job<'a> {
@@ -82,7 +84,7 @@ pub fn render_all(jobs: &[Job], folder: &Path, stage: &Stage) -> Result<Vec<Pict
     std::fs::create_dir_all(folder).map_err(|e| format!("{}: {e}", folder.display()))?;
     let done = AtomicUsize::new(0);
     stage.count("render", 0, jobs.len());
-    let rendered: Vec<Result<(Vec<u8>, u32, u32), String>> = jobs
+    let rendered: Vec<Result<Encoded, String>> = jobs
         .par_iter()
         .map(|job| {
             let image = (job.render)().map_err(|e| format!("{}: {e}", job.file))?;
@@ -410,9 +412,14 @@ mod tests {
         let length = read[start..].iter().take_while(|v| v.is_some()).count();
         assert!(length > 300, "the grid spans {length} pixels");
         let (lo, hi) = (0.05, 0.5);
-        for x in start + 4..start + length - 4 {
+        for (x, value) in read
+            .iter()
+            .enumerate()
+            .take(start + length - 4)
+            .skip(start + 4)
+        {
             let expected = lo + (hi - lo) * ((x - start) as f64 + 0.5) / length as f64;
-            let shown = read[x].unwrap() * max;
+            let shown = value.unwrap() * max;
             assert!(
                 (shown - expected).abs() < 0.02 * max,
                 "pixel {x}: shows {shown}, the distance there is {expected}"

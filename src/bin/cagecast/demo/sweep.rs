@@ -48,6 +48,9 @@ pub const PARAMETERS: [Parameter; 3] = [
     },
 ];
 
+/// Cage densities (d_c, d_b, d_r).
+type Density = (u32, u32, u32);
+
 /// The fit at one density.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SweepFit {
@@ -95,7 +98,7 @@ pub fn run_sweep(
     unique.sort_unstable();
     unique.dedup();
     let region = body_region(&template.rig, &template.ends, template.skin.positions());
-    let fits: Vec<((u32, u32, u32), Result<SweepFit, String>)> = unique
+    let fits: Vec<(Density, Result<SweepFit, String>)> = unique
         .iter()
         .enumerate()
         .map(|(k, &density)| {
