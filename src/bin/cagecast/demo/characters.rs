@@ -10,6 +10,7 @@ use cagecast::cage::{build_cage_for_rig, Cage, CageOptions};
 use cagecast::metrics::{distances_to_surface, DistanceStats};
 use cagecast::progress::Progress;
 use cagecast::repair::{RepairOptions, RepairReport, SphereStats};
+use cagecast::retarget::fit::FitReport;
 use cagecast::retarget::{retarget, skin_fit, Retargeted};
 use std::path::Path;
 use std::time::Instant;
@@ -111,11 +112,15 @@ pub fn retarget_character(
 /// region, in % of each target's diagonal), with the character it comes from. None without
 /// runs.
 pub fn fit_colour_range(runs: &[CharacterRun]) -> Option<(f64, &str)> {
-    runs.iter()
-        .map(|run| {
-            let fit = &run.result.fit;
-            (fit.percent(fit.mapped_to_target.max), run.name.as_str())
-        })
+    largest_max(runs.iter().map(|run| (run.name.as_str(), &run.result.fit)))
+}
+
+/// The largest mapped-to-target maximum of `fits`, in % of its target's diagonal, and whose.
+fn largest_max<'a>(
+    fits: impl IntoIterator<Item = (&'a str, &'a FitReport)>,
+) -> Option<(f64, &'a str)> {
+    fits.into_iter()
+        .map(|(name, fit)| (fit.percent(fit.mapped_to_target.max), name))
         .max_by(|a, b| a.0.total_cmp(&b.0))
 }
 
@@ -271,4 +276,35 @@ pub fn time_table(runs: &[CharacterRun]) -> Table {
     }
     table.note("Both cages repaired together. cages s: building both; sphere s: both skins' spherical parameterizations; repair s: the joint repair; map s: the mean value mapping of skin and muscles; measure s: fit figures and inside shares; total s: the whole character, files and distances for the heat map included.");
     table
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fit(diagonal: f64, max: f64) -> FitReport {
+        let stats = DistanceStats {
+            max,
+            ..DistanceStats::EMPTY
+        };
+        FitReport {
+            diagonal,
+            mapped_to_target: stats,
+            target_to_mapped: DistanceStats::EMPTY,
+            identity_to_target: DistanceStats::EMPTY,
+            ground_truth: None,
+            identity_ground_truth: None,
+        }
+    }
+
+    #[test]
+    fn the_shared_range_is_the_largest_max_in_percent_of_each_diagonal() {
+        // 0.3 of 10 is 3%, more than 0.4 of 20 (2%) though the absolute figure is smaller.
+        let (a, b) = (fit(10.0, 0.3), fit(20.0, 0.4));
+        let (percent, name) = largest_max([("a", &a), ("b", &b)]).unwrap();
+        assert_eq!(name, "a");
+        assert_eq!(figure(Some(percent), 3), figure(Some(a.percent(0.3)), 3));
+        assert_eq!(range_text(percent), "0 to 3.000% of the diagonal");
+        assert_eq!(largest_max([]), None);
+    }
 }
