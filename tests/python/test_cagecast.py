@@ -43,6 +43,19 @@ class Version(unittest.TestCase):
         self.assertEqual(cagecast.__version__, cagecast.version())
 
 
+class ReadmeExample(unittest.TestCase):
+    def test_readme_python_example_runs_as_printed(self):
+        root = Path(__file__).resolve().parents[2]
+        readme = (root / "README.md").read_text(encoding="utf-8")
+        section = readme[readme.index("## Python"):]
+        code = section[section.index("```python") + len("```python"):]
+        code = code[:code.index("```")]
+        result = subprocess.run([sys.executable, "-c", code], cwd=root, capture_output=True,
+                                text=True)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertRegex(result.stdout.strip(), r"^\(\d+, 3\) \(\d+, 3\)$")
+
+
 class AgainstTheCommandLine(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
