@@ -169,6 +169,37 @@ def test_retarget(template, target):
     check("retargeted objects keep their names", sources == [n for n, _, _ in scene_objects])
 
 
+def test_world_transform_honoured(template):
+    """Moving, turning and scaling the armature (the mesh is its child) moves the cage with it:
+    the built cage equals the CLI's cage of the unmoved character under the same transform.
+    (Unrepaired: the greedy repair may take another path for inputs that differ by rounding.)"""
+    from mathutils import Matrix
+    skin, skeleton = write_scene_inputs(template, WORK / "template_scene")
+    run_cli("cage", "--skin", skin, "--skeleton", skeleton, "--end-joints", END_JOINTS,
+            "--density", "8,8,4", "-o", WORK / "cli_cage_unrepaired.obj")
+    bpy.context.scene.cagecast.repair = False
+    armature = template.parent
+    transform = Matrix.Translation((3.0, -1.0, 2.0)) @ Matrix.Rotation(0.6, 4, "Y") \
+        @ Matrix.Scale(1.5, 4)
+    armature.matrix_world = transform
+    bpy.context.view_layer.update()
+    bpy.context.view_layer.objects.active = template
+    bpy.ops.cagecast.build_cage()
+    armature.matrix_world = Matrix.Identity(4)
+    bpy.context.view_layer.update()
+    bpy.context.scene.cagecast.repair = True
+    cage = bpy.data.objects[f"{template.name}_cage.001"]
+    expected = files().read_obj(WORK / "cli_cage_unrepaired.obj")
+    m = np.array(transform, dtype=np.float64)
+    moved = expected.positions @ m[:3, :3].T + m[:3, 3]
+    diagonal = np.linalg.norm(moved.max(axis=0) - moved.min(axis=0))
+    same_faces = [list(p.vertices) for p in cage.data.polygons] == \
+        expected.face_indices.reshape(-1, 3).tolist()
+    difference = np.abs(object_positions(cage) - moved).max() / diagonal
+    check("world transform honoured", same_faces and difference <= 1e-6,
+          f"(faces equal: {same_faces}, largest difference {difference:.3g} of the diagonal)")
+
+
 def test_missing_end_joint(template):
     settings = bpy.context.scene.cagecast
     settings.end_joints = "hand_l,hand_r,foot_l,foot_r,no_such_joint"
@@ -195,6 +226,7 @@ def main():
         template = load_character("template")
         target = load_character("fat")
         test_build_cage(template)
+        test_world_transform_honoured(template)
         test_missing_end_joint(template)
         test_retarget(template, target)
         test_unregisters()
