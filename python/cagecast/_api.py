@@ -146,20 +146,9 @@ def _fields_of(struct_name: str) -> list[str]:
 
 
 def _new_struct(struct_name: str):
-    """A struct filled by the library's defaults (``*_init`` or ``*_default``)."""
+    """A struct set up by the library (``cagecast_<struct>_init``: its defaults and size)."""
     pointer = ffi.new(f"struct {struct_name} *")
-    init = getattr(lib, f"{struct_name}_init", None)
-    if init is not None:
-        init(pointer)
-    else:
-        pointer[0] = getattr(lib, f"{struct_name}_default")()
-    return pointer
-
-
-def _empty_struct(struct_name: str):
-    pointer = ffi.new(f"struct {struct_name} *")
-    if "struct_size" in dict(ffi.typeof(f"struct {struct_name}").fields):
-        pointer.struct_size = ffi.sizeof(f"struct {struct_name}")
+    _raise_for(getattr(lib, f"{struct_name}_init")(pointer))
     return pointer
 
 
@@ -346,7 +335,7 @@ class Cage:
 
     @property
     def stats(self) -> CageStats:
-        out = _empty_struct("cagecast_cage_stats")
+        out = _new_struct("cagecast_cage_stats")
         _call("cagecast_cage_get_stats", self._handle, out)
         return _record(CageStats, out, "cagecast_cage_stats")
 
@@ -355,7 +344,7 @@ class Cage:
         """Repairs this cage's folds and self-intersections on ``skin``'s sphere map, in
         place. Raises :class:`CagecastError` when the repair cannot finish clean."""
         bridge = _Progress(progress)
-        report = _empty_struct("cagecast_repair_report")
+        report = _new_struct("cagecast_repair_report")
         _call("cagecast_cage_repair", self._handle, skin._handle,
               options._pointer if options is not None else ffi.NULL, bridge.c_callback,
               ffi.NULL, report, progress=bridge)
@@ -368,7 +357,7 @@ class Cage:
         """Repairs a template and a target cage together, so that they keep corresponding
         vertices (what ``cagecast retarget --repair`` does)."""
         bridge = _Progress(progress)
-        reports = [_empty_struct("cagecast_repair_report") for _ in range(2)]
+        reports = [_new_struct("cagecast_repair_report") for _ in range(2)]
         _call("cagecast_cage_repair_pair", template_cage._handle, template_skin._handle,
               target_cage._handle, target_skin._handle,
               options._pointer if options is not None else ffi.NULL, bridge.c_callback,
@@ -413,7 +402,7 @@ def map_points(template_cage: Cage, target_cage: Cage, points,
     array = _points(points, "points")
     bridge = _Progress(progress)
     out = np.empty_like(array)
-    _call("cagecast_map_points", template_cage._handle, target_cage._handle,
+    _call("cagecast_cage_map_points", template_cage._handle, target_cage._handle,
           _buffer(array, "double"), len(array), bridge.c_callback, ffi.NULL,
           _buffer(out, "double"), out.size, progress=bridge)
     return out
@@ -429,8 +418,8 @@ def skin_fit(target_skin: Mesh, mapped_skin, points,
     skin_points = _points(mapped_skin, "mapped skin")
     array = _points(points, "points")
     out = np.empty_like(array)
-    report = _empty_struct("cagecast_skin_fit_report")
-    _call("cagecast_skin_fit", target_skin._handle, _buffer(skin_points, "double"),
+    report = _new_struct("cagecast_skin_fit_report")
+    _call("cagecast_mesh_fit_points", target_skin._handle, _buffer(skin_points, "double"),
           len(skin_points), float(radius), _buffer(array, "double"), len(array),
           _buffer(out, "double"), out.size, report)
     return out, _record(SkinFitReport, report, "cagecast_skin_fit_report")
@@ -441,7 +430,7 @@ def measure_distance(points, surface: Mesh,
     """Distances from ``points`` to the nearest points of ``surface``."""
     array = _points(points, "points")
     bridge = _Progress(progress)
-    out = _empty_struct("cagecast_distance_stats")
-    _call("cagecast_measure_distance", _buffer(array, "double"), len(array), surface._handle,
-          bridge.c_callback, ffi.NULL, out, progress=bridge)
+    out = _new_struct("cagecast_distance_stats")
+    _call("cagecast_mesh_measure_distance", surface._handle, _buffer(array, "double"),
+          len(array), bridge.c_callback, ffi.NULL, out, progress=bridge)
     return _record(DistanceStats, out, "cagecast_distance_stats")
