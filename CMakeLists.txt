@@ -1,6 +1,8 @@
 # cagecast for C and C++ users: builds the Rust library with cargo, exposes it as the
 # imported target cagecast::cagecast, builds and registers the C/C++ tests, and installs the
-# library, the headers and a CMake package (find_package(cagecast CONFIG)).
+# shared library (stripped, SONAME libcagecast.so.<major>, debug info split off), the static
+# library, the CLI, the headers, a pkg-config file and a CMake package
+# (find_package(cagecast CONFIG)).
 #
 #   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release && cmake --build build && ctest --test-dir build
 #
@@ -50,8 +52,18 @@ else()
   set(cagecast_cargo_profile_dir release)
 endif()
 set(cagecast_cargo_out "${CAGECAST_CARGO_TARGET_DIR}/${cagecast_cargo_profile_dir}")
-set(CAGECAST_LIBRARY_FILE "${cagecast_cargo_out}/${CMAKE_SHARED_LIBRARY_PREFIX}cagecast${CMAKE_SHARED_LIBRARY_SUFFIX}")
+set(cagecast_cargo_library "${cagecast_cargo_out}/libcagecast.so")
 set(CAGECAST_CLI "${cagecast_cargo_out}/cagecast${CMAKE_EXECUTABLE_SUFFIX}")
+# The ABI policy (README "C API", build.rs): SONAME libcagecast.so.<major>, per minor while 0.x.
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(CAGECAST_SONAME "libcagecast.so.0.${PROJECT_VERSION_MINOR}")
+else()
+  set(CAGECAST_SONAME "libcagecast.so.${PROJECT_VERSION_MAJOR}")
+endif()
+# The staged library: what the tests link and run against and what is installed.
+set(cagecast_stage "${PROJECT_BINARY_DIR}/lib")
+set(CAGECAST_LIBRARY_FILE "${cagecast_stage}/libcagecast.so.${PROJECT_VERSION}")
+set(CAGECAST_STATIC_LIBRARY_FILE "${cagecast_stage}/libcagecast.a")
 
 # cargo tracks its own dependencies, so it runs on every build (a no-op when nothing changed;
 # the library's time stamp then stays, and nothing downstream relinks). --locked: use the
@@ -60,7 +72,10 @@ add_custom_target(cagecast_cargo ALL
   COMMAND ${CMAKE_COMMAND} -E env "CARGO_TARGET_DIR=${CAGECAST_CARGO_TARGET_DIR}"
           "${CARGO_EXECUTABLE}" build ${cagecast_cargo_profile_flag} --locked
           --manifest-path "${CMAKE_CURRENT_SOURCE_DIR}/Cargo.toml" --lib --bin cagecast
-  BYPRODUCTS "${CAGECAST_LIBRARY_FILE}" "${CAGECAST_CLI}"
+  COMMAND "${CMAKE_COMMAND}" "-DSOURCE=${cagecast_cargo_library}" "-DSTATIC=${cagecast_cargo_out}/libcagecast.a"
+          "-DSTAGE=${cagecast_stage}" "-DVERSION=${PROJECT_VERSION}" "-DSONAME=${CAGECAST_SONAME}"
+          "-DOBJCOPY=${CMAKE_OBJCOPY}" "-DSTRIP=${CMAKE_STRIP}" -P "${CMAKE_CURRENT_SOURCE_DIR}/cmake/stage_library.cmake"
+  BYPRODUCTS "${CAGECAST_LIBRARY_FILE}" "${CAGECAST_STATIC_LIBRARY_FILE}" "${CAGECAST_CLI}"
   WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}"
   USES_TERMINAL
   COMMENT "cargo build ${cagecast_cargo_profile_flag} (cagecast library and CLI)")
@@ -68,9 +83,17 @@ add_custom_target(cagecast_cargo ALL
 add_library(cagecast::cagecast SHARED IMPORTED GLOBAL)
 set_target_properties(cagecast::cagecast PROPERTIES
   IMPORTED_LOCATION "${CAGECAST_LIBRARY_FILE}"
-  IMPORTED_SONAME "${CMAKE_SHARED_LIBRARY_PREFIX}cagecast${CMAKE_SHARED_LIBRARY_SUFFIX}"
+  IMPORTED_SONAME "${CAGECAST_SONAME}"
   INTERFACE_INCLUDE_DIRECTORIES "${CMAKE_CURRENT_SOURCE_DIR}/include")
 add_dependencies(cagecast::cagecast cagecast_cargo)
+# The Rust runtime of a static libcagecast.a needs these system libraries.
+set(cagecast_static_system_libs pthread dl m)
+add_library(cagecast::cagecast_static STATIC IMPORTED GLOBAL)
+set_target_properties(cagecast::cagecast_static PROPERTIES
+  IMPORTED_LOCATION "${CAGECAST_STATIC_LIBRARY_FILE}"
+  INTERFACE_INCLUDE_DIRECTORIES "${CMAKE_CURRENT_SOURCE_DIR}/include"
+  INTERFACE_LINK_LIBRARIES "${cagecast_static_system_libs}")
+add_dependencies(cagecast::cagecast_static cagecast_cargo)
 
 # ---------------------------------------------------------------- flags of our own C/C++ code
 add_library(cagecast_strict INTERFACE)
@@ -98,13 +121,20 @@ endif()
 
 # ---------------------------------------------------------------- install and package
 install(PROGRAMS "${CAGECAST_LIBRARY_FILE}" DESTINATION "${CMAKE_INSTALL_LIBDIR}")
+install(FILES "${CAGECAST_LIBRARY_FILE}.debug" DESTINATION "${CMAKE_INSTALL_LIBDIR}")
+install(FILES "${cagecast_stage}/${CAGECAST_SONAME}" "${cagecast_stage}/libcagecast.so" DESTINATION "${CMAKE_INSTALL_LIBDIR}")
+install(FILES "${CAGECAST_STATIC_LIBRARY_FILE}" DESTINATION "${CMAKE_INSTALL_LIBDIR}")
+install(PROGRAMS "${CAGECAST_CLI}" DESTINATION "${CMAKE_INSTALL_BINDIR}")
+configure_file(cmake/cagecast.pc.in "${CMAKE_CURRENT_BINARY_DIR}/cagecast.pc" @ONLY)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/cagecast.pc" DESTINATION "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
 install(FILES include/cagecast.h include/cagecast.hpp DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
 set(cagecast_package_dir "${CMAKE_INSTALL_LIBDIR}/cmake/cagecast")
 configure_package_config_file(cmake/cagecastConfig.cmake.in "${CMAKE_CURRENT_BINARY_DIR}/cagecastConfig.cmake"
   INSTALL_DESTINATION "${cagecast_package_dir}"
   PATH_VARS CMAKE_INSTALL_LIBDIR CMAKE_INSTALL_INCLUDEDIR)
-# 0.x versions: a minor release may break the ABI, so only the same minor version is compatible.
+# The ABI policy: within a major version a newer minor only adds, so any 1.y >= the requested
+# version is compatible (SameMinorVersion would be the rule of 0.x versions).
 write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/cagecastConfigVersion.cmake"
-  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
 install(FILES "${CMAKE_CURRENT_BINARY_DIR}/cagecastConfig.cmake" "${CMAKE_CURRENT_BINARY_DIR}/cagecastConfigVersion.cmake"
   DESTINATION "${cagecast_package_dir}")

@@ -12,8 +12,12 @@
 //   worker threads at once and must be thread-safe. An exception it throws cancels the call
 //   and is rethrown to the caller once the library has returned.
 //
-// Handles are immutable and may be read from any number of threads at once, like the C
-// objects they own.
+// Meshes, skeletons and bindings are immutable and may be used from any number of threads at
+// once, like the C objects they own; a Cage too, except while Cage::repair or repair_pair
+// changes it in place.
+//
+// A host calls cagecast::check_version() once when it loads (it throws Error with
+// CAGECAST_VERSION_MISMATCH when the loaded library cannot serve this header).
 #ifndef CAGECAST_HPP
 #define CAGECAST_HPP
 
@@ -54,6 +58,20 @@ inline void check(cagecast_status status) {
         throw Error(status, cagecast_last_error());
     }
 }
+
+// Throws Error(CAGECAST_VERSION_MISMATCH) unless the loaded library serves the header this
+// code was compiled against (same major version, library minor >= header minor).
+inline void check_version() { check(CAGECAST_VERSION_CHECK()); }
+
+namespace detail {
+// A struct with `struct_size` set up by its cagecast_<struct>_init call.
+template <class T>
+T initialized(cagecast_status (*init)(T*)) {
+    T value{};
+    check(init(&value));
+    return value;
+}
+}  // namespace detail
 
 // A read-only view of `size` contiguous elements (C++20's std::span, reduced to what the API needs).
 template <class T>
@@ -194,20 +212,20 @@ public:
     // Outward-oriented triangles, 3 indices each.
     std::vector<uint32_t> triangles() const {
         std::vector<uint32_t> out(3 * triangle_count());
-        check(cagecast_mesh_copy_triangles(get(), out.data(), out.size(), nullptr));
+        check(cagecast_mesh_copy_triangles(get(), out.data(), out.size(), nullptr, 0));
         return out;
     }
 
     // The input polygon each triangle came from.
     std::vector<uint32_t> triangle_polygons() const {
         std::vector<uint32_t> triangles(3 * triangle_count()), polygons(triangle_count());
-        check(cagecast_mesh_copy_triangles(get(), triangles.data(), triangles.size(), polygons.data()));
+        check(cagecast_mesh_copy_triangles(get(), triangles.data(), triangles.size(), polygons.data(), polygons.size()));
         return polygons;
     }
 
     uint32_t genus() const {
         uint32_t genus = 0;
-        check(cagecast_mesh_genus(get(), &genus));
+        check(cagecast_mesh_get_genus(get(), &genus));
         return genus;
     }
 
@@ -269,9 +287,12 @@ private:
     detail::Handle<cagecast_skeleton, cagecast_skeleton_free> handle_;
 };
 
+// The default cage options (cagecast_cage_options_init).
+inline cagecast_cage_options cage_options() { return detail::initialized(cagecast_cage_options_init); }
+
 // The default cage options with the densities d_c, d_b, d_r.
-inline cagecast_cage_options cage_options(uint32_t cross_section, uint32_t bone_sections, uint32_t rings) noexcept {
-    cagecast_cage_options options = cagecast_cage_options_default();
+inline cagecast_cage_options cage_options(uint32_t cross_section, uint32_t bone_sections, uint32_t rings) {
+    cagecast_cage_options options = cage_options();
     options.cross_section = cross_section;
     options.bone_sections = bone_sections;
     options.rings = rings;
@@ -286,7 +307,7 @@ struct CageSources {
 };
 
 // The default repair options (the paper's weights).
-inline cagecast_repair_options repair_options() noexcept { return cagecast_repair_options_default(); }
+inline cagecast_repair_options repair_options() { return detail::initialized(cagecast_repair_options_init); }
 
 // A cage built around a skin (cagecast_cage).
 class Cage {
@@ -296,7 +317,7 @@ public:
 
     // Builds the cage of `skin` around `skeleton`, capped at `end_joints`.
     static Cage build(const Mesh& skin, const Skeleton& skeleton, Span<uint32_t> end_joints,
-                      const cagecast_cage_options& options = cagecast_cage_options_default(), const ProgressFn& progress = {}) {
+                      const cagecast_cage_options& options = cage_options(), const ProgressFn& progress = {}) {
         detail::ProgressBridge bridge(progress);
         cagecast_cage* raw = nullptr;
         const cagecast_status status = cagecast_cage_build(skin.get(), skeleton.get(), detail::data_or_null(end_joints), end_joints.size(),
@@ -326,12 +347,13 @@ public:
     CageSources sources() const {
         CageSources out{std::vector<uint32_t>(vertex_count()), std::vector<uint32_t>(vertex_count()),
                         std::vector<double>(3 * vertex_count())};
-        check(cagecast_cage_copy_sources(get(), out.joints.data(), out.faces.data(), out.barycentrics.data(), vertex_count()));
+        check(cagecast_cage_copy_sources(get(), out.joints.data(), out.joints.size(), out.faces.data(), out.faces.size(), out.barycentrics.data(),
+                                         out.barycentrics.size()));
         return out;
     }
 
     cagecast_cage_stats stats() const {
-        cagecast_cage_stats stats{};
+        cagecast_cage_stats stats = detail::initialized(cagecast_cage_stats_init);
         check(cagecast_cage_get_stats(get(), &stats));
         return stats;
     }
@@ -339,10 +361,10 @@ public:
     // Repairs the cage in place against the skin it was built on (same triangles, moved
     // vertices). On failure or cancel the cage is unchanged. No other thread may use this cage
     // meanwhile. The skin keeps its spherical parameterization for later repairs.
-    cagecast_repair_report repair(const Mesh& skin, const cagecast_repair_options& options = cagecast_repair_options_default(),
+    cagecast_repair_report repair(const Mesh& skin, const cagecast_repair_options& options = repair_options(),
                                   const ProgressFn& progress = {}) {
         detail::ProgressBridge bridge(progress);
-        cagecast_repair_report report{};
+        cagecast_repair_report report = detail::initialized(cagecast_repair_report_init);
         bridge.finish(cagecast_cage_repair(get(), skin.get(), &options, bridge.callback(), bridge.user_data(), &report));
         return report;
     }
@@ -365,10 +387,10 @@ struct PairRepairReport {
 // keep corresponding vertex for vertex; use before binding with the template cage and
 // deforming with the target cage. On failure or cancel neither cage changes.
 inline PairRepairReport repair_pair(Cage& template_cage, const Mesh& template_skin, Cage& target_cage, const Mesh& target_skin,
-                                    const cagecast_repair_options& options = cagecast_repair_options_default(),
+                                    const cagecast_repair_options& options = repair_options(),
                                     const ProgressFn& progress = {}) {
     detail::ProgressBridge bridge(progress);
-    PairRepairReport report{};
+    PairRepairReport report{detail::initialized(cagecast_repair_report_init), detail::initialized(cagecast_repair_report_init)};
     bridge.finish(cagecast_cage_repair_pair(template_cage.get(), template_skin.get(), target_cage.get(), target_skin.get(), &options,
                                             bridge.callback(), bridge.user_data(), &report.template_report, &report.target_report));
     return report;
@@ -380,9 +402,8 @@ public:
     Binding() noexcept = default;
     explicit Binding(cagecast_binding* owned) noexcept : handle_(owned) {}
 
-    // Binds `points` (xyz triples) to `cage`. Throws Error with CAGECAST_EMPTY_POINTS,
-    // CAGECAST_NON_FINITE_POINT or CAGECAST_CANCELLED. Memory: 4 bytes per point and cage vertex
-    // (f32 weights; cagecast.h says 8).
+    // Binds `points` (xyz triples) to `cage`. Throws Error with the statuses of
+    // cagecast_binding_create. Memory: 4 bytes per point and cage vertex (f32 weights).
     static Binding create(const Cage& cage, Span<double> points, const ProgressFn& progress = {}) {
         if (points.size() % 3 != 0) {
             throw Error(CAGECAST_INVALID_ARGUMENT, "points must hold xyz triples");
@@ -433,8 +454,8 @@ inline std::vector<double> map_points(const Cage& template_cage, const Cage& tar
     }
     detail::ProgressBridge bridge(progress);
     std::vector<double> out(points.size());
-    bridge.finish(cagecast_map_points(template_cage.get(), target_cage.get(), detail::data_or_null(points), points.size() / 3,
-                                      bridge.callback(), bridge.user_data(), out.data(), out.size()));
+    bridge.finish(cagecast_cage_map_points(template_cage.get(), target_cage.get(), detail::data_or_null(points), points.size() / 3,
+                                           bridge.callback(), bridge.user_data(), out.data(), out.size()));
     return out;
 }
 
@@ -444,24 +465,24 @@ inline cagecast_distance_stats measure_distance(Span<double> points, const Mesh&
         throw Error(CAGECAST_INVALID_ARGUMENT, "points must hold xyz triples");
     }
     detail::ProgressBridge bridge(progress);
-    cagecast_distance_stats stats{};
-    bridge.finish(cagecast_measure_distance(detail::data_or_null(points), points.size() / 3, surface.get(), bridge.callback(),
-                                            bridge.user_data(), &stats));
+    cagecast_distance_stats stats = detail::initialized(cagecast_distance_stats_init);
+    bridge.finish(cagecast_mesh_measure_distance(surface.get(), detail::data_or_null(points), points.size() / 3, bridge.callback(),
+                                                 bridge.user_data(), &stats));
     return stats;
 }
 
 // Fits `points` (xyz triples mapped into the target, changed in place) to `target_skin` with
 // the mapped template skin `mapped_skin` (xyz triples, mapped the same way): the skin fit of
 // `cagecast retarget`. `radius_fraction` of the target's diagonal, usually
-// CAGECAST_SKIN_FIT_DEFAULT_RADIUS. Throws Error with the status of cagecast_skin_fit;
+// CAGECAST_SKIN_FIT_DEFAULT_RADIUS. Throws Error with the status of cagecast_mesh_fit_points;
 // `points` is unchanged then.
 inline cagecast_skin_fit_report skin_fit(const Mesh& target_skin, Span<double> mapped_skin, double radius_fraction, OutSpan<double> points) {
     if (mapped_skin.size() % 3 != 0 || points.size() % 3 != 0) {
         throw Error(CAGECAST_INVALID_ARGUMENT, "mapped_skin and points must hold xyz triples");
     }
-    cagecast_skin_fit_report report{};
-    check(cagecast_skin_fit(target_skin.get(), detail::data_or_null(mapped_skin), mapped_skin.size() / 3, radius_fraction, points.data(),
-                            points.size() / 3, points.data(), points.size(), &report));
+    cagecast_skin_fit_report report = detail::initialized(cagecast_skin_fit_report_init);
+    check(cagecast_mesh_fit_points(target_skin.get(), detail::data_or_null(mapped_skin), mapped_skin.size() / 3, radius_fraction,
+                                   points.data(), points.size() / 3, points.data(), points.size(), &report));
     return report;
 }
 

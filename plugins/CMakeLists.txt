@@ -1,7 +1,7 @@
 # The sample deformer module (a Maya-style plug-in using cagecast.hpp) and the host that loads
 # it. Test names: plugin_*.
 #
-# The module finds libcagecast.so through its rpath: $ORIGIN (a copy beside it, as a Maya
+# The module finds libcagecast.so.<major> (its SONAME) through its rpath: $ORIGIN (a copy beside it, as a Maya
 # plug-in folder ships its libraries) and $ORIGIN/../.. (the library directory of an install,
 # where the module sits in <libdir>/cagecast/plug-ins). The host links neither.
 add_library(sample_deformer MODULE
@@ -19,8 +19,8 @@ set_target_properties(sample_deformer PROPERTIES
   BUILD_WITH_INSTALL_RPATH ON
   INSTALL_RPATH "$ORIGIN:$ORIGIN/../..")
 add_custom_command(TARGET sample_deformer POST_BUILD
-  COMMAND "${CMAKE_COMMAND}" -E copy_if_different "${CAGECAST_LIBRARY_FILE}" "$<TARGET_FILE_DIR:sample_deformer>"
-  COMMENT "libcagecast.so beside the plug-in")
+  COMMAND "${CMAKE_COMMAND}" -E copy_if_different "${CAGECAST_LIBRARY_FILE}" "$<TARGET_FILE_DIR:sample_deformer>/${CAGECAST_SONAME}"
+  COMMENT "${CAGECAST_SONAME} beside the plug-in")
 install(TARGETS sample_deformer LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/cagecast/plug-ins")
 
 add_executable(plugin_host host/host_main.cpp host/plugin_host.cpp)

@@ -1,7 +1,9 @@
 //! The C API from C: compiles `tests/c/cage_build.c` as C99 with warnings as errors against
 //! `include/cagecast.h` and the crate's static library, runs it (it checks the bad-input
 //! statuses itself), and requires the cage it writes to equal the one `cagecast cage` writes:
-//! the same faces, and positions equal to 1e-15 relative.
+//! the same faces, and positions equal to 1e-15 relative. Also: a host's load-time version
+//! check refuses a library of another major or an older minor version, and the shared
+//! library carries the versioned SONAME.
 
 use cagecast::io::obj::{read_obj, PolygonMesh};
 use std::path::{Path, PathBuf};
@@ -31,8 +33,18 @@ fn static_library() -> PathBuf {
     })
 }
 
+/// The crate's shared library that cargo built for this test run (beside the static one).
+fn shared_library() -> PathBuf {
+    static_library().with_file_name("libcagecast.so")
+}
+
 /// Compiles and links C sources into `output` with the C compiler the `cc` crate picks.
 fn compile_c_program(sources: &[PathBuf], output: &Path) {
+    compile_c_program_with(sources, &manifest_dir().join("include"), output)
+}
+
+/// As [`compile_c_program`], with `cagecast.h` taken from `include`.
+fn compile_c_program_with(sources: &[PathBuf], include: &Path, output: &Path) {
     let target = env!("CAGECAST_BUILD_TARGET");
     let compiler = cc::Build::new()
         .target(target)
@@ -48,7 +60,7 @@ fn compile_c_program(sources: &[PathBuf], output: &Path) {
     command
         .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"])
         .arg("-I")
-        .arg(manifest_dir().join("include"))
+        .arg(include)
         .args(sources)
         .arg(static_library())
         .args(["-lpthread", "-ldl", "-lm"])
@@ -133,4 +145,75 @@ fn c_program_builds_the_same_cage_as_the_cli() {
     let cli_cage = read_obj(&cli_output).expect("the CLI's cage");
     assert!(!c_cage.positions.is_empty());
     assert_same_cage(&c_cage, &cli_cage);
+}
+
+/// A copy of the header in `dir` whose version macros claim `major.minor`.
+fn header_claiming(dir: &Path, major: u32, minor: u32) -> PathBuf {
+    let header = std::fs::read_to_string(manifest_dir().join("include/cagecast.h")).unwrap();
+    let claimed = header
+        .replace(
+            &format!(
+                "#define CAGECAST_VERSION_MAJOR {}",
+                env!("CARGO_PKG_VERSION_MAJOR")
+            ),
+            &format!("#define CAGECAST_VERSION_MAJOR {major}"),
+        )
+        .replace(
+            &format!(
+                "#define CAGECAST_VERSION_MINOR {}",
+                env!("CARGO_PKG_VERSION_MINOR")
+            ),
+            &format!("#define CAGECAST_VERSION_MINOR {minor}"),
+        );
+    assert_ne!(claimed, header, "the version macros were found");
+    std::fs::create_dir_all(dir).unwrap();
+    std::fs::write(dir.join("cagecast.h"), claimed).unwrap();
+    dir.to_path_buf()
+}
+
+#[test]
+fn a_host_built_against_another_version_refuses_to_load() {
+    let work = Path::new(env!("CARGO_TARGET_TMPDIR")).join("version_host");
+    let source = [manifest_dir().join("tests/c/version_host.c")];
+    let program = work.join("same");
+    std::fs::create_dir_all(&work).unwrap();
+    compile_c_program(&source, &program);
+    let loaded = run(&mut Command::new(&program));
+    assert!(loaded.contains(env!("CARGO_PKG_VERSION")), "{loaded}");
+
+    let major: u32 = env!("CARGO_PKG_VERSION_MAJOR").parse().unwrap();
+    let minor: u32 = env!("CARGO_PKG_VERSION_MINOR").parse().unwrap();
+    for (name, (claimed_major, claimed_minor)) in [
+        ("newer_minor", (major, minor + 1)),
+        ("next_major", (major + 1, 0)),
+    ] {
+        let include = header_claiming(&work.join(name), claimed_major, claimed_minor);
+        let program = work.join(format!("host_{name}"));
+        compile_c_program_with(&source, &include, &program);
+        let result = Command::new(&program).output().expect("run the host");
+        let stderr = String::from_utf8_lossy(&result.stderr);
+        assert_eq!(result.status.code(), Some(3), "{name}: {stderr}");
+        let expected = format!(
+            "the host was compiled against cagecast {claimed_major}.{claimed_minor}.0 but the loaded library is {}",
+            env!("CARGO_PKG_VERSION")
+        );
+        assert!(stderr.contains(&expected), "{name}: {stderr}");
+    }
+}
+
+#[test]
+fn the_shared_library_has_a_versioned_soname() {
+    let output = Command::new("readelf")
+        .arg("-d")
+        .arg(shared_library())
+        .output()
+        .expect("readelf (binutils)");
+    let dynamic = String::from_utf8_lossy(&output.stdout);
+    let expected = format!("[libcagecast.so.{}]", env!("CARGO_PKG_VERSION_MAJOR"));
+    assert!(
+        dynamic
+            .lines()
+            .any(|l| l.contains("(SONAME)") && l.contains(&expected)),
+        "{dynamic}"
+    );
 }

@@ -73,8 +73,15 @@ fn handles(name: &str) -> Handles {
     }
 }
 
+fn options() -> cagecast_cage_options {
+    let mut options = std::mem::MaybeUninit::<cagecast_cage_options>::zeroed();
+    let status = unsafe { cagecast_cage_options_init(options.as_mut_ptr()) };
+    assert_eq!(status, cagecast_status::CAGECAST_OK);
+    unsafe { options.assume_init() }
+}
+
 fn build(h: &Handles, density: (u32, u32, u32)) -> *mut cagecast_cage {
-    let mut options = cagecast_cage_options_default();
+    let mut options = options();
     (options.cross_section, options.bone_sections, options.rings) = density;
     let mut cage = ptr::null_mut();
     let status = unsafe {
@@ -132,7 +139,7 @@ fn bind_deform_and_map_agree_and_reject_other_connectivity() {
     );
     let mut mapped = vec![0.0; 3 * n];
     let status = unsafe {
-        cagecast_map_points(
+        cagecast_cage_map_points(
             cage_t,
             cage_f,
             points.as_ptr(),
@@ -155,7 +162,7 @@ fn bind_deform_and_map_agree_and_reject_other_connectivity() {
     assert!(last_error().contains("triangles"), "{}", last_error());
     assert!(untouched.iter().all(|&v| v == 7.0), "no partial output");
     let status = unsafe {
-        cagecast_map_points(
+        cagecast_cage_map_points(
             cage_t,
             other,
             points.as_ptr(),
@@ -233,11 +240,15 @@ fn bad_points_and_cancel_have_their_own_statuses() {
     };
     assert_eq!(null_cage, cagecast_status::CAGECAST_NULL_ARGUMENT);
     let mut stats = cagecast_distance_stats::default();
+    assert_eq!(
+        unsafe { cagecast_distance_stats_init(&mut stats) },
+        cagecast_status::CAGECAST_OK
+    );
     let status = unsafe {
-        cagecast_measure_distance(
+        cagecast_mesh_measure_distance(
+            template.skin,
             many.as_ptr(),
             3,
-            template.skin,
             None,
             ptr::null_mut(),
             &mut stats,
@@ -303,4 +314,131 @@ fn bad_meshes_get_distinct_statuses_with_messages() {
         )
     };
     assert_eq!(status, cagecast_status::CAGECAST_NULL_ARGUMENT);
+}
+
+#[test]
+fn structs_of_another_size_are_refused_and_left_untouched() {
+    let template = handles("template");
+    let mut wrong = options();
+    wrong.struct_size -= 8;
+    let mut cage = ptr::null_mut();
+    let status = unsafe {
+        cagecast_cage_build(
+            template.skin,
+            template.skeleton,
+            template.ends.as_ptr(),
+            template.ends.len(),
+            &wrong,
+            None,
+            ptr::null_mut(),
+            &mut cage,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_INVALID_ARGUMENT);
+    assert!(last_error().contains("struct_size"), "{}", last_error());
+    assert!(cage.is_null(), "no cage from refused options");
+
+    let cage = build(&template, (8, 4, 2));
+    let mut stats = cagecast_cage_stats {
+        struct_size: 40,
+        ..Default::default()
+    };
+    let status = unsafe { cagecast_cage_get_stats(cage, &mut stats) };
+    assert_eq!(status, cagecast_status::CAGECAST_INVALID_ARGUMENT);
+    assert_eq!(
+        stats.vertex_count, 0,
+        "nothing written into a struct of another size"
+    );
+    assert_eq!(
+        unsafe { cagecast_cage_stats_init(&mut stats) },
+        cagecast_status::CAGECAST_OK
+    );
+    assert_eq!(
+        stats.struct_size as usize,
+        std::mem::size_of::<cagecast_cage_stats>()
+    );
+    let status = unsafe { cagecast_cage_get_stats(cage, &mut stats) };
+    assert_eq!(status, cagecast_status::CAGECAST_OK);
+    assert_eq!(stats.vertex_count, unsafe {
+        cagecast_cage_vertex_count(cage)
+    });
+
+    let mut report = cagecast_repair_report::default();
+    let status = unsafe {
+        cagecast_cage_repair(
+            cage,
+            template.skin,
+            ptr::null(),
+            None,
+            ptr::null_mut(),
+            &mut report,
+        )
+    };
+    assert_eq!(
+        status,
+        cagecast_status::CAGECAST_INVALID_ARGUMENT,
+        "struct_size 0"
+    );
+    unsafe { cagecast_cage_free(cage) };
+    free(template);
+}
+
+#[test]
+fn unknown_joint_names_get_joint_not_found() {
+    let template = handles("template");
+    let name = CString::new("tail").unwrap();
+    let mut index = 7u32;
+    let status =
+        unsafe { cagecast_skeleton_find_joint(template.skeleton, name.as_ptr(), &mut index) };
+    assert_eq!(status, cagecast_status::CAGECAST_JOINT_NOT_FOUND);
+    assert!(last_error().contains("'tail'"), "{}", last_error());
+    assert_eq!(index, 7, "untouched on failure");
+    free(template);
+}
+
+#[test]
+fn repair_pair_reports_null_cages_before_comparing_them() {
+    let template = handles("template");
+    let mut reports = [cagecast_repair_report::default(); 2];
+    for report in &mut reports {
+        unsafe { cagecast_repair_report_init(report) };
+    }
+    let [first, second] = &mut reports;
+    let status = unsafe {
+        cagecast_cage_repair_pair(
+            ptr::null_mut(),
+            template.skin,
+            ptr::null_mut(),
+            template.skin,
+            ptr::null(),
+            None,
+            ptr::null_mut(),
+            first,
+            second,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_NULL_ARGUMENT);
+    assert!(
+        last_error().contains("template_cage is NULL"),
+        "{}",
+        last_error()
+    );
+    let cage = build(&template, (8, 4, 2));
+    let status = unsafe {
+        cagecast_cage_repair_pair(
+            cage,
+            template.skin,
+            cage,
+            template.skin,
+            ptr::null(),
+            None,
+            ptr::null_mut(),
+            first,
+            second,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_INVALID_ARGUMENT);
+    assert!(last_error().contains("same cage"), "{}", last_error());
+    unsafe { cagecast_cage_free(cage) };
+    free(template);
 }

@@ -314,7 +314,7 @@ void statuses(PluginHost& host, const std::string& data) {
     connect(node, template_character, muscular);
 
     node.set_string("endJoints", "hand_l,hand_r,foot_l,foot_r,tail");
-    expect_status(node.deform(points), HOST_NOT_FOUND, "an end joint the rig lacks (CAGECAST_UNKNOWN_END_JOINT)", node);
+    expect_status(node.deform(points), HOST_NOT_FOUND, "an end joint the rig lacks (CAGECAST_JOINT_NOT_FOUND)", node);
     node.set_string("endJoints", "hand_l,hand_r,foot_l,foot_r,head");
 
     node.set_int3("density", 7, 4, 2);

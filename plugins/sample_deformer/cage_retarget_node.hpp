@@ -91,7 +91,7 @@ private:
     CharacterState template_;
     CharacterState target_;
     std::vector<std::string> end_joints_{"hand_l", "hand_r", "foot_l", "foot_r", "head"};
-    cagecast_cage_options options_ = cagecast_cage_options_default();
+    cagecast_cage_options options_ = cagecast::cage_options();
     bool repair_ = false;
     bool pair_repaired_ = false;  // the current cages have been repaired together
     bool skin_fit_ = true;

@@ -7,6 +7,7 @@
 
 namespace sample_deformer {
 
+// - a library that cannot serve the header the plug-in was built with -> HOST_FAILURE
 // - problems with the caller's values (meshes, rigs, options, sizes) -> HOST_INVALID_PARAMETER
 // - a named joint that does not exist                                -> HOST_NOT_FOUND
 // - geometry the method cannot handle (a joint outside the skin, a
@@ -20,6 +21,7 @@ inline host_status host_status_of(cagecast_status status) noexcept {
         case CAGECAST_OK:
             return HOST_SUCCESS;
         case CAGECAST_UNKNOWN_END_JOINT:
+        case CAGECAST_JOINT_NOT_FOUND:
             return HOST_NOT_FOUND;
         case CAGECAST_CANCELLED:
             return HOST_INTERRUPTED;
@@ -49,6 +51,7 @@ inline host_status host_status_of(cagecast_status status) noexcept {
         case CAGECAST_NOT_GENUS_ZERO:
         case CAGECAST_SPHERE_MAP_FAILED:
         case CAGECAST_WEIGHTS_UNDEFINED:
+        case CAGECAST_VERSION_MISMATCH:
         case CAGECAST_INTERNAL_ERROR:
             return HOST_FAILURE;
     }

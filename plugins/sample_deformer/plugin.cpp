@@ -67,6 +67,13 @@ SAMPLE_DEFORMER_EXPORT host_status initializePlugin(const host_registry* registr
     if (registry == nullptr || registry->api_version != HOST_API_VERSION || registry->register_node == nullptr) {
         return HOST_FAILURE;
     }
+    // Refuse to load into a process whose cagecast cannot serve the header we were built with.
+    if (CAGECAST_VERSION_CHECK() != CAGECAST_OK) {
+        if (registry->display_info != nullptr) {
+            registry->display_info(registry->host, cagecast_last_error());
+        }
+        return HOST_FAILURE;
+    }
     if (registry->display_info != nullptr) {
         try {
             const std::string banner = std::string("sample_deformer: cageRetarget node, cagecast ") + cagecast_version();

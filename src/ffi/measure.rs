@@ -1,17 +1,20 @@
 //! Fit measurement through the C ABI: Metro-style point-to-surface distances.
 
 use super::{
-    boundary, cagecast_progress_fn, cagecast_status, handle, mesh::cagecast_mesh,
-    mesh::read_points, out_param, with_progress,
+    boundary, cagecast_progress_fn, cagecast_status, handle, init_struct, mesh::cagecast_mesh,
+    mesh::read_points, sized_output, with_progress, Extensible,
 };
 use crate::metrics::one_sided_distance;
 use std::ffi::c_void;
 
-/// Distance figures; the `_percent` fields are % of the surface's bounding-box diagonal.
+/// Distance figures; the `_percent` fields are % of the surface's bounding-box diagonal. Set
+/// up with `cagecast_distance_stats_init()`.
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default)]
 pub struct cagecast_distance_stats {
+    /// `sizeof(struct cagecast_distance_stats)`, set by `cagecast_distance_stats_init`.
+    pub struct_size: u32,
     pub count: usize,
     pub mean: f64,
     pub rms: f64,
@@ -20,14 +23,37 @@ pub struct cagecast_distance_stats {
     pub max_percent: f64,
 }
 
+// SAFETY: repr(C) with `struct_size: u32` first.
+unsafe impl Extensible for cagecast_distance_stats {}
+
+/// Fills `stats` with zeros and its `struct_size`, ready for `cagecast_mesh_measure_distance`.
+///
+/// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`stats` NULL). Ownership: `stats` is
+/// the caller's. Aliasing: none. Thread safety: callable from any thread.
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_distance_stats_init(
+    stats: *mut cagecast_distance_stats,
+) -> cagecast_status {
+    let zero = cagecast_distance_stats {
+        struct_size: cagecast_distance_stats::SIZE,
+        ..Default::default()
+    };
+    unsafe { init_struct(stats, zero, "stats") }
+}
+
 /// Distances from `point_count` points (xyz triples, e.g. surface samples or the vertices of a
 /// mapped mesh) to the nearest point of `surface`. Progress stage "measure".
-/// Errors: `CAGECAST_EMPTY_POINTS`, `CAGECAST_NON_FINITE_POINT`, `CAGECAST_CANCELLED`.
+///
+/// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`surface` or `out_stats` NULL, or
+/// `points` NULL with a non-zero count); `CAGECAST_INVALID_ARGUMENT` (wrong
+/// `out_stats->struct_size`); `CAGECAST_EMPTY_POINTS`; `CAGECAST_NON_FINITE_POINT`;
+/// `CAGECAST_CANCELLED`. Ownership: borrows `surface` and `points` for the call; `out_stats`
+/// is the caller's, written only on success. Aliasing: none. Thread safety: thread-safe.
 #[no_mangle]
-pub unsafe extern "C" fn cagecast_measure_distance(
+pub unsafe extern "C" fn cagecast_mesh_measure_distance(
+    surface: *const cagecast_mesh,
     points: *const f64,
     point_count: usize,
-    surface: *const cagecast_mesh,
     progress: cagecast_progress_fn,
     user_data: *mut c_void,
     out_stats: *mut cagecast_distance_stats,
@@ -35,7 +61,7 @@ pub unsafe extern "C" fn cagecast_measure_distance(
     boundary(|| {
         let surface = &unsafe { handle(surface, "surface") }?.mesh;
         let points = unsafe { read_points(points, point_count, "points") }?;
-        let out = unsafe { out_param(out_stats, "out_stats") }?;
+        let out = unsafe { sized_output(out_stats, "out_stats") }?;
         if points.is_empty() {
             return Err(crate::mvc::MvcError::EmptyPoints.into());
         }
@@ -44,6 +70,7 @@ pub unsafe extern "C" fn cagecast_measure_distance(
         })?;
         let diagonal = surface.diagonal();
         *out = cagecast_distance_stats {
+            struct_size: cagecast_distance_stats::SIZE,
             count: stats.count,
             mean: stats.mean,
             rms: stats.rms,

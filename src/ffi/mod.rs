@@ -27,12 +27,18 @@ use crate::Error;
 use std::cell::RefCell;
 use std::ffi::{c_char, c_void, CStr, CString};
 
-/// Major version of the library and header.
-pub const CAGECAST_VERSION_MAJOR: u32 = 0;
-/// Minor version of the library and header.
-pub const CAGECAST_VERSION_MINOR: u32 = 2;
+/// Major version of the library and header. A new major version may break the ABI; the
+/// shared library's SONAME is `libcagecast.so.<major>`.
+pub const CAGECAST_VERSION_MAJOR: u32 = 1;
+/// Minor version of the library and header. A minor release only adds (calls, statuses,
+/// struct fields at the end of a struct that carries `struct_size`).
+pub const CAGECAST_VERSION_MINOR: u32 = 0;
 /// Patch version of the library and header.
 pub const CAGECAST_VERSION_PATCH: u32 = 0;
+/// The header's version as one number, `MAJOR * 1000000 + MINOR * 1000 + PATCH` (1.0.0 is
+/// 1000000); compare with `cagecast_version_number()` or pass to `cagecast_version_check`.
+pub const CAGECAST_VERSION_NUMBER: u32 =
+    CAGECAST_VERSION_MAJOR * 1000000 + CAGECAST_VERSION_MINOR * 1000 + CAGECAST_VERSION_PATCH;
 
 /// Progress callback of long calls: `stage` names the stage ("cage", "bind", ...), `fraction`
 /// is in [0, 1]. Return false to cancel; the call then returns `CAGECAST_CANCELLED` and writes
@@ -163,6 +169,19 @@ pub(crate) unsafe fn output<'a, T>(
     Ok(unsafe { std::slice::from_raw_parts_mut(ptr, needed) })
 }
 
+/// An output that may be NULL (skipped); otherwise checked like [`output`].
+pub(crate) unsafe fn optional_output<'a, T>(
+    ptr: *mut T,
+    capacity: usize,
+    needed: usize,
+    name: &str,
+) -> Result<Option<&'a mut [T]>, Box<Failure>> {
+    if ptr.is_null() {
+        return Ok(None);
+    }
+    Ok(Some(unsafe { output(ptr, capacity, needed, name) }?))
+}
+
 /// A borrowed handle that must not be NULL.
 pub(crate) unsafe fn handle<'a, T>(ptr: *const T, name: &str) -> Result<&'a T, Box<Failure>> {
     // SAFETY: a non-NULL handle was created by this library and not yet freed (the contract).
@@ -185,6 +204,83 @@ pub(crate) unsafe fn free_handle<T>(ptr: *mut T) {
         // SAFETY: created by `new_handle` and not freed before (the contract).
         drop(unsafe { Box::from_raw(ptr) });
     }
+}
+
+/// A struct that starts with `uint32_t struct_size` (the extensible structs of the header).
+///
+/// # Safety
+/// Implementors are `#[repr(C)]` with `struct_size: u32` as their first field.
+pub(crate) unsafe trait Extensible: Sized {
+    /// The size this library writes into `struct_size` and expects from the caller.
+    const SIZE: u32 = std::mem::size_of::<Self>() as u32;
+}
+
+/// Checks the `struct_size` at `ptr` (not NULL) before anything else of the struct is read:
+/// a caller whose struct has another size (a build against another header, or a struct not
+/// set up with its `*_init`) gets `CAGECAST_INVALID_ARGUMENT`.
+unsafe fn check_struct_size<T: Extensible>(ptr: *const T, name: &str) -> CallResult {
+    // SAFETY: `ptr` is not NULL and points to a struct whose first field is a u32 (the contract).
+    let size = unsafe { ptr.cast::<u32>().read_unaligned() };
+    if size != T::SIZE {
+        return Err(failure(
+            cagecast_status::CAGECAST_INVALID_ARGUMENT,
+            format!(
+                "{name}->struct_size is {size} but this library's struct is {} bytes; set it up with its *_init call",
+                T::SIZE
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// An optional extensible input struct: NULL gives `None`; otherwise its size is checked.
+pub(crate) unsafe fn sized_input<'a, T: Extensible>(
+    ptr: *const T,
+    name: &str,
+) -> Result<Option<&'a T>, Box<Failure>> {
+    if ptr.is_null() {
+        return Ok(None);
+    }
+    unsafe { check_struct_size(ptr, name) }?;
+    // SAFETY: non-NULL and of this library's size (checked above).
+    Ok(unsafe { ptr.as_ref() })
+}
+
+/// An optional extensible out-parameter: NULL gives `None`; otherwise its size is checked.
+pub(crate) unsafe fn sized_optional_output<'a, T: Extensible>(
+    ptr: *mut T,
+    name: &str,
+) -> Result<Option<&'a mut T>, Box<Failure>> {
+    if ptr.is_null() {
+        return Ok(None);
+    }
+    unsafe { check_struct_size(ptr, name) }?;
+    // SAFETY: non-NULL and of this library's size (checked above).
+    Ok(unsafe { ptr.as_mut() })
+}
+
+/// A required extensible out-parameter whose size is checked; the caller writes the whole
+/// struct (with `struct_size`) only on success.
+pub(crate) unsafe fn sized_output<'a, T: Extensible>(
+    ptr: *mut T,
+    name: &str,
+) -> Result<&'a mut T, Box<Failure>> {
+    let out = unsafe { out_param(ptr, name) }?;
+    unsafe { check_struct_size(out, name) }?;
+    Ok(out)
+}
+
+/// Fills an extensible struct with `value` (its defaults or zeros, with `struct_size` set):
+/// the body of every `*_init` call.
+pub(crate) unsafe fn init_struct<T: Extensible>(
+    ptr: *mut T,
+    value: T,
+    name: &str,
+) -> cagecast_status {
+    boundary(|| {
+        *unsafe { out_param(ptr, name) }? = value;
+        Ok(())
+    })
 }
 
 /// A required out-parameter.
@@ -231,22 +327,76 @@ unsafe impl Send for UserData {}
 // SAFETY: as above.
 unsafe impl Sync for UserData {}
 
-/// The library version as "MAJOR.MINOR.PATCH". The string is static; do not free it.
+/// The library version as "MAJOR.MINOR.PATCH".
+///
+/// Statuses: none (cannot fail). Ownership: the string is static; do not free it.
+/// Aliasing: none. Thread safety: callable from any thread at any time.
 #[no_mangle]
 pub extern "C" fn cagecast_version() -> *const c_char {
-    static VERSION: &CStr = c"0.2.0";
+    static VERSION: &CStr = c"1.0.0";
     VERSION.as_ptr()
 }
 
-/// The message of the last failed call on this thread ("" after a successful call). The
-/// string belongs to the library and stays valid until the next cagecast call on this thread.
+/// The loaded library's version as one number, `MAJOR * 1000000 + MINOR * 1000 + PATCH`, to
+/// compare with the header's `CAGECAST_VERSION_NUMBER` (see `cagecast_version_check`).
+///
+/// Statuses: none (cannot fail). Ownership: no pointers. Aliasing: none. Thread safety:
+/// callable from any thread at any time.
+#[no_mangle]
+pub extern "C" fn cagecast_version_number() -> u32 {
+    CAGECAST_VERSION_NUMBER
+}
+
+/// Checks that the loaded library can serve a host compiled against the header of version
+/// `header_version` (pass `CAGECAST_VERSION_NUMBER`, or use `CAGECAST_VERSION_CHECK()`). A
+/// host should call it once when it loads, before any other call, and refuse to run on
+/// failure. Compatible means: the same major version, and a library minor version at least
+/// the header's (a newer minor only adds). Under major version 0 the minor versions must be
+/// equal.
+///
+/// Statuses: `CAGECAST_OK`; `CAGECAST_VERSION_MISMATCH` (the message names both versions).
+/// Ownership: no pointers. Aliasing: none. Thread safety: callable from any thread.
+#[no_mangle]
+pub extern "C" fn cagecast_version_check(header_version: u32) -> cagecast_status {
+    boundary(|| check_version(header_version, CAGECAST_VERSION_NUMBER))
+}
+
+fn check_version(header: u32, library: u32) -> CallResult {
+    let split = |v: u32| (v / 1000000, v / 1000 % 1000, v % 1000);
+    let (h, l) = (split(header), split(library));
+    let compatible = h.0 == l.0 && if h.0 == 0 { h.1 == l.1 } else { l.1 >= h.1 };
+    if compatible {
+        return Ok(());
+    }
+    let needed = if h.0 == 0 {
+        format!("{}.{}.x", h.0, h.1)
+    } else {
+        format!("{}.x with x >= {}", h.0, h.1)
+    };
+    Err(failure(
+        cagecast_status::CAGECAST_VERSION_MISMATCH,
+        format!(
+            "the host was compiled against cagecast {}.{}.{} but the loaded library is {}.{}.{}; it needs a library {needed}",
+            h.0, h.1, h.2, l.0, l.1, l.2
+        ),
+    ))
+}
+
+/// The message of the last failed call on this thread ("" after a successful call).
+///
+/// Statuses: none (cannot fail). Ownership: the string belongs to the library and stays
+/// valid until the next cagecast call on this thread; do not free it. Aliasing: none.
+/// Thread safety: each thread has its own message.
 #[no_mangle]
 pub extern "C" fn cagecast_last_error() -> *const c_char {
     LAST_ERROR.with(|cell| cell.borrow().as_ptr())
 }
 
 /// The name of a status code ("CAGECAST_OPEN_SURFACE"), or "unknown status" for a number that
-/// is not a status. The string is static; do not free it.
+/// is not a status.
+///
+/// Statuses: none (cannot fail). Ownership: the string is static; do not free it.
+/// Aliasing: none. Thread safety: callable from any thread at any time.
 #[no_mangle]
 pub extern "C" fn cagecast_status_name(status: i32) -> *const c_char {
     static NAMES: std::sync::OnceLock<Vec<(i32, CString)>> = std::sync::OnceLock::new();
@@ -320,6 +470,31 @@ mod tests {
             unsafe { CStr::from_ptr(cagecast_status_name(12345)) }.to_bytes(),
             b"unknown status"
         );
+    }
+
+    #[test]
+    fn version_check_refuses_another_major_or_an_older_minor() {
+        assert!(check_version(1_000_000, 1_000_000).is_ok());
+        assert!(
+            check_version(1_000_000, 1_002_003).is_ok(),
+            "a newer minor only adds"
+        );
+        let older = check_version(1_002_000, 1_000_000).unwrap_err();
+        assert_eq!(older.status, cagecast_status::CAGECAST_VERSION_MISMATCH);
+        assert!(
+            older.message.contains("1.2.0") && older.message.contains("1.0.0"),
+            "{}",
+            older.message
+        );
+        let major = check_version(2_000_000, 1_000_000).unwrap_err();
+        assert_eq!(major.status, cagecast_status::CAGECAST_VERSION_MISMATCH);
+        let zero = check_version(2_000, 3_000).unwrap_err();
+        assert!(zero.message.contains("0.2.x"), "{}", zero.message);
+        assert_eq!(
+            cagecast_version_check(CAGECAST_VERSION_NUMBER),
+            cagecast_status::CAGECAST_OK
+        );
+        assert_eq!(cagecast_version_number(), CAGECAST_VERSION_NUMBER);
     }
 
     #[test]

@@ -1,18 +1,22 @@
 //! `cagecast_cage_repair`: removes a cage's folds and self-intersections on its skin.
 
 use super::{
-    boundary, cage::cagecast_cage, cagecast_progress_fn, cagecast_status, handle,
-    mesh::cagecast_mesh, out_param, with_progress,
+    boundary, cage::cagecast_cage, cagecast_progress_fn, cagecast_status, failure, handle,
+    init_struct, mesh::cagecast_mesh, sized_input, sized_output, with_progress, Extensible,
+    Failure,
 };
 use crate::repair::{repair_cage, repair_together, CageOnSkin, RepairOptions, RepairReport};
 use crate::sphere::SphereMap;
 use std::ffi::c_void;
 
-/// Repair tuning; get defaults from `cagecast_repair_options_default()`.
+/// Repair tuning; set up with `cagecast_repair_options_init()` (defaults and `struct_size`),
+/// then change fields.
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Debug, Clone, Copy)]
 pub struct cagecast_repair_options {
+    /// `sizeof(struct cagecast_repair_options)`, set by `cagecast_repair_options_init`.
+    pub struct_size: u32,
     /// k_A, weight of the degeneracy penalty; negative for the paper's 4 pi / N sum of face areas. Default -1.
     pub k_area: f64,
     /// k_R, weight of the ray-deviation term; negative for the paper's mean face area. Default -1.
@@ -26,18 +30,23 @@ pub struct cagecast_repair_options {
     /// Seed of the candidate rays (results are deterministic for a seed). Default 0x5eed.
     pub seed: u64,
     /// Steps per cage edge of the faces' patches on the sphere, 1..64 (1: the paper's geodesic
-    /// triangle through the corners). Default 16. (Since 0.2.)
+    /// triangle through the corners). Default 16.
     pub patch_steps: u32,
     /// Stop as soon as no faces intersect in 3D and none is degenerate, even if sphere folds
-    /// remain: faster. Default false: the folds are repaired too. (Since 0.2.)
+    /// remain: faster. Default false: the folds are repaired too.
     pub stop_when_solid: bool,
 }
 
-/// What a repair found and did.
+// SAFETY: repr(C) with `struct_size: u32` first.
+unsafe impl Extensible for cagecast_repair_options {}
+
+/// What a repair found and did; set up with `cagecast_repair_report_init()`.
 #[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default)]
 pub struct cagecast_repair_report {
+    /// `sizeof(struct cagecast_repair_report)`, set by `cagecast_repair_report_init`.
+    pub struct_size: u32,
     /// Cage faces whose patch on the skin's sphere is inverted, before and after.
     pub sphere_folds_before: usize,
     pub sphere_folds_after: usize,
@@ -57,11 +66,40 @@ pub struct cagecast_repair_report {
     pub sphere_smallest_relative_area: f64,
 }
 
-/// The default repair options (the paper's weights).
+// SAFETY: repr(C) with `struct_size: u32` first.
+unsafe impl Extensible for cagecast_repair_report {}
+
+/// Fills `options` with the default repair options (the paper's weights) and its
+/// `struct_size`.
+///
+/// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`options` NULL). Ownership: `options`
+/// is the caller's. Aliasing: none. Thread safety: callable from any thread.
 #[no_mangle]
-pub extern "C" fn cagecast_repair_options_default() -> cagecast_repair_options {
+pub unsafe extern "C" fn cagecast_repair_options_init(
+    options: *mut cagecast_repair_options,
+) -> cagecast_status {
+    unsafe { init_struct(options, default_options(), "options") }
+}
+
+/// Fills `report` with zeros and its `struct_size`, ready for `cagecast_cage_repair`.
+///
+/// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`report` NULL). Ownership: `report` is
+/// the caller's. Aliasing: none. Thread safety: callable from any thread.
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_repair_report_init(
+    report: *mut cagecast_repair_report,
+) -> cagecast_status {
+    let zero = cagecast_repair_report {
+        struct_size: cagecast_repair_report::SIZE,
+        ..Default::default()
+    };
+    unsafe { init_struct(report, zero, "report") }
+}
+
+fn default_options() -> cagecast_repair_options {
     let d = RepairOptions::default();
     cagecast_repair_options {
+        struct_size: cagecast_repair_options::SIZE,
         k_area: -1.0,
         k_ray: -1.0,
         candidates_per_vertex: d.candidates_per_vertex,
@@ -95,7 +133,14 @@ impl From<&cagecast_repair_options> for RepairOptions {
 /// (`CAGECAST_NOT_GENUS_ZERO` otherwise); its parameterization is computed on the first
 /// repair and kept with the mesh. `options` may be NULL for the defaults. Progress stages
 /// "sphere: simplify", "sphere: embed", "repair". On failure or cancel the cage is unchanged.
-/// Not thread-safe for the same cage: no other call may use `cage` during the repair.
+///
+/// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`cage`, `skin` or `out_report` NULL);
+/// `CAGECAST_INVALID_ARGUMENT` (an option out of range, or a wrong `struct_size` of `options`
+/// or `out_report`); `CAGECAST_NOT_GENUS_ZERO`; `CAGECAST_SPHERE_MAP_FAILED`;
+/// `CAGECAST_CANCELLED`. Ownership: `cage` stays the caller's and is changed in place;
+/// `skin` is borrowed (its parameterization is cached in it); `options` is only read;
+/// `out_report` is the caller's, written only on success. Aliasing: none. Thread safety: no
+/// other call may use `cage` during the repair; `skin` may be shared with other calls.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_cage_repair(
     cage: *mut cagecast_cage,
@@ -111,9 +156,8 @@ pub unsafe extern "C" fn cagecast_cage_repair(
         let cage_handle = unsafe { cage.as_mut() }.ok_or_else(|| {
             super::failure(cagecast_status::CAGECAST_NULL_ARGUMENT, "cage is NULL")
         })?;
-        let options =
-            unsafe { options.as_ref() }.map_or_else(RepairOptions::default, RepairOptions::from);
-        let out = unsafe { out_param(out_report, "out_report") }?;
+        let options = unsafe { repair_options(options) }?;
+        let out = unsafe { sized_output(out_report, "out_report") }?;
         let started = std::time::Instant::now();
         let (repaired, report, sphere_smallest) =
             with_progress(progress, user_data, |p| -> Result<_, crate::Error> {
@@ -126,6 +170,14 @@ pub unsafe extern "C" fn cagecast_cage_repair(
         cage_handle.cage = repaired;
         Ok(())
     })
+}
+
+/// The caller's options (NULL for the defaults), size-checked.
+unsafe fn repair_options(
+    options: *const cagecast_repair_options,
+) -> Result<RepairOptions, Box<Failure>> {
+    Ok(unsafe { sized_input(options, "options") }?
+        .map_or_else(RepairOptions::default, RepairOptions::from))
 }
 
 /// The skin's spherical parameterization, computed on first use and kept with the mesh.
@@ -142,6 +194,7 @@ fn sphere_of<'a>(
 
 fn report_of(report: &RepairReport, seconds: f64, sphere_smallest: f64) -> cagecast_repair_report {
     cagecast_repair_report {
+        struct_size: cagecast_repair_report::SIZE,
         sphere_folds_before: report.before.sphere_folds,
         sphere_folds_after: report.after.sphere_folds,
         intersecting_pairs_before: report.before.intersecting_pairs,
@@ -163,7 +216,16 @@ fn report_of(report: &RepairReport, seconds: f64, sphere_smallest: f64) -> cagec
 /// (`CAGECAST_CONNECTIVITY_MISMATCH`); each move deflects the same vertex's ray by the same
 /// angles in both. Use this before binding with the template cage and deforming with the
 /// target cage. Reports go to `out_template_report` and `out_target_report`. On failure or
-/// cancel neither cage changes. Not thread-safe for the same cages.
+/// cancel neither cage changes.
+///
+/// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (a cage, skin or report NULL);
+/// `CAGECAST_INVALID_ARGUMENT` (the two cages are the same handle, an option out of range, or
+/// a wrong `struct_size`); `CAGECAST_CONNECTIVITY_MISMATCH`; `CAGECAST_NOT_GENUS_ZERO`;
+/// `CAGECAST_SPHERE_MAP_FAILED`; `CAGECAST_CANCELLED`. Ownership: the cages stay the caller's
+/// and are changed in place; the skins are borrowed (their parameterizations are cached in
+/// them); the reports are the caller's, written only on success. Aliasing: the two cages must
+/// be different handles; the skins may be the same mesh; the reports must not overlap. Thread
+/// safety: no other call may use either cage during the repair.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_cage_repair_pair(
     template_cage: *mut cagecast_cage,
@@ -179,29 +241,10 @@ pub unsafe extern "C" fn cagecast_cage_repair_pair(
     boundary(|| {
         let template_skin = unsafe { handle(template_skin, "template_skin") }?;
         let target_skin = unsafe { handle(target_skin, "target_skin") }?;
-        if std::ptr::eq(template_cage, target_cage) {
-            return Err(super::failure(
-                cagecast_status::CAGECAST_INVALID_ARGUMENT,
-                "template_cage and target_cage are the same cage",
-            ));
-        }
-        // SAFETY: distinct non-NULL cage handles created by this library (the contract).
-        let template = unsafe { template_cage.as_mut() }.ok_or_else(|| {
-            super::failure(
-                cagecast_status::CAGECAST_NULL_ARGUMENT,
-                "template_cage is NULL",
-            )
-        })?;
-        let target = unsafe { target_cage.as_mut() }.ok_or_else(|| {
-            super::failure(
-                cagecast_status::CAGECAST_NULL_ARGUMENT,
-                "target_cage is NULL",
-            )
-        })?;
-        let options =
-            unsafe { options.as_ref() }.map_or_else(RepairOptions::default, RepairOptions::from);
-        let out_template = unsafe { out_param(out_template_report, "out_template_report") }?;
-        let out_target = unsafe { out_param(out_target_report, "out_target_report") }?;
+        let (template, target) = unsafe { two_cages(template_cage, target_cage) }?;
+        let options = unsafe { repair_options(options) }?;
+        let out_template = unsafe { sized_output(out_template_report, "out_template_report") }?;
+        let out_target = unsafe { sized_output(out_target_report, "out_target_report") }?;
         let started = std::time::Instant::now();
         let (repaired, smallest) =
             with_progress(progress, user_data, |p| -> Result<_, crate::Error> {
@@ -233,4 +276,31 @@ pub unsafe extern "C" fn cagecast_cage_repair_pair(
         }
         Ok(())
     })
+}
+
+/// The two cages of a pair repair: neither NULL (checked first), and not the same handle.
+unsafe fn two_cages<'a>(
+    template_cage: *mut cagecast_cage,
+    target_cage: *mut cagecast_cage,
+) -> Result<(&'a mut cagecast_cage, &'a mut cagecast_cage), Box<Failure>> {
+    let null = |name: &str| {
+        failure(
+            cagecast_status::CAGECAST_NULL_ARGUMENT,
+            format!("{name} is NULL"),
+        )
+    };
+    if template_cage.is_null() {
+        return Err(null("template_cage"));
+    }
+    if target_cage.is_null() {
+        return Err(null("target_cage"));
+    }
+    if std::ptr::eq(template_cage, target_cage) {
+        return Err(failure(
+            cagecast_status::CAGECAST_INVALID_ARGUMENT,
+            "template_cage and target_cage are the same cage",
+        ));
+    }
+    // SAFETY: distinct non-NULL cage handles created by this library (the contract).
+    Ok(unsafe { (&mut *template_cage, &mut *target_cage) })
 }

@@ -19,10 +19,15 @@ pub struct cagecast_skeleton {
 /// - `parents`: `joint_count` parent indices, -1 for the single root.
 /// - `names`: NULL, or `joint_count` NUL-terminated UTF-8 names (copied); used in messages and
 ///   by `cagecast_skeleton_find_joint`. Without names joints are called "joint <index>".
-/// - `out_skeleton`: receives the skeleton; the caller owns it and frees it with
-///   `cagecast_skeleton_free`. Untouched on failure.
+/// - `out_skeleton`: receives the skeleton. Untouched on failure.
 ///
-/// Fails on cycles, parents out of range, no or several roots, non-finite positions. Thread-safe.
+/// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`out_skeleton` NULL, an array NULL with
+/// a non-zero count, or a NULL name); `CAGECAST_INVALID_ARGUMENT` (a count too large to
+/// address); `CAGECAST_MALFORMED_SKELETON` (no joints, non-finite positions);
+/// `CAGECAST_PARENT_OUT_OF_RANGE`; `CAGECAST_SKELETON_CYCLE`; `CAGECAST_ROOT_COUNT`.
+/// Ownership: the arrays and names are copied; the caller owns the new skeleton and frees it
+/// with `cagecast_skeleton_free`. Aliasing: none (inputs are read-only). Thread safety:
+/// thread-safe.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_skeleton_create(
     positions: *const f64,
@@ -70,13 +75,20 @@ unsafe fn read_names(
         .collect()
 }
 
-/// Frees a skeleton. NULL is accepted and ignored.
+/// Frees a skeleton.
+///
+/// Statuses: none (cannot fail). Ownership: takes back a skeleton from
+/// `cagecast_skeleton_create`; NULL is accepted and ignored. Aliasing: none. Thread safety: no
+/// other call may use the skeleton during or after this one.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_skeleton_free(skeleton: *mut cagecast_skeleton) {
     unsafe { free_handle(skeleton) }
 }
 
 /// Number of joints (0 for NULL).
+///
+/// Statuses: none (cannot fail). Ownership: borrows `skeleton` for the call. Aliasing: none.
+/// Thread safety: thread-safe.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_skeleton_joint_count(
     skeleton: *const cagecast_skeleton,
@@ -84,8 +96,12 @@ pub unsafe extern "C" fn cagecast_skeleton_joint_count(
     unsafe { skeleton.as_ref() }.map_or(0, |s| s.skeleton.len())
 }
 
-/// Writes the index of the joint called `name` to `out_index`; `CAGECAST_UNKNOWN_END_JOINT`
-/// if there is none.
+/// Writes the index of the joint called exactly `name` (NUL-terminated UTF-8) to `out_index`.
+///
+/// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`skeleton`, `name` or `out_index`
+/// NULL); `CAGECAST_JOINT_NOT_FOUND` (no joint has that name; the message names it).
+/// Ownership: borrows `skeleton` and `name` for the call; `out_index` is the caller's,
+/// written only on success. Aliasing: none. Thread safety: thread-safe.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_skeleton_find_joint(
     skeleton: *const cagecast_skeleton,
@@ -102,8 +118,14 @@ pub unsafe extern "C" fn cagecast_skeleton_find_joint(
         }
         // SAFETY: the caller promises a NUL-terminated string.
         let name = unsafe { CStr::from_ptr(name) }.to_string_lossy();
-        let index = skeleton.find_all(&[&name])?[0];
-        *unsafe { out_param(out_index, "out_index") }? = index as u32;
+        let out = unsafe { out_param(out_index, "out_index") }?;
+        let index = skeleton.find(&name).ok_or_else(|| {
+            failure(
+                cagecast_status::CAGECAST_JOINT_NOT_FOUND,
+                format!("the skeleton has no joint called '{name}'"),
+            )
+        })?;
+        *out = index as u32;
         Ok(())
     })
 }

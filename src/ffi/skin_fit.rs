@@ -1,9 +1,9 @@
-//! `cagecast_skin_fit`: the retarget's skin fit of mapped geometry, for hosts that map with
+//! `cagecast_mesh_fit_points`: the retarget's skin fit of mapped geometry, for hosts that map with
 //! their own bindings.
 
 use super::{
-    binding::write_points, boundary, cagecast_status, failure, handle, mesh::cagecast_mesh,
-    mesh::read_points, CallResult,
+    binding::write_points, boundary, cagecast_status, failure, handle, init_struct,
+    mesh::cagecast_mesh, mesh::read_points, sized_optional_output, CallResult, Extensible,
 };
 use crate::mvc::{check_points, MvcError};
 use crate::retarget::skin_fit::fit_to_skin;
@@ -14,15 +14,36 @@ use glam::DVec3;
 #[allow(dead_code)] // for C callers (cbindgen exports it); a test ties it to the retarget's radius
 pub const CAGECAST_SKIN_FIT_DEFAULT_RADIUS: f64 = 0.02;
 
-/// What `cagecast_skin_fit` did.
+/// What `cagecast_mesh_fit_points` did; set up with `cagecast_skin_fit_report_init()`.
+#[allow(non_camel_case_types)]
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default)]
 pub struct cagecast_skin_fit_report {
+    /// `sizeof(struct cagecast_skin_fit_report)`, set by `cagecast_skin_fit_report_init`.
+    pub struct_size: u32,
     /// The radius used, in the target's units.
     pub radius: f64,
     /// Points that moved, and the longest move (target units).
     pub moved_points: usize,
     pub largest_move: f64,
+}
+
+// SAFETY: repr(C) with `struct_size: u32` first.
+unsafe impl Extensible for cagecast_skin_fit_report {}
+
+/// Fills `report` with zeros and its `struct_size`, ready for `cagecast_mesh_fit_points`.
+///
+/// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`report` NULL). Ownership: `report` is
+/// the caller's. Aliasing: none. Thread safety: callable from any thread.
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_skin_fit_report_init(
+    report: *mut cagecast_skin_fit_report,
+) -> cagecast_status {
+    let zero = cagecast_skin_fit_report {
+        struct_size: cagecast_skin_fit_report::SIZE,
+        ..Default::default()
+    };
+    unsafe { init_struct(report, zero, "report") }
 }
 
 /// Fits points mapped into a target to the target's skin, as `cagecast retarget` does after
@@ -35,16 +56,20 @@ pub struct cagecast_skin_fit_report {
 ///   same way as the points (e.g. bound to the template cage and deformed with the target cage).
 /// - `points`: `point_count` mapped points (xyz triples); `out_points` receives the fitted
 ///   points (3 * point_count doubles of `capacity`).
-/// - `out_report`: may be NULL.
+/// - `out_report`: NULL, or set up by `cagecast_skin_fit_report_init`.
 ///
-/// The inputs are copied before anything is written, so `out_points` may alias `points` or
-/// `mapped_skin`. Errors: `CAGECAST_NULL_ARGUMENT` (`target_skin` NULL, or an array NULL with a
-/// non-zero count), `CAGECAST_EMPTY_POINTS` (no points or no skin vertices),
-/// `CAGECAST_NON_FINITE_POINT` (naming the point or skin vertex), `CAGECAST_INVALID_ARGUMENT`
-/// (radius not within (1e-9, 1]), `CAGECAST_BUFFER_TOO_SMALL`. Nothing is written on failure.
-/// The result does not depend on the thread count. Thread-safe.
+/// Nothing is written on failure. The result does not depend on the thread count.
+///
+/// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`target_skin` or `out_points` NULL, or
+/// an array NULL with a non-zero count); `CAGECAST_EMPTY_POINTS` (no points or no skin
+/// vertices); `CAGECAST_NON_FINITE_POINT` (naming the point or skin vertex);
+/// `CAGECAST_INVALID_ARGUMENT` (radius not within (1e-9, 1], or a wrong
+/// `out_report->struct_size`); `CAGECAST_BUFFER_TOO_SMALL`.
+/// Ownership: borrows everything for the call; the outputs are the caller's.
+/// Aliasing: the inputs are copied before anything is written, so `out_points` may alias
+/// `points` or `mapped_skin`. Thread safety: thread-safe.
 #[no_mangle]
-pub unsafe extern "C" fn cagecast_skin_fit(
+pub unsafe extern "C" fn cagecast_mesh_fit_points(
     target_skin: *const cagecast_mesh,
     mapped_skin: *const f64,
     mapped_skin_count: usize,
@@ -59,12 +84,14 @@ pub unsafe extern "C" fn cagecast_skin_fit(
         let target = &unsafe { handle(target_skin, "target_skin") }?.mesh;
         let skin = unsafe { read_points(mapped_skin, mapped_skin_count, "mapped_skin") }?;
         let moving = unsafe { read_points(points, point_count, "points") }?;
+        let report_out = unsafe { sized_optional_output(out_report, "out_report") }?;
         check_inputs(&skin, &moving, radius_fraction)?;
         let (fitted, report) =
             fit_to_skin(&skin, target, &moving, radius_fraction * target.diagonal());
         write_points(&fitted, out_points, capacity)?;
-        if let Some(out) = unsafe { out_report.as_mut() } {
+        if let Some(out) = report_out {
             *out = cagecast_skin_fit_report {
+                struct_size: cagecast_skin_fit_report::SIZE,
                 radius: report.radius,
                 moved_points: report.moved_points,
                 largest_move: report.largest_move,

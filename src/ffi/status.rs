@@ -1,4 +1,5 @@
-//! `cagecast_status`: one result code for every call; codes are never reused.
+//! `cagecast_status`: one result code for every call; codes are never reused. The type is a
+//! 32-bit signed integer in the header (`#[repr(i32)]`), whatever the C compiler's enum width.
 
 use crate::cage::CageError;
 use crate::mesh::MeshError;
@@ -11,7 +12,7 @@ use crate::Error;
 /// Result of every fallible cagecast call. `CAGECAST_OK` is 0; every other code has a
 /// message from `cagecast_last_error()` on the calling thread that names the offending element.
 #[allow(non_camel_case_types)]
-#[repr(C)]
+#[repr(i32)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum cagecast_status {
     CAGECAST_OK = 0,
@@ -21,6 +22,11 @@ pub enum cagecast_status {
     CAGECAST_INVALID_ARGUMENT = 2,
     /// An output buffer is smaller than the documented size.
     CAGECAST_BUFFER_TOO_SMALL = 3,
+    /// The loaded library is not compatible with the header the host was compiled against
+    /// (`cagecast_version_check`): another major version, or an older minor one.
+    CAGECAST_VERSION_MISMATCH = 4,
+    /// No joint of the skeleton has the name asked for (`cagecast_skeleton_find_joint`).
+    CAGECAST_JOINT_NOT_FOUND = 5,
     /// The mesh has no faces, or face counts and indices disagree, or a face has < 3 corners.
     CAGECAST_MALFORMED_MESH = 10,
     /// A face uses a vertex index past the end of the positions.
@@ -166,6 +172,8 @@ impl cagecast_status {
             CAGECAST_NULL_ARGUMENT => "CAGECAST_NULL_ARGUMENT",
             CAGECAST_INVALID_ARGUMENT => "CAGECAST_INVALID_ARGUMENT",
             CAGECAST_BUFFER_TOO_SMALL => "CAGECAST_BUFFER_TOO_SMALL",
+            CAGECAST_VERSION_MISMATCH => "CAGECAST_VERSION_MISMATCH",
+            CAGECAST_JOINT_NOT_FOUND => "CAGECAST_JOINT_NOT_FOUND",
             CAGECAST_MALFORMED_MESH => "CAGECAST_MALFORMED_MESH",
             CAGECAST_INDEX_OUT_OF_RANGE => "CAGECAST_INDEX_OUT_OF_RANGE",
             CAGECAST_NON_FINITE_VERTEX => "CAGECAST_NON_FINITE_VERTEX",
@@ -195,13 +203,15 @@ impl cagecast_status {
     }
 
     /// All codes, for `cagecast_status_name` lookups by number.
-    pub const ALL: [cagecast_status; 29] = {
+    pub const ALL: [cagecast_status; 31] = {
         use cagecast_status::*;
         [
             CAGECAST_OK,
             CAGECAST_NULL_ARGUMENT,
             CAGECAST_INVALID_ARGUMENT,
             CAGECAST_BUFFER_TOO_SMALL,
+            CAGECAST_VERSION_MISMATCH,
+            CAGECAST_JOINT_NOT_FOUND,
             CAGECAST_MALFORMED_MESH,
             CAGECAST_INDEX_OUT_OF_RANGE,
             CAGECAST_NON_FINITE_VERTEX,

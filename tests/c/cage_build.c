@@ -102,13 +102,15 @@ static void check_small_buffers(void) {
     uint32_t triangles[12], polygons[4], genus = 7;
     expect_status("mesh: tetrahedron", make_mesh(tetra_positions, 4, tetra_counts, 4, tetra_indices, 12, &mesh), CAGECAST_OK);
     expect_true("mesh: 4 triangles", cagecast_mesh_triangle_count(mesh) == 4 && cagecast_mesh_vertex_count(mesh) == 4);
-    expect_status("mesh_copy_triangles: buffer one short", cagecast_mesh_copy_triangles(mesh, triangles, 11, NULL),
+    expect_status("mesh_copy_triangles: buffer one short", cagecast_mesh_copy_triangles(mesh, triangles, 11, NULL, 0),
                   CAGECAST_BUFFER_TOO_SMALL);
-    expect_status("mesh_copy_triangles: NULL out", cagecast_mesh_copy_triangles(mesh, NULL, 12, NULL), CAGECAST_NULL_ARGUMENT);
-    expect_status("mesh_copy_triangles: exact buffer", cagecast_mesh_copy_triangles(mesh, triangles, 12, polygons), CAGECAST_OK);
-    expect_status("mesh_genus: NULL mesh", cagecast_mesh_genus(NULL, &genus), CAGECAST_NULL_ARGUMENT);
+    expect_status("mesh_copy_triangles: NULL out", cagecast_mesh_copy_triangles(mesh, NULL, 12, NULL, 0), CAGECAST_NULL_ARGUMENT);
+    expect_status("mesh_copy_triangles: polygons one short", cagecast_mesh_copy_triangles(mesh, triangles, 12, polygons, 3),
+                  CAGECAST_BUFFER_TOO_SMALL);
+    expect_status("mesh_copy_triangles: exact buffer", cagecast_mesh_copy_triangles(mesh, triangles, 12, polygons, 4), CAGECAST_OK);
+    expect_status("mesh_genus: NULL mesh", cagecast_mesh_get_genus(NULL, &genus), CAGECAST_NULL_ARGUMENT);
     expect_true("mesh_genus: untouched on failure", genus == 7);
-    expect_status("mesh_genus", cagecast_mesh_genus(mesh, &genus), CAGECAST_OK);
+    expect_status("mesh_genus", cagecast_mesh_get_genus(mesh, &genus), CAGECAST_OK);
     expect_true("mesh_genus: tetrahedron has genus 0", genus == 0);
     expect_true("counts of NULL handles are 0",
                 cagecast_mesh_vertex_count(NULL) == 0 && cagecast_cage_vertex_count(NULL) == 0 && cagecast_skeleton_joint_count(NULL) == 0);
@@ -141,7 +143,7 @@ static void check_bad_skeletons(void) {
     expect_true("skeleton: out_skeleton untouched by failures", skeleton == (cagecast_skeleton *)UNTOUCHED);
 
     expect_status("skeleton: chain", cagecast_skeleton_create(positions, chain, 3, names, &skeleton), CAGECAST_OK);
-    expect_status("find_joint: unknown name", cagecast_skeleton_find_joint(skeleton, "elbow", &index), CAGECAST_UNKNOWN_END_JOINT);
+    expect_status("find_joint: unknown name", cagecast_skeleton_find_joint(skeleton, "elbow", &index), CAGECAST_JOINT_NOT_FOUND);
     expect_true("find_joint: message names the joint", strstr(cagecast_last_error(), "elbow") != NULL);
     expect_status("find_joint: NULL name", cagecast_skeleton_find_joint(skeleton, NULL, &index), CAGECAST_NULL_ARGUMENT);
     expect_true("find_joint: index untouched on failure", index == 99);
@@ -161,8 +163,9 @@ static bool cancel_at_once(const char *stage, double fraction, void *user_data) 
 /* Builds the cage; on failure reports and returns NULL. */
 static cagecast_cage *build_cage(const cagecast_mesh *skin, const cagecast_skeleton *skeleton, const uint32_t *ends,
                                  size_t end_count) {
-    cagecast_cage_options options = cagecast_cage_options_default();
+    cagecast_cage_options options;
     cagecast_cage *cage = NULL;
+    expect_status("cage_options_init", cagecast_cage_options_init(&options), CAGECAST_OK);
     options.cross_section = 8;
     options.bone_sections = 4;
     options.rings = 2;
@@ -174,9 +177,16 @@ static cagecast_cage *build_cage(const cagecast_mesh *skin, const cagecast_skele
 static void check_bad_cage_builds(const cagecast_mesh *skin, const cagecast_skeleton *skeleton, const uint32_t *ends,
                                   size_t end_count) {
     cagecast_cage *cage = (cagecast_cage *)UNTOUCHED;
-    cagecast_cage_options options = cagecast_cage_options_default();
+    cagecast_cage_options options;
     uint32_t bad_ends[5];
     int calls = 0;
+    expect_status("cage_options_init: NULL", cagecast_cage_options_init(NULL), CAGECAST_NULL_ARGUMENT);
+    expect_status("cage_options_init", cagecast_cage_options_init(&options), CAGECAST_OK);
+    options.struct_size -= 4;
+    expect_status("cage_build: options of another struct_size",
+                  cagecast_cage_build(skin, skeleton, ends, end_count, &options, NULL, NULL, &cage), CAGECAST_INVALID_ARGUMENT);
+    expect_true("cage_build: the message names struct_size", strstr(cagecast_last_error(), "struct_size") != NULL);
+    cagecast_cage_options_init(&options);
     expect_status("cage_build: NULL skin", cagecast_cage_build(NULL, skeleton, ends, end_count, NULL, NULL, NULL, &cage),
                   CAGECAST_NULL_ARGUMENT);
     expect_status("cage_build: NULL end joints", cagecast_cage_build(skin, skeleton, NULL, end_count, NULL, NULL, NULL, &cage),
@@ -202,7 +212,7 @@ static void check_bad_cage_builds(const cagecast_mesh *skin, const cagecast_skel
 /* Repair's argument checks, and a cancel that must leave the cage as it was. */
 static void check_repair_refusals(cagecast_cage *cage, const cagecast_mesh *skin) {
     cagecast_repair_report report;
-    cagecast_repair_options options = cagecast_repair_options_default();
+    cagecast_repair_options options;
     size_t n = 3 * cagecast_cage_vertex_count(cage);
     double *before = (double *)malloc(n * sizeof(double));
     double *after = (double *)malloc(n * sizeof(double));
@@ -211,12 +221,14 @@ static void check_repair_refusals(cagecast_cage *cage, const cagecast_mesh *skin
         fprintf(stderr, "out of memory\n");
         failures += 1;
     } else {
+        expect_status("repair_options_init", cagecast_repair_options_init(&options), CAGECAST_OK);
+        expect_status("repair_report_init", cagecast_repair_report_init(&report), CAGECAST_OK);
         expect_status("cage_repair: NULL cage", cagecast_cage_repair(NULL, skin, NULL, NULL, NULL, &report), CAGECAST_NULL_ARGUMENT);
         expect_status("cage_repair: NULL skin", cagecast_cage_repair(cage, NULL, NULL, NULL, NULL, &report), CAGECAST_NULL_ARGUMENT);
         expect_true("repair_options_default: 16 patch steps, folds repaired too", options.patch_steps == 16 && !options.stop_when_solid);
         options.patch_steps = 0;
         expect_status("cage_repair: no patch steps", cagecast_cage_repair(cage, skin, &options, NULL, NULL, &report), CAGECAST_INVALID_ARGUMENT);
-        options = cagecast_repair_options_default();
+        cagecast_repair_options_init(&options);
         options.candidates_per_vertex = 0;
         expect_status("cage_repair: no candidates", cagecast_cage_repair(cage, skin, &options, NULL, NULL, &report), CAGECAST_INVALID_ARGUMENT);
         expect_status("cage positions before", cagecast_cage_copy_positions(cage, before, n), CAGECAST_OK);
@@ -244,11 +256,14 @@ static int write_cage(const cagecast_cage *cage, const char *path) {
                       CAGECAST_BUFFER_TOO_SMALL);
         expect_status("cage_copy_triangles: buffer one short", cagecast_cage_copy_triangles(cage, indices, 3 * triangles - 1),
                       CAGECAST_BUFFER_TOO_SMALL);
-        expect_status("cage_copy_sources: buffer one short", cagecast_cage_copy_sources(cage, joints, NULL, NULL, vertices - 1),
+        expect_status("cage_copy_sources: buffer one short", cagecast_cage_copy_sources(cage, joints, vertices - 1, NULL, 0, NULL, 0),
                       CAGECAST_BUFFER_TOO_SMALL);
+        stats.struct_size = 0;
+        expect_status("cage_get_stats: struct_size 0", cagecast_cage_get_stats(cage, &stats), CAGECAST_INVALID_ARGUMENT);
+        expect_status("cage_stats_init", cagecast_cage_stats_init(&stats), CAGECAST_OK);
         expect_status("cage_copy_positions", cagecast_cage_copy_positions(cage, positions, 3 * vertices), CAGECAST_OK);
         expect_status("cage_copy_triangles", cagecast_cage_copy_triangles(cage, indices, 3 * triangles), CAGECAST_OK);
-        expect_status("cage_copy_sources", cagecast_cage_copy_sources(cage, joints, NULL, NULL, vertices), CAGECAST_OK);
+        expect_status("cage_copy_sources", cagecast_cage_copy_sources(cage, joints, vertices, NULL, 0, NULL, 0), CAGECAST_OK);
         expect_status("cage_get_stats", cagecast_cage_get_stats(cage, &stats), CAGECAST_OK);
         expect_true("cage stats agree with the counts", stats.vertex_count == vertices && stats.triangle_count == triangles);
         expect_true("closed triangle cage: 2V - 4 = T", 2 * vertices == triangles + 4);
@@ -308,6 +323,7 @@ static void check_binding(const cagecast_cage *cage, const cagecast_mesh *skin, 
     double *cage_positions = (double *)malloc(cage_values * sizeof(double));
     double bad_points[6] = {0, 1, 0, 0, 0, 0};
     int calls = 0;
+    cagecast_distance_stats_init(&stats);
     if (deformed == NULL || mapped == NULL || cage_positions == NULL) {
         fprintf(stderr, "out of memory\n");
         failures += 1;
@@ -339,13 +355,13 @@ static void check_binding(const cagecast_cage *cage, const cagecast_mesh *skin, 
                   CAGECAST_CONNECTIVITY_MISMATCH);
     expect_status("binding_deform_positions: rest positions",
                   cagecast_binding_deform_positions(binding, cage_positions, cage_values / 3, deformed, n), CAGECAST_OK);
-    expect_status("map_points: rest cage to itself", cagecast_map_points(cage, cage, points, point_count, NULL, NULL, mapped, n),
+    expect_status("map_points: rest cage to itself", cagecast_cage_map_points(cage, cage, points, point_count, NULL, NULL, mapped, n),
                   CAGECAST_OK);
     expect_true("map_points equals bind + deform bit for bit", memcmp(mapped, deformed, n * sizeof(double)) == 0);
     expect_status("measure_distance: the skin's vertices to the skin",
-                  cagecast_measure_distance(points, point_count, skin, NULL, NULL, &stats), CAGECAST_OK);
+                  cagecast_mesh_measure_distance(skin, points, point_count, NULL, NULL, &stats), CAGECAST_OK);
     expect_true("measure_distance: vertices lie on their surface", stats.count == point_count && stats.max < 1e-9);
-    expect_status("measure_distance: NaN point", cagecast_measure_distance(bad_points, 2, skin, NULL, NULL, &stats),
+    expect_status("measure_distance: NaN point", cagecast_mesh_measure_distance(skin, bad_points, 2, NULL, NULL, &stats),
                   CAGECAST_NON_FINITE_POINT);
     cagecast_binding_free(binding);
     cagecast_binding_free(NULL);
@@ -361,8 +377,11 @@ static void check_skin_fit(const cagecast_mesh *skin, const double *vertices, si
     double *points = (double *)malloc(n * sizeof(double));
     double *fitted = (double *)malloc(n * sizeof(double));
     double centre[3] = {0, 0, 0}, bad_points[6] = {0, 1, 0, 0, 0, 0};
-    cagecast_skin_fit_report report = {0, 0, 0};
+    cagecast_skin_fit_report report;
     cagecast_distance_stats before, after;
+    cagecast_skin_fit_report_init(&report);
+    cagecast_distance_stats_init(&before);
+    cagecast_distance_stats_init(&after);
     if (points == NULL || fitted == NULL) {
         fprintf(stderr, "out of memory\n");
         failures += 1;
@@ -379,24 +398,24 @@ static void check_skin_fit(const cagecast_mesh *skin, const double *vertices, si
             points[3 * i + k] = centre[k] + 1.01 * (vertices[3 * i + k] - centre[k]);
         }
     }
-    expect_status("skin_fit: NULL skin", cagecast_skin_fit(NULL, vertices, vertex_count, 0.02, points, vertex_count, fitted, n, NULL),
+    expect_status("skin_fit: NULL skin", cagecast_mesh_fit_points(NULL, vertices, vertex_count, 0.02, points, vertex_count, fitted, n, NULL),
                   CAGECAST_NULL_ARGUMENT);
-    expect_status("skin_fit: no points", cagecast_skin_fit(skin, vertices, vertex_count, 0.02, points, 0, fitted, n, NULL), CAGECAST_EMPTY_POINTS);
-    expect_status("skin_fit: NaN point", cagecast_skin_fit(skin, vertices, vertex_count, 0.02, bad_points, 2, fitted, n, NULL),
+    expect_status("skin_fit: no points", cagecast_mesh_fit_points(skin, vertices, vertex_count, 0.02, points, 0, fitted, n, NULL), CAGECAST_EMPTY_POINTS);
+    expect_status("skin_fit: NaN point", cagecast_mesh_fit_points(skin, vertices, vertex_count, 0.02, bad_points, 2, fitted, n, NULL),
                   CAGECAST_NON_FINITE_POINT);
-    expect_status("skin_fit: zero radius", cagecast_skin_fit(skin, vertices, vertex_count, 0.0, points, vertex_count, fitted, n, NULL),
+    expect_status("skin_fit: zero radius", cagecast_mesh_fit_points(skin, vertices, vertex_count, 0.0, points, vertex_count, fitted, n, NULL),
                   CAGECAST_INVALID_ARGUMENT);
     expect_status("skin_fit: buffer one short",
-                  cagecast_skin_fit(skin, vertices, vertex_count, 0.02, points, vertex_count, fitted, n - 1, NULL), CAGECAST_BUFFER_TOO_SMALL);
+                  cagecast_mesh_fit_points(skin, vertices, vertex_count, 0.02, points, vertex_count, fitted, n - 1, NULL), CAGECAST_BUFFER_TOO_SMALL);
     expect_status("skin_fit: a mapped skin on the skin",
-                  cagecast_skin_fit(skin, vertices, vertex_count, CAGECAST_SKIN_FIT_DEFAULT_RADIUS, points, vertex_count, fitted, n, &report),
+                  cagecast_mesh_fit_points(skin, vertices, vertex_count, CAGECAST_SKIN_FIT_DEFAULT_RADIUS, points, vertex_count, fitted, n, &report),
                   CAGECAST_OK);
     expect_true("skin_fit: nothing moves when the mapped skin lies on the skin",
                 report.largest_move <= 1e-12 * diagonal_of(vertices, vertex_count) &&
                     max_difference(points, fitted, n) <= 1e-12 * diagonal_of(vertices, vertex_count));
-    expect_status("skin_fit: pushed vertices to the skin", cagecast_measure_distance(points, vertex_count, skin, NULL, NULL, &before), CAGECAST_OK);
-    expect_status("skin_fit: in place", cagecast_skin_fit(skin, points, vertex_count, 0.02, points, vertex_count, points, n, &report), CAGECAST_OK);
-    expect_status("skin_fit: fitted vertices to the skin", cagecast_measure_distance(points, vertex_count, skin, NULL, NULL, &after), CAGECAST_OK);
+    expect_status("skin_fit: pushed vertices to the skin", cagecast_mesh_measure_distance(skin, points, vertex_count, NULL, NULL, &before), CAGECAST_OK);
+    expect_status("skin_fit: in place", cagecast_mesh_fit_points(skin, points, vertex_count, 0.02, points, vertex_count, points, n, &report), CAGECAST_OK);
+    expect_status("skin_fit: fitted vertices to the skin", cagecast_mesh_measure_distance(skin, points, vertex_count, NULL, NULL, &after), CAGECAST_OK);
     printf("     skin fit of a skin pushed out by 1%%: mean distance %.3g -> %.3g, %zu points moved\n", before.mean, after.mean, report.moved_points);
     expect_true("skin_fit: a mapped skin 1% too big pulls its own vertices more than halfway back to the skin",
                 report.moved_points > 0 && after.mean < 0.5 * before.mean);
@@ -422,6 +441,8 @@ int main(int argc, char **argv) {
     }
     snprintf(error, sizeof error, "%d.%d.%d", CAGECAST_VERSION_MAJOR, CAGECAST_VERSION_MINOR, CAGECAST_VERSION_PATCH);
     expect_true("version macros match cagecast_version()", strcmp(cagecast_version(), error) == 0);
+    expect_status("version check against this header", CAGECAST_VERSION_CHECK(), CAGECAST_OK);
+    expect_true("version number", cagecast_version_number() == CAGECAST_VERSION_NUMBER);
     expect_true("status names", strcmp(cagecast_status_name(CAGECAST_OPEN_SURFACE), "CAGECAST_OPEN_SURFACE") == 0 &&
                                     strcmp(cagecast_status_name(12345), "unknown status") == 0);
     check_bad_meshes();

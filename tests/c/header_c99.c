@@ -7,7 +7,11 @@
 
 int main(void) {
     char expected[32];
-    cagecast_cage_options options = cagecast_cage_options_default();
+    cagecast_cage_options options;
+    if (cagecast_cage_options_init(&options) != CAGECAST_OK || options.struct_size != sizeof options) {
+        fprintf(stderr, "cagecast_cage_options_init failed\n");
+        return 1;
+    }
     snprintf(expected, sizeof expected, "%d.%d.%d", CAGECAST_VERSION_MAJOR, CAGECAST_VERSION_MINOR, CAGECAST_VERSION_PATCH);
     if (strcmp(expected, cagecast_version()) != 0) {
         fprintf(stderr, "header says %s, library says %s\n", expected, cagecast_version());

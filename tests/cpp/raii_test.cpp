@@ -64,9 +64,9 @@ void check_errors_and_moves() {
     const int32_t parents[3] = {-1, 0, 1};
     const cagecast::Skeleton chain = cagecast::Skeleton::create(joints, parents, {"root", "middle", "tip"});
     expect(chain.find_joint("tip") == 2, "find_joint");
-    expect(status_thrown_by([&] { chain.find_joints({"root", "wrist"}); }, &message) == CAGECAST_UNKNOWN_END_JOINT &&
+    expect(status_thrown_by([&] { chain.find_joints({"root", "wrist"}); }, &message) == CAGECAST_JOINT_NOT_FOUND &&
                message.find("wrist") != std::string::npos,
-           "an unknown joint throws CAGECAST_UNKNOWN_END_JOINT naming it");
+           "an unknown joint throws CAGECAST_JOINT_NOT_FOUND naming it");
     expect(status_thrown_by([&] { cagecast::Skeleton::create(joints, parents, {"root"}); }) == CAGECAST_MALFORMED_SKELETON,
            "a wrong number of names is refused");
 }

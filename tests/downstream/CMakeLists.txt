@@ -5,7 +5,7 @@
 cmake_minimum_required(VERSION 3.20)
 project(cagecast_downstream LANGUAGES C CXX)
 
-find_package(cagecast 0.2 CONFIG REQUIRED)
+find_package(cagecast 1.0 CONFIG REQUIRED)
 
 add_library(downstream_module MODULE downstream_module.cpp)
 target_link_libraries(downstream_module PRIVATE cagecast::cagecast)

@@ -14,7 +14,12 @@ int main(void) {
     cagecast_mesh *mesh = NULL;
     void *module;
     int (*module_check)(void);
-    cagecast_status status = cagecast_mesh_create(positions, 4, counts, 4, indices, 12, &mesh);
+    cagecast_status status = CAGECAST_VERSION_CHECK();
+    if (status != CAGECAST_OK) {
+        fprintf(stderr, "refusing to run: %s\n", cagecast_last_error());
+        return 1;
+    }
+    status = cagecast_mesh_create(positions, 4, counts, 4, indices, 12, &mesh);
     if (status != CAGECAST_OK || cagecast_mesh_triangle_count(mesh) != 4) {
         fprintf(stderr, "tetrahedron: %s %s\n", cagecast_status_name(status), cagecast_last_error());
         return 1;

@@ -14,6 +14,7 @@ const uint32_t indices[12] = {0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2};
 // 0 when a closed tetrahedron is accepted and an open one is refused with CAGECAST_OPEN_SURFACE.
 extern "C" __attribute__((visibility("default"))) int downstream_module_check() {
     try {
+        cagecast::check_version();
         const cagecast::Mesh mesh = cagecast::Mesh::create(positions, counts, indices);
         if (mesh.genus() != 0) {
             return 1;

@@ -10,7 +10,7 @@
 //   openmesh_harness distances DATA_DIR    map the template skin into each character through the C
 //                                          API; a brute-force point-to-triangle distance over a
 //                                          sample of mapped points must agree with the library's
-//                                          cagecast_measure_distance mean (2% relative)
+//                                          cagecast_mesh_measure_distance mean (2% relative)
 //
 // Note on precision: OpenMesh's OBJ reader parses coordinates as float, so positions read here
 // differ from cagecast's own reader in the 8th digit; the checks are topological or use the
