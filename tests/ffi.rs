@@ -442,3 +442,184 @@ fn repair_pair_reports_null_cages_before_comparing_them() {
     unsafe { cagecast_cage_free(cage) };
     free(template);
 }
+
+/// Creates a mesh from triangles; returns the status and the mesh (NULL on failure).
+fn triangle_mesh(positions: &[f64], triangles: &[u32]) -> (cagecast_status, *mut cagecast_mesh) {
+    let counts = vec![3u32; triangles.len() / 3];
+    let mut mesh = ptr::null_mut();
+    let status = unsafe {
+        cagecast_mesh_create(
+            positions.as_ptr(),
+            positions.len() / 3,
+            counts.as_ptr(),
+            counts.len(),
+            triangles.as_ptr(),
+            triangles.len(),
+            &mut mesh,
+        )
+    };
+    (status, mesh)
+}
+
+const TETRA_POSITIONS: [f64; 12] = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+const TETRA: [u32; 12] = [0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2];
+
+#[test]
+fn more_bad_meshes_get_their_statuses() {
+    let mut flipped = TETRA;
+    flipped.swap(1, 2);
+    assert_eq!(
+        triangle_mesh(&TETRA_POSITIONS, &flipped).0,
+        cagecast_status::CAGECAST_INCONSISTENT_ORIENTATION
+    );
+    let mut repeated = TETRA;
+    repeated[1] = 0;
+    assert_eq!(
+        triangle_mesh(&TETRA_POSITIONS, &repeated).0,
+        cagecast_status::CAGECAST_DEGENERATE_FACE
+    );
+    let mut two = TETRA_POSITIONS.to_vec();
+    two.extend(TETRA_POSITIONS.iter().map(|c| c + 5.0));
+    let mut both = TETRA.to_vec();
+    both.extend(TETRA.iter().map(|i| i + 4));
+    assert_eq!(
+        triangle_mesh(&two, &both).0,
+        cagecast_status::CAGECAST_DISCONNECTED_SURFACE
+    );
+}
+
+#[test]
+fn version_check_refuses_a_header_of_a_newer_minor() {
+    assert_eq!(
+        cagecast_version_check(CAGECAST_VERSION_NUMBER),
+        cagecast_status::CAGECAST_OK
+    );
+    assert_eq!(
+        cagecast_version_check(CAGECAST_VERSION_NUMBER + 1000),
+        cagecast_status::CAGECAST_VERSION_MISMATCH
+    );
+    assert!(last_error().contains("needs a library"), "{}", last_error());
+}
+
+/// A closed torus (genus 1) of `n` x `m` quads, each split in two.
+fn torus(n: u32, m: u32) -> (Vec<f64>, Vec<u32>) {
+    let mut positions = Vec::new();
+    for i in 0..n {
+        for j in 0..m {
+            let (u, v) = (
+                std::f64::consts::TAU * i as f64 / n as f64,
+                std::f64::consts::TAU * j as f64 / m as f64,
+            );
+            let r = 2.0 + 0.5 * v.cos();
+            positions.extend([r * u.cos(), r * u.sin(), 0.5 * v.sin()]);
+        }
+    }
+    let at = |i: u32, j: u32| (i % n) * m + j % m;
+    let mut triangles = Vec::new();
+    for i in 0..n {
+        for j in 0..m {
+            let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+            triangles.extend([a, b, c, a, c, d]);
+        }
+    }
+    (positions, triangles)
+}
+
+#[test]
+fn geometry_the_method_cannot_handle_gets_its_status() {
+    let template = handles("template");
+    let cage = build(&template, (8, 4, 2));
+    let (positions, triangles) = torus(12, 8);
+    let (status, ring) = triangle_mesh(&positions, &triangles);
+    assert_eq!(status, cagecast_status::CAGECAST_OK, "{}", last_error());
+    let mut report = cagecast_repair_report::default();
+    unsafe { cagecast_repair_report_init(&mut report) };
+    let status = unsafe {
+        cagecast_cage_repair(cage, ring, ptr::null(), None, ptr::null_mut(), &mut report)
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_NOT_GENUS_ZERO);
+
+    // A skeleton far away from the skin: its joints lie outside it.
+    let (_, rig) = character("template").unwrap();
+    let joints: Vec<f64> = rig
+        .positions()
+        .iter()
+        .flat_map(|p| (p.to_array()).map(|c| c + 100.0))
+        .collect();
+    let parents: Vec<i32> = (0..rig.len())
+        .map(|j| rig.parent(j).map_or(-1, |p| p as i32))
+        .collect();
+    let mut far = ptr::null_mut();
+    let status = unsafe {
+        cagecast_skeleton_create(
+            joints.as_ptr(),
+            parents.as_ptr(),
+            rig.len(),
+            ptr::null(),
+            &mut far,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_OK);
+    let mut outside = ptr::null_mut();
+    let status = unsafe {
+        cagecast_cage_build(
+            template.skin,
+            far,
+            template.ends.as_ptr(),
+            template.ends.len(),
+            ptr::null(),
+            None,
+            ptr::null_mut(),
+            &mut outside,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_JOINT_OUTSIDE_SKIN);
+
+    // Weights undefined far beyond f64 range; a cage position that is not finite.
+    let distant = [0.0, 1.0, 0.0, 1e300, 1e300, 1e300];
+    let mut binding = ptr::null_mut();
+    let status = unsafe {
+        cagecast_binding_create(
+            cage,
+            distant.as_ptr(),
+            2,
+            None,
+            ptr::null_mut(),
+            &mut binding,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_WEIGHTS_UNDEFINED);
+    let status = unsafe {
+        cagecast_binding_create(
+            cage,
+            distant.as_ptr(),
+            1,
+            None,
+            ptr::null_mut(),
+            &mut binding,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_OK);
+    let vertices = unsafe { cagecast_cage_vertex_count(cage) };
+    let mut positions = vec![0.0; 3 * vertices];
+    unsafe { cagecast_cage_copy_positions(cage, positions.as_mut_ptr(), positions.len()) };
+    positions[7] = f64::INFINITY;
+    let mut out = [0.0; 3];
+    let status = unsafe {
+        cagecast_binding_deform_positions(
+            binding,
+            positions.as_ptr(),
+            vertices,
+            out.as_mut_ptr(),
+            3,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_MALFORMED_CAGE);
+    unsafe {
+        cagecast_binding_free(binding);
+        cagecast_skeleton_free(far);
+        cagecast_mesh_free(ring);
+        cagecast_cage_free(cage);
+    }
+    free(template);
+}
