@@ -135,6 +135,15 @@ enum cagecast_status
   CAGECAST_MALFORMED_CAGE = 63,
   // Mean value weights are undefined at a point (far beyond f64 range from the cage).
   CAGECAST_WEIGHTS_UNDEFINED = 64,
+  // A cage handed in by the host has boundary edges (it must be closed).
+  CAGECAST_HOST_CAGE_OPEN = 65,
+  // An edge of a cage handed in by the host is shared by more than two triangles.
+  CAGECAST_HOST_CAGE_NON_MANIFOLD = 66,
+  // Neighbouring triangles of a cage handed in by the host disagree in orientation.
+  CAGECAST_HOST_CAGE_INCONSISTENT_ORIENTATION = 67,
+  // A cage handed in by the host is consistently oriented but inside out (its triangles
+  // face inward: negative enclosed volume); reverse every triangle.
+  CAGECAST_HOST_CAGE_INSIDE_OUT = 68,
   // The progress callback returned false; no output was produced.
   CAGECAST_CANCELLED = 90,
   // An internal error was caught at the API boundary; please report it with the input.
@@ -340,6 +349,63 @@ cagecast_status cagecast_binding_create(const struct cagecast_cage *cage,
                                         cagecast_progress_fn progress,
                                         void *user_data,
                                         struct cagecast_binding **out_binding);
+
+// Binds `point_count` points (xyz triples) to a cage the host supplies (e.g. a TD's own
+// hand-built cage): `vertex_count` positions (xyz triples) and `triangle_count` triangles
+// (3 zero-based vertex indices each, counter-clockwise seen from outside). The cage is
+// validated first as a closed, manifold, consistently and outward oriented surface; then
+// the binding is computed exactly as `cagecast_binding_create` computes it for a built cage
+// with these positions and triangles (the same weights, bit for bit). Deform it with
+// `cagecast_binding_deform_positions` (the host's animated positions, same vertex order), or
+// with `cagecast_binding_deform` and a cage of the same triangles. Progress stage "bind".
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`out_binding` NULL, or an array NULL
+// with a non-zero count); `CAGECAST_INVALID_ARGUMENT` (a count too large to address);
+// `CAGECAST_MALFORMED_CAGE` (no triangles, an index past the positions, a non-finite
+// position, a degenerate triangle, several pieces); `CAGECAST_HOST_CAGE_OPEN`;
+// `CAGECAST_HOST_CAGE_NON_MANIFOLD`; `CAGECAST_HOST_CAGE_INCONSISTENT_ORIENTATION`;
+// `CAGECAST_HOST_CAGE_INSIDE_OUT`; `CAGECAST_EMPTY_POINTS`; `CAGECAST_NON_FINITE_POINT`;
+// `CAGECAST_WEIGHTS_UNDEFINED`; `CAGECAST_CANCELLED`. The messages name the offending
+// triangle, edge or vertex (0-based).
+// Ownership: the arrays are only read during the call; the caller owns the new binding
+// (`*out_binding`, written only on success) and frees it with `cagecast_binding_free`.
+// Aliasing: none (inputs are read-only). Thread safety: thread-safe.
+cagecast_status cagecast_binding_create_for_cage(const double *cage_positions,
+                                                 size_t vertex_count,
+                                                 const uint32_t *cage_triangles,
+                                                 size_t triangle_count,
+                                                 const double *points,
+                                                 size_t point_count,
+                                                 cagecast_progress_fn progress,
+                                                 void *user_data,
+                                                 struct cagecast_binding **out_binding);
+
+// Number of vertices of the cage the points were bound to (0 for NULL): the length of each
+// row of `cagecast_binding_copy_weights`.
+//
+// Statuses: none (cannot fail). Ownership: borrows `binding` for the call. Aliasing: none.
+// Thread safety: thread-safe.
+size_t cagecast_binding_cage_vertex_count(const struct cagecast_binding *binding);
+
+// Copies the weight rows of `index_count` bound points (`point_indices`, 0-based indices
+// into the bound points) into `out_weights`: row r holds the `n =
+// cagecast_binding_cage_vertex_count(binding)` weights of point `point_indices[r]`, one per
+// cage vertex, at `out_weights[r * n .. (r + 1) * n]`; `capacity` (in elements) must be at
+// least `index_count * n`. The rows are the weights deformation applies (stored as f32,
+// normalized in f64 here), so each row sums to 1 (to f64 rounding) and
+// `sum_i row[i] * cage_position[i]` is the deformed point.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`binding` or `out_weights` NULL, or
+// `point_indices` NULL with a non-zero count); `CAGECAST_INVALID_ARGUMENT` (an index past
+// the bound points; the message names it); `CAGECAST_BUFFER_TOO_SMALL`. Nothing is written
+// on failure.
+// Ownership: borrows `binding` and `point_indices`; `out_weights` is the caller's.
+// Aliasing: `out_weights` must not overlap `point_indices`. Thread safety: thread-safe.
+cagecast_status cagecast_binding_copy_weights(const struct cagecast_binding *binding,
+                                              const uint32_t *point_indices,
+                                              size_t index_count,
+                                              double *out_weights,
+                                              size_t capacity);
 
 // Frees a binding.
 //

@@ -417,7 +417,33 @@ public:
         return binding;
     }
 
+    // Binds `points` to a cage the host supplies: positions (xyz triples) and triangles (3
+    // indices each, counter-clockwise seen from outside), validated as a closed, manifold,
+    // outward-oriented surface (cagecast_binding_create_for_cage).
+    static Binding create_for_cage(Span<double> cage_positions, Span<uint32_t> cage_triangles, Span<double> points,
+                                   const ProgressFn& progress = {}) {
+        if (cage_positions.size() % 3 != 0 || cage_triangles.size() % 3 != 0 || points.size() % 3 != 0) {
+            throw Error(CAGECAST_INVALID_ARGUMENT, "cage_positions, cage_triangles and points must hold triples");
+        }
+        detail::ProgressBridge bridge(progress);
+        cagecast_binding* raw = nullptr;
+        const cagecast_status status = cagecast_binding_create_for_cage(
+            detail::data_or_null(cage_positions), cage_positions.size() / 3, detail::data_or_null(cage_triangles), cage_triangles.size() / 3,
+            detail::data_or_null(points), points.size() / 3, bridge.callback(), bridge.user_data(), &raw);
+        Binding binding(raw);
+        bridge.finish(status);
+        return binding;
+    }
+
     std::size_t point_count() const noexcept { return cagecast_binding_point_count(get()); }
+    std::size_t cage_vertex_count() const noexcept { return cagecast_binding_cage_vertex_count(get()); }
+
+    // The weight rows of the listed bound points, cage_vertex_count() each; every row sums to 1.
+    std::vector<double> weights(Span<uint32_t> point_indices) const {
+        std::vector<double> out(point_indices.size() * cage_vertex_count());
+        check(cagecast_binding_copy_weights(get(), detail::data_or_null(point_indices), point_indices.size(), out.data(), out.size()));
+        return out;
+    }
 
     // The bound points moved with `target` (same triangles as the bound cage), xyz triples.
     std::vector<double> deform(const Cage& target) const {

@@ -623,3 +623,169 @@ fn geometry_the_method_cannot_handle_gets_its_status() {
     }
     free(template);
 }
+
+fn bind_host_cage(
+    positions: &[f64],
+    triangles: &[u32],
+    points: &[f64],
+) -> (cagecast_status, *mut cagecast_binding) {
+    let mut binding = ptr::null_mut();
+    let status = unsafe {
+        cagecast_binding_create_for_cage(
+            positions.as_ptr(),
+            positions.len() / 3,
+            triangles.as_ptr(),
+            triangles.len() / 3,
+            points.as_ptr(),
+            points.len() / 3,
+            None,
+            ptr::null_mut(),
+            &mut binding,
+        )
+    };
+    (status, binding)
+}
+
+/// All weight rows of a binding.
+fn weights_of(binding: *const cagecast_binding) -> Vec<f64> {
+    let points = unsafe { cagecast_binding_point_count(binding) };
+    let n = unsafe { cagecast_binding_cage_vertex_count(binding) };
+    let indices: Vec<u32> = (0..points as u32).collect();
+    let mut weights = vec![0.0; points * n];
+    let status = unsafe {
+        cagecast_binding_copy_weights(
+            binding,
+            indices.as_ptr(),
+            indices.len(),
+            weights.as_mut_ptr(),
+            weights.len(),
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_OK, "{}", last_error());
+    weights
+}
+
+#[test]
+fn a_host_cage_binds_exactly_like_the_built_cage_and_weights_read_back() {
+    let template = handles("template");
+    let cage = build(&template, (8, 4, 2));
+    let vertices = unsafe { cagecast_cage_vertex_count(cage) };
+    let triangle_count = unsafe { cagecast_cage_triangle_count(cage) };
+    let mut positions = vec![0.0; 3 * vertices];
+    let mut triangles = vec![0u32; 3 * triangle_count];
+    unsafe {
+        cagecast_cage_copy_positions(cage, positions.as_mut_ptr(), positions.len());
+        cagecast_cage_copy_triangles(cage, triangles.as_mut_ptr(), triangles.len());
+    }
+    let points: Vec<f64> = (0..200)
+        .flat_map(|i| [0.1, -2.0 + 0.03 * i as f64, 0.05])
+        .collect();
+    let mut built = ptr::null_mut();
+    let status = unsafe {
+        cagecast_binding_create(
+            cage,
+            points.as_ptr(),
+            200,
+            None,
+            ptr::null_mut(),
+            &mut built,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_OK);
+    let (status, hosted) = bind_host_cage(&positions, &triangles, &points);
+    assert_eq!(status, cagecast_status::CAGECAST_OK, "{}", last_error());
+
+    let (from_built, from_host) = (weights_of(built), weights_of(hosted));
+    assert_eq!(from_built.len(), 200 * vertices);
+    assert_eq!(from_built, from_host, "the same weights bit for bit");
+    let mut deformed = [vec![0.0; 600], vec![0.0; 600]];
+    for (binding, out) in [built, hosted].into_iter().zip(&mut deformed) {
+        let status = unsafe { cagecast_binding_deform(binding, cage, out.as_mut_ptr(), 600) };
+        assert_eq!(status, cagecast_status::CAGECAST_OK, "{}", last_error());
+    }
+    assert_eq!(deformed[0], deformed[1], "the same deformation bit for bit");
+    let mut worst = 0.0f64;
+    for row in from_host.chunks_exact(vertices) {
+        worst = worst.max((row.iter().sum::<f64>() - 1.0).abs());
+    }
+    assert!(
+        worst <= 1e-12,
+        "rows sum to 1 within 1e-12, worst {worst:e}"
+    );
+    // The rows reproduce the deformation: sum_i w_i c_i.
+    let row = &from_host[57 * vertices..58 * vertices];
+    for axis in 0..3 {
+        let value: f64 = row
+            .iter()
+            .enumerate()
+            .map(|(i, w)| w * positions[3 * i + axis])
+            .sum();
+        assert!(
+            (value - deformed[1][3 * 57 + axis]).abs() <= 1e-12,
+            "axis {axis}"
+        );
+    }
+
+    let mut short = vec![0.0; vertices];
+    let bad = [3u32, 200];
+    let status = unsafe {
+        cagecast_binding_copy_weights(hosted, bad.as_ptr(), 2, short.as_mut_ptr(), 2 * vertices)
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_INVALID_ARGUMENT);
+    assert!(
+        last_error().contains("point_indices[1] is 200"),
+        "{}",
+        last_error()
+    );
+    let status = unsafe {
+        cagecast_binding_copy_weights(hosted, bad.as_ptr(), 1, short.as_mut_ptr(), vertices - 1)
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_BUFFER_TOO_SMALL);
+    unsafe {
+        cagecast_binding_free(built);
+        cagecast_binding_free(hosted);
+        cagecast_cage_free(cage);
+    }
+    free(template);
+}
+
+#[test]
+fn a_host_cage_that_is_open_non_manifold_or_inside_out_gets_its_own_status() {
+    let points = [0.2, 0.2, 0.2];
+    let (status, binding) = bind_host_cage(&TETRA_POSITIONS, &TETRA, &points);
+    assert_eq!(status, cagecast_status::CAGECAST_OK, "{}", last_error());
+    unsafe { cagecast_binding_free(binding) };
+
+    let status_of = |triangles: &[u32]| {
+        let (status, binding) = bind_host_cage(&TETRA_POSITIONS, triangles, &points);
+        assert!(binding.is_null(), "no binding on failure");
+        (status, last_error())
+    };
+    let (status, message) = status_of(&TETRA[..9]);
+    assert_eq!(
+        status,
+        cagecast_status::CAGECAST_HOST_CAGE_OPEN,
+        "{message}"
+    );
+    assert!(message.starts_with("host cage:"), "{message}");
+    let mut doubled = TETRA.to_vec();
+    doubled.extend_from_slice(&[0, 2, 1]);
+    assert_eq!(
+        status_of(&doubled).0,
+        cagecast_status::CAGECAST_HOST_CAGE_NON_MANIFOLD
+    );
+    let mut one_flipped = TETRA;
+    one_flipped.swap(1, 2);
+    assert_eq!(
+        status_of(&one_flipped).0,
+        cagecast_status::CAGECAST_HOST_CAGE_INCONSISTENT_ORIENTATION
+    );
+    let mut inside_out = TETRA;
+    inside_out.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
+    let (status, message) = status_of(&inside_out);
+    assert_eq!(status, cagecast_status::CAGECAST_HOST_CAGE_INSIDE_OUT);
+    assert!(message.contains("inward"), "{message}");
+    let mut past = TETRA;
+    past[4] = 9;
+    assert_eq!(status_of(&past).0, cagecast_status::CAGECAST_MALFORMED_CAGE);
+}

@@ -45,6 +45,10 @@ inline host_status host_status_of(cagecast_status status) noexcept {
         case CAGECAST_NON_FINITE_POINT:
         case CAGECAST_EMPTY_POINTS:
         case CAGECAST_MALFORMED_CAGE:
+        case CAGECAST_HOST_CAGE_OPEN:
+        case CAGECAST_HOST_CAGE_NON_MANIFOLD:
+        case CAGECAST_HOST_CAGE_INCONSISTENT_ORIENTATION:
+        case CAGECAST_HOST_CAGE_INSIDE_OUT:
             return HOST_INVALID_PARAMETER;
         case CAGECAST_JOINT_OUTSIDE_SKIN:
         case CAGECAST_RAY_MISSED_SKIN:

@@ -74,6 +74,15 @@ pub enum cagecast_status {
     CAGECAST_MALFORMED_CAGE = 63,
     /// Mean value weights are undefined at a point (far beyond f64 range from the cage).
     CAGECAST_WEIGHTS_UNDEFINED = 64,
+    /// A cage handed in by the host has boundary edges (it must be closed).
+    CAGECAST_HOST_CAGE_OPEN = 65,
+    /// An edge of a cage handed in by the host is shared by more than two triangles.
+    CAGECAST_HOST_CAGE_NON_MANIFOLD = 66,
+    /// Neighbouring triangles of a cage handed in by the host disagree in orientation.
+    CAGECAST_HOST_CAGE_INCONSISTENT_ORIENTATION = 67,
+    /// A cage handed in by the host is consistently oriented but inside out (its triangles
+    /// face inward: negative enclosed volume); reverse every triangle.
+    CAGECAST_HOST_CAGE_INSIDE_OUT = 68,
     /// The progress callback returned false; no output was produced.
     CAGECAST_CANCELLED = 90,
     /// An internal error was caught at the API boundary; please report it with the input.
@@ -197,13 +206,19 @@ impl cagecast_status {
             CAGECAST_EMPTY_POINTS => "CAGECAST_EMPTY_POINTS",
             CAGECAST_MALFORMED_CAGE => "CAGECAST_MALFORMED_CAGE",
             CAGECAST_WEIGHTS_UNDEFINED => "CAGECAST_WEIGHTS_UNDEFINED",
+            CAGECAST_HOST_CAGE_OPEN => "CAGECAST_HOST_CAGE_OPEN",
+            CAGECAST_HOST_CAGE_NON_MANIFOLD => "CAGECAST_HOST_CAGE_NON_MANIFOLD",
+            CAGECAST_HOST_CAGE_INCONSISTENT_ORIENTATION => {
+                "CAGECAST_HOST_CAGE_INCONSISTENT_ORIENTATION"
+            }
+            CAGECAST_HOST_CAGE_INSIDE_OUT => "CAGECAST_HOST_CAGE_INSIDE_OUT",
             CAGECAST_CANCELLED => "CAGECAST_CANCELLED",
             CAGECAST_INTERNAL_ERROR => "CAGECAST_INTERNAL_ERROR",
         }
     }
 
     /// All codes, for `cagecast_status_name` lookups by number.
-    pub const ALL: [cagecast_status; 31] = {
+    pub const ALL: [cagecast_status; 35] = {
         use cagecast_status::*;
         [
             CAGECAST_OK,
@@ -235,6 +250,10 @@ impl cagecast_status {
             CAGECAST_EMPTY_POINTS,
             CAGECAST_MALFORMED_CAGE,
             CAGECAST_WEIGHTS_UNDEFINED,
+            CAGECAST_HOST_CAGE_OPEN,
+            CAGECAST_HOST_CAGE_NON_MANIFOLD,
+            CAGECAST_HOST_CAGE_INCONSISTENT_ORIENTATION,
+            CAGECAST_HOST_CAGE_INSIDE_OUT,
             CAGECAST_CANCELLED,
             CAGECAST_INTERNAL_ERROR,
         ]

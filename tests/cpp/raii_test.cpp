@@ -131,6 +131,15 @@ void check_cage(const Character& character) {
     const std::vector<double> deformed = moved.deform(cage);
     expect(cagecast::map_points(cage, cage, points) == deformed && moved.deform_positions(cage.positions()) == deformed,
            "map_points and deform_positions equal deform bit for bit");
+    const cagecast::Binding hosted = cagecast::Binding::create_for_cage(cage.positions(), cage.triangles(), points);
+    const std::vector<uint32_t> rows = {0, 5};
+    expect(hosted.deform(cage) == deformed && hosted.weights(rows) == moved.weights(rows) &&
+               hosted.weights(rows).size() == 2 * cage.vertex_count(),
+           "a binding to the host's copy of the cage equals the built cage's");
+    std::vector<uint32_t> open_triangles = cage.triangles();
+    open_triangles.resize(open_triangles.size() - 3);
+    expect(status_thrown_by([&] { cagecast::Binding::create_for_cage(cage.positions(), open_triangles, points); }) == CAGECAST_HOST_CAGE_OPEN,
+           "an open host cage throws CAGECAST_HOST_CAGE_OPEN");
     std::vector<double> short_buffer(deformed.size() - 1);
     expect(status_thrown_by([&] { moved.deform(cage, short_buffer); }) == CAGECAST_BUFFER_TOO_SMALL,
            "deform into a short buffer throws CAGECAST_BUFFER_TOO_SMALL");
