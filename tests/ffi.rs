@@ -73,8 +73,15 @@ fn handles(name: &str) -> Handles {
     }
 }
 
+fn options() -> cagecast_cage_options {
+    let mut options = std::mem::MaybeUninit::<cagecast_cage_options>::zeroed();
+    let status = unsafe { cagecast_cage_options_init(options.as_mut_ptr()) };
+    assert_eq!(status, cagecast_status::CAGECAST_OK);
+    unsafe { options.assume_init() }
+}
+
 fn build(h: &Handles, density: (u32, u32, u32)) -> *mut cagecast_cage {
-    let mut options = cagecast_cage_options_default();
+    let mut options = options();
     (options.cross_section, options.bone_sections, options.rings) = density;
     let mut cage = ptr::null_mut();
     let status = unsafe {
@@ -132,7 +139,7 @@ fn bind_deform_and_map_agree_and_reject_other_connectivity() {
     );
     let mut mapped = vec![0.0; 3 * n];
     let status = unsafe {
-        cagecast_map_points(
+        cagecast_cage_map_points(
             cage_t,
             cage_f,
             points.as_ptr(),
@@ -155,7 +162,7 @@ fn bind_deform_and_map_agree_and_reject_other_connectivity() {
     assert!(last_error().contains("triangles"), "{}", last_error());
     assert!(untouched.iter().all(|&v| v == 7.0), "no partial output");
     let status = unsafe {
-        cagecast_map_points(
+        cagecast_cage_map_points(
             cage_t,
             other,
             points.as_ptr(),
@@ -233,11 +240,15 @@ fn bad_points_and_cancel_have_their_own_statuses() {
     };
     assert_eq!(null_cage, cagecast_status::CAGECAST_NULL_ARGUMENT);
     let mut stats = cagecast_distance_stats::default();
+    assert_eq!(
+        unsafe { cagecast_distance_stats_init(&mut stats) },
+        cagecast_status::CAGECAST_OK
+    );
     let status = unsafe {
-        cagecast_measure_distance(
+        cagecast_mesh_measure_distance(
+            template.skin,
             many.as_ptr(),
             3,
-            template.skin,
             None,
             ptr::null_mut(),
             &mut stats,
@@ -303,4 +314,478 @@ fn bad_meshes_get_distinct_statuses_with_messages() {
         )
     };
     assert_eq!(status, cagecast_status::CAGECAST_NULL_ARGUMENT);
+}
+
+#[test]
+fn structs_of_another_size_are_refused_and_left_untouched() {
+    let template = handles("template");
+    let mut wrong = options();
+    wrong.struct_size -= 8;
+    let mut cage = ptr::null_mut();
+    let status = unsafe {
+        cagecast_cage_build(
+            template.skin,
+            template.skeleton,
+            template.ends.as_ptr(),
+            template.ends.len(),
+            &wrong,
+            None,
+            ptr::null_mut(),
+            &mut cage,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_INVALID_ARGUMENT);
+    assert!(last_error().contains("struct_size"), "{}", last_error());
+    assert!(cage.is_null(), "no cage from refused options");
+
+    let cage = build(&template, (8, 4, 2));
+    let mut stats = cagecast_cage_stats {
+        struct_size: 40,
+        ..Default::default()
+    };
+    let status = unsafe { cagecast_cage_get_stats(cage, &mut stats) };
+    assert_eq!(status, cagecast_status::CAGECAST_INVALID_ARGUMENT);
+    assert_eq!(
+        stats.vertex_count, 0,
+        "nothing written into a struct of another size"
+    );
+    assert_eq!(
+        unsafe { cagecast_cage_stats_init(&mut stats) },
+        cagecast_status::CAGECAST_OK
+    );
+    assert_eq!(
+        stats.struct_size as usize,
+        std::mem::size_of::<cagecast_cage_stats>()
+    );
+    let status = unsafe { cagecast_cage_get_stats(cage, &mut stats) };
+    assert_eq!(status, cagecast_status::CAGECAST_OK);
+    assert_eq!(stats.vertex_count, unsafe {
+        cagecast_cage_vertex_count(cage)
+    });
+
+    let mut report = cagecast_repair_report::default();
+    let status = unsafe {
+        cagecast_cage_repair(
+            cage,
+            template.skin,
+            ptr::null(),
+            None,
+            ptr::null_mut(),
+            &mut report,
+        )
+    };
+    assert_eq!(
+        status,
+        cagecast_status::CAGECAST_INVALID_ARGUMENT,
+        "struct_size 0"
+    );
+    unsafe { cagecast_cage_free(cage) };
+    free(template);
+}
+
+#[test]
+fn unknown_joint_names_get_joint_not_found() {
+    let template = handles("template");
+    let name = CString::new("tail").unwrap();
+    let mut index = 7u32;
+    let status =
+        unsafe { cagecast_skeleton_find_joint(template.skeleton, name.as_ptr(), &mut index) };
+    assert_eq!(status, cagecast_status::CAGECAST_JOINT_NOT_FOUND);
+    assert!(last_error().contains("'tail'"), "{}", last_error());
+    assert_eq!(index, 7, "untouched on failure");
+    free(template);
+}
+
+#[test]
+fn repair_pair_reports_null_cages_before_comparing_them() {
+    let template = handles("template");
+    let mut reports = [cagecast_repair_report::default(); 2];
+    for report in &mut reports {
+        unsafe { cagecast_repair_report_init(report) };
+    }
+    let [first, second] = &mut reports;
+    let status = unsafe {
+        cagecast_cage_repair_pair(
+            ptr::null_mut(),
+            template.skin,
+            ptr::null_mut(),
+            template.skin,
+            ptr::null(),
+            None,
+            ptr::null_mut(),
+            first,
+            second,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_NULL_ARGUMENT);
+    assert!(
+        last_error().contains("template_cage is NULL"),
+        "{}",
+        last_error()
+    );
+    let cage = build(&template, (8, 4, 2));
+    let status = unsafe {
+        cagecast_cage_repair_pair(
+            cage,
+            template.skin,
+            cage,
+            template.skin,
+            ptr::null(),
+            None,
+            ptr::null_mut(),
+            first,
+            second,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_INVALID_ARGUMENT);
+    assert!(last_error().contains("same cage"), "{}", last_error());
+    unsafe { cagecast_cage_free(cage) };
+    free(template);
+}
+
+/// Creates a mesh from triangles; returns the status and the mesh (NULL on failure).
+fn triangle_mesh(positions: &[f64], triangles: &[u32]) -> (cagecast_status, *mut cagecast_mesh) {
+    let counts = vec![3u32; triangles.len() / 3];
+    let mut mesh = ptr::null_mut();
+    let status = unsafe {
+        cagecast_mesh_create(
+            positions.as_ptr(),
+            positions.len() / 3,
+            counts.as_ptr(),
+            counts.len(),
+            triangles.as_ptr(),
+            triangles.len(),
+            &mut mesh,
+        )
+    };
+    (status, mesh)
+}
+
+const TETRA_POSITIONS: [f64; 12] = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+const TETRA: [u32; 12] = [0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2];
+
+#[test]
+fn more_bad_meshes_get_their_statuses() {
+    let mut flipped = TETRA;
+    flipped.swap(1, 2);
+    assert_eq!(
+        triangle_mesh(&TETRA_POSITIONS, &flipped).0,
+        cagecast_status::CAGECAST_INCONSISTENT_ORIENTATION
+    );
+    let mut repeated = TETRA;
+    repeated[1] = 0;
+    assert_eq!(
+        triangle_mesh(&TETRA_POSITIONS, &repeated).0,
+        cagecast_status::CAGECAST_DEGENERATE_FACE
+    );
+    let mut two = TETRA_POSITIONS.to_vec();
+    two.extend(TETRA_POSITIONS.iter().map(|c| c + 5.0));
+    let mut both = TETRA.to_vec();
+    both.extend(TETRA.iter().map(|i| i + 4));
+    assert_eq!(
+        triangle_mesh(&two, &both).0,
+        cagecast_status::CAGECAST_DISCONNECTED_SURFACE
+    );
+}
+
+#[test]
+fn version_check_refuses_a_header_of_a_newer_minor() {
+    assert_eq!(
+        cagecast_version_check(CAGECAST_VERSION_NUMBER),
+        cagecast_status::CAGECAST_OK
+    );
+    assert_eq!(
+        cagecast_version_check(CAGECAST_VERSION_NUMBER + 1000),
+        cagecast_status::CAGECAST_VERSION_MISMATCH
+    );
+    assert!(last_error().contains("needs a library"), "{}", last_error());
+}
+
+/// A closed torus (genus 1) of `n` x `m` quads, each split in two.
+fn torus(n: u32, m: u32) -> (Vec<f64>, Vec<u32>) {
+    let mut positions = Vec::new();
+    for i in 0..n {
+        for j in 0..m {
+            let (u, v) = (
+                std::f64::consts::TAU * i as f64 / n as f64,
+                std::f64::consts::TAU * j as f64 / m as f64,
+            );
+            let r = 2.0 + 0.5 * v.cos();
+            positions.extend([r * u.cos(), r * u.sin(), 0.5 * v.sin()]);
+        }
+    }
+    let at = |i: u32, j: u32| (i % n) * m + j % m;
+    let mut triangles = Vec::new();
+    for i in 0..n {
+        for j in 0..m {
+            let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+            triangles.extend([a, b, c, a, c, d]);
+        }
+    }
+    (positions, triangles)
+}
+
+#[test]
+fn geometry_the_method_cannot_handle_gets_its_status() {
+    let template = handles("template");
+    let cage = build(&template, (8, 4, 2));
+    let (positions, triangles) = torus(12, 8);
+    let (status, ring) = triangle_mesh(&positions, &triangles);
+    assert_eq!(status, cagecast_status::CAGECAST_OK, "{}", last_error());
+    let mut report = cagecast_repair_report::default();
+    unsafe { cagecast_repair_report_init(&mut report) };
+    let status = unsafe {
+        cagecast_cage_repair(cage, ring, ptr::null(), None, ptr::null_mut(), &mut report)
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_NOT_GENUS_ZERO);
+
+    // A skeleton far away from the skin: its joints lie outside it.
+    let (_, rig) = character("template").unwrap();
+    let joints: Vec<f64> = rig
+        .positions()
+        .iter()
+        .flat_map(|p| (p.to_array()).map(|c| c + 100.0))
+        .collect();
+    let parents: Vec<i32> = (0..rig.len())
+        .map(|j| rig.parent(j).map_or(-1, |p| p as i32))
+        .collect();
+    let mut far = ptr::null_mut();
+    let status = unsafe {
+        cagecast_skeleton_create(
+            joints.as_ptr(),
+            parents.as_ptr(),
+            rig.len(),
+            ptr::null(),
+            &mut far,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_OK);
+    let mut outside = ptr::null_mut();
+    let status = unsafe {
+        cagecast_cage_build(
+            template.skin,
+            far,
+            template.ends.as_ptr(),
+            template.ends.len(),
+            ptr::null(),
+            None,
+            ptr::null_mut(),
+            &mut outside,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_JOINT_OUTSIDE_SKIN);
+
+    // Weights undefined far beyond f64 range; a cage position that is not finite.
+    let distant = [0.0, 1.0, 0.0, 1e300, 1e300, 1e300];
+    let mut binding = ptr::null_mut();
+    let status = unsafe {
+        cagecast_binding_create(
+            cage,
+            distant.as_ptr(),
+            2,
+            None,
+            ptr::null_mut(),
+            &mut binding,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_WEIGHTS_UNDEFINED);
+    let status = unsafe {
+        cagecast_binding_create(
+            cage,
+            distant.as_ptr(),
+            1,
+            None,
+            ptr::null_mut(),
+            &mut binding,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_OK);
+    let vertices = unsafe { cagecast_cage_vertex_count(cage) };
+    let mut positions = vec![0.0; 3 * vertices];
+    unsafe { cagecast_cage_copy_positions(cage, positions.as_mut_ptr(), positions.len()) };
+    positions[7] = f64::INFINITY;
+    let mut out = [0.0; 3];
+    let status = unsafe {
+        cagecast_binding_deform_positions(
+            binding,
+            positions.as_ptr(),
+            vertices,
+            out.as_mut_ptr(),
+            3,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_MALFORMED_CAGE);
+    unsafe {
+        cagecast_binding_free(binding);
+        cagecast_skeleton_free(far);
+        cagecast_mesh_free(ring);
+        cagecast_cage_free(cage);
+    }
+    free(template);
+}
+
+fn bind_host_cage(
+    positions: &[f64],
+    triangles: &[u32],
+    points: &[f64],
+) -> (cagecast_status, *mut cagecast_binding) {
+    let mut binding = ptr::null_mut();
+    let status = unsafe {
+        cagecast_binding_create_for_cage(
+            positions.as_ptr(),
+            positions.len() / 3,
+            triangles.as_ptr(),
+            triangles.len() / 3,
+            points.as_ptr(),
+            points.len() / 3,
+            None,
+            ptr::null_mut(),
+            &mut binding,
+        )
+    };
+    (status, binding)
+}
+
+/// All weight rows of a binding.
+fn weights_of(binding: *const cagecast_binding) -> Vec<f64> {
+    let points = unsafe { cagecast_binding_point_count(binding) };
+    let n = unsafe { cagecast_binding_cage_vertex_count(binding) };
+    let indices: Vec<u32> = (0..points as u32).collect();
+    let mut weights = vec![0.0; points * n];
+    let status = unsafe {
+        cagecast_binding_copy_weights(
+            binding,
+            indices.as_ptr(),
+            indices.len(),
+            weights.as_mut_ptr(),
+            weights.len(),
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_OK, "{}", last_error());
+    weights
+}
+
+#[test]
+fn a_host_cage_binds_exactly_like_the_built_cage_and_weights_read_back() {
+    let template = handles("template");
+    let cage = build(&template, (8, 4, 2));
+    let vertices = unsafe { cagecast_cage_vertex_count(cage) };
+    let triangle_count = unsafe { cagecast_cage_triangle_count(cage) };
+    let mut positions = vec![0.0; 3 * vertices];
+    let mut triangles = vec![0u32; 3 * triangle_count];
+    unsafe {
+        cagecast_cage_copy_positions(cage, positions.as_mut_ptr(), positions.len());
+        cagecast_cage_copy_triangles(cage, triangles.as_mut_ptr(), triangles.len());
+    }
+    let points: Vec<f64> = (0..200)
+        .flat_map(|i| [0.1, -2.0 + 0.03 * i as f64, 0.05])
+        .collect();
+    let mut built = ptr::null_mut();
+    let status = unsafe {
+        cagecast_binding_create(
+            cage,
+            points.as_ptr(),
+            200,
+            None,
+            ptr::null_mut(),
+            &mut built,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_OK);
+    let (status, hosted) = bind_host_cage(&positions, &triangles, &points);
+    assert_eq!(status, cagecast_status::CAGECAST_OK, "{}", last_error());
+
+    let (from_built, from_host) = (weights_of(built), weights_of(hosted));
+    assert_eq!(from_built.len(), 200 * vertices);
+    assert_eq!(from_built, from_host, "the same weights bit for bit");
+    let mut deformed = [vec![0.0; 600], vec![0.0; 600]];
+    for (binding, out) in [built, hosted].into_iter().zip(&mut deformed) {
+        let status = unsafe { cagecast_binding_deform(binding, cage, out.as_mut_ptr(), 600) };
+        assert_eq!(status, cagecast_status::CAGECAST_OK, "{}", last_error());
+    }
+    assert_eq!(deformed[0], deformed[1], "the same deformation bit for bit");
+    let mut worst = 0.0f64;
+    for row in from_host.chunks_exact(vertices) {
+        worst = worst.max((row.iter().sum::<f64>() - 1.0).abs());
+    }
+    assert!(
+        worst <= 1e-12,
+        "rows sum to 1 within 1e-12, worst {worst:e}"
+    );
+    // The rows reproduce the deformation: sum_i w_i c_i.
+    let row = &from_host[57 * vertices..58 * vertices];
+    for axis in 0..3 {
+        let value: f64 = row
+            .iter()
+            .enumerate()
+            .map(|(i, w)| w * positions[3 * i + axis])
+            .sum();
+        assert!(
+            (value - deformed[1][3 * 57 + axis]).abs() <= 1e-12,
+            "axis {axis}"
+        );
+    }
+
+    let mut short = vec![0.0; vertices];
+    let bad = [3u32, 200];
+    let status = unsafe {
+        cagecast_binding_copy_weights(hosted, bad.as_ptr(), 2, short.as_mut_ptr(), 2 * vertices)
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_INVALID_ARGUMENT);
+    assert!(
+        last_error().contains("point_indices[1] is 200"),
+        "{}",
+        last_error()
+    );
+    let status = unsafe {
+        cagecast_binding_copy_weights(hosted, bad.as_ptr(), 1, short.as_mut_ptr(), vertices - 1)
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_BUFFER_TOO_SMALL);
+    unsafe {
+        cagecast_binding_free(built);
+        cagecast_binding_free(hosted);
+        cagecast_cage_free(cage);
+    }
+    free(template);
+}
+
+#[test]
+fn a_host_cage_that_is_open_non_manifold_or_inside_out_gets_its_own_status() {
+    let points = [0.2, 0.2, 0.2];
+    let (status, binding) = bind_host_cage(&TETRA_POSITIONS, &TETRA, &points);
+    assert_eq!(status, cagecast_status::CAGECAST_OK, "{}", last_error());
+    unsafe { cagecast_binding_free(binding) };
+
+    let status_of = |triangles: &[u32]| {
+        let (status, binding) = bind_host_cage(&TETRA_POSITIONS, triangles, &points);
+        assert!(binding.is_null(), "no binding on failure");
+        (status, last_error())
+    };
+    let (status, message) = status_of(&TETRA[..9]);
+    assert_eq!(
+        status,
+        cagecast_status::CAGECAST_HOST_CAGE_OPEN,
+        "{message}"
+    );
+    assert!(message.starts_with("host cage:"), "{message}");
+    let mut doubled = TETRA.to_vec();
+    doubled.extend_from_slice(&[0, 2, 1]);
+    assert_eq!(
+        status_of(&doubled).0,
+        cagecast_status::CAGECAST_HOST_CAGE_NON_MANIFOLD
+    );
+    let mut one_flipped = TETRA;
+    one_flipped.swap(1, 2);
+    assert_eq!(
+        status_of(&one_flipped).0,
+        cagecast_status::CAGECAST_HOST_CAGE_INCONSISTENT_ORIENTATION
+    );
+    let mut inside_out = TETRA;
+    inside_out.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
+    let (status, message) = status_of(&inside_out);
+    assert_eq!(status, cagecast_status::CAGECAST_HOST_CAGE_INSIDE_OUT);
+    assert!(message.contains("inward"), "{message}");
+    let mut past = TETRA;
+    past[4] = 9;
+    assert_eq!(status_of(&past).0, cagecast_status::CAGECAST_MALFORMED_CAGE);
 }

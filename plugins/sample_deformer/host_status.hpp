@@ -7,6 +7,7 @@
 
 namespace sample_deformer {
 
+// - a library that cannot serve the header the plug-in was built with -> HOST_FAILURE
 // - problems with the caller's values (meshes, rigs, options, sizes) -> HOST_INVALID_PARAMETER
 // - a named joint that does not exist                                -> HOST_NOT_FOUND
 // - geometry the method cannot handle (a joint outside the skin, a
@@ -20,6 +21,7 @@ inline host_status host_status_of(cagecast_status status) noexcept {
         case CAGECAST_OK:
             return HOST_SUCCESS;
         case CAGECAST_UNKNOWN_END_JOINT:
+        case CAGECAST_JOINT_NOT_FOUND:
             return HOST_NOT_FOUND;
         case CAGECAST_CANCELLED:
             return HOST_INTERRUPTED;
@@ -43,12 +45,17 @@ inline host_status host_status_of(cagecast_status status) noexcept {
         case CAGECAST_NON_FINITE_POINT:
         case CAGECAST_EMPTY_POINTS:
         case CAGECAST_MALFORMED_CAGE:
+        case CAGECAST_HOST_CAGE_OPEN:
+        case CAGECAST_HOST_CAGE_NON_MANIFOLD:
+        case CAGECAST_HOST_CAGE_INCONSISTENT_ORIENTATION:
+        case CAGECAST_HOST_CAGE_INSIDE_OUT:
             return HOST_INVALID_PARAMETER;
         case CAGECAST_JOINT_OUTSIDE_SKIN:
         case CAGECAST_RAY_MISSED_SKIN:
         case CAGECAST_NOT_GENUS_ZERO:
         case CAGECAST_SPHERE_MAP_FAILED:
         case CAGECAST_WEIGHTS_UNDEFINED:
+        case CAGECAST_VERSION_MISMATCH:
         case CAGECAST_INTERNAL_ERROR:
             return HOST_FAILURE;
     }

@@ -1,4 +1,5 @@
-//! `cagecast_status`: one result code for every call; codes are never reused.
+//! `cagecast_status`: one result code for every call; codes are never reused. The type is a
+//! 32-bit signed integer in the header (`#[repr(i32)]`), whatever the C compiler's enum width.
 
 use crate::cage::CageError;
 use crate::mesh::MeshError;
@@ -11,7 +12,7 @@ use crate::Error;
 /// Result of every fallible cagecast call. `CAGECAST_OK` is 0; every other code has a
 /// message from `cagecast_last_error()` on the calling thread that names the offending element.
 #[allow(non_camel_case_types)]
-#[repr(C)]
+#[repr(i32)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum cagecast_status {
     CAGECAST_OK = 0,
@@ -21,6 +22,11 @@ pub enum cagecast_status {
     CAGECAST_INVALID_ARGUMENT = 2,
     /// An output buffer is smaller than the documented size.
     CAGECAST_BUFFER_TOO_SMALL = 3,
+    /// The loaded library is not compatible with the header the host was compiled against
+    /// (`cagecast_version_check`): another major version, or an older minor one.
+    CAGECAST_VERSION_MISMATCH = 4,
+    /// No joint of the skeleton has the name asked for (`cagecast_skeleton_find_joint`).
+    CAGECAST_JOINT_NOT_FOUND = 5,
     /// The mesh has no faces, or face counts and indices disagree, or a face has < 3 corners.
     CAGECAST_MALFORMED_MESH = 10,
     /// A face uses a vertex index past the end of the positions.
@@ -68,6 +74,15 @@ pub enum cagecast_status {
     CAGECAST_MALFORMED_CAGE = 63,
     /// Mean value weights are undefined at a point (far beyond f64 range from the cage).
     CAGECAST_WEIGHTS_UNDEFINED = 64,
+    /// A cage handed in by the host has boundary edges (it must be closed).
+    CAGECAST_HOST_CAGE_OPEN = 65,
+    /// An edge of a cage handed in by the host is shared by more than two triangles.
+    CAGECAST_HOST_CAGE_NON_MANIFOLD = 66,
+    /// Neighbouring triangles of a cage handed in by the host disagree in orientation.
+    CAGECAST_HOST_CAGE_INCONSISTENT_ORIENTATION = 67,
+    /// A cage handed in by the host is consistently oriented but inside out (its triangles
+    /// face inward: negative enclosed volume); reverse every triangle.
+    CAGECAST_HOST_CAGE_INSIDE_OUT = 68,
     /// The progress callback returned false; no output was produced.
     CAGECAST_CANCELLED = 90,
     /// An internal error was caught at the API boundary; please report it with the input.
@@ -166,6 +181,8 @@ impl cagecast_status {
             CAGECAST_NULL_ARGUMENT => "CAGECAST_NULL_ARGUMENT",
             CAGECAST_INVALID_ARGUMENT => "CAGECAST_INVALID_ARGUMENT",
             CAGECAST_BUFFER_TOO_SMALL => "CAGECAST_BUFFER_TOO_SMALL",
+            CAGECAST_VERSION_MISMATCH => "CAGECAST_VERSION_MISMATCH",
+            CAGECAST_JOINT_NOT_FOUND => "CAGECAST_JOINT_NOT_FOUND",
             CAGECAST_MALFORMED_MESH => "CAGECAST_MALFORMED_MESH",
             CAGECAST_INDEX_OUT_OF_RANGE => "CAGECAST_INDEX_OUT_OF_RANGE",
             CAGECAST_NON_FINITE_VERTEX => "CAGECAST_NON_FINITE_VERTEX",
@@ -189,19 +206,27 @@ impl cagecast_status {
             CAGECAST_EMPTY_POINTS => "CAGECAST_EMPTY_POINTS",
             CAGECAST_MALFORMED_CAGE => "CAGECAST_MALFORMED_CAGE",
             CAGECAST_WEIGHTS_UNDEFINED => "CAGECAST_WEIGHTS_UNDEFINED",
+            CAGECAST_HOST_CAGE_OPEN => "CAGECAST_HOST_CAGE_OPEN",
+            CAGECAST_HOST_CAGE_NON_MANIFOLD => "CAGECAST_HOST_CAGE_NON_MANIFOLD",
+            CAGECAST_HOST_CAGE_INCONSISTENT_ORIENTATION => {
+                "CAGECAST_HOST_CAGE_INCONSISTENT_ORIENTATION"
+            }
+            CAGECAST_HOST_CAGE_INSIDE_OUT => "CAGECAST_HOST_CAGE_INSIDE_OUT",
             CAGECAST_CANCELLED => "CAGECAST_CANCELLED",
             CAGECAST_INTERNAL_ERROR => "CAGECAST_INTERNAL_ERROR",
         }
     }
 
     /// All codes, for `cagecast_status_name` lookups by number.
-    pub const ALL: [cagecast_status; 29] = {
+    pub const ALL: [cagecast_status; 35] = {
         use cagecast_status::*;
         [
             CAGECAST_OK,
             CAGECAST_NULL_ARGUMENT,
             CAGECAST_INVALID_ARGUMENT,
             CAGECAST_BUFFER_TOO_SMALL,
+            CAGECAST_VERSION_MISMATCH,
+            CAGECAST_JOINT_NOT_FOUND,
             CAGECAST_MALFORMED_MESH,
             CAGECAST_INDEX_OUT_OF_RANGE,
             CAGECAST_NON_FINITE_VERTEX,
@@ -225,6 +250,10 @@ impl cagecast_status {
             CAGECAST_EMPTY_POINTS,
             CAGECAST_MALFORMED_CAGE,
             CAGECAST_WEIGHTS_UNDEFINED,
+            CAGECAST_HOST_CAGE_OPEN,
+            CAGECAST_HOST_CAGE_NON_MANIFOLD,
+            CAGECAST_HOST_CAGE_INCONSISTENT_ORIENTATION,
+            CAGECAST_HOST_CAGE_INSIDE_OUT,
             CAGECAST_CANCELLED,
             CAGECAST_INTERNAL_ERROR,
         ]
