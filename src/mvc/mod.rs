@@ -36,10 +36,14 @@
 //! 1e-12 edge lengths; weights agree with a literal transcription of Ju's pseudocode to
 //! 2e-12 where that transcription is itself accurate.
 //!
+//! Points off every edge of an octahedron and of the star cage by 1e-6 down to 1e-14
+//! diagonals, on both sides, reproduce to 1e-12 of the diagonal and keep the edge's
+//! weights to 1e-9 plus their own slope (`points_off_every_edge_reproduce_on_both_sides`).
+//!
 //! Known limits: the cage must be closed and consistently oriented (checked). Points
-//! within 1e-12 of the cage diagonal of a vertex or a face snap to its interpolation, and a
-//! triangle whose plane passes that close to a point outside it is skipped, so results may
-//! jump by that much. Accuracy decays for points far outside the cage (relative
+//! within 1e-12 of the cage diagonal of a vertex or of a triangle (inside, edge or corner)
+//! snap to its interpolation, and a triangle whose plane passes within 1e-15 of a point
+//! not on it is skipped, so results may jump by that much. Accuracy decays for points far outside the cage (relative
 //! reproduction 1e-12 at 20 diagonals, 1e-9 at 200). Coordinates beyond about 1e150
 //! overflow. The single-point [`MvcCage::weights`] runs a whole SIMD group, so batch calls
 //! are four times cheaper per point. An AVX-512 build of the kernel was 25% faster but needs

@@ -18,13 +18,15 @@
 //! * Ju's on-face test `pi - h < eps` is not used as is: above a face interior at height
 //!   `delta` the half perimeter deficit `pi - h` shrinks like `delta^2`, so the test either
 //!   snaps points as far as `sqrt(eps)` edge lengths away (error up to `sqrt(eps)`) or never
-//!   fires above rounding. A point snaps to a face instead when its distance to the face's
-//!   plane is at most [`FACE_SNAP_TOLERANCE`](super::FACE_SNAP_TOLERANCE) times the cage
-//!   diagonal *and* its projection lies inside the triangle (signed barycentrics >= -1e-12):
-//!   the plane test alone is not an on-face test, since a non-convex cage has points in the
-//!   plane of a face but outside it. Such a triangle is skipped (Ju's `|s_i| <= eps,
-//!   continue`): its exact contribution tends to zero linearly with the distance to the
-//!   plane, so skipping costs at most that distance in reproduction.
+//!   fires above rounding. One rule says instead whether a point is on the surface: when
+//!   the plane of a triangle passes within [`FACE_SNAP_TOLERANCE`](super::FACE_SNAP_TOLERANCE)
+//!   times the cage diagonal of the point, the point's closest point on the closed
+//!   triangle (inside, on an edge or at a corner) is found; if that is as close, the point
+//!   snaps to it and gets its barycentrics, else the point is in the plane outside the
+//!   triangle, which is skipped (Ju's `|s_i| <= eps, continue`): its exact contribution
+//!   tends to zero linearly with the distance to the plane. A plane test with a projection
+//!   test alone is not an on-surface test: next to an edge whose projection falls just
+//!   outside both faces it skipped both faces and gave weights wrong by up to 45.
 //! * When the spherical triangle is flattened (a corner angle sine `s_i` below 1e-3, the
 //!   point near the triangle's plane) and the point is outside the triangle, the numerator
 //!   of the general formula is a difference of nearly equal terms and loses accuracy like
@@ -44,6 +46,7 @@
 
 use super::cage::{KernelTriangle, MvcCage, TRIANGLE_BLOCK};
 use super::MvcError;
+use crate::raycast::closest_point_triangle::{closest_point_weights, interpolate};
 use glam::DVec3;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, FRAC_PI_8, PI};
 
@@ -54,11 +57,14 @@ type Lanes = [f64; LANES];
 
 /// A spherical triangle whose smallest corner angle sine is below this counts as flattened.
 const FLATTENED_SINE: f64 = 1e-3;
+/// A triangle whose plane passes within this fraction of the face tolerance of a point
+/// that is not on it is skipped: the point is then at least a thousand times farther from
+/// the triangle than from its plane, so the triangle's spherical image, and with it the
+/// contribution the skip drops, is a sliver narrower than a thousandth of a radian.
+const SKIP_HEIGHT: f64 = 1e-3;
 /// The flattened-outside formula is used only when `sin h` and the two other
 /// `sin(h - theta_k)` exceed this fraction of the largest arc (they divide).
 const OUTSIDE_FORMULA_FLOOR: f64 = 1e-3;
-/// A projection counts as inside a triangle when no barycentric is below minus this.
-const INSIDE_TOLERANCE: f64 = 1e-12;
 
 /// One value per lane, each computed by `f(lane)`: written this way, one operation across
 /// all lanes at a time, the compiler turns each into one vector instruction.
@@ -459,10 +465,12 @@ impl MvcCage {
         let offsets = triangle.corners.map(|c| self.positions[c as usize] - point);
         let height = offsets[0].dot(normal);
         if height.abs() <= self.face_tolerance {
-            return match projected_barycentrics(&offsets, normal) {
-                Some(barycentric) => Flattened::OnFace(barycentric),
-                None => Flattened::Skip,
-            };
+            if let Some(barycentric) = self.snapped(triangle, point) {
+                return Flattened::OnFace(barycentric);
+            }
+            if height.abs() <= SKIP_HEIGHT * self.face_tolerance {
+                return Flattened::Skip;
+            }
         }
         // det[u_0, u_1, u_2] from positions: 2 area * height / (d_0 d_1 d_2), accurate to
         // rounding even for small or distant triangles.
@@ -475,6 +483,19 @@ impl MvcCage {
             Some(twice_lambda) => Flattened::Weights(twice_lambda),
             None => Flattened::General,
         }
+    }
+}
+
+impl MvcCage {
+    /// The one rule for points on the surface: a point within the face tolerance of the
+    /// closed triangle (its inside, an edge or a corner) snaps to its closest point there,
+    /// whose barycentrics are its weights. The faces at an edge give the same closest point,
+    /// so a point near an edge is never "near both planes but on neither face".
+    fn snapped(&self, triangle: &KernelTriangle, point: DVec3) -> Option<[f64; 3]> {
+        let corners = triangle.corners.map(|c| self.positions[c as usize]);
+        let barycentric = closest_point_weights(point, &corners);
+        (interpolate(&corners, barycentric).distance(point) <= self.face_tolerance)
+            .then_some(barycentric)
     }
 }
 
@@ -635,15 +656,6 @@ fn write_row<W: RowWeight>(capture: Capture, sums: &[Lanes], lane: usize, row: &
             finite
         }
     }
-}
-
-/// Barycentric coordinates of the point's projection onto the triangle's plane, from the
-/// corner offsets `v_k - x` and the unit normal; `None` if the projection is outside.
-fn projected_barycentrics(offsets: &[DVec3; 3], normal: DVec3) -> Option<[f64; 3]> {
-    let areas = [0, 1, 2].map(|k| offsets[(k + 1) % 3].cross(offsets[(k + 2) % 3]).dot(normal));
-    let total = areas[0] + areas[1] + areas[2];
-    let inside = total > 0.0 && areas.iter().all(|&a| a >= -INSIDE_TOLERANCE * total);
-    inside.then(|| areas.map(|a| a / total))
 }
 
 /// `2 lambda_i` of a flattened spherical triangle seen from outside its plane, to rounding.

@@ -766,3 +766,123 @@ fn template_skin_as_a_cage_reproduces_muscle_points() {
         "worst reproduction {worst:e} of the diagonal"
     );
 }
+
+/// The octahedron with its vertices at the unit axis points, in the order +x, -x, +y, -y,
+/// +z, -z, its triangles oriented outwards.
+fn octahedron() -> TestCage {
+    let positions = vec![
+        DVec3::X,
+        -DVec3::X,
+        DVec3::Y,
+        -DVec3::Y,
+        DVec3::Z,
+        -DVec3::Z,
+    ];
+    let mut triangles = Vec::new();
+    for (x, y) in [(0u32, 2u32), (2, 1), (1, 3), (3, 0)] {
+        triangles.push([x, y, 4]);
+        triangles.push([y, x, 5]);
+    }
+    TestCage {
+        positions,
+        triangles,
+    }
+}
+
+/// Every edge of `cage` with its two triangles' third corners: `(a, b, c_left, c_right)`.
+fn edges_with_faces(cage: &TestCage) -> Vec<(usize, usize, DVec3, DVec3)> {
+    let mut faces = std::collections::HashMap::new();
+    for t in &cage.triangles {
+        for k in 0..3 {
+            faces.insert((t[k], t[(k + 1) % 3]), t[(k + 2) % 3]);
+        }
+    }
+    let mut edges = Vec::new();
+    for (&(a, b), &c) in &faces {
+        if a < b {
+            let other = faces[&(b, a)];
+            edges.push((
+                a as usize,
+                b as usize,
+                cage.positions[c as usize],
+                cage.positions[other as usize],
+            ));
+        }
+    }
+    edges.sort_by_key(|e| (e.0, e.1));
+    edges
+}
+
+/// Worst reproduction (fraction of the diagonal) and worst weight error against the edge's
+/// interpolation, over points moved off a point `s` along edge `[a, b]` by `offset`
+/// diagonals along the bisector of the two faces' outward normals, both sides.
+fn worst_near_edges(cage: &TestCage, along: f64, offset: f64) -> (f64, f64) {
+    let mut evaluator = Evaluator::new(cage);
+    let diagonal = cage.diagonal();
+    let (mut reproduction, mut weight) = (0.0f64, 0.0f64);
+    for (a, b, left, right) in edges_with_faces(cage) {
+        let (pa, pb) = (cage.positions[a], cage.positions[b]);
+        let n_left = (pb - pa).cross(left - pa).normalize();
+        let n_right = (pa - pb).cross(right - pb).normalize();
+        let bisector = (n_left + n_right).normalize();
+        let on_edge = pa.lerp(pb, along);
+        for side in [1.0, -1.0] {
+            let x = on_edge + bisector * (side * offset * diagonal);
+            let (error, sum) = evaluator.errors(x);
+            assert!(sum <= 1e-12, "weights sum off by {sum:e} at {x}");
+            reproduction = reproduction.max(error / diagonal);
+            let w = evaluator.eval(x);
+            let mut expected = vec![0.0; w.len()];
+            expected[a] = 1.0 - along;
+            expected[b] = along;
+            let off = w
+                .iter()
+                .zip(&expected)
+                .map(|(w, e)| (w - e).abs())
+                .fold(0.0, f64::max);
+            weight = weight.max(off);
+        }
+    }
+    (reproduction, weight)
+}
+
+/// The minimal case: (0.5, 0.5, 0) moved by 3e-12 along (1, 1, 0) / sqrt 2 lies
+/// within 1e-12 diagonals of both faces' planes, projecting just outside both faces.
+#[test]
+fn a_point_just_outside_an_octahedron_edge_gets_the_edge_weights() {
+    let cage = octahedron();
+    let mut evaluator = Evaluator::new(&cage);
+    let outward = DVec3::new(1.0, 1.0, 0.0).normalize();
+    for side in [1.0, -1.0] {
+        let x = DVec3::new(0.5, 0.5, 0.0) + outward * (side * 3e-12);
+        let w = evaluator.eval(x).to_vec();
+        let expected = [0.5, 0.0, 0.5, 0.0, 0.0, 0.0];
+        for (w, e) in w.iter().zip(expected) {
+            assert!((w - e).abs() <= 1e-9, "weights {w:?} at {x}");
+        }
+    }
+}
+
+/// Every edge of the octahedron and of the non-convex star cage (convex and concave
+/// edges), points moved off the edge's midpoint along the faces' normal bisector by 1e-6
+/// down to 1e-14 diagonals, outside and inside: they reproduce to 1e-9 of the diagonal,
+/// and the weights stay within 1e-9 (plus 100 times the offset, the weights' own slope)
+/// of the edge's interpolation.
+#[test]
+fn points_off_every_edge_reproduce_on_both_sides() {
+    for (name, cage) in [("octahedron", octahedron()), ("star", star_cage())] {
+        for exponent in 6..=14 {
+            let offset = 10f64.powi(-exponent);
+            let (reproduction, weight) = worst_near_edges(&cage, 0.5, offset);
+            assert!(
+                reproduction <= 1e-9 && weight <= 1e-9 + 100.0 * offset,
+                "{name} at {offset:e} diagonals: reproduction {reproduction:e}, weights off by {weight:e}"
+            );
+        }
+        let (reproduction, weight) = worst_near_edges(&cage, 0.5, 0.0);
+        assert!(
+            reproduction <= 1e-12 && weight <= 1e-9,
+            "{name} on its edges"
+        );
+    }
+}

@@ -9,7 +9,7 @@
 //! - Closest points: Ericson's exact point-triangle method with best-first pruning.
 //! - Inside test: generalized winding number, hierarchical (Barill et al. 2018).
 
-mod closest_point_triangle;
+pub(crate) mod closest_point_triangle;
 mod ray_triangle;
 mod winding_number;
 
