@@ -83,7 +83,9 @@ impl cagecast_status {
                 MeshError::Empty
                 | MeshError::FaceCountsMismatch { .. }
                 | MeshError::FaceTooSmall { .. }
-                | MeshError::TooLarge { .. } => CAGECAST_MALFORMED_MESH,
+                | MeshError::TooLarge { .. }
+                | MeshError::CoordinateOutOfRange { .. }
+                | MeshError::TooSmall { .. } => CAGECAST_MALFORMED_MESH,
                 MeshError::IndexOutOfRange { .. } => CAGECAST_INDEX_OUT_OF_RANGE,
                 MeshError::NonFiniteVertex { .. } => CAGECAST_NON_FINITE_VERTEX,
                 MeshError::DegenerateFace { .. } => CAGECAST_DEGENERATE_FACE,

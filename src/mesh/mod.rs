@@ -35,6 +35,15 @@ pub enum MeshError {
     NonFiniteVertex {
         vertex: usize,
     },
+    /// A coordinate beyond [`MAX_COORDINATE`] in magnitude.
+    CoordinateOutOfRange {
+        vertex: usize,
+        value: f64,
+    },
+    /// A bounding box diagonal below [`MIN_DIAGONAL`].
+    TooSmall {
+        diagonal: f64,
+    },
     DegenerateFace {
         face: usize,
     },
@@ -76,6 +85,14 @@ impl std::fmt::Display for MeshError {
             MeshError::NonFiniteVertex { vertex } => {
                 write!(f, "vertex {vertex} has a non-finite coordinate (NaN or infinity)")
             }
+            MeshError::CoordinateOutOfRange { vertex, value } => write!(
+                f,
+                "vertex {vertex} has a coordinate of {value:e}, beyond the supported range of +-{MAX_COORDINATE:e}; scale the mesh down"
+            ),
+            MeshError::TooSmall { diagonal } => write!(
+                f,
+                "mesh is only {diagonal:e} across (bounding box diagonal), below the supported {MIN_DIAGONAL:e}; scale the mesh up"
+            ),
             MeshError::DegenerateFace { face } => {
                 write!(f, "face {face} is degenerate (zero area or a repeated vertex)")
             }
@@ -264,18 +281,36 @@ fn check_faces(
     Ok(())
 }
 
-/// Only vertices that some face uses must be finite; stray unused vertices are ignored.
+/// Coordinates beyond this magnitude are refused: the size-relative tolerances square
+/// lengths (a diagonal of 1e154 squared overflows) and the ray tree stores f32.
+pub const MAX_COORDINATE: f64 = 1e15;
+/// Meshes whose bounding box diagonal is below this are refused, for the same reasons at
+/// the other end (squares of 1e-300 underflow to zero, f32 to subnormals).
+pub const MIN_DIAGONAL: f64 = 1e-12;
+
+/// Only vertices that some face uses must be finite and in range; stray unused vertices
+/// are ignored. A mesh too large or too small is named as such, never as a degenerate face.
 fn check_positions(positions: &[DVec3], face_indices: &[u32]) -> Result<(), MeshError> {
     let mut used = vec![false; positions.len()];
     face_indices.iter().for_each(|&i| used[i as usize] = true);
-    match positions
-        .iter()
-        .enumerate()
-        .find(|(i, p)| used[*i] && !p.is_finite())
-    {
-        Some((vertex, _)) => Err(MeshError::NonFiniteVertex { vertex }),
-        None => Ok(()),
+    let used_positions = || positions.iter().enumerate().filter(|(i, _)| used[*i]);
+    if let Some((vertex, _)) = used_positions().find(|(_, p)| !p.is_finite()) {
+        return Err(MeshError::NonFiniteVertex { vertex });
     }
+    if let Some((vertex, p)) =
+        used_positions().find(|(_, p)| p.abs().max_element() > MAX_COORDINATE)
+    {
+        let value = [p.x, p.y, p.z]
+            .into_iter()
+            .fold(0.0, |a: f64, c| if c.abs() > a.abs() { c } else { a });
+        return Err(MeshError::CoordinateOutOfRange { vertex, value });
+    }
+    let (lo, hi) = bounds(used_positions().map(|(_, p)| *p));
+    let diagonal = (hi - lo).length();
+    if diagonal < MIN_DIAGONAL {
+        return Err(MeshError::TooSmall { diagonal });
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -295,6 +330,41 @@ mod tests {
         assert!(!mesh.was_turned_outward());
         assert!((signed_volume(mesh.positions(), mesh.triangles()) - 1.0).abs() < 1e-12);
         assert!((mesh.diagonal() - 3f64.sqrt()).abs() < 1e-12);
+    }
+
+    /// One far vertex, or the whole skin scaled far up or down, is named as what it is,
+    /// never as "face 0 is degenerate".
+    #[test]
+    fn out_of_range_scales_are_named_not_called_degenerate() {
+        let (positions, counts, indices) = cube_quads();
+        let mut far = positions.clone();
+        far[5] = DVec3::new(0.0, 1e200, 0.0);
+        assert_eq!(
+            Mesh::from_polygons(&far, &counts, &indices).unwrap_err(),
+            MeshError::CoordinateOutOfRange {
+                vertex: 5,
+                value: 1e200
+            }
+        );
+        for scale in [1e154, 1e300] {
+            let scaled: Vec<DVec3> = positions
+                .iter()
+                .map(|p| *p * scale + DVec3::ONE * scale)
+                .collect();
+            let error = Mesh::from_polygons(&scaled, &counts, &indices).unwrap_err();
+            assert!(
+                matches!(error, MeshError::CoordinateOutOfRange { vertex: 0, .. }),
+                "{error}"
+            );
+        }
+        let tiny: Vec<DVec3> = positions.iter().map(|p| *p * 1e-300).collect();
+        let error = Mesh::from_polygons(&tiny, &counts, &indices).unwrap_err();
+        assert!(matches!(error, MeshError::TooSmall { .. }), "{error}");
+        assert!(error.to_string().contains("scale the mesh up"));
+        for scale in [1e-6, 1e6, 1e12] {
+            let scaled: Vec<DVec3> = positions.iter().map(|p| *p * scale).collect();
+            Mesh::from_polygons(&scaled, &counts, &indices).unwrap();
+        }
     }
 
     #[test]

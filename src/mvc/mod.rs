@@ -37,7 +37,7 @@
 //! 2e-12 where that transcription is itself accurate.
 //!
 //! Points off every edge of an octahedron and of the star cage by 1e-6 down to 1e-14
-//! diagonals, on both sides, reproduce to 1e-12 of the diagonal and keep the edge's
+//! diagonals, on both sides, reproduce to about 1e-12 of the diagonal and keep the edge's
 //! weights to 1e-9 plus their own slope (`points_off_every_edge_reproduce_on_both_sides`).
 //!
 //! Known limits: the cage must be closed and consistently oriented (checked). Points
