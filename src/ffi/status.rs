@@ -97,7 +97,10 @@ impl cagecast_status {
             Error::Skeleton(e) => match e {
                 SkeletonError::Empty
                 | SkeletonError::LengthMismatch { .. }
-                | SkeletonError::NonFiniteJoint { .. } => CAGECAST_MALFORMED_SKELETON,
+                | SkeletonError::NonFiniteJoint { .. }
+                | SkeletonError::JointOutOfRange { .. }
+                | SkeletonError::AllJointsCoincide { .. }
+                | SkeletonError::DuplicateName { .. } => CAGECAST_MALFORMED_SKELETON,
                 SkeletonError::ParentOutOfRange { .. } => CAGECAST_PARENT_OUT_OF_RANGE,
                 SkeletonError::Cycle { .. } => CAGECAST_SKELETON_CYCLE,
                 SkeletonError::NoRoot | SkeletonError::MultipleRoots { .. } => CAGECAST_ROOT_COUNT,

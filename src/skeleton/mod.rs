@@ -19,6 +19,20 @@ pub enum SkeletonError {
     NonFiniteJoint {
         joint: String,
     },
+    /// A coordinate beyond [`MAX_JOINT_COORDINATE`] in magnitude.
+    JointOutOfRange {
+        joint: String,
+        value: f64,
+    },
+    /// Two or more joints, all at one point: no bone has a length.
+    AllJointsCoincide {
+        joints: usize,
+    },
+    DuplicateName {
+        name: String,
+        first: usize,
+        second: usize,
+    },
     ParentOutOfRange {
         joint: String,
         parent: i64,
@@ -62,6 +76,18 @@ impl std::fmt::Display for SkeletonError {
                 "skeleton has {positions} positions, {parents} parents and {names} names; they must match"
             ),
             SkeletonError::NonFiniteJoint { joint } => write!(f, "joint {joint} has a non-finite position"),
+            SkeletonError::JointOutOfRange { joint, value } => write!(
+                f,
+                "joint {joint} has a coordinate of {value:e}, beyond the supported range of +-{MAX_JOINT_COORDINATE:e}"
+            ),
+            SkeletonError::AllJointsCoincide { joints } => write!(
+                f,
+                "all {joints} joints are at one point, so no bone has a length; give the joints their rest positions"
+            ),
+            SkeletonError::DuplicateName { name, first, second } => write!(
+                f,
+                "joints {first} and {second} (0-based) are both named '{name}'; joint names must be unique"
+            ),
             SkeletonError::ParentOutOfRange { joint, parent, joint_count } => write!(
                 f,
                 "joint {joint} has parent index {parent}, but the skeleton has {joint_count} joints (use -1 for the root)"
@@ -104,14 +130,16 @@ pub struct Skeleton {
 
 impl Skeleton {
     /// Validates joints: `parents[j]` is the parent index of joint `j`, `-1` for the root.
-    /// `names` may be empty, in which case joints are named `joint <index>`.
+    /// `names` may be empty, in which case each joint is named by its 0-based index (`"3"`,
+    /// so messages read "joint 3"). Names must be unique, coordinates within
+    /// [`MAX_JOINT_COORDINATE`], and the joints not all at one point.
     pub fn new(
         positions: &[DVec3],
         parents: &[i64],
         names: Vec<String>,
     ) -> Result<Skeleton, SkeletonError> {
         let names = if names.is_empty() {
-            (0..positions.len()).map(|j| format!("joint {j}")).collect()
+            (0..positions.len()).map(|j| j.to_string()).collect()
         } else {
             names
         };
@@ -130,6 +158,8 @@ impl Skeleton {
                 joint: names[j].clone(),
             });
         }
+        check_range(positions, &names)?;
+        check_unique_names(&names)?;
         let parents = resolve_parents(parents, &names)?;
         check_single_root(&parents, &names)?;
         check_acyclic(&parents, &names)?;
@@ -181,6 +211,48 @@ impl Skeleton {
             })
             .collect()
     }
+}
+
+/// Joint coordinates beyond this magnitude are refused: bone lengths and the distances to
+/// the skin square them (a pelvis at 1e308 overflows), and the ray tree stores f32.
+pub const MAX_JOINT_COORDINATE: f64 = 1e15;
+
+fn check_range(positions: &[DVec3], names: &[String]) -> Result<(), SkeletonError> {
+    if let Some(j) = positions
+        .iter()
+        .position(|p| p.abs().max_element() > MAX_JOINT_COORDINATE)
+    {
+        let p = positions[j];
+        let value = [p.x, p.y, p.z]
+            .into_iter()
+            .fold(0.0f64, |a, c| if c.abs() > a.abs() { c } else { a });
+        return Err(SkeletonError::JointOutOfRange {
+            joint: names[j].clone(),
+            value,
+        });
+    }
+    if positions.len() >= 2 && positions.iter().all(|p| *p == positions[0]) {
+        return Err(SkeletonError::AllJointsCoincide {
+            joints: positions.len(),
+        });
+    }
+    Ok(())
+}
+
+/// Joint names resolve end joints, so two joints may not share one.
+fn check_unique_names(names: &[String]) -> Result<(), SkeletonError> {
+    let mut seen = std::collections::HashMap::with_capacity(names.len());
+    for (joint, name) in names.iter().enumerate() {
+        if let Some(&first) = seen.get(name.as_str()) {
+            return Err(SkeletonError::DuplicateName {
+                name: name.clone(),
+                first,
+                second: joint,
+            });
+        }
+        seen.insert(name.as_str(), joint);
+    }
+    Ok(())
 }
 
 fn resolve_parents(parents: &[i64], names: &[String]) -> Result<Vec<Option<u32>>, SkeletonError> {
@@ -247,6 +319,53 @@ mod tests {
 
     fn names(n: usize) -> Vec<String> {
         (0..n).map(|i| format!("j{i}")).collect()
+    }
+
+    #[test]
+    fn duplicate_joint_names_are_refused_naming_both() {
+        let error = Skeleton::new(
+            &[DVec3::ZERO, DVec3::Y, DVec3::X],
+            &[-1, 0, 0],
+            vec!["root".into(), "hand".into(), "hand".into()],
+        )
+        .unwrap_err();
+        assert_eq!(
+            error,
+            SkeletonError::DuplicateName {
+                name: "hand".into(),
+                first: 1,
+                second: 2
+            }
+        );
+        assert!(error.to_string().contains("joints 1 and 2"));
+    }
+
+    #[test]
+    fn unnamed_joints_are_named_by_their_index_once() {
+        let error =
+            Skeleton::new(&[DVec3::ZERO, DVec3::Y, DVec3::X], &[-1, 2, 1], vec![]).unwrap_err();
+        assert_eq!(
+            error.to_string(),
+            "joint 1 is its own ancestor (a cycle of parents)"
+        );
+    }
+
+    #[test]
+    fn far_or_coincident_joints_are_named_as_such() {
+        let far = Skeleton::new(&[DVec3::new(0.0, 1e308, 0.0), DVec3::Y], &[-1, 0], names(2))
+            .unwrap_err();
+        assert_eq!(
+            far,
+            SkeletonError::JointOutOfRange {
+                joint: "j0".into(),
+                value: 1e308
+            }
+        );
+        let one_point = Skeleton::new(&[DVec3::ONE; 3], &[-1, 0, 1], names(3)).unwrap_err();
+        assert_eq!(one_point, SkeletonError::AllJointsCoincide { joints: 3 });
+        assert!(one_point
+            .to_string()
+            .contains("all 3 joints are at one point"));
     }
 
     #[test]
