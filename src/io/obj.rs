@@ -57,7 +57,7 @@ impl std::error::Error for ObjError {}
 /// Parses OBJ text.
 pub fn parse_obj(text: &str) -> Result<PolygonMesh, ObjError> {
     let mut mesh = PolygonMesh::default();
-    for (line_index, raw_line) in text.lines().enumerate() {
+    for (line_index, raw_line) in text_lines(text).enumerate() {
         let line = line_index + 1;
         let content = raw_line.split('#').next().unwrap_or("").trim();
         let mut words = content.split_ascii_whitespace();
@@ -75,10 +75,37 @@ pub fn parse_obj(text: &str) -> Result<PolygonMesh, ObjError> {
     Ok(mesh)
 }
 
-/// Reads and parses an OBJ file; errors name the file.
+/// The lines of `text`, ended by LF, CR LF or a lone CR (old Mac files), without a leading
+/// byte order mark.
+fn text_lines(text: &str) -> impl Iterator<Item = &str> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut rest = Some(text);
+    std::iter::from_fn(move || {
+        let current = rest?;
+        match current.find(['\n', '\r']) {
+            Some(end) => {
+                let skip = if current[end..].starts_with("\r\n") {
+                    2
+                } else {
+                    1
+                };
+                rest = Some(&current[end + skip..]).filter(|r| !r.is_empty());
+                Some(&current[..end])
+            }
+            None => {
+                rest = None;
+                Some(current)
+            }
+        }
+    })
+}
+
+/// Reads and parses an OBJ file; errors name the file. Bytes that are not UTF-8 (a Latin-1
+/// comment, say) are read as U+FFFD: harmless in comments and names, and a number or
+/// index holding one is reported with its line.
 pub fn read_obj(path: &std::path::Path) -> Result<PolygonMesh, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    parse_obj(&text).map_err(|e| format!("{}: {e}", path.display()))
+    let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    parse_obj(&String::from_utf8_lossy(&bytes)).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 fn parse_position<'a>(
@@ -224,6 +251,40 @@ pub fn triangles_to_polygons(positions: &[DVec3], triangles: &[[u32; 3]]) -> Pol
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn read_bytes(name: &str, bytes: &[u8]) -> Result<PolygonMesh, String> {
+        let folder = std::env::temp_dir().join(format!("cagecast-obj-{}", std::process::id()));
+        std::fs::create_dir_all(&folder).unwrap();
+        let path = folder.join(name);
+        std::fs::write(&path, bytes).unwrap();
+        let result = read_obj(&path);
+        std::fs::remove_file(&path).unwrap();
+        result
+    }
+
+    #[test]
+    fn a_latin1_byte_in_a_comment_is_harmless_and_elsewhere_names_its_line() {
+        let mesh = read_bytes(
+            "latin1.obj",
+            b"# caf\xe9\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+        )
+        .unwrap();
+        assert_eq!(mesh.face_counts, vec![3]);
+        let error = read_bytes("latin1-bad.obj", b"v 0 0 0\nv 1 0 0\xe9\n").unwrap_err();
+        assert!(error.contains("latin1-bad.obj: OBJ line 2:"), "{error}");
+    }
+
+    #[test]
+    fn cr_only_and_crlf_line_endings_are_read_with_their_line_numbers() {
+        for ending in ["\r", "\r\n", "\n"] {
+            let text = ["v 0 0 0", "v 1 0 0", "v 0 1 0", "f 1 2 3", "f 1 2 x"].join(ending);
+            let error = parse_obj(&text).unwrap_err();
+            assert_eq!(error.line, 5, "ending {ending:?}");
+            let mesh = parse_obj(&text[..text.rfind('f').unwrap()]).unwrap();
+            assert_eq!((mesh.positions.len(), mesh.face_counts.len()), (3, 1));
+        }
+        assert_eq!(parse_obj("\u{feff}v 0 0 0\n").unwrap().positions.len(), 1);
+    }
 
     #[test]
     fn fan_triangles_split_the_faces_of_a_range_from_their_first_corner() {

@@ -26,8 +26,10 @@ struct RawJoint {
     position: [f64; 3],
 }
 
-/// Parses skeleton JSON text; errors say which field is wrong.
+/// Parses skeleton JSON text (a leading UTF-8 byte order mark is allowed); errors say
+/// which field is wrong.
 pub fn parse_skeleton_json(text: &str) -> Result<SkeletonFile, String> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let raw: RawFile = serde_json::from_str(text).map_err(|e| format!("skeleton JSON: {e}"))?;
     if let Some(format) = &raw.format {
         if format != "skeleton/v1" {
@@ -66,6 +68,12 @@ mod tests {
         assert_eq!(file.names, vec!["root", "tip"]);
         assert_eq!(file.parents, vec![-1, 0]);
         assert_eq!(file.positions[1], DVec3::new(0.0, 2.0, 2.0));
+    }
+
+    #[test]
+    fn a_utf8_byte_order_mark_is_accepted() {
+        let text = "\u{feff}{\"joints\":[{\"name\":\"root\",\"parent\":-1,\"position\":[0,0,0]}]}";
+        assert_eq!(parse_skeleton_json(text).unwrap().names, vec!["root"]);
     }
 
     #[test]
