@@ -76,8 +76,9 @@ pub extern "C" fn cagecast_repair_options_default() -> cagecast_repair_options {
 impl From<&cagecast_repair_options> for RepairOptions {
     fn from(o: &cagecast_repair_options) -> Self {
         RepairOptions {
-            k_area: (o.k_area >= 0.0).then_some(o.k_area),
-            k_ray: (o.k_ray >= 0.0).then_some(o.k_ray),
+            // Negative means the default; NaN is kept so that validation refuses it.
+            k_area: (!(o.k_area < 0.0)).then_some(o.k_area),
+            k_ray: (!(o.k_ray < 0.0)).then_some(o.k_ray),
             candidates_per_vertex: o.candidates_per_vertex,
             max_deflection_degrees: o.max_deflection_degrees,
             max_iterations: o.max_iterations,
@@ -233,4 +234,18 @@ pub unsafe extern "C" fn cagecast_cage_repair_pair(
         }
         Ok(())
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_nan_weight_from_c_is_refused_not_taken_for_the_default() {
+        let mut options = cagecast_repair_options_default();
+        options.k_area = f64::NAN;
+        assert!(RepairOptions::from(&options).validate().is_err());
+        options.k_area = -1.0;
+        assert_eq!(RepairOptions::from(&options).k_area, None);
+    }
 }

@@ -74,11 +74,18 @@ impl Default for RepairOptions {
     }
 }
 
+/// Largest accepted `k_area` / `k_ray`: beyond it the weighted energy overflows to
+/// infinity on real cages and every move compares equal.
+pub const MAX_ENERGY_WEIGHT: f64 = 1e12;
+
 impl RepairOptions {
     pub fn validate(&self) -> Result<(), String> {
-        let weight_ok = |w: Option<f64>| w.is_none_or(|w| w.is_finite() && w >= 0.0);
-        if !weight_ok(self.k_area) || !weight_ok(self.k_ray) {
-            return Err("repair weights k_A and k_R must be finite and not negative".into());
+        for (name, weight) in [("k_A", self.k_area), ("k_R", self.k_ray)] {
+            if let Some(w) = weight.filter(|w| !(0.0..=MAX_ENERGY_WEIGHT).contains(w)) {
+                return Err(format!(
+                    "repair weight {name} = {w} must be within 0..={MAX_ENERGY_WEIGHT:e}"
+                ));
+            }
         }
         if !(1..=1024).contains(&self.candidates_per_vertex) {
             return Err(format!(

@@ -259,3 +259,28 @@ fn the_template_with_a_handle_bored_through_a_hand_is_not_genus_zero() {
         crate::ffi::cagecast_status::CAGECAST_NOT_GENUS_ZERO
     );
 }
+
+#[test]
+fn repair_weights_that_are_nan_infinite_or_huge_are_refused() {
+    for bad in [f64::NAN, f64::INFINITY, 1e308, -0.5] {
+        for options in [
+            RepairOptions {
+                k_area: Some(bad),
+                ..RepairOptions::default()
+            },
+            RepairOptions {
+                k_ray: Some(bad),
+                ..RepairOptions::default()
+            },
+        ] {
+            let error = options.validate().unwrap_err();
+            assert!(error.contains("must be within"), "{error}");
+        }
+    }
+    let fine = RepairOptions {
+        k_area: Some(0.0),
+        k_ray: Some(1e3),
+        ..RepairOptions::default()
+    };
+    fine.validate().unwrap();
+}
