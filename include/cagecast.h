@@ -38,6 +38,14 @@
 // diagonal.
 #define CAGECAST_SKIN_FIT_DEFAULT_RADIUS 0.02
 
+// Coordinates beyond this magnitude are refused: the size-relative tolerances square
+// lengths (a diagonal of 1e154 squared overflows) and the ray tree stores f32.
+#define MAX_COORDINATE 1e15
+
+// Meshes whose bounding box diagonal is below this are refused, for the same reasons at
+// the other end (squares of 1e-300 underflow to zero, f32 to subnormals).
+#define MIN_DIAGONAL 1e-12
+
 // A point closer than this fraction of the cage's bounding box diagonal to a cage vertex
 // gets that vertex's weight 1.
 #define VERTEX_SNAP_TOLERANCE 1e-12
@@ -46,8 +54,16 @@
 // projecting inside it, gets that triangle's barycentric coordinates.
 #define FACE_SNAP_TOLERANCE 1e-12
 
+// Largest accepted `k_area` / `k_ray`: beyond it the weighted energy overflows to
+// infinity on real cages and every move compares equal.
+#define MAX_ENERGY_WEIGHT 1e12
+
 // Face samples per Metro measure (vertices are sampled too), as in the independent checks.
 #define FIT_FACE_SAMPLES 200000
+
+// Joint coordinates beyond this magnitude are refused: bone lengths and the distances to
+// the skin square them (a pelvis at 1e308 overflows), and the ray tree stores f32.
+#define MAX_JOINT_COORDINATE 1e15
 
 // Result of every fallible cagecast call. `CAGECAST_OK` is 0; every other code has a
 // message from `cagecast_last_error()` on the calling thread that names the offending element.
@@ -352,7 +368,9 @@ enum cagecast_status cagecast_cage_get_stats(const struct cagecast_cage *cage,
 
 // Distances from `point_count` points (xyz triples, e.g. surface samples or the vertices of a
 // mapped mesh) to the nearest point of `surface`. Progress stage "measure".
-// Errors: `CAGECAST_EMPTY_POINTS`, `CAGECAST_NON_FINITE_POINT`, `CAGECAST_CANCELLED`.
+// Errors: `CAGECAST_EMPTY_POINTS`, `CAGECAST_NON_FINITE_POINT`, `CAGECAST_INVALID_ARGUMENT`
+// for a point with a coordinate beyond +-1e15 (its message names the 0-based point),
+// `CAGECAST_CANCELLED`.
 enum cagecast_status cagecast_measure_distance(const double *points,
                                                size_t point_count,
                                                const struct cagecast_mesh *surface,

@@ -22,7 +22,9 @@ pub struct cagecast_distance_stats {
 
 /// Distances from `point_count` points (xyz triples, e.g. surface samples or the vertices of a
 /// mapped mesh) to the nearest point of `surface`. Progress stage "measure".
-/// Errors: `CAGECAST_EMPTY_POINTS`, `CAGECAST_NON_FINITE_POINT`, `CAGECAST_CANCELLED`.
+/// Errors: `CAGECAST_EMPTY_POINTS`, `CAGECAST_NON_FINITE_POINT`, `CAGECAST_INVALID_ARGUMENT`
+/// for a point with a coordinate beyond +-1e15 (its message names the 0-based point),
+/// `CAGECAST_CANCELLED`.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_measure_distance(
     points: *const f64,
@@ -39,6 +41,7 @@ pub unsafe extern "C" fn cagecast_measure_distance(
         if points.is_empty() {
             return Err(crate::mvc::MvcError::EmptyPoints.into());
         }
+        check_in_range(&points)?;
         let stats = with_progress(progress, user_data, |p| {
             one_sided_distance(&points, surface.bvh(), None, &p)
         })?;
@@ -53,4 +56,26 @@ pub unsafe extern "C" fn cagecast_measure_distance(
         };
         Ok(())
     })
+}
+
+/// Distances square coordinate differences: points beyond the range a mesh may have are
+/// refused by name rather than reported as an infinite distance.
+fn check_in_range(points: &[glam::DVec3]) -> Result<(), crate::error::Error> {
+    let limit = crate::mesh::MAX_COORDINATE;
+    match points.iter().position(|p| p.abs().max_element() > limit) {
+        Some(index) => Err(crate::error::Error::Argument(format!(
+            "point {index} (0-based) has a coordinate beyond the supported range of +-{limit:e}"
+        ))),
+        None => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_far_point_is_named_not_called_distance_0() {
+        let points = [glam::DVec3::ZERO, glam::DVec3::new(0.0, 1e300, 0.0)];
+        let error = super::check_in_range(&points).unwrap_err().to_string();
+        assert!(error.contains("point 1 (0-based)"), "{error}");
+    }
 }
