@@ -113,7 +113,7 @@ fn bad_inputs_fail_with_a_message_and_no_output() {
         &nan,
         &data("template.skeleton.json"),
         ENDS,
-        "vertex 0",
+        "vertex 1 has a non-finite coordinate",
     );
     expect_failure(
         "unknown end joint",
@@ -228,4 +228,95 @@ fn retarget_writes_cages_mapped_skin_and_muscles_and_reports_the_skin_fit() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(!refused.exists(), "no output on a refused radius");
+}
+
+fn listing(folder: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(folder)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+/// `cage -o existing.obj --report <under a regular file>` fails before any work, and the
+/// existing cage keeps its bytes; a report path equal to the cage path is refused.
+#[test]
+fn a_bad_report_path_keeps_the_existing_cage_and_leaves_no_stray_file() {
+    let dir = scratch("keep");
+    let cage = dir.join("existing.obj");
+    std::fs::write(&cage, b"earlier cage").unwrap();
+    std::fs::write(dir.join("bad"), b"a regular file").unwrap();
+    let (skin, rig) = (data("template.obj"), data("template.skeleton.json"));
+    for report in [dir.join("bad/report.json"), cage.clone()] {
+        let started = std::time::Instant::now();
+        let out = cage_command(&skin, &rig, ENDS, &cage, &report);
+        assert!(!out.status.success());
+        assert!(
+            started.elapsed().as_secs_f64() < 2.0,
+            "failed only after the work"
+        );
+        assert_eq!(std::fs::read(&cage).unwrap(), b"earlier cage");
+        assert_eq!(listing(&dir), vec!["bad", "existing.obj"]);
+    }
+    let out = cage_command(&skin, &rig, ENDS, &skin, &dir.join("r.json"));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("would overwrite the input"), "{stderr}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `retarget -o <regular file>` and a report that is one of the outputs (an `--embed`
+/// file's name) fail at once; the
+/// earlier results in the folder keep their bytes.
+#[test]
+fn retarget_output_collisions_fail_at_once_and_keep_earlier_results() {
+    let dir = scratch("retarget-keep");
+    let file = dir.join("not_a_folder");
+    std::fs::write(&file, b"x").unwrap();
+    let started = std::time::Instant::now();
+    let out = retarget_command(&file, &[]);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("is not a folder"), "{stderr}");
+    let folder = dir.join("out");
+    std::fs::create_dir(&folder).unwrap();
+    std::fs::write(folder.join("template_cage.obj"), b"earlier").unwrap();
+    let collide = folder.join("template_cage.obj");
+    let embed_named_like_the_report = dir.join("report.json");
+    std::fs::write(&embed_named_like_the_report, b"v 0 0 0").unwrap();
+    let out = retarget_command(
+        &folder,
+        &["--embed", embed_named_like_the_report.to_str().unwrap()],
+    );
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("are the same file"), "{stderr}");
+    assert!(
+        started.elapsed().as_secs_f64() < 2.0,
+        "failed only after the work"
+    );
+    assert_eq!(std::fs::read(&collide).unwrap(), b"earlier");
+    assert_eq!(listing(&folder), vec!["template_cage.obj"]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_negative_density_is_read_as_a_value_and_refused() {
+    let dir = scratch("density");
+    let out = Command::new(env!("CARGO_BIN_EXE_cagecast"))
+        .args(["cage", "--skin"])
+        .arg(data("template.obj"))
+        .arg("--skeleton")
+        .arg(data("template.skeleton.json"))
+        .args(["--end-joints", ENDS, "--density", "-8,8,4", "-o"])
+        .arg(dir.join("cage.obj"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("d_c = -8 must be a positive count"),
+        "{stderr}"
+    );
+    assert_eq!(listing(&dir), Vec::<String>::new());
+    std::fs::remove_dir_all(&dir).unwrap();
 }

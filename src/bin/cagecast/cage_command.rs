@@ -1,8 +1,9 @@
 //! `cagecast cage`: build one character's cage.
 
 use crate::inputs;
+use crate::output_files::{check_outputs, write_all};
 use cagecast::cage::{build_cage_for_rig, Cage};
-use cagecast::io::{obj, write_atomically};
+use cagecast::io::obj;
 use cagecast::mesh::Mesh;
 use cagecast::progress::Progress;
 use cagecast::raycast::TriangleBvh;
@@ -23,7 +24,7 @@ pub struct CageArgs {
     #[arg(long = "end-joints")]
     end_joints: String,
     /// Cage densities d_c,d_b,d_r.
-    #[arg(long, default_value = "8,8,4")]
+    #[arg(long, default_value = "8,8,4", allow_hyphen_values = true)]
     density: String,
     /// Output cage OBJ.
     #[arg(short = 'o', long = "output")]
@@ -38,6 +39,10 @@ pub struct CageArgs {
 
 pub fn run(args: &CageArgs) -> Result<(), String> {
     let started = Instant::now();
+    let outputs: Vec<PathBuf> = std::iter::once(args.output.clone())
+        .chain(args.report.clone())
+        .collect();
+    check_outputs(&outputs, &[args.skin.clone(), args.skeleton.clone()])?;
     let options = inputs::density(&args.density)?;
     let skin = inputs::read_skin(&args.skin)?;
     let rig = inputs::read_rig(&args.skeleton)?;
@@ -78,12 +83,11 @@ pub fn run(args: &CageArgs) -> Result<(), String> {
         "times_ms": { "read": read_ms, "cage": build_ms, "repair": repair_ms, "measure": measure_ms, "total": elapsed_ms(started) },
     });
     let report_text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
-    write_atomically(&args.output, text.as_bytes())
-        .map_err(|e| format!("{}: {e}", args.output.display()))?;
+    let mut files = vec![(args.output.clone(), text)];
     if let Some(path) = &args.report {
-        write_atomically(path, report_text.as_bytes())
-            .map_err(|e| format!("{}: {e}", path.display()))?;
+        files.push((path.clone(), report_text));
     }
+    write_all(&files)?;
     println!(
         "cage: {} vertices, {} triangles ({} rays replaced by the over-shooting fix, {} moved out of a cavity) -> {}",
         cage.positions.len(),

@@ -3,7 +3,7 @@
 use cagecast::cage::CageOptions;
 use cagecast::io::obj::{read_obj, PolygonMesh};
 use cagecast::io::skeleton_json::read_skeleton_json;
-use cagecast::mesh::Mesh;
+use cagecast::mesh::{Mesh, MeshError};
 use cagecast::skeleton::Skeleton;
 use std::path::Path;
 
@@ -17,7 +17,60 @@ pub fn skin_from_polygons(polygons: &PolygonMesh, path: &Path) -> Result<Mesh, S
         &polygons.face_counts,
         &polygons.face_indices,
     )
-    .map_err(|e| format!("{}: {e}", path.display()))
+    .map_err(|e| format!("{}: {}", path.display(), in_obj_numbering(&e)))
+}
+
+/// A mesh error with the OBJ file's 1-based vertex and face numbers (the library counts
+/// from 0, as the C API does).
+pub fn in_obj_numbering(error: &MeshError) -> String {
+    let edge = |[a, b]: [u32; 2]| format!("{} and {}", a as u64 + 1, b as u64 + 1);
+    match error {
+        MeshError::FaceTooSmall { face, corners } => {
+            format!("face {} has {corners} corners; a face needs at least 3", face + 1)
+        }
+        MeshError::IndexOutOfRange { face, index, vertex_count } => format!(
+            "face {} uses vertex {}, but the file has only {vertex_count} vertices",
+            face + 1,
+            index + 1
+        ),
+        MeshError::NonFiniteVertex { vertex } => {
+            format!("vertex {} has a non-finite coordinate (NaN or infinity)", vertex + 1)
+        }
+        MeshError::CoordinateOutOfRange { vertex, value } => format!(
+            "vertex {} has a coordinate of {value:e}, beyond the supported range of +-{:e}; scale the mesh down",
+            vertex + 1,
+            cagecast::mesh::MAX_COORDINATE
+        ),
+        MeshError::DegenerateFace { face } => {
+            format!("face {} is degenerate (zero area or a repeated vertex)", face + 1)
+        }
+        MeshError::Open { boundary_loops, boundary_edges, example_edge } => format!(
+            "skin has {boundary_loops} boundary loop(s) ({boundary_edges} open edges, e.g. between vertices {}); a closed surface is required",
+            edge(*example_edge)
+        ),
+        MeshError::NonManifoldEdge { edge: e, faces } => format!(
+            "edge between vertices {} is shared by {faces} faces; an edge-manifold surface is required",
+            edge(*e)
+        ),
+        MeshError::InconsistentOrientation { edge: e } => format!(
+            "faces on both sides of the edge between vertices {} have opposite orientation; flip one side so normals agree",
+            edge(*e)
+        ),
+        other => other.to_string(),
+    }
+}
+
+/// Names point `index` of the points a retarget maps (the template skin's vertices, then
+/// each `--embed` file's in order) by its file and 1-based OBJ vertex number.
+pub fn describe_point(index: usize, files: &[(&Path, usize)]) -> String {
+    let mut first = 0;
+    for (path, count) in files {
+        if index < first + count {
+            return format!("{}: vertex {}", path.display(), index - first + 1);
+        }
+        first += count;
+    }
+    format!("point {index}")
 }
 
 pub fn read_rig(path: &Path) -> Result<Skeleton, String> {
@@ -38,9 +91,9 @@ pub fn end_joints(rig: &Skeleton, list: &str) -> Result<Vec<usize>, String> {
 
 /// `d_c,d_b,d_r`, e.g. `8,4,2`.
 pub fn density(text: &str) -> Result<CageOptions, String> {
-    let parts: Vec<u32> = text
+    let parts: Vec<i64> = text
         .split(',')
-        .map(|p| p.trim().parse::<u32>())
+        .map(|p| p.trim().parse::<i64>())
         .collect::<Result<_, _>>()
         .map_err(|_| {
             format!("--density '{text}' must be three whole numbers d_c,d_b,d_r such as 8,4,2")
@@ -50,7 +103,47 @@ pub fn density(text: &str) -> Result<CageOptions, String> {
             "--density '{text}' must have three numbers d_c,d_b,d_r"
         ));
     };
-    let options = CageOptions::with_density(d_c, d_b, d_r);
-    options.validate().map_err(|e| e.to_string())?;
+    let counts = [("d_c", d_c), ("d_b", d_b), ("d_r", d_r)].map(|(name, value)| {
+        u32::try_from(value)
+            .map_err(|_| format!("--density '{text}': {name} = {value} must be a positive count"))
+    });
+    let [d_c, d_b, d_r] = counts;
+    let options = CageOptions::with_density(d_c?, d_b?, d_r?);
+    options
+        .validate()
+        .map_err(|e| format!("--density '{text}': {e}"))?;
     Ok(options)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_negative_density_is_named() {
+        let error = density("-8,8,4").unwrap_err();
+        assert_eq!(
+            error,
+            "--density '-8,8,4': d_c = -8 must be a positive count"
+        );
+        assert!(density("8,8,4").is_ok());
+    }
+
+    #[test]
+    fn mesh_errors_use_the_files_one_based_numbers() {
+        let message = in_obj_numbering(&MeshError::DegenerateFace { face: 0 });
+        assert_eq!(
+            message,
+            "face 1 is degenerate (zero area or a repeated vertex)"
+        );
+        let message = in_obj_numbering(&MeshError::InconsistentOrientation { edge: [0, 4] });
+        assert!(message.contains("vertices 1 and 5"), "{message}");
+    }
+
+    #[test]
+    fn a_mapped_point_is_named_by_its_file_and_vertex() {
+        let files = [(Path::new("skin.obj"), 10), (Path::new("muscles.obj"), 5)];
+        assert_eq!(describe_point(3, &files), "skin.obj: vertex 4");
+        assert_eq!(describe_point(12, &files), "muscles.obj: vertex 3");
+    }
 }

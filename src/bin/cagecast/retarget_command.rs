@@ -3,8 +3,10 @@
 
 use crate::cage_command::elapsed_ms;
 use crate::inputs;
+use crate::output_files::{check_folder, check_outputs, write_all};
+use cagecast::error::Error;
 use cagecast::io::obj::{self, PolygonMesh};
-use cagecast::io::write_atomically;
+use cagecast::mvc::MvcError;
 use cagecast::progress::Progress;
 use cagecast::repair::RepairOptions;
 use cagecast::retarget::{retarget, skin_fit, Character, Retargeted};
@@ -26,7 +28,7 @@ pub struct RetargetArgs {
     #[arg(long = "end-joints")]
     end_joints: String,
     /// Cage densities d_c,d_b,d_r.
-    #[arg(long, default_value = "8,8,4")]
+    #[arg(long, default_value = "8,8,4", allow_hyphen_values = true)]
     density: String,
     /// OBJ files of geometry inside the template (muscles); each is written mapped under its own name. Repeatable.
     #[arg(long)]
@@ -51,6 +53,9 @@ pub struct RetargetArgs {
 
 pub fn run(args: &RetargetArgs) -> Result<(), String> {
     let started = Instant::now();
+    check_folder(&args.output)?;
+    check_embed_names(&args.embed)?;
+    check_outputs(&output_paths(args), &input_paths(args))?;
     let options = inputs::density(&args.density)?;
     let template_polygons = obj::read_obj(&args.template_skin)?;
     let template_skin = inputs::skin_from_polygons(&template_polygons, &args.template_skin)?;
@@ -64,11 +69,26 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
         .iter()
         .map(|p| obj::read_obj(p))
         .collect::<Result<_, _>>()?;
-    check_embed_names(&args.embed)?;
     let points: Vec<_> = embedded
         .iter()
         .flat_map(|m| m.positions.iter().copied())
         .collect();
+    let mut point_files = vec![(
+        args.template_skin.as_path(),
+        template_skin.positions().len(),
+    )];
+    point_files.extend(
+        args.embed
+            .iter()
+            .zip(&embedded)
+            .map(|(p, m)| (p.as_path(), m.positions.len())),
+    );
+    if let Some(index) = points.iter().position(|p| !p.is_finite()) {
+        return Err(format!(
+            "{} has a non-finite coordinate (NaN or infinity)",
+            inputs::describe_point(template_skin.positions().len() + index, &point_files)
+        ));
+    }
     let read_ms = elapsed_ms(started);
     let template = Character {
         skin: &template_skin,
@@ -91,7 +111,8 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
         fit,
         Progress::none(),
     )
-    .map_err(|e| e.to_string())?;
+    .map_err(|e| in_users_terms(e, &point_files))?;
+    // The same paths, in the same order, as `output_paths`.
     let mut files = vec![
         (
             args.output.join("template_cage.obj"),
@@ -127,7 +148,6 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
             serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?,
         ));
     }
-    std::fs::create_dir_all(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
     write_all(&files)?;
     print_summary(&result);
     println!("written to {}", args.output.display());
@@ -139,7 +159,7 @@ fn check_embed_names(paths: &[PathBuf]) -> Result<(), String> {
     let count = names.len();
     names.sort();
     names.dedup();
-    for reserved in ["template_cage.obj", "target_cage.obj", "mapped_skin.obj"] {
+    for reserved in CAGE_OUTPUTS {
         if names.iter().any(|n| *n == reserved) {
             return Err(format!(
                 "--embed file name {reserved} would overwrite a retarget output; rename it"
@@ -154,17 +174,59 @@ fn check_embed_names(paths: &[PathBuf]) -> Result<(), String> {
     Ok(())
 }
 
-/// Writes every file atomically; on a failure removes the ones already written.
-pub fn write_all(files: &[(PathBuf, String)]) -> Result<(), String> {
-    for (done, (path, text)) in files.iter().enumerate() {
-        if let Err(e) = write_atomically(path, text.as_bytes()) {
-            files[..done].iter().for_each(|(p, _)| {
-                let _ = std::fs::remove_file(p);
-            });
-            return Err(format!("{}: {e}", path.display()));
-        }
+/// A retarget error in the command's terms: points by file and OBJ vertex, and a cage
+/// mismatch as the two rigs giving different cages (the user made no binding).
+fn in_users_terms(error: Error, point_files: &[(&std::path::Path, usize)]) -> String {
+    match error {
+        Error::Mvc(MvcError::NonFinitePoint { index }) => format!(
+            "{} has a non-finite coordinate (NaN or infinity)",
+            inputs::describe_point(index, point_files)
+        ),
+        Error::Mvc(MvcError::WeightsUndefined { index }) => format!(
+            "{}: mean value weights are undefined there (too far from the template cage)",
+            inputs::describe_point(index, point_files)
+        ),
+        Error::Mvc(
+            MvcError::CageVertexCountMismatch { expected, actual }
+            | MvcError::CageTriangleCountMismatch { expected, actual },
+        ) => format!(
+            "the template and target cages differ ({expected} and {actual} elements): the two rigs give cage skeletons of different shape (a zero-length bone, a missing or extra joint on the paths to the end joints); check the target rig"
+        ),
+        Error::Mvc(MvcError::CageTriangleMismatch { index, .. }) => format!(
+            "the template and target cages differ from cage triangle {} on: the two rigs give cage skeletons of different shape; check the target rig",
+            index + 1
+        ),
+        other => other.to_string(),
     }
-    Ok(())
+}
+
+const CAGE_OUTPUTS: [&str; 3] = ["template_cage.obj", "target_cage.obj", "mapped_skin.obj"];
+
+/// Every file the command writes: the three fixed outputs, one per `--embed`, the report.
+fn output_paths(args: &RetargetArgs) -> Vec<PathBuf> {
+    let embedded = args
+        .embed
+        .iter()
+        .map(|p| args.output.join(p.file_name().unwrap_or_default()));
+    CAGE_OUTPUTS
+        .iter()
+        .map(|name| args.output.join(name))
+        .chain(embedded)
+        .chain(args.report.clone())
+        .collect()
+}
+
+fn input_paths(args: &RetargetArgs) -> Vec<PathBuf> {
+    [
+        &args.template_skin,
+        &args.template_skeleton,
+        &args.target_skin,
+        &args.target_skeleton,
+    ]
+    .into_iter()
+    .chain(&args.embed)
+    .cloned()
+    .collect()
 }
 
 pub fn cage_obj(cage: &cagecast::cage::Cage, header: &str) -> String {

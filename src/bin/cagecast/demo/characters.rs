@@ -5,7 +5,8 @@
 use super::stages::Stage;
 use super::subjects::{Muscles, Subject};
 use super::table::{figure, Table};
-use crate::retarget_command::{cage_obj, with_positions, write_all};
+use crate::output_files::write_all;
+use crate::retarget_command::{cage_obj, with_positions};
 use cagecast::cage::{build_cage_for_rig, Cage, CageOptions};
 use cagecast::mesh::Mesh;
 use cagecast::metrics::DistanceStats;
