@@ -69,6 +69,22 @@
 // diagonal.
 #define CAGECAST_SKIN_FIT_DEFAULT_RADIUS 0.02
 
+// Coordinates beyond this magnitude are refused: the size-relative tolerances square
+// lengths (a diagonal of 1e154 squared overflows) and the ray tree stores f32.
+#define MAX_COORDINATE 1e15
+
+// Meshes whose bounding box diagonal is below this are refused, for the same reasons at
+// the other end (squares of 1e-300 underflow to zero, f32 to subnormals).
+#define MIN_DIAGONAL 1e-12
+
+// Largest accepted `k_area` / `k_ray`: beyond it the weighted energy overflows to
+// infinity on real cages and every move compares equal.
+#define MAX_ENERGY_WEIGHT 1e12
+
+// Joint coordinates beyond this magnitude are refused: bone lengths and the distances to
+// the skin square them (a pelvis at 1e308 overflows), and the ray tree stores f32.
+#define MAX_JOINT_COORDINATE 1e15
+
 // Result of every fallible cagecast call. `CAGECAST_OK` is 0; every other code has a
 // message from `cagecast_last_error()` on the calling thread that names the offending element.
 enum cagecast_status
@@ -591,7 +607,8 @@ cagecast_status cagecast_distance_stats_init(struct cagecast_distance_stats *sta
 //
 // Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`surface` or `out_stats` NULL, or
 // `points` NULL with a non-zero count); `CAGECAST_INVALID_ARGUMENT` (wrong
-// `out_stats->struct_size`); `CAGECAST_EMPTY_POINTS`; `CAGECAST_NON_FINITE_POINT`;
+// `out_stats->struct_size`, or a point with a coordinate beyond +-1e15: the message names
+// the 0-based point); `CAGECAST_EMPTY_POINTS`; `CAGECAST_NON_FINITE_POINT`;
 // `CAGECAST_CANCELLED`. Ownership: borrows `surface` and `points` for the call; `out_stats`
 // is the caller's, written only on success. Aliasing: none. Thread safety: thread-safe.
 cagecast_status cagecast_mesh_measure_distance(const struct cagecast_mesh *surface,

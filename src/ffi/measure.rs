@@ -46,7 +46,8 @@ pub unsafe extern "C" fn cagecast_distance_stats_init(
 ///
 /// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`surface` or `out_stats` NULL, or
 /// `points` NULL with a non-zero count); `CAGECAST_INVALID_ARGUMENT` (wrong
-/// `out_stats->struct_size`); `CAGECAST_EMPTY_POINTS`; `CAGECAST_NON_FINITE_POINT`;
+/// `out_stats->struct_size`, or a point with a coordinate beyond +-1e15: the message names
+/// the 0-based point); `CAGECAST_EMPTY_POINTS`; `CAGECAST_NON_FINITE_POINT`;
 /// `CAGECAST_CANCELLED`. Ownership: borrows `surface` and `points` for the call; `out_stats`
 /// is the caller's, written only on success. Aliasing: none. Thread safety: thread-safe.
 #[no_mangle]
@@ -65,6 +66,7 @@ pub unsafe extern "C" fn cagecast_mesh_measure_distance(
         if points.is_empty() {
             return Err(crate::mvc::MvcError::EmptyPoints.into());
         }
+        check_in_range(&points)?;
         let stats = with_progress(progress, user_data, |p| {
             one_sided_distance(&points, surface.bvh(), None, &p)
         })?;
@@ -80,4 +82,26 @@ pub unsafe extern "C" fn cagecast_mesh_measure_distance(
         };
         Ok(())
     })
+}
+
+/// Distances square coordinate differences: points beyond the range a mesh may have are
+/// refused by name rather than reported as an infinite distance.
+fn check_in_range(points: &[glam::DVec3]) -> Result<(), crate::error::Error> {
+    let limit = crate::mesh::MAX_COORDINATE;
+    match points.iter().position(|p| p.abs().max_element() > limit) {
+        Some(index) => Err(crate::error::Error::Argument(format!(
+            "point {index} (0-based) has a coordinate beyond the supported range of +-{limit:e}"
+        ))),
+        None => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_far_point_is_named_not_called_distance_0() {
+        let points = [glam::DVec3::ZERO, glam::DVec3::new(0.0, 1e300, 0.0)];
+        let error = super::check_in_range(&points).unwrap_err().to_string();
+        assert!(error.contains("point 1 (0-based)"), "{error}");
+    }
 }

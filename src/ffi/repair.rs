@@ -114,8 +114,9 @@ fn default_options() -> cagecast_repair_options {
 impl From<&cagecast_repair_options> for RepairOptions {
     fn from(o: &cagecast_repair_options) -> Self {
         RepairOptions {
-            k_area: (o.k_area >= 0.0).then_some(o.k_area),
-            k_ray: (o.k_ray >= 0.0).then_some(o.k_ray),
+            // Negative means the default; NaN is kept so that validation refuses it.
+            k_area: (!(o.k_area < 0.0)).then_some(o.k_area),
+            k_ray: (!(o.k_ray < 0.0)).then_some(o.k_ray),
             candidates_per_vertex: o.candidates_per_vertex,
             max_deflection_degrees: o.max_deflection_degrees,
             max_iterations: o.max_iterations,
@@ -303,4 +304,21 @@ unsafe fn two_cages<'a>(
     }
     // SAFETY: distinct non-NULL cage handles created by this library (the contract).
     Ok(unsafe { (&mut *template_cage, &mut *target_cage) })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_nan_weight_from_c_is_refused_not_taken_for_the_default() {
+        let mut slot = std::mem::MaybeUninit::<cagecast_repair_options>::zeroed();
+        let status = unsafe { cagecast_repair_options_init(slot.as_mut_ptr()) };
+        assert_eq!(status, cagecast_status::CAGECAST_OK);
+        let mut options = unsafe { slot.assume_init() };
+        options.k_area = f64::NAN;
+        assert!(RepairOptions::from(&options).validate().is_err());
+        options.k_area = -1.0;
+        assert_eq!(RepairOptions::from(&options).k_area, None);
+    }
 }

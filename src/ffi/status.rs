@@ -98,7 +98,9 @@ impl cagecast_status {
                 MeshError::Empty
                 | MeshError::FaceCountsMismatch { .. }
                 | MeshError::FaceTooSmall { .. }
-                | MeshError::TooLarge { .. } => CAGECAST_MALFORMED_MESH,
+                | MeshError::TooLarge { .. }
+                | MeshError::CoordinateOutOfRange { .. }
+                | MeshError::TooSmall { .. } => CAGECAST_MALFORMED_MESH,
                 MeshError::IndexOutOfRange { .. } => CAGECAST_INDEX_OUT_OF_RANGE,
                 MeshError::NonFiniteVertex { .. } => CAGECAST_NON_FINITE_VERTEX,
                 MeshError::DegenerateFace { .. } => CAGECAST_DEGENERATE_FACE,
@@ -110,7 +112,10 @@ impl cagecast_status {
             Error::Skeleton(e) => match e {
                 SkeletonError::Empty
                 | SkeletonError::LengthMismatch { .. }
-                | SkeletonError::NonFiniteJoint { .. } => CAGECAST_MALFORMED_SKELETON,
+                | SkeletonError::NonFiniteJoint { .. }
+                | SkeletonError::JointOutOfRange { .. }
+                | SkeletonError::AllJointsCoincide { .. }
+                | SkeletonError::DuplicateName { .. } => CAGECAST_MALFORMED_SKELETON,
                 SkeletonError::ParentOutOfRange { .. } => CAGECAST_PARENT_OUT_OF_RANGE,
                 SkeletonError::Cycle { .. } => CAGECAST_SKELETON_CYCLE,
                 SkeletonError::NoRoot | SkeletonError::MultipleRoots { .. } => CAGECAST_ROOT_COUNT,
