@@ -1,5 +1,7 @@
-//! File formats: Wavefront OBJ polygon meshes and skeleton JSON, and atomic file output.
+//! File formats: glTF 2.0 skinned characters, Wavefront OBJ polygon meshes and skeleton JSON,
+//! and atomic file output.
 
+pub mod gltf;
 pub mod obj;
 pub mod skeleton_json;
 
