@@ -2,6 +2,7 @@
 //! and atomic file output.
 
 pub mod gltf;
+pub mod normals;
 pub mod obj;
 pub mod skeleton_json;
 

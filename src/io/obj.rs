@@ -1,5 +1,11 @@
 //! Wavefront OBJ: polygons of any size, `v/vt/vn` index forms, negative (relative) indices,
-//! and `o`/`g` objects kept as named face ranges. Only positions and faces are read.
+//! and `o`/`g` objects kept as named face ranges.
+//!
+//! What a writer needs to give the file back is kept too: the `vt` lines as written and each
+//! face corner's `vt` index, which corners had a `vn` index, and the `mtllib`, `usemtl`, `s`,
+//! `o` and `g` lines in place among the faces. [`format_obj`] writes them back; normals are
+//! written recomputed from the positions (one per vertex) wherever the input had them.
+//! Other statements (`l`, `p`, curves) are not kept.
 
 use glam::DVec3;
 use std::fmt::Write as _;
@@ -14,6 +20,24 @@ pub struct PolygonMesh {
     pub face_indices: Vec<u32>,
     /// Named objects (`o`) or groups (`g`) in file order, each a contiguous range of faces.
     pub objects: Vec<ObjObject>,
+    /// The text after `vt` of each texture vertex, as written.
+    pub tex_coords: Vec<String>,
+    /// The 0-based `vt` index of each face corner (parallel to `face_indices`); empty when
+    /// no corner has one.
+    pub corner_tex_coords: Vec<Option<u32>>,
+    /// Whether each face corner had a `vn` index (parallel to `face_indices`); empty when
+    /// none had.
+    pub corner_normals: Vec<bool>,
+    /// `mtllib`, `usemtl`, `s`, `o` and `g` lines in file order, each with the number of
+    /// faces before it. When empty, [`format_obj`] writes `objects` as `o` lines.
+    pub statements: Vec<ObjStatement>,
+}
+
+/// A line kept as written (without its comment), placed before face `before_face`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ObjStatement {
+    pub before_face: usize,
+    pub line: String,
 }
 
 impl PolygonMesh {
@@ -63,15 +87,21 @@ pub fn parse_obj(text: &str) -> Result<PolygonMesh, ObjError> {
         let mut words = content.split_ascii_whitespace();
         match words.next() {
             Some("v") => mesh.positions.push(parse_position(words, line)?),
+            Some("vt") => mesh.tex_coords.push(words.collect::<Vec<_>>().join(" ")),
             Some("f") => parse_face(words, line, &mut mesh)?,
-            Some("o") | Some("g") => {
+            Some(keyword @ ("o" | "g")) => {
+                keep_statement(&mut mesh, keyword, content);
                 let name = words.collect::<Vec<_>>().join(" ");
                 start_object(&mut mesh, name);
+            }
+            Some(keyword @ ("mtllib" | "usemtl" | "s")) => {
+                keep_statement(&mut mesh, keyword, content)
             }
             _ => {}
         }
     }
     close_last_object(&mut mesh);
+    drop_unused_corner_data(&mut mesh);
     Ok(mesh)
 }
 
@@ -79,6 +109,29 @@ pub fn parse_obj(text: &str) -> Result<PolygonMesh, ObjError> {
 pub fn read_obj(path: &std::path::Path) -> Result<PolygonMesh, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     parse_obj(&text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn keep_statement(mesh: &mut PolygonMesh, keyword: &str, content: &str) {
+    let rest = content[keyword.len()..].trim();
+    let line = if rest.is_empty() {
+        keyword.to_string()
+    } else {
+        format!("{keyword} {rest}")
+    };
+    mesh.statements.push(ObjStatement {
+        before_face: mesh.face_counts.len(),
+        line,
+    });
+}
+
+/// Corner arrays are kept only when some corner uses them.
+fn drop_unused_corner_data(mesh: &mut PolygonMesh) {
+    if mesh.corner_tex_coords.iter().all(Option::is_none) {
+        mesh.corner_tex_coords.clear();
+    }
+    if !mesh.corner_normals.iter().any(|&n| n) {
+        mesh.corner_normals.clear();
+    }
 }
 
 fn parse_position<'a>(
@@ -109,7 +162,8 @@ fn parse_face<'a>(
 ) -> Result<(), ObjError> {
     let mut count = 0u32;
     for word in words {
-        let index_text = word.split('/').next().unwrap_or("");
+        let mut parts = word.split('/');
+        let index_text = parts.next().unwrap_or("");
         let index: i64 = index_text.parse().map_err(|_| ObjError {
             line,
             message: format!("'{word}' is not a vertex index"),
@@ -119,6 +173,10 @@ fn parse_face<'a>(
             message: format!("vertex index {index} is out of range"),
         })?;
         mesh.face_indices.push(resolved);
+        let tex_coord = parse_tex_coord_index(parts.next(), word, line, mesh.tex_coords.len())?;
+        mesh.corner_tex_coords.push(tex_coord);
+        mesh.corner_normals
+            .push(parts.next().is_some_and(|n| !n.is_empty()));
         count += 1;
     }
     if count < 3 {
@@ -129,6 +187,29 @@ fn parse_face<'a>(
     }
     mesh.face_counts.push(count);
     Ok(())
+}
+
+/// A corner's `vt` index, 0-based. One past the `vt` lines read so far is kept as written
+/// (files with dangling texture indices were read before and still are); a relative one
+/// that points before the first `vt` is dropped.
+fn parse_tex_coord_index(
+    text: Option<&str>,
+    word: &str,
+    line: usize,
+    tex_coords_so_far: usize,
+) -> Result<Option<u32>, ObjError> {
+    let Some(text) = text.filter(|t| !t.is_empty()) else {
+        return Ok(None);
+    };
+    let index: i64 = text.parse().map_err(|_| ObjError {
+        line,
+        message: format!("'{word}' has a texture index that is not a number"),
+    })?;
+    Ok(resolve_index(index, tex_coords_so_far).or_else(|| {
+        (1..=i64::from(u32::MAX))
+            .contains(&index)
+            .then(|| (index - 1) as u32)
+    }))
 }
 
 /// OBJ indices are 1-based; negative ones count back from the last vertex read so far.
@@ -166,7 +247,9 @@ fn close_last_object(mesh: &mut PolygonMesh) {
 }
 
 /// Formats a polygon mesh as OBJ text with full f64 round-trip precision.
-/// `header` becomes a leading comment line when not empty.
+/// `header` becomes a leading comment line when not empty. Texture vertices, corner indices
+/// and the kept statements are written as read; where corners had normals, one normal per
+/// vertex is written, recomputed from the positions.
 pub fn format_obj(mesh: &PolygonMesh, header: &str) -> String {
     let mut text = String::with_capacity(mesh.positions.len() * 48 + mesh.face_indices.len() * 8);
     if !header.is_empty() {
@@ -175,19 +258,35 @@ pub fn format_obj(mesh: &PolygonMesh, header: &str) -> String {
     for p in &mesh.positions {
         let _ = writeln!(text, "v {:?} {:?} {:?}", p.x, p.y, p.z);
     }
+    for t in &mesh.tex_coords {
+        let _ = writeln!(text, "vt {t}");
+    }
+    if !mesh.corner_normals.is_empty() {
+        let all = 0..mesh.face_counts.len();
+        for n in super::normals::vertex_normals(&mesh.positions, &mesh.fan_triangles(all)) {
+            let _ = writeln!(text, "vn {:?} {:?} {:?}", n.x, n.y, n.z);
+        }
+    }
     let offsets = face_offsets(&mesh.face_counts);
     let write_faces = |text: &mut String, faces: std::ops::Range<usize>| {
         for face in faces {
-            text.push('f');
-            for &index in &mesh.face_indices[offsets[face]..offsets[face + 1]] {
-                let _ = write!(text, " {}", index + 1);
-            }
-            text.push('\n');
+            write_face(text, mesh, offsets[face]..offsets[face + 1]);
         }
     };
-    if mesh.objects.is_empty() {
-        write_faces(&mut text, 0..mesh.face_counts.len());
+    if !mesh.statements.is_empty() {
+        let mut written = 0;
+        for statement in &mesh.statements {
+            write_faces(&mut text, written..statement.before_face);
+            written = statement.before_face;
+            let _ = writeln!(text, "{}", statement.line);
+        }
+        write_faces(&mut text, written..mesh.face_counts.len());
     } else {
+        let first = mesh
+            .objects
+            .first()
+            .map_or(mesh.face_counts.len(), |o| o.first_face);
+        write_faces(&mut text, 0..first);
         for object in &mesh.objects {
             let _ = writeln!(text, "o {}", object.name);
             write_faces(
@@ -197,6 +296,23 @@ pub fn format_obj(mesh: &PolygonMesh, header: &str) -> String {
         }
     }
     text
+}
+
+/// `f` with each corner as `v`, `v/vt`, `v//vn` or `v/vt/vn` as it was read.
+fn write_face(text: &mut String, mesh: &PolygonMesh, corners: std::ops::Range<usize>) {
+    text.push('f');
+    for corner in corners {
+        let vertex = mesh.face_indices[corner] + 1;
+        let tex_coord = mesh.corner_tex_coords.get(corner).copied().flatten();
+        let normal = mesh.corner_normals.get(corner).copied().unwrap_or(false);
+        let _ = match (tex_coord, normal) {
+            (Some(t), true) => write!(text, " {vertex}/{}/{vertex}", t + 1),
+            (Some(t), false) => write!(text, " {vertex}/{}", t + 1),
+            (None, true) => write!(text, " {vertex}//{vertex}"),
+            (None, false) => write!(text, " {vertex}"),
+        };
+    }
+    text.push('\n');
 }
 
 /// Start offset of each face in the flat index array, plus the total at the end.
@@ -217,7 +333,7 @@ pub fn triangles_to_polygons(positions: &[DVec3], triangles: &[[u32; 3]]) -> Pol
         positions: positions.to_vec(),
         face_counts: vec![3; triangles.len()],
         face_indices: triangles.iter().flatten().copied().collect(),
-        objects: Vec::new(),
+        ..PolygonMesh::default()
     }
 }
 
@@ -286,6 +402,68 @@ mod tests {
         mesh.positions[0].x = 1.0 / 3.0;
         let again = parse_obj(&format_obj(&mesh, "header")).unwrap();
         assert_eq!(again, mesh);
+    }
+
+    /// UVs, normals, materials, smoothing groups, faces before the first group.
+    const DRESSED: &str = "mtllib skin.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\n\
+        vt 0 0\nvt 1 0\nvt 1 1 0.5\nvn 0 0 1\nusemtl loose\nf 1/1/1 2/2/1 3/3/1\nf 1 3 4\n\
+        g part one\nusemtl skin\ns 1\nf 1/1 2/2 5/3\ns off\no other\nf 2//1 3//1 5//1\n";
+
+    #[test]
+    fn dressed_obj_comes_back_with_everything_but_positions_and_normals() {
+        let mesh = parse_obj(DRESSED).unwrap();
+        assert_eq!(mesh.face_counts.len(), 4);
+        let moved = PolygonMesh {
+            positions: mesh.positions.iter().map(|p| *p * 2.0 + DVec3::Z).collect(),
+            ..mesh.clone()
+        };
+        let text = format_obj(&moved, "moved");
+        let again = parse_obj(&text).unwrap();
+        assert_eq!(
+            PolygonMesh {
+                positions: mesh.positions.clone(),
+                ..again.clone()
+            },
+            mesh
+        );
+        let lines: Vec<&str> = text
+            .lines()
+            .filter(|l| !l.starts_with(['v', '#']))
+            .collect();
+        assert_eq!(
+            lines,
+            [
+                "mtllib skin.mtl",
+                "usemtl loose",
+                "f 1/1/1 2/2/2 3/3/3",
+                "f 1 3 4",
+                "g part one",
+                "usemtl skin",
+                "s 1",
+                "f 1/1 2/2 5/3",
+                "s off",
+                "o other",
+                "f 2//2 3//3 5//5"
+            ]
+        );
+        assert!(text.contains("vt 1 1 0.5\n"));
+        assert_eq!(text.lines().filter(|l| l.starts_with("vn ")).count(), 5);
+    }
+
+    #[test]
+    fn faces_before_the_first_object_are_written() {
+        let mut mesh = parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\no a\nf 3 2 1\n").unwrap();
+        mesh.statements.clear();
+        let again = parse_obj(&format_obj(&mesh, "")).unwrap();
+        assert_eq!(again.face_counts.len(), 2);
+        assert_eq!(again.objects, mesh.objects);
+    }
+
+    #[test]
+    fn normals_are_recomputed_from_the_new_positions() {
+        let mesh = parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 -1\nf 1//1 2//1 3//1\n").unwrap();
+        let text = format_obj(&mesh, "");
+        assert!(text.contains("vn 0.0 0.0 1.0\n"), "{text}");
     }
 
     #[test]

@@ -14,11 +14,25 @@ use std::time::Instant;
 #[derive(clap::Args)]
 pub struct CageArgs {
     /// The character's skin: a closed OBJ surface.
-    #[arg(long)]
-    skin: PathBuf,
+    #[arg(
+        long,
+        required_unless_present = "character",
+        conflicts_with = "character"
+    )]
+    skin: Option<PathBuf>,
     /// The character's rest skeleton (skeleton/v1 JSON).
+    #[arg(
+        long,
+        required_unless_present = "character",
+        conflicts_with = "character"
+    )]
+    skeleton: Option<PathBuf>,
+    /// The character as one glTF 2.0 file (.glb or .gltf): skinned mesh and skeleton.
     #[arg(long)]
-    skeleton: PathBuf,
+    character: Option<PathBuf>,
+    /// With --character: the mesh (or node) to read; default the skinned mesh with most vertices.
+    #[arg(long, requires = "character")]
+    mesh: Option<String>,
     /// Comma-separated end joints where the cage is capped, e.g. hand_l,hand_r,foot_l,foot_r,head.
     #[arg(long = "end-joints")]
     end_joints: String,
@@ -36,11 +50,10 @@ pub struct CageArgs {
     repair: bool,
 }
 
-pub fn run(args: &CageArgs) -> Result<(), String> {
+pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
     let started = Instant::now();
     let options = inputs::density(&args.density)?;
-    let skin = inputs::read_skin(&args.skin)?;
-    let rig = inputs::read_rig(&args.skeleton)?;
+    let (skin, rig, gltf) = read_inputs(args)?;
     let ends = inputs::end_joints(&rig, &args.end_joints)?;
     let read_ms = elapsed_ms(started);
     let build_started = Instant::now();
@@ -65,9 +78,10 @@ pub fn run(args: &CageArgs) -> Result<(), String> {
         "cagecast cage",
     );
     let report = json!({
-        "skin": { "path": args.skin, "vertices": skin.positions().len(), "triangles": skin.triangles().len(),
+        "skin": { "path": args.skin.as_ref().or(args.character.as_ref()), "vertices": skin.positions().len(), "triangles": skin.triangles().len(),
                   "genus": skin.genus(), "diagonal": skin.diagonal() },
-        "skeleton": { "path": args.skeleton, "joints": rig.len(), "cage_joints": cage_skeleton.len(),
+        "gltf": gltf,
+        "skeleton": { "path": args.skeleton.as_ref().or(args.character.as_ref()), "joints": rig.len(), "cage_joints": cage_skeleton.len(),
                       "end_joints": args.end_joints },
         "density": { "d_c": options.cross_section, "d_b": options.bone_sections, "d_r": options.rings },
         "cage": { "vertices": cage.positions.len(), "triangles": cage.triangles.len() },
@@ -93,6 +107,33 @@ pub fn run(args: &CageArgs) -> Result<(), String> {
         args.output.display()
     );
     Ok(())
+}
+
+/// Skin and rig from --skin/--skeleton or --character, and the report's `gltf` entry.
+fn read_inputs(
+    args: &CageArgs,
+) -> Result<
+    (
+        Mesh,
+        cagecast::skeleton::Skeleton,
+        Option<serde_json::Value>,
+    ),
+    inputs::Failure,
+> {
+    match (&args.character, &args.skin, &args.skeleton) {
+        (Some(path), _, _) => {
+            let character = inputs::read_character(path, args.mesh.as_deref())?;
+            let skin = inputs::skin_from_polygons(&character.skin, path)?;
+            let rig = inputs::rig_of(&character, path)?;
+            Ok((skin, rig, Some(inputs::gltf_report(path, &character.info))))
+        }
+        (None, Some(skin), Some(skeleton)) => {
+            Ok((inputs::read_skin(skin)?, inputs::read_rig(skeleton)?, None))
+        }
+        _ => Err("give --skin and --skeleton, or --character"
+            .to_string()
+            .into()),
+    }
 }
 
 /// Distances from the skin's vertices to the cage surface, absolute and in % of the skin's diagonal.

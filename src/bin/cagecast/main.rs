@@ -39,14 +39,14 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Cage(args) => cage_command::run(&args),
         Command::Retarget(args) => retarget_command::run(&args),
-        Command::Measure(args) => measure_command::run(&args),
-        Command::Demo(args) => demo::run(&args),
+        Command::Measure(args) => measure_command::run(&args).map_err(Into::into),
+        Command::Demo(args) => demo::run(&args).map_err(Into::into),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
+        Err(inputs::Failure { status, message }) => {
             eprintln!("cagecast: error: {message}");
-            ExitCode::FAILURE
+            ExitCode::from(status)
         }
     }
 }

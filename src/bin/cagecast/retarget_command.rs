@@ -3,25 +3,56 @@
 
 use crate::cage_command::elapsed_ms;
 use crate::inputs;
+use cagecast::io::gltf::write::ExtraMesh;
+use cagecast::io::gltf::GltfCharacter;
 use cagecast::io::obj::{self, PolygonMesh};
 use cagecast::io::write_atomically;
 use cagecast::progress::Progress;
 use cagecast::repair::RepairOptions;
 use cagecast::retarget::{retarget, skin_fit, Character, Retargeted};
+use cagecast::skeleton::CageSkeleton;
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
 
 #[derive(clap::Args)]
 pub struct RetargetArgs {
-    #[arg(long = "template-skin")]
-    template_skin: PathBuf,
-    #[arg(long = "template-skeleton")]
-    template_skeleton: PathBuf,
-    #[arg(long = "target-skin")]
-    target_skin: PathBuf,
-    #[arg(long = "target-skeleton")]
-    target_skeleton: PathBuf,
+    #[arg(
+        long = "template-skin",
+        required_unless_present = "template",
+        conflicts_with = "template"
+    )]
+    template_skin: Option<PathBuf>,
+    #[arg(
+        long = "template-skeleton",
+        required_unless_present = "template",
+        conflicts_with = "template"
+    )]
+    template_skeleton: Option<PathBuf>,
+    /// The template as one glTF 2.0 file (.glb or .gltf); the mapped skin is then written as
+    /// mapped_skin.glb.
+    #[arg(long)]
+    template: Option<PathBuf>,
+    #[arg(
+        long = "target-skin",
+        required_unless_present = "target",
+        conflicts_with = "target"
+    )]
+    target_skin: Option<PathBuf>,
+    #[arg(
+        long = "target-skeleton",
+        required_unless_present = "target",
+        conflicts_with = "target"
+    )]
+    target_skeleton: Option<PathBuf>,
+    /// The target as one glTF 2.0 file; the embedded geometry is then also written into
+    /// target_with_embedded.glb, skinned to the nearest cage joint.
+    #[arg(long)]
+    target: Option<PathBuf>,
+    /// With --template/--target: the mesh (or node) to read from each glTF file; default the
+    /// skinned mesh with most vertices.
+    #[arg(long)]
+    mesh: Option<String>,
     /// Comma-separated end joints (the same names in both rigs).
     #[arg(long = "end-joints")]
     end_joints: String,
@@ -49,14 +80,67 @@ pub struct RetargetArgs {
     no_skin_fit: bool,
 }
 
-pub fn run(args: &RetargetArgs) -> Result<(), String> {
+/// One character of a retarget, from OBJ + JSON or from glTF.
+struct Side {
+    polygons: PolygonMesh,
+    skin: cagecast::mesh::Mesh,
+    rig: cagecast::skeleton::Skeleton,
+    gltf: Option<GltfCharacter>,
+    report: serde_json::Value,
+}
+
+fn read_side(
+    skin: &Option<PathBuf>,
+    skeleton: &Option<PathBuf>,
+    character: &Option<PathBuf>,
+    mesh: Option<&str>,
+) -> Result<Side, inputs::Failure> {
+    match (character, skin, skeleton) {
+        (Some(path), _, _) => {
+            let gltf = inputs::read_character(path, mesh)?;
+            Ok(Side {
+                skin: inputs::skin_from_polygons(&gltf.skin, path)?,
+                rig: inputs::rig_of(&gltf, path)?,
+                polygons: gltf.skin.clone(),
+                report: json!({ "skin": path, "skeleton": path, "gltf": inputs::gltf_report(path, &gltf.info) }),
+                gltf: Some(gltf),
+            })
+        }
+        (None, Some(skin), Some(skeleton)) => {
+            let polygons = obj::read_obj(skin)?;
+            Ok(Side {
+                skin: inputs::skin_from_polygons(&polygons, skin)?,
+                rig: inputs::read_rig(skeleton)?,
+                polygons,
+                gltf: None,
+                report: json!({ "skin": skin, "skeleton": skeleton }),
+            })
+        }
+        _ => Err(
+            "give the skin and skeleton of each character, or a glTF file"
+                .to_string()
+                .into(),
+        ),
+    }
+}
+
+pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
     let started = Instant::now();
     let options = inputs::density(&args.density)?;
-    let template_polygons = obj::read_obj(&args.template_skin)?;
-    let template_skin = inputs::skin_from_polygons(&template_polygons, &args.template_skin)?;
-    let template_rig = inputs::read_rig(&args.template_skeleton)?;
-    let target_skin = inputs::read_skin(&args.target_skin)?;
-    let target_rig = inputs::read_rig(&args.target_skeleton)?;
+    let mesh = args.mesh.as_deref();
+    let template_side = read_side(
+        &args.template_skin,
+        &args.template_skeleton,
+        &args.template,
+        mesh,
+    )?;
+    let target_side = read_side(&args.target_skin, &args.target_skeleton, &args.target, mesh)?;
+    let (template_polygons, template_skin, template_rig) = (
+        &template_side.polygons,
+        &template_side.skin,
+        &template_side.rig,
+    );
+    let (target_skin, target_rig) = (&target_side.skin, &target_side.rig);
     let template_ends = inputs::end_joints(&template_rig, &args.end_joints)?;
     let target_ends = inputs::end_joints(&target_rig, &args.end_joints)?;
     let embedded: Vec<PolygonMesh> = args
@@ -71,13 +155,13 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
         .collect();
     let read_ms = elapsed_ms(started);
     let template = Character {
-        skin: &template_skin,
-        rig: &template_rig,
+        skin: template_skin,
+        rig: template_rig,
         end_joints: &template_ends,
     };
     let target = Character {
-        skin: &target_skin,
-        rig: &target_rig,
+        skin: target_skin,
+        rig: target_rig,
         end_joints: &target_ends,
     };
     let repair = args.repair.then(RepairOptions::default);
@@ -92,24 +176,34 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
         Progress::none(),
     )
     .map_err(|e| e.to_string())?;
+    let mapped_skin = match &template_side.gltf {
+        Some(gltf) => (
+            args.output.join("mapped_skin.glb"),
+            gltf.with_positions_glb(&result.mapped_skin)
+                .map_err(|e| e.to_string())?,
+        ),
+        None => (
+            args.output.join("mapped_skin.obj"),
+            with_positions(
+                template_polygons,
+                &result.mapped_skin,
+                "template skin mapped into the target",
+            )
+            .into_bytes(),
+        ),
+    };
     let mut files = vec![
         (
             args.output.join("template_cage.obj"),
-            cage_obj(&result.template_cage, "template cage"),
+            cage_obj(&result.template_cage, "template cage").into_bytes(),
         ),
         (
             args.output.join("target_cage.obj"),
-            cage_obj(&result.target_cage, "target cage"),
+            cage_obj(&result.target_cage, "target cage").into_bytes(),
         ),
-        (
-            args.output.join("mapped_skin.obj"),
-            with_positions(
-                &template_polygons,
-                &result.mapped_skin,
-                "template skin mapped into the target",
-            ),
-        ),
+        mapped_skin,
     ];
+    let mut parts = Vec::new();
     let mut offset = 0;
     for (path, mesh) in args.embed.iter().zip(&embedded) {
         let mapped = &result.mapped_embedded[offset..offset + mesh.positions.len()];
@@ -117,14 +211,35 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
         let name = path.file_name().map(PathBuf::from).unwrap_or_default();
         files.push((
             args.output.join(name),
-            with_positions(mesh, mapped, "mapped into the target by cagecast"),
+            with_positions(mesh, mapped, "mapped into the target by cagecast").into_bytes(),
+        ));
+        parts.extend(extra_meshes(path, mesh, mapped));
+    }
+    if let Some(gltf) = &target_side.gltf {
+        let cage_skeleton =
+            CageSkeleton::new(target_rig, &target_ends).map_err(|e| e.to_string())?;
+        let joints: Vec<usize> = (0..cage_skeleton.len())
+            .map(|n| cage_skeleton.joint(n))
+            .collect();
+        files.push((
+            args.output.join("target_with_embedded.glb"),
+            gltf.with_extra_meshes_glb(&parts, &joints)
+                .map_err(|e| e.to_string())?,
         ));
     }
-    let report = report_json(args, &result, read_ms, elapsed_ms(started));
+    let report = report_json(
+        args,
+        (&template_side.report, &target_side.report),
+        &result,
+        read_ms,
+        elapsed_ms(started),
+    );
     if let Some(path) = &args.report {
         files.push((
             path.clone(),
-            serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?,
+            serde_json::to_string_pretty(&report)
+                .map_err(|e| e.to_string())?
+                .into_bytes(),
         ));
     }
     std::fs::create_dir_all(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
@@ -139,7 +254,13 @@ fn check_embed_names(paths: &[PathBuf]) -> Result<(), String> {
     let count = names.len();
     names.sort();
     names.dedup();
-    for reserved in ["template_cage.obj", "target_cage.obj", "mapped_skin.obj"] {
+    for reserved in [
+        "template_cage.obj",
+        "target_cage.obj",
+        "mapped_skin.obj",
+        "mapped_skin.glb",
+        "target_with_embedded.glb",
+    ] {
         if names.iter().any(|n| *n == reserved) {
             return Err(format!(
                 "--embed file name {reserved} would overwrite a retarget output; rename it"
@@ -155,9 +276,9 @@ fn check_embed_names(paths: &[PathBuf]) -> Result<(), String> {
 }
 
 /// Writes every file atomically; on a failure removes the ones already written.
-pub fn write_all(files: &[(PathBuf, String)]) -> Result<(), String> {
-    for (done, (path, text)) in files.iter().enumerate() {
-        if let Err(e) = write_atomically(path, text.as_bytes()) {
+pub fn write_all<T: AsRef<[u8]>>(files: &[(PathBuf, T)]) -> Result<(), String> {
+    for (done, (path, contents)) in files.iter().enumerate() {
+        if let Err(e) = write_atomically(path, contents.as_ref()) {
             files[..done].iter().for_each(|(p, _)| {
                 let _ = std::fs::remove_file(p);
             });
@@ -183,6 +304,47 @@ pub fn with_positions(mesh: &PolygonMesh, positions: &[glam::DVec3], header: &st
     obj::format_obj(&moved, header)
 }
 
+/// Each object of a mapped embedded file (the faces before its first object too) as a
+/// triangle mesh of its own vertices, named `file/object`.
+fn extra_meshes(
+    path: &std::path::Path,
+    mesh: &PolygonMesh,
+    mapped: &[glam::DVec3],
+) -> Vec<ExtraMesh> {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let first = mesh
+        .objects
+        .first()
+        .map_or(mesh.face_counts.len(), |o| o.first_face);
+    let mut ranges = vec![(stem.clone(), 0..first)];
+    ranges.extend(mesh.objects.iter().map(|o| {
+        (
+            format!("{stem}/{}", o.name),
+            o.first_face..o.first_face + o.face_count,
+        )
+    }));
+    ranges
+        .into_iter()
+        .filter(|(_, faces)| !faces.is_empty())
+        .map(|(name, faces)| {
+            let triangles = mesh.fan_triangles(faces);
+            let mut used: Vec<u32> = triangles.iter().flatten().copied().collect();
+            used.sort_unstable();
+            used.dedup();
+            let local = |i: u32| used.binary_search(&i).map_or(0, |l| l as u32);
+            ExtraMesh {
+                name,
+                positions: used.iter().map(|&i| mapped[i as usize]).collect(),
+                triangles: triangles.iter().map(|t| t.map(local)).collect(),
+                normals: !mesh.corner_normals.is_empty(),
+            }
+        })
+        .collect()
+}
+
 fn stats_json(stats: &cagecast::metrics::DistanceStats, diagonal: f64) -> serde_json::Value {
     json!({ "mean": stats.mean, "rms": stats.rms, "max": stats.max, "variance": stats.variance, "samples": stats.count,
             "mean_percent": 100.0 * stats.mean / diagonal, "rms_percent": 100.0 * stats.rms / diagonal,
@@ -191,14 +353,15 @@ fn stats_json(stats: &cagecast::metrics::DistanceStats, diagonal: f64) -> serde_
 
 fn report_json(
     args: &RetargetArgs,
+    (template, target): (&serde_json::Value, &serde_json::Value),
     r: &Retargeted,
     read_ms: f64,
     total_ms: f64,
 ) -> serde_json::Value {
     let d = r.fit.diagonal;
     json!({
-        "template": { "skin": args.template_skin, "skeleton": args.template_skeleton },
-        "target": { "skin": args.target_skin, "skeleton": args.target_skeleton, "diagonal": d },
+        "template": template,
+        "target": merged(target, json!({ "diagonal": d })),
         "density": args.density,
         "cage": { "vertices": r.template_cage.positions.len(), "triangles": r.template_cage.triangles.len(),
                   "template_rays_replaced": r.template_cage.stats.rays_replaced,
@@ -221,6 +384,14 @@ fn report_json(
         "times_ms": { "read": read_ms, "template_cage": 1e3 * r.timings.template_cage, "target_cage": 1e3 * r.timings.target_cage,
                       "repair": 1e3 * r.timings.repair, "map": 1e3 * r.timings.map, "skin_fit": 1e3 * r.timings.skin_fit, "measure": 1e3 * r.timings.measure, "total": total_ms },
     })
+}
+
+fn merged(a: &serde_json::Value, b: serde_json::Value) -> serde_json::Value {
+    let mut out = a.clone();
+    if let (Some(out), Some(b)) = (out.as_object_mut(), b.as_object()) {
+        out.extend(b.clone());
+    }
+    out
 }
 
 fn print_summary(r: &Retargeted) {

@@ -12,6 +12,7 @@
 //! Images referenced by a relative URI keep that URI.
 
 use super::{GltfCharacter, GltfError, Source};
+use crate::io::normals::vertex_normals;
 use glam::{DMat4, DVec3};
 use serde_json::{json, Value};
 
@@ -119,20 +120,6 @@ fn nearest_joint(p: DVec3, joints: &[usize], positions: &[DVec3]) -> usize {
 fn to_bind_space(bind_to_world: DMat4, world: &[DVec3]) -> Vec<DVec3> {
     let inverse = bind_to_world.inverse();
     world.iter().map(|&p| inverse.transform_point3(p)).collect()
-}
-
-/// Area-weighted vertex normals; a vertex on no face of positive area gets +Y.
-pub fn vertex_normals(positions: &[DVec3], triangles: &[[u32; 3]]) -> Vec<DVec3> {
-    let mut normals = vec![DVec3::ZERO; positions.len()];
-    for t in triangles {
-        let [a, b, c] = t.map(|i| positions[i as usize]);
-        let n = (b - a).cross(c - a);
-        t.iter().for_each(|&i| normals[i as usize] += n);
-    }
-    normals
-        .iter()
-        .map(|n| n.try_normalize().unwrap_or(DVec3::Y))
-        .collect()
 }
 
 /// The JSON of the file and one binary buffer that new data is appended to.
