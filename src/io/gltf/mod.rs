@@ -77,8 +77,19 @@ struct Source {
     buffers: Vec<Vec<u8>>,
     mesh: usize,
     skin: usize,
+    /// The node that skins the mesh, and its parent.
+    node: usize,
+    node_parent: Option<usize>,
     slots: Vec<PrimitiveSlot>,
     bind_to_world: DMat4,
+}
+
+/// Indices of the chosen mesh, its skin and node, and the node's parent.
+struct Placement {
+    mesh: usize,
+    skin: usize,
+    node: usize,
+    node_parent: Option<usize>,
 }
 
 /// True for `.gltf` and `.glb` paths (any case).
@@ -147,15 +158,13 @@ fn parse_checked(
         rest_differs: skeleton.rest_differs.clone(),
         warnings,
     };
-    Ok(character(
-        geometry,
-        skeleton,
-        info,
-        json,
-        buffers,
-        mesh.index(),
-        skin.index(),
-    ))
+    let place = Placement {
+        mesh: mesh.index(),
+        skin: skin.index(),
+        node: node.index(),
+        node_parent: tree.parents[node.index()],
+    };
+    Ok(character(geometry, skeleton, info, json, buffers, place))
 }
 
 fn character(
@@ -164,8 +173,7 @@ fn character(
     info: GltfInfo,
     json: serde_json::Value,
     buffers: Vec<Vec<u8>>,
-    mesh: usize,
-    skin: usize,
+    place: Placement,
 ) -> GltfCharacter {
     let world: Vec<DVec3> = geometry
         .positions
@@ -185,8 +193,10 @@ fn character(
         source: Source {
             json,
             buffers,
-            mesh,
-            skin,
+            mesh: place.mesh,
+            skin: place.skin,
+            node: place.node,
+            node_parent: place.node_parent,
             slots: geometry.slots,
             bind_to_world: skeleton.bind_to_world,
         },

@@ -5,8 +5,10 @@
 //!   that had normals get normals recomputed from the new positions; every other attribute
 //!   (UVs, joints, weights, colours, tangents) is kept as it was.
 //! - [`GltfCharacter::with_extra_meshes_glb`]: the character unchanged plus extra meshes,
-//!   each on a node of its own at the scene root, skinned with the character's skin, every
-//!   vertex rigidly (weight 1) to the nearest of the given joints.
+//!   each on a node of its own placed as the character's skinned mesh node is (same parent,
+//!   same local transform, so loaders that skin and loaders that do not both show the parts
+//!   where they show the body), skinned with the character's skin, every vertex rigidly
+//!   (weight 1) to the nearest of the given joints.
 //!
 //! Positions come in world space, as read, and are stored in the skin's bind space.
 //! Images referenced by a relative URI keep that URI.
@@ -100,7 +102,7 @@ impl GltfCharacter {
                 .iter()
                 .map(|&p| nearest_joint(p, joints, joint_positions) as u16)
                 .collect();
-            glb.add_rigid_mesh(part, &nearest, self.source.bind_to_world, self.source.skin);
+            glb.add_rigid_mesh(part, &nearest, &self.source);
         }
         glb.finish()
     }
@@ -207,13 +209,44 @@ impl Builder {
         )
     }
 
-    fn add_rigid_mesh(
+    /// A mesh of `part` skinned rigidly to `joints` (one per vertex), on a node placed as
+    /// the character's skinned mesh node is.
+    fn add_rigid_mesh(&mut self, part: &ExtraMesh, joints: &[u16], source: &Source) {
+        let attributes = self.rigid_attributes(part, joints, source.bind_to_world);
+        let index_bytes: Vec<u8> = part
+            .triangles
+            .iter()
+            .flatten()
+            .flat_map(|i| i.to_le_bytes())
+            .collect();
+        let index_view = self.view(&index_bytes, ELEMENT_ARRAY_BUFFER);
+        let indices = self.push(
+            "accessors",
+            json!({ "bufferView": index_view, "componentType": UNSIGNED_INT, "count": part.triangles.len() * 3, "type": "SCALAR" }),
+        );
+        let mesh = self.push(
+            "meshes",
+            json!({ "name": part.name, "primitives": [{ "attributes": attributes, "indices": indices, "mode": 4 }] }),
+        );
+        let mut node = json!({ "name": part.name, "mesh": mesh, "skin": source.skin });
+        for key in ["matrix", "translation", "rotation", "scale"] {
+            if let Some(value) = source.json["nodes"][source.node].get(key) {
+                node[key] = value.clone();
+            }
+        }
+        let node = self.push("nodes", node);
+        match source.node_parent {
+            Some(parent) => self.add_child(parent, node),
+            None => self.add_to_scene(node),
+        }
+    }
+
+    fn rigid_attributes(
         &mut self,
         part: &ExtraMesh,
         joints: &[u16],
         bind_to_world: DMat4,
-        skin: usize,
-    ) {
+    ) -> Value {
         let bind = to_bind_space(bind_to_world, &part.positions);
         let mut attributes = json!({ "POSITION": self.vec3_accessor(&bind, true) });
         if part.normals {
@@ -233,26 +266,18 @@ impl Builder {
             .flat_map(f32::to_le_bytes)
             .collect();
         attributes["WEIGHTS_0"] = json!(self.vec4_accessor(&weight_bytes, FLOAT, joints.len()));
-        let index_bytes: Vec<u8> = part
-            .triangles
-            .iter()
-            .flatten()
-            .flat_map(|i| i.to_le_bytes())
-            .collect();
-        let index_view = self.view(&index_bytes, ELEMENT_ARRAY_BUFFER);
-        let indices = self.push(
-            "accessors",
-            json!({ "bufferView": index_view, "componentType": UNSIGNED_INT, "count": part.triangles.len() * 3, "type": "SCALAR" }),
-        );
-        let mesh = self.push(
-            "meshes",
-            json!({ "name": part.name, "primitives": [{ "attributes": attributes, "indices": indices, "mode": 4 }] }),
-        );
-        let node = self.push(
-            "nodes",
-            json!({ "name": part.name, "mesh": mesh, "skin": skin }),
-        );
-        self.add_to_scene(node);
+        attributes
+    }
+
+    fn add_child(&mut self, parent: usize, child: usize) {
+        let children = &mut self.json["nodes"][parent]["children"];
+        if !children.is_array() {
+            *children = json!([]);
+        }
+        children
+            .as_array_mut()
+            .expect("made an array above")
+            .push(json!(child));
     }
 
     fn add_to_scene(&mut self, node: usize) {
