@@ -1,0 +1,159 @@
+//! Acceptance of issue 11 on the production glTF files (seams, eyes, holes all at once):
+//! `template_prod.glb` and `fat_prod.glb` read directly give the clean characters' cages, and
+//! the retarget between them fits as well as the clean one and writes a `.glb` that reads
+//! back. Heavy: run with `cargo test --release --test gltf_production -- --ignored`.
+//!
+//! The files are in metres, the clean characters (data/makehuman) in decimetres: the clean
+//! results are scaled by 0.1 to compare.
+
+use cagecast::cage::{build_cage_for_rig, CageOptions};
+use cagecast::io::gltf::write::ExtraMesh;
+use cagecast::io::gltf::{read_gltf, GltfCharacter, GltfOptions};
+use cagecast::io::obj::read_obj;
+use cagecast::mesh::Mesh;
+use cagecast::progress::Progress;
+use cagecast::retarget::{retarget, skin_fit, Character};
+use cagecast::sample_data::{character, END_JOINTS};
+use cagecast::skeleton::{CageSkeleton, Skeleton};
+use std::path::Path;
+
+const CLEAN_TO_PRODUCTION: f64 = 0.1;
+
+fn production(name: &str) -> GltfCharacter {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("data/production/{name}_prod.glb"));
+    read_gltf(&path, &GltfOptions::default()).unwrap()
+}
+
+/// The skin a cage is built on. Today the strict check, which refuses these files (open
+/// seams, eyes, holes); the skin preparation stage (weld, set extra parts aside, cap holes)
+/// goes here.
+fn prepared_skin(c: &GltfCharacter) -> Mesh {
+    Mesh::from_polygons(&c.skin.positions, &c.skin.face_counts, &c.skin.face_indices)
+        .unwrap_or_else(|e| panic!("the production skin needs preparation: {e}"))
+}
+
+fn rig(c: &GltfCharacter) -> Skeleton {
+    let s = &c.skeleton;
+    Skeleton::new(&s.positions, &s.parents, s.names.clone()).unwrap()
+}
+
+#[test]
+#[ignore = "needs skin preparation (prepare branch)"]
+fn production_glb_cages_match_the_clean_characters() {
+    let options = CageOptions::with_density(8, 8, 4);
+    for name in ["template", "fat"] {
+        let read = production(name);
+        let (skin, rig) = (prepared_skin(&read), rig(&read));
+        let ends = rig.find_all(&END_JOINTS).unwrap();
+        let (_, cage) = build_cage_for_rig(&skin, &rig, &ends, &options, Progress::none()).unwrap();
+        let (clean_skin, clean_rig) = character(name).unwrap();
+        let clean_ends = clean_rig.find_all(&END_JOINTS).unwrap();
+        let (_, clean) = build_cage_for_rig(
+            &clean_skin,
+            &clean_rig,
+            &clean_ends,
+            &options,
+            Progress::none(),
+        )
+        .unwrap();
+        assert_eq!(cage.triangles, clean.triangles, "{name}");
+        let diagonal = CLEAN_TO_PRODUCTION * clean_skin.diagonal();
+        let largest = cage
+            .positions
+            .iter()
+            .zip(&clean.positions)
+            .map(|(p, q)| p.distance(*q * CLEAN_TO_PRODUCTION))
+            .fold(0.0, f64::max);
+        assert!(
+            largest <= 0.005 * diagonal,
+            "{name}: a cage vertex is {largest} from the clean one"
+        );
+    }
+}
+
+#[test]
+#[ignore = "needs skin preparation (prepare branch)"]
+fn production_retarget_fits_as_well_as_the_clean_one_and_writes_a_glb() {
+    let options = CageOptions::with_density(8, 8, 4);
+    let muscles = read_obj(&cagecast::sample_data::folder().join("template_muscles.obj")).unwrap();
+    let fit = Some(skin_fit::DEFAULT_RADIUS);
+
+    let (clean_template, clean_template_rig) = character("template").unwrap();
+    let (clean_fat, clean_fat_rig) = character("fat").unwrap();
+    let (t_ends, f_ends) = (
+        clean_template_rig.find_all(&END_JOINTS).unwrap(),
+        clean_fat_rig.find_all(&END_JOINTS).unwrap(),
+    );
+    let clean = retarget(
+        Character {
+            skin: &clean_template,
+            rig: &clean_template_rig,
+            end_joints: &t_ends,
+        },
+        Character {
+            skin: &clean_fat,
+            rig: &clean_fat_rig,
+            end_joints: &f_ends,
+        },
+        &muscles.positions,
+        &options,
+        None,
+        fit,
+        Progress::none(),
+    )
+    .unwrap();
+
+    let (template, fat) = (production("template"), production("fat"));
+    let (template_skin, fat_skin) = (prepared_skin(&template), prepared_skin(&fat));
+    let (template_rig, fat_rig) = (rig(&template), rig(&fat));
+    let (t_ends, f_ends) = (
+        template_rig.find_all(&END_JOINTS).unwrap(),
+        fat_rig.find_all(&END_JOINTS).unwrap(),
+    );
+    let points: Vec<_> = muscles
+        .positions
+        .iter()
+        .map(|p| *p * CLEAN_TO_PRODUCTION)
+        .collect();
+    let result = retarget(
+        Character {
+            skin: &template_skin,
+            rig: &template_rig,
+            end_joints: &t_ends,
+        },
+        Character {
+            skin: &fat_skin,
+            rig: &fat_rig,
+            end_joints: &f_ends,
+        },
+        &points,
+        &options,
+        None,
+        fit,
+        Progress::none(),
+    )
+    .unwrap();
+    let (ours, theirs) = (
+        result.fit.percent(result.fit.mapped_to_target.mean),
+        clean.fit.percent(clean.fit.mapped_to_target.mean),
+    );
+    assert!(
+        (ours - theirs).abs() <= 0.02,
+        "Metro mean {ours}% against the clean {theirs}%"
+    );
+
+    let cage_skeleton = CageSkeleton::new(&fat_rig, &f_ends).unwrap();
+    let joints: Vec<usize> = (0..cage_skeleton.len())
+        .map(|n| cage_skeleton.joint(n))
+        .collect();
+    let part = ExtraMesh {
+        name: "muscles".into(),
+        positions: result.mapped_embedded.clone(),
+        triangles: muscles.fan_triangles(0..muscles.face_counts.len()),
+        normals: false,
+    };
+    let glb = fat.with_extra_meshes_glb(&[part], &joints).unwrap();
+    let document = gltf::Gltf::from_slice(&glb).unwrap();
+    assert_eq!(document.meshes().len(), 2);
+}
