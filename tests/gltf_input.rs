@@ -402,7 +402,7 @@ fn written_glb_files_read_back_with_new_positions_and_extra_meshes() {
         normals: true,
     };
     let bytes = read
-        .with_extra_meshes_glb(&[part.clone()], &[0, 5])
+        .with_extra_meshes_glb(std::slice::from_ref(&part), &[0, 5])
         .unwrap();
     let document = gltf::Gltf::from_slice(&bytes).unwrap();
     assert_eq!(document.meshes().len(), 2);

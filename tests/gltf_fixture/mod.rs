@@ -62,7 +62,7 @@ impl Layout {
         Layout {
             armature: None,
             mesh_under_armature: false,
-            primitives: vec![0..character.triangles.len()],
+            primitives: std::iter::once(0..character.triangles.len()).collect(),
             shared_positions: true,
         }
     }

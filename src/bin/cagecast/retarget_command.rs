@@ -141,8 +141,8 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
         &template_side.rig,
     );
     let (target_skin, target_rig) = (&target_side.skin, &target_side.rig);
-    let template_ends = inputs::end_joints(&template_rig, &args.end_joints)?;
-    let target_ends = inputs::end_joints(&target_rig, &args.end_joints)?;
+    let template_ends = inputs::end_joints(template_rig, &args.end_joints)?;
+    let target_ends = inputs::end_joints(target_rig, &args.end_joints)?;
     let embedded: Vec<PolygonMesh> = args
         .embed
         .iter()
