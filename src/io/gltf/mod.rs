@@ -4,13 +4,13 @@
 //! - The mesh: `--mesh NAME` (a mesh or node name) or, by default, the skinned mesh with the
 //!   most vertices; every primitive of it, triangles only, one group per primitive.
 //! - The skeleton: the skin's joints in the skin's order; a joint's parent is its nearest
-//!   ancestor node that is also a joint; positions from the inverse bind matrices (see
-//!   [`skin`] for how bind space reaches world space, node transforms above included).
+//!   ancestor node that is also a joint; positions from the inverse bind matrices (`skin.rs`
+//!   says how bind space reaches world space, node transforms above included).
 //! - What real exporters get wrong is read as viewers read it, with a warning in
 //!   [`GltfInfo::warnings`] named after the Khronos validator's code.
 //! - Anything else wrong is a [`GltfError`] naming the element, status 20-29.
 //!
-//! [`write`] writes the results back: the same file with new positions, or a character with
+//! [`write`](mod@write) writes the results back: the same file with new positions, or a character with
 //! extra rigidly skinned meshes.
 
 mod accessors;
@@ -18,7 +18,7 @@ mod buffers;
 mod error;
 mod nodes;
 mod primitives;
-pub mod skin;
+mod skin;
 pub mod write;
 
 pub use error::GltfError;
@@ -90,13 +90,6 @@ struct Placement {
     skin: usize,
     node: usize,
     node_parent: Option<usize>,
-}
-
-/// True for `.gltf` and `.glb` paths (any case).
-pub fn is_gltf_path(path: &Path) -> bool {
-    path.extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"))
 }
 
 /// Reads a `.gltf` (buffers beside it or in data URIs) or `.glb` file.

@@ -21,8 +21,6 @@ pub struct BindSkeleton {
     /// Index of the nearest ancestor node that is also a joint, `-1` for a root.
     pub parents: Vec<i64>,
     pub positions: Vec<DVec3>,
-    /// The node index of each joint.
-    pub nodes: Vec<usize>,
     /// Bind space to world space: `W_root · IBM_root`.
     pub bind_to_world: DMat4,
     /// Set when the node tree's rest pose puts joints elsewhere than the bind pose.
@@ -85,7 +83,6 @@ pub fn bind_skeleton(
         names,
         parents,
         positions,
-        nodes,
         bind_to_world,
         rest_differs,
     })
