@@ -4,6 +4,7 @@ use crate::cage::CageError;
 use crate::mesh::MeshError;
 use crate::metrics::MetricsError;
 use crate::mvc::MvcError;
+use crate::prepare::PrepareError;
 use crate::skeleton::SkeletonError;
 use crate::sphere::SphereError;
 
@@ -17,6 +18,8 @@ pub enum Error {
     Mvc(MvcError),
     Metrics(MetricsError),
     Sphere(SphereError),
+    /// What skin or rig preparation found and could not fix.
+    Prepare(PrepareError),
     /// A progress callback cancelled the call; no output was produced.
     Cancelled,
     /// A caller error that is not about geometry: a NULL pointer, a short buffer, a bad option.
@@ -32,6 +35,7 @@ impl std::fmt::Display for Error {
             Error::Mvc(e) => e.fmt(f),
             Error::Metrics(e) => e.fmt(f),
             Error::Sphere(e) => e.fmt(f),
+            Error::Prepare(e) => e.fmt(f),
             Error::Cancelled => {
                 f.write_str("cancelled by the progress callback; no output was produced")
             }
@@ -87,6 +91,12 @@ impl From<SphereError> for Error {
             SphereError::Cancelled => Error::Cancelled,
             e => Error::Sphere(e),
         }
+    }
+}
+
+impl From<PrepareError> for Error {
+    fn from(e: PrepareError) -> Self {
+        Error::Prepare(e)
     }
 }
 

@@ -12,6 +12,7 @@ pub mod io;
 pub mod mesh;
 pub mod metrics;
 pub mod mvc;
+pub mod prepare;
 pub mod progress;
 mod random;
 pub mod raycast;

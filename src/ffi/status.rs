@@ -4,6 +4,7 @@ use crate::cage::CageError;
 use crate::mesh::MeshError;
 use crate::metrics::MetricsError;
 use crate::mvc::MvcError;
+use crate::prepare::PrepareProblem;
 use crate::skeleton::SkeletonError;
 use crate::sphere::SphereError;
 use crate::Error;
@@ -37,6 +38,11 @@ pub enum cagecast_status {
     CAGECAST_INCONSISTENT_ORIENTATION = 16,
     /// The surface has more than one connected piece.
     CAGECAST_DISCONNECTED_SURFACE = 17,
+    /// Preparation: no piece of the skin encloses the cage skeleton's joints.
+    CAGECAST_NO_BODY = 18,
+    /// Preparation: a hole cannot be closed (its cap would cross the skin, or two holes
+    /// meet at a vertex).
+    CAGECAST_HOLE_NOT_CLOSABLE = 19,
     /// The skeleton's joint arrays are empty, of different lengths, or not finite.
     CAGECAST_MALFORMED_SKELETON = 30,
     /// A parent index is neither -1 nor a joint index.
@@ -68,6 +74,10 @@ pub enum cagecast_status {
     CAGECAST_MALFORMED_CAGE = 63,
     /// Mean value weights are undefined at a point (far beyond f64 range from the cage).
     CAGECAST_WEIGHTS_UNDEFINED = 64,
+    /// Preparation: several pieces of the skin each enclose part of the cage skeleton.
+    CAGECAST_SEVERAL_BODIES = 70,
+    /// Preparation: a piece of the skin is one-sided (a Moebius band) and cannot be oriented.
+    CAGECAST_NON_ORIENTABLE_SURFACE = 71,
     /// The progress callback returned false; no output was produced.
     CAGECAST_CANCELLED = 90,
     /// An internal error was caught at the API boundary; please report it with the input.
@@ -153,8 +163,27 @@ impl cagecast_status {
                 | SphereError::PlacementFailed { .. }
                 | SphereError::DidNotConverge { .. } => CAGECAST_SPHERE_MAP_FAILED,
             },
+            Error::Prepare(e) => match e.problems.first() {
+                Some(problem) => cagecast_status::of_problem(problem),
+                None => CAGECAST_INTERNAL_ERROR,
+            },
             Error::Cancelled => CAGECAST_CANCELLED,
             Error::Argument(_) => CAGECAST_INVALID_ARGUMENT,
+        }
+    }
+
+    /// The status of one problem preparation cannot fix.
+    fn of_problem(problem: &PrepareProblem) -> cagecast_status {
+        use cagecast_status::*;
+        match problem {
+            PrepareProblem::Mesh(e) => cagecast_status::of(&Error::Mesh(e.clone())),
+            PrepareProblem::NonOrientable { .. } => CAGECAST_NON_ORIENTABLE_SURFACE,
+            PrepareProblem::PinchedBoundary { .. } | PrepareProblem::CapCrossesSurface { .. } => {
+                CAGECAST_HOLE_NOT_CLOSABLE
+            }
+            PrepareProblem::NoBody { .. } => CAGECAST_NO_BODY,
+            PrepareProblem::SeveralBodies { .. } => CAGECAST_SEVERAL_BODIES,
+            PrepareProblem::JointOutside { .. } => CAGECAST_JOINT_OUTSIDE_SKIN,
         }
     }
 
@@ -174,6 +203,8 @@ impl cagecast_status {
             CAGECAST_NON_MANIFOLD_EDGE => "CAGECAST_NON_MANIFOLD_EDGE",
             CAGECAST_INCONSISTENT_ORIENTATION => "CAGECAST_INCONSISTENT_ORIENTATION",
             CAGECAST_DISCONNECTED_SURFACE => "CAGECAST_DISCONNECTED_SURFACE",
+            CAGECAST_NO_BODY => "CAGECAST_NO_BODY",
+            CAGECAST_HOLE_NOT_CLOSABLE => "CAGECAST_HOLE_NOT_CLOSABLE",
             CAGECAST_MALFORMED_SKELETON => "CAGECAST_MALFORMED_SKELETON",
             CAGECAST_PARENT_OUT_OF_RANGE => "CAGECAST_PARENT_OUT_OF_RANGE",
             CAGECAST_SKELETON_CYCLE => "CAGECAST_SKELETON_CYCLE",
@@ -189,13 +220,15 @@ impl cagecast_status {
             CAGECAST_EMPTY_POINTS => "CAGECAST_EMPTY_POINTS",
             CAGECAST_MALFORMED_CAGE => "CAGECAST_MALFORMED_CAGE",
             CAGECAST_WEIGHTS_UNDEFINED => "CAGECAST_WEIGHTS_UNDEFINED",
+            CAGECAST_SEVERAL_BODIES => "CAGECAST_SEVERAL_BODIES",
+            CAGECAST_NON_ORIENTABLE_SURFACE => "CAGECAST_NON_ORIENTABLE_SURFACE",
             CAGECAST_CANCELLED => "CAGECAST_CANCELLED",
             CAGECAST_INTERNAL_ERROR => "CAGECAST_INTERNAL_ERROR",
         }
     }
 
     /// All codes, for `cagecast_status_name` lookups by number.
-    pub const ALL: [cagecast_status; 29] = {
+    pub const ALL: [cagecast_status; 33] = {
         use cagecast_status::*;
         [
             CAGECAST_OK,
@@ -210,6 +243,8 @@ impl cagecast_status {
             CAGECAST_NON_MANIFOLD_EDGE,
             CAGECAST_INCONSISTENT_ORIENTATION,
             CAGECAST_DISCONNECTED_SURFACE,
+            CAGECAST_NO_BODY,
+            CAGECAST_HOLE_NOT_CLOSABLE,
             CAGECAST_MALFORMED_SKELETON,
             CAGECAST_PARENT_OUT_OF_RANGE,
             CAGECAST_SKELETON_CYCLE,
@@ -225,6 +260,8 @@ impl cagecast_status {
             CAGECAST_EMPTY_POINTS,
             CAGECAST_MALFORMED_CAGE,
             CAGECAST_WEIGHTS_UNDEFINED,
+            CAGECAST_SEVERAL_BODIES,
+            CAGECAST_NON_ORIENTABLE_SURFACE,
             CAGECAST_CANCELLED,
             CAGECAST_INTERNAL_ERROR,
         ]

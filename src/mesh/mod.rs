@@ -10,7 +10,9 @@
 mod topology;
 mod triangulate;
 
+pub(crate) use topology::DisjointSets;
 pub use topology::Topology;
+pub(crate) use triangulate::{degenerate_area, polygon_is_degenerate};
 
 use crate::raycast::TriangleBvh;
 use glam::DVec3;
@@ -236,46 +238,75 @@ fn check_faces(
     face_counts: &[u32],
     face_indices: &[u32],
 ) -> Result<(), MeshError> {
+    match face_problems(vertex_count, face_counts, face_indices, 1).first() {
+        Some(problem) => Err(problem.clone()),
+        None => Ok(()),
+    }
+}
+
+/// Every problem of the face arrays (no faces, counts that disagree with the indices, faces
+/// with fewer than 3 corners, indices out of range), up to `limit` of them.
+pub fn face_problems(
+    vertex_count: usize,
+    face_counts: &[u32],
+    face_indices: &[u32],
+    limit: usize,
+) -> Vec<MeshError> {
     if face_counts.is_empty() {
-        return Err(MeshError::Empty);
+        return vec![MeshError::Empty];
     }
     let declared: usize = face_counts.iter().map(|&c| c as usize).sum();
     if declared != face_indices.len() {
-        return Err(MeshError::FaceCountsMismatch {
+        return vec![MeshError::FaceCountsMismatch {
             declared,
             supplied: face_indices.len(),
-        });
+        }];
     }
+    let mut problems = Vec::new();
     let mut start = 0usize;
     for (face, &corners) in face_counts.iter().enumerate() {
-        if corners < 3 {
-            return Err(MeshError::FaceTooSmall { face, corners });
+        if problems.len() >= limit {
+            break;
         }
         let corner_indices = &face_indices[start..start + corners as usize];
-        if let Some(&index) = corner_indices.iter().find(|&&i| i as usize >= vertex_count) {
-            return Err(MeshError::IndexOutOfRange {
+        start += corners as usize;
+        if corners < 3 {
+            problems.push(MeshError::FaceTooSmall { face, corners });
+        } else if let Some(&index) = corner_indices.iter().find(|&&i| i as usize >= vertex_count) {
+            problems.push(MeshError::IndexOutOfRange {
                 face,
                 index: index as u64,
                 vertex_count,
             });
         }
-        start += corners as usize;
     }
-    Ok(())
+    problems
 }
 
 /// Only vertices that some face uses must be finite; stray unused vertices are ignored.
 fn check_positions(positions: &[DVec3], face_indices: &[u32]) -> Result<(), MeshError> {
-    let mut used = vec![false; positions.len()];
-    face_indices.iter().for_each(|&i| used[i as usize] = true);
-    match positions
-        .iter()
-        .enumerate()
-        .find(|(i, p)| used[*i] && !p.is_finite())
-    {
-        Some((vertex, _)) => Err(MeshError::NonFiniteVertex { vertex }),
+    match position_problems(positions, face_indices, 1).first() {
+        Some(problem) => Err(problem.clone()),
         None => Ok(()),
     }
+}
+
+/// Every vertex that a face uses and that has a non-finite coordinate, up to `limit`.
+/// The indices must be in range (see [`face_problems`]).
+pub fn position_problems(
+    positions: &[DVec3],
+    face_indices: &[u32],
+    limit: usize,
+) -> Vec<MeshError> {
+    let mut used = vec![false; positions.len()];
+    face_indices.iter().for_each(|&i| used[i as usize] = true);
+    positions
+        .iter()
+        .enumerate()
+        .filter(|(i, p)| used[*i] && !p.is_finite())
+        .take(limit)
+        .map(|(vertex, _)| MeshError::NonFiniteVertex { vertex })
+        .collect()
 }
 
 #[cfg(test)]

@@ -123,19 +123,19 @@ fn check_connected(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<(), Me
     }
 }
 
-/// Union-find over vertex indices.
-struct DisjointSets {
+/// Union-find over vertex (or any) indices; the smaller index becomes the root.
+pub(crate) struct DisjointSets {
     parent: Vec<u32>,
 }
 
 impl DisjointSets {
-    fn new(size: usize) -> Self {
+    pub(crate) fn new(size: usize) -> Self {
         DisjointSets {
             parent: (0..size as u32).collect(),
         }
     }
 
-    fn find(&mut self, x: u32) -> u32 {
+    pub(crate) fn find(&mut self, x: u32) -> u32 {
         let mut root = x;
         while self.parent[root as usize] != root {
             root = self.parent[root as usize];
@@ -149,7 +149,7 @@ impl DisjointSets {
         root
     }
 
-    fn union(&mut self, a: u32, b: u32) {
+    pub(crate) fn union(&mut self, a: u32, b: u32) {
         let (ra, rb) = (self.find(a), self.find(b));
         if ra != rb {
             self.parent[ra.max(rb) as usize] = ra.min(rb);

@@ -16,8 +16,7 @@ pub fn triangulate(
     face_counts: &[u32],
     face_indices: &[u32],
 ) -> Result<(Vec<[u32; 3]>, Vec<u32>), MeshError> {
-    let (lo, hi) = super::bounds(face_indices.iter().map(|&i| positions[i as usize]));
-    let min_area = DEGENERATE_RELATIVE_AREA * (hi - lo).length_squared();
+    let min_area = degenerate_area(positions, face_indices);
     let mut triangles = Vec::with_capacity(face_indices.len());
     let mut triangle_polygon = Vec::with_capacity(face_indices.len());
     let mut start = 0usize;
@@ -26,15 +25,32 @@ pub fn triangulate(
         start += count as usize;
         let before = triangles.len();
         split_polygon(positions, corners, &mut triangles);
-        let degenerate = triangles[before..]
+        if triangles[before..]
             .iter()
-            .any(|t| is_degenerate(positions, *t, min_area));
-        if degenerate {
+            .any(|t| is_degenerate(positions, *t, min_area))
+        {
             return Err(MeshError::DegenerateFace { face });
         }
         triangle_polygon.extend(std::iter::repeat_n(face as u32, triangles.len() - before));
     }
     Ok((triangles, triangle_polygon))
+}
+
+/// The area at or below which a triangle of the mesh whose faces use `face_indices` is
+/// degenerate.
+pub fn degenerate_area(positions: &[DVec3], face_indices: &[u32]) -> f64 {
+    let (lo, hi) = super::bounds(face_indices.iter().map(|&i| positions[i as usize]));
+    DEGENERATE_RELATIVE_AREA * (hi - lo).length_squared()
+}
+
+/// Whether the polygon with these corners is degenerate: one of the triangles it is split
+/// into repeats a vertex or has an area at or below `min_area` (see [`degenerate_area`]).
+pub fn polygon_is_degenerate(positions: &[DVec3], corners: &[u32], min_area: f64) -> bool {
+    let mut triangles = Vec::with_capacity(corners.len());
+    split_polygon(positions, corners, &mut triangles);
+    triangles
+        .iter()
+        .any(|t| is_degenerate(positions, *t, min_area))
 }
 
 fn split_polygon(positions: &[DVec3], corners: &[u32], out: &mut Vec<[u32; 3]>) {

@@ -2,6 +2,7 @@
 //! from it (see [`CageSkeleton`]).
 
 mod cage_skeleton;
+pub mod end_joints;
 
 pub use cage_skeleton::{CageSkeleton, JointKind};
 

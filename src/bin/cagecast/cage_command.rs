@@ -1,6 +1,7 @@
 //! `cagecast cage`: build one character's cage.
 
 use crate::inputs;
+use crate::progress_display::{Display, Reporter};
 use cagecast::cage::{build_cage_for_rig, Cage};
 use cagecast::io::{obj, write_atomically};
 use cagecast::mesh::Mesh;
@@ -13,14 +14,16 @@ use std::time::Instant;
 
 #[derive(clap::Args)]
 pub struct CageArgs {
-    /// The character's skin: a closed OBJ surface.
+    /// The character's skin (OBJ). Seams, extra parts, holes, non-manifold edges and flipped
+    /// faces are prepared away (see the report's "preparation"), unless --strict.
     #[arg(long)]
     skin: PathBuf,
     /// The character's rest skeleton (skeleton/v1 JSON).
     #[arg(long)]
     skeleton: PathBuf,
-    /// Comma-separated end joints where the cage is capped, e.g. hand_l,hand_r,foot_l,foot_r,head.
-    #[arg(long = "end-joints")]
+    /// Comma-separated end joints where the cage is capped, e.g. hand_l,hand_r,foot_l,foot_r,head;
+    /// `auto` finds the wrists, ankles and head from the rig's names and structure.
+    #[arg(long = "end-joints", default_value = inputs::AUTO_END_JOINTS)]
     end_joints: String,
     /// Cage densities d_c,d_b,d_r.
     #[arg(long, default_value = "8,8,4")]
@@ -34,23 +37,51 @@ pub struct CageArgs {
     /// Repair the cage's folds and self-intersections on the skin's spherical parameterization.
     #[arg(long)]
     repair: bool,
+    /// Refuse a skin that is not closed, welded, one piece and consistently oriented, and a
+    /// joint outside it, instead of preparing them.
+    #[arg(long)]
+    strict: bool,
+    /// No progress on stderr.
+    #[arg(long)]
+    quiet: bool,
 }
 
 pub fn run(args: &CageArgs) -> Result<(), String> {
     let started = Instant::now();
+    let reporter = Reporter::new(Display::for_stderr(args.quiet));
+    let stage = reporter.stage("cage");
+    let callback = |step: &str, fraction: f64| stage.report(step, fraction);
+    let progress = Progress::new(&callback);
     let options = inputs::density(&args.density)?;
-    let skin = inputs::read_skin(&args.skin)?;
+    let polygons = obj::read_obj(&args.skin)?;
     let rig = inputs::read_rig(&args.skeleton)?;
-    let ends = inputs::end_joints(&rig, &args.end_joints)?;
+    let ends = inputs::end_joints(&rig, &args.end_joints, &args.skeleton)?;
+    stage.report("read", 1.0);
     let read_ms = elapsed_ms(started);
+    let prepare_started = Instant::now();
+    let prepared = inputs::prepare(
+        &polygons,
+        &args.skin,
+        &rig,
+        &args.skeleton,
+        &ends.joints,
+        args.strict,
+    )?;
+    let (skin, rig) = (&prepared.skin.mesh, &prepared.rig);
+    stage.report("prepare", 1.0);
+    let prepare_ms = elapsed_ms(prepare_started);
     let build_started = Instant::now();
-    let (cage_skeleton, cage) = build_cage_for_rig(&skin, &rig, &ends, &options, Progress::none())
+    let (cage_skeleton, cage) = build_cage_for_rig(skin, rig, &ends.joints, &options, progress)
         .map_err(|e| e.to_string())?;
     let build_ms = elapsed_ms(build_started);
+    let rays_on_caps = prepared
+        .skin
+        .report
+        .count_on_caps(skin, cage.origins.iter().map(|o| o.face));
     let repair_started = Instant::now();
     let (cage, repair) = if args.repair {
         let (repaired, report, sphere) =
-            repair_on_skin(&skin, &cage, &RepairOptions::default(), Progress::none())
+            repair_on_skin(skin, &cage, &RepairOptions::default(), progress)
                 .map_err(|e| e.to_string())?;
         (repaired, Some(repair_json(&report, &sphere)))
     } else {
@@ -58,7 +89,8 @@ pub fn run(args: &CageArgs) -> Result<(), String> {
     };
     let repair_ms = elapsed_ms(repair_started);
     let measure_started = Instant::now();
-    let distances = skin_to_cage(&skin, &cage)?;
+    let distances = skin_to_cage(skin, &cage)?;
+    stage.report("measure", 1.0);
     let measure_ms = elapsed_ms(measure_started);
     let text = obj::format_obj(
         &obj::triangles_to_polygons(&cage.positions, &cage.triangles),
@@ -68,14 +100,15 @@ pub fn run(args: &CageArgs) -> Result<(), String> {
         "skin": { "path": args.skin, "vertices": skin.positions().len(), "triangles": skin.triangles().len(),
                   "genus": skin.genus(), "diagonal": skin.diagonal() },
         "skeleton": { "path": args.skeleton, "joints": rig.len(), "cage_joints": cage_skeleton.len(),
-                      "end_joints": args.end_joints },
+                      "end_joints": ends.names.join(",") },
+        "preparation": inputs::preparation_json(&prepared, &ends, rays_on_caps),
         "density": { "d_c": options.cross_section, "d_b": options.bone_sections, "d_r": options.rings },
         "cage": { "vertices": cage.positions.len(), "triangles": cage.triangles.len() },
         "overshoot": { "rays_cast": cage.stats.rays_cast, "rays_replaced": cage.stats.rays_replaced,
                        "unresolved": cage.stats.unresolved, "rays_through_cavities": cage.stats.rays_through_cavities },
         "skin_to_cage": distances,
         "repair": repair,
-        "times_ms": { "read": read_ms, "cage": build_ms, "repair": repair_ms, "measure": measure_ms, "total": elapsed_ms(started) },
+        "times_ms": { "read": read_ms, "prepare": prepare_ms, "cage": build_ms, "repair": repair_ms, "measure": measure_ms, "total": elapsed_ms(started) },
     });
     let report_text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
     write_atomically(&args.output, text.as_bytes())
@@ -83,6 +116,16 @@ pub fn run(args: &CageArgs) -> Result<(), String> {
     if let Some(path) = &args.report {
         write_atomically(path, report_text.as_bytes())
             .map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    stage.finish(&format!("{} cage vertices", cage.positions.len()));
+    for line in prepared.skin.report.summary() {
+        println!("preparation: {line}");
+    }
+    for moved in &prepared.moved_joints {
+        println!(
+            "preparation: joint {} was {:.2}% of the diagonal outside the skin; moved inside",
+            moved.joint, moved.outside_percent
+        );
     }
     println!(
         "cage: {} vertices, {} triangles ({} rays replaced by the over-shooting fix, {} moved out of a cavity) -> {}",

@@ -5,6 +5,7 @@ mod cage_command;
 mod demo;
 mod inputs;
 mod measure_command;
+mod progress_display;
 mod render;
 mod retarget_command;
 

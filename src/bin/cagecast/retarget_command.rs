@@ -3,6 +3,7 @@
 
 use crate::cage_command::elapsed_ms;
 use crate::inputs;
+use crate::progress_display::{Display, Reporter};
 use cagecast::io::obj::{self, PolygonMesh};
 use cagecast::io::write_atomically;
 use cagecast::progress::Progress;
@@ -22,8 +23,9 @@ pub struct RetargetArgs {
     target_skin: PathBuf,
     #[arg(long = "target-skeleton")]
     target_skeleton: PathBuf,
-    /// Comma-separated end joints (the same names in both rigs).
-    #[arg(long = "end-joints")]
+    /// Comma-separated end joints (the same names in both rigs); `auto` finds each rig's
+    /// wrists, ankles and head from its names and structure.
+    #[arg(long = "end-joints", default_value = inputs::AUTO_END_JOINTS)]
     end_joints: String,
     /// Cage densities d_c,d_b,d_r.
     #[arg(long, default_value = "8,8,4")]
@@ -47,18 +49,46 @@ pub struct RetargetArgs {
     /// Write the embedded geometry straight from the mean value mapping, without the skin fit.
     #[arg(long = "no-skin-fit", conflicts_with = "skin_fit")]
     no_skin_fit: bool,
+    /// Refuse skins that need preparation (seams, extra parts, holes, ...) and joints outside
+    /// the skin instead of preparing them.
+    #[arg(long)]
+    strict: bool,
+    /// No progress on stderr.
+    #[arg(long)]
+    quiet: bool,
 }
 
 pub fn run(args: &RetargetArgs) -> Result<(), String> {
     let started = Instant::now();
+    let reporter = Reporter::new(Display::for_stderr(args.quiet));
+    let stage = reporter.stage("retarget");
+    let callback = |step: &str, fraction: f64| stage.report(step, fraction);
     let options = inputs::density(&args.density)?;
     let template_polygons = obj::read_obj(&args.template_skin)?;
-    let template_skin = inputs::skin_from_polygons(&template_polygons, &args.template_skin)?;
     let template_rig = inputs::read_rig(&args.template_skeleton)?;
-    let target_skin = inputs::read_skin(&args.target_skin)?;
+    let target_polygons = obj::read_obj(&args.target_skin)?;
     let target_rig = inputs::read_rig(&args.target_skeleton)?;
-    let template_ends = inputs::end_joints(&template_rig, &args.end_joints)?;
-    let target_ends = inputs::end_joints(&target_rig, &args.end_joints)?;
+    let template_ends =
+        inputs::end_joints(&template_rig, &args.end_joints, &args.template_skeleton)?;
+    let target_ends = inputs::end_joints(&target_rig, &args.end_joints, &args.target_skeleton)?;
+    stage.report("read", 1.0);
+    let template_prepared = inputs::prepare(
+        &template_polygons,
+        &args.template_skin,
+        &template_rig,
+        &args.template_skeleton,
+        &template_ends.joints,
+        args.strict,
+    )?;
+    let target_prepared = inputs::prepare(
+        &target_polygons,
+        &args.target_skin,
+        &target_rig,
+        &args.target_skeleton,
+        &target_ends.joints,
+        args.strict,
+    )?;
+    stage.report("prepare", 1.0);
     let embedded: Vec<PolygonMesh> = args
         .embed
         .iter()
@@ -71,14 +101,14 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
         .collect();
     let read_ms = elapsed_ms(started);
     let template = Character {
-        skin: &template_skin,
-        rig: &template_rig,
-        end_joints: &template_ends,
+        skin: &template_prepared.skin.mesh,
+        rig: &template_prepared.rig,
+        end_joints: &template_ends.joints,
     };
     let target = Character {
-        skin: &target_skin,
-        rig: &target_rig,
-        end_joints: &target_ends,
+        skin: &target_prepared.skin.mesh,
+        rig: &target_prepared.rig,
+        end_joints: &target_ends.joints,
     };
     let repair = args.repair.then(RepairOptions::default);
     let fit = (!args.no_skin_fit).then_some(args.skin_fit);
@@ -89,9 +119,10 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
         &options,
         repair.as_ref(),
         fit,
-        Progress::none(),
+        Progress::new(&callback),
     )
     .map_err(|e| e.to_string())?;
+    let mapped_skin = skin_in_input_numbering(&template_polygons, &template_prepared, &result)?;
     let mut files = vec![
         (
             args.output.join("template_cage.obj"),
@@ -105,7 +136,7 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
             args.output.join("mapped_skin.obj"),
             with_positions(
                 &template_polygons,
-                &result.mapped_skin,
+                &mapped_skin,
                 "template skin mapped into the target",
             ),
         ),
@@ -120,7 +151,13 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
             with_positions(mesh, mapped, "mapped into the target by cagecast"),
         ));
     }
-    let report = report_json(args, &result, read_ms, elapsed_ms(started));
+    let mut report = report_json(args, &result, read_ms, elapsed_ms(started));
+    report["preparation"] = serde_json::json!({
+        "template": inputs::preparation_json(&template_prepared, &template_ends,
+            template_prepared.skin.report.count_on_caps(&template_prepared.skin.mesh, result.template_cage.origins.iter().map(|o| o.face))),
+        "target": inputs::preparation_json(&target_prepared, &target_ends,
+            target_prepared.skin.report.count_on_caps(&target_prepared.skin.mesh, result.target_cage.origins.iter().map(|o| o.face))),
+    });
     if let Some(path) = &args.report {
         files.push((
             path.clone(),
@@ -129,9 +166,57 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
     }
     std::fs::create_dir_all(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
     write_all(&files)?;
+    stage.finish("done");
+    for (who, prepared) in [
+        ("template", &template_prepared),
+        ("target", &target_prepared),
+    ] {
+        for line in prepared.skin.report.summary() {
+            println!("preparation ({who}): {line}");
+        }
+        for moved in &prepared.moved_joints {
+            println!(
+                "preparation ({who}): joint {} was {:.2}% of the diagonal outside the skin; moved inside",
+                moved.joint, moved.outside_percent
+            );
+        }
+    }
     print_summary(&result);
     println!("written to {}", args.output.display());
     Ok(())
+}
+
+/// The mapped template skin in the numbering of the template's own file: vertices of the
+/// prepared skin from the mapped skin, the others (set-aside parts, welded seam copies that
+/// became one) mapped through the same cages.
+fn skin_in_input_numbering(
+    polygons: &PolygonMesh,
+    prepared: &cagecast::prepare::PreparedCharacter,
+    result: &Retargeted,
+) -> Result<Vec<glam::DVec3>, String> {
+    let target = &prepared.skin.report.vertex_target;
+    let others: Vec<usize> = (0..polygons.positions.len())
+        .filter(|&v| target[v] == u32::MAX && polygons.positions[v].is_finite())
+        .collect();
+    let mut mapped: Vec<glam::DVec3> = (0..polygons.positions.len())
+        .map(|v| match target[v] {
+            u32::MAX => polygons.positions[v],
+            t => result.mapped_skin[t as usize],
+        })
+        .collect();
+    if !others.is_empty() {
+        let points: Vec<glam::DVec3> = others.iter().map(|&v| polygons.positions[v]).collect();
+        let moved = cagecast::mvc::map_points(
+            &result.template_cage.positions,
+            &result.template_cage.triangles,
+            &result.target_cage.positions,
+            &points,
+            Progress::none(),
+        )
+        .map_err(|e| format!("mapping the template's set-aside parts: {e}"))?;
+        others.iter().zip(moved).for_each(|(&v, p)| mapped[v] = p);
+    }
+    Ok(mapped)
 }
 
 fn check_embed_names(paths: &[PathBuf]) -> Result<(), String> {

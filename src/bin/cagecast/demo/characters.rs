@@ -2,9 +2,9 @@
 //! character, the files `cagecast retarget` writes, per-vertex fit distances for the heat
 //! maps, and the tables of cages and fit figures.
 
-use super::stages::Stage;
 use super::subjects::{Muscles, Subject};
 use super::table::{figure, Table};
+use crate::progress_display::Stage;
 use crate::retarget_command::{cage_obj, with_positions, write_all};
 use cagecast::cage::{build_cage_for_rig, Cage, CageOptions};
 use cagecast::mesh::Mesh;

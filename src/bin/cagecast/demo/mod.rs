@@ -7,7 +7,7 @@
 //! - `pictures/*.png` (see [`pictures`]);
 //! - `index.html`, the tables and every picture.
 //!
-//! Progress goes to stderr ([`stages`]: bars on a terminal, one line per finished step
+//! Progress goes to stderr ([`crate::progress_display`]: bars on a terminal, one line per finished step
 //! otherwise, nothing with `--quiet`); the tables and the closing "wrote" line go to stdout
 //! whatever `--quiet` says, since they are the demo's result.
 
@@ -15,12 +15,12 @@ mod characters;
 mod html;
 mod pictures;
 mod repairs;
-mod stages;
 mod subjects;
 mod sweep;
 mod table;
 
 use crate::inputs;
+use crate::progress_display::{Display, Reporter, Stage};
 use crate::render::raster::Image;
 use cagecast::cage::{build_cage_for_rig, Cage};
 use cagecast::progress::Progress;
@@ -30,7 +30,6 @@ use characters::{cage_table, fit_table, retarget_character, CharacterRun};
 use pictures::{render_all, Job, PLOT};
 use rayon::prelude::*;
 use repairs::REPAIR_CHARACTER;
-use stages::{Display, Reporter, Stage};
 use std::path::PathBuf;
 use subjects::{Muscles, Subject};
 use sweep::{run_sweep, sweep_plot, sweep_table, Measure, SweepPoint, SWEEP_CHARACTER};

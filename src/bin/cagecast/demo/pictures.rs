@@ -5,8 +5,8 @@
 //! sweep (Fig. 12). Each is rendered in parallel, encoded as
 //! PNG and written atomically; the same data always gives the same bytes.
 
-use super::stages::Stage;
 use super::subjects::{Muscles, Subject};
+use crate::progress_display::Stage;
 use crate::render::camera::View;
 use crate::render::compose::side_by_side;
 use crate::render::raster::{Image, Rgb};

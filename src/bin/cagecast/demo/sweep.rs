@@ -2,9 +2,9 @@
 //! muscles, to keep it quick) retargeted into one character at densities that vary one
 //! parameter at a time around (8, 8, 4).
 
-use super::stages::Stage;
 use super::subjects::Subject;
 use super::table::{figure, Table};
+use crate::progress_display::Stage;
 use crate::render::plot::line_plot;
 use crate::render::raster::Image;
 use cagecast::cage::{build_cage_for_rig, CageOptions};

@@ -1,4 +1,4 @@
-//! The demo's progress on stderr: a bar per stage (its name, the library step it is in, the
+//! Progress of the demo, `cage` and `retarget` on stderr: a bar per stage (its name, the library step it is in, the
 //! step's share done and the stage's elapsed time) when stderr is a terminal, one plain line
 //! per finished step otherwise ("[  1.2s] fat: map 100%"), nothing with `--quiet`.
 //!
