@@ -75,6 +75,11 @@ typedef enum cagecast_status {
   CAGECAST_INCONSISTENT_ORIENTATION = 16,
   // The surface has more than one connected piece.
   CAGECAST_DISCONNECTED_SURFACE = 17,
+  // Preparation: no piece of the skin encloses the cage skeleton's joints.
+  CAGECAST_NO_BODY = 18,
+  // Preparation: a hole cannot be closed (its cap would cross the skin, or two holes
+  // meet at a vertex).
+  CAGECAST_HOLE_NOT_CLOSABLE = 19,
   // The skeleton's joint arrays are empty, of different lengths, or not finite.
   CAGECAST_MALFORMED_SKELETON = 30,
   // A parent index is neither -1 nor a joint index.
@@ -106,6 +111,10 @@ typedef enum cagecast_status {
   CAGECAST_MALFORMED_CAGE = 63,
   // Mean value weights are undefined at a point (far beyond f64 range from the cage).
   CAGECAST_WEIGHTS_UNDEFINED = 64,
+  // Preparation: several pieces of the skin each enclose part of the cage skeleton.
+  CAGECAST_SEVERAL_BODIES = 70,
+  // Preparation: a piece of the skin is one-sided (a Moebius band) and cannot be oriented.
+  CAGECAST_NON_ORIENTABLE_SURFACE = 71,
   // The progress callback returned false; no output was produced.
   CAGECAST_CANCELLED = 90,
   // An internal error was caught at the API boundary; please report it with the input.
@@ -122,6 +131,9 @@ typedef struct cagecast_cage cagecast_cage;
 
 // An immutable, validated closed surface. Thread-safe to read from any number of threads.
 typedef struct cagecast_mesh cagecast_mesh;
+
+// What `cagecast_mesh_prepare` changed. Immutable; thread-safe to read from any thread.
+typedef struct cagecast_prepare_report cagecast_prepare_report;
 
 // An immutable, validated joint hierarchy. Thread-safe to read from any number of threads.
 typedef struct cagecast_skeleton cagecast_skeleton;
@@ -170,6 +182,57 @@ typedef struct cagecast_distance_stats {
   double mean_percent;
   double max_percent;
 } cagecast_distance_stats;
+
+// Preparation options. Fill with `cagecast_prepare_options_init` (which sets `struct_size`
+// and the defaults), then change what you need.
+typedef struct cagecast_prepare_options {
+  // `sizeof(struct cagecast_prepare_options)`, set by the init function.
+  uint32_t struct_size;
+  // true: fix nothing; the mesh must pass the checks of `cagecast_mesh_create`. Default false.
+  bool strict;
+  // Most problems an error message lists, >= 1. Default 20.
+  uint32_t max_problems;
+  // Vertices closer than this fraction of the bounding-box diagonal are welded; 0 ..= 0.01.
+  // Default 1e-6.
+  double weld_tolerance;
+  // `inside_point_count` xyz triples the body must enclose: the cage skeleton's joint
+  // positions. Pieces that enclose none (eyeballs, eyelashes) are set aside. NULL with a
+  // count of 0: the piece with the largest enclosed volume is the body. Default NULL, 0.
+  const double *inside_points;
+  size_t inside_point_count;
+} cagecast_prepare_options;
+
+// Counts of what preparation changed.
+typedef struct cagecast_prepare_counts {
+  // `sizeof(struct cagecast_prepare_counts)`: set it before calling
+  // `cagecast_prepare_report_counts`.
+  uint32_t struct_size;
+  // true when the strict checks ran instead of preparation.
+  bool strict;
+  // true when every face was reversed at the end because the surface pointed inward.
+  bool turned_outward;
+  size_t input_vertices;
+  size_t input_faces;
+  // Vertices of the prepared mesh (cap centres included).
+  size_t prepared_vertices;
+  // Input vertices welded into another one.
+  size_t welded_vertices;
+  // Input faces dropped as degenerate.
+  size_t degenerate_faces;
+  // Edges shared by more than two faces, split into manifold sheets.
+  size_t non_manifold_edges;
+  // Input vertices copied because several fans met at them.
+  size_t split_vertices;
+  // Input faces flipped to agree with their neighbours.
+  size_t flipped_faces;
+  // Pieces set aside (they do not enclose the inside points).
+  size_t set_aside_parts;
+  // Holes closed with caps that exist only inside cagecast.
+  size_t holes_closed;
+  // Prepared polygons from this index on are caps (triangles; see
+  // `cagecast_mesh_copy_triangle_polygons`).
+  size_t first_cap_polygon;
+} cagecast_prepare_counts;
 
 // Repair tuning; get defaults from `cagecast_repair_options_default()`.
 typedef struct cagecast_repair_options {
@@ -401,6 +464,88 @@ enum cagecast_status cagecast_mesh_copy_triangles(const struct cagecast_mesh *me
 
 // Writes the number of handles of the closed surface (0 for a sphere-like skin) to `out_genus`.
 enum cagecast_status cagecast_mesh_genus(const struct cagecast_mesh *mesh, uint32_t *out_genus);
+
+// Sets `options` to the defaults and `options->struct_size` to its size.
+//
+// Returns CAGECAST_NULL_ARGUMENT for a NULL `options`. Thread-safe.
+enum cagecast_status cagecast_prepare_options_init(struct cagecast_prepare_options *options);
+
+// Prepares a skin given as polygons (as for `cagecast_mesh_create`): welds coinciding
+// vertices, drops degenerate faces, splits non-manifold edges and vertices, orients faces
+// consistently and outward, sets aside pieces that do not enclose `options->inside_points`,
+// and closes holes with caps (which exist only in the prepared mesh).
+//
+// - `positions`, `face_counts`, `face_indices`: as for `cagecast_mesh_create`; copied.
+// - `options`: NULL for the defaults, else filled by `cagecast_prepare_options_init`;
+//   borrowed for the call (and `options->inside_points` with it).
+// - `out_mesh`: receives the prepared mesh; the caller frees it with `cagecast_mesh_free`.
+// - `out_report`: receives the report; the caller frees it with
+//   `cagecast_prepare_report_free`. Both are written only on success.
+//
+// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT; CAGECAST_INVALID_ARGUMENT (wrong
+// `struct_size`, tolerance or max_problems out of range); CAGECAST_MALFORMED_MESH,
+// CAGECAST_INDEX_OUT_OF_RANGE, CAGECAST_NON_FINITE_VERTEX (every such problem is listed in
+// the message, up to max_problems); CAGECAST_NO_BODY (no piece encloses the inside points);
+// CAGECAST_SEVERAL_BODIES (several pieces each enclose some); CAGECAST_HOLE_NOT_CLOSABLE (a
+// cap would cross the skin, or two holes meet at a vertex); CAGECAST_NON_ORIENTABLE_SURFACE;
+// CAGECAST_NON_MANIFOLD_EDGE (an edge the split could not resolve); CAGECAST_INTERNAL_ERROR.
+// With `strict`, the statuses of `cagecast_mesh_create`. Indices in messages are 0-based.
+// Thread-safe; the inputs may be shared with other readers.
+enum cagecast_status cagecast_mesh_prepare(const double *positions,
+                                           size_t vertex_count,
+                                           const uint32_t *face_counts,
+                                           size_t face_count,
+                                           const uint32_t *face_indices,
+                                           size_t index_count,
+                                           const struct cagecast_prepare_options *options,
+                                           struct cagecast_mesh **out_mesh,
+                                           struct cagecast_prepare_report **out_report);
+
+// Frees a report. NULL is accepted and ignored.
+void cagecast_prepare_report_free(struct cagecast_prepare_report *report);
+
+// Writes the report's counts into `counts`, whose `struct_size` the caller sets to
+// `sizeof(struct cagecast_prepare_counts)`.
+//
+// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT; CAGECAST_INVALID_ARGUMENT (wrong
+// `struct_size`; `counts` is then untouched). Thread-safe.
+enum cagecast_status cagecast_prepare_report_counts(const struct cagecast_prepare_report *report,
+                                                    struct cagecast_prepare_counts *counts);
+
+// Copies, for every vertex of the prepared mesh, the input vertex it stands for (0-based;
+// UINT32_MAX for the centre of a cap). `out` must hold `prepared_vertices` elements
+// (`capacity`, counted in elements), else CAGECAST_BUFFER_TOO_SMALL and nothing is written.
+// Statuses also: CAGECAST_OK, CAGECAST_NULL_ARGUMENT. Thread-safe.
+enum cagecast_status cagecast_prepare_report_copy_vertex_source(const struct cagecast_prepare_report *report,
+                                                                uint32_t *out,
+                                                                size_t capacity);
+
+// Copies, for every input vertex, the prepared vertex it became (0-based; UINT32_MAX when
+// it is in a set-aside part, only in dropped faces, or in no face). `out` must hold
+// `input_vertices` elements, else CAGECAST_BUFFER_TOO_SMALL and nothing is written.
+// Statuses also: CAGECAST_OK, CAGECAST_NULL_ARGUMENT. Thread-safe.
+enum cagecast_status cagecast_prepare_report_copy_vertex_target(const struct cagecast_prepare_report *report,
+                                                                uint32_t *out,
+                                                                size_t capacity);
+
+// Length in bytes (without the NUL) of the name of set-aside part `part`; 0 for a NULL
+// report or a part out of range. Thread-safe.
+size_t cagecast_prepare_report_set_aside_name_length(const struct cagecast_prepare_report *report,
+                                                     size_t part);
+
+// Describes set-aside part `part` (0 ..< `set_aside_parts`): its face count and an example
+// input face (0-based) go to `out_faces` and `out_example_face`, its name (the faces' range,
+// e.g. "faces 13378..=13701", as the C call has no group names) as a NUL-terminated string
+// into `name`, which holds `name_capacity` chars (at least
+// `cagecast_prepare_report_set_aside_name_length` + 1). Outputs are written only on
+// success. Statuses: CAGECAST_OK, CAGECAST_NULL_ARGUMENT, CAGECAST_INVALID_ARGUMENT (`part`
+// out of range), CAGECAST_BUFFER_TOO_SMALL (`name` too small). Thread-safe.
+enum cagecast_status cagecast_prepare_report_set_aside_part(const struct cagecast_prepare_report *report,
+                                                            size_t part,
+                                                            size_t *out_faces,
+                                                            uint32_t *out_example_face,
+                                                            char *name,
+                                                            size_t name_capacity);
 
 // The default repair options (the paper's weights).
 struct cagecast_repair_options cagecast_repair_options_default(void);

@@ -24,12 +24,23 @@ fn cage_command(
     output: &Path,
     report: &Path,
 ) -> std::process::Output {
+    cage_command_with(skin, skeleton, &["--end-joints", ends], output, report)
+}
+
+fn cage_command_with(
+    skin: &Path,
+    skeleton: &Path,
+    extra: &[&str],
+    output: &Path,
+    report: &Path,
+) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_cagecast"))
         .args(["cage", "--skin"])
         .arg(skin)
         .arg("--skeleton")
         .arg(skeleton)
-        .args(["--end-joints", ends, "--density", "8,4,2", "-o"])
+        .args(extra)
+        .args(["--density", "8,4,2", "-o"])
         .arg(output)
         .arg("--report")
         .arg(report)
@@ -74,10 +85,13 @@ fn cage_writes_the_cage_and_a_report() {
     assert!(report["times_ms"]["cage"].as_f64().unwrap() > 0.0);
 }
 
+/// `ends` is the --end-joints value, optionally followed by more flags.
 fn expect_failure(test: &str, skin: &Path, skeleton: &Path, ends: &str, message: &str) {
     let dir = scratch(test);
     let (cage, report) = (dir.join("cage.obj"), dir.join("report.json"));
-    let out = cage_command(skin, skeleton, ends, &cage, &report);
+    let mut extra = vec!["--end-joints"];
+    extra.extend(ends.split(' '));
+    let out = cage_command_with(skin, skeleton, &extra, &cage, &report);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success(), "{test}: should fail");
     assert!(
@@ -93,6 +107,60 @@ fn expect_failure(test: &str, skin: &Path, skeleton: &Path, ends: &str, message:
 }
 
 #[test]
+fn an_open_skin_is_prepared_with_found_end_joints_and_progress_lines() {
+    let dir = scratch("prepared");
+    let text = std::fs::read_to_string(data("template.obj")).unwrap();
+    let last_face = text.rfind("\nf ").unwrap();
+    let open = dir.join("open.obj");
+    std::fs::write(&open, &text[..last_face + 1]).unwrap();
+    let (cage, report) = (dir.join("cage.obj"), dir.join("report.json"));
+    let out = cage_command_with(&open, &data("template.skeleton.json"), &[], &cage, &report);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("cage: prepare 100%"),
+        "one line per stage when piped: {stderr}"
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("preparation: closed a hole of 4 boundary vertices"),
+        "{stdout}"
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let preparation = &report["preparation"];
+    assert_eq!(
+        preparation["skin"]["holes_closed"][0]["boundary_vertices"],
+        4
+    );
+    assert_eq!(preparation["end_joints"]["chosen_by"], "names");
+    assert_eq!(
+        preparation["end_joints"]["joints"],
+        serde_json::json!(["hand_l", "hand_r", "foot_l", "foot_r", "head"])
+    );
+    assert_eq!(report["cage"]["vertices"], 508);
+}
+
+#[test]
+fn an_unknown_end_joint_gets_suggestions_naming_the_rig_file() {
+    let skeleton = data("template.skeleton.json");
+    expect_failure(
+        "suggestion",
+        &data("template.obj"),
+        &skeleton,
+        "LeftHand,hand_r,foot_l,foot_r,Head",
+        "did you mean `hand_l`",
+    );
+    expect_failure(
+        "file named",
+        &data("template.obj"),
+        &skeleton,
+        "LeftHand,hand_r,foot_l,foot_r,Head",
+        "template.skeleton.json: end joint 'LeftHand' is not a joint of this rig",
+    );
+}
+
+#[test]
 fn bad_inputs_fail_with_a_message_and_no_output() {
     let dir = scratch("inputs");
     let text = std::fs::read_to_string(data("template.obj")).unwrap();
@@ -103,7 +171,7 @@ fn bad_inputs_fail_with_a_message_and_no_output() {
         "open",
         &open,
         &data("template.skeleton.json"),
-        ENDS,
+        &format!("{ENDS} --strict"),
         "boundary loop",
     );
     let nan = dir.join("nan.obj");

@@ -43,12 +43,16 @@ inline host_status host_status_of(cagecast_status status) noexcept {
         case CAGECAST_NON_FINITE_POINT:
         case CAGECAST_EMPTY_POINTS:
         case CAGECAST_MALFORMED_CAGE:
+        case CAGECAST_NON_ORIENTABLE_SURFACE:
             return HOST_INVALID_PARAMETER;
         case CAGECAST_JOINT_OUTSIDE_SKIN:
         case CAGECAST_RAY_MISSED_SKIN:
         case CAGECAST_NOT_GENUS_ZERO:
         case CAGECAST_SPHERE_MAP_FAILED:
         case CAGECAST_WEIGHTS_UNDEFINED:
+        case CAGECAST_NO_BODY:
+        case CAGECAST_HOLE_NOT_CLOSABLE:
+        case CAGECAST_SEVERAL_BODIES:
         case CAGECAST_INTERNAL_ERROR:
             return HOST_FAILURE;
     }

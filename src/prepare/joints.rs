@@ -15,7 +15,7 @@ use glam::DVec3;
 use serde::Serialize;
 
 /// How far outside the skin (as a fraction of its diagonal) a joint may lie and still be moved.
-pub const MAX_JOINT_FIX: f64 = 0.02;
+pub(crate) const MAX_JOINT_FIX: f64 = 0.02;
 /// Rays cast around a joint in its cross-section plane.
 const SECTION_RAYS: usize = 32;
 

@@ -31,8 +31,9 @@ pub mod parts;
 mod report;
 pub mod weld;
 
-pub use joints::{prepare_joints, MovedJoint, MAX_JOINT_FIX};
-pub use report::{Change, ClosedHole, PrepareReport, SetAsidePart, EXAMPLES};
+use joints::MAX_JOINT_FIX;
+pub use joints::{prepare_joints, MovedJoint};
+pub use report::{Change, ClosedHole, PrepareReport, SetAsidePart};
 
 use crate::mesh::{degenerate_area, face_problems, position_problems, Mesh, MeshError};
 use degenerate::Polygons;

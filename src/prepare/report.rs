@@ -5,7 +5,7 @@ use crate::mesh::Mesh;
 use serde::Serialize;
 
 /// How many examples each change lists.
-pub const EXAMPLES: usize = 8;
+const EXAMPLES: usize = 8;
 
 /// One kind of change: how many elements it touched and the first few of them.
 #[derive(Debug, Clone, PartialEq, Serialize)]

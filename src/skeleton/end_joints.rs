@@ -19,7 +19,7 @@ use glam::DVec3;
 
 /// A subtree whose joints are all within this fraction of the rig's diagonal from its root
 /// is a limb end (a hand with its fingers, a foot with its toes, a head with its face bones).
-pub const LIMB_END_REACH: f64 = 0.14;
+const LIMB_END_REACH: f64 = 0.14;
 /// Subtrees smaller than this fraction (twist and helper bones) are not limb ends.
 const SMALLEST_LIMB_END: f64 = 0.03;
 /// A chain below a limb end continues it when it turns by less than this (degrees).
