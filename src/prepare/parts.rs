@@ -1,9 +1,10 @@
 //! Extra parts: of the closed pieces of a character (holes already capped), the body is the
 //! one that encloses the cage skeleton's joints; the others (eyeballs, teeth, eyelashes,
-//! hair cards) are set aside. A piece encloses a point when rays from the point in three
-//! fixed directions cross it an odd number of times for at least two of them, counted on one
-//! tree over every piece. Without points, the piece with the largest enclosed volume is the
-//! body.
+//! hair cards) are set aside. A piece whose bounding box holds none of the points encloses
+//! none; the others enclose a point when rays from the point in three fixed directions cross
+//! them an odd number of times for at least two of them, counted on one tree over those
+//! pieces; when only one piece's box holds points, it is the body without a ray. Without
+//! points, the piece with the largest enclosed volume is the body.
 
 use crate::raycast::TriangleBvh;
 use glam::DVec3;
@@ -40,9 +41,31 @@ pub fn choose_body(
     if points.is_empty() {
         return largest_volume(positions, triangles, triangle_component, component_count);
     }
-    let Ok(bvh) = TriangleBvh::new(positions, triangles) else {
+    let candidates = boxes_holding_points(
+        positions,
+        triangles,
+        triangle_component,
+        component_count,
+        points,
+    );
+    match candidates.iter().filter(|&&c| c).count() {
+        0 => return BodyChoice::NoBody,
+        1 => {
+            // The only piece whose box holds points is the body, even where points lie just
+            // outside it (the rig preparation moves or names joints outside the skin).
+            let only = candidates.iter().position(|&c| c).unwrap_or(0);
+            return BodyChoice::Body(only as u32);
+        }
+        _ => {}
+    }
+    let kept: Vec<usize> = (0..triangles.len())
+        .filter(|&t| candidates[triangle_component[t] as usize])
+        .collect();
+    let candidate_triangles: Vec<[u32; 3]> = kept.iter().map(|&t| triangles[t]).collect();
+    let Ok(bvh) = TriangleBvh::new(positions, &candidate_triangles) else {
         return BodyChoice::NoBody;
     };
+    let triangle_component: Vec<u32> = kept.iter().map(|&t| triangle_component[t]).collect();
     let mut enclosed = vec![0usize; component_count];
     for &p in points {
         let mut votes = vec![0u8; component_count];
@@ -72,6 +95,32 @@ pub fn choose_body(
         [(c, _)] => BodyChoice::Body(c),
         _ => BodyChoice::Several(holders),
     }
+}
+
+/// Whether each piece's bounding box holds at least one of the points.
+fn boxes_holding_points(
+    positions: &[DVec3],
+    triangles: &[[u32; 3]],
+    triangle_component: &[u32],
+    component_count: usize,
+    points: &[DVec3],
+) -> Vec<bool> {
+    let mut boxes = vec![(DVec3::INFINITY, DVec3::NEG_INFINITY); component_count];
+    for (t, triangle) in triangles.iter().enumerate() {
+        let b = &mut boxes[triangle_component[t] as usize];
+        for &v in triangle {
+            b.0 = b.0.min(positions[v as usize]);
+            b.1 = b.1.max(positions[v as usize]);
+        }
+    }
+    boxes
+        .iter()
+        .map(|(lo, hi)| {
+            points
+                .iter()
+                .any(|p| p.cmpge(*lo).all() && p.cmple(*hi).all())
+        })
+        .collect()
 }
 
 fn largest_volume(

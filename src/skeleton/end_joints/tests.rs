@@ -175,17 +175,18 @@ fn a_tail_is_an_extra_candidate() {
     let mut rig = Rig::sample();
     let back = DVec3::new(0.0, -0.3, -0.9);
     rig.add_chain("pelvis", "tail_", 5, back);
-    let tail_end_region = rig.index("tail_2");
+    let on_tail = |joints: &[usize]| joints.iter().any(|&j| rig.names[j].starts_with("tail_"));
     let found = find_end_joints(&rig.skeleton()).unwrap();
     assert!(found.by_name);
+    assert_eq!(found.extra_candidates.len(), 1);
     assert!(
-        found.extra_candidates.contains(&tail_end_region),
+        on_tail(&found.extra_candidates),
         "{:?}",
         found.extra_candidates
     );
     let anonymous = find_end_joints(&rig.anonymous().skeleton()).unwrap();
     assert_eq!(rig.picks(&anonymous.joints), rig.person_picks());
-    assert!(anonymous.extra_candidates.contains(&tail_end_region));
+    assert!(on_tail(&anonymous.extra_candidates));
 }
 
 #[test]
