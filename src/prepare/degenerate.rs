@@ -18,6 +18,10 @@ impl Polygons {
         self.counts.len()
     }
 
+    pub fn is_empty(&self) -> bool {
+        self.counts.is_empty()
+    }
+
     /// Start of each polygon's corners in `indices`, and the total at the end.
     pub fn offsets(&self) -> Vec<usize> {
         let mut offsets = Vec::with_capacity(self.counts.len() + 1);

@@ -339,7 +339,7 @@ impl<'a> Preparation<'a> {
         );
         self.report.degenerate_faces = Change::of(dropped);
         self.welded = map;
-        if polygons.len() == 0 {
+        if polygons.is_empty() {
             return Err(vec![PrepareProblem::Mesh(MeshError::Empty)]);
         }
         Ok(polygons)
