@@ -150,6 +150,7 @@ fn eyeballs_and_eyelashes_are_set_aside_by_name() {
         "caps of set-aside parts are not reported"
     );
     assert_is_clean_template(&prepared.mesh);
+    assert_cage_matches_clean(&cage_of(&prepared.mesh, &rig()), 0.0);
     assert!(prepared.report.vertex_target[13_380..]
         .iter()
         .all(|&v| v == u32::MAX));
