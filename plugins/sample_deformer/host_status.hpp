@@ -49,6 +49,7 @@ inline host_status host_status_of(cagecast_status status) noexcept {
         case CAGECAST_HOST_CAGE_NON_MANIFOLD:
         case CAGECAST_HOST_CAGE_INCONSISTENT_ORIENTATION:
         case CAGECAST_HOST_CAGE_INSIDE_OUT:
+        case CAGECAST_NON_ORIENTABLE_SURFACE:
             return HOST_INVALID_PARAMETER;
         case CAGECAST_JOINT_OUTSIDE_SKIN:
         case CAGECAST_RAY_MISSED_SKIN:
@@ -56,6 +57,9 @@ inline host_status host_status_of(cagecast_status status) noexcept {
         case CAGECAST_SPHERE_MAP_FAILED:
         case CAGECAST_WEIGHTS_UNDEFINED:
         case CAGECAST_VERSION_MISMATCH:
+        case CAGECAST_NO_BODY:
+        case CAGECAST_HOLE_NOT_CLOSABLE:
+        case CAGECAST_SEVERAL_BODIES:
         case CAGECAST_INTERNAL_ERROR:
             return HOST_FAILURE;
     }

@@ -10,7 +10,9 @@
 mod topology;
 mod triangulate;
 
+pub(crate) use topology::DisjointSets;
 pub use topology::Topology;
+pub(crate) use triangulate::{degenerate_area, polygon_is_degenerate};
 
 use crate::raycast::TriangleBvh;
 use glam::DVec3;
@@ -253,32 +255,49 @@ fn check_faces(
     face_counts: &[u32],
     face_indices: &[u32],
 ) -> Result<(), MeshError> {
+    match face_problems(vertex_count, face_counts, face_indices, 1).first() {
+        Some(problem) => Err(problem.clone()),
+        None => Ok(()),
+    }
+}
+
+/// Every problem of the face arrays (no faces, counts that disagree with the indices, faces
+/// with fewer than 3 corners, indices out of range), up to `limit` of them.
+pub fn face_problems(
+    vertex_count: usize,
+    face_counts: &[u32],
+    face_indices: &[u32],
+    limit: usize,
+) -> Vec<MeshError> {
     if face_counts.is_empty() {
-        return Err(MeshError::Empty);
+        return vec![MeshError::Empty];
     }
     let declared: usize = face_counts.iter().map(|&c| c as usize).sum();
     if declared != face_indices.len() {
-        return Err(MeshError::FaceCountsMismatch {
+        return vec![MeshError::FaceCountsMismatch {
             declared,
             supplied: face_indices.len(),
-        });
+        }];
     }
+    let mut problems = Vec::new();
     let mut start = 0usize;
     for (face, &corners) in face_counts.iter().enumerate() {
-        if corners < 3 {
-            return Err(MeshError::FaceTooSmall { face, corners });
+        if problems.len() >= limit {
+            break;
         }
         let corner_indices = &face_indices[start..start + corners as usize];
-        if let Some(&index) = corner_indices.iter().find(|&&i| i as usize >= vertex_count) {
-            return Err(MeshError::IndexOutOfRange {
+        start += corners as usize;
+        if corners < 3 {
+            problems.push(MeshError::FaceTooSmall { face, corners });
+        } else if let Some(&index) = corner_indices.iter().find(|&&i| i as usize >= vertex_count) {
+            problems.push(MeshError::IndexOutOfRange {
                 face,
                 index: index as u64,
                 vertex_count,
             });
         }
-        start += corners as usize;
     }
-    Ok(())
+    problems
 }
 
 /// Coordinates beyond this magnitude are refused: the size-relative tolerances square
@@ -291,26 +310,49 @@ pub const MIN_DIAGONAL: f64 = 1e-12;
 /// Only vertices that some face uses must be finite and in range; stray unused vertices
 /// are ignored. A mesh too large or too small is named as such, never as a degenerate face.
 fn check_positions(positions: &[DVec3], face_indices: &[u32]) -> Result<(), MeshError> {
-    let mut used = vec![false; positions.len()];
-    face_indices.iter().for_each(|&i| used[i as usize] = true);
-    let used_positions = || positions.iter().enumerate().filter(|(i, _)| used[*i]);
-    if let Some((vertex, _)) = used_positions().find(|(_, p)| !p.is_finite()) {
-        return Err(MeshError::NonFiniteVertex { vertex });
+    if let Some(problem) = position_problems(positions, face_indices, 1).into_iter().next() {
+        return Err(problem);
     }
-    if let Some((vertex, p)) =
-        used_positions().find(|(_, p)| p.abs().max_element() > MAX_COORDINATE)
-    {
-        let value = [p.x, p.y, p.z]
-            .into_iter()
-            .fold(0.0, |a: f64, c| if c.abs() > a.abs() { c } else { a });
-        return Err(MeshError::CoordinateOutOfRange { vertex, value });
-    }
-    let (lo, hi) = bounds(used_positions().map(|(_, p)| *p));
+    let used = used_vertices(positions.len(), face_indices);
+    let (lo, hi) = bounds(positions.iter().enumerate().filter(|(i, _)| used[*i]).map(|(_, p)| *p));
     let diagonal = (hi - lo).length();
     if diagonal < MIN_DIAGONAL {
         return Err(MeshError::TooSmall { diagonal });
     }
     Ok(())
+}
+
+fn used_vertices(vertex_count: usize, face_indices: &[u32]) -> Vec<bool> {
+    let mut used = vec![false; vertex_count];
+    face_indices.iter().for_each(|&i| used[i as usize] = true);
+    used
+}
+
+/// Every vertex that a face uses and that has a non-finite coordinate or one beyond
+/// [`MAX_COORDINATE`], up to `limit`. The indices must be in range (see [`face_problems`]).
+pub fn position_problems(
+    positions: &[DVec3],
+    face_indices: &[u32],
+    limit: usize,
+) -> Vec<MeshError> {
+    let used = used_vertices(positions.len(), face_indices);
+    positions
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| used[*i])
+        .filter_map(|(vertex, p)| {
+            if !p.is_finite() {
+                return Some(MeshError::NonFiniteVertex { vertex });
+            }
+            (p.abs().max_element() > MAX_COORDINATE).then(|| {
+                let value = [p.x, p.y, p.z]
+                    .into_iter()
+                    .fold(0.0, |a: f64, c| if c.abs() > a.abs() { c } else { a });
+                MeshError::CoordinateOutOfRange { vertex, value }
+            })
+        })
+        .take(limit)
+        .collect()
 }
 
 #[cfg(test)]

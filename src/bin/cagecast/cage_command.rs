@@ -2,8 +2,9 @@
 
 use crate::inputs;
 use crate::output_files::{check_outputs, write_all};
+use crate::progress_display::{Display, Reporter};
 use cagecast::cage::{build_cage_for_rig, Cage};
-use cagecast::io::obj;
+use cagecast::io::obj::{self, PolygonMesh};
 use cagecast::mesh::Mesh;
 use cagecast::progress::Progress;
 use cagecast::raycast::TriangleBvh;
@@ -14,7 +15,8 @@ use std::time::Instant;
 
 #[derive(clap::Args)]
 pub struct CageArgs {
-    /// The character's skin: a closed OBJ surface.
+    /// The character's skin (OBJ). Seams, extra parts, holes, non-manifold edges and flipped
+    /// faces are prepared away (see the report's "preparation"), unless --strict.
     #[arg(
         long,
         required_unless_present = "character",
@@ -34,8 +36,9 @@ pub struct CageArgs {
     /// With --character: the mesh (or node) to read; default the skinned mesh with most vertices.
     #[arg(long, requires = "character")]
     mesh: Option<String>,
-    /// Comma-separated end joints where the cage is capped, e.g. hand_l,hand_r,foot_l,foot_r,head.
-    #[arg(long = "end-joints")]
+    /// Comma-separated end joints where the cage is capped, e.g. hand_l,hand_r,foot_l,foot_r,head;
+    /// `auto` finds the wrists, ankles and head from the rig's names and structure.
+    #[arg(long = "end-joints", default_value = inputs::AUTO_END_JOINTS)]
     end_joints: String,
     /// Cage densities d_c,d_b,d_r.
     #[arg(long, default_value = "8,8,4", allow_hyphen_values = true)]
@@ -49,6 +52,13 @@ pub struct CageArgs {
     /// Repair the cage's folds and self-intersections on the skin's spherical parameterization.
     #[arg(long)]
     repair: bool,
+    /// Refuse a skin that is not closed, welded, one piece and consistently oriented, and a
+    /// joint outside it, instead of preparing them.
+    #[arg(long)]
+    strict: bool,
+    /// No progress on stderr.
+    #[arg(long)]
+    quiet: bool,
 }
 
 pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
@@ -62,18 +72,40 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
         .cloned()
         .collect();
     check_outputs(&outputs, &inputs)?;
+    let reporter = Reporter::new(Display::for_stderr(args.quiet));
+    let stage = reporter.stage("cage");
+    let callback = |step: &str, fraction: f64| stage.report(step, fraction);
+    let progress = Progress::new(&callback);
     let options = inputs::density(&args.density)?;
-    let (skin, rig, gltf) = read_inputs(args)?;
-    let ends = inputs::end_joints(&rig, &args.end_joints)?;
+    let read = read_inputs(args)?;
+    let (polygons, rig) = (&read.polygons, &read.rig);
+    let ends = inputs::end_joints(rig, &args.end_joints, &read.rig_path)?;
+    stage.report("read", 1.0);
     let read_ms = elapsed_ms(started);
+    let prepare_started = Instant::now();
+    let prepared = inputs::prepare(
+        polygons,
+        &read.skin_path,
+        rig,
+        &read.rig_path,
+        &ends.joints,
+        args.strict,
+    )?;
+    let (skin, rig) = (&prepared.skin.mesh, &prepared.rig);
+    stage.report("prepare", 1.0);
+    let prepare_ms = elapsed_ms(prepare_started);
     let build_started = Instant::now();
-    let (cage_skeleton, cage) = build_cage_for_rig(&skin, &rig, &ends, &options, Progress::none())
+    let (cage_skeleton, cage) = build_cage_for_rig(skin, rig, &ends.joints, &options, progress)
         .map_err(|e| e.to_string())?;
     let build_ms = elapsed_ms(build_started);
+    let rays_on_caps = prepared
+        .skin
+        .report
+        .count_on_caps(skin, cage.origins.iter().map(|o| o.face));
     let repair_started = Instant::now();
     let (cage, repair) = if args.repair {
         let (repaired, report, sphere) =
-            repair_on_skin(&skin, &cage, &RepairOptions::default(), Progress::none())
+            repair_on_skin(skin, &cage, &RepairOptions::default(), progress)
                 .map_err(|e| e.to_string())?;
         (repaired, Some(repair_json(&report, &sphere)))
     } else {
@@ -81,7 +113,8 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
     };
     let repair_ms = elapsed_ms(repair_started);
     let measure_started = Instant::now();
-    let distances = skin_to_cage(&skin, &cage)?;
+    let distances = skin_to_cage(skin, &cage)?;
+    stage.report("measure", 1.0);
     let measure_ms = elapsed_ms(measure_started);
     let text = obj::format_obj(
         &obj::triangles_to_polygons(&cage.positions, &cage.triangles),
@@ -90,16 +123,17 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
     let report = json!({
         "skin": { "path": args.skin.as_ref().or(args.character.as_ref()), "vertices": skin.positions().len(), "triangles": skin.triangles().len(),
                   "genus": skin.genus(), "diagonal": skin.diagonal() },
-        "gltf": gltf,
-        "skeleton": { "path": args.skeleton.as_ref().or(args.character.as_ref()), "joints": rig.len(), "cage_joints": cage_skeleton.len(),
-                      "end_joints": args.end_joints },
+        "gltf": read.gltf,
+        "skeleton": { "path": read.rig_path, "joints": rig.len(), "cage_joints": cage_skeleton.len(),
+                      "end_joints": ends.names.join(",") },
+        "preparation": inputs::preparation_json(&prepared, &ends, rays_on_caps),
         "density": { "d_c": options.cross_section, "d_b": options.bone_sections, "d_r": options.rings },
         "cage": { "vertices": cage.positions.len(), "triangles": cage.triangles.len() },
         "overshoot": { "rays_cast": cage.stats.rays_cast, "rays_replaced": cage.stats.rays_replaced,
                        "unresolved": cage.stats.unresolved, "rays_through_cavities": cage.stats.rays_through_cavities },
         "skin_to_cage": distances,
         "repair": repair,
-        "times_ms": { "read": read_ms, "cage": build_ms, "repair": repair_ms, "measure": measure_ms, "total": elapsed_ms(started) },
+        "times_ms": { "read": read_ms, "prepare": prepare_ms, "cage": build_ms, "repair": repair_ms, "measure": measure_ms, "total": elapsed_ms(started) },
     });
     let report_text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
     let mut files = vec![(args.output.clone(), text)];
@@ -107,6 +141,16 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
         files.push((path.clone(), report_text));
     }
     write_all(&files)?;
+    stage.finish(&format!("{} cage vertices", cage.positions.len()));
+    for line in prepared.skin.report.summary() {
+        println!("preparation: {line}");
+    }
+    for moved in &prepared.moved_joints {
+        println!(
+            "preparation: joint {} was {:.2}% of the diagonal outside the skin; moved inside",
+            moved.joint, moved.outside_percent
+        );
+    }
     println!(
         "cage: {} vertices, {} triangles ({} rays replaced by the over-shooting fix, {} moved out of a cavity) -> {}",
         cage.positions.len(),
@@ -119,26 +163,36 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
 }
 
 /// Skin and rig from --skin/--skeleton or --character, and the report's `gltf` entry.
-fn read_inputs(
-    args: &CageArgs,
-) -> Result<
-    (
-        Mesh,
-        cagecast::skeleton::Skeleton,
-        Option<serde_json::Value>,
-    ),
-    inputs::Failure,
-> {
+/// What `cage` read: the skin's polygons and the rig, the files they came from, and the
+/// report's `gltf` entry when they came from one glTF file.
+struct Inputs {
+    polygons: PolygonMesh,
+    skin_path: PathBuf,
+    rig: cagecast::skeleton::Skeleton,
+    rig_path: PathBuf,
+    gltf: Option<serde_json::Value>,
+}
+
+fn read_inputs(args: &CageArgs) -> Result<Inputs, inputs::Failure> {
     match (&args.character, &args.skin, &args.skeleton) {
         (Some(path), _, _) => {
             let character = inputs::read_character(path, args.mesh.as_deref())?;
-            let skin = inputs::skin_from_polygons(&character.skin, path)?;
             let rig = inputs::rig_of(&character, path)?;
-            Ok((skin, rig, Some(inputs::gltf_report(path, &character.info))))
+            Ok(Inputs {
+                gltf: Some(inputs::gltf_report(path, &character.info)),
+                polygons: character.skin,
+                skin_path: path.clone(),
+                rig,
+                rig_path: path.clone(),
+            })
         }
-        (None, Some(skin), Some(skeleton)) => {
-            Ok((inputs::read_skin(skin)?, inputs::read_rig(skeleton)?, None))
-        }
+        (None, Some(skin), Some(skeleton)) => Ok(Inputs {
+            polygons: obj::read_obj(skin)?,
+            skin_path: skin.clone(),
+            rig: inputs::read_rig(skeleton)?,
+            rig_path: skeleton.clone(),
+            gltf: None,
+        }),
         _ => Err("give --skin and --skeleton, or --character"
             .to_string()
             .into()),

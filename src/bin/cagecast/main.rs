@@ -6,6 +6,7 @@ mod demo;
 mod inputs;
 mod measure_command;
 mod output_files;
+mod progress_display;
 mod render;
 mod retarget_command;
 

@@ -7,6 +7,7 @@ use crate::output_files::{check_folder, check_outputs, write_all};
 use cagecast::error::Error;
 use cagecast::io::gltf::write::ExtraMesh;
 use cagecast::io::gltf::GltfCharacter;
+use crate::progress_display::{Display, Reporter};
 use cagecast::io::obj::{self, PolygonMesh};
 use cagecast::mvc::MvcError;
 use cagecast::progress::Progress;
@@ -55,8 +56,9 @@ pub struct RetargetArgs {
     /// skinned mesh with most vertices.
     #[arg(long)]
     mesh: Option<String>,
-    /// Comma-separated end joints (the same names in both rigs).
-    #[arg(long = "end-joints")]
+    /// Comma-separated end joints (the same names in both rigs); `auto` finds each rig's
+    /// wrists, ankles and head from its names and structure.
+    #[arg(long = "end-joints", default_value = inputs::AUTO_END_JOINTS)]
     end_joints: String,
     /// Cage densities d_c,d_b,d_r.
     #[arg(long, default_value = "8,8,4", allow_hyphen_values = true)]
@@ -80,13 +82,22 @@ pub struct RetargetArgs {
     /// Write the embedded geometry straight from the mean value mapping, without the skin fit.
     #[arg(long = "no-skin-fit", conflicts_with = "skin_fit")]
     no_skin_fit: bool,
+    /// Refuse skins that need preparation (seams, extra parts, holes, ...) and joints outside
+    /// the skin instead of preparing them.
+    #[arg(long)]
+    strict: bool,
+    /// No progress on stderr.
+    #[arg(long)]
+    quiet: bool,
 }
 
-/// One character of a retarget, from OBJ + JSON or from glTF.
+/// One character of a retarget as read, from OBJ + JSON or from glTF: its polygons and rig,
+/// the files they came from, and the report's entry for it.
 struct Side {
     polygons: PolygonMesh,
-    skin: cagecast::mesh::Mesh,
+    skin_path: PathBuf,
     rig: cagecast::skeleton::Skeleton,
+    rig_path: PathBuf,
     gltf: Option<GltfCharacter>,
     report: serde_json::Value,
 }
@@ -101,23 +112,22 @@ fn read_side(
         (Some(path), _, _) => {
             let gltf = inputs::read_character(path, mesh)?;
             Ok(Side {
-                skin: inputs::skin_from_polygons(&gltf.skin, path)?,
                 rig: inputs::rig_of(&gltf, path)?,
                 polygons: gltf.skin.clone(),
+                skin_path: path.clone(),
+                rig_path: path.clone(),
                 report: json!({ "skin": path, "skeleton": path, "gltf": inputs::gltf_report(path, &gltf.info) }),
                 gltf: Some(gltf),
             })
         }
-        (None, Some(skin), Some(skeleton)) => {
-            let polygons = obj::read_obj(skin)?;
-            Ok(Side {
-                skin: inputs::skin_from_polygons(&polygons, skin)?,
-                rig: inputs::read_rig(skeleton)?,
-                polygons,
-                gltf: None,
-                report: json!({ "skin": skin, "skeleton": skeleton }),
-            })
-        }
+        (None, Some(skin), Some(skeleton)) => Ok(Side {
+            polygons: obj::read_obj(skin)?,
+            skin_path: skin.clone(),
+            rig: inputs::read_rig(skeleton)?,
+            rig_path: skeleton.clone(),
+            gltf: None,
+            report: json!({ "skin": skin, "skeleton": skeleton }),
+        }),
         _ => Err(
             "give the skin and skeleton of each character, or a glTF file"
                 .to_string()
@@ -126,11 +136,29 @@ fn read_side(
     }
 }
 
+fn prepare_side(
+    side: &Side,
+    ends: &[usize],
+    strict: bool,
+) -> Result<cagecast::prepare::PreparedCharacter, String> {
+    inputs::prepare(
+        &side.polygons,
+        &side.skin_path,
+        &side.rig,
+        &side.rig_path,
+        ends,
+        strict,
+    )
+}
+
 pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
     let started = Instant::now();
     check_folder(&args.output)?;
     check_embed_names(&args.embed)?;
     check_outputs(&output_paths(args), &input_paths(args))?;
+    let reporter = Reporter::new(Display::for_stderr(args.quiet));
+    let stage = reporter.stage("retarget");
+    let callback = |step: &str, fraction: f64| stage.report(step, fraction);
     let options = inputs::density(&args.density)?;
     let mesh = args.mesh.as_deref();
     let template_side = read_side(
@@ -140,14 +168,19 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
         mesh,
     )?;
     let target_side = read_side(&args.target_skin, &args.target_skeleton, &args.target, mesh)?;
-    let (template_polygons, template_skin, template_rig) = (
-        &template_side.polygons,
-        &template_side.skin,
+    let template_polygons = &template_side.polygons;
+    let template_ends = inputs::end_joints(
         &template_side.rig,
-    );
-    let (target_skin, target_rig) = (&target_side.skin, &target_side.rig);
-    let template_ends = inputs::end_joints(template_rig, &args.end_joints)?;
-    let target_ends = inputs::end_joints(target_rig, &args.end_joints)?;
+        &args.end_joints,
+        &template_side.rig_path,
+    )?;
+    let target_ends =
+        inputs::end_joints(&target_side.rig, &args.end_joints, &target_side.rig_path)?;
+    stage.report("read", 1.0);
+    let template_prepared = prepare_side(&template_side, &template_ends.joints, args.strict)?;
+    let target_prepared = prepare_side(&target_side, &target_ends.joints, args.strict)?;
+    stage.report("prepare", 1.0);
+    let (template_skin, target_rig) = (&template_prepared.skin.mesh, &target_prepared.rig);
     let embedded: Vec<PolygonMesh> = args
         .embed
         .iter()
@@ -177,14 +210,14 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
     }
     let read_ms = elapsed_ms(started);
     let template = Character {
-        skin: template_skin,
-        rig: template_rig,
-        end_joints: &template_ends,
+        skin: &template_prepared.skin.mesh,
+        rig: &template_prepared.rig,
+        end_joints: &template_ends.joints,
     };
     let target = Character {
-        skin: target_skin,
-        rig: target_rig,
-        end_joints: &target_ends,
+        skin: &target_prepared.skin.mesh,
+        rig: &target_prepared.rig,
+        end_joints: &target_ends.joints,
     };
     let repair = args.repair.then(RepairOptions::default);
     let fit = (!args.no_skin_fit).then_some(args.skin_fit);
@@ -195,20 +228,22 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
         &options,
         repair.as_ref(),
         fit,
-        Progress::none(),
+        Progress::new(&callback),
     )
     .map_err(|e| in_users_terms(e, &point_files))?;
+    let mapped_positions =
+        skin_in_input_numbering(template_polygons, &template_prepared, &result)?;
     let mapped_skin = match &template_side.gltf {
         Some(gltf) => (
             args.output.join("mapped_skin.glb"),
-            gltf.with_positions_glb(&result.mapped_skin)
+            gltf.with_positions_glb(&mapped_positions)
                 .map_err(|e| e.to_string())?,
         ),
         None => (
             args.output.join("mapped_skin.obj"),
             with_positions(
                 template_polygons,
-                &result.mapped_skin,
+                &mapped_positions,
                 "template skin mapped into the target",
             )
             .into_bytes(),
@@ -239,7 +274,7 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
     }
     if let Some(gltf) = &target_side.gltf {
         let cage_skeleton =
-            CageSkeleton::new(target_rig, &target_ends).map_err(|e| e.to_string())?;
+            CageSkeleton::new(target_rig, &target_ends.joints).map_err(|e| e.to_string())?;
         let joints: Vec<usize> = (0..cage_skeleton.len())
             .map(|n| cage_skeleton.joint(n))
             .collect();
@@ -249,13 +284,19 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
                 .map_err(|e| e.to_string())?,
         ));
     }
-    let report = report_json(
+    let mut report = report_json(
         args,
         (&template_side.report, &target_side.report),
         &result,
         read_ms,
         elapsed_ms(started),
     );
+    report["preparation"] = serde_json::json!({
+        "template": inputs::preparation_json(&template_prepared, &template_ends,
+            template_prepared.skin.report.count_on_caps(&template_prepared.skin.mesh, result.template_cage.origins.iter().map(|o| o.face))),
+        "target": inputs::preparation_json(&target_prepared, &target_ends,
+            target_prepared.skin.report.count_on_caps(&target_prepared.skin.mesh, result.target_cage.origins.iter().map(|o| o.face))),
+    });
     if let Some(path) = &args.report {
         files.push((
             path.clone(),
@@ -265,9 +306,57 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
         ));
     }
     write_all(&files)?;
+    stage.finish("done");
+    for (who, prepared) in [
+        ("template", &template_prepared),
+        ("target", &target_prepared),
+    ] {
+        for line in prepared.skin.report.summary() {
+            println!("preparation ({who}): {line}");
+        }
+        for moved in &prepared.moved_joints {
+            println!(
+                "preparation ({who}): joint {} was {:.2}% of the diagonal outside the skin; moved inside",
+                moved.joint, moved.outside_percent
+            );
+        }
+    }
     print_summary(&result);
     println!("written to {}", args.output.display());
     Ok(())
+}
+
+/// The mapped template skin in the numbering of the template's own file: vertices of the
+/// prepared skin from the mapped skin, the others (set-aside parts, welded seam copies that
+/// became one) mapped through the same cages.
+fn skin_in_input_numbering(
+    polygons: &PolygonMesh,
+    prepared: &cagecast::prepare::PreparedCharacter,
+    result: &Retargeted,
+) -> Result<Vec<glam::DVec3>, String> {
+    let target = &prepared.skin.report.vertex_target;
+    let others: Vec<usize> = (0..polygons.positions.len())
+        .filter(|&v| target[v] == u32::MAX && polygons.positions[v].is_finite())
+        .collect();
+    let mut mapped: Vec<glam::DVec3> = (0..polygons.positions.len())
+        .map(|v| match target[v] {
+            u32::MAX => polygons.positions[v],
+            t => result.mapped_skin[t as usize],
+        })
+        .collect();
+    if !others.is_empty() {
+        let points: Vec<glam::DVec3> = others.iter().map(|&v| polygons.positions[v]).collect();
+        let moved = cagecast::mvc::map_points(
+            &result.template_cage.positions,
+            &result.template_cage.triangles,
+            &result.target_cage.positions,
+            &points,
+            Progress::none(),
+        )
+        .map_err(|e| format!("mapping the template's set-aside parts: {e}"))?;
+        others.iter().zip(moved).for_each(|(&v, p)| mapped[v] = p);
+    }
+    Ok(mapped)
 }
 
 fn check_embed_names(paths: &[PathBuf]) -> Result<(), String> {

@@ -2,10 +2,10 @@
 //! character, the files `cagecast retarget` writes, per-vertex fit distances for the heat
 //! maps and the one colour range they share, and the tables of cages, fit figures and times.
 
-use super::stages::Stage;
 use super::subjects::{Muscles, Subject};
 use super::table::{figure, Table};
 use crate::output_files::write_all;
+use crate::progress_display::Stage;
 use crate::retarget_command::{cage_obj, with_positions};
 use cagecast::cage::{build_cage_for_rig, Cage, CageOptions};
 use cagecast::metrics::{distances_to_surface, DistanceStats};
