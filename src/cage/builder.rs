@@ -5,12 +5,13 @@
 //! the cage skeleton's structure, the link order around each junction and the densities.
 
 use super::faces;
-use super::hub::{find_hubs, ring_centroid, Hub, HubFrame};
+use super::hub::{ring_centroid, Hub, HubFrame};
+use super::layout::{BodyLayout, Chain, ChainEnd};
 use super::rays::{BoneSegments, CastResult, RayCaster};
 use super::{Cage, CageError, CageOptions, CageStats, VertexOrigin, VertexPart};
 use crate::progress::Progress;
 use crate::raycast::TriangleBvh;
-use crate::skeleton::{CageSkeleton, JointKind};
+use crate::skeleton::CageSkeleton;
 use glam::DVec3;
 use rayon::prelude::*;
 
@@ -66,13 +67,6 @@ impl RingView {
     }
 }
 
-/// Where a chain of cross-sections ends.
-#[derive(Debug, Clone, Copy)]
-enum ChainEnd {
-    Cap,
-    Hub { hub: usize, link: usize },
-}
-
 /// One ray to cast for a vertex.
 struct Ray<'m> {
     origin: DVec3,
@@ -95,10 +89,15 @@ pub struct Builder<'a> {
     bvh: &'a TriangleBvh,
     skeleton: &'a CageSkeleton,
     options: &'a CageOptions,
+    layout: &'a BodyLayout,
     bones: BoneSegments,
     bone_nodes: Vec<[usize; 2]>,
+    /// Per bone, the canonical segment it lies in; per segment, its end nodes.
+    segment_of_bone: Vec<usize>,
+    segment_ends: Vec<Vec<usize>>,
+    /// Per node, the bones that touch it.
+    bones_at: Vec<Vec<usize>>,
     hubs: Vec<Hub>,
-    hub_of: Vec<Option<usize>>,
     frames: Vec<Option<HubFrame>>,
     views: Vec<Vec<Option<RingView>>>,
     positions: Vec<DVec3>,
@@ -108,27 +107,37 @@ pub struct Builder<'a> {
 }
 
 impl<'a> Builder<'a> {
-    pub fn new(bvh: &'a TriangleBvh, skeleton: &'a CageSkeleton, options: &'a CageOptions) -> Self {
+    pub fn new(
+        bvh: &'a TriangleBvh,
+        skeleton: &'a CageSkeleton,
+        layout: &'a BodyLayout,
+        options: &'a CageOptions,
+    ) -> Self {
         let bone_nodes = skeleton.bones();
         let segments = bone_nodes
             .iter()
             .map(|&[a, b]| [skeleton.position(a), skeleton.position(b)])
             .collect();
-        let hubs = find_hubs(skeleton);
-        let mut hub_of = vec![None; skeleton.len()];
-        for (h, hub) in hubs.iter().enumerate() {
-            hub.nodes.iter().for_each(|&n| hub_of[n] = Some(h));
-        }
+        let hubs = layout.hubs.clone();
         let views = hubs.iter().map(|h| vec![None; h.links.len()]).collect();
+        let mut bones_at = vec![Vec::new(); skeleton.len()];
+        for (b, &[p, c]) in bone_nodes.iter().enumerate() {
+            bones_at[p].push(b);
+            bones_at[c].push(b);
+        }
+        let (segment_of_bone, segment_ends) = segments_of(layout, &bone_nodes, &bones_at);
         Builder {
             bvh,
             skeleton,
             options,
-            bones: BoneSegments { segments },
+            layout,
+            bones: BoneSegments::new(segments),
             bone_nodes,
+            segment_of_bone,
+            segment_ends,
+            bones_at,
             frames: vec![None; hubs.len()],
             hubs,
-            hub_of,
             views,
             positions: Vec::new(),
             origins: Vec::new(),
@@ -143,13 +152,10 @@ impl<'a> Builder<'a> {
             &self.hubs[0],
             self.hub_centre(0),
         ));
-        for h in 0..self.hubs.len() {
-            for link in 0..self.hubs[h].links.len() {
-                if self.views[h][link].is_none() {
-                    self.build_chain(h, link)?;
-                }
-            }
-            progress.report("cage", 0.5 * (h + 1) as f64 / self.hubs.len() as f64)?;
+        let chains = self.layout.chains.len();
+        for (done, chain) in self.layout.chains.iter().enumerate() {
+            self.build_chain(chain)?;
+            progress.report("cage", 0.5 * (done + 1) as f64 / chains as f64)?;
         }
         for h in 0..self.hubs.len() {
             self.build_hub(h)?;
@@ -177,20 +183,27 @@ impl<'a> Builder<'a> {
         }
     }
 
-    /// Bones with an end in `nodes` or in a neighbour of `nodes`: the bones a vertex placed
-    /// from those nodes may land nearest to.
+    /// Bones of the canonical segments that end at `nodes` or at a node one segment away
+    /// from them: the bones a vertex placed from those nodes may land nearest to. With
+    /// per-bone sections every bone is its own segment: the bones touching `nodes` or their
+    /// neighbours.
     fn bones_near(&self, nodes: &[usize]) -> Vec<bool> {
-        let mut near = vec![false; self.skeleton.len()];
+        let mut near_segment = vec![false; self.segment_ends.len()];
+        let mut near_node: Vec<usize> = Vec::new();
         for &n in nodes {
-            near[n] = true;
-            self.skeleton
-                .neighbours(n)
-                .into_iter()
-                .for_each(|m| near[m] = true);
+            near_node.push(n);
+            for &b in &self.bones_at[n] {
+                near_node.extend(&self.segment_ends[self.segment_of_bone[b]]);
+            }
         }
-        self.bone_nodes
+        for n in near_node {
+            for &b in &self.bones_at[n] {
+                near_segment[self.segment_of_bone[b]] = true;
+            }
+        }
+        self.segment_of_bone
             .iter()
-            .map(|&[a, b]| near[a] || near[b])
+            .map(|&s| near_segment[s])
             .collect()
     }
 
@@ -290,10 +303,10 @@ impl<'a> Builder<'a> {
         Ok(ids.chunks(d_c as usize).map(<[u32]>::to_vec).collect())
     }
 
-    /// Walks from a hub link outward to the next hub or an end joint and builds its tube.
-    fn build_chain(&mut self, h: usize, link: usize) -> Result<(), CageError> {
-        let start = self.hubs[h].links[link];
-        let (nodes, end) = self.walk_chain(start.inner, start.ring_node);
+    /// Builds the tube of one chain of the layout, from its hub link outward.
+    fn build_chain(&mut self, chain: &Chain) -> Result<(), CageError> {
+        let (h, nodes, end) = (chain.hub, &chain.nodes, chain.end);
+        let start = self.hubs[h].links[chain.link];
         let before = self.skeleton.position(start.inner);
         let after = match end {
             ChainEnd::Hub { hub, link } => {
@@ -302,18 +315,19 @@ impl<'a> Builder<'a> {
             ChainEnd::Cap => None,
         };
         let normal = self.frames[h].as_ref().map_or(DVec3::Z, |f| f.normal);
-        let mut sections = self.plan_sections(&nodes, before, after, normal);
+        let mut sections = self.plan_sections(chain, before, after, normal);
         let end_centre = match end {
             ChainEnd::Hub { hub, .. } => Some(self.hub_centre(hub)),
             ChainEnd::Cap => None,
         };
-        self.shift_junction_sections(&nodes, &mut sections, self.hub_centre(h), end_centre);
-        self.assign_nearest_sources(&nodes, &mut sections);
+        self.shift_junction_sections(chain, &mut sections, self.hub_centre(h), end_centre);
+        let sources: Vec<usize> = chain.boundaries.iter().map(|&i| nodes[i]).collect();
+        self.assign_nearest_sources(&sources, &mut sections);
         let rings = self.cast_sections(&sections)?;
         for pair in rings.windows(2) {
             faces::strip(&mut self.triangles, &pair[0], &pair[1]);
         }
-        self.views[h][link] = Some(RingView {
+        self.views[h][chain.link] = Some(RingView {
             first: rings[0][0],
             reversed: false,
         });
@@ -337,46 +351,18 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn walk_chain(&self, inner: usize, ring_node: usize) -> (Vec<usize>, ChainEnd) {
-        let mut nodes = vec![ring_node];
-        let (mut previous, mut current) = (inner, ring_node);
-        loop {
-            if self.skeleton.kind(current) == JointKind::End {
-                return (nodes, ChainEnd::Cap);
-            }
-            let next = self
-                .skeleton
-                .neighbours(current)
-                .into_iter()
-                .find(|&m| m != previous)
-                .unwrap_or(previous);
-            if let Some(hub) = self.hub_of[next] {
-                let link = self.hubs[hub]
-                    .links
-                    .iter()
-                    .position(|l| l.inner == next && l.ring_node == current);
-                return (
-                    nodes,
-                    ChainEnd::Hub {
-                        hub,
-                        link: link.unwrap_or(0),
-                    },
-                );
-            }
-            nodes.push(next);
-            (previous, current) = (current, next);
-        }
-    }
-
-    /// Sections at every chain node and `d_b - 1` inside every bone, with frames carried along
-    /// the chain from the junction plane's normal.
+    /// Sections at every boundary of the chain and `w d_b - 1` more inside each span of
+    /// weight `w` between boundaries, spread by arc length along the chain's bones (with
+    /// per-bone sections every joint is a boundary: `d_b - 1` inside every bone). Frames are
+    /// carried along the chain from the junction plane's normal.
     fn plan_sections(
         &self,
-        nodes: &[usize],
+        chain: &Chain,
         before: DVec3,
         after: Option<DVec3>,
         normal: DVec3,
     ) -> Vec<Section> {
+        let nodes = &chain.nodes;
         let p: Vec<DVec3> = nodes.iter().map(|&n| self.skeleton.position(n)).collect();
         let m = p.len() - 1;
         let d_b = self.options.bone_sections;
@@ -392,28 +378,30 @@ impl<'a> Builder<'a> {
                 (i, _) => p[i] - p[i - 1],
             }
         };
-        let mut sections = Vec::with_capacity(m * d_b as usize + 1);
+        let intervals: u32 = chain.weights.iter().map(|w| w * d_b).sum();
+        let mut sections = Vec::with_capacity(intervals as usize + 1);
         let mut frame = Frame::around(node_axis(0), normal);
         sections.push(Section {
             centre: p[0],
             frame,
             source: nodes[0],
         });
-        for i in 0..m {
-            for s in 1..d_b {
-                let t = s as f64 / d_b as f64;
-                frame = Frame::around(p[i + 1] - p[i], frame.w);
+        for (span, &weight) in chain.boundaries.windows(2).zip(&chain.weights) {
+            let (from, to) = (span[0], span[1]);
+            let count = weight * d_b;
+            for (centre, bone) in along_polyline(&p[from..=to], count) {
+                frame = Frame::around(p[from + bone + 1] - p[from + bone], frame.w);
                 sections.push(Section {
-                    centre: p[i].lerp(p[i + 1], t),
+                    centre,
                     frame,
-                    source: nodes[i],
+                    source: nodes[from],
                 });
             }
-            frame = Frame::around(node_axis(i + 1), frame.w);
+            frame = Frame::around(node_axis(to), frame.w);
             sections.push(Section {
-                centre: p[i + 1],
+                centre: p[to],
                 frame,
-                source: nodes[i + 1],
+                source: nodes[to],
             });
         }
         sections
@@ -427,28 +415,40 @@ impl<'a> Builder<'a> {
     /// of the junctions at the chain's ends.
     fn shift_junction_sections(
         &self,
-        nodes: &[usize],
+        chain: &Chain,
         sections: &mut [Section],
         start_centre: DVec3,
         end_centre: Option<DVec3>,
     ) {
+        let nodes = &chain.nodes;
         if nodes.len() < 2 {
             return;
         }
         let own = self.chain_bones(nodes);
         let d_b = self.options.bone_sections as usize;
+        let first_span = d_b * chain.weights[0] as usize;
+        let last_span = d_b * chain.weights[chain.weights.len() - 1] as usize;
         let last = sections.len() - 1;
+        let b = &chain.boundaries;
         let p = |i: usize| self.skeleton.position(nodes[i]);
-        if turns_away(start_centre, p(0), p(1)) {
-            let start = (sections[0].centre, sections[d_b].centre);
+        if turns_away(start_centre, p(0), p(b[1])) {
+            let start = (sections[0].centre, sections[first_span].centre);
             let t = self.free_shift(&sections[0], start.1 - start.0, &own);
-            respace(&mut sections[..=d_b], start.0.lerp(start.1, t), start.1);
+            respace(
+                &mut sections[..=first_span],
+                start.0.lerp(start.1, t),
+                start.1,
+            );
         }
-        let m = nodes.len() - 1;
-        if end_centre.is_some_and(|c| turns_away(c, p(m), p(m - 1))) {
-            let end = (sections[last].centre, sections[last - d_b].centre);
+        let m = b.len() - 1;
+        if end_centre.is_some_and(|c| turns_away(c, p(b[m]), p(b[m - 1]))) {
+            let end = (sections[last].centre, sections[last - last_span].centre);
             let t = self.free_shift(&sections[last], end.1 - end.0, &own);
-            respace_reversed(&mut sections[last - d_b..], end.0.lerp(end.1, t), end.1);
+            respace_reversed(
+                &mut sections[last - last_span..],
+                end.0.lerp(end.1, t),
+                end.1,
+            );
         }
     }
 
@@ -487,12 +487,25 @@ impl<'a> Builder<'a> {
     /// instead of turning away from it: the links whose first section
     /// [`Builder::shift_junction_sections`] leaves at its joint (a one-node chain included).
     fn link_continues(&self, h: usize, link: usize) -> bool {
-        let start = self.hubs[h].links[link];
-        let (nodes, _) = self.walk_chain(start.inner, start.ring_node);
         let p = |n: usize| self.skeleton.position(n);
-        nodes
-            .get(1)
-            .is_none_or(|&next| !turns_away(self.hub_centre(h), p(nodes[0]), p(next)))
+        let (ring, next) = self.chain_at(h, link);
+        next.is_none_or(|next| !turns_away(self.hub_centre(h), p(ring), p(next)))
+    }
+
+    /// The ring node of link `link` of hub `h` and the chain's next section boundary from it.
+    fn chain_at(&self, h: usize, link: usize) -> (usize, Option<usize>) {
+        for chain in &self.layout.chains {
+            let b = &chain.boundaries;
+            if (chain.hub, chain.link) == (h, link) {
+                return (chain.nodes[0], b.get(1).map(|&i| chain.nodes[i]));
+            }
+            if chain.end == (ChainEnd::Hub { hub: h, link }) {
+                let last = b.len() - 1;
+                let next = last.checked_sub(1).map(|i| chain.nodes[b[i]]);
+                return (chain.nodes[b[last]], next);
+            }
+        }
+        (self.hubs[h].links[link].ring_node, None)
     }
 
     /// Each section belongs to the chain joint nearest to its centre (after any shifts); a
@@ -513,14 +526,13 @@ impl<'a> Builder<'a> {
         }
     }
 
+    /// The bones of a chain: a bone of the tree with both ends on the path is on it.
     fn chain_bones(&self, nodes: &[usize]) -> Vec<bool> {
+        let mut on_chain = vec![false; self.skeleton.len()];
+        nodes.iter().for_each(|&n| on_chain[n] = true);
         self.bone_nodes
             .iter()
-            .map(|&[a, b]| {
-                nodes
-                    .windows(2)
-                    .any(|w| (w[0] == a && w[1] == b) || (w[0] == b && w[1] == a))
-            })
+            .map(|&[a, b]| on_chain[a] && on_chain[b])
             .collect()
     }
 
@@ -824,4 +836,80 @@ fn slerp(a: DVec3, b: DVec3, t: f64) -> DVec3 {
             .normalize();
     }
     (a * ((1.0 - t) * angle).sin() / sin + b * (t * angle).sin() / sin).normalize()
+}
+
+/// The `count - 1` points that cut the polyline `p` into `count` pieces of equal arc length,
+/// each with the index of the bone (`p[i] -> p[i + 1]`) it lies on. A single bone is cut
+/// by plain interpolation, so per-bone sections land exactly where they always did.
+fn along_polyline(p: &[DVec3], count: u32) -> Vec<(DVec3, usize)> {
+    let bones = p.len() - 1;
+    if bones == 1 {
+        return (1..count)
+            .map(|s| (p[0].lerp(p[1], s as f64 / count as f64), 0))
+            .collect();
+    }
+    let lengths: Vec<f64> = p.windows(2).map(|w| w[0].distance(w[1])).collect();
+    let total: f64 = lengths.iter().sum();
+    let mut points = Vec::with_capacity(count as usize);
+    let (mut bone, mut start) = (0, 0.0);
+    for s in 1..count {
+        let target = total * s as f64 / count as f64;
+        while bone + 1 < bones && start + lengths[bone] < target {
+            start += lengths[bone];
+            bone += 1;
+        }
+        let t = if lengths[bone] > 0.0 {
+            ((target - start) / lengths[bone]).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        points.push((p[bone].lerp(p[bone + 1], t), bone));
+    }
+    points
+}
+
+/// Per bone, the canonical segment of the layout it lies in (bones joined at a chain joint
+/// that is not a section boundary share one), and per segment the nodes at its ends.
+fn segments_of(
+    layout: &BodyLayout,
+    bone_nodes: &[[usize; 2]],
+    bones_at: &[Vec<usize>],
+) -> (Vec<usize>, Vec<Vec<usize>>) {
+    let mut inside = vec![false; bones_at.len()];
+    for chain in &layout.chains {
+        chain.nodes.iter().for_each(|&n| inside[n] = true);
+        chain
+            .boundaries
+            .iter()
+            .for_each(|&i| inside[chain.nodes[i]] = false);
+    }
+    let mut segment_of_bone = vec![usize::MAX; bone_nodes.len()];
+    let mut segment_ends = Vec::new();
+    for first in 0..bone_nodes.len() {
+        if segment_of_bone[first] != usize::MAX {
+            continue;
+        }
+        let id = segment_ends.len();
+        let mut ends = Vec::new();
+        let mut stack = vec![first];
+        segment_of_bone[first] = id;
+        while let Some(b) = stack.pop() {
+            for n in bone_nodes[b] {
+                if !inside[n] {
+                    ends.push(n);
+                    continue;
+                }
+                for &next in &bones_at[n] {
+                    if segment_of_bone[next] == usize::MAX {
+                        segment_of_bone[next] = id;
+                        stack.push(next);
+                    }
+                }
+            }
+        }
+        ends.sort_unstable();
+        ends.dedup();
+        segment_ends.push(ends);
+    }
+    (segment_of_bone, segment_ends)
 }

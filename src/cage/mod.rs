@@ -38,6 +38,7 @@
 mod builder;
 mod faces;
 pub mod hub;
+pub mod layout;
 pub mod rays;
 
 pub use rays::OvershootOptions;
@@ -56,6 +57,8 @@ pub struct CageOptions {
     pub bone_sections: u32,
     /// `d_r`: rings around each junction's front and back centre, counting the outer loop; 1 ..= 32.
     pub rings: u32,
+    /// How chains are cut into cross-sections: by the body layout (default) or per bone.
+    pub sections: layout::SectionScheme,
     pub overshoot: OvershootOptions,
 }
 
@@ -65,6 +68,7 @@ impl Default for CageOptions {
             cross_section: 8,
             bone_sections: 8,
             rings: 4,
+            sections: layout::SectionScheme::default(),
             overshoot: OvershootOptions::default(),
         }
     }
@@ -218,7 +222,8 @@ pub fn build_cage(
             joint: skeleton.name(node).to_string(),
         });
     }
-    let cage = builder::Builder::new(bvh, skeleton, options).build(&progress)?;
+    let layout = layout::BodyLayout::new(skeleton, skin.positions(), options.sections);
+    let cage = builder::Builder::new(bvh, skeleton, &layout, options).build(&progress)?;
     progress.report("cage", 1.0)?;
     Ok(cage)
 }

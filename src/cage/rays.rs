@@ -55,32 +55,132 @@ pub struct CastResult {
     pub unresolved: bool,
 }
 
-/// The cage skeleton's bones as segments, for nearest-bone tests.
+/// The cage skeleton's bones as segments, for nearest-bone tests, in a bounding-box tree so
+/// that a test costs about the logarithm of the bone count (a chain of 100,000 joints).
 #[derive(Debug, Clone)]
 pub struct BoneSegments {
     pub segments: Vec<[DVec3; 2]>,
+    tree: Vec<TreeNode>,
+    /// Segment indices in tree order: a leaf covers `order[start..start + count]`.
+    order: Vec<usize>,
+}
+
+/// Bones per leaf of the tree.
+const LEAF_BONES: usize = 4;
+
+#[derive(Debug, Clone, Copy)]
+struct TreeNode {
+    low: DVec3,
+    high: DVec3,
+    start: usize,
+    count: usize,
+    /// Index of the first child (the second follows it); 0 for a leaf.
+    children: usize,
 }
 
 impl BoneSegments {
+    /// The tree over `segments`, built by median splits along the longest axis of the
+    /// segments' midpoints (without recursion).
+    pub fn new(segments: Vec<[DVec3; 2]>) -> BoneSegments {
+        let mut order: Vec<usize> = (0..segments.len()).collect();
+        let mut tree = vec![TreeNode {
+            low: DVec3::ZERO,
+            high: DVec3::ZERO,
+            start: 0,
+            count: segments.len(),
+            children: 0,
+        }];
+        let mut stack = vec![0];
+        while let Some(t) = stack.pop() {
+            let (start, count) = (tree[t].start, tree[t].count);
+            let items = &mut order[start..start + count];
+            let (low, high) = crate::mesh::bounds(items.iter().flat_map(|&i| segments[i]));
+            tree[t].low = low;
+            tree[t].high = high;
+            if count <= LEAF_BONES {
+                continue;
+            }
+            let (mid_low, mid_high) = crate::mesh::bounds(
+                items
+                    .iter()
+                    .map(|&i| (segments[i][0] + segments[i][1]) * 0.5),
+            );
+            let extent = mid_high - mid_low;
+            let axis = if extent.x >= extent.y && extent.x >= extent.z {
+                0
+            } else if extent.y >= extent.z {
+                1
+            } else {
+                2
+            };
+            let key = |i: &usize| (segments[*i][0] + segments[*i][1])[axis];
+            let half = count / 2;
+            items.select_nth_unstable_by(half, |a, b| key(a).total_cmp(&key(b)).then(a.cmp(b)));
+            let children = tree.len();
+            tree[t].children = children;
+            for (s, c) in [(start, half), (start + half, count - half)] {
+                tree.push(TreeNode {
+                    low: DVec3::ZERO,
+                    high: DVec3::ZERO,
+                    start: s,
+                    count: c,
+                    children: 0,
+                });
+            }
+            stack.extend([children, children + 1]);
+        }
+        BoneSegments {
+            segments,
+            tree,
+            order,
+        }
+    }
+
     /// Distance to the nearest bone in `allowed` and to the nearest bone not in it.
     pub fn nearest(&self, p: DVec3, allowed: &[bool]) -> (f64, f64) {
-        let mut best = (f64::INFINITY, f64::INFINITY);
-        for (segment, &is_allowed) in self.segments.iter().zip(allowed) {
-            let d = point_segment_distance(p, segment[0], segment[1]);
-            if is_allowed {
-                best.0 = best.0.min(d);
-            } else {
-                best.1 = best.1.min(d);
-            }
-        }
-        best
+        (
+            self.nearest_where(p, allowed, true, f64::INFINITY),
+            self.nearest_where(p, allowed, false, f64::INFINITY),
+        )
     }
 
     /// Whether `p` is at least as near to an allowed bone as to any other, within `slack`
     /// (a fraction of the other distance).
     pub fn belongs(&self, p: DVec3, allowed: &[bool], slack: f64) -> bool {
-        let (own, other) = self.nearest(p, allowed);
+        let own = self.nearest_where(p, allowed, true, f64::INFINITY);
+        // Only another bone nearer than this can make the point not belong.
+        let cap = own / (1.0 + slack) * (1.0 + 1e-9);
+        let other = self.nearest_where(p, allowed, false, cap);
         own <= other * (1.0 + slack)
+    }
+
+    /// The distance to the nearest bone whose `allowed` flag is `flag`, or `cap` when none is
+    /// nearer. Subtrees whose box is farther than the best so far are skipped.
+    fn nearest_where(&self, p: DVec3, allowed: &[bool], flag: bool, cap: f64) -> f64 {
+        let mut best = cap;
+        if self.segments.is_empty() {
+            return best;
+        }
+        let mut stack = vec![0usize];
+        while let Some(t) = stack.pop() {
+            let node = self.tree[t];
+            let gap = (node.low - p).max(p - node.high).max(DVec3::ZERO).length();
+            // A margin so that rounding in the box distance never skips the nearest bone.
+            if gap > best * (1.0 + 1e-12) {
+                continue;
+            }
+            if node.children == 0 {
+                for &i in &self.order[node.start..node.start + node.count] {
+                    if allowed.get(i).copied().unwrap_or(false) == flag {
+                        let [a, b] = self.segments[i];
+                        best = best.min(point_segment_distance(p, a, b));
+                    }
+                }
+            } else {
+                stack.extend([node.children, node.children + 1]);
+            }
+        }
+        best
     }
 }
 
@@ -309,9 +409,7 @@ mod tests {
                 .map(|t| [t[0] + offset, t[2] + offset, t[1] + offset]),
         );
         let bvh = TriangleBvh::new(&positions, &triangles).unwrap();
-        let bones = BoneSegments {
-            segments: vec![[-DVec3::Z, DVec3::Z]],
-        };
+        let bones = BoneSegments::new(vec![[-DVec3::Z, DVec3::Z]]);
         let caster = RayCaster {
             bvh: &bvh,
             bones: &bones,
@@ -367,12 +465,10 @@ mod tests {
 
     #[test]
     fn nearest_splits_allowed_and_other_bones() {
-        let bones = BoneSegments {
-            segments: vec![
-                [DVec3::ZERO, DVec3::X],
-                [DVec3::new(0.0, 5.0, 0.0), DVec3::new(1.0, 5.0, 0.0)],
-            ],
-        };
+        let bones = BoneSegments::new(vec![
+            [DVec3::ZERO, DVec3::X],
+            [DVec3::new(0.0, 5.0, 0.0), DVec3::new(1.0, 5.0, 0.0)],
+        ]);
         let p = DVec3::new(0.5, 1.0, 0.0);
         assert_eq!(bones.nearest(p, &[true, false]), (1.0, 4.0));
         assert!(bones.belongs(p, &[true, false], 0.0));

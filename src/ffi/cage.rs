@@ -4,6 +4,7 @@ use super::{
     boundary, cagecast_progress_fn, cagecast_status, free_handle, handle, input,
     mesh::cagecast_mesh, new_handle, out_param, output, skeleton::cagecast_skeleton, with_progress,
 };
+use crate::cage::layout::SectionScheme;
 use crate::cage::{build_cage, Cage, CageOptions, OvershootOptions};
 use crate::skeleton::CageSkeleton;
 use std::ffi::c_void;
@@ -40,6 +41,7 @@ impl From<&cagecast_cage_options> for CageOptions {
             cross_section: o.cross_section,
             bone_sections: o.bone_sections,
             rings: o.rings,
+            sections: SectionScheme::default(),
             overshoot: OvershootOptions {
                 deflection_degrees: o.overshoot_deflection_degrees,
                 rays_per_ring: o.overshoot_rays_per_ring,

@@ -105,7 +105,8 @@ impl cagecast_status {
                 | SkeletonError::DuplicateEndJoint { .. }
                 | SkeletonError::EndJointOnPath { .. }
                 | SkeletonError::EndJointIsRoot { .. }
-                | SkeletonError::NoJunction => CAGECAST_BAD_END_JOINTS,
+                | SkeletonError::NoJunction
+                | SkeletonError::TooManyLinks { .. } => CAGECAST_BAD_END_JOINTS,
             },
             Error::Cage(e) => match e {
                 CageError::InvalidOptions(_) => CAGECAST_INVALID_ARGUMENT,

@@ -17,6 +17,9 @@ use glam::DVec3;
 /// Bones shorter than this fraction of the rig's bounding-box diagonal are zero-length.
 const COINCIDENT_RELATIVE_DISTANCE: f64 = 1e-6;
 
+/// The most bones a junction of the cage skeleton may join.
+pub const MAX_LINKS: usize = 64;
+
 /// How a cage node links to its neighbours.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum JointKind {
@@ -33,6 +36,8 @@ pub struct CageSkeleton {
     positions: Vec<DVec3>,
     parents: Vec<Option<usize>>,
     children: Vec<Vec<usize>>,
+    /// Per rig joint, the node it was merged into.
+    node_of: Vec<Option<usize>>,
 }
 
 impl CageSkeleton {
@@ -48,12 +53,14 @@ impl CageSkeleton {
             positions: Vec::new(),
             parents: Vec::new(),
             children: Vec::new(),
+            node_of: vec![None; skeleton.len()],
         };
         let tolerance = COINCIDENT_RELATIVE_DISTANCE * rig_diagonal(skeleton);
-        cage.add_subtree(skeleton, &rig_children, root, None, tolerance);
+        cage.add_tree(skeleton, &rig_children, root, tolerance);
         if (0..cage.len()).all(|n| cage.kind(n) != JointKind::Junction) {
             return Err(SkeletonError::NoJunction);
         }
+        cage.check_link_counts()?;
         Ok(cage)
     }
 
@@ -122,9 +129,20 @@ impl CageSkeleton {
 
     /// The node that stands for a rig joint, if that joint is part of the cage skeleton.
     pub fn node_of_joint(&self, joint: usize) -> Option<usize> {
-        self.joints
-            .iter()
-            .position(|merged| merged.contains(&joint))
+        self.node_of.get(joint).copied().flatten()
+    }
+
+    /// No junction may join more than [`MAX_LINKS`] bones (a junction's construction compares
+    /// its links pairwise).
+    fn check_link_counts(&self) -> Result<(), SkeletonError> {
+        match (0..self.len()).find(|&n| self.degree(n) > MAX_LINKS) {
+            Some(node) => Err(SkeletonError::TooManyLinks {
+                joint: self.name(node).to_string(),
+                links: self.degree(node),
+                max: MAX_LINKS,
+            }),
+            None => Ok(()),
+        }
     }
 
     /// A structural fingerprint: equal for rigs whose cage skeletons have the same shape.
@@ -132,14 +150,30 @@ impl CageSkeleton {
         self.parents.clone()
     }
 
-    fn add_subtree(
+    /// Adds the rig joints below `root` (on the paths) depth first, children in rig order,
+    /// with an explicit stack so a chain of any length cannot overflow the call stack.
+    fn add_tree(
         &mut self,
         skeleton: &Skeleton,
         rig_children: &[Vec<usize>],
+        root: usize,
+        tolerance: f64,
+    ) {
+        let mut stack = vec![(root, None)];
+        while let Some((joint, parent)) = stack.pop() {
+            let node = self.add_joint(skeleton, joint, parent, tolerance);
+            stack.extend(rig_children[joint].iter().rev().map(|&c| (c, Some(node))));
+        }
+    }
+
+    /// Adds one rig joint under cage node `parent`, merged into it when they coincide.
+    fn add_joint(
+        &mut self,
+        skeleton: &Skeleton,
         joint: usize,
         parent: Option<usize>,
         tolerance: f64,
-    ) {
+    ) -> usize {
         let coincident = parent
             .filter(|&p| (skeleton.position(joint) - self.positions[p]).length() <= tolerance);
         let node = match coincident {
@@ -160,9 +194,8 @@ impl CageSkeleton {
                 node
             }
         };
-        for &child in &rig_children[joint] {
-            self.add_subtree(skeleton, rig_children, child, Some(node), tolerance);
-        }
+        self.node_of[joint] = Some(node);
+        node
     }
 }
 
@@ -187,6 +220,7 @@ fn mark_end_joints(skeleton: &Skeleton, end_joints: &[usize]) -> Result<Vec<bool
     Ok(is_end)
 }
 
+/// Marks the joints on the paths from the root to the end joints, each joint walked once.
 fn mark_paths(
     skeleton: &Skeleton,
     end_joints: &[usize],
@@ -203,7 +237,10 @@ fn mark_paths(
                     beyond: skeleton.name(e).to_string(),
                 });
             }
-            on_path[p] = true;
+            if std::mem::replace(&mut on_path[p], true) {
+                // An earlier walk went on from here to the root and met no end joint.
+                break;
+            }
             joint = p;
         }
     }

@@ -3,7 +3,7 @@
 
 mod cage_skeleton;
 
-pub use cage_skeleton::{CageSkeleton, JointKind};
+pub use cage_skeleton::{CageSkeleton, JointKind, MAX_LINKS};
 
 use glam::DVec3;
 
@@ -51,6 +51,11 @@ pub enum SkeletonError {
         joint: String,
     },
     NoJunction,
+    TooManyLinks {
+        joint: String,
+        links: usize,
+        max: usize,
+    },
 }
 
 impl std::fmt::Display for SkeletonError {
@@ -87,6 +92,10 @@ impl std::fmt::Display for SkeletonError {
             SkeletonError::NoJunction => write!(
                 f,
                 "the end joints give a single chain without a junction; give at least three end joints (e.g. hands, feet, head)"
+            ),
+            SkeletonError::TooManyLinks { joint, links, max } => write!(
+                f,
+                "joint {joint} joins {links} bones on the paths to the end joints; a junction may join at most {max}: give fewer end joints below it"
             ),
         }
     }
