@@ -39,6 +39,7 @@ inline host_status host_status_of(cagecast_status status) noexcept {
         case CAGECAST_SKELETON_CYCLE:
         case CAGECAST_ROOT_COUNT:
         case CAGECAST_BAD_END_JOINTS:
+        case CAGECAST_BODIES_DIFFER:
         case CAGECAST_CONNECTIVITY_MISMATCH:
         case CAGECAST_NON_FINITE_POINT:
         case CAGECAST_EMPTY_POINTS:

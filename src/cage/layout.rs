@@ -138,9 +138,24 @@ pub struct BodyLayout {
 impl BodyLayout {
     /// The layout of `skeleton`; `skin` (its vertices) decides which way the body faces.
     pub fn new(skeleton: &CageSkeleton, skin: &[DVec3], scheme: SectionScheme) -> BodyLayout {
+        BodyLayout::with_parts(skeleton, skin, scheme, &[])
+    }
+
+    /// [`BodyLayout::new`] with some parts given: each `(node, part)` makes the chain through
+    /// cage node `node` that part; a chain that had the part gets the one the given chain had
+    /// (so an explicit map can swap left and right).
+    pub fn with_parts(
+        skeleton: &CageSkeleton,
+        skin: &[DVec3],
+        scheme: SectionScheme,
+        given: &[(usize, Part)],
+    ) -> BodyLayout {
         let hubs = find_hubs(skeleton);
         let walks = walk_all(skeleton, &hubs);
-        let parts = classify(skeleton, &hubs, &walks, skin);
+        let mut parts = classify(skeleton, &hubs, &walks, skin);
+        for &(node, part) in given {
+            force_part(&hubs, &walks, &mut parts, node, part);
+        }
         let (hubs, hub_parts) = canonical_hubs(skeleton, hubs, &walks, &parts);
         let walks = walk_all(skeleton, &hubs);
         let mut chains = Vec::new();
@@ -183,6 +198,43 @@ impl BodyLayout {
             node_parts,
             hub_parts,
         }
+    }
+
+    /// The cage's vertex count with `options` (the formula in [`crate::cage`]), without
+    /// building it.
+    pub fn vertex_count(&self, options: &super::CageOptions) -> usize {
+        let (d_c, d_b, d_r) = (
+            options.cross_section as usize,
+            options.bone_sections as usize,
+            options.rings as usize,
+        );
+        let sections: usize = self
+            .chains
+            .iter()
+            .map(|c| c.weights.iter().map(|&w| w as usize * d_b).sum::<usize>() + 1)
+            .sum();
+        let ends = self
+            .chains
+            .iter()
+            .filter(|c| c.end == ChainEnd::Cap)
+            .count();
+        let hubs: usize = self
+            .hubs
+            .iter()
+            .map(|h| {
+                let k = h.links.len();
+                k + 2 * ((d_r - 1) * k * (d_c / 2 + 2) + 1)
+            })
+            .sum();
+        d_c * sections + ends * (d_c + 1) + hubs
+    }
+
+    /// The body part of each joint of the rig `skeleton` was taken from (None for joints off
+    /// the cage skeleton).
+    pub fn joint_parts(&self, skeleton: &CageSkeleton) -> Vec<Option<Part>> {
+        (0..skeleton.rig_joint_count())
+            .map(|j| skeleton.node_of_joint(j).map(|n| self.node_parts[n]))
+            .collect()
     }
 
     /// The chains' parts, in chain order: equal for two bodies whose cages correspond.
@@ -262,6 +314,33 @@ fn part_of_link(parts: &Parts, link: &super::hub::Link) -> Part {
             *key == (link.inner, link.ring_node) || *key == (link.ring_node, link.inner)
         })
         .map_or(Part::Extra, |(_, p)| *p)
+}
+
+/// Makes the chain through `node` the part `part`, swapping parts with the chain that had it.
+fn force_part(hubs: &[Hub], walks: &Walks, parts: &mut Parts, node: usize, part: Part) {
+    let link_through = hubs.iter().zip(walks).find_map(|(hub, walks)| {
+        hub.links
+            .iter()
+            .zip(walks)
+            .find(|(_, (nodes, _))| nodes.contains(&node))
+            .map(|(l, _)| (l.inner, l.ring_node))
+    });
+    let Some(key) = link_through else { return };
+    let old = parts
+        .links
+        .iter()
+        .find(|(k, _)| *k == key)
+        .map_or(Part::Extra, |(_, p)| *p);
+    if old == part {
+        return;
+    }
+    for entry in parts.links.iter_mut() {
+        if entry.1 == part {
+            entry.1 = old;
+        }
+    }
+    parts.links.retain(|(k, _)| *k != key);
+    parts.links.push((key, part));
 }
 
 /// Finds pelvis, spine, chest, legs, neck and arms.
@@ -379,8 +458,9 @@ fn classify(skeleton: &CageSkeleton, hubs: &[Hub], walks: &Walks, skin: &[DVec3]
     let front = left.cross(up);
     parts.frame = Some([up, left, front]);
     let side = |h: usize, l: usize| (tip(h, l) - pelvis_at).dot(left);
-    let mut label = |h: usize, pair: &[usize], left_part: Part, right_part: Part| {
-        if let [a, b] = pair {
+    // A pair splits by which is further left; a single limb goes by its side of the body.
+    let mut label = |h: usize, pair: &[usize], left_part: Part, right_part: Part| match pair {
+        [a, b] => {
             let (l, r) = if side(h, *a) >= side(h, *b) {
                 (*a, *b)
             } else {
@@ -389,6 +469,15 @@ fn classify(skeleton: &CageSkeleton, hubs: &[Hub], walks: &Walks, skin: &[DVec3]
             parts.links.push((key(h, l), left_part));
             parts.links.push((key(h, r), right_part));
         }
+        [a] => {
+            let part = if side(h, *a) >= 0.0 {
+                left_part
+            } else {
+                right_part
+            };
+            parts.links.push((key(h, *a), part));
+        }
+        _ => {}
     };
     label(pelvis, &legs, Part::LeftLeg, Part::RightLeg);
     label(chest, &arms, Part::LeftArm, Part::RightArm);
@@ -542,4 +631,125 @@ fn segment_boundaries(
     boundaries.insert(0, 0);
     boundaries.push(last);
     (boundaries, vec![1; segments])
+}
+
+/// Which side of a retarget a part was found on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    Template,
+    Target,
+}
+
+impl Side {
+    fn name(self) -> &'static str {
+        match self {
+            Side::Template => "template",
+            Side::Target => "target",
+        }
+    }
+}
+
+/// Two bodies whose parts differ, so their cages cannot correspond.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LayoutMismatch {
+    pub part: Part,
+    /// The side that has the part (or more of it).
+    pub present_on: Side,
+    /// The joints of that side's part, from the hub outward.
+    pub joints: Vec<String>,
+}
+
+impl std::fmt::Display for LayoutMismatch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let other = match self.present_on {
+            Side::Template => Side::Target,
+            Side::Target => Side::Template,
+        };
+        write!(
+            f,
+            "the {} has a part the {} lacks: the {} (joints {}); a retarget needs the same body parts on both sides (give end joints for the same parts, or map them with a joint map)",
+            self.present_on.name(),
+            other.name(),
+            self.part.name(),
+            self.joints.join(", ")
+        )
+    }
+}
+
+impl std::error::Error for LayoutMismatch {}
+
+/// One matched part of a retarget: the part and its cage joints on each side.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PartMatch {
+    pub part: Part,
+    pub template_joints: Vec<String>,
+    pub target_joints: Vec<String>,
+}
+
+/// Matches the parts of two layouts chain by chain; the first part one side has and the other
+/// lacks is an error.
+pub fn match_layouts(
+    template: (&CageSkeleton, &BodyLayout),
+    target: (&CageSkeleton, &BodyLayout),
+) -> Result<Vec<PartMatch>, LayoutMismatch> {
+    let names = |(skeleton, layout): (&CageSkeleton, &BodyLayout), c: usize| -> Vec<String> {
+        layout.chains[c]
+            .nodes
+            .iter()
+            .map(|&n| skeleton.name(n).to_string())
+            .collect()
+    };
+    let structure = |layout: &BodyLayout| -> Vec<(Part, Part, usize, bool)> {
+        layout
+            .chains
+            .iter()
+            .map(|c| {
+                let spans: u32 = c.weights.iter().sum();
+                (
+                    c.part,
+                    layout.hub_parts[c.hub],
+                    spans as usize,
+                    c.end == ChainEnd::Cap,
+                )
+            })
+            .collect()
+    };
+    let (a, b) = (structure(template.1), structure(target.1));
+    if a == b {
+        return Ok((0..a.len())
+            .map(|c| PartMatch {
+                part: a[c].0,
+                template_joints: names(template, c),
+                target_joints: names(target, c),
+            })
+            .collect());
+    }
+    // Name the first part one side has more of; else the first chain that differs.
+    for (side, (x, y), which) in [
+        (Side::Template, (&a, &b), template),
+        (Side::Target, (&b, &a), target),
+    ] {
+        for (c, entry) in x.iter().enumerate() {
+            let count = |list: &[(Part, Part, usize, bool)]| {
+                list.iter()
+                    .filter(|e| e.0 == entry.0 && e.1 == entry.1)
+                    .count()
+            };
+            if count(x) > count(y) {
+                return Err(LayoutMismatch {
+                    part: entry.0,
+                    present_on: side,
+                    joints: names(which, c),
+                });
+            }
+        }
+    }
+    let c = (0..a.len().min(b.len()))
+        .find(|&c| a[c] != b[c])
+        .unwrap_or(0);
+    Err(LayoutMismatch {
+        part: a.get(c).map_or(Part::Extra, |e| e.0),
+        present_on: Side::Template,
+        joints: names(template, c),
+    })
 }

@@ -3,9 +3,13 @@
 //!
 //! Every cage vertex is where a ray cast from the skeleton leaves the skin:
 //! - **tubes**: along each chain of linear joints, a cross-section polygon of `d_c` vertices
-//!   at every joint, in the plane perpendicular to the bone (the bisector of the two bones at
-//!   a linear joint), and `d_b - 1` more sections inside each bone, so each bone is cut into
-//!   `d_b` intervals;
+//!   at each section boundary, in the plane perpendicular to the bone (the bisector of the two
+//!   bones at a joint), and `d_b - 1` more between consecutive boundaries, placed by arc
+//!   length along the bones. With layout sections ([`layout::SectionScheme::Layout`], the
+//!   default) the boundaries are the ends of the body's canonical segments ([`layout`]:
+//!   upper arm, forearm, thigh, shin, spine, neck), so a twist bone or an extra spine joint
+//!   changes nothing; with per-bone sections (the paper's scheme) every joint is one and each
+//!   bone is cut into `d_b` intervals;
 //! - **junctions** ([`hub`]): where `k >= 3` links meet, each link's first cross-section is
 //!   split by the junction plane into a front half and a back half; between neighbouring links
 //!   a half-angle vertex is cast in the plane, halfway between the two rings' neighbouring
@@ -24,16 +28,23 @@
 //! nearer than the section's other rays', with the skin behind it still on the same bones)
 //! moves on to that skin ([`rays::RayCaster::skip_cavities`]).
 //!
-//! Connectivity depends only on the cage skeleton's structure, the angular order of each
-//! junction's links and `(d_c, d_b, d_r)`; frames come from the skeleton (junction planes,
-//! bones, and frames carried along each chain), never from world axes. Quads are split along
-//! the diagonal from their first corner everywhere.
+//! Connectivity depends only on the body layout (the parts, their canonical segments and the
+//! number of links of each junction), the angular order of each junction's links and
+//! `(d_c, d_b, d_r)`; hubs, links and chains are visited in layout order, never in joint
+//! order. Frames come from the skeleton (junction planes, bones, and frames carried along
+//! each chain), never from world axes. Quads are split along the diagonal from their first
+//! corner everywhere.
 //!
-//! Vertex count: with chains of `m` bones (a chain runs from a junction link or an end to the
-//! next junction link or end), `k_h` links at hub `h` and `E` end joints,
-//! `V = d_c * sum_chains (m d_b + 1) + E (d_c + 1) + sum_hubs (k_h + 2 ((d_r - 1) L_h + 1))`,
-//! where `L_h = k_h (d_c / 2 + 2)` is the length of a hub's front (and back) loop. For the
-//! sample rig at (8, 4, 2): 368 + 45 + 41 + 54 = 508 vertices, the paper's count.
+//! Vertex count: with chains of `n` spans (a chain runs from a junction link or an end to the
+//! next junction link or end; `n` is its number of canonical segments with layout sections,
+//! spine 1, neck 1, arm 2, leg 2, extra limb 2, and its number of bones with per-bone
+//! sections), `k_h` links at hub `h` and `E` end joints,
+//! `V = d_c * sum_chains (n d_b + 1) + E (d_c + 1) + sum_hubs (k_h + 2 ((d_r - 1) L_h + 1))`,
+//! where `L_h = k_h (d_c / 2 + 2)` is the length of a hub's front (and back) loop
+//! ([`layout::BodyLayout::vertex_count`]). For the sample rig at (8, 4, 2), in either scheme:
+//! 368 + 45 + 41 + 54 = 508 vertices, the paper's count. [`build_cage`] refuses cages above
+//! [`MAX_VERTICES`] before casting a ray, and its cost is linear in the joints on the paths
+//! (the nearest-bone tests of the over-shooting fix go through a bounding-box tree).
 
 mod builder;
 mod faces;
@@ -47,6 +58,10 @@ use crate::mesh::Mesh;
 use crate::progress::{Cancelled, Progress};
 use crate::skeleton::CageSkeleton;
 use glam::DVec3;
+
+/// The largest cage [`build_cage`] builds (a mean value binding of a bigger cage would not be
+/// usable anyway).
+pub const MAX_VERTICES: usize = 1 << 20;
 
 /// Cage densities and tuning. `Default` gives the paper's working densities (8, 8, 4).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -177,8 +192,19 @@ pub struct Cage {
 #[derive(Debug, Clone, PartialEq)]
 pub enum CageError {
     InvalidOptions(String),
-    JointOutsideSkin { joint: String },
-    RayMissedSkin { joint: String, part: VertexPart },
+    JointOutsideSkin {
+        joint: String,
+    },
+    RayMissedSkin {
+        joint: String,
+        part: VertexPart,
+    },
+    TooManyVertices {
+        vertices: usize,
+        max: usize,
+    },
+    /// A retarget's template and target bodies have different parts.
+    BodiesDiffer(layout::LayoutMismatch),
     Cancelled,
 }
 
@@ -194,6 +220,11 @@ impl std::fmt::Display for CageError {
                 f,
                 "a {part:?} ray from joint {joint} found no skin to land on; the skin does not enclose the skeleton there"
             ),
+            CageError::TooManyVertices { vertices, max } => write!(
+                f,
+                "the cage would have {vertices} vertices, more than the {max} cagecast builds; use lower densities or layout sections (per-bone sections grow with every joint on the paths)"
+            ),
+            CageError::BodiesDiffer(mismatch) => mismatch.fmt(f),
             CageError::Cancelled => write!(f, "cage construction was cancelled"),
         }
     }
@@ -207,25 +238,98 @@ impl From<Cancelled> for CageError {
     }
 }
 
-/// Builds the cage of `skin` around `skeleton`.
+/// Builds the cage of `skin` around `skeleton`, with the skeleton's body layout.
 pub fn build_cage(
     skin: &Mesh,
     skeleton: &CageSkeleton,
     options: &CageOptions,
     progress: Progress,
 ) -> Result<Cage, CageError> {
+    let layout = layout::BodyLayout::new(skeleton, skin.positions(), options.sections);
+    build_cage_with_layout(skin, skeleton, &layout, options, progress)
+}
+
+/// [`build_cage`] with a layout given (one whose parts were matched to another body's).
+/// `layout` must be the layout of `skeleton` with `options.sections`.
+pub fn build_cage_with_layout(
+    skin: &Mesh,
+    skeleton: &CageSkeleton,
+    layout: &layout::BodyLayout,
+    options: &CageOptions,
+    progress: Progress,
+) -> Result<Cage, CageError> {
     options.validate()?;
     progress.report("cage", 0.0)?;
+    let vertices = layout.vertex_count(options);
+    if vertices > MAX_VERTICES {
+        return Err(CageError::TooManyVertices {
+            vertices,
+            max: MAX_VERTICES,
+        });
+    }
     let bvh = skin.bvh();
-    if let Some(node) = (0..skeleton.len()).find(|&n| !bvh.contains(skeleton.position(n))) {
+    if let Some(node) = first_joint_outside(bvh, skeleton) {
         return Err(CageError::JointOutsideSkin {
             joint: skeleton.name(node).to_string(),
         });
     }
-    let layout = layout::BodyLayout::new(skeleton, skin.positions(), options.sections);
-    let cage = builder::Builder::new(bvh, skeleton, &layout, options).build(&progress)?;
+    let cage = builder::Builder::new(bvh, skeleton, layout, options).build(&progress)?;
     progress.report("cage", 1.0)?;
     Ok(cage)
+}
+
+/// The first cage skeleton node (in node order) outside the skin, if any. A run of collinear
+/// bones whose start is inside and that no skin crosses has every joint inside, so a long
+/// straight chain costs one ray instead of a containment test per joint; a run the skin
+/// crosses is tested joint by joint.
+fn first_joint_outside(
+    bvh: &crate::raycast::TriangleBvh,
+    skeleton: &CageSkeleton,
+) -> Option<usize> {
+    let p = |n: usize| skeleton.position(n);
+    if !bvh.contains(p(0)) {
+        return Some(0);
+    }
+    // Nodes come parents first, so a node's run start is known before its children's.
+    let mut run_start = vec![0usize; skeleton.len()];
+    let continues = |n: usize, parent: usize| {
+        skeleton.children(parent).len() == 1
+            && skeleton.parent(parent).is_some_and(|g| {
+                let (a, b) = (
+                    (p(parent) - p(g)).normalize_or_zero(),
+                    (p(n) - p(parent)).normalize_or_zero(),
+                );
+                a.dot(b) > 1.0 - 1e-12
+            })
+    };
+    let mut outside: Option<usize> = None;
+    for n in 1..skeleton.len() {
+        let Some(parent) = skeleton.parent(n) else {
+            continue;
+        };
+        run_start[n] = if continues(n, parent) {
+            run_start[parent]
+        } else {
+            parent
+        };
+        let run_ends = skeleton.children(n).len() != 1 || !continues(skeleton.children(n)[0], n);
+        if !run_ends {
+            continue;
+        }
+        let (a, b) = (p(run_start[n]), p(n));
+        let length = a.distance(b);
+        let crosses = length > 0.0 && bvh.first_hit(a, (b - a) / length, length).is_some();
+        if crosses || length == 0.0 {
+            let mut node = n;
+            while node != run_start[n] {
+                if !bvh.contains(p(node)) {
+                    outside = Some(outside.map_or(node, |o: usize| o.min(node)));
+                }
+                node = skeleton.parent(node).unwrap_or(run_start[n]);
+            }
+        }
+    }
+    outside
 }
 
 #[cfg(test)]

@@ -4,8 +4,8 @@ use super::{
     boundary, cagecast_progress_fn, cagecast_status, free_handle, handle, input,
     mesh::cagecast_mesh, new_handle, out_param, output, skeleton::cagecast_skeleton, with_progress,
 };
-use crate::cage::layout::SectionScheme;
-use crate::cage::{build_cage, Cage, CageOptions, OvershootOptions};
+use crate::cage::layout::{BodyLayout, Part, SectionScheme};
+use crate::cage::{build_cage_with_layout, Cage, CageOptions, OvershootOptions};
 use crate::skeleton::CageSkeleton;
 use std::ffi::c_void;
 
@@ -14,6 +14,9 @@ use std::ffi::c_void;
 #[allow(non_camel_case_types)]
 pub struct cagecast_cage {
     pub(crate) cage: Cage,
+    /// The body part of each cage skeleton node and of each rig joint (see `layout.rs`).
+    pub(crate) node_parts: Vec<Part>,
+    pub(crate) joint_parts: Vec<Option<Part>>,
 }
 
 /// Cage densities and tuning; get defaults from `cagecast_cage_options_default()`.
@@ -33,6 +36,11 @@ pub struct cagecast_cage_options {
     pub overshoot_rays_per_ring: u32,
     /// Over-shooting fix: relative distance from the retry rays' median that marks an outlier. Default 0.3.
     pub overshoot_distance_tolerance: f64,
+    /// How chains are cut into cross-sections: 0 (default) `d_b` intervals per canonical body
+    /// segment, so rigs of the same body that differ in names, joint order and joints inside
+    /// a segment share connectivity; 1 the paper's `d_b` intervals per bone. Other values
+    /// are CAGECAST_INVALID_ARGUMENT. (Since 0.3.)
+    pub sections: u32,
 }
 
 impl From<&cagecast_cage_options> for CageOptions {
@@ -41,7 +49,10 @@ impl From<&cagecast_cage_options> for CageOptions {
             cross_section: o.cross_section,
             bone_sections: o.bone_sections,
             rings: o.rings,
-            sections: SectionScheme::default(),
+            sections: match o.sections {
+                0 => SectionScheme::Layout,
+                _ => SectionScheme::PerBone,
+            },
             overshoot: OvershootOptions {
                 deflection_degrees: o.overshoot_deflection_degrees,
                 rays_per_ring: o.overshoot_rays_per_ring,
@@ -78,6 +89,7 @@ pub extern "C" fn cagecast_cage_options_default() -> cagecast_cage_options {
         overshoot_deflection_degrees: d.overshoot.deflection_degrees,
         overshoot_rays_per_ring: d.overshoot.rays_per_ring,
         overshoot_distance_tolerance: d.overshoot.distance_tolerance,
+        sections: 0,
     }
 }
 
@@ -111,14 +123,25 @@ pub unsafe extern "C" fn cagecast_cage_build(
             .iter()
             .map(|&e| e as usize)
             .collect();
-        let options =
-            unsafe { options.as_ref() }.map_or_else(CageOptions::default, CageOptions::from);
+        let given = unsafe { options.as_ref() };
+        if given.is_some_and(|o| o.sections > 1) {
+            return Err(crate::Error::Argument(
+                "options.sections must be 0 (layout) or 1 (per bone)".into(),
+            )
+            .into());
+        }
+        let options = given.map_or_else(CageOptions::default, CageOptions::from);
         let out = unsafe { out_param(out_cage, "out_cage") }?;
         let cage_skeleton = CageSkeleton::new(skeleton, &ends)?;
+        let layout = BodyLayout::new(&cage_skeleton, skin.positions(), options.sections);
         let cage = with_progress(progress, user_data, |p| {
-            build_cage(skin, &cage_skeleton, &options, p)
+            build_cage_with_layout(skin, &cage_skeleton, &layout, &options, p)
         })?;
-        *out = new_handle(cagecast_cage { cage });
+        *out = new_handle(cagecast_cage {
+            cage,
+            joint_parts: layout.joint_parts(&cage_skeleton),
+            node_parts: layout.node_parts,
+        });
         Ok(())
     })
 }

@@ -7,6 +7,7 @@
 
 mod binding;
 mod cage;
+mod layout;
 mod measure;
 mod mesh;
 mod repair;
@@ -16,6 +17,7 @@ mod status;
 
 pub use binding::*;
 pub use cage::*;
+pub use layout::*;
 pub use measure::*;
 pub use mesh::*;
 pub use repair::*;

@@ -50,6 +50,9 @@ pub enum cagecast_status {
     /// The end joints do not describe a branching cage skeleton (duplicates, one on another's
     /// path, the root, fewer than one junction).
     CAGECAST_BAD_END_JOINTS = 35,
+    /// A retarget's template and target bodies have different parts (a tail or an arm on one
+    /// side only); the message names the part and its joints.
+    CAGECAST_BODIES_DIFFER = 36,
     /// A joint of the cage skeleton lies outside the skin.
     CAGECAST_JOINT_OUTSIDE_SKIN = 40,
     /// A cage ray found no skin: the skin does not enclose the skeleton there.
@@ -112,6 +115,8 @@ impl cagecast_status {
                 CageError::InvalidOptions(_) => CAGECAST_INVALID_ARGUMENT,
                 CageError::JointOutsideSkin { .. } => CAGECAST_JOINT_OUTSIDE_SKIN,
                 CageError::RayMissedSkin { .. } => CAGECAST_RAY_MISSED_SKIN,
+                CageError::TooManyVertices { .. } => CAGECAST_INVALID_ARGUMENT,
+                CageError::BodiesDiffer(_) => CAGECAST_BODIES_DIFFER,
                 CageError::Cancelled => CAGECAST_CANCELLED,
             },
             Error::Mvc(e) => match e {
@@ -181,6 +186,7 @@ impl cagecast_status {
             CAGECAST_ROOT_COUNT => "CAGECAST_ROOT_COUNT",
             CAGECAST_UNKNOWN_END_JOINT => "CAGECAST_UNKNOWN_END_JOINT",
             CAGECAST_BAD_END_JOINTS => "CAGECAST_BAD_END_JOINTS",
+            CAGECAST_BODIES_DIFFER => "CAGECAST_BODIES_DIFFER",
             CAGECAST_JOINT_OUTSIDE_SKIN => "CAGECAST_JOINT_OUTSIDE_SKIN",
             CAGECAST_RAY_MISSED_SKIN => "CAGECAST_RAY_MISSED_SKIN",
             CAGECAST_NOT_GENUS_ZERO => "CAGECAST_NOT_GENUS_ZERO",
@@ -196,7 +202,7 @@ impl cagecast_status {
     }
 
     /// All codes, for `cagecast_status_name` lookups by number.
-    pub const ALL: [cagecast_status; 29] = {
+    pub const ALL: [cagecast_status; 30] = {
         use cagecast_status::*;
         [
             CAGECAST_OK,
@@ -217,6 +223,7 @@ impl cagecast_status {
             CAGECAST_ROOT_COUNT,
             CAGECAST_UNKNOWN_END_JOINT,
             CAGECAST_BAD_END_JOINTS,
+            CAGECAST_BODIES_DIFFER,
             CAGECAST_JOINT_OUTSIDE_SKIN,
             CAGECAST_RAY_MISSED_SKIN,
             CAGECAST_NOT_GENUS_ZERO,

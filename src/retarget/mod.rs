@@ -6,12 +6,13 @@ pub mod fit;
 pub mod region;
 pub mod skin_fit;
 
-use crate::cage::{build_cage_for_rig, Cage, CageOptions};
+use crate::cage::layout::{match_layouts, BodyLayout, PartMatch};
+use crate::cage::{build_cage_for_rig, build_cage_with_layout, Cage, CageError, CageOptions};
 use crate::mesh::Mesh;
 use crate::mvc::{map_points, MvcError};
 use crate::progress::Progress;
 use crate::repair::{repair_together, CageOnSkin, RepairOptions, RepairReport, SphereStats};
-use crate::skeleton::Skeleton;
+use crate::skeleton::{CageSkeleton, Skeleton};
 use crate::sphere::SphereMap;
 use crate::Error;
 use fit::{measure_fit, share_inside, FitReport};
@@ -63,6 +64,9 @@ pub struct Retargeted {
     pub skin_fit: Option<SkinFitReport>,
     /// Share of the embedded points inside the template skin, before mapping.
     pub embedded_inside_template: Option<f64>,
+    /// The template's parts matched to the target's, with their cage joints (empty when the
+    /// cages were built by the caller, [`retarget_with_cages`]).
+    pub part_match: Vec<PartMatch>,
     pub timings: Timings,
 }
 
@@ -99,8 +103,10 @@ pub fn build_character_cage(
 
 /// Builds both cages with `options` (and repairs them when `repair` is given), maps the
 /// template skin and `embedded` into the target, fits the mapped `embedded` to the target's
-/// skin when `skin_fit` gives a radius (see [`retarget_with_cages`]) and measures the fit. The
-/// two rigs must give cages of the same connectivity.
+/// skin when `skin_fit` gives a radius (see [`retarget_with_cages`]) and measures the fit.
+/// The rigs may differ (names, joint order, joints inside a segment): the cages correspond
+/// through the body layout ([`crate::cage::layout`]); bodies with different parts are an
+/// error naming the part.
 pub fn retarget(
     template: Character,
     target: Character,
@@ -110,9 +116,36 @@ pub fn retarget(
     skin_fit: Option<f64>,
     progress: Progress,
 ) -> Result<Retargeted, Error> {
+    retarget_mapped(
+        template,
+        target,
+        &[],
+        embedded,
+        options,
+        repair,
+        skin_fit,
+        progress,
+    )
+}
+
+/// [`retarget`] with an explicit joint map: each `(template joint, target joint)` pair (rig
+/// joint indices, both on their cage skeletons) makes the target's part through that joint
+/// the part of the template's joint, overriding the automatic match.
+#[allow(clippy::too_many_arguments)]
+pub fn retarget_mapped(
+    template: Character,
+    target: Character,
+    joint_map: &[(usize, usize)],
+    embedded: &[DVec3],
+    options: &CageOptions,
+    repair: Option<&RepairOptions>,
+    skin_fit: Option<f64>,
+    progress: Progress,
+) -> Result<Retargeted, Error> {
     check_skin_fit(skin_fit)?;
-    let template_cage = build_character_cage(template, options, progress)?;
-    let target_cage = build_character_cage(target, options, progress)?;
+    let matched = match_parts(template, target, joint_map, options)?;
+    let template_cage = build_matched_cage(template, &matched.template, options, progress)?;
+    let target_cage = build_matched_cage(target, &matched.target, options, progress)?;
     let (template_cage, target_cage) = match repair {
         None => (template_cage, target_cage),
         Some(repair) => {
@@ -137,7 +170,7 @@ pub fn retarget(
             )
         }
     };
-    retarget_with_cages(
+    let mut result = retarget_with_cages(
         template,
         template_cage,
         target,
@@ -145,7 +178,100 @@ pub fn retarget(
         embedded,
         skin_fit,
         progress,
+    )?;
+    result.part_match = matched.parts;
+    Ok(result)
+}
+
+/// A character's cage skeleton and body layout.
+pub struct LaidOut {
+    pub skeleton: CageSkeleton,
+    pub layout: BodyLayout,
+}
+
+/// Both characters laid out with their parts matched.
+pub struct MatchedParts {
+    pub template: LaidOut,
+    pub target: LaidOut,
+    pub parts: Vec<PartMatch>,
+}
+
+/// Lays out both characters (the target's parts forced by `joint_map`, see
+/// [`retarget_mapped`]) and matches their parts; bodies with different parts are
+/// [`CageError::BodiesDiffer`].
+pub fn match_parts(
+    template: Character,
+    target: Character,
+    joint_map: &[(usize, usize)],
+    options: &CageOptions,
+) -> Result<MatchedParts, Error> {
+    let template_skeleton = CageSkeleton::new(template.rig, template.end_joints)?;
+    let target_skeleton = CageSkeleton::new(target.rig, target.end_joints)?;
+    let template_layout = BodyLayout::new(
+        &template_skeleton,
+        template.skin.positions(),
+        options.sections,
+    );
+    let on_cage = |skeleton: &CageSkeleton, rig: &Skeleton, joint: usize, side: &str| {
+        skeleton.node_of_joint(joint).ok_or_else(|| {
+            Error::Argument(format!(
+                "joint map: {side} joint {} is not on the paths to the end joints",
+                rig.name(joint)
+            ))
+        })
+    };
+    let given = joint_map
+        .iter()
+        .map(|&(from, to)| {
+            let from = on_cage(&template_skeleton, template.rig, from, "template")?;
+            let to = on_cage(&target_skeleton, target.rig, to, "target")?;
+            Ok((to, template_layout.node_parts[from]))
+        })
+        .collect::<Result<Vec<_>, Error>>()?;
+    let target_layout = BodyLayout::with_parts(
+        &target_skeleton,
+        target.skin.positions(),
+        options.sections,
+        &given,
+    );
+    let parts = match_layouts(
+        (&template_skeleton, &template_layout),
+        (&target_skeleton, &target_layout),
     )
+    .map_err(CageError::BodiesDiffer)?;
+    Ok(MatchedParts {
+        template: LaidOut {
+            skeleton: template_skeleton,
+            layout: template_layout,
+        },
+        target: LaidOut {
+            skeleton: target_skeleton,
+            layout: target_layout,
+        },
+        parts,
+    })
+}
+
+/// Builds a character's cage with its matched layout.
+fn build_matched_cage(
+    character: Character,
+    laid_out: &LaidOut,
+    options: &CageOptions,
+    progress: Progress,
+) -> Result<BuiltCage, Error> {
+    let started = Instant::now();
+    let cage = build_cage_with_layout(
+        character.skin,
+        &laid_out.skeleton,
+        &laid_out.layout,
+        options,
+        progress,
+    )?;
+    Ok(BuiltCage {
+        cage,
+        repair: None,
+        seconds: started.elapsed().as_secs_f64(),
+    })
 }
 
 /// [`retarget`] with both cages already built (and, if wanted, repaired together with
@@ -242,6 +368,7 @@ pub fn retarget_with_cages(
         embedded_inside_mapped,
         skin_fit,
         embedded_inside_template,
+        part_match: Vec::new(),
         timings,
     })
 }

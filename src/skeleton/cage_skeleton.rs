@@ -46,6 +46,14 @@ impl CageSkeleton {
         let is_end = mark_end_joints(skeleton, end_joints)?;
         let on_path = mark_paths(skeleton, end_joints, &is_end)?;
         let rig_children = children_on_path(skeleton, &on_path);
+        // A joint with this many bones on the paths is refused before the tree is built.
+        if let Some(j) = (0..skeleton.len()).find(|&j| rig_children[j].len() > MAX_LINKS) {
+            return Err(SkeletonError::TooManyLinks {
+                joint: skeleton.name(j).to_string(),
+                links: rig_children[j].len() + usize::from(skeleton.parent(j).is_some()),
+                max: MAX_LINKS,
+            });
+        }
         let root = cage_root(skeleton, &rig_children, &is_end)?;
         let mut cage = CageSkeleton {
             joints: Vec::new(),
@@ -143,6 +151,11 @@ impl CageSkeleton {
             }),
             None => Ok(()),
         }
+    }
+
+    /// Number of joints of the rig the cage skeleton was taken from.
+    pub fn rig_joint_count(&self) -> usize {
+        self.node_of.len()
     }
 
     /// A structural fingerprint: equal for rigs whose cage skeletons have the same shape.

@@ -25,6 +25,10 @@ pub struct CageArgs {
     /// Cage densities d_c,d_b,d_r.
     #[arg(long, default_value = "8,8,4")]
     density: String,
+    /// How chains are cut into cross-sections: `layout` (per canonical body segment) or
+    /// `per-bone` (the paper's scheme).
+    #[arg(long, default_value = "layout")]
+    sections: String,
     /// Output cage OBJ.
     #[arg(short = 'o', long = "output")]
     output: PathBuf,
@@ -38,7 +42,8 @@ pub struct CageArgs {
 
 pub fn run(args: &CageArgs) -> Result<(), String> {
     let started = Instant::now();
-    let options = inputs::density(&args.density)?;
+    let mut options = inputs::density(&args.density)?;
+    options.sections = inputs::sections(&args.sections)?;
     let skin = inputs::read_skin(&args.skin)?;
     let rig = inputs::read_rig(&args.skeleton)?;
     let ends = inputs::end_joints(&rig, &args.end_joints)?;

@@ -36,6 +36,16 @@ pub fn end_joints(rig: &Skeleton, list: &str) -> Result<Vec<usize>, String> {
     rig.find_all(&names).map_err(|e| e.to_string())
 }
 
+/// `--sections layout|per-bone`.
+pub fn sections(text: &str) -> Result<cagecast::cage::layout::SectionScheme, String> {
+    use cagecast::cage::layout::SectionScheme;
+    match text {
+        "layout" => Ok(SectionScheme::Layout),
+        "per-bone" => Ok(SectionScheme::PerBone),
+        _ => Err(format!("--sections '{text}' must be layout or per-bone")),
+    }
+}
+
 /// `d_c,d_b,d_r`, e.g. `8,4,2`.
 pub fn density(text: &str) -> Result<CageOptions, String> {
     let parts: Vec<u32> = text

@@ -7,7 +7,7 @@ use cagecast::io::obj::{self, PolygonMesh};
 use cagecast::io::write_atomically;
 use cagecast::progress::Progress;
 use cagecast::repair::RepairOptions;
-use cagecast::retarget::{retarget, skin_fit, Character, Retargeted};
+use cagecast::retarget::{retarget_mapped, skin_fit, Character, Retargeted};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -22,9 +22,21 @@ pub struct RetargetArgs {
     target_skin: PathBuf,
     #[arg(long = "target-skeleton")]
     target_skeleton: PathBuf,
-    /// Comma-separated end joints (the same names in both rigs).
+    /// Comma-separated end joints of the template; in the target the same names, or the
+    /// target joints `--joint-map` maps them to.
     #[arg(long = "end-joints")]
     end_joints: String,
+    /// Comma-separated end joints of the target, when its rig names them differently.
+    #[arg(long = "target-end-joints")]
+    target_end_joints: Option<String>,
+    /// JSON object {"template joint": "target joint"} that overrides the automatic match of
+    /// body parts (and translates end joint names).
+    #[arg(long = "joint-map")]
+    joint_map: Option<PathBuf>,
+    /// How chains are cut into cross-sections: `layout` (per canonical body segment, rigs may
+    /// differ) or `per-bone` (the paper's scheme, same rig structure only).
+    #[arg(long, default_value = "layout")]
+    sections: String,
     /// Cage densities d_c,d_b,d_r.
     #[arg(long, default_value = "8,8,4")]
     density: String,
@@ -51,14 +63,22 @@ pub struct RetargetArgs {
 
 pub fn run(args: &RetargetArgs) -> Result<(), String> {
     let started = Instant::now();
-    let options = inputs::density(&args.density)?;
+    let mut options = inputs::density(&args.density)?;
+    options.sections = inputs::sections(&args.sections)?;
     let template_polygons = obj::read_obj(&args.template_skin)?;
     let template_skin = inputs::skin_from_polygons(&template_polygons, &args.template_skin)?;
     let template_rig = inputs::read_rig(&args.template_skeleton)?;
     let target_skin = inputs::read_skin(&args.target_skin)?;
     let target_rig = inputs::read_rig(&args.target_skeleton)?;
+    let joint_map = match &args.joint_map {
+        Some(path) => read_joint_map(path, &template_rig, &target_rig)?,
+        None => Vec::new(),
+    };
     let template_ends = inputs::end_joints(&template_rig, &args.end_joints)?;
-    let target_ends = inputs::end_joints(&target_rig, &args.end_joints)?;
+    let target_ends = match &args.target_end_joints {
+        Some(list) => inputs::end_joints(&target_rig, list)?,
+        None => translated_end_joints(&template_ends, &joint_map, &target_rig, &template_rig)?,
+    };
     let embedded: Vec<PolygonMesh> = args
         .embed
         .iter()
@@ -82,9 +102,10 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
     };
     let repair = args.repair.then(RepairOptions::default);
     let fit = (!args.no_skin_fit).then_some(args.skin_fit);
-    let result = retarget(
+    let result = retarget_mapped(
         template,
         target,
+        &joint_map,
         &points,
         &options,
         repair.as_ref(),
@@ -132,6 +153,53 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
     print_summary(&result);
     println!("written to {}", args.output.display());
     Ok(())
+}
+
+/// The `--joint-map` file: `{"template joint": "target joint", ...}` as joint index pairs.
+fn read_joint_map(
+    path: &std::path::Path,
+    template: &cagecast::skeleton::Skeleton,
+    target: &cagecast::skeleton::Skeleton,
+) -> Result<Vec<(usize, usize)>, String> {
+    let file = path.display();
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{file}: {e}"))?;
+    let map: serde_json::Map<String, serde_json::Value> = serde_json::from_str(&text)
+        .map_err(|e| format!("{file}: not a JSON object of joint names: {e}"))?;
+    map.iter()
+        .map(|(from, to)| {
+            let to = to.as_str().ok_or_else(|| {
+                format!("{file}: the target joint for template joint '{from}' must be a name")
+            })?;
+            let from_joint = template
+                .find(from)
+                .ok_or_else(|| format!("{file}: '{from}' is not a joint of the template rig"))?;
+            let to_joint = target
+                .find(to)
+                .ok_or_else(|| format!("{file}: '{to}' is not a joint of the target rig"))?;
+            Ok((from_joint, to_joint))
+        })
+        .collect()
+}
+
+/// The target's end joints: each template end joint through the joint map, or by its name.
+fn translated_end_joints(
+    template_ends: &[usize],
+    joint_map: &[(usize, usize)],
+    target: &cagecast::skeleton::Skeleton,
+    template: &cagecast::skeleton::Skeleton,
+) -> Result<Vec<usize>, String> {
+    template_ends
+        .iter()
+        .map(|&end| match joint_map.iter().find(|(from, _)| *from == end) {
+            Some(&(_, to)) => Ok(to),
+            None => target.find(template.name(end)).ok_or_else(|| {
+                format!(
+                    "end joint '{}' is not a joint of the target rig; give --target-end-joints or map it in --joint-map",
+                    template.name(end)
+                )
+            }),
+        })
+        .collect()
 }
 
 fn check_embed_names(paths: &[PathBuf]) -> Result<(), String> {
@@ -200,6 +268,9 @@ fn report_json(
         "template": { "skin": args.template_skin, "skeleton": args.template_skeleton },
         "target": { "skin": args.target_skin, "skeleton": args.target_skeleton, "diagonal": d },
         "density": args.density,
+        "sections": args.sections,
+        "part_match": r.part_match.iter().map(|m| json!({ "part": m.part.name(), "template_joints": m.template_joints,
+                                                          "target_joints": m.target_joints })).collect::<Vec<_>>(),
         "cage": { "vertices": r.template_cage.positions.len(), "triangles": r.template_cage.triangles.len(),
                   "template_rays_replaced": r.template_cage.stats.rays_replaced,
                   "target_rays_replaced": r.target_cage.stats.rays_replaced },
