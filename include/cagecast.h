@@ -25,6 +25,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
+// The largest cage [`build_cage`] builds (a mean value binding of a bigger cage would not be
+// usable anyway).
+#define MAX_VERTICES (1 << 20)
+
 // Major version of the library and header.
 #define CAGECAST_VERSION_MAJOR 0
 
@@ -48,6 +52,9 @@
 
 // Face samples per Metro measure (vertices are sampled too), as in the independent checks.
 #define FIT_FACE_SAMPLES 200000
+
+// The most bones a junction of the cage skeleton may join.
+#define MAX_LINKS 64
 
 // Result of every fallible cagecast call. `CAGECAST_OK` is 0; every other code has a
 // message from `cagecast_last_error()` on the calling thread that names the offending element.
@@ -88,6 +95,9 @@ typedef enum cagecast_status {
   // The end joints do not describe a branching cage skeleton (duplicates, one on another's
   // path, the root, fewer than one junction).
   CAGECAST_BAD_END_JOINTS = 35,
+  // A retarget's template and target bodies have different parts (a tail or an arm on one
+  // side only); the message names the part and its joints.
+  CAGECAST_BODIES_DIFFER = 36,
   // A joint of the cage skeleton lies outside the skin.
   CAGECAST_JOINT_OUTSIDE_SKIN = 40,
   // A cage ray found no skin: the skin does not enclose the skeleton there.
@@ -111,6 +121,24 @@ typedef enum cagecast_status {
   // An internal error was caught at the API boundary; please report it with the input.
   CAGECAST_INTERNAL_ERROR = 99,
 } cagecast_status;
+
+// Body part codes written by `cagecast_cage_copy_vertex_parts` and
+// `cagecast_cage_copy_joint_parts`.
+typedef enum cagecast_part {
+  CAGECAST_PART_PELVIS = 0,
+  CAGECAST_PART_CHEST = 1,
+  CAGECAST_PART_SPINE = 2,
+  // The neck and the head.
+  CAGECAST_PART_NECK = 3,
+  CAGECAST_PART_LEFT_ARM = 4,
+  CAGECAST_PART_RIGHT_ARM = 5,
+  CAGECAST_PART_LEFT_LEG = 6,
+  CAGECAST_PART_RIGHT_LEG = 7,
+  // A limb beyond the humanoid parts (a tail, an extra arm) or a further junction.
+  CAGECAST_PART_EXTRA = 8,
+  // A rig joint that is not on the cage skeleton (fingers, toes, face bones).
+  CAGECAST_PART_NONE = 255,
+} cagecast_part;
 
 // Stored mean value weights (computed in f64, stored as f32: one row of cage-vertex weights per point). Immutable;
 // thread-safe to deform from any number of threads at once.
@@ -146,6 +174,11 @@ typedef struct cagecast_cage_options {
   uint32_t overshoot_rays_per_ring;
   // Over-shooting fix: relative distance from the retry rays' median that marks an outlier. Default 0.3.
   double overshoot_distance_tolerance;
+  // How chains are cut into cross-sections: 0 (default) `d_b` intervals per canonical body
+  // segment, so rigs of the same body that differ in names, joint order and joints inside
+  // a segment share connectivity; 1 the paper's `d_b` intervals per bone. Other values
+  // are CAGECAST_INVALID_ARGUMENT. (Since 0.3.)
+  uint32_t sections;
 } cagecast_cage_options;
 
 // Counts from the construction.
@@ -349,6 +382,31 @@ enum cagecast_status cagecast_cage_copy_sources(const struct cagecast_cage *cage
 // Writes the construction counts to `out_stats`.
 enum cagecast_status cagecast_cage_get_stats(const struct cagecast_cage *cage,
                                              struct cagecast_cage_stats *out_stats);
+
+// Number of joints of the rig the cage was built from (0 for NULL): the size of
+// `cagecast_cage_copy_joint_parts`'s output. Thread-safe.
+size_t cagecast_cage_joint_count(const struct cagecast_cage *cage);
+
+// Copies the body part (a `cagecast_part` code) of each cage vertex into `out`, which must
+// hold `cagecast_cage_vertex_count(cage)` elements (`capacity`, in elements).
+//
+// Returns CAGECAST_OK, CAGECAST_NULL_ARGUMENT for a NULL `cage` or `out`, or
+// CAGECAST_BUFFER_TOO_SMALL; `out` is written only on success. `cage` is borrowed for the
+// call; `out` must not alias it. Thread-safe.
+enum cagecast_status cagecast_cage_copy_vertex_parts(const struct cagecast_cage *cage,
+                                                     uint32_t *out,
+                                                     size_t capacity);
+
+// Copies the body part (a `cagecast_part` code) of each joint of the rig the cage was built
+// from into `out` (0-based joint indices), which must hold `cagecast_cage_joint_count(cage)`
+// elements; joints off the cage skeleton get CAGECAST_PART_NONE.
+//
+// Returns CAGECAST_OK, CAGECAST_NULL_ARGUMENT for a NULL `cage` or `out`, or
+// CAGECAST_BUFFER_TOO_SMALL; `out` is written only on success. `cage` is borrowed for the
+// call; `out` must not alias it. Thread-safe.
+enum cagecast_status cagecast_cage_copy_joint_parts(const struct cagecast_cage *cage,
+                                                    uint32_t *out,
+                                                    size_t capacity);
 
 // Distances from `point_count` points (xyz triples, e.g. surface samples or the vertices of a
 // mapped mesh) to the nearest point of `surface`. Progress stage "measure".
