@@ -98,6 +98,8 @@ pub struct Builder<'a> {
     /// Per node, the bones that touch it.
     bones_at: Vec<Vec<usize>>,
     hubs: Vec<Hub>,
+    /// Per hub and link: the chain that starts (false) or ends (true) there.
+    chain_of_link: Vec<Vec<Option<(usize, bool)>>>,
     frames: Vec<Option<HubFrame>>,
     views: Vec<Vec<Option<RingView>>>,
     positions: Vec<DVec3>,
@@ -126,6 +128,14 @@ impl<'a> Builder<'a> {
             bones_at[c].push(b);
         }
         let (segment_of_bone, segment_ends) = segments_of(layout, &bone_nodes, &bones_at);
+        let mut chain_of_link: Vec<Vec<Option<(usize, bool)>>> =
+            hubs.iter().map(|h| vec![None; h.links.len()]).collect();
+        for (c, chain) in layout.chains.iter().enumerate() {
+            chain_of_link[chain.hub][chain.link] = Some((c, false));
+            if let ChainEnd::Hub { hub, link } = chain.end {
+                chain_of_link[hub][link] = Some((c, true));
+            }
+        }
         Builder {
             bvh,
             skeleton,
@@ -137,6 +147,7 @@ impl<'a> Builder<'a> {
             segment_ends,
             bones_at,
             frames: vec![None; hubs.len()],
+            chain_of_link,
             hubs,
             views,
             positions: Vec::new(),
@@ -494,18 +505,21 @@ impl<'a> Builder<'a> {
 
     /// The ring node of link `link` of hub `h` and the chain's next section boundary from it.
     fn chain_at(&self, h: usize, link: usize) -> (usize, Option<usize>) {
-        for chain in &self.layout.chains {
-            let b = &chain.boundaries;
-            if (chain.hub, chain.link) == (h, link) {
-                return (chain.nodes[0], b.get(1).map(|&i| chain.nodes[i]));
+        match self.chain_of_link[h][link] {
+            Some((c, false)) => {
+                let chain = &self.layout.chains[c];
+                let next = chain.boundaries.get(1).map(|&i| chain.nodes[i]);
+                (chain.nodes[0], next)
             }
-            if chain.end == (ChainEnd::Hub { hub: h, link }) {
+            Some((c, true)) => {
+                let chain = &self.layout.chains[c];
+                let b = &chain.boundaries;
                 let last = b.len() - 1;
                 let next = last.checked_sub(1).map(|i| chain.nodes[b[i]]);
-                return (chain.nodes[b[last]], next);
+                (chain.nodes[b[last]], next)
             }
+            None => (self.hubs[h].links[link].ring_node, None),
         }
-        (self.hubs[h].links[link].ring_node, None)
     }
 
     /// Each section belongs to the chain joint nearest to its centre (after any shifts); a

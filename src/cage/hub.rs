@@ -51,14 +51,13 @@ impl Hub {
 /// The hubs of a cage skeleton, in order of their first node.
 pub fn find_hubs(skeleton: &CageSkeleton) -> Vec<Hub> {
     let in_hub = hub_membership(skeleton);
-    let mut hub_of = vec![usize::MAX; skeleton.len()];
+    let mut taken = vec![false; skeleton.len()];
     let mut hubs = Vec::new();
     for start in 0..skeleton.len() {
-        if !in_hub[start] || hub_of[start] != usize::MAX {
+        if !in_hub[start] || taken[start] {
             continue;
         }
-        let nodes = flood(skeleton, &in_hub, start);
-        nodes.iter().for_each(|&n| hub_of[n] = hubs.len());
+        let nodes = flood(skeleton, &in_hub, &mut taken, start);
         let mut links: Vec<Link> = nodes
             .iter()
             .flat_map(|&inner| {
@@ -114,14 +113,17 @@ fn turns_sharply(skeleton: &CageSkeleton, from: usize, node: usize) -> bool {
     incoming.dot(outgoing) < ABSORB_TURN_DEGREES.to_radians().cos()
 }
 
-fn flood(skeleton: &CageSkeleton, in_hub: &[bool], start: usize) -> Vec<usize> {
+/// The hub nodes connected to `start`; `taken` marks the nodes already in a hub (these
+/// included), so every node is visited once however large the hub.
+fn flood(skeleton: &CageSkeleton, in_hub: &[bool], taken: &mut [bool], start: usize) -> Vec<usize> {
     let mut nodes = vec![start];
+    taken[start] = true;
     let mut next = 0;
     while next < nodes.len() {
         let node = nodes[next];
         next += 1;
         for m in skeleton.neighbours(node) {
-            if in_hub[m] && !nodes.contains(&m) {
+            if in_hub[m] && !std::mem::replace(&mut taken[m], true) {
                 nodes.push(m);
             }
         }
