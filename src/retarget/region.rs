@@ -33,20 +33,34 @@ pub fn face_region(triangles: &[[u32; 3]], vertex_region: &[bool]) -> Vec<bool> 
         .collect()
 }
 
-/// Joints that are end joints or below one.
+/// Joints that are end joints or below one; each joint's path up is walked once (the walk
+/// stops at a joint already decided), so a long chain costs linear time.
 fn beyond_end_joints(rig: &Skeleton, end_joints: &[usize]) -> Vec<bool> {
-    let mut beyond = vec![false; rig.len()];
-    for (j, flag) in beyond.iter_mut().enumerate() {
-        let mut joint = Some(j);
-        while let Some(k) = joint {
-            if end_joints.contains(&k) {
-                *flag = true;
-                break;
+    let mut is_end = vec![false; rig.len()];
+    end_joints.iter().for_each(|&e| is_end[e] = true);
+    let mut known: Vec<Option<bool>> = vec![None; rig.len()];
+    for start in 0..rig.len() {
+        let mut path = Vec::new();
+        let mut joint = Some(start);
+        let answer = loop {
+            match joint {
+                None => break false,
+                Some(k) if is_end[k] => break true,
+                Some(k) => match known[k] {
+                    Some(a) => break a,
+                    None => {
+                        path.push(k);
+                        joint = rig.parent(k);
+                    }
+                },
             }
-            joint = rig.parent(k);
+        };
+        path.into_iter().for_each(|k| known[k] = Some(answer));
+        if is_end[start] {
+            known[start] = Some(true);
         }
     }
-    beyond
+    known.into_iter().map(|k| k.unwrap_or(false)).collect()
 }
 
 fn segment_distance(p: DVec3, a: DVec3, b: DVec3) -> f64 {
