@@ -7,6 +7,7 @@
 
 mod binding;
 mod cage;
+mod layout;
 mod measure;
 mod mesh;
 mod prepare;
@@ -17,6 +18,7 @@ mod status;
 
 pub use binding::*;
 pub use cage::*;
+pub use layout::*;
 pub use measure::*;
 pub use mesh::*;
 pub use prepare::*;

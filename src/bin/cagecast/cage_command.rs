@@ -43,6 +43,10 @@ pub struct CageArgs {
     /// Cage densities d_c,d_b,d_r.
     #[arg(long, default_value = "8,8,4", allow_hyphen_values = true)]
     density: String,
+    /// How chains are cut into cross-sections: `layout` (per canonical body segment) or
+    /// `per-bone` (the paper's scheme).
+    #[arg(long, default_value = "layout")]
+    sections: String,
     /// Output cage OBJ.
     #[arg(short = 'o', long = "output")]
     output: PathBuf,
@@ -76,7 +80,8 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
     let stage = reporter.stage("cage");
     let callback = |step: &str, fraction: f64| stage.report(step, fraction);
     let progress = Progress::new(&callback);
-    let options = inputs::density(&args.density)?;
+    let mut options = inputs::density(&args.density)?;
+    options.sections = inputs::sections(&args.sections)?;
     let read = read_inputs(args)?;
     let (polygons, rig) = (&read.polygons, &read.rig);
     let ends = inputs::end_joints(rig, &args.end_joints, &read.rig_path)?;

@@ -12,7 +12,7 @@ use cagecast::io::obj::{self, PolygonMesh};
 use cagecast::mvc::MvcError;
 use cagecast::progress::Progress;
 use cagecast::repair::RepairOptions;
-use cagecast::retarget::{retarget, skin_fit, Character, Retargeted};
+use cagecast::retarget::{retarget_mapped, skin_fit, Character, Retargeted};
 use cagecast::skeleton::CageSkeleton;
 use serde_json::json;
 use std::path::PathBuf;
@@ -56,10 +56,22 @@ pub struct RetargetArgs {
     /// skinned mesh with most vertices.
     #[arg(long)]
     mesh: Option<String>,
-    /// Comma-separated end joints (the same names in both rigs); `auto` finds each rig's
-    /// wrists, ankles and head from its names and structure.
+    /// Comma-separated end joints of the template; in the target the same names, or the
+    /// target joints `--joint-map` maps them to; `auto` finds each rig's wrists, ankles and
+    /// head from its names and structure.
     #[arg(long = "end-joints", default_value = inputs::AUTO_END_JOINTS)]
     end_joints: String,
+    /// Comma-separated end joints of the target, when its rig names them differently.
+    #[arg(long = "target-end-joints")]
+    target_end_joints: Option<String>,
+    /// JSON object {"template joint": "target joint"} that overrides the automatic match of
+    /// body parts (and translates end joint names).
+    #[arg(long = "joint-map")]
+    joint_map: Option<PathBuf>,
+    /// How chains are cut into cross-sections: `layout` (per canonical body segment, rigs may
+    /// differ) or `per-bone` (the paper's scheme, same rig structure only).
+    #[arg(long, default_value = "layout")]
+    sections: String,
     /// Cage densities d_c,d_b,d_r.
     #[arg(long, default_value = "8,8,4", allow_hyphen_values = true)]
     density: String,
@@ -159,7 +171,8 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
     let reporter = Reporter::new(Display::for_stderr(args.quiet));
     let stage = reporter.stage("retarget");
     let callback = |step: &str, fraction: f64| stage.report(step, fraction);
-    let options = inputs::density(&args.density)?;
+    let mut options = inputs::density(&args.density)?;
+    options.sections = inputs::sections(&args.sections)?;
     let mesh = args.mesh.as_deref();
     let template_side = read_side(
         &args.template_skin,
@@ -174,8 +187,30 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
         &args.end_joints,
         &template_side.rig_path,
     )?;
-    let target_ends =
-        inputs::end_joints(&target_side.rig, &args.end_joints, &target_side.rig_path)?;
+    let joint_map = match &args.joint_map {
+        Some(path) => read_joint_map(path, &template_side.rig, &target_side.rig)?,
+        None => Vec::new(),
+    };
+    let target_ends = match &args.target_end_joints {
+        Some(list) => inputs::end_joints(&target_side.rig, list, &target_side.rig_path)?,
+        None if args.end_joints.trim() == inputs::AUTO_END_JOINTS => {
+            inputs::end_joints(&target_side.rig, &args.end_joints, &target_side.rig_path)?
+        }
+        None => {
+            let joints = translated_end_joints(
+                &template_ends.joints,
+                &joint_map,
+                &target_side.rig,
+                &template_side.rig,
+            )?;
+            inputs::EndJointsUsed {
+                names: joints.iter().map(|&j| target_side.rig.name(j).to_string()).collect(),
+                method: "given",
+                extra_candidates: Vec::new(),
+                joints,
+            }
+        }
+    };
     stage.report("read", 1.0);
     let template_prepared = prepare_side(&template_side, &template_ends.joints, args.strict)?;
     let target_prepared = prepare_side(&target_side, &target_ends.joints, args.strict)?;
@@ -221,9 +256,10 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
     };
     let repair = args.repair.then(RepairOptions::default);
     let fit = (!args.no_skin_fit).then_some(args.skin_fit);
-    let result = retarget(
+    let result = retarget_mapped(
         template,
         target,
+        &joint_map,
         &points,
         &options,
         repair.as_ref(),
@@ -357,6 +393,53 @@ fn skin_in_input_numbering(
         others.iter().zip(moved).for_each(|(&v, p)| mapped[v] = p);
     }
     Ok(mapped)
+}
+
+/// The `--joint-map` file: `{"template joint": "target joint", ...}` as joint index pairs.
+fn read_joint_map(
+    path: &std::path::Path,
+    template: &cagecast::skeleton::Skeleton,
+    target: &cagecast::skeleton::Skeleton,
+) -> Result<Vec<(usize, usize)>, String> {
+    let file = path.display();
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{file}: {e}"))?;
+    let map: serde_json::Map<String, serde_json::Value> = serde_json::from_str(&text)
+        .map_err(|e| format!("{file}: not a JSON object of joint names: {e}"))?;
+    map.iter()
+        .map(|(from, to)| {
+            let to = to.as_str().ok_or_else(|| {
+                format!("{file}: the target joint for template joint '{from}' must be a name")
+            })?;
+            let from_joint = template
+                .find(from)
+                .ok_or_else(|| format!("{file}: '{from}' is not a joint of the template rig"))?;
+            let to_joint = target
+                .find(to)
+                .ok_or_else(|| format!("{file}: '{to}' is not a joint of the target rig"))?;
+            Ok((from_joint, to_joint))
+        })
+        .collect()
+}
+
+/// The target's end joints: each template end joint through the joint map, or by its name.
+fn translated_end_joints(
+    template_ends: &[usize],
+    joint_map: &[(usize, usize)],
+    target: &cagecast::skeleton::Skeleton,
+    template: &cagecast::skeleton::Skeleton,
+) -> Result<Vec<usize>, String> {
+    template_ends
+        .iter()
+        .map(|&end| match joint_map.iter().find(|(from, _)| *from == end) {
+            Some(&(_, to)) => Ok(to),
+            None => target.find(template.name(end)).ok_or_else(|| {
+                format!(
+                    "end joint '{}' is not a joint of the target rig; give --target-end-joints or map it in --joint-map",
+                    template.name(end)
+                )
+            }),
+        })
+        .collect()
 }
 
 fn check_embed_names(paths: &[PathBuf]) -> Result<(), String> {
@@ -526,6 +609,9 @@ fn report_json(
         "template": template,
         "target": merged(target, json!({ "diagonal": d })),
         "density": args.density,
+        "sections": args.sections,
+        "part_match": r.part_match.iter().map(|m| json!({ "part": m.part.name(), "template_joints": m.template_joints,
+                                                          "target_joints": m.target_joints })).collect::<Vec<_>>(),
         "cage": { "vertices": r.template_cage.positions.len(), "triangles": r.template_cage.triangles.len(),
                   "template_rays_replaced": r.template_cage.stats.rays_replaced,
                   "target_rays_replaced": r.target_cage.stats.rays_replaced },
