@@ -2,11 +2,14 @@
 //! polygons, building the BVH and the cage at (8,4,2), (8,8,4) and (12,12,6). Goal: <= 20 ms
 //! median at (8,8,4) with the BVH included. Run with `cargo bench --bench cage`.
 
+#[path = "../tests/common/sample_data.rs"]
+mod sample_data;
+
 use cagecast::cage::{build_cage_for_rig, CageOptions};
 use cagecast::io::obj::read_obj;
 use cagecast::mesh::Mesh;
 use cagecast::progress::Progress;
-use cagecast::sample_data::{character, folder, END_JOINTS};
+use sample_data::{character, folder, END_JOINTS};
 use std::time::Instant;
 
 fn main() {

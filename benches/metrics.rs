@@ -3,6 +3,9 @@
 //! the inside test and the two-sided distance, on all threads and on one.
 //! Run with `cargo bench --bench metrics`.
 
+#[path = "../tests/common/sample_data.rs"]
+mod sample_data;
+
 use cagecast::metrics::{
     inside_fraction, one_sided_distance, per_vertex_error, sample_points, sample_surface,
     two_sided_distance, SampleDensity, SampledSurface,
@@ -123,6 +126,6 @@ fn rate(what: &str, count: usize, start: Instant) {
 }
 
 fn sample_skin(name: &str) -> (Vec<DVec3>, Vec<[u32; 3]>) {
-    let mesh = cagecast::sample_data::skin(name).expect("sample skin");
+    let mesh = sample_data::skin(name).expect("sample skin");
     (mesh.positions().to_vec(), mesh.triangles().to_vec())
 }

@@ -2,6 +2,9 @@
 //! second from the pelvis joint in random directions, closest-point and inside queries per
 //! second. Run with `cargo bench --bench raycast`.
 
+#[path = "../tests/common/sample_data.rs"]
+mod sample_data;
+
 use cagecast::io::skeleton_json::read_skeleton_json;
 use cagecast::raycast::TriangleBvh;
 use glam::DVec3;
@@ -10,9 +13,8 @@ use std::time::{Duration, Instant};
 
 fn main() {
     let (positions, triangles) = sample_skin("template");
-    let skeleton =
-        read_skeleton_json(&cagecast::sample_data::folder().join("template.skeleton.json"))
-            .expect("template skeleton");
+    let skeleton = read_skeleton_json(&sample_data::folder().join("template.skeleton.json"))
+        .expect("template skeleton");
     let pelvis = skeleton
         .names
         .iter()
@@ -94,7 +96,7 @@ fn main() {
 }
 
 fn sample_skin(name: &str) -> (Vec<DVec3>, Vec<[u32; 3]>) {
-    let mesh = cagecast::sample_data::skin(name).expect("sample skin");
+    let mesh = sample_data::skin(name).expect("sample skin");
     (mesh.positions().to_vec(), mesh.triangles().to_vec())
 }
 

@@ -2,11 +2,14 @@
 //! time, folds and 3D intersecting face pairs before and after. Goal: repair <= 1 s.
 //! Run with `cargo bench --bench repair`.
 
+#[path = "../tests/common/sample_data.rs"]
+mod sample_data;
+
 use cagecast::cage::{build_cage_for_rig, CageOptions};
 use cagecast::progress::Progress;
 use cagecast::repair::{repair_cage, RepairOptions};
-use cagecast::sample_data::{character, CHARACTERS, END_JOINTS};
 use cagecast::sphere::SphereMap;
+use sample_data::{character, CHARACTERS, END_JOINTS};
 use std::time::Instant;
 
 fn main() {

@@ -5,13 +5,16 @@
 //! Goals: bind <= 1.0 s, deform <= 20 ms, whole retarget <= 3 s on 2 cores.
 //! Run with `cargo bench --bench retarget`.
 
+#[path = "../tests/common/sample_data.rs"]
+mod sample_data;
+
 use cagecast::cage::{build_cage_for_rig, CageOptions};
 use cagecast::io::obj::read_obj;
 use cagecast::mvc::{map_points, Binding};
 use cagecast::progress::Progress;
 use cagecast::retarget::{retarget, skin_fit, Character};
-use cagecast::sample_data::{character, folder, END_JOINTS};
 use glam::DVec3;
+use sample_data::{character, folder, END_JOINTS};
 use std::time::Instant;
 
 fn main() {

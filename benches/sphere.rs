@@ -3,6 +3,9 @@
 //! relative spherical triangle area, inverted triangles, area error, and point location speed.
 //! Run with `cargo bench --bench sphere`.
 
+#[path = "../tests/common/sample_data.rs"]
+mod sample_data;
+
 use cagecast::progress::Progress;
 use cagecast::sphere::SphereMap;
 use glam::DVec3;
@@ -12,7 +15,7 @@ use std::time::Instant;
 const LOCATE_QUERIES: usize = 100_000;
 
 fn skin(name: &str) -> (Vec<DVec3>, Vec<[u32; 3]>) {
-    let mesh = cagecast::sample_data::skin(name).unwrap_or_else(|e| panic!("{e}"));
+    let mesh = sample_data::skin(name).unwrap_or_else(|e| panic!("{e}"));
     (mesh.positions().to_vec(), mesh.triangles().to_vec())
 }
 
@@ -50,7 +53,7 @@ fn main() {
         "locate cpu"
     );
     let queries = query_points(LOCATE_QUERIES);
-    for name in cagecast::sample_data::CHARACTERS {
+    for name in sample_data::CHARACTERS {
         let (positions, triangles) = skin(name);
         let (start, cpu_start) = (Instant::now(), thread_cpu_seconds());
         let map = SphereMap::new(&positions, &triangles, Progress::none())

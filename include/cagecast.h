@@ -343,6 +343,10 @@ const char *cagecast_status_name(int32_t status);
 // frees it with `cagecast_binding_free`; it keeps no reference to `cage` or `points`.
 // Aliasing: none (inputs are read-only). Thread safety: thread-safe, except during a repair
 // of the same cage.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_binding_create(const struct cagecast_cage *cage,
                                         const double *points,
                                         size_t point_count,
@@ -370,6 +374,10 @@ cagecast_status cagecast_binding_create(const struct cagecast_cage *cage,
 // Ownership: the arrays are only read during the call; the caller owns the new binding
 // (`*out_binding`, written only on success) and frees it with `cagecast_binding_free`.
 // Aliasing: none (inputs are read-only). Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_binding_create_for_cage(const double *cage_positions,
                                                  size_t vertex_count,
                                                  const uint32_t *cage_triangles,
@@ -385,6 +393,10 @@ cagecast_status cagecast_binding_create_for_cage(const double *cage_positions,
 //
 // Statuses: none (cannot fail). Ownership: borrows `binding` for the call. Aliasing: none.
 // Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 size_t cagecast_binding_cage_vertex_count(const struct cagecast_binding *binding);
 
 // Copies the weight rows of `index_count` bound points (`point_indices`, 0-based indices
@@ -401,6 +413,10 @@ size_t cagecast_binding_cage_vertex_count(const struct cagecast_binding *binding
 // on failure.
 // Ownership: borrows `binding` and `point_indices`; `out_weights` is the caller's.
 // Aliasing: `out_weights` must not overlap `point_indices`. Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_binding_copy_weights(const struct cagecast_binding *binding,
                                               const uint32_t *point_indices,
                                               size_t index_count,
@@ -412,12 +428,20 @@ cagecast_status cagecast_binding_copy_weights(const struct cagecast_binding *bin
 // Statuses: none (cannot fail). Ownership: takes back a binding from
 // `cagecast_binding_create`; NULL is accepted and ignored. Aliasing: none. Thread safety: no
 // other call may use the binding during or after this one.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 void cagecast_binding_free(struct cagecast_binding *binding);
 
 // Number of bound points (0 for NULL).
 //
 // Statuses: none (cannot fail). Ownership: borrows `binding` for the call. Aliasing: none.
 // Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 size_t cagecast_binding_point_count(const struct cagecast_binding *binding);
 
 // Moves the bound points with `target_cage`, which must have the bound cage's triangles.
@@ -429,6 +453,10 @@ size_t cagecast_binding_point_count(const struct cagecast_binding *binding);
 // `CAGECAST_BUFFER_TOO_SMALL`. Ownership: borrows the handles for the call; `out_points` is
 // the caller's. Aliasing: none. Thread safety: thread-safe, except during a repair of
 // `target_cage`.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_binding_deform(const struct cagecast_binding *binding,
                                         const struct cagecast_cage *target_cage,
                                         double *out_points,
@@ -443,6 +471,10 @@ cagecast_status cagecast_binding_deform(const struct cagecast_binding *binding,
 // differs from the bound cage's); `CAGECAST_MALFORMED_CAGE` (a NaN or infinite position);
 // `CAGECAST_BUFFER_TOO_SMALL`. Ownership: borrows everything for the call. Aliasing:
 // `out_points` must not overlap `cage_positions`. Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_binding_deform_positions(const struct cagecast_binding *binding,
                                                   const double *cage_positions,
                                                   size_t cage_vertex_count,
@@ -460,6 +492,10 @@ cagecast_status cagecast_binding_deform_positions(const struct cagecast_binding 
 // `CAGECAST_CANCELLED`. Ownership: borrows everything for the call. Aliasing: `out_points`
 // may be `points` (the points are copied first). Thread safety: thread-safe, except during a
 // repair of either cage.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_cage_map_points(const struct cagecast_cage *template_cage,
                                          const struct cagecast_cage *target_cage,
                                          const double *points,
@@ -474,12 +510,20 @@ cagecast_status cagecast_cage_map_points(const struct cagecast_cage *template_ca
 //
 // Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`options` NULL). Ownership: `options`
 // is the caller's. Aliasing: none. Thread safety: callable from any thread.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_cage_options_init(struct cagecast_cage_options *options);
 
 // Fills `stats` with zeros and its `struct_size`, ready for `cagecast_cage_get_stats`.
 //
 // Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`stats` NULL). Ownership: `stats` is
 // the caller's. Aliasing: none. Thread safety: callable from any thread.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_cage_stats_init(struct cagecast_cage_stats *stats);
 
 // Builds the cage of `skin` around `skeleton`.
@@ -503,6 +547,10 @@ cagecast_status cagecast_cage_stats_init(struct cagecast_cage_stats *stats);
 // borrow `skin` or `skeleton`, which are only read during the call.
 // Aliasing: none (all inputs are read-only). Thread safety: thread-safe; any number of
 // builds may run at once on the same skin and skeleton.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_cage_build(const struct cagecast_mesh *skin,
                                     const struct cagecast_skeleton *skeleton,
                                     const uint32_t *end_joints,
@@ -517,18 +565,30 @@ cagecast_status cagecast_cage_build(const struct cagecast_mesh *skin,
 // Statuses: none (cannot fail). Ownership: takes back a cage from `cagecast_cage_build`;
 // NULL is accepted and ignored. Aliasing: none. Thread safety: no other call may use the
 // cage during or after this one.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 void cagecast_cage_free(struct cagecast_cage *cage);
 
 // Number of cage vertices (0 for NULL).
 //
 // Statuses: none (cannot fail). Ownership: borrows `cage` for the call. Aliasing: none.
 // Thread safety: thread-safe, except during a repair of the same cage.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 size_t cagecast_cage_vertex_count(const struct cagecast_cage *cage);
 
 // Number of cage triangles (0 for NULL).
 //
 // Statuses: none (cannot fail). Ownership: borrows `cage` for the call. Aliasing: none.
 // Thread safety: thread-safe, except during a repair of the same cage.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 size_t cagecast_cage_triangle_count(const struct cagecast_cage *cage);
 
 // Copies the vertex positions as xyz triples into `out`, which must hold
@@ -537,6 +597,10 @@ size_t cagecast_cage_triangle_count(const struct cagecast_cage *cage);
 // Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`cage` or `out` NULL);
 // `CAGECAST_BUFFER_TOO_SMALL`. Ownership: borrows `cage`; `out` is the caller's.
 // Aliasing: none. Thread safety: thread-safe, except during a repair of the same cage.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_cage_copy_positions(const struct cagecast_cage *cage,
                                              double *out,
                                              size_t capacity);
@@ -547,6 +611,10 @@ cagecast_status cagecast_cage_copy_positions(const struct cagecast_cage *cage,
 // Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`cage` or `out` NULL);
 // `CAGECAST_BUFFER_TOO_SMALL`. Ownership: borrows `cage`; `out` is the caller's.
 // Aliasing: none. Thread safety: thread-safe, except during a repair of the same cage.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_cage_copy_triangles(const struct cagecast_cage *cage,
                                              uint32_t *out,
                                              size_t capacity);
@@ -563,6 +631,10 @@ cagecast_status cagecast_cage_copy_triangles(const struct cagecast_cage *cage,
 // `CAGECAST_BUFFER_TOO_SMALL` (any output short; then none is written). Ownership: borrows
 // `cage`; the outputs are the caller's. Aliasing: the outputs must not overlap. Thread
 // safety: thread-safe, except during a repair of the same cage.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_cage_copy_sources(const struct cagecast_cage *cage,
                                            uint32_t *out_joints,
                                            size_t joints_capacity,
@@ -577,6 +649,10 @@ cagecast_status cagecast_cage_copy_sources(const struct cagecast_cage *cage,
 // `CAGECAST_INVALID_ARGUMENT` (wrong `out_stats->struct_size`). Ownership: borrows `cage`;
 // `out_stats` is the caller's. Aliasing: none. Thread safety: thread-safe, except during a
 // repair of the same cage.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_cage_get_stats(const struct cagecast_cage *cage,
                                         struct cagecast_cage_stats *out_stats);
 
@@ -584,6 +660,10 @@ cagecast_status cagecast_cage_get_stats(const struct cagecast_cage *cage,
 //
 // Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`stats` NULL). Ownership: `stats` is
 // the caller's. Aliasing: none. Thread safety: callable from any thread.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_distance_stats_init(struct cagecast_distance_stats *stats);
 
 // Distances from `point_count` points (xyz triples, e.g. surface samples or the vertices of a
@@ -594,6 +674,10 @@ cagecast_status cagecast_distance_stats_init(struct cagecast_distance_stats *sta
 // `out_stats->struct_size`); `CAGECAST_EMPTY_POINTS`; `CAGECAST_NON_FINITE_POINT`;
 // `CAGECAST_CANCELLED`. Ownership: borrows `surface` and `points` for the call; `out_stats`
 // is the caller's, written only on success. Aliasing: none. Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_mesh_measure_distance(const struct cagecast_mesh *surface,
                                                const double *points,
                                                size_t point_count,
@@ -620,6 +704,10 @@ cagecast_status cagecast_mesh_measure_distance(const struct cagecast_mesh *surfa
 // `CAGECAST_INCONSISTENT_ORIENTATION`; `CAGECAST_DISCONNECTED_SURFACE`.
 // Ownership: the arrays are copied; the caller owns the new mesh and frees it with
 // `cagecast_mesh_free`. Aliasing: none (inputs are read-only). Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_mesh_create(const double *positions,
                                      size_t vertex_count,
                                      const uint32_t *face_counts,
@@ -633,18 +721,30 @@ cagecast_status cagecast_mesh_create(const double *positions,
 // Statuses: none (cannot fail). Ownership: takes back a mesh from `cagecast_mesh_create`;
 // NULL is accepted and ignored. Aliasing: none. Thread safety: no other call may use the
 // mesh during or after this one.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 void cagecast_mesh_free(struct cagecast_mesh *mesh);
 
 // Number of vertex positions the mesh was created with (0 for NULL).
 //
 // Statuses: none (cannot fail). Ownership: borrows `mesh` for the call. Aliasing: none.
 // Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 size_t cagecast_mesh_vertex_count(const struct cagecast_mesh *mesh);
 
 // Number of triangles after triangulation (0 for NULL).
 //
 // Statuses: none (cannot fail). Ownership: borrows `mesh` for the call. Aliasing: none.
 // Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 size_t cagecast_mesh_triangle_count(const struct cagecast_mesh *mesh);
 
 // Copies the triangles (3 vertex indices each, outward-oriented) into `out`, which must hold
@@ -656,6 +756,10 @@ size_t cagecast_mesh_triangle_count(const struct cagecast_mesh *mesh);
 // `CAGECAST_BUFFER_TOO_SMALL` (either output short; then neither is written). Ownership:
 // borrows `mesh`; the outputs are the caller's. Aliasing: the outputs must not overlap.
 // Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_mesh_copy_triangles(const struct cagecast_mesh *mesh,
                                              uint32_t *out,
                                              size_t capacity,
@@ -667,6 +771,10 @@ cagecast_status cagecast_mesh_copy_triangles(const struct cagecast_mesh *mesh,
 // Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`mesh` or `out_genus` NULL).
 // Ownership: borrows `mesh`; `out_genus` is the caller's. Aliasing: none. Thread safety:
 // thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_mesh_get_genus(const struct cagecast_mesh *mesh, uint32_t *out_genus);
 
 // Fills `options` with the default repair options (the paper's weights) and its
@@ -674,12 +782,20 @@ cagecast_status cagecast_mesh_get_genus(const struct cagecast_mesh *mesh, uint32
 //
 // Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`options` NULL). Ownership: `options`
 // is the caller's. Aliasing: none. Thread safety: callable from any thread.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_repair_options_init(struct cagecast_repair_options *options);
 
 // Fills `report` with zeros and its `struct_size`, ready for `cagecast_cage_repair`.
 //
 // Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`report` NULL). Ownership: `report` is
 // the caller's. Aliasing: none. Thread safety: callable from any thread.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_repair_report_init(struct cagecast_repair_report *report);
 
 // Repairs `cage` (built on `skin`) in place: moves vertices along the skin until its folds on
@@ -696,6 +812,10 @@ cagecast_status cagecast_repair_report_init(struct cagecast_repair_report *repor
 // `skin` is borrowed (its parameterization is cached in it); `options` is only read;
 // `out_report` is the caller's, written only on success. Aliasing: none. Thread safety: no
 // other call may use `cage` during the repair; `skin` may be shared with other calls.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_cage_repair(struct cagecast_cage *cage,
                                      const struct cagecast_mesh *skin,
                                      const struct cagecast_repair_options *options,
@@ -719,6 +839,10 @@ cagecast_status cagecast_cage_repair(struct cagecast_cage *cage,
 // them); the reports are the caller's, written only on success. Aliasing: the two cages must
 // be different handles; the skins may be the same mesh; the reports must not overlap. Thread
 // safety: no other call may use either cage during the repair.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_cage_repair_pair(struct cagecast_cage *template_cage,
                                           const struct cagecast_mesh *template_skin,
                                           struct cagecast_cage *target_cage,
@@ -744,6 +868,10 @@ cagecast_status cagecast_cage_repair_pair(struct cagecast_cage *template_cage,
 // Ownership: the arrays and names are copied; the caller owns the new skeleton and frees it
 // with `cagecast_skeleton_free`. Aliasing: none (inputs are read-only). Thread safety:
 // thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_skeleton_create(const double *positions,
                                          const int32_t *parents,
                                          size_t joint_count,
@@ -755,12 +883,20 @@ cagecast_status cagecast_skeleton_create(const double *positions,
 // Statuses: none (cannot fail). Ownership: takes back a skeleton from
 // `cagecast_skeleton_create`; NULL is accepted and ignored. Aliasing: none. Thread safety: no
 // other call may use the skeleton during or after this one.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 void cagecast_skeleton_free(struct cagecast_skeleton *skeleton);
 
 // Number of joints (0 for NULL).
 //
 // Statuses: none (cannot fail). Ownership: borrows `skeleton` for the call. Aliasing: none.
 // Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 size_t cagecast_skeleton_joint_count(const struct cagecast_skeleton *skeleton);
 
 // Writes the index of the joint called exactly `name` (NUL-terminated UTF-8) to `out_index`.
@@ -769,6 +905,10 @@ size_t cagecast_skeleton_joint_count(const struct cagecast_skeleton *skeleton);
 // NULL); `CAGECAST_JOINT_NOT_FOUND` (no joint has that name; the message names it).
 // Ownership: borrows `skeleton` and `name` for the call; `out_index` is the caller's,
 // written only on success. Aliasing: none. Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_skeleton_find_joint(const struct cagecast_skeleton *skeleton,
                                              const char *name,
                                              uint32_t *out_index);
@@ -777,6 +917,10 @@ cagecast_status cagecast_skeleton_find_joint(const struct cagecast_skeleton *ske
 //
 // Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`report` NULL). Ownership: `report` is
 // the caller's. Aliasing: none. Thread safety: callable from any thread.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_skin_fit_report_init(struct cagecast_skin_fit_report *report);
 
 // Fits points mapped into a target to the target's skin, as `cagecast retarget` does after
@@ -801,6 +945,10 @@ cagecast_status cagecast_skin_fit_report_init(struct cagecast_skin_fit_report *r
 // Ownership: borrows everything for the call; the outputs are the caller's.
 // Aliasing: the inputs are copied before anything is written, so `out_points` may alias
 // `points` or `mapped_skin`. Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 cagecast_status cagecast_mesh_fit_points(const struct cagecast_mesh *target_skin,
                                          const double *mapped_skin,
                                          size_t mapped_skin_count,

@@ -17,7 +17,6 @@ mod random;
 pub mod raycast;
 pub mod repair;
 pub mod retarget;
-pub mod sample_data;
 pub mod skeleton;
 pub mod sphere;
 
@@ -25,3 +24,8 @@ pub use error::Error;
 
 #[cfg(test)]
 mod test_meshes;
+#[cfg(test)]
+extern crate self as cagecast;
+#[cfg(test)]
+#[path = "../tests/common/sample_data.rs"]
+mod sample_data;

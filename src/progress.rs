@@ -17,10 +17,13 @@ impl std::fmt::Display for Cancelled {
 
 impl std::error::Error for Cancelled {}
 
+/// A progress report: stage and fraction in, false to cancel.
+type Callback<'a> = dyn Fn(&str, f64) -> bool + Sync + 'a;
+
 /// A borrowed progress callback, or none.
 #[derive(Clone, Copy, Default)]
 pub struct Progress<'a> {
-    callback: Option<&'a (dyn Fn(&str, f64) -> bool + Sync)>,
+    callback: Option<&'a Callback<'a>>,
 }
 
 impl<'a> Progress<'a> {

@@ -1,13 +1,16 @@
 //! Acceptance of cage construction on the bundled characters (issue: skeleton-driven cage
 //! construction). Heavy: run with `cargo test --release`.
 
+#[path = "common/sample_data.rs"]
+mod sample_data;
+
 use cagecast::cage::hub::find_hubs;
 use cagecast::cage::{build_cage, build_cage_for_rig, Cage, CageError, CageOptions};
 use cagecast::mesh::{Mesh, MeshError, Topology};
 use cagecast::progress::Progress;
-use cagecast::sample_data::{character, CHARACTERS, END_JOINTS};
 use cagecast::skeleton::{CageSkeleton, Skeleton, SkeletonError};
 use glam::{DMat3, DQuat, DVec3};
+use sample_data::{character, CHARACTERS, END_JOINTS};
 
 fn cage_of(skin: &Mesh, rig: &Skeleton, density: (u32, u32, u32)) -> (CageSkeleton, Cage) {
     let ends = rig.find_all(&END_JOINTS).unwrap();
@@ -225,7 +228,7 @@ fn extra_leaf_bones_and_a_zero_length_hip_do_not_change_connectivity() {
 
 fn template_polygons() -> (Vec<DVec3>, Vec<u32>, Vec<u32>) {
     let polygons =
-        cagecast::io::obj::read_obj(&cagecast::sample_data::folder().join("template.obj")).unwrap();
+        cagecast::io::obj::read_obj(&sample_data::folder().join("template.obj")).unwrap();
     (
         polygons.positions,
         polygons.face_counts,

@@ -1,7 +1,10 @@
 //! The C ABI called from Rust: handles, statuses, last-error messages, no output on failure.
 
+#[path = "common/sample_data.rs"]
+mod sample_data;
+
 use cagecast::ffi::*;
-use cagecast::sample_data::{character, END_JOINTS};
+use sample_data::{character, END_JOINTS};
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::ptr;
 

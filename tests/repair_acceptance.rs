@@ -4,12 +4,15 @@
 //! built with (which `cage_acceptance` checks are the same for every character). Heavy: run
 //! with `cargo test --release`.
 
+#[path = "common/sample_data.rs"]
+mod sample_data;
+
 use cagecast::cage::{build_cage_for_rig, CageOptions};
 use cagecast::mesh::Topology;
 use cagecast::progress::Progress;
 use cagecast::repair::{folded_faces, intersect, repair_cage, RepairOptions};
-use cagecast::sample_data::{character, CHARACTERS, END_JOINTS};
 use cagecast::sphere::SphereMap;
+use sample_data::{character, CHARACTERS, END_JOINTS};
 
 #[test]
 #[cfg_attr(

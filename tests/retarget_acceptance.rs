@@ -4,12 +4,15 @@
 //! from the mean value mapping is printed beside it), determinism over thread counts.
 //! Heavy: run with `cargo test --release`.
 
+#[path = "common/sample_data.rs"]
+mod sample_data;
+
 use cagecast::cage::CageOptions;
 use cagecast::io::obj::read_obj;
 use cagecast::progress::Progress;
 use cagecast::repair::RepairOptions;
 use cagecast::retarget::{retarget, skin_fit, Character, Retargeted};
-use cagecast::sample_data::{character, folder, END_JOINTS};
+use sample_data::{character, folder, END_JOINTS};
 
 fn run(name: &str, repair: bool, threads: usize) -> Retargeted {
     let (template_skin, template_rig) = character("template").unwrap();

@@ -1,6 +1,9 @@
 //! Acceptance of the spherical parameterization on the five MakeHuman sample skins.
 //! Heavy: ignored in debug builds, run with `cargo test --release --test sphere_skins -- --nocapture`.
 
+#[path = "common/sample_data.rs"]
+mod sample_data;
+
 use cagecast::progress::Progress;
 use cagecast::sphere::{orientation, spherical_triangle_area, SphereMap};
 use glam::DVec3;
@@ -8,7 +11,7 @@ use std::f64::consts::PI;
 
 /// Positions and triangles of a sample skin, triangulated as the library does.
 fn skin(name: &str) -> (Vec<DVec3>, Vec<[u32; 3]>) {
-    let mesh = cagecast::sample_data::skin(name).unwrap();
+    let mesh = sample_data::skin(name).unwrap();
     (mesh.positions().to_vec(), mesh.triangles().to_vec())
 }
 
@@ -75,7 +78,7 @@ fn check_round_trip(name: &str, map: &SphereMap, face_count: usize) {
 #[test]
 #[cfg_attr(debug_assertions, ignore = "heavy: run with cargo test --release")]
 fn sample_skins_map_bijectively_onto_the_sphere() {
-    for name in cagecast::sample_data::CHARACTERS {
+    for name in sample_data::CHARACTERS {
         let (positions, triangles) = skin(name);
         let map = SphereMap::new(&positions, &triangles, Progress::none()).unwrap();
         check_map(name, &map, &triangles);

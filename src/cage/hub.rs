@@ -302,6 +302,7 @@ pub fn smallest_eigenvector(m: DMat3) -> DVec3 {
 
 /// Applies the Jacobi rotation in the (p, q) plane: a <- J^T a J, v <- v J (columns of v are
 /// the eigenvectors; `v[c]` is column c).
+#[allow(clippy::needless_range_loop)] // the textbook index form of the rotation
 fn rotate(a: &mut [[f64; 3]; 3], v: &mut [[f64; 3]; 3], p: usize, q: usize, c: f64, s: f64) {
     for k in 0..3 {
         let (akp, akq) = (a[k][p], a[k][q]);

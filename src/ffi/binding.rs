@@ -38,6 +38,10 @@ pub(crate) fn write_points(points: &[DVec3], out: *mut f64, capacity: usize) -> 
 /// frees it with `cagecast_binding_free`; it keeps no reference to `cage` or `points`.
 /// Aliasing: none (inputs are read-only). Thread safety: thread-safe, except during a repair
 /// of the same cage.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_binding_create(
     cage: *const cagecast_cage,
@@ -79,6 +83,10 @@ pub unsafe extern "C" fn cagecast_binding_create(
 /// Ownership: the arrays are only read during the call; the caller owns the new binding
 /// (`*out_binding`, written only on success) and frees it with `cagecast_binding_free`.
 /// Aliasing: none (inputs are read-only). Thread safety: thread-safe.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_binding_create_for_cage(
     cage_positions: *const f64,
@@ -139,6 +147,10 @@ fn check_host_cage(positions: &[DVec3], triangles: &[[u32; 3]]) -> CallResult {
 ///
 /// Statuses: none (cannot fail). Ownership: borrows `binding` for the call. Aliasing: none.
 /// Thread safety: thread-safe.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_binding_cage_vertex_count(
     binding: *const cagecast_binding,
@@ -160,6 +172,10 @@ pub unsafe extern "C" fn cagecast_binding_cage_vertex_count(
 /// on failure.
 /// Ownership: borrows `binding` and `point_indices`; `out_weights` is the caller's.
 /// Aliasing: `out_weights` must not overlap `point_indices`. Thread safety: thread-safe.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_binding_copy_weights(
     binding: *const cagecast_binding,
@@ -208,6 +224,10 @@ fn weight_rows<'a>(binding: &'a Binding, indices: &[u32]) -> Result<Vec<&'a [f32
 /// Statuses: none (cannot fail). Ownership: takes back a binding from
 /// `cagecast_binding_create`; NULL is accepted and ignored. Aliasing: none. Thread safety: no
 /// other call may use the binding during or after this one.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_binding_free(binding: *mut cagecast_binding) {
     unsafe { free_handle(binding) }
@@ -217,6 +237,10 @@ pub unsafe extern "C" fn cagecast_binding_free(binding: *mut cagecast_binding) {
 ///
 /// Statuses: none (cannot fail). Ownership: borrows `binding` for the call. Aliasing: none.
 /// Thread safety: thread-safe.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_binding_point_count(binding: *const cagecast_binding) -> usize {
     unsafe { binding.as_ref() }.map_or(0, |b| b.binding.point_count())
@@ -231,6 +255,10 @@ pub unsafe extern "C" fn cagecast_binding_point_count(binding: *const cagecast_b
 /// `CAGECAST_BUFFER_TOO_SMALL`. Ownership: borrows the handles for the call; `out_points` is
 /// the caller's. Aliasing: none. Thread safety: thread-safe, except during a repair of
 /// `target_cage`.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_binding_deform(
     binding: *const cagecast_binding,
@@ -256,6 +284,10 @@ pub unsafe extern "C" fn cagecast_binding_deform(
 /// differs from the bound cage's); `CAGECAST_MALFORMED_CAGE` (a NaN or infinite position);
 /// `CAGECAST_BUFFER_TOO_SMALL`. Ownership: borrows everything for the call. Aliasing:
 /// `out_points` must not overlap `cage_positions`. Thread safety: thread-safe.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_binding_deform_positions(
     binding: *const cagecast_binding,
@@ -285,6 +317,10 @@ pub unsafe extern "C" fn cagecast_binding_deform_positions(
 /// `CAGECAST_CANCELLED`. Ownership: borrows everything for the call. Aliasing: `out_points`
 /// may be `points` (the points are copied first). Thread safety: thread-safe, except during a
 /// repair of either cage.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_cage_map_points(
     template_cage: *const cagecast_cage,

@@ -83,6 +83,10 @@ unsafe impl Extensible for cagecast_cage_stats {}
 ///
 /// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`options` NULL). Ownership: `options`
 /// is the caller's. Aliasing: none. Thread safety: callable from any thread.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_cage_options_init(
     options: *mut cagecast_cage_options,
@@ -107,6 +111,10 @@ fn default_options() -> cagecast_cage_options {
 ///
 /// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`stats` NULL). Ownership: `stats` is
 /// the caller's. Aliasing: none. Thread safety: callable from any thread.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_cage_stats_init(
     stats: *mut cagecast_cage_stats,
@@ -139,6 +147,10 @@ pub unsafe extern "C" fn cagecast_cage_stats_init(
 /// borrow `skin` or `skeleton`, which are only read during the call.
 /// Aliasing: none (all inputs are read-only). Thread safety: thread-safe; any number of
 /// builds may run at once on the same skin and skeleton.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_cage_build(
     skin: *const cagecast_mesh,
@@ -174,6 +186,10 @@ pub unsafe extern "C" fn cagecast_cage_build(
 /// Statuses: none (cannot fail). Ownership: takes back a cage from `cagecast_cage_build`;
 /// NULL is accepted and ignored. Aliasing: none. Thread safety: no other call may use the
 /// cage during or after this one.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_cage_free(cage: *mut cagecast_cage) {
     unsafe { free_handle(cage) }
@@ -183,6 +199,10 @@ pub unsafe extern "C" fn cagecast_cage_free(cage: *mut cagecast_cage) {
 ///
 /// Statuses: none (cannot fail). Ownership: borrows `cage` for the call. Aliasing: none.
 /// Thread safety: thread-safe, except during a repair of the same cage.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_cage_vertex_count(cage: *const cagecast_cage) -> usize {
     unsafe { cage.as_ref() }.map_or(0, |c| c.cage.positions.len())
@@ -192,6 +212,10 @@ pub unsafe extern "C" fn cagecast_cage_vertex_count(cage: *const cagecast_cage) 
 ///
 /// Statuses: none (cannot fail). Ownership: borrows `cage` for the call. Aliasing: none.
 /// Thread safety: thread-safe, except during a repair of the same cage.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_cage_triangle_count(cage: *const cagecast_cage) -> usize {
     unsafe { cage.as_ref() }.map_or(0, |c| c.cage.triangles.len())
@@ -203,6 +227,10 @@ pub unsafe extern "C" fn cagecast_cage_triangle_count(cage: *const cagecast_cage
 /// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`cage` or `out` NULL);
 /// `CAGECAST_BUFFER_TOO_SMALL`. Ownership: borrows `cage`; `out` is the caller's.
 /// Aliasing: none. Thread safety: thread-safe, except during a repair of the same cage.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_cage_copy_positions(
     cage: *const cagecast_cage,
@@ -225,6 +253,10 @@ pub unsafe extern "C" fn cagecast_cage_copy_positions(
 /// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`cage` or `out` NULL);
 /// `CAGECAST_BUFFER_TOO_SMALL`. Ownership: borrows `cage`; `out` is the caller's.
 /// Aliasing: none. Thread safety: thread-safe, except during a repair of the same cage.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_cage_copy_triangles(
     cage: *const cagecast_cage,
@@ -251,6 +283,10 @@ pub unsafe extern "C" fn cagecast_cage_copy_triangles(
 /// `CAGECAST_BUFFER_TOO_SMALL` (any output short; then none is written). Ownership: borrows
 /// `cage`; the outputs are the caller's. Aliasing: the outputs must not overlap. Thread
 /// safety: thread-safe, except during a repair of the same cage.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_cage_copy_sources(
     cage: *const cagecast_cage,
@@ -302,6 +338,10 @@ pub unsafe extern "C" fn cagecast_cage_copy_sources(
 /// `CAGECAST_INVALID_ARGUMENT` (wrong `out_stats->struct_size`). Ownership: borrows `cage`;
 /// `out_stats` is the caller's. Aliasing: none. Thread safety: thread-safe, except during a
 /// repair of the same cage.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_cage_get_stats(
     cage: *const cagecast_cage,

@@ -30,6 +30,10 @@ unsafe impl Extensible for cagecast_distance_stats {}
 ///
 /// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`stats` NULL). Ownership: `stats` is
 /// the caller's. Aliasing: none. Thread safety: callable from any thread.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_distance_stats_init(
     stats: *mut cagecast_distance_stats,
@@ -49,6 +53,10 @@ pub unsafe extern "C" fn cagecast_distance_stats_init(
 /// `out_stats->struct_size`); `CAGECAST_EMPTY_POINTS`; `CAGECAST_NON_FINITE_POINT`;
 /// `CAGECAST_CANCELLED`. Ownership: borrows `surface` and `points` for the call; `out_stats`
 /// is the caller's, written only on success. Aliasing: none. Thread safety: thread-safe.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_mesh_measure_distance(
     surface: *const cagecast_mesh,

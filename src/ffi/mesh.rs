@@ -48,6 +48,10 @@ pub(crate) unsafe fn read_points(
 /// `CAGECAST_INCONSISTENT_ORIENTATION`; `CAGECAST_DISCONNECTED_SURFACE`.
 /// Ownership: the arrays are copied; the caller owns the new mesh and frees it with
 /// `cagecast_mesh_free`. Aliasing: none (inputs are read-only). Thread safety: thread-safe.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_mesh_create(
     positions: *const f64,
@@ -77,6 +81,10 @@ pub unsafe extern "C" fn cagecast_mesh_create(
 /// Statuses: none (cannot fail). Ownership: takes back a mesh from `cagecast_mesh_create`;
 /// NULL is accepted and ignored. Aliasing: none. Thread safety: no other call may use the
 /// mesh during or after this one.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_mesh_free(mesh: *mut cagecast_mesh) {
     unsafe { free_handle(mesh) }
@@ -86,6 +94,10 @@ pub unsafe extern "C" fn cagecast_mesh_free(mesh: *mut cagecast_mesh) {
 ///
 /// Statuses: none (cannot fail). Ownership: borrows `mesh` for the call. Aliasing: none.
 /// Thread safety: thread-safe.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_mesh_vertex_count(mesh: *const cagecast_mesh) -> usize {
     unsafe { mesh.as_ref() }.map_or(0, |m| m.mesh.positions().len())
@@ -95,6 +107,10 @@ pub unsafe extern "C" fn cagecast_mesh_vertex_count(mesh: *const cagecast_mesh) 
 ///
 /// Statuses: none (cannot fail). Ownership: borrows `mesh` for the call. Aliasing: none.
 /// Thread safety: thread-safe.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_mesh_triangle_count(mesh: *const cagecast_mesh) -> usize {
     unsafe { mesh.as_ref() }.map_or(0, |m| m.mesh.triangles().len())
@@ -109,6 +125,10 @@ pub unsafe extern "C" fn cagecast_mesh_triangle_count(mesh: *const cagecast_mesh
 /// `CAGECAST_BUFFER_TOO_SMALL` (either output short; then neither is written). Ownership:
 /// borrows `mesh`; the outputs are the caller's. Aliasing: the outputs must not overlap.
 /// Thread safety: thread-safe.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_mesh_copy_triangles(
     mesh: *const cagecast_mesh,
@@ -142,6 +162,10 @@ pub unsafe extern "C" fn cagecast_mesh_copy_triangles(
 /// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`mesh` or `out_genus` NULL).
 /// Ownership: borrows `mesh`; `out_genus` is the caller's. Aliasing: none. Thread safety:
 /// thread-safe.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_mesh_get_genus(
     mesh: *const cagecast_mesh,

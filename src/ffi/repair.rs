@@ -74,6 +74,10 @@ unsafe impl Extensible for cagecast_repair_report {}
 ///
 /// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`options` NULL). Ownership: `options`
 /// is the caller's. Aliasing: none. Thread safety: callable from any thread.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_repair_options_init(
     options: *mut cagecast_repair_options,
@@ -85,6 +89,10 @@ pub unsafe extern "C" fn cagecast_repair_options_init(
 ///
 /// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`report` NULL). Ownership: `report` is
 /// the caller's. Aliasing: none. Thread safety: callable from any thread.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_repair_report_init(
     report: *mut cagecast_repair_report,
@@ -141,6 +149,10 @@ impl From<&cagecast_repair_options> for RepairOptions {
 /// `skin` is borrowed (its parameterization is cached in it); `options` is only read;
 /// `out_report` is the caller's, written only on success. Aliasing: none. Thread safety: no
 /// other call may use `cage` during the repair; `skin` may be shared with other calls.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_cage_repair(
     cage: *mut cagecast_cage,
@@ -226,6 +238,10 @@ fn report_of(report: &RepairReport, seconds: f64, sphere_smallest: f64) -> cagec
 /// them); the reports are the caller's, written only on success. Aliasing: the two cages must
 /// be different handles; the skins may be the same mesh; the reports must not overlap. Thread
 /// safety: no other call may use either cage during the repair.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_cage_repair_pair(
     template_cage: *mut cagecast_cage,

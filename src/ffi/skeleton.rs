@@ -28,6 +28,10 @@ pub struct cagecast_skeleton {
 /// Ownership: the arrays and names are copied; the caller owns the new skeleton and frees it
 /// with `cagecast_skeleton_free`. Aliasing: none (inputs are read-only). Thread safety:
 /// thread-safe.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_skeleton_create(
     positions: *const f64,
@@ -80,6 +84,10 @@ unsafe fn read_names(
 /// Statuses: none (cannot fail). Ownership: takes back a skeleton from
 /// `cagecast_skeleton_create`; NULL is accepted and ignored. Aliasing: none. Thread safety: no
 /// other call may use the skeleton during or after this one.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_skeleton_free(skeleton: *mut cagecast_skeleton) {
     unsafe { free_handle(skeleton) }
@@ -89,6 +97,10 @@ pub unsafe extern "C" fn cagecast_skeleton_free(skeleton: *mut cagecast_skeleton
 ///
 /// Statuses: none (cannot fail). Ownership: borrows `skeleton` for the call. Aliasing: none.
 /// Thread safety: thread-safe.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_skeleton_joint_count(
     skeleton: *const cagecast_skeleton,
@@ -102,6 +114,10 @@ pub unsafe extern "C" fn cagecast_skeleton_joint_count(
 /// NULL); `CAGECAST_JOINT_NOT_FOUND` (no joint has that name; the message names it).
 /// Ownership: borrows `skeleton` and `name` for the call; `out_index` is the caller's,
 /// written only on success. Aliasing: none. Thread safety: thread-safe.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_skeleton_find_joint(
     skeleton: *const cagecast_skeleton,

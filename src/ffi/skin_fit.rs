@@ -35,6 +35,10 @@ unsafe impl Extensible for cagecast_skin_fit_report {}
 ///
 /// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`report` NULL). Ownership: `report` is
 /// the caller's. Aliasing: none. Thread safety: callable from any thread.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_skin_fit_report_init(
     report: *mut cagecast_skin_fit_report,
@@ -68,6 +72,10 @@ pub unsafe extern "C" fn cagecast_skin_fit_report_init(
 /// Ownership: borrows everything for the call; the outputs are the caller's.
 /// Aliasing: the inputs are copied before anything is written, so `out_points` may alias
 /// `points` or `mapped_skin`. Thread safety: thread-safe.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_mesh_fit_points(
     target_skin: *const cagecast_mesh,

@@ -68,7 +68,10 @@ fn edge_uses(triangles: &[[u32; 3]]) -> Vec<((u32, u32), (u32, u32))> {
     uses
 }
 
-fn check_edges(edges: &[((u32, u32), (u32, u32))]) -> Result<(), MeshError> {
+/// An undirected edge (smaller vertex first) and its (forward, reverse) use counts.
+type EdgeUses = ((u32, u32), (u32, u32));
+
+fn check_edges(edges: &[EdgeUses]) -> Result<(), MeshError> {
     if let Some(((a, b), (f, r))) = edges.iter().find(|(_, (f, r))| f + r > 2) {
         return Err(MeshError::NonManifoldEdge {
             edge: [*a, *b],

@@ -114,13 +114,14 @@ pub fn intersecting_pairs(positions: &[DVec3], triangles: &[[u32; 3]]) -> Vec<[u
             if boxes[b].0.x > boxes[a].1.x {
                 break;
             }
-            if overlap(boxes[a], boxes[b]) && !share_vertex(triangles[a], triangles[b]) {
-                if triangles_intersect(
+            if overlap(boxes[a], boxes[b])
+                && !share_vertex(triangles[a], triangles[b])
+                && triangles_intersect(
                     corners(positions, &triangles[a]),
                     corners(positions, &triangles[b]),
-                ) {
-                    pairs.push([a.min(b) as u32, a.max(b) as u32]);
-                }
+                )
+            {
+                pairs.push([a.min(b) as u32, a.max(b) as u32]);
             }
         }
     }

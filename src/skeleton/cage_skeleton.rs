@@ -212,8 +212,8 @@ fn mark_paths(
 
 fn children_on_path(skeleton: &Skeleton, on_path: &[bool]) -> Vec<Vec<usize>> {
     let mut children = vec![Vec::new(); skeleton.len()];
-    for j in 0..skeleton.len() {
-        if let Some(p) = skeleton.parent(j).filter(|_| on_path[j]) {
+    for (j, &on) in on_path.iter().enumerate().take(skeleton.len()) {
+        if let Some(p) = skeleton.parent(j).filter(|_| on) {
             children[p].push(j);
         }
     }

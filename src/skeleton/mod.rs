@@ -216,6 +216,7 @@ fn check_single_root(parents: &[Option<u32>], names: &[String]) -> Result<(), Sk
 }
 
 /// Every joint must reach the root within `len` steps.
+#[allow(clippy::needless_range_loop)] // `start` indexes parents, names and reaches_root
 fn check_acyclic(parents: &[Option<u32>], names: &[String]) -> Result<(), SkeletonError> {
     let mut reaches_root = vec![false; parents.len()];
     for start in 0..parents.len() {

@@ -11,6 +11,7 @@
 //! otherwise, nothing with `--quiet`); the tables and the closing "wrote" line go to stdout
 //! whatever `--quiet` says, since they are the demo's result.
 
+mod bundled;
 mod characters;
 mod html;
 mod pictures;
@@ -22,10 +23,10 @@ mod table;
 
 use crate::inputs;
 use crate::render::raster::Image;
+use bundled::CHARACTERS;
 use cagecast::cage::{build_cage_for_rig, Cage};
 use cagecast::progress::Progress;
 use cagecast::repair::RepairOptions;
-use cagecast::sample_data::CHARACTERS;
 use characters::{cage_table, fit_table, retarget_character, CharacterRun};
 use pictures::{render_all, Job, PLOT};
 use rayon::prelude::*;

@@ -77,7 +77,8 @@ pub fn render_all(jobs: &[Job], folder: &Path, stage: &Stage) -> Result<Vec<Pict
     std::fs::create_dir_all(folder).map_err(|e| format!("{}: {e}", folder.display()))?;
     let done = AtomicUsize::new(0);
     stage.count("render", 0, jobs.len());
-    let rendered: Vec<Result<(Vec<u8>, u32, u32), String>> = jobs
+    type Rendered = Result<(Vec<u8>, u32, u32), String>;
+    let rendered: Vec<Rendered> = jobs
         .par_iter()
         .map(|job| {
             let image = (job.render)().map_err(|e| format!("{}: {e}", job.file))?;
@@ -324,6 +325,7 @@ mod tests {
         let length = read[start..].iter().take_while(|v| v.is_some()).count();
         assert!(length > 300, "the grid spans {length} pixels");
         let (lo, hi) = (0.05, 0.5);
+        #[allow(clippy::needless_range_loop)] // x is also the pixel column of the formula
         for x in start + 4..start + length - 4 {
             let expected = lo + (hi - lo) * ((x - start) as f64 + 0.5) / length as f64;
             let shown = read[x].unwrap() * max;

@@ -1,12 +1,19 @@
 //! The bundled characters and the template's muscle pack, loaded once for the whole demo.
 
+use super::bundled::{self, END_JOINTS};
 use crate::inputs;
-use cagecast::io::obj::{read_obj, PolygonMesh};
+use cagecast::io::obj::{parse_obj, PolygonMesh};
+use cagecast::io::skeleton_json::parse_skeleton_json;
 use cagecast::mesh::Mesh;
 use cagecast::retarget::Character;
-use cagecast::sample_data::{folder, END_JOINTS};
 use cagecast::skeleton::{CageSkeleton, Skeleton};
 use glam::DVec3;
+use std::path::Path;
+
+/// Parses a bundled OBJ file.
+fn bundled_obj(file: &str) -> Result<PolygonMesh, String> {
+    parse_obj(bundled::file(file)?).map_err(|e| format!("{file}: {e}"))
+}
 
 /// A bundled character: its skin as read (polygons, for writing outputs with its faces), as a
 /// validated mesh, its rig and the end joints the cage is capped at.
@@ -19,12 +26,17 @@ pub struct Subject {
 }
 
 impl Subject {
-    /// Reads `data/makehuman/<name>.obj` and `<name>.skeleton.json`.
+    /// Reads the bundled `<name>.obj` and `<name>.skeleton.json` (see [`bundled`]).
     pub fn load(name: &str) -> Result<Subject, String> {
-        let skin_path = folder().join(format!("{name}.obj"));
-        let polygons = read_obj(&skin_path)?;
-        let skin = inputs::skin_from_polygons(&polygons, &skin_path)?;
-        let rig = inputs::read_rig(&folder().join(format!("{name}.skeleton.json")))?;
+        let skin_file = format!("{name}.obj");
+        let polygons = bundled_obj(&skin_file)?;
+        let skin = inputs::skin_from_polygons(&polygons, Path::new(&skin_file))?;
+        let rig_file = format!("{name}.skeleton.json");
+        let rig = parse_skeleton_json(bundled::file(&rig_file)?)
+            .and_then(|f| {
+                Skeleton::new(&f.positions, &f.parents, f.names).map_err(|e| e.to_string())
+            })
+            .map_err(|e| format!("{rig_file}: {e}"))?;
         let ends = rig
             .find_all(&END_JOINTS)
             .map_err(|e| format!("{name}.skeleton.json: {e}"))?;
@@ -72,7 +84,7 @@ impl Muscles {
     pub const FILE: &'static str = "template_muscles.obj";
 
     pub fn load() -> Result<Muscles, String> {
-        let mesh = read_obj(&folder().join(Self::FILE))?;
+        let mesh = bundled_obj(Self::FILE)?;
         let objects = mesh
             .objects
             .iter()

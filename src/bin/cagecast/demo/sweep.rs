@@ -94,7 +94,8 @@ pub fn run_sweep(
     unique.sort_unstable();
     unique.dedup();
     let region = body_region(&template.rig, &template.ends, template.skin.positions());
-    let fits: Vec<((u32, u32, u32), Result<SweepFit, String>)> = unique
+    type DensityFit = ((u32, u32, u32), Result<SweepFit, String>);
+    let fits: Vec<DensityFit> = unique
         .iter()
         .enumerate()
         .map(|(k, &density)| {

@@ -1,8 +1,12 @@
-//! The bundled CC0 MakeHuman characters, for tests, benchmarks and the demo.
+//! The CC0 MakeHuman characters of `data/makehuman/`, for tests and benchmarks only (the one
+//! home of this fixture; not library API). The library's unit tests, the integration tests
+//! and the benchmarks each include this file as their own `sample_data` module, so it names
+//! the library `cagecast` (the library aliases itself so under `cfg(test)`).
+#![allow(dead_code)] // each test or benchmark crate uses a part
 
-use crate::io::{obj::read_obj, skeleton_json::read_skeleton_json};
-use crate::mesh::Mesh;
-use crate::skeleton::Skeleton;
+use cagecast::io::{obj::read_obj, skeleton_json::read_skeleton_json};
+use cagecast::mesh::Mesh;
+use cagecast::skeleton::Skeleton;
 use std::path::{Path, PathBuf};
 
 /// The five bundled characters; the first is the template.
