@@ -144,6 +144,8 @@ void concurrent(PluginHost& host, const std::string& data) {
     const std::vector<double> rest = every_nth_point(muscles, 8);
     const auto evaluate = [&](std::size_t i, std::vector<double>& out) {
         Node node = host.create_node("cageRetarget");
+        node.set_bool("repair", false);  // on by default; these checks are about other inputs
+    node.set_bool("repair", false);  // on by default; these checks are about other inputs
         connect(node, template_character, *characters[i]);
         out = rest;
         deform_or_throw(node, out);
@@ -201,6 +203,7 @@ void dirty(PluginHost& host, const std::string& data) {
     const Polygons muscles(data + "/template_muscles.obj");
     const std::vector<double> rest = every_nth_point(muscles, 8);
     Node node = host.create_node("cageRetarget");
+    node.set_bool("repair", false);  // on by default; these checks are about other inputs
     connect(node, template_character, muscular);
 
     std::vector<double> points = rest;
@@ -227,6 +230,7 @@ void dirty(PluginHost& host, const std::string& data) {
     expect(points == into_fat, "  and gives the same points");
 
     Node fresh = host.create_node("cageRetarget");
+    fresh.set_bool("repair", false);
     connect(fresh, template_character, fat);
     std::vector<double> fresh_points = rest;
     deform_or_throw(fresh, fresh_points);
@@ -267,6 +271,8 @@ void reload(const std::string& module, const std::string& data, int count) {
     for (int round = 0; round < count; ++round) {
         PluginHost host(module);
         Node node = host.create_node("cageRetarget");
+        node.set_bool("repair", false);  // on by default; these checks are about other inputs
+    node.set_bool("repair", false);  // on by default; these checks are about other inputs
         connect(node, template_character, template_character);
         node.set_int3("density", 4, 1, 1);
         std::vector<double> points = rest;
@@ -285,6 +291,7 @@ void cancel(PluginHost& host, const std::string& data) {
     const Polygons muscles(data + "/template_muscles.obj");
     const std::vector<double> rest = every_nth_point(muscles, 8);
     Node node = host.create_node("cageRetarget");
+    node.set_bool("repair", false);  // on by default; these checks are about other inputs
     connect(node, template_character, muscular);
 
     Computation interrupted;
@@ -308,6 +315,7 @@ void statuses(PluginHost& host, const std::string& data) {
     std::vector<double> points = every_nth_point(muscles, 64);
 
     Node node = host.create_node("cageRetarget");
+    node.set_bool("repair", false);  // on by default; these checks are about other inputs
     expect_status(node.deform(points), HOST_INVALID_PARAMETER, "deform with no inputs (CAGECAST_NULL_ARGUMENT)", node);
     expect_status(node.set_bool("templateSkin", true), HOST_INVALID_PARAMETER, "a bool for a mesh attribute", node);
     expect_status(node.set_bool("wobble", true), HOST_UNKNOWN_PARAMETER, "an attribute the node does not have", node);

@@ -7,7 +7,7 @@
 //   endJoints                         HOST_VALUE_STRING    "hand_l,hand_r,foot_l,foot_r,head" (default)
 //   density                           HOST_VALUE_INT3      d_c, d_b, d_r (default 8, 8, 4)
 //   repair                            HOST_VALUE_BOOL      repair the two cages together on their skins
-//                                                          (cagecast_cage_repair_pair; default off)
+//                                                          (cagecast_cage_repair_pair; default on)
 //   skinFit                           HOST_VALUE_BOOL      fit the deformed points to the target skin
 //                                                          (cagecast_skin_fit, as `cagecast retarget`
 //                                                          does; default on)
@@ -92,7 +92,7 @@ private:
     CharacterState target_;
     std::vector<std::string> end_joints_{"hand_l", "hand_r", "foot_l", "foot_r", "head"};
     cagecast_cage_options options_ = cagecast::cage_options();
-    bool repair_ = false;
+    bool repair_ = true;  // the cages are repaired unless the host turns it off
     bool pair_repaired_ = false;  // the current cages have been repaired together
     bool skin_fit_ = true;
     std::vector<double> mapped_skin_;  // the template skin mapped with the current cages

@@ -12,10 +12,6 @@ endif()
 file(MAKE_DIRECTORY "${cagecast_test_work}/openmesh")
 add_test(NAME openmesh_characters COMMAND openmesh_harness characters "${cagecast_data_dir}")
 add_test(NAME openmesh_muscle_pack COMMAND openmesh_harness muscles "${cagecast_data_dir}")
-# Disabled while data/makehuman/template_muscles.obj has inconsistently wound triangles in every
-# muscle (e.g. 116 of deltoid_l's 4640): OpenMesh has to split them off and the C API refuses
-# each muscle with CAGECAST_INCONSISTENT_ORIENTATION. Enable it with the fixed data.
-set_tests_properties(openmesh_muscle_pack PROPERTIES DISABLED TRUE)
 add_test(NAME openmesh_retarget_distances COMMAND openmesh_harness distances "${cagecast_data_dir}")
 add_test(NAME openmesh_broken_meshes COMMAND openmesh_harness broken "${cagecast_test_work}/openmesh")
 set_tests_properties(openmesh_characters openmesh_muscle_pack openmesh_retarget_distances openmesh_broken_meshes PROPERTIES TIMEOUT 300)

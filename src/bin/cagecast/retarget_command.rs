@@ -14,12 +14,16 @@ use std::time::Instant;
 
 #[derive(clap::Args)]
 pub struct RetargetArgs {
+    /// OBJ file of the template character's skin (a closed surface; the muscles sit inside it).
     #[arg(long = "template-skin")]
     template_skin: PathBuf,
+    /// Skeleton JSON of the template character's rest pose (joint positions and parents).
     #[arg(long = "template-skeleton")]
     template_skeleton: PathBuf,
+    /// OBJ file of the target character's skin (the same kind of character, any proportions).
     #[arg(long = "target-skin")]
     target_skin: PathBuf,
+    /// Skeleton JSON of the target character's rest pose (the same joint names as the template).
     #[arg(long = "target-skeleton")]
     target_skeleton: PathBuf,
     /// Comma-separated end joints (the same names in both rigs).
@@ -37,9 +41,13 @@ pub struct RetargetArgs {
     /// Optional JSON report: fit figures and timings.
     #[arg(long)]
     report: Option<PathBuf>,
-    /// Repair both cages' folds and self-intersections on the skins' spherical parameterization.
-    #[arg(long)]
+    /// Repair both cages' folds and self-intersections on the skins' spherical
+    /// parameterization. This is the default; the flag is kept for scripts that pass it.
+    #[arg(long, conflicts_with = "no_repair")]
     repair: bool,
+    /// Skip the cage repair: faster, but without it the max error is 2-35% of the diagonal.
+    #[arg(long = "no-repair")]
+    no_repair: bool,
     /// Radius of the skin fit of the embedded geometry, as a fraction of the target's diagonal:
     /// points near the skin move with the mapped template skin's miss of the target skin.
     #[arg(long = "skin-fit", default_value_t = skin_fit::DEFAULT_RADIUS)]
@@ -80,7 +88,7 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
         rig: &target_rig,
         end_joints: &target_ends,
     };
-    let repair = args.repair.then(RepairOptions::default);
+    let repair = (!args.no_repair).then(RepairOptions::default);
     let fit = (!args.no_skin_fit).then_some(args.skin_fit);
     let result = retarget(
         template,
