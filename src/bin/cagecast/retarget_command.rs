@@ -20,12 +20,15 @@ use std::time::Instant;
 
 #[derive(clap::Args)]
 pub struct RetargetArgs {
+    /// OBJ file of the template character's skin (the muscles sit inside it; seams, extra
+    /// parts and holes are prepared away unless --strict).
     #[arg(
         long = "template-skin",
         required_unless_present = "template",
         conflicts_with = "template"
     )]
     template_skin: Option<PathBuf>,
+    /// Skeleton JSON of the template character's rest pose (joint positions and parents).
     #[arg(
         long = "template-skeleton",
         required_unless_present = "template",
@@ -36,12 +39,14 @@ pub struct RetargetArgs {
     /// mapped_skin.glb.
     #[arg(long)]
     template: Option<PathBuf>,
+    /// OBJ file of the target character's skin (the same kind of character, any proportions).
     #[arg(
         long = "target-skin",
         required_unless_present = "target",
         conflicts_with = "target"
     )]
     target_skin: Option<PathBuf>,
+    /// Skeleton JSON of the target character's rest pose (any humanoid rig).
     #[arg(
         long = "target-skeleton",
         required_unless_present = "target",
@@ -84,9 +89,13 @@ pub struct RetargetArgs {
     /// Optional JSON report: fit figures and timings.
     #[arg(long)]
     report: Option<PathBuf>,
-    /// Repair both cages' folds and self-intersections on the skins' spherical parameterization.
-    #[arg(long)]
+    /// Repair both cages' folds and self-intersections on the skins' spherical
+    /// parameterization. This is the default; the flag is kept for scripts that pass it.
+    #[arg(long, conflicts_with = "no_repair")]
     repair: bool,
+    /// Skip the cage repair: faster, but without it the max error is 2-35% of the diagonal.
+    #[arg(long = "no-repair")]
+    no_repair: bool,
     /// Radius of the skin fit of the embedded geometry, as a fraction of the target's diagonal:
     /// points near the skin move with the mapped template skin's miss of the target skin.
     #[arg(long = "skin-fit", default_value_t = skin_fit::DEFAULT_RADIUS)]
@@ -254,7 +263,7 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
         rig: &target_prepared.rig,
         end_joints: &target_ends.joints,
     };
-    let repair = args.repair.then(RepairOptions::default);
+    let repair = (!args.no_repair).then(RepairOptions::default);
     let fit = (!args.no_skin_fit).then_some(args.skin_fit);
     let result = retarget_mapped(
         template,

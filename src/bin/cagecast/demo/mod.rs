@@ -11,6 +11,7 @@
 //! otherwise, nothing with `--quiet`); the tables (at most 120 columns wide) and the closing
 //! "wrote" line go to stdout whatever `--quiet` says, since they are the demo's result.
 
+mod bundled;
 mod characters;
 mod html;
 mod pictures;
@@ -23,10 +24,10 @@ use crate::inputs;
 use crate::render::colormap::ColourRange;
 use crate::progress_display::{Display, Reporter, Stage};
 use crate::render::raster::Image;
+use bundled::CHARACTERS;
 use cagecast::cage::{build_cage_for_rig, Cage};
 use cagecast::progress::Progress;
 use cagecast::repair::RepairOptions;
-use cagecast::sample_data::CHARACTERS;
 use characters::{
     cage_table, fit_colour_range, fit_table, range_text, retarget_character, time_table,
     CharacterRun,
