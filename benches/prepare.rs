@@ -6,7 +6,10 @@
 use cagecast::io::obj::read_obj;
 use cagecast::mesh::Mesh;
 use cagecast::prepare::{prepare_skin, FaceGroup, PrepareOptions, SkinPolygons};
-use cagecast::sample_data::{character, END_JOINTS};
+#[path = "../tests/common/sample_data.rs"]
+mod sample_data;
+
+use sample_data::{character, END_JOINTS};
 use cagecast::skeleton::CageSkeleton;
 use std::path::Path;
 use std::time::Instant;

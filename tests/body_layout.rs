@@ -5,10 +5,13 @@
 
 mod common;
 
+#[path = "common/sample_data.rs"]
+mod sample_data;
+
 use cagecast::cage::layout::{BodyLayout, Part, SectionScheme};
 use cagecast::cage::{build_cage_for_rig, Cage, CageOptions};
 use cagecast::progress::Progress;
-use cagecast::sample_data::{character, CHARACTERS};
+use sample_data::{character, CHARACTERS};
 use cagecast::skeleton::{CageSkeleton, Skeleton, SkeletonError};
 use common::rigs::{self, styled, Style, STYLES};
 use glam::DVec3;

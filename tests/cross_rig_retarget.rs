@@ -4,13 +4,16 @@
 
 mod common;
 
+#[path = "common/sample_data.rs"]
+mod sample_data;
+
 use cagecast::cage::layout::{Part, Side};
 use cagecast::cage::{CageError, CageOptions};
 use cagecast::ffi::cagecast_status;
 use cagecast::io::obj::read_obj;
 use cagecast::progress::Progress;
 use cagecast::retarget::{match_parts, retarget, skin_fit, Character, Retargeted};
-use cagecast::sample_data::{character, folder, CHARACTERS};
+use sample_data::{character, folder, CHARACTERS};
 use cagecast::skeleton::Skeleton;
 use cagecast::Error;
 use common::rigs::{self, styled, Style, STYLES};

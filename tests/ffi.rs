@@ -792,3 +792,90 @@ fn a_host_cage_that_is_open_non_manifold_or_inside_out_gets_its_own_status() {
     past[4] = 9;
     assert_eq!(status_of(&past).0, cagecast_status::CAGECAST_MALFORMED_CAGE);
 }
+
+/// `cagecast_mesh_prepare` of triangles with the given inside points: its status.
+fn prepare_status(positions: &[f64], triangles: &[u32], inside: &[f64]) -> cagecast_status {
+    let mut options = std::mem::MaybeUninit::<cagecast_prepare_options>::zeroed();
+    assert_eq!(
+        unsafe { cagecast_prepare_options_init(options.as_mut_ptr()) },
+        cagecast_status::CAGECAST_OK
+    );
+    let mut options = unsafe { options.assume_init() };
+    options.inside_points = inside.as_ptr();
+    options.inside_point_count = inside.len() / 3;
+    let counts = vec![3u32; triangles.len() / 3];
+    let (mut mesh, mut report) = (ptr::null_mut(), ptr::null_mut());
+    let status = unsafe {
+        cagecast_mesh_prepare(
+            positions.as_ptr(),
+            positions.len() / 3,
+            counts.as_ptr(),
+            counts.len(),
+            triangles.as_ptr(),
+            triangles.len(),
+            &options,
+            &mut mesh,
+            &mut report,
+        )
+    };
+    unsafe {
+        cagecast_mesh_free(mesh);
+        cagecast_prepare_report_free(report);
+    }
+    status
+}
+
+/// A closed tetrahedron around (0.25, 0.25, 0.25), moved by `offset` along x.
+fn tetrahedron(offset: f64, first: u32) -> (Vec<f64>, Vec<u32>) {
+    let positions = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+        .chunks(3)
+        .flat_map(|p| [p[0] + offset, p[1], p[2]])
+        .collect();
+    let triangles = [0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2].map(|i| i + first).to_vec();
+    (positions, triangles)
+}
+
+#[test]
+fn preparation_that_finds_no_body_or_several_or_a_moebius_band_gets_its_status() {
+    let (one, one_triangles) = tetrahedron(0.0, 0);
+    let far_away = [5.0, 5.0, 5.0];
+    assert_eq!(
+        prepare_status(&one, &one_triangles, &far_away),
+        cagecast_status::CAGECAST_NO_BODY,
+        "{}",
+        last_error()
+    );
+    let (two, two_triangles) = tetrahedron(3.0, 4);
+    let both: Vec<f64> = one.iter().chain(&two).copied().collect();
+    let triangles: Vec<u32> = one_triangles.iter().chain(&two_triangles).copied().collect();
+    let inside_each = [0.2, 0.2, 0.2, 3.2, 0.2, 0.2];
+    assert_eq!(
+        prepare_status(&both, &triangles, &inside_each),
+        cagecast_status::CAGECAST_SEVERAL_BODIES,
+        "{}",
+        last_error()
+    );
+    // A Moebius band of 8 quads (16 triangles): no consistent orientation exists.
+    let n = 8;
+    let mut band = Vec::new();
+    for i in 0..n {
+        let angle = std::f64::consts::TAU * i as f64 / n as f64;
+        let twist = angle / 2.0;
+        for side in [-0.3, 0.3] {
+            let r = 2.0 + side * twist.cos();
+            band.extend([r * angle.cos(), r * angle.sin(), side * twist.sin()]);
+        }
+    }
+    let mut band_triangles = Vec::new();
+    for i in 0..n as u32 {
+        let (a, b) = (2 * i, 2 * i + 1);
+        let (c, d) = if i + 1 == n as u32 { (1, 0) } else { (2 * i + 2, 2 * i + 3) };
+        band_triangles.extend([a, c, b, b, c, d]);
+    }
+    assert_eq!(
+        prepare_status(&band, &band_triangles, &[2.0, 0.0, 0.0]),
+        cagecast_status::CAGECAST_NON_ORIENTABLE_SURFACE,
+        "{}",
+        last_error()
+    );
+}

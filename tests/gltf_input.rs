@@ -5,12 +5,15 @@
 
 mod gltf_fixture;
 
+#[path = "common/sample_data.rs"]
+mod sample_data;
+
 use cagecast::cage::{build_cage_for_rig, Cage, CageOptions};
 use cagecast::io::gltf::write::ExtraMesh;
 use cagecast::io::gltf::{parse_gltf, read_gltf, GltfCharacter, GltfError, GltfOptions};
 use cagecast::mesh::Mesh;
 use cagecast::progress::Progress;
-use cagecast::sample_data::END_JOINTS;
+use sample_data::END_JOINTS;
 use cagecast::skeleton::Skeleton;
 use glam::{DMat4, DQuat, DVec3};
 use gltf_fixture::{data, makehuman, Character, Doc, Layout};

@@ -1,19 +1,23 @@
 //! Acceptance of issue 11 on the production glTF files (seams, eyes, holes all at once):
 //! `template_prod.glb` and `fat_prod.glb` read directly give the clean characters' cages, and
 //! the retarget between them fits as well as the clean one and writes a `.glb` that reads
-//! back. Heavy: run with `cargo test --release --test gltf_production -- --ignored`.
+//! back. Heavy: skipped in debug builds; `cargo test --release --test gltf_production` runs it.
 //!
 //! The files are in metres, the clean characters (data/makehuman) in decimetres: the clean
 //! results are scaled by 0.1 to compare.
+
+#[path = "common/sample_data.rs"]
+mod sample_data;
 
 use cagecast::cage::{build_cage_for_rig, CageOptions};
 use cagecast::io::gltf::write::ExtraMesh;
 use cagecast::io::gltf::{read_gltf, GltfCharacter, GltfOptions};
 use cagecast::io::obj::read_obj;
 use cagecast::mesh::Mesh;
+use cagecast::prepare::{prepare_character, FaceGroup, PrepareOptions, SkinPolygons};
 use cagecast::progress::Progress;
 use cagecast::retarget::{retarget, skin_fit, Character};
-use cagecast::sample_data::{character, END_JOINTS};
+use sample_data::{character, END_JOINTS};
 use cagecast::skeleton::{CageSkeleton, Skeleton};
 use std::path::Path;
 
@@ -25,12 +29,30 @@ fn production(name: &str) -> GltfCharacter {
     read_gltf(&path, &GltfOptions::default()).unwrap()
 }
 
-/// The skin a cage is built on. Today the strict check, which refuses these files (open
-/// seams, eyes, holes); the skin preparation stage (weld, set extra parts aside, cap holes)
-/// goes here.
+/// The skin a cage is built on: the file's polygons through skin preparation (seams welded,
+/// eyes and eyelashes set aside, eye sockets and mouth capped), as `cagecast cage` does.
 fn prepared_skin(c: &GltfCharacter) -> Mesh {
-    Mesh::from_polygons(&c.skin.positions, &c.skin.face_counts, &c.skin.face_indices)
-        .unwrap_or_else(|e| panic!("the production skin needs preparation: {e}"))
+    let rig = rig(c);
+    let ends = rig.find_all(&END_JOINTS).unwrap();
+    let groups: Vec<FaceGroup> = c
+        .skin
+        .objects
+        .iter()
+        .map(|o| FaceGroup {
+            name: o.name.clone(),
+            faces: o.first_face..o.first_face + o.face_count,
+        })
+        .collect();
+    let polygons = SkinPolygons {
+        positions: &c.skin.positions,
+        face_counts: &c.skin.face_counts,
+        face_indices: &c.skin.face_indices,
+        groups: &groups,
+    };
+    prepare_character(polygons, &rig, &ends, &PrepareOptions::default())
+        .unwrap_or_else(|e| panic!("preparation of the production skin failed: {e}"))
+        .skin
+        .mesh
 }
 
 fn rig(c: &GltfCharacter) -> Skeleton {
@@ -39,7 +61,7 @@ fn rig(c: &GltfCharacter) -> Skeleton {
 }
 
 #[test]
-#[ignore = "needs skin preparation (prepare branch)"]
+#[cfg_attr(debug_assertions, ignore = "heavy: run with cargo test --release")]
 fn production_glb_cages_match_the_clean_characters() {
     let options = CageOptions::with_density(8, 8, 4);
     for name in ["template", "fat"] {
@@ -73,10 +95,10 @@ fn production_glb_cages_match_the_clean_characters() {
 }
 
 #[test]
-#[ignore = "needs skin preparation (prepare branch)"]
+#[cfg_attr(debug_assertions, ignore = "heavy: run with cargo test --release")]
 fn production_retarget_fits_as_well_as_the_clean_one_and_writes_a_glb() {
     let options = CageOptions::with_density(8, 8, 4);
-    let muscles = read_obj(&cagecast::sample_data::folder().join("template_muscles.obj")).unwrap();
+    let muscles = read_obj(&sample_data::folder().join("template_muscles.obj")).unwrap();
     let fit = Some(skin_fit::DEFAULT_RADIUS);
 
     let (clean_template, clean_template_rig) = character("template").unwrap();

@@ -218,7 +218,18 @@ fn the_header_has_no_unprefixed_name() {
 }
 
 /// Statuses no test can produce on purpose, and why.
-const NOT_PRODUCIBLE: [(&str, &str); 3] = [
+const NOT_PRODUCIBLE: [(&str, &str); 5] = [
+    (
+        "CAGECAST_HOLE_NOT_CLOSABLE",
+        "a hole whose fan cap would cross the skin, or two holes meeting at one vertex: the \
+         vertex split of preparation separates the second kind first, and no test skin of \
+         the first kind has been built yet",
+    ),
+    (
+        "CAGECAST_BODIES_DIFFER",
+        "only a retarget compares two bodies, and retargeting is not in the C API; the \
+         library test tests/cross_rig_retarget.rs produces it and checks its status mapping",
+    ),
     (
         "CAGECAST_INTERNAL_ERROR",
         "only a bug (a panic caught at the boundary) gives it; the unit test \

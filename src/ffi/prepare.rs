@@ -74,7 +74,11 @@ pub struct cagecast_prepare_report {
 
 /// Sets `options` to the defaults and `options->struct_size` to its size.
 ///
-/// Returns CAGECAST_NULL_ARGUMENT for a NULL `options`. Thread-safe.
+/// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT (`options` NULL). Ownership: `options` is
+/// the caller's. Aliasing: none. Thread safety: callable from any thread.
+///
+/// # Safety
+/// `options` is NULL or points to writable memory for one `cagecast_prepare_options`.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_prepare_options_init(
     options: *mut cagecast_prepare_options,
@@ -114,7 +118,13 @@ pub unsafe extern "C" fn cagecast_prepare_options_init(
 /// cap would cross the skin, or two holes meet at a vertex); CAGECAST_NON_ORIENTABLE_SURFACE;
 /// CAGECAST_NON_MANIFOLD_EDGE (an edge the split could not resolve); CAGECAST_INTERNAL_ERROR.
 /// With `strict`, the statuses of `cagecast_mesh_create`. Indices in messages are 0-based.
-/// Thread-safe; the inputs may be shared with other readers.
+/// Ownership: the inputs are copied; the caller owns `*out_mesh` and `*out_report` (see
+/// above). Aliasing: the input arrays may overlap each other; the outputs must not alias them.
+/// Thread safety: thread-safe; the inputs may be shared with other readers.
+///
+/// # Safety
+/// Each array holds the number of elements its count gives; `options` is NULL or an
+/// initialised `cagecast_prepare_options`; the out-pointers are writable.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_mesh_prepare(
     positions: *const f64,
@@ -185,6 +195,13 @@ pub unsafe extern "C" fn cagecast_mesh_prepare(
 }
 
 /// Frees a report. NULL is accepted and ignored.
+///
+/// Statuses: none (cannot fail). Ownership: takes back a report from
+/// `cagecast_mesh_prepare`. Aliasing: the report must not be used afterwards. Thread safety:
+/// no other thread may be using the report.
+///
+/// # Safety
+/// `report` is NULL or a report from `cagecast_mesh_prepare` not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_prepare_report_free(report: *mut cagecast_prepare_report) {
     unsafe { free_handle(report) }
@@ -194,7 +211,11 @@ pub unsafe extern "C" fn cagecast_prepare_report_free(report: *mut cagecast_prep
 /// `sizeof(struct cagecast_prepare_counts)`.
 ///
 /// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT; CAGECAST_INVALID_ARGUMENT (wrong
-/// `struct_size`; `counts` is then untouched). Thread-safe.
+/// `struct_size`; `counts` is then untouched). Ownership: `report` is borrowed; `counts` is
+/// the caller's. Aliasing: none. Thread safety: thread-safe (the report is immutable).
+///
+/// # Safety
+/// `report` is NULL or a live report; `counts` is NULL or writable.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_prepare_report_counts(
     report: *const cagecast_prepare_report,
@@ -235,8 +256,13 @@ pub unsafe extern "C" fn cagecast_prepare_report_counts(
 
 /// Copies, for every vertex of the prepared mesh, the input vertex it stands for (0-based;
 /// UINT32_MAX for the centre of a cap). `out` must hold `prepared_vertices` elements
-/// (`capacity`, counted in elements), else CAGECAST_BUFFER_TOO_SMALL and nothing is written.
-/// Statuses also: CAGECAST_OK, CAGECAST_NULL_ARGUMENT. Thread-safe.
+/// (`capacity`, counted in elements), else nothing is written.
+///
+/// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT; CAGECAST_BUFFER_TOO_SMALL. Ownership:
+/// `report` is borrowed; `out` is the caller's. Aliasing: none. Thread safety: thread-safe.
+///
+/// # Safety
+/// `report` is NULL or a live report; `out` holds `capacity` elements.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_prepare_report_copy_vertex_source(
     report: *const cagecast_prepare_report,
@@ -253,8 +279,13 @@ pub unsafe extern "C" fn cagecast_prepare_report_copy_vertex_source(
 
 /// Copies, for every input vertex, the prepared vertex it became (0-based; UINT32_MAX when
 /// it is in a set-aside part, only in dropped faces, or in no face). `out` must hold
-/// `input_vertices` elements, else CAGECAST_BUFFER_TOO_SMALL and nothing is written.
-/// Statuses also: CAGECAST_OK, CAGECAST_NULL_ARGUMENT. Thread-safe.
+/// `input_vertices` elements, else nothing is written.
+///
+/// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT; CAGECAST_BUFFER_TOO_SMALL. Ownership:
+/// `report` is borrowed; `out` is the caller's. Aliasing: none. Thread safety: thread-safe.
+///
+/// # Safety
+/// `report` is NULL or a live report; `out` holds `capacity` elements.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_prepare_report_copy_vertex_target(
     report: *const cagecast_prepare_report,
@@ -270,7 +301,13 @@ pub unsafe extern "C" fn cagecast_prepare_report_copy_vertex_target(
 }
 
 /// Length in bytes (without the NUL) of the name of set-aside part `part`; 0 for a NULL
-/// report or a part out of range. Thread-safe.
+/// report or a part out of range.
+///
+/// Statuses: none (returns a length). Ownership: `report` is borrowed. Aliasing: none.
+/// Thread safety: thread-safe.
+///
+/// # Safety
+/// `report` is NULL or a live report.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_prepare_report_set_aside_name_length(
     report: *const cagecast_prepare_report,
@@ -286,8 +323,16 @@ pub unsafe extern "C" fn cagecast_prepare_report_set_aside_name_length(
 /// e.g. "faces 13378..=13701", as the C call has no group names) as a NUL-terminated string
 /// into `name`, which holds `name_capacity` chars (at least
 /// `cagecast_prepare_report_set_aside_name_length` + 1). Outputs are written only on
-/// success. Statuses: CAGECAST_OK, CAGECAST_NULL_ARGUMENT, CAGECAST_INVALID_ARGUMENT (`part`
-/// out of range), CAGECAST_BUFFER_TOO_SMALL (`name` too small). Thread-safe.
+/// success.
+///
+/// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT; CAGECAST_INVALID_ARGUMENT (`part` out of
+/// range); CAGECAST_BUFFER_TOO_SMALL (`name` too small). Ownership: `report` is borrowed; the
+/// outputs are the caller's. Aliasing: the outputs must not overlap. Thread safety:
+/// thread-safe.
+///
+/// # Safety
+/// `report` is NULL or a live report; each output is NULL or writable; `name` holds
+/// `name_capacity` chars.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_prepare_report_set_aside_part(
     report: *const cagecast_prepare_report,
