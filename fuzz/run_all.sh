@@ -13,6 +13,7 @@ targets=(obj_reader skeleton_json mesh_cage mvc_weights c_abi)
 cargo +nightly fuzz build -O
 for target in "${targets[@]}"; do
     scratch="$(mktemp -d)"
+    rm -rf "artifacts/$target"
     echo "== $target: replay corpus/$target"
     cargo +nightly fuzz run -O "$target" "corpus/$target" -- -runs=0
     echo "== $target: fuzz ${seconds}s"
@@ -20,7 +21,7 @@ for target in "${targets[@]}"; do
         -max_total_time="$seconds" -max_len=4096 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 2>&1 |
         grep -E "^(#[0-9]+.*DONE|stat::|INFO: Running|==[0-9]+==ERROR|SUMMARY)" || true
     rm -rf "$scratch"
-    if ls "artifacts/$target"/crash-* "artifacts/$target"/leak-* "artifacts/$target"/timeout-* >/dev/null 2>&1; then
+    if [ -n "$(find "artifacts/$target" -type f 2>/dev/null)" ]; then
         echo "$target: failing input kept in fuzz/artifacts/$target" >&2
         exit 1
     fi

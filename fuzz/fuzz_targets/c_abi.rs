@@ -35,14 +35,16 @@ fuzz_target!(|data: &[u8]| {
             assert!(!cagecast_last_error().is_null());
             assert!(mesh.is_null());
         }
-        let joints = (data[3] % 8) as usize;
+        // The C API cannot know the length of `positions`: the call's contract is
+        // `joint_count * 3` values, so the harness keeps to it.
+        let joints = ((data[3] % 8) as usize).min(floats.len() / 3);
         let parents: Vec<i32> = (0..joints)
             .map(|j| if j == 0 { -1 } else { data[4 + j % 4] as i32 % j as i32 })
             .collect();
         let mut skeleton = null_mut();
         let _ = cagecast_skeleton_create(
             floats.as_ptr(),
-            if joints * 3 <= floats.len() { parents.as_ptr() } else { null() },
+            if data[4] & 1 == 0 { parents.as_ptr() } else { null() },
             joints,
             null(),
             &mut skeleton,
