@@ -77,8 +77,8 @@ impl From<&cagecast_repair_options> for RepairOptions {
     fn from(o: &cagecast_repair_options) -> Self {
         RepairOptions {
             // Negative means the default; NaN is kept so that validation refuses it.
-            k_area: (!(o.k_area < 0.0)).then_some(o.k_area),
-            k_ray: (!(o.k_ray < 0.0)).then_some(o.k_ray),
+            k_area: (o.k_area.is_nan() || o.k_area >= 0.0).then_some(o.k_area),
+            k_ray: (o.k_ray.is_nan() || o.k_ray >= 0.0).then_some(o.k_ray),
             candidates_per_vertex: o.candidates_per_vertex,
             max_deflection_degrees: o.max_deflection_degrees,
             max_iterations: o.max_iterations,

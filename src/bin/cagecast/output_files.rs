@@ -254,7 +254,8 @@ mod tests {
         std::fs::create_dir(folder.join("sub")).unwrap();
         let error = check_outputs(&[folder.join("cage.obj"), report], &[]).unwrap_err();
         assert!(error.contains("are the same file"), "{error}");
-        let error = check_outputs(&[skin.clone()], &[skin.clone()]).unwrap_err();
+        let error =
+            check_outputs(std::slice::from_ref(&skin), std::slice::from_ref(&skin)).unwrap_err();
         assert!(error.contains("would overwrite the input"), "{error}");
         let error = check_folder(&skin.join("out")).unwrap_err();
         assert!(error.contains("is not a folder"), "{error}");
