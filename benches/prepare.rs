@@ -9,8 +9,8 @@ use cagecast::prepare::{prepare_skin, FaceGroup, PrepareOptions, SkinPolygons};
 #[path = "../tests/common/sample_data.rs"]
 mod sample_data;
 
-use sample_data::{character, END_JOINTS};
 use cagecast::skeleton::CageSkeleton;
+use sample_data::{character, END_JOINTS};
 use std::path::Path;
 use std::time::Instant;
 

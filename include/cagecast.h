@@ -69,22 +69,6 @@
 // diagonal.
 #define CAGECAST_SKIN_FIT_DEFAULT_RADIUS 0.02
 
-// Coordinates beyond this magnitude are refused: the size-relative tolerances square
-// lengths (a diagonal of 1e154 squared overflows) and the ray tree stores f32.
-#define MAX_COORDINATE 1e15
-
-// Meshes whose bounding box diagonal is below this are refused, for the same reasons at
-// the other end (squares of 1e-300 underflow to zero, f32 to subnormals).
-#define MIN_DIAGONAL 1e-12
-
-// Largest accepted `k_area` / `k_ray`: beyond it the weighted energy overflows to
-// infinity on real cages and every move compares equal.
-#define MAX_ENERGY_WEIGHT 1e12
-
-// Joint coordinates beyond this magnitude are refused: bone lengths and the distances to
-// the skin square them (a pelvis at 1e308 overflows), and the ray tree stores f32.
-#define MAX_JOINT_COORDINATE 1e15
-
 // Result of every fallible cagecast call. `CAGECAST_OK` is 0; every other code has a
 // message from `cagecast_last_error()` on the calling thread that names the offending element.
 enum cagecast_status
@@ -138,6 +122,9 @@ enum cagecast_status
   // The end joints do not describe a branching cage skeleton (duplicates, one on another's
   // path, the root, fewer than one junction).
   CAGECAST_BAD_END_JOINTS = 35,
+  // A retarget's template and target bodies have different parts (a tail or an arm on one
+  // side only); the message names the part and its joints.
+  CAGECAST_BODIES_DIFFER = 36,
   // A joint of the cage skeleton lies outside the skin.
   CAGECAST_JOINT_OUTSIDE_SKIN = 40,
   // A cage ray found no skin: the skin does not enclose the skeleton there.
@@ -182,6 +169,24 @@ typedef int32_t cagecast_status;
 #endif // __STDC_VERSION__ >= 202311L
 #endif // __cplusplus
 
+// Body part codes written by `cagecast_cage_copy_vertex_parts` and
+// `cagecast_cage_copy_joint_parts`.
+typedef enum cagecast_part {
+  CAGECAST_PART_PELVIS = 0,
+  CAGECAST_PART_CHEST = 1,
+  CAGECAST_PART_SPINE = 2,
+  // The neck and the head.
+  CAGECAST_PART_NECK = 3,
+  CAGECAST_PART_LEFT_ARM = 4,
+  CAGECAST_PART_RIGHT_ARM = 5,
+  CAGECAST_PART_LEFT_LEG = 6,
+  CAGECAST_PART_RIGHT_LEG = 7,
+  // A limb beyond the humanoid parts (a tail, an extra arm) or a further junction.
+  CAGECAST_PART_EXTRA = 8,
+  // A rig joint that is not on the cage skeleton (fingers, toes, face bones).
+  CAGECAST_PART_NONE = 255,
+} cagecast_part;
+
 // Stored mean value weights (computed in f64, stored as f32: one row of cage-vertex weights
 // per point). Immutable once created; any number of threads may deform with it at once.
 typedef struct cagecast_binding cagecast_binding;
@@ -224,6 +229,11 @@ typedef struct cagecast_cage_options {
   uint32_t overshoot_rays_per_ring;
   // Over-shooting fix: relative distance from the retry rays' median that marks an outlier. Default 0.3.
   double overshoot_distance_tolerance;
+  // How chains are cut into cross-sections: 0 (default) `d_b` intervals per canonical body
+  // segment, so rigs of the same body that differ in names, joint order and joints inside
+  // a segment share connectivity; 1 the paper's `d_b` intervals per bone. Other values
+  // are CAGECAST_INVALID_ARGUMENT. (Since 0.3.)
+  uint32_t sections;
 } cagecast_cage_options;
 
 // Counts from the construction; set up with `cagecast_cage_stats_init()`.
@@ -735,6 +745,45 @@ cagecast_status cagecast_cage_copy_sources(const struct cagecast_cage *cage,
 cagecast_status cagecast_cage_get_stats(const struct cagecast_cage *cage,
                                         struct cagecast_cage_stats *out_stats);
 
+// Number of joints of the rig the cage was built from (0 for NULL): the size of
+// `cagecast_cage_copy_joint_parts`'s output.
+//
+// Statuses: none (returns a count). Ownership: borrows `cage`. Aliasing: none. Thread
+// safety: thread-safe.
+//
+// # Safety
+// `cage` is NULL or a live cage of this library.
+size_t cagecast_cage_joint_count(const struct cagecast_cage *cage);
+
+// Copies the body part (a `cagecast_part` code) of each cage vertex into `out`, which must
+// hold `cagecast_cage_vertex_count(cage)` elements (`capacity`, in elements).
+//
+// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT (`cage` or `out` NULL);
+// CAGECAST_BUFFER_TOO_SMALL. Ownership: `cage` is borrowed for the call; `out` is the
+// caller's, written only on success. Aliasing: `out` must not alias the cage. Thread
+// safety: thread-safe.
+//
+// # Safety
+// `cage` is NULL or a live cage of this library; `out` holds `capacity` elements.
+cagecast_status cagecast_cage_copy_vertex_parts(const struct cagecast_cage *cage,
+                                                uint32_t *out,
+                                                size_t capacity);
+
+// Copies the body part (a `cagecast_part` code) of each joint of the rig the cage was built
+// from into `out` (0-based joint indices), which must hold `cagecast_cage_joint_count(cage)`
+// elements; joints off the cage skeleton get CAGECAST_PART_NONE.
+//
+// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT (`cage` or `out` NULL);
+// CAGECAST_BUFFER_TOO_SMALL. Ownership: `cage` is borrowed for the call; `out` is the
+// caller's, written only on success. Aliasing: `out` must not alias the cage. Thread
+// safety: thread-safe.
+//
+// # Safety
+// `cage` is NULL or a live cage of this library; `out` holds `capacity` elements.
+cagecast_status cagecast_cage_copy_joint_parts(const struct cagecast_cage *cage,
+                                               uint32_t *out,
+                                               size_t capacity);
+
 // Fills `stats` with zeros and its `struct_size`, ready for `cagecast_mesh_measure_distance`.
 //
 // Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`stats` NULL). Ownership: `stats` is
@@ -859,7 +908,11 @@ cagecast_status cagecast_mesh_get_genus(const struct cagecast_mesh *mesh, uint32
 
 // Sets `options` to the defaults and `options->struct_size` to its size.
 //
-// Returns CAGECAST_NULL_ARGUMENT for a NULL `options`. Thread-safe.
+// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT (`options` NULL). Ownership: `options` is
+// the caller's. Aliasing: none. Thread safety: callable from any thread.
+//
+// # Safety
+// `options` is NULL or points to writable memory for one `cagecast_prepare_options`.
 cagecast_status cagecast_prepare_options_init(struct cagecast_prepare_options *options);
 
 // Prepares a skin given as polygons (as for `cagecast_mesh_create`): welds coinciding
@@ -882,7 +935,13 @@ cagecast_status cagecast_prepare_options_init(struct cagecast_prepare_options *o
 // cap would cross the skin, or two holes meet at a vertex); CAGECAST_NON_ORIENTABLE_SURFACE;
 // CAGECAST_NON_MANIFOLD_EDGE (an edge the split could not resolve); CAGECAST_INTERNAL_ERROR.
 // With `strict`, the statuses of `cagecast_mesh_create`. Indices in messages are 0-based.
-// Thread-safe; the inputs may be shared with other readers.
+// Ownership: the inputs are copied; the caller owns `*out_mesh` and `*out_report` (see
+// above). Aliasing: the input arrays may overlap each other; the outputs must not alias them.
+// Thread safety: thread-safe; the inputs may be shared with other readers.
+//
+// # Safety
+// Each array holds the number of elements its count gives; `options` is NULL or an
+// initialised `cagecast_prepare_options`; the out-pointers are writable.
 cagecast_status cagecast_mesh_prepare(const double *positions,
                                       size_t vertex_count,
                                       const uint32_t *face_counts,
@@ -894,34 +953,61 @@ cagecast_status cagecast_mesh_prepare(const double *positions,
                                       struct cagecast_prepare_report **out_report);
 
 // Frees a report. NULL is accepted and ignored.
+//
+// Statuses: none (cannot fail). Ownership: takes back a report from
+// `cagecast_mesh_prepare`. Aliasing: the report must not be used afterwards. Thread safety:
+// no other thread may be using the report.
+//
+// # Safety
+// `report` is NULL or a report from `cagecast_mesh_prepare` not yet freed.
 void cagecast_prepare_report_free(struct cagecast_prepare_report *report);
 
 // Writes the report's counts into `counts`, whose `struct_size` the caller sets to
 // `sizeof(struct cagecast_prepare_counts)`.
 //
 // Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT; CAGECAST_INVALID_ARGUMENT (wrong
-// `struct_size`; `counts` is then untouched). Thread-safe.
+// `struct_size`; `counts` is then untouched). Ownership: `report` is borrowed; `counts` is
+// the caller's. Aliasing: none. Thread safety: thread-safe (the report is immutable).
+//
+// # Safety
+// `report` is NULL or a live report; `counts` is NULL or writable.
 cagecast_status cagecast_prepare_report_counts(const struct cagecast_prepare_report *report,
                                                struct cagecast_prepare_counts *counts);
 
 // Copies, for every vertex of the prepared mesh, the input vertex it stands for (0-based;
 // UINT32_MAX for the centre of a cap). `out` must hold `prepared_vertices` elements
-// (`capacity`, counted in elements), else CAGECAST_BUFFER_TOO_SMALL and nothing is written.
-// Statuses also: CAGECAST_OK, CAGECAST_NULL_ARGUMENT. Thread-safe.
+// (`capacity`, counted in elements), else nothing is written.
+//
+// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT; CAGECAST_BUFFER_TOO_SMALL. Ownership:
+// `report` is borrowed; `out` is the caller's. Aliasing: none. Thread safety: thread-safe.
+//
+// # Safety
+// `report` is NULL or a live report; `out` holds `capacity` elements.
 cagecast_status cagecast_prepare_report_copy_vertex_source(const struct cagecast_prepare_report *report,
                                                            uint32_t *out,
                                                            size_t capacity);
 
 // Copies, for every input vertex, the prepared vertex it became (0-based; UINT32_MAX when
 // it is in a set-aside part, only in dropped faces, or in no face). `out` must hold
-// `input_vertices` elements, else CAGECAST_BUFFER_TOO_SMALL and nothing is written.
-// Statuses also: CAGECAST_OK, CAGECAST_NULL_ARGUMENT. Thread-safe.
+// `input_vertices` elements, else nothing is written.
+//
+// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT; CAGECAST_BUFFER_TOO_SMALL. Ownership:
+// `report` is borrowed; `out` is the caller's. Aliasing: none. Thread safety: thread-safe.
+//
+// # Safety
+// `report` is NULL or a live report; `out` holds `capacity` elements.
 cagecast_status cagecast_prepare_report_copy_vertex_target(const struct cagecast_prepare_report *report,
                                                            uint32_t *out,
                                                            size_t capacity);
 
 // Length in bytes (without the NUL) of the name of set-aside part `part`; 0 for a NULL
-// report or a part out of range. Thread-safe.
+// report or a part out of range.
+//
+// Statuses: none (returns a length). Ownership: `report` is borrowed. Aliasing: none.
+// Thread safety: thread-safe.
+//
+// # Safety
+// `report` is NULL or a live report.
 size_t cagecast_prepare_report_set_aside_name_length(const struct cagecast_prepare_report *report,
                                                      size_t part);
 
@@ -930,8 +1016,16 @@ size_t cagecast_prepare_report_set_aside_name_length(const struct cagecast_prepa
 // e.g. "faces 13378..=13701", as the C call has no group names) as a NUL-terminated string
 // into `name`, which holds `name_capacity` chars (at least
 // `cagecast_prepare_report_set_aside_name_length` + 1). Outputs are written only on
-// success. Statuses: CAGECAST_OK, CAGECAST_NULL_ARGUMENT, CAGECAST_INVALID_ARGUMENT (`part`
-// out of range), CAGECAST_BUFFER_TOO_SMALL (`name` too small). Thread-safe.
+// success.
+//
+// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT; CAGECAST_INVALID_ARGUMENT (`part` out of
+// range); CAGECAST_BUFFER_TOO_SMALL (`name` too small). Ownership: `report` is borrowed; the
+// outputs are the caller's. Aliasing: the outputs must not overlap. Thread safety:
+// thread-safe.
+//
+// # Safety
+// `report` is NULL or a live report; each output is NULL or writable; `name` holds
+// `name_capacity` chars.
 cagecast_status cagecast_prepare_report_set_aside_part(const struct cagecast_prepare_report *report,
                                                        size_t part,
                                                        size_t *out_faces,
@@ -1074,6 +1168,28 @@ size_t cagecast_skeleton_joint_count(const struct cagecast_skeleton *skeleton);
 cagecast_status cagecast_skeleton_find_joint(const struct cagecast_skeleton *skeleton,
                                              const char *name,
                                              uint32_t *out_index);
+
+// Finds the end joints a humanoid cage is capped at: wrists, ankles and head, from the
+// names of the common conventions (MakeHuman, Mixamo, Unreal, CMU, Rigify) or else from the
+// rig's structure (the five extremities of the tree), as `--end-joints auto` does.
+//
+// - `out_joints`: receives the joint indices (0-based), `capacity` elements; 5 suffice.
+// - `out_count`: receives how many were written.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`skeleton`, `out_joints` or
+// `out_count` NULL); `CAGECAST_BUFFER_TOO_SMALL` (`capacity` below the count found);
+// `CAGECAST_BAD_END_JOINTS` (neither names nor structure give five extremities; the
+// message lists the limb ends found). Ownership: borrows `skeleton`; the outputs are the
+// caller's, written only on success. Aliasing: `out_joints` and `out_count` must not
+// overlap. Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_skeleton_find_end_joints(const struct cagecast_skeleton *skeleton,
+                                                  uint32_t *out_joints,
+                                                  size_t capacity,
+                                                  size_t *out_count);
 
 // Fills `report` with zeros and its `struct_size`, ready for `cagecast_mesh_fit_points`.
 //

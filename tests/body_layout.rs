@@ -11,10 +11,10 @@ mod sample_data;
 use cagecast::cage::layout::{BodyLayout, Part, SectionScheme};
 use cagecast::cage::{build_cage_for_rig, Cage, CageOptions};
 use cagecast::progress::Progress;
-use sample_data::{character, CHARACTERS};
 use cagecast::skeleton::{CageSkeleton, Skeleton, SkeletonError};
 use common::rigs::{self, styled, Style, STYLES};
 use glam::DVec3;
+use sample_data::{character, CHARACTERS};
 use std::time::Instant;
 
 fn cage(skin: &cagecast::mesh::Mesh, rig: &Skeleton, ends: &[usize], d: (u32, u32, u32)) -> Cage {

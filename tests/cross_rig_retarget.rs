@@ -13,11 +13,11 @@ use cagecast::ffi::cagecast_status;
 use cagecast::io::obj::read_obj;
 use cagecast::progress::Progress;
 use cagecast::retarget::{match_parts, retarget, skin_fit, Character, Retargeted};
-use sample_data::{character, folder, CHARACTERS};
 use cagecast::skeleton::Skeleton;
 use cagecast::Error;
 use common::rigs::{self, styled, Style, STYLES};
 use glam::DVec3;
+use sample_data::{character, folder, CHARACTERS};
 
 fn template() -> (cagecast::mesh::Mesh, Skeleton, Vec<usize>) {
     let (skin, rig) = character("template").unwrap();

@@ -831,7 +831,9 @@ fn tetrahedron(offset: f64, first: u32) -> (Vec<f64>, Vec<u32>) {
         .chunks(3)
         .flat_map(|p| [p[0] + offset, p[1], p[2]])
         .collect();
-    let triangles = [0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2].map(|i| i + first).to_vec();
+    let triangles = [0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2]
+        .map(|i| i + first)
+        .to_vec();
     (positions, triangles)
 }
 
@@ -847,7 +849,11 @@ fn preparation_that_finds_no_body_or_several_or_a_moebius_band_gets_its_status()
     );
     let (two, two_triangles) = tetrahedron(3.0, 4);
     let both: Vec<f64> = one.iter().chain(&two).copied().collect();
-    let triangles: Vec<u32> = one_triangles.iter().chain(&two_triangles).copied().collect();
+    let triangles: Vec<u32> = one_triangles
+        .iter()
+        .chain(&two_triangles)
+        .copied()
+        .collect();
     let inside_each = [0.2, 0.2, 0.2, 3.2, 0.2, 0.2];
     assert_eq!(
         prepare_status(&both, &triangles, &inside_each),
@@ -869,7 +875,11 @@ fn preparation_that_finds_no_body_or_several_or_a_moebius_band_gets_its_status()
     let mut band_triangles = Vec::new();
     for i in 0..n as u32 {
         let (a, b) = (2 * i, 2 * i + 1);
-        let (c, d) = if i + 1 == n as u32 { (1, 0) } else { (2 * i + 2, 2 * i + 3) };
+        let (c, d) = if i + 1 == n as u32 {
+            (1, 0)
+        } else {
+            (2 * i + 2, 2 * i + 3)
+        };
         band_triangles.extend([a, c, b, b, c, d]);
     }
     assert_eq!(
@@ -878,4 +888,24 @@ fn preparation_that_finds_no_body_or_several_or_a_moebius_band_gets_its_status()
         "{}",
         last_error()
     );
+}
+
+#[test]
+fn end_joints_are_found_on_the_sample_rig() {
+    let h = handles("template");
+    let (mut joints, mut count) = ([0u32; 8], 0usize);
+    let status = unsafe {
+        cagecast_skeleton_find_end_joints(h.skeleton, joints.as_mut_ptr(), joints.len(), &mut count)
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_OK, "{}", last_error());
+    let mut found = joints[..count].to_vec();
+    found.sort_unstable();
+    let mut expected = h.ends.clone();
+    expected.sort_unstable();
+    assert_eq!(found, expected);
+    let status = unsafe {
+        cagecast_skeleton_find_end_joints(h.skeleton, joints.as_mut_ptr(), 2, &mut count)
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_BUFFER_TOO_SMALL);
+    free(h);
 }

@@ -13,10 +13,10 @@ use cagecast::io::gltf::write::ExtraMesh;
 use cagecast::io::gltf::{parse_gltf, read_gltf, GltfCharacter, GltfError, GltfOptions};
 use cagecast::mesh::Mesh;
 use cagecast::progress::Progress;
-use sample_data::END_JOINTS;
 use cagecast::skeleton::Skeleton;
 use glam::{DMat4, DQuat, DVec3};
 use gltf_fixture::{data, makehuman, Character, Doc, Layout};
+use sample_data::END_JOINTS;
 use serde_json::json;
 
 fn read(bytes: &[u8]) -> Result<GltfCharacter, GltfError> {

@@ -17,8 +17,8 @@ use cagecast::mesh::Mesh;
 use cagecast::prepare::{prepare_character, FaceGroup, PrepareOptions, SkinPolygons};
 use cagecast::progress::Progress;
 use cagecast::retarget::{retarget, skin_fit, Character};
-use sample_data::{character, END_JOINTS};
 use cagecast::skeleton::{CageSkeleton, Skeleton};
+use sample_data::{character, END_JOINTS};
 use std::path::Path;
 
 const CLEAN_TO_PRODUCTION: f64 = 0.1;

@@ -3,14 +3,17 @@
 //! weights reproduce points anywhere inside random star-shaped cages, on and near their
 //! faces, edges and vertices.
 
+#[path = "common/sample_data.rs"]
+mod sample_data;
+
 use cagecast::cage::{build_cage_for_rig, Cage, CageOptions};
 use cagecast::mesh::Mesh;
 use cagecast::mvc::{MvcCage, MvcScratch};
 use cagecast::progress::Progress;
-use cagecast::sample_data::{character, END_JOINTS};
 use cagecast::skeleton::Skeleton;
 use glam::{DMat3, DQuat, DVec3};
 use proptest::prelude::*;
+use sample_data::{character, END_JOINTS};
 use std::sync::OnceLock;
 
 fn template() -> &'static (Mesh, Skeleton) {
@@ -93,7 +96,6 @@ proptest! {
     /// Listing the joints in another order (parents still before children) gives the same
     /// cage.
     #[test]
-    #[ignore = "cage vertex order follows the joint list today; issue 12 (engineer rig) makes the cage skeleton's order a property of the rig"]
     fn joint_list_order_does_not_change_the_cage(seed in any::<u64>()) {
         let (skin, rig) = template();
         let order = parents_first_permutation(rig, seed);

@@ -39,18 +39,30 @@ fuzz_target!(|data: &[u8]| {
         // `joint_count * 3` values, so the harness keeps to it.
         let joints = ((data[3] % 8) as usize).min(floats.len() / 3);
         let parents: Vec<i32> = (0..joints)
-            .map(|j| if j == 0 { -1 } else { data[4 + j % 4] as i32 % j as i32 })
+            .map(|j| {
+                if j == 0 {
+                    -1
+                } else {
+                    data[4 + j % 4] as i32 % j as i32
+                }
+            })
             .collect();
         let mut skeleton = null_mut();
         let _ = cagecast_skeleton_create(
             floats.as_ptr(),
-            if data[4] & 1 == 0 { parents.as_ptr() } else { null() },
+            if data[4] & 1 == 0 {
+                parents.as_ptr()
+            } else {
+                null()
+            },
             joints,
             null(),
             &mut skeleton,
         );
         let ends: Vec<u32> = data.iter().take(5).map(|&b| (b % 8) as u32).collect();
-        let options = cagecast_cage_options_default();
+        let mut options = std::mem::MaybeUninit::<cagecast_cage_options>::zeroed();
+        assert_eq!(cagecast_cage_options_init(options.as_mut_ptr()) as u32, 0);
+        let options = options.assume_init();
         let mut cage = null_mut();
         let status = cagecast_cage_build(
             mesh,

@@ -48,7 +48,12 @@ fn skin(bytes: &mut Bytes) -> (Vec<DVec3>, Vec<u32>, Vec<u32>) {
         indices.extend([0, ring(1, s + 1), ring(1, s)]);
         for r in 1..rings - 1 {
             counts.push(4);
-            indices.extend([ring(r, s), ring(r, s + 1), ring(r + 1, s + 1), ring(r + 1, s)]);
+            indices.extend([
+                ring(r, s),
+                ring(r, s + 1),
+                ring(r + 1, s + 1),
+                ring(r + 1, s),
+            ]);
         }
         counts.push(3);
         let last = positions.len() as u32 - 1;
@@ -68,7 +73,13 @@ fuzz_target!(|data: &[u8]| {
         .map(|_| DVec3::new(bytes.signed(), bytes.signed() * 3.0, bytes.signed()))
         .collect();
     let parents: Vec<i64> = (0..joints)
-        .map(|j| if j == 0 { -1 } else { (bytes.byte() as usize % j) as i64 })
+        .map(|j| {
+            if j == 0 {
+                -1
+            } else {
+                (bytes.byte() as usize % j) as i64
+            }
+        })
         .collect();
     let Ok(rig) = Skeleton::new(&joint_positions, &parents, vec![]) else {
         return;

@@ -10,17 +10,42 @@ use libfuzzer_sys::fuzz_target;
 fn icosahedron() -> (Vec<DVec3>, Vec<[u32; 3]>) {
     let g = (1.0 + 5f64.sqrt()) / 2.0;
     let positions = [
-        (-1.0, g, 0.0), (1.0, g, 0.0), (-1.0, -g, 0.0), (1.0, -g, 0.0),
-        (0.0, -1.0, g), (0.0, 1.0, g), (0.0, -1.0, -g), (0.0, 1.0, -g),
-        (g, 0.0, -1.0), (g, 0.0, 1.0), (-g, 0.0, -1.0), (-g, 0.0, 1.0),
+        (-1.0, g, 0.0),
+        (1.0, g, 0.0),
+        (-1.0, -g, 0.0),
+        (1.0, -g, 0.0),
+        (0.0, -1.0, g),
+        (0.0, 1.0, g),
+        (0.0, -1.0, -g),
+        (0.0, 1.0, -g),
+        (g, 0.0, -1.0),
+        (g, 0.0, 1.0),
+        (-g, 0.0, -1.0),
+        (-g, 0.0, 1.0),
     ]
     .map(|(x, y, z)| DVec3::new(x, y, z).normalize())
     .to_vec();
     let triangles = vec![
-        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11],
-        [1, 5, 9], [5, 11, 4], [11, 10, 2], [10, 7, 6], [7, 1, 8],
-        [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9],
-        [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
     ];
     (positions, triangles)
 }
@@ -46,17 +71,29 @@ fuzz_target!(|data: &[u8]| {
     let t = &triangles[data[12] as usize % triangles.len()];
     let [a, b, c] = t.map(|i| positions[i as usize]);
     let (s, u) = (data[13] as f64 / 255.0, data[14] as f64 / 255.0);
-    let (s, u) = if s + u > 1.0 { (1.0 - s, 1.0 - u) } else { (s, u) };
+    let (s, u) = if s + u > 1.0 {
+        (1.0 - s, 1.0 - u)
+    } else {
+        (s, u)
+    };
     let on_surface = a + (b - a) * s + (c - a) * u;
     let normal = (b - a).cross(c - a).normalize();
-    let offset = if data[15] == 0 { 0.0 } else { 10f64.powi(-(data[15] as i32 % 15)) };
+    let offset = if data[15] == 0 {
+        0.0
+    } else {
+        10f64.powi(-(data[15] as i32 % 15))
+    };
     let side = if data[16] & 1 == 0 { 1.0 } else { -1.0 };
     let toward = DVec3::new(
         data[17] as f64 - 127.5,
         data[18] as f64 - 127.5,
         data[19] as f64 - 127.5,
     );
-    let direction = if toward.length() > 1.0 { (normal + toward.normalize()).normalize_or(normal) } else { normal };
+    let direction = if toward.length() > 1.0 {
+        (normal + toward.normalize()).normalize_or(normal)
+    } else {
+        normal
+    };
     // Inside when moved towards the centre: every segment from the origin to the surface
     // of a star-shaped cage is inside.
     let inward = data.get(20).is_some_and(|b| b & 1 == 1);
@@ -68,11 +105,17 @@ fuzz_target!(|data: &[u8]| {
     if cage.weights(x, &mut scratch, &mut weights).is_err() {
         return;
     }
-    assert!(weights.iter().all(|w| w.is_finite()), "non-finite weight at {x}");
+    assert!(
+        weights.iter().all(|w| w.is_finite()),
+        "non-finite weight at {x}"
+    );
     let sum: f64 = weights.iter().sum();
     assert!((sum - 1.0).abs() <= 1e-9, "weights sum to {sum} at {x}");
     let image: DVec3 = weights.iter().zip(&positions).map(|(w, p)| *p * *w).sum();
     let error = (image - x).length() / diagonal;
     let bound = if inward || offset <= 1e-6 { 1e-9 } else { 1e-6 };
-    assert!(error <= bound, "reproduction off by {error:e} diagonals at {x}");
+    assert!(
+        error <= bound,
+        "reproduction off by {error:e} diagonals at {x}"
+    );
 });

@@ -13,7 +13,10 @@ fuzz_target!(|data: &[u8]| {
     let Ok(rig) = Skeleton::new(&file.positions, &file.parents, file.names.clone()) else {
         return;
     };
-    assert_eq!((0..rig.len()).filter(|&j| rig.parent(j).is_none()).count(), 1);
+    assert_eq!(
+        (0..rig.len()).filter(|&j| rig.parent(j).is_none()).count(),
+        1
+    );
     for j in 0..rig.len() {
         assert_eq!(rig.find(rig.name(j)), Some(j));
     }

@@ -44,7 +44,9 @@ def _character(skin_path: Path, skeleton_path: Path):
     return polygons, skin, rig
 
 
-def _end_joints(text: str) -> list[str]:
+def _end_joints(text: str, rig: Skeleton) -> list[str]:
+    if text.strip() == "auto":
+        return rig.auto_end_joints()
     return [name.strip() for name in text.split(",") if name.strip()]
 
 
@@ -78,7 +80,7 @@ def run_cage(args) -> int:
     started = time.perf_counter()
     options = _density(args.density)
     _, skin, rig = _character(args.skin, args.skeleton)
-    cage = Cage.build(skin, rig, _end_joints(args.end_joints), options)
+    cage = Cage.build(skin, rig, _end_joints(args.end_joints, rig), options)
     report = {"cage": {"vertices": cage.vertex_count, "triangles": cage.triangle_count},
               "overshoot": cage.stats.as_dict()}
     if args.repair:
@@ -106,12 +108,13 @@ def run_retarget(args) -> int:
     if len(set(names)) != len(names):
         raise SystemExit("cagecast: error: two --embed files have the same name; their outputs "
                          "would overwrite each other")
-    ends = _end_joints(args.end_joints)
-    template_cage = Cage.build(template_skin, template_rig, ends, options)
-    target_cage = Cage.build(target_skin, target_rig, ends, options)
+    template_cage = Cage.build(template_skin, template_rig,
+                               _end_joints(args.end_joints, template_rig), options)
+    target_cage = Cage.build(target_skin, target_rig, _end_joints(args.end_joints, target_rig),
+                             options)
     report: dict = {"cage": {"vertices": template_cage.vertex_count,
                              "triangles": template_cage.triangle_count}}
-    if args.repair:
+    if not args.no_repair:
         template_report, target_report = Cage.repair_pair(template_cage, template_skin,
                                                           target_cage, target_skin)
         report["repair"] = {"template": template_report.as_dict(),
@@ -153,7 +156,8 @@ def parser() -> argparse.ArgumentParser:
     cage = commands.add_parser("cage", help="build the cage of one character")
     cage.add_argument("--skin", type=Path, required=True, help="closed OBJ skin")
     cage.add_argument("--skeleton", type=Path, required=True, help="skeleton/v1 JSON rig")
-    cage.add_argument("--end-joints", required=True, help="comma-separated end joints")
+    cage.add_argument("--end-joints", default="auto",
+                      help="comma-separated end joints, or auto (the default)")
     cage.add_argument("--density", default="8,8,4", help="d_c,d_b,d_r (default 8,8,4)")
     cage.add_argument("-o", "--output", type=Path, required=True, help="cage OBJ to write")
     cage.add_argument("--report", type=Path, help="JSON report to write")
@@ -164,13 +168,15 @@ def parser() -> argparse.ArgumentParser:
     for side in ("template", "target"):
         retarget.add_argument(f"--{side}-skin", type=Path, required=True)
         retarget.add_argument(f"--{side}-skeleton", type=Path, required=True)
-    retarget.add_argument("--end-joints", required=True)
+    retarget.add_argument("--end-joints", default="auto")
     retarget.add_argument("--density", default="8,8,4")
     retarget.add_argument("--embed", type=Path, action="append", default=[],
                           help="OBJ of geometry inside the template (repeatable)")
     retarget.add_argument("-o", "--output", type=Path, required=True, help="output folder")
     retarget.add_argument("--report", type=Path)
-    retarget.add_argument("--repair", action="store_true")
+    repair = retarget.add_mutually_exclusive_group()
+    repair.add_argument("--repair", action="store_true", help="repair both cages (the default)")
+    repair.add_argument("--no-repair", action="store_true", help="keep the cages as built")
     fit = retarget.add_mutually_exclusive_group()
     fit.add_argument("--skin-fit", type=float, default=DEFAULT_SKIN_FIT)
     fit.add_argument("--no-skin-fit", action="store_true")

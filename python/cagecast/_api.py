@@ -279,6 +279,14 @@ class Skeleton:
     def joint_count(self) -> int:
         return int(lib.cagecast_skeleton_joint_count(self._handle))
 
+    def auto_end_joints(self) -> list[str]:
+        """The wrists, ankles and head, found from the joint names of the common conventions or
+        from the rig's structure (what ``--end-joints auto`` picks)."""
+        joints = ffi.new("uint32_t[]", 16)
+        count = ffi.new("size_t *")
+        _call("cagecast_skeleton_find_end_joints", self._handle, joints, 16, count)
+        return [self.names[joints[i]] for i in range(count[0])]
+
     def find_joint(self, name: str) -> int:
         """Index of the joint called ``name``; raises :class:`CagecastError` when there is none."""
         out = ffi.new("uint32_t *")

@@ -44,7 +44,13 @@ fn code(part: Option<Part>) -> u32 {
 }
 
 /// Number of joints of the rig the cage was built from (0 for NULL): the size of
-/// `cagecast_cage_copy_joint_parts`'s output. Thread-safe.
+/// `cagecast_cage_copy_joint_parts`'s output.
+///
+/// Statuses: none (returns a count). Ownership: borrows `cage`. Aliasing: none. Thread
+/// safety: thread-safe.
+///
+/// # Safety
+/// `cage` is NULL or a live cage of this library.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_cage_joint_count(cage: *const cagecast_cage) -> usize {
     unsafe { cage.as_ref() }.map_or(0, |c| c.joint_parts.len())
@@ -53,9 +59,13 @@ pub unsafe extern "C" fn cagecast_cage_joint_count(cage: *const cagecast_cage) -
 /// Copies the body part (a `cagecast_part` code) of each cage vertex into `out`, which must
 /// hold `cagecast_cage_vertex_count(cage)` elements (`capacity`, in elements).
 ///
-/// Returns CAGECAST_OK, CAGECAST_NULL_ARGUMENT for a NULL `cage` or `out`, or
-/// CAGECAST_BUFFER_TOO_SMALL; `out` is written only on success. `cage` is borrowed for the
-/// call; `out` must not alias it. Thread-safe.
+/// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT (`cage` or `out` NULL);
+/// CAGECAST_BUFFER_TOO_SMALL. Ownership: `cage` is borrowed for the call; `out` is the
+/// caller's, written only on success. Aliasing: `out` must not alias the cage. Thread
+/// safety: thread-safe.
+///
+/// # Safety
+/// `cage` is NULL or a live cage of this library; `out` holds `capacity` elements.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_cage_copy_vertex_parts(
     cage: *const cagecast_cage,
@@ -76,9 +86,13 @@ pub unsafe extern "C" fn cagecast_cage_copy_vertex_parts(
 /// from into `out` (0-based joint indices), which must hold `cagecast_cage_joint_count(cage)`
 /// elements; joints off the cage skeleton get CAGECAST_PART_NONE.
 ///
-/// Returns CAGECAST_OK, CAGECAST_NULL_ARGUMENT for a NULL `cage` or `out`, or
-/// CAGECAST_BUFFER_TOO_SMALL; `out` is written only on success. `cage` is borrowed for the
-/// call; `out` must not alias it. Thread-safe.
+/// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT (`cage` or `out` NULL);
+/// CAGECAST_BUFFER_TOO_SMALL. Ownership: `cage` is borrowed for the call; `out` is the
+/// caller's, written only on success. Aliasing: `out` must not alias the cage. Thread
+/// safety: thread-safe.
+///
+/// # Safety
+/// `cage` is NULL or a live cage of this library; `out` holds `capacity` elements.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_cage_copy_joint_parts(
     cage: *const cagecast_cage,

@@ -2,7 +2,7 @@
 
 use super::{
     boundary, cagecast_status, failure, free_handle, handle, input, mesh::read_points, new_handle,
-    out_param,
+    out_param, output,
 };
 use crate::skeleton::Skeleton;
 use std::ffi::{c_char, CStr};
@@ -142,6 +142,44 @@ pub unsafe extern "C" fn cagecast_skeleton_find_joint(
             )
         })?;
         *out = index as u32;
+        Ok(())
+    })
+}
+
+/// Finds the end joints a humanoid cage is capped at: wrists, ankles and head, from the
+/// names of the common conventions (MakeHuman, Mixamo, Unreal, CMU, Rigify) or else from the
+/// rig's structure (the five extremities of the tree), as `--end-joints auto` does.
+///
+/// - `out_joints`: receives the joint indices (0-based), `capacity` elements; 5 suffice.
+/// - `out_count`: receives how many were written.
+///
+/// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`skeleton`, `out_joints` or
+/// `out_count` NULL); `CAGECAST_BUFFER_TOO_SMALL` (`capacity` below the count found);
+/// `CAGECAST_BAD_END_JOINTS` (neither names nor structure give five extremities; the
+/// message lists the limb ends found). Ownership: borrows `skeleton`; the outputs are the
+/// caller's, written only on success. Aliasing: `out_joints` and `out_count` must not
+/// overlap. Thread safety: thread-safe.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_skeleton_find_end_joints(
+    skeleton: *const cagecast_skeleton,
+    out_joints: *mut u32,
+    capacity: usize,
+    out_count: *mut usize,
+) -> cagecast_status {
+    boundary(|| {
+        let skeleton = &unsafe { handle(skeleton, "skeleton") }?.skeleton;
+        let found = crate::skeleton::end_joints::find_end_joints(skeleton)
+            .map_err(|e| failure(cagecast_status::CAGECAST_BAD_END_JOINTS, e.to_string()))?;
+        let count = unsafe { out_param(out_count, "out_count") }?;
+        let out = unsafe { output(out_joints, capacity, found.joints.len(), "out_joints") }?;
+        for (slot, &joint) in out.iter_mut().zip(&found.joints) {
+            *slot = joint as u32;
+        }
+        *count = found.joints.len();
         Ok(())
     })
 }

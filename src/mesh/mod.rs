@@ -310,11 +310,20 @@ pub const MIN_DIAGONAL: f64 = 1e-12;
 /// Only vertices that some face uses must be finite and in range; stray unused vertices
 /// are ignored. A mesh too large or too small is named as such, never as a degenerate face.
 fn check_positions(positions: &[DVec3], face_indices: &[u32]) -> Result<(), MeshError> {
-    if let Some(problem) = position_problems(positions, face_indices, 1).into_iter().next() {
+    if let Some(problem) = position_problems(positions, face_indices, 1)
+        .into_iter()
+        .next()
+    {
         return Err(problem);
     }
     let used = used_vertices(positions.len(), face_indices);
-    let (lo, hi) = bounds(positions.iter().enumerate().filter(|(i, _)| used[*i]).map(|(_, p)| *p));
+    let (lo, hi) = bounds(
+        positions
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| used[*i])
+            .map(|(_, p)| *p),
+    );
     let diagonal = (hi - lo).length();
     if diagonal < MIN_DIAGONAL {
         return Err(MeshError::TooSmall { diagonal });
@@ -345,9 +354,10 @@ pub fn position_problems(
                 return Some(MeshError::NonFiniteVertex { vertex });
             }
             (p.abs().max_element() > MAX_COORDINATE).then(|| {
-                let value = [p.x, p.y, p.z]
-                    .into_iter()
-                    .fold(0.0, |a: f64, c| if c.abs() > a.abs() { c } else { a });
+                let value =
+                    [p.x, p.y, p.z]
+                        .into_iter()
+                        .fold(0.0, |a: f64, c| if c.abs() > a.abs() { c } else { a });
                 MeshError::CoordinateOutOfRange { vertex, value }
             })
         })

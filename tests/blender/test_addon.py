@@ -107,7 +107,7 @@ def test_build_cage(template):
     run_cli("cage", "--skin", skin, "--skeleton", skeleton, "--end-joints", END_JOINTS,
             "--density", "8,8,4", "--repair", "-o", WORK / "cli_cage.obj")
     settings = bpy.context.scene.cagecast
-    settings.end_joints = END_JOINTS
+    settings.end_joints = "auto"  # the default: the library finds wrists, ankles and head
     settings.repair = True
     bpy.context.view_layer.objects.active = template
     bpy.ops.cagecast.build_cage()

@@ -98,6 +98,10 @@ class Errors(unittest.TestCase):
         with self.assertRaises(ValueError):
             cagecast.Mesh(np.zeros((4, 2)), [3], [0, 1, 2])
 
+    def test_auto_end_joints_are_wrists_ankles_and_head(self):
+        _, rig = character("template")
+        self.assertEqual(sorted(rig.auto_end_joints()), sorted(END_JOINTS))
+
     def test_unknown_end_joint_names_it(self):
         skin, rig = character("template")
         with self.assertRaises(cagecast.CagecastError) as caught:

@@ -4,10 +4,10 @@
 use crate::cage_command::elapsed_ms;
 use crate::inputs;
 use crate::output_files::{check_folder, check_outputs, write_all};
+use crate::progress_display::{Display, Reporter};
 use cagecast::error::Error;
 use cagecast::io::gltf::write::ExtraMesh;
 use cagecast::io::gltf::GltfCharacter;
-use crate::progress_display::{Display, Reporter};
 use cagecast::io::obj::{self, PolygonMesh};
 use cagecast::mvc::MvcError;
 use cagecast::progress::Progress;
@@ -213,7 +213,10 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
                 &template_side.rig,
             )?;
             inputs::EndJointsUsed {
-                names: joints.iter().map(|&j| target_side.rig.name(j).to_string()).collect(),
+                names: joints
+                    .iter()
+                    .map(|&j| target_side.rig.name(j).to_string())
+                    .collect(),
                 method: "given",
                 extra_candidates: Vec::new(),
                 joints,
@@ -276,8 +279,7 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
         Progress::new(&callback),
     )
     .map_err(|e| in_users_terms(e, &point_files))?;
-    let mapped_positions =
-        skin_in_input_numbering(template_polygons, &template_prepared, &result)?;
+    let mapped_positions = skin_in_input_numbering(template_polygons, &template_prepared, &result)?;
     let mapped_skin = match &template_side.gltf {
         Some(gltf) => (
             args.output.join("mapped_skin.glb"),

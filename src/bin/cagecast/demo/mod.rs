@@ -21,8 +21,8 @@ mod sweep;
 mod table;
 
 use crate::inputs;
-use crate::render::colormap::ColourRange;
 use crate::progress_display::{Display, Reporter, Stage};
+use crate::render::colormap::ColourRange;
 use crate::render::raster::Image;
 use bundled::CHARACTERS;
 use cagecast::cage::{build_cage_for_rig, Cage};
