@@ -118,7 +118,7 @@ fn an_open_skin_is_prepared_with_found_end_joints_and_progress_lines() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
     assert!(
-        stderr.contains("cage: prepare 100%"),
+        stderr.contains("cage: prepare done"),
         "one line per stage when piped: {stderr}"
     );
     let stdout = String::from_utf8_lossy(&out.stdout);

@@ -30,17 +30,19 @@ def _density(text: str) -> CageOptions:
     return CageOptions.with_density(d_c, d_b, d_r)
 
 
-def _character(skin_path: Path, skeleton_path: Path):
+def _character(skin_path: Path, skeleton_path: Path, strict: bool = False):
+    """The polygons, prepared skin and rig of one character (as `cagecast` prepares it)."""
     polygons = read_obj(skin_path)
-    try:
-        skin = Mesh(polygons.positions, polygons.face_counts, polygons.face_indices)
-    except CagecastError as error:
-        raise CagecastError(error.status, error.status_name, f"{skin_path}: {error.message}") from None
     rig_file = read_skeleton_json(skeleton_path)
     try:
         rig = Skeleton(rig_file.positions, rig_file.parents, rig_file.names)
     except CagecastError as error:
         raise CagecastError(error.status, error.status_name, f"{skeleton_path}: {error.message}") from None
+    try:
+        skin = Mesh.prepare(polygons.positions, polygons.face_counts, polygons.face_indices,
+                            inside_points=rig_file.positions, strict=strict)
+    except CagecastError as error:
+        raise CagecastError(error.status, error.status_name, f"{skin_path}: {error.message}") from None
     return polygons, skin, rig
 
 
@@ -79,7 +81,7 @@ def _cage_obj(cage: Cage, header: str) -> str:
 def run_cage(args) -> int:
     started = time.perf_counter()
     options = _density(args.density)
-    _, skin, rig = _character(args.skin, args.skeleton)
+    _, skin, rig = _character(args.skin, args.skeleton, args.strict)
     cage = Cage.build(skin, rig, _end_joints(args.end_joints, rig), options)
     report = {"cage": {"vertices": cage.vertex_count, "triangles": cage.triangle_count},
               "overshoot": cage.stats.as_dict()}
@@ -100,9 +102,9 @@ def run_cage(args) -> int:
 def run_retarget(args) -> int:
     started = time.perf_counter()
     options = _density(args.density)
-    template_polygons, template_skin, template_rig = _character(args.template_skin,
-                                                                args.template_skeleton)
-    _, target_skin, target_rig = _character(args.target_skin, args.target_skeleton)
+    template_polygons, template_skin, template_rig = _character(
+        args.template_skin, args.template_skeleton, args.strict)
+    _, target_skin, target_rig = _character(args.target_skin, args.target_skeleton, args.strict)
     embedded = [read_obj(path) for path in args.embed]
     names = [path.name for path in args.embed]
     if len(set(names)) != len(names):
@@ -162,6 +164,8 @@ def parser() -> argparse.ArgumentParser:
     cage.add_argument("-o", "--output", type=Path, required=True, help="cage OBJ to write")
     cage.add_argument("--report", type=Path, help="JSON report to write")
     cage.add_argument("--repair", action="store_true", help="repair folds and intersections")
+    cage.add_argument("--strict", action="store_true",
+                      help="refuse a skin that needs preparation instead of preparing it")
     cage.set_defaults(run=run_cage)
     retarget = commands.add_parser("retarget", help="map a template's skin and embedded "
                                                     "geometry into a target character")
@@ -180,6 +184,8 @@ def parser() -> argparse.ArgumentParser:
     fit = retarget.add_mutually_exclusive_group()
     fit.add_argument("--skin-fit", type=float, default=DEFAULT_SKIN_FIT)
     fit.add_argument("--no-skin-fit", action="store_true")
+    retarget.add_argument("--strict", action="store_true",
+                          help="refuse skins that need preparation instead of preparing them")
     retarget.set_defaults(run=run_retarget)
     return main
 

@@ -232,6 +232,36 @@ class Mesh:
         self._positions = points.copy()
 
     @classmethod
+    def prepare(cls, positions, face_counts, face_indices, inside_points=None,
+                strict: bool = False) -> "Mesh":
+        """A skin made ready for a cage as ``cagecast cage`` does (``cagecast_mesh_prepare``):
+        coinciding vertices welded, degenerate faces dropped, non-manifold edges split, faces
+        oriented outward, pieces that do not enclose ``inside_points`` (e.g. the joints) set
+        aside, holes capped. ``strict=True`` refuses what would need a change instead.
+        ``positions`` of the result are the input's (the caps exist only in the library)."""
+        points = _points(positions, "positions")
+        counts = _indices(face_counts, "face_counts")
+        indices = _indices(face_indices, "face_indices")
+        options = _new_struct("cagecast_prepare_options")
+        options.strict = strict
+        inside = None
+        if inside_points is not None:
+            inside = _points(inside_points, "inside points")
+            options.inside_points = _buffer(inside, "double")
+            options.inside_point_count = len(inside)
+        out = ffi.new("struct cagecast_mesh **")
+        report = ffi.new("struct cagecast_prepare_report **")
+        _call("cagecast_mesh_prepare", _buffer(points, "double"), len(points),
+              _buffer(counts, "uint32_t"), len(counts), _buffer(indices, "uint32_t"),
+              len(indices), options, out, report)
+        lib.cagecast_prepare_report_free(report[0])
+        mesh = cls.__new__(cls)
+        mesh._handle = ffi.gc(out[0], lib.cagecast_mesh_free)
+        mesh._positions = points.copy()
+        del inside
+        return mesh
+
+    @classmethod
     def from_triangles(cls, positions, triangles) -> "Mesh":
         triangles = _indices(triangles, "triangles")
         return cls(positions, np.full(len(triangles) // 3, 3, dtype=np.uint32), triangles)

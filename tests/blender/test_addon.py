@@ -213,6 +213,29 @@ def test_missing_end_joint(template):
     settings.end_joints = END_JOINTS
 
 
+def test_hole_in_strict_mode(template):
+    """A skin with a hole: prepared (capped) by default, an error report in strict mode."""
+    polygons = files().read_obj(DATA.parent / "production" / "template_holes.obj")
+    from cagecast_blender import scene_data
+    holes = scene_data.new_mesh_object("holes", polygons.positions, polygons.face_counts,
+                                       polygons.face_indices, bpy.context.scene.collection)
+    holes.parent = template.parent
+    holes.modifiers.new("Armature", "ARMATURE").object = template.parent
+    settings = bpy.context.scene.cagecast
+    settings.repair = False
+    bpy.context.view_layer.objects.active = holes
+    bpy.ops.cagecast.build_cage()
+    check("a skin with holes is prepared by default", "holes_cage" in bpy.data.objects)
+    settings.strict = True
+    try:
+        bpy.ops.cagecast.build_cage()
+        check("a hole in strict mode gives an error report", False, "(no error)")
+    except RuntimeError as error:
+        check("a hole in strict mode gives an error report", "OPEN_SURFACE" in str(error),
+              f"({str(error).strip()})")
+    settings.strict, settings.repair = False, True
+
+
 def test_unregisters():
     bpy.ops.preferences.addon_disable(module="cagecast_blender")
     check("add-on unregisters", not hasattr(bpy.types.Scene, "cagecast")
@@ -229,6 +252,7 @@ def main():
         test_world_transform_honoured(template)
         test_missing_end_joint(template)
         test_retarget(template, target)
+        test_hole_in_strict_mode(template)
         test_unregisters()
     except Exception:
         traceback.print_exc()

@@ -91,8 +91,9 @@ def _settings(context):
     return context.scene.cagecast
 
 
-def _character(obj, evaluated):
-    """(skin Mesh, Skeleton) of a mesh object and its armature, in world space."""
+def _character(obj, evaluated, strict):
+    """(skin Mesh, Skeleton) of a mesh object and its armature, in world space. The skin is
+    prepared as the command line does (``strict`` refuses what would need a change)."""
     if obj is None or obj.type != "MESH":
         raise ValueError("cagecast: choose a mesh object")
     armature = scene_data.armature_of(obj)
@@ -100,11 +101,12 @@ def _character(obj, evaluated):
         raise ValueError(f"cagecast: {obj.name} has no armature (an Armature modifier or an "
                          "armature parent)")
     positions, counts, indices = scene_data.mesh_arrays(obj, evaluated)
+    joints, parents, names = scene_data.rest_skeleton(armature)
     try:
-        skin = cagecast.Mesh(positions, counts, indices)
+        skin = cagecast.Mesh.prepare(positions, counts, indices, inside_points=joints,
+                                     strict=strict)
     except cagecast.CagecastError as error:
         raise ValueError(f"cagecast: mesh {obj.name}: {error}") from None
-    joints, parents, names = scene_data.rest_skeleton(armature)
     try:
         rig = cagecast.Skeleton(joints, parents, names)
     except cagecast.CagecastError as error:
@@ -140,7 +142,7 @@ class CAGECAST_OT_build_cage(_LibraryOperator, bpy.types.Operator):
     def gather(self, context):
         settings = _settings(context)
         obj = context.active_object
-        skin, rig = _character(obj, settings.use_evaluated)
+        skin, rig = _character(obj, settings.use_evaluated, settings.strict)
         return {"name": obj.name, "skin": skin, "rig": rig, "ends": _end_joints(settings, rig),
                 "options": _options(settings), "repair": settings.repair}
 
@@ -177,8 +179,8 @@ class CAGECAST_OT_retarget(_LibraryOperator, bpy.types.Operator):
         settings = _settings(context)
         if settings.embedded is None:
             raise ValueError("cagecast: choose the collection of embedded objects")
-        template_skin, template_rig = _character(settings.template, settings.use_evaluated)
-        target_skin, target_rig = _character(settings.target, settings.use_evaluated)
+        template_skin, template_rig = _character(settings.template, settings.use_evaluated, settings.strict)
+        target_skin, target_rig = _character(settings.target, settings.use_evaluated, settings.strict)
         objects = [o for o in settings.embedded.objects if o.type == "MESH"]
         if not objects:
             raise ValueError(f"cagecast: collection {settings.embedded.name} has no mesh objects")

@@ -20,6 +20,10 @@ class CagecastSettings(bpy.types.PropertyGroup):
                     "and head found from the skeleton)")
     repair: bpy.props.BoolProperty(name="Repair", default=True,
                                    description="Repair the cage's folds and self-intersections")
+    strict: bpy.props.BoolProperty(
+        name="Strict", default=False,
+        description="Refuse a skin that is not closed, welded and one piece instead of "
+                    "preparing it (welding seams, setting extra parts aside, capping holes)")
     use_evaluated: bpy.props.BoolProperty(
         name="Evaluated mesh", default=False,
         description="Read skins with their modifiers applied (else the base mesh)")
@@ -49,6 +53,7 @@ class CAGECAST_PT_panel(bpy.types.Panel):
         layout.prop(settings, "end_joints")
         layout.prop(settings, "repair")
         layout.prop(settings, "use_evaluated")
+        layout.prop(settings, "strict")
         layout.operator("cagecast.build_cage")
         box = layout.box()
         box.prop(settings, "template")

@@ -132,7 +132,7 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
         "skeleton": { "path": read.rig_path, "joints": rig.len(), "cage_joints": cage_skeleton.len(),
                       "end_joints": ends.names.join(",") },
         "preparation": inputs::preparation_json(&prepared, &ends, rays_on_caps),
-        "density": { "d_c": options.cross_section, "d_b": options.bone_sections, "d_r": options.rings },
+        "density": inputs::density_json(&options),
         "cage": { "vertices": cage.positions.len(), "triangles": cage.triangles.len() },
         "overshoot": { "rays_cast": cage.stats.rays_cast, "rays_replaced": cage.stats.rays_replaced,
                        "unresolved": cage.stats.unresolved, "rays_through_cavities": cage.stats.rays_through_cavities },

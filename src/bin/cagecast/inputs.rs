@@ -119,8 +119,56 @@ pub fn prepare(
             cagecast::Error::Skeleton(_) => rig_path,
             _ => skin_path,
         };
-        format!("{}: {e}", path.display())
+        let message = match &e {
+            cagecast::Error::Prepare(p) => preparation_in_obj_numbering(p),
+            cagecast::Error::Mesh(m) => in_obj_numbering(m),
+            other => other.to_string(),
+        };
+        format!("{}: {message}", path.display())
     })
+}
+
+/// A preparation failure with the OBJ file's 1-based vertex and face numbers.
+fn preparation_in_obj_numbering(error: &cagecast::prepare::PrepareError) -> String {
+    use cagecast::prepare::PrepareProblem;
+    let problem = |p: &PrepareProblem| {
+        match p {
+        PrepareProblem::Mesh(m) => in_obj_numbering(m),
+        PrepareProblem::NonOrientable { face } => format!(
+            "the piece of the skin with face {} cannot be oriented (it is one-sided, like a Moebius band)",
+            *face as u64 + 1
+        ),
+        PrepareProblem::PinchedBoundary { vertex } => format!(
+            "two holes of the skin meet at vertex {}; they cannot be capped apart",
+            *vertex as u64 + 1
+        ),
+        PrepareProblem::CapCrossesSurface { vertex } => format!(
+            "the cap of the hole at vertex {} would cross the skin",
+            *vertex as u64 + 1
+        ),
+        other => other.to_string(),
+    }
+    };
+    match &error.problems[..] {
+        [only] if error.more == 0 => problem(only),
+        problems => {
+            let listed: Vec<String> = problems
+                .iter()
+                .enumerate()
+                .map(|(k, p)| format!("{}) {}", k + 1, problem(p)))
+                .collect();
+            let more = if error.more > 0 {
+                format!("; and {} more", error.more)
+            } else {
+                String::new()
+            };
+            format!(
+                "{} problems; {}{more}",
+                problems.len() + error.more,
+                listed.join("; ")
+            )
+        }
+    }
 }
 
 /// The report's "preparation" entry: what was changed in the skin and the rig.
@@ -189,6 +237,11 @@ pub fn end_joints(rig: &Skeleton, list: &str, rig_path: &Path) -> Result<EndJoin
         extra_candidates: Vec::new(),
         joints,
     })
+}
+
+/// The reports' `density` entry, one shape in every report: `{"d_c", "d_b", "d_r"}`.
+pub fn density_json(options: &CageOptions) -> serde_json::Value {
+    json!({ "d_c": options.cross_section, "d_b": options.bone_sections, "d_r": options.rings })
 }
 
 /// `--sections layout|per-bone`.

@@ -619,7 +619,7 @@ fn report_json(
     json!({
         "template": template,
         "target": merged(target, json!({ "diagonal": d })),
-        "density": args.density,
+        "density": inputs::density(&args.density).ok().as_ref().map(inputs::density_json),
         "sections": args.sections,
         "part_match": r.part_match.iter().map(|m| json!({ "part": m.part.name(), "template_joints": m.template_joints,
                                                           "target_joints": m.target_joints })).collect::<Vec<_>>(),
