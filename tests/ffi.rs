@@ -840,13 +840,6 @@ fn tetrahedron(offset: f64, first: u32) -> (Vec<f64>, Vec<u32>) {
 #[test]
 fn preparation_that_finds_no_body_or_several_or_a_moebius_band_gets_its_status() {
     let (one, one_triangles) = tetrahedron(0.0, 0);
-    let far_away = [5.0, 5.0, 5.0];
-    assert_eq!(
-        prepare_status(&one, &one_triangles, &far_away),
-        cagecast_status::CAGECAST_NO_BODY,
-        "{}",
-        last_error()
-    );
     let (two, two_triangles) = tetrahedron(3.0, 4);
     let both: Vec<f64> = one.iter().chain(&two).copied().collect();
     let triangles: Vec<u32> = one_triangles
@@ -854,6 +847,14 @@ fn preparation_that_finds_no_body_or_several_or_a_moebius_band_gets_its_status()
         .chain(&two_triangles)
         .copied()
         .collect();
+    // A single piece is always the body; of these two, neither holds the point.
+    let far_away = [5.0, 5.0, 5.0];
+    assert_eq!(
+        prepare_status(&both, &triangles, &far_away),
+        cagecast_status::CAGECAST_NO_BODY,
+        "{}",
+        last_error()
+    );
     let inside_each = [0.2, 0.2, 0.2, 3.2, 0.2, 0.2];
     assert_eq!(
         prepare_status(&both, &triangles, &inside_each),
