@@ -1,5 +1,8 @@
-"""Benchmark: one cage build against two builds on two Python threads at once (the GIL is
-released during library calls, so the two overlap). Prints wall times and their ratio.
+"""Benchmark: one cage build against two builds on two Python threads at once, and how fast
+the main Python thread runs while a build works on another thread (the GIL is released
+during library calls, so it runs at about its full rate). Prints wall times and ratios.
+A build already uses every core through the library's own threads, so on a machine with few
+cores two builds at once take about twice as long as one.
 
     python tests/python/bench_threads.py data/makehuman
 """
@@ -47,3 +50,24 @@ one = best_of(3, build)
 two = best_of(3, two_threads)
 print(f"one build + repair (12,12,6): {one:.3f} s; two on two threads at once: {two:.3f} s; "
       f"ratio {two / one:.2f}")
+
+
+def loop_rate(seconds):
+    count, started = 0, time.perf_counter()
+    while time.perf_counter() - started < seconds:
+        count += 1
+    return count / seconds
+
+
+alone = loop_rate(0.5)
+finished = threading.Event()
+worker = threading.Thread(target=lambda: (build(), finished.set()))
+started = time.perf_counter()
+worker.start()
+count = 0
+while not finished.is_set():
+    count += 1
+worker.join()
+rate = count / (time.perf_counter() - started)
+print(f"main thread's loop rate while a build runs on another thread: {rate / alone:.2f} of "
+      f"its rate alone (near 0 if the GIL were held)")

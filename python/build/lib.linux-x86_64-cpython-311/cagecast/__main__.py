@@ -30,21 +30,25 @@ def _density(text: str) -> CageOptions:
     return CageOptions.with_density(d_c, d_b, d_r)
 
 
-def _character(skin_path: Path, skeleton_path: Path):
+def _character(skin_path: Path, skeleton_path: Path, strict: bool = False):
+    """The polygons, prepared skin and rig of one character (as `cagecast` prepares it)."""
     polygons = read_obj(skin_path)
-    try:
-        skin = Mesh(polygons.positions, polygons.face_counts, polygons.face_indices)
-    except CagecastError as error:
-        raise CagecastError(error.status, error.status_name, f"{skin_path}: {error.message}") from None
     rig_file = read_skeleton_json(skeleton_path)
     try:
         rig = Skeleton(rig_file.positions, rig_file.parents, rig_file.names)
     except CagecastError as error:
         raise CagecastError(error.status, error.status_name, f"{skeleton_path}: {error.message}") from None
+    try:
+        skin = Mesh.prepare(polygons.positions, polygons.face_counts, polygons.face_indices,
+                            inside_points=rig_file.positions, strict=strict)
+    except CagecastError as error:
+        raise CagecastError(error.status, error.status_name, f"{skin_path}: {error.message}") from None
     return polygons, skin, rig
 
 
-def _end_joints(text: str) -> list[str]:
+def _end_joints(text: str, rig: Skeleton) -> list[str]:
+    if text.strip() == "auto":
+        return rig.auto_end_joints()
     return [name.strip() for name in text.split(",") if name.strip()]
 
 
@@ -77,8 +81,8 @@ def _cage_obj(cage: Cage, header: str) -> str:
 def run_cage(args) -> int:
     started = time.perf_counter()
     options = _density(args.density)
-    _, skin, rig = _character(args.skin, args.skeleton)
-    cage = Cage.build(skin, rig, _end_joints(args.end_joints), options)
+    _, skin, rig = _character(args.skin, args.skeleton, args.strict)
+    cage = Cage.build(skin, rig, _end_joints(args.end_joints, rig), options)
     report = {"cage": {"vertices": cage.vertex_count, "triangles": cage.triangle_count},
               "overshoot": cage.stats.as_dict()}
     if args.repair:
@@ -98,20 +102,21 @@ def run_cage(args) -> int:
 def run_retarget(args) -> int:
     started = time.perf_counter()
     options = _density(args.density)
-    template_polygons, template_skin, template_rig = _character(args.template_skin,
-                                                                args.template_skeleton)
-    _, target_skin, target_rig = _character(args.target_skin, args.target_skeleton)
+    template_polygons, template_skin, template_rig = _character(
+        args.template_skin, args.template_skeleton, args.strict)
+    _, target_skin, target_rig = _character(args.target_skin, args.target_skeleton, args.strict)
     embedded = [read_obj(path) for path in args.embed]
     names = [path.name for path in args.embed]
     if len(set(names)) != len(names):
         raise SystemExit("cagecast: error: two --embed files have the same name; their outputs "
                          "would overwrite each other")
-    ends = _end_joints(args.end_joints)
-    template_cage = Cage.build(template_skin, template_rig, ends, options)
-    target_cage = Cage.build(target_skin, target_rig, ends, options)
+    template_cage = Cage.build(template_skin, template_rig,
+                               _end_joints(args.end_joints, template_rig), options)
+    target_cage = Cage.build(target_skin, target_rig, _end_joints(args.end_joints, target_rig),
+                             options)
     report: dict = {"cage": {"vertices": template_cage.vertex_count,
                              "triangles": template_cage.triangle_count}}
-    if args.repair:
+    if not args.no_repair:
         template_report, target_report = Cage.repair_pair(template_cage, template_skin,
                                                           target_cage, target_skin)
         report["repair"] = {"template": template_report.as_dict(),
@@ -153,27 +158,34 @@ def parser() -> argparse.ArgumentParser:
     cage = commands.add_parser("cage", help="build the cage of one character")
     cage.add_argument("--skin", type=Path, required=True, help="closed OBJ skin")
     cage.add_argument("--skeleton", type=Path, required=True, help="skeleton/v1 JSON rig")
-    cage.add_argument("--end-joints", required=True, help="comma-separated end joints")
+    cage.add_argument("--end-joints", default="auto",
+                      help="comma-separated end joints, or auto (the default)")
     cage.add_argument("--density", default="8,8,4", help="d_c,d_b,d_r (default 8,8,4)")
     cage.add_argument("-o", "--output", type=Path, required=True, help="cage OBJ to write")
     cage.add_argument("--report", type=Path, help="JSON report to write")
     cage.add_argument("--repair", action="store_true", help="repair folds and intersections")
+    cage.add_argument("--strict", action="store_true",
+                      help="refuse a skin that needs preparation instead of preparing it")
     cage.set_defaults(run=run_cage)
     retarget = commands.add_parser("retarget", help="map a template's skin and embedded "
                                                     "geometry into a target character")
     for side in ("template", "target"):
         retarget.add_argument(f"--{side}-skin", type=Path, required=True)
         retarget.add_argument(f"--{side}-skeleton", type=Path, required=True)
-    retarget.add_argument("--end-joints", required=True)
+    retarget.add_argument("--end-joints", default="auto")
     retarget.add_argument("--density", default="8,8,4")
     retarget.add_argument("--embed", type=Path, action="append", default=[],
                           help="OBJ of geometry inside the template (repeatable)")
     retarget.add_argument("-o", "--output", type=Path, required=True, help="output folder")
     retarget.add_argument("--report", type=Path)
-    retarget.add_argument("--repair", action="store_true")
+    repair = retarget.add_mutually_exclusive_group()
+    repair.add_argument("--repair", action="store_true", help="repair both cages (the default)")
+    repair.add_argument("--no-repair", action="store_true", help="keep the cages as built")
     fit = retarget.add_mutually_exclusive_group()
     fit.add_argument("--skin-fit", type=float, default=DEFAULT_SKIN_FIT)
     fit.add_argument("--no-skin-fit", action="store_true")
+    retarget.add_argument("--strict", action="store_true",
+                          help="refuse skins that need preparation instead of preparing them")
     retarget.set_defaults(run=run_retarget)
     return main
 

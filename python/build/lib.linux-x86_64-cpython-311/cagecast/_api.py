@@ -146,20 +146,9 @@ def _fields_of(struct_name: str) -> list[str]:
 
 
 def _new_struct(struct_name: str):
-    """A struct filled by the library's defaults (``*_init`` or ``*_default``)."""
+    """A struct set up by the library (``cagecast_<struct>_init``: its defaults and size)."""
     pointer = ffi.new(f"struct {struct_name} *")
-    init = getattr(lib, f"{struct_name}_init", None)
-    if init is not None:
-        init(pointer)
-    else:
-        pointer[0] = getattr(lib, f"{struct_name}_default")()
-    return pointer
-
-
-def _empty_struct(struct_name: str):
-    pointer = ffi.new(f"struct {struct_name} *")
-    if "struct_size" in dict(ffi.typeof(f"struct {struct_name}").fields):
-        pointer.struct_size = ffi.sizeof(f"struct {struct_name}")
+    _raise_for(getattr(lib, f"{struct_name}_init")(pointer))
     return pointer
 
 
@@ -243,6 +232,36 @@ class Mesh:
         self._positions = points.copy()
 
     @classmethod
+    def prepare(cls, positions, face_counts, face_indices, inside_points=None,
+                strict: bool = False) -> "Mesh":
+        """A skin made ready for a cage as ``cagecast cage`` does (``cagecast_mesh_prepare``):
+        coinciding vertices welded, degenerate faces dropped, non-manifold edges split, faces
+        oriented outward, pieces that do not enclose ``inside_points`` (e.g. the joints) set
+        aside, holes capped. ``strict=True`` refuses what would need a change instead.
+        ``positions`` of the result are the input's (the caps exist only in the library)."""
+        points = _points(positions, "positions")
+        counts = _indices(face_counts, "face_counts")
+        indices = _indices(face_indices, "face_indices")
+        options = _new_struct("cagecast_prepare_options")
+        options.strict = strict
+        inside = None
+        if inside_points is not None:
+            inside = _points(inside_points, "inside points")
+            options.inside_points = _buffer(inside, "double")
+            options.inside_point_count = len(inside)
+        out = ffi.new("struct cagecast_mesh **")
+        report = ffi.new("struct cagecast_prepare_report **")
+        _call("cagecast_mesh_prepare", _buffer(points, "double"), len(points),
+              _buffer(counts, "uint32_t"), len(counts), _buffer(indices, "uint32_t"),
+              len(indices), options, out, report)
+        lib.cagecast_prepare_report_free(report[0])
+        mesh = cls.__new__(cls)
+        mesh._handle = ffi.gc(out[0], lib.cagecast_mesh_free)
+        mesh._positions = points.copy()
+        del inside
+        return mesh
+
+    @classmethod
     def from_triangles(cls, positions, triangles) -> "Mesh":
         triangles = _indices(triangles, "triangles")
         return cls(positions, np.full(len(triangles) // 3, 3, dtype=np.uint32), triangles)
@@ -289,6 +308,14 @@ class Skeleton:
     @property
     def joint_count(self) -> int:
         return int(lib.cagecast_skeleton_joint_count(self._handle))
+
+    def auto_end_joints(self) -> list[str]:
+        """The wrists, ankles and head, found from the joint names of the common conventions or
+        from the rig's structure (what ``--end-joints auto`` picks)."""
+        joints = ffi.new("uint32_t[]", 16)
+        count = ffi.new("size_t *")
+        _call("cagecast_skeleton_find_end_joints", self._handle, joints, 16, count)
+        return [self.names[joints[i]] for i in range(count[0])]
 
     def find_joint(self, name: str) -> int:
         """Index of the joint called ``name``; raises :class:`CagecastError` when there is none."""
@@ -346,7 +373,7 @@ class Cage:
 
     @property
     def stats(self) -> CageStats:
-        out = _empty_struct("cagecast_cage_stats")
+        out = _new_struct("cagecast_cage_stats")
         _call("cagecast_cage_get_stats", self._handle, out)
         return _record(CageStats, out, "cagecast_cage_stats")
 
@@ -355,7 +382,7 @@ class Cage:
         """Repairs this cage's folds and self-intersections on ``skin``'s sphere map, in
         place. Raises :class:`CagecastError` when the repair cannot finish clean."""
         bridge = _Progress(progress)
-        report = _empty_struct("cagecast_repair_report")
+        report = _new_struct("cagecast_repair_report")
         _call("cagecast_cage_repair", self._handle, skin._handle,
               options._pointer if options is not None else ffi.NULL, bridge.c_callback,
               ffi.NULL, report, progress=bridge)
@@ -368,7 +395,7 @@ class Cage:
         """Repairs a template and a target cage together, so that they keep corresponding
         vertices (what ``cagecast retarget --repair`` does)."""
         bridge = _Progress(progress)
-        reports = [_empty_struct("cagecast_repair_report") for _ in range(2)]
+        reports = [_new_struct("cagecast_repair_report") for _ in range(2)]
         _call("cagecast_cage_repair_pair", template_cage._handle, template_skin._handle,
               target_cage._handle, target_skin._handle,
               options._pointer if options is not None else ffi.NULL, bridge.c_callback,
@@ -413,7 +440,7 @@ def map_points(template_cage: Cage, target_cage: Cage, points,
     array = _points(points, "points")
     bridge = _Progress(progress)
     out = np.empty_like(array)
-    _call("cagecast_map_points", template_cage._handle, target_cage._handle,
+    _call("cagecast_cage_map_points", template_cage._handle, target_cage._handle,
           _buffer(array, "double"), len(array), bridge.c_callback, ffi.NULL,
           _buffer(out, "double"), out.size, progress=bridge)
     return out
@@ -429,8 +456,8 @@ def skin_fit(target_skin: Mesh, mapped_skin, points,
     skin_points = _points(mapped_skin, "mapped skin")
     array = _points(points, "points")
     out = np.empty_like(array)
-    report = _empty_struct("cagecast_skin_fit_report")
-    _call("cagecast_skin_fit", target_skin._handle, _buffer(skin_points, "double"),
+    report = _new_struct("cagecast_skin_fit_report")
+    _call("cagecast_mesh_fit_points", target_skin._handle, _buffer(skin_points, "double"),
           len(skin_points), float(radius), _buffer(array, "double"), len(array),
           _buffer(out, "double"), out.size, report)
     return out, _record(SkinFitReport, report, "cagecast_skin_fit_report")
@@ -441,7 +468,7 @@ def measure_distance(points, surface: Mesh,
     """Distances from ``points`` to the nearest points of ``surface``."""
     array = _points(points, "points")
     bridge = _Progress(progress)
-    out = _empty_struct("cagecast_distance_stats")
-    _call("cagecast_measure_distance", _buffer(array, "double"), len(array), surface._handle,
-          bridge.c_callback, ffi.NULL, out, progress=bridge)
+    out = _new_struct("cagecast_distance_stats")
+    _call("cagecast_mesh_measure_distance", surface._handle, _buffer(array, "double"),
+          len(array), bridge.c_callback, ffi.NULL, out, progress=bridge)
     return _record(DistanceStats, out, "cagecast_distance_stats")

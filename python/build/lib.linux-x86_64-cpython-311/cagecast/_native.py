@@ -21,24 +21,45 @@ import cffi
 _PACKAGE_LIB = Path(__file__).resolve().parent / "_lib"
 
 
+def _condition(expression: str) -> bool:
+    """Value of an `#if` condition for a C99 compiler (``__cplusplus`` undefined,
+    ``__STDC_VERSION__`` 199901), the only macros the header's conditions test."""
+    expression = re.sub(r"defined\s*\(\s*__cplusplus\s*\)", "0", expression)
+    expression = expression.replace("__cplusplus", "0").replace("__STDC_VERSION__", "199901")
+    expression = re.sub(r"(\d+)L\b", r"\1", expression)
+    expression = expression.replace("||", " or ").replace("&&", " and ")
+    expression = re.sub(r"!(?!=)", " not ", expression)
+    if not re.fullmatch(r"[\d\s()<>=!orandt]*", expression):
+        raise ImportError(f"cagecast: unexpected #if condition in the header: {expression}")
+    return bool(eval(expression))  # digits, comparisons and boolean words only (checked above)
+
+
 def _strip_header(text: str) -> str:
-    """The header as cffi's parser accepts it: no comments, no preprocessor lines, no
-    C++ guards, and enum constants kept (cffi reads them from the enum itself)."""
+    """The header as cffi's parser takes it: comments and preprocessor lines removed, and of
+    each `#if`/`#ifdef`/`#ifndef` block the branch a C99 compiler would read."""
     text = re.sub(r"/\*.*?\*/", "", text, flags=re.S)
     text = re.sub(r"//[^\n]*", "", text)
-    lines = []
-    skip_cpp = 0
+    lines, active, defined = [], [True], set()
     for line in text.splitlines():
-        stripped = line.strip()
-        if stripped.startswith("#"):
-            if stripped.startswith("#ifdef __cplusplus"):
-                skip_cpp = 1
-            elif stripped.startswith("#endif") and skip_cpp:
-                skip_cpp = 0
+        directive = line.strip()
+        if directive.startswith("#"):
+            words = directive[1:].split(None, 1) + [""]
+            keyword, rest = words[0], words[1].strip()
+            if keyword == "define" and active[-1]:
+                defined.add(rest.split("(")[0].split()[0])
+            elif keyword == "if":
+                active.append(active[-1] and _condition(rest))
+            elif keyword == "ifdef":
+                active.append(active[-1] and rest in defined)
+            elif keyword == "ifndef":
+                active.append(active[-1] and rest not in defined)
+            elif keyword == "else":
+                active[-1] = active[-2] and not active[-1]
+            elif keyword == "endif":
+                active.pop()
             continue
-        if skip_cpp:
-            continue
-        lines.append(line)
+        if active[-1]:
+            lines.append(line)
     return "\n".join(lines)
 
 
@@ -105,3 +126,8 @@ def _load():
 
 
 ffi, lib, macros, library_path = _load()
+
+_header_version = (macros["CAGECAST_VERSION_MAJOR"] * 1000000
+                   + macros["CAGECAST_VERSION_MINOR"] * 1000 + macros["CAGECAST_VERSION_PATCH"])
+if lib.cagecast_version_check(_header_version) != 0:
+    raise ImportError("cagecast: " + ffi.string(lib.cagecast_last_error()).decode("utf-8", "replace"))

@@ -1,16 +1,38 @@
 /*
- * cagecast: skeleton-driven deformation cages, cage repair and mean value coordinate
- * retargeting for humanoid characters.
+ * cagecast 1.x: skeleton-driven deformation cages, cage repair and mean value coordinate
+ * retargeting for humanoid characters. The C API takes arrays (positions, faces, joints),
+ * never file names.
  *
- * Conventions of every call:
+ * ABI policy (see README "C API"):
+ * - The shared library's SONAME is libcagecast.so.MAJOR (libcagecast.so.1). Within a major
+ *   version the ABI only grows: minor releases add calls, statuses and fields at the end of
+ *   structs that carry a struct_size; no call, field or status code changes or goes away.
+ *   A break takes a new major version and SONAME (while the version was 0.x, each minor
+ *   version had its own SONAME).
+ * - A host checks at load time, before any other call, that the library it got serves the
+ *   header it was compiled against:
+ *       if (CAGECAST_VERSION_CHECK() != CAGECAST_OK) refuse to load, print cagecast_last_error();
+ *   (same major, library minor >= header minor).
+ * - Option and report structs start with uint32_t struct_size; set them up with their
+ *   cagecast_<struct>_init() call, which writes the defaults (or zeros) and the size. A call
+ *   given a struct of another size returns CAGECAST_INVALID_ARGUMENT and writes nothing.
+ * - cagecast_status is a fixed-width int32_t; codes are never renumbered or reused.
+ * - Every name is prefixed cagecast_ / CAGECAST_; calls read cagecast_<object>_<verb>.
+ *
+ * Conventions of every call (each function's comment lists its statuses, the ownership of
+ * its pointers, aliasing rules and thread safety):
  * - Fallible calls return a cagecast_status; CAGECAST_OK is 0. On failure
  *   cagecast_last_error() returns a message naming the offending element (the face, vertex,
- *   edge or joint) on the calling thread, and out-parameters are left untouched.
+ *   edge or joint; indices are 0-based) on the calling thread, and out-parameters are left
+ *   untouched.
  * - Objects are opaque handles created by *_create / *_build and freed by the matching *_free
  *   (NULL is accepted by every *_free). The caller owns what a create/build returns.
  * - Inputs are copied or only read during the call; the caller keeps ownership of its arrays.
- * - Arrays of points are xyz triples of doubles; counts are in elements, not bytes.
- * - Handles are immutable after creation and safe to read from any number of threads.
+ * - Arrays of points are xyz triples of doubles; counts and capacities are in elements
+ *   (doubles, indices), never bytes.
+ * - Meshes, skeletons and bindings are immutable after creation and safe to use from any
+ *   number of threads. Cages are too, except that cagecast_cage_repair and
+ *   cagecast_cage_repair_pair change a cage in place and need it to themselves.
  *   Progress callbacks may be called from worker threads, concurrently.
  * - No call panics, aborts or throws across this boundary; an internal error is reported as
  *   CAGECAST_INTERNAL_ERROR.
@@ -25,33 +47,35 @@
 #include <stddef.h>
 #include <stdint.h>
 
-// Major version of the library and header.
-#define CAGECAST_VERSION_MAJOR 0
+/* Checks the loaded library against the header it was compiled with; see cagecast_version_check. */
+#define CAGECAST_VERSION_CHECK() cagecast_version_check(CAGECAST_VERSION_NUMBER)
 
-// Minor version of the library and header.
-#define CAGECAST_VERSION_MINOR 2
+// Major version of the library and header. A new major version may break the ABI; the
+// shared library's SONAME is `libcagecast.so.<major>`.
+#define CAGECAST_VERSION_MAJOR 1
+
+// Minor version of the library and header. A minor release only adds (calls, statuses,
+// struct fields at the end of a struct that carries `struct_size`).
+#define CAGECAST_VERSION_MINOR 0
 
 // Patch version of the library and header.
 #define CAGECAST_VERSION_PATCH 0
+
+// The header's version as one number, `MAJOR * 1000000 + MINOR * 1000 + PATCH` (1.0.0 is
+// 1000000); compare with `cagecast_version_number()` or pass to `cagecast_version_check`.
+#define CAGECAST_VERSION_NUMBER (((CAGECAST_VERSION_MAJOR * 1000000) + (CAGECAST_VERSION_MINOR * 1000)) + CAGECAST_VERSION_PATCH)
 
 // The radius the retarget command uses, as a fraction of the target skin's bounding-box
 // diagonal.
 #define CAGECAST_SKIN_FIT_DEFAULT_RADIUS 0.02
 
-// A point closer than this fraction of the cage's bounding box diagonal to a cage vertex
-// gets that vertex's weight 1.
-#define VERTEX_SNAP_TOLERANCE 1e-12
-
-// A point closer than this fraction of the cage diagonal to the plane of a triangle, and
-// projecting inside it, gets that triangle's barycentric coordinates.
-#define FACE_SNAP_TOLERANCE 1e-12
-
-// Face samples per Metro measure (vertices are sampled too), as in the independent checks.
-#define FIT_FACE_SAMPLES 200000
-
 // Result of every fallible cagecast call. `CAGECAST_OK` is 0; every other code has a
 // message from `cagecast_last_error()` on the calling thread that names the offending element.
-typedef enum cagecast_status {
+enum cagecast_status
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : int32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
   CAGECAST_OK = 0,
   // A required pointer argument was NULL.
   CAGECAST_NULL_ARGUMENT = 1,
@@ -59,6 +83,11 @@ typedef enum cagecast_status {
   CAGECAST_INVALID_ARGUMENT = 2,
   // An output buffer is smaller than the documented size.
   CAGECAST_BUFFER_TOO_SMALL = 3,
+  // The loaded library is not compatible with the header the host was compiled against
+  // (`cagecast_version_check`): another major version, or an older minor one.
+  CAGECAST_VERSION_MISMATCH = 4,
+  // No joint of the skeleton has the name asked for (`cagecast_skeleton_find_joint`).
+  CAGECAST_JOINT_NOT_FOUND = 5,
   // The mesh has no faces, or face counts and indices disagree, or a face has < 3 corners.
   CAGECAST_MALFORMED_MESH = 10,
   // A face uses a vertex index past the end of the positions.
@@ -75,6 +104,11 @@ typedef enum cagecast_status {
   CAGECAST_INCONSISTENT_ORIENTATION = 16,
   // The surface has more than one connected piece.
   CAGECAST_DISCONNECTED_SURFACE = 17,
+  // Preparation: no piece of the skin encloses the cage skeleton's joints.
+  CAGECAST_NO_BODY = 18,
+  // Preparation: a hole cannot be closed (its cap would cross the skin, or two holes
+  // meet at a vertex).
+  CAGECAST_HOLE_NOT_CLOSABLE = 19,
   // The skeleton's joint arrays are empty, of different lengths, or not finite.
   CAGECAST_MALFORMED_SKELETON = 30,
   // A parent index is neither -1 nor a joint index.
@@ -88,6 +122,9 @@ typedef enum cagecast_status {
   // The end joints do not describe a branching cage skeleton (duplicates, one on another's
   // path, the root, fewer than one junction).
   CAGECAST_BAD_END_JOINTS = 35,
+  // A retarget's template and target bodies have different parts (a tail or an arm on one
+  // side only); the message names the part and its joints.
+  CAGECAST_BODIES_DIFFER = 36,
   // A joint of the cage skeleton lies outside the skin.
   CAGECAST_JOINT_OUTSIDE_SKIN = 40,
   // A cage ray found no skin: the skin does not enclose the skeleton there.
@@ -106,22 +143,65 @@ typedef enum cagecast_status {
   CAGECAST_MALFORMED_CAGE = 63,
   // Mean value weights are undefined at a point (far beyond f64 range from the cage).
   CAGECAST_WEIGHTS_UNDEFINED = 64,
+  // A cage handed in by the host has boundary edges (it must be closed).
+  CAGECAST_HOST_CAGE_OPEN = 65,
+  // An edge of a cage handed in by the host is shared by more than two triangles.
+  CAGECAST_HOST_CAGE_NON_MANIFOLD = 66,
+  // Neighbouring triangles of a cage handed in by the host disagree in orientation.
+  CAGECAST_HOST_CAGE_INCONSISTENT_ORIENTATION = 67,
+  // A cage handed in by the host is consistently oriented but inside out (its triangles
+  // face inward: negative enclosed volume); reverse every triangle.
+  CAGECAST_HOST_CAGE_INSIDE_OUT = 68,
+  // Preparation: several pieces of the skin each enclose part of the cage skeleton.
+  CAGECAST_SEVERAL_BODIES = 70,
+  // Preparation: a piece of the skin is one-sided (a Moebius band) and cannot be oriented.
+  CAGECAST_NON_ORIENTABLE_SURFACE = 71,
   // The progress callback returned false; no output was produced.
   CAGECAST_CANCELLED = 90,
   // An internal error was caught at the API boundary; please report it with the input.
   CAGECAST_INTERNAL_ERROR = 99,
-} cagecast_status;
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum cagecast_status cagecast_status;
+#else
+typedef int32_t cagecast_status;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
 
-// Stored mean value weights (computed in f64, stored as f32: one row of cage-vertex weights per point). Immutable;
-// thread-safe to deform from any number of threads at once.
+// Body part codes written by `cagecast_cage_copy_vertex_parts` and
+// `cagecast_cage_copy_joint_parts`.
+typedef enum cagecast_part {
+  CAGECAST_PART_PELVIS = 0,
+  CAGECAST_PART_CHEST = 1,
+  CAGECAST_PART_SPINE = 2,
+  // The neck and the head.
+  CAGECAST_PART_NECK = 3,
+  CAGECAST_PART_LEFT_ARM = 4,
+  CAGECAST_PART_RIGHT_ARM = 5,
+  CAGECAST_PART_LEFT_LEG = 6,
+  CAGECAST_PART_RIGHT_LEG = 7,
+  // A limb beyond the humanoid parts (a tail, an extra arm) or a further junction.
+  CAGECAST_PART_EXTRA = 8,
+  // A rig joint that is not on the cage skeleton (fingers, toes, face bones).
+  CAGECAST_PART_NONE = 255,
+} cagecast_part;
+
+// Stored mean value weights (computed in f64, stored as f32: one row of cage-vertex weights
+// per point). Immutable once created; any number of threads may deform with it at once.
 typedef struct cagecast_binding cagecast_binding;
 
-// A built cage: positions, triangles and the provenance of each vertex. Immutable;
-// thread-safe to read from any number of threads.
+// A built cage: positions, triangles and the provenance of each vertex. Any number of
+// threads may read a cage at once; `cagecast_cage_repair` and `cagecast_cage_repair_pair`
+// change it in place and need it to themselves.
 typedef struct cagecast_cage cagecast_cage;
 
-// An immutable, validated closed surface. Thread-safe to read from any number of threads.
+// An immutable, validated closed surface. Any number of threads may use a mesh at once (the
+// spherical parameterization a repair caches in it is computed once, under a lock).
 typedef struct cagecast_mesh cagecast_mesh;
+
+// What `cagecast_mesh_prepare` changed. Immutable; thread-safe to read from any thread.
+typedef struct cagecast_prepare_report cagecast_prepare_report;
 
 // An immutable, validated joint hierarchy. Thread-safe to read from any number of threads.
 typedef struct cagecast_skeleton cagecast_skeleton;
@@ -132,8 +212,11 @@ typedef struct cagecast_skeleton cagecast_skeleton;
 // `stage` is valid only during the call.
 typedef bool (*cagecast_progress_fn)(const char *stage, double fraction, void *user_data);
 
-// Cage densities and tuning; get defaults from `cagecast_cage_options_default()`.
+// Cage densities and tuning; set up with `cagecast_cage_options_init()` (defaults and
+// `struct_size`), then change fields.
 typedef struct cagecast_cage_options {
+  // `sizeof(struct cagecast_cage_options)`, set by `cagecast_cage_options_init`.
+  uint32_t struct_size;
   // d_c: vertices of each cross-section polygon; even, 4..64. Default 8.
   uint32_t cross_section;
   // d_b: intervals each bone is cut into by cross-sections; 1..64. Default 8.
@@ -146,10 +229,17 @@ typedef struct cagecast_cage_options {
   uint32_t overshoot_rays_per_ring;
   // Over-shooting fix: relative distance from the retry rays' median that marks an outlier. Default 0.3.
   double overshoot_distance_tolerance;
+  // How chains are cut into cross-sections: 0 (default) `d_b` intervals per canonical body
+  // segment, so rigs of the same body that differ in names, joint order and joints inside
+  // a segment share connectivity; 1 the paper's `d_b` intervals per bone. Other values
+  // are CAGECAST_INVALID_ARGUMENT. (Since 0.3.)
+  uint32_t sections;
 } cagecast_cage_options;
 
-// Counts from the construction.
+// Counts from the construction; set up with `cagecast_cage_stats_init()`.
 typedef struct cagecast_cage_stats {
+  // `sizeof(struct cagecast_cage_stats)`, set by `cagecast_cage_stats_init`.
+  uint32_t struct_size;
   size_t vertex_count;
   size_t triangle_count;
   size_t rays_cast;
@@ -157,12 +247,15 @@ typedef struct cagecast_cage_stats {
   size_t rays_replaced;
   // Vertices where no ray met the over-shooting criterion.
   size_t unresolved;
-  // Section vertices moved on along their ray out of a cavity of the skin (a mouth). (Since 0.2.)
+  // Section vertices moved on along their ray out of a cavity of the skin (a mouth).
   size_t rays_through_cavities;
 } cagecast_cage_stats;
 
-// Distance figures; the `_percent` fields are % of the surface's bounding-box diagonal.
+// Distance figures; the `_percent` fields are % of the surface's bounding-box diagonal. Set
+// up with `cagecast_distance_stats_init()`.
 typedef struct cagecast_distance_stats {
+  // `sizeof(struct cagecast_distance_stats)`, set by `cagecast_distance_stats_init`.
+  uint32_t struct_size;
   size_t count;
   double mean;
   double rms;
@@ -171,8 +264,62 @@ typedef struct cagecast_distance_stats {
   double max_percent;
 } cagecast_distance_stats;
 
-// Repair tuning; get defaults from `cagecast_repair_options_default()`.
+// Preparation options. Fill with `cagecast_prepare_options_init` (which sets `struct_size`
+// and the defaults), then change what you need.
+typedef struct cagecast_prepare_options {
+  // `sizeof(struct cagecast_prepare_options)`, set by the init function.
+  uint32_t struct_size;
+  // true: fix nothing; the mesh must pass the checks of `cagecast_mesh_create`. Default false.
+  bool strict;
+  // Most problems an error message lists, >= 1. Default 20.
+  uint32_t max_problems;
+  // Vertices closer than this fraction of the bounding-box diagonal are welded; 0 ..= 0.01.
+  // Default 1e-6.
+  double weld_tolerance;
+  // `inside_point_count` xyz triples the body must enclose: the cage skeleton's joint
+  // positions. Pieces that enclose none (eyeballs, eyelashes) are set aside. NULL with a
+  // count of 0: the piece with the largest enclosed volume is the body. Default NULL, 0.
+  const double *inside_points;
+  size_t inside_point_count;
+} cagecast_prepare_options;
+
+// Counts of what preparation changed.
+typedef struct cagecast_prepare_counts {
+  // `sizeof(struct cagecast_prepare_counts)`: set it before calling
+  // `cagecast_prepare_report_counts`.
+  uint32_t struct_size;
+  // true when the strict checks ran instead of preparation.
+  bool strict;
+  // true when every face was reversed at the end because the surface pointed inward.
+  bool turned_outward;
+  size_t input_vertices;
+  size_t input_faces;
+  // Vertices of the prepared mesh (cap centres included).
+  size_t prepared_vertices;
+  // Input vertices welded into another one.
+  size_t welded_vertices;
+  // Input faces dropped as degenerate.
+  size_t degenerate_faces;
+  // Edges shared by more than two faces, split into manifold sheets.
+  size_t non_manifold_edges;
+  // Input vertices copied because several fans met at them.
+  size_t split_vertices;
+  // Input faces flipped to agree with their neighbours.
+  size_t flipped_faces;
+  // Pieces set aside (they do not enclose the inside points).
+  size_t set_aside_parts;
+  // Holes closed with caps that exist only inside cagecast.
+  size_t holes_closed;
+  // Prepared polygons from this index on are caps (triangles; see
+  // `cagecast_mesh_copy_triangle_polygons`).
+  size_t first_cap_polygon;
+} cagecast_prepare_counts;
+
+// Repair tuning; set up with `cagecast_repair_options_init()` (defaults and `struct_size`),
+// then change fields.
 typedef struct cagecast_repair_options {
+  // `sizeof(struct cagecast_repair_options)`, set by `cagecast_repair_options_init`.
+  uint32_t struct_size;
   // k_A, weight of the degeneracy penalty; negative for the paper's 4 pi / N sum of face areas. Default -1.
   double k_area;
   // k_R, weight of the ray-deviation term; negative for the paper's mean face area. Default -1.
@@ -186,15 +333,17 @@ typedef struct cagecast_repair_options {
   // Seed of the candidate rays (results are deterministic for a seed). Default 0x5eed.
   uint64_t seed;
   // Steps per cage edge of the faces' patches on the sphere, 1..64 (1: the paper's geodesic
-  // triangle through the corners). Default 16. (Since 0.2.)
+  // triangle through the corners). Default 16.
   uint32_t patch_steps;
   // Stop as soon as no faces intersect in 3D and none is degenerate, even if sphere folds
-  // remain: faster. Default false: the folds are repaired too. (Since 0.2.)
+  // remain: faster. Default false: the folds are repaired too.
   bool stop_when_solid;
 } cagecast_repair_options;
 
-// What a repair found and did.
+// What a repair found and did; set up with `cagecast_repair_report_init()`.
 typedef struct cagecast_repair_report {
+  // `sizeof(struct cagecast_repair_report)`, set by `cagecast_repair_report_init`.
+  uint32_t struct_size;
   // Cage faces whose patch on the skin's sphere is inverted, before and after.
   size_t sphere_folds_before;
   size_t sphere_folds_after;
@@ -214,8 +363,10 @@ typedef struct cagecast_repair_report {
   double sphere_smallest_relative_area;
 } cagecast_repair_report;
 
-// What `cagecast_skin_fit` did.
+// What `cagecast_mesh_fit_points` did; set up with `cagecast_skin_fit_report_init()`.
 typedef struct cagecast_skin_fit_report {
+  // `sizeof(struct cagecast_skin_fit_report)`, set by `cagecast_skin_fit_report_init`.
+  uint32_t struct_size;
   // The radius used, in the target's units.
   double radius;
   // Points that moved, and the longest move (target units).
@@ -231,57 +382,210 @@ typedef struct cagecast_skin_fit_report {
 extern "C" {
 #endif // __cplusplus
 
-// The library version as "MAJOR.MINOR.PATCH". The string is static; do not free it.
+// The library version as "MAJOR.MINOR.PATCH".
+//
+// Statuses: none (cannot fail). Ownership: the string is static; do not free it.
+// Aliasing: none. Thread safety: callable from any thread at any time.
 const char *cagecast_version(void);
 
-// The message of the last failed call on this thread ("" after a successful call). The
-// string belongs to the library and stays valid until the next cagecast call on this thread.
+// The loaded library's version as one number, `MAJOR * 1000000 + MINOR * 1000 + PATCH`, to
+// compare with the header's `CAGECAST_VERSION_NUMBER` (see `cagecast_version_check`).
+//
+// Statuses: none (cannot fail). Ownership: no pointers. Aliasing: none. Thread safety:
+// callable from any thread at any time.
+uint32_t cagecast_version_number(void);
+
+// Checks that the loaded library can serve a host compiled against the header of version
+// `header_version` (pass `CAGECAST_VERSION_NUMBER`, or use `CAGECAST_VERSION_CHECK()`). A
+// host should call it once when it loads, before any other call, and refuse to run on
+// failure. Compatible means: the same major version, and a library minor version at least
+// the header's (a newer minor only adds). Under major version 0 the minor versions must be
+// equal.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_VERSION_MISMATCH` (the message names both versions).
+// Ownership: no pointers. Aliasing: none. Thread safety: callable from any thread.
+cagecast_status cagecast_version_check(uint32_t header_version);
+
+// The message of the last failed call on this thread ("" after a successful call).
+//
+// Statuses: none (cannot fail). Ownership: the string belongs to the library and stays
+// valid until the next cagecast call on this thread; do not free it. Aliasing: none.
+// Thread safety: each thread has its own message.
 const char *cagecast_last_error(void);
 
 // The name of a status code ("CAGECAST_OPEN_SURFACE"), or "unknown status" for a number that
-// is not a status. The string is static; do not free it.
+// is not a status.
+//
+// Statuses: none (cannot fail). Ownership: the string is static; do not free it.
+// Aliasing: none. Thread safety: callable from any thread at any time.
 const char *cagecast_status_name(int32_t status);
 
 // Binds `point_count` points (xyz triples) to `cage`: computes their mean value coordinates
 // (Ju, Schaefer and Warren 2005) in parallel. Points may lie outside the cage (weights stay
 // finite; some may be negative). Progress stage "bind", possibly from worker threads.
-// `out_binding` receives the binding (caller frees with `cagecast_binding_free`).
-// Errors: `CAGECAST_EMPTY_POINTS`, `CAGECAST_NON_FINITE_POINT`, `CAGECAST_CANCELLED`.
-// Memory: 4 * point_count * cage vertex count bytes (weights are stored as f32; see the mvc module).
-enum cagecast_status cagecast_binding_create(const struct cagecast_cage *cage,
-                                             const double *points,
-                                             size_t point_count,
-                                             cagecast_progress_fn progress,
-                                             void *user_data,
-                                             struct cagecast_binding **out_binding);
+// Memory: 4 * point_count * cage vertex count bytes (weights are stored as f32).
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`cage` or `out_binding` NULL, or
+// `points` NULL with a non-zero count); `CAGECAST_EMPTY_POINTS`; `CAGECAST_NON_FINITE_POINT`;
+// `CAGECAST_WEIGHTS_UNDEFINED` (a point too far from the cage for f64); `CAGECAST_CANCELLED`.
+// Ownership: the caller owns the new binding (`*out_binding`, written only on success) and
+// frees it with `cagecast_binding_free`; it keeps no reference to `cage` or `points`.
+// Aliasing: none (inputs are read-only). Thread safety: thread-safe, except during a repair
+// of the same cage.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_binding_create(const struct cagecast_cage *cage,
+                                        const double *points,
+                                        size_t point_count,
+                                        cagecast_progress_fn progress,
+                                        void *user_data,
+                                        struct cagecast_binding **out_binding);
 
-// Frees a binding. NULL is accepted and ignored.
+// Binds `point_count` points (xyz triples) to a cage the host supplies (e.g. a TD's own
+// hand-built cage): `vertex_count` positions (xyz triples) and `triangle_count` triangles
+// (3 zero-based vertex indices each, counter-clockwise seen from outside). The cage is
+// validated first as a closed, manifold, consistently and outward oriented surface; then
+// the binding is computed exactly as `cagecast_binding_create` computes it for a built cage
+// with these positions and triangles (the same weights, bit for bit). Deform it with
+// `cagecast_binding_deform_positions` (the host's animated positions, same vertex order), or
+// with `cagecast_binding_deform` and a cage of the same triangles. Progress stage "bind".
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`out_binding` NULL, or an array NULL
+// with a non-zero count); `CAGECAST_INVALID_ARGUMENT` (a count too large to address);
+// `CAGECAST_MALFORMED_CAGE` (no triangles, an index past the positions, a non-finite
+// position, a degenerate triangle, several pieces); `CAGECAST_HOST_CAGE_OPEN`;
+// `CAGECAST_HOST_CAGE_NON_MANIFOLD`; `CAGECAST_HOST_CAGE_INCONSISTENT_ORIENTATION`;
+// `CAGECAST_HOST_CAGE_INSIDE_OUT`; `CAGECAST_EMPTY_POINTS`; `CAGECAST_NON_FINITE_POINT`;
+// `CAGECAST_WEIGHTS_UNDEFINED`; `CAGECAST_CANCELLED`. The messages name the offending
+// triangle, edge or vertex (0-based).
+// Ownership: the arrays are only read during the call; the caller owns the new binding
+// (`*out_binding`, written only on success) and frees it with `cagecast_binding_free`.
+// Aliasing: none (inputs are read-only). Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_binding_create_for_cage(const double *cage_positions,
+                                                 size_t vertex_count,
+                                                 const uint32_t *cage_triangles,
+                                                 size_t triangle_count,
+                                                 const double *points,
+                                                 size_t point_count,
+                                                 cagecast_progress_fn progress,
+                                                 void *user_data,
+                                                 struct cagecast_binding **out_binding);
+
+// Number of vertices of the cage the points were bound to (0 for NULL): the length of each
+// row of `cagecast_binding_copy_weights`.
+//
+// Statuses: none (cannot fail). Ownership: borrows `binding` for the call. Aliasing: none.
+// Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+size_t cagecast_binding_cage_vertex_count(const struct cagecast_binding *binding);
+
+// Copies the weight rows of `index_count` bound points (`point_indices`, 0-based indices
+// into the bound points) into `out_weights`: row r holds the `n =
+// cagecast_binding_cage_vertex_count(binding)` weights of point `point_indices[r]`, one per
+// cage vertex, at `out_weights[r * n .. (r + 1) * n]`; `capacity` (in elements) must be at
+// least `index_count * n`. The rows are the weights deformation applies (stored as f32,
+// normalized in f64 here), so each row sums to 1 (to f64 rounding) and
+// `sum_i row[i] * cage_position[i]` is the deformed point.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`binding` or `out_weights` NULL, or
+// `point_indices` NULL with a non-zero count); `CAGECAST_INVALID_ARGUMENT` (an index past
+// the bound points; the message names it); `CAGECAST_BUFFER_TOO_SMALL`. Nothing is written
+// on failure.
+// Ownership: borrows `binding` and `point_indices`; `out_weights` is the caller's.
+// Aliasing: `out_weights` must not overlap `point_indices`. Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_binding_copy_weights(const struct cagecast_binding *binding,
+                                              const uint32_t *point_indices,
+                                              size_t index_count,
+                                              double *out_weights,
+                                              size_t capacity);
+
+// Frees a binding.
+//
+// Statuses: none (cannot fail). Ownership: takes back a binding from
+// `cagecast_binding_create`; NULL is accepted and ignored. Aliasing: none. Thread safety: no
+// other call may use the binding during or after this one.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 void cagecast_binding_free(struct cagecast_binding *binding);
 
 // Number of bound points (0 for NULL).
+//
+// Statuses: none (cannot fail). Ownership: borrows `binding` for the call. Aliasing: none.
+// Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 size_t cagecast_binding_point_count(const struct cagecast_binding *binding);
 
-// Moves the bound points with `target_cage`, which must have the bound cage's triangles
-// (`CAGECAST_CONNECTIVITY_MISMATCH` otherwise). `out_points` must hold 3 * point_count
-// doubles (`capacity` in doubles); written only on success.
-enum cagecast_status cagecast_binding_deform(const struct cagecast_binding *binding,
-                                             const struct cagecast_cage *target_cage,
-                                             double *out_points,
-                                             size_t capacity);
+// Moves the bound points with `target_cage`, which must have the bound cage's triangles.
+// `out_points` must hold 3 * point_count doubles (`capacity` in elements); written only on
+// success.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`binding`, `target_cage` or
+// `out_points` NULL); `CAGECAST_CONNECTIVITY_MISMATCH` (other vertex count or triangles);
+// `CAGECAST_BUFFER_TOO_SMALL`. Ownership: borrows the handles for the call; `out_points` is
+// the caller's. Aliasing: none. Thread safety: thread-safe, except during a repair of
+// `target_cage`.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_binding_deform(const struct cagecast_binding *binding,
+                                        const struct cagecast_cage *target_cage,
+                                        double *out_points,
+                                        size_t capacity);
 
 // Moves the bound points with raw cage positions (`cage_vertex_count` xyz triples, the bound
-// cage's vertex order; `CAGECAST_CONNECTIVITY_MISMATCH` when the count differs), e.g. a cage
-// animated in the host. `out_points` as in `cagecast_binding_deform`.
-enum cagecast_status cagecast_binding_deform_positions(const struct cagecast_binding *binding,
-                                                       const double *cage_positions,
-                                                       size_t cage_vertex_count,
-                                                       double *out_points,
-                                                       size_t capacity);
+// cage's vertex order), e.g. a cage animated in the host. `out_points` as in
+// `cagecast_binding_deform`.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`binding` or `out_points` NULL, or
+// `cage_positions` NULL with a non-zero count); `CAGECAST_CONNECTIVITY_MISMATCH` (the count
+// differs from the bound cage's); `CAGECAST_MALFORMED_CAGE` (a NaN or infinite position);
+// `CAGECAST_BUFFER_TOO_SMALL`. Ownership: borrows everything for the call. Aliasing:
+// `out_points` must not overlap `cage_positions`. Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_binding_deform_positions(const struct cagecast_binding *binding,
+                                                  const double *cage_positions,
+                                                  size_t cage_vertex_count,
+                                                  double *out_points,
+                                                  size_t capacity);
 
 // One-shot map of `point_count` points from `template_cage` into `target_cage` (same
 // triangles) without storing weights: memory stays small for any number of points. The
-// result equals bind + deform bit for bit. Progress stage "map".
-enum cagecast_status cagecast_map_points(const struct cagecast_cage *template_cage,
+// result equals bind + deform bit for bit. Progress stage "map". `out_points` holds
+// `capacity` doubles, at least 3 * point_count.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (a cage or `out_points` NULL, or `points`
+// NULL with a non-zero count); `CAGECAST_BUFFER_TOO_SMALL`; `CAGECAST_CONNECTIVITY_MISMATCH`;
+// `CAGECAST_EMPTY_POINTS`; `CAGECAST_NON_FINITE_POINT`; `CAGECAST_WEIGHTS_UNDEFINED`;
+// `CAGECAST_CANCELLED`. Ownership: borrows everything for the call. Aliasing: `out_points`
+// may be `points` (the points are copied first). Thread safety: thread-safe, except during a
+// repair of either cage.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_cage_map_points(const struct cagecast_cage *template_cage,
                                          const struct cagecast_cage *target_cage,
                                          const double *points,
                                          size_t point_count,
@@ -290,72 +594,222 @@ enum cagecast_status cagecast_map_points(const struct cagecast_cage *template_ca
                                          double *out_points,
                                          size_t capacity);
 
-// The default options: densities (8, 8, 4), the paper's working choice.
-struct cagecast_cage_options cagecast_cage_options_default(void);
+// Fills `options` with the defaults (densities (8, 8, 4), the paper's working choice) and
+// its `struct_size`.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`options` NULL). Ownership: `options`
+// is the caller's. Aliasing: none. Thread safety: callable from any thread.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_cage_options_init(struct cagecast_cage_options *options);
+
+// Fills `stats` with zeros and its `struct_size`, ready for `cagecast_cage_get_stats`.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`stats` NULL). Ownership: `stats` is
+// the caller's. Aliasing: none. Thread safety: callable from any thread.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_cage_stats_init(struct cagecast_cage_stats *stats);
 
 // Builds the cage of `skin` around `skeleton`.
 //
 // - `end_joints`: `end_joint_count` joint indices where the cage is capped (e.g. wrists,
 //   ankles, head); the cage skeleton is the union of the paths from the root to them.
-// - `options`: NULL for the defaults.
+// - `options`: NULL for the defaults, else set up by `cagecast_cage_options_init`.
 // - `progress`, `user_data`: optional callback (NULL for none), called with stage "cage";
 //   may be called from worker threads; returning false cancels with `CAGECAST_CANCELLED`.
-// - `out_cage`: receives the cage; the caller owns it and frees it with `cagecast_cage_free`.
-//   Untouched on failure.
+// - `out_cage`: receives the cage. Untouched on failure.
 //
 // The same skeleton structure and options give the same triangles on every character.
-// `skin` and `skeleton` are only read during the call. Thread-safe.
-enum cagecast_status cagecast_cage_build(const struct cagecast_mesh *skin,
-                                         const struct cagecast_skeleton *skeleton,
-                                         const uint32_t *end_joints,
-                                         size_t end_joint_count,
-                                         const struct cagecast_cage_options *options,
-                                         cagecast_progress_fn progress,
-                                         void *user_data,
-                                         struct cagecast_cage **out_cage);
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`skin`, `skeleton` or `out_cage` NULL,
+// or `end_joints` NULL with a non-zero count); `CAGECAST_INVALID_ARGUMENT` (an option out of
+// range, or a wrong `options->struct_size`); `CAGECAST_UNKNOWN_END_JOINT` (an end joint index
+// past the joints); `CAGECAST_BAD_END_JOINTS` (none, duplicates, the root, one on another's
+// path, no junction); `CAGECAST_JOINT_OUTSIDE_SKIN`; `CAGECAST_RAY_MISSED_SKIN`;
+// `CAGECAST_CANCELLED`.
+// Ownership: the caller owns the new cage and frees it with `cagecast_cage_free`; it does not
+// borrow `skin` or `skeleton`, which are only read during the call.
+// Aliasing: none (all inputs are read-only). Thread safety: thread-safe; any number of
+// builds may run at once on the same skin and skeleton.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_cage_build(const struct cagecast_mesh *skin,
+                                    const struct cagecast_skeleton *skeleton,
+                                    const uint32_t *end_joints,
+                                    size_t end_joint_count,
+                                    const struct cagecast_cage_options *options,
+                                    cagecast_progress_fn progress,
+                                    void *user_data,
+                                    struct cagecast_cage **out_cage);
 
-// Frees a cage. NULL is accepted and ignored.
+// Frees a cage.
+//
+// Statuses: none (cannot fail). Ownership: takes back a cage from `cagecast_cage_build`;
+// NULL is accepted and ignored. Aliasing: none. Thread safety: no other call may use the
+// cage during or after this one.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 void cagecast_cage_free(struct cagecast_cage *cage);
 
 // Number of cage vertices (0 for NULL).
+//
+// Statuses: none (cannot fail). Ownership: borrows `cage` for the call. Aliasing: none.
+// Thread safety: thread-safe, except during a repair of the same cage.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 size_t cagecast_cage_vertex_count(const struct cagecast_cage *cage);
 
 // Number of cage triangles (0 for NULL).
+//
+// Statuses: none (cannot fail). Ownership: borrows `cage` for the call. Aliasing: none.
+// Thread safety: thread-safe, except during a repair of the same cage.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 size_t cagecast_cage_triangle_count(const struct cagecast_cage *cage);
 
 // Copies the vertex positions as xyz triples into `out`, which must hold
-// `3 * cagecast_cage_vertex_count(cage)` doubles (`capacity` is its size in doubles).
-enum cagecast_status cagecast_cage_copy_positions(const struct cagecast_cage *cage,
-                                                  double *out,
-                                                  size_t capacity);
+// `3 * cagecast_cage_vertex_count(cage)` doubles (`capacity` is its size in elements).
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`cage` or `out` NULL);
+// `CAGECAST_BUFFER_TOO_SMALL`. Ownership: borrows `cage`; `out` is the caller's.
+// Aliasing: none. Thread safety: thread-safe, except during a repair of the same cage.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_cage_copy_positions(const struct cagecast_cage *cage,
+                                             double *out,
+                                             size_t capacity);
 
 // Copies the triangles (3 vertex indices each, counter-clockwise seen from outside) into
-// `out`, which must hold `3 * cagecast_cage_triangle_count(cage)` elements.
-enum cagecast_status cagecast_cage_copy_triangles(const struct cagecast_cage *cage,
-                                                  uint32_t *out,
-                                                  size_t capacity);
+// `out`, which must hold `3 * cagecast_cage_triangle_count(cage)` elements (`capacity`).
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`cage` or `out` NULL);
+// `CAGECAST_BUFFER_TOO_SMALL`. Ownership: borrows `cage`; `out` is the caller's.
+// Aliasing: none. Thread safety: thread-safe, except during a repair of the same cage.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_cage_copy_triangles(const struct cagecast_cage *cage,
+                                             uint32_t *out,
+                                             size_t capacity);
 
 // Copies each vertex's provenance. Each output may be NULL to skip it; otherwise, with
-// `n = cagecast_cage_vertex_count(cage)` and `capacity >= n`:
-// - `out_joints[i]`: the rig joint index the vertex's ray belongs to;
-// - `out_faces[i]`: the skin triangle it lies on (see `cagecast_mesh_copy_triangles`);
-// - `out_barycentrics[3 i .. 3 i + 3]`: its weights of that triangle's corners (3 n doubles).
-enum cagecast_status cagecast_cage_copy_sources(const struct cagecast_cage *cage,
-                                                uint32_t *out_joints,
-                                                uint32_t *out_faces,
-                                                double *out_barycentrics,
+// `n = cagecast_cage_vertex_count(cage)`, each holds its capacity in elements:
+// - `out_joints[i]` (`joints_capacity >= n`): the rig joint index the vertex's ray belongs to;
+// - `out_faces[i]` (`faces_capacity >= n`): the skin triangle it lies on (see
+//   `cagecast_mesh_copy_triangles`);
+// - `out_barycentrics[3 i .. 3 i + 3]` (`barycentrics_capacity >= 3 n`): its weights of that
+//   triangle's corners.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`cage` NULL);
+// `CAGECAST_BUFFER_TOO_SMALL` (any output short; then none is written). Ownership: borrows
+// `cage`; the outputs are the caller's. Aliasing: the outputs must not overlap. Thread
+// safety: thread-safe, except during a repair of the same cage.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_cage_copy_sources(const struct cagecast_cage *cage,
+                                           uint32_t *out_joints,
+                                           size_t joints_capacity,
+                                           uint32_t *out_faces,
+                                           size_t faces_capacity,
+                                           double *out_barycentrics,
+                                           size_t barycentrics_capacity);
+
+// Writes the construction counts to `out_stats`, set up by `cagecast_cage_stats_init`.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`cage` or `out_stats` NULL);
+// `CAGECAST_INVALID_ARGUMENT` (wrong `out_stats->struct_size`). Ownership: borrows `cage`;
+// `out_stats` is the caller's. Aliasing: none. Thread safety: thread-safe, except during a
+// repair of the same cage.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_cage_get_stats(const struct cagecast_cage *cage,
+                                        struct cagecast_cage_stats *out_stats);
+
+// Number of joints of the rig the cage was built from (0 for NULL): the size of
+// `cagecast_cage_copy_joint_parts`'s output.
+//
+// Statuses: none (returns a count). Ownership: borrows `cage`. Aliasing: none. Thread
+// safety: thread-safe.
+//
+// # Safety
+// `cage` is NULL or a live cage of this library.
+size_t cagecast_cage_joint_count(const struct cagecast_cage *cage);
+
+// Copies the body part (a `cagecast_part` code) of each cage vertex into `out`, which must
+// hold `cagecast_cage_vertex_count(cage)` elements (`capacity`, in elements).
+//
+// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT (`cage` or `out` NULL);
+// CAGECAST_BUFFER_TOO_SMALL. Ownership: `cage` is borrowed for the call; `out` is the
+// caller's, written only on success. Aliasing: `out` must not alias the cage. Thread
+// safety: thread-safe.
+//
+// # Safety
+// `cage` is NULL or a live cage of this library; `out` holds `capacity` elements.
+cagecast_status cagecast_cage_copy_vertex_parts(const struct cagecast_cage *cage,
+                                                uint32_t *out,
                                                 size_t capacity);
 
-// Writes the construction counts to `out_stats`.
-enum cagecast_status cagecast_cage_get_stats(const struct cagecast_cage *cage,
-                                             struct cagecast_cage_stats *out_stats);
+// Copies the body part (a `cagecast_part` code) of each joint of the rig the cage was built
+// from into `out` (0-based joint indices), which must hold `cagecast_cage_joint_count(cage)`
+// elements; joints off the cage skeleton get CAGECAST_PART_NONE.
+//
+// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT (`cage` or `out` NULL);
+// CAGECAST_BUFFER_TOO_SMALL. Ownership: `cage` is borrowed for the call; `out` is the
+// caller's, written only on success. Aliasing: `out` must not alias the cage. Thread
+// safety: thread-safe.
+//
+// # Safety
+// `cage` is NULL or a live cage of this library; `out` holds `capacity` elements.
+cagecast_status cagecast_cage_copy_joint_parts(const struct cagecast_cage *cage,
+                                               uint32_t *out,
+                                               size_t capacity);
+
+// Fills `stats` with zeros and its `struct_size`, ready for `cagecast_mesh_measure_distance`.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`stats` NULL). Ownership: `stats` is
+// the caller's. Aliasing: none. Thread safety: callable from any thread.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_distance_stats_init(struct cagecast_distance_stats *stats);
 
 // Distances from `point_count` points (xyz triples, e.g. surface samples or the vertices of a
 // mapped mesh) to the nearest point of `surface`. Progress stage "measure".
-// Errors: `CAGECAST_EMPTY_POINTS`, `CAGECAST_NON_FINITE_POINT`, `CAGECAST_CANCELLED`.
-enum cagecast_status cagecast_measure_distance(const double *points,
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`surface` or `out_stats` NULL, or
+// `points` NULL with a non-zero count); `CAGECAST_INVALID_ARGUMENT` (wrong
+// `out_stats->struct_size`, or a point with a coordinate beyond +-1e15: the message names
+// the 0-based point); `CAGECAST_EMPTY_POINTS`; `CAGECAST_NON_FINITE_POINT`;
+// `CAGECAST_CANCELLED`. Ownership: borrows `surface` and `points` for the call; `out_stats`
+// is the caller's, written only on success. Aliasing: none. Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_mesh_measure_distance(const struct cagecast_mesh *surface,
+                                               const double *points,
                                                size_t point_count,
-                                               const struct cagecast_mesh *surface,
                                                cagecast_progress_fn progress,
                                                void *user_data,
                                                struct cagecast_distance_stats *out_stats);
@@ -367,43 +821,238 @@ enum cagecast_status cagecast_measure_distance(const double *points,
 // - `face_counts`: `face_count` corner counts, each >= 3.
 // - `face_indices`: `index_count` zero-based vertex indices, face after face; `index_count`
 //   must equal the sum of `face_counts`.
-// - `out_mesh`: receives the new mesh on success; the caller owns it and frees it with
-//   `cagecast_mesh_free`. Untouched on failure.
+// - `out_mesh`: receives the new mesh on success. Untouched on failure.
 //
-// Fails with a status naming the problem (open surface, non-manifold edge, NaN vertex, index
-// out of range, degenerate face, inconsistent orientation, several pieces). Surfaces whose
-// faces all point inward are turned outward. Thread-safe.
-enum cagecast_status cagecast_mesh_create(const double *positions,
-                                          size_t vertex_count,
-                                          const uint32_t *face_counts,
-                                          size_t face_count,
-                                          const uint32_t *face_indices,
-                                          size_t index_count,
-                                          struct cagecast_mesh **out_mesh);
+// Surfaces whose faces all point inward are turned outward.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`out_mesh` NULL, or an array NULL with
+// a non-zero count); `CAGECAST_INVALID_ARGUMENT` (a count too large to address);
+// `CAGECAST_MALFORMED_MESH` (no faces, counts and indices disagree, a face with < 3
+// corners); `CAGECAST_INDEX_OUT_OF_RANGE`; `CAGECAST_NON_FINITE_VERTEX`;
+// `CAGECAST_DEGENERATE_FACE`; `CAGECAST_OPEN_SURFACE`; `CAGECAST_NON_MANIFOLD_EDGE`;
+// `CAGECAST_INCONSISTENT_ORIENTATION`; `CAGECAST_DISCONNECTED_SURFACE`.
+// Ownership: the arrays are copied; the caller owns the new mesh and frees it with
+// `cagecast_mesh_free`. Aliasing: none (inputs are read-only). Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_mesh_create(const double *positions,
+                                     size_t vertex_count,
+                                     const uint32_t *face_counts,
+                                     size_t face_count,
+                                     const uint32_t *face_indices,
+                                     size_t index_count,
+                                     struct cagecast_mesh **out_mesh);
 
-// Frees a mesh. NULL is accepted and ignored. Cages built from the mesh stay valid.
+// Frees a mesh. Cages built from the mesh stay valid.
+//
+// Statuses: none (cannot fail). Ownership: takes back a mesh from `cagecast_mesh_create`;
+// NULL is accepted and ignored. Aliasing: none. Thread safety: no other call may use the
+// mesh during or after this one.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 void cagecast_mesh_free(struct cagecast_mesh *mesh);
 
 // Number of vertex positions the mesh was created with (0 for NULL).
+//
+// Statuses: none (cannot fail). Ownership: borrows `mesh` for the call. Aliasing: none.
+// Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 size_t cagecast_mesh_vertex_count(const struct cagecast_mesh *mesh);
 
 // Number of triangles after triangulation (0 for NULL).
+//
+// Statuses: none (cannot fail). Ownership: borrows `mesh` for the call. Aliasing: none.
+// Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 size_t cagecast_mesh_triangle_count(const struct cagecast_mesh *mesh);
 
 // Copies the triangles (3 vertex indices each, outward-oriented) into `out`, which must hold
-// `3 * cagecast_mesh_triangle_count(mesh)` elements (`capacity` is its size in elements).
-// Triangle t came from input polygon `out_polygons[t]` when `out_polygons` is not NULL (it then
-// holds `triangle_count` elements).
-enum cagecast_status cagecast_mesh_copy_triangles(const struct cagecast_mesh *mesh,
-                                                  uint32_t *out,
-                                                  size_t capacity,
-                                                  uint32_t *out_polygons);
+// `3 * cagecast_mesh_triangle_count(mesh)` elements (`capacity`). Triangle t came from input
+// polygon `out_polygons[t]` when `out_polygons` is not NULL; it then holds
+// `polygons_capacity >= cagecast_mesh_triangle_count(mesh)` elements.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`mesh` or `out` NULL);
+// `CAGECAST_BUFFER_TOO_SMALL` (either output short; then neither is written). Ownership:
+// borrows `mesh`; the outputs are the caller's. Aliasing: the outputs must not overlap.
+// Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_mesh_copy_triangles(const struct cagecast_mesh *mesh,
+                                             uint32_t *out,
+                                             size_t capacity,
+                                             uint32_t *out_polygons,
+                                             size_t polygons_capacity);
 
 // Writes the number of handles of the closed surface (0 for a sphere-like skin) to `out_genus`.
-enum cagecast_status cagecast_mesh_genus(const struct cagecast_mesh *mesh, uint32_t *out_genus);
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`mesh` or `out_genus` NULL).
+// Ownership: borrows `mesh`; `out_genus` is the caller's. Aliasing: none. Thread safety:
+// thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_mesh_get_genus(const struct cagecast_mesh *mesh, uint32_t *out_genus);
 
-// The default repair options (the paper's weights).
-struct cagecast_repair_options cagecast_repair_options_default(void);
+// Sets `options` to the defaults and `options->struct_size` to its size.
+//
+// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT (`options` NULL). Ownership: `options` is
+// the caller's. Aliasing: none. Thread safety: callable from any thread.
+//
+// # Safety
+// `options` is NULL or points to writable memory for one `cagecast_prepare_options`.
+cagecast_status cagecast_prepare_options_init(struct cagecast_prepare_options *options);
+
+// Prepares a skin given as polygons (as for `cagecast_mesh_create`): welds coinciding
+// vertices, drops degenerate faces, splits non-manifold edges and vertices, orients faces
+// consistently and outward, sets aside pieces that do not enclose `options->inside_points`,
+// and closes holes with caps (which exist only in the prepared mesh).
+//
+// - `positions`, `face_counts`, `face_indices`: as for `cagecast_mesh_create`; copied.
+// - `options`: NULL for the defaults, else filled by `cagecast_prepare_options_init`;
+//   borrowed for the call (and `options->inside_points` with it).
+// - `out_mesh`: receives the prepared mesh; the caller frees it with `cagecast_mesh_free`.
+// - `out_report`: receives the report; the caller frees it with
+//   `cagecast_prepare_report_free`. Both are written only on success.
+//
+// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT; CAGECAST_INVALID_ARGUMENT (wrong
+// `struct_size`, tolerance or max_problems out of range); CAGECAST_MALFORMED_MESH,
+// CAGECAST_INDEX_OUT_OF_RANGE, CAGECAST_NON_FINITE_VERTEX (every such problem is listed in
+// the message, up to max_problems); CAGECAST_NO_BODY (no piece encloses the inside points);
+// CAGECAST_SEVERAL_BODIES (several pieces each enclose some); CAGECAST_HOLE_NOT_CLOSABLE (a
+// cap would cross the skin, or two holes meet at a vertex); CAGECAST_NON_ORIENTABLE_SURFACE;
+// CAGECAST_NON_MANIFOLD_EDGE (an edge the split could not resolve); CAGECAST_INTERNAL_ERROR.
+// With `strict`, the statuses of `cagecast_mesh_create`. Indices in messages are 0-based.
+// Ownership: the inputs are copied; the caller owns `*out_mesh` and `*out_report` (see
+// above). Aliasing: the input arrays may overlap each other; the outputs must not alias them.
+// Thread safety: thread-safe; the inputs may be shared with other readers.
+//
+// # Safety
+// Each array holds the number of elements its count gives; `options` is NULL or an
+// initialised `cagecast_prepare_options`; the out-pointers are writable.
+cagecast_status cagecast_mesh_prepare(const double *positions,
+                                      size_t vertex_count,
+                                      const uint32_t *face_counts,
+                                      size_t face_count,
+                                      const uint32_t *face_indices,
+                                      size_t index_count,
+                                      const struct cagecast_prepare_options *options,
+                                      struct cagecast_mesh **out_mesh,
+                                      struct cagecast_prepare_report **out_report);
+
+// Frees a report. NULL is accepted and ignored.
+//
+// Statuses: none (cannot fail). Ownership: takes back a report from
+// `cagecast_mesh_prepare`. Aliasing: the report must not be used afterwards. Thread safety:
+// no other thread may be using the report.
+//
+// # Safety
+// `report` is NULL or a report from `cagecast_mesh_prepare` not yet freed.
+void cagecast_prepare_report_free(struct cagecast_prepare_report *report);
+
+// Writes the report's counts into `counts`, whose `struct_size` the caller sets to
+// `sizeof(struct cagecast_prepare_counts)`.
+//
+// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT; CAGECAST_INVALID_ARGUMENT (wrong
+// `struct_size`; `counts` is then untouched). Ownership: `report` is borrowed; `counts` is
+// the caller's. Aliasing: none. Thread safety: thread-safe (the report is immutable).
+//
+// # Safety
+// `report` is NULL or a live report; `counts` is NULL or writable.
+cagecast_status cagecast_prepare_report_counts(const struct cagecast_prepare_report *report,
+                                               struct cagecast_prepare_counts *counts);
+
+// Copies, for every vertex of the prepared mesh, the input vertex it stands for (0-based;
+// UINT32_MAX for the centre of a cap). `out` must hold `prepared_vertices` elements
+// (`capacity`, counted in elements), else nothing is written.
+//
+// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT; CAGECAST_BUFFER_TOO_SMALL. Ownership:
+// `report` is borrowed; `out` is the caller's. Aliasing: none. Thread safety: thread-safe.
+//
+// # Safety
+// `report` is NULL or a live report; `out` holds `capacity` elements.
+cagecast_status cagecast_prepare_report_copy_vertex_source(const struct cagecast_prepare_report *report,
+                                                           uint32_t *out,
+                                                           size_t capacity);
+
+// Copies, for every input vertex, the prepared vertex it became (0-based; UINT32_MAX when
+// it is in a set-aside part, only in dropped faces, or in no face). `out` must hold
+// `input_vertices` elements, else nothing is written.
+//
+// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT; CAGECAST_BUFFER_TOO_SMALL. Ownership:
+// `report` is borrowed; `out` is the caller's. Aliasing: none. Thread safety: thread-safe.
+//
+// # Safety
+// `report` is NULL or a live report; `out` holds `capacity` elements.
+cagecast_status cagecast_prepare_report_copy_vertex_target(const struct cagecast_prepare_report *report,
+                                                           uint32_t *out,
+                                                           size_t capacity);
+
+// Length in bytes (without the NUL) of the name of set-aside part `part`; 0 for a NULL
+// report or a part out of range.
+//
+// Statuses: none (returns a length). Ownership: `report` is borrowed. Aliasing: none.
+// Thread safety: thread-safe.
+//
+// # Safety
+// `report` is NULL or a live report.
+size_t cagecast_prepare_report_set_aside_name_length(const struct cagecast_prepare_report *report,
+                                                     size_t part);
+
+// Describes set-aside part `part` (0 ..< `set_aside_parts`): its face count and an example
+// input face (0-based) go to `out_faces` and `out_example_face`, its name (the faces' range,
+// e.g. "faces 13378..=13701", as the C call has no group names) as a NUL-terminated string
+// into `name`, which holds `name_capacity` chars (at least
+// `cagecast_prepare_report_set_aside_name_length` + 1). Outputs are written only on
+// success.
+//
+// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT; CAGECAST_INVALID_ARGUMENT (`part` out of
+// range); CAGECAST_BUFFER_TOO_SMALL (`name` too small). Ownership: `report` is borrowed; the
+// outputs are the caller's. Aliasing: the outputs must not overlap. Thread safety:
+// thread-safe.
+//
+// # Safety
+// `report` is NULL or a live report; each output is NULL or writable; `name` holds
+// `name_capacity` chars.
+cagecast_status cagecast_prepare_report_set_aside_part(const struct cagecast_prepare_report *report,
+                                                       size_t part,
+                                                       size_t *out_faces,
+                                                       uint32_t *out_example_face,
+                                                       char *name,
+                                                       size_t name_capacity);
+
+// Fills `options` with the default repair options (the paper's weights) and its
+// `struct_size`.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`options` NULL). Ownership: `options`
+// is the caller's. Aliasing: none. Thread safety: callable from any thread.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_repair_options_init(struct cagecast_repair_options *options);
+
+// Fills `report` with zeros and its `struct_size`, ready for `cagecast_cage_repair`.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`report` NULL). Ownership: `report` is
+// the caller's. Aliasing: none. Thread safety: callable from any thread.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_repair_report_init(struct cagecast_repair_report *report);
 
 // Repairs `cage` (built on `skin`) in place: moves vertices along the skin until its folds on
 // the skin's spherical parameterization and its 3D self-intersections are gone, or no move
@@ -411,13 +1060,24 @@ struct cagecast_repair_options cagecast_repair_options_default(void);
 // (`CAGECAST_NOT_GENUS_ZERO` otherwise); its parameterization is computed on the first
 // repair and kept with the mesh. `options` may be NULL for the defaults. Progress stages
 // "sphere: simplify", "sphere: embed", "repair". On failure or cancel the cage is unchanged.
-// Not thread-safe for the same cage: no other call may use `cage` during the repair.
-enum cagecast_status cagecast_cage_repair(struct cagecast_cage *cage,
-                                          const struct cagecast_mesh *skin,
-                                          const struct cagecast_repair_options *options,
-                                          cagecast_progress_fn progress,
-                                          void *user_data,
-                                          struct cagecast_repair_report *out_report);
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`cage`, `skin` or `out_report` NULL);
+// `CAGECAST_INVALID_ARGUMENT` (an option out of range, or a wrong `struct_size` of `options`
+// or `out_report`); `CAGECAST_NOT_GENUS_ZERO`; `CAGECAST_SPHERE_MAP_FAILED`;
+// `CAGECAST_CANCELLED`. Ownership: `cage` stays the caller's and is changed in place;
+// `skin` is borrowed (its parameterization is cached in it); `options` is only read;
+// `out_report` is the caller's, written only on success. Aliasing: none. Thread safety: no
+// other call may use `cage` during the repair; `skin` may be shared with other calls.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_cage_repair(struct cagecast_cage *cage,
+                                     const struct cagecast_mesh *skin,
+                                     const struct cagecast_repair_options *options,
+                                     cagecast_progress_fn progress,
+                                     void *user_data,
+                                     struct cagecast_repair_report *out_report);
 
 // Repairs a template's and a target's cages together, in place, so they keep corresponding
 // vertex for vertex (repaired one at a time their vertices move differently and a mean value
@@ -425,16 +1085,29 @@ enum cagecast_status cagecast_cage_repair(struct cagecast_cage *cage,
 // (`CAGECAST_CONNECTIVITY_MISMATCH`); each move deflects the same vertex's ray by the same
 // angles in both. Use this before binding with the template cage and deforming with the
 // target cage. Reports go to `out_template_report` and `out_target_report`. On failure or
-// cancel neither cage changes. Not thread-safe for the same cages.
-enum cagecast_status cagecast_cage_repair_pair(struct cagecast_cage *template_cage,
-                                               const struct cagecast_mesh *template_skin,
-                                               struct cagecast_cage *target_cage,
-                                               const struct cagecast_mesh *target_skin,
-                                               const struct cagecast_repair_options *options,
-                                               cagecast_progress_fn progress,
-                                               void *user_data,
-                                               struct cagecast_repair_report *out_template_report,
-                                               struct cagecast_repair_report *out_target_report);
+// cancel neither cage changes.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (a cage, skin or report NULL);
+// `CAGECAST_INVALID_ARGUMENT` (the two cages are the same handle, an option out of range, or
+// a wrong `struct_size`); `CAGECAST_CONNECTIVITY_MISMATCH`; `CAGECAST_NOT_GENUS_ZERO`;
+// `CAGECAST_SPHERE_MAP_FAILED`; `CAGECAST_CANCELLED`. Ownership: the cages stay the caller's
+// and are changed in place; the skins are borrowed (their parameterizations are cached in
+// them); the reports are the caller's, written only on success. Aliasing: the two cages must
+// be different handles; the skins may be the same mesh; the reports must not overlap. Thread
+// safety: no other call may use either cage during the repair.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_cage_repair_pair(struct cagecast_cage *template_cage,
+                                          const struct cagecast_mesh *template_skin,
+                                          struct cagecast_cage *target_cage,
+                                          const struct cagecast_mesh *target_skin,
+                                          const struct cagecast_repair_options *options,
+                                          cagecast_progress_fn progress,
+                                          void *user_data,
+                                          struct cagecast_repair_report *out_template_report,
+                                          struct cagecast_repair_report *out_target_report);
 
 // Creates a skeleton.
 //
@@ -442,27 +1115,91 @@ enum cagecast_status cagecast_cage_repair_pair(struct cagecast_cage *template_ca
 // - `parents`: `joint_count` parent indices, -1 for the single root.
 // - `names`: NULL, or `joint_count` NUL-terminated UTF-8 names (copied); used in messages and
 //   by `cagecast_skeleton_find_joint`. Without names joints are called "joint <index>".
-// - `out_skeleton`: receives the skeleton; the caller owns it and frees it with
-//   `cagecast_skeleton_free`. Untouched on failure.
+// - `out_skeleton`: receives the skeleton. Untouched on failure.
 //
-// Fails on cycles, parents out of range, no or several roots, non-finite positions. Thread-safe.
-enum cagecast_status cagecast_skeleton_create(const double *positions,
-                                              const int32_t *parents,
-                                              size_t joint_count,
-                                              const char *const *names,
-                                              struct cagecast_skeleton **out_skeleton);
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`out_skeleton` NULL, an array NULL with
+// a non-zero count, or a NULL name); `CAGECAST_INVALID_ARGUMENT` (a count too large to
+// address); `CAGECAST_MALFORMED_SKELETON` (no joints, non-finite positions);
+// `CAGECAST_PARENT_OUT_OF_RANGE`; `CAGECAST_SKELETON_CYCLE`; `CAGECAST_ROOT_COUNT`.
+// Ownership: the arrays and names are copied; the caller owns the new skeleton and frees it
+// with `cagecast_skeleton_free`. Aliasing: none (inputs are read-only). Thread safety:
+// thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_skeleton_create(const double *positions,
+                                         const int32_t *parents,
+                                         size_t joint_count,
+                                         const char *const *names,
+                                         struct cagecast_skeleton **out_skeleton);
 
-// Frees a skeleton. NULL is accepted and ignored.
+// Frees a skeleton.
+//
+// Statuses: none (cannot fail). Ownership: takes back a skeleton from
+// `cagecast_skeleton_create`; NULL is accepted and ignored. Aliasing: none. Thread safety: no
+// other call may use the skeleton during or after this one.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 void cagecast_skeleton_free(struct cagecast_skeleton *skeleton);
 
 // Number of joints (0 for NULL).
+//
+// Statuses: none (cannot fail). Ownership: borrows `skeleton` for the call. Aliasing: none.
+// Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
 size_t cagecast_skeleton_joint_count(const struct cagecast_skeleton *skeleton);
 
-// Writes the index of the joint called `name` to `out_index`; `CAGECAST_UNKNOWN_END_JOINT`
-// if there is none.
-enum cagecast_status cagecast_skeleton_find_joint(const struct cagecast_skeleton *skeleton,
-                                                  const char *name,
-                                                  uint32_t *out_index);
+// Writes the index of the joint called exactly `name` (NUL-terminated UTF-8) to `out_index`.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`skeleton`, `name` or `out_index`
+// NULL); `CAGECAST_JOINT_NOT_FOUND` (no joint has that name; the message names it).
+// Ownership: borrows `skeleton` and `name` for the call; `out_index` is the caller's,
+// written only on success. Aliasing: none. Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_skeleton_find_joint(const struct cagecast_skeleton *skeleton,
+                                             const char *name,
+                                             uint32_t *out_index);
+
+// Finds the end joints a humanoid cage is capped at: wrists, ankles and head, from the
+// names of the common conventions (MakeHuman, Mixamo, Unreal, CMU, Rigify) or else from the
+// rig's structure (the five extremities of the tree), as `--end-joints auto` does.
+//
+// - `out_joints`: receives the joint indices (0-based), `capacity` elements; 5 suffice.
+// - `out_count`: receives how many were written.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`skeleton`, `out_joints` or
+// `out_count` NULL); `CAGECAST_BUFFER_TOO_SMALL` (`capacity` below the count found);
+// `CAGECAST_BAD_END_JOINTS` (neither names nor structure give five extremities; the
+// message lists the limb ends found). Ownership: borrows `skeleton`; the outputs are the
+// caller's, written only on success. Aliasing: `out_joints` and `out_count` must not
+// overlap. Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_skeleton_find_end_joints(const struct cagecast_skeleton *skeleton,
+                                                  uint32_t *out_joints,
+                                                  size_t capacity,
+                                                  size_t *out_count);
+
+// Fills `report` with zeros and its `struct_size`, ready for `cagecast_mesh_fit_points`.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`report` NULL). Ownership: `report` is
+// the caller's. Aliasing: none. Thread safety: callable from any thread.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_skin_fit_report_init(struct cagecast_skin_fit_report *report);
 
 // Fits points mapped into a target to the target's skin, as `cagecast retarget` does after
 // its mean value mapping: every point within `radius_fraction` of the target skin's
@@ -474,23 +1211,31 @@ enum cagecast_status cagecast_skeleton_find_joint(const struct cagecast_skeleton
 //   same way as the points (e.g. bound to the template cage and deformed with the target cage).
 // - `points`: `point_count` mapped points (xyz triples); `out_points` receives the fitted
 //   points (3 * point_count doubles of `capacity`).
-// - `out_report`: may be NULL.
+// - `out_report`: NULL, or set up by `cagecast_skin_fit_report_init`.
 //
-// The inputs are copied before anything is written, so `out_points` may alias `points` or
-// `mapped_skin`. Errors: `CAGECAST_NULL_ARGUMENT` (`target_skin` NULL, or an array NULL with a
-// non-zero count), `CAGECAST_EMPTY_POINTS` (no points or no skin vertices),
-// `CAGECAST_NON_FINITE_POINT` (naming the point or skin vertex), `CAGECAST_INVALID_ARGUMENT`
-// (radius not within (1e-9, 1]), `CAGECAST_BUFFER_TOO_SMALL`. Nothing is written on failure.
-// The result does not depend on the thread count. Thread-safe.
-enum cagecast_status cagecast_skin_fit(const struct cagecast_mesh *target_skin,
-                                       const double *mapped_skin,
-                                       size_t mapped_skin_count,
-                                       double radius_fraction,
-                                       const double *points,
-                                       size_t point_count,
-                                       double *out_points,
-                                       size_t capacity,
-                                       struct cagecast_skin_fit_report *out_report);
+// Nothing is written on failure. The result does not depend on the thread count.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`target_skin` or `out_points` NULL, or
+// an array NULL with a non-zero count); `CAGECAST_EMPTY_POINTS` (no points or no skin
+// vertices); `CAGECAST_NON_FINITE_POINT` (naming the point or skin vertex);
+// `CAGECAST_INVALID_ARGUMENT` (radius not within (1e-9, 1], or a wrong
+// `out_report->struct_size`); `CAGECAST_BUFFER_TOO_SMALL`.
+// Ownership: borrows everything for the call; the outputs are the caller's.
+// Aliasing: the inputs are copied before anything is written, so `out_points` may alias
+// `points` or `mapped_skin`. Thread safety: thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_mesh_fit_points(const struct cagecast_mesh *target_skin,
+                                         const double *mapped_skin,
+                                         size_t mapped_skin_count,
+                                         double radius_fraction,
+                                         const double *points,
+                                         size_t point_count,
+                                         double *out_points,
+                                         size_t capacity,
+                                         struct cagecast_skin_fit_report *out_report);
 
 #ifdef __cplusplus
 }  // extern "C"
