@@ -61,14 +61,7 @@ fn main() {
         "production/template_holes.obj",
     ] {
         let polygons = read_obj(&data.join(file)).expect("skin");
-        let groups: Vec<FaceGroup> = polygons
-            .objects
-            .iter()
-            .map(|o| FaceGroup {
-                name: o.name.clone(),
-                faces: o.first_face..o.first_face + o.face_count,
-            })
-            .collect();
+        let groups = FaceGroup::of_objects(&polygons);
         let skin = SkinPolygons {
             positions: &polygons.positions,
             face_counts: &polygons.face_counts,

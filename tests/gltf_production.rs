@@ -34,15 +34,7 @@ fn production(name: &str) -> GltfCharacter {
 fn prepared_skin(c: &GltfCharacter) -> Mesh {
     let rig = rig(c);
     let ends = rig.find_all(&END_JOINTS).unwrap();
-    let groups: Vec<FaceGroup> = c
-        .skin
-        .objects
-        .iter()
-        .map(|o| FaceGroup {
-            name: o.name.clone(),
-            faces: o.first_face..o.first_face + o.face_count,
-        })
-        .collect();
+    let groups = FaceGroup::of_objects(&c.skin);
     let polygons = SkinPolygons {
         positions: &c.skin.positions,
         face_counts: &c.skin.face_counts,

@@ -81,6 +81,21 @@ pub struct FaceGroup {
     pub faces: std::ops::Range<usize>,
 }
 
+impl FaceGroup {
+    /// One group per object of a polygon mesh read from a file (an OBJ `o`/`g`, a glTF
+    /// primitive).
+    pub fn of_objects(polygons: &crate::io::obj::PolygonMesh) -> Vec<FaceGroup> {
+        polygons
+            .objects
+            .iter()
+            .map(|o| FaceGroup {
+                name: o.name.clone(),
+                faces: o.first_face..o.first_face + o.face_count,
+            })
+            .collect()
+    }
+}
+
 /// A character's skin as it came in: positions, per-face corner counts, flat corner indices
 /// (as for [`Mesh::from_polygons`]) and optional named face groups.
 #[derive(Debug, Clone, Copy)]

@@ -89,14 +89,7 @@ pub fn prepare(
     ends: &[usize],
     strict: bool,
 ) -> Result<PreparedCharacter, String> {
-    let groups: Vec<FaceGroup> = polygons
-        .objects
-        .iter()
-        .map(|o| FaceGroup {
-            name: o.name.clone(),
-            faces: o.first_face..o.first_face + o.face_count,
-        })
-        .collect();
+    let groups = FaceGroup::of_objects(polygons);
     let skin = SkinPolygons {
         positions: &polygons.positions,
         face_counts: &polygons.face_counts,
