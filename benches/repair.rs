@@ -4,12 +4,15 @@
 //! included) before and after. Goals: repair <= 1 s (paper's end joints), <= 2 s (whole body),
 //! 0 pairs after. Run with `cargo bench --bench repair` (`-- whole-body` for those cages only).
 
+#[path = "../tests/common/sample_data.rs"]
+mod sample_data;
+
 use cagecast::cage::{build_cage_for_rig, CageOptions};
 use cagecast::progress::Progress;
 use cagecast::repair::{repair_cage, RepairOptions};
-use cagecast::sample_data::{character, CHARACTERS, END_JOINTS};
 use cagecast::skeleton::whole_body_end_joints;
 use cagecast::sphere::SphereMap;
+use sample_data::{character, CHARACTERS, END_JOINTS};
 use std::time::Instant;
 
 fn main() {
@@ -36,10 +39,11 @@ fn main() {
         println!("{which}, density {density:?}");
         for name in CHARACTERS {
             let (skin, rig) = character(name).expect("character");
+            let paper_ends = rig.find_all(&END_JOINTS).expect("ends");
             let ends = if whole_body {
-                whole_body_end_joints(&rig)
+                whole_body_end_joints(&rig, &paper_ends)
             } else {
-                rig.find_all(&END_JOINTS).expect("ends")
+                paper_ends
             };
             let (_, cage) = build_cage_for_rig(
                 &skin,

@@ -5,13 +5,16 @@
 //! check ([`intersect::intersecting_pairs`], contact included) finds no pair in the cage it
 //! returns, and otherwise every remaining pair listed. Heavy: run with `cargo test --release`.
 
+#[path = "common/sample_data.rs"]
+mod sample_data;
+
 use cagecast::cage::{build_cage_for_rig, CageOptions};
 use cagecast::mesh::Mesh;
 use cagecast::progress::Progress;
 use cagecast::repair::{intersect, repair_on_skin, residual_pairs, RepairOptions};
-use cagecast::sample_data::{character, END_JOINTS};
 use cagecast::skeleton::Skeleton;
 use glam::{DMat3, DVec3};
+use sample_data::{character, END_JOINTS};
 
 /// Distance from `p` to the bone from joint `a` to joint `b`.
 fn bone_distance(p: DVec3, a: DVec3, b: DVec3) -> f64 {

@@ -10,7 +10,9 @@
 mod topology;
 mod triangulate;
 
+pub(crate) use topology::DisjointSets;
 pub use topology::Topology;
+pub(crate) use triangulate::{degenerate_area, polygon_is_degenerate};
 
 use crate::raycast::TriangleBvh;
 use glam::DVec3;
@@ -34,6 +36,15 @@ pub enum MeshError {
     },
     NonFiniteVertex {
         vertex: usize,
+    },
+    /// A coordinate beyond [`MAX_COORDINATE`] in magnitude.
+    CoordinateOutOfRange {
+        vertex: usize,
+        value: f64,
+    },
+    /// A bounding box diagonal below [`MIN_DIAGONAL`].
+    TooSmall {
+        diagonal: f64,
     },
     DegenerateFace {
         face: usize,
@@ -76,6 +87,14 @@ impl std::fmt::Display for MeshError {
             MeshError::NonFiniteVertex { vertex } => {
                 write!(f, "vertex {vertex} has a non-finite coordinate (NaN or infinity)")
             }
+            MeshError::CoordinateOutOfRange { vertex, value } => write!(
+                f,
+                "vertex {vertex} has a coordinate of {value:e}, beyond the supported range of +-{MAX_COORDINATE:e}; scale the mesh down"
+            ),
+            MeshError::TooSmall { diagonal } => write!(
+                f,
+                "mesh is only {diagonal:e} across (bounding box diagonal), below the supported {MIN_DIAGONAL:e}; scale the mesh up"
+            ),
             MeshError::DegenerateFace { face } => {
                 write!(f, "face {face} is degenerate (zero area or a repeated vertex)")
             }
@@ -236,46 +255,114 @@ fn check_faces(
     face_counts: &[u32],
     face_indices: &[u32],
 ) -> Result<(), MeshError> {
+    match face_problems(vertex_count, face_counts, face_indices, 1).first() {
+        Some(problem) => Err(problem.clone()),
+        None => Ok(()),
+    }
+}
+
+/// Every problem of the face arrays (no faces, counts that disagree with the indices, faces
+/// with fewer than 3 corners, indices out of range), up to `limit` of them.
+pub fn face_problems(
+    vertex_count: usize,
+    face_counts: &[u32],
+    face_indices: &[u32],
+    limit: usize,
+) -> Vec<MeshError> {
     if face_counts.is_empty() {
-        return Err(MeshError::Empty);
+        return vec![MeshError::Empty];
     }
     let declared: usize = face_counts.iter().map(|&c| c as usize).sum();
     if declared != face_indices.len() {
-        return Err(MeshError::FaceCountsMismatch {
+        return vec![MeshError::FaceCountsMismatch {
             declared,
             supplied: face_indices.len(),
-        });
+        }];
     }
+    let mut problems = Vec::new();
     let mut start = 0usize;
     for (face, &corners) in face_counts.iter().enumerate() {
-        if corners < 3 {
-            return Err(MeshError::FaceTooSmall { face, corners });
+        if problems.len() >= limit {
+            break;
         }
         let corner_indices = &face_indices[start..start + corners as usize];
-        if let Some(&index) = corner_indices.iter().find(|&&i| i as usize >= vertex_count) {
-            return Err(MeshError::IndexOutOfRange {
+        start += corners as usize;
+        if corners < 3 {
+            problems.push(MeshError::FaceTooSmall { face, corners });
+        } else if let Some(&index) = corner_indices.iter().find(|&&i| i as usize >= vertex_count) {
+            problems.push(MeshError::IndexOutOfRange {
                 face,
                 index: index as u64,
                 vertex_count,
             });
         }
-        start += corners as usize;
+    }
+    problems
+}
+
+/// Coordinates beyond this magnitude are refused: the size-relative tolerances square
+/// lengths (a diagonal of 1e154 squared overflows) and the ray tree stores f32.
+pub const MAX_COORDINATE: f64 = 1e15;
+/// Meshes whose bounding box diagonal is below this are refused, for the same reasons at
+/// the other end (squares of 1e-300 underflow to zero, f32 to subnormals).
+pub const MIN_DIAGONAL: f64 = 1e-12;
+
+/// Only vertices that some face uses must be finite and in range; stray unused vertices
+/// are ignored. A mesh too large or too small is named as such, never as a degenerate face.
+fn check_positions(positions: &[DVec3], face_indices: &[u32]) -> Result<(), MeshError> {
+    if let Some(problem) = position_problems(positions, face_indices, 1)
+        .into_iter()
+        .next()
+    {
+        return Err(problem);
+    }
+    let used = used_vertices(positions.len(), face_indices);
+    let (lo, hi) = bounds(
+        positions
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| used[*i])
+            .map(|(_, p)| *p),
+    );
+    let diagonal = (hi - lo).length();
+    if diagonal < MIN_DIAGONAL {
+        return Err(MeshError::TooSmall { diagonal });
     }
     Ok(())
 }
 
-/// Only vertices that some face uses must be finite; stray unused vertices are ignored.
-fn check_positions(positions: &[DVec3], face_indices: &[u32]) -> Result<(), MeshError> {
-    let mut used = vec![false; positions.len()];
+fn used_vertices(vertex_count: usize, face_indices: &[u32]) -> Vec<bool> {
+    let mut used = vec![false; vertex_count];
     face_indices.iter().for_each(|&i| used[i as usize] = true);
-    match positions
+    used
+}
+
+/// Every vertex that a face uses and that has a non-finite coordinate or one beyond
+/// [`MAX_COORDINATE`], up to `limit`. The indices must be in range (see [`face_problems`]).
+pub fn position_problems(
+    positions: &[DVec3],
+    face_indices: &[u32],
+    limit: usize,
+) -> Vec<MeshError> {
+    let used = used_vertices(positions.len(), face_indices);
+    positions
         .iter()
         .enumerate()
-        .find(|(i, p)| used[*i] && !p.is_finite())
-    {
-        Some((vertex, _)) => Err(MeshError::NonFiniteVertex { vertex }),
-        None => Ok(()),
-    }
+        .filter(|(i, _)| used[*i])
+        .filter_map(|(vertex, p)| {
+            if !p.is_finite() {
+                return Some(MeshError::NonFiniteVertex { vertex });
+            }
+            (p.abs().max_element() > MAX_COORDINATE).then(|| {
+                let value =
+                    [p.x, p.y, p.z]
+                        .into_iter()
+                        .fold(0.0, |a: f64, c| if c.abs() > a.abs() { c } else { a });
+                MeshError::CoordinateOutOfRange { vertex, value }
+            })
+        })
+        .take(limit)
+        .collect()
 }
 
 #[cfg(test)]
@@ -295,6 +382,41 @@ mod tests {
         assert!(!mesh.was_turned_outward());
         assert!((signed_volume(mesh.positions(), mesh.triangles()) - 1.0).abs() < 1e-12);
         assert!((mesh.diagonal() - 3f64.sqrt()).abs() < 1e-12);
+    }
+
+    /// One far vertex, or the whole skin scaled far up or down, is named as what it is,
+    /// never as "face 0 is degenerate".
+    #[test]
+    fn out_of_range_scales_are_named_not_called_degenerate() {
+        let (positions, counts, indices) = cube_quads();
+        let mut far = positions.clone();
+        far[5] = DVec3::new(0.0, 1e200, 0.0);
+        assert_eq!(
+            Mesh::from_polygons(&far, &counts, &indices).unwrap_err(),
+            MeshError::CoordinateOutOfRange {
+                vertex: 5,
+                value: 1e200
+            }
+        );
+        for scale in [1e154, 1e300] {
+            let scaled: Vec<DVec3> = positions
+                .iter()
+                .map(|p| *p * scale + DVec3::ONE * scale)
+                .collect();
+            let error = Mesh::from_polygons(&scaled, &counts, &indices).unwrap_err();
+            assert!(
+                matches!(error, MeshError::CoordinateOutOfRange { vertex: 0, .. }),
+                "{error}"
+            );
+        }
+        let tiny: Vec<DVec3> = positions.iter().map(|p| *p * 1e-300).collect();
+        let error = Mesh::from_polygons(&tiny, &counts, &indices).unwrap_err();
+        assert!(matches!(error, MeshError::TooSmall { .. }), "{error}");
+        assert!(error.to_string().contains("scale the mesh up"));
+        for scale in [1e-6, 1e6, 1e12] {
+            let scaled: Vec<DVec3> = positions.iter().map(|p| *p * scale).collect();
+            Mesh::from_polygons(&scaled, &counts, &indices).unwrap();
+        }
     }
 
     #[test]

@@ -68,7 +68,10 @@ fn edge_uses(triangles: &[[u32; 3]]) -> Vec<((u32, u32), (u32, u32))> {
     uses
 }
 
-fn check_edges(edges: &[((u32, u32), (u32, u32))]) -> Result<(), MeshError> {
+/// An undirected edge (smaller vertex first) and its (forward, reverse) use counts.
+type EdgeUses = ((u32, u32), (u32, u32));
+
+fn check_edges(edges: &[EdgeUses]) -> Result<(), MeshError> {
     if let Some(((a, b), (f, r))) = edges.iter().find(|(_, (f, r))| f + r > 2) {
         return Err(MeshError::NonManifoldEdge {
             edge: [*a, *b],
@@ -123,19 +126,19 @@ fn check_connected(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<(), Me
     }
 }
 
-/// Union-find over vertex indices.
-struct DisjointSets {
+/// Union-find over vertex (or any) indices; the smaller index becomes the root.
+pub(crate) struct DisjointSets {
     parent: Vec<u32>,
 }
 
 impl DisjointSets {
-    fn new(size: usize) -> Self {
+    pub(crate) fn new(size: usize) -> Self {
         DisjointSets {
             parent: (0..size as u32).collect(),
         }
     }
 
-    fn find(&mut self, x: u32) -> u32 {
+    pub(crate) fn find(&mut self, x: u32) -> u32 {
         let mut root = x;
         while self.parent[root as usize] != root {
             root = self.parent[root as usize];
@@ -149,7 +152,7 @@ impl DisjointSets {
         root
     }
 
-    fn union(&mut self, a: u32, b: u32) {
+    pub(crate) fn union(&mut self, a: u32, b: u32) {
         let (ra, rb) = (self.find(a), self.find(b));
         if ra != rb {
             self.parent[ra.max(rb) as usize] = ra.min(rb);

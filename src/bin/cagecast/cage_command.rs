@@ -1,37 +1,57 @@
 //! `cagecast cage`: build one character's cage.
 
 use crate::inputs;
+use crate::output_files::{check_outputs, write_all};
+use crate::progress_display::{Display, Reporter};
+use crate::repair_outcome::RepairOutcomeArgs;
 use cagecast::cage::{build_cage_for_rig, Cage};
-use cagecast::io::{obj, write_atomically};
+use cagecast::io::obj::{self, PolygonMesh};
 use cagecast::mesh::Mesh;
 use cagecast::progress::Progress;
 use cagecast::raycast::TriangleBvh;
-use cagecast::repair::{
-    describe_residual, repair_on_skin, residual_pairs, RepairOptions, RepairReport, SphereStats,
-};
-use cagecast::skeleton::Skeleton;
+use cagecast::repair::{repair_on_skin, RepairReport, SphereStats};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
 
 #[derive(clap::Args)]
 pub struct CageArgs {
-    /// The character's skin: a closed OBJ surface.
-    #[arg(long)]
-    skin: PathBuf,
+    /// The character's skin (OBJ). Seams, extra parts, holes, non-manifold edges and flipped
+    /// faces are prepared away (see the report's "preparation"), unless --strict.
+    #[arg(
+        long,
+        required_unless_present = "character",
+        conflicts_with = "character"
+    )]
+    skin: Option<PathBuf>,
     /// The character's rest skeleton (skeleton/v1 JSON).
+    #[arg(
+        long,
+        required_unless_present = "character",
+        conflicts_with = "character"
+    )]
+    skeleton: Option<PathBuf>,
+    /// The character as one glTF 2.0 file (.glb or .gltf): skinned mesh and skeleton.
     #[arg(long)]
-    skeleton: PathBuf,
-    /// Comma-separated end joints where the cage is capped, e.g. hand_l,hand_r,foot_l,foot_r,head.
-    #[arg(long = "end-joints", required_unless_present = "whole_body")]
-    end_joints: Option<String>,
-    /// Cap the cage at the tips of the limbs instead: the last finger joints, the toes and the
-    /// head (every leaf of the rig, or its nearest joint inside the skin).
-    #[arg(long = "whole-body", conflicts_with = "end_joints")]
+    character: Option<PathBuf>,
+    /// With --character: the mesh (or node) to read; default the skinned mesh with most vertices.
+    #[arg(long, requires = "character")]
+    mesh: Option<String>,
+    /// Comma-separated end joints where the cage is capped, e.g. hand_l,hand_r,foot_l,foot_r,head;
+    /// `auto` finds the wrists, ankles and head from the rig's names and structure.
+    #[arg(long = "end-joints", default_value = inputs::AUTO_END_JOINTS)]
+    end_joints: String,
+    /// Follow the hands and feet to their tips: caps at the last finger joints and the toes,
+    /// each hand a junction of the wrist and the fingers (the head keeps its end joint).
+    #[arg(long = "whole-body")]
     whole_body: bool,
     /// Cage densities d_c,d_b,d_r.
-    #[arg(long, default_value = "8,8,4")]
+    #[arg(long, default_value = "8,8,4", allow_hyphen_values = true)]
     density: String,
+    /// How chains are cut into cross-sections: `layout` (per canonical body segment) or
+    /// `per-bone` (the paper's scheme).
+    #[arg(long, default_value = "layout")]
+    sections: String,
     /// Output cage OBJ.
     #[arg(short = 'o', long = "output")]
     output: PathBuf,
@@ -41,111 +61,109 @@ pub struct CageArgs {
     /// Repair the cage's folds and self-intersections on the skin's spherical parameterization.
     #[arg(long)]
     repair: bool,
+    /// Refuse a skin that is not closed, welded, one piece and consistently oriented, and a
+    /// joint outside it, instead of preparing them.
+    #[arg(long)]
+    strict: bool,
+    /// No progress on stderr.
+    #[arg(long)]
+    quiet: bool,
     #[command(flatten)]
     outcome: RepairOutcomeArgs,
 }
 
-/// How a repair that leaves faces meeting is taken.
-#[derive(clap::Args)]
-pub struct RepairOutcomeArgs {
-    /// Accept a repair that leaves pairs of cage faces intersecting or touching: write the
-    /// outputs, warn, and exit 0. Without it such a repair is an error (exit code 1, no output).
-    #[arg(long = "allow-residual")]
-    pub allow_residual: bool,
-    /// Stop the repair after this many rounds (default: no limit; rounds go on while the
-    /// problems fall).
-    #[arg(long = "repair-rounds")]
-    pub repair_rounds: Option<u32>,
-}
-
-impl RepairOutcomeArgs {
-    pub fn options(&self) -> RepairOptions {
-        RepairOptions {
-            max_iterations: self.repair_rounds.unwrap_or(u32::MAX),
-            ..RepairOptions::default()
-        }
-    }
-
-    /// `Err` naming the remaining pairs (1-based faces of the written cage OBJ, their joints)
-    /// when `report` is incomplete and residuals are not allowed; with `--allow-residual` the
-    /// same text as a warning on stderr.
-    pub fn check(
-        &self,
-        which: &str,
-        cage: &Cage,
-        report: &RepairReport,
-        rig: &Skeleton,
-    ) -> Result<(), String> {
-        if report.is_complete() {
-            return Ok(());
-        }
-        let text = describe_residual(
-            &residual_pairs(cage),
-            report.after.degenerate_faces,
-            &|joint| rig.name(joint).to_string(),
-            &|face| (face + 1).to_string(),
-        );
-        let text = format!("{which}: {text} (faces numbered from 1 as in the cage OBJ)");
-        if self.allow_residual {
-            eprintln!("cagecast: warning: {text}; written anyway (--allow-residual)");
-            Ok(())
-        } else {
-            Err(format!(
-                "repair incomplete: {text}; nothing was written (--allow-residual writes the cage anyway)"
-            ))
-        }
-    }
-}
-
-pub fn run(args: &CageArgs) -> Result<(), String> {
+pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
     let started = Instant::now();
-    let options = inputs::density(&args.density)?;
-    let skin = inputs::read_skin(&args.skin)?;
-    let rig = inputs::read_rig(&args.skeleton)?;
-    let end_joints = inputs::end_joint_list(args.end_joints.as_deref(), args.whole_body, &rig)?;
-    let ends = inputs::end_joints(&rig, &end_joints)?;
+    let outputs: Vec<PathBuf> = std::iter::once(args.output.clone())
+        .chain(args.report.clone())
+        .collect();
+    let inputs: Vec<PathBuf> = [&args.skin, &args.skeleton, &args.character]
+        .into_iter()
+        .flatten()
+        .cloned()
+        .collect();
+    check_outputs(&outputs, &inputs)?;
+    let reporter = Reporter::new(Display::for_stderr(args.quiet));
+    let stage = reporter.stage("cage");
+    let callback = |step: &str, fraction: f64| stage.report(step, fraction);
+    let progress = Progress::new(&callback);
+    let mut options = inputs::density(&args.density)?;
+    options.sections = inputs::sections(&args.sections)?;
+    let read = read_inputs(args)?;
+    let (polygons, rig) = (&read.polygons, &read.rig);
+    let ends =
+        inputs::end_joints(rig, &args.end_joints, &read.rig_path)?.for_body(rig, args.whole_body);
+    stage.report("read", 1.0);
     let read_ms = elapsed_ms(started);
+    let prepare_started = Instant::now();
+    let prepared = inputs::prepare(
+        polygons,
+        &read.skin_path,
+        rig,
+        &read.rig_path,
+        &ends.joints,
+        args.strict,
+    )?;
+    let (skin, rig) = (&prepared.skin.mesh, &prepared.rig);
+    stage.report("prepare", 1.0);
+    let prepare_ms = elapsed_ms(prepare_started);
     let build_started = Instant::now();
-    let (cage_skeleton, cage) = build_cage_for_rig(&skin, &rig, &ends, &options, Progress::none())
+    let (cage_skeleton, cage) = build_cage_for_rig(skin, rig, &ends.joints, &options, progress)
         .map_err(|e| e.to_string())?;
     let build_ms = elapsed_ms(build_started);
+    let rays_on_caps = prepared
+        .skin
+        .report
+        .count_on_caps(skin, cage.origins.iter().map(|o| o.face));
     let repair_started = Instant::now();
     let (cage, repair) = if args.repair {
         let (repaired, report, sphere) =
-            repair_on_skin(&skin, &cage, &args.outcome.options(), Progress::none())
+            repair_on_skin(skin, &cage, &args.outcome.options(), progress)
                 .map_err(|e| e.to_string())?;
-        args.outcome.check("cage", &repaired, &report, &rig)?;
+        args.outcome.check("cage", &repaired, &report, rig)?;
         (repaired, Some(repair_json(&report, &sphere)))
     } else {
         (cage, None)
     };
     let repair_ms = elapsed_ms(repair_started);
     let measure_started = Instant::now();
-    let distances = skin_to_cage(&skin, &cage)?;
+    let distances = skin_to_cage(skin, &cage)?;
+    stage.report("measure", 1.0);
     let measure_ms = elapsed_ms(measure_started);
     let text = obj::format_obj(
         &obj::triangles_to_polygons(&cage.positions, &cage.triangles),
         "cagecast cage",
     );
     let report = json!({
-        "skin": { "path": args.skin, "vertices": skin.positions().len(), "triangles": skin.triangles().len(),
+        "skin": { "path": args.skin.as_ref().or(args.character.as_ref()), "vertices": skin.positions().len(), "triangles": skin.triangles().len(),
                   "genus": skin.genus(), "diagonal": skin.diagonal() },
-        "skeleton": { "path": args.skeleton, "joints": rig.len(), "cage_joints": cage_skeleton.len(),
-                      "end_joints": end_joints, "whole_body": args.whole_body },
-        "density": { "d_c": options.cross_section, "d_b": options.bone_sections, "d_r": options.rings },
+        "gltf": read.gltf,
+        "skeleton": { "path": read.rig_path, "joints": rig.len(), "cage_joints": cage_skeleton.len(),
+                      "end_joints": ends.names.join(","), "whole_body": args.whole_body },
+        "preparation": inputs::preparation_json(&prepared, &ends, rays_on_caps),
+        "density": inputs::density_json(&options),
         "cage": { "vertices": cage.positions.len(), "triangles": cage.triangles.len() },
         "overshoot": { "rays_cast": cage.stats.rays_cast, "rays_replaced": cage.stats.rays_replaced,
                        "unresolved": cage.stats.unresolved, "rays_through_cavities": cage.stats.rays_through_cavities },
         "skin_to_cage": distances,
         "repair": repair,
-        "times_ms": { "read": read_ms, "cage": build_ms, "repair": repair_ms, "measure": measure_ms, "total": elapsed_ms(started) },
+        "times_ms": { "read": read_ms, "prepare": prepare_ms, "cage": build_ms, "repair": repair_ms, "measure": measure_ms, "total": elapsed_ms(started) },
     });
     let report_text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
-    write_atomically(&args.output, text.as_bytes())
-        .map_err(|e| format!("{}: {e}", args.output.display()))?;
+    let mut files = vec![(args.output.clone(), text)];
     if let Some(path) = &args.report {
-        write_atomically(path, report_text.as_bytes())
-            .map_err(|e| format!("{}: {e}", path.display()))?;
+        files.push((path.clone(), report_text));
+    }
+    write_all(&files)?;
+    stage.finish(&format!("{} cage vertices", cage.positions.len()));
+    for line in prepared.skin.report.summary() {
+        println!("preparation: {line}");
+    }
+    for moved in &prepared.moved_joints {
+        println!(
+            "preparation: joint {} was {:.2}% of the diagonal outside the skin; moved inside",
+            moved.joint, moved.outside_percent
+        );
     }
     println!(
         "cage: {} vertices, {} triangles ({} rays replaced by the over-shooting fix, {} moved out of a cavity) -> {}",
@@ -156,6 +174,43 @@ pub fn run(args: &CageArgs) -> Result<(), String> {
         args.output.display()
     );
     Ok(())
+}
+
+/// Skin and rig from --skin/--skeleton or --character, and the report's `gltf` entry.
+/// What `cage` read: the skin's polygons and the rig, the files they came from, and the
+/// report's `gltf` entry when they came from one glTF file.
+struct Inputs {
+    polygons: PolygonMesh,
+    skin_path: PathBuf,
+    rig: cagecast::skeleton::Skeleton,
+    rig_path: PathBuf,
+    gltf: Option<serde_json::Value>,
+}
+
+fn read_inputs(args: &CageArgs) -> Result<Inputs, inputs::Failure> {
+    match (&args.character, &args.skin, &args.skeleton) {
+        (Some(path), _, _) => {
+            let character = inputs::read_character(path, args.mesh.as_deref())?;
+            let rig = inputs::rig_of(&character, path)?;
+            Ok(Inputs {
+                gltf: Some(inputs::gltf_report(path, &character.info)),
+                polygons: character.skin,
+                skin_path: path.clone(),
+                rig,
+                rig_path: path.clone(),
+            })
+        }
+        (None, Some(skin), Some(skeleton)) => Ok(Inputs {
+            polygons: obj::read_obj(skin)?,
+            skin_path: skin.clone(),
+            rig: inputs::read_rig(skeleton)?,
+            rig_path: skeleton.clone(),
+            gltf: None,
+        }),
+        _ => Err("give --skin and --skeleton, or --character"
+            .to_string()
+            .into()),
+    }
 }
 
 /// Distances from the skin's vertices to the cage surface, absolute and in % of the skin's diagonal.

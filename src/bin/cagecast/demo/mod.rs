@@ -7,29 +7,33 @@
 //! - `pictures/*.png` (see [`pictures`]);
 //! - `index.html`, the tables and every picture.
 //!
-//! Progress goes to stderr ([`stages`]: bars on a terminal, one line per finished step
-//! otherwise, nothing with `--quiet`); the tables and the closing "wrote" line go to stdout
-//! whatever `--quiet` says, since they are the demo's result.
+//! Progress goes to stderr ([`crate::progress_display`]: bars on a terminal, one line per finished step
+//! otherwise, nothing with `--quiet`); the tables (at most 120 columns wide) and the closing
+//! "wrote" line go to stdout whatever `--quiet` says, since they are the demo's result.
 
+mod bundled;
 mod characters;
 mod html;
 mod pictures;
 mod repairs;
-mod stages;
 mod subjects;
 mod sweep;
 mod table;
 
 use crate::inputs;
+use crate::progress_display::{Display, Reporter, Stage};
+use crate::render::colormap::ColourRange;
 use crate::render::raster::Image;
+use bundled::CHARACTERS;
 use cagecast::cage::{build_cage_for_rig, Cage};
 use cagecast::progress::Progress;
-use cagecast::sample_data::CHARACTERS;
-use characters::{cage_table, fit_table, retarget_character, CharacterRun};
+use characters::{
+    cage_table, fit_colour_range, fit_table, range_text, retarget_character, time_table,
+    CharacterRun,
+};
 use pictures::{render_all, Job, PLOT};
 use rayon::prelude::*;
 use repairs::REPAIR_CHARACTER;
-use stages::{Display, Reporter, Stage};
 use std::path::PathBuf;
 use subjects::{Muscles, Subject};
 use sweep::{run_sweep, sweep_plot, sweep_table, Measure, SweepPoint, SWEEP_CHARACTER};
@@ -56,7 +60,7 @@ pub struct DemoArgs {
     #[arg(long = "sweep-steps", hide = true, default_value_t = 5)]
     sweep_steps: usize,
     #[command(flatten)]
-    outcome: crate::cage_command::RepairOutcomeArgs,
+    outcome: crate::repair_outcome::RepairOutcomeArgs,
 }
 
 pub fn run(args: &DemoArgs) -> Result<(), String> {
@@ -64,8 +68,15 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
     let names = target_names(args.characters.as_deref())?;
     let reporter = Reporter::new(Display::for_stderr(args.quiet));
     std::fs::create_dir_all(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
+    // Every stage is shown from the start, so each progress line can say where in the whole
+    // run it is.
+    let load_stage = reporter.stage("load");
+    let template_stage = reporter.stage(TEMPLATE);
+    let stages: Vec<Stage> = names.iter().map(|name| reporter.stage(name)).collect();
+    let sweep_stage = (args.sweep_steps > 0).then(|| reporter.stage("density sweep"));
+    let pictures_stage = reporter.stage("pictures");
 
-    let stage = reporter.stage("load");
+    let stage = load_stage;
     let template = Subject::load(TEMPLATE)?;
     let muscles = Muscles::load()?;
     let targets: Vec<Subject> = names
@@ -78,7 +89,7 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
         muscles.objects.len()
     ));
 
-    let stage = reporter.stage(TEMPLATE);
+    let stage = template_stage;
     let callback = |step: &str, fraction: f64| stage.report(step, fraction);
     let (_, template_cage) = build_cage_for_rig(
         &template.skin,
@@ -97,8 +108,6 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
         None if args.sweep_steps > 0 => Some(Subject::load(SWEEP_CHARACTER)?),
         _ => None,
     };
-    let stages: Vec<Stage> = targets.iter().map(|t| reporter.stage(&t.name)).collect();
-    let sweep_stage = (args.sweep_steps > 0).then(|| reporter.stage("density sweep"));
     let (runs, sweep_points) = rayon::join(
         || {
             targets
@@ -142,7 +151,7 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
         .into_iter()
         .collect::<Result<Vec<CharacterRun>, String>>()?;
 
-    let stage = reporter.stage("pictures");
+    let stage = pictures_stage;
     stage.report("sphere", 0.0);
     let repaired = repair_pictures(&targets, &runs)?;
     stage.report("sphere", 1.0);
@@ -161,6 +170,7 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
     let mut tables = vec![
         cage_table(&template, &template_cage, &runs),
         fit_table(&runs),
+        time_table(&runs),
     ];
     if !sweep_points.is_empty() {
         tables.push(sweep_table(&sweep_points));
@@ -216,7 +226,7 @@ fn target_names(list: Option<&str>) -> Result<Vec<String>, String> {
 
 /// The repair of `run` is an error unless it left no faces meeting (or residuals are allowed).
 fn check_repairs(
-    outcome: &crate::cage_command::RepairOutcomeArgs,
+    outcome: &crate::repair_outcome::RepairOutcomeArgs,
     template: &Subject,
     target: &Subject,
     run: &CharacterRun,
@@ -278,6 +288,7 @@ fn picture_jobs<'a>(
     repaired: Option<&'a RepairPictures<'a>>,
     sweep_points: &'a [SweepPoint],
 ) -> Vec<Job<'a>> {
+    let template_outside = pictures::outside_skin(template, &muscles.mesh.positions);
     let mut jobs = vec![
         Job::new(
             "template_cage.png".into(),
@@ -289,20 +300,26 @@ fn picture_jobs<'a>(
         Job::new(
             "template_muscles.png".into(),
             TEMPLATE,
-            "The template's muscle pack inside its skin (paper Fig. 9 b)".into(),
-            || {
+            muscles_title(
+                "The template's muscle pack inside its skin (paper Fig. 9 b)",
+                &template_outside,
+                muscles,
+            ),
+            move || {
                 pictures::muscles_in_skin(
                     template,
                     muscles,
-                    &muscles.mesh.positions,
+                    (&muscles.mesh.positions, &template_outside),
                     "template muscles",
                 )
             },
         ),
     ];
+    let range = fit_colour_range(runs);
     for (target, run) in targets.iter().zip(runs) {
         let name = target.name.as_str();
         let r = &run.result;
+        let outside = pictures::outside_skin(target, &r.mapped_embedded);
         jobs.push(Job::new(
             format!("{name}_cage.png"),
             name,
@@ -312,22 +329,32 @@ fn picture_jobs<'a>(
         jobs.push(Job::new(
             format!("{name}_muscles.png"),
             name,
-            format!("The template's muscles retargeted into {name}"),
+            muscles_title(
+                &format!("The template's muscles retargeted into {name}"),
+                &outside,
+                muscles,
+            ),
             move || {
                 pictures::muscles_in_skin(
                     target,
                     muscles,
-                    &r.mapped_embedded,
+                    (&r.mapped_embedded, &outside),
                     &format!("muscles in {name}"),
                 )
             },
         ));
-        jobs.push(Job::new(
-            format!("{name}_fit.png"),
-            name,
-            format!("The template skin mapped into {name}, coloured by each vertex's distance to the skin of {name}"),
-            move || fit_picture(template, target, run),
-        ));
+        if let Some((percent, widest)) = range {
+            jobs.push(Job::new(
+                format!("{name}_fit.png"),
+                name,
+                format!(
+                    "The template skin mapped into {name}, coloured by each vertex's distance to the skin of {name}. Colour range {} \
+                     for every character: the largest max % of the fit table ({widest}). Faded: outside the region the table measures.",
+                    range_text(percent)
+                ),
+                move || fit_picture(template, target, run, percent),
+            ));
+        }
     }
     if let Some(view) = repaired {
         for (region, bounds) in repairs::regions(view.subject) {
@@ -367,20 +394,32 @@ fn picture_jobs<'a>(
     jobs
 }
 
-fn fit_picture(template: &Subject, target: &Subject, run: &CharacterRun) -> Result<Image, String> {
-    let max = run
-        .vertex_distances
-        .iter()
-        .copied()
-        .fold(0.0, f64::max)
-        .max(f64::MIN_POSITIVE);
+/// A muscle picture's title: `what`, then what its key and red dots show.
+fn muscles_title(what: &str, outside: &[glam::DVec3], muscles: &Muscles) -> String {
+    let label = pictures::outside_label(outside.len(), muscles.mesh.positions.len());
+    format!("{what}, with a key naming the muscles. Red dots: muscle vertices {label}.")
+}
+
+/// The fit heat map of one character over the shared colour range, `percent` of the target's
+/// diagonal, fading what lies outside the region the fit was measured on.
+fn fit_picture(
+    template: &Subject,
+    target: &Subject,
+    run: &CharacterRun,
+    percent: f64,
+) -> Result<Image, String> {
+    let diagonal = target.skin.diagonal();
+    let range = ColourRange {
+        max: (percent / 100.0 * diagonal).max(f64::MIN_POSITIVE),
+        unit_label: pictures::UNIT,
+        diagonal,
+    };
     let caption = format!("template skin mapped into {}", target.name);
     pictures::fit_heatmap(
         &caption,
-        &run.result.mapped_skin,
-        template.skin.triangles(),
+        (&run.result.mapped_skin, template.skin.triangles()),
         &run.vertex_distances,
-        max,
-        target.skin.diagonal(),
+        &run.result.fit_region,
+        range,
     )
 }

@@ -2,9 +2,9 @@
 //! muscles, to keep it quick) retargeted into one character at densities that vary one
 //! parameter at a time around (8, 8, 4).
 
-use super::stages::Stage;
 use super::subjects::Subject;
 use super::table::{figure, Table};
+use crate::progress_display::Stage;
 use crate::render::plot::line_plot;
 use crate::render::raster::Image;
 use cagecast::cage::{build_cage_for_rig, CageOptions};
@@ -48,6 +48,9 @@ pub const PARAMETERS: [Parameter; 3] = [
     },
 ];
 
+/// Cage densities (d_c, d_b, d_r).
+type Density = (u32, u32, u32);
+
 /// The fit at one density.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SweepFit {
@@ -82,7 +85,8 @@ pub fn plan(steps: usize) -> Vec<(&'static str, u32, (u32, u32, u32))> {
 
 /// Retargets the template skin into `target` at every density of [`plan`] with the cages as
 /// built (no repair: it takes several seconds per density); a density shared by several
-/// parameters is computed once.
+/// parameters is computed once. Each density is a step of `stage`, named after the target,
+/// the density and its place among the densities ("fat (8,8,4), 3 of 13").
 pub fn run_sweep(
     template: &Subject,
     target: &Subject,
@@ -94,16 +98,23 @@ pub fn run_sweep(
     unique.sort_unstable();
     unique.dedup();
     let region = body_region(&template.rig, &template.ends, template.skin.positions());
-    let fits: Vec<((u32, u32, u32), Result<SweepFit, String>)> = unique
+    let fits: Vec<(Density, Result<SweepFit, String>)> = unique
         .iter()
         .enumerate()
         .map(|(k, &density)| {
-            stage.count(
-                &format!("{},{},{}", density.0, density.1, density.2),
-                k,
-                unique.len(),
+            let step = format!(
+                "{} ({},{},{}), {} of {}",
+                target.name,
+                density.0,
+                density.1,
+                density.2,
+                k + 1,
+                unique.len()
             );
-            (density, fit_at(template, target, &region, density))
+            stage.report(&step, 0.0);
+            let fit = fit_at(template, target, &region, density);
+            stage.report(&step, 1.0);
+            (density, fit)
         })
         .collect();
     planned
@@ -184,6 +195,7 @@ pub fn sweep_table(points: &[SweepPoint]) -> Table {
         &format!("Cage density sweep (unrepaired cages): template skin into {SWEEP_CHARACTER}, fit in % of the diagonal (paper Fig. 12)"),
         &["parameter", "value", "density", "cage v", "mean %", "max %", "truth mean %", "s"],
     );
+    let mut failures = Vec::new();
     for p in points {
         let density = format!("{},{},{}", p.density.0, p.density.1, p.density.2);
         let mut row = vec![p.parameter.to_string(), p.value.to_string(), density];
@@ -195,9 +207,15 @@ pub fn sweep_table(points: &[SweepPoint]) -> Table {
                 figure(f.truth_mean_percent, 3),
                 figure(Some(f.seconds), 2),
             ]),
-            Err(message) => row.push(format!("failed: {message}")),
+            Err(message) => {
+                row.push("failed (see below)".into());
+                failures.push(format!("{} = {}: {message}", p.parameter, p.value));
+            }
         }
         table.push(row);
+    }
+    for failure in &failures {
+        table.note(&format!("failed at {failure}"));
     }
     table.note("Each parameter varies with the other two at 8, 8, 4; skin only (no muscles); Metro with 200k samples.");
     table.note("Cages as built, not repaired: where a cage folds, a few skin points map far off and the mean and max show it.");
