@@ -62,6 +62,13 @@ impl Stall {
         self.idle >= PATIENCE_ROUNDS || self.rounds >= PROGRESS_ROUNDS
     }
 
+    /// How many rings of neighbours join the problem vertices as movable
+    /// ([`State::labelled`]): none while the problems fall, one more every two rounds they do
+    /// not, at most [`MAX_RINGS`].
+    fn rings(&self) -> usize {
+        (self.rounds / 2).min(MAX_RINGS)
+    }
+
     /// The share of the starting problems gone, below 1 until none is left.
     fn fraction_done(&self, now: Score) -> f64 {
         let count = |s: Score| (s.solid + s.folds) as f64;
@@ -71,6 +78,9 @@ impl Stall {
         (1.0 - count(now) / count(self.start)).clamp(0.0, 0.99)
     }
 }
+
+/// The most rings of neighbours a stalled search adds to the problem vertices.
+const MAX_RINGS: usize = 3;
 
 /// Blends of a vertex's position towards its neighbours' centroid tried as moves each round
 /// ([`Move::Toward`]): a tangle of thin faces (a junction between fingers) often unfolds when
@@ -260,7 +270,7 @@ pub fn repair_together(
             before: s.problems(),
             sphere_area_excess_before: s.area_excess(),
             energy_before: s.total_energy(),
-            labelled_vertices: s.labelled(options).len(),
+            labelled_vertices: s.labelled(options, 0).len(),
             ..RepairReport::default()
         })
         .collect();
@@ -274,7 +284,7 @@ pub fn repair_together(
     // if it still improves them, so a round moves many vertices and never makes things worse.
     // No round budget decides the outcome: rounds go on while the problems keep falling.
     while !current.done(options) && rounds < options.max_iterations as usize {
-        let labelled = union_of_labelled(&states, options);
+        let labelled = union_of_labelled(&states, options, stall.rings());
         let parts: Vec<_> = states.iter().map(State::score_parts).collect();
         // A round without a move is retried with more candidates.
         let count = options
@@ -373,8 +383,11 @@ fn combined(scores: impl Iterator<Item = Score>) -> Score {
     )
 }
 
-fn union_of_labelled(states: &[State], options: &RepairOptions) -> Vec<u32> {
-    let mut all: Vec<u32> = states.iter().flat_map(|s| s.labelled(options)).collect();
+fn union_of_labelled(states: &[State], options: &RepairOptions, rings: usize) -> Vec<u32> {
+    let mut all: Vec<u32> = states
+        .iter()
+        .flat_map(|s| s.labelled(options, rings))
+        .collect();
     all.sort_unstable();
     all.dedup();
     all
@@ -650,7 +663,9 @@ impl<'a> State<'a> {
 
     /// Vertices of faces with a problem (the paper's "intersection vertices"): faces that meet
     /// another or are degenerate, and folded faces unless the repair stops at a clean 3D cage.
-    fn labelled(&self, options: &RepairOptions) -> Vec<u32> {
+    /// With `rings` > 0, their neighbours `rings` edges away too: a problem its own vertices
+    /// cannot undo may go once the vertices around it make room.
+    fn labelled(&self, options: &RepairOptions, rings: usize) -> Vec<u32> {
         let has_problem =
             |f: usize| self.has_solid_problem(f) || (!options.stop_when_solid && self.is_fold(f));
         let mut flagged = vec![false; self.positions.len()];
@@ -658,6 +673,18 @@ impl<'a> State<'a> {
             if has_problem(f) {
                 t.iter().for_each(|&v| flagged[v as usize] = true);
             }
+        }
+        for _ in 0..rings {
+            let ring: Vec<u32> = (0..self.positions.len())
+                .filter(|&v| flagged[v])
+                .flat_map(|v| {
+                    self.edges.of_vertex[v]
+                        .iter()
+                        .map(|&e| self.edges.ends[e as usize])
+                })
+                .flatten()
+                .collect();
+            ring.into_iter().for_each(|v| flagged[v as usize] = true);
         }
         (0..self.positions.len() as u32)
             .filter(|&v| flagged[v as usize])
