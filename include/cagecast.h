@@ -1207,6 +1207,35 @@ cagecast_status cagecast_skeleton_find_end_joints(const struct cagecast_skeleton
                                                   size_t capacity,
                                                   size_t *out_count);
 
+// The end joints of a whole-body cage (the CLI's `--whole-body`): each hand and foot end joint
+// of `end_joints` followed to the tips of its subtree (the parents of its leaf joints: the
+// last finger joints, the toes), the head (a joint with a head name of the common
+// conventions) kept, and a tip on the path to another dropped. Ascending.
+//
+// - `end_joints`: `end_count` joint indices (0-based), e.g. from
+//   `cagecast_skeleton_find_end_joints`; copied.
+// - `out_joints`: receives the joint indices (0-based), `capacity` elements; the rig's joint
+//   count always suffices.
+// - `out_count`: receives how many were written.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`skeleton`, `out_joints` or `out_count`
+// NULL, or `end_joints` NULL with `end_count` > 0); `CAGECAST_INVALID_ARGUMENT` (`end_count`
+// too large to address); `CAGECAST_BAD_END_JOINTS` (an index past the joints);
+// `CAGECAST_BUFFER_TOO_SMALL` (`capacity` below the count found). Ownership: borrows
+// `skeleton`; `end_joints` is only read; the outputs are the caller's, written only on
+// success. Aliasing: `out_joints` may not overlap `end_joints` or `out_count`. Thread safety:
+// thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_skeleton_find_whole_body_end_joints(const struct cagecast_skeleton *skeleton,
+                                                             const uint32_t *end_joints,
+                                                             size_t end_count,
+                                                             uint32_t *out_joints,
+                                                             size_t capacity,
+                                                             size_t *out_count);
+
 // Fills `report` with zeros and its `struct_size`, ready for `cagecast_mesh_fit_points`.
 //
 // Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`report` NULL). Ownership: `report` is

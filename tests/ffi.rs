@@ -910,3 +910,52 @@ fn end_joints_are_found_on_the_sample_rig() {
     assert_eq!(status, cagecast_status::CAGECAST_BUFFER_TOO_SMALL);
     free(h);
 }
+
+#[test]
+fn whole_body_end_joints_follow_the_hands_and_feet_to_their_tips() {
+    let h = handles("template");
+    let (_, rig) = character("template").unwrap();
+    let (mut joints, mut count) = ([0u32; 32], 0usize);
+    let status = unsafe {
+        cagecast_skeleton_find_whole_body_end_joints(
+            h.skeleton,
+            h.ends.as_ptr(),
+            h.ends.len(),
+            joints.as_mut_ptr(),
+            joints.len(),
+            &mut count,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_OK, "{}", last_error());
+    let names: Vec<&str> = joints[..count]
+        .iter()
+        .map(|&j| rig.name(j as usize))
+        .collect();
+    assert_eq!(count, 13, "{names:?}");
+    assert!(names.contains(&"index_03_l") && names.contains(&"ball_r") && names.contains(&"head"));
+    let past = [rig.len() as u32];
+    let status = unsafe {
+        cagecast_skeleton_find_whole_body_end_joints(
+            h.skeleton,
+            past.as_ptr(),
+            1,
+            joints.as_mut_ptr(),
+            joints.len(),
+            &mut count,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_BAD_END_JOINTS);
+    assert!(last_error().contains("end_joints[0]"), "{}", last_error());
+    let status = unsafe {
+        cagecast_skeleton_find_whole_body_end_joints(
+            h.skeleton,
+            h.ends.as_ptr(),
+            h.ends.len(),
+            joints.as_mut_ptr(),
+            4,
+            &mut count,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_BUFFER_TOO_SMALL);
+    free(h);
+}

@@ -183,3 +183,59 @@ pub unsafe extern "C" fn cagecast_skeleton_find_end_joints(
         Ok(())
     })
 }
+
+/// The end joints of a whole-body cage (the CLI's `--whole-body`): each hand and foot end joint
+/// of `end_joints` followed to the tips of its subtree (the parents of its leaf joints: the
+/// last finger joints, the toes), the head (a joint with a head name of the common
+/// conventions) kept, and a tip on the path to another dropped. Ascending.
+///
+/// - `end_joints`: `end_count` joint indices (0-based), e.g. from
+///   `cagecast_skeleton_find_end_joints`; copied.
+/// - `out_joints`: receives the joint indices (0-based), `capacity` elements; the rig's joint
+///   count always suffices.
+/// - `out_count`: receives how many were written.
+///
+/// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`skeleton`, `out_joints` or `out_count`
+/// NULL, or `end_joints` NULL with `end_count` > 0); `CAGECAST_INVALID_ARGUMENT` (`end_count`
+/// too large to address); `CAGECAST_BAD_END_JOINTS` (an index past the joints);
+/// `CAGECAST_BUFFER_TOO_SMALL` (`capacity` below the count found). Ownership: borrows
+/// `skeleton`; `end_joints` is only read; the outputs are the caller's, written only on
+/// success. Aliasing: `out_joints` may not overlap `end_joints` or `out_count`. Thread safety:
+/// thread-safe.
+///
+/// # Safety
+/// Each pointer is NULL or valid for the reads and writes described above during the call,
+/// and each handle was made by this library and not yet freed.
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_skeleton_find_whole_body_end_joints(
+    skeleton: *const cagecast_skeleton,
+    end_joints: *const u32,
+    end_count: usize,
+    out_joints: *mut u32,
+    capacity: usize,
+    out_count: *mut usize,
+) -> cagecast_status {
+    boundary(|| {
+        let skeleton = &unsafe { handle(skeleton, "skeleton") }?.skeleton;
+        let ends = unsafe { input(end_joints, end_count, "end_joints") }?;
+        if let Some(bad) = ends.iter().position(|&j| j as usize >= skeleton.len()) {
+            return Err(failure(
+                cagecast_status::CAGECAST_BAD_END_JOINTS,
+                format!(
+                    "end_joints[{bad}] = {} is past the skeleton's {} joints (indices are 0-based)",
+                    ends[bad],
+                    skeleton.len()
+                ),
+            ));
+        }
+        let ends: Vec<usize> = ends.iter().map(|&j| j as usize).collect();
+        let found = crate::skeleton::whole_body_end_joints(skeleton, &ends);
+        let count = unsafe { out_param(out_count, "out_count") }?;
+        let out = unsafe { output(out_joints, capacity, found.len(), "out_joints") }?;
+        for (slot, &joint) in out.iter_mut().zip(&found) {
+            *slot = joint as u32;
+        }
+        *count = found.len();
+        Ok(())
+    })
+}

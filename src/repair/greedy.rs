@@ -63,9 +63,14 @@ impl Stall {
     }
 
     /// How many rings of neighbours join the problem vertices as movable
-    /// ([`State::labelled`]): none while the problems fall, one more every two rounds they do
-    /// not, at most [`MAX_RINGS`].
-    fn rings(&self) -> usize {
+    /// ([`State::labelled`]) when only folds are left (`now` has no 3D problem): none while
+    /// the problems fall, one more every two rounds they do not, at most [`MAX_RINGS`]. While
+    /// faces still meet, the vertices of those faces are many and the rings would multiply
+    /// the work of every round.
+    fn rings(&self, now: Score) -> usize {
+        if now.solid > 0 {
+            return 0;
+        }
         (self.rounds / 2).min(MAX_RINGS)
     }
 
@@ -284,7 +289,7 @@ pub fn repair_together(
     // if it still improves them, so a round moves many vertices and never makes things worse.
     // No round budget decides the outcome: rounds go on while the problems keep falling.
     while !current.done(options) && rounds < options.max_iterations as usize {
-        let labelled = union_of_labelled(&states, options, stall.rings());
+        let labelled = union_of_labelled(&states, options, stall.rings(current));
         let parts: Vec<_> = states.iter().map(State::score_parts).collect();
         // A round without a move is retried with more candidates.
         let count = options
