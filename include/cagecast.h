@@ -133,6 +133,11 @@ enum cagecast_status
   CAGECAST_NOT_GENUS_ZERO = 50,
   // The spherical parameterization of the skin could not be completed (the message says why).
   CAGECAST_SPHERE_MAP_FAILED = 51,
+  // A repair ended with cage faces that still intersect or touch (or degenerate faces): the
+  // repaired cage and the report are written all the same (the best cage found, for a host
+  // to show) and the message names the remaining pairs (0-based face indices, 0-based rig
+  // joint indices of their vertices). Not a success: the cage is not fit for a mapping.
+  CAGECAST_REPAIR_INCOMPLETE = 52,
   // Two cages (or a cage and a binding) have different vertex counts or triangles.
   CAGECAST_CONNECTIVITY_MISMATCH = 60,
   // A point to bind, map or measure has a NaN or infinite coordinate.
@@ -328,7 +333,9 @@ typedef struct cagecast_repair_options {
   uint32_t candidates_per_vertex;
   // Largest deflection of a candidate ray from the vertex's original ray, in degrees, (0, 90]. Default 30.
   double max_deflection_degrees;
-  // Limit on rounds of the greedy search. Default 100.
+  // Limit on rounds of the greedy search. Default 0xFFFFFFFF: no limit, rounds go on while
+  // the problems fall. A repair stopped by a limit with problems left returns
+  // CAGECAST_REPAIR_INCOMPLETE. (Default 100 in 1.0.)
   uint32_t max_iterations;
   // Seed of the candidate rays (results are deterministic for a seed). Default 0x5eed.
   uint64_t seed;
@@ -1055,19 +1062,25 @@ cagecast_status cagecast_repair_options_init(struct cagecast_repair_options *opt
 cagecast_status cagecast_repair_report_init(struct cagecast_repair_report *report);
 
 // Repairs `cage` (built on `skin`) in place: moves vertices along the skin until its folds on
-// the skin's spherical parameterization and its 3D self-intersections are gone, or no move
-// improves it. The triangles never change. The skin must be genus 0
+// the skin's spherical parameterization and its 3D self-intersections are gone, or the
+// problems stop falling. The triangles never change. Contact counts as intersection (a
+// vertex within 1e-12 of the cage's diagonal of another face). The skin must be genus 0
 // (`CAGECAST_NOT_GENUS_ZERO` otherwise); its parameterization is computed on the first
 // repair and kept with the mesh. `options` may be NULL for the defaults. Progress stages
-// "sphere: simplify", "sphere: embed", "repair". On failure or cancel the cage is unchanged.
+// "sphere: simplify", "sphere: embed", "repair". Contact counts as intersection: a vertex
+// within 1e-12 of the cage's diagonal of another face, or two faces overlapping in a plane.
 //
-// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`cage`, `skin` or `out_report` NULL);
+// Statuses: `CAGECAST_OK` (no two faces sharing no vertex meet, none is degenerate);
+// `CAGECAST_REPAIR_INCOMPLETE` (some still do: the cage and `out_report` are written all the
+// same, the best cage found, and the message names the pairs, 0-based faces and joints);
+// `CAGECAST_NULL_ARGUMENT` (`cage`, `skin` or `out_report` NULL);
 // `CAGECAST_INVALID_ARGUMENT` (an option out of range, or a wrong `struct_size` of `options`
 // or `out_report`); `CAGECAST_NOT_GENUS_ZERO`; `CAGECAST_SPHERE_MAP_FAILED`;
-// `CAGECAST_CANCELLED`. Ownership: `cage` stays the caller's and is changed in place;
-// `skin` is borrowed (its parameterization is cached in it); `options` is only read;
-// `out_report` is the caller's, written only on success. Aliasing: none. Thread safety: no
-// other call may use `cage` during the repair; `skin` may be shared with other calls.
+// `CAGECAST_CANCELLED`. On every status but these two the cage is unchanged. Ownership:
+// `cage` stays the caller's and is changed in place; `skin` is borrowed (its
+// parameterization is cached in it); `options` is only read; `out_report` is the caller's,
+// written on `CAGECAST_OK` and `CAGECAST_REPAIR_INCOMPLETE`. Aliasing: none. Thread safety:
+// no other call may use `cage` during the repair; `skin` may be shared with other calls.
 //
 // # Safety
 // Each pointer is NULL or valid for the reads and writes described above during the call,
@@ -1084,17 +1097,20 @@ cagecast_status cagecast_cage_repair(struct cagecast_cage *cage,
 // mapping between them breaks). Both cages must have the same triangles
 // (`CAGECAST_CONNECTIVITY_MISMATCH`); each move deflects the same vertex's ray by the same
 // angles in both. Use this before binding with the template cage and deforming with the
-// target cage. Reports go to `out_template_report` and `out_target_report`. On failure or
-// cancel neither cage changes.
+// target cage. Reports go to `out_template_report` and `out_target_report`.
 //
-// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (a cage, skin or report NULL);
-// `CAGECAST_INVALID_ARGUMENT` (the two cages are the same handle, an option out of range, or
-// a wrong `struct_size`); `CAGECAST_CONNECTIVITY_MISMATCH`; `CAGECAST_NOT_GENUS_ZERO`;
-// `CAGECAST_SPHERE_MAP_FAILED`; `CAGECAST_CANCELLED`. Ownership: the cages stay the caller's
-// and are changed in place; the skins are borrowed (their parameterizations are cached in
-// them); the reports are the caller's, written only on success. Aliasing: the two cages must
-// be different handles; the skins may be the same mesh; the reports must not overlap. Thread
-// safety: no other call may use either cage during the repair.
+// Statuses: `CAGECAST_OK` (neither cage has faces that meet or degenerate faces);
+// `CAGECAST_REPAIR_INCOMPLETE` (one has: both cages and reports are written all the same and
+// the message names the pairs of each); `CAGECAST_NULL_ARGUMENT` (a cage, skin or report
+// NULL); `CAGECAST_INVALID_ARGUMENT` (the two cages are the same handle, an option out of
+// range, or a wrong `struct_size`); `CAGECAST_CONNECTIVITY_MISMATCH`;
+// `CAGECAST_NOT_GENUS_ZERO`; `CAGECAST_SPHERE_MAP_FAILED`; `CAGECAST_CANCELLED`. On every
+// status but the first two neither cage changes. Ownership: the cages stay the caller's and
+// are changed in place; the skins are borrowed (their parameterizations are cached in them);
+// the reports are the caller's, written on `CAGECAST_OK` and `CAGECAST_REPAIR_INCOMPLETE`.
+// Aliasing: the two cages must be different handles; the skins may be the same mesh; the
+// reports must not overlap. Thread safety: no other call may use either cage during the
+// repair.
 //
 // # Safety
 // Each pointer is NULL or valid for the reads and writes described above during the call,
@@ -1190,6 +1206,35 @@ cagecast_status cagecast_skeleton_find_end_joints(const struct cagecast_skeleton
                                                   uint32_t *out_joints,
                                                   size_t capacity,
                                                   size_t *out_count);
+
+// The end joints of a whole-body cage (the CLI's `--whole-body`): each hand and foot end joint
+// of `end_joints` followed to the tips of its subtree (the parents of its leaf joints: the
+// last finger joints, the toes), the head (a joint with a head name of the common
+// conventions) kept, and a tip on the path to another dropped. Ascending.
+//
+// - `end_joints`: `end_count` joint indices (0-based), e.g. from
+//   `cagecast_skeleton_find_end_joints`; copied.
+// - `out_joints`: receives the joint indices (0-based), `capacity` elements; the rig's joint
+//   count always suffices.
+// - `out_count`: receives how many were written.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`skeleton`, `out_joints` or `out_count`
+// NULL, or `end_joints` NULL with `end_count` > 0); `CAGECAST_INVALID_ARGUMENT` (`end_count`
+// too large to address); `CAGECAST_BAD_END_JOINTS` (an index past the joints);
+// `CAGECAST_BUFFER_TOO_SMALL` (`capacity` below the count found). Ownership: borrows
+// `skeleton`; `end_joints` is only read; the outputs are the caller's, written only on
+// success. Aliasing: `out_joints` may not overlap `end_joints` or `out_count`. Thread safety:
+// thread-safe.
+//
+// # Safety
+// Each pointer is NULL or valid for the reads and writes described above during the call,
+// and each handle was made by this library and not yet freed.
+cagecast_status cagecast_skeleton_find_whole_body_end_joints(const struct cagecast_skeleton *skeleton,
+                                                             const uint32_t *end_joints,
+                                                             size_t end_count,
+                                                             uint32_t *out_joints,
+                                                             size_t capacity,
+                                                             size_t *out_count);
 
 // Fills `report` with zeros and its `struct_size`, ready for `cagecast_mesh_fit_points`.
 //

@@ -5,7 +5,11 @@ use super::{
     init_struct, mesh::cagecast_mesh, sized_input, sized_output, with_progress, Extensible,
     Failure,
 };
-use crate::repair::{repair_cage, repair_together, CageOnSkin, RepairOptions, RepairReport};
+use crate::cage::Cage;
+use crate::repair::{
+    describe_residual, repair_cage, repair_together, residual_pairs, CageOnSkin, RepairOptions,
+    RepairReport,
+};
 use crate::sphere::SphereMap;
 use std::ffi::c_void;
 
@@ -25,7 +29,9 @@ pub struct cagecast_repair_options {
     pub candidates_per_vertex: u32,
     /// Largest deflection of a candidate ray from the vertex's original ray, in degrees, (0, 90]. Default 30.
     pub max_deflection_degrees: f64,
-    /// Limit on rounds of the greedy search. Default 100.
+    /// Limit on rounds of the greedy search. Default 0xFFFFFFFF: no limit, rounds go on while
+    /// the problems fall. A repair stopped by a limit with problems left returns
+    /// CAGECAST_REPAIR_INCOMPLETE. (Default 100 in 1.0.)
     pub max_iterations: u32,
     /// Seed of the candidate rays (results are deterministic for a seed). Default 0x5eed.
     pub seed: u64,
@@ -137,19 +143,25 @@ impl From<&cagecast_repair_options> for RepairOptions {
 }
 
 /// Repairs `cage` (built on `skin`) in place: moves vertices along the skin until its folds on
-/// the skin's spherical parameterization and its 3D self-intersections are gone, or no move
-/// improves it. The triangles never change. The skin must be genus 0
+/// the skin's spherical parameterization and its 3D self-intersections are gone, or the
+/// problems stop falling. The triangles never change. Contact counts as intersection (a
+/// vertex within 1e-12 of the cage's diagonal of another face). The skin must be genus 0
 /// (`CAGECAST_NOT_GENUS_ZERO` otherwise); its parameterization is computed on the first
 /// repair and kept with the mesh. `options` may be NULL for the defaults. Progress stages
-/// "sphere: simplify", "sphere: embed", "repair". On failure or cancel the cage is unchanged.
+/// "sphere: simplify", "sphere: embed", "repair". Contact counts as intersection: a vertex
+/// within 1e-12 of the cage's diagonal of another face, or two faces overlapping in a plane.
 ///
-/// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`cage`, `skin` or `out_report` NULL);
+/// Statuses: `CAGECAST_OK` (no two faces sharing no vertex meet, none is degenerate);
+/// `CAGECAST_REPAIR_INCOMPLETE` (some still do: the cage and `out_report` are written all the
+/// same, the best cage found, and the message names the pairs, 0-based faces and joints);
+/// `CAGECAST_NULL_ARGUMENT` (`cage`, `skin` or `out_report` NULL);
 /// `CAGECAST_INVALID_ARGUMENT` (an option out of range, or a wrong `struct_size` of `options`
 /// or `out_report`); `CAGECAST_NOT_GENUS_ZERO`; `CAGECAST_SPHERE_MAP_FAILED`;
-/// `CAGECAST_CANCELLED`. Ownership: `cage` stays the caller's and is changed in place;
-/// `skin` is borrowed (its parameterization is cached in it); `options` is only read;
-/// `out_report` is the caller's, written only on success. Aliasing: none. Thread safety: no
-/// other call may use `cage` during the repair; `skin` may be shared with other calls.
+/// `CAGECAST_CANCELLED`. On every status but these two the cage is unchanged. Ownership:
+/// `cage` stays the caller's and is changed in place; `skin` is borrowed (its
+/// parameterization is cached in it); `options` is only read; `out_report` is the caller's,
+/// written on `CAGECAST_OK` and `CAGECAST_REPAIR_INCOMPLETE`. Aliasing: none. Thread safety:
+/// no other call may use `cage` during the repair; `skin` may be shared with other calls.
 ///
 /// # Safety
 /// Each pointer is NULL or valid for the reads and writes described above during the call,
@@ -180,9 +192,38 @@ pub unsafe extern "C" fn cagecast_cage_repair(
                 Ok((repaired, report, sphere.smallest_relative_area()))
             })?;
         *out = report_of(&report, started.elapsed().as_secs_f64(), sphere_smallest);
+        let outcome = outcome(&[residual(&repaired, &report, "")]);
         cage_handle.cage = repaired;
-        Ok(())
+        outcome
     })
+}
+
+/// What `cage` still has wrong after a repair, unless its `report` is complete.
+fn residual(cage: &Cage, report: &RepairReport, which: &str) -> Option<String> {
+    (!report.is_complete()).then(|| {
+        let text = describe_residual(
+            &residual_pairs(cage),
+            report.after.degenerate_faces,
+            &|joint| format!("#{joint}"),
+            &|face| face.to_string(),
+        );
+        format!("{which}{text}")
+    })
+}
+
+/// CAGECAST_REPAIR_INCOMPLETE with `residuals` as its message, unless there are none.
+fn outcome(residuals: &[Option<String>]) -> super::CallResult {
+    let found: Vec<&str> = residuals.iter().flatten().map(String::as_str).collect();
+    if found.is_empty() {
+        return Ok(());
+    }
+    Err(super::failure(
+        cagecast_status::CAGECAST_REPAIR_INCOMPLETE,
+        format!(
+            "{} (0-based face indices, rig joints by 0-based index)",
+            found.join("; ")
+        ),
+    ))
 }
 
 /// The caller's options (NULL for the defaults), size-checked.
@@ -228,17 +269,20 @@ fn report_of(report: &RepairReport, seconds: f64, sphere_smallest: f64) -> cagec
 /// mapping between them breaks). Both cages must have the same triangles
 /// (`CAGECAST_CONNECTIVITY_MISMATCH`); each move deflects the same vertex's ray by the same
 /// angles in both. Use this before binding with the template cage and deforming with the
-/// target cage. Reports go to `out_template_report` and `out_target_report`. On failure or
-/// cancel neither cage changes.
+/// target cage. Reports go to `out_template_report` and `out_target_report`.
 ///
-/// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (a cage, skin or report NULL);
-/// `CAGECAST_INVALID_ARGUMENT` (the two cages are the same handle, an option out of range, or
-/// a wrong `struct_size`); `CAGECAST_CONNECTIVITY_MISMATCH`; `CAGECAST_NOT_GENUS_ZERO`;
-/// `CAGECAST_SPHERE_MAP_FAILED`; `CAGECAST_CANCELLED`. Ownership: the cages stay the caller's
-/// and are changed in place; the skins are borrowed (their parameterizations are cached in
-/// them); the reports are the caller's, written only on success. Aliasing: the two cages must
-/// be different handles; the skins may be the same mesh; the reports must not overlap. Thread
-/// safety: no other call may use either cage during the repair.
+/// Statuses: `CAGECAST_OK` (neither cage has faces that meet or degenerate faces);
+/// `CAGECAST_REPAIR_INCOMPLETE` (one has: both cages and reports are written all the same and
+/// the message names the pairs of each); `CAGECAST_NULL_ARGUMENT` (a cage, skin or report
+/// NULL); `CAGECAST_INVALID_ARGUMENT` (the two cages are the same handle, an option out of
+/// range, or a wrong `struct_size`); `CAGECAST_CONNECTIVITY_MISMATCH`;
+/// `CAGECAST_NOT_GENUS_ZERO`; `CAGECAST_SPHERE_MAP_FAILED`; `CAGECAST_CANCELLED`. On every
+/// status but the first two neither cage changes. Ownership: the cages stay the caller's and
+/// are changed in place; the skins are borrowed (their parameterizations are cached in them);
+/// the reports are the caller's, written on `CAGECAST_OK` and `CAGECAST_REPAIR_INCOMPLETE`.
+/// Aliasing: the two cages must be different handles; the skins may be the same mesh; the
+/// reports must not overlap. Thread safety: no other call may use either cage during the
+/// repair.
 ///
 /// # Safety
 /// Each pointer is NULL or valid for the reads and writes described above during the call,
@@ -288,8 +332,13 @@ pub unsafe extern "C" fn cagecast_cage_repair_pair(
         if let (Some((t, tr)), Some((g, gr))) = (repaired.next(), repaired.next()) {
             *out_template = report_of(&tr, seconds, smallest[0]);
             *out_target = report_of(&gr, seconds, smallest[1]);
+            let outcome = outcome(&[
+                residual(&t, &tr, "template cage: "),
+                residual(&g, &gr, "target cage: "),
+            ]);
             template.cage = t;
             target.cage = g;
+            return outcome;
         }
         Ok(())
     })

@@ -2,7 +2,9 @@
 
 use super::energy::{ray_deviation, triangle_area, AreaSums, Energy, FaceTerms};
 use super::face_grid::{Aabb, FaceGrid};
-use super::intersect::{corners, intersecting_pairs, triangles_intersect};
+use super::intersect::{
+    contact_tolerance, corners, faces_meet, intersecting_pairs, padded_bounds, share_vertex,
+};
 use super::patch::{cage_corners, PatchCorner, Patches};
 use super::{Problems, RepairOptions, RepairReport};
 use crate::cage::{Cage, VertexOrigin};
@@ -16,10 +18,92 @@ use rayon::prelude::*;
 use std::cmp::Ordering;
 use std::time::Instant;
 
-/// Rounds in a row without an improving move after which the search stops.
+/// Rounds in a row without any improving move after which the search stops.
 const PATIENCE_ROUNDS: usize = 6;
 
-/// A place a vertex could move to: where a deflected copy of its original ray leaves the skin.
+/// Rounds in a row in which the problems did not fall after which the search stops even if
+/// moves still lower the energy.
+const PROGRESS_ROUNDS: usize = 8 * PATIENCE_ROUNDS;
+
+/// Whether the search still makes progress: the problems of the best cage so far (3D
+/// problems, folds, inverted area), how many rounds ago they last fell, and how many rounds in
+/// a row moved nothing.
+struct Stall {
+    start: Score,
+    best: Score,
+    rounds: usize,
+    idle: usize,
+}
+
+impl Stall {
+    fn new(start: Score) -> Stall {
+        Stall {
+            start,
+            best: start,
+            rounds: 0,
+            idle: 0,
+        }
+    }
+
+    /// Records the score after a round that applied `moves`; true once no move was found for
+    /// [`PATIENCE_ROUNDS`] rounds in a row, or the problems have not fallen for
+    /// [`PROGRESS_ROUNDS`] (energy moves may still reshape the cage so a fold can go).
+    fn after_round(&mut self, now: Score, moves: usize) -> bool {
+        let fell = (now.solid, now.folds) < (self.best.solid, self.best.folds)
+            || ((now.solid, now.folds) == (self.best.solid, self.best.folds)
+                && now.inverted < self.best.inverted * (1.0 - 1e-9));
+        if fell {
+            self.best = now;
+            self.rounds = 0;
+        } else {
+            self.rounds += 1;
+        }
+        self.idle = if moves == 0 { self.idle + 1 } else { 0 };
+        self.idle >= PATIENCE_ROUNDS || self.rounds >= PROGRESS_ROUNDS
+    }
+
+    /// How many rings of neighbours join the problem vertices as movable
+    /// ([`State::labelled`]) when only folds are left (`now` has no 3D problem): none while
+    /// the problems fall, one more every two rounds they do not, at most [`MAX_RINGS`]. While
+    /// faces still meet, the vertices of those faces are many and the rings would multiply
+    /// the work of every round.
+    fn rings(&self, now: Score) -> usize {
+        if now.solid > 0 {
+            return 0;
+        }
+        (self.rounds / 2).min(MAX_RINGS)
+    }
+
+    /// The share of the starting problems gone, below 1 until none is left.
+    fn fraction_done(&self, now: Score) -> f64 {
+        let count = |s: Score| (s.solid + s.folds) as f64;
+        if count(self.start) == 0.0 {
+            return 0.0;
+        }
+        (1.0 - count(now) / count(self.start)).clamp(0.0, 0.99)
+    }
+}
+
+/// The most rings of neighbours a stalled search adds to the problem vertices.
+const MAX_RINGS: usize = 3;
+
+/// Blends of a vertex's position towards its neighbours' centroid tried as moves each round
+/// ([`Move::Toward`]): a tangle of thin faces (a junction between fingers) often unfolds when
+/// a vertex slides along the skin between its neighbours, where no deflected ray lands.
+const TOWARD_NEIGHBOURS: [f64; 3] = [1.0, 0.5, 0.25];
+
+/// One way to move a vertex, the same in every cage repaired together.
+#[derive(Debug, Clone, Copy)]
+enum Move {
+    /// Its original ray deflected by `tilt` towards `azimuth` ([`State::deflection_frame`]).
+    Deflect { tilt: f64, azimuth: f64 },
+    /// To the skin point nearest the blend, by this weight, of its position and the centroid
+    /// of its neighbours.
+    Toward(f64),
+}
+
+/// A place a vertex could move to: where a deflected copy of its original ray leaves the
+/// skin, or a skin point between its neighbours.
 #[derive(Debug, Clone, Copy)]
 struct Candidate {
     position: DVec3,
@@ -96,7 +180,9 @@ struct State<'a> {
     degenerate_below: f64,
     /// Per face, the faces sharing no vertex with it that it intersects.
     partners: Vec<Vec<u32>>,
-    /// Face boxes, and a grid over them for overlap queries.
+    /// The distance below which two faces touch ([`contact_tolerance`] of the cage as built).
+    tolerance: f64,
+    /// Face boxes grown by the tolerance, and a grid over them for overlap queries.
     boxes: Vec<Aabb>,
     grid: FaceGrid,
     edges: CageEdges,
@@ -189,7 +275,7 @@ pub fn repair_together(
             before: s.problems(),
             sphere_area_excess_before: s.area_excess(),
             energy_before: s.total_energy(),
-            labelled_vertices: s.labelled(options).len(),
+            labelled_vertices: s.labelled(options, 0).len(),
             ..RepairReport::default()
         })
         .collect();
@@ -197,20 +283,32 @@ pub fn repair_together(
     let mut current = combined(states.iter().map(State::score));
     let mut rounds = 0usize;
     let mut moves = 0usize;
-    let mut idle_rounds = 0usize;
+    let mut stall = Stall::new(current);
     // Table 1, with every vertex's best move of a round proposed at once: proposals are
     // applied best first, each re-scored against the cages as they are by then and kept only
     // if it still improves them, so a round moves many vertices and never makes things worse.
+    // No round budget decides the outcome: rounds go on while the problems keep falling.
     while !current.done(options) && rounds < options.max_iterations as usize {
-        let labelled = union_of_labelled(&states, options);
+        let labelled = union_of_labelled(&states, options, stall.rings(current));
         let parts: Vec<_> = states.iter().map(State::score_parts).collect();
         // A round without a move is retried with more candidates.
         let count = options
             .candidates_per_vertex
-            .saturating_mul(1 + idle_rounds as u32);
+            .saturating_mul(1 + stall.idle as u32);
         let mut proposals: Vec<(u32, Vec<Candidate>, Score)> = labelled
             .par_iter()
-            .filter_map(|&v| best_move(&states, &parts, v, rounds as u64, count, current, options))
+            .filter_map(|&v| {
+                let strict = stall.rounds == 0;
+                best_move(
+                    &states,
+                    &parts,
+                    v,
+                    (rounds as u64, count),
+                    current,
+                    strict,
+                    options,
+                )
+            })
             .collect();
         proposals.sort_by(|a, b| a.2.rank(&b.2).then(a.0.cmp(&b.0)));
         rounds += 1;
@@ -240,14 +338,12 @@ pub fn repair_together(
             }
         }
         moves += applied;
-        // Each round draws new candidates, so a round without a move is retried a few times.
-        idle_rounds = if applied == 0 { idle_rounds + 1 } else { 0 };
-        if idle_rounds >= PATIENCE_ROUNDS {
+        if stall.after_round(current, applied) {
             break;
         }
-        progress.report("repair", rounds as f64 / options.max_iterations as f64)?;
+        progress.report("repair", stall.fraction_done(current))?;
     }
-    progress.report("repair", 1.0)?;
+    states.iter_mut().for_each(State::recount_intersections);
     let seconds = started.elapsed().as_secs_f64();
     let moved_vertices = moved.iter().filter(|&&m| m).count();
     Ok(states
@@ -292,38 +388,51 @@ fn combined(scores: impl Iterator<Item = Score>) -> Score {
     )
 }
 
-fn union_of_labelled(states: &[State], options: &RepairOptions) -> Vec<u32> {
-    let mut all: Vec<u32> = states.iter().flat_map(|s| s.labelled(options)).collect();
+fn union_of_labelled(states: &[State], options: &RepairOptions, rings: usize) -> Vec<u32> {
+    let mut all: Vec<u32> = states
+        .iter()
+        .flat_map(|s| s.labelled(options, rings))
+        .collect();
     all.sort_unstable();
     all.dedup();
     all
 }
 
 /// The best deflection of `v`'s ray for all cages at once, with the combined score after it,
-/// if it beats `current`. `parts` are each cage's [`State::score_parts`]. A candidate that
-/// leaves more 3D problems than `current` or the best so far cannot win, so its sphere
-/// patches (the costly part) are not computed.
+/// if it beats `current`. `parts` are each cage's [`State::score_parts`]. With `strict`, while
+/// 3D problems are left only candidates that lower them count; a candidate that leaves more
+/// than the best so far cannot win either, so its sphere patches (the costly part) are not
+/// computed.
 fn best_move(
     states: &[State],
     parts: &[Parts],
     v: u32,
-    round: u64,
-    count: u32,
+    (round, count): (u64, u32),
     current: Score,
+    strict: bool,
     options: &RepairOptions,
 ) -> Option<(u32, Vec<Candidate>, Score)> {
     let mut best: Option<(u32, Vec<Candidate>, Score)> = None;
-    for (tilt, azimuth) in deflections(v, round, count, options) {
+    let moves = deflections(v, round, count, options)
+        .into_iter()
+        .map(|(tilt, azimuth)| Move::Deflect { tilt, azimuth })
+        .chain(TOWARD_NEIGHBOURS.map(Move::Toward));
+    for m in moves {
         let Some(candidates) = states
             .iter()
-            .map(|s| s.candidate(v, tilt, azimuth))
+            .map(|s| s.candidate(v, m))
             .collect::<Option<Vec<Candidate>>>()
         else {
             continue;
         };
-        let bound = best
-            .as_ref()
-            .map_or(current.solid, |b| b.2.solid.min(current.solid));
+        // While faces meet and the count falls, only a move that lowers it is worth its sphere
+        // patches; once it stalls, moves that keep it are tried too (they may open the way).
+        let limit = if strict {
+            current.solid.saturating_sub(1)
+        } else {
+            current.solid
+        };
+        let bound = best.as_ref().map_or(limit, |b| b.2.solid.min(limit));
         let Some(solids) = states
             .iter()
             .zip(&candidates)
@@ -420,6 +529,7 @@ impl<'a> State<'a> {
             sums,
             degenerate_below,
             partners: Vec::new(),
+            tolerance: contact_tolerance(&cage.positions),
             boxes: Vec::new(),
             grid: FaceGrid::new(&[]),
             edges,
@@ -433,12 +543,15 @@ impl<'a> State<'a> {
         self.boxes = self
             .triangles
             .iter()
-            .map(|t| bounds(corners(&self.positions, t)))
+            .map(|t| padded_bounds(corners(&self.positions, t), self.tolerance))
             .collect();
         self.grid = FaceGrid::new(&self.boxes);
     }
 
+    /// Counts the intersecting pairs from scratch with the one cage check
+    /// ([`intersecting_pairs`]), at the tolerance of the cage as it is now.
     fn recount_intersections(&mut self) {
+        self.tolerance = contact_tolerance(&self.positions);
         self.index_boxes();
         let pairs = intersecting_pairs(&self.positions, self.triangles);
         self.partners = vec![Vec::new(); self.triangles.len()];
@@ -467,10 +580,10 @@ impl<'a> State<'a> {
             let own = corners(&self.positions, &t);
             let mut found = Vec::new();
             self.grid
-                .for_each_overlapping(&self.boxes, bounds(own), |g| {
+                .for_each_overlapping(&self.boxes, padded_bounds(own, self.tolerance), |g| {
                     let u = self.triangles[g as usize];
-                    if !u.iter().any(|w| t.contains(w))
-                        && triangles_intersect(own, corners(&self.positions, &u))
+                    if !share_vertex(t, u)
+                        && faces_meet(own, corners(&self.positions, &u), self.tolerance)
                     {
                         found.push(g);
                     }
@@ -548,20 +661,35 @@ impl<'a> State<'a> {
         )
     }
 
-    /// Whether face `f` intersects another, is degenerate or (unless the repair stops at a
-    /// clean 3D cage) is folded.
-    fn has_problem(&self, f: usize, options: &RepairOptions) -> bool {
-        let solid = self.hits(f) > 0 || self.faces[f].area < self.degenerate_below;
-        solid || (!options.stop_when_solid && self.is_fold(f))
+    /// Whether face `f` intersects or touches another or is degenerate.
+    fn has_solid_problem(&self, f: usize) -> bool {
+        self.hits(f) > 0 || self.faces[f].area < self.degenerate_below
     }
 
-    /// Vertices of faces with a problem (the paper's "intersection vertices").
-    fn labelled(&self, options: &RepairOptions) -> Vec<u32> {
+    /// Vertices of faces with a problem (the paper's "intersection vertices"): faces that meet
+    /// another or are degenerate, and folded faces unless the repair stops at a clean 3D cage.
+    /// With `rings` > 0, their neighbours `rings` edges away too: a problem its own vertices
+    /// cannot undo may go once the vertices around it make room.
+    fn labelled(&self, options: &RepairOptions, rings: usize) -> Vec<u32> {
+        let has_problem =
+            |f: usize| self.has_solid_problem(f) || (!options.stop_when_solid && self.is_fold(f));
         let mut flagged = vec![false; self.positions.len()];
         for (f, &t) in self.triangles.iter().enumerate() {
-            if self.has_problem(f, options) {
+            if has_problem(f) {
                 t.iter().for_each(|&v| flagged[v as usize] = true);
             }
+        }
+        for _ in 0..rings {
+            let ring: Vec<u32> = (0..self.positions.len())
+                .filter(|&v| flagged[v])
+                .flat_map(|v| {
+                    self.edges.of_vertex[v]
+                        .iter()
+                        .map(|&e| self.edges.ends[e as usize])
+                })
+                .flatten()
+                .collect();
+            ring.into_iter().for_each(|v| flagged[v as usize] = true);
         }
         (0..self.positions.len() as u32)
             .filter(|&v| flagged[v as usize])
@@ -581,12 +709,47 @@ impl<'a> State<'a> {
         Some([axis, u, axis.cross(u)])
     }
 
+    /// Where move `m` takes `v`. A deflected ray lands at the exit nearest to `v`'s current
+    /// distance from the ray origin, so a vertex stays on its sheet of skin (a vertex on the
+    /// face does not fall into the mouth behind it, one on the torso does not jump to an arm).
+    fn candidate(&self, v: u32, m: Move) -> Option<Candidate> {
+        match m {
+            Move::Deflect { tilt, azimuth } => self.deflected(v, tilt, azimuth),
+            Move::Toward(weight) => self.toward_neighbours(v, weight),
+        }
+    }
+
+    /// The skin point nearest the blend by `weight` of `v`'s position and its neighbours'
+    /// centroid, its ray taken from `v`'s original ray origin.
+    fn toward_neighbours(&self, v: u32, weight: f64) -> Option<Candidate> {
+        let edges = &self.edges.of_vertex[v as usize];
+        let centroid = edges
+            .iter()
+            .map(|&e| {
+                let [a, b] = self.edges.ends[e as usize];
+                self.positions[if a == v { b } else { a } as usize]
+            })
+            .sum::<DVec3>()
+            / edges.len().max(1) as f64;
+        let here = self.positions[v as usize];
+        let near = self
+            .patches
+            .skin
+            .bvh()
+            .closest_point(here.lerp(centroid, weight))?;
+        let origin = &self.initial[v as usize];
+        Some(Candidate {
+            position: near.point,
+            sphere_point: self.patches.sphere.map(near.face, near.barycentric),
+            direction: (near.point - origin.ray_origin).normalize_or(origin.ray_direction),
+            face: near.face,
+            barycentric: near.barycentric,
+        })
+    }
+
     /// Where `v`'s original ray, deflected by `tilt` towards `azimuth` in its
-    /// [`Self::deflection_frame`], leaves the skin: of all its exits, the one nearest to `v`'s
-    /// current distance from the ray origin, so a vertex stays on its sheet of skin (a vertex
-    /// on the face does not fall into the mouth behind it, one on the torso does not jump to
-    /// an arm).
-    fn candidate(&self, v: u32, tilt: f64, azimuth: f64) -> Option<Candidate> {
+    /// [`Self::deflection_frame`], leaves the skin (see [`Self::candidate`]).
+    fn deflected(&self, v: u32, tilt: f64, azimuth: f64) -> Option<Candidate> {
         let origin = &self.initial[v as usize];
         let [axis, u, w] = self.deflection_frame(v)?;
         let direction = axis * tilt.cos() + (u * azimuth.cos() + w * azimuth.sin()) * tilt.sin();
@@ -723,10 +886,10 @@ impl<'a> State<'a> {
         let t = self.triangles[f];
         let mut hits = 0;
         self.grid
-            .for_each_overlapping(&self.boxes, bounds(own), |g| {
+            .for_each_overlapping(&self.boxes, padded_bounds(own, self.tolerance), |g| {
                 let u = self.triangles[g as usize];
-                if !u.iter().any(|w| t.contains(w))
-                    && triangles_intersect(own, corners(&self.positions, &u))
+                if !share_vertex(t, u)
+                    && faces_meet(own, corners(&self.positions, &u), self.tolerance)
                 {
                     hits += 1;
                 }
@@ -777,10 +940,6 @@ impl<'a> State<'a> {
         }
         self.update_intersections(v);
     }
-}
-
-fn bounds(c: [DVec3; 3]) -> Aabb {
-    (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]))
 }
 
 fn face_terms(

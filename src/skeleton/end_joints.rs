@@ -170,6 +170,11 @@ pub fn resolve_end_joints(rig: &Skeleton, names: &[&str]) -> Result<Vec<usize>, 
     }
 }
 
+/// Whether `name` is a head's name in one of the common conventions.
+pub fn is_head_name(name: &str) -> bool {
+    ROLE_NAMES[4].contains(&normalized(name).as_str())
+}
+
 /// A joint name without namespace, Rigify layer prefix, case or separators.
 pub fn normalized(name: &str) -> String {
     let base = name.rsplit(':').next().unwrap_or(name).to_lowercase();

@@ -3,8 +3,10 @@
 
 mod cage_skeleton;
 pub mod end_joints;
+mod whole_body;
 
 pub use cage_skeleton::{CageSkeleton, JointKind, MAX_LINKS};
+pub use whole_body::whole_body_end_joints;
 
 use glam::DVec3;
 

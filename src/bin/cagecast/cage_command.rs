@@ -3,12 +3,13 @@
 use crate::inputs;
 use crate::output_files::{check_outputs, write_all};
 use crate::progress_display::{Display, Reporter};
+use crate::repair_outcome::RepairOutcomeArgs;
 use cagecast::cage::{build_cage_for_rig, Cage};
 use cagecast::io::obj::{self, PolygonMesh};
 use cagecast::mesh::Mesh;
 use cagecast::progress::Progress;
 use cagecast::raycast::TriangleBvh;
-use cagecast::repair::{repair_on_skin, RepairOptions, RepairReport, SphereStats};
+use cagecast::repair::{repair_on_skin, RepairReport, SphereStats};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -40,6 +41,10 @@ pub struct CageArgs {
     /// `auto` finds the wrists, ankles and head from the rig's names and structure.
     #[arg(long = "end-joints", default_value = inputs::AUTO_END_JOINTS)]
     end_joints: String,
+    /// Follow the hands and feet to their tips: caps at the last finger joints and the toes,
+    /// each hand a junction of the wrist and the fingers (the head keeps its end joint).
+    #[arg(long = "whole-body")]
+    whole_body: bool,
     /// Cage densities d_c,d_b,d_r.
     #[arg(long, default_value = "8,8,4", allow_hyphen_values = true)]
     density: String,
@@ -63,6 +68,8 @@ pub struct CageArgs {
     /// No progress on stderr.
     #[arg(long)]
     quiet: bool,
+    #[command(flatten)]
+    outcome: RepairOutcomeArgs,
 }
 
 pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
@@ -84,7 +91,8 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
     options.sections = inputs::sections(&args.sections)?;
     let read = read_inputs(args)?;
     let (polygons, rig) = (&read.polygons, &read.rig);
-    let ends = inputs::end_joints(rig, &args.end_joints, &read.rig_path)?;
+    let ends =
+        inputs::end_joints(rig, &args.end_joints, &read.rig_path)?.for_body(rig, args.whole_body);
     stage.report("read", 1.0);
     let read_ms = elapsed_ms(started);
     let prepare_started = Instant::now();
@@ -110,8 +118,9 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
     let repair_started = Instant::now();
     let (cage, repair) = if args.repair {
         let (repaired, report, sphere) =
-            repair_on_skin(skin, &cage, &RepairOptions::default(), progress)
+            repair_on_skin(skin, &cage, &args.outcome.options(), progress)
                 .map_err(|e| e.to_string())?;
+        args.outcome.check("cage", &repaired, &report, rig)?;
         (repaired, Some(repair_json(&report, &sphere)))
     } else {
         (cage, None)
@@ -130,7 +139,7 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
                   "genus": skin.genus(), "diagonal": skin.diagonal() },
         "gltf": read.gltf,
         "skeleton": { "path": read.rig_path, "joints": rig.len(), "cage_joints": cage_skeleton.len(),
-                      "end_joints": ends.names.join(",") },
+                      "end_joints": ends.names.join(","), "whole_body": args.whole_body },
         "preparation": inputs::preparation_json(&prepared, &ends, rays_on_caps),
         "density": inputs::density_json(&options),
         "cage": { "vertices": cage.positions.len(), "triangles": cage.triangles.len() },
@@ -228,7 +237,7 @@ pub fn repair_json(r: &RepairReport, sphere: &SphereStats) -> serde_json::Value 
     json!({ "before": problems(&r.before), "after": problems(&r.after),
             "sphere_area_excess_before": r.sphere_area_excess_before, "sphere_area_excess_after": r.sphere_area_excess_after,
             "labelled_vertices": r.labelled_vertices, "moved_vertices": r.moved_vertices, "moves": r.moves,
-            "iterations": r.iterations, "energy_before": r.energy_before, "energy_after": r.energy_after,
+            "iterations": r.iterations, "complete": r.is_complete(), "energy_before": r.energy_before, "energy_after": r.energy_after,
             "seconds": r.seconds, "sphere_seconds": sphere.seconds,
             "sphere_smallest_relative_area": sphere.smallest_relative_area, "sphere_inverted_triangles": sphere.inverted_triangles })
 }

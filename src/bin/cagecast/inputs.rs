@@ -9,7 +9,7 @@ use cagecast::prepare::{
     prepare_character, FaceGroup, PrepareOptions, PreparedCharacter, SkinPolygons,
 };
 use cagecast::skeleton::end_joints::{find_end_joints, resolve_end_joints, EndJoints};
-use cagecast::skeleton::Skeleton;
+use cagecast::skeleton::{whole_body_end_joints, Skeleton};
 use serde_json::json;
 use std::path::Path;
 
@@ -192,11 +192,29 @@ pub struct EndJointsUsed {
     /// "names" (the conventions' names), "structure" (the rig's shape) or "given".
     pub method: &'static str,
     pub extra_candidates: Vec<String>,
+    /// Whether the hands and feet were followed to their tips (`--whole-body`).
+    pub whole_body: bool,
 }
 
 impl EndJointsUsed {
     pub fn json(&self) -> serde_json::Value {
-        json!({ "joints": self.names, "chosen_by": self.method, "extra_candidates": self.extra_candidates })
+        json!({ "joints": self.names, "chosen_by": self.method, "extra_candidates": self.extra_candidates,
+                "whole_body": self.whole_body })
+    }
+
+    /// With `whole_body` (`--whole-body`), the hands and feet followed to their tips, the last
+    /// finger joints and the toes ([`whole_body_end_joints`]); else unchanged.
+    pub fn for_body(self, rig: &Skeleton, whole_body: bool) -> EndJointsUsed {
+        if !whole_body {
+            return self;
+        }
+        let joints = whole_body_end_joints(rig, &self.joints);
+        EndJointsUsed {
+            names: joints.iter().map(|&j| rig.name(j).to_string()).collect(),
+            joints,
+            whole_body: true,
+            ..self
+        }
     }
 }
 
@@ -216,6 +234,7 @@ pub fn end_joints(rig: &Skeleton, list: &str, rig_path: &Path) -> Result<EndJoin
             method: if by_name { "names" } else { "structure" },
             extra_candidates: names(&extra_candidates),
             joints,
+            whole_body: false,
         });
     }
     let wanted: Vec<&str> = list
@@ -229,6 +248,7 @@ pub fn end_joints(rig: &Skeleton, list: &str, rig_path: &Path) -> Result<EndJoin
         method: "given",
         extra_candidates: Vec::new(),
         joints,
+        whole_body: false,
     })
 }
 

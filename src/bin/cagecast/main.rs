@@ -8,6 +8,7 @@ mod measure_command;
 mod output_files;
 mod progress_display;
 mod render;
+mod repair_outcome;
 mod retarget_command;
 
 use clap::{Parser, Subcommand};

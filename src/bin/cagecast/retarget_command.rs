@@ -11,7 +11,7 @@ use cagecast::io::gltf::GltfCharacter;
 use cagecast::io::obj::{self, PolygonMesh};
 use cagecast::mvc::MvcError;
 use cagecast::progress::Progress;
-use cagecast::repair::RepairOptions;
+use cagecast::retarget::fit::region_distance;
 use cagecast::retarget::{retarget_mapped, skin_fit, Character, Retargeted};
 use cagecast::skeleton::CageSkeleton;
 use serde_json::json;
@@ -77,6 +77,10 @@ pub struct RetargetArgs {
     /// differ) or `per-bone` (the paper's scheme, same rig structure only).
     #[arg(long, default_value = "layout")]
     sections: String,
+    /// Follow the hands and feet of both rigs to their tips (caps at the last finger joints and
+    /// the toes): the fit is then also measured over the whole skin.
+    #[arg(long = "whole-body")]
+    whole_body: bool,
     /// Cage densities d_c,d_b,d_r.
     #[arg(long, default_value = "8,8,4", allow_hyphen_values = true)]
     density: String,
@@ -96,6 +100,8 @@ pub struct RetargetArgs {
     /// Skip the cage repair: faster, but without it the max error is 2-35% of the diagonal.
     #[arg(long = "no-repair")]
     no_repair: bool,
+    #[command(flatten)]
+    outcome: crate::repair_outcome::RepairOutcomeArgs,
     /// Radius of the skin fit of the embedded geometry, as a fraction of the target's diagonal:
     /// points near the skin move with the mapped template skin's miss of the target skin.
     #[arg(long = "skin-fit", default_value_t = skin_fit::DEFAULT_RADIUS)]
@@ -195,7 +201,8 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
         &template_side.rig,
         &args.end_joints,
         &template_side.rig_path,
-    )?;
+    )?
+    .for_body(&template_side.rig, args.whole_body);
     let joint_map = match &args.joint_map {
         Some(path) => read_joint_map(path, &template_side.rig, &target_side.rig)?,
         None => Vec::new(),
@@ -220,9 +227,11 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
                 method: "given",
                 extra_candidates: Vec::new(),
                 joints,
+                whole_body: false,
             }
         }
     };
+    let target_ends = target_ends.for_body(&target_side.rig, args.whole_body);
     stage.report("read", 1.0);
     let template_prepared = prepare_side(&template_side, &template_ends.joints, args.strict)?;
     let target_prepared = prepare_side(&target_side, &target_ends.joints, args.strict)?;
@@ -266,7 +275,7 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
         rig: &target_prepared.rig,
         end_joints: &target_ends.joints,
     };
-    let repair = (!args.no_repair).then(RepairOptions::default);
+    let repair = (!args.no_repair).then(|| args.outcome.options());
     let fit = (!args.no_skin_fit).then_some(args.skin_fit);
     let result = retarget_mapped(
         template,
@@ -279,6 +288,24 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
         Progress::new(&callback),
     )
     .map_err(|e| in_users_terms(e, &point_files))?;
+    for (which, cage, repair, rig) in [
+        (
+            "template cage",
+            &result.template_cage,
+            &result.template_repair,
+            &template_prepared.rig,
+        ),
+        (
+            "target cage",
+            &result.target_cage,
+            &result.target_repair,
+            target_rig,
+        ),
+    ] {
+        if let Some((report, _)) = repair {
+            args.outcome.check(which, cage, report, rig)?;
+        }
+    }
     let mapped_positions = skin_in_input_numbering(template_polygons, &template_prepared, &result)?;
     let mapped_skin = match &template_side.gltf {
         Some(gltf) => (
@@ -331,10 +358,12 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
                 .map_err(|e| e.to_string())?,
         ));
     }
+    let whole_skin = whole_skin_fit(template_skin, &target_prepared.skin.mesh, &result)?;
     let mut report = report_json(
         args,
         (&template_side.report, &target_side.report),
         &result,
+        &whole_skin,
         read_ms,
         elapsed_ms(started),
     );
@@ -369,6 +398,15 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
         }
     }
     print_summary(&result);
+    println!(
+        "fit (whole skin): mapped->target mean {:.3}% max {:.3}% of the diagonal",
+        whole_skin["mapped_to_target"]["mean_percent"]
+            .as_f64()
+            .unwrap_or(f64::NAN),
+        whole_skin["mapped_to_target"]["max_percent"]
+            .as_f64()
+            .unwrap_or(f64::NAN)
+    );
     println!("written to {}", args.output.display());
     Ok(())
 }
@@ -608,10 +646,41 @@ fn stats_json(stats: &cagecast::metrics::DistanceStats, diagonal: f64) -> serde_
             "max_percent": 100.0 * stats.max / diagonal })
 }
 
+/// The Metro distances of the mapped template skin to the target and back over the whole skin
+/// (hands, feet and head included), beside the paper's region.
+fn whole_skin_fit(
+    template: &cagecast::mesh::Mesh,
+    target: &cagecast::mesh::Mesh,
+    r: &Retargeted,
+) -> Result<serde_json::Value, String> {
+    let (triangles, d) = (template.triangles(), r.fit.diagonal);
+    let mapped = cagecast::raycast::TriangleBvh::new(&r.mapped_skin, triangles)
+        .map_err(|e| e.to_string())?;
+    let everything = |n: usize| vec![true; n];
+    let measure = |points: &[glam::DVec3], faces: &[[u32; 3]], onto| {
+        region_distance(
+            points,
+            faces,
+            &everything(points.len()),
+            onto,
+            &Progress::none(),
+        )
+        .map_err(|e| e.to_string())
+    };
+    let mapped_to_target = measure(&r.mapped_skin, triangles, target.bvh())?;
+    let target_to_mapped = measure(target.positions(), target.triangles(), &mapped)?;
+    Ok(json!({
+        "region": "the whole skin",
+        "mapped_to_target": stats_json(&mapped_to_target, d),
+        "target_to_mapped": stats_json(&target_to_mapped, d),
+    }))
+}
+
 fn report_json(
     args: &RetargetArgs,
     (template, target): (&serde_json::Value, &serde_json::Value),
     r: &Retargeted,
+    whole_skin: &serde_json::Value,
     read_ms: f64,
     total_ms: f64,
 ) -> serde_json::Value {
@@ -637,6 +706,7 @@ fn report_json(
             "embedded_inside_target_mapped": r.embedded_inside_mapped,
             "embedded_inside_template": r.embedded_inside_template,
         },
+        "fit_whole_skin": whole_skin,
         "skin_fit": r.skin_fit.map(|s| json!({ "radius": s.radius, "radius_fraction": s.radius / d, "moved_points": s.moved_points,
                                                 "largest_move": s.largest_move, "largest_move_percent": 100.0 * s.largest_move / d })),
         "repair": { "template": r.template_repair.map(|(rep, s)| crate::cage_command::repair_json(&rep, &s)),

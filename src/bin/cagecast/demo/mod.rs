@@ -27,7 +27,6 @@ use crate::render::raster::Image;
 use bundled::CHARACTERS;
 use cagecast::cage::{build_cage_for_rig, Cage};
 use cagecast::progress::Progress;
-use cagecast::repair::RepairOptions;
 use characters::{
     cage_table, fit_colour_range, fit_table, range_text, retarget_character, time_table,
     CharacterRun,
@@ -60,6 +59,8 @@ pub struct DemoArgs {
     /// How many values of each density parameter the sweep tries (the first of each list); 0 skips it.
     #[arg(long = "sweep-steps", hide = true, default_value_t = 5)]
     sweep_steps: usize,
+    #[command(flatten)]
+    outcome: crate::repair_outcome::RepairOutcomeArgs,
 }
 
 pub fn run(args: &DemoArgs) -> Result<(), String> {
@@ -102,7 +103,7 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
 
     // The repair runs mostly on one thread, the mapping and the measures on all: the
     // characters are retargeted side by side, and beside them the sweep.
-    let repair = RepairOptions::default();
+    let repair = args.outcome.options();
     let sweep_target = match targets.iter().find(|t| t.name == SWEEP_CHARACTER) {
         None if args.sweep_steps > 0 => Some(Subject::load(SWEEP_CHARACTER)?),
         _ => None,
@@ -121,6 +122,7 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
                         &args.output,
                         stage,
                     )?;
+                    check_repairs(&args.outcome, &template, target, &run)?;
                     let fit = &run.result.fit;
                     stage.finish(&format!(
                         "fit mean {:.3}%, max {:.3}%",
@@ -220,6 +222,30 @@ fn target_names(list: Option<&str>) -> Result<Vec<String>, String> {
         None if names.is_empty() => Err("--characters names no character".into()),
         None => Ok(names),
     }
+}
+
+/// The repair of `run` is an error unless it left no faces meeting (or residuals are allowed).
+fn check_repairs(
+    outcome: &crate::repair_outcome::RepairOutcomeArgs,
+    template: &Subject,
+    target: &Subject,
+    run: &CharacterRun,
+) -> Result<(), String> {
+    let r = &run.result;
+    for (which, cage, repair, rig) in [
+        (
+            "template cage",
+            &r.template_cage,
+            &r.template_repair,
+            &template.rig,
+        ),
+        ("cage", &r.target_cage, &r.target_repair, &target.rig),
+    ] {
+        if let Some((report, _)) = repair {
+            outcome.check(&format!("{}: {which}", target.name), cage, report, rig)?;
+        }
+    }
+    Ok(())
 }
 
 /// The problems of the pictured character's cage before and after the repair, when it is
