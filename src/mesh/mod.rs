@@ -10,8 +10,8 @@
 mod topology;
 mod triangulate;
 
-pub(crate) use topology::DisjointSets;
 pub use topology::Topology;
+pub(crate) use topology::{sorted_edges, DisjointSets};
 pub(crate) use triangulate::{degenerate_area, polygon_is_degenerate};
 
 use crate::raycast::TriangleBvh;
@@ -129,8 +129,6 @@ impl std::error::Error for MeshError {}
 /// A closed, edge-manifold, consistently and outward oriented triangle surface.
 #[derive(Debug, Clone)]
 pub struct Mesh {
-    positions: Vec<DVec3>,
-    triangles: Vec<[u32; 3]>,
     triangle_polygon: Vec<u32>,
     topology: Topology,
     turned_outward: bool,
@@ -150,17 +148,21 @@ impl Mesh {
         check_positions(positions, face_indices)?;
         let (mut triangles, triangle_polygon) =
             triangulate::triangulate(positions, face_counts, face_indices)?;
-        let topology = Topology::of_closed_surface(positions.len(), &triangles)?;
+        // Turning every face round changes no edge check, so the checks and the tree (which
+        // needs the final corner order) run side by side; a failed check wins.
         let turned_outward = signed_volume(positions, &triangles) < 0.0;
         if turned_outward {
             triangles.iter_mut().for_each(|t| t.swap(1, 2));
         }
-        let bvh = TriangleBvh::new(positions, &triangles).map_err(|_| MeshError::TooLarge {
+        let (topology, bvh) = rayon::join(
+            || Topology::of_closed_surface(positions.len(), &triangles),
+            || TriangleBvh::new(positions, &triangles),
+        );
+        let topology = topology?;
+        let bvh = bvh.map_err(|_| MeshError::TooLarge {
             triangles: triangles.len(),
         })?;
         Ok(Mesh {
-            positions: positions.to_vec(),
-            triangles,
             triangle_polygon,
             topology,
             turned_outward,
@@ -176,11 +178,11 @@ impl Mesh {
     }
 
     pub fn positions(&self) -> &[DVec3] {
-        &self.positions
+        self.bvh.positions()
     }
 
     pub fn triangles(&self) -> &[[u32; 3]] {
-        &self.triangles
+        self.bvh.triangles()
     }
 
     /// The input polygon each triangle came from.
@@ -204,11 +206,12 @@ impl Mesh {
 
     /// Length of the diagonal of the axis-aligned bounding box of the referenced vertices.
     pub fn diagonal(&self) -> f64 {
+        let positions = self.positions();
         let (lo, hi) = bounds(
-            self.triangles
+            self.triangles()
                 .iter()
                 .flatten()
-                .map(|&i| self.positions[i as usize]),
+                .map(|&i| positions[i as usize]),
         );
         (hi - lo).length()
     }
@@ -220,10 +223,9 @@ impl Mesh {
 
     /// The point with barycentric coordinates `b` on triangle `face`.
     pub fn point_on(&self, face: u32, b: [f64; 3]) -> DVec3 {
-        let [i, j, k] = self.triangles[face as usize];
-        self.positions[i as usize] * b[0]
-            + self.positions[j as usize] * b[1]
-            + self.positions[k as usize] * b[2]
+        let [i, j, k] = self.triangles()[face as usize];
+        let positions = self.positions();
+        positions[i as usize] * b[0] + positions[j as usize] * b[1] + positions[k as usize] * b[2]
     }
 }
 

@@ -17,7 +17,7 @@ impl Topology {
         vertex_count: usize,
         triangles: &[[u32; 3]],
     ) -> Result<Topology, MeshError> {
-        let edges = edge_uses(triangles);
+        let edges = edge_uses(vertex_count, triangles);
         check_edges(&edges)?;
         check_connected(vertex_count, triangles)?;
         let mut used = vec![false; vertex_count];
@@ -45,15 +45,12 @@ impl Topology {
 
 /// One entry per undirected edge (smaller index first): how often it is used forward (as
 /// written, from the smaller index) and backward. Sorted by edge.
-fn edge_uses(triangles: &[[u32; 3]]) -> Vec<((u32, u32), (u32, u32))> {
-    let mut directed: Vec<(u32, u32, bool)> = triangles
+fn edge_uses(vertex_count: usize, triangles: &[[u32; 3]]) -> Vec<EdgeUses> {
+    let directed = triangles
         .iter()
-        .flat_map(|t| (0..3).map(move |k| (t[k], t[(k + 1) % 3])))
-        .map(|(a, b)| (a.min(b), a.max(b), a < b))
-        .collect();
-    directed.sort_unstable();
-    let mut uses: Vec<((u32, u32), (u32, u32))> = Vec::with_capacity(directed.len() / 2 + 1);
-    for (a, b, forward) in directed {
+        .flat_map(|t| (0..3).map(move |k| (t[k], t[(k + 1) % 3], t[k] < t[(k + 1) % 3])));
+    let mut uses: Vec<EdgeUses> = Vec::with_capacity(3 * triangles.len() / 2 + 1);
+    for (a, b, forward) in sorted_edges(vertex_count, directed) {
         match uses.last_mut() {
             Some((edge, count)) if *edge == (a, b) => {
                 if forward {
@@ -66,6 +63,33 @@ fn edge_uses(triangles: &[[u32; 3]]) -> Vec<((u32, u32), (u32, u32))> {
         }
     }
     uses
+}
+
+/// `edges` (vertex pairs either way round, vertices below `vertex_count`, each with a tag) as
+/// `(smaller vertex, larger vertex, tag)`, sorted. A counting sort on the smaller vertex, then
+/// a sort of each vertex's few edges: linear in the number of edges.
+pub(crate) fn sorted_edges<T: Copy + Ord + Default>(
+    vertex_count: usize,
+    edges: impl Iterator<Item = (u32, u32, T)> + Clone,
+) -> Vec<(u32, u32, T)> {
+    let mut start = vec![0u32; vertex_count + 1];
+    edges
+        .clone()
+        .for_each(|(a, b, _)| start[a.min(b) as usize + 1] += 1);
+    for v in 0..vertex_count {
+        start[v + 1] += start[v];
+    }
+    let mut fill = start.clone();
+    let mut sorted = vec![(0, 0, T::default()); start[vertex_count] as usize];
+    for (a, b, tag) in edges {
+        let slot = &mut fill[a.min(b) as usize];
+        sorted[*slot as usize] = (a.min(b), a.max(b), tag);
+        *slot += 1;
+    }
+    for v in 0..vertex_count {
+        sorted[start[v] as usize..start[v + 1] as usize].sort_unstable();
+    }
+    sorted
 }
 
 /// An undirected edge (smaller vertex first) and its (forward, reverse) use counts.
@@ -157,5 +181,27 @@ impl DisjointSets {
         if ra != rb {
             self.parent[ra.max(rb) as usize] = ra.min(rb);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edges_are_sorted_undirected_with_their_tags() {
+        let edges = [(2, 0), (1, 3), (0, 2), (0, 1), (3, 1), (2, 1)];
+        let tagged = edges.iter().enumerate().map(|(i, &(a, b))| (a, b, i));
+        assert_eq!(
+            sorted_edges(4, tagged),
+            vec![
+                (0, 1, 3),
+                (0, 2, 0),
+                (0, 2, 2),
+                (1, 2, 5),
+                (1, 3, 1),
+                (1, 3, 4)
+            ]
+        );
     }
 }

@@ -8,7 +8,7 @@
 //! that the glued edges connect: a vertex where two fans touch (an hourglass) is split too.
 
 use super::degenerate::Polygons;
-use crate::mesh::DisjointSets;
+use crate::mesh::{sorted_edges, DisjointSets};
 use glam::DVec3;
 
 /// Two polygons glued across an edge, and whether they run it the same way (one of them is
@@ -55,7 +55,7 @@ pub fn split_non_manifold(positions: &[DVec3], polygons: Polygons) -> Split {
     let mut glue = Vec::new();
     let mut non_manifold_edges = Vec::new();
     let mut glued = vec![false; corner_count];
-    let keyed = edge_keys(&corners);
+    let keyed = edge_keys(&corners, positions.len());
     for run in keyed.chunk_by(|x, y| x.0 == y.0) {
         let pairs = match run {
             [(_, c), (_, d)] => vec![[*c, *d]],
@@ -122,15 +122,15 @@ impl Corners<'_> {
 
 /// Every corner keyed by the undirected edge it starts (smaller vertex in the high half),
 /// sorted, so the corners of an edge are neighbours.
-fn edge_keys(corners: &Corners) -> Vec<(u64, u32)> {
-    let mut keyed: Vec<(u64, u32)> = (0..corners.indices.len() as u32)
-        .map(|c| {
-            let (a, b, _) = corners.edge(c);
-            ((u64::from(a) << 32) | u64::from(b), c)
-        })
-        .collect();
-    keyed.sort_unstable();
-    keyed
+fn edge_keys(corners: &Corners, vertex_count: usize) -> Vec<(u64, u32)> {
+    let edges = (0..corners.indices.len() as u32).map(|c| {
+        let (a, b, _) = corners.edge(c);
+        (a, b, c)
+    });
+    sorted_edges(vertex_count, edges)
+        .into_iter()
+        .map(|(a, b, c)| ((u64::from(a) << 32) | u64::from(b), c))
+        .collect()
 }
 
 /// Pairs the faces around an edge of more than two: sorted by angle, each face that runs the

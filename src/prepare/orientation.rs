@@ -17,7 +17,7 @@ pub struct Orientation {
 
 /// Orients `polygon_count` polygons glued by `glue`; see the module documentation.
 pub fn orient(polygon_count: usize, glue: &[Glue]) -> Orientation {
-    let neighbours = adjacency(polygon_count, glue);
+    let (start, neighbours) = adjacency(polygon_count, glue);
     let mut flip = vec![false; polygon_count];
     let mut component = vec![u32::MAX; polygon_count];
     let mut non_orientable = Vec::new();
@@ -32,7 +32,7 @@ pub fn orient(polygon_count: usize, glue: &[Glue]) -> Orientation {
         component[seed] = count;
         queue.push(seed);
         while let Some(p) = queue.pop() {
-            for &(q, same) in &neighbours[p] {
+            for &(q, same) in &neighbours[start[p]..start[p + 1]] {
                 let wanted = flip[p] ^ same;
                 let q = q as usize;
                 if component[q] == u32::MAX {
@@ -61,13 +61,26 @@ pub fn orient(polygon_count: usize, glue: &[Glue]) -> Orientation {
     }
 }
 
-fn adjacency(polygon_count: usize, glue: &[Glue]) -> Vec<Vec<(u32, bool)>> {
-    let mut neighbours = vec![Vec::new(); polygon_count];
+/// Each polygon's glued neighbours (and whether they run the shared edge the same way), in
+/// glue order: polygon `p`'s are `neighbours[start[p]..start[p + 1]]`.
+fn adjacency(polygon_count: usize, glue: &[Glue]) -> (Vec<usize>, Vec<(u32, bool)>) {
+    let mut start = vec![0usize; polygon_count + 1];
     for g in glue {
-        neighbours[g.first as usize].push((g.second, g.same_direction));
-        neighbours[g.second as usize].push((g.first, g.same_direction));
+        start[g.first as usize + 1] += 1;
+        start[g.second as usize + 1] += 1;
     }
-    neighbours
+    for p in 0..polygon_count {
+        start[p + 1] += start[p];
+    }
+    let mut fill = start.clone();
+    let mut neighbours = vec![(0, false); 2 * glue.len()];
+    for g in glue {
+        for (p, q) in [(g.first, g.second), (g.second, g.first)] {
+            neighbours[fill[p as usize]] = (q, g.same_direction);
+            fill[p as usize] += 1;
+        }
+    }
+    (start, neighbours)
 }
 
 #[cfg(test)]
