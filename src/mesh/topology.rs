@@ -17,8 +17,7 @@ impl Topology {
         vertex_count: usize,
         triangles: &[[u32; 3]],
     ) -> Result<Topology, MeshError> {
-        let edges = edge_uses(vertex_count, triangles);
-        check_edges(&edges)?;
+        let edges = check_edges(vertex_count, triangles)?;
         check_connected(vertex_count, triangles)?;
         let mut used = vec![false; vertex_count];
         triangles
@@ -27,7 +26,7 @@ impl Topology {
             .for_each(|&v| used[v as usize] = true);
         Ok(Topology {
             vertices: used.iter().filter(|&&u| u).count(),
-            edges: edges.len(),
+            edges,
             faces: triangles.len(),
         })
     }
@@ -41,28 +40,6 @@ impl Topology {
     pub fn genus(&self) -> usize {
         ((2 - self.euler_characteristic()).max(0) / 2) as usize
     }
-}
-
-/// One entry per undirected edge (smaller index first): how often it is used forward (as
-/// written, from the smaller index) and backward. Sorted by edge.
-fn edge_uses(vertex_count: usize, triangles: &[[u32; 3]]) -> Vec<EdgeUses> {
-    let directed = triangles
-        .iter()
-        .flat_map(|t| (0..3).map(move |k| (t[k], t[(k + 1) % 3], t[k] < t[(k + 1) % 3])));
-    let mut uses: Vec<EdgeUses> = Vec::with_capacity(3 * triangles.len() / 2 + 1);
-    for (a, b, forward) in sorted_edges(vertex_count, directed) {
-        match uses.last_mut() {
-            Some((edge, count)) if *edge == (a, b) => {
-                if forward {
-                    count.0 += 1
-                } else {
-                    count.1 += 1
-                }
-            }
-            _ => uses.push(((a, b), if forward { (1, 0) } else { (0, 1) })),
-        }
-    }
-    uses
 }
 
 /// `edges` (vertex pairs either way round, vertices below `vertex_count`, each with a tag) as
@@ -92,21 +69,34 @@ pub(crate) fn sorted_edges<T: Copy + Ord + Default>(
     sorted
 }
 
-/// An undirected edge (smaller vertex first) and its (forward, reverse) use counts.
-type EdgeUses = ((u32, u32), (u32, u32));
-
-fn check_edges(edges: &[EdgeUses]) -> Result<(), MeshError> {
-    if let Some(((a, b), (f, r))) = edges.iter().find(|(_, (f, r))| f + r > 2) {
-        return Err(MeshError::NonManifoldEdge {
-            edge: [*a, *b],
-            faces: (f + r) as usize,
-        });
-    }
-    let boundary: Vec<(u32, u32)> = edges
+/// Checks that every edge has exactly two faces, which run it one way each; returns the
+/// number of edges. Of several problems, a non-manifold edge is named first, then the
+/// boundary, then a misoriented edge; the smallest edge of each kind is the example.
+fn check_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<usize, MeshError> {
+    let directed = triangles
         .iter()
-        .filter(|(_, (f, r))| f + r == 1)
-        .map(|(e, _)| *e)
-        .collect();
+        .flat_map(|t| (0..3).map(move |k| (t[k], t[(k + 1) % 3], t[k] < t[(k + 1) % 3])));
+    let sorted = sorted_edges(vertex_count, directed);
+    let mut edges = 0;
+    let mut boundary: Vec<(u32, u32)> = Vec::new();
+    let mut misoriented = None;
+    for uses in sorted.chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
+        let (a, b, _) = uses[0];
+        edges += 1;
+        match uses.len() {
+            1 => boundary.push((a, b)),
+            2 if uses[0].2 == uses[1].2 => {
+                misoriented.get_or_insert([a, b]);
+            }
+            2 => {}
+            faces => {
+                return Err(MeshError::NonManifoldEdge {
+                    edge: [a, b],
+                    faces,
+                })
+            }
+        }
+    }
     if let Some(&(a, b)) = boundary.first() {
         return Err(MeshError::Open {
             boundary_loops: count_loops(&boundary),
@@ -114,9 +104,9 @@ fn check_edges(edges: &[EdgeUses]) -> Result<(), MeshError> {
             example_edge: [a, b],
         });
     }
-    match edges.iter().find(|(_, (f, r))| *f != 1 || *r != 1) {
-        Some(((a, b), _)) => Err(MeshError::InconsistentOrientation { edge: [*a, *b] }),
-        None => Ok(()),
+    match misoriented {
+        Some(edge) => Err(MeshError::InconsistentOrientation { edge }),
+        None => Ok(edges),
     }
 }
 

@@ -52,24 +52,26 @@ pub fn split_non_manifold(positions: &[DVec3], polygons: Polygons) -> Split {
         next: &next,
     };
     let mut sets = DisjointSets::new(corner_count);
-    let mut glue = Vec::new();
+    let mut glue = Vec::with_capacity(corner_count / 2);
     let mut non_manifold_edges = Vec::new();
     let mut glued = vec![false; corner_count];
+    let mut pair = |c: u32, d: u32| {
+        glued[c as usize] = true;
+        glued[d as usize] = true;
+        glue.push(corners.glue(&mut sets, c, d, &polygon_of));
+    };
     let keyed = edge_keys(&corners, positions.len());
-    for run in keyed.chunk_by(|x, y| x.0 == y.0) {
-        let pairs = match run {
-            [(_, c), (_, d)] => vec![[*c, *d]],
-            [(key, _), ..] if run.len() > 2 => {
-                non_manifold_edges.push([(key >> 32) as u32, *key as u32]);
-                let group: Vec<u32> = run.iter().map(|&(_, c)| c).collect();
-                pair_around_edge(positions, &corners, &group)
+    for run in keyed.chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
+        match run {
+            [(_, _, c), (_, _, d)] => pair(*c, *d),
+            [(a, b, _), ..] if run.len() > 2 => {
+                non_manifold_edges.push([*a, *b]);
+                let group: Vec<u32> = run.iter().map(|&(_, _, c)| c).collect();
+                for [c, d] in pair_around_edge(positions, &corners, &group) {
+                    pair(c, d);
+                }
             }
-            _ => Vec::new(),
-        };
-        for [c, d] in pairs {
-            glued[c as usize] = true;
-            glued[d as usize] = true;
-            glue.push(corners.glue(&mut sets, c, d, &polygon_of));
+            _ => {}
         }
     }
     let (indices, copies) = renumber(&mut sets, &polygons.indices, positions.len());
@@ -120,17 +122,14 @@ impl Corners<'_> {
     }
 }
 
-/// Every corner keyed by the undirected edge it starts (smaller vertex in the high half),
-/// sorted, so the corners of an edge are neighbours.
-fn edge_keys(corners: &Corners, vertex_count: usize) -> Vec<(u64, u32)> {
+/// Every corner with the undirected edge it starts (smaller vertex first), sorted, so the
+/// corners of an edge are neighbours.
+fn edge_keys(corners: &Corners, vertex_count: usize) -> Vec<(u32, u32, u32)> {
     let edges = (0..corners.indices.len() as u32).map(|c| {
         let (a, b, _) = corners.edge(c);
         (a, b, c)
     });
     sorted_edges(vertex_count, edges)
-        .into_iter()
-        .map(|(a, b, c)| ((u64::from(a) << 32) | u64::from(b), c))
-        .collect()
 }
 
 /// Pairs the faces around an edge of more than two: sorted by angle, each face that runs the

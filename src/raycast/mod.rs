@@ -150,16 +150,22 @@ impl TriangleBvh {
     /// Degenerate triangles are accepted: rays never hit them, closest points treat them as
     /// segments or points. Vertices no triangle uses are ignored.
     pub fn new(positions: &[DVec3], triangles: &[[u32; 3]]) -> Result<TriangleBvh, RaycastError> {
-        let corners = triangle_corners(positions, triangles)?;
-        let (lower, upper) = bounds_of(&corners);
+        check_triangles(positions, triangles)?;
+        let corners = |face: usize| triangles[face].map(|v| positions[v as usize]);
+        let (lower, upper) = (0..triangles.len())
+            .map(|face| bounds_of(&[corners(face)]))
+            .fold(
+                (DVec3::INFINITY, DVec3::NEG_INFINITY),
+                |(lo, hi), (l, h)| (lo.min(l), hi.max(h)),
+            );
         let diagonal = lower.distance(upper);
         let scale = diagonal
             .max(lower.abs().max_element())
             .max(upper.abs().max_element());
-        let (nodes, leaf_faces) = build_tree_shape(&corners);
+        let (nodes, leaf_faces) = build_tree_shape(triangles.len(), corners);
         let leaf_corners: Vec<[DVec3; 3]> = leaf_faces
             .iter()
-            .map(|&face| corners[face as usize])
+            .map(|&face| corners(face as usize))
             .collect();
         let mut bvh = TriangleBvh {
             positions: positions.to_vec(),
@@ -444,6 +450,15 @@ pub(crate) fn triangle_corners(
     positions: &[DVec3],
     triangles: &[[u32; 3]],
 ) -> Result<Vec<[DVec3; 3]>, RaycastError> {
+    check_triangles(positions, triangles)?;
+    Ok(triangles
+        .iter()
+        .map(|t| t.map(|v| positions[v as usize]))
+        .collect())
+}
+
+/// There is a triangle, not too many, and every corner names a vertex with finite coordinates.
+fn check_triangles(positions: &[DVec3], triangles: &[[u32; 3]]) -> Result<(), RaycastError> {
     if triangles.is_empty() {
         return Err(RaycastError::NoTriangles);
     }
@@ -453,10 +468,8 @@ pub(crate) fn triangle_corners(
         });
     }
     let vertex_count = positions.len();
-    let mut corners = Vec::with_capacity(triangles.len());
     for (triangle, indices) in triangles.iter().enumerate() {
-        let mut triangle_corners = [DVec3::ZERO; 3];
-        for (corner, (&index, slot)) in indices.iter().zip(&mut triangle_corners).enumerate() {
+        for (corner, &index) in indices.iter().enumerate() {
             let position =
                 *positions
                     .get(index as usize)
@@ -472,11 +485,9 @@ pub(crate) fn triangle_corners(
                     position: position.to_array(),
                 });
             }
-            *slot = position;
         }
-        corners.push(triangle_corners);
     }
-    Ok(corners)
+    Ok(())
 }
 
 /// Component-wise bounds of a non-empty set of triangles.
@@ -489,13 +500,15 @@ fn bounds_of(corners: &[[DVec3; 3]]) -> (DVec3, DVec3) {
         })
 }
 
-/// The tree shape from the obvhs PLOC builder: nodes (boxes still to be refitted in f64)
-/// and the face index of each leaf entry.
-fn build_tree_shape(corners: &[[DVec3; 3]]) -> (Vec<Node>, Vec<u32>) {
-    let boxes: Vec<Aabb> = corners
-        .iter()
-        .map(|triangle| {
-            let (min, max) = bounds_of(std::slice::from_ref(triangle));
+/// The tree shape from the obvhs PLOC builder over the triangles with these corners: nodes
+/// (boxes still to be refitted in f64) and the face index of each leaf entry.
+fn build_tree_shape(
+    triangle_count: usize,
+    corners: impl Fn(usize) -> [DVec3; 3],
+) -> (Vec<Node>, Vec<u32>) {
+    let boxes: Vec<Aabb> = (0..triangle_count)
+        .map(|face| {
+            let (min, max) = bounds_of(&[corners(face)]);
             Aabb::new(min.as_vec3a(), max.as_vec3a())
         })
         .collect();
