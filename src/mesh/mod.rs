@@ -149,14 +149,16 @@ impl Mesh {
         let (mut triangles, triangle_polygon) =
             triangulate::triangulate(positions, face_counts, face_indices)?;
         // Turning every face round changes no edge check, so the checks and the tree (which
-        // needs the final corner order) run side by side; a failed check wins.
+        // needs the final corner order) run side by side; a failed check wins. The tree, the
+        // longer of the two, is built on this thread, so a busy machine costs no more than
+        // building both in turn.
         let turned_outward = signed_volume(positions, &triangles) < 0.0;
         if turned_outward {
             triangles.iter_mut().for_each(|t| t.swap(1, 2));
         }
-        let (topology, bvh) = rayon::join(
-            || Topology::of_closed_surface(positions.len(), &triangles),
+        let (bvh, topology) = rayon::join(
             || TriangleBvh::new(positions, &triangles),
+            || Topology::of_closed_surface(positions.len(), &triangles),
         );
         let topology = topology?;
         let bvh = bvh.map_err(|_| MeshError::TooLarge {

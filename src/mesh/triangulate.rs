@@ -24,7 +24,7 @@ pub fn triangulate(
         let corners = &face_indices[start..start + count as usize];
         start += count as usize;
         let before = triangles.len();
-        split_polygon(positions, corners, &mut triangles);
+        split_polygon(positions, corners, |t| triangles.push(t));
         if triangles[before..]
             .iter()
             .any(|t| is_degenerate(positions, *t, min_area))
@@ -46,26 +46,27 @@ pub fn degenerate_area(positions: &[DVec3], face_indices: &[u32]) -> f64 {
 /// Whether the polygon with these corners is degenerate: one of the triangles it is split
 /// into repeats a vertex or has an area at or below `min_area` (see [`degenerate_area`]).
 pub fn polygon_is_degenerate(positions: &[DVec3], corners: &[u32], min_area: f64) -> bool {
-    let mut triangles = Vec::with_capacity(corners.len());
-    split_polygon(positions, corners, &mut triangles);
-    triangles
-        .iter()
-        .any(|t| is_degenerate(positions, *t, min_area))
+    let mut degenerate = false;
+    split_polygon(positions, corners, |t| {
+        degenerate = degenerate || is_degenerate(positions, t, min_area)
+    });
+    degenerate
 }
 
-fn split_polygon(positions: &[DVec3], corners: &[u32], out: &mut Vec<[u32; 3]>) {
+/// Hands each triangle of the polygon with these corners to `out`, in order.
+fn split_polygon(positions: &[DVec3], corners: &[u32], mut out: impl FnMut([u32; 3])) {
     if let [a, b, c, d] = *corners {
         let area = |t: [u32; 3]| triangle_area(positions, t);
         let along_ac = area([a, b, c]).min(area([a, c, d]));
         let along_bd = area([a, b, d]).min(area([b, c, d]));
         if along_ac <= SLIVER_RATIO * along_bd {
-            out.extend([[a, b, d], [b, c, d]]);
+            [[a, b, d], [b, c, d]].into_iter().for_each(out);
         } else {
-            out.extend([[a, b, c], [a, c, d]]);
+            [[a, b, c], [a, c, d]].into_iter().for_each(out);
         }
         return;
     }
-    out.extend((1..corners.len() - 1).map(|i| [corners[0], corners[i], corners[i + 1]]));
+    (1..corners.len() - 1).for_each(|i| out([corners[0], corners[i], corners[i + 1]]));
 }
 
 fn triangle_area(positions: &[DVec3], [a, b, c]: [u32; 3]) -> f64 {
