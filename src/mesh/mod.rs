@@ -150,8 +150,8 @@ impl Mesh {
             triangulate::triangulate(positions, face_counts, face_indices)?;
         // Turning every face round changes no edge check, so the checks and the tree (which
         // needs the final corner order) run side by side; a failed check wins. The tree, the
-        // longer of the two, is built on this thread, so a busy machine costs no more than
-        // building both in turn.
+        // longer of the two, goes first: the thread running the join builds it and offers
+        // the checks to another, so a busy machine costs no more than both in turn.
         let turned_outward = signed_volume(positions, &triangles) < 0.0;
         if turned_outward {
             triangles.iter_mut().for_each(|t| t.swap(1, 2));
