@@ -17,7 +17,6 @@ use closest_point_triangle::{closest_point_weights, interpolate};
 use glam::DVec3;
 use obvhs::{aabb::Aabb, bvh2::builder::build_bvh2, BvhBuildParams};
 use ray_triangle::{ShearedRay, TriangleCrossing};
-use rayon::prelude::*;
 use winding_number::{triangle_winding, FarField};
 
 /// Box padding relative to the larger of the bounding-box diagonal and the largest
@@ -399,25 +398,16 @@ impl TriangleBvh {
     }
 
     /// Replaces the f32 boxes of the builder by f64 boxes of the leaves' triangles (padded by
-    /// `padding`) and computes each node's far-field data, children before parents. The
-    /// leaves, most of the work, are fitted in parallel, each exactly as alone.
+    /// `padding`) and computes each node's far-field data, children before parents.
     fn refit_in_f64(&mut self, padding: f64) {
         self.far_fields = vec![FarField::EMPTY; self.nodes.len()];
-        let order = self.parents_first_order();
-        let leaf_fits: Vec<Option<(DVec3, DVec3, FarField)>> = order
-            .par_iter()
-            .map(|&index| {
-                let node = self.nodes[index];
-                node.is_leaf().then(|| {
-                    let corners = &self.leaf_corners[node.entries()];
-                    let (min, max) = bounds_of(corners);
-                    (min, max, FarField::of_triangles(corners, min, max))
-                })
-            })
-            .collect();
-        for (index, leaf_fit) in order.into_iter().zip(leaf_fits).rev() {
+        for index in self.parents_first_order().into_iter().rev() {
             let node = self.nodes[index];
-            let (min, max, far_field) = leaf_fit.unwrap_or_else(|| {
+            let (min, max, far_field) = if node.is_leaf() {
+                let corners = &self.leaf_corners[node.entries()];
+                let (min, max) = bounds_of(corners);
+                (min, max, FarField::of_triangles(corners, min, max))
+            } else {
                 let [a, b] = node.children();
                 let (left, right) = (self.nodes[a], self.nodes[b]);
                 let (min, max) = (left.min.min(right.min), left.max.max(right.max));
@@ -426,7 +416,7 @@ impl TriangleBvh {
                     max,
                     FarField::merge(&self.far_fields[a], &self.far_fields[b], min, max),
                 )
-            });
+            };
             // Children are already padded; pad leaves only so padding does not grow per level.
             let pad = if node.is_leaf() { padding } else { 0.0 };
             self.nodes[index].min = min - DVec3::splat(pad);
