@@ -16,29 +16,24 @@ use std::time::Instant;
 
 const RUNS: usize = 21;
 
-/// CPU time of all threads of this process (the worker pool too) in ms (Linux
-/// `/proc/self/task/*/schedstat`), 0 where unavailable: on a shared machine it shows the work
-/// apart from the waiting for a core.
-fn process_cpu_ms() -> f64 {
-    let Ok(tasks) = std::fs::read_dir("/proc/self/task") else {
-        return 0.0;
-    };
-    tasks
-        .filter_map(|task| std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok())
-        .filter_map(|s| s.split_whitespace().next()?.parse::<f64>().ok())
-        .sum::<f64>()
-        * 1e-6
+/// CPU time of this thread in ms (Linux `/proc/thread-self/schedstat`), 0 where unavailable:
+/// on a shared machine it shows the work apart from the waiting for a core.
+fn thread_cpu_ms() -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .map_or(0.0, |ns| ns * 1e-6)
 }
 
-/// Median wall-clock and median CPU time (all threads) of `RUNS` runs, in ms.
+/// Median wall-clock and median thread CPU time of `RUNS` runs, in ms.
 fn median_ms(mut run: impl FnMut()) -> (f64, f64) {
     let (mut wall, mut cpu): (Vec<f64>, Vec<f64>) = (0..RUNS)
         .map(|_| {
-            let (started, cpu_started) = (Instant::now(), process_cpu_ms());
+            let (started, cpu_started) = (Instant::now(), thread_cpu_ms());
             run();
             (
                 started.elapsed().as_secs_f64() * 1e3,
-                process_cpu_ms() - cpu_started,
+                thread_cpu_ms() - cpu_started,
             )
         })
         .unzip();

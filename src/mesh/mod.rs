@@ -148,20 +148,12 @@ impl Mesh {
         check_positions(positions, face_indices)?;
         let (mut triangles, triangle_polygon) =
             triangulate::triangulate(positions, face_counts, face_indices)?;
-        // Turning every face round changes no edge check, so the checks and the tree (which
-        // needs the final corner order) run side by side; a failed check wins. The tree, the
-        // longer of the two, goes first: the thread running the join builds it and offers
-        // the checks to another, so a busy machine costs no more than both in turn.
+        let topology = Topology::of_closed_surface(positions.len(), &triangles)?;
         let turned_outward = signed_volume(positions, &triangles) < 0.0;
         if turned_outward {
             triangles.iter_mut().for_each(|t| t.swap(1, 2));
         }
-        let (bvh, topology) = rayon::join(
-            || TriangleBvh::new(positions, &triangles),
-            || Topology::of_closed_surface(positions.len(), &triangles),
-        );
-        let topology = topology?;
-        let bvh = bvh.map_err(|_| MeshError::TooLarge {
+        let bvh = TriangleBvh::new(positions, &triangles).map_err(|_| MeshError::TooLarge {
             triangles: triangles.len(),
         })?;
         Ok(Mesh {
