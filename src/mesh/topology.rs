@@ -17,8 +17,7 @@ impl Topology {
         vertex_count: usize,
         triangles: &[[u32; 3]],
     ) -> Result<Topology, MeshError> {
-        let edges = edge_uses(triangles);
-        check_edges(&edges)?;
+        let edges = check_edges(vertex_count, triangles)?;
         check_connected(vertex_count, triangles)?;
         let mut used = vec![false; vertex_count];
         triangles
@@ -27,7 +26,7 @@ impl Topology {
             .for_each(|&v| used[v as usize] = true);
         Ok(Topology {
             vertices: used.iter().filter(|&&u| u).count(),
-            edges: edges.len(),
+            edges,
             faces: triangles.len(),
         })
     }
@@ -43,46 +42,61 @@ impl Topology {
     }
 }
 
-/// One entry per undirected edge (smaller index first): how often it is used forward (as
-/// written, from the smaller index) and backward. Sorted by edge.
-fn edge_uses(triangles: &[[u32; 3]]) -> Vec<((u32, u32), (u32, u32))> {
-    let mut directed: Vec<(u32, u32, bool)> = triangles
-        .iter()
-        .flat_map(|t| (0..3).map(move |k| (t[k], t[(k + 1) % 3])))
-        .map(|(a, b)| (a.min(b), a.max(b), a < b))
-        .collect();
-    directed.sort_unstable();
-    let mut uses: Vec<((u32, u32), (u32, u32))> = Vec::with_capacity(directed.len() / 2 + 1);
-    for (a, b, forward) in directed {
-        match uses.last_mut() {
-            Some((edge, count)) if *edge == (a, b) => {
-                if forward {
-                    count.0 += 1
-                } else {
-                    count.1 += 1
-                }
-            }
-            _ => uses.push(((a, b), if forward { (1, 0) } else { (0, 1) })),
-        }
+/// `edges` (vertex pairs either way round, vertices below `vertex_count`, each with a tag) as
+/// `(smaller vertex, larger vertex, tag)`, sorted. A counting sort on the smaller vertex, then
+/// a sort of each vertex's few edges: linear in the number of edges.
+pub(crate) fn sorted_edges<T: Copy + Ord + Default>(
+    vertex_count: usize,
+    edges: impl Iterator<Item = (u32, u32, T)> + Clone,
+) -> Vec<(u32, u32, T)> {
+    let mut start = vec![0u32; vertex_count + 1];
+    edges
+        .clone()
+        .for_each(|(a, b, _)| start[a.min(b) as usize + 1] += 1);
+    for v in 0..vertex_count {
+        start[v + 1] += start[v];
     }
-    uses
+    let mut fill = start.clone();
+    let mut sorted = vec![(0, 0, T::default()); start[vertex_count] as usize];
+    for (a, b, tag) in edges {
+        let slot = &mut fill[a.min(b) as usize];
+        sorted[*slot as usize] = (a.min(b), a.max(b), tag);
+        *slot += 1;
+    }
+    for v in 0..vertex_count {
+        sorted[start[v] as usize..start[v + 1] as usize].sort_unstable();
+    }
+    sorted
 }
 
-/// An undirected edge (smaller vertex first) and its (forward, reverse) use counts.
-type EdgeUses = ((u32, u32), (u32, u32));
-
-fn check_edges(edges: &[EdgeUses]) -> Result<(), MeshError> {
-    if let Some(((a, b), (f, r))) = edges.iter().find(|(_, (f, r))| f + r > 2) {
-        return Err(MeshError::NonManifoldEdge {
-            edge: [*a, *b],
-            faces: (f + r) as usize,
-        });
-    }
-    let boundary: Vec<(u32, u32)> = edges
+/// Checks that every edge has exactly two faces, which run it one way each; returns the
+/// number of edges. Of several problems, a non-manifold edge is named first, then the
+/// boundary, then a misoriented edge; the smallest edge of each kind is the example.
+fn check_edges(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<usize, MeshError> {
+    let directed = triangles
         .iter()
-        .filter(|(_, (f, r))| f + r == 1)
-        .map(|(e, _)| *e)
-        .collect();
+        .flat_map(|t| (0..3).map(move |k| (t[k], t[(k + 1) % 3], t[k] < t[(k + 1) % 3])));
+    let sorted = sorted_edges(vertex_count, directed);
+    let mut edges = 0;
+    let mut boundary: Vec<(u32, u32)> = Vec::new();
+    let mut misoriented = None;
+    for uses in sorted.chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
+        let (a, b, _) = uses[0];
+        edges += 1;
+        match uses.len() {
+            1 => boundary.push((a, b)),
+            2 if uses[0].2 == uses[1].2 => {
+                misoriented.get_or_insert([a, b]);
+            }
+            2 => {}
+            faces => {
+                return Err(MeshError::NonManifoldEdge {
+                    edge: [a, b],
+                    faces,
+                })
+            }
+        }
+    }
     if let Some(&(a, b)) = boundary.first() {
         return Err(MeshError::Open {
             boundary_loops: count_loops(&boundary),
@@ -90,9 +104,9 @@ fn check_edges(edges: &[EdgeUses]) -> Result<(), MeshError> {
             example_edge: [a, b],
         });
     }
-    match edges.iter().find(|(_, (f, r))| *f != 1 || *r != 1) {
-        Some(((a, b), _)) => Err(MeshError::InconsistentOrientation { edge: [*a, *b] }),
-        None => Ok(()),
+    match misoriented {
+        Some(edge) => Err(MeshError::InconsistentOrientation { edge }),
+        None => Ok(edges),
     }
 }
 
@@ -157,5 +171,27 @@ impl DisjointSets {
         if ra != rb {
             self.parent[ra.max(rb) as usize] = ra.min(rb);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edges_are_sorted_undirected_with_their_tags() {
+        let edges = [(2, 0), (1, 3), (0, 2), (0, 1), (3, 1), (2, 1)];
+        let tagged = edges.iter().enumerate().map(|(i, &(a, b))| (a, b, i));
+        assert_eq!(
+            sorted_edges(4, tagged),
+            vec![
+                (0, 1, 3),
+                (0, 2, 0),
+                (0, 2, 2),
+                (1, 2, 5),
+                (1, 3, 1),
+                (1, 3, 4)
+            ]
+        );
     }
 }
