@@ -56,7 +56,7 @@
 
 // Minor version of the library and header. A minor release only adds (calls, statuses,
 // struct fields at the end of a struct that carries `struct_size`).
-#define CAGECAST_VERSION_MINOR 0
+#define CAGECAST_VERSION_MINOR 1
 
 // Patch version of the library and header.
 #define CAGECAST_VERSION_PATCH 0
