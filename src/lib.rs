@@ -6,6 +6,7 @@
 //! The C ABI lives in [`ffi`] and is described by `include/cagecast.h`.
 
 pub mod cage;
+pub mod envelope;
 pub mod error;
 pub mod ffi;
 pub mod io;

@@ -10,13 +10,16 @@
 //! - Inside test: generalized winding number, hierarchical (Barill et al. 2018).
 
 mod closest_point_triangle;
+mod part_orientation;
 mod ray_triangle;
+mod solid;
 mod winding_number;
 
 use closest_point_triangle::{closest_point_weights, interpolate};
 use glam::DVec3;
 use obvhs::{aabb::Aabb, bvh2::builder::build_bvh2, BvhBuildParams};
 use ray_triangle::{ShearedRay, TriangleCrossing};
+pub use solid::{Solid, SolidError, WINDING_ERROR_BOUND};
 use winding_number::{triangle_winding, FarField};
 
 /// Box padding relative to the larger of the bounding-box diagonal and the largest

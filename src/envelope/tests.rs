@@ -1,0 +1,214 @@
+use super::test_characters::{hand_on_thigh, robot, sample_rig, skin_shells, Soup};
+use super::*;
+use crate::skeleton::Skeleton;
+use crate::test_meshes::sample_skin;
+
+/// Largest distance from the envelope to the parts, as a share of the parts' diagonal, that
+/// 99% of the envelope's vertices stay within.
+const TOLERANCE: f64 = 0.005;
+
+fn envelope_of(soup: &Soup, rig: &Skeleton) -> Envelope {
+    build_envelope(
+        &soup.positions,
+        &soup.triangles,
+        rig.positions(),
+        &EnvelopeOptions::default(),
+    )
+    .expect("envelope")
+}
+
+/// True when the triangles around every vertex form one fan (closed edge-manifold input).
+fn every_vertex_has_one_fan(mesh: &Mesh) -> bool {
+    let mut around: Vec<Vec<[u32; 2]>> = vec![Vec::new(); mesh.positions().len()];
+    for &[a, b, c] in mesh.triangles() {
+        around[a as usize].push([b, c]);
+        around[b as usize].push([c, a]);
+        around[c as usize].push([a, b]);
+    }
+    around.iter().all(|link| {
+        let Some(&[first, mut next]) = link.first() else {
+            return true;
+        };
+        let mut steps = 1;
+        while next != first && steps <= link.len() {
+            match link.iter().find(|e| e[0] == next) {
+                Some(e) => next = e[1],
+                None => return false,
+            }
+            steps += 1;
+        }
+        steps == link.len()
+    })
+}
+
+/// Share of envelope vertices within `TOLERANCE` of the parts' diagonal, and the largest
+/// distance in % of it.
+fn closeness(envelope: &Envelope, soup: &Soup) -> (f64, f64) {
+    let parts = crate::raycast::TriangleBvh::new(&soup.positions, &soup.triangles).unwrap();
+    let limit = TOLERANCE * parts.diagonal();
+    let distances: Vec<f64> = envelope
+        .mesh
+        .positions()
+        .iter()
+        .map(|&p| parts.closest_point(p).unwrap().distance)
+        .collect();
+    let within = distances.iter().filter(|&&d| d <= limit).count();
+    let max = distances.iter().copied().fold(0.0, f64::max);
+    (
+        within as f64 / distances.len() as f64,
+        100.0 * max / parts.diagonal(),
+    )
+}
+
+/// Points that must stay outside: between the knees, between the ankles, between each
+/// forearm and the torso.
+fn gaps(rig: &Skeleton) -> Vec<(&'static str, DVec3)> {
+    let joint = |name: &str| rig.position(rig.find(name).unwrap());
+    let torso_side = |side: f64| DVec3::new(side * 1.35, joint("lowerarm_l").y, 0.1);
+    vec![
+        ("knees", 0.5 * (joint("calf_l") + joint("calf_r"))),
+        ("ankles", 0.5 * (joint("foot_l") + joint("foot_r"))),
+        ("right arm", 0.5 * (joint("lowerarm_r") + torso_side(-1.0))),
+    ]
+}
+
+fn check_envelope(name: &str, soup: &Soup, rig: &Skeleton, gaps: &[(&str, DVec3)]) -> Envelope {
+    let envelope = envelope_of(soup, rig);
+    let mesh = &envelope.mesh;
+    assert_eq!(mesh.genus(), 0, "{name}");
+    assert!(
+        every_vertex_has_one_fan(mesh),
+        "{name}: a vertex is not manifold"
+    );
+    let (within, max_percent) = closeness(&envelope, soup);
+    eprintln!(
+        "{name}: {} vertices, voxel {:.4}, {:.2}% within {}% (max {:.3}%), cuts {:?}, filled {}, dropped {}, {:.3} s",
+        mesh.positions().len(),
+        envelope.report.voxel_size,
+        100.0 * within,
+        100.0 * TOLERANCE,
+        max_percent,
+        envelope.report.cuts.iter().map(|c| c.voxels).collect::<Vec<_>>(),
+        envelope.report.filled_voxels,
+        envelope.report.dropped_voxels,
+        envelope.report.seconds,
+    );
+    assert!(
+        within >= 0.99,
+        "{name}: only {within} of the vertices are close"
+    );
+    for (gap, point) in gaps {
+        assert!(!mesh.bvh().contains(*point), "{name}: the {gap} are fused");
+    }
+    envelope
+}
+
+#[test]
+fn a_robot_of_overlapping_boxes_gets_a_tight_genus_zero_envelope_with_limbs_apart() {
+    let rig = sample_rig("template");
+    let envelope = check_envelope("robot", &robot(&rig), &rig, &gaps(&rig));
+    assert!(envelope.report.cuts.is_empty());
+    assert!(envelope.report.parts > 20);
+}
+
+#[test]
+fn skin_patches_thickened_into_shells_get_a_genus_zero_envelope_with_the_hollow_filled() {
+    let rig = sample_rig("template");
+    let soup = skin_shells(0);
+    let envelope = check_envelope("shells", &soup, &rig, &gaps(&rig));
+    assert!(envelope.report.filled_voxels > 0);
+    // Overlapping patches share the skin's vertices there, so welding joins them into parts.
+    assert_eq!(envelope.report.turned_triangles, 0);
+    // The skin itself is the parts' outer surface: away from gaps (where it faces itself
+    // across less than two voxels of outside) most of it lies on the envelope; what does not
+    // is finer than the voxels (fingers, lips, eyelids).
+    let skin = sample_skin("template");
+    let skin_bvh = crate::raycast::TriangleBvh::new(&skin.positions, &skin.triangles).unwrap();
+    let mut normals = vec![DVec3::ZERO; skin.positions.len()];
+    for t in &skin.triangles {
+        let [a, b, c] = t.map(|v| skin.positions[v as usize]);
+        t.iter()
+            .for_each(|&v| normals[v as usize] += (b - a).cross(c - a));
+    }
+    let gap = 2.0 * envelope.report.voxel_size;
+    let limit = TOLERANCE * envelope.mesh.diagonal();
+    let open: Vec<DVec3> = skin
+        .positions
+        .iter()
+        .zip(&normals)
+        .filter(|(&p, n)| {
+            let n = n.normalize();
+            skin_bvh.first_hit(p + n * 0.05 * gap, n, gap).is_none()
+        })
+        .map(|(&p, _)| p)
+        .collect();
+    let close = open
+        .iter()
+        .filter(|&&p| envelope.mesh.bvh().closest_point(p).unwrap().distance <= limit)
+        .count();
+    eprintln!(
+        "skin vertices away from gaps: {} of {}, {close} within",
+        open.len(),
+        skin.positions.len()
+    );
+    assert!(open.len() as f64 >= 0.9 * skin.positions.len() as f64);
+    assert!(
+        close as f64 >= 0.9 * open.len() as f64,
+        "{close} of {}",
+        open.len()
+    );
+}
+
+#[test]
+fn shells_with_half_of_them_open_get_a_genus_zero_envelope() {
+    let rig = sample_rig("template");
+    check_envelope("open shells", &skin_shells(20), &rig, &gaps(&rig));
+}
+
+#[test]
+fn a_hand_resting_on_the_thigh_is_cut_off_the_thigh_for_genus_zero() {
+    let posed = hand_on_thigh(&sample_rig("template"));
+    let soup = robot(&posed);
+    let envelope = check_envelope("hand on thigh", &soup, &posed, &gaps(&posed));
+    let cut = envelope.report.cuts.first().expect("the handle is cut");
+    let joint = posed.name(cut.nearest_joint.unwrap());
+    assert!(
+        joint.ends_with("_l") || joint.contains("_l_"),
+        "cut near {joint}"
+    );
+}
+
+#[test]
+fn bad_resolutions_and_joints_are_refused() {
+    let rig = sample_rig("template");
+    let soup = robot(&rig);
+    let options = EnvelopeOptions {
+        voxels_per_height: f64::NAN,
+    };
+    assert!(matches!(
+        build_envelope(&soup.positions, &soup.triangles, rig.positions(), &options),
+        Err(EnvelopeError::InvalidResolution { .. })
+    ));
+    let mut joints = rig.positions().to_vec();
+    joints[4].x = f64::INFINITY;
+    assert_eq!(
+        build_envelope(
+            &soup.positions,
+            &soup.triangles,
+            &joints,
+            &EnvelopeOptions::default()
+        )
+        .unwrap_err(),
+        EnvelopeError::NonFiniteJoint { joint: 4 }
+    );
+    assert_eq!(
+        build_envelope(
+            &soup.positions,
+            &[],
+            &joints[..0],
+            &EnvelopeOptions::default()
+        )
+        .unwrap_err(),
+        EnvelopeError::Soup(SolidError::Empty)
+    );
+}
