@@ -34,6 +34,9 @@
 // Patch version of the library and header.
 #define CAGECAST_VERSION_PATCH 0
 
+// Largest difference between `cagecast_solid_winding_numbers` and the exact sum.
+#define CAGECAST_WINDING_ERROR_BOUND 0.03
+
 // The radius the retarget command uses, as a fraction of the target skin's bounding-box
 // diagonal.
 #define CAGECAST_SKIN_FIT_DEFAULT_RADIUS 0.02
@@ -45,6 +48,13 @@
 // A point closer than this fraction of the cage diagonal to the plane of a triangle, and
 // projecting inside it, gets that triangle's barycentric coordinates.
 #define FACE_SNAP_TOLERANCE 1e-12
+
+// Points per work item of [`TriangleBvh::closest_points`]; fixed, so results do not depend
+// on the thread count.
+#define POINTS_PER_HINT_CHUNK 256
+
+// Largest difference between [`Solid::winding_number`] and the exact sum over all triangles.
+#define WINDING_ERROR_BOUND 0.03
 
 // Face samples per Metro measure (vertices are sampled too), as in the independent checks.
 #define FIT_FACE_SAMPLES 200000
@@ -106,6 +116,16 @@ typedef enum cagecast_status {
   CAGECAST_MALFORMED_CAGE = 63,
   // Mean value weights are undefined at a point (far beyond f64 range from the cage).
   CAGECAST_WEIGHTS_UNDEFINED = 64,
+  // A triangle soup handed to an inside/outside query or an envelope has no triangles.
+  CAGECAST_EMPTY_SOUP = 80,
+  // Every part of a triangle soup is flat: it encloses no volume, nothing is inside.
+  CAGECAST_SOUP_WITHOUT_VOLUME = 81,
+  // No voxel centre of the envelope grid is inside the parts (all thinner than a voxel).
+  CAGECAST_ENVELOPE_NOTHING_INSIDE = 82,
+  // The envelope grid would be too large; lower the resolution.
+  CAGECAST_ENVELOPE_GRID_TOO_LARGE = 83,
+  // The envelope surface failed its own validation (an internal error; the message says why).
+  CAGECAST_ENVELOPE_FAILED = 84,
   // The progress callback returned false; no output was produced.
   CAGECAST_CANCELLED = 90,
   // An internal error was caught at the API boundary; please report it with the input.
@@ -125,6 +145,11 @@ typedef struct cagecast_mesh cagecast_mesh;
 
 // An immutable, validated joint hierarchy. Thread-safe to read from any number of threads.
 typedef struct cagecast_skeleton cagecast_skeleton;
+
+// Inside/outside queries over a triangle soup. Opaque; created by `cagecast_solid_create`,
+// freed by `cagecast_solid_free`. Immutable, so one solid may be queried from any number of
+// threads at once.
+typedef struct cagecast_solid cagecast_solid;
 
 // Progress callback of long calls: `stage` names the stage ("cage", "bind", ...), `fraction`
 // is in [0, 1]. Return false to cancel; the call then returns `CAGECAST_CANCELLED` and writes
@@ -160,6 +185,33 @@ typedef struct cagecast_cage_stats {
   // Section vertices moved on along their ray out of a cavity of the skin (a mouth). (Since 0.2.)
   size_t rays_through_cavities;
 } cagecast_cage_stats;
+
+// Options of `cagecast_envelope_build`; fill with `cagecast_envelope_options_init`.
+typedef struct cagecast_envelope_options {
+  // `sizeof(cagecast_envelope_options)`, set by `cagecast_envelope_options_init`.
+  uint32_t struct_size;
+  // Voxels along the skeleton's largest extent (default 160; at least 8).
+  double voxels_per_height;
+} cagecast_envelope_options;
+
+// How an envelope was built; fill `struct_size` with `cagecast_envelope_report_init`.
+typedef struct cagecast_envelope_report {
+  // `sizeof(cagecast_envelope_report)`, set by `cagecast_envelope_report_init`.
+  uint32_t struct_size;
+  // Voxel side, in the character's units, and the grid's voxel counts.
+  double voxel_size;
+  size_t grid[3];
+  // Parts of the soup, and triangles turned to orient them outwards.
+  size_t parts;
+  size_t turned_triangles;
+  // Handles cut for genus 0: regions and voxels left out.
+  size_t cut_regions;
+  size_t cut_voxels;
+  // Distance from the envelope's vertices to the parts: mean and largest.
+  double distance_mean;
+  double distance_max;
+  double seconds;
+} cagecast_envelope_report;
 
 // Distance figures; the `_percent` fields are % of the surface's bounding-box diagonal.
 typedef struct cagecast_distance_stats {
@@ -349,6 +401,81 @@ enum cagecast_status cagecast_cage_copy_sources(const struct cagecast_cage *cage
 // Writes the construction counts to `out_stats`.
 enum cagecast_status cagecast_cage_get_stats(const struct cagecast_cage *cage,
                                              struct cagecast_cage_stats *out_stats);
+
+// Fills `options` with the defaults and its `struct_size`. NULL is ignored.
+void cagecast_envelope_options_init(struct cagecast_envelope_options *options);
+
+// Sets `report`'s `struct_size` (and zeroes the rest). NULL is ignored.
+void cagecast_envelope_report_init(struct cagecast_envelope_report *report);
+
+// Builds the envelope of the parts `triangles` over `positions` (as for
+// `cagecast_solid_create`) at a resolution tied to the rest skeleton's `joint_count` joint
+// positions (xyz triples; 0 joints: the parts' largest extent stands for the height).
+//
+// - `options`: NULL for the defaults, else initialised by `cagecast_envelope_options_init`.
+// - `out_mesh`: receives the envelope (closed, manifold, genus 0) on success; the caller owns
+//   it and frees it with `cagecast_mesh_free`. Untouched on failure.
+// - `out_report`: NULL, or initialised by `cagecast_envelope_report_init`; written on success.
+//
+// Errors: those of `cagecast_solid_create`; `CAGECAST_INVALID_ARGUMENT` (a wrong
+// `struct_size`, a resolution below 8 or not finite), `CAGECAST_NON_FINITE_POINT` (a joint),
+// `CAGECAST_ENVELOPE_NOTHING_INSIDE` (every part thinner than a voxel),
+// `CAGECAST_ENVELOPE_GRID_TOO_LARGE`, `CAGECAST_ENVELOPE_FAILED` (an internal error, with the
+// reason). The result does not depend on the thread count. Thread-safe.
+enum cagecast_status cagecast_envelope_build(const double *positions,
+                                             size_t vertex_count,
+                                             const uint32_t *triangles,
+                                             size_t triangle_count,
+                                             const double *joints,
+                                             size_t joint_count,
+                                             const struct cagecast_envelope_options *options,
+                                             struct cagecast_mesh **out_mesh,
+                                             struct cagecast_envelope_report *out_report);
+
+// Creates an inside/outside query object over triangles.
+//
+// - `positions`: `vertex_count` xyz triples (3 * vertex_count doubles), copied.
+// - `triangles`: `triangle_count` triples of zero-based indices into `positions`, copied.
+//   Any soup: parts need not be closed, connected or consistently oriented; each part
+//   (triangles joined through shared edges, after welding equal positions) is oriented
+//   first.
+// - `out_solid`: receives the new object on success; the caller owns it and frees it with
+//   `cagecast_solid_free`. Untouched on failure.
+//
+// Errors: `CAGECAST_NULL_ARGUMENT` (`out_solid` NULL, or an array NULL with a non-zero
+// count), `CAGECAST_EMPTY_SOUP` (no triangles), `CAGECAST_INDEX_OUT_OF_RANGE` (naming the
+// 0-based triangle), `CAGECAST_NON_FINITE_VERTEX` (naming the 0-based vertex),
+// `CAGECAST_SOUP_WITHOUT_VOLUME` (every part is flat), `CAGECAST_INVALID_ARGUMENT` (more
+// triangles than 32-bit indices name). Thread-safe.
+enum cagecast_status cagecast_solid_create(const double *positions,
+                                           size_t vertex_count,
+                                           const uint32_t *triangles,
+                                           size_t triangle_count,
+                                           struct cagecast_solid **out_solid);
+
+// Whether each of `point_count` points (xyz triples) is inside the solid: `out_inside[i]`
+// is 1 when the winding number at point i is at least 1/2, else 0 (non-finite points are
+// outside). Points are tested in parallel; the result does not depend on the thread count.
+// `out_inside` must hold `point_count` bytes (`capacity`). Errors: `CAGECAST_NULL_ARGUMENT`,
+// `CAGECAST_BUFFER_TOO_SMALL`. Nothing is written on failure. Thread-safe.
+enum cagecast_status cagecast_solid_contains(const struct cagecast_solid *solid,
+                                             const double *points,
+                                             size_t point_count,
+                                             uint8_t *out_inside,
+                                             size_t capacity);
+
+// The generalized winding number at each of `point_count` points (xyz triples), within
+// `CAGECAST_WINDING_ERROR_BOUND` of the exact sum: about 1 inside a part, 2 where two
+// overlap, 0 outside. `out_winding` must hold `point_count` doubles (`capacity`). Errors and
+// threading as `cagecast_solid_contains`.
+enum cagecast_status cagecast_solid_winding_numbers(const struct cagecast_solid *solid,
+                                                    const double *points,
+                                                    size_t point_count,
+                                                    double *out_winding,
+                                                    size_t capacity);
+
+// Frees a solid; NULL is accepted and ignored. Not thread-safe against queries on it.
+void cagecast_solid_free(struct cagecast_solid *solid);
 
 // Distances from `point_count` points (xyz triples, e.g. surface samples or the vertices of a
 // mapped mesh) to the nearest point of `surface`. Progress stage "measure".

@@ -43,12 +43,17 @@ inline host_status host_status_of(cagecast_status status) noexcept {
         case CAGECAST_NON_FINITE_POINT:
         case CAGECAST_EMPTY_POINTS:
         case CAGECAST_MALFORMED_CAGE:
+        case CAGECAST_EMPTY_SOUP:
+        case CAGECAST_SOUP_WITHOUT_VOLUME:
+        case CAGECAST_ENVELOPE_GRID_TOO_LARGE:
             return HOST_INVALID_PARAMETER;
         case CAGECAST_JOINT_OUTSIDE_SKIN:
         case CAGECAST_RAY_MISSED_SKIN:
         case CAGECAST_NOT_GENUS_ZERO:
         case CAGECAST_SPHERE_MAP_FAILED:
         case CAGECAST_WEIGHTS_UNDEFINED:
+        case CAGECAST_ENVELOPE_NOTHING_INSIDE:
+        case CAGECAST_ENVELOPE_FAILED:
         case CAGECAST_INTERNAL_ERROR:
             return HOST_FAILURE;
     }

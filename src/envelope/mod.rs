@@ -30,6 +30,7 @@ mod tests;
 mod topology;
 
 use crate::mesh::{Mesh, MeshError};
+use crate::metrics::DistanceStats;
 use crate::raycast::{Solid, SolidError};
 use glam::DVec3;
 use grid::{neighbour_offsets, Grid};
@@ -79,6 +80,8 @@ pub struct EnvelopeReport {
     pub filled_voxels: usize,
     /// Where handles were cut.
     pub cuts: Vec<CutRegion>,
+    /// Distances from the envelope's vertices to the nearest triangle of the parts.
+    pub distance_to_parts: DistanceStats,
     pub seconds: f64,
 }
 
@@ -191,9 +194,20 @@ pub fn build_envelope(
         dropped_voxels: ball.dropped_voxels,
         filled_voxels: ball.filled_voxels,
         cuts: cut_regions(&grid, &ball.cut_voxels, joints),
+        distance_to_parts: distance_to_parts(&mesh, &solid),
         seconds: started.elapsed().as_secs_f64(),
     };
     Ok(Envelope { mesh, report })
+}
+
+fn distance_to_parts(mesh: &Mesh, solid: &Solid) -> DistanceStats {
+    let distances: Vec<f64> = solid
+        .bvh()
+        .closest_points(mesh.positions())
+        .iter()
+        .map(|c| c.map_or(0.0, |c| c.distance))
+        .collect();
+    DistanceStats::from_distances(&distances, None).unwrap_or(DistanceStats::EMPTY)
 }
 
 /// The grid around the parts with voxels of the skeleton's height over `resolution`.

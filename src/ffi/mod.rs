@@ -7,6 +7,8 @@
 
 mod binding;
 mod cage;
+mod envelope;
+mod inside;
 mod measure;
 mod mesh;
 mod repair;

@@ -68,6 +68,16 @@ pub enum cagecast_status {
     CAGECAST_MALFORMED_CAGE = 63,
     /// Mean value weights are undefined at a point (far beyond f64 range from the cage).
     CAGECAST_WEIGHTS_UNDEFINED = 64,
+    /// A triangle soup handed to an inside/outside query or an envelope has no triangles.
+    CAGECAST_EMPTY_SOUP = 80,
+    /// Every part of a triangle soup is flat: it encloses no volume, nothing is inside.
+    CAGECAST_SOUP_WITHOUT_VOLUME = 81,
+    /// No voxel centre of the envelope grid is inside the parts (all thinner than a voxel).
+    CAGECAST_ENVELOPE_NOTHING_INSIDE = 82,
+    /// The envelope grid would be too large; lower the resolution.
+    CAGECAST_ENVELOPE_GRID_TOO_LARGE = 83,
+    /// The envelope surface failed its own validation (an internal error; the message says why).
+    CAGECAST_ENVELOPE_FAILED = 84,
     /// The progress callback returned false; no output was produced.
     CAGECAST_CANCELLED = 90,
     /// An internal error was caught at the API boundary; please report it with the input.
@@ -189,13 +199,18 @@ impl cagecast_status {
             CAGECAST_EMPTY_POINTS => "CAGECAST_EMPTY_POINTS",
             CAGECAST_MALFORMED_CAGE => "CAGECAST_MALFORMED_CAGE",
             CAGECAST_WEIGHTS_UNDEFINED => "CAGECAST_WEIGHTS_UNDEFINED",
+            CAGECAST_EMPTY_SOUP => "CAGECAST_EMPTY_SOUP",
+            CAGECAST_SOUP_WITHOUT_VOLUME => "CAGECAST_SOUP_WITHOUT_VOLUME",
+            CAGECAST_ENVELOPE_NOTHING_INSIDE => "CAGECAST_ENVELOPE_NOTHING_INSIDE",
+            CAGECAST_ENVELOPE_GRID_TOO_LARGE => "CAGECAST_ENVELOPE_GRID_TOO_LARGE",
+            CAGECAST_ENVELOPE_FAILED => "CAGECAST_ENVELOPE_FAILED",
             CAGECAST_CANCELLED => "CAGECAST_CANCELLED",
             CAGECAST_INTERNAL_ERROR => "CAGECAST_INTERNAL_ERROR",
         }
     }
 
     /// All codes, for `cagecast_status_name` lookups by number.
-    pub const ALL: [cagecast_status; 29] = {
+    pub const ALL: [cagecast_status; 34] = {
         use cagecast_status::*;
         [
             CAGECAST_OK,
@@ -225,6 +240,11 @@ impl cagecast_status {
             CAGECAST_EMPTY_POINTS,
             CAGECAST_MALFORMED_CAGE,
             CAGECAST_WEIGHTS_UNDEFINED,
+            CAGECAST_EMPTY_SOUP,
+            CAGECAST_SOUP_WITHOUT_VOLUME,
+            CAGECAST_ENVELOPE_NOTHING_INSIDE,
+            CAGECAST_ENVELOPE_GRID_TOO_LARGE,
+            CAGECAST_ENVELOPE_FAILED,
             CAGECAST_CANCELLED,
             CAGECAST_INTERNAL_ERROR,
         ]

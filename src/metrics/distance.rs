@@ -50,16 +50,12 @@ pub fn distances_to_surface(
             "distances",
             (block * POINTS_PER_REPORT) as f64 / points.len() as f64,
         )?;
-        let block_distances: Vec<f64> = block_points
-            .par_iter()
-            .with_min_len(256)
-            .map(|&p| {
-                surface
-                    .closest_point(p)
-                    .map_or(f64::INFINITY, |closest| closest.distance)
-            })
-            .collect();
-        distances.extend(block_distances);
+        let closest = surface.closest_points(block_points);
+        distances.extend(
+            closest
+                .iter()
+                .map(|c| c.map_or(f64::INFINITY, |closest| closest.distance)),
+        );
     }
     progress.report("distances", 1.0)?;
     Ok(distances)

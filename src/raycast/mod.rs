@@ -30,6 +30,10 @@ const RELATIVE_BOX_PADDING: f64 = 1e-9;
 /// the ray) and facing the same way are one crossing through a shared edge or vertex.
 const RELATIVE_COINCIDENT_HIT: f64 = 1e-12;
 
+/// Points per work item of [`TriangleBvh::closest_points`]; fixed, so results do not depend
+/// on the thread count.
+pub const POINTS_PER_HINT_CHUNK: usize = 256;
+
 /// What is wrong with a triangle mesh handed to [`TriangleBvh::new`].
 #[derive(Debug, Clone, PartialEq)]
 pub enum RaycastError {
@@ -255,9 +259,48 @@ impl TriangleBvh {
         if !p.is_finite() || max_distance.is_nan() || max_distance < 0.0 {
             return None;
         }
-        let limit = max_distance * max_distance;
-        let mut best: Option<(usize, [f64; 3], f64)> = None;
-        let mut bound = limit;
+        let (entry, barycentric, _) = self.closest_entry(p, max_distance * max_distance, None)?;
+        Some(self.closest_at(p, entry, barycentric))
+    }
+
+    /// [`Self::closest_point`] of every point, by index. Points go in fixed chunks of
+    /// [`POINTS_PER_HINT_CHUNK`], in parallel; inside a chunk each search starts from the
+    /// triangle nearest to the previous point, a bound that prunes most of the tree when
+    /// consecutive points are close (surface samples in face order). Distances are those of
+    /// [`Self::closest_point`]; where two triangles are equally near, either may be named.
+    pub fn closest_points(&self, points: &[DVec3]) -> Vec<Option<ClosestPoint>> {
+        use rayon::prelude::*;
+        points
+            .par_chunks(POINTS_PER_HINT_CHUNK)
+            .flat_map_iter(|chunk| {
+                let mut hint = None;
+                chunk.iter().map(move |&p| {
+                    if !p.is_finite() {
+                        return None;
+                    }
+                    let (entry, barycentric, _) = self.closest_entry(p, f64::INFINITY, hint)?;
+                    hint = Some(entry);
+                    Some(self.closest_at(p, entry, barycentric))
+                })
+            })
+            .collect()
+    }
+
+    /// The leaf entry nearest to `p` within squared distance `limit`, its weights and squared
+    /// distance; `hint` (an entry) seeds the bound.
+    fn closest_entry(
+        &self,
+        p: DVec3,
+        limit: f64,
+        hint: Option<usize>,
+    ) -> Option<(usize, [f64; 3], f64)> {
+        let mut best: Option<(usize, [f64; 3], f64)> = hint.and_then(|entry| {
+            let corners = &self.leaf_corners[entry];
+            let weights = closest_point_weights(p, corners);
+            let distance = p.distance_squared(interpolate(corners, weights));
+            (distance <= limit).then_some((entry, weights, distance))
+        });
+        let mut bound = best.map_or(limit, |(_, _, d)| d);
         let mut stack: Vec<(usize, f64)> = Vec::with_capacity(64);
         stack.push((0, self.nodes[0].distance_squared_to(p)));
         while let Some((index, box_distance)) = stack.pop() {
@@ -288,15 +331,17 @@ impl TriangleBvh {
             stack.push(far);
             stack.push(near);
         }
-        best.map(|(entry, barycentric, _)| {
-            let point = interpolate(&self.leaf_corners[entry], barycentric);
-            ClosestPoint {
-                point,
-                face: self.leaf_faces[entry],
-                barycentric,
-                distance: p.distance(point),
-            }
-        })
+        best
+    }
+
+    fn closest_at(&self, p: DVec3, entry: usize, barycentric: [f64; 3]) -> ClosestPoint {
+        let point = interpolate(&self.leaf_corners[entry], barycentric);
+        ClosestPoint {
+            point,
+            face: self.leaf_faces[entry],
+            barycentric,
+            distance: p.distance(point),
+        }
     }
 
     /// Generalized winding number of the surface at `p`: about ±1 inside a closed mesh

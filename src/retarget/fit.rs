@@ -5,8 +5,8 @@
 use super::region::face_region;
 use crate::mesh::Mesh;
 use crate::metrics::{
-    inside_fraction, one_sided_distance, per_vertex_error, sample_points, sample_surface,
-    samples_on_faces, DistanceStats, MetricsError, SampleDensity,
+    inside_fraction, one_sided_distance, per_vertex_error, points_inside, sample_points,
+    sample_surface, samples_on_faces, DistanceStats, MetricsError, SampleDensity,
 };
 use crate::progress::Progress;
 use crate::raycast::TriangleBvh;
@@ -113,4 +113,39 @@ pub fn measure_fit(
 /// Share of `points` inside the closed `surface`.
 pub fn share_inside(points: &[DVec3], surface: &Mesh) -> f64 {
     inside_fraction(points, surface.bvh())
+}
+
+/// Which of `points` are inside the closed `surface`.
+pub fn inside_flags(points: &[DVec3], surface: &Mesh) -> Vec<bool> {
+    points_inside(points, surface.bvh())
+}
+
+/// [`inside_flags`] of `moved`, a copy of `points` (whose `flags` are known) in which some
+/// points moved: only those are tested again.
+pub fn inside_flags_after_moves(
+    moved: &[DVec3],
+    points: &[DVec3],
+    flags: &[bool],
+    surface: &Mesh,
+) -> Vec<bool> {
+    let changed: Vec<usize> = (0..moved.len())
+        .filter(|&i| moved[i] != points[i])
+        .collect();
+    let changed_points: Vec<DVec3> = changed.iter().map(|&i| moved[i]).collect();
+    let mut result = flags.to_vec();
+    for (&i, inside) in changed
+        .iter()
+        .zip(points_inside(&changed_points, surface.bvh()))
+    {
+        result[i] = inside;
+    }
+    result
+}
+
+/// The share of true flags, in [0, 1]; 0 when there are none.
+pub fn share_of(flags: &[bool]) -> f64 {
+    if flags.is_empty() {
+        return 0.0;
+    }
+    flags.iter().filter(|&&f| f).count() as f64 / flags.len() as f64
 }

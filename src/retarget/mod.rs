@@ -14,7 +14,7 @@ use crate::repair::{repair_together, CageOnSkin, RepairOptions, RepairReport, Sp
 use crate::skeleton::Skeleton;
 use crate::sphere::SphereMap;
 use crate::Error;
-use fit::{measure_fit, share_inside, FitReport};
+use fit::{inside_flags, inside_flags_after_moves, measure_fit, share_inside, share_of, FitReport};
 use glam::DVec3;
 use region::body_region;
 use skin_fit::{fit_to_skin, SkinFitReport};
@@ -219,9 +219,15 @@ pub fn retarget_with_cages(
         &target_region,
         &progress,
     )?;
-    let embedded_inside_mapped = has_embedded.then(|| share_inside(&mapped_embedded, target.skin));
+    let mapped_flags = inside_flags(&mapped_embedded, target.skin);
+    let embedded_inside_mapped = has_embedded.then(|| share_of(&mapped_flags));
     let embedded_inside = match &fitted {
-        Some((points, _)) => Some(share_inside(points, target.skin)),
+        Some((points, _)) => Some(share_of(&inside_flags_after_moves(
+            points,
+            &mapped_embedded,
+            &mapped_flags,
+            target.skin,
+        ))),
         None => embedded_inside_mapped,
     };
     let embedded_inside_template = has_embedded.then(|| share_inside(embedded, template.skin));

@@ -1,5 +1,6 @@
 //! `cagecast cage`: build one character's cage.
 
+use crate::envelope_input::{cage_surface, EnvelopeMode};
 use crate::inputs;
 use cagecast::cage::{build_cage_for_rig, Cage};
 use cagecast::io::{obj, write_atomically};
@@ -34,13 +35,18 @@ pub struct CageArgs {
     /// Repair the cage's folds and self-intersections on the skin's spherical parameterization.
     #[arg(long)]
     repair: bool,
+    /// Build the cage on the genus-0 envelope of the skin's parts: auto (when the skin is
+    /// not one closed genus-0 surface), on, off.
+    #[arg(long, value_enum, default_value_t)]
+    envelope: EnvelopeMode,
 }
 
 pub fn run(args: &CageArgs) -> Result<(), String> {
     let started = Instant::now();
     let options = inputs::density(&args.density)?;
-    let skin = inputs::read_skin(&args.skin)?;
     let rig = inputs::read_rig(&args.skeleton)?;
+    let polygons = obj::read_obj(&args.skin)?;
+    let (skin, envelope) = cage_surface(&polygons, &args.skin, &rig, args.envelope)?;
     let ends = inputs::end_joints(&rig, &args.end_joints)?;
     let read_ms = elapsed_ms(started);
     let build_started = Instant::now();
@@ -75,6 +81,7 @@ pub fn run(args: &CageArgs) -> Result<(), String> {
                        "unresolved": cage.stats.unresolved, "rays_through_cavities": cage.stats.rays_through_cavities },
         "skin_to_cage": distances,
         "repair": repair,
+        "envelope": envelope,
         "times_ms": { "read": read_ms, "cage": build_ms, "repair": repair_ms, "measure": measure_ms, "total": elapsed_ms(started) },
     });
     let report_text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;

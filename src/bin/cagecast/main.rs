@@ -3,6 +3,7 @@
 
 mod cage_command;
 mod demo;
+mod envelope_input;
 mod inputs;
 mod measure_command;
 mod render;
