@@ -168,3 +168,56 @@ fn envelope_failure(error: &EnvelopeError) -> Box<Failure> {
     };
     failure(status, error.to_string())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_meshes::icosphere;
+
+    #[test]
+    fn an_envelope_is_built_through_the_c_call_and_bad_options_are_refused() {
+        let sphere = icosphere(3);
+        let flat: Vec<f64> = sphere.positions.iter().flat_map(|p| p.to_array()).collect();
+        let indices: Vec<u32> = sphere.triangles.iter().flatten().copied().collect();
+        let mut options = unsafe { std::mem::zeroed::<cagecast_envelope_options>() };
+        unsafe { cagecast_envelope_options_init(&mut options) };
+        options.voxels_per_height = 40.0;
+        let mut report = cagecast_envelope_report::default();
+        unsafe { cagecast_envelope_report_init(&mut report) };
+        let build = |options: &cagecast_envelope_options, report: &mut cagecast_envelope_report| {
+            let mut mesh = std::ptr::null_mut();
+            let status = unsafe {
+                cagecast_envelope_build(
+                    flat.as_ptr(),
+                    sphere.positions.len(),
+                    indices.as_ptr(),
+                    sphere.triangles.len(),
+                    std::ptr::null(),
+                    0,
+                    options,
+                    &mut mesh,
+                    report,
+                )
+            };
+            if !mesh.is_null() {
+                unsafe { crate::ffi::mesh::cagecast_mesh_free(mesh) };
+            }
+            status
+        };
+        assert_eq!(build(&options, &mut report), cagecast_status::CAGECAST_OK);
+        assert!(report.distance_max < 2.0 * report.voxel_size);
+        assert_eq!(report.cut_regions, 0);
+        let mut bad = options;
+        bad.struct_size += 1;
+        assert_eq!(
+            build(&bad, &mut report),
+            cagecast_status::CAGECAST_INVALID_ARGUMENT
+        );
+        bad = options;
+        bad.voxels_per_height = f64::NAN;
+        assert_eq!(
+            build(&bad, &mut report),
+            cagecast_status::CAGECAST_INVALID_ARGUMENT
+        );
+    }
+}
