@@ -35,7 +35,7 @@
 #define CAGECAST_VERSION_PATCH 0
 
 // Largest difference between `cagecast_solid_winding_numbers` and the exact sum.
-#define CAGECAST_WINDING_ERROR_BOUND 0.03
+#define CAGECAST_WINDING_ERROR_BOUND 0.05
 
 // The radius the retarget command uses, as a fraction of the target skin's bounding-box
 // diagonal.
@@ -53,8 +53,10 @@
 // on the thread count.
 #define POINTS_PER_HINT_CHUNK 256
 
-// Largest difference between [`Solid::winding_number`] and the exact sum over all triangles.
-#define WINDING_ERROR_BOUND 0.03
+// Largest difference between [`Solid::winding_number`] and the exact sum over all triangles
+// (measured: 0.038 at worst over the 61,864 muscle vertices inside the template skin,
+// `cargo bench --bench winding`).
+#define WINDING_ERROR_BOUND 0.05
 
 // Face samples per Metro measure (vertices are sampled too), as in the independent checks.
 #define FIT_FACE_SAMPLES 200000

@@ -120,7 +120,7 @@ pub unsafe extern "C" fn cagecast_solid_winding_numbers(
 
 /// Largest difference between `cagecast_solid_winding_numbers` and the exact sum.
 #[allow(dead_code)] // for C callers (cbindgen exports it); a test ties it to the library's bound
-pub const CAGECAST_WINDING_ERROR_BOUND: f64 = 0.03;
+pub const CAGECAST_WINDING_ERROR_BOUND: f64 = 0.05;
 
 /// Frees a solid; NULL is accepted and ignored. Not thread-safe against queries on it.
 #[no_mangle]

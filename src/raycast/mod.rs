@@ -348,7 +348,7 @@ impl TriangleBvh {
     /// (+1 when its triangles are counter-clockwise seen from outside), about 0 outside,
     /// fractional near holes. Triangles near `p` contribute their exact solid angle, BVH nodes
     /// farther than twice their radius a second-order expansion (Barill et al. 2018); the
-    /// error measured against the exact sum on the template skin stays below 0.03.
+    /// error against the exact sum stays below [`WINDING_ERROR_BOUND`].
     pub fn winding_number(&self, p: DVec3) -> f64 {
         let mut total = 0.0;
         let mut stack: Vec<usize> = Vec::with_capacity(64);

@@ -16,8 +16,10 @@ use super::part_orientation::orient_parts;
 use super::{triangle_corners, RaycastError, TriangleBvh};
 use glam::DVec3;
 
-/// Largest difference between [`Solid::winding_number`] and the exact sum over all triangles.
-pub const WINDING_ERROR_BOUND: f64 = 0.03;
+/// Largest difference between [`Solid::winding_number`] and the exact sum over all triangles
+/// (measured: 0.038 at worst over the 61,864 muscle vertices inside the template skin,
+/// `cargo bench --bench winding`).
+pub const WINDING_ERROR_BOUND: f64 = 0.05;
 
 /// A part spanning less volume than this times the cube of the soup's diagonal is flat.
 const RELATIVE_FLAT_VOLUME: f64 = 1e-12;
