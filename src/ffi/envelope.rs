@@ -3,8 +3,11 @@
 
 use super::inside::{read_triangles, soup_failure};
 use super::mesh::{cagecast_mesh, read_points};
-use super::{boundary, cagecast_status, failure, new_handle, out_param, Failure};
-use crate::envelope::{build_envelope, EnvelopeError, EnvelopeOptions};
+use super::{
+    boundary, cagecast_status, failure, init_struct, new_handle, out_param, sized_input,
+    sized_optional_output, Extensible, Failure,
+};
+use crate::envelope::{build_envelope, EnvelopeError, EnvelopeOptions, EnvelopeReport};
 
 /// Options of `cagecast_envelope_build`; fill with `cagecast_envelope_options_init`.
 #[allow(non_camel_case_types)]
@@ -39,42 +42,72 @@ pub struct cagecast_envelope_report {
     pub seconds: f64,
 }
 
-/// Fills `options` with the defaults and its `struct_size`. NULL is ignored.
+// SAFETY: repr(C) with `struct_size: u32` first.
+unsafe impl Extensible for cagecast_envelope_options {}
+// SAFETY: repr(C) with `struct_size: u32` first.
+unsafe impl Extensible for cagecast_envelope_report {}
+
+/// Fills `options` with the defaults and its `struct_size`.
+///
+/// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`options` NULL). Ownership: `options`
+/// is the caller's. Aliasing: none. Thread safety: callable from any thread.
+///
+/// # Safety
+/// `options` is NULL or points to writable memory for one `cagecast_envelope_options`.
 #[no_mangle]
-pub unsafe extern "C" fn cagecast_envelope_options_init(options: *mut cagecast_envelope_options) {
-    if let Some(options) = unsafe { options.as_mut() } {
-        *options = cagecast_envelope_options {
-            struct_size: std::mem::size_of::<cagecast_envelope_options>() as u32,
-            voxels_per_height: EnvelopeOptions::default().voxels_per_height,
-        };
-    }
+pub unsafe extern "C" fn cagecast_envelope_options_init(
+    options: *mut cagecast_envelope_options,
+) -> cagecast_status {
+    let defaults = cagecast_envelope_options {
+        struct_size: cagecast_envelope_options::SIZE,
+        voxels_per_height: EnvelopeOptions::default().voxels_per_height,
+    };
+    unsafe { init_struct(options, defaults, "options") }
 }
 
-/// Sets `report`'s `struct_size` (and zeroes the rest). NULL is ignored.
+/// Fills `report` with zeros and its `struct_size`, ready for `cagecast_envelope_build`.
+///
+/// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`report` NULL). Ownership: `report` is
+/// the caller's. Aliasing: none. Thread safety: callable from any thread.
+///
+/// # Safety
+/// `report` is NULL or points to writable memory for one `cagecast_envelope_report`.
 #[no_mangle]
-pub unsafe extern "C" fn cagecast_envelope_report_init(report: *mut cagecast_envelope_report) {
-    if let Some(report) = unsafe { report.as_mut() } {
-        *report = cagecast_envelope_report {
-            struct_size: std::mem::size_of::<cagecast_envelope_report>() as u32,
-            ..Default::default()
-        };
-    }
+pub unsafe extern "C" fn cagecast_envelope_report_init(
+    report: *mut cagecast_envelope_report,
+) -> cagecast_status {
+    let zero = cagecast_envelope_report {
+        struct_size: cagecast_envelope_report::SIZE,
+        ..Default::default()
+    };
+    unsafe { init_struct(report, zero, "report") }
 }
 
 /// Builds the envelope of the parts `triangles` over `positions` (as for
 /// `cagecast_solid_create`) at a resolution tied to the rest skeleton's `joint_count` joint
-/// positions (xyz triples; 0 joints: the parts' largest extent stands for the height).
+/// positions (xyz triples; 0 joints: the parts' largest extent stands for the height). Use it
+/// when `cagecast_mesh_prepare` cannot make one closed genus-0 skin of a character's parts;
+/// the envelope is then the skin a cage is built on.
 ///
 /// - `options`: NULL for the defaults, else initialised by `cagecast_envelope_options_init`.
-/// - `out_mesh`: receives the envelope (closed, manifold, genus 0) on success; the caller owns
-///   it and frees it with `cagecast_mesh_free`. Untouched on failure.
+/// - `out_mesh`: receives the envelope (closed, manifold, genus 0) on success.
 /// - `out_report`: NULL, or initialised by `cagecast_envelope_report_init`; written on success.
 ///
-/// Errors: those of `cagecast_solid_create`; `CAGECAST_INVALID_ARGUMENT` (a wrong
-/// `struct_size`, a resolution below 8 or not finite), `CAGECAST_NON_FINITE_POINT` (a joint),
-/// `CAGECAST_ENVELOPE_NOTHING_INSIDE` (every part thinner than a voxel),
-/// `CAGECAST_ENVELOPE_GRID_TOO_LARGE`, `CAGECAST_ENVELOPE_FAILED` (an internal error, with the
-/// reason). The result does not depend on the thread count. Thread-safe.
+/// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`out_mesh` NULL, or an array NULL
+/// with a non-zero count); `CAGECAST_EMPTY_SOUP`; `CAGECAST_INDEX_OUT_OF_RANGE`;
+/// `CAGECAST_NON_FINITE_VERTEX`; `CAGECAST_SOUP_WITHOUT_VOLUME` (as `cagecast_solid_create`);
+/// `CAGECAST_INVALID_ARGUMENT` (a wrong `struct_size`, a resolution below 8 or not finite);
+/// `CAGECAST_NON_FINITE_POINT` (a joint); `CAGECAST_ENVELOPE_NOTHING_INSIDE` (every part
+/// thinner than a voxel); `CAGECAST_ENVELOPE_GRID_TOO_LARGE`; `CAGECAST_ENVELOPE_FAILED` (an
+/// internal error, with the reason). Indices in messages are 0-based.
+/// Ownership: the arrays are copied and `options` borrowed for the call; the caller owns
+/// `*out_mesh` and frees it with `cagecast_mesh_free`; `out_report` is the caller's. Nothing
+/// is written on failure. Aliasing: the outputs must not overlap the inputs.
+/// Thread safety: thread-safe; the result does not depend on the thread count.
+///
+/// # Safety
+/// Each array holds the number of elements its count gives; `options` and `out_report` are
+/// NULL or initialised by their `*_init` call; `out_mesh` is writable.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_envelope_build(
     positions: *const f64,
@@ -90,33 +123,14 @@ pub unsafe extern "C" fn cagecast_envelope_build(
     boundary(|| {
         let out = unsafe { out_param(out_mesh, "out_mesh") }?;
         let options = unsafe { read_options(options) }?;
-        let report_slot = unsafe { out_report.as_mut() };
-        if let Some(report) = &report_slot {
-            check_size(
-                report.struct_size,
-                size_of::<cagecast_envelope_report>(),
-                "out_report",
-            )?;
-        }
+        let report_slot = unsafe { sized_optional_output(out_report, "out_report") }?;
         let points = unsafe { read_points(positions, vertex_count, "positions") }?;
         let triangles = unsafe { read_triangles(triangles, triangle_count) }?;
         let joints = unsafe { read_points(joints, joint_count, "joints") }?;
         let envelope = build_envelope(&points, &triangles, &joints, &options)
             .map_err(|e| envelope_failure(&e))?;
         if let Some(slot) = report_slot {
-            let r = &envelope.report;
-            *slot = cagecast_envelope_report {
-                struct_size: slot.struct_size,
-                voxel_size: r.voxel_size,
-                grid: r.grid,
-                parts: r.parts,
-                turned_triangles: r.turned_triangles,
-                cut_regions: r.cuts.len(),
-                cut_voxels: r.cuts.iter().map(|c| c.voxels).sum(),
-                distance_mean: r.distance_to_parts.mean,
-                distance_max: r.distance_to_parts.max,
-                seconds: r.seconds,
-            };
+            *slot = report_of(&envelope.report);
         }
         *out = new_handle(cagecast_mesh {
             mesh: envelope.mesh,
@@ -126,32 +140,30 @@ pub unsafe extern "C" fn cagecast_envelope_build(
     })
 }
 
+fn report_of(r: &EnvelopeReport) -> cagecast_envelope_report {
+    cagecast_envelope_report {
+        struct_size: cagecast_envelope_report::SIZE,
+        voxel_size: r.voxel_size,
+        grid: r.grid,
+        parts: r.parts,
+        turned_triangles: r.turned_triangles,
+        cut_regions: r.cuts.len(),
+        cut_voxels: r.cuts.iter().map(|c| c.voxels).sum(),
+        distance_mean: r.distance_to_parts.mean,
+        distance_max: r.distance_to_parts.max,
+        seconds: r.seconds,
+    }
+}
+
 unsafe fn read_options(
     options: *const cagecast_envelope_options,
 ) -> Result<EnvelopeOptions, Box<Failure>> {
-    let Some(options) = (unsafe { options.as_ref() }) else {
-        return Ok(EnvelopeOptions::default());
-    };
-    check_size(
-        options.struct_size,
-        size_of::<cagecast_envelope_options>(),
-        "options",
-    )?;
-    Ok(EnvelopeOptions {
-        voxels_per_height: options.voxels_per_height,
+    Ok(match unsafe { sized_input(options, "options") }? {
+        Some(options) => EnvelopeOptions {
+            voxels_per_height: options.voxels_per_height,
+        },
+        None => EnvelopeOptions::default(),
     })
-}
-
-fn check_size(found: u32, expected: usize, name: &str) -> Result<(), Box<Failure>> {
-    if found as usize == expected {
-        return Ok(());
-    }
-    Err(failure(
-        cagecast_status::CAGECAST_INVALID_ARGUMENT,
-        format!(
-            "{name}.struct_size is {found}, expected {expected}: initialise it with its _init call"
-        ),
-    ))
 }
 
 fn envelope_failure(error: &EnvelopeError) -> Box<Failure> {
@@ -180,10 +192,12 @@ mod tests {
         let flat: Vec<f64> = sphere.positions.iter().flat_map(|p| p.to_array()).collect();
         let indices: Vec<u32> = sphere.triangles.iter().flatten().copied().collect();
         let mut options = unsafe { std::mem::zeroed::<cagecast_envelope_options>() };
-        unsafe { cagecast_envelope_options_init(&mut options) };
+        let status = unsafe { cagecast_envelope_options_init(&mut options) };
+        assert_eq!(status, cagecast_status::CAGECAST_OK);
         options.voxels_per_height = 40.0;
         let mut report = cagecast_envelope_report::default();
-        unsafe { cagecast_envelope_report_init(&mut report) };
+        let status = unsafe { cagecast_envelope_report_init(&mut report) };
+        assert_eq!(status, cagecast_status::CAGECAST_OK);
         let build = |options: &cagecast_envelope_options, report: &mut cagecast_envelope_report| {
             let mut mesh = std::ptr::null_mut();
             let status = unsafe {

@@ -48,14 +48,18 @@ pub(crate) unsafe fn read_triangles(
 ///   Any soup: parts need not be closed, connected or consistently oriented; each part
 ///   (triangles joined through shared edges, after welding equal positions) is oriented
 ///   first.
-/// - `out_solid`: receives the new object on success; the caller owns it and frees it with
-///   `cagecast_solid_free`. Untouched on failure.
+/// - `out_solid`: receives the new object on success. Untouched on failure.
 ///
-/// Errors: `CAGECAST_NULL_ARGUMENT` (`out_solid` NULL, or an array NULL with a non-zero
-/// count), `CAGECAST_EMPTY_SOUP` (no triangles), `CAGECAST_INDEX_OUT_OF_RANGE` (naming the
-/// 0-based triangle), `CAGECAST_NON_FINITE_VERTEX` (naming the 0-based vertex),
-/// `CAGECAST_SOUP_WITHOUT_VOLUME` (every part is flat), `CAGECAST_INVALID_ARGUMENT` (more
-/// triangles than 32-bit indices name). Thread-safe.
+/// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`out_solid` NULL, or an array NULL
+/// with a non-zero count); `CAGECAST_EMPTY_SOUP` (no triangles); `CAGECAST_INDEX_OUT_OF_RANGE`
+/// (naming the 0-based triangle); `CAGECAST_NON_FINITE_VERTEX` (naming the 0-based vertex);
+/// `CAGECAST_SOUP_WITHOUT_VOLUME` (every part is flat); `CAGECAST_INVALID_ARGUMENT` (more
+/// triangles than 32-bit indices name). Ownership: the arrays are copied; the caller owns the
+/// new solid and frees it with `cagecast_solid_free`. Aliasing: none (inputs are read-only).
+/// Thread safety: thread-safe.
+///
+/// # Safety
+/// Each array holds the number of elements its count gives; `out_solid` is writable.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_solid_create(
     positions: *const f64,
@@ -77,8 +81,16 @@ pub unsafe extern "C" fn cagecast_solid_create(
 /// Whether each of `point_count` points (xyz triples) is inside the solid: `out_inside[i]`
 /// is 1 when the winding number at point i is at least 1/2, else 0 (non-finite points are
 /// outside). Points are tested in parallel; the result does not depend on the thread count.
-/// `out_inside` must hold `point_count` bytes (`capacity`). Errors: `CAGECAST_NULL_ARGUMENT`,
-/// `CAGECAST_BUFFER_TOO_SMALL`. Nothing is written on failure. Thread-safe.
+/// `out_inside` must hold `point_count` bytes (`capacity`).
+///
+/// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`solid` or `out_inside` NULL, or
+/// `points` NULL with a non-zero count); `CAGECAST_BUFFER_TOO_SMALL` (nothing is written).
+/// Ownership: borrows `solid` and `points` for the call; `out_inside` is the caller's.
+/// Aliasing: `out_inside` must not overlap `points`. Thread safety: thread-safe; any number
+/// of threads may query one solid at once.
+///
+/// # Safety
+/// `solid` is NULL or a live solid; the arrays hold the elements their counts give.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_solid_contains(
     solid: *const cagecast_solid,
@@ -98,8 +110,16 @@ pub unsafe extern "C" fn cagecast_solid_contains(
 
 /// The generalized winding number at each of `point_count` points (xyz triples), within
 /// `CAGECAST_WINDING_ERROR_BOUND` of the exact sum: about 1 inside a part, 2 where two
-/// overlap, 0 outside. `out_winding` must hold `point_count` doubles (`capacity`). Errors and
-/// threading as `cagecast_solid_contains`.
+/// overlap, 0 outside. `out_winding` must hold `point_count` doubles (`capacity`).
+///
+/// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`solid` or `out_winding` NULL, or
+/// `points` NULL with a non-zero count); `CAGECAST_BUFFER_TOO_SMALL` (nothing is written).
+/// Ownership: borrows `solid` and `points` for the call; `out_winding` is the caller's.
+/// Aliasing: `out_winding` must not overlap `points`. Thread safety: thread-safe; the result
+/// does not depend on the thread count.
+///
+/// # Safety
+/// `solid` is NULL or a live solid; the arrays hold the elements their counts give.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_solid_winding_numbers(
     solid: *const cagecast_solid,
@@ -122,7 +142,14 @@ pub unsafe extern "C" fn cagecast_solid_winding_numbers(
 #[allow(dead_code)] // for C callers (cbindgen exports it); a test ties it to the library's bound
 pub const CAGECAST_WINDING_ERROR_BOUND: f64 = 0.05;
 
-/// Frees a solid; NULL is accepted and ignored. Not thread-safe against queries on it.
+/// Frees a solid.
+///
+/// Statuses: none (cannot fail). Ownership: takes back a solid from `cagecast_solid_create`;
+/// NULL is accepted and ignored. Aliasing: the solid must not be used afterwards. Thread
+/// safety: no other call may use the solid during or after this one.
+///
+/// # Safety
+/// `solid` is NULL or a solid from `cagecast_solid_create` not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn cagecast_solid_free(solid: *mut cagecast_solid) {
     unsafe { free_handle(solid) }

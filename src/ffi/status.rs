@@ -1,9 +1,11 @@
-//! `cagecast_status`: one result code for every call; codes are never reused.
+//! `cagecast_status`: one result code for every call; codes are never reused. The type is a
+//! 32-bit signed integer in the header (`#[repr(i32)]`), whatever the C compiler's enum width.
 
 use crate::cage::CageError;
 use crate::mesh::MeshError;
 use crate::metrics::MetricsError;
 use crate::mvc::MvcError;
+use crate::prepare::PrepareProblem;
 use crate::skeleton::SkeletonError;
 use crate::sphere::SphereError;
 use crate::Error;
@@ -11,7 +13,7 @@ use crate::Error;
 /// Result of every fallible cagecast call. `CAGECAST_OK` is 0; every other code has a
 /// message from `cagecast_last_error()` on the calling thread that names the offending element.
 #[allow(non_camel_case_types)]
-#[repr(C)]
+#[repr(i32)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum cagecast_status {
     CAGECAST_OK = 0,
@@ -21,6 +23,11 @@ pub enum cagecast_status {
     CAGECAST_INVALID_ARGUMENT = 2,
     /// An output buffer is smaller than the documented size.
     CAGECAST_BUFFER_TOO_SMALL = 3,
+    /// The loaded library is not compatible with the header the host was compiled against
+    /// (`cagecast_version_check`): another major version, or an older minor one.
+    CAGECAST_VERSION_MISMATCH = 4,
+    /// No joint of the skeleton has the name asked for (`cagecast_skeleton_find_joint`).
+    CAGECAST_JOINT_NOT_FOUND = 5,
     /// The mesh has no faces, or face counts and indices disagree, or a face has < 3 corners.
     CAGECAST_MALFORMED_MESH = 10,
     /// A face uses a vertex index past the end of the positions.
@@ -37,6 +44,11 @@ pub enum cagecast_status {
     CAGECAST_INCONSISTENT_ORIENTATION = 16,
     /// The surface has more than one connected piece.
     CAGECAST_DISCONNECTED_SURFACE = 17,
+    /// Preparation: no piece of the skin encloses the cage skeleton's joints.
+    CAGECAST_NO_BODY = 18,
+    /// Preparation: a hole cannot be closed (its cap would cross the skin, or two holes
+    /// meet at a vertex).
+    CAGECAST_HOLE_NOT_CLOSABLE = 19,
     /// The skeleton's joint arrays are empty, of different lengths, or not finite.
     CAGECAST_MALFORMED_SKELETON = 30,
     /// A parent index is neither -1 nor a joint index.
@@ -50,6 +62,9 @@ pub enum cagecast_status {
     /// The end joints do not describe a branching cage skeleton (duplicates, one on another's
     /// path, the root, fewer than one junction).
     CAGECAST_BAD_END_JOINTS = 35,
+    /// A retarget's template and target bodies have different parts (a tail or an arm on one
+    /// side only); the message names the part and its joints.
+    CAGECAST_BODIES_DIFFER = 36,
     /// A joint of the cage skeleton lies outside the skin.
     CAGECAST_JOINT_OUTSIDE_SKIN = 40,
     /// A cage ray found no skin: the skin does not enclose the skeleton there.
@@ -68,6 +83,19 @@ pub enum cagecast_status {
     CAGECAST_MALFORMED_CAGE = 63,
     /// Mean value weights are undefined at a point (far beyond f64 range from the cage).
     CAGECAST_WEIGHTS_UNDEFINED = 64,
+    /// A cage handed in by the host has boundary edges (it must be closed).
+    CAGECAST_HOST_CAGE_OPEN = 65,
+    /// An edge of a cage handed in by the host is shared by more than two triangles.
+    CAGECAST_HOST_CAGE_NON_MANIFOLD = 66,
+    /// Neighbouring triangles of a cage handed in by the host disagree in orientation.
+    CAGECAST_HOST_CAGE_INCONSISTENT_ORIENTATION = 67,
+    /// A cage handed in by the host is consistently oriented but inside out (its triangles
+    /// face inward: negative enclosed volume); reverse every triangle.
+    CAGECAST_HOST_CAGE_INSIDE_OUT = 68,
+    /// Preparation: several pieces of the skin each enclose part of the cage skeleton.
+    CAGECAST_SEVERAL_BODIES = 70,
+    /// Preparation: a piece of the skin is one-sided (a Moebius band) and cannot be oriented.
+    CAGECAST_NON_ORIENTABLE_SURFACE = 71,
     /// A triangle soup handed to an inside/outside query or an envelope has no triangles.
     CAGECAST_EMPTY_SOUP = 80,
     /// Every part of a triangle soup is flat: it encloses no volume, nothing is inside.
@@ -93,7 +121,9 @@ impl cagecast_status {
                 MeshError::Empty
                 | MeshError::FaceCountsMismatch { .. }
                 | MeshError::FaceTooSmall { .. }
-                | MeshError::TooLarge { .. } => CAGECAST_MALFORMED_MESH,
+                | MeshError::TooLarge { .. }
+                | MeshError::CoordinateOutOfRange { .. }
+                | MeshError::TooSmall { .. } => CAGECAST_MALFORMED_MESH,
                 MeshError::IndexOutOfRange { .. } => CAGECAST_INDEX_OUT_OF_RANGE,
                 MeshError::NonFiniteVertex { .. } => CAGECAST_NON_FINITE_VERTEX,
                 MeshError::DegenerateFace { .. } => CAGECAST_DEGENERATE_FACE,
@@ -105,7 +135,10 @@ impl cagecast_status {
             Error::Skeleton(e) => match e {
                 SkeletonError::Empty
                 | SkeletonError::LengthMismatch { .. }
-                | SkeletonError::NonFiniteJoint { .. } => CAGECAST_MALFORMED_SKELETON,
+                | SkeletonError::NonFiniteJoint { .. }
+                | SkeletonError::JointOutOfRange { .. }
+                | SkeletonError::AllJointsCoincide { .. }
+                | SkeletonError::DuplicateName { .. } => CAGECAST_MALFORMED_SKELETON,
                 SkeletonError::ParentOutOfRange { .. } => CAGECAST_PARENT_OUT_OF_RANGE,
                 SkeletonError::Cycle { .. } => CAGECAST_SKELETON_CYCLE,
                 SkeletonError::NoRoot | SkeletonError::MultipleRoots { .. } => CAGECAST_ROOT_COUNT,
@@ -115,12 +148,15 @@ impl cagecast_status {
                 | SkeletonError::DuplicateEndJoint { .. }
                 | SkeletonError::EndJointOnPath { .. }
                 | SkeletonError::EndJointIsRoot { .. }
-                | SkeletonError::NoJunction => CAGECAST_BAD_END_JOINTS,
+                | SkeletonError::NoJunction
+                | SkeletonError::TooManyLinks { .. } => CAGECAST_BAD_END_JOINTS,
             },
             Error::Cage(e) => match e {
                 CageError::InvalidOptions(_) => CAGECAST_INVALID_ARGUMENT,
                 CageError::JointOutsideSkin { .. } => CAGECAST_JOINT_OUTSIDE_SKIN,
                 CageError::RayMissedSkin { .. } => CAGECAST_RAY_MISSED_SKIN,
+                CageError::TooManyVertices { .. } => CAGECAST_INVALID_ARGUMENT,
+                CageError::BodiesDiffer(_) => CAGECAST_BODIES_DIFFER,
                 CageError::Cancelled => CAGECAST_CANCELLED,
             },
             Error::Mvc(e) => match e {
@@ -163,8 +199,27 @@ impl cagecast_status {
                 | SphereError::PlacementFailed { .. }
                 | SphereError::DidNotConverge { .. } => CAGECAST_SPHERE_MAP_FAILED,
             },
+            Error::Prepare(e) => match e.problems.first() {
+                Some(problem) => cagecast_status::of_problem(problem),
+                None => CAGECAST_INTERNAL_ERROR,
+            },
             Error::Cancelled => CAGECAST_CANCELLED,
             Error::Argument(_) => CAGECAST_INVALID_ARGUMENT,
+        }
+    }
+
+    /// The status of one problem preparation cannot fix.
+    fn of_problem(problem: &PrepareProblem) -> cagecast_status {
+        use cagecast_status::*;
+        match problem {
+            PrepareProblem::Mesh(e) => cagecast_status::of(&Error::Mesh(e.clone())),
+            PrepareProblem::NonOrientable { .. } => CAGECAST_NON_ORIENTABLE_SURFACE,
+            PrepareProblem::PinchedBoundary { .. } | PrepareProblem::CapCrossesSurface { .. } => {
+                CAGECAST_HOLE_NOT_CLOSABLE
+            }
+            PrepareProblem::NoBody { .. } => CAGECAST_NO_BODY,
+            PrepareProblem::SeveralBodies { .. } => CAGECAST_SEVERAL_BODIES,
+            PrepareProblem::JointOutside { .. } => CAGECAST_JOINT_OUTSIDE_SKIN,
         }
     }
 
@@ -176,6 +231,8 @@ impl cagecast_status {
             CAGECAST_NULL_ARGUMENT => "CAGECAST_NULL_ARGUMENT",
             CAGECAST_INVALID_ARGUMENT => "CAGECAST_INVALID_ARGUMENT",
             CAGECAST_BUFFER_TOO_SMALL => "CAGECAST_BUFFER_TOO_SMALL",
+            CAGECAST_VERSION_MISMATCH => "CAGECAST_VERSION_MISMATCH",
+            CAGECAST_JOINT_NOT_FOUND => "CAGECAST_JOINT_NOT_FOUND",
             CAGECAST_MALFORMED_MESH => "CAGECAST_MALFORMED_MESH",
             CAGECAST_INDEX_OUT_OF_RANGE => "CAGECAST_INDEX_OUT_OF_RANGE",
             CAGECAST_NON_FINITE_VERTEX => "CAGECAST_NON_FINITE_VERTEX",
@@ -184,12 +241,15 @@ impl cagecast_status {
             CAGECAST_NON_MANIFOLD_EDGE => "CAGECAST_NON_MANIFOLD_EDGE",
             CAGECAST_INCONSISTENT_ORIENTATION => "CAGECAST_INCONSISTENT_ORIENTATION",
             CAGECAST_DISCONNECTED_SURFACE => "CAGECAST_DISCONNECTED_SURFACE",
+            CAGECAST_NO_BODY => "CAGECAST_NO_BODY",
+            CAGECAST_HOLE_NOT_CLOSABLE => "CAGECAST_HOLE_NOT_CLOSABLE",
             CAGECAST_MALFORMED_SKELETON => "CAGECAST_MALFORMED_SKELETON",
             CAGECAST_PARENT_OUT_OF_RANGE => "CAGECAST_PARENT_OUT_OF_RANGE",
             CAGECAST_SKELETON_CYCLE => "CAGECAST_SKELETON_CYCLE",
             CAGECAST_ROOT_COUNT => "CAGECAST_ROOT_COUNT",
             CAGECAST_UNKNOWN_END_JOINT => "CAGECAST_UNKNOWN_END_JOINT",
             CAGECAST_BAD_END_JOINTS => "CAGECAST_BAD_END_JOINTS",
+            CAGECAST_BODIES_DIFFER => "CAGECAST_BODIES_DIFFER",
             CAGECAST_JOINT_OUTSIDE_SKIN => "CAGECAST_JOINT_OUTSIDE_SKIN",
             CAGECAST_RAY_MISSED_SKIN => "CAGECAST_RAY_MISSED_SKIN",
             CAGECAST_NOT_GENUS_ZERO => "CAGECAST_NOT_GENUS_ZERO",
@@ -199,6 +259,14 @@ impl cagecast_status {
             CAGECAST_EMPTY_POINTS => "CAGECAST_EMPTY_POINTS",
             CAGECAST_MALFORMED_CAGE => "CAGECAST_MALFORMED_CAGE",
             CAGECAST_WEIGHTS_UNDEFINED => "CAGECAST_WEIGHTS_UNDEFINED",
+            CAGECAST_HOST_CAGE_OPEN => "CAGECAST_HOST_CAGE_OPEN",
+            CAGECAST_HOST_CAGE_NON_MANIFOLD => "CAGECAST_HOST_CAGE_NON_MANIFOLD",
+            CAGECAST_HOST_CAGE_INCONSISTENT_ORIENTATION => {
+                "CAGECAST_HOST_CAGE_INCONSISTENT_ORIENTATION"
+            }
+            CAGECAST_HOST_CAGE_INSIDE_OUT => "CAGECAST_HOST_CAGE_INSIDE_OUT",
+            CAGECAST_SEVERAL_BODIES => "CAGECAST_SEVERAL_BODIES",
+            CAGECAST_NON_ORIENTABLE_SURFACE => "CAGECAST_NON_ORIENTABLE_SURFACE",
             CAGECAST_EMPTY_SOUP => "CAGECAST_EMPTY_SOUP",
             CAGECAST_SOUP_WITHOUT_VOLUME => "CAGECAST_SOUP_WITHOUT_VOLUME",
             CAGECAST_ENVELOPE_NOTHING_INSIDE => "CAGECAST_ENVELOPE_NOTHING_INSIDE",
@@ -210,13 +278,15 @@ impl cagecast_status {
     }
 
     /// All codes, for `cagecast_status_name` lookups by number.
-    pub const ALL: [cagecast_status; 34] = {
+    pub const ALL: [cagecast_status; 45] = {
         use cagecast_status::*;
         [
             CAGECAST_OK,
             CAGECAST_NULL_ARGUMENT,
             CAGECAST_INVALID_ARGUMENT,
             CAGECAST_BUFFER_TOO_SMALL,
+            CAGECAST_VERSION_MISMATCH,
+            CAGECAST_JOINT_NOT_FOUND,
             CAGECAST_MALFORMED_MESH,
             CAGECAST_INDEX_OUT_OF_RANGE,
             CAGECAST_NON_FINITE_VERTEX,
@@ -225,12 +295,15 @@ impl cagecast_status {
             CAGECAST_NON_MANIFOLD_EDGE,
             CAGECAST_INCONSISTENT_ORIENTATION,
             CAGECAST_DISCONNECTED_SURFACE,
+            CAGECAST_NO_BODY,
+            CAGECAST_HOLE_NOT_CLOSABLE,
             CAGECAST_MALFORMED_SKELETON,
             CAGECAST_PARENT_OUT_OF_RANGE,
             CAGECAST_SKELETON_CYCLE,
             CAGECAST_ROOT_COUNT,
             CAGECAST_UNKNOWN_END_JOINT,
             CAGECAST_BAD_END_JOINTS,
+            CAGECAST_BODIES_DIFFER,
             CAGECAST_JOINT_OUTSIDE_SKIN,
             CAGECAST_RAY_MISSED_SKIN,
             CAGECAST_NOT_GENUS_ZERO,
@@ -240,6 +313,12 @@ impl cagecast_status {
             CAGECAST_EMPTY_POINTS,
             CAGECAST_MALFORMED_CAGE,
             CAGECAST_WEIGHTS_UNDEFINED,
+            CAGECAST_HOST_CAGE_OPEN,
+            CAGECAST_HOST_CAGE_NON_MANIFOLD,
+            CAGECAST_HOST_CAGE_INCONSISTENT_ORIENTATION,
+            CAGECAST_HOST_CAGE_INSIDE_OUT,
+            CAGECAST_SEVERAL_BODIES,
+            CAGECAST_NON_ORIENTABLE_SURFACE,
             CAGECAST_EMPTY_SOUP,
             CAGECAST_SOUP_WITHOUT_VOLUME,
             CAGECAST_ENVELOPE_NOTHING_INSIDE,

@@ -1,9 +1,11 @@
 //! `cagecast cage`: build one character's cage.
 
-use crate::envelope_input::{cage_surface, EnvelopeMode};
+use crate::envelope_input::{cage_surface, EnvelopeMode, SurfaceInputs};
 use crate::inputs;
+use crate::output_files::{check_outputs, write_all};
+use crate::progress_display::{Display, Reporter};
 use cagecast::cage::{build_cage_for_rig, Cage};
-use cagecast::io::{obj, write_atomically};
+use cagecast::io::obj::{self, PolygonMesh};
 use cagecast::mesh::Mesh;
 use cagecast::progress::Progress;
 use cagecast::raycast::TriangleBvh;
@@ -14,18 +16,38 @@ use std::time::Instant;
 
 #[derive(clap::Args)]
 pub struct CageArgs {
-    /// The character's skin: a closed OBJ surface.
-    #[arg(long)]
-    skin: PathBuf,
+    /// The character's skin (OBJ). Seams, extra parts, holes, non-manifold edges and flipped
+    /// faces are prepared away (see the report's "preparation"), unless --strict.
+    #[arg(
+        long,
+        required_unless_present = "character",
+        conflicts_with = "character"
+    )]
+    skin: Option<PathBuf>,
     /// The character's rest skeleton (skeleton/v1 JSON).
+    #[arg(
+        long,
+        required_unless_present = "character",
+        conflicts_with = "character"
+    )]
+    skeleton: Option<PathBuf>,
+    /// The character as one glTF 2.0 file (.glb or .gltf): skinned mesh and skeleton.
     #[arg(long)]
-    skeleton: PathBuf,
-    /// Comma-separated end joints where the cage is capped, e.g. hand_l,hand_r,foot_l,foot_r,head.
-    #[arg(long = "end-joints")]
+    character: Option<PathBuf>,
+    /// With --character: the mesh (or node) to read; default the skinned mesh with most vertices.
+    #[arg(long, requires = "character")]
+    mesh: Option<String>,
+    /// Comma-separated end joints where the cage is capped, e.g. hand_l,hand_r,foot_l,foot_r,head;
+    /// `auto` finds the wrists, ankles and head from the rig's names and structure.
+    #[arg(long = "end-joints", default_value = inputs::AUTO_END_JOINTS)]
     end_joints: String,
     /// Cage densities d_c,d_b,d_r.
-    #[arg(long, default_value = "8,8,4")]
+    #[arg(long, default_value = "8,8,4", allow_hyphen_values = true)]
     density: String,
+    /// How chains are cut into cross-sections: `layout` (per canonical body segment) or
+    /// `per-bone` (the paper's scheme).
+    #[arg(long, default_value = "layout")]
+    sections: String,
     /// Output cage OBJ.
     #[arg(short = 'o', long = "output")]
     output: PathBuf,
@@ -39,24 +61,67 @@ pub struct CageArgs {
     /// not one closed genus-0 surface), on, off.
     #[arg(long, value_enum, default_value_t)]
     envelope: EnvelopeMode,
+    /// Refuse a skin that is not closed, welded, one piece and consistently oriented, and a
+    /// joint outside it, instead of preparing them.
+    #[arg(long)]
+    strict: bool,
+    /// No progress on stderr.
+    #[arg(long)]
+    quiet: bool,
 }
 
-pub fn run(args: &CageArgs) -> Result<(), String> {
+pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
     let started = Instant::now();
-    let options = inputs::density(&args.density)?;
-    let rig = inputs::read_rig(&args.skeleton)?;
-    let polygons = obj::read_obj(&args.skin)?;
-    let (skin, envelope) = cage_surface(&polygons, &args.skin, &rig, args.envelope)?;
-    let ends = inputs::end_joints(&rig, &args.end_joints)?;
+    let outputs: Vec<PathBuf> = std::iter::once(args.output.clone())
+        .chain(args.report.clone())
+        .collect();
+    let inputs: Vec<PathBuf> = [&args.skin, &args.skeleton, &args.character]
+        .into_iter()
+        .flatten()
+        .cloned()
+        .collect();
+    check_outputs(&outputs, &inputs)?;
+    let reporter = Reporter::new(Display::for_stderr(args.quiet));
+    let stage = reporter.stage("cage");
+    let callback = |step: &str, fraction: f64| stage.report(step, fraction);
+    let progress = Progress::new(&callback);
+    let mut options = inputs::density(&args.density)?;
+    options.sections = inputs::sections(&args.sections)?;
+    let read = read_inputs(args)?;
+    let (polygons, rig) = (&read.polygons, &read.rig);
+    let ends = inputs::end_joints(rig, &args.end_joints, &read.rig_path)?;
+    stage.report("read", 1.0);
     let read_ms = elapsed_ms(started);
+    let prepare_started = Instant::now();
+    let surface = cage_surface(
+        &SurfaceInputs {
+            polygons,
+            skin_path: &read.skin_path,
+            rig,
+            rig_path: &read.rig_path,
+            ends: &ends.joints,
+            strict: args.strict,
+        },
+        args.envelope,
+    )?;
+    let (skin, rig) = (surface.skin(), surface.rig());
+    stage.report("prepare", 1.0);
+    let prepare_ms = elapsed_ms(prepare_started);
     let build_started = Instant::now();
-    let (cage_skeleton, cage) = build_cage_for_rig(&skin, &rig, &ends, &options, Progress::none())
+    let (cage_skeleton, cage) = build_cage_for_rig(skin, rig, &ends.joints, &options, progress)
         .map_err(|e| e.to_string())?;
     let build_ms = elapsed_ms(build_started);
+    let preparation = surface.prepared().map(|prepared| {
+        let rays_on_caps = prepared
+            .skin
+            .report
+            .count_on_caps(skin, cage.origins.iter().map(|o| o.face));
+        inputs::preparation_json(prepared, &ends, rays_on_caps)
+    });
     let repair_started = Instant::now();
     let (cage, repair) = if args.repair {
         let (repaired, report, sphere) =
-            repair_on_skin(&skin, &cage, &RepairOptions::default(), Progress::none())
+            repair_on_skin(skin, &cage, &RepairOptions::default(), progress)
                 .map_err(|e| e.to_string())?;
         (repaired, Some(repair_json(&report, &sphere)))
     } else {
@@ -64,33 +129,37 @@ pub fn run(args: &CageArgs) -> Result<(), String> {
     };
     let repair_ms = elapsed_ms(repair_started);
     let measure_started = Instant::now();
-    let distances = skin_to_cage(&skin, &cage)?;
+    let distances = skin_to_cage(skin, &cage)?;
+    stage.report("measure", 1.0);
     let measure_ms = elapsed_ms(measure_started);
     let text = obj::format_obj(
         &obj::triangles_to_polygons(&cage.positions, &cage.triangles),
         "cagecast cage",
     );
     let report = json!({
-        "skin": { "path": args.skin, "vertices": skin.positions().len(), "triangles": skin.triangles().len(),
+        "skin": { "path": args.skin.as_ref().or(args.character.as_ref()), "vertices": skin.positions().len(), "triangles": skin.triangles().len(),
                   "genus": skin.genus(), "diagonal": skin.diagonal() },
-        "skeleton": { "path": args.skeleton, "joints": rig.len(), "cage_joints": cage_skeleton.len(),
-                      "end_joints": args.end_joints },
-        "density": { "d_c": options.cross_section, "d_b": options.bone_sections, "d_r": options.rings },
+        "gltf": read.gltf,
+        "skeleton": { "path": read.rig_path, "joints": rig.len(), "cage_joints": cage_skeleton.len(),
+                      "end_joints": ends.names.join(",") },
+        "preparation": preparation,
+        "density": inputs::density_json(&options),
         "cage": { "vertices": cage.positions.len(), "triangles": cage.triangles.len() },
         "overshoot": { "rays_cast": cage.stats.rays_cast, "rays_replaced": cage.stats.rays_replaced,
                        "unresolved": cage.stats.unresolved, "rays_through_cavities": cage.stats.rays_through_cavities },
         "skin_to_cage": distances,
         "repair": repair,
-        "envelope": envelope,
-        "times_ms": { "read": read_ms, "cage": build_ms, "repair": repair_ms, "measure": measure_ms, "total": elapsed_ms(started) },
+        "envelope": surface.envelope_json(),
+        "times_ms": { "read": read_ms, "prepare": prepare_ms, "cage": build_ms, "repair": repair_ms, "measure": measure_ms, "total": elapsed_ms(started) },
     });
     let report_text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
-    write_atomically(&args.output, text.as_bytes())
-        .map_err(|e| format!("{}: {e}", args.output.display()))?;
+    let mut files = vec![(args.output.clone(), text)];
     if let Some(path) = &args.report {
-        write_atomically(path, report_text.as_bytes())
-            .map_err(|e| format!("{}: {e}", path.display()))?;
+        files.push((path.clone(), report_text));
     }
+    write_all(&files)?;
+    stage.finish(&format!("{} cage vertices", cage.positions.len()));
+    surface.print_summary("");
     println!(
         "cage: {} vertices, {} triangles ({} rays replaced by the over-shooting fix, {} moved out of a cavity) -> {}",
         cage.positions.len(),
@@ -100,6 +169,42 @@ pub fn run(args: &CageArgs) -> Result<(), String> {
         args.output.display()
     );
     Ok(())
+}
+
+/// What `cage` read: the skin's polygons and the rig, the files they came from, and the
+/// report's `gltf` entry when they came from one glTF file.
+struct Inputs {
+    polygons: PolygonMesh,
+    skin_path: PathBuf,
+    rig: cagecast::skeleton::Skeleton,
+    rig_path: PathBuf,
+    gltf: Option<serde_json::Value>,
+}
+
+fn read_inputs(args: &CageArgs) -> Result<Inputs, inputs::Failure> {
+    match (&args.character, &args.skin, &args.skeleton) {
+        (Some(path), _, _) => {
+            let character = inputs::read_character(path, args.mesh.as_deref())?;
+            let rig = inputs::rig_of(&character, path)?;
+            Ok(Inputs {
+                gltf: Some(inputs::gltf_report(path, &character.info)),
+                polygons: character.skin,
+                skin_path: path.clone(),
+                rig,
+                rig_path: path.clone(),
+            })
+        }
+        (None, Some(skin), Some(skeleton)) => Ok(Inputs {
+            polygons: obj::read_obj(skin)?,
+            skin_path: skin.clone(),
+            rig: inputs::read_rig(skeleton)?,
+            rig_path: skeleton.clone(),
+            gltf: None,
+        }),
+        _ => Err("give --skin and --skeleton, or --character"
+            .to_string()
+            .into()),
+    }
 }
 
 /// Distances from the skin's vertices to the cage surface, absolute and in % of the skin's diagonal.

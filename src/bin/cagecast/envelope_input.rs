@@ -1,53 +1,152 @@
-//! `--envelope auto|on|off`: build the cage on the skin itself, or on the genus-0 envelope of
-//! its parts when the skin is not one closed genus-0 surface (see `cagecast::envelope`).
+//! `--envelope auto|on|off`: build the cage on the prepared skin, or on the genus-0 envelope
+//! of the skin's parts when preparation cannot make one closed genus-0 skin of them (see
+//! `cagecast::envelope`).
 
 use crate::inputs;
 use cagecast::envelope::{build_envelope, Envelope, EnvelopeOptions};
 use cagecast::io::obj::PolygonMesh;
 use cagecast::mesh::Mesh;
+use cagecast::prepare::PreparedCharacter;
 use cagecast::skeleton::Skeleton;
 use serde_json::json;
 use std::path::Path;
 
-/// When to build the cage on an envelope instead of the skin.
+/// When to build the cage on an envelope instead of the prepared skin.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
 pub enum EnvelopeMode {
-    /// When the skin is not one closed, manifold, genus-0 surface.
+    /// When preparation cannot make one closed, manifold, genus-0 skin.
     #[default]
     Auto,
     /// Always.
     On,
-    /// Never: a skin that is not one closed genus-0 surface is an error.
+    /// Never: a skin preparation cannot make one closed genus-0 surface is an error.
     Off,
 }
 
-/// The surface to build the cage on, and the envelope's report when one was built.
-pub fn cage_surface(
-    polygons: &PolygonMesh,
-    path: &Path,
-    rig: &Skeleton,
-    mode: EnvelopeMode,
-) -> Result<(Mesh, Option<serde_json::Value>), String> {
-    let skin = inputs::skin_from_polygons(polygons, path);
-    let reason = match (&skin, mode) {
-        (_, EnvelopeMode::Off) => return skin.map(|s| (s, None)),
-        (Ok(s), EnvelopeMode::Auto) if s.genus() == 0 => return Ok((skin?, None)),
-        (Ok(s), EnvelopeMode::Auto) => {
-            format!("{}: the skin has genus {}", path.display(), s.genus())
+/// The surface a cage is built on: the prepared skin, or the envelope of the skin's parts
+/// (with the rig as read and the envelope's report).
+pub enum CageSurface {
+    Prepared(PreparedCharacter),
+    Envelope {
+        envelope: Envelope,
+        rig: Skeleton,
+        /// Why the envelope was used.
+        reason: String,
+    },
+}
+
+impl CageSurface {
+    pub fn skin(&self) -> &Mesh {
+        match self {
+            CageSurface::Prepared(p) => &p.skin.mesh,
+            CageSurface::Envelope { envelope, .. } => &envelope.mesh,
         }
-        (Err(e), _) => e.clone(),
-        (Ok(_), EnvelopeMode::On) => "--envelope on".to_string(),
+    }
+
+    pub fn rig(&self) -> &Skeleton {
+        match self {
+            CageSurface::Prepared(p) => &p.rig,
+            CageSurface::Envelope { rig, .. } => rig,
+        }
+    }
+
+    pub fn prepared(&self) -> Option<&PreparedCharacter> {
+        match self {
+            CageSurface::Prepared(p) => Some(p),
+            CageSurface::Envelope { .. } => None,
+        }
+    }
+
+    /// Prints what preparation changed, or that an envelope was used; `who` is "" or
+    /// " (template)" and the like.
+    pub fn print_summary(&self, who: &str) {
+        match self {
+            CageSurface::Prepared(prepared) => {
+                for line in prepared.skin.report.summary() {
+                    println!("preparation{who}: {line}");
+                }
+                for moved in &prepared.moved_joints {
+                    println!(
+                        "preparation{who}: joint {} was {:.2}% of the diagonal outside the skin; moved inside",
+                        moved.joint, moved.outside_percent
+                    );
+                }
+            }
+            CageSurface::Envelope {
+                envelope, reason, ..
+            } => println!(
+                "envelope{who}: {} vertices, voxel {:.4}, at most {:.2}% of the diagonal from the parts, {} handle(s) cut, {:.2} s ({reason})",
+                envelope.mesh.positions().len(),
+                envelope.report.voxel_size,
+                100.0 * envelope.report.distance_to_parts.max / envelope.mesh.diagonal(),
+                envelope.report.cuts.len(),
+                envelope.report.seconds,
+            ),
+        }
+    }
+
+    /// The report's `envelope` entry: null when the prepared skin was used.
+    pub fn envelope_json(&self) -> serde_json::Value {
+        match self {
+            CageSurface::Prepared(_) => serde_json::Value::Null,
+            CageSurface::Envelope {
+                envelope,
+                rig,
+                reason,
+            } => envelope_json(envelope, rig, reason),
+        }
+    }
+}
+
+/// What the surface is built from: the skin's polygons and rig and the files they came from.
+pub struct SurfaceInputs<'a> {
+    pub polygons: &'a PolygonMesh,
+    pub skin_path: &'a Path,
+    pub rig: &'a Skeleton,
+    pub rig_path: &'a Path,
+    pub ends: &'a [usize],
+    pub strict: bool,
+}
+
+/// The surface to build the cage on under `mode`.
+pub fn cage_surface(input: &SurfaceInputs, mode: EnvelopeMode) -> Result<CageSurface, String> {
+    let prepared = (mode != EnvelopeMode::On).then(|| {
+        inputs::prepare(
+            input.polygons,
+            input.skin_path,
+            input.rig,
+            input.rig_path,
+            input.ends,
+            input.strict,
+        )
+    });
+    let reason = match prepared {
+        Some(Ok(p)) if mode == EnvelopeMode::Off || p.skin.mesh.genus() == 0 => {
+            return Ok(CageSurface::Prepared(p))
+        }
+        Some(Err(e)) if mode == EnvelopeMode::Off => return Err(e),
+        Some(Ok(p)) => format!(
+            "{}: the prepared skin has genus {}",
+            input.skin_path.display(),
+            p.skin.mesh.genus()
+        ),
+        Some(Err(e)) => e,
+        None => "--envelope on".to_string(),
     };
+    let polygons = input.polygons;
     let triangles = polygons.fan_triangles(0..polygons.face_counts.len());
     let envelope = build_envelope(
         &polygons.positions,
         &triangles,
-        rig.positions(),
+        input.rig.positions(),
         &EnvelopeOptions::default(),
     )
-    .map_err(|e| format!("{}: envelope: {e}", path.display()))?;
-    let report = envelope_json(&envelope, rig, &reason);
-    Ok((envelope.mesh, Some(report)))
+    .map_err(|e| format!("{}: envelope: {e}", input.skin_path.display()))?;
+    Ok(CageSurface::Envelope {
+        envelope,
+        rig: input.rig.clone(),
+        reason,
+    })
 }
 
 fn envelope_json(envelope: &Envelope, rig: &Skeleton, reason: &str) -> serde_json::Value {

@@ -3,30 +3,82 @@
 
 use crate::cage_command::elapsed_ms;
 use crate::inputs;
+use crate::output_files::{check_folder, check_outputs, write_all};
+use crate::progress_display::{Display, Reporter};
+use cagecast::error::Error;
+use cagecast::io::gltf::write::ExtraMesh;
+use cagecast::io::gltf::GltfCharacter;
 use cagecast::io::obj::{self, PolygonMesh};
-use cagecast::io::write_atomically;
+use cagecast::mvc::MvcError;
 use cagecast::progress::Progress;
 use cagecast::repair::RepairOptions;
-use cagecast::retarget::{retarget, skin_fit, Character, Retargeted};
+use cagecast::retarget::{retarget_mapped, skin_fit, Character, Retargeted};
+use cagecast::skeleton::CageSkeleton;
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
 
 #[derive(clap::Args)]
 pub struct RetargetArgs {
-    #[arg(long = "template-skin")]
-    template_skin: PathBuf,
-    #[arg(long = "template-skeleton")]
-    template_skeleton: PathBuf,
-    #[arg(long = "target-skin")]
-    target_skin: PathBuf,
-    #[arg(long = "target-skeleton")]
-    target_skeleton: PathBuf,
-    /// Comma-separated end joints (the same names in both rigs).
-    #[arg(long = "end-joints")]
+    /// OBJ file of the template character's skin (the muscles sit inside it; seams, extra
+    /// parts and holes are prepared away unless --strict).
+    #[arg(
+        long = "template-skin",
+        required_unless_present = "template",
+        conflicts_with = "template"
+    )]
+    template_skin: Option<PathBuf>,
+    /// Skeleton JSON of the template character's rest pose (joint positions and parents).
+    #[arg(
+        long = "template-skeleton",
+        required_unless_present = "template",
+        conflicts_with = "template"
+    )]
+    template_skeleton: Option<PathBuf>,
+    /// The template as one glTF 2.0 file (.glb or .gltf); the mapped skin is then written as
+    /// mapped_skin.glb.
+    #[arg(long)]
+    template: Option<PathBuf>,
+    /// OBJ file of the target character's skin (the same kind of character, any proportions).
+    #[arg(
+        long = "target-skin",
+        required_unless_present = "target",
+        conflicts_with = "target"
+    )]
+    target_skin: Option<PathBuf>,
+    /// Skeleton JSON of the target character's rest pose (any humanoid rig).
+    #[arg(
+        long = "target-skeleton",
+        required_unless_present = "target",
+        conflicts_with = "target"
+    )]
+    target_skeleton: Option<PathBuf>,
+    /// The target as one glTF 2.0 file; the embedded geometry is then also written into
+    /// target_with_embedded.glb, skinned to the nearest cage joint.
+    #[arg(long)]
+    target: Option<PathBuf>,
+    /// With --template/--target: the mesh (or node) to read from each glTF file; default the
+    /// skinned mesh with most vertices.
+    #[arg(long)]
+    mesh: Option<String>,
+    /// Comma-separated end joints of the template; in the target the same names, or the
+    /// target joints `--joint-map` maps them to; `auto` finds each rig's wrists, ankles and
+    /// head from its names and structure.
+    #[arg(long = "end-joints", default_value = inputs::AUTO_END_JOINTS)]
     end_joints: String,
+    /// Comma-separated end joints of the target, when its rig names them differently.
+    #[arg(long = "target-end-joints")]
+    target_end_joints: Option<String>,
+    /// JSON object {"template joint": "target joint"} that overrides the automatic match of
+    /// body parts (and translates end joint names).
+    #[arg(long = "joint-map")]
+    joint_map: Option<PathBuf>,
+    /// How chains are cut into cross-sections: `layout` (per canonical body segment, rigs may
+    /// differ) or `per-bone` (the paper's scheme, same rig structure only).
+    #[arg(long, default_value = "layout")]
+    sections: String,
     /// Cage densities d_c,d_b,d_r.
-    #[arg(long, default_value = "8,8,4")]
+    #[arg(long, default_value = "8,8,4", allow_hyphen_values = true)]
     density: String,
     /// OBJ files of geometry inside the template (muscles); each is written mapped under its own name. Repeatable.
     #[arg(long)]
@@ -37,9 +89,13 @@ pub struct RetargetArgs {
     /// Optional JSON report: fit figures and timings.
     #[arg(long)]
     report: Option<PathBuf>,
-    /// Repair both cages' folds and self-intersections on the skins' spherical parameterization.
-    #[arg(long)]
+    /// Repair both cages' folds and self-intersections on the skins' spherical
+    /// parameterization. This is the default; the flag is kept for scripts that pass it.
+    #[arg(long, conflicts_with = "no_repair")]
     repair: bool,
+    /// Skip the cage repair: faster, but without it the max error is 2-35% of the diagonal.
+    #[arg(long = "no-repair")]
+    no_repair: bool,
     /// Radius of the skin fit of the embedded geometry, as a fraction of the target's diagonal:
     /// points near the skin move with the mapped template skin's miss of the target skin.
     #[arg(long = "skin-fit", default_value_t = skin_fit::DEFAULT_RADIUS)]
@@ -47,69 +103,211 @@ pub struct RetargetArgs {
     /// Write the embedded geometry straight from the mean value mapping, without the skin fit.
     #[arg(long = "no-skin-fit", conflicts_with = "skin_fit")]
     no_skin_fit: bool,
+    /// Refuse skins that need preparation (seams, extra parts, holes, ...) and joints outside
+    /// the skin instead of preparing them.
+    #[arg(long)]
+    strict: bool,
+    /// No progress on stderr.
+    #[arg(long)]
+    quiet: bool,
 }
 
-pub fn run(args: &RetargetArgs) -> Result<(), String> {
+/// One character of a retarget as read, from OBJ + JSON or from glTF: its polygons and rig,
+/// the files they came from, and the report's entry for it.
+struct Side {
+    polygons: PolygonMesh,
+    skin_path: PathBuf,
+    rig: cagecast::skeleton::Skeleton,
+    rig_path: PathBuf,
+    gltf: Option<GltfCharacter>,
+    report: serde_json::Value,
+}
+
+fn read_side(
+    skin: &Option<PathBuf>,
+    skeleton: &Option<PathBuf>,
+    character: &Option<PathBuf>,
+    mesh: Option<&str>,
+) -> Result<Side, inputs::Failure> {
+    match (character, skin, skeleton) {
+        (Some(path), _, _) => {
+            let gltf = inputs::read_character(path, mesh)?;
+            Ok(Side {
+                rig: inputs::rig_of(&gltf, path)?,
+                polygons: gltf.skin.clone(),
+                skin_path: path.clone(),
+                rig_path: path.clone(),
+                report: json!({ "skin": path, "skeleton": path, "gltf": inputs::gltf_report(path, &gltf.info) }),
+                gltf: Some(gltf),
+            })
+        }
+        (None, Some(skin), Some(skeleton)) => Ok(Side {
+            polygons: obj::read_obj(skin)?,
+            skin_path: skin.clone(),
+            rig: inputs::read_rig(skeleton)?,
+            rig_path: skeleton.clone(),
+            gltf: None,
+            report: json!({ "skin": skin, "skeleton": skeleton }),
+        }),
+        _ => Err(
+            "give the skin and skeleton of each character, or a glTF file"
+                .to_string()
+                .into(),
+        ),
+    }
+}
+
+fn prepare_side(
+    side: &Side,
+    ends: &[usize],
+    strict: bool,
+) -> Result<cagecast::prepare::PreparedCharacter, String> {
+    inputs::prepare(
+        &side.polygons,
+        &side.skin_path,
+        &side.rig,
+        &side.rig_path,
+        ends,
+        strict,
+    )
+}
+
+pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
     let started = Instant::now();
-    let options = inputs::density(&args.density)?;
-    let template_polygons = obj::read_obj(&args.template_skin)?;
-    let template_skin = inputs::skin_from_polygons(&template_polygons, &args.template_skin)?;
-    let template_rig = inputs::read_rig(&args.template_skeleton)?;
-    let target_skin = inputs::read_skin(&args.target_skin)?;
-    let target_rig = inputs::read_rig(&args.target_skeleton)?;
-    let template_ends = inputs::end_joints(&template_rig, &args.end_joints)?;
-    let target_ends = inputs::end_joints(&target_rig, &args.end_joints)?;
+    check_folder(&args.output)?;
+    check_embed_names(&args.embed)?;
+    check_outputs(&output_paths(args), &input_paths(args))?;
+    let reporter = Reporter::new(Display::for_stderr(args.quiet));
+    let stage = reporter.stage("retarget");
+    let callback = |step: &str, fraction: f64| stage.report(step, fraction);
+    let mut options = inputs::density(&args.density)?;
+    options.sections = inputs::sections(&args.sections)?;
+    let mesh = args.mesh.as_deref();
+    let template_side = read_side(
+        &args.template_skin,
+        &args.template_skeleton,
+        &args.template,
+        mesh,
+    )?;
+    let target_side = read_side(&args.target_skin, &args.target_skeleton, &args.target, mesh)?;
+    let template_polygons = &template_side.polygons;
+    let template_ends = inputs::end_joints(
+        &template_side.rig,
+        &args.end_joints,
+        &template_side.rig_path,
+    )?;
+    let joint_map = match &args.joint_map {
+        Some(path) => read_joint_map(path, &template_side.rig, &target_side.rig)?,
+        None => Vec::new(),
+    };
+    let target_ends = match &args.target_end_joints {
+        Some(list) => inputs::end_joints(&target_side.rig, list, &target_side.rig_path)?,
+        None if args.end_joints.trim() == inputs::AUTO_END_JOINTS => {
+            inputs::end_joints(&target_side.rig, &args.end_joints, &target_side.rig_path)?
+        }
+        None => {
+            let joints = translated_end_joints(
+                &template_ends.joints,
+                &joint_map,
+                &target_side.rig,
+                &template_side.rig,
+            )?;
+            inputs::EndJointsUsed {
+                names: joints
+                    .iter()
+                    .map(|&j| target_side.rig.name(j).to_string())
+                    .collect(),
+                method: "given",
+                extra_candidates: Vec::new(),
+                joints,
+            }
+        }
+    };
+    stage.report("read", 1.0);
+    let template_prepared = prepare_side(&template_side, &template_ends.joints, args.strict)?;
+    let target_prepared = prepare_side(&target_side, &target_ends.joints, args.strict)?;
+    stage.report("prepare", 1.0);
+    let (template_skin, target_rig) = (&template_prepared.skin.mesh, &target_prepared.rig);
     let embedded: Vec<PolygonMesh> = args
         .embed
         .iter()
         .map(|p| obj::read_obj(p))
         .collect::<Result<_, _>>()?;
-    check_embed_names(&args.embed)?;
     let points: Vec<_> = embedded
         .iter()
         .flat_map(|m| m.positions.iter().copied())
         .collect();
+    let template_path = args.template.as_ref().or(args.template_skin.as_ref());
+    let mut point_files = vec![(
+        template_path.map_or(std::path::Path::new("template"), |p| p.as_path()),
+        template_skin.positions().len(),
+    )];
+    point_files.extend(
+        args.embed
+            .iter()
+            .zip(&embedded)
+            .map(|(p, m)| (p.as_path(), m.positions.len())),
+    );
+    if let Some(index) = points.iter().position(|p| !p.is_finite()) {
+        return Err(format!(
+            "{} has a non-finite coordinate (NaN or infinity)",
+            inputs::describe_point(template_skin.positions().len() + index, &point_files)
+        )
+        .into());
+    }
     let read_ms = elapsed_ms(started);
     let template = Character {
-        skin: &template_skin,
-        rig: &template_rig,
-        end_joints: &template_ends,
+        skin: &template_prepared.skin.mesh,
+        rig: &template_prepared.rig,
+        end_joints: &template_ends.joints,
     };
     let target = Character {
-        skin: &target_skin,
-        rig: &target_rig,
-        end_joints: &target_ends,
+        skin: &target_prepared.skin.mesh,
+        rig: &target_prepared.rig,
+        end_joints: &target_ends.joints,
     };
-    let repair = args.repair.then(RepairOptions::default);
+    let repair = (!args.no_repair).then(RepairOptions::default);
     let fit = (!args.no_skin_fit).then_some(args.skin_fit);
-    let result = retarget(
+    let result = retarget_mapped(
         template,
         target,
+        &joint_map,
         &points,
         &options,
         repair.as_ref(),
         fit,
-        Progress::none(),
+        Progress::new(&callback),
     )
-    .map_err(|e| e.to_string())?;
+    .map_err(|e| in_users_terms(e, &point_files))?;
+    let mapped_positions = skin_in_input_numbering(template_polygons, &template_prepared, &result)?;
+    let mapped_skin = match &template_side.gltf {
+        Some(gltf) => (
+            args.output.join("mapped_skin.glb"),
+            gltf.with_positions_glb(&mapped_positions)
+                .map_err(|e| e.to_string())?,
+        ),
+        None => (
+            args.output.join("mapped_skin.obj"),
+            with_positions(
+                template_polygons,
+                &mapped_positions,
+                "template skin mapped into the target",
+            )
+            .into_bytes(),
+        ),
+    };
     let mut files = vec![
         (
             args.output.join("template_cage.obj"),
-            cage_obj(&result.template_cage, "template cage"),
+            cage_obj(&result.template_cage, "template cage").into_bytes(),
         ),
         (
             args.output.join("target_cage.obj"),
-            cage_obj(&result.target_cage, "target cage"),
+            cage_obj(&result.target_cage, "target cage").into_bytes(),
         ),
-        (
-            args.output.join("mapped_skin.obj"),
-            with_positions(
-                &template_polygons,
-                &result.mapped_skin,
-                "template skin mapped into the target",
-            ),
-        ),
+        mapped_skin,
     ];
+    let mut parts = Vec::new();
     let mut offset = 0;
     for (path, mesh) in args.embed.iter().zip(&embedded) {
         let mapped = &result.mapped_embedded[offset..offset + mesh.positions.len()];
@@ -117,21 +315,142 @@ pub fn run(args: &RetargetArgs) -> Result<(), String> {
         let name = path.file_name().map(PathBuf::from).unwrap_or_default();
         files.push((
             args.output.join(name),
-            with_positions(mesh, mapped, "mapped into the target by cagecast"),
+            with_positions(mesh, mapped, "mapped into the target by cagecast").into_bytes(),
+        ));
+        parts.extend(extra_meshes(path, mesh, mapped));
+    }
+    if let Some(gltf) = &target_side.gltf {
+        let cage_skeleton =
+            CageSkeleton::new(target_rig, &target_ends.joints).map_err(|e| e.to_string())?;
+        let joints: Vec<usize> = (0..cage_skeleton.len())
+            .map(|n| cage_skeleton.joint(n))
+            .collect();
+        files.push((
+            args.output.join("target_with_embedded.glb"),
+            gltf.with_extra_meshes_glb(&parts, &joints)
+                .map_err(|e| e.to_string())?,
         ));
     }
-    let report = report_json(args, &result, read_ms, elapsed_ms(started));
+    let mut report = report_json(
+        args,
+        (&template_side.report, &target_side.report),
+        &result,
+        read_ms,
+        elapsed_ms(started),
+    );
+    report["preparation"] = serde_json::json!({
+        "template": inputs::preparation_json(&template_prepared, &template_ends,
+            template_prepared.skin.report.count_on_caps(&template_prepared.skin.mesh, result.template_cage.origins.iter().map(|o| o.face))),
+        "target": inputs::preparation_json(&target_prepared, &target_ends,
+            target_prepared.skin.report.count_on_caps(&target_prepared.skin.mesh, result.target_cage.origins.iter().map(|o| o.face))),
+    });
     if let Some(path) = &args.report {
         files.push((
             path.clone(),
-            serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?,
+            serde_json::to_string_pretty(&report)
+                .map_err(|e| e.to_string())?
+                .into_bytes(),
         ));
     }
-    std::fs::create_dir_all(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
     write_all(&files)?;
+    stage.finish("done");
+    for (who, prepared) in [
+        ("template", &template_prepared),
+        ("target", &target_prepared),
+    ] {
+        for line in prepared.skin.report.summary() {
+            println!("preparation ({who}): {line}");
+        }
+        for moved in &prepared.moved_joints {
+            println!(
+                "preparation ({who}): joint {} was {:.2}% of the diagonal outside the skin; moved inside",
+                moved.joint, moved.outside_percent
+            );
+        }
+    }
     print_summary(&result);
     println!("written to {}", args.output.display());
     Ok(())
+}
+
+/// The mapped template skin in the numbering of the template's own file: vertices of the
+/// prepared skin from the mapped skin, the others (set-aside parts, welded seam copies that
+/// became one) mapped through the same cages.
+fn skin_in_input_numbering(
+    polygons: &PolygonMesh,
+    prepared: &cagecast::prepare::PreparedCharacter,
+    result: &Retargeted,
+) -> Result<Vec<glam::DVec3>, String> {
+    let target = &prepared.skin.report.vertex_target;
+    let others: Vec<usize> = (0..polygons.positions.len())
+        .filter(|&v| target[v] == u32::MAX && polygons.positions[v].is_finite())
+        .collect();
+    let mut mapped: Vec<glam::DVec3> = (0..polygons.positions.len())
+        .map(|v| match target[v] {
+            u32::MAX => polygons.positions[v],
+            t => result.mapped_skin[t as usize],
+        })
+        .collect();
+    if !others.is_empty() {
+        let points: Vec<glam::DVec3> = others.iter().map(|&v| polygons.positions[v]).collect();
+        let moved = cagecast::mvc::map_points(
+            &result.template_cage.positions,
+            &result.template_cage.triangles,
+            &result.target_cage.positions,
+            &points,
+            Progress::none(),
+        )
+        .map_err(|e| format!("mapping the template's set-aside parts: {e}"))?;
+        others.iter().zip(moved).for_each(|(&v, p)| mapped[v] = p);
+    }
+    Ok(mapped)
+}
+
+/// The `--joint-map` file: `{"template joint": "target joint", ...}` as joint index pairs.
+fn read_joint_map(
+    path: &std::path::Path,
+    template: &cagecast::skeleton::Skeleton,
+    target: &cagecast::skeleton::Skeleton,
+) -> Result<Vec<(usize, usize)>, String> {
+    let file = path.display();
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{file}: {e}"))?;
+    let map: serde_json::Map<String, serde_json::Value> = serde_json::from_str(&text)
+        .map_err(|e| format!("{file}: not a JSON object of joint names: {e}"))?;
+    map.iter()
+        .map(|(from, to)| {
+            let to = to.as_str().ok_or_else(|| {
+                format!("{file}: the target joint for template joint '{from}' must be a name")
+            })?;
+            let from_joint = template
+                .find(from)
+                .ok_or_else(|| format!("{file}: '{from}' is not a joint of the template rig"))?;
+            let to_joint = target
+                .find(to)
+                .ok_or_else(|| format!("{file}: '{to}' is not a joint of the target rig"))?;
+            Ok((from_joint, to_joint))
+        })
+        .collect()
+}
+
+/// The target's end joints: each template end joint through the joint map, or by its name.
+fn translated_end_joints(
+    template_ends: &[usize],
+    joint_map: &[(usize, usize)],
+    target: &cagecast::skeleton::Skeleton,
+    template: &cagecast::skeleton::Skeleton,
+) -> Result<Vec<usize>, String> {
+    template_ends
+        .iter()
+        .map(|&end| match joint_map.iter().find(|(from, _)| *from == end) {
+            Some(&(_, to)) => Ok(to),
+            None => target.find(template.name(end)).ok_or_else(|| {
+                format!(
+                    "end joint '{}' is not a joint of the target rig; give --target-end-joints or map it in --joint-map",
+                    template.name(end)
+                )
+            }),
+        })
+        .collect()
 }
 
 fn check_embed_names(paths: &[PathBuf]) -> Result<(), String> {
@@ -139,7 +458,7 @@ fn check_embed_names(paths: &[PathBuf]) -> Result<(), String> {
     let count = names.len();
     names.sort();
     names.dedup();
-    for reserved in ["template_cage.obj", "target_cage.obj", "mapped_skin.obj"] {
+    for reserved in CAGE_OUTPUTS {
         if names.iter().any(|n| *n == reserved) {
             return Err(format!(
                 "--embed file name {reserved} would overwrite a retarget output; rename it"
@@ -154,17 +473,76 @@ fn check_embed_names(paths: &[PathBuf]) -> Result<(), String> {
     Ok(())
 }
 
-/// Writes every file atomically; on a failure removes the ones already written.
-pub fn write_all(files: &[(PathBuf, String)]) -> Result<(), String> {
-    for (done, (path, text)) in files.iter().enumerate() {
-        if let Err(e) = write_atomically(path, text.as_bytes()) {
-            files[..done].iter().for_each(|(p, _)| {
-                let _ = std::fs::remove_file(p);
-            });
-            return Err(format!("{}: {e}", path.display()));
-        }
+/// A retarget error in the command's terms: points by file and OBJ vertex, and a cage
+/// mismatch as the two rigs giving different cages (the user made no binding).
+fn in_users_terms(error: Error, point_files: &[(&std::path::Path, usize)]) -> String {
+    match error {
+        Error::Mvc(MvcError::NonFinitePoint { index }) => format!(
+            "{} has a non-finite coordinate (NaN or infinity)",
+            inputs::describe_point(index, point_files)
+        ),
+        Error::Mvc(MvcError::WeightsUndefined { index }) => format!(
+            "{}: mean value weights are undefined there (too far from the template cage)",
+            inputs::describe_point(index, point_files)
+        ),
+        Error::Mvc(
+            MvcError::CageVertexCountMismatch { expected, actual }
+            | MvcError::CageTriangleCountMismatch { expected, actual },
+        ) => format!(
+            "the template and target cages differ ({expected} and {actual} elements): the two rigs give cage skeletons of different shape (a zero-length bone, a missing or extra joint on the paths to the end joints); check the target rig"
+        ),
+        Error::Mvc(MvcError::CageTriangleMismatch { index, .. }) => format!(
+            "the template and target cages differ from cage triangle {} on: the two rigs give cage skeletons of different shape; check the target rig",
+            index + 1
+        ),
+        other => other.to_string(),
     }
-    Ok(())
+}
+
+/// Names a retarget may write in its folder (an --embed file must not take one of them).
+const CAGE_OUTPUTS: [&str; 5] = [
+    "template_cage.obj",
+    "target_cage.obj",
+    "mapped_skin.obj",
+    "mapped_skin.glb",
+    "target_with_embedded.glb",
+];
+
+/// Every file the command writes: the three fixed outputs, one per `--embed`, the report.
+fn output_paths(args: &RetargetArgs) -> Vec<PathBuf> {
+    let embedded = args
+        .embed
+        .iter()
+        .map(|p| args.output.join(p.file_name().unwrap_or_default()));
+    let mapped_skin = if args.template.is_some() {
+        "mapped_skin.glb"
+    } else {
+        "mapped_skin.obj"
+    };
+    let target_glb = args.target.is_some().then_some("target_with_embedded.glb");
+    ["template_cage.obj", "target_cage.obj", mapped_skin]
+        .into_iter()
+        .chain(target_glb)
+        .map(|name| args.output.join(name))
+        .chain(embedded)
+        .chain(args.report.clone())
+        .collect()
+}
+
+fn input_paths(args: &RetargetArgs) -> Vec<PathBuf> {
+    [
+        &args.template_skin,
+        &args.template_skeleton,
+        &args.template,
+        &args.target_skin,
+        &args.target_skeleton,
+        &args.target,
+    ]
+    .into_iter()
+    .flatten()
+    .chain(&args.embed)
+    .cloned()
+    .collect()
 }
 
 pub fn cage_obj(cage: &cagecast::cage::Cage, header: &str) -> String {
@@ -183,6 +561,47 @@ pub fn with_positions(mesh: &PolygonMesh, positions: &[glam::DVec3], header: &st
     obj::format_obj(&moved, header)
 }
 
+/// Each object of a mapped embedded file (the faces before its first object too) as a
+/// triangle mesh of its own vertices, named `file/object`.
+fn extra_meshes(
+    path: &std::path::Path,
+    mesh: &PolygonMesh,
+    mapped: &[glam::DVec3],
+) -> Vec<ExtraMesh> {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let first = mesh
+        .objects
+        .first()
+        .map_or(mesh.face_counts.len(), |o| o.first_face);
+    let mut ranges = vec![(stem.clone(), 0..first)];
+    ranges.extend(mesh.objects.iter().map(|o| {
+        (
+            format!("{stem}/{}", o.name),
+            o.first_face..o.first_face + o.face_count,
+        )
+    }));
+    ranges
+        .into_iter()
+        .filter(|(_, faces)| !faces.is_empty())
+        .map(|(name, faces)| {
+            let triangles = mesh.fan_triangles(faces);
+            let mut used: Vec<u32> = triangles.iter().flatten().copied().collect();
+            used.sort_unstable();
+            used.dedup();
+            let local = |i: u32| used.binary_search(&i).map_or(0, |l| l as u32);
+            ExtraMesh {
+                name,
+                positions: used.iter().map(|&i| mapped[i as usize]).collect(),
+                triangles: triangles.iter().map(|t| t.map(local)).collect(),
+                normals: !mesh.corner_normals.is_empty(),
+            }
+        })
+        .collect()
+}
+
 fn stats_json(stats: &cagecast::metrics::DistanceStats, diagonal: f64) -> serde_json::Value {
     json!({ "mean": stats.mean, "rms": stats.rms, "max": stats.max, "variance": stats.variance, "samples": stats.count,
             "mean_percent": 100.0 * stats.mean / diagonal, "rms_percent": 100.0 * stats.rms / diagonal,
@@ -191,15 +610,19 @@ fn stats_json(stats: &cagecast::metrics::DistanceStats, diagonal: f64) -> serde_
 
 fn report_json(
     args: &RetargetArgs,
+    (template, target): (&serde_json::Value, &serde_json::Value),
     r: &Retargeted,
     read_ms: f64,
     total_ms: f64,
 ) -> serde_json::Value {
     let d = r.fit.diagonal;
     json!({
-        "template": { "skin": args.template_skin, "skeleton": args.template_skeleton },
-        "target": { "skin": args.target_skin, "skeleton": args.target_skeleton, "diagonal": d },
-        "density": args.density,
+        "template": template,
+        "target": merged(target, json!({ "diagonal": d })),
+        "density": inputs::density(&args.density).ok().as_ref().map(inputs::density_json),
+        "sections": args.sections,
+        "part_match": r.part_match.iter().map(|m| json!({ "part": m.part.name(), "template_joints": m.template_joints,
+                                                          "target_joints": m.target_joints })).collect::<Vec<_>>(),
         "cage": { "vertices": r.template_cage.positions.len(), "triangles": r.template_cage.triangles.len(),
                   "template_rays_replaced": r.template_cage.stats.rays_replaced,
                   "target_rays_replaced": r.target_cage.stats.rays_replaced },
@@ -221,6 +644,14 @@ fn report_json(
         "times_ms": { "read": read_ms, "template_cage": 1e3 * r.timings.template_cage, "target_cage": 1e3 * r.timings.target_cage,
                       "repair": 1e3 * r.timings.repair, "map": 1e3 * r.timings.map, "skin_fit": 1e3 * r.timings.skin_fit, "measure": 1e3 * r.timings.measure, "total": total_ms },
     })
+}
+
+fn merged(a: &serde_json::Value, b: serde_json::Value) -> serde_json::Value {
+    let mut out = a.clone();
+    if let (Some(out), Some(b)) = (out.as_object_mut(), b.as_object()) {
+        out.extend(b.clone());
+    }
+    out
 }
 
 fn print_summary(r: &Retargeted) {
