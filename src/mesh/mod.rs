@@ -155,8 +155,10 @@ impl Mesh {
         if turned_outward {
             triangles.iter_mut().for_each(|t| t.swap(1, 2));
         }
-        let bvh = TriangleBvh::new(positions, &triangles).map_err(|_| MeshError::TooLarge {
-            triangles: triangles.len(),
+        let bvh = TriangleBvh::of_closed_surface(positions, &triangles).map_err(|_| {
+            MeshError::TooLarge {
+                triangles: triangles.len(),
+            }
         })?;
         Ok(Mesh {
             positions: positions.to_vec(),

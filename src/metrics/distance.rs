@@ -70,7 +70,21 @@ pub fn one_sided_distance(
     progress: &Progress,
 ) -> Result<DistanceStats, MetricsError> {
     check_filter(filter, samples.len())?;
-    let distances = distances_to_surface(samples, target, progress)?;
+    let Some(flags) = filter else {
+        let distances = distances_to_surface(samples, target, progress)?;
+        return DistanceStats::from_distances(&distances, None);
+    };
+    // Only the samples that count are measured; the others keep a distance of 0 that the
+    // filter leaves out, so the sums run over the same indices as for a full measure.
+    let counted: Vec<usize> = (0..samples.len()).filter(|&i| flags[i]).collect();
+    let points: Vec<DVec3> = counted.iter().map(|&i| samples[i]).collect();
+    let mut distances = vec![0.0; samples.len()];
+    for (&i, d) in counted
+        .iter()
+        .zip(distances_to_surface(&points, target, progress)?)
+    {
+        distances[i] = d;
+    }
     DistanceStats::from_distances(&distances, filter)
 }
 

@@ -22,6 +22,24 @@ use ray_triangle::{ShearedRay, TriangleCrossing};
 pub use solid::{Solid, SolidError, WINDING_ERROR_BOUND};
 use winding_number::{triangle_winding, FarField};
 
+/// The directions of the rays whose crossings decide inside tests on closed surfaces: one
+/// along each axis both ways, tilted off the axes and diagonals that modelled characters line
+/// their edges up with. A point takes the one towards the nearest side of the bounding box
+/// (a function of the point alone: the same answer on every run and thread count).
+const CROSSING_RAYS: [DVec3; 6] = [
+    DVec3::new(0.939_692_6, 0.250_380_2, 0.232_937_7),
+    DVec3::new(-0.939_692_6, -0.232_937_7, 0.250_380_2),
+    DVec3::new(0.250_380_2, 0.939_692_6, 0.232_937_7),
+    DVec3::new(-0.232_937_7, -0.939_692_6, 0.250_380_2),
+    DVec3::new(0.250_380_2, 0.232_937_7, 0.939_692_6),
+    DVec3::new(-0.232_937_7, 0.250_380_2, -0.939_692_6),
+];
+
+/// A crossing of a [`CROSSING_RAYS`] ray nearer than this (relative to the model's size) to the
+/// ray's origin or to a triangle edge, or a ray within this sine of a triangle's plane, is
+/// not counted on: the winding number answers instead.
+const RELATIVE_CROSSING_MARGIN: f64 = 1e-7;
+
 /// Box padding relative to the larger of the bounding-box diagonal and the largest
 /// coordinate magnitude: far above f64 rounding in the slab tests, far below any feature.
 const RELATIVE_BOX_PADDING: f64 = 1e-9;
@@ -118,6 +136,9 @@ pub struct TriangleBvh {
     diagonal: f64,
     /// Size used for relative tolerances: max of diagonal and largest coordinate magnitude.
     scale: f64,
+    /// The caller vouched that the triangles form a closed, edge-manifold, consistently
+    /// oriented surface ([`Self::of_closed_surface`]): inside tests may count ray crossings.
+    closed: bool,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -177,8 +198,23 @@ impl TriangleBvh {
             leaf_faces,
             diagonal,
             scale,
+            closed: false,
         };
         bvh.refit_in_f64(RELATIVE_BOX_PADDING * scale);
+        Ok(bvh)
+    }
+
+    /// [`Self::new`] for triangles the caller has validated as a closed, edge-manifold,
+    /// consistently oriented surface (a [`crate::mesh::Mesh`]). Its inside test then counts
+    /// signed ray crossings, which on such a surface equal the exact winding number (an
+    /// integer off the surface), so it answers as [`Self::contains`] does on any surface,
+    /// only faster. On other triangles the answers of [`Self::contains`] are undefined.
+    pub fn of_closed_surface(
+        positions: &[DVec3],
+        triangles: &[[u32; 3]],
+    ) -> Result<TriangleBvh, RaycastError> {
+        let mut bvh = TriangleBvh::new(positions, triangles)?;
+        bvh.closed = true;
         Ok(bvh)
     }
 
@@ -370,11 +406,66 @@ impl TriangleBvh {
         total
     }
 
-    /// True when `p` is inside the closed surface: `|winding number| >= 0.5`, whichever way
-    /// the mesh is oriented. Robust for points not within a tiny distance of the surface;
-    /// on the surface itself the answer is either. Non-finite points are outside.
+    /// True when `p` is inside the surface: `|winding number| >= 0.5`, whichever way the
+    /// mesh is oriented. Robust for points not within a tiny distance of the surface; on the
+    /// surface itself the answer is either. Non-finite points are outside.
+    ///
+    /// On a closed surface ([`Self::of_closed_surface`]) the exact winding number off the
+    /// surface is the integer count of signed crossings along any ray, and the hierarchical
+    /// one is within [`WINDING_ERROR_BOUND`] of it, so both give the same answer; the count
+    /// is taken along one fixed ray, and where that ray passes near an edge, grazes a
+    /// triangle or starts on the surface the winding number decides.
     pub fn contains(&self, p: DVec3) -> bool {
-        self.winding_number(p).abs() >= 0.5
+        if !p.is_finite() {
+            return false;
+        }
+        let crossings = self.closed.then(|| self.signed_crossings(p)).flatten();
+        match crossings {
+            Some(count) => count != 0,
+            None => self.winding_number(p).abs() >= 0.5,
+        }
+    }
+
+    /// Crossings of the ray from `p` towards the nearest side of the bounding box (one of
+    /// [`CROSSING_RAYS`]) leaving the surface (along its normals) minus those entering it, or `None` when a crossing is too close to an edge,
+    /// to `p` or to the triangle's plane for the count to be trusted.
+    fn signed_crossings(&self, p: DVec3) -> Option<i64> {
+        let root = &self.nodes[0];
+        let gaps = [
+            root.max.x - p.x,
+            p.x - root.min.x,
+            root.max.y - p.y,
+            p.y - root.min.y,
+            root.max.z - p.z,
+            p.z - root.min.z,
+        ];
+        let nearest_side = (0..6).fold(0, |best, k| if gaps[k] < gaps[best] { k } else { best });
+        let direction = CROSSING_RAYS[nearest_side];
+        let ray = prepared_ray(p, direction)?;
+        let near = RELATIVE_CROSSING_MARGIN * self.scale;
+        let mut count = 0i64;
+        let mut trusted = true;
+        self.walk_ray(&ray, f64::INFINITY, |_, corners| {
+            let crossing = ray.cross(corners).filter(|c| c.t > -near)?;
+            let normal = (corners[1] - corners[0]).cross(corners[2] - corners[0]);
+            let facing = direction.dot(normal);
+            // Corner k's weight times the triangle's height over the opposite edge.
+            let edge_distance = (0..3)
+                .map(|k| {
+                    let opposite = corners[(k + 1) % 3].distance(corners[(k + 2) % 3]);
+                    crossing.barycentric[k] * normal.length() / opposite
+                })
+                .fold(f64::INFINITY, f64::min);
+            if crossing.t <= near
+                || !(edge_distance > near)
+                || facing.abs() <= RELATIVE_CROSSING_MARGIN * normal.length()
+            {
+                trusted = false;
+            }
+            count += if facing > 0.0 { 1 } else { -1 };
+            None
+        });
+        trusted.then_some(count)
     }
 
     /// Walks the nodes the ray enters within `[0, limit]`, nearer child first, calling

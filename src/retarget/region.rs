@@ -14,8 +14,10 @@ pub fn body_region(rig: &Skeleton, end_joints: &[usize], points: &[DVec3]) -> Ve
                 .map(|p| (rig.position(p), rig.position(j), !beyond[p]))
         })
         .collect();
+    use rayon::prelude::*;
     points
-        .iter()
+        .par_iter()
+        .with_min_len(256)
         .map(|&p| {
             let nearest = bones.iter().min_by(|a, b| {
                 segment_distance(p, a.0, a.1).total_cmp(&segment_distance(p, b.0, b.1))

@@ -187,3 +187,22 @@ fn an_empty_soup_a_non_finite_vertex_and_flat_parts_each_have_their_own_error() 
         .to_string()
         .contains("flat"));
 }
+
+#[test]
+fn on_a_closed_mesh_counted_crossings_answer_as_the_winding_number_for_100k_points() {
+    let skin = sample_skin("template");
+    let mesh = crate::mesh::Mesh::from_triangles(&skin.positions, &skin.triangles).unwrap();
+    let closed = mesh.bvh();
+    let points = points_near_and_far(&skin.positions, &skin.triangles, 100_000);
+    use rayon::prelude::*;
+    let disagreeing: Vec<usize> = (0..points.len())
+        .into_par_iter()
+        .filter(|&i| closed.contains(points[i]) != (closed.winding_number(points[i]).abs() >= 0.5))
+        .collect();
+    assert!(
+        disagreeing.is_empty(),
+        "{} points disagree, first {:?}",
+        disagreeing.len(),
+        &disagreeing[..disagreeing.len().min(5)]
+    );
+}
