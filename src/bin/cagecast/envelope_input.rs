@@ -169,3 +169,81 @@ fn envelope_json(envelope: &Envelope, rig: &Skeleton, reason: &str) -> serde_jso
                                    "max_percent": 100.0 * d.max / envelope.mesh.diagonal() },
             "seconds": r.seconds })
 }
+
+/// How much mapping changed the edges of a character's parts (the pieces of its polygon
+/// mesh joined through shared vertices): rigid parts should stay rigid-looking.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PartEdgeChange {
+    pub parts: usize,
+    /// Largest `|mapped length / length - 1|` over the edges of all parts.
+    pub largest_change: f64,
+    /// A face (0-based) of the part with that edge.
+    pub face: usize,
+    /// Share of the mapped parts' vertices inside the target's surface (its envelope or skin).
+    pub inside_target: f64,
+}
+
+/// [`PartEdgeChange`] of `polygons` moved to `mapped` (one position per vertex) inside
+/// `target`.
+pub fn edge_length_change(
+    polygons: &PolygonMesh,
+    mapped: &[glam::DVec3],
+    target: &Mesh,
+) -> PartEdgeChange {
+    let mut parent: Vec<usize> = (0..polygons.positions.len()).collect();
+    fn root(parent: &mut [usize], mut v: usize) -> usize {
+        while parent[v] != v {
+            parent[v] = parent[parent[v]];
+            v = parent[v];
+        }
+        v
+    }
+    let mut change = PartEdgeChange {
+        parts: 0,
+        largest_change: 0.0,
+        face: 0,
+        inside_target: cagecast::retarget::fit::share_inside(mapped, target),
+    };
+    let mut start = 0;
+    for (face, &count) in polygons.face_counts.iter().enumerate() {
+        let corners = &polygons.face_indices[start..start + count as usize];
+        start += count as usize;
+        for (k, &a) in corners.iter().enumerate() {
+            let b = corners[(k + 1) % corners.len()];
+            let (a, b) = (a as usize, b as usize);
+            let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
+            parent[ra] = rb;
+            let before = polygons.positions[a].distance(polygons.positions[b]);
+            if before > 0.0 {
+                let ratio = (mapped[a].distance(mapped[b]) / before - 1.0).abs();
+                if ratio > change.largest_change {
+                    change.largest_change = ratio;
+                    change.face = face;
+                }
+            }
+        }
+    }
+    let used: std::collections::BTreeSet<usize> = polygons
+        .face_indices
+        .iter()
+        .map(|&v| root(&mut parent, v as usize))
+        .collect();
+    change.parts = used.len();
+    change
+}
+
+/// An `envelope` report entry with the parts' edge change added (when both exist).
+pub fn with_parts(
+    mut envelope: serde_json::Value,
+    parts: Option<&PartEdgeChange>,
+) -> serde_json::Value {
+    if let (Some(entry), Some(parts)) = (envelope.as_object_mut(), parts) {
+        entry.insert(
+            "parts_mapped".to_string(),
+            json!({ "parts": parts.parts, "largest_edge_length_change": parts.largest_change,
+                    "largest_edge_length_change_percent": 100.0 * parts.largest_change,
+                    "face_1_based": parts.face + 1, "inside_target": parts.inside_target }),
+        );
+    }
+    envelope
+}

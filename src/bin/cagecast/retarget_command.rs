@@ -2,6 +2,9 @@
 //! geometry mapped into the target, and the fit measured.
 
 use crate::cage_command::elapsed_ms;
+use crate::envelope_input::{
+    cage_surface, edge_length_change, with_parts, CageSurface, EnvelopeMode, SurfaceInputs,
+};
 use crate::inputs;
 use crate::output_files::{check_folder, check_outputs, write_all};
 use crate::progress_display::{Display, Reporter};
@@ -110,6 +113,11 @@ pub struct RetargetArgs {
     /// No progress on stderr.
     #[arg(long)]
     quiet: bool,
+    /// Build each character's cage on the genus-0 envelope of its skin's parts: auto (when
+    /// preparation cannot make one closed genus-0 skin), on, off. The template's real parts
+    /// are then mapped through the cages as embedded geometry.
+    #[arg(long, value_enum, default_value_t)]
+    envelope: EnvelopeMode,
 }
 
 /// One character of a retarget as read, from OBJ + JSON or from glTF: its polygons and rig,
@@ -161,15 +169,17 @@ fn prepare_side(
     side: &Side,
     ends: &[usize],
     strict: bool,
-) -> Result<cagecast::prepare::PreparedCharacter, String> {
-    inputs::prepare(
-        &side.polygons,
-        &side.skin_path,
-        &side.rig,
-        &side.rig_path,
+    mode: EnvelopeMode,
+) -> Result<CageSurface, String> {
+    let input = SurfaceInputs {
+        polygons: &side.polygons,
+        skin_path: &side.skin_path,
+        rig: &side.rig,
+        rig_path: &side.rig_path,
         ends,
         strict,
-    )
+    };
+    cage_surface(&input, mode)
 }
 
 pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
@@ -224,10 +234,20 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
         }
     };
     stage.report("read", 1.0);
-    let template_prepared = prepare_side(&template_side, &template_ends.joints, args.strict)?;
-    let target_prepared = prepare_side(&target_side, &target_ends.joints, args.strict)?;
+    let template_prepared = prepare_side(
+        &template_side,
+        &template_ends.joints,
+        args.strict,
+        args.envelope,
+    )?;
+    let target_prepared = prepare_side(
+        &target_side,
+        &target_ends.joints,
+        args.strict,
+        args.envelope,
+    )?;
     stage.report("prepare", 1.0);
-    let (template_skin, target_rig) = (&template_prepared.skin.mesh, &target_prepared.rig);
+    let (template_skin, target_rig) = (template_prepared.skin(), target_prepared.rig());
     let embedded: Vec<PolygonMesh> = args
         .embed
         .iter()
@@ -257,13 +277,13 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
     }
     let read_ms = elapsed_ms(started);
     let template = Character {
-        skin: &template_prepared.skin.mesh,
-        rig: &template_prepared.rig,
+        skin: template_skin,
+        rig: template_prepared.rig(),
         end_joints: &template_ends.joints,
     };
     let target = Character {
-        skin: &target_prepared.skin.mesh,
-        rig: &target_prepared.rig,
+        skin: target_prepared.skin(),
+        rig: target_rig,
         end_joints: &target_ends.joints,
     };
     let repair = (!args.no_repair).then(RepairOptions::default);
@@ -279,7 +299,14 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
         Progress::new(&callback),
     )
     .map_err(|e| in_users_terms(e, &point_files))?;
-    let mapped_positions = skin_in_input_numbering(template_polygons, &template_prepared, &result)?;
+    let mapped_positions = match template_prepared.prepared() {
+        Some(prepared) => skin_in_input_numbering(template_polygons, prepared, &result)?,
+        None => parts_mapped(template_polygons, &result)?,
+    };
+    let template_parts = template_prepared
+        .prepared()
+        .is_none()
+        .then(|| edge_length_change(template_polygons, &mapped_positions, target_prepared.skin()));
     let mapped_skin = match &template_side.gltf {
         Some(gltf) => (
             args.output.join("mapped_skin.glb"),
@@ -338,11 +365,22 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
         read_ms,
         elapsed_ms(started),
     );
+    let preparation = |surface: &CageSurface, ends, cage: &cagecast::cage::Cage| {
+        surface.prepared().map(|prepared| {
+            let on_caps = prepared
+                .skin
+                .report
+                .count_on_caps(&prepared.skin.mesh, cage.origins.iter().map(|o| o.face));
+            inputs::preparation_json(prepared, ends, on_caps)
+        })
+    };
     report["preparation"] = serde_json::json!({
-        "template": inputs::preparation_json(&template_prepared, &template_ends,
-            template_prepared.skin.report.count_on_caps(&template_prepared.skin.mesh, result.template_cage.origins.iter().map(|o| o.face))),
-        "target": inputs::preparation_json(&target_prepared, &target_ends,
-            target_prepared.skin.report.count_on_caps(&target_prepared.skin.mesh, result.target_cage.origins.iter().map(|o| o.face))),
+        "template": preparation(&template_prepared, &template_ends, &result.template_cage),
+        "target": preparation(&target_prepared, &target_ends, &result.target_cage),
+    });
+    report["envelope"] = serde_json::json!({
+        "template": with_parts(template_prepared.envelope_json(), template_parts.as_ref()),
+        "target": target_prepared.envelope_json(),
     });
     if let Some(path) = &args.report {
         files.push((
@@ -354,23 +392,30 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
     }
     write_all(&files)?;
     stage.finish("done");
-    for (who, prepared) in [
-        ("template", &template_prepared),
-        ("target", &target_prepared),
-    ] {
-        for line in prepared.skin.report.summary() {
-            println!("preparation ({who}): {line}");
-        }
-        for moved in &prepared.moved_joints {
-            println!(
-                "preparation ({who}): joint {} was {:.2}% of the diagonal outside the skin; moved inside",
-                moved.joint, moved.outside_percent
-            );
-        }
+    template_prepared.print_summary(" (template)");
+    target_prepared.print_summary(" (target)");
+    if let Some(parts) = &template_parts {
+        println!(
+            "envelope (template): {} parts mapped as embedded geometry, {:.2}% of their vertices inside the target; largest change of an edge length {:.2}% (part with face {})",
+            parts.parts, 100.0 * parts.inside_target, 100.0 * parts.largest_change, parts.face + 1
+        );
     }
     print_summary(&result);
     println!("written to {}", args.output.display());
     Ok(())
+}
+
+/// The template's real parts (every vertex of its file) mapped through the cages built on
+/// its envelope and the target's.
+fn parts_mapped(polygons: &PolygonMesh, result: &Retargeted) -> Result<Vec<glam::DVec3>, String> {
+    cagecast::mvc::map_points(
+        &result.template_cage.positions,
+        &result.template_cage.triangles,
+        &result.target_cage.positions,
+        &polygons.positions,
+        Progress::none(),
+    )
+    .map_err(|e| format!("mapping the template's parts: {e}"))
 }
 
 /// The mapped template skin in the numbering of the template's own file: vertices of the
