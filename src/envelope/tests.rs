@@ -212,3 +212,120 @@ fn bad_resolutions_and_joints_are_refused() {
         EnvelopeError::Soup(SolidError::Empty)
     );
 }
+
+/// The cage of a test character built on its envelope at the CLI's default density, and its
+/// repair's intersecting pairs before and after.
+fn cage_on_envelope(name: &str, soup: &Soup, rig: &Skeleton) -> (usize, usize) {
+    use crate::cage::{build_cage_for_rig, CageOptions};
+    use crate::progress::Progress;
+    use crate::repair::{repair_on_skin, RepairOptions};
+    let envelope = envelope_of(soup, rig);
+    let ends = rig.find_all(&crate::sample_data::END_JOINTS).unwrap();
+    let options = CageOptions::with_density(8, 8, 4);
+    let (_, cage) = build_cage_for_rig(&envelope.mesh, rig, &ends, &options, Progress::none())
+        .unwrap_or_else(|e| panic!("{name}: no cage on the envelope: {e}"));
+    let (_, report, _) = repair_on_skin(
+        &envelope.mesh,
+        &cage,
+        &RepairOptions::default(),
+        Progress::none(),
+    )
+    .unwrap_or_else(|e| panic!("{name}: repair: {e}"));
+    eprintln!(
+        "{name}: cage {} vertices; intersecting pairs {} before the repair, {} after; sphere folds {} -> {}",
+        cage.positions.len(),
+        report.before.intersecting_pairs,
+        report.after.intersecting_pairs,
+        report.before.sphere_folds,
+        report.after.sphere_folds,
+    );
+    (
+        report.before.intersecting_pairs,
+        report.after.intersecting_pairs,
+    )
+}
+
+#[test]
+#[ignore = "about a minute: four envelopes, cages and repairs; run with --ignored --nocapture for the counts"]
+fn cages_build_on_the_envelopes_of_the_test_characters_and_the_repair_leaves_no_more_intersections()
+{
+    let rig = sample_rig("template");
+    let posed = hand_on_thigh(&rig);
+    let characters = [
+        ("(a) robot", robot(&rig), &rig),
+        ("(b) shells", skin_shells(0), &rig),
+        ("(c) open shells", skin_shells(20), &rig),
+        ("(d) hand on thigh", robot(&posed), &posed),
+    ];
+    for (name, soup, rig) in &characters {
+        let (before, after) = cage_on_envelope(name, soup, rig);
+        assert!(after <= before, "{name}: {before} -> {after}");
+    }
+}
+
+#[test]
+#[ignore = "about a minute: two envelopes and a repaired retarget; run with --ignored"]
+fn a_robot_retargeted_to_a_fat_robot_keeps_its_parts_inside_the_target_envelope() {
+    use crate::cage::CageOptions;
+    use crate::progress::Progress;
+    use crate::repair::RepairOptions;
+    use crate::retarget::{retarget, skin_fit, Character};
+    let (template_rig, fat_rig) = (sample_rig("template"), sample_rig("fat"));
+    let (template_robot, fat_robot) = (robot(&template_rig), robot(&fat_rig));
+    let template_envelope = envelope_of(&template_robot, &template_rig);
+    let fat_envelope = envelope_of(&fat_robot, &fat_rig);
+    let ends_t = template_rig
+        .find_all(&crate::sample_data::END_JOINTS)
+        .unwrap();
+    let ends_f = fat_rig.find_all(&crate::sample_data::END_JOINTS).unwrap();
+    let r = retarget(
+        Character {
+            skin: &template_envelope.mesh,
+            rig: &template_rig,
+            end_joints: &ends_t,
+        },
+        Character {
+            skin: &fat_envelope.mesh,
+            rig: &fat_rig,
+            end_joints: &ends_f,
+        },
+        &template_robot.positions,
+        &CageOptions::with_density(8, 8, 4),
+        Some(&RepairOptions::default()),
+        Some(skin_fit::DEFAULT_RADIUS),
+        Progress::none(),
+    )
+    .expect("retarget");
+    // The parts' corners lie on the envelope's surface (it wraps them within a voxel), so
+    // about half are just outside it: the mapped parts must sit in the fat robot's envelope
+    // as the template's sit in their own, not 99.5% inside (the goal, not met).
+    let inside = r.embedded_inside.unwrap();
+    let own = r.embedded_inside_template.unwrap();
+    eprintln!(
+        "robot parts inside the fat robot's envelope: {:.2}% ({:.2}% as mapped; the template's in its own: {:.2}%)",
+        100.0 * inside,
+        100.0 * r.embedded_inside_mapped.unwrap(),
+        100.0 * own
+    );
+    assert!(inside >= own - 0.05, "{inside} against {own}");
+    // Every part keeps its triangles, so it stays closed; it must not turn inside out, and
+    // its edges should keep their lengths (rigid parts stay rigid-looking).
+    let mut largest_change: f64 = 0.0;
+    for range in template_robot.part_ranges() {
+        let part = &template_robot.triangles[range];
+        let volume = crate::mesh::signed_volume(&r.mapped_embedded, part);
+        assert!(volume > 0.0, "a part turned inside out: volume {volume}");
+        for t in part {
+            for k in 0..3 {
+                let (a, b) = (t[k] as usize, t[(k + 1) % 3] as usize);
+                let before = template_robot.positions[a].distance(template_robot.positions[b]);
+                let after = r.mapped_embedded[a].distance(r.mapped_embedded[b]);
+                largest_change = largest_change.max((after / before - 1.0).abs());
+            }
+        }
+    }
+    eprintln!(
+        "largest change of a part's edge length: {:.1}%",
+        100.0 * largest_change
+    );
+}

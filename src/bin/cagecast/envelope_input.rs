@@ -14,7 +14,7 @@ use std::path::Path;
 /// When to build the cage on an envelope instead of the prepared skin.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
 pub enum EnvelopeMode {
-    /// When preparation cannot make one closed, manifold, genus-0 skin.
+    /// When preparation cannot make one closed, manifold, genus-0 skin (never with --strict).
     #[default]
     Auto,
     /// Always.
@@ -108,8 +108,13 @@ pub struct SurfaceInputs<'a> {
     pub strict: bool,
 }
 
-/// The surface to build the cage on under `mode`.
+/// The surface to build the cage on under `mode`. With `strict`, `auto` is `off`: a skin
+/// the strict checks refuse is refused, not wrapped.
 pub fn cage_surface(input: &SurfaceInputs, mode: EnvelopeMode) -> Result<CageSurface, String> {
+    let mode = match mode {
+        EnvelopeMode::Auto if input.strict => EnvelopeMode::Off,
+        other => other,
+    };
     let prepared = (mode != EnvelopeMode::On).then(|| {
         inputs::prepare(
             input.polygons,
@@ -125,12 +130,12 @@ pub fn cage_surface(input: &SurfaceInputs, mode: EnvelopeMode) -> Result<CageSur
             return Ok(CageSurface::Prepared(p))
         }
         Some(Err(e)) if mode == EnvelopeMode::Off => return Err(e),
-        Some(Ok(p)) => format!(
+        Some(Ok(ref p)) => format!(
             "{}: the prepared skin has genus {}",
             input.skin_path.display(),
             p.skin.mesh.genus()
         ),
-        Some(Err(e)) => e,
+        Some(Err(ref e)) => e.clone(),
         None => "--envelope on".to_string(),
     };
     let polygons = input.polygons;
@@ -141,7 +146,12 @@ pub fn cage_surface(input: &SurfaceInputs, mode: EnvelopeMode) -> Result<CageSur
         input.rig.positions(),
         &EnvelopeOptions::default(),
     )
-    .map_err(|e| format!("{}: envelope: {e}", input.skin_path.display()))?;
+    .map_err(|e| match &prepared {
+        // `auto` after preparation failed: the preparation's message names the problem in
+        // the file's terms (a NaN vertex stops both).
+        Some(Err(problem)) => format!("{problem}; nor can an envelope be built: {e}"),
+        _ => format!("{}: envelope: {e}", input.skin_path.display()),
+    })?;
     Ok(CageSurface::Envelope {
         envelope,
         rig: input.rig.clone(),
