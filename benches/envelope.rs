@@ -2,13 +2,16 @@
 //! the default resolution (160 voxels along the skeleton's height): time per stage total,
 //! grid, output size. Run with `cargo bench --bench envelope`.
 
+#[path = "../tests/common/sample_data.rs"]
+mod sample_data;
+
 use cagecast::envelope::{build_envelope, EnvelopeOptions};
 use std::time::Instant;
 
 fn main() {
     println!("{} threads", rayon::current_num_threads());
     for name in ["template", "fat"] {
-        let (skin, rig) = cagecast::sample_data::character(name).expect("bundled character");
+        let (skin, rig) = sample_data::character(name).expect("bundled character");
         let mut times = Vec::new();
         let mut last = None;
         for _ in 0..3 {

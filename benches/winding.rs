@@ -3,6 +3,9 @@
 //! expansion) beside the exact sum over every triangle, with the largest difference and the
 //! disagreements between the two. Run with `cargo bench --bench winding`.
 
+#[path = "../tests/common/sample_data.rs"]
+mod sample_data;
+
 use cagecast::io::obj::read_obj;
 use cagecast::raycast::Solid;
 use glam::DVec3;
@@ -19,9 +22,9 @@ fn triangle_winding(p: DVec3, [a, b, c]: [DVec3; 3]) -> f64 {
 }
 
 fn main() {
-    let skin = cagecast::sample_data::skin("template").expect("template skin");
-    let muscles = read_obj(&cagecast::sample_data::folder().join("template_muscles.obj"))
-        .expect("template muscles");
+    let skin = sample_data::skin("template").expect("template skin");
+    let muscles =
+        read_obj(&sample_data::folder().join("template_muscles.obj")).expect("template muscles");
     let points = muscles.positions;
     let started = Instant::now();
     let solid = Solid::new(skin.positions(), skin.triangles()).expect("template skin");

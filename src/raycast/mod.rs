@@ -457,7 +457,8 @@ impl TriangleBvh {
                 })
                 .fold(f64::INFINITY, f64::min);
             if crossing.t <= near
-                || !(edge_distance > near)
+                || edge_distance.is_nan()
+                || edge_distance <= near
                 || facing.abs() <= RELATIVE_CROSSING_MARGIN * normal.length()
             {
                 trusted = false;
