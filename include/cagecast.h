@@ -72,15 +72,6 @@
 // diagonal.
 #define CAGECAST_SKIN_FIT_DEFAULT_RADIUS 0.02
 
-// Points per work item of [`TriangleBvh::closest_points`]; fixed, so results do not depend
-// on the thread count.
-#define POINTS_PER_HINT_CHUNK 256
-
-// Largest difference between [`Solid::winding_number`] and the exact sum over all triangles
-// (measured: 0.038 at worst over the 61,864 muscle vertices inside the template skin,
-// `cargo bench --bench winding`).
-#define WINDING_ERROR_BOUND 0.05
-
 // Result of every fallible cagecast call. `CAGECAST_OK` is 0; every other code has a
 // message from `cagecast_last_error()` on the calling thread that names the offending element.
 enum cagecast_status
