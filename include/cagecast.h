@@ -65,6 +65,9 @@
 // 1000000); compare with `cagecast_version_number()` or pass to `cagecast_version_check`.
 #define CAGECAST_VERSION_NUMBER (((CAGECAST_VERSION_MAJOR * 1000000) + (CAGECAST_VERSION_MINOR * 1000)) + CAGECAST_VERSION_PATCH)
 
+// Largest difference between `cagecast_solid_winding_numbers` and the exact sum.
+#define CAGECAST_WINDING_ERROR_BOUND 0.05
+
 // The radius the retarget command uses, as a fraction of the target skin's bounding-box
 // diagonal.
 #define CAGECAST_SKIN_FIT_DEFAULT_RADIUS 0.02
@@ -161,6 +164,16 @@ enum cagecast_status
   CAGECAST_SEVERAL_BODIES = 70,
   // Preparation: a piece of the skin is one-sided (a Moebius band) and cannot be oriented.
   CAGECAST_NON_ORIENTABLE_SURFACE = 71,
+  // A triangle soup handed to an inside/outside query or an envelope has no triangles.
+  CAGECAST_EMPTY_SOUP = 80,
+  // Every part of a triangle soup is flat: it encloses no volume, nothing is inside.
+  CAGECAST_SOUP_WITHOUT_VOLUME = 81,
+  // No voxel centre of the envelope grid is inside the parts (all thinner than a voxel).
+  CAGECAST_ENVELOPE_NOTHING_INSIDE = 82,
+  // The envelope grid would be too large; lower the resolution.
+  CAGECAST_ENVELOPE_GRID_TOO_LARGE = 83,
+  // The envelope surface failed its own validation (an internal error; the message says why).
+  CAGECAST_ENVELOPE_FAILED = 84,
   // The progress callback returned false; no output was produced.
   CAGECAST_CANCELLED = 90,
   // An internal error was caught at the API boundary; please report it with the input.
@@ -211,6 +224,11 @@ typedef struct cagecast_prepare_report cagecast_prepare_report;
 // An immutable, validated joint hierarchy. Thread-safe to read from any number of threads.
 typedef struct cagecast_skeleton cagecast_skeleton;
 
+// Inside/outside queries over a triangle soup. Opaque; created by `cagecast_solid_create`,
+// freed by `cagecast_solid_free`. Immutable, so one solid may be queried from any number of
+// threads at once.
+typedef struct cagecast_solid cagecast_solid;
+
 // Progress callback of long calls: `stage` names the stage ("cage", "bind", ...), `fraction`
 // is in [0, 1]. Return false to cancel; the call then returns `CAGECAST_CANCELLED` and writes
 // no output. It may be called from several worker threads at once, so it must be thread-safe.
@@ -255,6 +273,33 @@ typedef struct cagecast_cage_stats {
   // Section vertices moved on along their ray out of a cavity of the skin (a mouth).
   size_t rays_through_cavities;
 } cagecast_cage_stats;
+
+// Options of `cagecast_envelope_build`; fill with `cagecast_envelope_options_init`.
+typedef struct cagecast_envelope_options {
+  // `sizeof(cagecast_envelope_options)`, set by `cagecast_envelope_options_init`.
+  uint32_t struct_size;
+  // Voxels along the skeleton's largest extent (default 160; at least 8).
+  double voxels_per_height;
+} cagecast_envelope_options;
+
+// How an envelope was built; fill `struct_size` with `cagecast_envelope_report_init`.
+typedef struct cagecast_envelope_report {
+  // `sizeof(cagecast_envelope_report)`, set by `cagecast_envelope_report_init`.
+  uint32_t struct_size;
+  // Voxel side, in the character's units, and the grid's voxel counts.
+  double voxel_size;
+  size_t grid[3];
+  // Parts of the soup, and triangles turned to orient them outwards.
+  size_t parts;
+  size_t turned_triangles;
+  // Handles cut for genus 0: regions and voxels left out.
+  size_t cut_regions;
+  size_t cut_voxels;
+  // Distance from the envelope's vertices to the parts: mean and largest.
+  double distance_mean;
+  double distance_max;
+  double seconds;
+} cagecast_envelope_report;
 
 // Distance figures; the `_percent` fields are % of the surface's bounding-box diagonal. Set
 // up with `cagecast_distance_stats_init()`.
@@ -751,6 +796,131 @@ cagecast_status cagecast_cage_copy_sources(const struct cagecast_cage *cage,
 // and each handle was made by this library and not yet freed.
 cagecast_status cagecast_cage_get_stats(const struct cagecast_cage *cage,
                                         struct cagecast_cage_stats *out_stats);
+
+// Fills `options` with the defaults and its `struct_size`.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`options` NULL). Ownership: `options`
+// is the caller's. Aliasing: none. Thread safety: callable from any thread.
+//
+// # Safety
+// `options` is NULL or points to writable memory for one `cagecast_envelope_options`.
+cagecast_status cagecast_envelope_options_init(struct cagecast_envelope_options *options);
+
+// Fills `report` with zeros and its `struct_size`, ready for `cagecast_envelope_build`.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`report` NULL). Ownership: `report` is
+// the caller's. Aliasing: none. Thread safety: callable from any thread.
+//
+// # Safety
+// `report` is NULL or points to writable memory for one `cagecast_envelope_report`.
+cagecast_status cagecast_envelope_report_init(struct cagecast_envelope_report *report);
+
+// Builds the envelope of the parts `triangles` over `positions` (as for
+// `cagecast_solid_create`) at a resolution tied to the rest skeleton's `joint_count` joint
+// positions (xyz triples; 0 joints: the parts' largest extent stands for the height). Use it
+// when `cagecast_mesh_prepare` cannot make one closed genus-0 skin of a character's parts;
+// the envelope is then the skin a cage is built on.
+//
+// - `options`: NULL for the defaults, else initialised by `cagecast_envelope_options_init`.
+// - `out_mesh`: receives the envelope (closed, manifold, genus 0) on success.
+// - `out_report`: NULL, or initialised by `cagecast_envelope_report_init`; written on success.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`out_mesh` NULL, or an array NULL
+// with a non-zero count); `CAGECAST_EMPTY_SOUP`; `CAGECAST_INDEX_OUT_OF_RANGE`;
+// `CAGECAST_NON_FINITE_VERTEX`; `CAGECAST_SOUP_WITHOUT_VOLUME` (as `cagecast_solid_create`);
+// `CAGECAST_INVALID_ARGUMENT` (a wrong `struct_size`, a resolution below 8 or not finite);
+// `CAGECAST_NON_FINITE_POINT` (a joint); `CAGECAST_ENVELOPE_NOTHING_INSIDE` (every part
+// thinner than a voxel); `CAGECAST_ENVELOPE_GRID_TOO_LARGE`; `CAGECAST_ENVELOPE_FAILED` (an
+// internal error, with the reason). Indices in messages are 0-based.
+// Ownership: the arrays are copied and `options` borrowed for the call; the caller owns
+// `*out_mesh` and frees it with `cagecast_mesh_free`; `out_report` is the caller's. Nothing
+// is written on failure. Aliasing: the outputs must not overlap the inputs.
+// Thread safety: thread-safe; the result does not depend on the thread count.
+//
+// # Safety
+// Each array holds the number of elements its count gives; `options` and `out_report` are
+// NULL or initialised by their `*_init` call; `out_mesh` is writable.
+cagecast_status cagecast_envelope_build(const double *positions,
+                                        size_t vertex_count,
+                                        const uint32_t *triangles,
+                                        size_t triangle_count,
+                                        const double *joints,
+                                        size_t joint_count,
+                                        const struct cagecast_envelope_options *options,
+                                        struct cagecast_mesh **out_mesh,
+                                        struct cagecast_envelope_report *out_report);
+
+// Creates an inside/outside query object over triangles.
+//
+// - `positions`: `vertex_count` xyz triples (3 * vertex_count doubles), copied.
+// - `triangles`: `triangle_count` triples of zero-based indices into `positions`, copied.
+//   Any soup: parts need not be closed, connected or consistently oriented; each part
+//   (triangles joined through shared edges, after welding equal positions) is oriented
+//   first.
+// - `out_solid`: receives the new object on success. Untouched on failure.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`out_solid` NULL, or an array NULL
+// with a non-zero count); `CAGECAST_EMPTY_SOUP` (no triangles); `CAGECAST_INDEX_OUT_OF_RANGE`
+// (naming the 0-based triangle); `CAGECAST_NON_FINITE_VERTEX` (naming the 0-based vertex);
+// `CAGECAST_SOUP_WITHOUT_VOLUME` (every part is flat); `CAGECAST_INVALID_ARGUMENT` (more
+// triangles than 32-bit indices name). Ownership: the arrays are copied; the caller owns the
+// new solid and frees it with `cagecast_solid_free`. Aliasing: none (inputs are read-only).
+// Thread safety: thread-safe.
+//
+// # Safety
+// Each array holds the number of elements its count gives; `out_solid` is writable.
+cagecast_status cagecast_solid_create(const double *positions,
+                                      size_t vertex_count,
+                                      const uint32_t *triangles,
+                                      size_t triangle_count,
+                                      struct cagecast_solid **out_solid);
+
+// Whether each of `point_count` points (xyz triples) is inside the solid: `out_inside[i]`
+// is 1 when the winding number at point i is at least 1/2, else 0 (non-finite points are
+// outside). Points are tested in parallel; the result does not depend on the thread count.
+// `out_inside` must hold `point_count` bytes (`capacity`).
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`solid` or `out_inside` NULL, or
+// `points` NULL with a non-zero count); `CAGECAST_BUFFER_TOO_SMALL` (nothing is written).
+// Ownership: borrows `solid` and `points` for the call; `out_inside` is the caller's.
+// Aliasing: `out_inside` must not overlap `points`. Thread safety: thread-safe; any number
+// of threads may query one solid at once.
+//
+// # Safety
+// `solid` is NULL or a live solid; the arrays hold the elements their counts give.
+cagecast_status cagecast_solid_contains(const struct cagecast_solid *solid,
+                                        const double *points,
+                                        size_t point_count,
+                                        uint8_t *out_inside,
+                                        size_t capacity);
+
+// The generalized winding number at each of `point_count` points (xyz triples), within
+// `CAGECAST_WINDING_ERROR_BOUND` of the exact sum: about 1 inside a part, 2 where two
+// overlap, 0 outside. `out_winding` must hold `point_count` doubles (`capacity`).
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`solid` or `out_winding` NULL, or
+// `points` NULL with a non-zero count); `CAGECAST_BUFFER_TOO_SMALL` (nothing is written).
+// Ownership: borrows `solid` and `points` for the call; `out_winding` is the caller's.
+// Aliasing: `out_winding` must not overlap `points`. Thread safety: thread-safe; the result
+// does not depend on the thread count.
+//
+// # Safety
+// `solid` is NULL or a live solid; the arrays hold the elements their counts give.
+cagecast_status cagecast_solid_winding_numbers(const struct cagecast_solid *solid,
+                                               const double *points,
+                                               size_t point_count,
+                                               double *out_winding,
+                                               size_t capacity);
+
+// Frees a solid.
+//
+// Statuses: none (cannot fail). Ownership: takes back a solid from `cagecast_solid_create`;
+// NULL is accepted and ignored. Aliasing: the solid must not be used afterwards. Thread
+// safety: no other call may use the solid during or after this one.
+//
+// # Safety
+// `solid` is NULL or a solid from `cagecast_solid_create` not yet freed.
+void cagecast_solid_free(struct cagecast_solid *solid);
 
 // Number of joints of the rig the cage was built from (0 for NULL): the size of
 // `cagecast_cage_copy_joint_parts`'s output.

@@ -959,3 +959,123 @@ fn whole_body_end_joints_follow_the_hands_and_feet_to_their_tips() {
     assert_eq!(status, cagecast_status::CAGECAST_BUFFER_TOO_SMALL);
     free(h);
 }
+
+/// `cagecast_solid_create` of triangles: its status, the solid freed.
+fn solid_status(positions: &[f64], triangles: &[u32]) -> cagecast_status {
+    let mut solid = ptr::null_mut();
+    let status = unsafe {
+        cagecast_solid_create(
+            positions.as_ptr(),
+            positions.len() / 3,
+            triangles.as_ptr(),
+            triangles.len() / 3,
+            &mut solid,
+        )
+    };
+    unsafe { cagecast_solid_free(solid) };
+    status
+}
+
+/// `cagecast_envelope_build` of triangles around `joints` at `voxels_per_height`: its
+/// status and report, the mesh freed.
+fn envelope_status(
+    positions: &[f64],
+    triangles: &[u32],
+    joints: &[f64],
+    voxels_per_height: f64,
+) -> (cagecast_status, cagecast_envelope_report) {
+    let mut options = std::mem::MaybeUninit::<cagecast_envelope_options>::zeroed();
+    let mut report = std::mem::MaybeUninit::<cagecast_envelope_report>::zeroed();
+    unsafe {
+        assert_eq!(
+            cagecast_envelope_options_init(options.as_mut_ptr()),
+            cagecast_status::CAGECAST_OK
+        );
+        assert_eq!(
+            cagecast_envelope_report_init(report.as_mut_ptr()),
+            cagecast_status::CAGECAST_OK
+        );
+    }
+    let (mut options, mut report) = unsafe { (options.assume_init(), report.assume_init()) };
+    options.voxels_per_height = voxels_per_height;
+    let mut mesh = ptr::null_mut();
+    let status = unsafe {
+        cagecast_envelope_build(
+            positions.as_ptr(),
+            positions.len() / 3,
+            triangles.as_ptr(),
+            triangles.len() / 3,
+            joints.as_ptr(),
+            joints.len() / 3,
+            &options,
+            &mut mesh,
+            &mut report,
+        )
+    };
+    assert_eq!(status == cagecast_status::CAGECAST_OK, !mesh.is_null());
+    unsafe { cagecast_mesh_free(mesh) };
+    (status, report)
+}
+
+#[test]
+fn empty_non_finite_and_flat_soups_get_their_own_statuses() {
+    let (tetra, triangles) = tetrahedron(0.0, 0);
+    assert_eq!(
+        solid_status(&tetra, &triangles),
+        cagecast_status::CAGECAST_OK
+    );
+    assert_eq!(
+        solid_status(&tetra, &[]),
+        cagecast_status::CAGECAST_EMPTY_SOUP
+    );
+    assert!(last_error().contains("empty"), "{}", last_error());
+    let mut nan = tetra.clone();
+    nan[4] = f64::NAN;
+    assert_eq!(
+        solid_status(&nan, &triangles),
+        cagecast_status::CAGECAST_NON_FINITE_VERTEX
+    );
+    assert!(last_error().contains("vertex 1"), "{}", last_error());
+    let flat: Vec<f64> = tetra.chunks(3).flat_map(|p| [p[0], p[1], 0.0]).collect();
+    assert_eq!(
+        solid_status(&flat, &triangles),
+        cagecast_status::CAGECAST_SOUP_WITHOUT_VOLUME
+    );
+    // The envelope call refuses the same soups with the same statuses.
+    assert_eq!(
+        envelope_status(&flat, &triangles, &[], 40.0).0,
+        cagecast_status::CAGECAST_SOUP_WITHOUT_VOLUME
+    );
+    assert_eq!(
+        envelope_status(&tetra, &[], &[], 40.0).0,
+        cagecast_status::CAGECAST_EMPTY_SOUP
+    );
+}
+
+#[test]
+fn envelopes_too_coarse_or_too_fine_for_the_parts_get_their_statuses() {
+    let (tetra, triangles) = tetrahedron(0.0, 0);
+    let (status, report) = envelope_status(&tetra, &triangles, &[], 40.0);
+    assert_eq!(status, cagecast_status::CAGECAST_OK, "{}", last_error());
+    assert_eq!(report.parts, 1);
+    // A skeleton 1000 units tall gives voxels of 125 units: none lies inside the unit tetrahedron.
+    let tall = [0.0, 0.0, 0.0, 0.0, 1000.0, 0.0];
+    assert_eq!(
+        envelope_status(&tetra, &triangles, &tall, 8.0).0,
+        cagecast_status::CAGECAST_ENVELOPE_NOTHING_INSIDE,
+        "{}",
+        last_error()
+    );
+    assert_eq!(
+        envelope_status(&tetra, &triangles, &[], 1e6).0,
+        cagecast_status::CAGECAST_ENVELOPE_GRID_TOO_LARGE
+    );
+    assert_eq!(
+        envelope_status(&tetra, &triangles, &[], 4.0).0,
+        cagecast_status::CAGECAST_INVALID_ARGUMENT
+    );
+    assert_eq!(
+        envelope_status(&tetra, &triangles, &[f64::NAN, 0.0, 0.0], 40.0).0,
+        cagecast_status::CAGECAST_NON_FINITE_POINT
+    );
+}

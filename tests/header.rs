@@ -218,7 +218,7 @@ fn the_header_has_no_unprefixed_name() {
 }
 
 /// Statuses no test can produce on purpose, and why.
-const NOT_PRODUCIBLE: [(&str, &str); 5] = [
+const NOT_PRODUCIBLE: [(&str, &str); 6] = [
     (
         "CAGECAST_HOLE_NOT_CLOSABLE",
         "a hole whose fan cap would cross the skin, or two holes meeting at one vertex: the \
@@ -240,6 +240,12 @@ const NOT_PRODUCIBLE: [(&str, &str); 5] = [
         "cage_build first requires every cage-skeleton joint inside the closed skin, and a ray \
          from inside a closed surface always meets it; only a section point between two joints \
          that leaves a concave skin could miss, and no test skin builds one yet",
+    ),
+    (
+        "CAGECAST_ENVELOPE_FAILED",
+        "only a bug gives it: the envelope's surface failed its own validation (not closed, \
+         not manifold or not genus 0), which the construction rules out; the envelope tests \
+         check every surface they build",
     ),
     (
         "CAGECAST_SPHERE_MAP_FAILED",

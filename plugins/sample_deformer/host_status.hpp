@@ -51,6 +51,9 @@ inline host_status host_status_of(cagecast_status status) noexcept {
         case CAGECAST_HOST_CAGE_INCONSISTENT_ORIENTATION:
         case CAGECAST_HOST_CAGE_INSIDE_OUT:
         case CAGECAST_NON_ORIENTABLE_SURFACE:
+        case CAGECAST_EMPTY_SOUP:
+        case CAGECAST_SOUP_WITHOUT_VOLUME:
+        case CAGECAST_ENVELOPE_GRID_TOO_LARGE:
             return HOST_INVALID_PARAMETER;
         case CAGECAST_JOINT_OUTSIDE_SKIN:
         case CAGECAST_RAY_MISSED_SKIN:
@@ -62,6 +65,8 @@ inline host_status host_status_of(cagecast_status status) noexcept {
         case CAGECAST_NO_BODY:
         case CAGECAST_HOLE_NOT_CLOSABLE:
         case CAGECAST_SEVERAL_BODIES:
+        case CAGECAST_ENVELOPE_NOTHING_INSIDE:
+        case CAGECAST_ENVELOPE_FAILED:
         case CAGECAST_INTERNAL_ERROR:
             return HOST_FAILURE;
     }

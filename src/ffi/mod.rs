@@ -7,6 +7,8 @@
 
 mod binding;
 mod cage;
+mod envelope;
+mod inside;
 mod layout;
 mod measure;
 mod mesh;
@@ -18,6 +20,8 @@ mod status;
 
 pub use binding::*;
 pub use cage::*;
+pub use envelope::*;
+pub use inside::*;
 pub use layout::*;
 pub use measure::*;
 pub use mesh::*;

@@ -101,6 +101,16 @@ pub enum cagecast_status {
     CAGECAST_SEVERAL_BODIES = 70,
     /// Preparation: a piece of the skin is one-sided (a Moebius band) and cannot be oriented.
     CAGECAST_NON_ORIENTABLE_SURFACE = 71,
+    /// A triangle soup handed to an inside/outside query or an envelope has no triangles.
+    CAGECAST_EMPTY_SOUP = 80,
+    /// Every part of a triangle soup is flat: it encloses no volume, nothing is inside.
+    CAGECAST_SOUP_WITHOUT_VOLUME = 81,
+    /// No voxel centre of the envelope grid is inside the parts (all thinner than a voxel).
+    CAGECAST_ENVELOPE_NOTHING_INSIDE = 82,
+    /// The envelope grid would be too large; lower the resolution.
+    CAGECAST_ENVELOPE_GRID_TOO_LARGE = 83,
+    /// The envelope surface failed its own validation (an internal error; the message says why).
+    CAGECAST_ENVELOPE_FAILED = 84,
     /// The progress callback returned false; no output was produced.
     CAGECAST_CANCELLED = 90,
     /// An internal error was caught at the API boundary; please report it with the input.
@@ -263,13 +273,18 @@ impl cagecast_status {
             CAGECAST_HOST_CAGE_INSIDE_OUT => "CAGECAST_HOST_CAGE_INSIDE_OUT",
             CAGECAST_SEVERAL_BODIES => "CAGECAST_SEVERAL_BODIES",
             CAGECAST_NON_ORIENTABLE_SURFACE => "CAGECAST_NON_ORIENTABLE_SURFACE",
+            CAGECAST_EMPTY_SOUP => "CAGECAST_EMPTY_SOUP",
+            CAGECAST_SOUP_WITHOUT_VOLUME => "CAGECAST_SOUP_WITHOUT_VOLUME",
+            CAGECAST_ENVELOPE_NOTHING_INSIDE => "CAGECAST_ENVELOPE_NOTHING_INSIDE",
+            CAGECAST_ENVELOPE_GRID_TOO_LARGE => "CAGECAST_ENVELOPE_GRID_TOO_LARGE",
+            CAGECAST_ENVELOPE_FAILED => "CAGECAST_ENVELOPE_FAILED",
             CAGECAST_CANCELLED => "CAGECAST_CANCELLED",
             CAGECAST_INTERNAL_ERROR => "CAGECAST_INTERNAL_ERROR",
         }
     }
 
     /// All codes, for `cagecast_status_name` lookups by number.
-    pub const ALL: [cagecast_status; 41] = {
+    pub const ALL: [cagecast_status; 46] = {
         use cagecast_status::*;
         [
             CAGECAST_OK,
@@ -311,6 +326,11 @@ impl cagecast_status {
             CAGECAST_HOST_CAGE_INSIDE_OUT,
             CAGECAST_SEVERAL_BODIES,
             CAGECAST_NON_ORIENTABLE_SURFACE,
+            CAGECAST_EMPTY_SOUP,
+            CAGECAST_SOUP_WITHOUT_VOLUME,
+            CAGECAST_ENVELOPE_NOTHING_INSIDE,
+            CAGECAST_ENVELOPE_GRID_TOO_LARGE,
+            CAGECAST_ENVELOPE_FAILED,
             CAGECAST_CANCELLED,
             CAGECAST_INTERNAL_ERROR,
         ]

@@ -10,13 +10,16 @@
 //! - Inside test: generalized winding number, hierarchical (Barill et al. 2018).
 
 pub(crate) mod closest_point_triangle;
+mod part_orientation;
 mod ray_triangle;
+mod solid;
 mod winding_number;
 
 use closest_point_triangle::{closest_point_weights, interpolate};
 use glam::DVec3;
 use obvhs::{aabb::Aabb, bvh2::builder::build_bvh2, BvhBuildParams};
 use ray_triangle::{ShearedRay, TriangleCrossing};
+pub use solid::{Solid, SolidError, WINDING_ERROR_BOUND};
 use winding_number::{triangle_winding, FarField};
 
 /// The point of the triangle `corners` nearest to `p` (Ericson's exact method), for the
@@ -24,6 +27,23 @@ use winding_number::{triangle_winding, FarField};
 pub(crate) fn closest_point_on_triangle(p: DVec3, corners: &[DVec3; 3]) -> DVec3 {
     interpolate(corners, closest_point_weights(p, corners))
 }
+/// The directions of the rays whose crossings decide inside tests on closed surfaces: one
+/// along each axis both ways, tilted off the axes and diagonals that modelled characters line
+/// their edges up with. A point takes the one towards the nearest side of the bounding box
+/// (a function of the point alone: the same answer on every run and thread count).
+const CROSSING_RAYS: [DVec3; 6] = [
+    DVec3::new(0.939_692_6, 0.250_380_2, 0.232_937_7),
+    DVec3::new(-0.939_692_6, -0.232_937_7, 0.250_380_2),
+    DVec3::new(0.250_380_2, 0.939_692_6, 0.232_937_7),
+    DVec3::new(-0.232_937_7, -0.939_692_6, 0.250_380_2),
+    DVec3::new(0.250_380_2, 0.232_937_7, 0.939_692_6),
+    DVec3::new(-0.232_937_7, 0.250_380_2, -0.939_692_6),
+];
+
+/// A crossing of a [`CROSSING_RAYS`] ray nearer than this (relative to the model's size) to the
+/// ray's origin or to a triangle edge, or a ray within this sine of a triangle's plane, is
+/// not counted on: the winding number answers instead.
+const RELATIVE_CROSSING_MARGIN: f64 = 1e-7;
 
 /// Box padding relative to the larger of the bounding-box diagonal and the largest
 /// coordinate magnitude: far above f64 rounding in the slab tests, far below any feature.
@@ -32,6 +52,10 @@ const RELATIVE_BOX_PADDING: f64 = 1e-9;
 /// Two crossings of one ray closer than this (relative to the model's size, measured along
 /// the ray) and facing the same way are one crossing through a shared edge or vertex.
 const RELATIVE_COINCIDENT_HIT: f64 = 1e-12;
+
+/// Points per work item of [`TriangleBvh::closest_points`]; fixed, so results do not depend
+/// on the thread count.
+pub const POINTS_PER_HINT_CHUNK: usize = 256;
 
 /// What is wrong with a triangle mesh handed to [`TriangleBvh::new`].
 #[derive(Debug, Clone, PartialEq)]
@@ -117,6 +141,9 @@ pub struct TriangleBvh {
     diagonal: f64,
     /// Size used for relative tolerances: max of diagonal and largest coordinate magnitude.
     scale: f64,
+    /// The caller vouched that the triangles form a closed, edge-manifold, consistently
+    /// oriented surface ([`Self::of_closed_surface`]): inside tests may count ray crossings.
+    closed: bool,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -182,8 +209,23 @@ impl TriangleBvh {
             leaf_faces,
             diagonal,
             scale,
+            closed: false,
         };
         bvh.refit_in_f64(RELATIVE_BOX_PADDING * scale);
+        Ok(bvh)
+    }
+
+    /// [`Self::new`] for triangles the caller has validated as a closed, edge-manifold,
+    /// consistently oriented surface (a [`crate::mesh::Mesh`]). Its inside test then counts
+    /// signed ray crossings, which on such a surface equal the exact winding number (an
+    /// integer off the surface), so it answers as [`Self::contains`] does on any surface,
+    /// only faster. On other triangles the answers of [`Self::contains`] are undefined.
+    pub fn of_closed_surface(
+        positions: &[DVec3],
+        triangles: &[[u32; 3]],
+    ) -> Result<TriangleBvh, RaycastError> {
+        let mut bvh = TriangleBvh::new(positions, triangles)?;
+        bvh.closed = true;
         Ok(bvh)
     }
 
@@ -264,9 +306,48 @@ impl TriangleBvh {
         if !p.is_finite() || max_distance.is_nan() || max_distance < 0.0 {
             return None;
         }
-        let limit = max_distance * max_distance;
-        let mut best: Option<(usize, [f64; 3], f64)> = None;
-        let mut bound = limit;
+        let (entry, barycentric, _) = self.closest_entry(p, max_distance * max_distance, None)?;
+        Some(self.closest_at(p, entry, barycentric))
+    }
+
+    /// [`Self::closest_point`] of every point, by index. Points go in fixed chunks of
+    /// [`POINTS_PER_HINT_CHUNK`], in parallel; inside a chunk each search starts from the
+    /// triangle nearest to the previous point, a bound that prunes most of the tree when
+    /// consecutive points are close (surface samples in face order). Distances are those of
+    /// [`Self::closest_point`]; where two triangles are equally near, either may be named.
+    pub fn closest_points(&self, points: &[DVec3]) -> Vec<Option<ClosestPoint>> {
+        use rayon::prelude::*;
+        points
+            .par_chunks(POINTS_PER_HINT_CHUNK)
+            .flat_map_iter(|chunk| {
+                let mut hint = None;
+                chunk.iter().map(move |&p| {
+                    if !p.is_finite() {
+                        return None;
+                    }
+                    let (entry, barycentric, _) = self.closest_entry(p, f64::INFINITY, hint)?;
+                    hint = Some(entry);
+                    Some(self.closest_at(p, entry, barycentric))
+                })
+            })
+            .collect()
+    }
+
+    /// The leaf entry nearest to `p` within squared distance `limit`, its weights and squared
+    /// distance; `hint` (an entry) seeds the bound.
+    fn closest_entry(
+        &self,
+        p: DVec3,
+        limit: f64,
+        hint: Option<usize>,
+    ) -> Option<(usize, [f64; 3], f64)> {
+        let mut best: Option<(usize, [f64; 3], f64)> = hint.and_then(|entry| {
+            let corners = &self.leaf_corners[entry];
+            let weights = closest_point_weights(p, corners);
+            let distance = p.distance_squared(interpolate(corners, weights));
+            (distance <= limit).then_some((entry, weights, distance))
+        });
+        let mut bound = best.map_or(limit, |(_, _, d)| d);
         let mut stack: Vec<(usize, f64)> = Vec::with_capacity(64);
         stack.push((0, self.nodes[0].distance_squared_to(p)));
         while let Some((index, box_distance)) = stack.pop() {
@@ -297,22 +378,24 @@ impl TriangleBvh {
             stack.push(far);
             stack.push(near);
         }
-        best.map(|(entry, barycentric, _)| {
-            let point = interpolate(&self.leaf_corners[entry], barycentric);
-            ClosestPoint {
-                point,
-                face: self.leaf_faces[entry],
-                barycentric,
-                distance: p.distance(point),
-            }
-        })
+        best
+    }
+
+    fn closest_at(&self, p: DVec3, entry: usize, barycentric: [f64; 3]) -> ClosestPoint {
+        let point = interpolate(&self.leaf_corners[entry], barycentric);
+        ClosestPoint {
+            point,
+            face: self.leaf_faces[entry],
+            barycentric,
+            distance: p.distance(point),
+        }
     }
 
     /// Generalized winding number of the surface at `p`: about ±1 inside a closed mesh
     /// (+1 when its triangles are counter-clockwise seen from outside), about 0 outside,
     /// fractional near holes. Triangles near `p` contribute their exact solid angle, BVH nodes
     /// farther than twice their radius a second-order expansion (Barill et al. 2018); the
-    /// error measured against the exact sum on the template skin stays below 0.03.
+    /// error against the exact sum stays below [`WINDING_ERROR_BOUND`].
     pub fn winding_number(&self, p: DVec3) -> f64 {
         let mut total = 0.0;
         let mut stack: Vec<usize> = Vec::with_capacity(64);
@@ -334,11 +417,67 @@ impl TriangleBvh {
         total
     }
 
-    /// True when `p` is inside the closed surface: `|winding number| >= 0.5`, whichever way
-    /// the mesh is oriented. Robust for points not within a tiny distance of the surface;
-    /// on the surface itself the answer is either. Non-finite points are outside.
+    /// True when `p` is inside the surface: `|winding number| >= 0.5`, whichever way the
+    /// mesh is oriented. Robust for points not within a tiny distance of the surface; on the
+    /// surface itself the answer is either. Non-finite points are outside.
+    ///
+    /// On a closed surface ([`Self::of_closed_surface`]) the exact winding number off the
+    /// surface is the integer count of signed crossings along any ray, and the hierarchical
+    /// one is within [`WINDING_ERROR_BOUND`] of it, so both give the same answer; the count
+    /// is taken along one fixed ray, and where that ray passes near an edge, grazes a
+    /// triangle or starts on the surface the winding number decides.
     pub fn contains(&self, p: DVec3) -> bool {
-        self.winding_number(p).abs() >= 0.5
+        if !p.is_finite() {
+            return false;
+        }
+        let crossings = self.closed.then(|| self.signed_crossings(p)).flatten();
+        match crossings {
+            Some(count) => count != 0,
+            None => self.winding_number(p).abs() >= 0.5,
+        }
+    }
+
+    /// Crossings of the ray from `p` towards the nearest side of the bounding box (one of
+    /// [`CROSSING_RAYS`]) leaving the surface (along its normals) minus those entering it, or `None` when a crossing is too close to an edge,
+    /// to `p` or to the triangle's plane for the count to be trusted.
+    fn signed_crossings(&self, p: DVec3) -> Option<i64> {
+        let root = &self.nodes[0];
+        let gaps = [
+            root.max.x - p.x,
+            p.x - root.min.x,
+            root.max.y - p.y,
+            p.y - root.min.y,
+            root.max.z - p.z,
+            p.z - root.min.z,
+        ];
+        let nearest_side = (0..6).fold(0, |best, k| if gaps[k] < gaps[best] { k } else { best });
+        let direction = CROSSING_RAYS[nearest_side];
+        let ray = prepared_ray(p, direction)?;
+        let near = RELATIVE_CROSSING_MARGIN * self.scale;
+        let mut count = 0i64;
+        let mut trusted = true;
+        self.walk_ray(&ray, f64::INFINITY, |_, corners| {
+            let crossing = ray.cross(corners).filter(|c| c.t > -near)?;
+            let normal = (corners[1] - corners[0]).cross(corners[2] - corners[0]);
+            let facing = direction.dot(normal);
+            // Corner k's weight times the triangle's height over the opposite edge.
+            let edge_distance = (0..3)
+                .map(|k| {
+                    let opposite = corners[(k + 1) % 3].distance(corners[(k + 2) % 3]);
+                    crossing.barycentric[k] * normal.length() / opposite
+                })
+                .fold(f64::INFINITY, f64::min);
+            if crossing.t <= near
+                || edge_distance.is_nan()
+                || edge_distance <= near
+                || facing.abs() <= RELATIVE_CROSSING_MARGIN * normal.length()
+            {
+                trusted = false;
+            }
+            count += if facing > 0.0 { 1 } else { -1 };
+            None
+        });
+        trusted.then_some(count)
     }
 
     /// Walks the nodes the ray enters within `[0, limit]`, nearer child first, calling

@@ -1,5 +1,6 @@
 //! `cagecast cage`: build one character's cage.
 
+use crate::envelope_input::{cage_surface, EnvelopeMode, SurfaceInputs};
 use crate::inputs;
 use crate::output_files::{check_outputs, write_all};
 use crate::progress_display::{Display, Reporter};
@@ -61,6 +62,10 @@ pub struct CageArgs {
     /// Repair the cage's folds and self-intersections on the skin's spherical parameterization.
     #[arg(long)]
     repair: bool,
+    /// Build the cage on the genus-0 envelope of the skin's parts: auto (when the skin is
+    /// not one closed genus-0 surface), on, off.
+    #[arg(long, value_enum, default_value_t)]
+    envelope: EnvelopeMode,
     /// Refuse a skin that is not closed, welded, one piece and consistently oriented, and a
     /// joint outside it, instead of preparing them.
     #[arg(long)]
@@ -96,25 +101,31 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
     stage.report("read", 1.0);
     let read_ms = elapsed_ms(started);
     let prepare_started = Instant::now();
-    let prepared = inputs::prepare(
-        polygons,
-        &read.skin_path,
-        rig,
-        &read.rig_path,
-        &ends.joints,
-        args.strict,
+    let surface = cage_surface(
+        &SurfaceInputs {
+            polygons,
+            skin_path: &read.skin_path,
+            rig,
+            rig_path: &read.rig_path,
+            ends: &ends.joints,
+            strict: args.strict,
+        },
+        args.envelope,
     )?;
-    let (skin, rig) = (&prepared.skin.mesh, &prepared.rig);
+    let (skin, rig) = (surface.skin(), surface.rig());
     stage.report("prepare", 1.0);
     let prepare_ms = elapsed_ms(prepare_started);
     let build_started = Instant::now();
     let (cage_skeleton, cage) = build_cage_for_rig(skin, rig, &ends.joints, &options, progress)
         .map_err(|e| e.to_string())?;
     let build_ms = elapsed_ms(build_started);
-    let rays_on_caps = prepared
-        .skin
-        .report
-        .count_on_caps(skin, cage.origins.iter().map(|o| o.face));
+    let preparation = surface.prepared().map(|prepared| {
+        let rays_on_caps = prepared
+            .skin
+            .report
+            .count_on_caps(skin, cage.origins.iter().map(|o| o.face));
+        inputs::preparation_json(prepared, &ends, rays_on_caps)
+    });
     let repair_started = Instant::now();
     let (cage, repair) = if args.repair {
         let (repaired, report, sphere) =
@@ -140,13 +151,14 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
         "gltf": read.gltf,
         "skeleton": { "path": read.rig_path, "joints": rig.len(), "cage_joints": cage_skeleton.len(),
                       "end_joints": ends.names.join(","), "whole_body": args.whole_body },
-        "preparation": inputs::preparation_json(&prepared, &ends, rays_on_caps),
+        "preparation": preparation,
         "density": inputs::density_json(&options),
         "cage": { "vertices": cage.positions.len(), "triangles": cage.triangles.len() },
         "overshoot": { "rays_cast": cage.stats.rays_cast, "rays_replaced": cage.stats.rays_replaced,
                        "unresolved": cage.stats.unresolved, "rays_through_cavities": cage.stats.rays_through_cavities },
         "skin_to_cage": distances,
         "repair": repair,
+        "envelope": surface.envelope_json(),
         "times_ms": { "read": read_ms, "prepare": prepare_ms, "cage": build_ms, "repair": repair_ms, "measure": measure_ms, "total": elapsed_ms(started) },
     });
     let report_text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
@@ -156,15 +168,7 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
     }
     write_all(&files)?;
     stage.finish(&format!("{} cage vertices", cage.positions.len()));
-    for line in prepared.skin.report.summary() {
-        println!("preparation: {line}");
-    }
-    for moved in &prepared.moved_joints {
-        println!(
-            "preparation: joint {} was {:.2}% of the diagonal outside the skin; moved inside",
-            moved.joint, moved.outside_percent
-        );
-    }
+    surface.print_summary("");
     println!(
         "cage: {} vertices, {} triangles ({} rays replaced by the over-shooting fix, {} moved out of a cavity) -> {}",
         cage.positions.len(),
@@ -176,7 +180,6 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
     Ok(())
 }
 
-/// Skin and rig from --skin/--skeleton or --character, and the report's `gltf` entry.
 /// What `cage` read: the skin's polygons and the rig, the files they came from, and the
 /// report's `gltf` entry when they came from one glTF file.
 struct Inputs {
