@@ -2,16 +2,11 @@
 the main Python thread runs while a build works on another thread (the GIL is released
 during library calls, so it runs at about its full rate). Prints wall times and ratios.
 A build already uses every core through the library's own threads, so on a machine with few
-cores two builds at once take about twice as long as one. The benchmark therefore also runs
-itself again with one library thread per build (RAYON_NUM_THREADS=1): then two builds on two
-Python threads take about as long as one when the GIL is released (twice as long if it were
-held), which is the figure the "below 1.6x one build" goal is about.
+cores two builds at once take about twice as long as one.
 
     python tests/python/bench_threads.py data/makehuman
 """
 
-import os
-import subprocess
 import sys
 import threading
 import time
@@ -53,13 +48,8 @@ def two_threads():
 
 one = best_of(3, build)
 two = best_of(3, two_threads)
-threads = os.environ.get("RAYON_NUM_THREADS", "all cores")
-print(f"library threads per build: {threads}; one build + repair (12,12,6): {one:.3f} s; "
-      f"two on two threads at once: {two:.3f} s; ratio {two / one:.2f}")
-if "RAYON_NUM_THREADS" in os.environ:
-    sys.exit(0)
-subprocess.run([sys.executable, __file__, str(data)], check=True,
-               env=dict(os.environ, RAYON_NUM_THREADS="1"))
+print(f"one build + repair (12,12,6): {one:.3f} s; two on two threads at once: {two:.3f} s; "
+      f"ratio {two / one:.2f}")
 
 
 def loop_rate(seconds):
