@@ -227,7 +227,7 @@ static void check_repair_refusals(cagecast_cage *cage, const cagecast_mesh *skin
         expect_status("repair_report_init", cagecast_repair_report_init(&report), CAGECAST_OK);
         expect_status("cage_repair: NULL cage", cagecast_cage_repair(NULL, skin, NULL, NULL, NULL, &report), CAGECAST_NULL_ARGUMENT);
         expect_status("cage_repair: NULL skin", cagecast_cage_repair(cage, NULL, NULL, NULL, NULL, &report), CAGECAST_NULL_ARGUMENT);
-        expect_true("repair_options_default: 16 patch steps, folds repaired too", options.patch_steps == 16 && !options.stop_when_solid);
+        expect_true("repair_options_init: 16 patch steps, folds repaired too", options.patch_steps == 16 && !options.stop_when_solid);
         options.patch_steps = 0;
         expect_status("cage_repair: no patch steps", cagecast_cage_repair(cage, skin, &options, NULL, NULL, &report), CAGECAST_INVALID_ARGUMENT);
         cagecast_repair_options_init(&options);
@@ -237,10 +237,10 @@ static void check_repair_refusals(cagecast_cage *cage, const cagecast_mesh *skin
         expect_status("cage_repair: cancelled", cagecast_cage_repair(cage, skin, NULL, cancel_at_once, &calls, &report), CAGECAST_CANCELLED);
         expect_status("cage positions after", cagecast_cage_copy_positions(cage, after, n), CAGECAST_OK);
         expect_true("cage_repair: a cancelled repair leaves the cage as it was", calls >= 1 && memcmp(before, after, n * sizeof(double)) == 0);
-        options = cagecast_repair_options_default();
-        expect_true("repair_options_default: no round limit", options.max_iterations == 0xFFFFFFFFu);
+        cagecast_repair_options_init(&options);
+        expect_true("repair_options_init: no round limit", options.max_iterations == 0xFFFFFFFFu);
         options.max_iterations = 0;
-        memset(&report, 0, sizeof report);
+        cagecast_repair_report_init(&report);
         expect_status("cage_repair: no rounds allowed", cagecast_cage_repair(cage, skin, &options, NULL, NULL, &report),
                       CAGECAST_REPAIR_INCOMPLETE);
         expect_true("cage_repair: an incomplete repair names the pairs",
