@@ -343,6 +343,7 @@ pub fn repair_together(
         }
         progress.report("repair", stall.fraction_done(current))?;
     }
+    progress.report("repair", 1.0)?;
     states.iter_mut().for_each(State::recount_intersections);
     let seconds = started.elapsed().as_secs_f64();
     let moved_vertices = moved.iter().filter(|&&m| m).count();
