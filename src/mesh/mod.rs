@@ -148,15 +148,19 @@ impl Mesh {
         check_positions(positions, face_indices)?;
         let (mut triangles, triangle_polygon) =
             triangulate::triangulate(positions, face_counts, face_indices)?;
-        let topology = Topology::of_closed_surface(positions.len(), &triangles)?;
         let turned_outward = signed_volume(positions, &triangles) < 0.0;
         if turned_outward {
             triangles.iter_mut().for_each(|t| t.swap(1, 2));
         }
-        let bvh = TriangleBvh::of_closed_surface(positions, &triangles).map_err(|_| {
-            MeshError::TooLarge {
-                triangles: triangles.len(),
-            }
+        // The edge checks and the tree are independent (reversing every face changes no
+        // edge's use count or pairing), so they run side by side; a failed check still wins.
+        let (topology, bvh) = rayon::join(
+            || Topology::of_closed_surface(positions.len(), &triangles),
+            || TriangleBvh::of_closed_surface(positions, &triangles),
+        );
+        let topology = topology?;
+        let bvh = bvh.map_err(|_| MeshError::TooLarge {
+            triangles: triangles.len(),
         })?;
         Ok(Mesh {
             triangle_polygon,
