@@ -6,6 +6,9 @@
 #[path = "common/sample_data.rs"]
 mod sample_data;
 
+#[path = "common/icosahedron.rs"]
+mod icosahedron;
+
 use cagecast::cage::{build_cage_for_rig, Cage, CageOptions};
 use cagecast::mesh::Mesh;
 use cagecast::mvc::{MvcCage, MvcScratch};
@@ -136,49 +139,6 @@ fn parents_first_permutation(rig: &Skeleton, mut seed: u64) -> Vec<usize> {
     order
 }
 
-fn icosahedron() -> (Vec<DVec3>, Vec<[u32; 3]>) {
-    let g = (1.0 + 5f64.sqrt()) / 2.0;
-    let positions = [
-        (-1.0, g, 0.0),
-        (1.0, g, 0.0),
-        (-1.0, -g, 0.0),
-        (1.0, -g, 0.0),
-        (0.0, -1.0, g),
-        (0.0, 1.0, g),
-        (0.0, -1.0, -g),
-        (0.0, 1.0, -g),
-        (g, 0.0, -1.0),
-        (g, 0.0, 1.0),
-        (-g, 0.0, -1.0),
-        (-g, 0.0, 1.0),
-    ]
-    .map(|(x, y, z)| DVec3::new(x, y, z).normalize())
-    .to_vec();
-    let triangles = vec![
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ];
-    (positions, triangles)
-}
-
 /// Where on a triangle a test point sits before it is moved off the surface.
 #[derive(Debug, Clone, Copy)]
 enum Feature {
@@ -204,7 +164,7 @@ proptest! {
         side in prop_oneof![Just(1.0), Just(-1.0)],
         depth in 0.0..1.0f64,
     ) {
-        let (mut positions, triangles) = icosahedron();
+        let (mut positions, triangles) = icosahedron::icosahedron();
         positions.iter_mut().zip(&radii).for_each(|(p, r)| *p *= *r);
         let cage = MvcCage::new(&positions, &triangles).unwrap();
         let mut scratch = MvcScratch::new(&cage);
