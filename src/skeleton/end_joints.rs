@@ -203,7 +203,7 @@ fn related(rig: &Skeleton, a: usize, b: usize) -> bool {
     is_ancestor_or_self(rig, a, b) || is_ancestor_or_self(rig, b, a)
 }
 
-fn is_ancestor_or_self(rig: &Skeleton, ancestor: usize, joint: usize) -> bool {
+pub(super) fn is_ancestor_or_self(rig: &Skeleton, ancestor: usize, joint: usize) -> bool {
     let mut j = Some(joint);
     while let Some(k) = j {
         if k == ancestor {

@@ -16,7 +16,7 @@
 //! followed to its tips. Known limit: a rig whose leaves are real joints inside the body (no end
 //! markers) loses its last bones; pass explicit end joints for such rigs.
 
-use super::end_joints::is_head_name;
+use super::end_joints::{is_ancestor_or_self, is_head_name};
 use super::Skeleton;
 
 /// The whole-body end joints of `skeleton` that extend the wrist/ankle/head `end_joints`,
@@ -33,7 +33,7 @@ pub fn whole_body_end_joints(skeleton: &Skeleton, end_joints: &[usize]) -> Vec<u
             chosen[end] = true;
             continue;
         }
-        let leaves = (0..n).filter(|&j| !has_child[j] && is_in_subtree(skeleton, j, end));
+        let leaves = (0..n).filter(|&j| !has_child[j] && is_ancestor_or_self(skeleton, end, j));
         for leaf in leaves {
             let tip = skeleton
                 .parent(leaf)
@@ -51,18 +51,6 @@ pub fn whole_body_end_joints(skeleton: &Skeleton, end_joints: &[usize]) -> Vec<u
         }
     }
     (0..n).filter(|&j| chosen[j] && !on_a_path[j]).collect()
-}
-
-/// Whether `joint` is `root` or below it.
-fn is_in_subtree(skeleton: &Skeleton, joint: usize, root: usize) -> bool {
-    let mut at = Some(joint);
-    while let Some(j) = at {
-        if j == root {
-            return true;
-        }
-        at = skeleton.parent(j);
-    }
-    false
 }
 
 #[cfg(test)]
