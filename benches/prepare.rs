@@ -1,6 +1,8 @@
 //! Skin preparation figures: `prepare_skin` on the 13,380-vertex template as it is and with
 //! each production trait (split seams, eyeballs and eyelashes, open eye sockets and mouth),
-//! beside `Mesh::from_polygons` alone (the strict checks, which preparation ends with).
+//! beside `Mesh::from_polygons` alone (the strict checks, which preparation ends with), and
+//! the ray tree that the prepared mesh builds on its first query (the cage build's first
+//! step, not part of preparation).
 //! Goal: <= 20 ms median for a 13k-vertex character. Run with `cargo bench --bench prepare`.
 
 use cagecast::io::obj::read_obj;
@@ -42,6 +44,21 @@ fn median_ms(mut run: impl FnMut()) -> (f64, f64) {
     (wall[RUNS / 2], cpu[RUNS / 2])
 }
 
+/// Median wall-clock time in ms of `run` on a fresh value from `make` (made outside the
+/// timing), over `RUNS` runs.
+fn median_of_fresh<T>(make: impl Fn() -> T, run: impl Fn(&T)) -> f64 {
+    let mut wall: Vec<f64> = (0..RUNS)
+        .map(|_| {
+            let value = make();
+            let started = Instant::now();
+            run(&value);
+            started.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    wall.sort_by(f64::total_cmp);
+    wall[RUNS / 2]
+}
+
 fn main() {
     let (_, rig) = character("template").expect("template rig");
     let ends = rig.find_all(&END_JOINTS).expect("sample end joints");
@@ -72,6 +89,10 @@ fn main() {
         let prepare_ms = median_ms(|| {
             prepare_skin(skin, &joints, &options).expect("prepared");
         });
+        let prepared = || prepare_skin(skin, &joints, &options).expect("prepared");
+        let tree_ms = median_of_fresh(prepared, |skin| {
+            skin.mesh.bvh();
+        });
         let strict_ms = median_ms(|| {
             let _ = Mesh::from_polygons(
                 &polygons.positions,
@@ -80,13 +101,14 @@ fn main() {
             );
         });
         println!(
-            "{file:32} {:6} vertices {:6} faces  prepare {:6.2} ms wall {:6.2} ms CPU  (Mesh::from_polygons alone {:6.2} ms wall {:6.2} ms CPU)",
+            "{file:32} {:6} vertices {:6} faces  prepare {:6.2} ms wall {:6.2} ms CPU  (Mesh::from_polygons alone {:6.2} ms wall {:6.2} ms CPU; ray tree on first query {:6.2} ms wall)",
             polygons.positions.len(),
             polygons.face_counts.len(),
             prepare_ms.0,
             prepare_ms.1,
             strict_ms.0,
             strict_ms.1,
+            tree_ms,
         );
     }
 }

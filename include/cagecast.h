@@ -1000,7 +1000,9 @@ cagecast_status cagecast_mesh_measure_distance(const struct cagecast_mesh *surfa
 //   must equal the sum of `face_counts`.
 // - `out_mesh`: receives the new mesh on success. Untouched on failure.
 //
-// Surfaces whose faces all point inward are turned outward.
+// Surfaces whose faces all point inward are turned outward. The ray tree that cage, repair
+// and binding calls query is built by the first such call, not here (about 10 ms for a
+// 13k-vertex skin); calls on several threads that share the mesh wait for that one build.
 //
 // Statuses: `CAGECAST_OK`; `CAGECAST_NULL_ARGUMENT` (`out_mesh` NULL, or an array NULL with
 // a non-zero count); `CAGECAST_INVALID_ARGUMENT` (a count too large to address);

@@ -16,6 +16,7 @@ pub(crate) use triangulate::{degenerate_area, polygon_is_degenerate};
 
 use crate::raycast::TriangleBvh;
 use glam::DVec3;
+use std::sync::OnceLock;
 
 /// What is wrong with a polygon mesh; every variant names the offending element.
 #[derive(Debug, Clone, PartialEq)]
@@ -129,10 +130,14 @@ impl std::error::Error for MeshError {}
 /// A closed, edge-manifold, consistently and outward oriented triangle surface.
 #[derive(Debug, Clone)]
 pub struct Mesh {
+    positions: Vec<DVec3>,
+    triangles: Vec<[u32; 3]>,
     triangle_polygon: Vec<u32>,
     topology: Topology,
     turned_outward: bool,
-    bvh: TriangleBvh,
+    /// Built by the first query ([`Mesh::bvh`]), not by validation: skin preparation and
+    /// the strict checks need no tree, the cage build and everything after it do.
+    bvh: OnceLock<TriangleBvh>,
 }
 
 impl Mesh {
@@ -152,21 +157,19 @@ impl Mesh {
         if turned_outward {
             triangles.iter_mut().for_each(|t| t.swap(1, 2));
         }
-        // The edge checks and the tree are independent (reversing every face changes no
-        // edge's use count or pairing), so they run side by side; a failed check still wins.
-        let (topology, bvh) = rayon::join(
-            || Topology::of_closed_surface(positions.len(), &triangles),
-            || TriangleBvh::of_closed_surface(positions, &triangles),
-        );
-        let topology = topology?;
-        let bvh = bvh.map_err(|_| MeshError::TooLarge {
-            triangles: triangles.len(),
-        })?;
+        if u32::try_from(triangles.len()).is_err() {
+            return Err(MeshError::TooLarge {
+                triangles: triangles.len(),
+            });
+        }
+        let topology = Topology::of_closed_surface(positions.len(), &triangles)?;
         Ok(Mesh {
+            positions: positions.to_vec(),
+            triangles,
             triangle_polygon,
             topology,
             turned_outward,
-            bvh,
+            bvh: OnceLock::new(),
         })
     }
 
@@ -178,11 +181,11 @@ impl Mesh {
     }
 
     pub fn positions(&self) -> &[DVec3] {
-        self.bvh.positions()
+        &self.positions
     }
 
     pub fn triangles(&self) -> &[[u32; 3]] {
-        self.bvh.triangles()
+        &self.triangles
     }
 
     /// The input polygon each triangle came from.
@@ -216,9 +219,12 @@ impl Mesh {
         (hi - lo).length()
     }
 
-    /// The ray, closest-point and inside-test tree over the triangles.
+    /// The ray, closest-point and inside-test tree over the triangles, built by the first
+    /// call (threads that ask at once wait for that one build).
     pub fn bvh(&self) -> &TriangleBvh {
-        &self.bvh
+        self.bvh.get_or_init(|| {
+            TriangleBvh::of_validated_closed_surface(&self.positions, &self.triangles)
+        })
     }
 
     /// The point with barycentric coordinates `b` on triangle `face`.

@@ -142,7 +142,7 @@ pub struct TriangleBvh {
     /// Size used for relative tolerances: max of diagonal and largest coordinate magnitude.
     scale: f64,
     /// The caller vouched that the triangles form a closed, edge-manifold, consistently
-    /// oriented surface ([`Self::of_closed_surface`]): inside tests may count ray crossings.
+    /// oriented surface ([`Self::of_validated_closed_surface`]): inside tests may count ray crossings.
     closed: bool,
 }
 
@@ -184,6 +184,11 @@ impl TriangleBvh {
     /// segments or points. Vertices no triangle uses are ignored.
     pub fn new(positions: &[DVec3], triangles: &[[u32; 3]]) -> Result<TriangleBvh, RaycastError> {
         check_triangles(positions, triangles)?;
+        Ok(TriangleBvh::of_checked_triangles(positions, triangles))
+    }
+
+    /// [`Self::new`] for triangles that passed `check_triangles`.
+    fn of_checked_triangles(positions: &[DVec3], triangles: &[[u32; 3]]) -> TriangleBvh {
         let corners = |face: usize| triangles[face].map(|v| positions[v as usize]);
         let (lower, upper) = (0..triangles.len())
             .map(|face| bounds_of(&[corners(face)]))
@@ -212,21 +217,22 @@ impl TriangleBvh {
             closed: false,
         };
         bvh.refit_in_f64(RELATIVE_BOX_PADDING * scale);
-        Ok(bvh)
+        bvh
     }
 
-    /// [`Self::new`] for triangles the caller has validated as a closed, edge-manifold,
-    /// consistently oriented surface (a [`crate::mesh::Mesh`]). Its inside test then counts
-    /// signed ray crossings, which on such a surface equal the exact winding number (an
-    /// integer off the surface), so it answers as [`Self::contains`] does on any surface,
-    /// only faster. On other triangles the answers of [`Self::contains`] are undefined.
-    pub fn of_closed_surface(
+    /// The tree of a validated [`crate::mesh::Mesh`]: its triangles are a closed,
+    /// edge-manifold, consistently oriented surface over finite vertices, at least one and
+    /// fewer than `u32::MAX`, so the checks of [`Self::new`] cannot fail. Its inside test
+    /// then counts signed ray crossings, which on such a surface equal the exact winding
+    /// number (an integer off the surface), so it answers as [`Self::contains`] does on any
+    /// surface, only faster.
+    pub(crate) fn of_validated_closed_surface(
         positions: &[DVec3],
         triangles: &[[u32; 3]],
-    ) -> Result<TriangleBvh, RaycastError> {
-        let mut bvh = TriangleBvh::new(positions, triangles)?;
+    ) -> TriangleBvh {
+        let mut bvh = TriangleBvh::of_checked_triangles(positions, triangles);
         bvh.closed = true;
-        Ok(bvh)
+        bvh
     }
 
     /// The positions given to [`TriangleBvh::new`].
@@ -421,7 +427,7 @@ impl TriangleBvh {
     /// mesh is oriented. Robust for points not within a tiny distance of the surface; on the
     /// surface itself the answer is either. Non-finite points are outside.
     ///
-    /// On a closed surface ([`Self::of_closed_surface`]) the exact winding number off the
+    /// On a closed surface ([`Self::of_validated_closed_surface`]) the exact winding number off the
     /// surface is the integer count of signed crossings along any ray, and the hierarchical
     /// one is within [`WINDING_ERROR_BOUND`] of it, so both give the same answer; the count
     /// is taken along one fixed ray, and where that ray passes near an edge, grazes a
