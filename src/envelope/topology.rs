@@ -30,7 +30,7 @@ pub(crate) fn genus_zero_ball(grid: &Grid, inside: &[bool], wall: &[bool]) -> Op
     let dropped_voxels = enclosed.iter().filter(|&&i| i).count() - piece_size;
     let (solid, cavity_voxels) = fill_cavities(grid, &piece);
     let depth = depth_layers(grid, &solid);
-    let (voxels, _) = fill_pockets(grid, &grow_ball(grid, &solid, &depth));
+    let (voxels, _, _) = close_pockets(grid, &grow_ball(grid, &solid, &depth));
     let cut_voxels = (0..grid.len())
         .filter(|&v| solid[v] && !voxels[v])
         .collect();
@@ -130,10 +130,58 @@ fn touches_reached(
     })
 }
 
-/// `ball` with the outside regions filled that reach the border only through edges or
-/// corners (under face-to-face steps they are enclosed); their boundaries would be separate
-/// surfaces touching the outer one at a point.
-fn fill_pockets(grid: &Grid, ball: &[bool]) -> (Vec<bool>, usize) {
+/// `ball` without pockets: outside regions that reach the border only through edges or
+/// corners (under face-to-face steps they are enclosed), whose boundaries would be separate
+/// surfaces touching the outer one at a point. A pocket voxel whose addition keeps the
+/// ball's topology (a simple point) is added. Otherwise the pocket is opened: a ball voxel
+/// face to face with it and with the outside that the ball can lose without a change of
+/// topology is removed. Adding a pocket voxel that is not simple can close a handle (a hand
+/// resting on a thigh leaves such a voxel between them), so only when no voxel can be
+/// removed is it added anyway. Returns the ball, the voxels added and the voxels removed.
+fn close_pockets(grid: &Grid, ball: &[bool]) -> (Vec<bool>, usize, usize) {
+    let mut ball = ball.to_vec();
+    let (mut added, mut removed) = (0, 0);
+    loop {
+        let (label, reaches_border) = outside_regions(grid, &ball);
+        let outside = |v: usize| !ball[v] && reaches_border[label[v] as usize];
+        let pockets: Vec<usize> = (0..grid.len())
+            .filter(|&v| !ball[v] && !reaches_border[label[v] as usize])
+            .collect();
+        if pockets.is_empty() {
+            return (ball, added, removed);
+        }
+        let simple: Vec<usize> = pockets
+            .iter()
+            .copied()
+            .filter(|&v| is_simple(&block_around(grid, &ball, v)))
+            .collect();
+        if let Some(&v) = simple.first() {
+            ball[v] = true;
+            added += 1;
+            continue;
+        }
+        let opening = pockets.iter().find_map(|&v| {
+            face_neighbours(grid, v).find(|&y| {
+                ball[y]
+                    && face_neighbours(grid, y).any(outside)
+                    && is_simple(&block_around(grid, &without(&ball, y), y))
+            })
+        });
+        match opening {
+            Some(y) => {
+                ball[y] = false;
+                removed += 1;
+            }
+            None => {
+                pockets.iter().for_each(|&v| ball[v] = true);
+                added += pockets.len();
+            }
+        }
+    }
+}
+
+/// Labels of the face-connected regions outside `ball`, and whether each reaches the border.
+fn outside_regions(grid: &Grid, ball: &[bool]) -> (Vec<u32>, Vec<bool>) {
     let (label, sizes) = flood_fill(grid, |v| !ball[v], &FACE_OFFSETS);
     let mut reaches_border = vec![false; sizes.len()];
     for v in 0..grid.len() {
@@ -141,15 +189,21 @@ fn fill_pockets(grid: &Grid, ball: &[bool]) -> (Vec<bool>, usize) {
             reaches_border[label[v] as usize] = true;
         }
     }
-    let mut filled = 0;
-    let closed = (0..grid.len())
-        .map(|v| {
-            let pocket = !ball[v] && !reaches_border[label[v] as usize];
-            filled += usize::from(pocket);
-            ball[v] || pocket
-        })
-        .collect();
-    (closed, filled)
+    (label, reaches_border)
+}
+
+fn face_neighbours(grid: &Grid, v: usize) -> impl Iterator<Item = usize> + '_ {
+    let cell = grid.cell(v);
+    FACE_OFFSETS
+        .iter()
+        .filter_map(move |o| grid.offset(cell, *o))
+}
+
+/// `set` with voxel `v` taken out.
+fn without(set: &[bool], v: usize) -> Vec<bool> {
+    let mut set = set.to_vec();
+    set[v] = false;
+    set
 }
 
 /// `piece` with every 26-connected outside region that does not reach the border filled.

@@ -91,3 +91,41 @@ pub fn posed_template() -> (Mesh, Skeleton) {
     let (skin, rig) = turn(&skin, &rig, "upperarm_l", DVec3::Z, -40f64.to_radians());
     turn(&skin, &rig, "lowerarm_r", DVec3::Z, 90f64.to_radians())
 }
+
+/// The template with the left arm lowered and the forearm turned back so that the left hand
+/// is pushed into the left thigh: the skin passes through itself there, and the body's
+/// volume (arm, hand, thigh, torso) has a handle.
+pub fn hand_in_thigh_template() -> (Mesh, Skeleton) {
+    let (skin, rig) = character("template").unwrap();
+    let (skin, rig) = turn(&skin, &rig, "upperarm_l", DVec3::Z, -42f64.to_radians());
+    turn(&skin, &rig, "lowerarm_l", DVec3::X, 46f64.to_radians())
+}
+
+/// Writes a character as `NAME.obj` and `NAME.skeleton.json` into `folder` (for the command
+/// line); returns the two paths.
+pub fn write_character(
+    folder: &std::path::Path,
+    name: &str,
+    skin: &Mesh,
+    rig: &Skeleton,
+) -> (std::path::PathBuf, std::path::PathBuf) {
+    use cagecast::io::obj::{format_obj, triangles_to_polygons};
+    let (obj, json) = (
+        folder.join(format!("{name}.obj")),
+        folder.join(format!("{name}.skeleton.json")),
+    );
+    let polygons = triangles_to_polygons(skin.positions(), skin.triangles());
+    std::fs::write(&obj, format_obj(&polygons, "")).unwrap();
+    let joints: Vec<serde_json::Value> = (0..rig.len())
+        .map(|j| {
+            serde_json::json!({
+                "name": rig.name(j),
+                "parent": rig.parent(j).map_or(-1, |p| p as i64),
+                "position": rig.position(j).to_array(),
+            })
+        })
+        .collect();
+    let file = serde_json::json!({ "format": "skeleton/v1", "joints": joints });
+    std::fs::write(&json, file.to_string()).unwrap();
+    (obj, json)
+}

@@ -1,0 +1,106 @@
+//! A hand pushed into the thigh, built here by posing the template: the skin passes through
+//! itself, and the body's volume (arm, hand, thigh, torso) has a handle, so no cage on the
+//! skin itself can be free of intersections and no sphere map of the volume exists. On the
+//! skin the cage command fails with a message and writes nothing; with `--envelope on` the
+//! envelope cuts the handle and the cage on it repairs to no pair. Heavy: run with
+//! `cargo test --release`.
+
+#[path = "common/poses.rs"]
+mod poses;
+#[path = "common/sample_data.rs"]
+mod sample_data;
+
+use cagecast::envelope::{build_envelope, EnvelopeOptions};
+use cagecast::repair::intersect;
+use poses::{hand_in_thigh_template, write_character};
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn scratch(test: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("cagecast-{test}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn cage(skin: &Path, skeleton: &Path, envelope: &str, output: &Path, report: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cagecast"))
+        .args([
+            "cage",
+            "--repair",
+            "--density",
+            "8,8,4",
+            "--envelope",
+            envelope,
+        ])
+        .arg("--skin")
+        .arg(skin)
+        .arg("--skeleton")
+        .arg(skeleton)
+        .arg("-o")
+        .arg(output)
+        .arg("--report")
+        .arg(report)
+        .output()
+        .unwrap()
+}
+
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "minutes in a debug build; run with cargo test --release"
+)]
+fn the_envelope_cuts_the_handle_between_hand_and_thigh() {
+    let (skin, rig) = hand_in_thigh_template();
+    let crossing = intersect::intersecting_pairs(skin.positions(), skin.triangles());
+    assert!(!crossing.is_empty(), "the posed skin passes through itself");
+    let joints: Vec<_> = (0..rig.len()).map(|j| rig.position(j)).collect();
+    let envelope = build_envelope(
+        skin.positions(),
+        skin.triangles(),
+        &joints,
+        &EnvelopeOptions::default(),
+    )
+    .expect("a genus-0 envelope");
+    assert_eq!(envelope.mesh.genus(), 0);
+    let left_arm = ["upperarm_l", "lowerarm_l", "hand_l"].map(|n| rig.find(n));
+    assert!(
+        envelope
+            .report
+            .cuts
+            .iter()
+            .any(|cut| left_arm.contains(&cut.nearest_joint)),
+        "a cut at the left arm: {:?}",
+        envelope.report.cuts
+    );
+}
+
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "minutes in a debug build; run with cargo test --release"
+)]
+fn a_cage_on_the_skin_fails_and_one_on_the_envelope_repairs_clean() {
+    let dir = scratch("hand-in-thigh");
+    let (skin, rig) = hand_in_thigh_template();
+    let (obj, json) = write_character(&dir, "posed", &skin, &rig);
+    let (output, report) = (dir.join("cage.obj"), dir.join("report.json"));
+    let out = cage(&obj, &json, "off", &output, &report);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("cagecast: error: "), "{stderr}");
+    assert!(
+        !output.exists() && !report.exists(),
+        "a failed cage writes nothing"
+    );
+
+    let out = cage(&obj, &json, "on", &output, &report);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    assert_eq!(report["envelope"]["used"], true);
+    assert_eq!(report["repair"]["complete"], true);
+    assert_eq!(report["repair"]["after"]["intersecting_pairs"], 0);
+    assert_eq!(report["repair"]["after"]["sphere_folds"], 0);
+}
