@@ -1,9 +1,9 @@
 //! A hand pushed into the thigh, built here by posing the template: the skin passes through
 //! itself, and the body's volume (arm, hand, thigh, torso) has a handle, so no cage on the
 //! skin itself can be free of intersections and no sphere map of the volume exists. On the
-//! skin the cage command fails with a message and writes nothing; with `--envelope on` the
-//! envelope cuts the handle and the cage on it repairs to no pair. Heavy: run with
-//! `cargo test --release`.
+//! skin (`--envelope off`) the cage command fails with a message and writes nothing; by
+//! default (`auto`) and with `on` the envelope cuts the handle and the cage on it repairs to
+//! no pair. Heavy: run with `cargo test --release`.
 
 #[path = "common/poses.rs"]
 mod poses;
@@ -80,7 +80,7 @@ fn the_envelope_cuts_the_handle_between_hand_and_thigh() {
     debug_assertions,
     ignore = "minutes in a debug build; run with cargo test --release"
 )]
-fn a_cage_on_the_skin_fails_and_one_on_the_envelope_repairs_clean() {
+fn a_cage_on_the_skin_fails_and_by_default_one_on_the_envelope_repairs_clean() {
     let dir = scratch("hand-in-thigh");
     let (skin, rig) = hand_in_thigh_template();
     let (obj, json) = write_character(&dir, "posed", &skin, &rig);
@@ -94,13 +94,21 @@ fn a_cage_on_the_skin_fails_and_one_on_the_envelope_repairs_clean() {
         "a failed cage writes nothing"
     );
 
-    let out = cage(&obj, &json, "on", &output, &report);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "{stderr}");
-    let report: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
-    assert_eq!(report["envelope"]["used"], true);
-    assert_eq!(report["repair"]["complete"], true);
-    assert_eq!(report["repair"]["after"]["intersecting_pairs"], 0);
-    assert_eq!(report["repair"]["after"]["sphere_folds"], 0);
+    for mode in ["auto", "on"] {
+        let out = cage(&obj, &json, mode, &output, &report);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{mode}: {stderr}");
+        let report: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+        assert_eq!(report["envelope"]["used"], true, "{mode}");
+        let reason = report["envelope"]["reason"].as_str().unwrap();
+        assert_eq!(
+            reason.starts_with("no cage on the skin itself: "),
+            mode == "auto",
+            "{reason}"
+        );
+        assert_eq!(report["repair"]["complete"], true, "{mode}");
+        assert_eq!(report["repair"]["after"]["intersecting_pairs"], 0, "{mode}");
+        assert_eq!(report["repair"]["after"]["sphere_folds"], 0, "{mode}");
+    }
 }

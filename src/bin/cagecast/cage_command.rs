@@ -1,6 +1,8 @@
 //! `cagecast cage`: build one character's cage.
 
-use crate::envelope_input::{cage_surface, EnvelopeMode, SurfaceInputs};
+use crate::envelope_input::{
+    cage_surface, envelope_after_failed_cage, CageSurface, EnvelopeMode, SurfaceInputs,
+};
 use crate::inputs;
 use crate::output_files::{check_outputs, write_all};
 use crate::progress_display::{Display, Reporter};
@@ -101,23 +103,42 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
     stage.report("read", 1.0);
     let read_ms = elapsed_ms(started);
     let prepare_started = Instant::now();
-    let surface = cage_surface(
-        &SurfaceInputs {
-            polygons,
-            skin_path: &read.skin_path,
-            rig,
-            rig_path: &read.rig_path,
-            ends: &ends.joints,
-            strict: args.strict,
-        },
-        args.envelope,
-    )?;
-    let (skin, rig) = (surface.skin(), surface.rig());
+    let surface_inputs = SurfaceInputs {
+        polygons,
+        skin_path: &read.skin_path,
+        rig,
+        rig_path: &read.rig_path,
+        ends: &ends.joints,
+        strict: args.strict,
+    };
+    let surface = cage_surface(&surface_inputs, args.envelope)?;
     stage.report("prepare", 1.0);
     let prepare_ms = elapsed_ms(prepare_started);
     let build_started = Instant::now();
-    let (cage_skeleton, cage) = build_cage_for_rig(skin, rig, &ends.joints, &options, progress)
-        .map_err(|e| e.to_string())?;
+    let build = |surface: &CageSurface| {
+        build_cage_for_rig(
+            surface.skin(),
+            surface.rig(),
+            &ends.joints,
+            &options,
+            progress,
+        )
+        .map_err(|e| e.to_string())
+    };
+    let (surface, (cage_skeleton, cage)) = match build(&surface) {
+        Err(problem) if surface.prepared().is_some() => {
+            match envelope_after_failed_cage(&surface_inputs, args.envelope, &problem) {
+                Some(envelope) => {
+                    let envelope = envelope?;
+                    let built = build(&envelope)?;
+                    (envelope, built)
+                }
+                None => return Err(problem.into()),
+            }
+        }
+        built => (surface, built?),
+    };
+    let (skin, rig) = (surface.skin(), surface.rig());
     let build_ms = elapsed_ms(build_started);
     let preparation = surface.prepared().map(|prepared| {
         let rays_on_caps = prepared

@@ -1,6 +1,6 @@
 //! `--envelope auto|on|off`: build the cage on the prepared skin, or on the genus-0 envelope
-//! of the skin's parts when preparation cannot make one closed genus-0 skin of them (see
-//! `cagecast::envelope`).
+//! of the skin's parts when preparation cannot make one closed genus-0 skin of them, or (for
+//! `cage`) when no cage can be built on the skin (see `cagecast::envelope`).
 
 use crate::inputs;
 use cagecast::envelope::{build_envelope, Envelope, EnvelopeOptions};
@@ -14,7 +14,8 @@ use std::path::Path;
 /// When to build the cage on an envelope instead of the prepared skin.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
 pub enum EnvelopeMode {
-    /// When preparation cannot make one closed, manifold, genus-0 skin (never with --strict).
+    /// When preparation cannot make one closed, manifold, genus-0 skin, or no cage can be
+    /// built on it (never with --strict).
     #[default]
     Auto,
     /// Always.
@@ -138,6 +139,33 @@ pub fn cage_surface(input: &SurfaceInputs, mode: EnvelopeMode) -> Result<CageSur
         Some(Err(ref e)) => e.clone(),
         None => "--envelope on".to_string(),
     };
+    let problem = match &prepared {
+        Some(Err(problem)) => Some(problem.as_str()),
+        _ => None,
+    };
+    envelope_surface(input, reason, problem)
+}
+
+/// `auto` when no cage could be built on the prepared skin (`problem` says why: a skin that
+/// passes through itself, a hand pushed into a thigh, leaves rays with nowhere to land): the
+/// envelope instead. `None` for other modes and with `strict`, where the problem stands.
+pub fn envelope_after_failed_cage(
+    input: &SurfaceInputs,
+    mode: EnvelopeMode,
+    problem: &str,
+) -> Option<Result<CageSurface, String>> {
+    (mode == EnvelopeMode::Auto && !input.strict).then(|| {
+        let reason = format!("no cage on the skin itself: {problem}");
+        envelope_surface(input, reason, Some(problem))
+    })
+}
+
+/// The envelope of the skin's parts; `problem` is what stopped the skin itself, if anything.
+fn envelope_surface(
+    input: &SurfaceInputs,
+    reason: String,
+    problem: Option<&str>,
+) -> Result<CageSurface, String> {
     let polygons = input.polygons;
     let triangles = polygons.fan_triangles(0..polygons.face_counts.len());
     let envelope = build_envelope(
@@ -146,11 +174,10 @@ pub fn cage_surface(input: &SurfaceInputs, mode: EnvelopeMode) -> Result<CageSur
         input.rig.positions(),
         &EnvelopeOptions::default(),
     )
-    .map_err(|e| match &prepared {
-        // `auto` after preparation failed: the preparation's message names the problem in
-        // the file's terms (a NaN vertex stops both).
-        Some(Err(problem)) => format!("{problem}; nor can an envelope be built: {e}"),
-        _ => format!("{}: envelope: {e}", input.skin_path.display()),
+    .map_err(|e| match problem {
+        // The skin's problem names it in the file's terms (a NaN vertex stops both).
+        Some(problem) => format!("{problem}; nor can an envelope be built: {e}"),
+        None => format!("{}: envelope: {e}", input.skin_path.display()),
     })?;
     Ok(CageSurface::Envelope {
         envelope,
