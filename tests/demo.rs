@@ -156,8 +156,21 @@ fn demo_writes_every_picture_and_a_page_that_shows_them() {
         "the fat_fit.png caption does not give the table's max {max_percent}%"
     );
 
+    // The whole skin's fit sits beside the region's, from the same samples and more: its max
+    // is at least the region's.
+    assert!(
+        stdout.contains("whole mean %  whole max %"),
+        "no whole-skin columns beside the region's: {stdout}"
+    );
+    let figures: Vec<f64> = fit[2..6].iter().map(|c| c.parse().unwrap()).collect();
+    let (mean, max, whole_mean, whole_max) = (figures[0], figures[1], figures[2], figures[3]);
+    assert!(
+        whole_max >= max && whole_mean > 0.0 && whole_mean < whole_max,
+        "whole skin mean {whole_mean}% max {whole_max}% beside the region's {mean}% / {max}%"
+    );
+
     // The muscle picture marks the muscle vertices the table counts as outside the skin.
-    let inside: f64 = fit[8].parse().unwrap();
+    let inside: f64 = fit[10].parse().unwrap();
     let caption = page
         .split("<figcaption>")
         .find(|c| c.starts_with("The template's muscles retargeted into fat"))

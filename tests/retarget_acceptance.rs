@@ -74,6 +74,20 @@ fn repaired_retargets_fit_every_character() {
             "{name}: Metro mean {mean:.3}% max {max:.3}% (identity {identity:.3}%), muscles inside {inside:.2}% \
              ({mapped_inside:.2}% before the skin fit, largest move {largest_move:.3}%)"
         );
+        let whole = &f.whole_skin;
+        println!(
+            "{name}: whole skin Metro mean {:.3}% max {:.3}%, back {:.3}% / {:.3}%",
+            f.percent(whole.mapped_to_target.mean),
+            f.percent(whole.mapped_to_target.max),
+            f.percent(whole.target_to_mapped.mean),
+            f.percent(whole.target_to_mapped.max)
+        );
+        assert!(
+            whole.mapped_to_target.count > f.mapped_to_target.count
+                && whole.mapped_to_target.max >= f.mapped_to_target.max
+                && whole.target_to_mapped.max >= f.target_to_mapped.max,
+            "{name}: the whole skin's samples include the region's"
+        );
         assert!(mean <= 0.30, "{name}: mean {mean}% of the diagonal");
         assert!(max <= 2.5, "{name}: max {max}% of the diagonal");
         assert!(

@@ -14,7 +14,7 @@ pub use distance::{
     distances_to_surface, one_sided_distance, per_vertex_error, two_sided_distance, SampledSurface,
     TwoSidedDistance,
 };
-pub use inside::{inside_fraction, points_inside};
+pub use inside::{inside_fraction, points_inside, points_inside_skin};
 pub use sampling::{sample_points, sample_surface, samples_on_faces, SampleDensity, SurfaceSample};
 
 use crate::progress::Cancelled;

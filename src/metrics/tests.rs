@@ -236,6 +236,42 @@ fn template_muscles_lie_inside_the_template_skin() {
 }
 
 #[test]
+fn inside_tests_on_a_skin_answer_point_by_point_near_and_far_from_it() {
+    let triangles = sample_skin("template");
+    let skin =
+        crate::mesh::Mesh::from_triangles(&triangles.positions, &triangles.triangles).unwrap();
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("data/makehuman/template_muscles.obj");
+    let muscles = crate::io::obj::read_obj(&path).unwrap();
+    let step = if cfg!(debug_assertions) { 29 } else { 3 };
+    // Muscle vertices (inside), skin vertices pushed off the skin both ways by 1e-6 to 1e-2 of
+    // the diagonal (either side, in runs as a mesh's vertices come), points far out, a NaN.
+    let mut points: Vec<DVec3> = muscles.positions.iter().step_by(step).copied().collect();
+    let d = skin.diagonal();
+    for (i, &p) in triangles.positions.iter().enumerate().step_by(step) {
+        let offset = [1e-6, 1e-4, 1e-2][i % 3] * d;
+        let towards = DVec3::new((i as f64).sin(), (i as f64 * 0.7).cos(), 0.3).normalize();
+        points.push(p + towards * offset);
+        points.push(p - towards * offset);
+    }
+    points.extend([DVec3::splat(3.0 * d), DVec3::new(f64::NAN, 0.0, 0.0)]);
+    let expected = points_inside(&points, skin.bvh());
+    let on_threads = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| points_inside_skin(&points, &skin))
+    };
+    let found = on_threads(2);
+    assert_eq!(found, expected);
+    assert_eq!(on_threads(1), found);
+    let inside = found.iter().filter(|&&f| f).count();
+    assert!(inside > points.len() / 3 && inside < points.len() - 2);
+    assert!(!found[found.len() - 1] && !found[found.len() - 2]);
+}
+
+#[test]
 fn results_are_bit_identical_on_one_and_two_threads() {
     let skin = sample_skin("template");
     let fat = sample_skin("fat");

@@ -338,28 +338,35 @@ pub fn retarget_with_cages(
     });
     timings.skin_fit = started.elapsed().as_secs_f64();
     let started = Instant::now();
-    let template_region = body_region(template.rig, template.end_joints, template.skin.positions());
-    let target_region = body_region(target.rig, target.end_joints, target.skin.positions());
-    let fit = measure_fit(
-        template.skin,
-        &template_region,
-        &mapped,
-        target.skin,
-        &target_region,
-        &progress,
-    )?;
-    let mapped_flags = inside_flags(&mapped_embedded, target.skin);
-    let embedded_inside_mapped = has_embedded.then(|| share_of(&mapped_flags));
-    let embedded_inside = match &fitted {
-        Some((points, _)) => Some(share_of(&inside_flags_after_moves(
-            points,
-            &mapped_embedded,
-            &mapped_flags,
-            target.skin,
-        ))),
-        None => embedded_inside_mapped,
-    };
-    let embedded_inside_template = has_embedded.then(|| share_inside(embedded, template.skin));
+    // The fit and the inside shares are independent: side by side they keep both cores busy.
+    let (fit, inside) = rayon::join(
+        || {
+            let (template_region, target_region) = rayon::join(
+                || body_region(template.rig, template.end_joints, template.skin.positions()),
+                || body_region(target.rig, target.end_joints, target.skin.positions()),
+            );
+            let fit = measure_fit(
+                template.skin,
+                &template_region,
+                &mapped,
+                target.skin,
+                &target_region,
+                &progress,
+            );
+            fit.map(|fit| (fit, template_region))
+        },
+        || {
+            let fitted_points = fitted.as_ref().map(|(points, _)| points.as_slice());
+            inside_shares(
+                embedded,
+                &mapped_embedded,
+                fitted_points,
+                template.skin,
+                target.skin,
+            )
+        },
+    );
+    let (fit, template_region) = fit?;
     let (mapped_embedded, skin_fit) = match fitted {
         Some((points, report)) => (points, Some(report)),
         None => (mapped_embedded, None),
@@ -374,13 +381,59 @@ pub fn retarget_with_cages(
         mapped_embedded,
         fit,
         fit_region: template_region,
-        embedded_inside,
-        embedded_inside_mapped,
+        embedded_inside: inside.fitted,
+        embedded_inside_mapped: inside.mapped,
         skin_fit,
-        embedded_inside_template,
+        embedded_inside_template: inside.template,
         part_match: Vec::new(),
         timings,
     })
+}
+
+/// Shares of the embedded points inside the skins; all `None` without embedded points.
+struct InsideShares {
+    /// Inside the target skin as mapped.
+    mapped: Option<f64>,
+    /// Inside the target skin after the skin fit (as mapped without one).
+    fitted: Option<f64>,
+    /// Inside the template skin, before mapping.
+    template: Option<f64>,
+}
+
+/// The [`InsideShares`] of `embedded` (in the template), mapped into the target as
+/// `mapped_embedded` and, with a skin fit, moved to `fitted`.
+fn inside_shares(
+    embedded: &[DVec3],
+    mapped_embedded: &[DVec3],
+    fitted: Option<&[DVec3]>,
+    template: &Mesh,
+    target: &Mesh,
+) -> InsideShares {
+    if embedded.is_empty() {
+        return InsideShares {
+            mapped: None,
+            fitted: None,
+            template: None,
+        };
+    }
+    let (mapped_flags, in_template) = rayon::join(
+        || inside_flags(mapped_embedded, target),
+        || share_inside(embedded, template),
+    );
+    let mapped = share_of(&mapped_flags);
+    let fitted = fitted.map_or(mapped, |points| {
+        share_of(&inside_flags_after_moves(
+            points,
+            mapped_embedded,
+            &mapped_flags,
+            target,
+        ))
+    });
+    InsideShares {
+        mapped: Some(mapped),
+        fitted: Some(fitted),
+        template: Some(in_template),
+    }
 }
 
 /// Repairs a template's and a target's cages together so they keep corresponding vertex for

@@ -14,7 +14,6 @@ use cagecast::io::gltf::GltfCharacter;
 use cagecast::io::obj::{self, PolygonMesh};
 use cagecast::mvc::MvcError;
 use cagecast::progress::Progress;
-use cagecast::retarget::fit::region_distance;
 use cagecast::retarget::{retarget_mapped, skin_fit, Character, Retargeted};
 use cagecast::skeleton::CageSkeleton;
 use serde_json::json;
@@ -385,12 +384,10 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
                 .map_err(|e| e.to_string())?,
         ));
     }
-    let whole_skin = whole_skin_fit(template_skin, target_prepared.skin(), &result)?;
     let mut report = report_json(
         args,
         (&template_side.report, &target_side.report),
         &result,
-        &whole_skin,
         read_ms,
         elapsed_ms(started),
     );
@@ -430,15 +427,6 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
         );
     }
     print_summary(&result);
-    println!(
-        "fit (whole skin): mapped->target mean {:.3}% max {:.3}% of the diagonal",
-        whole_skin["mapped_to_target"]["mean_percent"]
-            .as_f64()
-            .unwrap_or(f64::NAN),
-        whole_skin["mapped_to_target"]["max_percent"]
-            .as_f64()
-            .unwrap_or(f64::NAN)
-    );
     println!("written to {}", args.output.display());
     Ok(())
 }
@@ -693,39 +681,19 @@ fn stats_json(stats: &cagecast::metrics::DistanceStats, diagonal: f64) -> serde_
 
 /// The Metro distances of the mapped template skin to the target and back over the whole skin
 /// (hands, feet and head included), beside the paper's region.
-fn whole_skin_fit(
-    template: &cagecast::mesh::Mesh,
-    target: &cagecast::mesh::Mesh,
-    r: &Retargeted,
-) -> Result<serde_json::Value, String> {
-    let (triangles, d) = (template.triangles(), r.fit.diagonal);
-    let mapped = cagecast::raycast::TriangleBvh::new(&r.mapped_skin, triangles)
-        .map_err(|e| e.to_string())?;
-    let everything = |n: usize| vec![true; n];
-    let measure = |points: &[glam::DVec3], faces: &[[u32; 3]], onto| {
-        region_distance(
-            points,
-            faces,
-            &everything(points.len()),
-            onto,
-            &Progress::none(),
-        )
-        .map_err(|e| e.to_string())
-    };
-    let mapped_to_target = measure(&r.mapped_skin, triangles, target.bvh())?;
-    let target_to_mapped = measure(target.positions(), target.triangles(), &mapped)?;
-    Ok(json!({
+fn whole_skin_json(r: &Retargeted) -> serde_json::Value {
+    let (whole, d) = (&r.fit.whole_skin, r.fit.diagonal);
+    json!({
         "region": "the whole skin",
-        "mapped_to_target": stats_json(&mapped_to_target, d),
-        "target_to_mapped": stats_json(&target_to_mapped, d),
-    }))
+        "mapped_to_target": stats_json(&whole.mapped_to_target, d),
+        "target_to_mapped": stats_json(&whole.target_to_mapped, d),
+    })
 }
 
 fn report_json(
     args: &RetargetArgs,
     (template, target): (&serde_json::Value, &serde_json::Value),
     r: &Retargeted,
-    whole_skin: &serde_json::Value,
     read_ms: f64,
     total_ms: f64,
 ) -> serde_json::Value {
@@ -751,7 +719,7 @@ fn report_json(
             "embedded_inside_target_mapped": r.embedded_inside_mapped,
             "embedded_inside_template": r.embedded_inside_template,
         },
-        "fit_whole_skin": whole_skin,
+        "fit_whole_skin": whole_skin_json(r),
         "skin_fit": r.skin_fit.map(|s| json!({ "radius": s.radius, "radius_fraction": s.radius / d, "moved_points": s.moved_points,
                                                 "largest_move": s.largest_move, "largest_move_percent": 100.0 * s.largest_move / d })),
         "repair": { "template": r.template_repair.map(|(rep, s)| crate::cage_command::repair_json(&rep, &s)),
@@ -777,6 +745,11 @@ fn print_summary(r: &Retargeted) {
         f.percent(f.mapped_to_target.max),
         f.percent(f.identity_to_target.mean),
         f.percent(f.identity_to_target.max)
+    );
+    println!(
+        "fit (whole skin): mapped->target mean {:.3}% max {:.3}% of the diagonal",
+        f.percent(f.whole_skin.mapped_to_target.mean),
+        f.percent(f.whole_skin.mapped_to_target.max)
     );
     if let (Some(inside), Some(mapped)) = (r.embedded_inside, r.embedded_inside_mapped) {
         match r.skin_fit {

@@ -194,15 +194,17 @@ pub fn cage_table(template: &Subject, template_cage: &Cage, runs: &[CharacterRun
 /// the colour range the heat maps share.
 pub fn fit_table(runs: &[CharacterRun]) -> Table {
     let mut table = Table::new(
-        "Fit of the mapped template skin (torso, arms, legs), % of the target's bounding-box diagonal",
+        "Fit of the mapped template skin (torso, arms, legs; whole skin), % of the target's bounding-box diagonal",
         &[
             "character",
             "cage v",
             "mean %",
             "max %",
-            "identity mean %",
-            "identity max %",
-            "truth mean %",
+            "whole mean %",
+            "whole max %",
+            "id mean %",
+            "id max %",
+            "truth %",
             "inside MVC %",
             "inside %",
         ],
@@ -217,6 +219,8 @@ pub fn fit_table(runs: &[CharacterRun]) -> Table {
             r.target_cage.positions.len().to_string(),
             percent(&f.mapped_to_target, |s| s.mean),
             percent(&f.mapped_to_target, |s| s.max),
+            percent(&f.whole_skin.mapped_to_target, |s| s.mean),
+            percent(&f.whole_skin.mapped_to_target, |s| s.max),
             percent(&f.identity_to_target, |s| s.mean),
             percent(&f.identity_to_target, |s| s.max),
             figure(f.ground_truth.map(|s| f.percent(s.mean)), 3),
@@ -224,9 +228,10 @@ pub fn fit_table(runs: &[CharacterRun]) -> Table {
             figure(r.embedded_inside.map(|share| 100.0 * share), 2),
         ]);
     }
-    table.note("mean %, max %: Metro distance (200k samples) from the mapped template skin to the target skin.");
-    table.note("identity: the same for the template skin left where it is, the baseline a mapping must beat.");
-    table.note("truth: mean distance from each mapped skin vertex to the same vertex of the target (the skins share topology).");
+    table.note("mean %, max %: Metro distance (200k samples) from the mapped template skin to the target skin, over torso, arms and legs (the paper's region).");
+    table.note("whole mean %, whole max %: the same over the whole skin, head, hands and feet included (the same samples).");
+    table.note("id mean %, id max %: the paper's region of the template skin left where it is, the baseline a mapping must beat.");
+    table.note("truth %: mean distance from each mapped skin vertex of the region to the same vertex of the target (the skins share topology).");
     table.note("inside MVC %: share of the muscle vertices mapped with mean value coordinates inside the target skin; inside %: the same after the skin fit (muscles near the skin moved with the mapped skin's miss, radius 2% of the diagonal).");
     if let Some((range, name)) = fit_colour_range(runs) {
         table.note(&format!(
@@ -282,6 +287,7 @@ pub fn time_table(runs: &[CharacterRun]) -> Table {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use cagecast::retarget::fit::WholeSkinFit;
 
     fn fit(diagonal: f64, max: f64) -> FitReport {
         let stats = DistanceStats {
@@ -295,6 +301,10 @@ mod tests {
             identity_to_target: DistanceStats::EMPTY,
             ground_truth: None,
             identity_ground_truth: None,
+            whole_skin: WholeSkinFit {
+                mapped_to_target: DistanceStats::EMPTY,
+                target_to_mapped: DistanceStats::EMPTY,
+            },
         }
     }
 
