@@ -1,8 +1,10 @@
 //! Retarget figures: binding 76,561 points (the template muscle pack's 61,864 vertices plus
 //! 14,697 jittered copies, the paper's muscle-model size) to the template's (8,4,2) cage,
 //! deforming them with the fat character's cage, the streaming map, and a whole retarget
-//! (both cages, skin + muscles mapped, fit measured), plus peak memory.
-//! Goals: bind <= 1.0 s, deform <= 20 ms, whole retarget <= 3 s on 2 cores.
+//! (both cages, skin + muscles mapped, fit measured), the inside test of the mapped muscles
+//! point by point and by surface-free balls, plus peak memory.
+//! Goals: bind <= 1.0 s, deform <= 20 ms, whole retarget <= 3 s on 2 cores, measure <= half
+//! of map.
 //! Run with `cargo bench --bench retarget`.
 
 #[path = "../tests/common/sample_data.rs"]
@@ -10,6 +12,7 @@ mod sample_data;
 
 use cagecast::cage::{build_cage_for_rig, CageOptions};
 use cagecast::io::obj::read_obj;
+use cagecast::metrics::{points_inside, points_inside_skin};
 use cagecast::mvc::{map_points, Binding};
 use cagecast::progress::Progress;
 use cagecast::retarget::{retarget, skin_fit, Character};
@@ -121,6 +124,19 @@ fn main() {
         1e3 * r.timings.map,
         1e3 * r.timings.skin_fit,
         1e3 * r.timings.measure
+    );
+    println!("measure / map:   {:8.2}", r.timings.measure / r.timings.map);
+    let started = Instant::now();
+    let one_by_one = points_inside(&r.mapped_embedded, fat_skin.bvh());
+    let one_by_one_ms = ms(started);
+    let started = Instant::now();
+    let by_balls = points_inside_skin(&r.mapped_embedded, &fat_skin);
+    println!(
+        "inside test:     {:8.1} ms by surface-free balls, {:.1} ms point by point ({} muscle vertices in the fat skin, {})",
+        ms(started),
+        one_by_one_ms,
+        r.mapped_embedded.len(),
+        if by_balls == one_by_one { "same answers" } else { "ANSWERS DIFFER" }
     );
     println!("peak memory:     {:8.1} MB (VmHWM)", peak_memory_mb());
 }
