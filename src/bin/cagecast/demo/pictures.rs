@@ -20,7 +20,7 @@ use crate::render::scenes::{
 use crate::render::{MeshRef, RenderError};
 use cagecast::cage::Cage;
 use cagecast::io::write_atomically;
-use cagecast::metrics::points_inside;
+use cagecast::retarget::fit::inside_flags;
 use glam::DVec3;
 use rayon::prelude::*;
 use std::path::Path;
@@ -145,7 +145,7 @@ pub fn cage_on_skin(subject: &Subject, cage: &Cage) -> Result<Image, String> {
 
 /// The points of `positions` outside `subject`'s skin, found as the tables' inside shares are.
 pub fn outside_skin(subject: &Subject, positions: &[DVec3]) -> Vec<DVec3> {
-    points_inside(positions, subject.skin.bvh())
+    inside_flags(positions, &subject.skin)
         .iter()
         .zip(positions)
         .filter(|(inside, _)| !**inside)
