@@ -15,6 +15,8 @@ use crate::skeleton::CageSkeleton;
 use glam::DVec3;
 use rayon::prelude::*;
 
+/// Steps towards the junction centre that a palm ring ray's origin outside the skin takes.
+const FLAT_RING_STEPS: usize = 8;
 /// Shift steps tried for a junction link's first cross-section, as fractions of its bone.
 const SHIFT_STEPS: [f64; 10] = [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45];
 /// How much nearer another limb's bone may be before a shifted section counts as off its limb.
@@ -442,7 +444,8 @@ impl<'a> Builder<'a> {
         let last = sections.len() - 1;
         let b = &chain.boundaries;
         let p = |i: usize| self.skeleton.position(nodes[i]);
-        if turns_away(start_centre, p(0), p(b[1])) {
+        let from_a_palm = self.skeleton.is_palm(self.hubs[chain.hub].primary());
+        if from_a_palm || turns_away(start_centre, p(0), p(b[1])) {
             let start = (sections[0].centre, sections[first_span].centre);
             let t = self.free_shift(&sections[0], start.1 - start.0, &own);
             respace(
@@ -669,8 +672,9 @@ impl<'a> Builder<'a> {
             back_counter_clockwise.push(spoke(half_angle, false));
         }
         let back: Vec<Spoke> = back_counter_clockwise.into_iter().rev().collect();
-        self.build_hub_side(&frame, &front, frame.normal, &allowed, source)?;
-        self.build_hub_side(&frame, &back, -frame.normal, &allowed, source)?;
+        let palm = self.skeleton.is_palm(source);
+        self.build_hub_side(&frame, &front, frame.normal, &allowed, source, palm)?;
+        self.build_hub_side(&frame, &back, -frame.normal, &allowed, source, palm)?;
         Ok(())
     }
 
@@ -687,7 +691,34 @@ impl<'a> Builder<'a> {
         normal: DVec3,
         allowed: &[bool],
         source: usize,
+        palm: bool,
     ) -> Result<(), CageError> {
+        let rays = if palm {
+            self.flat_side_rays(frame, boundary, normal, allowed, source)
+        } else {
+            self.fanned_side_rays(frame, boundary, normal, allowed, source)
+        };
+        let mut ids = self.cast_all(&rays)?;
+        let centre = ids.pop().unwrap_or_default();
+        let inner: Vec<Vec<u32>> = ids
+            .chunks(boundary.len().max(1))
+            .map(<[u32]>::to_vec)
+            .collect();
+        let boundary: Vec<u32> = boundary.iter().map(|s| s.id).collect();
+        faces::disk(&mut self.triangles, &boundary, &inner, centre);
+        Ok(())
+    }
+
+    /// The ring and centre rays of a junction side, fanned from the junction centre: see
+    /// [`Builder::build_hub_side`].
+    fn fanned_side_rays<'r>(
+        &self,
+        frame: &HubFrame,
+        boundary: &[Spoke],
+        normal: DVec3,
+        allowed: &'r [bool],
+        source: usize,
+    ) -> Vec<Ray<'r>> {
         let d_r = self.options.rings;
         let normal = self.fan_axis(frame, boundary, normal);
         let loop_directions: Vec<(DVec3, DVec3)> = boundary
@@ -719,15 +750,57 @@ impl<'a> Builder<'a> {
             source,
             part: VertexPart::JunctionCentre,
         });
-        let mut ids = self.cast_all(&rays)?;
-        let centre = ids.pop().unwrap_or_default();
-        let inner: Vec<Vec<u32>> = ids
-            .chunks(boundary.len().max(1))
-            .map(<[u32]>::to_vec)
-            .collect();
-        let boundary: Vec<u32> = boundary.iter().map(|s| s.id).collect();
-        faces::disk(&mut self.triangles, &boundary, &inner, centre);
-        Ok(())
+        rays
+    }
+
+    /// The ring and centre rays of a side of a palm's junction, cast straight along the side's
+    /// normal from points of the junction plane: ring `k` from the loop projected onto the plane
+    /// and shrunk towards the centre by `k / d_r`. A hand is flat, so its back (and its palm) is
+    /// a height field over that plane and the rings land nested as they are in the plane, where
+    /// rays fanned from one centre would cross between the fingers running side by side. A
+    /// point of the plane outside the skin (beside a finger, past a tilted wrist) moves on
+    /// towards the centre in [`FLAT_RING_STEPS`] steps until it is inside.
+    fn flat_side_rays<'r>(
+        &self,
+        frame: &HubFrame,
+        boundary: &[Spoke],
+        normal: DVec3,
+        allowed: &'r [bool],
+        source: usize,
+    ) -> Vec<Ray<'r>> {
+        let d_r = self.options.rings;
+        let in_plane = |q: DVec3| q - normal * (q - frame.centre).dot(normal);
+        let mut rays = Vec::with_capacity((d_r as usize - 1) * boundary.len() + 1);
+        for level in 1..d_r {
+            let t = level as f64 / d_r as f64;
+            rays.extend(boundary.iter().map(|s| {
+                let from = in_plane(self.positions[s.id as usize]);
+                let origin = (0..=FLAT_RING_STEPS)
+                    .map(|k| {
+                        let to_centre = k as f64 / FLAT_RING_STEPS as f64;
+                        from.lerp(frame.centre, t + (1.0 - t) * to_centre)
+                    })
+                    .find(|&o| self.bvh.contains(o))
+                    .unwrap_or(frame.centre);
+                Ray {
+                    origin,
+                    direction: normal,
+                    across: frame.reference,
+                    allowed,
+                    source,
+                    part: VertexPart::JunctionRing,
+                }
+            }));
+        }
+        rays.push(Ray {
+            origin: frame.centre,
+            direction: normal,
+            across: frame.reference,
+            allowed,
+            source,
+            part: VertexPart::JunctionCentre,
+        });
+        rays
     }
 }
 

@@ -5,7 +5,15 @@
 //! - the chain from the rig root down to the first branching joint is dropped unless the
 //!   root is itself an end joint (a floor-level `root` joint above the pelvis carries no cage);
 //! - coincident joints (zero-length bones, as in rigs with a separate hip joint at the pelvis
-//!   centre) are merged into one node.
+//!   centre) are merged into one node;
+//! - a joint below the cage root with at least [`PALM_MIN_CHILDREN`] child bones (a hand with
+//!   its fingers and thumb, as whole-body end joints give) gets a **palm**: a node of its own
+//!   at the centroid of those children, between the joint and them, so the joint itself (the
+//!   wrist) is a plain linear node and the children branch from the palm. Without it the hand
+//!   is a junction at the wrist whose links run side by side through the flat palm (their
+//!   tubes would share its space) and whose forearm link reaches back to the elbow. A palm
+//!   node stands for no rig joint of its own: [`CageSkeleton::joint`] gives the wrist's,
+//!   [`CageSkeleton::merged_joints`] none, and its name is the wrist's with ` palm` added.
 //!
 //! Nodes are numbered in depth-first order from the cage root, children in rig joint order,
 //! so two rigs with the same structure give the same numbering. A node of degree 1 is an
@@ -16,6 +24,9 @@ use glam::DVec3;
 
 /// Bones shorter than this fraction of the rig's bounding-box diagonal are zero-length.
 const COINCIDENT_RELATIVE_DISTANCE: f64 = 1e-6;
+
+/// Child bones (on the paths) from which a joint below the cage root gets a palm node.
+pub const PALM_MIN_CHILDREN: usize = 4;
 
 /// The most bones a junction of the cage skeleton may join.
 pub const MAX_LINKS: usize = 64;
@@ -85,9 +96,13 @@ impl CageSkeleton {
         self.positions[node]
     }
 
-    /// The rig joint a node stands for (the first of the coincident joints merged into it).
+    /// The rig joint a node stands for (the first of the coincident joints merged into it; for
+    /// a palm node, its wrist's).
     pub fn joint(&self, node: usize) -> usize {
-        self.joints[node][0]
+        match self.joints[node].first() {
+            Some(&joint) => joint,
+            None => self.parents[node].map_or(0, |p| self.joint(p)),
+        }
     }
 
     /// The rig name of the joint a node stands for.
@@ -95,7 +110,12 @@ impl CageSkeleton {
         &self.names[node]
     }
 
-    /// All rig joints merged into a node.
+    /// Whether a node is a palm (see the module documentation).
+    pub fn is_palm(&self, node: usize) -> bool {
+        self.joints[node].is_empty()
+    }
+
+    /// All rig joints merged into a node (none for a palm node).
     pub fn merged_joints(&self, node: usize) -> &[usize] {
         &self.joints[node]
     }
@@ -174,9 +194,30 @@ impl CageSkeleton {
     ) {
         let mut stack = vec![(root, None)];
         while let Some((joint, parent)) = stack.pop() {
-            let node = self.add_joint(skeleton, joint, parent, tolerance);
-            stack.extend(rig_children[joint].iter().rev().map(|&c| (c, Some(node))));
+            let mut node = self.add_joint(skeleton, joint, parent, tolerance);
+            let children = &rig_children[joint];
+            if parent.is_some() && children.len() >= PALM_MIN_CHILDREN {
+                node = self.add_palm(skeleton, node, children);
+            }
+            stack.extend(children.iter().rev().map(|&c| (c, Some(node))));
         }
+    }
+
+    /// Adds the palm node of `wrist` at the centroid of its child joints `children`.
+    fn add_palm(&mut self, skeleton: &Skeleton, wrist: usize, children: &[usize]) -> usize {
+        let centroid = children
+            .iter()
+            .map(|&c| skeleton.position(c))
+            .sum::<DVec3>()
+            / children.len() as f64;
+        let node = self.positions.len();
+        self.joints.push(Vec::new());
+        self.names.push(format!("{} palm", self.names[wrist]));
+        self.positions.push(centroid);
+        self.parents.push(Some(wrist));
+        self.children.push(Vec::new());
+        self.children[wrist].push(node);
+        node
     }
 
     /// Adds one rig joint under cage node `parent`, merged into it when they coincide.
