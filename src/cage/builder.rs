@@ -754,8 +754,10 @@ impl<'a> Builder<'a> {
     }
 
     /// The ring and centre rays of a side of a palm's junction, cast straight along the side's
-    /// normal from points of the junction plane: ring `k` from the loop projected onto the plane
-    /// and shrunk towards the centre by `k / d_r`. A hand is flat, so its back (and its palm) is
+    /// normal from points of the junction plane: ring `k` (1 ..= d_r - 1) from the loop
+    /// projected onto the plane and shrunk towards the centre by `1/2 + (k - 1) / (2 (d_r - 1))`,
+    /// all at least halfway in: the loop runs over the fingers' first sections, beyond the webs,
+    /// and the plane nearer to it lies between the fingers, outside the skin. A hand is flat, so its back (and its palm) is
     /// a height field over that plane and the rings land nested as they are in the plane, where
     /// rays fanned from one centre would cross between the fingers running side by side. A
     /// point of the plane outside the skin (beside a finger, past a tilted wrist) moves on
@@ -772,7 +774,7 @@ impl<'a> Builder<'a> {
         let in_plane = |q: DVec3| q - normal * (q - frame.centre).dot(normal);
         let mut rays = Vec::with_capacity((d_r as usize - 1) * boundary.len() + 1);
         for level in 1..d_r {
-            let t = level as f64 / d_r as f64;
+            let t = 0.5 + 0.5 * (level - 1) as f64 / (d_r - 1) as f64;
             rays.extend(boundary.iter().map(|s| {
                 let from = in_plane(self.positions[s.id as usize]);
                 let origin = (0..=FLAT_RING_STEPS)
