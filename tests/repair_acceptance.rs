@@ -1,8 +1,11 @@
 //! Acceptance of the cage repair on the bundled characters at (8,8,4) and (12,12,6): after
 //! the repair no sphere fold and no 3D intersecting face pair is left, the cage is still a
 //! closed genus-0 2-manifold with every vertex on the skin, and its faces are the faces it was
-//! built with (which `cage_acceptance` checks are the same for every character). Heavy: run
-//! with `cargo test --release`.
+//! built with (which `cage_acceptance` checks are the same for every character). Whole-body
+//! cages (fingers, toes, head) at (8,4,2) and (8,8,4) are closed genus-0 cages on the skin with
+//! the same faces on every character, and the template's at (8,4,2) repairs to no intersecting
+//! pair (the other characters' take minutes each: `cargo bench --bench repair -- whole-body`).
+//! Heavy: run with `cargo test --release`.
 
 #[path = "common/sample_data.rs"]
 mod sample_data;
@@ -11,6 +14,7 @@ use cagecast::cage::{build_cage_for_rig, CageOptions};
 use cagecast::mesh::Topology;
 use cagecast::progress::Progress;
 use cagecast::repair::{folded_faces, intersect, repair_cage, RepairOptions};
+use cagecast::skeleton::whole_body_end_joints;
 use cagecast::sphere::SphereMap;
 use sample_data::{character, CHARACTERS, END_JOINTS};
 
@@ -76,4 +80,73 @@ fn every_sample_cage_is_repaired_to_no_fold_and_no_intersection() {
             );
         }
     }
+}
+
+/// The whole-body cage of `name` (`whole_body_end_joints`: last finger joints, toes, head).
+fn whole_body_cage(
+    name: &str,
+    density: (u32, u32, u32),
+) -> (cagecast::mesh::Mesh, cagecast::cage::Cage) {
+    let (skin, rig) = character(name).unwrap();
+    let ends = whole_body_end_joints(&rig, &rig.find_all(&END_JOINTS).unwrap());
+    let (_, cage) = build_cage_for_rig(
+        &skin,
+        &rig,
+        &ends,
+        &CageOptions::with_density(density.0, density.1, density.2),
+        Progress::none(),
+    )
+    .unwrap();
+    (skin, cage)
+}
+
+#[test]
+fn whole_body_cages_are_closed_genus_0_on_the_skin_with_the_same_faces_on_every_character() {
+    for density in [(8, 4, 2), (8, 8, 4)] {
+        let mut faces: Option<Vec<[u32; 3]>> = None;
+        for name in CHARACTERS {
+            let (skin, cage) = whole_body_cage(name, density);
+            let topology =
+                Topology::of_closed_surface(cage.positions.len(), &cage.triangles).unwrap();
+            assert_eq!(topology.euler_characteristic(), 2, "{name} {density:?}");
+            let tolerance = 1e-9 * skin.diagonal();
+            assert!(
+                cage.positions
+                    .iter()
+                    .all(|&p| skin.bvh().closest_point(p).unwrap().distance <= tolerance),
+                "{name} {density:?}: off the skin"
+            );
+            match &faces {
+                Some(first) => assert_eq!(&cage.triangles, first, "{name} {density:?}"),
+                None => faces = Some(cage.triangles.clone()),
+            }
+        }
+    }
+}
+
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "minutes in a debug build; run with cargo test --release"
+)]
+fn the_whole_body_template_cage_is_repaired_to_no_intersection() {
+    let (skin, cage) = whole_body_cage("template", (8, 4, 2));
+    let sphere = SphereMap::new(skin.positions(), skin.triangles(), Progress::none()).unwrap();
+    let options = RepairOptions::default();
+    let (fixed, report) = repair_cage(&skin, &sphere, &cage, &options, Progress::none()).unwrap();
+    println!(
+        "template whole body (8, 4, 2): pairs {} -> {}, {:.2} s",
+        report.before.intersecting_pairs, report.after.intersecting_pairs, report.seconds
+    );
+    assert!(report.is_complete());
+    assert_eq!(
+        intersect::intersecting_pairs(&fixed.positions, &fixed.triangles),
+        Vec::<[u32; 2]>::new()
+    );
+    assert_eq!(fixed.triangles, cage.triangles);
+    let tolerance = 1e-9 * skin.diagonal();
+    assert!(fixed
+        .positions
+        .iter()
+        .all(|&p| skin.bvh().closest_point(p).unwrap().distance <= tolerance));
 }

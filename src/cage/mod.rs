@@ -21,6 +21,12 @@
 //!   that turns away from the junction slides along its bone (up to 45% of it) until all its
 //!   rays land on the link's own limb, which puts the thigh's first section below the crotch
 //!   and the arm's below the armpit;
+//! - **palms** (a hand with its fingers, [`crate::skeleton::CageSkeleton`]'s palm nodes): the
+//!   junction at the knuckles, of the wrist, the thumb and the fingers. Every finger's first
+//!   section slides past the web (as a limb's does), and the rings of each side are cast along
+//!   the junction normal from points of the junction plane (the loop projected onto it and
+//!   shrunk towards the centre), not fanned from the centre: the fingers leave side by side,
+//!   and fanned rings would cross between them;
 //! - **caps** at end joints: a ring of `d_c` rays tilted 45 degrees from the end cross-section
 //!   towards the last bone's direction, and a tip ray along it.
 //!
