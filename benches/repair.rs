@@ -2,7 +2,9 @@
 //! then whole-body cages (`whole_body_end_joints`: fingers, toes, head) at (8,4,2) and (8,8,4):
 //! spherical parameterization time, repair time, folds and 3D intersecting face pairs (contact
 //! included) before and after. Goals: repair <= 1 s (paper's end joints), <= 2 s (whole body),
-//! 0 pairs after. Run with `cargo bench --bench repair` (`-- whole-body` for those cages only).
+//! 0 pairs after. The whole-body cages are repaired until no faces meet (`stop_when_solid`):
+//! their sphere folds are left, and chasing those too takes minutes per character. Run with
+//! `cargo bench --bench repair` (`-- whole-body` for those cages only).
 
 #[path = "../tests/common/sample_data.rs"]
 mod sample_data;
@@ -32,7 +34,7 @@ fn main() {
             continue;
         }
         let which = if whole_body {
-            "whole body"
+            "whole body, stopped once no faces meet"
         } else {
             "paper's end joints"
         };
@@ -57,14 +59,12 @@ fn main() {
             let sphere = SphereMap::new(skin.positions(), skin.triangles(), Progress::none())
                 .expect("sphere");
             let sphere_s = started.elapsed().as_secs_f64();
-            let (_, r) = repair_cage(
-                &skin,
-                &sphere,
-                &cage,
-                &RepairOptions::default(),
-                Progress::none(),
-            )
-            .expect("repair");
+            let options = RepairOptions {
+                stop_when_solid: whole_body,
+                ..RepairOptions::default()
+            };
+            let (_, r) =
+                repair_cage(&skin, &sphere, &cage, &options, Progress::none()).expect("repair");
             println!(
                 "{name:<12} {sphere_s:>9.3} {:>9.3} {:>7} -> {:<5} {:>7} -> {:<5} {:>7} {:>9}",
                 r.seconds,

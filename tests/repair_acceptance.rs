@@ -3,8 +3,8 @@
 //! closed genus-0 2-manifold with every vertex on the skin, and its faces are the faces it was
 //! built with (which `cage_acceptance` checks are the same for every character). Whole-body
 //! cages (fingers, toes, head) at (8,4,2) and (8,8,4) are closed genus-0 cages on the skin with
-//! the same faces on every character, and the template's at (8,4,2) repairs to no intersecting
-//! pair (the other characters' take minutes each: `cargo bench --bench repair -- whole-body`).
+//! the same faces on every character, and repair to no intersecting pair when the search stops
+//! once no faces meet (sphere folds are then left; see the test).
 //! Heavy: run with `cargo test --release`.
 
 #[path = "common/sample_data.rs"]
@@ -124,29 +124,50 @@ fn whole_body_cages_are_closed_genus_0_on_the_skin_with_the_same_faces_on_every_
     }
 }
 
+/// Whole-body cages repaired until no two faces meet (`stop_when_solid`): sphere folds are
+/// left (the faces' patches on the skin overlap where they do not in 3D); searching on until
+/// they are gone takes minutes per character and still leaves one or two.
 #[test]
 #[cfg_attr(
     debug_assertions,
     ignore = "minutes in a debug build; run with cargo test --release"
 )]
-fn the_whole_body_template_cage_is_repaired_to_no_intersection() {
-    let (skin, cage) = whole_body_cage("template", (8, 4, 2));
-    let sphere = SphereMap::new(skin.positions(), skin.triangles(), Progress::none()).unwrap();
-    let options = RepairOptions::default();
-    let (fixed, report) = repair_cage(&skin, &sphere, &cage, &options, Progress::none()).unwrap();
-    println!(
-        "template whole body (8, 4, 2): pairs {} -> {}, {:.2} s",
-        report.before.intersecting_pairs, report.after.intersecting_pairs, report.seconds
-    );
-    assert!(report.is_complete());
-    assert_eq!(
-        intersect::intersecting_pairs(&fixed.positions, &fixed.triangles),
-        Vec::<[u32; 2]>::new()
-    );
-    assert_eq!(fixed.triangles, cage.triangles);
-    let tolerance = 1e-9 * skin.diagonal();
-    assert!(fixed
-        .positions
-        .iter()
-        .all(|&p| skin.bvh().closest_point(p).unwrap().distance <= tolerance));
+fn whole_body_cages_are_repaired_to_no_intersection_on_every_character() {
+    let options = RepairOptions {
+        stop_when_solid: true,
+        ..RepairOptions::default()
+    };
+    for name in CHARACTERS {
+        let (skin, _) = character(name).unwrap();
+        let sphere = SphereMap::new(skin.positions(), skin.triangles(), Progress::none()).unwrap();
+        for density in [(8, 4, 2), (8, 8, 4)] {
+            let (skin, cage) = whole_body_cage(name, density);
+            let (fixed, report) =
+                repair_cage(&skin, &sphere, &cage, &options, Progress::none()).unwrap();
+            println!(
+                "{name} whole body {density:?}: pairs {} -> {}, folds {} -> {}, {:.2} s",
+                report.before.intersecting_pairs,
+                report.after.intersecting_pairs,
+                report.before.sphere_folds,
+                report.after.sphere_folds,
+                report.seconds
+            );
+            assert!(report.is_complete(), "{name} {density:?}");
+            assert_eq!(
+                intersect::intersecting_pairs(&fixed.positions, &fixed.triangles),
+                Vec::<[u32; 2]>::new(),
+                "{name} {density:?}: pairs left"
+            );
+            assert_eq!(report.after.degenerate_faces, 0, "{name} {density:?}");
+            assert_eq!(fixed.triangles, cage.triangles, "{name} {density:?}");
+            let tolerance = 1e-9 * skin.diagonal();
+            assert!(
+                fixed
+                    .positions
+                    .iter()
+                    .all(|&p| skin.bvh().closest_point(p).unwrap().distance <= tolerance),
+                "{name} {density:?}: off the skin"
+            );
+        }
+    }
 }
