@@ -336,6 +336,12 @@ impl<'a> Builder<'a> {
         self.shift_junction_sections(chain, &mut sections, self.hub_centre(h), end_centre);
         let sources: Vec<usize> = chain.boundaries.iter().map(|&i| nodes[i]).collect();
         self.assign_nearest_sources(&sources, &mut sections);
+        if let ChainEnd::Hub { hub, .. } = end {
+            if self.skeleton.is_palm(self.hubs[hub].primary()) {
+                let palm = HubFrame::new(self.skeleton, &self.hubs[hub], self.hub_centre(hub));
+                twist_towards(&mut sections, palm.normal);
+            }
+        }
         let rings = self.cast_sections(&sections)?;
         for pair in rings.windows(2) {
             faces::strip(&mut self.triangles, &pair[0], &pair[1]);
@@ -762,6 +768,23 @@ impl<'a> Builder<'a> {
     /// rays fanned from one centre would cross between the fingers running side by side. A
     /// point of the plane outside the skin (beside a finger, past a tilted wrist) moves on
     /// towards the centre in [`FLAT_RING_STEPS`] steps until it is inside.
+    /// Where a loop vertex of a palm junction side sits in the junction plane: a vertex of a
+    /// link's ring keeps only its offset across the link (in the plane, perpendicular to the
+    /// direction from the centre to its section's centre), so each ring half lies on one
+    /// segment across its finger and the loop stays simple however the fingers curl; a
+    /// half-angle vertex is projected as it is.
+    fn flat_loop_point(&self, frame: &HubFrame, spoke: &Spoke, normal: DVec3) -> DVec3 {
+        let in_plane = |q: DVec3| q - normal * (q - frame.centre).dot(normal);
+        let vertex = self.positions[spoke.id as usize];
+        let section = in_plane(spoke.origin);
+        let radial = section - frame.centre;
+        if radial.length() <= 1e-12 * (1.0 + vertex.distance(frame.centre)) {
+            return in_plane(vertex);
+        }
+        let across = normal.cross(radial).normalize();
+        section + across * (vertex - spoke.origin).dot(across)
+    }
+
     fn flat_side_rays<'r>(
         &self,
         frame: &HubFrame,
@@ -771,12 +794,11 @@ impl<'a> Builder<'a> {
         source: usize,
     ) -> Vec<Ray<'r>> {
         let d_r = self.options.rings;
-        let in_plane = |q: DVec3| q - normal * (q - frame.centre).dot(normal);
         let mut rays = Vec::with_capacity((d_r as usize - 1) * boundary.len() + 1);
         for level in 1..d_r {
             let t = 0.5 + 0.5 * (level - 1) as f64 / (d_r - 1) as f64;
             rays.extend(boundary.iter().map(|s| {
-                let from = in_plane(self.positions[s.id as usize]);
+                let from = self.flat_loop_point(frame, s, normal);
                 let origin = (0..=FLAT_RING_STEPS)
                     .map(|k| {
                         let to_centre = k as f64 / FLAT_RING_STEPS as f64;
@@ -893,6 +915,37 @@ fn turns_away(centre: DVec3, ring: DVec3, next: DVec3) -> bool {
     let link = (ring - centre).normalize_or_zero();
     let bone = (next - ring).normalize_or_zero();
     link.dot(bone) < super::hub::ABSORB_TURN_DEGREES.to_radians().cos()
+}
+
+/// Turns the sections' frames about their axes, by nothing at the first and more towards the
+/// last, until the last one's `w` is parallel to `normal` (either way): the ring of a forearm
+/// then splits at the palm junction's plane into its back-of-hand and palm halves, as a ring
+/// must at any junction, though its frame came along the arm from the chest's plane.
+fn twist_towards(sections: &mut [Section], normal: DVec3) {
+    let Some(last) = sections.last().map(|s| s.frame) else {
+        return;
+    };
+    let target = normal - last.axis * normal.dot(last.axis);
+    if target.length() <= 1e-12 {
+        return;
+    }
+    let target = target * target.dot(last.w).signum();
+    let angle = last
+        .axis
+        .cross(last.w)
+        .dot(target)
+        .atan2(last.w.dot(target));
+    let steps = (sections.len() - 1).max(1) as f64;
+    for (i, section) in sections.iter_mut().enumerate() {
+        let (sin, cos) = (angle * i as f64 / steps).sin_cos();
+        let f = section.frame;
+        let w = f.w * cos + f.axis.cross(f.w) * sin;
+        section.frame = Frame {
+            axis: f.axis,
+            u: w.cross(f.axis),
+            w,
+        };
+    }
 }
 
 /// Moves the first section to `from` and spreads the following ones evenly up to `to`.
