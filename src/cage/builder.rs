@@ -759,15 +759,6 @@ impl<'a> Builder<'a> {
         rays
     }
 
-    /// The ring and centre rays of a side of a palm's junction, cast straight along the side's
-    /// normal from points of the junction plane: ring `k` (1 ..= d_r - 1) from the loop
-    /// projected onto the plane and shrunk towards the centre by `1/2 + (k - 1) / (2 (d_r - 1))`,
-    /// all at least halfway in: the loop runs over the fingers' first sections, beyond the webs,
-    /// and the plane nearer to it lies between the fingers, outside the skin. A hand is flat, so its back (and its palm) is
-    /// a height field over that plane and the rings land nested as they are in the plane, where
-    /// rays fanned from one centre would cross between the fingers running side by side. A
-    /// point of the plane outside the skin (beside a finger, past a tilted wrist) moves on
-    /// towards the centre in [`FLAT_RING_STEPS`] steps until it is inside.
     /// Where a loop vertex of a palm junction side sits in the junction plane: a vertex of a
     /// link's ring keeps only its offset across the link (in the plane, perpendicular to the
     /// direction from the centre to its section's centre), so each ring half lies on one
@@ -785,6 +776,16 @@ impl<'a> Builder<'a> {
         section + across * (vertex - spoke.origin).dot(across)
     }
 
+    /// The ring and centre rays of a side of a palm's junction, cast straight along the side's
+    /// normal from points of the junction plane: ring `k` (1 ..= d_r - 1) from the loop placed
+    /// in the plane ([`Builder::flat_loop_point`]) and shrunk towards the centre by
+    /// `1/2 + (k - 1) / (2 (d_r - 1))`, all at least halfway in: the loop runs over the
+    /// fingers' first sections, beyond the webs, and the plane nearer to it lies between the
+    /// fingers, outside the skin. A hand is flat, so its back is a height field over that plane
+    /// and the rings land nested as they are in the plane, where rays fanned from one centre
+    /// would cross between the fingers running side by side. A point of the plane outside the
+    /// skin (beside a finger, past a tilted wrist) moves on towards the centre in
+    /// [`FLAT_RING_STEPS`] steps until it is inside.
     fn flat_side_rays<'r>(
         &self,
         frame: &HubFrame,
