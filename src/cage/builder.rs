@@ -15,6 +15,8 @@ use crate::skeleton::CageSkeleton;
 use glam::DVec3;
 use rayon::prelude::*;
 
+/// Steps towards the junction centre that a palm ring ray's origin outside the skin takes.
+const FLAT_RING_STEPS: usize = 8;
 /// Shift steps tried for a junction link's first cross-section, as fractions of its bone.
 const SHIFT_STEPS: [f64; 10] = [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45];
 /// How much nearer another limb's bone may be before a shifted section counts as off its limb.
@@ -334,6 +336,12 @@ impl<'a> Builder<'a> {
         self.shift_junction_sections(chain, &mut sections, self.hub_centre(h), end_centre);
         let sources: Vec<usize> = chain.boundaries.iter().map(|&i| nodes[i]).collect();
         self.assign_nearest_sources(&sources, &mut sections);
+        if let ChainEnd::Hub { hub, .. } = end {
+            if self.skeleton.is_palm(self.hubs[hub].primary()) {
+                let palm = HubFrame::new(self.skeleton, &self.hubs[hub], self.hub_centre(hub));
+                twist_towards(&mut sections, palm.normal);
+            }
+        }
         let rings = self.cast_sections(&sections)?;
         for pair in rings.windows(2) {
             faces::strip(&mut self.triangles, &pair[0], &pair[1]);
@@ -442,7 +450,8 @@ impl<'a> Builder<'a> {
         let last = sections.len() - 1;
         let b = &chain.boundaries;
         let p = |i: usize| self.skeleton.position(nodes[i]);
-        if turns_away(start_centre, p(0), p(b[1])) {
+        let from_a_palm = self.skeleton.is_palm(self.hubs[chain.hub].primary());
+        if from_a_palm || turns_away(start_centre, p(0), p(b[1])) {
             let start = (sections[0].centre, sections[first_span].centre);
             let t = self.free_shift(&sections[0], start.1 - start.0, &own);
             respace(
@@ -669,8 +678,9 @@ impl<'a> Builder<'a> {
             back_counter_clockwise.push(spoke(half_angle, false));
         }
         let back: Vec<Spoke> = back_counter_clockwise.into_iter().rev().collect();
-        self.build_hub_side(&frame, &front, frame.normal, &allowed, source)?;
-        self.build_hub_side(&frame, &back, -frame.normal, &allowed, source)?;
+        let palm = self.skeleton.is_palm(source);
+        self.build_hub_side(&frame, &front, frame.normal, &allowed, source, palm)?;
+        self.build_hub_side(&frame, &back, -frame.normal, &allowed, source, palm)?;
         Ok(())
     }
 
@@ -687,7 +697,34 @@ impl<'a> Builder<'a> {
         normal: DVec3,
         allowed: &[bool],
         source: usize,
+        palm: bool,
     ) -> Result<(), CageError> {
+        let rays = if palm {
+            self.flat_side_rays(frame, boundary, normal, allowed, source)
+        } else {
+            self.fanned_side_rays(frame, boundary, normal, allowed, source)
+        };
+        let mut ids = self.cast_all(&rays)?;
+        let centre = ids.pop().unwrap_or_default();
+        let inner: Vec<Vec<u32>> = ids
+            .chunks(boundary.len().max(1))
+            .map(<[u32]>::to_vec)
+            .collect();
+        let boundary: Vec<u32> = boundary.iter().map(|s| s.id).collect();
+        faces::disk(&mut self.triangles, &boundary, &inner, centre);
+        Ok(())
+    }
+
+    /// The ring and centre rays of a junction side, fanned from the junction centre: see
+    /// [`Builder::build_hub_side`].
+    fn fanned_side_rays<'r>(
+        &self,
+        frame: &HubFrame,
+        boundary: &[Spoke],
+        normal: DVec3,
+        allowed: &'r [bool],
+        source: usize,
+    ) -> Vec<Ray<'r>> {
         let d_r = self.options.rings;
         let normal = self.fan_axis(frame, boundary, normal);
         let loop_directions: Vec<(DVec3, DVec3)> = boundary
@@ -719,15 +756,76 @@ impl<'a> Builder<'a> {
             source,
             part: VertexPart::JunctionCentre,
         });
-        let mut ids = self.cast_all(&rays)?;
-        let centre = ids.pop().unwrap_or_default();
-        let inner: Vec<Vec<u32>> = ids
-            .chunks(boundary.len().max(1))
-            .map(<[u32]>::to_vec)
-            .collect();
-        let boundary: Vec<u32> = boundary.iter().map(|s| s.id).collect();
-        faces::disk(&mut self.triangles, &boundary, &inner, centre);
-        Ok(())
+        rays
+    }
+
+    /// Where a loop vertex of a palm junction side sits in the junction plane: a vertex of a
+    /// link's ring keeps only its offset across the link (in the plane, perpendicular to the
+    /// direction from the centre to its section's centre), so each ring half lies on one
+    /// segment across its finger and the loop stays simple however the fingers curl; a
+    /// half-angle vertex is projected as it is.
+    fn flat_loop_point(&self, frame: &HubFrame, spoke: &Spoke, normal: DVec3) -> DVec3 {
+        let in_plane = |q: DVec3| q - normal * (q - frame.centre).dot(normal);
+        let vertex = self.positions[spoke.id as usize];
+        let section = in_plane(spoke.origin);
+        let radial = section - frame.centre;
+        if radial.length() <= 1e-12 * (1.0 + vertex.distance(frame.centre)) {
+            return in_plane(vertex);
+        }
+        let across = normal.cross(radial).normalize();
+        section + across * (vertex - spoke.origin).dot(across)
+    }
+
+    /// The ring and centre rays of a side of a palm's junction, cast straight along the side's
+    /// normal from points of the junction plane: ring `k` (1 ..= d_r - 1) from the loop placed
+    /// in the plane ([`Builder::flat_loop_point`]) and shrunk towards the centre by
+    /// `1/2 + (k - 1) / (2 (d_r - 1))`, all at least halfway in: the loop runs over the
+    /// fingers' first sections, beyond the webs, and the plane nearer to it lies between the
+    /// fingers, outside the skin. A hand is flat, so its back is a height field over that plane
+    /// and the rings land nested as they are in the plane, where rays fanned from one centre
+    /// would cross between the fingers running side by side. A point of the plane outside the
+    /// skin (beside a finger, past a tilted wrist) moves on towards the centre in
+    /// [`FLAT_RING_STEPS`] steps until it is inside.
+    fn flat_side_rays<'r>(
+        &self,
+        frame: &HubFrame,
+        boundary: &[Spoke],
+        normal: DVec3,
+        allowed: &'r [bool],
+        source: usize,
+    ) -> Vec<Ray<'r>> {
+        let d_r = self.options.rings;
+        let mut rays = Vec::with_capacity((d_r as usize - 1) * boundary.len() + 1);
+        for level in 1..d_r {
+            let t = 0.5 + 0.5 * (level - 1) as f64 / (d_r - 1) as f64;
+            rays.extend(boundary.iter().map(|s| {
+                let from = self.flat_loop_point(frame, s, normal);
+                let origin = (0..=FLAT_RING_STEPS)
+                    .map(|k| {
+                        let to_centre = k as f64 / FLAT_RING_STEPS as f64;
+                        from.lerp(frame.centre, t + (1.0 - t) * to_centre)
+                    })
+                    .find(|&o| self.bvh.contains(o))
+                    .unwrap_or(frame.centre);
+                Ray {
+                    origin,
+                    direction: normal,
+                    across: frame.reference,
+                    allowed,
+                    source,
+                    part: VertexPart::JunctionRing,
+                }
+            }));
+        }
+        rays.push(Ray {
+            origin: frame.centre,
+            direction: normal,
+            across: frame.reference,
+            allowed,
+            source,
+            part: VertexPart::JunctionCentre,
+        });
+        rays
     }
 }
 
@@ -818,6 +916,37 @@ fn turns_away(centre: DVec3, ring: DVec3, next: DVec3) -> bool {
     let link = (ring - centre).normalize_or_zero();
     let bone = (next - ring).normalize_or_zero();
     link.dot(bone) < super::hub::ABSORB_TURN_DEGREES.to_radians().cos()
+}
+
+/// Turns the sections' frames about their axes, by nothing at the first and more towards the
+/// last, until the last one's `w` is parallel to `normal` (either way): the ring of a forearm
+/// then splits at the palm junction's plane into its back-of-hand and palm halves, as a ring
+/// must at any junction, though its frame came along the arm from the chest's plane.
+fn twist_towards(sections: &mut [Section], normal: DVec3) {
+    let Some(last) = sections.last().map(|s| s.frame) else {
+        return;
+    };
+    let target = normal - last.axis * normal.dot(last.axis);
+    if target.length() <= 1e-12 {
+        return;
+    }
+    let target = target * target.dot(last.w).signum();
+    let angle = last
+        .axis
+        .cross(last.w)
+        .dot(target)
+        .atan2(last.w.dot(target));
+    let steps = (sections.len() - 1).max(1) as f64;
+    for (i, section) in sections.iter_mut().enumerate() {
+        let (sin, cos) = (angle * i as f64 / steps).sin_cos();
+        let f = section.frame;
+        let w = f.w * cos + f.axis.cross(f.w) * sin;
+        section.frame = Frame {
+            axis: f.axis,
+            u: w.cross(f.axis),
+            w,
+        };
+    }
 }
 
 /// Moves the first section to `from` and spreads the following ones evenly up to `to`.
