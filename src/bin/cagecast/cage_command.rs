@@ -45,7 +45,9 @@ pub struct CageArgs {
     #[arg(long = "end-joints", default_value = inputs::AUTO_END_JOINTS)]
     end_joints: String,
     /// Follow the hands and feet to their tips: caps at the last finger joints and the toes,
-    /// each hand a junction of the wrist and the fingers (the head keeps its end joint).
+    /// each hand a palm from the wrist to the knuckles with the fingers branching from it
+    /// (the head keeps its end joint). Its repair stops once no faces meet (sphere folds may
+    /// remain; they do not change the cage in 3D).
     #[arg(long = "whole-body")]
     whole_body: bool,
     /// Cage densities d_c,d_b,d_r.
@@ -149,9 +151,13 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
     });
     let repair_started = Instant::now();
     let (cage, repair) = if args.repair {
-        let (repaired, report, sphere) =
-            repair_on_skin(skin, &cage, &args.outcome.options(), progress)
-                .map_err(|e| e.to_string())?;
+        let (repaired, report, sphere) = repair_on_skin(
+            skin,
+            &cage,
+            &args.outcome.options(args.whole_body),
+            progress,
+        )
+        .map_err(|e| e.to_string())?;
         args.outcome.check("cage", &repaired, &report, rig)?;
         (repaired, Some(repair_json(&report, &sphere)))
     } else {

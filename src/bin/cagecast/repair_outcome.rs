@@ -21,9 +21,14 @@ pub struct RepairOutcomeArgs {
 }
 
 impl RepairOutcomeArgs {
-    pub fn options(&self) -> RepairOptions {
+    /// The repair's options. A whole-body cage's repair stops once no faces meet and none is
+    /// degenerate: the sphere folds it leaves do not change the cage in 3D, and chasing them
+    /// took 100 s and more per character (fat at (8,8,4): 106 s, 2 folds still left, against
+    /// about 2 s to 0 pairs).
+    pub fn options(&self, whole_body: bool) -> RepairOptions {
         RepairOptions {
             max_iterations: self.repair_rounds.unwrap_or(u32::MAX),
+            stop_when_solid: whole_body,
             ..RepairOptions::default()
         }
     }

@@ -80,7 +80,8 @@ pub struct RetargetArgs {
     #[arg(long, default_value = "layout")]
     sections: String,
     /// Follow the hands and feet of both rigs to their tips (caps at the last finger joints and
-    /// the toes): the fit is then also measured over the whole skin.
+    /// the toes, a palm per hand): the fit is then also measured over the whole skin. The
+    /// repair stops once no faces meet (sphere folds may remain).
     #[arg(long = "whole-body")]
     whole_body: bool,
     /// Cage densities d_c,d_b,d_r.
@@ -294,7 +295,7 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
         rig: target_rig,
         end_joints: &target_ends.joints,
     };
-    let repair = (!args.no_repair).then(|| args.outcome.options());
+    let repair = (!args.no_repair).then(|| args.outcome.options(args.whole_body));
     let fit = (!args.no_skin_fit).then_some(args.skin_fit);
     let result = retarget_mapped(
         template,
