@@ -24,6 +24,7 @@ mod grid;
 mod simple_point;
 mod surface;
 #[cfg(test)]
+#[path = "../../tests/common/envelope_characters.rs"]
 pub(crate) mod test_characters;
 #[cfg(test)]
 mod tests;
@@ -83,6 +84,23 @@ pub struct EnvelopeReport {
     /// Distances from the envelope's vertices to the nearest triangle of the parts.
     pub distance_to_parts: DistanceStats,
     pub seconds: f64,
+    /// Where the time went.
+    pub stages: StageSeconds,
+}
+
+/// Seconds spent in each stage of [`build_envelope`].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StageSeconds {
+    /// Orienting the parts and building their tree.
+    pub solid: f64,
+    /// Sampling the winding-number field and the distances.
+    pub field: f64,
+    /// Keeping the largest piece, filling hollows, growing the genus-0 ball.
+    pub topology: f64,
+    /// Extracting and validating the surface.
+    pub surface: f64,
+    /// Measuring the distance to the parts and grouping the cuts.
+    pub report: f64,
 }
 
 /// The envelope surface and how it was built.
@@ -168,17 +186,26 @@ pub fn build_envelope(
     if let Some(joint) = joints.iter().position(|j| !j.is_finite()) {
         return Err(EnvelopeError::NonFiniteJoint { joint });
     }
+    let mut stages = StageSeconds::default();
+    let mut lap = Instant::now();
+    let mut stage_done = |stage: &mut f64| {
+        *stage = lap.elapsed().as_secs_f64();
+        lap = Instant::now();
+    };
     let solid = Solid::new(positions, triangles)?;
     let grid = grid_for(&solid, joints, resolution)?;
+    stage_done(&mut stages.solid);
     let field = field::sample_field(&solid, &grid);
-    let walls = field.walls(grid.voxel);
-    let ball = topology::genus_zero_ball(&grid, &field.inside, &walls).ok_or(
+    stage_done(&mut stages.field);
+    let ball = topology::genus_zero_ball(&grid, &field.inside, &field.walls).ok_or(
         EnvelopeError::NothingInside {
             voxel_size: grid.voxel,
         },
     )?;
+    stage_done(&mut stages.topology);
     let floor = 0.05 * grid.voxel;
-    let surface = surface::ball_surface(&grid, &ball.voxels, &field.distance, floor);
+    let distance = field::boundary_distances(&solid, &grid, &ball.voxels);
+    let surface = surface::ball_surface(&grid, &ball.voxels, &distance, floor);
     let mesh = Mesh::from_triangles(&surface.positions, &surface.triangles)
         .map_err(EnvelopeError::InvalidSurface)?;
     if mesh.genus() != 0 {
@@ -186,6 +213,10 @@ pub fn build_envelope(
             genus: mesh.genus(),
         });
     }
+    stage_done(&mut stages.surface);
+    let cuts = cut_regions(&grid, &ball.cut_voxels, joints);
+    let distance_to_parts = distance_to_parts(&mesh, &solid);
+    stage_done(&mut stages.report);
     let report = EnvelopeReport {
         voxel_size: grid.voxel,
         grid: grid.dims,
@@ -193,9 +224,10 @@ pub fn build_envelope(
         turned_triangles: solid.turned_triangles(),
         dropped_voxels: ball.dropped_voxels,
         filled_voxels: ball.filled_voxels,
-        cuts: cut_regions(&grid, &ball.cut_voxels, joints),
-        distance_to_parts: distance_to_parts(&mesh, &solid),
+        cuts,
+        distance_to_parts,
         seconds: started.elapsed().as_secs_f64(),
+        stages,
     };
     Ok(Envelope { mesh, report })
 }

@@ -22,6 +22,11 @@ pub(crate) struct OrientedParts {
     pub part_volumes: Vec<f64>,
     /// How many triangles were turned.
     pub turned_triangles: usize,
+    /// Edges of the oriented triangles that do not cancel out (after welding, as many
+    /// triangles run along them one way as the other): the rims of open parts and holes.
+    /// Only near these does the winding number change without crossing a triangle.
+    /// Corner indices into the positions, in increasing order.
+    pub open_edges: Vec<[u32; 2]>,
 }
 
 /// Orients every part of the soup `triangles` (corner indices into `positions`, which must
@@ -47,16 +52,38 @@ pub(crate) fn orient_parts(positions: &[DVec3], triangles: &[[u32; 3]]) -> Orien
             turned[triangle] = !turned[triangle];
         }
     }
+    let oriented: Vec<[u32; 3]> = triangles
+        .iter()
+        .zip(&turned)
+        .map(|(&[a, b, c], &turn)| if turn { [a, c, b] } else { [a, b, c] })
+        .collect();
     OrientedParts {
-        triangles: triangles
-            .iter()
-            .zip(&turned)
-            .map(|(&[a, b, c], &turn)| if turn { [a, c, b] } else { [a, b, c] })
-            .collect(),
+        open_edges: open_edges(&oriented, &welded),
+        triangles: oriented,
         part_of_triangle,
         part_volumes: volumes.iter().map(|v| v.abs()).collect(),
         turned_triangles: turned.iter().filter(|&&t| t).count(),
     }
+}
+
+/// Welded edges of `triangles` whose directed uses do not sum to zero, as welded indices.
+fn open_edges(triangles: &[[u32; 3]], welded: &[u32]) -> Vec<[u32; 2]> {
+    let mut net: HashMap<[u32; 2], i64> = HashMap::new();
+    for t in triangles {
+        for k in 0..3 {
+            let (a, b) = (welded[t[k] as usize], welded[t[(k + 1) % 3] as usize]);
+            if a != b {
+                *net.entry([a.min(b), a.max(b)]).or_insert(0) += if a < b { 1 } else { -1 };
+            }
+        }
+    }
+    let mut open: Vec<[u32; 2]> = net
+        .into_iter()
+        .filter(|&(_, n)| n != 0)
+        .map(|(e, _)| e)
+        .collect();
+    open.sort_unstable();
+    open
 }
 
 /// For each vertex, the first vertex at exactly the same position (-0.0 and 0.0 agree).

@@ -97,6 +97,7 @@ pub struct Solid {
     bvh: TriangleBvh,
     parts: usize,
     turned_triangles: usize,
+    open_edges: Vec<[DVec3; 2]>,
 }
 
 impl Solid {
@@ -115,6 +116,11 @@ impl Solid {
             bvh: TriangleBvh::new(positions, &oriented.triangles)?,
             parts,
             turned_triangles: oriented.turned_triangles,
+            open_edges: oriented
+                .open_edges
+                .iter()
+                .map(|e| e.map(|v| positions[v as usize]))
+                .collect(),
         })
     }
 
@@ -137,6 +143,13 @@ impl Solid {
     /// Number of parts (triangles joined through shared edges after welding).
     pub fn part_count(&self) -> usize {
         self.parts
+    }
+
+    /// The rims of open parts and holes: edges along which the oriented triangles do not
+    /// cancel out. Empty when every part is closed; then the winding number is constant
+    /// along any path that crosses no triangle.
+    pub fn open_edges(&self) -> &[[DVec3; 2]] {
+        &self.open_edges
     }
 
     /// How many triangles were turned to agree with their part's outward orientation.

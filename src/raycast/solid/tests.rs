@@ -25,6 +25,16 @@ fn exact_winding(solid: &Solid, p: DVec3) -> f64 {
         .sum()
 }
 
+/// A mesh as a soup of one part.
+fn whole(mesh: crate::test_meshes::TriangleMesh) -> Soup {
+    let count = mesh.triangles.len();
+    Soup {
+        positions: mesh.positions,
+        triangles: mesh.triangles,
+        part_starts: vec![0, count],
+    }
+}
+
 fn template_holes() -> Soup {
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/production/template_holes.obj");
@@ -84,7 +94,7 @@ fn on_a_closed_skin_inside_agrees_with_ray_parity_for_100k_points_near_and_far()
 fn hierarchical_winding_stays_within_the_error_bound_of_the_exact_sum() {
     let rig = sample_rig("template");
     for (name, soup) in [
-        ("template", Soup::from(sample_skin("template"))),
+        ("template", whole(sample_skin("template"))),
         ("template_holes", template_holes()),
         ("robot", robot(&rig)),
     ] {

@@ -2,11 +2,28 @@
 //! (a) a robot of one box per bone, (b) the skin cut into 40 overlapping patches each
 //! thickened into a closed shell, (c) the same with 20 shells left open at their rims,
 //! (d) the robot posed with its left hand on its thigh.
+//!
+//! For tests and benchmarks only (not library API): the library's unit tests and the
+//! envelope benchmark include this file as their own module, beside their `sample_data`.
+#![allow(dead_code)] // each crate uses a part
 
-use crate::raycast::TriangleBvh;
-use crate::skeleton::Skeleton;
-use crate::test_meshes::{sample_skin, TriangleMesh};
+use cagecast::raycast::TriangleBvh;
+use cagecast::skeleton::Skeleton;
 use glam::{DQuat, DVec3};
+
+/// Positions and triangles of a bundled sample skin.
+struct TriangleMesh {
+    positions: Vec<DVec3>,
+    triangles: Vec<[u32; 3]>,
+}
+
+fn sample_skin(name: &str) -> TriangleMesh {
+    let mesh = crate::sample_data::skin(name).expect("bundled sample skin");
+    TriangleMesh {
+        positions: mesh.positions().to_vec(),
+        triangles: mesh.triangles().to_vec(),
+    }
+}
 
 /// A triangle soup with the triangle range of each part it was built from.
 #[derive(Debug, Clone)]
@@ -15,17 +32,6 @@ pub struct Soup {
     pub triangles: Vec<[u32; 3]>,
     /// First triangle of each part, then the triangle count at the end.
     pub part_starts: Vec<usize>,
-}
-
-impl From<TriangleMesh> for Soup {
-    fn from(mesh: TriangleMesh) -> Soup {
-        let count = mesh.triangles.len();
-        Soup {
-            positions: mesh.positions,
-            triangles: mesh.triangles,
-            part_starts: vec![0, count],
-        }
-    }
 }
 
 impl Soup {
