@@ -205,6 +205,18 @@ typedef enum cagecast_part {
   CAGECAST_PART_NONE = 255,
 } cagecast_part;
 
+// When `cagecast_mesh_prepare` builds the genus-0 envelope of the skin's parts (see
+// `cagecast_envelope_build`) instead of preparing the skin itself; the codes of
+// `cagecast_prepare_options::envelope`, as the CLI's `--envelope off|auto|on`.
+typedef enum cagecast_envelope_mode {
+  // Never: a skin preparation cannot make one closed genus-0 surface is an error.
+  CAGECAST_ENVELOPE_OFF = 0,
+  // When preparation fails or leaves a surface of genus above 0 (never with `strict`).
+  CAGECAST_ENVELOPE_AUTO = 1,
+  // Always.
+  CAGECAST_ENVELOPE_ON = 2,
+} cagecast_envelope_mode;
+
 // Stored mean value weights (computed in f64, stored as f32: one row of cage-vertex weights
 // per point). Immutable once created; any number of threads may deform with it at once.
 typedef struct cagecast_binding cagecast_binding;
@@ -331,6 +343,13 @@ typedef struct cagecast_prepare_options {
   // count of 0: the piece with the largest enclosed volume is the body. Default NULL, 0.
   const double *inside_points;
   size_t inside_point_count;
+  // Added in ABI 1.1 (a caller built against 1.0 passes the smaller `struct_size` and gets
+  // the defaults below). A `cagecast_envelope_mode` code. Default
+  // `CAGECAST_ENVELOPE_OFF` (preparation only, as in 1.0).
+  uint32_t envelope;
+  // Added in ABI 1.1. Envelope resolution: voxels along the largest extent of
+  // `inside_points` (the parts' own extent without them); at least 8. Default 160.
+  double envelope_voxels_per_height;
 } cagecast_prepare_options;
 
 // Counts of what preparation changed.
@@ -1112,6 +1131,17 @@ cagecast_status cagecast_prepare_options_init(struct cagecast_prepare_options *o
 // cap would cross the skin, or two holes meet at a vertex); CAGECAST_NON_ORIENTABLE_SURFACE;
 // CAGECAST_NON_MANIFOLD_EDGE (an edge the split could not resolve); CAGECAST_INTERNAL_ERROR.
 // With `strict`, the statuses of `cagecast_mesh_create`. Indices in messages are 0-based.
+//
+// With `options->envelope` "on", or "auto" (see `cagecast_envelope_mode`) when
+// preparation fails or leaves a surface of genus above 0 (not with `strict`), the prepared
+// mesh is the genus-0 envelope of the polygons' parts (`cagecast_envelope_build`, at
+// `options->envelope_voxels_per_height` along the inside points' extent), and
+// `cagecast_prepare_report_envelope` says so. It adds the statuses of
+// `cagecast_envelope_build` (CAGECAST_EMPTY_SOUP, CAGECAST_SOUP_WITHOUT_VOLUME,
+// CAGECAST_ENVELOPE_NOTHING_INSIDE, CAGECAST_ENVELOPE_GRID_TOO_LARGE,
+// CAGECAST_ENVELOPE_FAILED, CAGECAST_INVALID_ARGUMENT for an unknown mode or a resolution
+// below 8); with `auto` after preparation failed, an envelope that fails too returns the
+// preparation's status, both reasons in the message.
 // Ownership: the inputs are copied; the caller owns `*out_mesh` and `*out_report` (see
 // above). Aliasing: the input arrays may overlap each other; the outputs must not alias them.
 // Thread safety: thread-safe; the inputs may be shared with other readers.
@@ -1128,6 +1158,25 @@ cagecast_status cagecast_mesh_prepare(const double *positions,
                                       const struct cagecast_prepare_options *options,
                                       struct cagecast_mesh **out_mesh,
                                       struct cagecast_prepare_report **out_report);
+
+// Whether the prepared mesh is the envelope of the skin's parts (`options->envelope`), and
+// if so how it was built: `*out_used` receives the answer; `out_envelope` (NULL, or
+// initialised by `cagecast_envelope_report_init`) receives the envelope's resolution,
+// distance to the parts and time when one was used, and zeros (with its size) otherwise.
+// When an envelope was used, the report's counts give the input sizes and
+// `prepared_vertices`, nothing else; the vertex maps hold UINT32_MAX everywhere.
+//
+// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT (`report` or `out_used` NULL);
+// CAGECAST_INVALID_ARGUMENT (a wrong `out_envelope->struct_size`; nothing is written).
+// Ownership: `report` is borrowed; the outputs are the caller's. Aliasing: the outputs must
+// not overlap. Thread safety: thread-safe (the report is immutable).
+//
+// # Safety
+// `report` is NULL or a live report; `out_used` is NULL or writable; `out_envelope` is NULL
+// or initialised by `cagecast_envelope_report_init`.
+cagecast_status cagecast_prepare_report_envelope(const struct cagecast_prepare_report *report,
+                                                 bool *out_used,
+                                                 struct cagecast_envelope_report *out_envelope);
 
 // Frees a report. NULL is accepted and ignored.
 //

@@ -26,6 +26,7 @@ endfunction()
 
 cagecast_c_program(cage_build c/cage_build.c)
 cagecast_c_program(obj_compare c/obj_compare.c)
+cagecast_c_program(prepare_envelope c/prepare_envelope.c)
 cagecast_c_program(header_c99 c/header_c99.c)
 cagecast_cxx_program(header_cpp17 cpp/header_cpp17.cpp)
 cagecast_cxx_program(raii_test cpp/raii_test.cpp)
@@ -33,6 +34,7 @@ target_link_libraries(raii_test PRIVATE cagecast_test_checks)
 
 add_test(NAME header_c99 COMMAND header_c99)
 add_test(NAME header_cpp17 COMMAND header_cpp17)
+add_test(NAME c_prepare_envelope COMMAND prepare_envelope)
 add_test(NAME cpp_raii_wrapper COMMAND raii_test "${cagecast_data_dir}/template.obj" "${cagecast_data_dir}/template.skeleton.json")
 add_test(NAME c_cage_build_matches_cli
   COMMAND "${CMAKE_COMMAND}" "-DCLI=${CAGECAST_CLI}" "-DPROGRAM=$<TARGET_FILE:cage_build>"

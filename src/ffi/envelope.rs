@@ -140,7 +140,7 @@ pub unsafe extern "C" fn cagecast_envelope_build(
     })
 }
 
-fn report_of(r: &EnvelopeReport) -> cagecast_envelope_report {
+pub(super) fn report_of(r: &EnvelopeReport) -> cagecast_envelope_report {
     cagecast_envelope_report {
         struct_size: cagecast_envelope_report::SIZE,
         voxel_size: r.voxel_size,
@@ -166,7 +166,7 @@ unsafe fn read_options(
     })
 }
 
-fn envelope_failure(error: &EnvelopeError) -> Box<Failure> {
+pub(super) fn envelope_failure(error: &EnvelopeError) -> Box<Failure> {
     use cagecast_status::*;
     let status = match error {
         EnvelopeError::Soup(soup) => return soup_failure(soup),

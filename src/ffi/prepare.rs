@@ -2,12 +2,31 @@
 //! exported (split seams, extra parts, holes, non-manifold edges, degenerate or flipped
 //! faces) turned into a mesh the cage can be built on, with a report of every change.
 
+use super::envelope::{cagecast_envelope_report, envelope_failure, report_of};
 use super::{
     boundary, cagecast_status, failure, free_handle, handle, input, mesh::cagecast_mesh,
-    mesh::read_points, new_handle, out_param, output,
+    mesh::read_points, new_handle, out_param, output, Extensible, Failure,
 };
+use crate::envelope::{build_envelope, EnvelopeOptions, EnvelopeReport};
+use crate::mesh::Mesh;
 use crate::prepare::{prepare_skin, PrepareOptions, PrepareReport, SkinPolygons};
+use glam::DVec3;
 use std::ffi::c_char;
+
+/// When `cagecast_mesh_prepare` builds the genus-0 envelope of the skin's parts (see
+/// `cagecast_envelope_build`) instead of preparing the skin itself; the codes of
+/// `cagecast_prepare_options::envelope`, as the CLI's `--envelope off|auto|on`.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum cagecast_envelope_mode {
+    /// Never: a skin preparation cannot make one closed genus-0 surface is an error.
+    CAGECAST_ENVELOPE_OFF = 0,
+    /// When preparation fails or leaves a surface of genus above 0 (never with `strict`).
+    CAGECAST_ENVELOPE_AUTO = 1,
+    /// Always.
+    CAGECAST_ENVELOPE_ON = 2,
+}
 
 /// Preparation options. Fill with `cagecast_prepare_options_init` (which sets `struct_size`
 /// and the defaults), then change what you need.
@@ -29,7 +48,17 @@ pub struct cagecast_prepare_options {
     /// count of 0: the piece with the largest enclosed volume is the body. Default NULL, 0.
     pub inside_points: *const f64,
     pub inside_point_count: usize,
+    /// Added in ABI 1.1 (a caller built against 1.0 passes the smaller `struct_size` and gets
+    /// the defaults below). A `cagecast_envelope_mode` code. Default
+    /// `CAGECAST_ENVELOPE_OFF` (preparation only, as in 1.0).
+    pub envelope: u32,
+    /// Added in ABI 1.1. Envelope resolution: voxels along the largest extent of
+    /// `inside_points` (the parts' own extent without them); at least 8. Default 160.
+    pub envelope_voxels_per_height: f64,
 }
+
+/// `struct_size` of `cagecast_prepare_options` in ABI 1.0, before the envelope fields.
+const OPTIONS_SIZE_1_0: usize = std::mem::offset_of!(cagecast_prepare_options, envelope);
 
 /// Counts of what preparation changed.
 #[allow(non_camel_case_types)]
@@ -70,6 +99,8 @@ pub struct cagecast_prepare_counts {
 #[allow(non_camel_case_types)]
 pub struct cagecast_prepare_report {
     report: PrepareReport,
+    /// How the envelope was built, when the mesh is one.
+    envelope: Option<EnvelopeReport>,
 }
 
 /// Sets `options` to the defaults and `options->struct_size` to its size.
@@ -93,9 +124,121 @@ pub unsafe extern "C" fn cagecast_prepare_options_init(
             weld_tolerance: d.weld_tolerance,
             inside_points: std::ptr::null(),
             inside_point_count: 0,
+            envelope: cagecast_envelope_mode::CAGECAST_ENVELOPE_OFF as u32,
+            envelope_voxels_per_height: EnvelopeOptions::default().voxels_per_height,
         };
         Ok(())
     })
+}
+
+/// The caller's options: the defaults, overwritten by the first `struct_size` bytes of
+/// `options` (this library's size, or the 1.0 size without the envelope fields).
+unsafe fn read_options(
+    options: *const cagecast_prepare_options,
+) -> Result<cagecast_prepare_options, Box<Failure>> {
+    let mut read = std::mem::MaybeUninit::<cagecast_prepare_options>::uninit();
+    unsafe { cagecast_prepare_options_init(read.as_mut_ptr()) };
+    let mut read = unsafe { read.assume_init() };
+    if options.is_null() {
+        return Ok(read);
+    }
+    let full = std::mem::size_of::<cagecast_prepare_options>();
+    // SAFETY: not NULL, and every size of the struct starts with the u32 `struct_size`.
+    let size = unsafe { options.cast::<u32>().read_unaligned() } as usize;
+    if size != full && size != OPTIONS_SIZE_1_0 {
+        return Err(failure(
+            cagecast_status::CAGECAST_INVALID_ARGUMENT,
+            format!(
+                "options->struct_size is {size}, but this library's cagecast_prepare_options has {full} bytes (or {OPTIONS_SIZE_1_0} from ABI 1.0); fill it with cagecast_prepare_options_init"
+            ),
+        ));
+    }
+    // SAFETY: the caller's struct holds `size` bytes, which are at most ours.
+    unsafe {
+        std::ptr::copy_nonoverlapping(
+            options.cast::<u8>(),
+            (&mut read as *mut cagecast_prepare_options).cast::<u8>(),
+            size,
+        )
+    };
+    read.struct_size = full as u32;
+    Ok(read)
+}
+
+/// The envelope mode of `options`, `auto` turned `off` by `strict`.
+fn envelope_mode(
+    options: &cagecast_prepare_options,
+) -> Result<cagecast_envelope_mode, Box<Failure>> {
+    use cagecast_envelope_mode::*;
+    let mode = match options.envelope {
+        0 => CAGECAST_ENVELOPE_OFF,
+        1 if options.strict => CAGECAST_ENVELOPE_OFF,
+        1 => CAGECAST_ENVELOPE_AUTO,
+        2 => CAGECAST_ENVELOPE_ON,
+        other => {
+            return Err(failure(
+                cagecast_status::CAGECAST_INVALID_ARGUMENT,
+                format!(
+                "options->envelope is {other}, not a cagecast_envelope_mode (0 off, 1 auto, 2 on)"
+            ),
+            ))
+        }
+    };
+    Ok(mode)
+}
+
+/// Fan triangles of the polygons, or `None` when the counts do not match the indices.
+fn fan_triangles(face_counts: &[u32], face_indices: &[u32]) -> Option<Vec<[u32; 3]>> {
+    let total: usize = face_counts.iter().map(|&c| c as usize).sum();
+    if total != face_indices.len() || face_counts.iter().any(|&c| c < 3) {
+        return None;
+    }
+    let mut triangles = Vec::with_capacity(total);
+    let mut start = 0;
+    for &count in face_counts {
+        let corners = &face_indices[start..start + count as usize];
+        start += count as usize;
+        triangles.extend((1..corners.len() - 1).map(|i| [corners[0], corners[i], corners[i + 1]]));
+    }
+    Some(triangles)
+}
+
+/// The envelope of the polygons' parts as the prepared mesh, with a report that maps no
+/// vertex (the envelope's vertices stand for none of the caller's).
+fn envelope_of(
+    points: &[DVec3],
+    counts: &[u32],
+    indices: &[u32],
+    joints: &[DVec3],
+    voxels_per_height: f64,
+) -> Result<(Mesh, cagecast_prepare_report), Box<Failure>> {
+    let Some(triangles) = fan_triangles(counts, indices) else {
+        return Err(failure(
+            cagecast_status::CAGECAST_MALFORMED_MESH,
+            format!(
+                "face_counts sum to {} corners (each at least 3) but face_indices has {}",
+                counts.iter().map(|&c| c as u64).sum::<u64>(),
+                indices.len()
+            ),
+        ));
+    };
+    let options = EnvelopeOptions { voxels_per_height };
+    let envelope =
+        build_envelope(points, &triangles, joints, &options).map_err(|e| envelope_failure(&e))?;
+    let report = PrepareReport {
+        input_vertices: points.len(),
+        input_faces: counts.len(),
+        vertex_source: vec![u32::MAX; envelope.mesh.positions().len()],
+        vertex_target: vec![u32::MAX; points.len()],
+        polygon_source: vec![u32::MAX; envelope.mesh.triangles().len()],
+        first_cap_polygon: envelope.mesh.triangles().len(),
+        ..PrepareReport::default()
+    };
+    let report = cagecast_prepare_report {
+        report,
+        envelope: Some(envelope.report),
+    };
+    Ok((envelope.mesh, report))
 }
 
 /// Prepares a skin given as polygons (as for `cagecast_mesh_create`): welds coinciding
@@ -118,6 +261,17 @@ pub unsafe extern "C" fn cagecast_prepare_options_init(
 /// cap would cross the skin, or two holes meet at a vertex); CAGECAST_NON_ORIENTABLE_SURFACE;
 /// CAGECAST_NON_MANIFOLD_EDGE (an edge the split could not resolve); CAGECAST_INTERNAL_ERROR.
 /// With `strict`, the statuses of `cagecast_mesh_create`. Indices in messages are 0-based.
+///
+/// With `options->envelope` "on", or "auto" (see `cagecast_envelope_mode`) when
+/// preparation fails or leaves a surface of genus above 0 (not with `strict`), the prepared
+/// mesh is the genus-0 envelope of the polygons' parts (`cagecast_envelope_build`, at
+/// `options->envelope_voxels_per_height` along the inside points' extent), and
+/// `cagecast_prepare_report_envelope` says so. It adds the statuses of
+/// `cagecast_envelope_build` (CAGECAST_EMPTY_SOUP, CAGECAST_SOUP_WITHOUT_VOLUME,
+/// CAGECAST_ENVELOPE_NOTHING_INSIDE, CAGECAST_ENVELOPE_GRID_TOO_LARGE,
+/// CAGECAST_ENVELOPE_FAILED, CAGECAST_INVALID_ARGUMENT for an unknown mode or a resolution
+/// below 8); with `auto` after preparation failed, an envelope that fails too returns the
+/// preparation's status, both reasons in the message.
 /// Ownership: the inputs are copied; the caller owns `*out_mesh` and `*out_report` (see
 /// above). Aliasing: the input arrays may overlap each other; the outputs must not alias them.
 /// Thread safety: thread-safe; the inputs may be shared with other readers.
@@ -140,24 +294,8 @@ pub unsafe extern "C" fn cagecast_mesh_prepare(
     boundary(|| {
         let out_mesh = unsafe { out_param(out_mesh, "out_mesh") }?;
         let out_report = unsafe { out_param(out_report, "out_report") }?;
-        let options = match unsafe { options.as_ref() } {
-            Some(o) => *o,
-            None => {
-                let mut o = std::mem::MaybeUninit::<cagecast_prepare_options>::uninit();
-                unsafe { cagecast_prepare_options_init(o.as_mut_ptr()) };
-                unsafe { o.assume_init() }
-            }
-        };
-        if options.struct_size as usize != std::mem::size_of::<cagecast_prepare_options>() {
-            return Err(failure(
-                cagecast_status::CAGECAST_INVALID_ARGUMENT,
-                format!(
-                    "options->struct_size is {}, but this library's cagecast_prepare_options has {} bytes; fill it with cagecast_prepare_options_init",
-                    options.struct_size,
-                    std::mem::size_of::<cagecast_prepare_options>()
-                ),
-            ));
-        }
+        let options = unsafe { read_options(options) }?;
+        let mode = envelope_mode(&options)?;
         let points = unsafe { read_points(positions, vertex_count, "positions") }?;
         let counts = unsafe { input(face_counts, face_count, "face_counts") }?;
         let indices = unsafe { input(face_indices, index_count, "face_indices") }?;
@@ -168,28 +306,103 @@ pub unsafe extern "C" fn cagecast_mesh_prepare(
                 "options->inside_points",
             )
         }?;
-        let skin = SkinPolygons {
-            positions: &points,
-            face_counts: counts,
-            face_indices: indices,
-            groups: &[],
+        let envelope = |why: Option<Box<Failure>>| {
+            envelope_of(
+                &points,
+                counts,
+                indices,
+                &inside,
+                options.envelope_voxels_per_height,
+            )
+            .map_err(|e| match why {
+                // `auto` after preparation failed: its status and message name the
+                // problem in the caller's terms.
+                Some(mut problem) => {
+                    problem.message = format!(
+                        "{}; nor can an envelope be built: {}",
+                        problem.message, e.message
+                    );
+                    problem
+                }
+                None => e,
+            })
         };
-        let prepared = prepare_skin(
-            skin,
-            &inside,
-            &PrepareOptions {
-                weld_tolerance: options.weld_tolerance,
-                strict: options.strict,
-                max_problems: options.max_problems as usize,
-            },
-        )?;
+        let (mesh, report) = if mode == cagecast_envelope_mode::CAGECAST_ENVELOPE_ON {
+            envelope(None)?
+        } else {
+            let skin = SkinPolygons {
+                positions: &points,
+                face_counts: counts,
+                face_indices: indices,
+                groups: &[],
+            };
+            let prepared = prepare_skin(
+                skin,
+                &inside,
+                &PrepareOptions {
+                    weld_tolerance: options.weld_tolerance,
+                    strict: options.strict,
+                    max_problems: options.max_problems as usize,
+                },
+            );
+            let auto = mode == cagecast_envelope_mode::CAGECAST_ENVELOPE_AUTO;
+            match prepared {
+                Ok(p) if !auto || p.mesh.genus() == 0 => (
+                    p.mesh,
+                    cagecast_prepare_report {
+                        report: p.report,
+                        envelope: None,
+                    },
+                ),
+                Ok(_) => envelope(None)?,
+                Err(e) if auto => envelope(Some(Box::new(Failure::from(e))))?,
+                Err(e) => return Err(e.into()),
+            }
+        };
         *out_mesh = new_handle(cagecast_mesh {
-            mesh: prepared.mesh,
+            mesh,
             sphere: std::sync::OnceLock::new(),
         });
-        *out_report = new_handle(cagecast_prepare_report {
-            report: prepared.report,
-        });
+        *out_report = new_handle(report);
+        Ok(())
+    })
+}
+
+/// Whether the prepared mesh is the envelope of the skin's parts (`options->envelope`), and
+/// if so how it was built: `*out_used` receives the answer; `out_envelope` (NULL, or
+/// initialised by `cagecast_envelope_report_init`) receives the envelope's resolution,
+/// distance to the parts and time when one was used, and zeros (with its size) otherwise.
+/// When an envelope was used, the report's counts give the input sizes and
+/// `prepared_vertices`, nothing else; the vertex maps hold UINT32_MAX everywhere.
+///
+/// Statuses: CAGECAST_OK; CAGECAST_NULL_ARGUMENT (`report` or `out_used` NULL);
+/// CAGECAST_INVALID_ARGUMENT (a wrong `out_envelope->struct_size`; nothing is written).
+/// Ownership: `report` is borrowed; the outputs are the caller's. Aliasing: the outputs must
+/// not overlap. Thread safety: thread-safe (the report is immutable).
+///
+/// # Safety
+/// `report` is NULL or a live report; `out_used` is NULL or writable; `out_envelope` is NULL
+/// or initialised by `cagecast_envelope_report_init`.
+#[no_mangle]
+pub unsafe extern "C" fn cagecast_prepare_report_envelope(
+    report: *const cagecast_prepare_report,
+    out_used: *mut bool,
+    out_envelope: *mut cagecast_envelope_report,
+) -> cagecast_status {
+    boundary(|| {
+        let r = unsafe { handle(report, "report") }?;
+        let used = unsafe { out_param(out_used, "out_used") }?;
+        let slot = unsafe { super::sized_optional_output(out_envelope, "out_envelope") }?;
+        if let Some(slot) = slot {
+            *slot = r.envelope.as_ref().map_or(
+                cagecast_envelope_report {
+                    struct_size: cagecast_envelope_report::SIZE,
+                    ..Default::default()
+                },
+                report_of,
+            );
+        }
+        *used = r.envelope.is_some();
         Ok(())
     })
 }
@@ -388,6 +601,18 @@ mod tests {
         *mut cagecast_mesh,
         *mut cagecast_prepare_report,
     ) {
+        prepare_raw(p, options.map_or(ptr::null(), |o| o as *const _))
+    }
+
+    /// [`prepare`] with options that may be smaller than this library's struct.
+    fn prepare_raw(
+        p: &PolygonMesh,
+        options: *const cagecast_prepare_options,
+    ) -> (
+        cagecast_status,
+        *mut cagecast_mesh,
+        *mut cagecast_prepare_report,
+    ) {
         let flat: Vec<f64> = p.positions.iter().flat_map(|v| v.to_array()).collect();
         let (mut mesh, mut report) = (ptr::null_mut(), ptr::null_mut());
         let status = unsafe {
@@ -398,7 +623,7 @@ mod tests {
                 p.face_counts.len(),
                 p.face_indices.as_ptr(),
                 p.face_indices.len(),
-                options.map_or(ptr::null(), |o| o as *const _),
+                options,
                 &mut mesh,
                 &mut report,
             )
@@ -535,5 +760,137 @@ mod tests {
         let (status, mesh, _) = prepare(&eyes, Some(&options));
         assert_eq!(status, cagecast_status::CAGECAST_NO_BODY);
         assert!(mesh.is_null());
+    }
+
+    fn default_options() -> cagecast_prepare_options {
+        let mut options = std::mem::MaybeUninit::<cagecast_prepare_options>::uninit();
+        assert_eq!(
+            unsafe { cagecast_prepare_options_init(options.as_mut_ptr()) },
+            cagecast_status::CAGECAST_OK
+        );
+        unsafe { options.assume_init() }
+    }
+
+    /// The robot of boxes (`test_characters::robot`) as polygons, and its rig's joints.
+    fn robot_polygons() -> (PolygonMesh, Vec<f64>) {
+        let rig = crate::envelope::test_characters::sample_rig("template");
+        let soup = crate::envelope::test_characters::robot(&rig);
+        let polygons = PolygonMesh {
+            positions: soup.positions,
+            face_counts: vec![3; soup.triangles.len()],
+            face_indices: soup.triangles.iter().flatten().copied().collect(),
+            ..PolygonMesh::default()
+        };
+        let joints = rig.positions().iter().flat_map(|p| p.to_array()).collect();
+        (polygons, joints)
+    }
+
+    fn envelope_used(report: *const cagecast_prepare_report) -> (bool, cagecast_envelope_report) {
+        let mut envelope = cagecast_envelope_report::default();
+        assert_eq!(
+            unsafe { super::super::envelope::cagecast_envelope_report_init(&mut envelope) },
+            cagecast_status::CAGECAST_OK
+        );
+        let mut used = false;
+        let status = unsafe { cagecast_prepare_report_envelope(report, &mut used, &mut envelope) };
+        assert_eq!(status, cagecast_status::CAGECAST_OK);
+        (used, envelope)
+    }
+
+    #[test]
+    fn a_caller_of_the_1_0_options_size_gets_preparation_only() {
+        assert_eq!(OPTIONS_SIZE_1_0, 40);
+        let p = production("template_seams.obj");
+        let mut options = default_options();
+        options.struct_size = OPTIONS_SIZE_1_0 as u32;
+        options.envelope = cagecast_envelope_mode::CAGECAST_ENVELOPE_ON as u32;
+        // Only the first 40 bytes exist, as for a caller built against the 1.0 header.
+        let mut words = vec![0u64; OPTIONS_SIZE_1_0 / 8];
+        unsafe {
+            ptr::copy_nonoverlapping(
+                (&options as *const cagecast_prepare_options).cast::<u8>(),
+                words.as_mut_ptr().cast::<u8>(),
+                OPTIONS_SIZE_1_0,
+            )
+        };
+        let (status, mesh, report) = prepare_raw(&p, words.as_ptr().cast());
+        assert_eq!(status, cagecast_status::CAGECAST_OK);
+        assert_eq!(counts(report).welded_vertices, 227);
+        assert!(!envelope_used(report).0);
+        unsafe {
+            cagecast_prepare_report_free(report);
+            super::super::cagecast_mesh_free(mesh);
+        }
+    }
+
+    #[test]
+    fn auto_builds_the_envelope_of_a_robot_that_preparation_refuses_and_off_refuses_it() {
+        let (robot, joints) = robot_polygons();
+        let mut options = default_options();
+        options.inside_points = joints.as_ptr();
+        options.inside_point_count = joints.len() / 3;
+        options.envelope_voxels_per_height = 60.0;
+        let (status, mesh, report) = prepare(&robot, Some(&options));
+        assert_eq!(status, cagecast_status::CAGECAST_SEVERAL_BODIES);
+        assert!(mesh.is_null() && report.is_null());
+        options.envelope = cagecast_envelope_mode::CAGECAST_ENVELOPE_AUTO as u32;
+        let (status, mesh, report) = prepare(&robot, Some(&options));
+        assert_eq!(status, cagecast_status::CAGECAST_OK);
+        let (used, envelope) = envelope_used(report);
+        assert!(used);
+        let height = 17.0; // the sample rig's height, in its decimetres, roughly
+        assert!((envelope.voxel_size - height / 60.0).abs() < 0.05 * height / 60.0);
+        assert!(envelope.distance_max > 0.0 && envelope.distance_max < 2.0 * envelope.voxel_size);
+        assert!(envelope.seconds > 0.0);
+        let c = counts(report);
+        assert_eq!(c.input_vertices, robot.positions.len());
+        let prepared = unsafe { &*mesh }.mesh.positions().len();
+        assert_eq!(c.prepared_vertices, prepared);
+        assert_eq!(unsafe { &*mesh }.mesh.genus(), 0);
+        unsafe {
+            cagecast_prepare_report_free(report);
+            super::super::cagecast_mesh_free(mesh);
+        }
+        options.strict = true;
+        let (status, _, _) = prepare(&robot, Some(&options));
+        assert_ne!(
+            status,
+            cagecast_status::CAGECAST_OK,
+            "strict turns auto off"
+        );
+    }
+
+    #[test]
+    fn on_wraps_a_good_skin_too_and_unknown_modes_are_refused() {
+        let skin = production("template_seams.obj");
+        let mut options = default_options();
+        options.envelope = cagecast_envelope_mode::CAGECAST_ENVELOPE_AUTO as u32;
+        let (status, mesh, report) = prepare(&skin, Some(&options));
+        assert_eq!(status, cagecast_status::CAGECAST_OK);
+        assert!(
+            !envelope_used(report).0,
+            "auto keeps a skin preparation fixes"
+        );
+        unsafe {
+            cagecast_prepare_report_free(report);
+            super::super::cagecast_mesh_free(mesh);
+        }
+        options.envelope = cagecast_envelope_mode::CAGECAST_ENVELOPE_ON as u32;
+        options.envelope_voxels_per_height = 40.0;
+        let (status, mesh, report) = prepare(&skin, Some(&options));
+        assert_eq!(status, cagecast_status::CAGECAST_OK);
+        assert!(envelope_used(report).0);
+        unsafe {
+            cagecast_prepare_report_free(report);
+            super::super::cagecast_mesh_free(mesh);
+        }
+        options.envelope = 7;
+        let (status, mesh, _) = prepare(&skin, Some(&options));
+        assert_eq!(status, cagecast_status::CAGECAST_INVALID_ARGUMENT);
+        assert!(mesh.is_null());
+        options.envelope = cagecast_envelope_mode::CAGECAST_ENVELOPE_ON as u32;
+        options.envelope_voxels_per_height = 2.0;
+        let (status, _, _) = prepare(&skin, Some(&options));
+        assert_eq!(status, cagecast_status::CAGECAST_INVALID_ARGUMENT);
     }
 }
