@@ -24,6 +24,7 @@ mod grid;
 mod simple_point;
 mod surface;
 #[cfg(test)]
+#[path = "../../tests/common/envelope_characters.rs"]
 pub(crate) mod test_characters;
 #[cfg(test)]
 mod tests;
@@ -50,6 +51,10 @@ impl Default for EnvelopeOptions {
         }
     }
 }
+
+/// Rounds of moving the surface out over the parts' vertices it leaves outside
+/// ([`surface::cover_points`]); each round covers most of what the previous one left.
+const COVER_ROUNDS: usize = 4;
 
 /// Most voxels a grid may have (about 1 GB of working memory).
 const MAX_VOXELS: usize = 1 << 26;
@@ -83,6 +88,23 @@ pub struct EnvelopeReport {
     /// Distances from the envelope's vertices to the nearest triangle of the parts.
     pub distance_to_parts: DistanceStats,
     pub seconds: f64,
+    /// Where the time went.
+    pub stages: StageSeconds,
+}
+
+/// Seconds spent in each stage of [`build_envelope`].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StageSeconds {
+    /// Orienting the parts and building their tree.
+    pub solid: f64,
+    /// Sampling the winding-number field and the distances.
+    pub field: f64,
+    /// Keeping the largest piece, filling hollows, growing the genus-0 ball.
+    pub topology: f64,
+    /// Extracting and validating the surface.
+    pub surface: f64,
+    /// Measuring the distance to the parts and grouping the cuts.
+    pub report: f64,
 }
 
 /// The envelope surface and how it was built.
@@ -168,24 +190,45 @@ pub fn build_envelope(
     if let Some(joint) = joints.iter().position(|j| !j.is_finite()) {
         return Err(EnvelopeError::NonFiniteJoint { joint });
     }
+    let mut stages = StageSeconds::default();
+    let mut lap = Instant::now();
+    let mut stage_done = |stage: &mut f64| {
+        *stage = lap.elapsed().as_secs_f64();
+        lap = Instant::now();
+    };
     let solid = Solid::new(positions, triangles)?;
     let grid = grid_for(&solid, joints, resolution)?;
+    stage_done(&mut stages.solid);
     let field = field::sample_field(&solid, &grid);
-    let walls = field.walls(grid.voxel);
-    let ball = topology::genus_zero_ball(&grid, &field.inside, &walls).ok_or(
+    stage_done(&mut stages.field);
+    let ball = topology::genus_zero_ball(&grid, &field.inside, &field.walls).ok_or(
         EnvelopeError::NothingInside {
             voxel_size: grid.voxel,
         },
     )?;
+    stage_done(&mut stages.topology);
     let floor = 0.05 * grid.voxel;
-    let surface = surface::ball_surface(&grid, &ball.voxels, &field.distance, floor);
-    let mesh = Mesh::from_triangles(&surface.positions, &surface.triangles)
+    let distance = field::boundary_distances(&solid, &grid, &ball.voxels);
+    let mut surface = surface::ball_surface(&grid, &ball.voxels, &distance, floor);
+    let corners = part_vertices(&solid);
+    let mut mesh = Mesh::from_triangles(&surface.positions, &surface.triangles)
         .map_err(EnvelopeError::InvalidSurface)?;
+    for _ in 0..COVER_ROUNDS {
+        if !surface::cover_points(&mut surface, &mesh, &corners, grid.voxel) {
+            break;
+        }
+        mesh = Mesh::from_triangles(&surface.positions, &surface.triangles)
+            .map_err(EnvelopeError::InvalidSurface)?;
+    }
     if mesh.genus() != 0 {
         return Err(EnvelopeError::NotGenusZero {
             genus: mesh.genus(),
         });
     }
+    stage_done(&mut stages.surface);
+    let cuts = cut_regions(&grid, &ball.cut_voxels, joints);
+    let distance_to_parts = distance_to_parts(&mesh, &solid);
+    stage_done(&mut stages.report);
     let report = EnvelopeReport {
         voxel_size: grid.voxel,
         grid: grid.dims,
@@ -193,11 +236,28 @@ pub fn build_envelope(
         turned_triangles: solid.turned_triangles(),
         dropped_voxels: ball.dropped_voxels,
         filled_voxels: ball.filled_voxels,
-        cuts: cut_regions(&grid, &ball.cut_voxels, joints),
-        distance_to_parts: distance_to_parts(&mesh, &solid),
+        cuts,
+        distance_to_parts,
         seconds: started.elapsed().as_secs_f64(),
+        stages,
     };
     Ok(Envelope { mesh, report })
+}
+
+/// The vertices the parts' triangles use, in index order.
+fn part_vertices(solid: &Solid) -> Vec<DVec3> {
+    let bvh = solid.bvh();
+    let mut used = vec![false; bvh.positions().len()];
+    bvh.triangles()
+        .iter()
+        .flatten()
+        .for_each(|&v| used[v as usize] = true);
+    bvh.positions()
+        .iter()
+        .zip(&used)
+        .filter(|(_, &u)| u)
+        .map(|(&p, _)| p)
+        .collect()
 }
 
 fn distance_to_parts(mesh: &Mesh, solid: &Solid) -> DistanceStats {
