@@ -26,7 +26,7 @@ use glam::DVec3;
 const COINCIDENT_RELATIVE_DISTANCE: f64 = 1e-6;
 
 /// Child bones (on the paths) from which a joint below the cage root gets a palm node.
-pub const PALM_MIN_CHILDREN: usize = 4;
+pub(crate) const PALM_MIN_CHILDREN: usize = 4;
 
 /// The most bones a junction of the cage skeleton may join.
 pub const MAX_LINKS: usize = 64;
