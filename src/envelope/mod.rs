@@ -52,10 +52,6 @@ impl Default for EnvelopeOptions {
     }
 }
 
-/// Rounds of moving the surface out over the parts' vertices it leaves outside
-/// ([`surface::cover_points`]); each round covers most of what the previous one left.
-const COVER_ROUNDS: usize = 4;
-
 /// Most voxels a grid may have (about 1 GB of working memory).
 const MAX_VOXELS: usize = 1 << 26;
 
@@ -209,17 +205,9 @@ pub fn build_envelope(
     stage_done(&mut stages.topology);
     let floor = 0.05 * grid.voxel;
     let distance = field::boundary_distances(&solid, &grid, &ball.voxels);
-    let mut surface = surface::ball_surface(&grid, &ball.voxels, &distance, floor);
-    let corners = part_vertices(&solid);
-    let mut mesh = Mesh::from_triangles(&surface.positions, &surface.triangles)
+    let surface = surface::ball_surface(&grid, &ball.voxels, &distance, floor);
+    let mesh = Mesh::from_triangles(&surface.positions, &surface.triangles)
         .map_err(EnvelopeError::InvalidSurface)?;
-    for _ in 0..COVER_ROUNDS {
-        if !surface::cover_points(&mut surface, &mesh, &corners, grid.voxel) {
-            break;
-        }
-        mesh = Mesh::from_triangles(&surface.positions, &surface.triangles)
-            .map_err(EnvelopeError::InvalidSurface)?;
-    }
     if mesh.genus() != 0 {
         return Err(EnvelopeError::NotGenusZero {
             genus: mesh.genus(),
@@ -242,22 +230,6 @@ pub fn build_envelope(
         stages,
     };
     Ok(Envelope { mesh, report })
-}
-
-/// The vertices the parts' triangles use, in index order.
-fn part_vertices(solid: &Solid) -> Vec<DVec3> {
-    let bvh = solid.bvh();
-    let mut used = vec![false; bvh.positions().len()];
-    bvh.triangles()
-        .iter()
-        .flatten()
-        .for_each(|&v| used[v as usize] = true);
-    bvh.positions()
-        .iter()
-        .zip(&used)
-        .filter(|(_, &u)| u)
-        .map(|(&p, _)| p)
-        .collect()
 }
 
 fn distance_to_parts(mesh: &Mesh, solid: &Solid) -> DistanceStats {

@@ -7,9 +7,7 @@
 //! crosses zero on the voxel-centre segments its quads stand on.
 
 use super::grid::Grid;
-use crate::mesh::Mesh;
 use glam::DVec3;
-use rayon::prelude::*;
 use std::collections::HashMap;
 
 /// A closed triangle surface, counter-clockwise seen from outside.
@@ -116,84 +114,6 @@ pub(crate) fn ball_surface(grid: &Grid, ball: &[bool], distance: &[f64], floor: 
         positions,
         triangles,
     }
-}
-
-/// Envelope vertices within this many voxels of a point outside are moved to cover it.
-const COVER_RADIUS_VOXELS: f64 = 1.5;
-/// How far (voxels) beyond a point's distance outside the vertices near it move.
-const COVER_MARGIN_VOXELS: f64 = 0.1;
-/// Farthest (voxels) a vertex moves.
-const COVER_LIMIT_VOXELS: f64 = 1.0;
-
-/// Moves vertices of `surface` (whose mesh is `envelope`) outwards along their normals
-/// over `points` outside it (the parts' corners, which surface-net vertices cut off): the
-/// vertices within [`COVER_RADIUS_VOXELS`] of such a point whose normal faces the way of
-/// the nearest face move by the point's distance outside plus a margin. Each vertex moves
-/// by the largest amount any point asks for, at most [`COVER_LIMIT_VOXELS`]. False when no
-/// point was outside (nothing moved).
-pub(crate) fn cover_points(
-    surface: &mut Surface,
-    envelope: &Mesh,
-    points: &[DVec3],
-    voxel: f64,
-) -> bool {
-    let mut normals = vec![DVec3::ZERO; surface.positions.len()];
-    for t in &surface.triangles {
-        let [a, b, c] = t.map(|v| surface.positions[v as usize]);
-        let area = (b - a).cross(c - a);
-        t.iter().for_each(|&v| normals[v as usize] += area);
-    }
-    let normals: Vec<DVec3> = normals.iter().map(|n| n.normalize_or_zero()).collect();
-    let bin = |p: DVec3| (p / voxel).floor().as_i64vec3().to_array();
-    let mut bins: HashMap<[i64; 3], Vec<usize>> = HashMap::new();
-    for (v, &p) in surface.positions.iter().enumerate() {
-        bins.entry(bin(p)).or_default().push(v);
-    }
-    // Each point outside, the distance to the surface and the normal of the nearest face.
-    let outside: Vec<Option<(f64, DVec3)>> = points
-        .par_iter()
-        .with_min_len(256)
-        .map(|&p| {
-            if envelope.bvh().contains(p) {
-                return None;
-            }
-            let c = envelope.bvh().closest_point(p)?;
-            let [a, b, d] =
-                envelope.triangles()[c.face as usize].map(|v| envelope.positions()[v as usize]);
-            Some((c.distance, (b - a).cross(d - a).normalize_or_zero()))
-        })
-        .collect();
-    let radius = COVER_RADIUS_VOXELS * voxel;
-    let reach = COVER_RADIUS_VOXELS.ceil() as i64;
-    let mut push = vec![0.0f64; surface.positions.len()];
-    for (&p, &(distance, facing)) in points
-        .iter()
-        .zip(&outside)
-        .filter_map(|(p, o)| o.as_ref().map(|o| (p, o)))
-    {
-        let need = (distance + COVER_MARGIN_VOXELS * voxel).min(COVER_LIMIT_VOXELS * voxel);
-        let [i, j, k] = bin(p);
-        for dk in -reach..=reach {
-            for dj in -reach..=reach {
-                for di in -reach..=reach {
-                    let Some(near) = bins.get(&[i + di, j + dj, k + dk]) else {
-                        continue;
-                    };
-                    for &v in near {
-                        if surface.positions[v].distance(p) <= radius
-                            && normals[v].dot(facing) > 0.5
-                        {
-                            push[v] = push[v].max(need);
-                        }
-                    }
-                }
-            }
-        }
-    }
-    for ((x, n), d) in surface.positions.iter_mut().zip(&normals).zip(&push) {
-        *x += *n * *d;
-    }
-    outside.iter().any(Option::is_some)
 }
 
 /// Every face between a ball voxel and a voxel outside the ball, in voxel then face order.
