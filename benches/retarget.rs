@@ -100,11 +100,13 @@ fn main() {
         skin: &template_skin,
         rig: &template_rig,
         end_joints: &ends_t,
+        region_end_joints: &ends_t,
     };
     let target = Character {
         skin: &fat_skin,
         rig: &fat_rig,
         end_joints: &ends_f,
+        region_end_joints: &ends_f,
     };
     let r = retarget(
         template,

@@ -406,8 +406,9 @@ typedef struct cagecast_repair_options {
   // Steps per cage edge of the faces' patches on the sphere, 1..64 (1: the paper's geodesic
   // triangle through the corners). Default 16.
   uint32_t patch_steps;
-  // Stop as soon as no faces intersect in 3D and none is degenerate, even if sphere folds
-  // remain: faster. Default false: the folds are repaired too.
+  // Once no faces intersect in 3D and none is degenerate, go on only while each round
+  // lowers the sphere folds, and stop at the first that does not, even if folds remain:
+  // faster. Default false: the search for the last folds goes on while it makes progress.
   bool stop_when_solid;
 } cagecast_repair_options;
 

@@ -54,11 +54,13 @@ fn a_tail_on_the_target_only_is_named() {
         skin: &skin,
         rig: &rig,
         end_joints: &ends,
+        region_end_joints: &ends,
     };
     let target = Character {
         skin: &skin,
         rig: &tailed,
         end_joints: &tailed_ends,
+        region_end_joints: &tailed_ends,
     };
     let error = match_parts(t, target, &[], &CageOptions::default())
         .err()
@@ -91,11 +93,13 @@ fn a_rig_missing_the_left_arm_is_named() {
         skin: &skin,
         rig: &rig,
         end_joints: &ends,
+        region_end_joints: &ends,
     };
     let target = Character {
         skin: &skin,
         rig: &rig,
         end_joints: &one_armed,
+        region_end_joints: &one_armed,
     };
     let error = match_parts(t, target, &[], &CageOptions::default())
         .err()
@@ -122,6 +126,7 @@ fn a_joint_map_overrides_the_automatic_match() {
         skin: &skin,
         rig: &rig,
         end_joints: &ends,
+        region_end_joints: &ends,
     };
     let matched = match_parts(t, t, &map, &CageOptions::default()).unwrap();
     let arm = matched
@@ -142,6 +147,7 @@ fn retarget_into(target: Character, muscles: &[DVec3]) -> Retargeted {
         skin: &skin,
         rig: &rig,
         end_joints: &ends,
+        region_end_joints: &ends,
     };
     retarget(
         t,
@@ -173,6 +179,7 @@ fn the_game_rig_retargets_into_every_rig_style_as_into_the_same_rig() {
                 skin: &skin,
                 rig: &styled.rig,
                 end_joints: &styled.end_joints,
+                region_end_joints: &styled.end_joints,
             };
             let r = retarget_into(target, &muscles);
             let mean = r.fit.percent(r.fit.mapped_to_target.mean);

@@ -4,7 +4,7 @@
 //! built with (which `cage_acceptance` checks are the same for every character). Whole-body
 //! cages (fingers, toes, head) at (8,4,2) and (8,8,4) are closed genus-0 cages on the skin with
 //! the same faces on every character, and repair to no intersecting pair when the search stops
-//! once no faces meet (sphere folds are then left; see the test).
+//! once no faces meet and a round no longer lowers the sphere folds (a few are then left).
 //! Heavy: run with `cargo test --release`.
 
 #[path = "common/sample_data.rs"]
@@ -124,9 +124,10 @@ fn whole_body_cages_are_closed_genus_0_on_the_skin_with_the_same_faces_on_every_
     }
 }
 
-/// Whole-body cages repaired until no two faces meet (`stop_when_solid`): sphere folds are
-/// left (the faces' patches on the skin overlap where they do not in 3D); searching on until
-/// they are gone takes minutes per character and still leaves one or two.
+/// Whole-body cages repaired until no two faces meet and a round no longer lowers the sphere
+/// folds (`stop_when_solid`): a few folds are left (the faces' patches on the skin overlap
+/// where they do not in 3D); searching on until they are gone takes minutes per character and
+/// still leaves one or two.
 #[test]
 #[cfg_attr(
     debug_assertions,

@@ -1,7 +1,9 @@
 //! Acceptance of retargeting on the bundled characters at (8,8,4), template = `template`:
 //! fit of the mapped template skin (paper's Table 2 measure), the identity baseline, the share
 //! of mapped muscle vertices inside the target skin (after the skin fit; the share straight
-//! from the mean value mapping is printed beside it), determinism over thread counts.
+//! from the mean value mapping is printed beside it), determinism over thread counts, and
+//! with whole-body cages (fingers, toes, head) the fit over the whole skin, fingers included,
+//! with the paper's region as good as with capped cages.
 //! Heavy: run with `cargo test --release`.
 
 #[path = "common/sample_data.rs"]
@@ -12,29 +14,61 @@ use cagecast::io::obj::read_obj;
 use cagecast::progress::Progress;
 use cagecast::repair::RepairOptions;
 use cagecast::retarget::{retarget, skin_fit, Character, Retargeted};
+use cagecast::skeleton::whole_body_end_joints;
 use sample_data::{character, folder, END_JOINTS};
 
+/// The cage's end joints: the wrists, ankles and head, or (`Body::Whole`) the hands and feet
+/// followed to their tips, the paper's region still capped at the wrists, ankles and head.
+#[derive(Clone, Copy, PartialEq)]
+enum Body {
+    PapersRegion,
+    Whole,
+}
+
 fn run(name: &str, repair: bool, threads: usize) -> Retargeted {
+    run_body(name, Body::PapersRegion, repair, threads)
+}
+
+const TARGETS: [&str; 4] = ["muscular", "fat", "chubby", "slim_female"];
+
+/// The repaired retargets to each target with cages capped at wrists, ankles and head, made
+/// once for the tests that look at them.
+fn capped_retargets() -> &'static [Retargeted] {
+    static RETARGETS: std::sync::OnceLock<Vec<Retargeted>> = std::sync::OnceLock::new();
+    RETARGETS.get_or_init(|| TARGETS.iter().map(|name| run(name, true, 2)).collect())
+}
+
+fn run_body(name: &str, body: Body, repair: bool, threads: usize) -> Retargeted {
     let (template_skin, template_rig) = character("template").unwrap();
     let (skin, rig) = character(name).unwrap();
     let (ends_t, ends) = (
         template_rig.find_all(&END_JOINTS).unwrap(),
         rig.find_all(&END_JOINTS).unwrap(),
     );
+    let cage_ends = |rig, ends: &[usize]| match body {
+        Body::PapersRegion => ends.to_vec(),
+        Body::Whole => whole_body_end_joints(rig, ends),
+    };
+    let (cage_ends_t, cage_ends_f) = (cage_ends(&template_rig, &ends_t), cage_ends(&rig, &ends));
     let muscles = read_obj(&folder().join("template_muscles.obj"))
         .unwrap()
         .positions;
     let template = Character {
         skin: &template_skin,
         rig: &template_rig,
-        end_joints: &ends_t,
+        end_joints: &cage_ends_t,
+        region_end_joints: &ends_t,
     };
     let target = Character {
         skin: &skin,
         rig: &rig,
-        end_joints: &ends,
+        end_joints: &cage_ends_f,
+        region_end_joints: &ends,
     };
-    let repair = repair.then(RepairOptions::default);
+    let repair = repair.then(|| RepairOptions {
+        stop_when_solid: body == Body::Whole,
+        ..RepairOptions::default()
+    });
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -59,8 +93,7 @@ fn run(name: &str, repair: bool, threads: usize) -> Retargeted {
     ignore = "minutes in a debug build; run with cargo test --release"
 )]
 fn repaired_retargets_fit_every_character() {
-    for name in ["muscular", "fat", "chubby", "slim_female"] {
-        let r = run(name, true, 2);
+    for (name, r) in TARGETS.iter().zip(capped_retargets()) {
         let f = &r.fit;
         let (mean, max) = (
             f.percent(f.mapped_to_target.mean),
@@ -118,6 +151,49 @@ fn repaired_retargets_fit_every_character() {
             "{name}: the joint repair leaves a clean target cage"
         );
         assert_eq!(target_repair.after.degenerate_faces, 0);
+    }
+}
+
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "minutes in a debug build; run with cargo test --release"
+)]
+fn whole_body_retargets_fit_the_whole_skin_fingers_included() {
+    for (name, capped) in TARGETS.iter().zip(capped_retargets()) {
+        let whole_body = run_body(name, Body::Whole, true, 2);
+        let f = &whole_body.fit;
+        let whole = &f.whole_skin;
+        let worst = |a: f64, b: f64| f.percent(a.max(b));
+        let (whole_mean, whole_max) = (
+            worst(whole.mapped_to_target.mean, whole.target_to_mapped.mean),
+            worst(whole.mapped_to_target.max, whole.target_to_mapped.max),
+        );
+        let region = |r: &Retargeted| {
+            let f = &r.fit;
+            (
+                f.percent(f.mapped_to_target.mean.max(f.target_to_mapped.mean)),
+                f.percent(f.mapped_to_target.max.max(f.target_to_mapped.max)),
+            )
+        };
+        let (region_mean, region_max) = region(&whole_body);
+        let (capped_mean, capped_max) = region(capped);
+        println!(
+            "{name}: whole body: whole skin mean {whole_mean:.3}% max {whole_max:.3}%, paper's region \
+             mean {region_mean:.3}% max {region_max:.3}% (capped cage: {capped_mean:.3}% / {capped_max:.3}%)"
+        );
+        assert!(whole_mean <= 0.15, "{name}: whole-skin mean {whole_mean}%");
+        assert!(whole_max <= 1.5, "{name}: whole-skin max {whole_max}%");
+        assert!(
+            whole.mapped_to_target.count > f.mapped_to_target.count,
+            "{name}: the region is the paper's, not the whole body"
+        );
+        // The paper's region fits as well as with the cage capped at wrists, ankles and head
+        // (measured: means within +3.4%, maxima the same or lower).
+        assert!(
+            region_mean <= 1.05 * capped_mean && region_max <= 1.05 * capped_max,
+            "{name}: the paper's region fits worse with the whole-body cage"
+        );
     }
 }
 

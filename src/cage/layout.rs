@@ -19,7 +19,7 @@
 //! the hubs themselves (pelvis, chest, then hubs further out in link order), so the cage's
 //! vertex order follows the body, not the rig. In the layout section scheme
 //! ([`SectionScheme::Layout`]) each chain is cut into a fixed number of canonical segments
-//! (spine 1, neck 1, arm 2, leg 2, extra limb 2) at its most bent joints, so joints inside a
+//! (spine 1, neck 1, arm 2, leg 2 or with the foot 3, extra limb 2) at its most bent joints, so joints inside a
 //! segment (twist bones, extra spine joints) do not change the cage's connectivity.
 //!
 //! Limits: a rig whose clavicles are not absorbed into the chest hub (see [`super::hub`]) has
@@ -179,7 +179,10 @@ impl BodyLayout {
                     SectionScheme::PerBone => {
                         ((0..nodes.len()).collect(), vec![1; nodes.len() - 1])
                     }
-                    SectionScheme::Layout => segment_boundaries(skeleton, &nodes, part.segments()),
+                    SectionScheme::Layout => {
+                        let segments = chain_segments(skeleton, &nodes, part, parts.frame);
+                        segment_boundaries(skeleton, &nodes, segments)
+                    }
                 };
                 chains.push(Chain {
                     hub: h,
@@ -604,6 +607,26 @@ fn sort_links(
 /// last node and the `segments - 1` most bent joints between them (in chain order), each span
 /// of weight 1. A chain with too few joints inside gets one span of weight `segments`: its
 /// sections are spread by arc length over the whole chain.
+/// A chain's canonical segments: [`Part::segments`], and one more for a leg followed past the
+/// ankle (its last bone, the foot, runs more across the body's up axis than along it), so the
+/// thigh and the calf keep a segment each as in a cage capped at the ankle.
+fn chain_segments(
+    skeleton: &CageSkeleton,
+    nodes: &[usize],
+    part: Part,
+    frame: Option<[DVec3; 3]>,
+) -> usize {
+    let is_leg = matches!(part, Part::LeftLeg | Part::RightLeg);
+    let foot = match (frame, nodes) {
+        (Some([up, _, _]), [.., before, last]) if is_leg => {
+            let bone = (skeleton.position(*last) - skeleton.position(*before)).normalize_or_zero();
+            bone.dot(up).abs() < std::f64::consts::FRAC_1_SQRT_2
+        }
+        _ => false,
+    };
+    part.segments() + usize::from(foot)
+}
+
 fn segment_boundaries(
     skeleton: &CageSkeleton,
     nodes: &[usize],

@@ -283,11 +283,13 @@ fn a_robot_retargeted_to_a_fat_robot_keeps_its_parts_inside_the_target_envelope(
             skin: &template_envelope.mesh,
             rig: &template_rig,
             end_joints: &ends_t,
+            region_end_joints: &ends_t,
         },
         Character {
             skin: &fat_envelope.mesh,
             rig: &fat_rig,
             end_joints: &ends_f,
+            region_end_joints: &ends_f,
         },
         &template_robot.positions,
         &CageOptions::with_density(8, 8, 4),

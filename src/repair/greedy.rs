@@ -154,8 +154,17 @@ impl Score {
             .then(self.energy.total_cmp(&other.energy))
     }
 
-    fn done(&self, options: &RepairOptions) -> bool {
-        self.solid == 0 && (options.stop_when_solid || self.folds == 0)
+    fn done(&self) -> bool {
+        self.solid == 0 && self.folds == 0
+    }
+
+    /// With [`RepairOptions::stop_when_solid`]: no 3D problem was left before the round that
+    /// led from `before` to `self`, and it did not lower the folds.
+    fn solid_and_folds_stalled(&self, before: &Score, options: &RepairOptions) -> bool {
+        options.stop_when_solid
+            && before.solid == 0
+            && self.solid == 0
+            && self.folds >= before.folds
     }
 }
 
@@ -275,7 +284,7 @@ pub fn repair_together(
             before: s.problems(),
             sphere_area_excess_before: s.area_excess(),
             energy_before: s.total_energy(),
-            labelled_vertices: s.labelled(options, 0).len(),
+            labelled_vertices: s.labelled(!options.stop_when_solid, 0).len(),
             ..RepairReport::default()
         })
         .collect();
@@ -288,8 +297,11 @@ pub fn repair_together(
     // applied best first, each re-scored against the cages as they are by then and kept only
     // if it still improves them, so a round moves many vertices and never makes things worse.
     // No round budget decides the outcome: rounds go on while the problems keep falling.
-    while !current.done(options) && rounds < options.max_iterations as usize {
-        let labelled = union_of_labelled(&states, options, stall.rings(current));
+    while !current.done() && rounds < options.max_iterations as usize {
+        let before = current;
+        // Folds are worked on from the start, or with `stop_when_solid` once no 3D problem is left.
+        let folds = !options.stop_when_solid || current.solid == 0;
+        let labelled = union_of_labelled(&states, folds, stall.rings(current));
         let parts: Vec<_> = states.iter().map(State::score_parts).collect();
         // A round without a move is retried with more candidates.
         let count = options
@@ -338,7 +350,8 @@ pub fn repair_together(
             }
         }
         moves += applied;
-        if stall.after_round(current, applied) {
+        if stall.after_round(current, applied) || current.solid_and_folds_stalled(&before, options)
+        {
             break;
         }
         progress.report("repair", stall.fraction_done(current))?;
@@ -389,10 +402,10 @@ fn combined(scores: impl Iterator<Item = Score>) -> Score {
     )
 }
 
-fn union_of_labelled(states: &[State], options: &RepairOptions, rings: usize) -> Vec<u32> {
+fn union_of_labelled(states: &[State], folds: bool, rings: usize) -> Vec<u32> {
     let mut all: Vec<u32> = states
         .iter()
-        .flat_map(|s| s.labelled(options, rings))
+        .flat_map(|s| s.labelled(folds, rings))
         .collect();
     all.sort_unstable();
     all.dedup();
@@ -668,12 +681,11 @@ impl<'a> State<'a> {
     }
 
     /// Vertices of faces with a problem (the paper's "intersection vertices"): faces that meet
-    /// another or are degenerate, and folded faces unless the repair stops at a clean 3D cage.
-    /// With `rings` > 0, their neighbours `rings` edges away too: a problem its own vertices
-    /// cannot undo may go once the vertices around it make room.
-    fn labelled(&self, options: &RepairOptions, rings: usize) -> Vec<u32> {
-        let has_problem =
-            |f: usize| self.has_solid_problem(f) || (!options.stop_when_solid && self.is_fold(f));
+    /// another or are degenerate, and with `folds` folded faces. With `rings` > 0, their
+    /// neighbours `rings` edges away too: a problem its own vertices cannot undo may go once
+    /// the vertices around it make room.
+    fn labelled(&self, folds: bool, rings: usize) -> Vec<u32> {
+        let has_problem = |f: usize| self.has_solid_problem(f) || (folds && self.is_fold(f));
         let mut flagged = vec![false; self.positions.len()];
         for (f, &t) in self.triangles.iter().enumerate() {
             if has_problem(f) {

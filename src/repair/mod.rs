@@ -19,8 +19,9 @@
 //! does not see a cage face cutting through a fold of the skin, so exact triangle-triangle
 //! tests ([`intersect`]) keep the repair going until no two faces that share no vertex meet.
 //! The loop ends when no problem is left (or, with [`RepairOptions::stop_when_solid`], no 3D
-//! problem), or when the problems have not fallen for a few rounds in a row (each retried with
-//! more candidates); no fixed round budget decides it (a host may still set one). Contact counts
+//! problem and a round that no longer lowers the folds), or when the problems have not fallen
+//! for a few rounds in a row (each retried with more candidates); no fixed round budget decides
+//! it (a host may still set one). Contact counts
 //! as intersection ([`intersect`]).
 //!
 //! **The outcome is part of the result.** A repair that leaves any 3D problem (a pair of faces
@@ -57,9 +58,11 @@ pub struct RepairOptions {
     pub seed: u64,
     /// Faces with less than this fraction of the mean face area count as degenerate.
     pub degenerate_relative_area: f64,
-    /// Stop once no faces intersect in 3D and none is degenerate, even if sphere folds remain:
-    /// faster, and the 3D problems are the ones that break a mean value mapping. By default
-    /// the search runs until the sphere folds are gone too.
+    /// Once no faces intersect in 3D and none is degenerate, go on only while each round
+    /// lowers the sphere folds, and stop at the first that does not, even if folds remain:
+    /// faster (no patient search for the last folds), and the 3D problems are the ones that
+    /// break a mean value mapping. By default the search runs until the sphere folds are gone
+    /// too (or stall).
     pub stop_when_solid: bool,
     /// Steps per cage edge of the sphere patches ([`patch`]); 1 is the paper's geodesic
     /// triangle through the corners.

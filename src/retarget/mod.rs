@@ -21,12 +21,17 @@ use region::body_region;
 use skin_fit::{fit_to_skin, SkinFitReport};
 use std::time::Instant;
 
-/// A character: its skin, its rest skeleton and the end joints its cage is capped at.
+/// A character: its skin, its rest skeleton, the end joints its cage is capped at and those
+/// of the paper's fit region.
 #[derive(Clone, Copy)]
 pub struct Character<'a> {
     pub skin: &'a Mesh,
     pub rig: &'a Skeleton,
     pub end_joints: &'a [usize],
+    /// The wrists, ankles and head whose subtrees the fit's region (the paper's torso, arms
+    /// and legs, [`region::body_region`]) leaves out: `end_joints` itself unless the cage
+    /// follows the hands and feet to their tips ([`crate::skeleton::whole_body_end_joints`]).
+    pub region_end_joints: &'a [usize],
 }
 
 /// Wall-clock seconds of each stage.
@@ -342,8 +347,17 @@ pub fn retarget_with_cages(
     let (fit, inside) = rayon::join(
         || {
             let (template_region, target_region) = rayon::join(
-                || body_region(template.rig, template.end_joints, template.skin.positions()),
-                || body_region(target.rig, target.end_joints, target.skin.positions()),
+                || {
+                    let skin = template.skin.positions();
+                    body_region(template.rig, template.region_end_joints, skin)
+                },
+                || {
+                    body_region(
+                        target.rig,
+                        target.region_end_joints,
+                        target.skin.positions(),
+                    )
+                },
             );
             let fit = measure_fit(
                 template.skin,
@@ -542,6 +556,7 @@ mod tests {
             skin: &skin,
             rig: &rig,
             end_joints: &ends,
+            region_end_joints: &ends,
         };
         let built = build_character_cage(
             template,

@@ -194,6 +194,9 @@ pub struct EndJointsUsed {
     pub extra_candidates: Vec<String>,
     /// Whether the hands and feet were followed to their tips (`--whole-body`).
     pub whole_body: bool,
+    /// The end joints the paper's fit region is capped at: `joints` before `--whole-body`
+    /// followed the hands and feet to their tips.
+    pub region_joints: Vec<usize>,
 }
 
 impl EndJointsUsed {
@@ -211,6 +214,7 @@ impl EndJointsUsed {
         let joints = whole_body_end_joints(rig, &self.joints);
         EndJointsUsed {
             names: joints.iter().map(|&j| rig.name(j).to_string()).collect(),
+            region_joints: self.joints,
             joints,
             whole_body: true,
             ..self
@@ -233,6 +237,7 @@ pub fn end_joints(rig: &Skeleton, list: &str, rig_path: &Path) -> Result<EndJoin
             names: names(&joints),
             method: if by_name { "names" } else { "structure" },
             extra_candidates: names(&extra_candidates),
+            region_joints: joints.clone(),
             joints,
             whole_body: false,
         });
@@ -247,6 +252,7 @@ pub fn end_joints(rig: &Skeleton, list: &str, rig_path: &Path) -> Result<EndJoin
         names: names(&joints),
         method: "given",
         extra_candidates: Vec::new(),
+        region_joints: joints.clone(),
         joints,
         whole_body: false,
     })

@@ -21,10 +21,10 @@ pub struct RepairOutcomeArgs {
 }
 
 impl RepairOutcomeArgs {
-    /// The repair's options. A whole-body cage's repair stops once no faces meet and none is
-    /// degenerate: the sphere folds it leaves do not change the cage in 3D, and chasing them
-    /// took 100 s and more per character (fat at (8,8,4): 106 s, 2 folds still left, against
-    /// about 2 s to 0 pairs).
+    /// The repair's options. Once no faces of a whole-body cage meet and none is degenerate,
+    /// its repair goes on only while each round lowers the sphere folds: a patient search for
+    /// the last folds took 100 s and more per character (fat at (8,8,4): 106 s, 2 folds still
+    /// left), the rounds that lower them take a few seconds and leave 0-6.
     pub fn options(&self, whole_body: bool) -> RepairOptions {
         RepairOptions {
             max_iterations: self.repair_rounds.unwrap_or(u32::MAX),

@@ -80,8 +80,8 @@ pub struct RetargetArgs {
     #[arg(long, default_value = "layout")]
     sections: String,
     /// Follow the hands and feet of both rigs to their tips (caps at the last finger joints and
-    /// the toes, a palm per hand): the fit is then also measured over the whole skin. The
-    /// repair stops once no faces meet (sphere folds may remain).
+    /// the toes, a palm per hand): the fit is then also measured over the whole skin. Once no
+    /// faces meet, the repair goes on only while each round lowers the sphere folds.
     #[arg(long = "whole-body")]
     whole_body: bool,
     /// Cage densities d_c,d_b,d_r.
@@ -211,8 +211,7 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
         &template_side.rig,
         &args.end_joints,
         &template_side.rig_path,
-    )?
-    .for_body(&template_side.rig, args.whole_body);
+    )?;
     let joint_map = match &args.joint_map {
         Some(path) => read_joint_map(path, &template_side.rig, &target_side.rig)?,
         None => Vec::new(),
@@ -236,11 +235,13 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
                     .collect(),
                 method: "given",
                 extra_candidates: Vec::new(),
+                region_joints: joints.clone(),
                 joints,
                 whole_body: false,
             }
         }
     };
+    let template_ends = template_ends.for_body(&template_side.rig, args.whole_body);
     let target_ends = target_ends.for_body(&target_side.rig, args.whole_body);
     stage.report("read", 1.0);
     let template_prepared = prepare_side(
@@ -289,11 +290,13 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
         skin: template_skin,
         rig: template_prepared.rig(),
         end_joints: &template_ends.joints,
+        region_end_joints: &template_ends.region_joints,
     };
     let target = Character {
         skin: target_prepared.skin(),
         rig: target_rig,
         end_joints: &target_ends.joints,
+        region_end_joints: &target_ends.region_joints,
     };
     let repair = (!args.no_repair).then(|| args.outcome.options(args.whole_body));
     let fit = (!args.no_skin_fit).then_some(args.skin_fit);

@@ -54,6 +54,7 @@ impl Subject {
             skin: &self.skin,
             rig: &self.rig,
             end_joints: &self.ends,
+            region_end_joints: &self.ends,
         }
     }
 
