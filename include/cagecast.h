@@ -56,7 +56,7 @@
 
 // Minor version of the library and header. A minor release only adds (calls, statuses,
 // struct fields at the end of a struct that carries `struct_size`).
-#define CAGECAST_VERSION_MINOR 1
+#define CAGECAST_VERSION_MINOR 2
 
 // Patch version of the library and header.
 #define CAGECAST_VERSION_PATCH 0
@@ -1503,6 +1503,27 @@ cagecast_status cagecast_mesh_fit_points(const struct cagecast_mesh *target_skin
                                          double *out_points,
                                          size_t capacity,
                                          struct cagecast_skin_fit_report *out_report);
+
+// Sets how many worker threads the library's calls made from the calling thread use from
+// now on: `count` 1..=1024 a pool of that many workers of this thread's own (1: the call's
+// parallel work runs on one worker), 0 (the default) the library's shared pool with one
+// worker per core. Results are the same for any count. For hosts that run several calls side
+// by side on their own threads (each with `count` 1, they do not compete for the cores) or
+// that must stay within the host's thread budget.
+//
+// Statuses: `CAGECAST_OK`; `CAGECAST_INVALID_ARGUMENT` (`count` above 1024; the setting is
+// unchanged); `CAGECAST_INTERNAL_ERROR` (the workers could not be started; unchanged).
+// Ownership: no pointers; the workers are the library's, kept until the setting changes or
+// the calling thread exits. Aliasing: none. Thread safety: affects only the calling thread
+// (each thread has its own setting); progress callbacks of its calls then run on its workers.
+cagecast_status cagecast_worker_threads_set(uint32_t count);
+
+// The calling thread's setting of `cagecast_worker_threads_set`: 0 (the default, the
+// shared pool) or its own pool's size.
+//
+// Statuses: none (cannot fail). Ownership: no pointers. Aliasing: none. Thread safety:
+// reads the calling thread's own setting.
+uint32_t cagecast_worker_threads_get(void);
 
 #ifdef __cplusplus
 }  // extern "C"

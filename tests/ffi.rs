@@ -1079,3 +1079,55 @@ fn envelopes_too_coarse_or_too_fine_for_the_parts_get_their_statuses() {
         cagecast_status::CAGECAST_NON_FINITE_POINT
     );
 }
+
+fn positions_of(cage: *const cagecast_cage) -> Vec<f64> {
+    let mut positions = vec![0.0; 3 * unsafe { cagecast_cage_vertex_count(cage) }];
+    let status =
+        unsafe { cagecast_cage_copy_positions(cage, positions.as_mut_ptr(), positions.len()) };
+    assert_eq!(status, cagecast_status::CAGECAST_OK, "{}", last_error());
+    positions
+}
+
+#[test]
+fn a_thread_with_its_own_workers_builds_the_same_cage_and_reads_its_own_errors() {
+    let template = handles("template");
+    let shared = build(&template, (8, 4, 2));
+    let expected = positions_of(shared);
+    let on_one_worker = std::thread::scope(|scope| {
+        scope
+            .spawn(|| {
+                let template = handles("template");
+                assert_eq!(cagecast_worker_threads_set(1), cagecast_status::CAGECAST_OK);
+                let cage = build(&template, (8, 4, 2));
+                let positions = positions_of(cage);
+                unsafe { cagecast_cage_free(cage) };
+                // A failure inside the worker is reported to this thread.
+                let status = unsafe {
+                    cagecast_cage_build(
+                        ptr::null(),
+                        template.skeleton,
+                        template.ends.as_ptr(),
+                        template.ends.len(),
+                        &options(),
+                        None,
+                        ptr::null_mut(),
+                        &mut ptr::null_mut(),
+                    )
+                };
+                assert_eq!(status, cagecast_status::CAGECAST_NULL_ARGUMENT);
+                assert!(last_error().contains("skin"), "{}", last_error());
+                free(template);
+                positions
+            })
+            .join()
+            .unwrap()
+    });
+    assert_eq!(on_one_worker, expected);
+    assert_eq!(
+        cagecast_worker_threads_get(),
+        0,
+        "the setting is the thread's own"
+    );
+    unsafe { cagecast_cage_free(shared) };
+    free(template);
+}

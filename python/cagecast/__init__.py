@@ -32,9 +32,11 @@ from ._api import (
     SkinFitReport,
     map_points,
     measure_distance,
+    set_worker_threads,
     skin_fit,
     version,
     version_info,
+    worker_threads,
 )
 
 __all__ = [
@@ -51,8 +53,10 @@ __all__ = [
     "SkinFitReport",
     "map_points",
     "measure_distance",
+    "set_worker_threads",
     "skin_fit",
     "version",
     "version_info",
+    "worker_threads",
 ]
 __version__ = version()

@@ -212,6 +212,22 @@ def version_info() -> tuple[int, int, int]:
     return major, minor, patch
 
 
+# ----------------------------------------------------------------------------- threads
+
+def set_worker_threads(count: int) -> None:
+    """Give the library calls of the calling Python thread a pool of ``count`` workers of
+    their own (``cagecast_worker_threads_set``): for example 1 in each of several Python
+    threads that run calls side by side, so they do not compete for the cores; 0 (the
+    default) for the library's shared pool with one worker per core. Results do not depend
+    on it. Raises :class:`CagecastError` (``CAGECAST_INVALID_ARGUMENT``) above 1024."""
+    _call("cagecast_worker_threads_set", count)
+
+
+def worker_threads() -> int:
+    """The calling thread's setting of :func:`set_worker_threads` (0: the shared pool)."""
+    return int(lib.cagecast_worker_threads_get())
+
+
 # ----------------------------------------------------------------------------- handles
 
 class Mesh:

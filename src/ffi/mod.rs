@@ -17,6 +17,7 @@ mod repair;
 mod skeleton;
 mod skin_fit;
 mod status;
+mod threads;
 
 pub use binding::*;
 pub use cage::*;
@@ -29,6 +30,7 @@ pub use prepare::*;
 pub use repair::*;
 pub use skeleton::*;
 pub use status::cagecast_status;
+pub use threads::*;
 
 use crate::progress::Progress;
 use crate::Error;
@@ -40,7 +42,7 @@ use std::ffi::{c_char, c_void, CStr, CString};
 pub const CAGECAST_VERSION_MAJOR: u32 = 1;
 /// Minor version of the library and header. A minor release only adds (calls, statuses,
 /// struct fields at the end of a struct that carries `struct_size`).
-pub const CAGECAST_VERSION_MINOR: u32 = 1;
+pub const CAGECAST_VERSION_MINOR: u32 = 2;
 /// Patch version of the library and header.
 pub const CAGECAST_VERSION_PATCH: u32 = 0;
 /// The header's version as one number, `MAJOR * 1000000 + MINOR * 1000 + PATCH` (1.0.0 is
@@ -97,10 +99,25 @@ pub(crate) fn failure(status: cagecast_status, message: impl Into<String>) -> Bo
     })
 }
 
-/// Runs an exported function's body: catches panics, maps errors to a status and records the
+/// Runs an exported function's body on the calling thread's workers
+/// (`cagecast_worker_threads_set`): catches panics, maps errors to a status and records the
 /// message; on success clears the last error.
 pub(crate) fn boundary(body: impl FnOnce() -> CallResult) -> cagecast_status {
-    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(body)) {
+    let outcome = threads::on_callers_workers(|| {
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(body))
+    });
+    record(outcome)
+}
+
+/// [`boundary`] for a body that must run on the calling thread itself (one that changes the
+/// thread's own settings).
+pub(crate) fn boundary_on_caller(body: impl FnOnce() -> CallResult) -> cagecast_status {
+    record(std::panic::catch_unwind(std::panic::AssertUnwindSafe(body)))
+}
+
+/// The status of a body's outcome; records its message as the calling thread's last error.
+fn record(outcome: std::thread::Result<CallResult>) -> cagecast_status {
+    match outcome {
         Ok(Ok(())) => {
             set_last_error("");
             cagecast_status::CAGECAST_OK
@@ -341,7 +358,7 @@ unsafe impl Sync for UserData {}
 /// Aliasing: none. Thread safety: callable from any thread at any time.
 #[no_mangle]
 pub extern "C" fn cagecast_version() -> *const c_char {
-    static VERSION: &CStr = c"1.1.0";
+    static VERSION: &CStr = c"1.2.0";
     VERSION.as_ptr()
 }
 

@@ -1,8 +1,11 @@
 """Benchmark: one cage build against two builds on two Python threads at once, and how fast
 the main Python thread runs while a build works on another thread (the GIL is released
 during library calls, so it runs at about its full rate). Prints wall times and ratios.
-A build already uses every core through the library's own threads, so on a machine with few
-cores two builds at once take about twice as long as one.
+With the library's shared pool a build already uses every core, so two builds at once take
+about (one build's parallel speedup) times as long as one, whatever the GIL does. With one
+worker per Python thread (`cagecast.set_worker_threads(1)`, the setting for a host that runs
+its own threads) each build has a core: two at once take about as long as one, and would
+take twice as long if the GIL were held.
 
     python tests/python/bench_threads.py data/makehuman
 """
@@ -24,7 +27,8 @@ ends = ["hand_l", "hand_r", "foot_l", "foot_r", "head"]
 options = cagecast.CageOptions.with_density(12, 12, 6)
 
 
-def build():
+def build(workers=0):
+    cagecast.set_worker_threads(workers)
     cage = cagecast.Cage.build(skin, rig, ends, options)
     cage.repair(skin)
 
@@ -38,18 +42,20 @@ def best_of(runs, work):
     return min(times)
 
 
-def two_threads():
-    threads = [threading.Thread(target=build) for _ in range(2)]
+def two_threads(workers):
+    threads = [threading.Thread(target=build, args=(workers,)) for _ in range(2)]
     for thread in threads:
         thread.start()
     for thread in threads:
         thread.join()
 
 
-one = best_of(3, build)
-two = best_of(3, two_threads)
-print(f"one build + repair (12,12,6): {one:.3f} s; two on two threads at once: {two:.3f} s; "
-      f"ratio {two / one:.2f}")
+for workers, label in [(0, "shared pool"), (1, "one worker per Python thread")]:
+    one = best_of(3, lambda w=workers: build(w))
+    two = best_of(3, lambda w=workers: two_threads(w))
+    print(f"{label}: one build + repair (12,12,6): {one:.3f} s; two on two threads at once: "
+          f"{two:.3f} s; ratio {two / one:.2f}")
+cagecast.set_worker_threads(0)
 
 
 def loop_rate(seconds):

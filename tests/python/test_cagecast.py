@@ -164,6 +164,27 @@ class Threads(unittest.TestCase):
             np.testing.assert_array_equal(positions, reference)
         self.assertGreater(ticks[0], 1000)
 
+    def test_a_thread_with_its_own_worker_builds_the_same_cage(self):
+        skin, rig = character("template")
+        reference = cagecast.Cage.build(skin, rig, END_JOINTS).positions
+        seen = {}
+
+        def build():
+            cagecast.set_worker_threads(1)
+            seen["setting"] = cagecast.worker_threads()
+            seen["positions"] = cagecast.Cage.build(skin, rig, END_JOINTS).positions
+            with self.assertRaises(cagecast.CagecastError) as caught:
+                cagecast.set_worker_threads(5000)
+            seen["status"] = caught.exception.status_name
+
+        thread = threading.Thread(target=build)
+        thread.start()
+        thread.join()
+        self.assertEqual(seen["setting"], 1)
+        np.testing.assert_array_equal(seen["positions"], reference)
+        self.assertEqual(seen["status"], "CAGECAST_INVALID_ARGUMENT")
+        self.assertEqual(cagecast.worker_threads(), 0, "the setting is the thread's own")
+
 
 class Bindings(unittest.TestCase):
     def test_binding_deform_equals_map_points(self):
