@@ -19,6 +19,7 @@
 //! that resolution, so a hollow made of them is not filled unless their winding number says
 //! so; cut handles leave a notch one or two voxels wide.
 
+mod corners;
 mod field;
 mod grid;
 mod simple_point;
@@ -81,6 +82,8 @@ pub struct EnvelopeReport {
     pub filled_voxels: usize,
     /// Where handles were cut.
     pub cuts: Vec<CutRegion>,
+    /// Envelope vertices moved out over the parts' sharp corners ([`corners`]).
+    pub covering_vertices: usize,
     /// Distances from the envelope's vertices to the nearest triangle of the parts.
     pub distance_to_parts: DistanceStats,
     pub seconds: f64,
@@ -205,7 +208,16 @@ pub fn build_envelope(
     stage_done(&mut stages.topology);
     let floor = 0.05 * grid.voxel;
     let distance = field::boundary_distances(&solid, &grid, &ball.voxels);
-    let surface = surface::ball_surface(&grid, &ball.voxels, &distance, floor);
+    let mut surface = surface::ball_surface(&grid, &ball.voxels, &distance, floor);
+    let mut cut = vec![false; grid.len()];
+    ball.cut_voxels.iter().for_each(|&v| cut[v] = true);
+    let covering_vertices = corners::cover_corners(
+        &mut surface,
+        solid.bvh().positions(),
+        solid.bvh().triangles(),
+        &grid,
+        &cut,
+    );
     let mesh = Mesh::from_triangles(&surface.positions, &surface.triangles)
         .map_err(EnvelopeError::InvalidSurface)?;
     if mesh.genus() != 0 {
@@ -225,6 +237,7 @@ pub fn build_envelope(
         dropped_voxels: ball.dropped_voxels,
         filled_voxels: ball.filled_voxels,
         cuts,
+        covering_vertices,
         distance_to_parts,
         seconds: started.elapsed().as_secs_f64(),
         stages,

@@ -82,7 +82,7 @@ fn check_envelope(name: &str, soup: &Soup, rig: &Skeleton, gaps: &[(&str, DVec3)
     );
     let (within, max_percent) = closeness(&envelope, soup);
     eprintln!(
-        "{name}: {} vertices, voxel {:.4}, {:.2}% within {}% (max {:.3}%), cuts {:?}, filled {}, dropped {}, {:.3} s",
+        "{name}: {} vertices, voxel {:.4}, {:.2}% within {}% (max {:.3}%), cuts {:?}, filled {}, dropped {}, {} covering corners, {:.3} s",
         mesh.positions().len(),
         envelope.report.voxel_size,
         100.0 * within,
@@ -91,6 +91,7 @@ fn check_envelope(name: &str, soup: &Soup, rig: &Skeleton, gaps: &[(&str, DVec3)
         envelope.report.cuts.iter().map(|c| c.voxels).collect::<Vec<_>>(),
         envelope.report.filled_voxels,
         envelope.report.dropped_voxels,
+        envelope.report.covering_vertices,
         envelope.report.seconds,
     );
     assert!(
@@ -296,9 +297,8 @@ fn a_robot_retargeted_to_a_fat_robot_keeps_its_parts_inside_the_target_envelope(
         Progress::none(),
     )
     .expect("retarget");
-    // The parts' corners lie on the envelope's surface (it wraps them within a voxel), so
-    // about half are just outside it: the mapped parts must sit in the fat robot's envelope
-    // as the template's sit in their own, not 99.5% inside (the goal, not met).
+    // The envelopes cover the boxes' corners, and the skin fit pulls in the corners the
+    // mapping leaves just outside the fat robot's envelope.
     let inside = r.embedded_inside.unwrap();
     let own = r.embedded_inside_template.unwrap();
     eprintln!(
@@ -307,7 +307,11 @@ fn a_robot_retargeted_to_a_fat_robot_keeps_its_parts_inside_the_target_envelope(
         100.0 * r.embedded_inside_mapped.unwrap(),
         100.0 * own
     );
-    assert!(inside >= own - 0.05, "{inside} against {own}");
+    assert!(
+        own >= 0.995,
+        "the template's corners in its own envelope: {own}"
+    );
+    assert!(inside >= 0.995, "{inside} of the parts' vertices inside");
     // Every part keeps its triangles, so it stays closed; it must not turn inside out, and
     // its edges should keep their lengths (rigid parts stay rigid-looking).
     let mut largest_change: f64 = 0.0;
@@ -325,7 +329,8 @@ fn a_robot_retargeted_to_a_fat_robot_keeps_its_parts_inside_the_target_envelope(
         }
     }
     eprintln!(
-        "largest change of a part's edge length: {:.1}%",
-        100.0 * largest_change
+        "largest change of a part's edge length: {:.1}% (skin fit {:?})",
+        100.0 * largest_change,
+        r.skin_fit
     );
 }

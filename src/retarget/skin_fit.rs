@@ -15,6 +15,8 @@
 //! The mapped template skin itself is not corrected: it is what the fit is measured on.
 
 use crate::mesh::Mesh;
+use crate::metrics::points_inside_skin;
+use crate::raycast::ClosestPoint;
 use glam::DVec3;
 use rayon::prelude::*;
 use std::collections::HashMap;
@@ -50,10 +52,11 @@ pub fn fit_to_skin(
         .map(|&s| bvh.closest_point(s).map_or(DVec3::ZERO, |c| c.point - s))
         .collect();
     let grid = PointGrid::new(mapped_skin, radius);
-    let moved: Vec<DVec3> = points
+    let smoothed: Vec<DVec3> = points
         .par_iter()
         .map(|&p| p + correction(p, mapped_skin, &residuals, &grid, radius))
         .collect();
+    let moved = pull_inside(&smoothed, target, radius);
     let moves = points.iter().zip(&moved).map(|(a, b)| a.distance(*b));
     let report = SkinFitReport {
         radius,
@@ -88,6 +91,53 @@ fn correction(
         DVec3::ZERO
     }
 }
+
+/// `points` with those outside `target` but within `radius` of it moved to just under its
+/// surface: to the nearest point, then [`PULL_DEPTH`] times `radius` in against that
+/// triangle's normal; again from there (up to [`PULL_ROUNDS`] times) for a point that
+/// comes out across another sheet of a thin or creased surface.
+fn pull_inside(points: &[DVec3], target: &Mesh, radius: f64) -> Vec<DVec3> {
+    let mut pulled = points.to_vec();
+    let mut candidates: Vec<usize> = (0..points.len()).collect();
+    for _ in 0..PULL_ROUNDS {
+        let moves = pull_moves(&pulled, &candidates, target, radius);
+        candidates = moves.iter().map(|&(i, _)| i).collect();
+        moves.into_iter().for_each(|(i, p)| pulled[i] = p);
+    }
+    pulled
+}
+
+/// Where [`pull_inside`] moves each of `points[candidates]` that is outside `target`
+/// within `radius` of it, in candidate order.
+fn pull_moves(
+    points: &[DVec3],
+    candidates: &[usize],
+    target: &Mesh,
+    radius: f64,
+) -> Vec<(usize, DVec3)> {
+    let bvh = target.bvh();
+    let near: Vec<(usize, ClosestPoint)> = candidates
+        .par_iter()
+        .filter_map(|&i| Some((i, bvh.closest_point_within(points[i], radius)?)))
+        .collect();
+    let near_points: Vec<DVec3> = near.iter().map(|&(i, _)| points[i]).collect();
+    let inside = points_inside_skin(&near_points, target);
+    near.iter()
+        .zip(inside)
+        .filter(|(_, inside)| !inside)
+        .map(|(&(i, c), _)| {
+            let [a, b, d] =
+                target.triangles()[c.face as usize].map(|v| target.positions()[v as usize]);
+            let normal = (b - a).cross(d - a).normalize_or_zero();
+            (i, c.point - normal * (PULL_DEPTH * radius))
+        })
+        .collect()
+}
+
+/// How deep under the target's surface [`pull_inside`] puts a point, as a fraction of the radius.
+const PULL_DEPTH: f64 = 0.01;
+/// Most times [`pull_inside`] pulls a point.
+const PULL_ROUNDS: usize = 3;
 
 /// The largest cell coordinate a point may have: far from `i64`'s limits, so neighbouring cells
 /// can be addressed without overflow.
@@ -183,6 +233,28 @@ mod tests {
     }
 
     #[test]
+    fn points_the_smooth_fit_leaves_outside_are_pulled_just_inside_and_far_ones_stay() {
+        let (target, skin) = sphere(1.0);
+        // The mapped skin lies on the target, so the smooth fit moves nothing.
+        let near = DVec3::new(0.6, 0.0, 0.8) * 1.05;
+        let far = DVec3::new(0.0, 1.5, 0.0);
+        let (moved, report) = fit_to_skin(&skin, &target, &[near, far], 0.2);
+        assert!(
+            target.bvh().contains(moved[0]),
+            "pulled inside: {}",
+            moved[0]
+        );
+        let depth = 1.0 - moved[0].length();
+        assert!(
+            depth > 0.0 && depth < 0.01,
+            "just under the surface: {depth}"
+        );
+        assert!(moved[0].normalize().dot(near.normalize()) > 0.999);
+        assert_eq!(moved[1], far);
+        assert_eq!(report.moved_points, 1);
+    }
+
+    #[test]
     fn points_beyond_the_addressable_cells_are_left_alone() {
         // With a radius 1e-300 of a unit-sized skin, cell coordinates pass i64's range.
         let grid = PointGrid::new(&[DVec3::ONE, DVec3::NAN], 1e-300);
@@ -207,7 +279,9 @@ mod tests {
                     (i as f64 * 0.37).sin(),
                     (i as f64 * 0.91).cos(),
                     (i as f64 * 0.13).sin(),
-                ) * 0.99
+                )
+                .normalize()
+                    * 0.99
             })
             .collect();
         let (moved, _) = fit_to_skin(&skin, &target, &points, 0.2);
