@@ -44,6 +44,9 @@ pub(crate) fn cover_corners(
         .map(|v| positions[v])
         .filter(|&p| !next_to_cut(grid, cut, p))
         .collect();
+    if corners.is_empty() {
+        return 0;
+    }
     let normals = vertex_normals(surface);
     let mut moved = vec![false; surface.positions.len()];
     for _ in 0..ROUNDS {
@@ -57,6 +60,9 @@ pub(crate) fn cover_corners(
             .filter(|(_, &out)| out)
             .map(|(&p, _)| p)
             .collect();
+        if corners.is_empty() {
+            break;
+        }
         let claims = claims(&bvh, surface, &corners, &moved, grid.voxel);
         if claims.is_empty() {
             break;
