@@ -50,12 +50,7 @@ pub fn distances_to_surface(
             "distances",
             (block * POINTS_PER_REPORT) as f64 / points.len() as f64,
         )?;
-        let closest = surface.closest_points(block_points);
-        distances.extend(
-            closest
-                .iter()
-                .map(|c| c.map_or(f64::INFINITY, |closest| closest.distance)),
-        );
+        distances.extend(surface.closest_distances(block_points));
     }
     progress.report("distances", 1.0)?;
     Ok(distances)

@@ -53,20 +53,33 @@ pub fn sample_surface(
     let per_area = samples_per_area(density, areas.iter().sum())?;
     let first_sample = cumulative_sample_counts(&areas, per_area);
     let mut samples = vertex_samples(positions, triangles);
-    let face_samples: Vec<Vec<SurfaceSample>> = corners
-        .par_chunks(TRIANGLES_PER_CHUNK)
-        .enumerate()
-        .map(|(chunk, chunk_corners)| {
-            let mut out = Vec::new();
-            for (offset, triangle) in chunk_corners.iter().enumerate() {
-                let face = chunk * TRIANGLES_PER_CHUNK + offset;
-                let count = first_sample[face + 1] - first_sample[face];
-                out.extend(samples_in_triangle(triangle, face as u32, count, seed));
-            }
-            out
-        })
-        .collect();
-    samples.extend(face_samples.into_iter().flatten());
+    let vertex_count = samples.len();
+    let face_sample_count = first_sample[corners.len()];
+    let placeholder = SurfaceSample {
+        point: DVec3::ZERO,
+        face: 0,
+        barycentric: [0.0; 3],
+    };
+    samples.resize(vertex_count + face_sample_count, placeholder);
+    // Each chunk of triangles fills its own range of the output, so no sample is copied twice.
+    let mut ranges = Vec::with_capacity(corners.len().div_ceil(TRIANGLES_PER_CHUNK));
+    let mut rest = &mut samples[vertex_count..];
+    for faces in (0..corners.len()).step_by(TRIANGLES_PER_CHUNK) {
+        let end = (faces + TRIANGLES_PER_CHUNK).min(corners.len());
+        let (range, tail) = rest.split_at_mut(first_sample[end] - first_sample[faces]);
+        ranges.push((faces, range));
+        rest = tail;
+    }
+    ranges.into_par_iter().for_each(|(start, out)| {
+        let end = (start + TRIANGLES_PER_CHUNK).min(corners.len());
+        let mut out = out.iter_mut();
+        for face in start..end {
+            let count = first_sample[face + 1] - first_sample[face];
+            samples_in_triangle(&corners[face], face as u32, count, seed)
+                .zip(out.by_ref())
+                .for_each(|(sample, slot)| *slot = sample);
+        }
+    });
     Ok(samples)
 }
 
@@ -151,22 +164,19 @@ fn samples_in_triangle(
     face: u32,
     count: usize,
     seed: u64,
-) -> Vec<SurfaceSample> {
+) -> impl Iterator<Item = SurfaceSample> + '_ {
     let mut random = SplitMix64::for_stream(seed, u64::from(face));
-    (0..count)
-        .map(|_| {
-            // Osada et al. 2002: sqrt of one uniform variable makes the density uniform in area.
-            let s = random.next_unit().sqrt();
-            let r = random.next_unit();
-            let barycentric = [1.0 - s, s * (1.0 - r), s * r];
-            let point = corners[0] * barycentric[0]
-                + corners[1] * barycentric[1]
-                + corners[2] * barycentric[2];
-            SurfaceSample {
-                point,
-                face,
-                barycentric,
-            }
-        })
-        .collect()
+    (0..count).map(move |_| {
+        // Osada et al. 2002: sqrt of one uniform variable makes the density uniform in area.
+        let s = random.next_unit().sqrt();
+        let r = random.next_unit();
+        let barycentric = [1.0 - s, s * (1.0 - r), s * r];
+        let point =
+            corners[0] * barycentric[0] + corners[1] * barycentric[1] + corners[2] * barycentric[2];
+        SurfaceSample {
+            point,
+            face,
+            barycentric,
+        }
+    })
 }

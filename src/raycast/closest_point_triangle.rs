@@ -9,6 +9,12 @@ pub(crate) fn closest_point_weights(p: DVec3, corners: &[DVec3; 3]) -> [f64; 3] 
     if is_degenerate(corners) {
         return closest_point_on_edges(p, corners);
     }
+    regular_closest_point_weights(p, corners)
+}
+
+/// [`closest_point_weights`] of a triangle known not to be degenerate ([`is_degenerate`] is
+/// false), for callers that test that once per triangle instead of once per query.
+pub(crate) fn regular_closest_point_weights(p: DVec3, corners: &[DVec3; 3]) -> [f64; 3] {
     let [a, b, c] = *corners;
     let ab = b - a;
     let ac = c - a;
@@ -62,7 +68,7 @@ pub(crate) fn interpolate(corners: &[DVec3; 3], weights: [f64; 3]) -> DVec3 {
 /// True when the triangle is too thin for Ericson's formulas: the sine of its angle at the
 /// first corner is below 1e-12 (an edge of zero length included), or its size overflows.
 /// For every other triangle all of the method's divisors are positive.
-fn is_degenerate(corners: &[DVec3; 3]) -> bool {
+pub(crate) fn is_degenerate(corners: &[DVec3; 3]) -> bool {
     let ab = corners[1] - corners[0];
     let ac = corners[2] - corners[0];
     let cross = ab.cross(ac).length_squared();
@@ -135,6 +141,22 @@ mod tests {
     fn weights_sum_to_one() {
         let weights = closest_point_weights(DVec3::new(0.3, 0.7, -2.0), &TRIANGLE);
         assert!((weights.iter().sum::<f64>() - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_regular_method_gives_the_same_weights_on_non_degenerate_triangles() {
+        let mut random = crate::random::SplitMix64::new(9);
+        let mut point =
+            || DVec3::new(random.next_unit(), random.next_unit(), random.next_unit()) * 4.0 - 2.0;
+        for _ in 0..2000 {
+            let corners = [point(), point(), point()];
+            let p = point();
+            assert!(!is_degenerate(&corners));
+            assert_eq!(
+                regular_closest_point_weights(p, &corners),
+                closest_point_weights(p, &corners)
+            );
+        }
     }
 
     #[test]

@@ -10,12 +10,16 @@
 //! - Inside test: generalized winding number, hierarchical (Barill et al. 2018).
 
 pub(crate) mod closest_point_triangle;
+mod closest_points;
 mod part_orientation;
 mod ray_triangle;
 mod solid;
 mod winding_number;
 
-use closest_point_triangle::{closest_point_weights, interpolate};
+use closest_point_triangle::{
+    closest_point_weights, interpolate, is_degenerate, regular_closest_point_weights,
+};
+pub use closest_points::POINTS_PER_HINT_CHUNK;
 use glam::DVec3;
 use obvhs::{aabb::Aabb, bvh2::builder::build_bvh2, BvhBuildParams};
 use ray_triangle::{ShearedRay, TriangleCrossing};
@@ -52,10 +56,6 @@ const RELATIVE_BOX_PADDING: f64 = 1e-9;
 /// Two crossings of one ray closer than this (relative to the model's size, measured along
 /// the ray) and facing the same way are one crossing through a shared edge or vertex.
 const RELATIVE_COINCIDENT_HIT: f64 = 1e-12;
-
-/// Points per work item of [`TriangleBvh::closest_points`]; fixed, so results do not depend
-/// on the thread count.
-pub const POINTS_PER_HINT_CHUNK: usize = 256;
 
 /// What is wrong with a triangle mesh handed to [`TriangleBvh::new`].
 #[derive(Debug, Clone, PartialEq)]
@@ -138,6 +138,8 @@ pub struct TriangleBvh {
     leaf_corners: Vec<[DVec3; 3]>,
     /// Face index of each entry of `leaf_corners`.
     leaf_faces: Vec<u32>,
+    /// Padded box and shape of each entry of `leaf_corners`, for closest-point queries.
+    leaf_bounds: Vec<EntryBounds>,
     diagonal: f64,
     /// Size used for relative tolerances: max of diagonal and largest coordinate magnitude.
     scale: f64,
@@ -154,6 +156,33 @@ struct Node {
     first: u32,
     /// Number of triangles of a leaf; 0 for an inner node.
     count: u32,
+}
+
+/// A leaf entry's triangle box, padded like the node boxes, and whether the triangle is
+/// degenerate (a segment or a point to the closest-point method).
+#[derive(Debug, Clone, Copy)]
+struct EntryBounds {
+    min: DVec3,
+    max: DVec3,
+    degenerate: bool,
+}
+
+impl EntryBounds {
+    fn of(corners: &[DVec3; 3], padding: f64) -> EntryBounds {
+        let (min, max) = bounds_of(std::slice::from_ref(corners));
+        EntryBounds {
+            min: min - DVec3::splat(padding),
+            max: max + DVec3::splat(padding),
+            degenerate: is_degenerate(corners),
+        }
+    }
+
+    fn distance_squared_to(&self, p: DVec3) -> f64 {
+        (self.min - p)
+            .max(p - self.max)
+            .max(DVec3::ZERO)
+            .length_squared()
+    }
 }
 
 impl Node {
@@ -210,6 +239,10 @@ impl TriangleBvh {
             triangles: triangles.to_vec(),
             far_fields: Vec::new(),
             nodes,
+            leaf_bounds: leaf_corners
+                .iter()
+                .map(|corners| EntryBounds::of(corners, RELATIVE_BOX_PADDING * scale))
+                .collect(),
             leaf_corners,
             leaf_faces,
             diagonal,
@@ -316,29 +349,6 @@ impl TriangleBvh {
         Some(self.closest_at(p, entry, barycentric))
     }
 
-    /// [`Self::closest_point`] of every point, by index. Points go in fixed chunks of
-    /// [`POINTS_PER_HINT_CHUNK`], in parallel; inside a chunk each search starts from the
-    /// triangle nearest to the previous point, a bound that prunes most of the tree when
-    /// consecutive points are close (surface samples in face order). Distances are those of
-    /// [`Self::closest_point`]; where two triangles are equally near, either may be named.
-    pub fn closest_points(&self, points: &[DVec3]) -> Vec<Option<ClosestPoint>> {
-        use rayon::prelude::*;
-        points
-            .par_chunks(POINTS_PER_HINT_CHUNK)
-            .flat_map_iter(|chunk| {
-                let mut hint = None;
-                chunk.iter().map(move |&p| {
-                    if !p.is_finite() {
-                        return None;
-                    }
-                    let (entry, barycentric, _) = self.closest_entry(p, f64::INFINITY, hint)?;
-                    hint = Some(entry);
-                    Some(self.closest_at(p, entry, barycentric))
-                })
-            })
-            .collect()
-    }
-
     /// The leaf entry nearest to `p` within squared distance `limit`, its weights and squared
     /// distance; `hint` (an entry) seeds the bound.
     fn closest_entry(
@@ -347,12 +357,9 @@ impl TriangleBvh {
         limit: f64,
         hint: Option<usize>,
     ) -> Option<(usize, [f64; 3], f64)> {
-        let mut best: Option<(usize, [f64; 3], f64)> = hint.and_then(|entry| {
-            let corners = &self.leaf_corners[entry];
-            let weights = closest_point_weights(p, corners);
-            let distance = p.distance_squared(interpolate(corners, weights));
-            (distance <= limit).then_some((entry, weights, distance))
-        });
+        let mut best: Option<(usize, [f64; 3], f64)> = hint
+            .and_then(|entry| self.entry_within(p, entry, limit))
+            .filter(|&(_, _, distance)| distance <= limit);
         let mut bound = best.map_or(limit, |(_, _, d)| d);
         let mut stack: Vec<(usize, f64)> = Vec::with_capacity(64);
         stack.push((0, self.nodes[0].distance_squared_to(p)));
@@ -363,12 +370,12 @@ impl TriangleBvh {
             let node = self.nodes[index];
             if node.is_leaf() {
                 for entry in node.entries() {
-                    let corners = &self.leaf_corners[entry];
-                    let weights = closest_point_weights(p, corners);
-                    let distance = p.distance_squared(interpolate(corners, weights));
-                    if distance <= limit && best.is_none_or(|(_, _, d)| distance < d) {
-                        best = Some((entry, weights, distance));
-                        bound = distance;
+                    let Some(found) = self.entry_within(p, entry, bound) else {
+                        continue;
+                    };
+                    if found.2 <= limit && best.is_none_or(|(_, _, d)| found.2 < d) {
+                        best = Some(found);
+                        bound = found.2;
                     }
                 }
                 continue;
@@ -385,6 +392,27 @@ impl TriangleBvh {
             stack.push(near);
         }
         best
+    }
+
+    /// The closest point of leaf entry `entry` to `p` (entry, corner weights, squared
+    /// distance), or `None` when the entry's box is already farther than squared distance
+    /// `bound` (so the triangle is too).
+    fn entry_within(&self, p: DVec3, entry: usize, bound: f64) -> Option<(usize, [f64; 3], f64)> {
+        let bounds = &self.leaf_bounds[entry];
+        if bounds.distance_squared_to(p) > bound {
+            return None;
+        }
+        let corners = &self.leaf_corners[entry];
+        let weights = if bounds.degenerate {
+            closest_point_weights(p, corners)
+        } else {
+            regular_closest_point_weights(p, corners)
+        };
+        Some((
+            entry,
+            weights,
+            p.distance_squared(interpolate(corners, weights)),
+        ))
     }
 
     fn closest_at(&self, p: DVec3, entry: usize, barycentric: [f64; 3]) -> ClosestPoint {

@@ -190,6 +190,119 @@ fn closest_point_equals_brute_force_scan() {
     }
 }
 
+/// Points in the orders `closest_points` meets: on the skin's triangles in face order (as
+/// surface samples are), pushed off it by up to 3% of the diagonal, then the same points
+/// shuffled (no two consecutive ones close), then points anywhere around the skin, then a
+/// tight cluster at the centre of its box (far from the surface, so within reach of more
+/// leaves than a group may collect).
+fn closest_point_queries(mesh: &TriangleMesh, seed: u64) -> Vec<DVec3> {
+    let bvh = bvh_of(mesh);
+    let mut rng = TestRng::new(seed);
+    let mut points = Vec::new();
+    for triangle in mesh.triangles.iter().step_by(7) {
+        let corners = triangle.map(|i| mesh.positions[i as usize]);
+        for _ in 0..3 {
+            let (s, r) = (rng.unit().sqrt(), rng.unit());
+            let on = interpolate(&corners, [1.0 - s, s * (1.0 - r), s * r]);
+            points.push(on + rng.unit_vector() * (rng.unit() * 0.03 * bvh.diagonal()));
+        }
+    }
+    let mut shuffled = points.clone();
+    for i in (1..shuffled.len()).rev() {
+        shuffled.swap(i, (rng.unit() * (i + 1) as f64) as usize % (i + 1));
+    }
+    points.extend(shuffled);
+    let (min, max) = bounds_of(&[[mesh.positions[0]; 3]]);
+    let (min, max) = mesh
+        .positions
+        .iter()
+        .fold((min, max), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+    let margin = (max - min) * 0.5;
+    points.extend((0..500).map(|_| rng.point_in_box(min - margin, max + margin)));
+    let (centre, spread) = ((min + max) * 0.5, (max - min) * 0.002);
+    points.extend((0..40).map(|_| rng.point_in_box(centre - spread, centre + spread)));
+    points
+}
+
+#[test]
+fn closest_points_of_many_points_equal_the_closest_point_of_each() {
+    let skin = sample_skin("template");
+    let bvh = bvh_of(&skin);
+    let points = closest_point_queries(&skin, 11);
+    let batch = bvh.closest_points(&points);
+    assert_eq!(batch.len(), points.len());
+    for (&p, found) in points.iter().zip(&batch) {
+        let found = found.expect("a finite point has a closest point");
+        let alone = bvh.closest_point(p).unwrap();
+        // The same exact minimum over all triangles (a tie may name another triangle).
+        assert_eq!(found.distance, alone.distance, "{p}");
+        let face = skin.triangles[found.face as usize].map(|i| skin.positions[i as usize]);
+        assert!(interpolate(&face, found.barycentric).distance(found.point) < 1e-12);
+        assert_eq!(p.distance(found.point), found.distance);
+    }
+    let distances: Vec<f64> = batch.iter().map(|c| c.unwrap().distance).collect();
+    assert_eq!(bvh.closest_distances(&points), distances);
+}
+
+#[test]
+fn closest_points_match_a_brute_force_scan_on_a_coarse_sphere() {
+    let sphere = icosphere(1);
+    let bvh = bvh_of(&sphere);
+    let points = closest_point_queries(&sphere, 5);
+    for (&p, found) in points.iter().zip(bvh.closest_points(&points)) {
+        let expected = brute_force_closest(&sphere, p);
+        let distance = found.unwrap().distance;
+        assert!(
+            (distance - expected).abs() <= 1e-12 * (1.0 + expected),
+            "{p}"
+        );
+    }
+}
+
+#[test]
+fn closest_points_are_the_same_on_one_and_two_threads() {
+    let skin = sample_skin("template");
+    let bvh = bvh_of(&skin);
+    let points = closest_point_queries(&skin, 23);
+    let on = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| bvh.closest_points(&points))
+    };
+    assert_eq!(on(1), on(2));
+}
+
+#[test]
+fn closest_points_skip_non_finite_points_without_disturbing_the_others() {
+    let skin = sample_skin("template");
+    let bvh = bvh_of(&skin);
+    let mut points = closest_point_queries(&skin, 31);
+    points.truncate(300);
+    let clean = bvh.closest_points(&points);
+    for (i, bad) in [
+        (0, DVec3::NAN),
+        (5, DVec3::INFINITY),
+        (150, DVec3::new(0.0, f64::NAN, 1.0)),
+    ] {
+        points[i] = bad;
+    }
+    let found = bvh.closest_points(&points);
+    for (i, (found, clean)) in found.iter().zip(&clean).enumerate() {
+        if !points[i].is_finite() {
+            assert!(found.is_none(), "point {i}");
+        } else {
+            assert_eq!(
+                found.unwrap().distance,
+                clean.unwrap().distance,
+                "point {i}"
+            );
+        }
+    }
+    assert_eq!(bvh.closest_distances(&points)[5], f64::INFINITY);
+}
+
 #[test]
 fn closest_point_within_respects_the_bound() {
     let bvh = bvh_of(&unit_cube());

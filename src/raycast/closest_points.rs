@@ -1,0 +1,222 @@
+//! Closest points of many query points at once ([`TriangleBvh::closest_points`]).
+//!
+//! Consecutive points (surface samples in face order, the vertices of a mesh) are taken in
+//! small groups. Each point of a group gets an upper bound on its distance from the triangle
+//! nearest to the previous group's last point; one walk of the tree then collects every leaf
+//! within the largest of these bounds of the group's bounding box. The nearest triangle of
+//! any point of the group lies in one of those leaves (its leaf box is no farther from the
+//! group's box than from the point, and no farther from the point than the triangle), so each
+//! point only scans that short list instead of walking the tree from the root: the result is
+//! the exact minimum over all triangles, the same distance as [`TriangleBvh::closest_point`].
+
+use super::{ClosestPoint, Node, TriangleBvh};
+use glam::DVec3;
+
+/// Points per work item of [`TriangleBvh::closest_points`]; fixed, so results do not depend
+/// on the thread count.
+pub const POINTS_PER_HINT_CHUNK: usize = 256;
+
+/// Consecutive points that share one walk of the tree, at most.
+const POINTS_PER_GROUP: usize = 8;
+
+/// A group holds consecutive points within this fraction of the tree's diagonal of its first
+/// point, and a group whose first point is farther than this from the previous group's last
+/// one starts with a search of its own rather than from that point's triangle. Of 0.25%,
+/// 0.5%, 1% and 2%, 1% made the fit measure of the sample skins fastest.
+const GROUP_RELATIVE_RADIUS: f64 = 0.01;
+
+/// A group whose points are so far apart, or so far from the surface, that more leaves than
+/// this are within reach of its box is searched point by point instead.
+const MAX_GROUP_LEAVES: usize = 64;
+
+/// The nearest leaf entry found so far for one point: entry, corner weights, squared distance.
+type Nearest = (usize, [f64; 3], f64);
+
+/// Reused buffers of one work item.
+#[derive(Default)]
+struct Scratch {
+    /// Nodes still to visit in the group walk.
+    stack: Vec<u32>,
+    /// Leaves within reach of the current group's box.
+    leaves: Vec<u32>,
+    /// Per point of the group: its bound from the hint, or `None` for a non-finite point.
+    bounds: Vec<Option<Nearest>>,
+}
+
+impl TriangleBvh {
+    /// [`Self::closest_point`] of every point, by index. Points go in fixed chunks of
+    /// [`POINTS_PER_HINT_CHUNK`], in parallel, and inside a chunk in small groups of close
+    /// consecutive points that share one walk of the tree, bounded by the triangle nearest
+    /// to the previous group; this is fastest when consecutive points are close (surface
+    /// samples in face order, mesh vertices). Distances are exactly those of
+    /// [`Self::closest_point`]; where two triangles are equally near, either may be named.
+    /// Non-finite points get `None`.
+    pub fn closest_points(&self, points: &[DVec3]) -> Vec<Option<ClosestPoint>> {
+        self.map_closest_points(points, |closest| closest)
+    }
+
+    /// The distance of [`Self::closest_points`] for every point (infinite for a non-finite
+    /// point), without keeping the points themselves.
+    pub fn closest_distances(&self, points: &[DVec3]) -> Vec<f64> {
+        self.map_closest_points(points, |closest| {
+            closest.map_or(f64::INFINITY, |closest| closest.distance)
+        })
+    }
+
+    /// `keep` of [`Self::closest_points`] for every point, by index.
+    fn map_closest_points<T: Send>(
+        &self,
+        points: &[DVec3],
+        keep: impl Fn(Option<ClosestPoint>) -> T + Sync,
+    ) -> Vec<T> {
+        use rayon::prelude::*;
+        let radius = GROUP_RELATIVE_RADIUS * self.diagonal;
+        points
+            .par_chunks(POINTS_PER_HINT_CHUNK)
+            .flat_map_iter(|chunk| {
+                let mut scratch = Scratch::default();
+                let mut hint = None;
+                let mut out = Vec::with_capacity(chunk.len());
+                let mut start = 0;
+                while start < chunk.len() {
+                    let end = group_end(chunk, start, radius);
+                    let group = &chunk[start..end];
+                    hint = self.closest_in_group(group, hint, radius, &mut scratch, &mut out);
+                    start = end;
+                }
+                out.into_iter().map(&keep)
+            })
+            .collect()
+    }
+
+    /// Appends the closest point of each of `group` to `out`. `hint` is the entry nearest to
+    /// the last point before the group and that point: when the group's first point is within
+    /// `radius` of it, the entry bounds the group's search, else the first point's own search
+    /// gives the bound. Returns the same pair for the group's last finite point.
+    fn closest_in_group(
+        &self,
+        group: &[DVec3],
+        hint: Option<(usize, DVec3)>,
+        radius: f64,
+        scratch: &mut Scratch,
+        out: &mut Vec<Option<ClosestPoint>>,
+    ) -> Option<(usize, DVec3)> {
+        let first = group[0];
+        if !first.is_finite() {
+            out.extend(group.iter().map(|_| None));
+            return hint;
+        }
+        let near_hint = hint.filter(|&(_, at)| at.distance_squared(first) <= radius * radius);
+        let hint = match near_hint {
+            Some((entry, _)) => entry,
+            None => {
+                let (entry, weights, _) =
+                    self.closest_entry(first, f64::INFINITY, hint.map(|h| h.0))?;
+                if group.len() == 1 {
+                    out.push(Some(self.closest_at(first, entry, weights)));
+                    return Some((entry, first));
+                }
+                entry
+            }
+        };
+        scratch.bounds.clear();
+        scratch.bounds.extend(
+            group
+                .iter()
+                .map(|&p| p.is_finite().then(|| self.entry_distance(p, hint))),
+        );
+        let within_reach = self.leaves_near_group(group, scratch);
+        let mut last = (hint, first);
+        for (&p, bound) in group.iter().zip(&scratch.bounds) {
+            let nearest = bound.map(|bound| {
+                if within_reach {
+                    self.nearest_in_leaves(p, bound, &scratch.leaves)
+                } else {
+                    self.closest_entry(p, f64::INFINITY, Some(bound.0))
+                        .unwrap_or(bound)
+                }
+            });
+            out.push(nearest.map(|(entry, weights, _)| {
+                last = (entry, p);
+                self.closest_at(p, entry, weights)
+            }));
+        }
+        Some(last)
+    }
+
+    /// The closest point of leaf entry `entry` to `p`, as a [`Nearest`].
+    fn entry_distance(&self, p: DVec3, entry: usize) -> Nearest {
+        self.entry_within(p, entry, f64::INFINITY)
+            .expect("every entry is within an infinite bound")
+    }
+
+    /// Fills `scratch.leaves` with every leaf within the largest bound of `scratch.bounds` of
+    /// the box of the group's finite points; false when there are more than
+    /// [`MAX_GROUP_LEAVES`] (the list is then incomplete).
+    fn leaves_near_group(&self, group: &[DVec3], scratch: &mut Scratch) -> bool {
+        let (mut min, mut max, mut reach) = (DVec3::INFINITY, DVec3::NEG_INFINITY, 0.0f64);
+        for (&p, bound) in group.iter().zip(&scratch.bounds) {
+            if let Some((_, _, distance)) = bound {
+                (min, max, reach) = (min.min(p), max.max(p), reach.max(*distance));
+            }
+        }
+        scratch.leaves.clear();
+        scratch.stack.clear();
+        scratch.stack.push(0);
+        while let Some(index) = scratch.stack.pop() {
+            let node = &self.nodes[index as usize];
+            if node.box_distance_squared(min, max) > reach {
+                continue;
+            }
+            if node.is_leaf() {
+                if scratch.leaves.len() == MAX_GROUP_LEAVES {
+                    return false;
+                }
+                scratch.leaves.push(index);
+            } else {
+                scratch.stack.extend(node.children().map(|c| c as u32));
+            }
+        }
+        true
+    }
+
+    /// The entry nearest to `p` among `bound` and the triangles of `leaves`.
+    fn nearest_in_leaves(&self, p: DVec3, bound: Nearest, leaves: &[u32]) -> Nearest {
+        let mut best = bound;
+        for &leaf in leaves {
+            let node = &self.nodes[leaf as usize];
+            if node.distance_squared_to(p) > best.2 {
+                continue;
+            }
+            for entry in node.entries() {
+                if let Some(candidate) = self.entry_within(p, entry, best.2) {
+                    if candidate.2 < best.2 {
+                        best = candidate;
+                    }
+                }
+            }
+        }
+        best
+    }
+}
+
+impl Node {
+    /// Squared distance between this node's box and the box `min..max`.
+    fn box_distance_squared(&self, min: DVec3, max: DVec3) -> f64 {
+        (self.min - max)
+            .max(min - self.max)
+            .max(DVec3::ZERO)
+            .length_squared()
+    }
+}
+
+/// The end of the group that starts at `chunk[start]`: the points after it while they are
+/// within `radius` of it, at most [`POINTS_PER_GROUP`] in all. A non-finite point is a group
+/// of its own.
+fn group_end(chunk: &[DVec3], start: usize, radius: f64) -> usize {
+    let last = chunk.len().min(start + POINTS_PER_GROUP);
+    let first = chunk[start];
+    (start + 1..last)
+        .find(|&i| !(chunk[i].distance_squared(first) <= radius * radius))
+        .unwrap_or(last)
+}
