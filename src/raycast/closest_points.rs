@@ -1,7 +1,8 @@
 //! Closest points of many query points at once ([`TriangleBvh::closest_points`]).
 //!
-//! Consecutive points (surface samples in face order, the vertices of a mesh) are taken in
-//! small groups. Each point of a group gets an upper bound on its distance from the triangle
+//! The points are taken in Morton order (surface samples in face order are not close to each
+//! other: on the sample skins a quarter of consecutive faces lie more than 2% of the diagonal
+//! apart), and consecutive close points in small groups. Each point of a group gets an upper bound on its distance from the triangle
 //! nearest to the previous group's last point; one walk of the tree then collects every leaf
 //! within the largest of these bounds of the group's bounding box. The nearest triangle of
 //! any point of the group lies in one of those leaves (its leaf box is no farther from the
@@ -44,11 +45,10 @@ struct Scratch {
 }
 
 impl TriangleBvh {
-    /// [`Self::closest_point`] of every point, by index. Points go in fixed chunks of
-    /// [`POINTS_PER_HINT_CHUNK`], in parallel, and inside a chunk in small groups of close
-    /// consecutive points that share one walk of the tree, bounded by the triangle nearest
-    /// to the previous group; this is fastest when consecutive points are close (surface
-    /// samples in face order, mesh vertices). Distances are exactly those of
+    /// [`Self::closest_point`] of every point, by index. Points go in Morton order, in fixed
+    /// chunks of [`POINTS_PER_HINT_CHUNK`] of that order, in parallel, and inside a chunk in
+    /// small groups of close points that share one walk of the tree, bounded by the triangle
+    /// nearest to the previous group. Distances are exactly those of
     /// [`Self::closest_point`]; where two triangles are equally near, either may be named.
     /// Non-finite points get `None`.
     pub fn closest_points(&self, points: &[DVec3]) -> Vec<Option<ClosestPoint>> {
@@ -63,30 +63,56 @@ impl TriangleBvh {
         })
     }
 
-    /// `keep` of [`Self::closest_points`] for every point, by index.
-    fn map_closest_points<T: Send>(
+    /// `keep` of [`Self::closest_points`] for every point, by index. The points are taken in
+    /// the order of their Morton codes in the tree's box (ties by index), so that
+    /// consecutive points are close whatever the input order; the chunks of that order are
+    /// fixed, so the results do not depend on the thread count.
+    fn map_closest_points<T: Send + Copy + Default>(
         &self,
         points: &[DVec3],
         keep: impl Fn(Option<ClosestPoint>) -> T + Sync,
     ) -> Vec<T> {
         use rayon::prelude::*;
         let radius = GROUP_RELATIVE_RADIUS * self.diagonal;
-        points
+        let order = self.spatial_order(points);
+        let found: Vec<T> = order
             .par_chunks(POINTS_PER_HINT_CHUNK)
-            .flat_map_iter(|chunk| {
+            .flat_map_iter(|indices| {
+                let chunk: Vec<DVec3> = indices.iter().map(|&i| points[i]).collect();
                 let mut scratch = Scratch::default();
                 let mut hint = None;
                 let mut out = Vec::with_capacity(chunk.len());
                 let mut start = 0;
                 while start < chunk.len() {
-                    let end = group_end(chunk, start, radius);
+                    let end = group_end(&chunk, start, radius);
                     let group = &chunk[start..end];
                     hint = self.closest_in_group(group, hint, radius, &mut scratch, &mut out);
                     start = end;
                 }
                 out.into_iter().map(&keep)
             })
-            .collect()
+            .collect();
+        let mut by_index = vec![T::default(); points.len()];
+        for (&index, value) in order.iter().zip(found) {
+            by_index[index] = value;
+        }
+        by_index
+    }
+
+    /// Indices of `points` sorted by the Morton code of each point in the root box (then by
+    /// index; non-finite points last).
+    fn spatial_order(&self, points: &[DVec3]) -> Vec<usize> {
+        use rayon::prelude::*;
+        let root = &self.nodes[0];
+        let scale =
+            DVec3::splat(MORTON_CELLS) / (root.max - root.min).max(DVec3::splat(f64::MIN_POSITIVE));
+        let mut keyed: Vec<(u64, usize)> = points
+            .par_iter()
+            .enumerate()
+            .map(|(index, &p)| (morton_code((p - root.min) * scale), index))
+            .collect();
+        keyed.par_sort_unstable();
+        keyed.into_iter().map(|(_, index)| index).collect()
     }
 
     /// Appends the closest point of each of `group` to `out`. `hint` is the entry nearest to
@@ -208,6 +234,26 @@ impl Node {
             .max(DVec3::ZERO)
             .length_squared()
     }
+}
+
+/// Cells per axis of the Morton order: 2^21, so three coordinates fit 63 bits.
+const MORTON_CELLS: f64 = (1u64 << 21) as f64;
+
+/// The Morton code of a point given in cells of the root box (clamped into it; a non-finite
+/// point gets the largest code).
+fn morton_code(cell: DVec3) -> u64 {
+    if !cell.is_finite() {
+        return u64::MAX;
+    }
+    let spread = |x: f64| {
+        let mut v = x.clamp(0.0, MORTON_CELLS - 1.0) as u64;
+        v = (v | (v << 32)) & 0x001f_0000_0000_ffff;
+        v = (v | (v << 16)) & 0x001f_0000_ff00_00ff;
+        v = (v | (v << 8)) & 0x100f_00f0_0f00_f00f;
+        v = (v | (v << 4)) & 0x10c3_0c30_c30c_30c3;
+        (v | (v << 2)) & 0x1249_2492_4924_9249
+    };
+    spread(cell.x) | (spread(cell.y) << 1) | (spread(cell.z) << 2)
 }
 
 /// The end of the group that starts at `chunk[start]`: the points after it while they are
