@@ -214,7 +214,8 @@ impl TriangleBvh {
             if node.distance_squared_to(p) > best.2 {
                 continue;
             }
-            for entry in node.entries() {
+            // The bound's own entry is not measured twice.
+            for entry in node.entries().filter(|&entry| entry != bound.0) {
                 if let Some(candidate) = self.entry_within(p, entry, best.2) {
                     if candidate.2 < best.2 {
                         best = candidate;
