@@ -264,6 +264,9 @@ fn group_end(chunk: &[DVec3], start: usize, radius: f64) -> usize {
     let last = chunk.len().min(start + POINTS_PER_GROUP);
     let first = chunk[start];
     (start + 1..last)
-        .find(|&i| !(chunk[i].distance_squared(first) <= radius * radius))
+        .find(|&i| {
+            let distance = chunk[i].distance_squared(first);
+            distance.is_nan() || distance > radius * radius
+        })
         .unwrap_or(last)
 }
