@@ -247,7 +247,10 @@ fn cage_on_envelope(name: &str, soup: &Soup, rig: &Skeleton) -> (usize, usize) {
 }
 
 #[test]
-#[ignore = "about a minute: four envelopes, cages and repairs; run with --ignored --nocapture for the counts"]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "minutes in a debug build: four envelopes, cages and repairs; run with cargo test --release"
+)]
 fn cages_build_on_the_envelopes_of_the_test_characters_and_the_repair_leaves_no_more_intersections()
 {
     let rig = sample_rig("template");
@@ -265,7 +268,10 @@ fn cages_build_on_the_envelopes_of_the_test_characters_and_the_repair_leaves_no_
 }
 
 #[test]
-#[ignore = "about a minute: two envelopes and a repaired retarget; run with --ignored"]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "minutes in a debug build: two envelopes and a repaired retarget; run with cargo test --release"
+)]
 fn a_robot_retargeted_to_a_fat_robot_keeps_its_parts_inside_the_target_envelope() {
     use crate::cage::CageOptions;
     use crate::progress::Progress;
