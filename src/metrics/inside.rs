@@ -25,11 +25,14 @@ pub fn points_inside(points: &[DVec3], surface: &TriangleBvh) -> Vec<bool> {
 
 /// [`points_inside`] for a closed skin, asking [`TriangleBvh::contains`] far fewer times. The
 /// side of a closed surface is the same everywhere in a ball that holds no point of the
-/// surface, so a group of points (consecutive in the input, like the vertices of a mesh) takes
-/// the answer at its centre for every point nearer to the centre than the surface is; the
-/// others are grouped again (halves of the group), down to single points tested on their own.
-/// The answers are those of [`points_inside`] but for points within rounding of the surface,
-/// where either answer is right; non-finite points are outside.
+/// surface, and in two such balls that overlap. So a group of points (consecutive in the
+/// input, like the vertices of a mesh) takes the answer at its centre for every point nearer
+/// to the centre than the surface is; the centre's answer comes from a ball already answered
+/// in the same work item when its own ball overlaps one, else from [`TriangleBvh::contains`].
+/// The others are grouped again (halves of the group), down to single points, each answered
+/// by a ball that holds it or tested on its own. The answers are those of [`points_inside`]
+/// but for points within rounding of the surface, where either answer is right; non-finite
+/// points are outside.
 pub fn points_inside_skin(points: &[DVec3], skin: &Mesh) -> Vec<bool> {
     let margin = RELATIVE_BALL_MARGIN * skin.diagonal();
     let mut inside = vec![false; points.len()];
@@ -38,23 +41,70 @@ pub fn points_inside_skin(points: &[DVec3], skin: &Mesh) -> Vec<bool> {
         .zip(points.par_chunks(POINTS_PER_GROUP))
         .for_each(|(flags, group)| {
             let indices: Vec<usize> = (0..group.len()).collect();
-            classify_group(group, &indices, skin.bvh(), margin, flags);
+            let mut balls = AnsweredBalls {
+                surface: skin.bvh(),
+                margin,
+                balls: Vec::new(),
+            };
+            classify_group(group, &indices, &mut balls, flags);
         });
     inside
+}
+
+/// A ball that holds no point of the surface, and the side of the surface it lies on.
+struct FreeBall {
+    centre: DVec3,
+    radius: f64,
+    inside: bool,
+}
+
+/// The surface-free balls answered so far in one work item of [`points_inside_skin`].
+struct AnsweredBalls<'a> {
+    surface: &'a TriangleBvh,
+    /// Distances within this of a ball's radius are too close to call.
+    margin: f64,
+    balls: Vec<FreeBall>,
+}
+
+impl AnsweredBalls<'_> {
+    /// The side of a point: that of an answered ball holding it, else the surface's own answer.
+    fn side_of_point(&self, p: DVec3) -> bool {
+        self.balls
+            .iter()
+            .find(|ball| p.distance(ball.centre) < ball.radius - self.margin)
+            .map_or_else(|| self.surface.contains(p), |ball| ball.inside)
+    }
+
+    /// The side of the free ball at `centre` of `radius`, which is then answered: that of an
+    /// answered ball it overlaps (their union holds no point of the surface and is connected),
+    /// else the surface's own answer at the centre.
+    fn side_of_ball(&mut self, centre: DVec3, radius: f64) -> bool {
+        let margin = self.margin;
+        let inside = self
+            .balls
+            .iter()
+            .find(|ball| centre.distance(ball.centre) < ball.radius + radius - 2.0 * margin)
+            .map_or_else(|| self.surface.contains(centre), |ball| ball.inside);
+        self.balls.push(FreeBall {
+            centre,
+            radius,
+            inside,
+        });
+        inside
+    }
 }
 
 /// Writes `flags[i]` for every `i` of `indices` (into `points`); see [`points_inside_skin`].
 fn classify_group(
     points: &[DVec3],
     indices: &[usize],
-    surface: &TriangleBvh,
-    margin: f64,
+    balls: &mut AnsweredBalls,
     flags: &mut [bool],
 ) {
     if indices.len() <= 2 {
         indices
             .iter()
-            .for_each(|&i| flags[i] = surface.contains(points[i]));
+            .for_each(|&i| flags[i] = balls.side_of_point(points[i]));
         return;
     }
     let centre = indices.iter().map(|&i| points[i]).sum::<DVec3>() / indices.len() as f64;
@@ -62,9 +112,11 @@ fn classify_group(
         .iter()
         .map(|&i| points[i].distance(centre))
         .fold(0.0, f64::max);
-    let rest: Vec<usize> = match free_radius(surface, centre, reach) {
+    let margin = balls.margin;
+    let rest: Vec<usize> = match free_radius(balls.surface, centre, reach) {
         Some(free) if free > margin => {
-            let side = surface.contains(centre);
+            // With no surface within `reach`, the ball known to be free is that of `reach`.
+            let side = balls.side_of_ball(centre, free.min(reach));
             let (near, far): (Vec<usize>, Vec<usize>) = indices
                 .iter()
                 .partition(|&&i| points[i].distance(centre) < free - margin);
@@ -75,10 +127,10 @@ fn classify_group(
     };
     if rest.len() == indices.len() {
         let (first, second) = rest.split_at(rest.len() / 2);
-        classify_group(points, first, surface, margin, flags);
-        classify_group(points, second, surface, margin, flags);
+        classify_group(points, first, balls, flags);
+        classify_group(points, second, balls, flags);
     } else if !rest.is_empty() {
-        classify_group(points, &rest, surface, margin, flags);
+        classify_group(points, &rest, balls, flags);
     }
 }
 
