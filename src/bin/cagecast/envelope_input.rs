@@ -1,6 +1,6 @@
 //! `--envelope auto|on|off`: build the cage on the prepared skin, or on the genus-0 envelope
-//! of the skin's parts when preparation cannot make one closed genus-0 skin of them, or (for
-//! `cage`) when no cage can be built on the skin (see `cagecast::envelope`).
+//! of the skin's parts when preparation cannot make one closed genus-0 skin of them, or when
+//! no cage can be built on the skin (see `cagecast::envelope`).
 
 use crate::inputs;
 use cagecast::envelope::{build_envelope, Envelope, EnvelopeOptions};

@@ -3,15 +3,18 @@
 
 use crate::cage_command::elapsed_ms;
 use crate::envelope_input::{
-    cage_surface, edge_length_change, with_parts, CageSurface, EnvelopeMode, SurfaceInputs,
+    cage_surface, edge_length_change, envelope_after_failed_cage, with_parts, CageSurface,
+    EnvelopeMode, SurfaceInputs,
 };
 use crate::inputs;
 use crate::output_files::{check_folder, check_outputs, write_all};
 use crate::progress_display::{Display, Reporter};
+use cagecast::cage::build_cage_for_rig;
 use cagecast::error::Error;
 use cagecast::io::gltf::write::ExtraMesh;
 use cagecast::io::gltf::GltfCharacter;
 use cagecast::io::obj::{self, PolygonMesh};
+use cagecast::mesh::Mesh;
 use cagecast::mvc::MvcError;
 use cagecast::progress::Progress;
 use cagecast::retarget::{retarget_mapped, skin_fit, Character, Retargeted};
@@ -120,8 +123,9 @@ pub struct RetargetArgs {
     #[arg(long)]
     quiet: bool,
     /// Build each character's cage on the genus-0 envelope of its skin's parts: auto (when
-    /// preparation cannot make one closed genus-0 skin), on, off. The template's real parts
-    /// are then mapped through the cages as embedded geometry.
+    /// preparation cannot make one closed genus-0 skin, or no cage can be built on that
+    /// character's skin itself; never with --strict), on, off. The template's real parts are
+    /// then mapped through the cages as embedded geometry.
     #[arg(long, value_enum, default_value_t)]
     envelope: EnvelopeMode,
 }
@@ -171,21 +175,62 @@ fn read_side(
     }
 }
 
-fn prepare_side(
-    side: &Side,
-    ends: &[usize],
-    strict: bool,
-    mode: EnvelopeMode,
-) -> Result<CageSurface, String> {
-    let input = SurfaceInputs {
+/// What a side's cage surface is built from.
+fn surface_inputs<'a>(side: &'a Side, ends: &'a [usize], strict: bool) -> SurfaceInputs<'a> {
+    SurfaceInputs {
         polygons: &side.polygons,
         skin_path: &side.skin_path,
         rig: &side.rig,
         rig_path: &side.rig_path,
         ends,
         strict,
-    };
-    cage_surface(&input, mode)
+    }
+}
+
+/// After the retarget failed to build a cage: the first side (template, then target) on its
+/// prepared skin whose cage does not build alone, and why. `None` when both are on envelopes
+/// or each side's cage builds alone.
+fn side_without_cage(
+    sides: &[SurfaceInputs; 2],
+    surfaces: &[CageSurface; 2],
+    options: &cagecast::cage::CageOptions,
+) -> Option<(usize, String)> {
+    sides
+        .iter()
+        .zip(surfaces)
+        .enumerate()
+        .filter(|(_, (_, surface))| surface.prepared().is_some())
+        .find_map(|(index, (input, surface))| {
+            let built = build_cage_for_rig(
+                surface.skin(),
+                surface.rig(),
+                input.ends,
+                options,
+                Progress::none(),
+            );
+            built.err().map(|problem| (index, problem.to_string()))
+        })
+}
+
+/// The template's file and the embedded files, with how many points each adds, for naming a
+/// point by its index in the retarget's input.
+fn point_files<'a>(
+    args: &'a RetargetArgs,
+    template_skin: &Mesh,
+    embedded: &[PolygonMesh],
+) -> Vec<(&'a std::path::Path, usize)> {
+    let template_path = args.template.as_ref().or(args.template_skin.as_ref());
+    let mut files = vec![(
+        template_path.map_or(std::path::Path::new("template"), |p| p.as_path()),
+        template_skin.positions().len(),
+    )];
+    files.extend(
+        args.embed
+            .iter()
+            .zip(embedded)
+            .map(|(p, m)| (p.as_path(), m.positions.len())),
+    );
+    files
 }
 
 pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
@@ -244,20 +289,18 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
     let template_ends = template_ends.for_body(&template_side.rig, args.whole_body);
     let target_ends = target_ends.for_body(&target_side.rig, args.whole_body);
     stage.report("read", 1.0);
-    let template_prepared = prepare_side(
-        &template_side,
-        &template_ends.joints,
-        args.strict,
-        args.envelope,
-    )?;
-    let target_prepared = prepare_side(
-        &target_side,
-        &target_ends.joints,
-        args.strict,
-        args.envelope,
-    )?;
+    let sides = || {
+        [
+            surface_inputs(&template_side, &template_ends.joints, args.strict),
+            surface_inputs(&target_side, &target_ends.joints, args.strict),
+        ]
+    };
+    let [template_input, target_input] = sides();
+    let mut surfaces = [
+        cage_surface(&template_input, args.envelope)?,
+        cage_surface(&target_input, args.envelope)?,
+    ];
     stage.report("prepare", 1.0);
-    let (template_skin, target_rig) = (template_prepared.skin(), target_prepared.rig());
     let embedded: Vec<PolygonMesh> = args
         .embed
         .iter()
@@ -267,50 +310,64 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
         .iter()
         .flat_map(|m| m.positions.iter().copied())
         .collect();
-    let template_path = args.template.as_ref().or(args.template_skin.as_ref());
-    let mut point_files = vec![(
-        template_path.map_or(std::path::Path::new("template"), |p| p.as_path()),
-        template_skin.positions().len(),
-    )];
-    point_files.extend(
-        args.embed
-            .iter()
-            .zip(&embedded)
-            .map(|(p, m)| (p.as_path(), m.positions.len())),
-    );
     if let Some(index) = points.iter().position(|p| !p.is_finite()) {
+        let files = point_files(args, surfaces[0].skin(), &embedded);
         return Err(format!(
             "{} has a non-finite coordinate (NaN or infinity)",
-            inputs::describe_point(template_skin.positions().len() + index, &point_files)
+            inputs::describe_point(surfaces[0].skin().positions().len() + index, &files)
         )
         .into());
     }
     let read_ms = elapsed_ms(started);
-    let template = Character {
-        skin: template_skin,
-        rig: template_prepared.rig(),
-        end_joints: &template_ends.joints,
-        region_end_joints: &template_ends.region_joints,
-    };
-    let target = Character {
-        skin: target_prepared.skin(),
-        rig: target_rig,
-        end_joints: &target_ends.joints,
-        region_end_joints: &target_ends.region_joints,
-    };
     let repair = (!args.no_repair).then(|| args.outcome.options(args.whole_body));
     let fit = (!args.no_skin_fit).then_some(args.skin_fit);
-    let result = retarget_mapped(
-        template,
-        target,
-        &joint_map,
-        &points,
-        &options,
-        repair.as_ref(),
-        fit,
-        Progress::new(&callback),
-    )
-    .map_err(|e| in_users_terms(e, &point_files))?;
+    let result = loop {
+        let [template_prepared, target_prepared] = &surfaces;
+        let template = Character {
+            skin: template_prepared.skin(),
+            rig: template_prepared.rig(),
+            end_joints: &template_ends.joints,
+            region_end_joints: &template_ends.region_joints,
+        };
+        let target = Character {
+            skin: target_prepared.skin(),
+            rig: target_prepared.rig(),
+            end_joints: &target_ends.joints,
+            region_end_joints: &target_ends.region_joints,
+        };
+        let attempt = retarget_mapped(
+            template,
+            target,
+            &joint_map,
+            &points,
+            &options,
+            repair.as_ref(),
+            fit,
+            Progress::new(&callback),
+        );
+        let without_cage = match &attempt {
+            Err(Error::Cage(_)) => side_without_cage(&sides(), &surfaces, &options),
+            _ => None,
+        };
+        match without_cage {
+            // `--envelope auto`: that side's envelope instead, then the retarget again.
+            Some((side, problem)) => {
+                match envelope_after_failed_cage(&sides()[side], args.envelope, &problem) {
+                    Some(envelope) => surfaces[side] = envelope?,
+                    None => {
+                        let path = sides()[side].skin_path.display().to_string();
+                        return Err(format!("{path}: {problem}").into());
+                    }
+                }
+            }
+            None => {
+                let files = point_files(args, surfaces[0].skin(), &embedded);
+                break attempt.map_err(|e| in_users_terms(e, &files))?;
+            }
+        }
+    };
+    let [template_prepared, target_prepared] = surfaces;
+    let target_rig = target_prepared.rig();
     for (which, cage, repair, rig) in [
         (
             "template cage",
