@@ -27,6 +27,16 @@ for tool in abidw abidiff; do
 done
 [ -f "$library" ] || { echo "abi_check: no library at $library; run cargo build --release first" >&2; exit 2; }
 
+# Every opaque handle of the header (`typedef struct X X;`, no body) must be suppressed: what
+# it holds is Rust's, not ABI, and a forgotten one fails on its first internal change.
+handles_regexp=$(sed -n 's/^ *name_regexp = //p' "$suppressions")
+for handle in $(sed -nE 's/^typedef struct (cagecast_[a-z_]+) \1;$/\1/p' include/cagecast.h); do
+  echo "$handle" | grep -qE "$handles_regexp" || {
+    echo "abi_check: the opaque handle $handle is not suppressed in $suppressions" >&2
+    exit 2
+  }
+done
+
 fresh=$(mktemp --suffix=.abi)
 trap 'rm -f "$fresh"' EXIT
 abidw --no-corpus-path --no-comp-dir-path --suppressions "$suppressions" "$library" > "$fresh"
