@@ -30,7 +30,7 @@ pub(crate) fn genus_zero_ball(grid: &Grid, inside: &[bool], wall: &[bool]) -> Op
     let dropped_voxels = enclosed.iter().filter(|&&i| i).count() - piece_size;
     let (solid, cavity_voxels) = fill_cavities(grid, &piece);
     let depth = depth_layers(grid, &solid);
-    let (voxels, _, _) = close_pockets(grid, &grow_ball(grid, &solid, &depth));
+    let voxels = close_pockets(grid, &grow_ball(grid, &solid, &depth));
     let cut_voxels = (0..grid.len())
         .filter(|&v| solid[v] && !voxels[v])
         .collect();
@@ -132,52 +132,74 @@ fn touches_reached(
 
 /// `ball` without pockets: outside regions that reach the border only through edges or
 /// corners (under face-to-face steps they are enclosed), whose boundaries would be separate
-/// surfaces touching the outer one at a point. A pocket voxel whose addition keeps the
-/// ball's topology (a simple point) is added. Otherwise the pocket is opened: a ball voxel
-/// face to face with it and with the outside that the ball can lose without a change of
-/// topology is removed. Adding a pocket voxel that is not simple can close a handle (a hand
-/// resting on a thigh leaves such a voxel between them), so only when no voxel can be
-/// removed is it added anyway. Returns the ball, the voxels added and the voxels removed.
-fn close_pockets(grid: &Grid, ball: &[bool]) -> (Vec<bool>, usize, usize) {
+/// surfaces touching the outer one at a point. Each round floods the outside once. Every
+/// pocket voxel whose addition keeps the ball's topology (a simple point of the ball as it
+/// grows, in voxel order) is added. When none is, each pocket is opened: a ball voxel face to
+/// face with it and with the outside that the ball can lose without a change of topology is
+/// removed. Adding a pocket voxel that is not simple can close a handle (a hand resting on a
+/// thigh leaves such a voxel between them), so only when no voxel can be removed are the
+/// pockets added anyway.
+fn close_pockets(grid: &Grid, ball: &[bool]) -> Vec<bool> {
     let mut ball = ball.to_vec();
-    let (mut added, mut removed) = (0, 0);
     loop {
         let (label, reaches_border) = outside_regions(grid, &ball);
-        let outside = |v: usize| !ball[v] && reaches_border[label[v] as usize];
         let pockets: Vec<usize> = (0..grid.len())
             .filter(|&v| !ball[v] && !reaches_border[label[v] as usize])
             .collect();
         if pockets.is_empty() {
-            return (ball, added, removed);
+            return ball;
         }
-        let simple: Vec<usize> = pockets
-            .iter()
-            .copied()
-            .filter(|&v| is_simple(&block_around(grid, &ball, v)))
-            .collect();
-        if let Some(&v) = simple.first() {
-            ball[v] = true;
-            added += 1;
-            continue;
+        let mut added = false;
+        for &v in &pockets {
+            if is_simple(&block_around(grid, &ball, v)) {
+                ball[v] = true;
+                added = true;
+            }
         }
-        let opening = pockets.iter().find_map(|&v| {
-            face_neighbours(grid, v).find(|&y| {
-                ball[y]
-                    && face_neighbours(grid, y).any(outside)
-                    && is_simple(&block_around(grid, &without(&ball, y), y))
-            })
-        });
-        match opening {
-            Some(y) => {
-                ball[y] = false;
-                removed += 1;
-            }
-            None => {
-                pockets.iter().for_each(|&v| ball[v] = true);
-                added += pockets.len();
-            }
+        if !added && !open_pockets(grid, &mut ball, &pockets, &label, &reaches_border) {
+            pockets.iter().for_each(|&v| ball[v] = true);
         }
     }
+}
+
+/// Opens each pocket (a region of `label` that does not reach the border) that holds one of
+/// `pockets` by removing a ball voxel face to face with it and with the outside, when the
+/// ball can lose that voxel without a change of topology. False when no pocket could be
+/// opened.
+fn open_pockets(
+    grid: &Grid,
+    ball: &mut [bool],
+    pockets: &[usize],
+    label: &[u32],
+    reaches_border: &[bool],
+) -> bool {
+    let mut opened = vec![false; reaches_border.len()];
+    for &v in pockets {
+        let region = label[v] as usize;
+        if opened[region] {
+            continue;
+        }
+        // Voxels removed in this round are outside too, but need not be counted so.
+        let outside = |ball: &[bool], n: usize| !ball[n] && reaches_border[label[n] as usize];
+        let opening = face_neighbours(grid, v).find(|&y| {
+            ball[y]
+                && face_neighbours(grid, y).any(|n| outside(ball, n))
+                && removable(grid, ball, y)
+        });
+        if let Some(y) = opening {
+            ball[y] = false;
+            opened[region] = true;
+        }
+    }
+    opened.contains(&true)
+}
+
+/// Whether the ball can lose voxel `v` (one of its own) without a change of topology.
+fn removable(grid: &Grid, ball: &mut [bool], v: usize) -> bool {
+    ball[v] = false;
+    let simple = is_simple(&block_around(grid, ball, v));
+    ball[v] = true;
+    simple
 }
 
 /// Labels of the face-connected regions outside `ball`, and whether each reaches the border.
@@ -197,13 +219,6 @@ fn face_neighbours(grid: &Grid, v: usize) -> impl Iterator<Item = usize> + '_ {
     FACE_OFFSETS
         .iter()
         .filter_map(move |o| grid.offset(cell, *o))
-}
-
-/// `set` with voxel `v` taken out.
-fn without(set: &[bool], v: usize) -> Vec<bool> {
-    let mut set = set.to_vec();
-    set[v] = false;
-    set
 }
 
 /// `piece` with every 26-connected outside region that does not reach the border filled.
@@ -297,4 +312,71 @@ fn grow_ball(grid: &Grid, solid: &[bool], depth: &[u32]) -> Vec<bool> {
         }
     }
     ball
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec3;
+
+    /// A box of voxels with `bumps` voxels on its faces, each with the box voxel under it taken
+    /// out: the bump meets the box along edges, the voxel under it is a pocket that meets the
+    /// outside only along edges.
+    fn box_with_pockets(grid: &Grid, bumps: &[[usize; 3]]) -> (Vec<bool>, Vec<usize>) {
+        let mut ball: Vec<bool> = (0..grid.len())
+            .map(|v| grid.cell(v).iter().all(|&c| (2..10).contains(&c)))
+            .collect();
+        let mut pockets = Vec::new();
+        for &bump in bumps {
+            let inward = bump.map(|c| match c {
+                1 => 2,
+                10 => 9,
+                c => c,
+            });
+            ball[grid.index(bump)] = true;
+            ball[grid.index(inward)] = false;
+            pockets.push(grid.index(inward));
+        }
+        (ball, pockets)
+    }
+
+    #[test]
+    fn every_pocket_is_closed_in_place_and_the_ball_stays_one_piece() {
+        let grid = Grid::around(DVec3::ZERO, DVec3::splat(7.0), 1.0);
+        assert_eq!(grid.dims, [12; 3]);
+        // Two pockets on each of the six faces.
+        let bumps: Vec<[usize; 3]> = [4, 7]
+            .into_iter()
+            .flat_map(|c| {
+                [
+                    [1, c, 5],
+                    [10, c, 5],
+                    [c, 1, 5],
+                    [c, 10, 5],
+                    [5, c, 1],
+                    [c, 5, 10],
+                ]
+            })
+            .collect();
+        let (ball, pockets) = box_with_pockets(&grid, &bumps);
+        let (label, reaches_border) = outside_regions(&grid, &ball);
+        assert!(pockets.iter().all(|&v| !reaches_border[label[v] as usize]));
+        let closed = close_pockets(&grid, &ball);
+        let (label, reaches_border) = outside_regions(&grid, &closed);
+        let left = (0..grid.len())
+            .filter(|&v| !closed[v] && !reaches_border[label[v] as usize])
+            .count();
+        assert_eq!(left, 0, "pocket voxels left");
+        let near_a_pocket = |v: usize| {
+            pockets.contains(&v) || face_neighbours(&grid, v).any(|n| pockets.contains(&n))
+        };
+        let elsewhere = (0..grid.len())
+            .filter(|&v| closed[v] != ball[v] && !near_a_pocket(v))
+            .count();
+        assert_eq!(elsewhere, 0, "voxels changed away from the pockets");
+        // The ball's voxels connect through faces, edges and corners.
+        let offsets: Vec<[i64; 3]> = neighbour_offsets().collect();
+        let (_, pieces) = flood_fill(&grid, |v| closed[v], &offsets);
+        assert_eq!(pieces.len(), 1, "the ball stays one piece");
+    }
 }
