@@ -13,14 +13,23 @@ mod sample_data;
 use cagecast::envelope::{build_envelope, EnvelopeOptions};
 use cagecast::repair::intersect;
 use poses::{hand_in_thigh_template, write_character};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn scratch(test: &str) -> std::path::PathBuf {
+fn scratch(test: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("cagecast-{test}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
+}
+
+/// The posed template written into a scratch folder of its own: the folder, the OBJ and the
+/// skeleton JSON.
+fn posed_files(test: &str) -> (PathBuf, PathBuf, PathBuf) {
+    let dir = scratch(test);
+    let (skin, rig) = hand_in_thigh_template();
+    let (obj, json) = write_character(&dir, "posed", &skin, &rig);
+    (dir, obj, json)
 }
 
 fn cage(skin: &Path, skeleton: &Path, envelope: &str, output: &Path, report: &Path) -> Output {
@@ -81,9 +90,7 @@ fn the_envelope_cuts_the_handle_between_hand_and_thigh() {
     ignore = "minutes in a debug build; run with cargo test --release"
 )]
 fn a_cage_on_the_skin_fails_and_by_default_one_on_the_envelope_repairs_clean() {
-    let dir = scratch("hand-in-thigh");
-    let (skin, rig) = hand_in_thigh_template();
-    let (obj, json) = write_character(&dir, "posed", &skin, &rig);
+    let (dir, obj, json) = posed_files("hand-in-thigh");
     let (output, report) = (dir.join("cage.obj"), dir.join("report.json"));
     let out = cage(&obj, &json, "off", &output, &report);
     let stderr = String::from_utf8_lossy(&out.stderr);
@@ -139,9 +146,7 @@ fn retarget(target: (&Path, &Path), envelope: &str, output: &Path) -> Output {
     ignore = "minutes in a debug build; run with cargo test --release"
 )]
 fn a_retarget_into_the_posed_skin_fails_on_it_and_by_default_uses_its_envelope() {
-    let dir = scratch("hand-in-thigh-retarget");
-    let (skin, rig) = hand_in_thigh_template();
-    let (obj, json) = write_character(&dir, "posed", &skin, &rig);
+    let (dir, obj, json) = posed_files("hand-in-thigh-retarget");
     let output = dir.join("out");
     let out = retarget((&obj, &json), "off", &output);
     let stderr = String::from_utf8_lossy(&out.stderr);
