@@ -1472,7 +1472,8 @@ cagecast_status cagecast_skin_fit_report_init(struct cagecast_skin_fit_report *r
 // its mean value mapping: every point within `radius_fraction` of the target skin's
 // bounding-box diagonal from the mapped template skin moves by that skin's smoothed miss of
 // `target_skin`, fading out with depth (`CAGECAST_SKIN_FIT_DEFAULT_RADIUS` is the usual
-// radius). Deep points do not move.
+// radius); a point that is then still outside `target_skin` but within the radius of it is
+// pulled to just under its surface (1% of the radius deep). Deep points do not move.
 //
 // - `mapped_skin`: the template skin's `mapped_skin_count` vertices (xyz triples) mapped the
 //   same way as the points (e.g. bound to the template cage and deformed with the target cage).

@@ -466,7 +466,8 @@ def skin_fit(target_skin: Mesh, mapped_skin, points,
              radius: Optional[float] = None) -> tuple[np.ndarray, SkinFitReport]:
     """Fits mapped embedded ``points`` to ``target_skin``: points within ``radius`` (a
     fraction of the target's diagonal, default the library's) of the mapped template skin
-    move by its smoothed miss of the target skin. Returns the points and a report."""
+    move by its smoothed miss of the target skin, and those still outside the target skin
+    within ``radius`` of it are pulled to just under it. Returns the points and a report."""
     if radius is None:
         radius = macros["CAGECAST_SKIN_FIT_DEFAULT_RADIUS"]
     skin_points = _points(mapped_skin, "mapped skin")

@@ -12,7 +12,12 @@
 //! and the correction is smooth. Points just outside the mapped skin move alike. The radius
 //! should exceed the mapped skin's edge lengths, or points over the middle of a large face
 //! are out of every vertex's reach and keep their mapping.
-//! The mapped template skin itself is not corrected: it is what the fit is measured on.
+//!
+//! The smooth correction cannot follow the target skin closer than its residuals are sampled,
+//! so a point it leaves outside the target skin but within `radius` of it is then pulled to
+//! just under the surface (the nearest point, then 1% of the radius in against that
+//! triangle's normal). Inside points other than those the correction moves stay where they
+//! are. The mapped template skin itself is not corrected: it is what the fit is measured on.
 
 use crate::mesh::Mesh;
 use crate::metrics::points_inside_skin;
@@ -22,8 +27,9 @@ use rayon::prelude::*;
 use std::collections::HashMap;
 
 /// The default radius of the skin fit, as a fraction of the target skin's bounding-box diagonal.
-/// Measured on the sample characters at (8,8,4): 1% leaves 99.3% of chubby's muscle vertices
-/// inside, 2% 99.6%, 4% 99.7% with larger moves of deeper vertices.
+/// Measured on the sample characters at (8,8,4) with the smooth correction alone: 1% left
+/// 99.3% of chubby's muscle vertices inside, 2% 99.6%, 4% 99.7% with larger moves of deeper
+/// vertices (the pull under the surface then takes the rest inside).
 pub const DEFAULT_RADIUS: f64 = 0.02;
 
 /// What the skin fit did.

@@ -382,8 +382,9 @@ static void check_binding(const cagecast_cage *cage, const cagecast_mesh *skin, 
     free(cage_positions);
 }
 
-/* The skin fit: refusals, and a mapped skin that is the skin itself moves nothing. The points
-   are the skin's vertices pushed 1% of the way out from their centroid, then fitted in place. */
+/* The skin fit: refusals; a mapped skin that is the skin itself only pulls points left outside
+   it to just under it; a mapped skin 1% too big pulls its vertices back. The points are the
+   skin's vertices pushed 1% of the way out from their centroid, then fitted in place. */
 static void check_skin_fit(const cagecast_mesh *skin, const double *vertices, size_t vertex_count) {
     size_t n = 3 * vertex_count, i, k;
     double *points = (double *)malloc(n * sizeof(double));
@@ -422,9 +423,24 @@ static void check_skin_fit(const cagecast_mesh *skin, const double *vertices, si
     expect_status("skin_fit: a mapped skin on the skin",
                   cagecast_mesh_fit_points(skin, vertices, vertex_count, CAGECAST_SKIN_FIT_DEFAULT_RADIUS, points, vertex_count, fitted, n, &report),
                   CAGECAST_OK);
-    expect_true("skin_fit: nothing moves when the mapped skin lies on the skin",
-                report.largest_move <= 1e-12 * diagonal_of(vertices, vertex_count) &&
-                    max_difference(points, fitted, n) <= 1e-12 * diagonal_of(vertices, vertex_count));
+    /* No correction, so a point only moves when it is outside the skin (most are: pushed out
+       from the centroid), and then to 1% of the radius under the skin, 2e-4 of the diagonal. */
+    {
+        size_t moved = 0;
+        for (i = 0; i < vertex_count; ++i) {
+            if (max_difference(points + 3 * i, fitted + 3 * i, 3) > 0.0) {
+                for (k = 0; k < 3; ++k) {
+                    fitted[3 * moved + k] = fitted[3 * i + k];
+                }
+                moved += 1;
+            }
+        }
+        expect_status("skin_fit: pulled points to the skin", cagecast_mesh_measure_distance(skin, fitted, moved, NULL, NULL, &after),
+                      CAGECAST_OK);
+        expect_true("skin_fit: with the mapped skin on the skin, only points outside it move, to just under it",
+                    moved == report.moved_points && moved > vertex_count / 2 &&
+                        after.max <= 2.0001e-4 * diagonal_of(vertices, vertex_count));
+    }
     expect_status("skin_fit: pushed vertices to the skin", cagecast_mesh_measure_distance(skin, points, vertex_count, NULL, NULL, &before), CAGECAST_OK);
     expect_status("skin_fit: in place", cagecast_mesh_fit_points(skin, points, vertex_count, 0.02, points, vertex_count, points, n, &report), CAGECAST_OK);
     expect_status("skin_fit: fitted vertices to the skin", cagecast_mesh_measure_distance(skin, points, vertex_count, NULL, NULL, &after), CAGECAST_OK);

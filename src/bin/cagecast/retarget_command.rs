@@ -109,7 +109,8 @@ pub struct RetargetArgs {
     #[command(flatten)]
     outcome: crate::repair_outcome::RepairOutcomeArgs,
     /// Radius of the skin fit of the embedded geometry, as a fraction of the target's diagonal:
-    /// points near the skin move with the mapped template skin's miss of the target skin.
+    /// points near the skin move with the mapped template skin's miss of the target skin, and
+    /// those still outside the target skin within the radius are pulled to just under it.
     #[arg(long = "skin-fit", default_value_t = skin_fit::DEFAULT_RADIUS)]
     skin_fit: f64,
     /// Write the embedded geometry straight from the mean value mapping, without the skin fit.
