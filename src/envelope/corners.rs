@@ -10,6 +10,7 @@
 
 use super::grid::Grid;
 use super::surface::Surface;
+use crate::io::normals::area_weighted_normals;
 use crate::raycast::TriangleBvh;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -145,12 +146,7 @@ fn sharp_vertices(positions: &[DVec3], triangles: &[[u32; 3]]) -> Vec<usize> {
 /// area-weighted normal (the tip of a convex cone, as a box corner; not a crease or a fold
 /// of a skin that passes through itself).
 fn convex_vertices(positions: &[DVec3], triangles: &[[u32; 3]]) -> Vec<bool> {
-    let mut normals = vec![DVec3::ZERO; positions.len()];
-    for t in triangles {
-        let [a, b, c] = t.map(|v| positions[v as usize]);
-        let n = (b - a).cross(c - a);
-        t.iter().for_each(|&v| normals[v as usize] += n);
-    }
+    let normals = area_weighted_normals(positions, triangles);
     let mut convex = vec![false; positions.len()];
     triangles
         .iter()
@@ -194,11 +190,8 @@ fn next_to_cut(grid: &Grid, cut: &[bool], p: DVec3) -> bool {
 
 /// Area-weighted unit normals of the surface's vertices (outward).
 fn vertex_normals(surface: &Surface) -> Vec<DVec3> {
-    let mut normals = vec![DVec3::ZERO; surface.positions.len()];
-    for t in &surface.triangles {
-        let [a, b, c] = t.map(|v| surface.positions[v as usize]);
-        let n = (b - a).cross(c - a);
-        t.iter().for_each(|&v| normals[v as usize] += n);
-    }
-    normals.iter().map(|n| n.normalize_or_zero()).collect()
+    area_weighted_normals(&surface.positions, &surface.triangles)
+        .iter()
+        .map(|n| n.normalize_or_zero())
+        .collect()
 }

@@ -125,12 +125,7 @@ fn skin_patches_thickened_into_shells_get_a_genus_zero_envelope_with_the_hollow_
     // is finer than the voxels (fingers, lips, eyelids).
     let skin = sample_skin("template");
     let skin_bvh = crate::raycast::TriangleBvh::new(&skin.positions, &skin.triangles).unwrap();
-    let mut normals = vec![DVec3::ZERO; skin.positions.len()];
-    for t in &skin.triangles {
-        let [a, b, c] = t.map(|v| skin.positions[v as usize]);
-        t.iter()
-            .for_each(|&v| normals[v as usize] += (b - a).cross(c - a));
-    }
+    let normals = crate::io::normals::area_weighted_normals(&skin.positions, &skin.triangles);
     let gap = 2.0 * envelope.report.voxel_size;
     let limit = TOLERANCE * envelope.mesh.diagonal();
     let open: Vec<DVec3> = skin

@@ -7,6 +7,7 @@
 //! envelope benchmark include this file as their own module, beside their `sample_data`.
 #![allow(dead_code)] // each crate uses a part
 
+use cagecast::io::normals::area_weighted_normals;
 use cagecast::raycast::TriangleBvh;
 use cagecast::skeleton::Skeleton;
 use glam::{DQuat, DVec3};
@@ -255,12 +256,7 @@ fn overlapping_patches(skin: &TriangleMesh, count: usize) -> Vec<Vec<usize>> {
 /// Per vertex, the inward offset: along minus the vertex normal by the shell thickness, but
 /// at most 0.4 of the body's thickness there (so thin fingers do not turn inside out).
 fn inward_offsets(skin: &TriangleMesh) -> Vec<DVec3> {
-    let mut normals = vec![DVec3::ZERO; skin.positions.len()];
-    for t in &skin.triangles {
-        let [a, b, c] = t.map(|v| skin.positions[v as usize]);
-        let n = (b - a).cross(c - a);
-        t.iter().for_each(|&v| normals[v as usize] += n);
-    }
+    let normals = area_weighted_normals(&skin.positions, &skin.triangles);
     let bvh = TriangleBvh::new(&skin.positions, &skin.triangles).expect("sample skin");
     normals
         .iter()
