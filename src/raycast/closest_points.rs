@@ -10,7 +10,7 @@
 //! point only scans that short list instead of walking the tree from the root: the result is
 //! the exact minimum over all triangles, the same distance as [`TriangleBvh::closest_point`].
 
-use super::{ClosestPoint, Node, TriangleBvh};
+use super::{gap_squared, ClosestPoint, TriangleBvh};
 use glam::DVec3;
 
 /// Points per work item of [`TriangleBvh::closest_points`]; fixed, so results do not depend
@@ -191,7 +191,7 @@ impl TriangleBvh {
         scratch.stack.push(0);
         while let Some(index) = scratch.stack.pop() {
             let node = &self.nodes[index as usize];
-            if node.box_distance_squared(min, max) > reach {
+            if gap_squared(node.min, node.max, min, max) > reach {
                 continue;
             }
             if node.is_leaf() {
@@ -224,16 +224,6 @@ impl TriangleBvh {
             }
         }
         best
-    }
-}
-
-impl Node {
-    /// Squared distance between this node's box and the box `min..max`.
-    fn box_distance_squared(&self, min: DVec3, max: DVec3) -> f64 {
-        (self.min - max)
-            .max(min - self.max)
-            .max(DVec3::ZERO)
-            .length_squared()
     }
 }
 

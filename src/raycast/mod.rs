@@ -178,11 +178,17 @@ impl EntryBounds {
     }
 
     fn distance_squared_to(&self, p: DVec3) -> f64 {
-        (self.min - p)
-            .max(p - self.max)
-            .max(DVec3::ZERO)
-            .length_squared()
+        gap_squared(self.min, self.max, p, p)
     }
+}
+
+/// Squared distance between the boxes `min..max` and `lower..upper` (0 when they overlap); a
+/// point is the box `p..p`.
+fn gap_squared(min: DVec3, max: DVec3, lower: DVec3, upper: DVec3) -> f64 {
+    (min - upper)
+        .max(lower - max)
+        .max(DVec3::ZERO)
+        .length_squared()
 }
 
 impl Node {
@@ -199,10 +205,7 @@ impl Node {
     }
 
     fn distance_squared_to(&self, p: DVec3) -> f64 {
-        (self.min - p)
-            .max(p - self.max)
-            .max(DVec3::ZERO)
-            .length_squared()
+        gap_squared(self.min, self.max, p, p)
     }
 }
 
