@@ -19,8 +19,9 @@
 //! the hubs themselves (pelvis, chest, then hubs further out in link order), so the cage's
 //! vertex order follows the body, not the rig. In the layout section scheme
 //! ([`SectionScheme::Layout`]) each chain is cut into a fixed number of canonical segments
-//! (spine 1, neck 1, arm 2, leg 2 or with the foot 3, extra limb 2) at its most bent joints, so joints inside a
-//! segment (twist bones, extra spine joints) do not change the cage's connectivity.
+//! (spine 1, neck 1, arm 2, leg 2 or with the foot 3, extra limb 2) at its most bent joints,
+//! so joints inside a segment (twist bones, extra spine joints) do not change the cage's
+//! connectivity.
 //!
 //! Limits: a rig whose clavicles are not absorbed into the chest hub (see [`super::hub`]) has
 //! arm chains of three bones, whose two segments are then cut at the more bent of shoulder and
@@ -603,10 +604,6 @@ fn sort_links(
     links
 }
 
-/// Positions in `nodes` that cut the chain into `segments` canonical segments: the first and
-/// last node and the `segments - 1` most bent joints between them (in chain order), each span
-/// of weight 1. A chain with too few joints inside gets one span of weight `segments`: its
-/// sections are spread by arc length over the whole chain.
 /// A chain's canonical segments: [`Part::segments`], and one more for a leg followed past the
 /// ankle (its last bone, the foot, runs more across the body's up axis than along it), so the
 /// thigh and the calf keep a segment each as in a cage capped at the ankle.
@@ -627,6 +624,10 @@ fn chain_segments(
     part.segments() + usize::from(foot)
 }
 
+/// Positions in `nodes` that cut the chain into `segments` canonical segments: the first and
+/// last node and the `segments - 1` most bent joints between them (in chain order), each span
+/// of weight 1. A chain with too few joints inside gets one span of weight `segments`: its
+/// sections are spread by arc length over the whole chain.
 fn segment_boundaries(
     skeleton: &CageSkeleton,
     nodes: &[usize],

@@ -346,19 +346,10 @@ pub fn retarget_with_cages(
     // The fit and the inside shares are independent: side by side they keep both cores busy.
     let (fit, inside) = rayon::join(
         || {
-            let (template_region, target_region) = rayon::join(
-                || {
-                    let skin = template.skin.positions();
-                    body_region(template.rig, template.region_end_joints, skin)
-                },
-                || {
-                    body_region(
-                        target.rig,
-                        target.region_end_joints,
-                        target.skin.positions(),
-                    )
-                },
-            );
+            let region_of =
+                |c: &Character| body_region(c.rig, c.region_end_joints, c.skin.positions());
+            let (template_region, target_region) =
+                rayon::join(|| region_of(&template), || region_of(&target));
             let fit = measure_fit(
                 template.skin,
                 &template_region,
