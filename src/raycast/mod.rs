@@ -11,6 +11,7 @@
 
 pub(crate) mod closest_point_triangle;
 mod closest_points;
+mod nearest_exit;
 mod part_orientation;
 mod ray_triangle;
 mod solid;

@@ -88,6 +88,12 @@ impl ShearedRay {
     /// when it does not meet it there. Boxes are closed: a ray parallel to an axis that starts
     /// on one of the box's planes of that axis counts as inside that slab.
     pub fn enters_box(&self, min: DVec3, max: DVec3, t_limit: f64) -> Option<f64> {
+        self.box_interval(min, max, t_limit).map(|(enter, _)| enter)
+    }
+
+    /// The parameters `(enter, exit)` between which the ray is inside the box `[min, max]`,
+    /// within `[0, t_limit]`, as for [`Self::enters_box`].
+    pub fn box_interval(&self, min: DVec3, max: DVec3, t_limit: f64) -> Option<(f64, f64)> {
         let mut t_enter = 0.0_f64;
         let mut t_exit = t_limit;
         for axis in 0..3 {
@@ -100,7 +106,7 @@ impl ShearedRay {
             t_enter = t_enter.max(near);
             t_exit = t_exit.min(far);
         }
-        (t_enter <= t_exit).then_some(t_enter)
+        (t_enter <= t_exit).then_some((t_enter, t_exit))
     }
 }
 

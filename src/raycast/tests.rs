@@ -161,6 +161,76 @@ fn sample_skin_rays_from_the_pelvis_always_hit() {
     }
 }
 
+/// The nearest exit by a scan of every crossing [`TriangleBvh::all_hits`] reports: what
+/// [`TriangleBvh::exit_nearest_to_point`] and [`TriangleBvh::exit_nearest_to_depth`] find by a
+/// pruned walk.
+fn nearest_exit_by_scan(
+    bvh: &TriangleBvh,
+    origin: DVec3,
+    dir: DVec3,
+    cost: impl Fn(&RayHit) -> f64,
+) -> Option<RayHit> {
+    bvh.all_hits(origin, dir)
+        .into_iter()
+        .filter(|h| h.facing > 0.0)
+        .min_by(|a, b| cost(a).total_cmp(&cost(b)))
+}
+
+#[test]
+fn the_exit_nearest_to_a_point_or_depth_is_the_nearest_of_all_crossings() {
+    // Rays from the shoulders and the pelvis cross arms, torso and legs several times.
+    let skin = sample_skin("template");
+    let bvh = bvh_of(&skin);
+    let joints = sample_joints("template");
+    let mut rng = TestRng::new(11);
+    let (mut several_exits, mut not_first) = (0, 0);
+    for name in ["pelvis", "upperarm_l", "clavicle_r", "thigh_l"] {
+        let origin = joints.iter().find(|(n, _)| n == name).unwrap().1;
+        for _ in 0..500 {
+            let dir = rng.unit_vector() * (0.5 + rng.unit());
+            let target = origin + rng.unit_vector() * rng.unit() * 0.5 * bvh.diagonal();
+            let depth = rng.unit() * bvh.diagonal();
+            let exits = bvh
+                .all_hits(origin, dir)
+                .iter()
+                .filter(|h| h.facing > 0.0)
+                .count();
+            several_exits += usize::from(exits > 1);
+            let to_point = bvh.exit_nearest_to_point(origin, dir, target);
+            let expected =
+                nearest_exit_by_scan(&bvh, origin, dir, |h| h.point.distance_squared(target));
+            assert_eq!(to_point.map(|h| h.face), expected.map(|h| h.face));
+            assert_eq!(to_point.map(|h| h.point), expected.map(|h| h.point));
+            let to_depth = bvh.exit_nearest_to_depth(origin, dir, depth);
+            let expected = nearest_exit_by_scan(&bvh, origin, dir, |h| (h.t - depth).abs());
+            assert_eq!(
+                to_depth.map(|h| (h.face, h.t)),
+                expected.map(|h| (h.face, h.t))
+            );
+            let first_exit = bvh
+                .all_hits(origin, dir)
+                .into_iter()
+                .find(|h| h.facing > 0.0);
+            not_first += usize::from(to_depth.map(|h| h.face) != first_exit.map(|h| h.face));
+        }
+    }
+    // The rays do leave the skin several times, and the nearest exit is often not the first.
+    assert!(
+        several_exits > 50 && not_first > 40,
+        "{several_exits} {not_first}"
+    );
+    let outside = DVec3::splat(10.0 * bvh.diagonal());
+    assert!(bvh
+        .exit_nearest_to_point(outside, DVec3::X, DVec3::ZERO)
+        .is_none());
+    assert!(bvh
+        .exit_nearest_to_depth(DVec3::ZERO, DVec3::ZERO, 1.0)
+        .is_none());
+    assert!(bvh
+        .exit_nearest_to_depth(DVec3::NAN, DVec3::X, 1.0)
+        .is_none());
+}
+
 #[test]
 fn closest_point_equals_brute_force_scan() {
     for mesh in [icosphere(2), sample_skin("template")] {

@@ -767,14 +767,11 @@ impl<'a> State<'a> {
         let [axis, u, w] = self.deflection_frame(v)?;
         let direction = axis * tilt.cos() + (u * azimuth.cos() + w * azimuth.sin()) * tilt.sin();
         let depth = self.positions[v as usize].distance(origin.ray_origin);
-        let exits = self
-            .patches
-            .skin
-            .bvh()
-            .all_hits(origin.ray_origin, direction)
-            .into_iter()
-            .filter(|h| h.facing > 0.0);
-        let hit = exits.min_by(|a, b| (a.t - depth).abs().total_cmp(&(b.t - depth).abs()))?;
+        let hit =
+            self.patches
+                .skin
+                .bvh()
+                .exit_nearest_to_depth(origin.ray_origin, direction, depth)?;
         Some(Candidate {
             position: hit.point,
             sphere_point: self.patches.sphere.map(hit.face, hit.barycentric),

@@ -128,15 +128,7 @@ impl Patches<'_> {
     /// if the ray does not leave the skin.
     fn follow(&self, origin: DVec3, point: DVec3, previous: DVec3) -> (DVec3, DVec3) {
         let bvh = self.skin.bvh();
-        let exits = bvh
-            .all_hits(origin, point - origin)
-            .into_iter()
-            .filter(|h| h.facing > 0.0);
-        match exits.min_by(|a, b| {
-            (a.point - previous)
-                .length_squared()
-                .total_cmp(&(b.point - previous).length_squared())
-        }) {
+        match bvh.exit_nearest_to_point(origin, point - origin, previous) {
             Some(hit) => (hit.point, self.sphere.map(hit.face, hit.barycentric)),
             None => match bvh.closest_point(point) {
                 Some(near) => (near.point, self.sphere.map(near.face, near.barycentric)),
