@@ -50,18 +50,32 @@ impl FaceGrid {
             low_cells: Vec::with_capacity(boxes.len()),
         };
         for (f, b) in boxes.iter().enumerate() {
-            let (from, to) = (grid.cell_of(b.0), grid.cell_of(b.1));
-            grid.low_cells.push(from);
-            for z in from[2]..=to[2] {
-                for y in from[1]..=to[1] {
-                    for x in from[0]..=to[0] {
-                        let index = grid.index([x, y, z]);
-                        grid.cells[index].push(f as u32);
-                    }
+            grid.low_cells.push(grid.cell_of(b.0));
+            grid.for_each_cell(*b, |cell| cell.push(f as u32));
+        }
+        grid
+    }
+
+    /// Moves face `face` from the cells of its box `old` (the box it was entered with) to those
+    /// of `new`. The grid keeps its cells: a box beyond them goes to the border cells, which
+    /// [`Self::for_each_overlapping`] still finds, as the cell of a point is clamped alike.
+    pub fn update(&mut self, face: u32, old: Aabb, new: Aabb) {
+        self.for_each_cell(old, |cell| cell.retain(|&f| f != face));
+        self.low_cells[face as usize] = self.cell_of(new.0);
+        self.for_each_cell(new, |cell| cell.push(face));
+    }
+
+    /// Calls `visit` with every cell that box `b` meets.
+    fn for_each_cell(&mut self, b: Aabb, mut visit: impl FnMut(&mut Vec<u32>)) {
+        let (from, to) = (self.cell_of(b.0), self.cell_of(b.1));
+        for z in from[2]..=to[2] {
+            for y in from[1]..=to[1] {
+                for x in from[0]..=to[0] {
+                    let index = self.index([x, y, z]);
+                    visit(&mut self.cells[index]);
                 }
             }
         }
-        grid
     }
 
     fn cell_of(&self, p: DVec3) -> [usize; 3] {
@@ -137,6 +151,42 @@ mod tests {
             found.sort_unstable();
             expected.sort_unstable();
             assert_eq!(found, expected);
+        }
+    }
+
+    #[test]
+    fn updated_boxes_are_found_where_they_moved_to_even_beyond_the_grid() {
+        let mut boxes: Vec<Aabb> = (0..200)
+            .map(|i| {
+                let low = DVec3::new((i % 10) as f64, ((i / 10) % 10) as f64, (i / 100) as f64);
+                (low, low + DVec3::splat(0.5))
+            })
+            .collect();
+        let mut grid = FaceGrid::new(&boxes);
+        // Faces move by a few cells and some grow, some out of the grid's extent on every side.
+        for f in (0..200).step_by(7) {
+            let shift = DVec3::new((f % 5) as f64 * 3.0 - 6.0, (f % 3) as f64 * 7.0 - 7.0, 2.5);
+            let grown = DVec3::splat((f % 4) as f64 * 2.0);
+            let moved = (boxes[f].0 + shift, boxes[f].1 + shift + grown);
+            grid.update(f as u32, boxes[f], moved);
+            boxes[f] = moved;
+        }
+        for query in [
+            (DVec3::splat(-20.0), DVec3::splat(30.0)),
+            (DVec3::new(-9.0, -9.0, 2.0), DVec3::new(1.0, 1.0, 4.0)),
+            (DVec3::new(4.0, 8.0, 0.0), DVec3::new(12.0, 14.0, 5.0)),
+            (DVec3::new(2.2, 3.2, 0.2), DVec3::new(2.3, 3.3, 0.3)),
+        ] {
+            let mut found = Vec::new();
+            grid.for_each_overlapping(&boxes, query, |f| found.push(f));
+            found.sort_unstable();
+            let expected: Vec<u32> = (0..boxes.len() as u32)
+                .filter(|&f| {
+                    query.0.cmple(boxes[f as usize].1).all()
+                        && boxes[f as usize].0.cmple(query.1).all()
+                })
+                .collect();
+            assert_eq!(found, expected, "query {query:?}");
         }
     }
 }

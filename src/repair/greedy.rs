@@ -180,6 +180,8 @@ struct State<'a> {
     initial: Vec<VertexOrigin>,
     initial_positions: Vec<DVec3>,
     positions: Vec<DVec3>,
+    /// Per vertex, its ray deviation ([`ray_deviation`]) at its position.
+    deviations: Vec<f64>,
     sphere_points: Vec<DVec3>,
     origins: Vec<VertexOrigin>,
     incident: Vec<Vec<u32>>,
@@ -302,7 +304,7 @@ pub fn repair_together(
         // Folds are worked on from the start, or with `stop_when_solid` once no 3D problem is left.
         let folds = !options.stop_when_solid || current.solid == 0;
         let labelled = union_of_labelled(&states, folds, stall.rings(current));
-        let parts: Vec<_> = states.iter().map(State::score_parts).collect();
+        let mut parts: Vec<_> = states.iter().map(State::score_parts).collect();
         // A round without a move is retried with more candidates.
         let count = options
             .candidates_per_vertex
@@ -336,7 +338,8 @@ pub fn repair_together(
                     .iter()
                     .zip(&candidates)
                     .zip(&images)
-                    .map(|((s, c), m)| s.score_after(v, c, &s.score_parts(), m)),
+                    .zip(&parts)
+                    .map(|(((s, c), m), p)| s.score_after(v, c, p, m)),
             );
             if score.better_than(&current) {
                 states
@@ -345,7 +348,8 @@ pub fn repair_together(
                     .zip(images)
                     .for_each(|((s, c), m)| s.apply(v, c, m));
                 moved[v as usize] = true;
-                current = combined(states.iter().map(State::score));
+                parts = states.iter().map(State::score_parts).collect();
+                current = combined(states.iter().zip(&parts).map(|(s, p)| s.score_of(p)));
                 applied += 1;
             }
         }
@@ -535,6 +539,7 @@ impl<'a> State<'a> {
             initial: cage.origins.clone(),
             initial_positions: cage.positions.clone(),
             positions: cage.positions.clone(),
+            deviations: Vec::new(),
             sphere_points: corners.iter().map(|c| c.sphere_point).collect(),
             origins: cage.origins.clone(),
             incident,
@@ -549,6 +554,9 @@ impl<'a> State<'a> {
             edges,
             edge_images,
         };
+        state.deviations = (0..state.positions.len())
+            .map(|v| state.deviation(v, state.positions[v]))
+            .collect();
         state.recount_intersections();
         state
     }
@@ -583,7 +591,14 @@ impl<'a> State<'a> {
     /// Updates the intersecting pairs after vertex `v` moved: only its faces changed, and two
     /// of them share `v`, so never count as a pair.
     fn update_intersections(&mut self, v: u32) {
-        self.index_boxes();
+        for &f in &self.incident[v as usize] {
+            let fresh = padded_bounds(
+                corners(&self.positions, &self.triangles[f as usize]),
+                self.tolerance,
+            );
+            self.grid.update(f, self.boxes[f as usize], fresh);
+            self.boxes[f as usize] = fresh;
+        }
         for &f in &self.incident[v as usize] {
             for g in std::mem::take(&mut self.partners[f as usize]) {
                 self.partners[g as usize].retain(|&x| x != f);
@@ -644,9 +659,7 @@ impl<'a> State<'a> {
     }
 
     fn ray_term(&self) -> f64 {
-        (0..self.positions.len())
-            .map(|v| self.deviation(v, self.positions[v]))
-            .sum()
+        self.deviations.iter().sum()
     }
 
     fn deviation(&self, v: usize, position: DVec3) -> f64 {
@@ -658,21 +671,19 @@ impl<'a> State<'a> {
     }
 
     fn total_energy(&self) -> f64 {
-        let sphere: f64 = self
-            .faces
-            .iter()
-            .enumerate()
-            .map(|(f, t)| self.energy.sphere_term(f, *t))
-            .sum();
-        sphere + self.energy.k_area * self.sums.degeneracy() + self.energy.k_ray * self.ray_term()
+        self.score().energy
     }
 
     fn score(&self) -> Score {
-        Score::of(
-            &self.problems(),
-            self.faces.iter().map(FaceTerms::inverted_area).sum(),
-            self.total_energy(),
-        )
+        self.score_of(&self.score_parts())
+    }
+
+    /// The score of the cage whose [`Self::score_parts`] are `parts`.
+    fn score_of(&self, parts: &Parts) -> Score {
+        let (problems, sphere, rays, inverted) = *parts;
+        let energy =
+            sphere + self.energy.k_area * self.sums.degeneracy() + self.energy.k_ray * rays;
+        Score::of(&problems, inverted, energy)
     }
 
     /// Whether face `f` intersects or touches another or is degenerate.
@@ -933,6 +944,7 @@ impl<'a> State<'a> {
     fn apply(&mut self, v: u32, c: Candidate, moved: MovedImages) {
         let i = v as usize;
         self.positions[i] = c.position;
+        self.deviations[i] = self.deviation(i, c.position);
         self.sphere_points[i] = c.sphere_point;
         self.origins[i].ray_direction = c.direction;
         self.origins[i].face = c.face;
