@@ -52,25 +52,29 @@ impl TriangleBvh {
     /// [`Self::closest_point`]; where two triangles are equally near, either may be named.
     /// Non-finite points get `None`.
     pub fn closest_points(&self, points: &[DVec3]) -> Vec<Option<ClosestPoint>> {
-        self.map_closest_points(points, |closest| closest)
+        self.map_closest_points(points, |p, nearest| {
+            nearest.map(|(entry, weights, _)| self.closest_at(p, entry, weights))
+        })
     }
 
     /// The distance of [`Self::closest_points`] for every point (infinite for a non-finite
     /// point), without keeping the points themselves.
     pub fn closest_distances(&self, points: &[DVec3]) -> Vec<f64> {
-        self.map_closest_points(points, |closest| {
-            closest.map_or(f64::INFINITY, |closest| closest.distance)
+        // The square root of the squared distance the search compared: the same bits as
+        // `closest_at`'s distance to the same point.
+        self.map_closest_points(points, |_, nearest| {
+            nearest.map_or(f64::INFINITY, |(_, _, squared)| squared.sqrt())
         })
     }
 
-    /// `keep` of [`Self::closest_points`] for every point, by index. The points are taken in
+    /// `keep` of each point and its nearest entry (`None` for a non-finite point), by index. The points are taken in
     /// the order of their Morton codes in the tree's box (ties by index), so that
     /// consecutive points are close whatever the input order; the chunks of that order are
     /// fixed, so the results do not depend on the thread count.
     fn map_closest_points<T: Send + Copy + Default>(
         &self,
         points: &[DVec3],
-        keep: impl Fn(Option<ClosestPoint>) -> T + Sync,
+        keep: impl Fn(DVec3, Option<Nearest>) -> T + Sync,
     ) -> Vec<T> {
         use rayon::prelude::*;
         let radius = GROUP_RELATIVE_RADIUS * self.diagonal;
@@ -89,7 +93,10 @@ impl TriangleBvh {
                     hint = self.closest_in_group(group, hint, radius, &mut scratch, &mut out);
                     start = end;
                 }
-                out.into_iter().map(&keep)
+                chunk
+                    .into_iter()
+                    .zip(out)
+                    .map(|(p, nearest)| keep(p, nearest))
             })
             .collect();
         let mut by_index = vec![T::default(); points.len()];
@@ -100,22 +107,34 @@ impl TriangleBvh {
     }
 
     /// Indices of `points` sorted by the Morton code of each point in the root box (then by
-    /// index; non-finite points last).
+    /// index; non-finite points last). Code and index share one `u64` key: the index in the
+    /// low bits, the code of as many cells per axis as the rest holds (at most 2^21), so the
+    /// sort compares plain integers.
     fn spatial_order(&self, points: &[DVec3]) -> Vec<usize> {
         use rayon::prelude::*;
+        let index_bits = usize::BITS - points.len().leading_zeros();
+        let axis_bits = ((u64::BITS - index_bits) / 3).min(MORTON_AXIS_BITS);
+        let cells = (1u64 << axis_bits) as f64;
         let root = &self.nodes[0];
         let scale =
-            DVec3::splat(MORTON_CELLS) / (root.max - root.min).max(DVec3::splat(f64::MIN_POSITIVE));
-        let mut keyed: Vec<(u64, usize)> = points
+            DVec3::splat(cells) / (root.max - root.min).max(DVec3::splat(f64::MIN_POSITIVE));
+        let mut keys: Vec<u64> = points
             .par_iter()
             .enumerate()
-            .map(|(index, &p)| (morton_code((p - root.min) * scale), index))
+            .filter(|(_, p)| p.is_finite())
+            .map(|(index, &p)| {
+                (morton_code((p - root.min) * scale, cells) << index_bits) | index as u64
+            })
             .collect();
-        keyed.par_sort_unstable();
-        keyed.into_iter().map(|(_, index)| index).collect()
+        keys.par_sort_unstable();
+        let index_mask = (1u64 << index_bits) - 1;
+        keys.into_iter()
+            .map(|key| (key & index_mask) as usize)
+            .chain((0..points.len()).filter(|&i| !points[i].is_finite()))
+            .collect()
     }
 
-    /// Appends the closest point of each of `group` to `out`. `hint` is the entry nearest to
+    /// Appends the nearest entry of each of `group` to `out`. `hint` is the entry nearest to
     /// the last point before the group and that point: when the group's first point is within
     /// `radius` of it, the entry bounds the group's search, else the first point's own search
     /// gives the bound. Returns the same pair for the group's last finite point.
@@ -125,7 +144,7 @@ impl TriangleBvh {
         hint: Option<(usize, DVec3)>,
         radius: f64,
         scratch: &mut Scratch,
-        out: &mut Vec<Option<ClosestPoint>>,
+        out: &mut Vec<Option<Nearest>>,
     ) -> Option<(usize, DVec3)> {
         let first = group[0];
         if !first.is_finite() {
@@ -136,10 +155,10 @@ impl TriangleBvh {
         let hint = match near_hint {
             Some((entry, _)) => entry,
             None => {
-                let (entry, weights, _) =
+                let (entry, weights, squared) =
                     self.closest_entry(first, f64::INFINITY, hint.map(|h| h.0))?;
                 if group.len() == 1 {
-                    out.push(Some(self.closest_at(first, entry, weights)));
+                    out.push(Some((entry, weights, squared)));
                     return Some((entry, first));
                 }
                 entry
@@ -162,10 +181,10 @@ impl TriangleBvh {
                         .unwrap_or(bound)
                 }
             });
-            out.push(nearest.map(|(entry, weights, _)| {
+            if let Some((entry, _, _)) = nearest {
                 last = (entry, p);
-                self.closest_at(p, entry, weights)
-            }));
+            }
+            out.push(nearest);
         }
         Some(last)
     }
@@ -227,17 +246,14 @@ impl TriangleBvh {
     }
 }
 
-/// Cells per axis of the Morton order: 2^21, so three coordinates fit 63 bits.
-const MORTON_CELLS: f64 = (1u64 << 21) as f64;
+/// The most bits per axis of a Morton code: three coordinates fit 63 bits.
+const MORTON_AXIS_BITS: u32 = 21;
 
-/// The Morton code of a point given in cells of the root box (clamped into it; a non-finite
-/// point gets the largest code).
-fn morton_code(cell: DVec3) -> u64 {
-    if !cell.is_finite() {
-        return u64::MAX;
-    }
+/// The Morton code of a finite point given in cells of the root box, `cells` (a power of two,
+/// at most 2^21) per axis; points outside the box are clamped into it.
+fn morton_code(cell: DVec3, cells: f64) -> u64 {
     let spread = |x: f64| {
-        let mut v = x.clamp(0.0, MORTON_CELLS - 1.0) as u64;
+        let mut v = x.clamp(0.0, cells - 1.0) as u64;
         v = (v | (v << 32)) & 0x001f_0000_0000_ffff;
         v = (v | (v << 16)) & 0x001f_0000_ff00_00ff;
         v = (v | (v << 8)) & 0x100f_00f0_0f00_f00f;
