@@ -184,6 +184,7 @@ impl BoneSegments {
     }
 }
 
+/// Distance from `p` to the segment from `a` to `b` (to `a` when the two coincide).
 pub fn point_segment_distance(p: DVec3, a: DVec3, b: DVec3) -> f64 {
     let ab = b - a;
     let t = if ab.length_squared() > 0.0 {

@@ -2,6 +2,7 @@
 //! Head, hands and feet are left out: a skin point is in the region unless its nearest bone of
 //! the rig lies beyond an end joint (in the subtree of a wrist, ankle or head end joint).
 
+use crate::cage::rays::point_segment_distance;
 use crate::skeleton::Skeleton;
 use glam::DVec3;
 
@@ -19,10 +20,12 @@ pub fn body_region(rig: &Skeleton, end_joints: &[usize], points: &[DVec3]) -> Ve
         .par_iter()
         .with_min_len(256)
         .map(|&p| {
-            let nearest = bones.iter().min_by(|a, b| {
-                segment_distance(p, a.0, a.1).total_cmp(&segment_distance(p, b.0, b.1))
-            });
-            nearest.is_some_and(|bone| bone.2)
+            // The first of the nearest bones, each bone's distance taken once.
+            let nearest = bones
+                .iter()
+                .map(|bone| (point_segment_distance(p, bone.0, bone.1), bone.2))
+                .reduce(|best, next| if next.0 < best.0 { next } else { best });
+            nearest.is_some_and(|(_, in_region)| in_region)
         })
         .collect()
 }
@@ -63,16 +66,6 @@ fn beyond_end_joints(rig: &Skeleton, end_joints: &[usize]) -> Vec<bool> {
         }
     }
     known.into_iter().map(|k| k.unwrap_or(false)).collect()
-}
-
-fn segment_distance(p: DVec3, a: DVec3, b: DVec3) -> f64 {
-    let ab = b - a;
-    let t = if ab.length_squared() > 0.0 {
-        ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (p - (a + ab * t)).length()
 }
 
 #[cfg(test)]
