@@ -588,8 +588,8 @@ impl<'a> State<'a> {
         self.partners[f].len()
     }
 
-    /// Updates the intersecting pairs after vertex `v` moved: only its faces changed, and two
-    /// of them share `v`, so never count as a pair.
+    /// Updates the face boxes, their grid and the intersecting pairs after vertex `v` moved:
+    /// only its faces changed, and two of them share `v`, so never count as a pair.
     fn update_intersections(&mut self, v: u32) {
         for &f in &self.incident[v as usize] {
             let fresh = padded_bounds(
