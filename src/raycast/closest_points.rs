@@ -67,10 +67,10 @@ impl TriangleBvh {
         })
     }
 
-    /// `keep` of each point and its nearest entry (`None` for a non-finite point), by index. The points are taken in
-    /// the order of their Morton codes in the tree's box (ties by index), so that
-    /// consecutive points are close whatever the input order; the chunks of that order are
-    /// fixed, so the results do not depend on the thread count.
+    /// `keep` of each point and its nearest entry (`None` for a non-finite point), by index.
+    /// The points are taken in the order of their Morton codes in the tree's box (ties by
+    /// index), so that consecutive points are close whatever the input order; the chunks of
+    /// that order are fixed, so the results do not depend on the thread count.
     fn map_closest_points<T: Send + Copy + Default>(
         &self,
         points: &[DVec3],

@@ -539,7 +539,12 @@ impl<'a> State<'a> {
             initial: cage.origins.clone(),
             initial_positions: cage.positions.clone(),
             positions: cage.positions.clone(),
-            deviations: Vec::new(),
+            deviations: cage
+                .origins
+                .iter()
+                .zip(&cage.positions)
+                .map(|(o, &p)| ray_deviation(o.ray_origin, o.ray_direction, p))
+                .collect(),
             sphere_points: corners.iter().map(|c| c.sphere_point).collect(),
             origins: cage.origins.clone(),
             incident,
@@ -554,9 +559,6 @@ impl<'a> State<'a> {
             edges,
             edge_images,
         };
-        state.deviations = (0..state.positions.len())
-            .map(|v| state.deviation(v, state.positions[v]))
-            .collect();
         state.recount_intersections();
         state
     }
