@@ -64,8 +64,8 @@ fn main() {
                 stop_when_solid: whole_body,
                 ..RepairOptions::default()
             };
-            let (_, r) =
-                repair_cage(&skin, &sphere, &cage, &options, Progress::none()).expect("repair");
+            let (_, r) = repair_cage(&skin, Some(&sphere), &cage, &options, Progress::none())
+                .expect("repair");
             println!(
                 "{name:<12} {sphere_s:>9.3} {:>9.3} {:>7} -> {:<5} {:>7} -> {:<5} {:>7} {:>9}",
                 r.seconds,

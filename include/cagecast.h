@@ -56,7 +56,7 @@
 
 // Minor version of the library and header. A minor release only adds (calls, statuses,
 // struct fields at the end of a struct that carries `struct_size`).
-#define CAGECAST_VERSION_MINOR 2
+#define CAGECAST_VERSION_MINOR 3
 
 // Patch version of the library and header.
 #define CAGECAST_VERSION_PATCH 0
@@ -132,7 +132,8 @@ enum cagecast_status
   CAGECAST_JOINT_OUTSIDE_SKIN = 40,
   // A cage ray found no skin: the skin does not enclose the skeleton there.
   CAGECAST_RAY_MISSED_SKIN = 41,
-  // The skin is not genus 0 (it has handles); the message gives their number.
+  // The skin is not genus 0 (it has handles); the message gives their number. No call of
+  // 1.3 returns it: the repair works in 3D on such a skin.
   CAGECAST_NOT_GENUS_ZERO = 50,
   // The spherical parameterization of the skin could not be completed (the message says why).
   CAGECAST_SPHERE_MAP_FAILED = 51,
@@ -431,7 +432,9 @@ typedef struct cagecast_repair_report {
   double energy_after;
   // Seconds spent, spherical parameterization included when it was computed by this call.
   double seconds;
-  // Smallest sphere triangle area of the skin's parameterization relative to 4 pi / F.
+  // Smallest sphere triangle area of the skin's parameterization relative to 4 pi / F; 0
+  // when the skin has genus > 0 and so no parameterization (the cage was repaired in 3D
+  // only, and the sphere fold counts are 0).
   double sphere_smallest_relative_area;
 } cagecast_repair_report;
 
@@ -1286,19 +1289,21 @@ cagecast_status cagecast_repair_report_init(struct cagecast_repair_report *repor
 // Repairs `cage` (built on `skin`) in place: moves vertices along the skin until its folds on
 // the skin's spherical parameterization and its 3D self-intersections are gone, or the
 // problems stop falling. The triangles never change. Contact counts as intersection (a
-// vertex within 1e-12 of the cage's diagonal of another face). The skin must be genus 0
-// (`CAGECAST_NOT_GENUS_ZERO` otherwise); its parameterization is computed on the first
-// repair and kept with the mesh. `options` may be NULL for the defaults. Progress stages
-// "sphere: simplify", "sphere: embed", "repair". Contact counts as intersection: a vertex
-// within 1e-12 of the cage's diagonal of another face, or two faces overlapping in a plane.
+// vertex within 1e-12 of the cage's diagonal of another face). The skin's parameterization
+// is computed on the first repair and kept with the mesh. A skin of genus > 0 (a hand welded
+// to a hip) has none: its cage is repaired directly in 3D, vertices still moving only on the
+// skin, until no faces meet (since 1.3; before, `CAGECAST_NOT_GENUS_ZERO`). `options` may be
+// NULL for the defaults. Progress stages "sphere: simplify", "sphere: embed", "repair".
+// Contact counts as intersection: a vertex within 1e-12 of the cage's diagonal of another
+// face, or two faces overlapping in a plane.
 //
 // Statuses: `CAGECAST_OK` (no two faces sharing no vertex meet, none is degenerate);
 // `CAGECAST_REPAIR_INCOMPLETE` (some still do: the cage and `out_report` are written all the
 // same, the best cage found, and the message names the pairs, 0-based faces and joints);
 // `CAGECAST_NULL_ARGUMENT` (`cage`, `skin` or `out_report` NULL);
 // `CAGECAST_INVALID_ARGUMENT` (an option out of range, or a wrong `struct_size` of `options`
-// or `out_report`); `CAGECAST_NOT_GENUS_ZERO`; `CAGECAST_SPHERE_MAP_FAILED`;
-// `CAGECAST_CANCELLED`. On every status but these two the cage is unchanged. Ownership:
+// or `out_report`); `CAGECAST_SPHERE_MAP_FAILED`; `CAGECAST_CANCELLED`. On every status but
+// the first two the cage is unchanged. Ownership:
 // `cage` stays the caller's and is changed in place; `skin` is borrowed (its
 // parameterization is cached in it); `options` is only read; `out_report` is the caller's,
 // written on `CAGECAST_OK` and `CAGECAST_REPAIR_INCOMPLETE`. Aliasing: none. Thread safety:
@@ -1326,8 +1331,9 @@ cagecast_status cagecast_cage_repair(struct cagecast_cage *cage,
 // the message names the pairs of each); `CAGECAST_NULL_ARGUMENT` (a cage, skin or report
 // NULL); `CAGECAST_INVALID_ARGUMENT` (the two cages are the same handle, an option out of
 // range, or a wrong `struct_size`); `CAGECAST_CONNECTIVITY_MISMATCH`;
-// `CAGECAST_NOT_GENUS_ZERO`; `CAGECAST_SPHERE_MAP_FAILED`; `CAGECAST_CANCELLED`. On every
-// status but the first two neither cage changes. Ownership: the cages stay the caller's and
+// `CAGECAST_SPHERE_MAP_FAILED`; `CAGECAST_CANCELLED`. On every status but the first two
+// neither cage changes. A skin of genus > 0 has no parameterization: its cage is repaired in
+// 3D only, as in `cagecast_cage_repair` (since 1.3). Ownership: the cages stay the caller's and
 // are changed in place; the skins are borrowed (their parameterizations are cached in them);
 // the reports are the caller's, written on `CAGECAST_OK` and `CAGECAST_REPAIR_INCOMPLETE`.
 // Aliasing: the two cages must be different handles; the skins may be the same mesh; the

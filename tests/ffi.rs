@@ -1,5 +1,7 @@
 //! The C ABI called from Rust: handles, statuses, last-error messages, no output on failure.
 
+#[path = "common/handles.rs"]
+mod handles;
 #[path = "common/sample_data.rs"]
 mod sample_data;
 
@@ -22,6 +24,10 @@ struct Handles {
 
 fn handles(name: &str) -> Handles {
     let (skin, rig) = character(name).unwrap();
+    handles_of(&skin, &rig)
+}
+
+fn handles_of(skin: &cagecast::mesh::Mesh, rig: &cagecast::skeleton::Skeleton) -> Handles {
     let positions: Vec<f64> = skin.positions().iter().flat_map(|p| p.to_array()).collect();
     let indices: Vec<u32> = skin.triangles().iter().flatten().copied().collect();
     let counts = vec![3u32; skin.triangles().len()];
@@ -540,7 +546,12 @@ fn geometry_the_method_cannot_handle_gets_its_status() {
     let status = unsafe {
         cagecast_cage_repair(cage, ring, ptr::null(), None, ptr::null_mut(), &mut report)
     };
-    assert_eq!(status, cagecast_status::CAGECAST_NOT_GENUS_ZERO);
+    assert_eq!(status, cagecast_status::CAGECAST_INVALID_ARGUMENT);
+    assert!(
+        last_error().contains("built on another skin"),
+        "{}",
+        last_error()
+    );
 
     // A skeleton far away from the skin: its joints lie outside it.
     let (_, rig) = character("template").unwrap();
@@ -1130,4 +1141,35 @@ fn a_thread_with_its_own_workers_builds_the_same_cage_and_reads_its_own_errors()
     );
     unsafe { cagecast_cage_free(shared) };
     free(template);
+}
+
+#[test]
+fn a_cage_on_a_skin_with_a_handle_is_repaired_in_3d() {
+    let (skin, rig) = handles::thighs_joined("template");
+    let joined = handles_of(&skin, &rig);
+    let mut genus = 0;
+    assert_eq!(
+        unsafe { cagecast_mesh_get_genus(joined.skin, &mut genus) },
+        cagecast_status::CAGECAST_OK
+    );
+    assert_eq!(genus, 1);
+    let cage = build(&joined, (8, 4, 2));
+    let mut report = cagecast_repair_report::default();
+    unsafe { cagecast_repair_report_init(&mut report) };
+    let status = unsafe {
+        cagecast_cage_repair(
+            cage,
+            joined.skin,
+            ptr::null(),
+            None,
+            ptr::null_mut(),
+            &mut report,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_OK, "{}", last_error());
+    assert_eq!(report.intersecting_pairs_after, 0);
+    assert_eq!(report.sphere_folds_after, 0);
+    assert_eq!(report.sphere_smallest_relative_area, 0.0);
+    unsafe { cagecast_cage_free(cage) };
+    free(joined);
 }

@@ -218,7 +218,7 @@ fn the_header_has_no_unprefixed_name() {
 }
 
 /// Statuses no test can produce on purpose, and why.
-const NOT_PRODUCIBLE: [(&str, &str); 6] = [
+const NOT_PRODUCIBLE: [(&str, &str); 7] = [
     (
         "CAGECAST_HOLE_NOT_CLOSABLE",
         "a hole whose fan cap would cross the skin, or two holes meeting at one vertex: the \
@@ -229,6 +229,13 @@ const NOT_PRODUCIBLE: [(&str, &str); 6] = [
         "CAGECAST_BODIES_DIFFER",
         "only a retarget compares two bodies, and retargeting is not in the C API; the \
          library test tests/cross_rig_retarget.rs produces it and checks its status mapping",
+    ),
+    (
+        "CAGECAST_NOT_GENUS_ZERO",
+        "since 1.3 no call needs a genus-0 skin: the repair works in 3D on a skin with \
+         handles (tests/ffi.rs a_cage_on_a_skin_with_a_handle_is_repaired_in_3d). The status \
+         stays so 1.2 hosts still compile; the unit test \
+         the_template_with_a_handle_bored_through_a_hand_is_not_genus_zero checks its mapping",
     ),
     (
         "CAGECAST_INTERNAL_ERROR",

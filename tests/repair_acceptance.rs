@@ -39,7 +39,7 @@ fn every_sample_cage_is_repaired_to_no_fold_and_no_intersection() {
             )
             .unwrap();
             let (fixed, report) =
-                repair_cage(&skin, &sphere, &cage, &options, Progress::none()).unwrap();
+                repair_cage(&skin, Some(&sphere), &cage, &options, Progress::none()).unwrap();
             println!(
                 "{name} {density:?}: folds {} -> {}, pairs {} -> {}, {:.2} s",
                 report.before.sphere_folds,
@@ -144,7 +144,7 @@ fn whole_body_cages_are_repaired_to_no_intersection_on_every_character() {
         for density in [(8, 4, 2), (8, 8, 4)] {
             let (skin, cage) = whole_body_cage(name, density);
             let (fixed, report) =
-                repair_cage(&skin, &sphere, &cage, &options, Progress::none()).unwrap();
+                repair_cage(&skin, Some(&sphere), &cage, &options, Progress::none()).unwrap();
             println!(
                 "{name} whole body {density:?}: pairs {} -> {}, folds {} -> {}, {:.2} s",
                 report.before.intersecting_pairs,

@@ -7,8 +7,8 @@ use super::{
 };
 use crate::cage::Cage;
 use crate::repair::{
-    describe_residual, repair_cage, repair_together, residual_pairs, CageOnSkin, RepairOptions,
-    RepairReport,
+    describe_residual, repair_cage, repair_together, residual_pairs, sphere_map_of, CageOnSkin,
+    RepairOptions, RepairReport,
 };
 use crate::sphere::SphereMap;
 use std::ffi::c_void;
@@ -69,7 +69,9 @@ pub struct cagecast_repair_report {
     pub energy_after: f64,
     /// Seconds spent, spherical parameterization included when it was computed by this call.
     pub seconds: f64,
-    /// Smallest sphere triangle area of the skin's parameterization relative to 4 pi / F.
+    /// Smallest sphere triangle area of the skin's parameterization relative to 4 pi / F; 0
+    /// when the skin has genus > 0 and so no parameterization (the cage was repaired in 3D
+    /// only, and the sphere fold counts are 0).
     pub sphere_smallest_relative_area: f64,
 }
 
@@ -146,19 +148,21 @@ impl From<&cagecast_repair_options> for RepairOptions {
 /// Repairs `cage` (built on `skin`) in place: moves vertices along the skin until its folds on
 /// the skin's spherical parameterization and its 3D self-intersections are gone, or the
 /// problems stop falling. The triangles never change. Contact counts as intersection (a
-/// vertex within 1e-12 of the cage's diagonal of another face). The skin must be genus 0
-/// (`CAGECAST_NOT_GENUS_ZERO` otherwise); its parameterization is computed on the first
-/// repair and kept with the mesh. `options` may be NULL for the defaults. Progress stages
-/// "sphere: simplify", "sphere: embed", "repair". Contact counts as intersection: a vertex
-/// within 1e-12 of the cage's diagonal of another face, or two faces overlapping in a plane.
+/// vertex within 1e-12 of the cage's diagonal of another face). The skin's parameterization
+/// is computed on the first repair and kept with the mesh. A skin of genus > 0 (a hand welded
+/// to a hip) has none: its cage is repaired directly in 3D, vertices still moving only on the
+/// skin, until no faces meet (since 1.3; before, `CAGECAST_NOT_GENUS_ZERO`). `options` may be
+/// NULL for the defaults. Progress stages "sphere: simplify", "sphere: embed", "repair".
+/// Contact counts as intersection: a vertex within 1e-12 of the cage's diagonal of another
+/// face, or two faces overlapping in a plane.
 ///
 /// Statuses: `CAGECAST_OK` (no two faces sharing no vertex meet, none is degenerate);
 /// `CAGECAST_REPAIR_INCOMPLETE` (some still do: the cage and `out_report` are written all the
 /// same, the best cage found, and the message names the pairs, 0-based faces and joints);
 /// `CAGECAST_NULL_ARGUMENT` (`cage`, `skin` or `out_report` NULL);
 /// `CAGECAST_INVALID_ARGUMENT` (an option out of range, or a wrong `struct_size` of `options`
-/// or `out_report`); `CAGECAST_NOT_GENUS_ZERO`; `CAGECAST_SPHERE_MAP_FAILED`;
-/// `CAGECAST_CANCELLED`. On every status but these two the cage is unchanged. Ownership:
+/// or `out_report`); `CAGECAST_SPHERE_MAP_FAILED`; `CAGECAST_CANCELLED`. On every status but
+/// the first two the cage is unchanged. Ownership:
 /// `cage` stays the caller's and is changed in place; `skin` is borrowed (its
 /// parameterization is cached in it); `options` is only read; `out_report` is the caller's,
 /// written on `CAGECAST_OK` and `CAGECAST_REPAIR_INCOMPLETE`. Aliasing: none. Thread safety:
@@ -190,7 +194,7 @@ pub unsafe extern "C" fn cagecast_cage_repair(
                 let mesh = &skin_handle.mesh;
                 let sphere = sphere_of(skin_handle, p)?;
                 let (repaired, report) = repair_cage(mesh, sphere, &cage_handle.cage, &options, p)?;
-                Ok((repaired, report, sphere.smallest_relative_area()))
+                Ok((repaired, report, smallest_relative_area(sphere)))
             })?;
         *out = report_of(&report, started.elapsed().as_secs_f64(), sphere_smallest);
         let outcome = outcome(&[residual(&repaired, &report, "")]);
@@ -235,16 +239,24 @@ unsafe fn repair_options(
         .map_or_else(RepairOptions::default, RepairOptions::from))
 }
 
-/// The skin's spherical parameterization, computed on first use and kept with the mesh.
+/// The skin's spherical parameterization, computed on first use and kept with the mesh;
+/// `None` for a skin of genus > 0, which has none ([`sphere_map_of`]).
 fn sphere_of<'a>(
     skin: &'a cagecast_mesh,
     progress: crate::progress::Progress,
-) -> Result<&'a SphereMap, crate::Error> {
+) -> Result<Option<&'a SphereMap>, crate::Error> {
     if let Some(sphere) = skin.sphere.get() {
-        return Ok(sphere);
+        return Ok(Some(sphere));
     }
-    let sphere = SphereMap::new(skin.mesh.positions(), skin.mesh.triangles(), progress)?;
-    Ok(skin.sphere.get_or_init(|| sphere))
+    let Some((sphere, _)) = sphere_map_of(&skin.mesh, progress)? else {
+        return Ok(None);
+    };
+    Ok(Some(skin.sphere.get_or_init(|| sphere)))
+}
+
+/// The report's `sphere_smallest_relative_area`: 0 without a parameterization.
+fn smallest_relative_area(sphere: Option<&SphereMap>) -> f64 {
+    sphere.map_or(0.0, SphereMap::smallest_relative_area)
 }
 
 fn report_of(report: &RepairReport, seconds: f64, sphere_smallest: f64) -> cagecast_repair_report {
@@ -277,8 +289,9 @@ fn report_of(report: &RepairReport, seconds: f64, sphere_smallest: f64) -> cagec
 /// the message names the pairs of each); `CAGECAST_NULL_ARGUMENT` (a cage, skin or report
 /// NULL); `CAGECAST_INVALID_ARGUMENT` (the two cages are the same handle, an option out of
 /// range, or a wrong `struct_size`); `CAGECAST_CONNECTIVITY_MISMATCH`;
-/// `CAGECAST_NOT_GENUS_ZERO`; `CAGECAST_SPHERE_MAP_FAILED`; `CAGECAST_CANCELLED`. On every
-/// status but the first two neither cage changes. Ownership: the cages stay the caller's and
+/// `CAGECAST_SPHERE_MAP_FAILED`; `CAGECAST_CANCELLED`. On every status but the first two
+/// neither cage changes. A skin of genus > 0 has no parameterization: its cage is repaired in
+/// 3D only, as in `cagecast_cage_repair` (since 1.3). Ownership: the cages stay the caller's and
 /// are changed in place; the skins are borrowed (their parameterizations are cached in them);
 /// the reports are the caller's, written on `CAGECAST_OK` and `CAGECAST_REPAIR_INCOMPLETE`.
 /// Aliasing: the two cages must be different handles; the skins may be the same mesh; the
@@ -325,7 +338,7 @@ pub unsafe extern "C" fn cagecast_cage_repair_pair(
                 ];
                 Ok((
                     repair_together(&cages, &options, p)?,
-                    spheres.map(SphereMap::smallest_relative_area),
+                    spheres.map(smallest_relative_area),
                 ))
             })?;
         let seconds = started.elapsed().as_secs_f64();

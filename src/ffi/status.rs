@@ -69,7 +69,8 @@ pub enum cagecast_status {
     CAGECAST_JOINT_OUTSIDE_SKIN = 40,
     /// A cage ray found no skin: the skin does not enclose the skeleton there.
     CAGECAST_RAY_MISSED_SKIN = 41,
-    /// The skin is not genus 0 (it has handles); the message gives their number.
+    /// The skin is not genus 0 (it has handles); the message gives their number. No call of
+    /// 1.3 returns it: the repair works in 3D on such a skin.
     CAGECAST_NOT_GENUS_ZERO = 50,
     /// The spherical parameterization of the skin could not be completed (the message says why).
     CAGECAST_SPHERE_MAP_FAILED = 51,

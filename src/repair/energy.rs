@@ -18,8 +18,9 @@ use glam::DVec3;
 /// Per-face terms of the energy.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FaceTerms {
-    /// Signed sphere patch area.
-    pub patch_area: f64,
+    /// Signed sphere patch area; `None` on a skin without a sphere map (genus > 0), where a
+    /// face has no patch, never folds and adds nothing to `E_S`.
+    pub patch_area: Option<f64>,
     /// 3D area.
     pub area: f64,
 }
@@ -27,12 +28,12 @@ pub struct FaceTerms {
 impl FaceTerms {
     /// Whether the face's sphere patch is inverted (or has no area): a fold.
     pub fn is_fold(&self) -> bool {
-        self.patch_area <= 0.0
+        self.patch_area.is_some_and(|a| a <= 0.0)
     }
 
     /// How far the patch is inverted: its area if negative, else 0.
     pub fn inverted_area(&self) -> f64 {
-        (-self.patch_area).max(0.0)
+        self.patch_area.map_or(0.0, |a| (-a).max(0.0))
     }
 }
 
@@ -52,7 +53,7 @@ impl Energy {
         let floor = 1e-12 * 4.0 * std::f64::consts::PI / n;
         let weights = faces
             .iter()
-            .map(|f| f.area / f.patch_area.abs().max(floor))
+            .map(|f| f.patch_area.map_or(0.0, |a| f.area / a.abs().max(floor)))
             .collect();
         Energy {
             weights,
@@ -61,9 +62,11 @@ impl Energy {
         }
     }
 
-    /// `E_S` of one face.
+    /// `E_S` of one face (0 without a patch).
     pub fn sphere_term(&self, face: usize, terms: FaceTerms) -> f64 {
-        self.weights[face] * terms.patch_area.abs()
+        terms
+            .patch_area
+            .map_or(0.0, |a| self.weights[face] * a.abs())
     }
 }
 
@@ -127,7 +130,7 @@ mod tests {
         let faces: Vec<FaceTerms> = [1.0, 2.0, 4.0, 0.5]
             .iter()
             .map(|&a| FaceTerms {
-                patch_area: 0.1,
+                patch_area: Some(0.1),
                 area: a,
             })
             .collect();

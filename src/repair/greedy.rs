@@ -175,7 +175,10 @@ type MovedImages = Vec<(u32, Vec<DVec3>)>;
 type Parts = (Problems, f64, f64, f64);
 
 struct State<'a> {
-    patches: Patches<'a>,
+    skin: &'a Mesh,
+    /// The sphere patches of the cage's faces; `None` on a skin without a sphere map, where
+    /// the repair works in 3D only.
+    patches: Option<Patches<'a>>,
     triangles: &'a [[u32; 3]],
     initial: Vec<VertexOrigin>,
     initial_positions: Vec<DVec3>,
@@ -236,19 +239,25 @@ impl CageEdges {
 }
 
 /// One cage to repair: the skin it was built on, the skin's spherical parameterization, the cage.
+///
+/// Without a sphere map (`sphere` is `None`: a skin of genus > 0 has none) the cage is
+/// repaired directly in 3D: its vertices still move only to skin points (deflected rays'
+/// exits, points between their neighbours), and moves are judged by the faces that meet, the
+/// degenerate faces and the energy's area and ray terms; there are no patches, so no folds.
 #[derive(Clone, Copy)]
 pub struct CageOnSkin<'a> {
     pub skin: &'a Mesh,
-    pub sphere: &'a SphereMap,
+    pub sphere: Option<&'a SphereMap>,
     pub cage: &'a Cage,
 }
 
 /// Repairs the folds and self-intersections of `cage`, built on `skin` whose spherical
-/// parameterization is `sphere`. Returns the repaired cage (same triangles, vertices moved on
-/// the skin) and the report. A cage without problems comes back unchanged.
+/// parameterization is `sphere` (`None` for a repair in 3D only, see [`CageOnSkin`]). Returns
+/// the repaired cage (same triangles, vertices moved on the skin) and the report. A cage
+/// without problems comes back unchanged.
 pub fn repair_cage(
     skin: &Mesh,
-    sphere: &SphereMap,
+    sphere: Option<&SphereMap>,
     cage: &Cage,
     options: &RepairOptions,
     progress: Progress,
@@ -273,6 +282,9 @@ pub fn repair_together(
         .ok_or_else(|| Error::Argument("no cage to repair".into()))?;
     for other in &cages[1..] {
         crate::retarget::check_same_connectivity(first.cage, other.cage)?;
+    }
+    for c in cages {
+        check_built_on(c.skin, c.cage)?;
     }
     let started = Instant::now();
     progress.report("repair", 0.0)?;
@@ -389,6 +401,20 @@ pub fn repair_together(
         .collect())
 }
 
+/// An error unless every vertex of `cage` names a face `skin` has: a cage built on another
+/// skin (whose sphere points and rays would be read from the wrong faces) is refused.
+fn check_built_on(skin: &Mesh, cage: &Cage) -> Result<(), Error> {
+    let faces = skin.triangles().len();
+    match cage.origins.iter().position(|o| o.face as usize >= faces) {
+        Some(v) => Err(Error::Argument(format!(
+            "cage vertex {v} lies on skin face {}, but the skin has {faces} faces (0-based): \
+             the cage was built on another skin",
+            cage.origins[v].face
+        ))),
+        None => Ok(()),
+    }
+}
+
 fn combined(scores: impl Iterator<Item = Score>) -> Score {
     scores.fold(
         Score {
@@ -501,7 +527,7 @@ fn deflections(v: u32, round: u64, count: u32, options: &RepairOptions) -> Vec<(
 impl<'a> State<'a> {
     fn new(
         skin: &'a Mesh,
-        sphere: &'a SphereMap,
+        sphere: Option<&'a SphereMap>,
         cage: &'a Cage,
         options: &RepairOptions,
     ) -> State<'a> {
@@ -510,21 +536,25 @@ impl<'a> State<'a> {
         for (f, t) in cage.triangles.iter().enumerate() {
             t.iter().for_each(|&v| incident[v as usize].push(f as u32));
         }
-        let patches = Patches {
+        let patches = sphere.map(|sphere| Patches {
             skin,
             sphere,
             subdivision: options.patch_subdivision as usize,
-        };
+        });
         let edges = CageEdges::new(&cage.triangles, cage.positions.len());
         let edge_images: Vec<Vec<DVec3>> = edges
             .ends
             .par_iter()
-            .map(|&[a, b]| patches.edge_image(corners[a as usize], corners[b as usize]))
+            .map(|&[a, b]| {
+                patches.map_or_else(Vec::new, |p| {
+                    p.edge_image(corners[a as usize], corners[b as usize])
+                })
+            })
             .collect();
         let faces: Vec<FaceTerms> = (cage.triangles.par_iter().zip(&edges.of_face))
             .map(|(t, e)| {
                 face_terms(
-                    &patches,
+                    patches.as_ref(),
                     t.map(|v| corners[v as usize]),
                     e.map(|e| edge_images[e as usize].as_slice()),
                 )
@@ -534,6 +564,7 @@ impl<'a> State<'a> {
         let sums = AreaSums::of(&faces);
         let degenerate_below = options.degenerate_relative_area * sums.sum / sums.count.max(1.0);
         let mut state = State {
+            skin,
             patches,
             triangles: &cage.triangles,
             initial: cage.origins.clone(),
@@ -656,8 +687,25 @@ impl<'a> State<'a> {
         }
     }
 
+    /// Sum of the absolute patch areas minus 4 pi; 0 without a sphere map.
     fn area_excess(&self) -> f64 {
-        self.faces.iter().map(|f| f.patch_area.abs()).sum::<f64>() - 4.0 * std::f64::consts::PI
+        if self.patches.is_none() {
+            return 0.0;
+        }
+        let total: f64 = self
+            .faces
+            .iter()
+            .filter_map(|f| f.patch_area)
+            .map(f64::abs)
+            .sum();
+        total - 4.0 * std::f64::consts::PI
+    }
+
+    /// The sphere point of the skin point at `barycentric` in `face`; the origin without a
+    /// sphere map, where no patch reads it.
+    fn sphere_point(&self, face: u32, barycentric: [f64; 3]) -> DVec3 {
+        self.patches
+            .map_or(DVec3::ZERO, |p| p.sphere.map(face, barycentric))
     }
 
     fn ray_term(&self) -> f64 {
@@ -758,15 +806,11 @@ impl<'a> State<'a> {
             .sum::<DVec3>()
             / edges.len().max(1) as f64;
         let here = self.positions[v as usize];
-        let near = self
-            .patches
-            .skin
-            .bvh()
-            .closest_point(here.lerp(centroid, weight))?;
+        let near = self.skin.bvh().closest_point(here.lerp(centroid, weight))?;
         let origin = &self.initial[v as usize];
         Some(Candidate {
             position: near.point,
-            sphere_point: self.patches.sphere.map(near.face, near.barycentric),
+            sphere_point: self.sphere_point(near.face, near.barycentric),
             direction: (near.point - origin.ray_origin).normalize_or(origin.ray_direction),
             face: near.face,
             barycentric: near.barycentric,
@@ -780,14 +824,13 @@ impl<'a> State<'a> {
         let [axis, u, w] = self.deflection_frame(v)?;
         let direction = axis * tilt.cos() + (u * azimuth.cos() + w * azimuth.sin()) * tilt.sin();
         let depth = self.positions[v as usize].distance(origin.ray_origin);
-        let hit =
-            self.patches
-                .skin
-                .bvh()
-                .exit_nearest_to_depth(origin.ray_origin, direction, depth)?;
+        let hit = self
+            .skin
+            .bvh()
+            .exit_nearest_to_depth(origin.ray_origin, direction, depth)?;
         Some(Candidate {
             position: hit.point,
-            sphere_point: self.patches.sphere.map(hit.face, hit.barycentric),
+            sphere_point: self.sphere_point(hit.face, hit.barycentric),
             direction,
             face: hit.face,
             barycentric: hit.barycentric,
@@ -811,11 +854,14 @@ impl<'a> State<'a> {
         self.score_with(v, c, base, problems, moved)
     }
 
-    /// The sphere images of `v`'s edges with `v` at candidate `c`.
+    /// The sphere images of `v`'s edges with `v` at candidate `c` (none without a sphere map).
     fn moved_images(&self, v: u32, c: &Candidate) -> MovedImages {
+        let Some(patches) = &self.patches else {
+            return Vec::new();
+        };
         self.edges.of_vertex[v as usize]
             .iter()
-            .map(|&e| (e, self.image_of(e, (v, c))))
+            .map(|&e| (e, self.image_of(patches, e, (v, c))))
             .collect()
     }
 
@@ -921,10 +967,9 @@ impl<'a> State<'a> {
     }
 
     /// The sphere image of edge `e` with `moved`'s vertex at its candidate position.
-    fn image_of(&self, e: u32, moved: (u32, &Candidate)) -> Vec<DVec3> {
+    fn image_of(&self, patches: &Patches, e: u32, moved: (u32, &Candidate)) -> Vec<DVec3> {
         let [a, b] = self.edges.ends[e as usize];
-        self.patches
-            .edge_image(self.corner(a, Some(moved)), self.corner(b, Some(moved)))
+        patches.edge_image(self.corner(a, Some(moved)), self.corner(b, Some(moved)))
     }
 
     /// The terms of face `f` with `moved`'s vertex at its candidate position and the edge
@@ -936,7 +981,7 @@ impl<'a> State<'a> {
         image: impl Fn(u32) -> &'i [DVec3],
     ) -> FaceTerms {
         face_terms(
-            &self.patches,
+            self.patches.as_ref(),
             self.triangles[f].map(|w| self.corner(w, moved)),
             self.edges.of_face[f].map(image),
         )
@@ -966,13 +1011,15 @@ impl<'a> State<'a> {
     }
 }
 
+/// The terms of a face with corners `corners` and edge images `edge_images`; no patch area
+/// without `patches`.
 fn face_terms(
-    patches: &Patches,
+    patches: Option<&Patches>,
     corners: [PatchCorner; 3],
     edge_images: [&[DVec3]; 3],
 ) -> FaceTerms {
     FaceTerms {
-        patch_area: patches.area_within(corners, edge_images),
+        patch_area: patches.map(|p| p.area_within(corners, edge_images)),
         area: triangle_area(corners.map(|c| c.position)),
     }
 }

@@ -18,6 +18,10 @@
 //! energy `E = E_S + k_A E_A + k_R E_R` ([`energy`]). The 3D test goes beyond the paper: the sphere
 //! does not see a cage face cutting through a fold of the skin, so exact triangle-triangle
 //! tests ([`intersect`]) keep the repair going until no two faces that share no vertex meet.
+//! A skin of genus > 0 has no sphere map; its cages are repaired the same way directly in 3D
+//! ([`CageOnSkin`]): vertices still move only to skin points, and the search ends once no faces
+//! meet, as there are no patches to fold.
+//!
 //! The loop ends when no problem is left (or, with [`RepairOptions::stop_when_solid`], no 3D
 //! problem and a round that no longer lowers the folds), or when the problems have not fallen
 //! for a few rounds in a row (each retried with more candidates); no fixed round budget decides
@@ -254,7 +258,7 @@ pub fn folded_faces(
         sphere,
         subdivision: subdivision as usize,
     };
-    let corners = patch::cage_corners(sphere, cage);
+    let corners = patch::cage_corners(Some(sphere), cage);
     let folded: Vec<bool> = cage
         .triangles
         .par_iter()
@@ -271,20 +275,38 @@ pub struct SphereStats {
     pub inverted_triangles: usize,
 }
 
-/// Builds the skin's spherical parameterization and repairs `cage` on it.
-pub fn repair_on_skin(
+/// The skin's spherical parameterization and what it cost, or `None` for a skin of genus > 0,
+/// which has none (its cages are repaired in 3D only, see [`CageOnSkin`]). Any other reason
+/// the map cannot be built is an error.
+pub fn sphere_map_of(
     skin: &crate::mesh::Mesh,
-    cage: &crate::cage::Cage,
-    options: &RepairOptions,
     progress: crate::progress::Progress,
-) -> Result<(crate::cage::Cage, RepairReport, SphereStats), crate::Error> {
+) -> Result<Option<(crate::sphere::SphereMap, SphereStats)>, crate::Error> {
+    use crate::sphere::{SphereError, SphereMap};
     let started = std::time::Instant::now();
-    let sphere = crate::sphere::SphereMap::new(skin.positions(), skin.triangles(), progress)?;
+    let sphere = match SphereMap::new(skin.positions(), skin.triangles(), progress) {
+        Ok(sphere) => sphere,
+        Err(SphereError::NotGenusZero { .. }) => return Ok(None),
+        Err(error) => return Err(error.into()),
+    };
     let stats = SphereStats {
         seconds: started.elapsed().as_secs_f64(),
         smallest_relative_area: sphere.smallest_relative_area(),
         inverted_triangles: sphere.inverted_triangles(),
     };
-    let (repaired, report) = repair_cage(skin, &sphere, cage, options, progress)?;
-    Ok((repaired, report, stats))
+    Ok(Some((sphere, stats)))
+}
+
+/// Builds the skin's spherical parameterization and repairs `cage` on it, or in 3D only on a
+/// skin of genus > 0 ([`sphere_map_of`]; the statistics are then `None`).
+pub fn repair_on_skin(
+    skin: &crate::mesh::Mesh,
+    cage: &crate::cage::Cage,
+    options: &RepairOptions,
+    progress: crate::progress::Progress,
+) -> Result<(crate::cage::Cage, RepairReport, Option<SphereStats>), crate::Error> {
+    let sphere = sphere_map_of(skin, progress)?;
+    let map = sphere.as_ref().map(|(map, _)| map);
+    let (repaired, report) = repair_cage(skin, map, cage, options, progress)?;
+    Ok((repaired, report, sphere.map(|(_, stats)| stats)))
 }

@@ -40,14 +40,15 @@ pub struct PatchCorner {
 }
 
 /// The patch corners of a cage's vertices as built: each vertex with its ray origin, its
-/// position, and its skin point mapped to the sphere.
-pub fn cage_corners(sphere: &SphereMap, cage: &crate::cage::Cage) -> Vec<PatchCorner> {
+/// position, and its skin point mapped to the sphere (the origin without a sphere map, where
+/// no patch reads it).
+pub fn cage_corners(sphere: Option<&SphereMap>, cage: &crate::cage::Cage) -> Vec<PatchCorner> {
     (cage.origins.iter().zip(&cage.positions).enumerate())
         .map(|(v, (o, &position))| PatchCorner {
             vertex: v as u32,
             ray_origin: o.ray_origin,
             position,
-            sphere_point: sphere.map(o.face, o.barycentric),
+            sphere_point: sphere.map_or(DVec3::ZERO, |s| s.map(o.face, o.barycentric)),
         })
         .collect()
 }

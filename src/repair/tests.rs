@@ -29,7 +29,7 @@ fn repaired(
         .install(|| {
             repair_cage(
                 &skin,
-                &sphere,
+                Some(&sphere),
                 &cage,
                 &RepairOptions::default(),
                 Progress::none(),
@@ -207,7 +207,7 @@ fn cages_folded_on_purpose_at_the_shoulder_and_the_pelvis_fan_are_repaired() {
     );
     let (fixed, report) = repair_cage(
         &skin,
-        &sphere,
+        Some(&sphere),
         &broken,
         &RepairOptions::default(),
         Progress::none(),

@@ -11,7 +11,9 @@ use crate::cage::{build_cage_for_rig, build_cage_with_layout, Cage, CageError, C
 use crate::mesh::Mesh;
 use crate::mvc::{map_points, MvcError};
 use crate::progress::Progress;
-use crate::repair::{repair_together, CageOnSkin, RepairOptions, RepairReport, SphereStats};
+use crate::repair::{
+    repair_together, sphere_map_of, CageOnSkin, RepairOptions, RepairReport, SphereStats,
+};
 use crate::skeleton::{CageSkeleton, Skeleton};
 use crate::sphere::SphereMap;
 use crate::Error;
@@ -53,8 +55,8 @@ pub struct Retargeted {
     pub template_cage: Cage,
     pub target_cage: Cage,
     /// What the repair did to each cage, when asked for.
-    pub template_repair: Option<(RepairReport, SphereStats)>,
-    pub target_repair: Option<(RepairReport, SphereStats)>,
+    pub template_repair: Option<(RepairReport, Option<SphereStats>)>,
+    pub target_repair: Option<(RepairReport, Option<SphereStats>)>,
     /// The template skin's vertices mapped into the target (the template's topology).
     pub mapped_skin: Vec<DVec3>,
     /// The embedded points mapped into the target (and fitted to its skin, when asked for),
@@ -83,7 +85,7 @@ pub struct Retargeted {
 pub struct BuiltCage {
     pub cage: Cage,
     /// What the repair did, when the cage was repaired.
-    pub repair: Option<(RepairReport, SphereStats)>,
+    pub repair: Option<(RepairReport, Option<SphereStats>)>,
     /// Wall-clock seconds of the build and the repair.
     pub seconds: f64,
 }
@@ -305,8 +307,11 @@ pub fn retarget_with_cages(
     };
     let (template_cage, template_repair) = (template_cage.cage, template_cage.repair);
     let (target_cage, target_repair) = (target_cage.cage, target_cage.repair);
-    let sphere_seconds =
-        |r: &Option<(RepairReport, SphereStats)>| r.as_ref().map_or(0.0, |(_, s)| s.seconds);
+    let sphere_seconds = |r: &Option<(RepairReport, Option<SphereStats>)>| {
+        r.as_ref()
+            .and_then(|(_, stats)| stats.as_ref())
+            .map_or(0.0, |stats| stats.seconds)
+    };
     let repair_seconds = template_repair
         .as_ref()
         .or(target_repair.as_ref())
@@ -454,30 +459,22 @@ pub fn repair_pair(
     progress: Progress,
 ) -> Result<(BuiltCage, BuiltCage), Error> {
     let started = Instant::now();
-    let sphere_of = |skin: &Mesh| -> Result<(SphereMap, SphereStats), Error> {
-        let started = Instant::now();
-        let sphere = SphereMap::new(skin.positions(), skin.triangles(), progress)?;
-        let stats = SphereStats {
-            seconds: started.elapsed().as_secs_f64(),
-            smallest_relative_area: sphere.smallest_relative_area(),
-            inverted_triangles: sphere.inverted_triangles(),
-        };
-        Ok((sphere, stats))
-    };
-    let (template_sphere, template_stats) = sphere_of(template.skin)?;
-    let (target_sphere, target_stats) = sphere_of(target.skin)?;
+    let template_sphere = sphere_map_of(template.skin, progress)?;
+    let target_sphere = sphere_map_of(target.skin, progress)?;
     let cages = [
         CageOnSkin {
             skin: template.skin,
-            sphere: &template_sphere,
+            sphere: template_sphere.as_ref().map(|(map, _)| map),
             cage: template_cage,
         },
         CageOnSkin {
             skin: target.skin,
-            sphere: &target_sphere,
+            sphere: target_sphere.as_ref().map(|(map, _)| map),
             cage: target_cage,
         },
     ];
+    let stats = |sphere: &Option<(SphereMap, SphereStats)>| sphere.as_ref().map(|(_, s)| *s);
+    let (template_stats, target_stats) = (stats(&template_sphere), stats(&target_sphere));
     let mut repaired = repair_together(&cages, options, progress)?.into_iter();
     let seconds = started.elapsed().as_secs_f64();
     let mut next = |stats| {

@@ -63,7 +63,8 @@ pub struct CageArgs {
     /// Optional JSON report: counts, per-stage times, skin-to-cage distances, over-shooting fixes.
     #[arg(long)]
     report: Option<PathBuf>,
-    /// Repair the cage's folds and self-intersections on the skin's spherical parameterization.
+    /// Repair the cage's folds and self-intersections on the skin's spherical parameterization
+    /// (directly in 3D on a skin of genus > 0, which has none).
     #[arg(long)]
     repair: bool,
     /// Build the cage on the genus-0 envelope of the skin's parts: auto (when the skin is
@@ -159,7 +160,7 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
         )
         .map_err(|e| e.to_string())?;
         args.outcome.check("cage", &repaired, &report, rig)?;
-        (repaired, Some(repair_json(&report, &sphere)))
+        (repaired, Some((report, sphere)))
     } else {
         (cage, None)
     };
@@ -184,7 +185,7 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
         "overshoot": { "rays_cast": cage.stats.rays_cast, "rays_replaced": cage.stats.rays_replaced,
                        "unresolved": cage.stats.unresolved, "rays_through_cavities": cage.stats.rays_through_cavities },
         "skin_to_cage": distances,
-        "repair": repair,
+        "repair": repair.as_ref().map(|(r, sphere)| repair_json(r, sphere.as_ref())),
         "envelope": surface.envelope_json(),
         "times_ms": { "read": read_ms, "prepare": prepare_ms, "cage": build_ms, "repair": repair_ms, "measure": measure_ms, "total": elapsed_ms(started) },
     });
@@ -204,6 +205,9 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
         cage.stats.rays_through_cavities,
         args.output.display()
     );
+    if let Some((report, sphere)) = &repair {
+        print_repair_without_sphere_map("", report, sphere.as_ref());
+    }
     Ok(())
 }
 
@@ -261,15 +265,32 @@ pub fn skin_to_cage(skin: &Mesh, cage: &Cage) -> Result<serde_json::Value, Strin
     )
 }
 
-/// A repair's report as JSON.
-pub fn repair_json(r: &RepairReport, sphere: &SphereStats) -> serde_json::Value {
+/// Says, when `sphere` is `None`, that the repair worked in 3D only and why; `which` follows
+/// "repair" (" (target)").
+pub fn print_repair_without_sphere_map(
+    which: &str,
+    r: &RepairReport,
+    sphere: Option<&SphereStats>,
+) {
+    if sphere.is_none() {
+        println!(
+            "repair{which}: in 3D only, as the skin has handles (genus > 0) and so no sphere map: {} -> {} intersecting face pairs",
+            r.before.intersecting_pairs, r.after.intersecting_pairs
+        );
+    }
+}
+
+/// A repair's report as JSON. `sphere` is `None` for a skin of genus > 0, whose cage was
+/// repaired in 3D only: `sphere_map` is then false and the sphere figures are null.
+pub fn repair_json(r: &RepairReport, sphere: Option<&SphereStats>) -> serde_json::Value {
     let problems = |p: &cagecast::repair::Problems| json!({ "sphere_folds": p.sphere_folds, "intersecting_pairs": p.intersecting_pairs, "degenerate_faces": p.degenerate_faces });
     json!({ "before": problems(&r.before), "after": problems(&r.after),
             "sphere_area_excess_before": r.sphere_area_excess_before, "sphere_area_excess_after": r.sphere_area_excess_after,
             "labelled_vertices": r.labelled_vertices, "moved_vertices": r.moved_vertices, "moves": r.moves,
             "iterations": r.iterations, "complete": r.is_complete(), "energy_before": r.energy_before, "energy_after": r.energy_after,
-            "seconds": r.seconds, "sphere_seconds": sphere.seconds,
-            "sphere_smallest_relative_area": sphere.smallest_relative_area, "sphere_inverted_triangles": sphere.inverted_triangles })
+            "seconds": r.seconds, "sphere_map": sphere.is_some(), "sphere_seconds": sphere.map(|s| s.seconds),
+            "sphere_smallest_relative_area": sphere.map(|s| s.smallest_relative_area),
+            "sphere_inverted_triangles": sphere.map(|s| s.inverted_triangles) })
 }
 
 pub fn elapsed_ms(since: Instant) -> f64 {

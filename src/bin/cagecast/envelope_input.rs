@@ -20,7 +20,8 @@ pub enum EnvelopeMode {
     Auto,
     /// Always.
     On,
-    /// Never: a skin preparation cannot make one closed genus-0 surface is an error.
+    /// Never: a skin preparation cannot make one closed surface is an error; a closed skin
+    /// with handles (genus > 0) keeps them, and its cage is repaired in 3D.
     Off,
 }
 

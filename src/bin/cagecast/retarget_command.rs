@@ -100,7 +100,8 @@ pub struct RetargetArgs {
     #[arg(long)]
     report: Option<PathBuf>,
     /// Repair both cages' folds and self-intersections on the skins' spherical
-    /// parameterization. This is the default; the flag is kept for scripts that pass it.
+    /// parameterization (directly in 3D on a skin of genus > 0, which has none). This is the
+    /// default; the flag is kept for scripts that pass it.
     #[arg(long, conflicts_with = "no_repair")]
     repair: bool,
     /// Skip the cage repair: faster, but without it the max error is 2-35% of the diagonal.
@@ -784,8 +785,8 @@ fn report_json(
         "fit_whole_skin": whole_skin_json(r),
         "skin_fit": r.skin_fit.map(|s| json!({ "radius": s.radius, "radius_fraction": s.radius / d, "moved_points": s.moved_points,
                                                 "largest_move": s.largest_move, "largest_move_percent": 100.0 * s.largest_move / d })),
-        "repair": { "template": r.template_repair.map(|(rep, s)| crate::cage_command::repair_json(&rep, &s)),
-                    "target": r.target_repair.map(|(rep, s)| crate::cage_command::repair_json(&rep, &s)) },
+        "repair": { "template": r.template_repair.map(|(rep, s)| crate::cage_command::repair_json(&rep, s.as_ref())),
+                    "target": r.target_repair.map(|(rep, s)| crate::cage_command::repair_json(&rep, s.as_ref())) },
         "times_ms": { "read": read_ms, "template_cage": 1e3 * r.timings.template_cage, "target_cage": 1e3 * r.timings.target_cage,
                       "repair": 1e3 * r.timings.repair, "map": 1e3 * r.timings.map, "skin_fit": 1e3 * r.timings.skin_fit, "measure": 1e3 * r.timings.measure, "total": total_ms },
     })
@@ -800,6 +801,14 @@ fn merged(a: &serde_json::Value, b: serde_json::Value) -> serde_json::Value {
 }
 
 fn print_summary(r: &Retargeted) {
+    for (which, repair) in [
+        (" (template)", &r.template_repair),
+        (" (target)", &r.target_repair),
+    ] {
+        if let Some((report, sphere)) = repair {
+            crate::cage_command::print_repair_without_sphere_map(which, report, sphere.as_ref());
+        }
+    }
     let f = &r.fit;
     println!(
         "fit (torso, arms, legs): mapped->target mean {:.3}% max {:.3}% of the diagonal (identity {:.3}% / {:.3}%)",

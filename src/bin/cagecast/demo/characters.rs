@@ -263,8 +263,10 @@ pub fn time_table(runs: &[CharacterRun]) -> Table {
     );
     for run in runs {
         let (r, t) = (&run.result, &run.result.timings);
-        let sphere = |repair: &Option<(RepairReport, SphereStats)>| {
-            repair.as_ref().map(|(_, stats)| stats.seconds)
+        let sphere = |repair: &Option<(RepairReport, Option<SphereStats>)>| {
+            repair
+                .as_ref()
+                .and_then(|(_, stats)| stats.map(|s| s.seconds))
         };
         let spheres = sphere(&r.target_repair).zip(sphere(&r.template_repair));
         table.push(vec![
