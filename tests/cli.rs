@@ -1,6 +1,9 @@
 //! The `cagecast` command line: outputs and reports on good input, a clear message, a non-zero
 //! exit and no output file on bad input.
 
+#[path = "common/scratch.rs"]
+mod scratch;
+use scratch::scratch_folder;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -11,10 +14,7 @@ fn data(name: &str) -> PathBuf {
 }
 
 fn scratch(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cagecast-cli-{test}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    scratch_folder(&format!("cli-{test}"))
 }
 
 fn cage_command(

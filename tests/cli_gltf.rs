@@ -4,20 +4,20 @@
 
 mod gltf_fixture;
 
+#[path = "common/scratch.rs"]
+mod scratch;
 use cagecast::io::gltf::{read_gltf, GltfOptions};
 use cagecast::io::obj::{format_obj, parse_obj, read_obj, PolygonMesh};
 use glam::{DMat4, DQuat, DVec3};
 use gltf_fixture::{data, makehuman, Doc, Layout};
+use scratch::scratch_folder;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 const ENDS: &str = "hand_l,hand_r,foot_l,foot_r,head";
 
 fn scratch(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cagecast-cli-gltf-{test}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    scratch_folder(&format!("cli-gltf-{test}"))
 }
 
 /// `name` as an exported .glb: centimetres, Z up, under a scaled and rotated Armature.

@@ -9,24 +9,20 @@
 mod poses;
 #[path = "common/sample_data.rs"]
 mod sample_data;
+#[path = "common/scratch.rs"]
+mod scratch;
 
 use cagecast::envelope::{build_envelope, EnvelopeOptions};
 use cagecast::repair::intersect;
 use poses::{hand_in_thigh_template, write_character};
+use scratch::scratch_folder;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-
-fn scratch(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cagecast-{test}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 /// The posed template written into a scratch folder of its own: the folder, the OBJ and the
 /// skeleton JSON.
 fn posed_files(test: &str) -> (PathBuf, PathBuf, PathBuf) {
-    let dir = scratch(test);
+    let dir = scratch_folder(test);
     let (skin, rig) = hand_in_thigh_template();
     let (obj, json) = write_character(&dir, "posed", &skin, &rig);
     (dir, obj, json)
