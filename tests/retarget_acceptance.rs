@@ -189,7 +189,7 @@ fn whole_body_retargets_fit_the_whole_skin_fingers_included() {
             "{name}: the region is the paper's, not the whole body"
         );
         // The paper's region fits as well as with the cage capped at wrists, ankles and head
-        // (measured: means within +3.4%, maxima the same or lower).
+        // (measured: means within +2.5%, maxima the same or lower).
         assert!(
             region_mean <= 1.05 * capped_mean && region_max <= 1.05 * capped_max,
             "{name}: the paper's region fits worse with the whole-body cage"

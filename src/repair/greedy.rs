@@ -100,6 +100,8 @@ enum Move {
     /// To the skin point nearest the blend, by this weight, of its position and the centroid
     /// of its neighbours.
     Toward(f64),
+    /// Back to where its original ray left the skin, once it has moved away.
+    Back,
 }
 
 /// A place a vertex could move to: where a deflected copy of its original ray leaves the
@@ -321,56 +323,49 @@ pub fn repair_together(
         let count = options
             .candidates_per_vertex
             .saturating_mul(1 + stall.idle as u32);
-        let mut proposals: Vec<(u32, Vec<Candidate>, Score)> = labelled
+        let strict = stall.rounds == 0;
+        let proposals: Vec<(u32, Vec<Candidate>, Score)> = labelled
             .par_iter()
             .filter_map(|&v| {
-                let strict = stall.rounds == 0;
-                best_move(
-                    &states,
-                    &parts,
-                    v,
-                    (rounds as u64, count),
-                    current,
-                    strict,
-                    options,
-                )
+                let tried = round_moves(v, (rounds as u64, count), options);
+                best_move(&states, &parts, v, &tried, current, strict)
             })
             .collect();
-        proposals.sort_by(|a, b| a.2.rank(&b.2).then(a.0.cmp(&b.0)));
         rounds += 1;
-        let mut applied = 0;
-        for (v, candidates, _) in proposals {
-            let images: Vec<MovedImages> = states
-                .iter()
-                .zip(&candidates)
-                .map(|(s, c)| s.moved_images(v, c))
-                .collect();
-            let score = combined(
-                states
-                    .iter()
-                    .zip(&candidates)
-                    .zip(&images)
-                    .zip(&parts)
-                    .map(|(((s, c), m), p)| s.score_after(v, c, p, m)),
-            );
-            if score.better_than(&current) {
-                states
-                    .iter_mut()
-                    .zip(candidates)
-                    .zip(images)
-                    .for_each(|((s, c), m)| s.apply(v, c, m));
-                moved[v as usize] = true;
-                parts = states.iter().map(State::score_parts).collect();
-                current = combined(states.iter().zip(&parts).map(|(s, p)| s.score_of(p)));
-                applied += 1;
-            }
+        let applied = apply_best_first(&mut states, proposals, &mut parts, &mut current);
+        for v in &applied {
+            moved[*v as usize] = true;
         }
+        let applied = applied.len();
         moves += applied;
         if stall.after_round(current, applied) || current.solid_and_folds_stalled(&before, options)
         {
             break;
         }
         progress.report("repair", stall.fraction_done(current))?;
+    }
+    // Polish: once no faces meet, the moved vertices try to go back to where the cage put
+    // them or to slide between their neighbours, wherever that lowers the energy without a
+    // new problem (most of all the ray term: vertices nearer their original rays).
+    let mut polished = 0;
+    while current.solid == 0 && polished < POLISH_ROUNDS && rounds < options.max_iterations as usize
+    {
+        let labelled: Vec<u32> = (0..moved.len() as u32)
+            .filter(|&v| moved[v as usize])
+            .collect();
+        let mut parts: Vec<_> = states.iter().map(State::score_parts).collect();
+        let proposals: Vec<(u32, Vec<Candidate>, Score)> = labelled
+            .par_iter()
+            .filter_map(|&v| best_move(&states, &parts, v, &POLISH_MOVES, current, false))
+            .collect();
+        rounds += 1;
+        polished += 1;
+        let applied = apply_best_first(&mut states, proposals, &mut parts, &mut current).len();
+        moves += applied;
+        progress.report("repair", stall.fraction_done(current))?;
+        if applied == 0 {
+            break;
+        }
     }
     progress.report("repair", 1.0)?;
     states.iter_mut().for_each(State::recount_intersections);
@@ -415,6 +410,71 @@ fn check_built_on(skin: &Mesh, cage: &Cage) -> Result<(), Error> {
     }
 }
 
+/// Rounds of the polish that ends a repair once no faces meet. Measured on the retarget
+/// acceptance (paper's region, fat / chubby, Metro mean % of the diagonal), whole-body cages:
+/// 0.083 / 0.102 without, 0.081 / 0.101 with 1 or 2 rounds, the same with 4 or 8; capped
+/// cages 0.080 / 0.102 -> 0.079 / 0.101. Each round costs about 0.1 s on a whole-body cage.
+const POLISH_ROUNDS: usize = 2;
+
+/// The moves the polish tries: back to where the cage put the vertex, and the blends towards
+/// its neighbours.
+const POLISH_MOVES: [Move; 4] = [
+    Move::Back,
+    Move::Toward(TOWARD_NEIGHBOURS[0]),
+    Move::Toward(TOWARD_NEIGHBOURS[1]),
+    Move::Toward(TOWARD_NEIGHBOURS[2]),
+];
+
+/// Applies `proposals` best first, each re-scored against the cages as they are by then and
+/// kept only if it still improves them; updates `parts` and `current`, returns the vertices
+/// moved.
+fn apply_best_first(
+    states: &mut [State],
+    mut proposals: Vec<(u32, Vec<Candidate>, Score)>,
+    parts: &mut Vec<Parts>,
+    current: &mut Score,
+) -> Vec<u32> {
+    proposals.sort_by(|a, b| a.2.rank(&b.2).then(a.0.cmp(&b.0)));
+    let mut applied = Vec::new();
+    for (v, candidates, _) in proposals {
+        let images: Vec<MovedImages> = states
+            .iter()
+            .zip(&candidates)
+            .map(|(s, c)| s.moved_images(v, c))
+            .collect();
+        let score = combined(
+            states
+                .iter()
+                .zip(&candidates)
+                .zip(&images)
+                .zip(parts.iter())
+                .map(|(((s, c), m), p)| s.score_after(v, c, p, m)),
+        );
+        if score.better_than(current) {
+            states
+                .iter_mut()
+                .zip(candidates)
+                .zip(images)
+                .for_each(|((s, c), m)| s.apply(v, c, m));
+            *parts = states.iter().map(State::score_parts).collect();
+            *current = combined(states.iter().zip(parts.iter()).map(|(s, p)| s.score_of(p)));
+            applied.push(v);
+        }
+    }
+    applied
+}
+
+/// The moves tried for `v` in round `round`: `count` deflections, the blends towards its
+/// neighbours, and back to where it started.
+fn round_moves(v: u32, (round, count): (u64, u32), options: &RepairOptions) -> Vec<Move> {
+    deflections(v, round, count, options)
+        .into_iter()
+        .map(|(tilt, azimuth)| Move::Deflect { tilt, azimuth })
+        .chain(TOWARD_NEIGHBOURS.map(Move::Toward))
+        .chain([Move::Back])
+        .collect()
+}
+
 fn combined(scores: impl Iterator<Item = Score>) -> Score {
     scores.fold(
         Score {
@@ -451,17 +511,12 @@ fn best_move(
     states: &[State],
     parts: &[Parts],
     v: u32,
-    (round, count): (u64, u32),
+    moves: &[Move],
     current: Score,
     strict: bool,
-    options: &RepairOptions,
 ) -> Option<(u32, Vec<Candidate>, Score)> {
     let mut best: Option<(u32, Vec<Candidate>, Score)> = None;
-    let moves = deflections(v, round, count, options)
-        .into_iter()
-        .map(|(tilt, azimuth)| Move::Deflect { tilt, azimuth })
-        .chain(TOWARD_NEIGHBOURS.map(Move::Toward));
-    for m in moves {
+    for &m in moves {
         let Some(candidates) = states
             .iter()
             .map(|s| s.candidate(v, m))
@@ -790,7 +845,21 @@ impl<'a> State<'a> {
         match m {
             Move::Deflect { tilt, azimuth } => self.deflected(v, tilt, azimuth),
             Move::Toward(weight) => self.toward_neighbours(v, weight),
+            Move::Back => self.back_on_its_ray(v),
         }
+    }
+
+    /// `v` where the cage put it, if it has moved since.
+    fn back_on_its_ray(&self, v: u32) -> Option<Candidate> {
+        let i = v as usize;
+        let origin = &self.initial[i];
+        (self.positions[i] != self.initial_positions[i]).then(|| Candidate {
+            position: self.initial_positions[i],
+            sphere_point: self.sphere_point(origin.face, origin.barycentric),
+            direction: origin.ray_direction,
+            face: origin.face,
+            barycentric: origin.barycentric,
+        })
     }
 
     /// The skin point nearest the blend by `weight` of `v`'s position and its neighbours'
