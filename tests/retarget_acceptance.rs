@@ -180,7 +180,7 @@ fn whole_body_retargets_fit_the_whole_skin_fingers_included() {
         let (capped_mean, capped_max) = region(capped);
         println!(
             "{name}: whole body: whole skin mean {whole_mean:.3}% max {whole_max:.3}%, paper's region \
-             mean {region_mean:.3}% max {region_max:.3}% (capped cage: {capped_mean:.3}% / {capped_max:.3}%)"
+             mean {region_mean:.4}% max {region_max:.3}% (capped cage: {capped_mean:.4}% / {capped_max:.3}%)"
         );
         assert!(whole_mean <= 0.15, "{name}: whole-skin mean {whole_mean}%");
         assert!(whole_max <= 1.5, "{name}: whole-skin max {whole_max}%");
