@@ -210,7 +210,8 @@ typedef enum cagecast_part {
 // `cagecast_envelope_build`) instead of preparing the skin itself; the codes of
 // `cagecast_prepare_options::envelope`, as the CLI's `--envelope off|auto|on`.
 typedef enum cagecast_envelope_mode {
-  // Never: a skin preparation cannot make one closed genus-0 surface is an error.
+  // Never: a skin preparation cannot make one closed surface is an error; a closed skin
+  // with handles (genus > 0) is returned as it is, and its cages are repaired in 3D.
   CAGECAST_ENVELOPE_OFF = 0,
   // When preparation fails or leaves a surface of genus above 0 (never with `strict`).
   CAGECAST_ENVELOPE_AUTO = 1,
@@ -417,7 +418,8 @@ typedef struct cagecast_repair_options {
 typedef struct cagecast_repair_report {
   // `sizeof(struct cagecast_repair_report)`, set by `cagecast_repair_report_init`.
   uint32_t struct_size;
-  // Cage faces whose patch on the skin's sphere is inverted, before and after.
+  // Cage faces whose patch on the skin's sphere is inverted, before and after; on a skin of
+  // genus > 0 (no sphere map), faces that turn against the skin under them.
   size_t sphere_folds_before;
   size_t sphere_folds_after;
   // Pairs of cage faces sharing no vertex that intersect in 3D, before and after.
@@ -1292,18 +1294,19 @@ cagecast_status cagecast_repair_report_init(struct cagecast_repair_report *repor
 // vertex within 1e-12 of the cage's diagonal of another face). The skin's parameterization
 // is computed on the first repair and kept with the mesh. A skin of genus > 0 (a hand welded
 // to a hip) has none: its cage is repaired directly in 3D, vertices still moving only on the
-// skin, until no faces meet (since 1.3; before, `CAGECAST_NOT_GENUS_ZERO`). `options` may be
-// NULL for the defaults. Progress stages "sphere: simplify", "sphere: embed", "repair".
-// Contact counts as intersection: a vertex within 1e-12 of the cage's diagonal of another
-// face, or two faces overlapping in a plane.
+// skin, until no faces meet and none turns against the skin under it (since 1.3; before,
+// `CAGECAST_NOT_GENUS_ZERO`). `options` may be NULL for the defaults. Progress stages
+// "sphere: simplify" and "sphere: embed" (a genus-0 skin's first repair only), "repair".
+// Contact also counts: two faces overlapping in a plane.
 //
 // Statuses: `CAGECAST_OK` (no two faces sharing no vertex meet, none is degenerate);
 // `CAGECAST_REPAIR_INCOMPLETE` (some still do: the cage and `out_report` are written all the
 // same, the best cage found, and the message names the pairs, 0-based faces and joints);
 // `CAGECAST_NULL_ARGUMENT` (`cage`, `skin` or `out_report` NULL);
 // `CAGECAST_INVALID_ARGUMENT` (an option out of range, or a wrong `struct_size` of `options`
-// or `out_report`); `CAGECAST_SPHERE_MAP_FAILED`; `CAGECAST_CANCELLED`. On every status but
-// the first two the cage is unchanged. Ownership:
+// or `out_report`, or a cage whose vertices name faces the skin does not have: built on
+// another skin); `CAGECAST_SPHERE_MAP_FAILED`; `CAGECAST_CANCELLED`. On every status but the
+// first two the cage is unchanged. Ownership:
 // `cage` stays the caller's and is changed in place; `skin` is borrowed (its
 // parameterization is cached in it); `options` is only read; `out_report` is the caller's,
 // written on `CAGECAST_OK` and `CAGECAST_REPAIR_INCOMPLETE`. Aliasing: none. Thread safety:
@@ -1324,16 +1327,17 @@ cagecast_status cagecast_cage_repair(struct cagecast_cage *cage,
 // mapping between them breaks). Both cages must have the same triangles
 // (`CAGECAST_CONNECTIVITY_MISMATCH`); each move deflects the same vertex's ray by the same
 // angles in both. Use this before binding with the template cage and deforming with the
-// target cage. Reports go to `out_template_report` and `out_target_report`.
+// target cage. Reports go to `out_template_report` and `out_target_report`. A skin of
+// genus > 0 has no parameterization: its cage is repaired in 3D only, as in
+// `cagecast_cage_repair` (since 1.3).
 //
 // Statuses: `CAGECAST_OK` (neither cage has faces that meet or degenerate faces);
 // `CAGECAST_REPAIR_INCOMPLETE` (one has: both cages and reports are written all the same and
 // the message names the pairs of each); `CAGECAST_NULL_ARGUMENT` (a cage, skin or report
 // NULL); `CAGECAST_INVALID_ARGUMENT` (the two cages are the same handle, an option out of
-// range, or a wrong `struct_size`); `CAGECAST_CONNECTIVITY_MISMATCH`;
-// `CAGECAST_SPHERE_MAP_FAILED`; `CAGECAST_CANCELLED`. On every status but the first two
-// neither cage changes. A skin of genus > 0 has no parameterization: its cage is repaired in
-// 3D only, as in `cagecast_cage_repair` (since 1.3). Ownership: the cages stay the caller's and
+// range, a wrong `struct_size`, or a cage whose vertices name faces its skin does not have);
+// `CAGECAST_CONNECTIVITY_MISMATCH`; `CAGECAST_SPHERE_MAP_FAILED`; `CAGECAST_CANCELLED`. On
+// every status but the first two neither cage changes. Ownership: the cages stay the caller's and
 // are changed in place; the skins are borrowed (their parameterizations are cached in them);
 // the reports are the caller's, written on `CAGECAST_OK` and `CAGECAST_REPAIR_INCOMPLETE`.
 // Aliasing: the two cages must be different handles; the skins may be the same mesh; the

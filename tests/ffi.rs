@@ -1153,7 +1153,7 @@ fn a_cage_on_a_skin_with_a_handle_is_repaired_in_3d() {
         cagecast_status::CAGECAST_OK
     );
     assert_eq!(genus, 1);
-    let cage = build(&joined, (8, 4, 2));
+    let cage = build(&joined, (8, 8, 4));
     let mut report = cagecast_repair_report::default();
     unsafe { cagecast_repair_report_init(&mut report) };
     let status = unsafe {
@@ -1167,9 +1167,48 @@ fn a_cage_on_a_skin_with_a_handle_is_repaired_in_3d() {
         )
     };
     assert_eq!(status, cagecast_status::CAGECAST_OK, "{}", last_error());
+    assert!(report.intersecting_pairs_before > 0 && report.sphere_folds_before > 0);
     assert_eq!(report.intersecting_pairs_after, 0);
     assert_eq!(report.sphere_folds_after, 0);
     assert_eq!(report.sphere_smallest_relative_area, 0.0);
-    unsafe { cagecast_cage_free(cage) };
+
+    // Repaired together with the template's cage: the template on its sphere map, the
+    // joined skin in 3D.
+    let template = handles("template");
+    let (template_cage, joined_cage) = (build(&template, (8, 8, 4)), build(&joined, (8, 8, 4)));
+    let mut reports = [
+        cagecast_repair_report::default(),
+        cagecast_repair_report::default(),
+    ];
+    for r in &mut reports {
+        unsafe { cagecast_repair_report_init(r) };
+    }
+    let [template_report, joined_report] = &mut reports;
+    let status = unsafe {
+        cagecast_cage_repair_pair(
+            template_cage,
+            template.skin,
+            joined_cage,
+            joined.skin,
+            ptr::null(),
+            None,
+            ptr::null_mut(),
+            template_report,
+            joined_report,
+        )
+    };
+    assert_eq!(status, cagecast_status::CAGECAST_OK, "{}", last_error());
+    assert!(template_report.sphere_smallest_relative_area > 0.0);
+    assert_eq!(joined_report.sphere_smallest_relative_area, 0.0);
+    assert_eq!(
+        template_report.intersecting_pairs_after + joined_report.intersecting_pairs_after,
+        0
+    );
+    unsafe {
+        cagecast_cage_free(cage);
+        cagecast_cage_free(template_cage);
+        cagecast_cage_free(joined_cage);
+    }
+    free(template);
     free(joined);
 }

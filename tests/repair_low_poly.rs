@@ -44,8 +44,12 @@ fn a_cage_on_a_700_vertex_skin_repairs_to_no_pair() {
         Progress::none(),
     )
     .expect("cage");
-    let (fixed, report, _) =
+    let (fixed, report, sphere) =
         repair_on_skin(&low, &cage, &RepairOptions::default(), Progress::none()).unwrap();
+    assert!(
+        sphere.is_some(),
+        "the decimated skin keeps genus 0 and its sphere map"
+    );
     println!(
         "{VERTICES}-vertex skin, {} joints moved inside, cage of {} vertices: folds {} -> {}, \
          pairs {} -> {}, {} rounds, {:.2} s",

@@ -33,8 +33,12 @@ fn a_posed_cage_is_repaired_or_its_remaining_pairs_are_listed() {
             Progress::none(),
         )
         .unwrap();
-        let (fixed, report, _) =
+        let (fixed, report, sphere) =
             repair_on_skin(&skin, &cage, &RepairOptions::default(), Progress::none()).unwrap();
+        assert!(
+            sphere.is_some(),
+            "the posed skin keeps genus 0 and its sphere map"
+        );
         println!(
             "posed template {density:?}: folds {} -> {}, pairs {} -> {}, {} rounds, {:.2} s",
             report.before.sphere_folds,

@@ -70,6 +70,8 @@ fn cages_on_a_skin_with_a_handle_are_repaired_in_3d_to_no_pair_on_any_thread_cou
                 "{label}: nothing to repair"
             );
             assert!(report.is_complete(), "{label}");
+            // Without a sphere map a fold is a face turned against the skin under it.
+            assert!(report.before.sphere_folds > 0, "{label}: no fold as built");
             assert_eq!(report.after.sphere_folds, 0, "{label}");
             assert_eq!(
                 intersect::intersecting_pairs(&fixed.positions, &fixed.triangles).len(),

@@ -395,8 +395,9 @@ class Cage:
 
     def repair(self, skin: Mesh, options: Optional[RepairOptions] = None,
                progress: Optional[ProgressCallback] = None) -> RepairReport:
-        """Repairs this cage's folds and self-intersections on ``skin``'s sphere map, in
-        place. Raises :class:`CagecastError` when the repair cannot finish clean."""
+        """Repairs this cage's folds and self-intersections on ``skin``'s sphere map (directly
+        in 3D on a skin of genus > 0, which has none), in place. Raises
+        :class:`CagecastError` when the repair cannot finish clean."""
         bridge = _Progress(progress)
         report = _new_struct("cagecast_repair_report")
         _call("cagecast_cage_repair", self._handle, skin._handle,

@@ -220,13 +220,17 @@ fn cage_on_envelope(name: &str, soup: &Soup, rig: &Skeleton) -> (usize, usize) {
     let options = CageOptions::with_density(8, 8, 4);
     let (_, cage) = build_cage_for_rig(&envelope.mesh, rig, &ends, &options, Progress::none())
         .unwrap_or_else(|e| panic!("{name}: no cage on the envelope: {e}"));
-    let (_, report, _) = repair_on_skin(
+    let (_, report, sphere) = repair_on_skin(
         &envelope.mesh,
         &cage,
         &RepairOptions::default(),
         Progress::none(),
     )
     .unwrap_or_else(|e| panic!("{name}: repair: {e}"));
+    assert!(
+        sphere.is_some(),
+        "{name}: the envelope has genus 0 and a sphere map"
+    );
     eprintln!(
         "{name}: cage {} vertices; intersecting pairs {} before the repair, {} after; sphere folds {} -> {}",
         cage.positions.len(),

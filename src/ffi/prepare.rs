@@ -20,7 +20,8 @@ use std::ffi::c_char;
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum cagecast_envelope_mode {
-    /// Never: a skin preparation cannot make one closed genus-0 surface is an error.
+    /// Never: a skin preparation cannot make one closed surface is an error; a closed skin
+    /// with handles (genus > 0) is returned as it is, and its cages are repaired in 3D.
     CAGECAST_ENVELOPE_OFF = 0,
     /// When preparation fails or leaves a surface of genus above 0 (never with `strict`).
     CAGECAST_ENVELOPE_AUTO = 1,

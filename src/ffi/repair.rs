@@ -7,8 +7,8 @@ use super::{
 };
 use crate::cage::Cage;
 use crate::repair::{
-    describe_residual, repair_cage, repair_together, residual_pairs, sphere_map_of, CageOnSkin,
-    RepairOptions, RepairReport,
+    check_built_on, describe_residual, repair_cage, repair_together, residual_pairs, sphere_map_of,
+    CageOnSkin, RepairOptions, RepairReport,
 };
 use crate::sphere::SphereMap;
 use std::ffi::c_void;
@@ -54,7 +54,8 @@ unsafe impl Extensible for cagecast_repair_options {}
 pub struct cagecast_repair_report {
     /// `sizeof(struct cagecast_repair_report)`, set by `cagecast_repair_report_init`.
     pub struct_size: u32,
-    /// Cage faces whose patch on the skin's sphere is inverted, before and after.
+    /// Cage faces whose patch on the skin's sphere is inverted, before and after; on a skin of
+    /// genus > 0 (no sphere map), faces that turn against the skin under them.
     pub sphere_folds_before: usize,
     pub sphere_folds_after: usize,
     /// Pairs of cage faces sharing no vertex that intersect in 3D, before and after.
@@ -151,18 +152,19 @@ impl From<&cagecast_repair_options> for RepairOptions {
 /// vertex within 1e-12 of the cage's diagonal of another face). The skin's parameterization
 /// is computed on the first repair and kept with the mesh. A skin of genus > 0 (a hand welded
 /// to a hip) has none: its cage is repaired directly in 3D, vertices still moving only on the
-/// skin, until no faces meet (since 1.3; before, `CAGECAST_NOT_GENUS_ZERO`). `options` may be
-/// NULL for the defaults. Progress stages "sphere: simplify", "sphere: embed", "repair".
-/// Contact counts as intersection: a vertex within 1e-12 of the cage's diagonal of another
-/// face, or two faces overlapping in a plane.
+/// skin, until no faces meet and none turns against the skin under it (since 1.3; before,
+/// `CAGECAST_NOT_GENUS_ZERO`). `options` may be NULL for the defaults. Progress stages
+/// "sphere: simplify" and "sphere: embed" (a genus-0 skin's first repair only), "repair".
+/// Contact also counts: two faces overlapping in a plane.
 ///
 /// Statuses: `CAGECAST_OK` (no two faces sharing no vertex meet, none is degenerate);
 /// `CAGECAST_REPAIR_INCOMPLETE` (some still do: the cage and `out_report` are written all the
 /// same, the best cage found, and the message names the pairs, 0-based faces and joints);
 /// `CAGECAST_NULL_ARGUMENT` (`cage`, `skin` or `out_report` NULL);
 /// `CAGECAST_INVALID_ARGUMENT` (an option out of range, or a wrong `struct_size` of `options`
-/// or `out_report`); `CAGECAST_SPHERE_MAP_FAILED`; `CAGECAST_CANCELLED`. On every status but
-/// the first two the cage is unchanged. Ownership:
+/// or `out_report`, or a cage whose vertices name faces the skin does not have: built on
+/// another skin); `CAGECAST_SPHERE_MAP_FAILED`; `CAGECAST_CANCELLED`. On every status but the
+/// first two the cage is unchanged. Ownership:
 /// `cage` stays the caller's and is changed in place; `skin` is borrowed (its
 /// parameterization is cached in it); `options` is only read; `out_report` is the caller's,
 /// written on `CAGECAST_OK` and `CAGECAST_REPAIR_INCOMPLETE`. Aliasing: none. Thread safety:
@@ -192,6 +194,7 @@ pub unsafe extern "C" fn cagecast_cage_repair(
         let (repaired, report, sphere_smallest) =
             with_progress(progress, user_data, |p| -> Result<_, crate::Error> {
                 let mesh = &skin_handle.mesh;
+                check_built_on(mesh, &cage_handle.cage)?;
                 let sphere = sphere_of(skin_handle, p)?;
                 let (repaired, report) = repair_cage(mesh, sphere, &cage_handle.cage, &options, p)?;
                 Ok((repaired, report, smallest_relative_area(sphere)))
@@ -282,16 +285,17 @@ fn report_of(report: &RepairReport, seconds: f64, sphere_smallest: f64) -> cagec
 /// mapping between them breaks). Both cages must have the same triangles
 /// (`CAGECAST_CONNECTIVITY_MISMATCH`); each move deflects the same vertex's ray by the same
 /// angles in both. Use this before binding with the template cage and deforming with the
-/// target cage. Reports go to `out_template_report` and `out_target_report`.
+/// target cage. Reports go to `out_template_report` and `out_target_report`. A skin of
+/// genus > 0 has no parameterization: its cage is repaired in 3D only, as in
+/// `cagecast_cage_repair` (since 1.3).
 ///
 /// Statuses: `CAGECAST_OK` (neither cage has faces that meet or degenerate faces);
 /// `CAGECAST_REPAIR_INCOMPLETE` (one has: both cages and reports are written all the same and
 /// the message names the pairs of each); `CAGECAST_NULL_ARGUMENT` (a cage, skin or report
 /// NULL); `CAGECAST_INVALID_ARGUMENT` (the two cages are the same handle, an option out of
-/// range, or a wrong `struct_size`); `CAGECAST_CONNECTIVITY_MISMATCH`;
-/// `CAGECAST_SPHERE_MAP_FAILED`; `CAGECAST_CANCELLED`. On every status but the first two
-/// neither cage changes. A skin of genus > 0 has no parameterization: its cage is repaired in
-/// 3D only, as in `cagecast_cage_repair` (since 1.3). Ownership: the cages stay the caller's and
+/// range, a wrong `struct_size`, or a cage whose vertices name faces its skin does not have);
+/// `CAGECAST_CONNECTIVITY_MISMATCH`; `CAGECAST_SPHERE_MAP_FAILED`; `CAGECAST_CANCELLED`. On
+/// every status but the first two neither cage changes. Ownership: the cages stay the caller's and
 /// are changed in place; the skins are borrowed (their parameterizations are cached in them);
 /// the reports are the caller's, written on `CAGECAST_OK` and `CAGECAST_REPAIR_INCOMPLETE`.
 /// Aliasing: the two cages must be different handles; the skins may be the same mesh; the
@@ -323,6 +327,8 @@ pub unsafe extern "C" fn cagecast_cage_repair_pair(
         let started = std::time::Instant::now();
         let (repaired, smallest) =
             with_progress(progress, user_data, |p| -> Result<_, crate::Error> {
+                check_built_on(&template_skin.mesh, &template.cage)?;
+                check_built_on(&target_skin.mesh, &target.cage)?;
                 let spheres = [sphere_of(template_skin, p)?, sphere_of(target_skin, p)?];
                 let cages = [
                     CageOnSkin {

@@ -21,14 +21,18 @@ pub struct FaceTerms {
     /// Signed sphere patch area; `None` on a skin without a sphere map (genus > 0), where a
     /// face has no patch, never folds and adds nothing to `E_S`.
     pub patch_area: Option<f64>,
+    /// Without a sphere map: whether the face turns against the skin under it (a face flipped
+    /// over its neighbour), the fold the sphere would show. False with a map.
+    pub turned: bool,
     /// 3D area.
     pub area: f64,
 }
 
 impl FaceTerms {
-    /// Whether the face's sphere patch is inverted (or has no area): a fold.
+    /// Whether the face's sphere patch is inverted (or has no area), or without a map whether
+    /// the face turns against the skin: a fold.
     pub fn is_fold(&self) -> bool {
-        self.patch_area.is_some_and(|a| a <= 0.0)
+        self.turned || self.patch_area.is_some_and(|a| a <= 0.0)
     }
 
     /// How far the patch is inverted: its area if negative, else 0.
@@ -131,6 +135,7 @@ mod tests {
             .iter()
             .map(|&a| FaceTerms {
                 patch_area: Some(0.1),
+                turned: false,
                 area: a,
             })
             .collect();

@@ -245,7 +245,8 @@ impl CageEdges {
 /// Without a sphere map (`sphere` is `None`: a skin of genus > 0 has none) the cage is
 /// repaired directly in 3D: its vertices still move only to skin points (deflected rays'
 /// exits, points between their neighbours), and moves are judged by the faces that meet, the
-/// degenerate faces and the energy's area and ray terms; there are no patches, so no folds.
+/// degenerate faces, the faces that turn against the skin under them (the folds there, see
+/// [`super::Problems::sphere_folds`]) and the energy's area and ray terms.
 #[derive(Clone, Copy)]
 pub struct CageOnSkin<'a> {
     pub skin: &'a Mesh,
@@ -347,30 +348,39 @@ pub fn repair_together(
     // Polish: once no faces meet, the moved vertices try to go back to where the cage put
     // them or to slide between their neighbours, wherever that lowers the energy without a
     // new problem (most of all the ray term: vertices nearer their original rays).
-    let mut polished = 0;
-    while current.solid == 0 && polished < POLISH_ROUNDS && rounds < options.max_iterations as usize
-    {
+    // A polish round that moves nothing is not counted; polish rounds count against
+    // `max_iterations` like the others.
+    for _ in 0..POLISH_ROUNDS {
         let labelled: Vec<u32> = (0..moved.len() as u32)
             .filter(|&v| moved[v as usize])
             .collect();
+        if current.solid > 0 || labelled.is_empty() || rounds >= options.max_iterations as usize {
+            break;
+        }
         let mut parts: Vec<_> = states.iter().map(State::score_parts).collect();
         let proposals: Vec<(u32, Vec<Candidate>, Score)> = labelled
             .par_iter()
             .filter_map(|&v| best_move(&states, &parts, v, &POLISH_MOVES, current, false))
             .collect();
-        rounds += 1;
-        polished += 1;
         let applied = apply_best_first(&mut states, proposals, &mut parts, &mut current).len();
-        moves += applied;
-        progress.report("repair", stall.fraction_done(current))?;
         if applied == 0 {
             break;
         }
+        rounds += 1;
+        moves += applied;
+        progress.report("repair", stall.fraction_done(current))?;
     }
     progress.report("repair", 1.0)?;
     states.iter_mut().for_each(State::recount_intersections);
     let seconds = started.elapsed().as_secs_f64();
-    let moved_vertices = moved.iter().filter(|&&m| m).count();
+    // A vertex that went back to where the cage put it has not moved.
+    let moved_vertices = (0..moved.len())
+        .filter(|&v| {
+            states
+                .iter()
+                .any(|s| s.positions[v] != s.initial_positions[v])
+        })
+        .count();
     Ok(states
         .into_iter()
         .zip(reports.iter_mut())
@@ -396,9 +406,9 @@ pub fn repair_together(
         .collect())
 }
 
-/// An error unless every vertex of `cage` names a face `skin` has: a cage built on another
-/// skin (whose sphere points and rays would be read from the wrong faces) is refused.
-fn check_built_on(skin: &Mesh, cage: &Cage) -> Result<(), Error> {
+/// An error if a vertex of `cage` names a face `skin` does not have (so the cage was built on
+/// another skin, and its sphere points and skin normals would be read from wrong faces).
+pub(crate) fn check_built_on(skin: &Mesh, cage: &Cage) -> Result<(), Error> {
     let faces = skin.triangles().len();
     match cage.origins.iter().position(|o| o.face as usize >= faces) {
         Some(v) => Err(Error::Argument(format!(
@@ -475,6 +485,21 @@ fn round_moves(v: u32, (round, count): (u64, u32), options: &RepairOptions) -> V
         .collect()
 }
 
+/// Whether the face with `corners` faces away from the skin under it: its normal against the
+/// sum of the (unit) normals of the skin faces its corners lie on. Without a sphere map this is
+/// the fold the sphere would show: a face flipped over its neighbour, which no intersection
+/// test sees (faces that share a vertex never count as meeting).
+fn turns_against_skin(skin: &Mesh, corners: [PatchCorner; 3]) -> bool {
+    let normal_of = |p: [DVec3; 3]| (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
+    let under: DVec3 = corners
+        .iter()
+        .map(|c| {
+            normal_of(skin.triangles()[c.skin_face as usize].map(|v| skin.positions()[v as usize]))
+        })
+        .sum();
+    normal_of(corners.map(|c| c.position)).dot(under) <= 0.0
+}
+
 fn combined(scores: impl Iterator<Item = Score>) -> Score {
     scores.fold(
         Score {
@@ -502,7 +527,7 @@ fn union_of_labelled(states: &[State], folds: bool, rings: usize) -> Vec<u32> {
     all
 }
 
-/// The best deflection of `v`'s ray for all cages at once, with the combined score after it,
+/// The best of `moves` of `v` for all cages at once, with the combined score after it,
 /// if it beats `current`. `parts` are each cage's [`State::score_parts`]. With `strict`, while
 /// 3D problems are left only candidates that lower them count; a candidate that leaves more
 /// than the best so far cannot win either, so its sphere patches (the costly part) are not
@@ -609,6 +634,7 @@ impl<'a> State<'a> {
         let faces: Vec<FaceTerms> = (cage.triangles.par_iter().zip(&edges.of_face))
             .map(|(t, e)| {
                 face_terms(
+                    skin,
                     patches.as_ref(),
                     t.map(|v| corners[v as usize]),
                     e.map(|e| edge_images[e as usize].as_slice()),
@@ -718,15 +744,20 @@ impl<'a> State<'a> {
 
     /// The patch corner of vertex `v`, at `moved` if it is the vertex that moves.
     fn corner(&self, v: u32, moved: Option<(u32, &Candidate)>) -> PatchCorner {
-        let (position, sphere_point) = match moved {
-            Some((m, c)) if m == v => (c.position, c.sphere_point),
-            _ => (self.positions[v as usize], self.sphere_points[v as usize]),
+        let (position, sphere_point, skin_face) = match moved {
+            Some((m, c)) if m == v => (c.position, c.sphere_point, c.face),
+            _ => (
+                self.positions[v as usize],
+                self.sphere_points[v as usize],
+                self.origins[v as usize].face,
+            ),
         };
         PatchCorner {
             vertex: v,
             ray_origin: self.initial[v as usize].ray_origin,
             position,
             sphere_point,
+            skin_face,
         }
     }
 
@@ -1050,6 +1081,7 @@ impl<'a> State<'a> {
         image: impl Fn(u32) -> &'i [DVec3],
     ) -> FaceTerms {
         face_terms(
+            self.skin,
             self.patches.as_ref(),
             self.triangles[f].map(|w| self.corner(w, moved)),
             self.edges.of_face[f].map(image),
@@ -1080,15 +1112,17 @@ impl<'a> State<'a> {
     }
 }
 
-/// The terms of a face with corners `corners` and edge images `edge_images`; no patch area
-/// without `patches`.
+/// The terms of a face with corners `corners` and edge images `edge_images` on `skin`; no
+/// patch area without `patches`, and then whether the face turns against the skin instead.
 fn face_terms(
+    skin: &Mesh,
     patches: Option<&Patches>,
     corners: [PatchCorner; 3],
     edge_images: [&[DVec3]; 3],
 ) -> FaceTerms {
     FaceTerms {
         patch_area: patches.map(|p| p.area_within(corners, edge_images)),
+        turned: patches.is_none() && turns_against_skin(skin, corners),
         area: triangle_area(corners.map(|c| c.position)),
     }
 }

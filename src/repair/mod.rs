@@ -19,13 +19,14 @@
 //! does not see a cage face cutting through a fold of the skin, so exact triangle-triangle
 //! tests ([`intersect`]) keep the repair going until no two faces that share no vertex meet.
 //! A skin of genus > 0 has no sphere map; its cages are repaired the same way directly in 3D
-//! ([`CageOnSkin`]): vertices still move only to skin points, and the search ends once no faces
-//! meet, as there are no patches to fold.
+//! ([`CageOnSkin`]): vertices still move only to skin points, and a fold is a face that turns
+//! against the skin under it (its normal against the skin normals at its corners), which the
+//! intersection test does not see (faces sharing a vertex never count as meeting).
 //!
 //! Besides deflected rays, a vertex may slide along the skin towards its neighbours or go back
 //! to where the cage put it. Once no faces meet, a short polish lets the moved vertices make
 //! such moves wherever they lower the energy without a new problem, most of all its ray term
-//! (measured: the retargets' fit over the paper's region improves by 1-2%).
+//! (measured: the retargets' fit over the paper's region improves by up to 2.4%).
 //!
 //! The loop ends when no problem is left (or, with [`RepairOptions::stop_when_solid`], no 3D
 //! problem and a round that no longer lowers the folds), or when the problems have not fallen
@@ -44,6 +45,7 @@ mod greedy;
 pub mod intersect;
 pub mod patch;
 
+pub(crate) use greedy::check_built_on;
 pub use greedy::{repair_cage, repair_together, CageOnSkin};
 
 /// Tuning of the repair. `Default` has the paper's energy weights and this library's search
@@ -68,7 +70,8 @@ pub struct RepairOptions {
     /// Faces with less than this fraction of the mean face area count as degenerate.
     pub degenerate_relative_area: f64,
     /// Once no faces intersect in 3D and none is degenerate, go on only while each round
-    /// lowers the sphere folds, and stop at the first that does not, even if folds remain:
+    /// lowers the sphere folds, and stop at the first that does not (then polish, see the
+    /// module doc), even if folds remain:
     /// faster (no patient search for the last folds), and the 3D problems are the ones that
     /// break a mean value mapping. By default the search runs until the sphere folds are gone
     /// too (or stall).
@@ -135,7 +138,9 @@ impl RepairOptions {
 /// Problems of a cage, counted.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Problems {
-    /// Cage faces whose sphere patch is inverted.
+    /// Cage faces whose sphere patch is inverted; without a sphere map (a skin of genus > 0),
+    /// faces that turn against the skin under them (normal against the summed normals of the
+    /// skin faces their corners lie on).
     pub sphere_folds: usize,
     /// Pairs of cage faces sharing no vertex that intersect in 3D.
     pub intersecting_pairs: usize,
@@ -148,7 +153,8 @@ pub struct Problems {
 pub struct RepairReport {
     pub before: Problems,
     pub after: Problems,
-    /// Sum of the absolute sphere patch areas minus 4 pi, before and after (0 without folds).
+    /// Sum of the absolute sphere patch areas minus 4 pi, before and after (0 without folds,
+    /// and without a sphere map).
     pub sphere_area_excess_before: f64,
     pub sphere_area_excess_after: f64,
     /// Vertices labelled as taking part in a problem at the start.

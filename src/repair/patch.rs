@@ -37,6 +37,8 @@ pub struct PatchCorner {
     pub ray_origin: DVec3,
     pub position: DVec3,
     pub sphere_point: DVec3,
+    /// The skin face the position lies on.
+    pub skin_face: u32,
 }
 
 /// The patch corners of a cage's vertices as built: each vertex with its ray origin, its
@@ -49,6 +51,7 @@ pub fn cage_corners(sphere: Option<&SphereMap>, cage: &crate::cage::Cage) -> Vec
             ray_origin: o.ray_origin,
             position,
             sphere_point: sphere.map_or(DVec3::ZERO, |s| s.map(o.face, o.barycentric)),
+            skin_face: o.face,
         })
         .collect()
 }
@@ -202,6 +205,7 @@ mod tests {
                 ray_origin: DVec3::new(0.01, 0.02, 0.03),
                 position: hit.point,
                 sphere_point: sphere.map(hit.face, hit.barycentric),
+                skin_face: hit.face,
             }
         })
         .collect()

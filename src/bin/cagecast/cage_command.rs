@@ -281,7 +281,7 @@ pub fn print_repair_without_sphere_map(
 }
 
 /// A repair's report as JSON. `sphere` is `None` for a skin of genus > 0, whose cage was
-/// repaired in 3D only: `sphere_map` is then false and the sphere figures are null.
+/// repaired in 3D only: `sphere_map` is then false and the sphere map's figures are null.
 pub fn repair_json(r: &RepairReport, sphere: Option<&SphereStats>) -> serde_json::Value {
     let problems = |p: &cagecast::repair::Problems| json!({ "sphere_folds": p.sphere_folds, "intersecting_pairs": p.intersecting_pairs, "degenerate_faces": p.degenerate_faces });
     json!({ "before": problems(&r.before), "after": problems(&r.after),
