@@ -1,9 +1,9 @@
 //! The `cagecast` command line: outputs and reports on good input, a clear message, a non-zero
 //! exit and no output file on bad input.
 
-#[path = "common/scratch.rs"]
-mod scratch;
-use scratch::scratch_folder;
+#[path = "common/command_line.rs"]
+mod command_line;
+use command_line::scratch_folder;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

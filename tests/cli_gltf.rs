@@ -4,13 +4,13 @@
 
 mod gltf_fixture;
 
-#[path = "common/scratch.rs"]
-mod scratch;
+#[path = "common/command_line.rs"]
+mod command_line;
 use cagecast::io::gltf::{read_gltf, GltfOptions};
 use cagecast::io::obj::{format_obj, parse_obj, read_obj, PolygonMesh};
+use command_line::scratch_folder;
 use glam::{DMat4, DQuat, DVec3};
 use gltf_fixture::{data, makehuman, Doc, Layout};
-use scratch::scratch_folder;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

@@ -5,17 +5,17 @@
 //! nothing; by default (`auto`) and with `on` the envelope cuts the handle and the cage on it
 //! repairs to no pair. Heavy: run with `cargo test --release`.
 
+#[path = "common/command_line.rs"]
+mod command_line;
 #[path = "common/poses.rs"]
 mod poses;
 #[path = "common/sample_data.rs"]
 mod sample_data;
-#[path = "common/scratch.rs"]
-mod scratch;
 
 use cagecast::envelope::{build_envelope, EnvelopeOptions};
 use cagecast::repair::intersect;
+use command_line::{repaired_cage, scratch_folder};
 use poses::{hand_in_thigh_template, write_character};
-use scratch::scratch_folder;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -26,28 +26,6 @@ fn posed_files(test: &str) -> (PathBuf, PathBuf, PathBuf) {
     let (skin, rig) = hand_in_thigh_template();
     let (obj, json) = write_character(&dir, "posed", &skin, &rig);
     (dir, obj, json)
-}
-
-fn cage(skin: &Path, skeleton: &Path, envelope: &str, output: &Path, report: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cagecast"))
-        .args([
-            "cage",
-            "--repair",
-            "--density",
-            "8,8,4",
-            "--envelope",
-            envelope,
-        ])
-        .arg("--skin")
-        .arg(skin)
-        .arg("--skeleton")
-        .arg(skeleton)
-        .arg("-o")
-        .arg(output)
-        .arg("--report")
-        .arg(report)
-        .output()
-        .unwrap()
 }
 
 #[test]
@@ -88,7 +66,7 @@ fn the_envelope_cuts_the_handle_between_hand_and_thigh() {
 fn a_cage_on_the_skin_fails_and_by_default_one_on_the_envelope_repairs_clean() {
     let (dir, obj, json) = posed_files("hand-in-thigh");
     let (output, report) = (dir.join("cage.obj"), dir.join("report.json"));
-    let out = cage(&obj, &json, "off", &output, &report);
+    let out = repaired_cage(&obj, &json, "off", &output, &report);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("cagecast: error: "), "{stderr}");
@@ -98,7 +76,7 @@ fn a_cage_on_the_skin_fails_and_by_default_one_on_the_envelope_repairs_clean() {
     );
 
     for mode in ["auto", "on"] {
-        let out = cage(&obj, &json, mode, &output, &report);
+        let out = repaired_cage(&obj, &json, mode, &output, &report);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(out.status.success(), "{mode}: {stderr}");
         let report: serde_json::Value =

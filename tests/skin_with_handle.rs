@@ -4,24 +4,24 @@
 //! retarget commands work on that skin; by default (`auto`) the envelope is used instead, as
 //! for every skin that is not one closed genus-0 surface.
 
+#[path = "common/command_line.rs"]
+mod command_line;
 #[path = "common/handles.rs"]
 mod handles;
 #[path = "common/poses.rs"]
 mod poses;
 #[path = "common/sample_data.rs"]
 mod sample_data;
-#[path = "common/scratch.rs"]
-mod scratch;
 
 use cagecast::cage::{build_cage_for_rig, CageOptions};
 use cagecast::progress::Progress;
 use cagecast::repair::{intersect, repair_on_skin, RepairOptions};
+use command_line::{repaired_cage, scratch_folder};
 use handles::thighs_joined;
 use poses::write_character;
 use sample_data::{folder, END_JOINTS};
-use scratch::scratch_folder;
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Command;
 
 #[test]
 fn joining_the_thighs_makes_a_closed_skin_of_genus_one_without_new_intersections() {
@@ -90,22 +90,6 @@ fn cages_on_a_skin_with_a_handle_are_repaired_in_3d_to_no_pair_on_any_thread_cou
     }
 }
 
-fn cage(skin: &Path, skeleton: &Path, envelope: &str, output: &Path, report: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cagecast"))
-        .args(["cage", "--repair", "--density", "8,8,4"])
-        .args(["--envelope", envelope])
-        .arg("--skin")
-        .arg(skin)
-        .arg("--skeleton")
-        .arg(skeleton)
-        .arg("-o")
-        .arg(output)
-        .arg("--report")
-        .arg(report)
-        .output()
-        .unwrap()
-}
-
 fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
@@ -121,7 +105,7 @@ fn the_cage_command_repairs_on_the_skin_itself_with_envelope_off_and_on_the_enve
     let (obj, skeleton) = write_character(&dir, "joined", &skin, &rig);
     let (output, report) = (dir.join("cage.obj"), dir.join("cage.json"));
 
-    let off = cage(&obj, &skeleton, "off", &output, &report);
+    let off = repaired_cage(&obj, &skeleton, "off", &output, &report);
     let stdout = String::from_utf8_lossy(&off.stdout);
     assert!(
         off.status.success(),
@@ -137,7 +121,7 @@ fn the_cage_command_repairs_on_the_skin_itself_with_envelope_off_and_on_the_enve
     assert_eq!(r["repair"]["complete"], true);
     assert_eq!(r["repair"]["after"]["intersecting_pairs"], 0);
 
-    let auto = cage(&obj, &skeleton, "auto", &output, &report);
+    let auto = repaired_cage(&obj, &skeleton, "auto", &output, &report);
     assert!(
         auto.status.success(),
         "{}",

@@ -325,13 +325,9 @@ pub fn repair_together(
             .candidates_per_vertex
             .saturating_mul(1 + stall.idle as u32);
         let strict = stall.rounds == 0;
-        let proposals: Vec<(u32, Vec<Candidate>, Score)> = labelled
-            .par_iter()
-            .filter_map(|&v| {
-                let tried = round_moves(v, (rounds as u64, count), options);
-                best_move(&states, &parts, v, &tried, current, strict)
-            })
-            .collect();
+        let proposals = propose(&states, &parts, &labelled, current, strict, |v| {
+            round_moves(v, (rounds as u64, count), options)
+        });
         rounds += 1;
         let applied = apply_best_first(&mut states, proposals, &mut parts, &mut current);
         for v in &applied {
@@ -358,10 +354,9 @@ pub fn repair_together(
             break;
         }
         let mut parts: Vec<_> = states.iter().map(State::score_parts).collect();
-        let proposals: Vec<(u32, Vec<Candidate>, Score)> = labelled
-            .par_iter()
-            .filter_map(|&v| best_move(&states, &parts, v, &POLISH_MOVES, current, false))
-            .collect();
+        let proposals = propose(&states, &parts, &labelled, current, false, |_| {
+            POLISH_MOVES.to_vec()
+        });
         let applied = apply_best_first(&mut states, proposals, &mut parts, &mut current).len();
         if applied == 0 {
             break;
@@ -423,7 +418,8 @@ pub(crate) fn check_built_on(skin: &Mesh, cage: &Cage) -> Result<(), Error> {
 /// Rounds of the polish that ends a repair once no faces meet. Measured on the retarget
 /// acceptance (paper's region, fat / chubby, Metro mean % of the diagonal), whole-body cages:
 /// 0.083 / 0.102 without, 0.081 / 0.101 with 1 or 2 rounds, the same with 4 or 8; capped
-/// cages 0.080 / 0.102 -> 0.079 / 0.101. Each round costs about 0.1 s on a whole-body cage.
+/// cages 0.080 / 0.102 -> 0.079 / 0.101. With [`Move::Back`] they took whole-body (8,8,4)
+/// repairs from 0.68-0.77 s to 0.96-1.06 s (`cargo bench --bench repair`).
 const POLISH_ROUNDS: usize = 2;
 
 /// The moves the polish tries: back to where the cage put the vertex, and the blends towards
@@ -434,6 +430,22 @@ const POLISH_MOVES: [Move; 4] = [
     Move::Toward(TOWARD_NEIGHBOURS[1]),
     Move::Toward(TOWARD_NEIGHBOURS[2]),
 ];
+
+/// Each of `labelled`'s best move among `moves_of` it, if it beats `current` ([`best_move`]),
+/// found in parallel.
+fn propose(
+    states: &[State],
+    parts: &[Parts],
+    labelled: &[u32],
+    current: Score,
+    strict: bool,
+    moves_of: impl Fn(u32) -> Vec<Move> + Sync,
+) -> Vec<(u32, Vec<Candidate>, Score)> {
+    labelled
+        .par_iter()
+        .filter_map(|&v| best_move(states, parts, v, &moves_of(v), current, strict))
+        .collect()
+}
 
 /// Applies `proposals` best first, each re-scored against the cages as they are by then and
 /// kept only if it still improves them; updates `parts` and `current`, returns the vertices
