@@ -106,30 +106,24 @@ impl TriangleBvh {
         by_index
     }
 
-    /// Indices of `points` sorted by the Morton code of each point in the root box (then by
-    /// index; non-finite points last). Code and index share one `u64` key: the index in the
-    /// low bits, the code of as many cells per axis as the rest holds (at most 2^21), so the
-    /// sort compares plain integers.
+    /// Indices of `points` sorted by the Morton code of each point in the root box, at
+    /// [`MORTON_AXIS_BITS`] per axis (then by index; non-finite points last), by a stable
+    /// radix sort of the codes.
     fn spatial_order(&self, points: &[DVec3]) -> Vec<usize> {
         use rayon::prelude::*;
-        let index_bits = usize::BITS - points.len().leading_zeros();
-        let axis_bits = ((u64::BITS - index_bits) / 3).min(MORTON_AXIS_BITS);
-        let cells = (1u64 << axis_bits) as f64;
+        let cells = (1u64 << MORTON_AXIS_BITS) as f64;
         let root = &self.nodes[0];
         let scale =
             DVec3::splat(cells) / (root.max - root.min).max(DVec3::splat(f64::MIN_POSITIVE));
-        let mut keys: Vec<u64> = points
+        let coded: Vec<(u32, usize)> = points
             .par_iter()
             .enumerate()
             .filter(|(_, p)| p.is_finite())
-            .map(|(index, &p)| {
-                (morton_code((p - root.min) * scale, cells) << index_bits) | index as u64
-            })
+            .map(|(index, &p)| (morton_code((p - root.min) * scale, cells), index))
             .collect();
-        keys.par_sort_unstable();
-        let index_mask = (1u64 << index_bits) - 1;
-        keys.into_iter()
-            .map(|key| (key & index_mask) as usize)
+        radix_sort_by_code(coded)
+            .into_iter()
+            .map(|(_, index)| index)
             .chain((0..points.len()).filter(|&i| !points[i].is_finite()))
             .collect()
     }
@@ -246,21 +240,48 @@ impl TriangleBvh {
     }
 }
 
-/// The most bits per axis of a Morton code: three coordinates fit 63 bits.
-const MORTON_AXIS_BITS: u32 = 21;
+/// Bits per axis of the Morton codes that order the points: 1,024 cells per axis of the
+/// tree's box, so a cell is a thousandth of its size; points of one cell keep their input order.
+const MORTON_AXIS_BITS: u32 = 10;
+
+/// Bits of the code sorted per pass of [`radix_sort_by_code`].
+const RADIX_BITS: u32 = 10;
 
 /// The Morton code of a finite point given in cells of the root box, `cells` (a power of two,
-/// at most 2^21) per axis; points outside the box are clamped into it.
-fn morton_code(cell: DVec3, cells: f64) -> u64 {
+/// at most 2^10) per axis; points outside the box are clamped into it.
+fn morton_code(cell: DVec3, cells: f64) -> u32 {
     let spread = |x: f64| {
-        let mut v = x.clamp(0.0, cells - 1.0) as u64;
-        v = (v | (v << 32)) & 0x001f_0000_0000_ffff;
-        v = (v | (v << 16)) & 0x001f_0000_ff00_00ff;
-        v = (v | (v << 8)) & 0x100f_00f0_0f00_f00f;
-        v = (v | (v << 4)) & 0x10c3_0c30_c30c_30c3;
-        (v | (v << 2)) & 0x1249_2492_4924_9249
+        let mut v = x.clamp(0.0, cells - 1.0) as u32;
+        v = (v | (v << 16)) & 0x0300_00ff;
+        v = (v | (v << 8)) & 0x0300_f00f;
+        v = (v | (v << 4)) & 0x030c_30c3;
+        (v | (v << 2)) & 0x0924_9249
     };
     spread(cell.x) | (spread(cell.y) << 1) | (spread(cell.z) << 2)
+}
+
+/// `coded` sorted by code, stably (equal codes keep their order): a least significant digit
+/// radix sort, [`RADIX_BITS`] of the 30-bit code per pass.
+fn radix_sort_by_code(mut coded: Vec<(u32, usize)>) -> Vec<(u32, usize)> {
+    let mut sorted = vec![(0, 0); coded.len()];
+    let buckets = 1usize << RADIX_BITS;
+    for shift in (0..3 * MORTON_AXIS_BITS).step_by(RADIX_BITS as usize) {
+        let digit = |code: u32| ((code >> shift) as usize) & (buckets - 1);
+        let mut starts = vec![0usize; buckets + 1];
+        coded
+            .iter()
+            .for_each(|&(code, _)| starts[digit(code) + 1] += 1);
+        for bucket in 0..buckets {
+            starts[bucket + 1] += starts[bucket];
+        }
+        for &item in &coded {
+            let slot = &mut starts[digit(item.0)];
+            sorted[*slot] = item;
+            *slot += 1;
+        }
+        std::mem::swap(&mut coded, &mut sorted);
+    }
+    coded
 }
 
 /// The end of the group that starts at `chunk[start]`: the points after it while they are
@@ -275,4 +296,30 @@ fn group_end(chunk: &[DVec3], start: usize, radius: f64) -> usize {
             distance.is_nan() || distance > radius * radius
         })
         .unwrap_or(last)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{morton_code, radix_sort_by_code};
+    use glam::DVec3;
+
+    #[test]
+    fn the_radix_sort_orders_by_code_and_keeps_equal_codes_in_order() {
+        let coded: Vec<(u32, usize)> = (0..5000)
+            .map(|i| (((i * 7919) % 1301) as u32 * 823_001 % (1 << 30), i))
+            .collect();
+        let mut expected = coded.clone();
+        expected.sort_by_key(|&(code, _)| code);
+        assert_eq!(radix_sort_by_code(coded), expected);
+    }
+
+    #[test]
+    fn morton_codes_interleave_the_axes_and_clamp_to_the_box() {
+        assert_eq!(morton_code(DVec3::new(1.0, 0.0, 0.0), 1024.0), 0b001);
+        assert_eq!(morton_code(DVec3::new(0.0, 1.0, 0.0), 1024.0), 0b010);
+        assert_eq!(morton_code(DVec3::new(0.0, 0.0, 1.0), 1024.0), 0b100);
+        assert_eq!(morton_code(DVec3::splat(2.0), 1024.0), 0b111_000);
+        assert_eq!(morton_code(DVec3::splat(5000.0), 1024.0), (1 << 30) - 1);
+        assert_eq!(morton_code(DVec3::splat(-3.0), 1024.0), 0);
+    }
 }
