@@ -66,7 +66,7 @@ fn the_envelope_cuts_the_handle_between_hand_and_thigh() {
 fn a_cage_on_the_skin_fails_and_by_default_one_on_the_envelope_repairs_clean() {
     let (dir, obj, json) = posed_files("hand-in-thigh");
     let (output, report) = (dir.join("cage.obj"), dir.join("report.json"));
-    let out = repaired_cage(&obj, &json, "off", &output, &report);
+    let out = repaired_cage(&obj, &json, "off", &[], &output, &report);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("cagecast: error: "), "{stderr}");
@@ -76,7 +76,7 @@ fn a_cage_on_the_skin_fails_and_by_default_one_on_the_envelope_repairs_clean() {
     );
 
     for mode in ["auto", "on"] {
-        let out = repaired_cage(&obj, &json, mode, &output, &report);
+        let out = repaired_cage(&obj, &json, mode, &[], &output, &report);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(out.status.success(), "{mode}: {stderr}");
         let report: serde_json::Value =

@@ -105,7 +105,7 @@ fn the_cage_command_repairs_on_the_skin_itself_with_envelope_off_and_on_the_enve
     let (obj, skeleton) = write_character(&dir, "joined", &skin, &rig);
     let (output, report) = (dir.join("cage.obj"), dir.join("cage.json"));
 
-    let off = repaired_cage(&obj, &skeleton, "off", &output, &report);
+    let off = repaired_cage(&obj, &skeleton, "off", &[], &output, &report);
     let stdout = String::from_utf8_lossy(&off.stdout);
     assert!(
         off.status.success(),
@@ -121,7 +121,7 @@ fn the_cage_command_repairs_on_the_skin_itself_with_envelope_off_and_on_the_enve
     assert_eq!(r["repair"]["complete"], true);
     assert_eq!(r["repair"]["after"]["intersecting_pairs"], 0);
 
-    let auto = repaired_cage(&obj, &skeleton, "auto", &output, &report);
+    let auto = repaired_cage(&obj, &skeleton, "auto", &[], &output, &report);
     assert!(
         auto.status.success(),
         "{}",
@@ -131,6 +131,26 @@ fn the_cage_command_repairs_on_the_skin_itself_with_envelope_off_and_on_the_enve
     assert_eq!(r["envelope"]["used"], true);
     assert_eq!(r["repair"]["sphere_map"], true);
     assert_eq!(r["repair"]["complete"], true);
+
+    // No round at all: the pairs the cage was built with stay, and the error says that the
+    // repair had no sphere map to work on.
+    std::fs::remove_file(&output).unwrap();
+    let failed = repaired_cage(
+        &obj,
+        &skeleton,
+        "off",
+        &["--repair-rounds", "0"],
+        &output,
+        &report,
+    );
+    let stderr = String::from_utf8_lossy(&failed.stderr);
+    assert_eq!(failed.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("repair incomplete: cage: the repair left")
+            && stderr.contains("repaired in 3D only as the skin has handles (genus > 0)"),
+        "{stderr}"
+    );
+    assert!(!output.exists(), "an incomplete repair writes no cage");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -14,18 +14,20 @@ pub fn scratch_folder(name: &str) -> PathBuf {
     dir
 }
 
-/// `cagecast cage --repair --density 8,8,4 --envelope ENVELOPE` on `skin` and `skeleton`,
-/// writing the cage to `output` and the report to `report`.
+/// `cagecast cage --repair --density 8,8,4 --envelope ENVELOPE EXTRA...` on `skin` and
+/// `skeleton`, writing the cage to `output` and the report to `report`.
 pub fn repaired_cage(
     skin: &Path,
     skeleton: &Path,
     envelope: &str,
+    extra: &[&str],
     output: &Path,
     report: &Path,
 ) -> Output {
     Command::new(env!("CARGO_BIN_EXE_cagecast"))
         .args(["cage", "--repair", "--density", "8,8,4"])
         .args(["--envelope", envelope])
+        .args(extra)
         .arg("--skin")
         .arg(skin)
         .arg("--skeleton")

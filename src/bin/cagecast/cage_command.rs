@@ -159,7 +159,8 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
             progress,
         )
         .map_err(|e| e.to_string())?;
-        args.outcome.check("cage", &repaired, &report, rig)?;
+        args.outcome
+            .check("cage", &repaired, &report, sphere.is_some(), rig)?;
         (repaired, Some((report, sphere)))
     } else {
         (cage, None)

@@ -35,12 +35,14 @@ impl RepairOutcomeArgs {
 
     /// `Err` naming the remaining pairs (1-based faces of the written cage OBJ, their joints)
     /// when `report` is incomplete and residuals are not allowed; with `--allow-residual` the
-    /// same text as a warning on stderr.
+    /// same text as a warning on stderr. Without a sphere map (`sphere_map` false: the skin
+    /// has handles) the text says that the repair worked in 3D only, and why.
     pub fn check(
         &self,
         which: &str,
         cage: &Cage,
         report: &RepairReport,
+        sphere_map: bool,
         rig: &Skeleton,
     ) -> Result<(), String> {
         if report.is_complete() {
@@ -52,7 +54,12 @@ impl RepairOutcomeArgs {
             &|joint| rig.name(joint).to_string(),
             &|face| (face + 1).to_string(),
         );
-        let text = format!("{which}: {text} (faces numbered from 1 as in the cage OBJ)");
+        let how = if sphere_map {
+            ""
+        } else {
+            ", repaired in 3D only as the skin has handles (genus > 0) and so no sphere map"
+        };
+        let text = format!("{which}: {text} (faces numbered from 1 as in the cage OBJ){how}");
         if self.allow_residual {
             eprintln!("cagecast: warning: {text}; written anyway (--allow-residual)");
             Ok(())

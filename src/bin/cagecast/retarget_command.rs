@@ -384,8 +384,9 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
             target_rig,
         ),
     ] {
-        if let Some((report, _)) = repair {
-            args.outcome.check(which, cage, report, rig)?;
+        if let Some((report, sphere)) = repair {
+            args.outcome
+                .check(which, cage, report, sphere.is_some(), rig)?;
         }
     }
     let mapped_positions = match template_prepared.prepared() {

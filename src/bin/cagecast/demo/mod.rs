@@ -241,8 +241,9 @@ fn check_repairs(
         ),
         ("cage", &r.target_cage, &r.target_repair, &target.rig),
     ] {
-        if let Some((report, _)) = repair {
-            outcome.check(&format!("{}: {which}", target.name), cage, report, rig)?;
+        if let Some((report, sphere)) = repair {
+            let which = format!("{}: {which}", target.name);
+            outcome.check(&which, cage, report, sphere.is_some(), rig)?;
         }
     }
     Ok(())
