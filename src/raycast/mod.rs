@@ -401,6 +401,7 @@ impl TriangleBvh {
     /// The closest point of leaf entry `entry` to `p` (entry, corner weights, squared
     /// distance), or `None` when the entry's box is already farther than squared distance
     /// `bound` (so the triangle is too).
+    #[inline(always)]
     fn entry_within(&self, p: DVec3, entry: usize, bound: f64) -> Option<(usize, [f64; 3], f64)> {
         let bounds = &self.leaf_bounds[entry];
         if bounds.distance_squared_to(p) > bound {
