@@ -15,10 +15,13 @@ use cagecast::io::obj::read_obj;
 use cagecast::metrics::{points_inside, points_inside_skin};
 use cagecast::mvc::{map_points, Binding};
 use cagecast::progress::Progress;
-use cagecast::retarget::{retarget, skin_fit, Character};
+use cagecast::retarget::{retarget, skin_fit, Character, Timings};
 use glam::DVec3;
 use sample_data::{character, folder, END_JOINTS};
 use std::time::Instant;
+
+/// Whole retargets timed; the median one is printed.
+const RETARGET_RUNS: usize = 5;
 
 fn main() {
     let (template_skin, template_rig) = character("template").expect("template");
@@ -95,7 +98,6 @@ fn main() {
     .expect("map");
     println!("streaming map:   {:8.1} ms", ms(started));
     drop(binding);
-    let started = Instant::now();
     let template = Character {
         skin: &template_skin,
         rig: &template_rig,
@@ -108,26 +110,46 @@ fn main() {
         end_joints: &ends_f,
         region_end_joints: &ends_f,
     };
-    let r = retarget(
-        template,
-        target,
-        &muscles,
-        &options,
-        None,
-        Some(skin_fit::DEFAULT_RADIUS),
-        Progress::none(),
-    )
-    .expect("retarget");
+    // Five whole retargets, one at a time (peak memory stays that of one); the run of the
+    // median measure / map ratio is printed with the ratio's range, as one run on a shared
+    // machine can be off by 10%.
+    let run = || {
+        let started = Instant::now();
+        let r = retarget(
+            template,
+            target,
+            &muscles,
+            &options,
+            None,
+            Some(skin_fit::DEFAULT_RADIUS),
+            Progress::none(),
+        )
+        .expect("retarget");
+        (ms(started), r)
+    };
+    let mut runs: Vec<(f64, Timings)> = (1..RETARGET_RUNS)
+        .map(|_| run())
+        .map(|(t, r)| (t, r.timings))
+        .collect();
+    let (last_ms, r) = run();
+    runs.push((last_ms, r.timings));
+    let ratio = |t: &Timings| t.measure / t.map;
+    runs.sort_by(|a, b| ratio(&a.1).total_cmp(&ratio(&b.1)));
+    let (lowest, highest) = (ratio(&runs[0].1), ratio(&runs[RETARGET_RUNS - 1].1));
+    let (whole_ms, timings) = runs[RETARGET_RUNS / 2];
     println!(
-        "whole retarget:  {:8.1} ms (cages {:.1} + {:.1} ms, map {:.1} ms, skin fit {:.1} ms, measure {:.1} ms)",
-        ms(started),
-        1e3 * r.timings.template_cage,
-        1e3 * r.timings.target_cage,
-        1e3 * r.timings.map,
-        1e3 * r.timings.skin_fit,
-        1e3 * r.timings.measure
+        "whole retarget:  {:8.1} ms (cages {:.1} + {:.1} ms, map {:.1} ms, skin fit {:.1} ms, measure {:.1} ms; the median of {RETARGET_RUNS} runs by measure / map)",
+        whole_ms,
+        1e3 * timings.template_cage,
+        1e3 * timings.target_cage,
+        1e3 * timings.map,
+        1e3 * timings.skin_fit,
+        1e3 * timings.measure
     );
-    println!("measure / map:   {:8.2}", r.timings.measure / r.timings.map);
+    println!(
+        "measure / map:   {:8.2} (median; {lowest:.2}-{highest:.2} over the runs)",
+        ratio(&timings)
+    );
     let started = Instant::now();
     let one_by_one = points_inside(&r.mapped_embedded, fat_skin.bvh());
     let one_by_one_ms = ms(started);
