@@ -6,7 +6,7 @@ use crate::envelope_input::{
 use crate::inputs;
 use crate::output_files::{check_outputs, write_all};
 use crate::progress_display::{Display, Reporter};
-use crate::repair_outcome::RepairOutcomeArgs;
+use crate::repair_outcome::{RepairOutcomeArgs, WHY_NO_SPHERE_MAP};
 use cagecast::cage::{build_cage_for_rig, Cage};
 use cagecast::io::obj::{self, PolygonMesh};
 use cagecast::mesh::Mesh;
@@ -275,7 +275,7 @@ pub fn print_repair_without_sphere_map(
 ) {
     if sphere.is_none() {
         println!(
-            "repair{which}: in 3D only, as the skin has handles (genus > 0) and so no sphere map: {} -> {} intersecting face pairs",
+            "repair{which}: in 3D only, {WHY_NO_SPHERE_MAP}: {} -> {} intersecting face pairs",
             r.before.intersecting_pairs, r.after.intersecting_pairs
         );
     }

@@ -7,6 +7,9 @@ use cagecast::cage::Cage;
 use cagecast::repair::{describe_residual, residual_pairs, RepairOptions, RepairReport};
 use cagecast::skeleton::Skeleton;
 
+/// Why a repair worked in 3D only, for the messages that say so.
+pub const WHY_NO_SPHERE_MAP: &str = "as the skin has handles (genus > 0) and so no sphere map";
+
 /// How a repair that leaves faces meeting is taken.
 #[derive(clap::Args)]
 pub struct RepairOutcomeArgs {
@@ -55,9 +58,9 @@ impl RepairOutcomeArgs {
             &|face| (face + 1).to_string(),
         );
         let how = if sphere_map {
-            ""
+            String::new()
         } else {
-            ", repaired in 3D only as the skin has handles (genus > 0) and so no sphere map"
+            format!(", repaired in 3D only {WHY_NO_SPHERE_MAP}")
         };
         let text = format!("{which}: {text} (faces numbered from 1 as in the cage OBJ){how}");
         if self.allow_residual {
