@@ -10,7 +10,7 @@
 //! point only scans that short list instead of walking the tree from the root: the result is
 //! the exact minimum over all triangles, the same distance as [`TriangleBvh::closest_point`].
 
-use super::{gap_squared, ClosestPoint, TriangleBvh};
+use super::{ClosestPoint, TriangleBvh};
 use glam::DVec3;
 
 /// Points per work item of [`TriangleBvh::closest_points`]; fixed, so results do not depend
@@ -171,7 +171,8 @@ impl TriangleBvh {
                 if within_reach {
                     self.nearest_in_leaves(p, bound, &scratch.leaves)
                 } else {
-                    self.closest_entry(p, f64::INFINITY, Some(bound.0))
+                    // The previous point's triangle is nearer than the group's, as a rule.
+                    self.closest_entry(p, f64::INFINITY, Some(last.0))
                         .unwrap_or(bound)
                 }
             });
@@ -185,7 +186,7 @@ impl TriangleBvh {
 
     /// The closest point of leaf entry `entry` to `p`, as a [`Nearest`].
     fn entry_distance(&self, p: DVec3, entry: usize) -> Nearest {
-        self.entry_within(p, entry, f64::INFINITY)
+        self.entry_within(p, self.frame.point(p), entry, f64::INFINITY)
             .expect("every entry is within an infinite bound")
     }
 
@@ -199,14 +200,16 @@ impl TriangleBvh {
                 (min, max, reach) = (min.min(p), max.max(p), reach.max(*distance));
             }
         }
+        let (lower, upper) = (self.frame.point(min), self.frame.point(max));
         scratch.leaves.clear();
         scratch.stack.clear();
         scratch.stack.push(0);
         while let Some(index) = scratch.stack.pop() {
-            let node = &self.nodes[index as usize];
-            if gap_squared(node.min, node.max, min, max) > reach {
+            let gap = self.node_boxes[index as usize].gap_squared(lower, upper);
+            if self.frame.exceeds(gap, reach) {
                 continue;
             }
+            let node = &self.nodes[index as usize];
             if node.is_leaf() {
                 if scratch.leaves.len() == MAX_GROUP_LEAVES {
                     return false;
@@ -221,15 +224,19 @@ impl TriangleBvh {
 
     /// The entry nearest to `p` among `bound` and the triangles of `leaves`.
     fn nearest_in_leaves(&self, p: DVec3, bound: Nearest, leaves: &[u32]) -> Nearest {
+        let q = self.frame.point(p);
         let mut best = bound;
         for &leaf in leaves {
-            let node = &self.nodes[leaf as usize];
-            if node.distance_squared_to(p) > best.2 {
+            if self
+                .frame
+                .exceeds(self.node_boxes[leaf as usize].gap_squared(q, q), best.2)
+            {
                 continue;
             }
             // The bound's own entry is not measured twice.
+            let node = &self.nodes[leaf as usize];
             for entry in node.entries().filter(|&entry| entry != bound.0) {
-                if let Some(candidate) = self.entry_within(p, entry, best.2) {
+                if let Some(candidate) = self.entry_within(p, q, entry, best.2) {
                     if candidate.2 < best.2 {
                         best = candidate;
                     }

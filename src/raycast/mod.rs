@@ -3,7 +3,9 @@
 //! [`TriangleBvh`] takes its tree shape from the `obvhs` PLOC builder (f32 boxes), then
 //! refits every node box in f64 from the triangles' own f64 corners and pads it by a
 //! relative 1e-9 of the model's size. All queries walk that f64 tree, so f32 rounding never
-//! reaches a result and no f64 hit can fall outside the boxes that lead to it.
+//! reaches a result and no f64 hit can fall outside the boxes that lead to it. Closest-point
+//! searches prune with f32 copies of its boxes, widened so that they never prune a box the
+//! f64 test would keep ([`coarse_box`]): cheaper tests, the same exact results.
 //!
 //! - Rays: watertight test of Woop, Benthin and Wald (2013), see [`ray_triangle`].
 //! - Closest points: Ericson's exact point-triangle method with best-first pruning.
@@ -11,6 +13,7 @@
 
 pub(crate) mod closest_point_triangle;
 mod closest_points;
+mod coarse_box;
 mod nearest_exit;
 mod part_orientation;
 mod ray_triangle;
@@ -21,7 +24,8 @@ use closest_point_triangle::{
     closest_point_weights, interpolate, is_degenerate, regular_closest_point_weights,
 };
 pub use closest_points::POINTS_PER_HINT_CHUNK;
-use glam::DVec3;
+use coarse_box::{CoarseBox, CoarseFrame};
+use glam::{DVec3, Vec3A};
 use obvhs::{aabb::Aabb, bvh2::builder::build_bvh2, BvhBuildParams};
 use ray_triangle::{ShearedRay, TriangleCrossing};
 pub use solid::{Solid, SolidError, WINDING_ERROR_BOUND};
@@ -139,8 +143,15 @@ pub struct TriangleBvh {
     leaf_corners: Vec<[DVec3; 3]>,
     /// Face index of each entry of `leaf_corners`.
     leaf_faces: Vec<u32>,
-    /// Padded box and shape of each entry of `leaf_corners`, for closest-point queries.
-    leaf_bounds: Vec<EntryBounds>,
+    /// Whether each entry of `leaf_corners` is degenerate (a segment or a point to the
+    /// closest-point method).
+    leaf_degenerate: Vec<bool>,
+    /// Frame of the coarse boxes below.
+    frame: CoarseFrame,
+    /// Coarse box of each node, for the pruning tests of closest-point queries.
+    node_boxes: Vec<CoarseBox>,
+    /// Coarse box of each entry of `leaf_corners`, likewise.
+    entry_boxes: Vec<CoarseBox>,
     diagonal: f64,
     /// Size used for relative tolerances: max of diagonal and largest coordinate magnitude.
     scale: f64,
@@ -157,30 +168,6 @@ struct Node {
     first: u32,
     /// Number of triangles of a leaf; 0 for an inner node.
     count: u32,
-}
-
-/// A leaf entry's triangle box, padded like the node boxes, and whether the triangle is
-/// degenerate (a segment or a point to the closest-point method).
-#[derive(Debug, Clone, Copy)]
-struct EntryBounds {
-    min: DVec3,
-    max: DVec3,
-    degenerate: bool,
-}
-
-impl EntryBounds {
-    fn of(corners: &[DVec3; 3], padding: f64) -> EntryBounds {
-        let (min, max) = bounds_of(std::slice::from_ref(corners));
-        EntryBounds {
-            min: min - DVec3::splat(padding),
-            max: max + DVec3::splat(padding),
-            degenerate: is_degenerate(corners),
-        }
-    }
-
-    fn distance_squared_to(&self, p: DVec3) -> f64 {
-        gap_squared(self.min, self.max, p, p)
-    }
 }
 
 /// Squared distance between the boxes `min..max` and `lower..upper` (0 when they overlap); a
@@ -203,10 +190,6 @@ impl Node {
 
     fn children(&self) -> [usize; 2] {
         [self.first as usize, self.first as usize + 1]
-    }
-
-    fn distance_squared_to(&self, p: DVec3) -> f64 {
-        gap_squared(self.min, self.max, p, p)
     }
 }
 
@@ -238,14 +221,21 @@ impl TriangleBvh {
             .iter()
             .map(|&face| corners(face as usize))
             .collect();
+        let frame = CoarseFrame::of_box(lower, upper);
         let mut bvh = TriangleBvh {
             positions: positions.to_vec(),
             triangles: triangles.to_vec(),
             far_fields: Vec::new(),
             nodes,
-            leaf_bounds: leaf_corners
+            leaf_degenerate: leaf_corners.iter().map(is_degenerate).collect(),
+            frame,
+            node_boxes: Vec::new(),
+            entry_boxes: leaf_corners
                 .iter()
-                .map(|corners| EntryBounds::of(corners, RELATIVE_BOX_PADDING * scale))
+                .map(|corners| {
+                    let (min, max) = bounds_of(std::slice::from_ref(corners));
+                    frame.box_of(min, max)
+                })
                 .collect(),
             leaf_corners,
             leaf_faces,
@@ -254,6 +244,11 @@ impl TriangleBvh {
             closed: false,
         };
         bvh.refit_in_f64(RELATIVE_BOX_PADDING * scale);
+        bvh.node_boxes = bvh
+            .nodes
+            .iter()
+            .map(|node| frame.box_of(node.min, node.max))
+            .collect();
         bvh
     }
 
@@ -361,20 +356,21 @@ impl TriangleBvh {
         limit: f64,
         hint: Option<usize>,
     ) -> Option<(usize, [f64; 3], f64)> {
+        let q = self.frame.point(p);
         let mut best: Option<(usize, [f64; 3], f64)> = hint
-            .and_then(|entry| self.entry_within(p, entry, limit))
+            .and_then(|entry| self.entry_within(p, q, entry, limit))
             .filter(|&(_, _, distance)| distance <= limit);
         let mut bound = best.map_or(limit, |(_, _, d)| d);
-        let mut stack: Vec<(usize, f64)> = Vec::with_capacity(64);
-        stack.push((0, self.nodes[0].distance_squared_to(p)));
-        while let Some((index, box_distance)) = stack.pop() {
-            if box_distance > bound {
+        let mut stack: Vec<(usize, f32)> = Vec::with_capacity(64);
+        stack.push((0, self.node_boxes[0].gap_squared(q, q)));
+        while let Some((index, box_gap)) = stack.pop() {
+            if self.frame.exceeds(box_gap, bound) {
                 continue;
             }
             let node = self.nodes[index];
             if node.is_leaf() {
                 for entry in node.entries() {
-                    let Some(found) = self.entry_within(p, entry, bound) else {
+                    let Some(found) = self.entry_within(p, q, entry, bound) else {
                         continue;
                     };
                     if found.2 <= limit && best.is_none_or(|(_, _, d)| found.2 < d) {
@@ -386,7 +382,7 @@ impl TriangleBvh {
             }
             let [near, far] = node
                 .children()
-                .map(|child| (child, self.nodes[child].distance_squared_to(p)));
+                .map(|child| (child, self.node_boxes[child].gap_squared(q, q)));
             let (near, far) = if near.1 <= far.1 {
                 (near, far)
             } else {
@@ -400,15 +396,23 @@ impl TriangleBvh {
 
     /// The closest point of leaf entry `entry` to `p` (entry, corner weights, squared
     /// distance), or `None` when the entry's box is already farther than squared distance
-    /// `bound` (so the triangle is too).
+    /// `bound` (so the triangle is too); `q` is `p` in the coarse frame.
     #[inline(always)]
-    fn entry_within(&self, p: DVec3, entry: usize, bound: f64) -> Option<(usize, [f64; 3], f64)> {
-        let bounds = &self.leaf_bounds[entry];
-        if bounds.distance_squared_to(p) > bound {
+    fn entry_within(
+        &self,
+        p: DVec3,
+        q: Vec3A,
+        entry: usize,
+        bound: f64,
+    ) -> Option<(usize, [f64; 3], f64)> {
+        if self
+            .frame
+            .exceeds(self.entry_boxes[entry].gap_squared(q, q), bound)
+        {
             return None;
         }
         let corners = &self.leaf_corners[entry];
-        let weights = if bounds.degenerate {
+        let weights = if self.leaf_degenerate[entry] {
             closest_point_weights(p, corners)
         } else {
             regular_closest_point_weights(p, corners)
