@@ -206,6 +206,44 @@ impl TriangleBvh {
     /// [`Self::new`] for triangles that passed `check_triangles`.
     fn of_checked_triangles(positions: &[DVec3], triangles: &[[u32; 3]]) -> TriangleBvh {
         let corners = |face: usize| triangles[face].map(|v| positions[v as usize]);
+        let (nodes, leaf_faces) = build_tree_shape(triangles.len(), corners);
+        TriangleBvh::of_shape(positions, triangles, nodes, leaf_faces)
+    }
+
+    /// The tree of the same triangles over other positions of their vertices (a deformed
+    /// copy of the mesh, e.g. a mapped skin): it keeps this tree's shape and refits its boxes,
+    /// several times faster than [`Self::new`]. Closest points and ray hits are exact as on
+    /// a tree built anew from `positions` (only where two triangles tie may another one be
+    /// named), winding numbers within the same error bound. Fails as [`Self::new`] does when a triangle
+    /// names a vertex `positions` lacks or that is not finite.
+    pub fn moved(&self, positions: &[DVec3]) -> Result<TriangleBvh, RaycastError> {
+        check_triangles(positions, &self.triangles)?;
+        let nodes = self
+            .nodes
+            .iter()
+            .map(|node| Node {
+                min: DVec3::ZERO,
+                max: DVec3::ZERO,
+                ..*node
+            })
+            .collect();
+        Ok(TriangleBvh::of_shape(
+            positions,
+            &self.triangles,
+            nodes,
+            self.leaf_faces.clone(),
+        ))
+    }
+
+    /// The tree of checked triangles with the shape `nodes` (boxes still to be fitted) over
+    /// the leaf entries `leaf_faces`.
+    fn of_shape(
+        positions: &[DVec3],
+        triangles: &[[u32; 3]],
+        nodes: Vec<Node>,
+        leaf_faces: Vec<u32>,
+    ) -> TriangleBvh {
+        let corners = |face: usize| triangles[face].map(|v| positions[v as usize]);
         let (lower, upper) = (0..triangles.len())
             .map(|face| bounds_of(&[corners(face)]))
             .fold(
@@ -216,7 +254,6 @@ impl TriangleBvh {
         let scale = diagonal
             .max(lower.abs().max_element())
             .max(upper.abs().max_element());
-        let (nodes, leaf_faces) = build_tree_shape(triangles.len(), corners);
         let leaf_corners: Vec<[DVec3; 3]> = leaf_faces
             .iter()
             .map(|&face| corners(face as usize))

@@ -373,6 +373,71 @@ fn closest_points_skip_non_finite_points_without_disturbing_the_others() {
     assert_eq!(bvh.closest_distances(&points)[5], f64::INFINITY);
 }
 
+/// The template skin twisted about its vertical axis and swollen: a smooth deformation
+/// such as a mapping makes.
+fn deformed(skin: &TriangleMesh) -> Vec<DVec3> {
+    skin.positions
+        .iter()
+        .map(|p| {
+            let (sin, cos) = (0.05 * p.y).sin_cos();
+            DVec3::new(p.x * cos - p.z * sin, p.y, p.x * sin + p.z * cos) * (1.0 + 0.02 * p.y)
+        })
+        .collect()
+}
+
+#[test]
+fn a_moved_tree_answers_as_a_tree_built_on_the_moved_positions() {
+    let skin = sample_skin("template");
+    let moved_positions = deformed(&skin);
+    let moved = bvh_of(&skin).moved(&moved_positions).unwrap();
+    let built = TriangleBvh::new(&moved_positions, &skin.triangles).unwrap();
+    let moved_skin = TriangleMesh {
+        positions: moved_positions,
+        triangles: skin.triangles.clone(),
+    };
+    let points = closest_point_queries(&moved_skin, 41);
+    assert_eq!(
+        moved.closest_distances(&points),
+        built.closest_distances(&points)
+    );
+    let mut rng = TestRng::new(43);
+    let centre = DVec3::new(0.0, 9.0, 0.0);
+    for _ in 0..500 {
+        let dir = rng.point_in_box(DVec3::splat(-1.0), DVec3::ONE);
+        let (a, b) = (
+            moved.first_hit(centre, dir, 1e9),
+            built.first_hit(centre, dir, 1e9),
+        );
+        assert_eq!(a.map(|hit| hit.t), b.map(|hit| hit.t), "{dir}");
+        assert_eq!(
+            moved.contains(centre + dir),
+            built.contains(centre + dir),
+            "{dir}"
+        );
+    }
+    assert_eq!(moved.diagonal(), built.diagonal());
+}
+
+#[test]
+fn a_tree_cannot_move_to_missing_or_non_finite_positions() {
+    let skin = sample_skin("template");
+    let bvh = bvh_of(&skin);
+    let short = &skin.positions[..10];
+    assert!(matches!(
+        bvh.moved(short).unwrap_err(),
+        RaycastError::VertexIndexOutOfRange {
+            vertex_count: 10,
+            ..
+        }
+    ));
+    let mut bad = skin.positions.clone();
+    bad[77] = DVec3::new(0.0, f64::INFINITY, 0.0);
+    assert!(matches!(
+        bvh.moved(&bad).unwrap_err(),
+        RaycastError::NonFiniteVertex { vertex: 77, .. }
+    ));
+}
+
 #[test]
 fn closest_point_within_respects_the_bound() {
     let bvh = bvh_of(&unit_cube());

@@ -121,7 +121,8 @@ pub fn measure_fit(
     // is, not validated as a skin.
     let (target_to_mapped, (mapped_to_target, identity_to_target)) = rayon::join(
         || {
-            let mapped_surface = TriangleBvh::new(mapped, triangles).map_err(MetricsError::Mesh)?;
+            // The template's tree refit to the mapped positions: a fraction of a new build.
+            let mapped_surface = template.bvh().moved(mapped).map_err(MetricsError::Mesh)?;
             whole_and_region_distance(
                 target.positions(),
                 target.triangles(),
