@@ -79,26 +79,25 @@ impl TriangleBvh {
         use rayon::prelude::*;
         let radius = GROUP_RELATIVE_RADIUS * self.diagonal;
         let order = self.spatial_order(points);
-        let found: Vec<T> = order
-            .par_chunks(POINTS_PER_HINT_CHUNK)
-            .flat_map_iter(|indices| {
+        let mut found = vec![T::default(); order.len()];
+        found
+            .par_chunks_mut(POINTS_PER_HINT_CHUNK)
+            .zip(order.par_chunks(POINTS_PER_HINT_CHUNK))
+            .for_each_init(Scratch::default, |scratch, (found, indices)| {
                 let chunk: Vec<DVec3> = indices.iter().map(|&i| points[i]).collect();
-                let mut scratch = Scratch::default();
                 let mut hint = None;
                 let mut out = Vec::with_capacity(chunk.len());
                 let mut start = 0;
                 while start < chunk.len() {
                     let end = group_end(&chunk, start, radius);
                     let group = &chunk[start..end];
-                    hint = self.closest_in_group(group, hint, radius, &mut scratch, &mut out);
+                    hint = self.closest_in_group(group, hint, radius, scratch, &mut out);
                     start = end;
                 }
-                chunk
-                    .into_iter()
-                    .zip(out)
-                    .map(|(p, nearest)| keep(p, nearest))
-            })
-            .collect();
+                for (slot, (&p, &nearest)) in found.iter_mut().zip(chunk.iter().zip(&out)) {
+                    *slot = keep(p, nearest);
+                }
+            });
         let mut by_index = vec![T::default(); points.len()];
         for (&index, value) in order.iter().zip(found) {
             by_index[index] = value;
@@ -257,15 +256,25 @@ const RADIX_BITS: u32 = 10;
 /// The Morton code of a finite point given in cells of the root box, `cells` (a power of two,
 /// at most 2^10) per axis; points outside the box are clamped into it.
 fn morton_code(cell: DVec3, cells: f64) -> u32 {
-    let spread = |x: f64| {
-        let mut v = x.clamp(0.0, cells - 1.0) as u32;
-        v = (v | (v << 16)) & 0x0300_00ff;
-        v = (v | (v << 8)) & 0x0300_f00f;
-        v = (v | (v << 4)) & 0x030c_30c3;
-        (v | (v << 2)) & 0x0924_9249
-    };
+    let spread = |x: f64| SPREAD_BITS[x.clamp(0.0, cells - 1.0) as usize];
     spread(cell.x) | (spread(cell.y) << 1) | (spread(cell.z) << 2)
 }
+
+/// Each 10-bit cell coordinate with two zero bits after each of its bits, the bits of one
+/// axis in a Morton code: a table, cheaper per point than the shifts that build it.
+const SPREAD_BITS: [u32; 1 << MORTON_AXIS_BITS] = {
+    let mut table = [0u32; 1 << MORTON_AXIS_BITS];
+    let mut value = 0;
+    while value < table.len() {
+        let mut bit = 0;
+        while bit < MORTON_AXIS_BITS {
+            table[value] |= ((value as u32 >> bit) & 1) << (3 * bit);
+            bit += 1;
+        }
+        value += 1;
+    }
+    table
+};
 
 /// `coded` sorted by code, stably (equal codes keep their order): a least significant digit
 /// radix sort, [`RADIX_BITS`] of the 30-bit code per pass.
