@@ -94,6 +94,7 @@ impl TriangleBvh {
                     hint = self.closest_in_group(group, hint, radius, scratch, &mut out);
                     start = end;
                 }
+                debug_assert_eq!(out.len(), chunk.len());
                 for (slot, (&p, &nearest)) in found.iter_mut().zip(chunk.iter().zip(&out)) {
                     *slot = keep(p, nearest);
                 }

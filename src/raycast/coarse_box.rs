@@ -3,7 +3,10 @@
 //!
 //! Coordinates are taken in a frame centred on the tree's box and scaled by its size, so they
 //! stay in f32's range and precision; every box is widened by [`WIDENING`] of that size, more
-//! than any rounding of a box corner or of a query point near the tree. The gap between a
+//! than any rounding of a corner of the tree's box or of a query point near it. (The f64
+//! boxes copied are already padded by a relative 1e-9 of the model's scale, which covers the
+//! rounding of computed closest points; f32 rounding of a padded corner farther out eats a
+//! fraction 2^-24 of that padding at most.) The gap between a
 //! query and a box computed this way is then never more than the exact gap (up to a relative
 //! rounding that [`CoarseFrame::exceeds`] allows for), so a box is only pruned when it is
 //! truly beyond the bound: the searches stay exact.
@@ -146,7 +149,7 @@ mod tests {
         let mut far = 0;
         for (min, max, p) in cases() {
             let exact = exact_gap(min, max, p);
-            // Up to where points are clamped (a billion model sizes here).
+            // Gaps up to 1e9 units, far inside the clamp (1e18 model sizes).
             if exact > 1e-4 && exact < 1e18 {
                 far += 1;
                 let q = frame.point(p);

@@ -214,8 +214,10 @@ impl TriangleBvh {
     /// copy of the mesh, e.g. a mapped skin): it keeps this tree's shape and refits its boxes,
     /// several times faster than [`Self::new`]. Closest points and ray hits are exact as on
     /// a tree built anew from `positions` (only where two triangles tie may another one be
-    /// named), winding numbers within the same error bound. Fails as [`Self::new`] does when a triangle
-    /// names a vertex `positions` lacks or that is not finite.
+    /// named), winding numbers within the same error bound. Like a tree from [`Self::new`]
+    /// (the moved surface may fold), its inside test takes the winding number, not counted
+    /// ray crossings. Fails as [`Self::new`] does when a triangle names a vertex `positions`
+    /// lacks or that is not finite.
     pub fn moved(&self, positions: &[DVec3]) -> Result<TriangleBvh, RaycastError> {
         check_triangles(positions, &self.triangles)?;
         let nodes = self
@@ -267,11 +269,14 @@ impl TriangleBvh {
             leaf_degenerate: leaf_corners.iter().map(is_degenerate).collect(),
             frame,
             node_boxes: Vec::new(),
+            // Padded like the leaf boxes: a computed closest point may round outside its
+            // triangle's exact box, by up to a unit in the last place of the coordinates.
             entry_boxes: leaf_corners
                 .iter()
                 .map(|corners| {
                     let (min, max) = bounds_of(std::slice::from_ref(corners));
-                    frame.box_of(min, max)
+                    let padding = DVec3::splat(RELATIVE_BOX_PADDING * scale);
+                    frame.box_of(min - padding, max + padding)
                 })
                 .collect(),
             leaf_corners,

@@ -330,6 +330,35 @@ fn closest_points_match_a_brute_force_scan_on_a_coarse_sphere() {
 }
 
 #[test]
+fn no_entry_is_pruned_at_a_bound_its_own_computed_distance_meets() {
+    // Far from the origin the rounding of a computed closest point (a unit in the last
+    // place of the coordinates, 2^-20 here) is large against a small mesh, and the computed
+    // point may fall outside the triangle's exact box: the pruning box must still hold it.
+    let offset = DVec3::new(6.4e9, -3.2e9, 1.0e9);
+    for mut mesh in [icosphere(1), unit_cube()] {
+        for p in &mut mesh.positions {
+            *p = *p * 0.01 + offset;
+        }
+        let bvh = bvh_of(&mesh);
+        let mut rng = TestRng::new(47);
+        for triangle in &mesh.triangles {
+            let corners = triangle.map(|i| mesh.positions[i as usize]);
+            for _ in 0..40 {
+                let (s, r) = (rng.unit().sqrt(), rng.unit());
+                let on = interpolate(&corners, [1.0 - s, s * (1.0 - r), s * r]);
+                let p = on + rng.unit_vector() * (rng.unit() * 4e-6);
+                let q = bvh.frame.point(p);
+                for entry in 0..bvh.leaf_corners.len() {
+                    let (_, _, computed) = bvh.entry_within(p, q, entry, f64::INFINITY).unwrap();
+                    let gap = bvh.entry_boxes[entry].gap_squared(q, q);
+                    assert!(!bvh.frame.exceeds(gap, computed), "{p}, entry {entry}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
 fn closest_points_are_the_same_on_one_and_two_threads() {
     let skin = sample_skin("template");
     let bvh = bvh_of(&skin);
@@ -389,7 +418,9 @@ fn deformed(skin: &TriangleMesh) -> Vec<DVec3> {
 fn a_moved_tree_answers_as_a_tree_built_on_the_moved_positions() {
     let skin = sample_skin("template");
     let moved_positions = deformed(&skin);
-    let moved = bvh_of(&skin).moved(&moved_positions).unwrap();
+    // From the tree of a validated closed skin, as the fit measure moves one.
+    let closed = TriangleBvh::of_validated_closed_surface(&skin.positions, &skin.triangles);
+    let moved = closed.moved(&moved_positions).unwrap();
     let built = TriangleBvh::new(&moved_positions, &skin.triangles).unwrap();
     let moved_skin = TriangleMesh {
         positions: moved_positions,

@@ -119,10 +119,12 @@ pub fn measure_fit(
     // together they also fill the cores while one samples or builds a tree). The mapped skin
     // keeps the template's triangles; a mapping may fold it, so it is measured against as it
     // is, not validated as a skin.
+    // The template's tree refit to the mapped positions is a fraction of a new build. The
+    // tree is taken before the join, so no task builds it while another waits for it.
+    let template_tree = template.bvh();
     let (target_to_mapped, (mapped_to_target, identity_to_target)) = rayon::join(
         || {
-            // The template's tree refit to the mapped positions: a fraction of a new build.
-            let mapped_surface = template.bvh().moved(mapped).map_err(MetricsError::Mesh)?;
+            let mapped_surface = template_tree.moved(mapped).map_err(MetricsError::Mesh)?;
             whole_and_region_distance(
                 target.positions(),
                 target.triangles(),
