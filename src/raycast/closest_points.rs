@@ -111,15 +111,14 @@ impl TriangleBvh {
     /// radix sort of the codes.
     fn spatial_order(&self, points: &[DVec3]) -> Vec<usize> {
         use rayon::prelude::*;
-        let cells = (1u64 << MORTON_AXIS_BITS) as f64;
         let root = &self.nodes[0];
-        let scale =
-            DVec3::splat(cells) / (root.max - root.min).max(DVec3::splat(f64::MIN_POSITIVE));
+        let scale = DVec3::splat(MORTON_CELLS as f64)
+            / (root.max - root.min).max(DVec3::splat(f64::MIN_POSITIVE));
         let coded: Vec<(u32, usize)> = points
             .par_iter()
             .enumerate()
             .filter(|(_, p)| p.is_finite())
-            .map(|(index, &p)| (morton_code((p - root.min) * scale, cells), index))
+            .map(|(index, &p)| (morton_code((p - root.min) * scale), index))
             .collect();
         radix_sort_by_code(coded)
             .into_iter()
@@ -254,17 +253,20 @@ const MORTON_AXIS_BITS: u32 = 10;
 /// Bits of the code sorted per pass of [`radix_sort_by_code`].
 const RADIX_BITS: u32 = 10;
 
-/// The Morton code of a finite point given in cells of the root box, `cells` (a power of two,
-/// at most 2^10) per axis; points outside the box are clamped into it.
-fn morton_code(cell: DVec3, cells: f64) -> u32 {
-    let spread = |x: f64| SPREAD_BITS[x.clamp(0.0, cells - 1.0) as usize];
+/// Cells per axis of the Morton codes.
+const MORTON_CELLS: usize = 1 << MORTON_AXIS_BITS;
+
+/// The Morton code of a finite point given in cells of the root box ([`MORTON_CELLS`] per
+/// axis); points outside the box are clamped into it.
+fn morton_code(cell: DVec3) -> u32 {
+    let spread = |x: f64| SPREAD_BITS[x.clamp(0.0, (MORTON_CELLS - 1) as f64) as usize];
     spread(cell.x) | (spread(cell.y) << 1) | (spread(cell.z) << 2)
 }
 
 /// Each 10-bit cell coordinate with two zero bits after each of its bits, the bits of one
 /// axis in a Morton code: a table, cheaper per point than the shifts that build it.
-const SPREAD_BITS: [u32; 1 << MORTON_AXIS_BITS] = {
-    let mut table = [0u32; 1 << MORTON_AXIS_BITS];
+const SPREAD_BITS: [u32; MORTON_CELLS] = {
+    let mut table = [0u32; MORTON_CELLS];
     let mut value = 0;
     while value < table.len() {
         let mut bit = 0;
@@ -332,11 +334,11 @@ mod tests {
 
     #[test]
     fn morton_codes_interleave_the_axes_and_clamp_to_the_box() {
-        assert_eq!(morton_code(DVec3::new(1.0, 0.0, 0.0), 1024.0), 0b001);
-        assert_eq!(morton_code(DVec3::new(0.0, 1.0, 0.0), 1024.0), 0b010);
-        assert_eq!(morton_code(DVec3::new(0.0, 0.0, 1.0), 1024.0), 0b100);
-        assert_eq!(morton_code(DVec3::splat(2.0), 1024.0), 0b111_000);
-        assert_eq!(morton_code(DVec3::splat(5000.0), 1024.0), (1 << 30) - 1);
-        assert_eq!(morton_code(DVec3::splat(-3.0), 1024.0), 0);
+        assert_eq!(morton_code(DVec3::new(1.0, 0.0, 0.0)), 0b001);
+        assert_eq!(morton_code(DVec3::new(0.0, 1.0, 0.0)), 0b010);
+        assert_eq!(morton_code(DVec3::new(0.0, 0.0, 1.0)), 0b100);
+        assert_eq!(morton_code(DVec3::splat(2.0)), 0b111_000);
+        assert_eq!(morton_code(DVec3::splat(5000.0)), (1 << 30) - 1);
+        assert_eq!(morton_code(DVec3::splat(-3.0)), 0);
     }
 }

@@ -220,25 +220,17 @@ impl TriangleBvh {
     /// lacks or that is not finite.
     pub fn moved(&self, positions: &[DVec3]) -> Result<TriangleBvh, RaycastError> {
         check_triangles(positions, &self.triangles)?;
-        let nodes = self
-            .nodes
-            .iter()
-            .map(|node| Node {
-                min: DVec3::ZERO,
-                max: DVec3::ZERO,
-                ..*node
-            })
-            .collect();
+        // `of_shape` refits every box, so the old ones are simply overwritten.
         Ok(TriangleBvh::of_shape(
             positions,
             &self.triangles,
-            nodes,
+            self.nodes.clone(),
             self.leaf_faces.clone(),
         ))
     }
 
-    /// The tree of checked triangles with the shape `nodes` (boxes still to be fitted) over
-    /// the leaf entries `leaf_faces`.
+    /// The tree of checked triangles with the shape `nodes` over the leaf entries
+    /// `leaf_faces`; the nodes' boxes are fitted here, whatever they held.
     fn of_shape(
         positions: &[DVec3],
         triangles: &[[u32; 3]],
