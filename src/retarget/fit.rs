@@ -7,7 +7,7 @@ use super::region::face_region;
 use crate::mesh::Mesh;
 use crate::metrics::{
     distances_to_surface, one_sided_distance, per_vertex_error, points_inside_skin, sample_points,
-    sample_surface, samples_on_faces, DistanceStats, MetricsError, SampleDensity, SurfaceSample,
+    sample_surface, samples_on_faces, DistanceStats, MetricsError, SampleDensity,
 };
 use crate::progress::Progress;
 use crate::raycast::TriangleBvh;
@@ -69,9 +69,8 @@ pub fn region_distance(
     target: &TriangleBvh,
     progress: &Progress,
 ) -> Result<DistanceStats, MetricsError> {
-    let samples = fit_samples(positions, triangles)?;
-    let filter = samples_on_faces(&samples, &face_region(triangles, vertex_region))?;
-    one_sided_distance(&sample_points(&samples), target, Some(&filter), progress)
+    let (points, filter) = fit_sample_points(positions, triangles, vertex_region)?;
+    one_sided_distance(&points, target, Some(&filter), progress)
 }
 
 /// [`region_distance`] and the same over the whole surface, every sample measured once: the
@@ -83,26 +82,30 @@ pub fn whole_and_region_distance(
     target: &TriangleBvh,
     progress: &Progress,
 ) -> Result<WholeAndRegion, MetricsError> {
-    let samples = fit_samples(positions, triangles)?;
-    let filter = samples_on_faces(&samples, &face_region(triangles, vertex_region))?;
-    let distances = distances_to_surface(&sample_points(&samples), target, progress)?;
+    let (points, filter) = fit_sample_points(positions, triangles, vertex_region)?;
+    let distances = distances_to_surface(&points, target, progress)?;
     Ok(WholeAndRegion {
         whole: DistanceStats::from_distances(&distances, None)?,
         region: DistanceStats::from_distances(&distances, Some(&filter))?,
     })
 }
 
-/// The Metro samples of a surface: every vertex and [`FIT_FACE_SAMPLES`] on the faces.
-fn fit_samples(
+/// The points of the Metro samples of a surface (every vertex and [`FIT_FACE_SAMPLES`] on the
+/// faces) and which of them lie on faces of the region. The samples themselves are dropped
+/// here, before the distances are measured, so the measure reuses their memory.
+fn fit_sample_points(
     positions: &[DVec3],
     triangles: &[[u32; 3]],
-) -> Result<Vec<SurfaceSample>, MetricsError> {
-    sample_surface(
+    vertex_region: &[bool],
+) -> Result<(Vec<DVec3>, Vec<bool>), MetricsError> {
+    let samples = sample_surface(
         positions,
         triangles,
         SampleDensity::Total(FIT_FACE_SAMPLES),
         FIT_SEED,
-    )
+    )?;
+    let filter = samples_on_faces(&samples, &face_region(triangles, vertex_region))?;
+    Ok((sample_points(&samples), filter))
 }
 
 /// Measures a mapped template skin (`mapped`, the template's topology) against `target`.
