@@ -210,7 +210,7 @@ fn bad_resolutions_and_joints_are_refused() {
 }
 
 /// The cage of a test character built on its envelope at the CLI's default density, and its
-/// repair's intersecting pairs before and after.
+/// repair's intersecting pairs before and after (no face is left degenerate).
 fn cage_on_envelope(name: &str, soup: &Soup, rig: &Skeleton) -> (usize, usize) {
     use crate::cage::{build_cage_for_rig, CageOptions};
     use crate::progress::Progress;
@@ -239,6 +239,7 @@ fn cage_on_envelope(name: &str, soup: &Soup, rig: &Skeleton) -> (usize, usize) {
         report.before.sphere_folds,
         report.after.sphere_folds,
     );
+    assert_eq!(report.after.degenerate_faces, 0, "{name}");
     (
         report.before.intersecting_pairs,
         report.after.intersecting_pairs,
@@ -250,8 +251,7 @@ fn cage_on_envelope(name: &str, soup: &Soup, rig: &Skeleton) -> (usize, usize) {
     debug_assertions,
     ignore = "minutes in a debug build: four envelopes, cages and repairs; run with cargo test --release"
 )]
-fn cages_build_on_the_envelopes_of_the_test_characters_and_the_repair_leaves_no_more_intersections()
-{
+fn cages_build_on_the_envelopes_of_the_test_characters_and_repair_to_no_intersecting_pair() {
     let rig = sample_rig("template");
     let posed = hand_on_thigh(&rig);
     let characters = [
@@ -262,7 +262,10 @@ fn cages_build_on_the_envelopes_of_the_test_characters_and_the_repair_leaves_no_
     ];
     for (name, soup, rig) in &characters {
         let (before, after) = cage_on_envelope(name, soup, rig);
-        assert!(after <= before, "{name}: {before} -> {after}");
+        assert_eq!(
+            after, 0,
+            "{name}: {before} intersecting pairs before the repair"
+        );
     }
 }
 
