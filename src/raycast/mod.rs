@@ -253,6 +253,7 @@ impl TriangleBvh {
             .map(|&face| corners(face as usize))
             .collect();
         let frame = CoarseFrame::of_box(lower, upper);
+        let padding = RELATIVE_BOX_PADDING * scale;
         let mut bvh = TriangleBvh {
             positions: positions.to_vec(),
             triangles: triangles.to_vec(),
@@ -267,8 +268,7 @@ impl TriangleBvh {
                 .iter()
                 .map(|corners| {
                     let (min, max) = bounds_of(std::slice::from_ref(corners));
-                    let padding = DVec3::splat(RELATIVE_BOX_PADDING * scale);
-                    frame.box_of(min - padding, max + padding)
+                    frame.box_of(min - DVec3::splat(padding), max + DVec3::splat(padding))
                 })
                 .collect(),
             leaf_corners,
@@ -277,7 +277,7 @@ impl TriangleBvh {
             scale,
             closed: false,
         };
-        bvh.refit_in_f64(RELATIVE_BOX_PADDING * scale);
+        bvh.refit_in_f64(padding);
         bvh.node_boxes = bvh
             .nodes
             .iter()
