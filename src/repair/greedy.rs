@@ -102,6 +102,8 @@ enum Move {
     Toward(f64),
     /// Back to where its original ray left the skin, once it has moved away.
     Back,
+    /// Part of the way back: its ray turned by this share of the angle to its original ray.
+    PartWayBack(f64),
 }
 
 /// A place a vertex could move to: where a deflected copy of its original ray leaves the
@@ -422,10 +424,15 @@ pub(crate) fn check_built_on(skin: &Mesh, cage: &Cage) -> Result<(), Error> {
 /// repairs from 0.68-0.77 s to 0.96-1.06 s (`cargo bench --bench repair`).
 const POLISH_ROUNDS: usize = 2;
 
-/// The moves the polish tries: back to where the cage put the vertex, and the blends towards
-/// its neighbours.
-const POLISH_MOVES: [Move; 4] = [
+/// The moves the polish tries: back to where the cage put the vertex, or part of the way (a
+/// vertex that cannot go all the way back without a new problem may still get nearer its ray),
+/// and the blends towards its neighbours. Measured on the whole-body retargets at (8,8,4), the
+/// part-way moves lowered the paper's-region Metro mean on 5 of 6 repair seeds for fat and for
+/// slim_female (by 0.25% and 0.3% on average), the maxima changing by less than the seeds do.
+const POLISH_MOVES: [Move; 6] = [
     Move::Back,
+    Move::PartWayBack(0.5),
+    Move::PartWayBack(0.25),
     Move::Toward(TOWARD_NEIGHBOURS[0]),
     Move::Toward(TOWARD_NEIGHBOURS[1]),
     Move::Toward(TOWARD_NEIGHBOURS[2]),
@@ -889,6 +896,7 @@ impl<'a> State<'a> {
             Move::Deflect { tilt, azimuth } => self.deflected(v, tilt, azimuth),
             Move::Toward(weight) => self.toward_neighbours(v, weight),
             Move::Back => self.back_on_its_ray(v),
+            Move::PartWayBack(share) => self.part_way_back(v, share),
         }
     }
 
@@ -902,6 +910,36 @@ impl<'a> State<'a> {
             direction: origin.ray_direction,
             face: origin.face,
             barycentric: origin.barycentric,
+        })
+    }
+
+    /// Where `v`'s ray, turned by `share` of the angle from its current to its original
+    /// direction, leaves the skin nearest the blend of the two depths.
+    fn part_way_back(&self, v: u32, share: f64) -> Option<Candidate> {
+        let i = v as usize;
+        if self.positions[i] == self.initial_positions[i] {
+            return None;
+        }
+        let origin = &self.initial[i];
+        let direction = self.origins[i]
+            .ray_direction
+            .lerp(origin.ray_direction, share)
+            .try_normalize()?;
+        let (depth_now, depth_then) = (
+            self.positions[i].distance(origin.ray_origin),
+            self.initial_positions[i].distance(origin.ray_origin),
+        );
+        let hit = self.skin.bvh().exit_nearest_to_depth(
+            origin.ray_origin,
+            direction,
+            depth_now + (depth_then - depth_now) * share,
+        )?;
+        Some(Candidate {
+            position: hit.point,
+            sphere_point: self.sphere_point(hit.face, hit.barycentric),
+            direction,
+            face: hit.face,
+            barycentric: hit.barycentric,
         })
     }
 

@@ -25,8 +25,9 @@
 //!
 //! Besides deflected rays, a vertex may slide along the skin towards its neighbours or go back
 //! to where the cage put it. Once no faces meet, a short polish lets the moved vertices make
-//! such moves wherever they lower the energy without a new problem, most of all its ray term
-//! (measured: the retargets' fit over the paper's region improves by up to 2.4%).
+//! such moves, or turn their rays part of the way back (half, a quarter), wherever they lower
+//! the energy without a new problem, most of all its ray term (measured: the retargets' fit
+//! over the paper's region improves by up to 2.4%).
 //!
 //! The loop ends when no problem is left (or, with [`RepairOptions::stop_when_solid`], no 3D
 //! problem and a round that no longer lowers the folds), or when the problems have not fallen
