@@ -59,7 +59,7 @@
 #define CAGECAST_VERSION_MINOR 3
 
 // Patch version of the library and header.
-#define CAGECAST_VERSION_PATCH 0
+#define CAGECAST_VERSION_PATCH 1
 
 // The header's version as one number, `MAJOR * 1000000 + MINOR * 1000 + PATCH` (1.0.0 is
 // 1000000); compare with `cagecast_version_number()` or pass to `cagecast_version_check`.
@@ -391,9 +391,11 @@ typedef struct cagecast_prepare_counts {
 typedef struct cagecast_repair_options {
   // `sizeof(struct cagecast_repair_options)`, set by `cagecast_repair_options_init`.
   uint32_t struct_size;
-  // k_A, weight of the degeneracy penalty; negative for the paper's 4 pi / N sum of face areas. Default -1.
+  // k_A, weight of every face's degeneracy penalty; negative for 4 pi times the mean area of the
+  // faces around each face (the paper's 4 pi times the mean face area on a cage of even faces). Default -1.
   double k_area;
-  // k_R, weight of the ray-deviation term; negative for the paper's mean face area. Default -1.
+  // k_R, weight of every vertex's ray-deviation term; negative for the mean area of the faces around
+  // each vertex (the paper's mean face area on a cage of even faces). Default -1.
   double k_ray;
   // Candidate positions per labelled vertex and round, 1..1024 (k + 1 times as many after k rounds without a move). Default 48.
   uint32_t candidates_per_vertex;

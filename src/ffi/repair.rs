@@ -21,9 +21,11 @@ use std::ffi::c_void;
 pub struct cagecast_repair_options {
     /// `sizeof(struct cagecast_repair_options)`, set by `cagecast_repair_options_init`.
     pub struct_size: u32,
-    /// k_A, weight of the degeneracy penalty; negative for the paper's 4 pi / N sum of face areas. Default -1.
+    /// k_A, weight of every face's degeneracy penalty; negative for 4 pi times the mean area of the
+    /// faces around each face (the paper's 4 pi times the mean face area on a cage of even faces). Default -1.
     pub k_area: f64,
-    /// k_R, weight of the ray-deviation term; negative for the paper's mean face area. Default -1.
+    /// k_R, weight of every vertex's ray-deviation term; negative for the mean area of the faces around
+    /// each vertex (the paper's mean face area on a cage of even faces). Default -1.
     pub k_ray: f64,
     /// Candidate positions per labelled vertex and round, 1..1024 (k + 1 times as many after k rounds without a move). Default 48.
     pub candidates_per_vertex: u32,

@@ -1,6 +1,6 @@
 //! The greedy search of the paper's Table 1, over problems first and energy second.
 
-use super::energy::{ray_deviation, triangle_area, AreaSums, Energy, FaceTerms};
+use super::energy::{ray_deviation, triangle_area, Energy, FaceTerms};
 use super::face_grid::{Aabb, FaceGrid};
 use super::intersect::{
     contact_tolerance, corners, faces_meet, intersecting_pairs, padded_bounds, share_vertex,
@@ -187,14 +187,15 @@ struct State<'a> {
     initial: Vec<VertexOrigin>,
     initial_positions: Vec<DVec3>,
     positions: Vec<DVec3>,
-    /// Per vertex, its ray deviation ([`ray_deviation`]) at its position.
+    /// Per vertex, its ray term ([`Energy::ray_term`]) at its position.
     deviations: Vec<f64>,
     sphere_points: Vec<DVec3>,
     origins: Vec<VertexOrigin>,
     incident: Vec<Vec<u32>>,
     faces: Vec<FaceTerms>,
     energy: Energy,
-    sums: AreaSums,
+    /// `k_A E_A`, the sum of the faces' [`Energy::degeneracy_term`].
+    degeneracy: f64,
     degenerate_below: f64,
     /// Per face, the faces sharing no vertex with it that it intersects.
     partners: Vec<Vec<u32>>,
@@ -504,11 +505,12 @@ fn round_moves(v: u32, (round, count): (u64, u32), options: &RepairOptions) -> V
         .collect()
 }
 
-/// Whether the face with `corners` faces away from the skin under it: its normal against the
-/// sum of the (unit) normals of the skin faces its corners lie on. Without a sphere map this is
-/// the fold the sphere would show: a face flipped over its neighbour, which no intersection
-/// test sees (faces that share a vertex never count as meeting).
-fn turns_against_skin(skin: &Mesh, corners: [PatchCorner; 3]) -> bool {
+/// How the face with `corners` faces the skin under it: the cosine between its normal and the
+/// sum of the (unit) normals of the skin faces its corners lie on, at or below 0 when it turns
+/// away. Without a sphere map this is the fold the sphere would show: a face flipped over its
+/// neighbour, which no intersection test sees (faces that share a vertex never count as
+/// meeting).
+fn cosine_to_skin(skin: &Mesh, corners: [PatchCorner; 3]) -> f64 {
     let normal_of = |p: [DVec3; 3]| (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
     let under: DVec3 = corners
         .iter()
@@ -516,7 +518,7 @@ fn turns_against_skin(skin: &Mesh, corners: [PatchCorner; 3]) -> bool {
             normal_of(skin.triangles()[c.skin_face as usize].map(|v| skin.positions()[v as usize]))
         })
         .sum();
-    normal_of(corners.map(|c| c.position)).dot(under) <= 0.0
+    normal_of(corners.map(|c| c.position)).dot(under.normalize_or_zero())
 }
 
 fn combined(scores: impl Iterator<Item = Score>) -> Score {
@@ -660,9 +662,18 @@ impl<'a> State<'a> {
                 )
             })
             .collect();
-        let energy = Energy::new(&faces, options.k_area, options.k_ray);
-        let sums = AreaSums::of(&faces);
-        let degenerate_below = options.degenerate_relative_area * sums.sum / sums.count.max(1.0);
+        let energy = Energy::new(
+            &faces,
+            &cage.triangles,
+            cage.positions.len(),
+            options.k_area,
+            options.k_ray,
+        );
+        let degeneracy = (faces.iter().enumerate())
+            .map(|(f, t)| energy.degeneracy_term(f, t.area))
+            .sum();
+        let mean_area = faces.iter().map(|t| t.area).sum::<f64>() / faces.len().max(1) as f64;
+        let degenerate_below = options.degenerate_relative_area * mean_area;
         let mut state = State {
             skin,
             patches,
@@ -670,18 +681,17 @@ impl<'a> State<'a> {
             initial: cage.origins.clone(),
             initial_positions: cage.positions.clone(),
             positions: cage.positions.clone(),
-            deviations: cage
-                .origins
-                .iter()
-                .zip(&cage.positions)
-                .map(|(o, &p)| ray_deviation(o.ray_origin, o.ray_direction, p))
+            deviations: (cage.origins.iter().zip(&cage.positions).enumerate())
+                .map(|(v, (o, &p))| {
+                    energy.ray_term(v, ray_deviation(o.ray_origin, o.ray_direction, p))
+                })
                 .collect(),
             sphere_points: corners.iter().map(|c| c.sphere_point).collect(),
             origins: cage.origins.clone(),
             incident,
             faces,
             energy,
-            sums,
+            degeneracy,
             degenerate_below,
             partners: Vec::new(),
             tolerance: contact_tolerance(&cage.positions),
@@ -817,11 +827,12 @@ impl<'a> State<'a> {
         self.deviations.iter().sum()
     }
 
+    /// `v`'s ray term ([`Energy::ray_term`]) at `position`.
     fn deviation(&self, v: usize, position: DVec3) -> f64 {
-        ray_deviation(
-            self.initial[v].ray_origin,
-            self.initial[v].ray_direction,
-            position,
+        let origin = &self.initial[v];
+        self.energy.ray_term(
+            v,
+            ray_deviation(origin.ray_origin, origin.ray_direction, position),
         )
     }
 
@@ -836,9 +847,7 @@ impl<'a> State<'a> {
     /// The score of the cage whose [`Self::score_parts`] are `parts`.
     fn score_of(&self, parts: &Parts) -> Score {
         let (problems, sphere, rays, inverted) = *parts;
-        let energy =
-            sphere + self.energy.k_area * self.sums.degeneracy() + self.energy.k_ray * rays;
-        Score::of(&problems, inverted, energy)
+        Score::of(&problems, inverted, sphere + self.degeneracy + rays)
     }
 
     /// Whether face `f` intersects or touches another or is degenerate.
@@ -1072,7 +1081,7 @@ impl<'a> State<'a> {
         moved: &MovedImages,
     ) -> Score {
         let (mut sphere, mut rays, mut inverted) = (base.1, base.2, base.3);
-        let mut sums = self.sums;
+        let mut degeneracy = self.degeneracy;
         let image = |e: u32| {
             moved
                 .iter()
@@ -1085,17 +1094,14 @@ impl<'a> State<'a> {
             sphere +=
                 self.energy.sphere_term(f as usize, new) - self.energy.sphere_term(f as usize, old);
             inverted += new.inverted_area() - old.inverted_area();
-            sums = sums.with(old.area, new.area);
+            degeneracy += self.energy.degeneracy_term(f as usize, new.area)
+                - self.energy.degeneracy_term(f as usize, old.area);
             problems.sphere_folds =
                 problems.sphere_folds + usize::from(new.is_fold()) - usize::from(old.is_fold());
         }
         rays += self.deviation(v as usize, c.position)
             - self.deviation(v as usize, self.positions[v as usize]);
-        Score::of(
-            &problems,
-            inverted,
-            sphere + self.energy.k_area * sums.degeneracy() + self.energy.k_ray * rays,
-        )
+        Score::of(&problems, inverted, sphere + degeneracy + rays)
     }
 
     /// Faces sharing no vertex with face `f` that intersect it when its corners are `own`.
@@ -1155,7 +1161,8 @@ impl<'a> State<'a> {
             let new = self.terms_of(f as usize, None, |e| {
                 self.edge_images[e as usize].as_slice()
             });
-            self.sums = self.sums.with(old.area, new.area);
+            self.degeneracy += self.energy.degeneracy_term(f as usize, new.area)
+                - self.energy.degeneracy_term(f as usize, old.area);
             self.faces[f as usize] = new;
         }
         self.update_intersections(v);
@@ -1172,7 +1179,7 @@ fn face_terms(
 ) -> FaceTerms {
     FaceTerms {
         patch_area: patches.map(|p| p.area_within(corners, edge_images)),
-        turned: patches.is_none() && turns_against_skin(skin, corners),
+        skin_cosine: patches.is_none().then(|| cosine_to_skin(skin, corners)),
         area: triangle_area(corners.map(|c| c.position)),
     }
 }

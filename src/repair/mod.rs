@@ -21,7 +21,8 @@
 //! A skin of genus > 0 has no sphere map; its cages are repaired the same way directly in 3D
 //! ([`CageOnSkin`]): vertices still move only to skin points, and a fold is a face that turns
 //! against the skin under it (its normal against the skin normals at its corners), which the
-//! intersection test does not see (faces sharing a vertex never count as meeting).
+//! intersection test does not see (faces sharing a vertex never count as meeting); how far it
+//! turns takes the place of the inverted patch area.
 //!
 //! Besides deflected rays, a vertex may slide along the skin towards its neighbours or go back
 //! to where the cage put it. Once no faces meet, a short polish lets the moved vertices make
@@ -49,14 +50,17 @@ pub mod patch;
 pub(crate) use greedy::check_built_on;
 pub use greedy::{repair_cage, repair_together, CageOnSkin};
 
-/// Tuning of the repair. `Default` has the paper's energy weights and this library's search
-/// settings (48 candidates, 16 patch steps per edge, folds repaired too); every one can be
-/// overridden.
+/// Tuning of the repair. `Default` has the paper's energy weights, taken locally ([`energy`]),
+/// and this library's search settings (48 candidates, 16 patch steps per edge, folds repaired
+/// too); every one can be overridden.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RepairOptions {
-    /// `k_A`, the weight of the degeneracy penalty; `None` for the paper's `4 pi / N sum S^-1(A_T)`.
+    /// `k_A`, the weight of every face's degeneracy penalty; `None` for `4 pi` times the mean
+    /// area of the faces around each face (the paper's `4 pi / N sum S^-1(A_T)` on a cage of
+    /// even faces, see [`energy`]).
     pub k_area: Option<f64>,
-    /// `k_R`, the weight of the ray-deviation term; `None` for the paper's `1 / N sum S^-1(A_T)`.
+    /// `k_R`, the weight of every vertex's ray-deviation term; `None` for the mean area of the
+    /// faces around each vertex (the paper's `1 / N sum S^-1(A_T)` on a cage of even faces).
     pub k_ray: Option<f64>,
     /// Candidate positions tried per labelled vertex and iteration; after `k` rounds in a row
     /// without a move, `(k + 1)` times as many.
