@@ -188,7 +188,7 @@ struct State<'a> {
     initial_positions: Vec<DVec3>,
     positions: Vec<DVec3>,
     /// Per vertex, its ray term ([`Energy::ray_term`]) at its position.
-    deviations: Vec<f64>,
+    ray_terms: Vec<f64>,
     sphere_points: Vec<DVec3>,
     origins: Vec<VertexOrigin>,
     incident: Vec<Vec<u32>>,
@@ -681,7 +681,7 @@ impl<'a> State<'a> {
             initial: cage.origins.clone(),
             initial_positions: cage.positions.clone(),
             positions: cage.positions.clone(),
-            deviations: (cage.origins.iter().zip(&cage.positions).enumerate())
+            ray_terms: (cage.origins.iter().zip(&cage.positions).enumerate())
                 .map(|(v, (o, &p))| {
                     energy.ray_term(v, ray_deviation(o.ray_origin, o.ray_direction, p))
                 })
@@ -824,11 +824,11 @@ impl<'a> State<'a> {
     }
 
     fn ray_term(&self) -> f64 {
-        self.deviations.iter().sum()
+        self.ray_terms.iter().sum()
     }
 
     /// `v`'s ray term ([`Energy::ray_term`]) at `position`.
-    fn deviation(&self, v: usize, position: DVec3) -> f64 {
+    fn ray_term_at(&self, v: usize, position: DVec3) -> f64 {
         let origin = &self.initial[v];
         self.energy.ray_term(
             v,
@@ -1099,8 +1099,8 @@ impl<'a> State<'a> {
             problems.sphere_folds =
                 problems.sphere_folds + usize::from(new.is_fold()) - usize::from(old.is_fold());
         }
-        rays += self.deviation(v as usize, c.position)
-            - self.deviation(v as usize, self.positions[v as usize]);
+        rays += self.ray_term_at(v as usize, c.position)
+            - self.ray_term_at(v as usize, self.positions[v as usize]);
         Score::of(&problems, inverted, sphere + degeneracy + rays)
     }
 
@@ -1148,7 +1148,7 @@ impl<'a> State<'a> {
     fn apply(&mut self, v: u32, c: Candidate, moved: MovedImages) {
         let i = v as usize;
         self.positions[i] = c.position;
-        self.deviations[i] = self.deviation(i, c.position);
+        self.ray_terms[i] = self.ray_term_at(i, c.position);
         self.sphere_points[i] = c.sphere_point;
         self.origins[i].ray_direction = c.direction;
         self.origins[i].face = c.face;
