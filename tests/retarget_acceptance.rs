@@ -188,8 +188,10 @@ fn whole_body_retargets_fit_the_whole_skin_fingers_included() {
             whole.mapped_to_target.count > f.mapped_to_target.count,
             "{name}: the region is the paper's, not the whole body"
         );
-        // The paper's region fits as well as with the cage capped at wrists, ankles and head
-        // (measured: means within +2.5%, maxima the same or lower).
+        // The paper's region fits as well as with the cage capped at wrists, ankles and head,
+        // within how much the repair's seed moves these figures. Measured: means -1.7% to +3.4%
+        // (fat's capped cage has its best of six seeds here; over six seeds the whole-body means
+        // are -0.3% to +0.9% off the capped ones), maxima the same or lower.
         assert!(
             region_mean <= 1.05 * capped_mean && region_max <= 1.05 * capped_max,
             "{name}: the paper's region fits worse with the whole-body cage"
