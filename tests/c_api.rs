@@ -147,7 +147,8 @@ fn c_program_builds_the_same_cage_as_the_cli() {
     assert_same_cage(&c_cage, &cli_cage);
 }
 
-/// A copy of the header in `dir` whose version macros claim `major.minor`.
+/// A copy of the header in `dir` whose version macros claim `major.minor` (the patch stays the
+/// header's).
 fn header_claiming(dir: &Path, major: u32, minor: u32) -> PathBuf {
     let header = std::fs::read_to_string(manifest_dir().join("include/cagecast.h")).unwrap();
     let claimed = header
@@ -194,7 +195,8 @@ fn a_host_built_against_another_version_refuses_to_load() {
         let stderr = String::from_utf8_lossy(&result.stderr);
         assert_eq!(result.status.code(), Some(3), "{name}: {stderr}");
         let expected = format!(
-            "the host was compiled against cagecast {claimed_major}.{claimed_minor}.0 but the loaded library is {}",
+            "the host was compiled against cagecast {claimed_major}.{claimed_minor}.{} but the loaded library is {}",
+            env!("CARGO_PKG_VERSION_PATCH"),
             env!("CARGO_PKG_VERSION")
         );
         assert!(stderr.contains(&expected), "{name}: {stderr}");
