@@ -938,11 +938,17 @@ impl<'a> State<'a> {
             self.positions[i].distance(origin.ray_origin),
             self.initial_positions[i].distance(origin.ray_origin),
         );
-        let hit = self.skin.bvh().exit_nearest_to_depth(
-            origin.ray_origin,
-            direction,
-            depth_now + (depth_then - depth_now) * share,
-        )?;
+        self.exit_along(v, direction, depth_now + (depth_then - depth_now) * share)
+    }
+
+    /// Where the ray from `v`'s ray origin along `direction` leaves the skin, at the exit
+    /// nearest to `depth` from the origin.
+    fn exit_along(&self, v: u32, direction: DVec3, depth: f64) -> Option<Candidate> {
+        let origin = self.initial[v as usize].ray_origin;
+        let hit = self
+            .skin
+            .bvh()
+            .exit_nearest_to_depth(origin, direction, depth)?;
         Some(Candidate {
             position: hit.point,
             sphere_point: self.sphere_point(hit.face, hit.barycentric),
@@ -983,17 +989,7 @@ impl<'a> State<'a> {
         let [axis, u, w] = self.deflection_frame(v)?;
         let direction = axis * tilt.cos() + (u * azimuth.cos() + w * azimuth.sin()) * tilt.sin();
         let depth = self.positions[v as usize].distance(origin.ray_origin);
-        let hit = self
-            .skin
-            .bvh()
-            .exit_nearest_to_depth(origin.ray_origin, direction, depth)?;
-        Some(Candidate {
-            position: hit.point,
-            sphere_point: self.sphere_point(hit.face, hit.barycentric),
-            direction,
-            face: hit.face,
-            barycentric: hit.barycentric,
-        })
+        self.exit_along(v, direction, depth)
     }
 
     fn score_parts(&self) -> Parts {
