@@ -428,6 +428,51 @@ fn a_repair_that_leaves_pairs_fails_and_names_them_unless_residuals_are_allowed(
         "{stderr}"
     );
     assert!(cage.exists(), "--allow-residual writes the cage");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("repair: ") && !stdout.contains("usable"),
+        "an incomplete repair is not called usable: {stdout}"
+    );
+}
+
+/// The closing line states the repair's outcome, as the report counts it; a repair that left
+/// sphere folds (the whole-body template at (8,4,2) keeps a few) is called usable, not clean.
+#[test]
+fn a_repair_prints_its_outcome_and_says_when_folds_are_left() {
+    let dir = scratch("repair-outcome");
+    let (cage, report) = (dir.join("cage.obj"), dir.join("report.json"));
+    for extra in [
+        &["--end-joints", ENDS, "--repair"][..],
+        &["--whole-body", "--repair"],
+    ] {
+        let out = cage_command_with(
+            &data("template.obj"),
+            &data("template.skeleton.json"),
+            extra,
+            &cage,
+            &report,
+        );
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{extra:?}: {stdout}");
+        let repair = &report_of(&dir)["repair"];
+        let count = |when: &str, what: &str| repair[when][what].as_u64().unwrap();
+        let line = format!(
+            "repair: {} -> 0 intersecting face pairs, {} -> {} sphere folds in ",
+            count("before", "intersecting_pairs"),
+            count("before", "sphere_folds"),
+            count("after", "sphere_folds")
+        );
+        assert!(stdout.contains(&line), "{extra:?}: {line:?} in {stdout}");
+        let folds = count("after", "sphere_folds");
+        let unclean = format!(": usable (no faces meet), not clean ({folds} faces' patches");
+        assert_eq!(stdout.contains(&unclean), folds > 1, "{extra:?}: {stdout}");
+        assert_eq!(
+            stdout.contains("not clean"),
+            folds > 0,
+            "{extra:?}: {stdout}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]

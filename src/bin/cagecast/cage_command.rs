@@ -207,7 +207,7 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
         args.output.display()
     );
     if let Some((report, sphere)) = &repair {
-        print_repair_without_sphere_map("", report, sphere.as_ref());
+        print_repair_outcome("", report, sphere.as_ref());
     }
     Ok(())
 }
@@ -266,19 +266,39 @@ pub fn skin_to_cage(skin: &Mesh, cage: &Cage) -> Result<serde_json::Value, Strin
     )
 }
 
-/// Says, when `sphere` is `None`, that the repair worked in 3D only and why; `which` follows
-/// "repair" (" (target)").
-pub fn print_repair_without_sphere_map(
-    which: &str,
-    r: &RepairReport,
-    sphere: Option<&SphereStats>,
-) {
-    if sphere.is_none() {
-        println!(
-            "repair{which}: in 3D only, {WHY_NO_SPHERE_MAP}: {} -> {} intersecting face pairs",
-            r.before.intersecting_pairs, r.after.intersecting_pairs
-        );
-    }
+/// The repair's outcome in one line, `repair{which}: ...` (`which` is "" or " (target)"): the
+/// intersecting face pairs and the folds before and after, and its time. Without a sphere map
+/// (`sphere` is `None`) it says the repair worked in 3D only and why, and the folds are the
+/// faces turned against the skin. A complete repair that left folds says so: no faces meet, so
+/// the cage is usable, but it is not clean.
+pub fn print_repair_outcome(which: &str, r: &RepairReport, sphere: Option<&SphereStats>) {
+    let (how, folds, why) = match sphere {
+        Some(_) => (
+            String::new(),
+            "sphere folds",
+            "patches overlap others on the skin's sphere map",
+        ),
+        None => (
+            format!(" in 3D only, {WHY_NO_SPHERE_MAP}:"),
+            "faces turned against the skin",
+            "turn against the skin under them",
+        ),
+    };
+    let left = match r.after.sphere_folds {
+        1 if r.is_complete() => format!(": usable (no faces meet), not clean (1 face's {why})"),
+        n if n > 1 && r.is_complete() => {
+            format!(": usable (no faces meet), not clean ({n} faces' {why})")
+        }
+        _ => String::new(),
+    };
+    println!(
+        "repair{which}:{how} {} -> {} intersecting face pairs, {} -> {} {folds} in {:.2} s{left}",
+        r.before.intersecting_pairs,
+        r.after.intersecting_pairs,
+        r.before.sphere_folds,
+        r.after.sphere_folds,
+        r.seconds
+    );
 }
 
 /// A repair's report as JSON. `sphere` is `None` for a skin of genus > 0, whose cage was
