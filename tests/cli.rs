@@ -254,6 +254,20 @@ fn retarget_writes_cages_mapped_skin_and_muscles_and_reports_the_skin_fit() {
         pack.objects.iter().map(|o| &o.name).collect::<Vec<_>>()
     );
     let report = report_of(&fitted);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    for side in ["template", "target"] {
+        let r = &report["repair"][side];
+        let line = format!(
+            "repair ({side}): {} -> 0 intersecting face pairs, {} -> {} sphere folds in ",
+            r["before"]["intersecting_pairs"],
+            r["before"]["sphere_folds"],
+            r["after"]["sphere_folds"]
+        );
+        assert!(
+            stdout.contains(&line) && stdout.contains("s (both cages together)"),
+            "{line:?} in {stdout}"
+        );
+    }
     let (inside, mapped) = (
         report["fit"]["embedded_inside_target"].as_f64().unwrap(),
         report["fit"]["embedded_inside_target_mapped"]

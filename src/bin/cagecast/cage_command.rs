@@ -207,7 +207,7 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
         args.output.display()
     );
     if let Some((report, sphere)) = &repair {
-        print_repair_outcome("", report, sphere.as_ref());
+        print_repair_outcome("", report, sphere.as_ref(), false);
     }
     Ok(())
 }
@@ -267,11 +267,17 @@ pub fn skin_to_cage(skin: &Mesh, cage: &Cage) -> Result<serde_json::Value, Strin
 }
 
 /// The repair's outcome in one line, `repair{which}: ...` (`which` is "" or " (target)"): the
-/// intersecting face pairs and the folds before and after, and its time. Without a sphere map
+/// intersecting face pairs and the folds before and after, and its time (`together`: the time
+/// of the cages repaired together). Without a sphere map
 /// (`sphere` is `None`) it says the repair worked in 3D only and why, and the folds are the
 /// faces turned against the skin. A complete repair that left folds says so: no faces meet, so
 /// the cage is usable, but it is not clean.
-pub fn print_repair_outcome(which: &str, r: &RepairReport, sphere: Option<&SphereStats>) {
+pub fn print_repair_outcome(
+    which: &str,
+    r: &RepairReport,
+    sphere: Option<&SphereStats>,
+    together: bool,
+) {
     let (how, folds, why) = match sphere {
         Some(_) => (
             String::new(),
@@ -292,12 +298,17 @@ pub fn print_repair_outcome(which: &str, r: &RepairReport, sphere: Option<&Spher
         _ => String::new(),
     };
     println!(
-        "repair{which}:{how} {} -> {} intersecting face pairs, {} -> {} {folds} in {:.2} s{left}",
+        "repair{which}:{how} {} -> {} intersecting face pairs, {} -> {} {folds} in {:.2} s{}{left}",
         r.before.intersecting_pairs,
         r.after.intersecting_pairs,
         r.before.sphere_folds,
         r.after.sphere_folds,
-        r.seconds
+        r.seconds,
+        if together {
+            " (both cages together)"
+        } else {
+            ""
+        }
     );
 }
 

@@ -807,7 +807,7 @@ fn print_summary(r: &Retargeted) {
         (" (target)", &r.target_repair),
     ] {
         if let Some((report, sphere)) = repair {
-            crate::cage_command::print_repair_outcome(which, report, sphere.as_ref());
+            crate::cage_command::print_repair_outcome(which, report, sphere.as_ref(), true);
         }
     }
     let f = &r.fit;
