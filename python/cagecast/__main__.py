@@ -78,6 +78,28 @@ def _cage_obj(cage: Cage, header: str) -> str:
                       header=f"cagecast {header}")
 
 
+def _repair_line(which: str, report, together: bool = False) -> str:
+    """The repair's outcome as the ``cagecast`` command prints it: ``repair{which}: ...``, the
+    intersecting face pairs and folds before and after, the time, and whether folds are left.
+    A skin without a sphere map (genus > 0) reports a smallest relative area of 0."""
+    sphere = report.sphere_smallest_relative_area > 0
+    how = "" if sphere else (" in 3D only, as the skin has handles (genus > 0) and so no "
+                             "sphere map:")
+    folds = "sphere folds" if sphere else "faces turned against the skin"
+    why = ("patches overlap others on the skin's sphere map" if sphere
+           else "turn against the skin under them")
+    left = report.sphere_folds_after
+    complete = report.intersecting_pairs_after == 0 and report.degenerate_faces_after == 0
+    tail = ""
+    if left and complete:
+        faces = "1 face's" if left == 1 else f"{left} faces'"
+        tail = f": usable (no faces meet), not clean ({faces} {why})"
+    return (f"repair{which}:{how} {report.intersecting_pairs_before} -> "
+            f"{report.intersecting_pairs_after} intersecting face pairs, "
+            f"{report.sphere_folds_before} -> {left} {folds} in {report.seconds:.2f} s"
+            f"{' (both cages together)' if together else ''}{tail}")
+
+
 def run_cage(args) -> int:
     started = time.perf_counter()
     options = _density(args.density)
@@ -85,8 +107,9 @@ def run_cage(args) -> int:
     cage = Cage.build(skin, rig, _end_joints(args.end_joints, rig), options)
     report = {"cage": {"vertices": cage.vertex_count, "triangles": cage.triangle_count},
               "overshoot": cage.stats.as_dict()}
-    if args.repair:
-        report["repair"] = cage.repair(skin).as_dict()
+    repair = cage.repair(skin) if args.repair else None
+    if repair is not None:
+        report["repair"] = repair.as_dict()
     files = [(args.output, _cage_obj(cage, "cage"))]
     report["times_ms"] = {"total": 1e3 * (time.perf_counter() - started)}
     if args.report:
@@ -96,6 +119,8 @@ def run_cage(args) -> int:
     print(f"cage: {cage.vertex_count} vertices, {cage.triangle_count} triangles "
           f"({stats.rays_replaced} rays replaced by the over-shooting fix, "
           f"{stats.rays_through_cavities} moved out of a cavity) -> {args.output}")
+    if repair is not None:
+        print(_repair_line("", repair))
     return 0
 
 
@@ -116,11 +141,10 @@ def run_retarget(args) -> int:
                              options)
     report: dict = {"cage": {"vertices": template_cage.vertex_count,
                              "triangles": template_cage.triangle_count}}
+    repairs = None
     if not args.no_repair:
-        template_report, target_report = Cage.repair_pair(template_cage, template_skin,
-                                                          target_cage, target_skin)
-        report["repair"] = {"template": template_report.as_dict(),
-                            "target": target_report.as_dict()}
+        repairs = Cage.repair_pair(template_cage, template_skin, target_cage, target_skin)
+        report["repair"] = {"template": repairs[0].as_dict(), "target": repairs[1].as_dict()}
     points = np.concatenate([template_polygons.positions] + [m.positions for m in embedded])
     mapped = map_points(template_cage, target_cage, points)
     skin_count = len(template_polygons.positions)
@@ -146,6 +170,8 @@ def run_retarget(args) -> int:
     if args.report:
         files.append((args.report, json.dumps(report, indent=2)))
     _write_all(files)
+    for which, repair in zip((" (template)", " (target)"), repairs or ()):
+        print(_repair_line(which, repair, together=True))
     print(f"written to {args.output}")
     return 0
 

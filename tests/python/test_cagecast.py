@@ -3,6 +3,7 @@ environment where `pip install ./python` installed it). CAGECAST_CLI is the cage
 command, CAGECAST_DATA the data/makehuman folder."""
 
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -72,6 +73,24 @@ class AgainstTheCommandLine(unittest.TestCase):
         expected = read_obj(self.folder / "cage.obj")
         np.testing.assert_array_equal(cage.triangles.reshape(-1), expected.face_indices)
         self.assertLessEqual(np.abs(cage.positions - expected.positions).max(), 1e-12)
+
+    def test_module_prints_the_clis_repair_outcome(self):
+        def repair_lines(*command):
+            out = subprocess.run([str(c) for c in command], check=True, capture_output=True,
+                                 text=True).stdout
+            return [re.sub(r" in [0-9.]+ s", " in T s", line) for line in out.splitlines()
+                    if line.startswith("repair")]
+        cage = ["cage", "--skin", DATA / "template.obj", "--skeleton",
+                DATA / "template.skeleton.json", "--end-joints", ",".join(END_JOINTS),
+                "--density", "8,4,2", "--repair"]
+        retarget = ["retarget", *character_args("template", "template"),
+                    *character_args("target", "fat"), "--end-joints", ",".join(END_JOINTS),
+                    "--density", "8,4,2", "--repair"]
+        for which, arguments, out in [("cage", cage, ["-o", self.folder / "outcome.obj"]),
+                                      ("retarget", retarget, ["-o", self.folder / "outcome"])]:
+            cli = repair_lines(CLI, *arguments, *out)
+            self.assertEqual(len(cli), 1 if which == "cage" else 2, cli)
+            self.assertEqual(cli, repair_lines(sys.executable, "-m", "cagecast", *arguments, *out))
 
     def test_module_retarget_equals_the_cli_byte_for_byte(self):
         arguments = [*character_args("template", "template"), *character_args("target", "fat"),
