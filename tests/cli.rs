@@ -485,6 +485,7 @@ fn a_repair_prints_its_outcome_and_says_when_folds_are_left() {
             folds > 0,
             "{extra:?}: {stdout}"
         );
+        assert_eq!(repair["clean"], folds == 0, "{extra:?}: {repair}");
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -182,6 +182,13 @@ impl RepairReport {
     pub fn is_complete(&self) -> bool {
         self.after.intersecting_pairs == 0 && self.after.degenerate_faces == 0
     }
+
+    /// Whether the repair ended clean: complete ([`RepairReport::is_complete`]) and without
+    /// folds (the rule for a clean repair: 0 pairs, contact included, and 0 sphere
+    /// folds). A complete repair that left folds is usable: no faces meet.
+    pub fn is_clean(&self) -> bool {
+        self.is_complete() && self.after.sphere_folds == 0
+    }
 }
 
 /// A pair of cage faces that still meet after a repair, with the rig joints their vertices

@@ -284,3 +284,26 @@ fn repair_weights_that_are_nan_infinite_or_huge_are_refused() {
     };
     fine.validate().unwrap();
 }
+
+/// Complete is about 3D problems only; clean also needs no fold left.
+#[test]
+fn a_complete_repair_with_folds_left_is_not_clean() {
+    let left = |pairs, folds, degenerate| RepairReport {
+        after: Problems {
+            sphere_folds: folds,
+            intersecting_pairs: pairs,
+            degenerate_faces: degenerate,
+        },
+        ..RepairReport::default()
+    };
+    let cases = [
+        (0, 0, 0, true, true),
+        (0, 3, 0, true, false),
+        (1, 0, 0, false, false),
+    ];
+    for (pairs, folds, degenerate, complete, clean) in cases {
+        let r = left(pairs, folds, degenerate);
+        assert_eq!((r.is_complete(), r.is_clean()), (complete, clean), "{r:?}");
+    }
+    assert!(!left(0, 0, 1).is_clean(), "a degenerate face is not clean");
+}

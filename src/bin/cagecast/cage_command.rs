@@ -291,11 +291,9 @@ pub fn print_repair_outcome(
         ),
     };
     let left = match r.after.sphere_folds {
-        1 if r.is_complete() => format!(": usable (no faces meet), not clean (1 face's {why})"),
-        n if n > 1 && r.is_complete() => {
-            format!(": usable (no faces meet), not clean ({n} faces' {why})")
-        }
-        _ => String::new(),
+        _ if r.is_clean() || !r.is_complete() => String::new(),
+        1 => format!(": usable (no faces meet), not clean (1 face's {why})"),
+        n => format!(": usable (no faces meet), not clean ({n} faces' {why})"),
     };
     println!(
         "repair{which}:{how} {} -> {} intersecting face pairs, {} -> {} {folds} in {:.2} s{}{left}",
@@ -319,7 +317,7 @@ pub fn repair_json(r: &RepairReport, sphere: Option<&SphereStats>) -> serde_json
     json!({ "before": problems(&r.before), "after": problems(&r.after),
             "sphere_area_excess_before": r.sphere_area_excess_before, "sphere_area_excess_after": r.sphere_area_excess_after,
             "labelled_vertices": r.labelled_vertices, "moved_vertices": r.moved_vertices, "moves": r.moves,
-            "iterations": r.iterations, "complete": r.is_complete(), "energy_before": r.energy_before, "energy_after": r.energy_after,
+            "iterations": r.iterations, "complete": r.is_complete(), "clean": r.is_clean(), "energy_before": r.energy_before, "energy_after": r.energy_after,
             "seconds": r.seconds, "sphere_map": sphere.is_some(), "sphere_seconds": sphere.map(|s| s.seconds),
             "sphere_smallest_relative_area": sphere.map(|s| s.smallest_relative_area),
             "sphere_inverted_triangles": sphere.map(|s| s.inverted_triangles) })
