@@ -123,6 +123,11 @@ impl Energy {
         self.area_weights[face] * ((area - reference) / reference).powi(2)
     }
 
+    /// How face `face`'s `k_A E_A` changes when its 3D area goes from `old` to `new`.
+    pub fn degeneracy_change(&self, face: usize, old: f64, new: f64) -> f64 {
+        self.degeneracy_term(face, new) - self.degeneracy_term(face, old)
+    }
+
     /// `k_R E_R` of one vertex whose ray deviates by `deviation` ([`ray_deviation`]).
     pub fn ray_term(&self, vertex: usize, deviation: f64) -> f64 {
         self.ray_weights[vertex] * deviation

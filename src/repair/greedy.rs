@@ -1090,8 +1090,9 @@ impl<'a> State<'a> {
             sphere +=
                 self.energy.sphere_term(f as usize, new) - self.energy.sphere_term(f as usize, old);
             inverted += new.inverted_area() - old.inverted_area();
-            degeneracy += self.energy.degeneracy_term(f as usize, new.area)
-                - self.energy.degeneracy_term(f as usize, old.area);
+            degeneracy += self
+                .energy
+                .degeneracy_change(f as usize, old.area, new.area);
             problems.sphere_folds =
                 problems.sphere_folds + usize::from(new.is_fold()) - usize::from(old.is_fold());
         }
@@ -1157,8 +1158,9 @@ impl<'a> State<'a> {
             let new = self.terms_of(f as usize, None, |e| {
                 self.edge_images[e as usize].as_slice()
             });
-            self.degeneracy += self.energy.degeneracy_term(f as usize, new.area)
-                - self.energy.degeneracy_term(f as usize, old.area);
+            self.degeneracy += self
+                .energy
+                .degeneracy_change(f as usize, old.area, new.area);
             self.faces[f as usize] = new;
         }
         self.update_intersections(v);

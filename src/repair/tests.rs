@@ -300,10 +300,10 @@ fn a_complete_repair_with_folds_left_is_not_clean() {
         (0, 0, 0, true, true),
         (0, 3, 0, true, false),
         (1, 0, 0, false, false),
+        (0, 0, 1, false, false),
     ];
     for (pairs, folds, degenerate, complete, clean) in cases {
         let r = left(pairs, folds, degenerate);
         assert_eq!((r.is_complete(), r.is_clean()), (complete, clean), "{r:?}");
     }
-    assert!(!left(0, 0, 1).is_clean(), "a degenerate face is not clean");
 }

@@ -290,23 +290,21 @@ pub fn print_repair_outcome(
             "turn against the skin under them",
         ),
     };
-    let left = match r.after.sphere_folds {
-        _ if r.is_clean() || !r.is_complete() => String::new(),
-        1 => format!(": usable (no faces meet), not clean (1 face's {why})"),
-        n => format!(": usable (no faces meet), not clean ({n} faces' {why})"),
+    let n = r.after.sphere_folds;
+    let left = if r.is_clean() || !r.is_complete() {
+        String::new()
+    } else {
+        let faces = if n == 1 { "face's" } else { "faces'" };
+        format!(": usable (no faces meet), not clean ({n} {faces} {why})")
+    };
+    let shared = if together {
+        " (both cages together)"
+    } else {
+        ""
     };
     println!(
-        "repair{which}:{how} {} -> {} intersecting face pairs, {} -> {} {folds} in {:.2} s{}{left}",
-        r.before.intersecting_pairs,
-        r.after.intersecting_pairs,
-        r.before.sphere_folds,
-        r.after.sphere_folds,
-        r.seconds,
-        if together {
-            " (both cages together)"
-        } else {
-            ""
-        }
+        "repair{which}:{how} {} -> {} intersecting face pairs, {} -> {n} {folds} in {:.2} s{shared}{left}",
+        r.before.intersecting_pairs, r.after.intersecting_pairs, r.before.sphere_folds, r.seconds
     );
 }
 
