@@ -267,6 +267,11 @@ fn retarget_writes_cages_mapped_skin_and_muscles_and_reports_the_skin_fit() {
             stdout.contains(&line) && stdout.contains("s (both cages together)"),
             "{line:?} in {stdout}"
         );
+        assert_eq!(
+            Some(r["folded_faces"].as_array().unwrap().len() as u64),
+            r["after"]["sphere_folds"].as_u64(),
+            "{side}: {r}"
+        );
     }
     let (inside, mapped) = (
         report["fit"]["embedded_inside_target"].as_f64().unwrap(),
@@ -486,6 +491,25 @@ fn a_repair_prints_its_outcome_and_says_when_folds_are_left() {
             "{extra:?}: {stdout}"
         );
         assert_eq!(repair["clean"], folds == 0, "{extra:?}: {repair}");
+        let listed = repair["folded_faces"].as_array().unwrap();
+        assert_eq!(listed.len() as u64, folds, "{extra:?}: {repair}");
+        let triangles = report_of(&dir)["cage"]["triangles"].as_u64().unwrap();
+        let rig = std::fs::read_to_string(data("template.skeleton.json")).unwrap();
+        for fold in listed {
+            let face = fold["face"].as_u64().unwrap();
+            assert!(
+                (1..=triangles).contains(&face),
+                "{extra:?}: 1-based: {fold}"
+            );
+            let joints = fold["joints"].as_array().unwrap();
+            assert!(
+                !joints.is_empty()
+                    && joints
+                        .iter()
+                        .all(|j| rig.contains(&format!("\"{}\"", j.as_str().unwrap()))),
+                "{extra:?}: the rig's joints: {fold}"
+            );
+        }
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -161,6 +161,13 @@ fn whole_body_cages_are_repaired_to_no_intersection_on_every_character() {
             );
             assert_eq!(report.after.degenerate_faces, 0, "{name} {density:?}");
             assert_eq!(fixed.triangles, cage.triangles, "{name} {density:?}");
+            let recounted = folded_faces(&skin, &sphere, &fixed, options.patch_subdivision);
+            assert_eq!(
+                report.folded_faces,
+                recounted.iter().map(|&f| f as u32).collect::<Vec<_>>(),
+                "{name} {density:?}: the report names the folds an independent recount finds"
+            );
+            assert_eq!(report.folded_faces.len(), report.after.sphere_folds);
             let tolerance = 1e-9 * skin.diagonal();
             assert!(
                 fixed

@@ -141,7 +141,7 @@ fn repaired_retargets_fit_every_character() {
             "{name}: the skin fit must not push muscles out"
         );
         assert!(largest_move <= 1.0, "{name}: the skin fit is a correction, not a reshaping ({largest_move}% of the diagonal)");
-        let (target_repair, _) = r.target_repair.unwrap();
+        let (target_repair, _) = r.target_repair.as_ref().unwrap();
         assert_eq!(
             (
                 target_repair.after.sphere_folds,

@@ -385,6 +385,7 @@ pub fn repair_together(
         .zip(cages)
         .map(|((state, report), original)| {
             report.after = state.problems();
+            report.folded_faces = state.folded_faces();
             report.sphere_area_excess_after = state.area_excess();
             report.energy_after = state.total_energy();
             (
@@ -399,7 +400,7 @@ pub fn repair_together(
                 origins: state.origins,
                 stats: original.cage.stats,
             };
-            (cage, *report)
+            (cage, std::mem::take(report))
         })
         .collect())
 }
@@ -788,6 +789,13 @@ impl<'a> State<'a> {
             sphere_point,
             skin_face,
         }
+    }
+
+    /// The faces that are folds ([`FaceTerms::is_fold`]), ascending.
+    fn folded_faces(&self) -> Vec<u32> {
+        (0..self.faces.len() as u32)
+            .filter(|&f| self.is_fold(f as usize))
+            .collect()
     }
 
     fn problems(&self) -> Problems {

@@ -154,10 +154,13 @@ pub struct Problems {
 }
 
 /// What the repair did.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct RepairReport {
     pub before: Problems,
     pub after: Problems,
+    /// The faces (0-based, ascending) that are folds after the repair: the `after.sphere_folds`
+    /// faces whose sphere patch is inverted, or without a sphere map that turn against the skin.
+    pub folded_faces: Vec<u32>,
     /// Sum of the absolute sphere patch areas minus 4 pi, before and after (0 without folds,
     /// and without a sphere map).
     pub sphere_area_excess_before: f64,
@@ -203,22 +206,24 @@ pub struct ResidualPair {
 /// The pairs of faces of `cage` that meet ([`intersect::intersecting_pairs`]), each with its
 /// faces' source joints.
 pub fn residual_pairs(cage: &crate::cage::Cage) -> Vec<ResidualPair> {
-    let joints_of = |f: u32| {
-        let mut joints: Vec<usize> = cage.triangles[f as usize]
-            .iter()
-            .map(|&v| cage.origins[v as usize].joint)
-            .collect();
-        joints.sort_unstable();
-        joints.dedup();
-        joints
-    };
     intersect::intersecting_pairs(&cage.positions, &cage.triangles)
         .into_iter()
         .map(|faces| ResidualPair {
             faces,
-            joints: faces.map(joints_of),
+            joints: faces.map(|f| face_joints(cage, f)),
         })
         .collect()
+}
+
+/// The rig joints the corners of face `face` of `cage` belong to, ascending, each once.
+pub fn face_joints(cage: &crate::cage::Cage, face: u32) -> Vec<usize> {
+    let mut joints: Vec<usize> = cage.triangles[face as usize]
+        .iter()
+        .map(|&v| cage.origins[v as usize].joint)
+        .collect();
+    joints.sort_unstable();
+    joints.dedup();
+    joints
 }
 
 /// Pairs named at most in an incomplete repair's message; the rest are counted.

@@ -12,7 +12,8 @@ use cagecast::io::obj::{self, PolygonMesh};
 use cagecast::mesh::Mesh;
 use cagecast::progress::Progress;
 use cagecast::raycast::TriangleBvh;
-use cagecast::repair::{repair_on_skin, RepairReport, SphereStats};
+use cagecast::repair::{face_joints, repair_on_skin, RepairReport, SphereStats};
+use cagecast::skeleton::Skeleton;
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -186,7 +187,7 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
         "overshoot": { "rays_cast": cage.stats.rays_cast, "rays_replaced": cage.stats.rays_replaced,
                        "unresolved": cage.stats.unresolved, "rays_through_cavities": cage.stats.rays_through_cavities },
         "skin_to_cage": distances,
-        "repair": repair.as_ref().map(|(r, sphere)| repair_json(r, sphere.as_ref())),
+        "repair": repair.as_ref().map(|(r, sphere)| repair_json(r, sphere.as_ref(), &cage, rig)),
         "envelope": surface.envelope_json(),
         "times_ms": { "read": read_ms, "prepare": prepare_ms, "cage": build_ms, "repair": repair_ms, "measure": measure_ms, "total": elapsed_ms(started) },
     });
@@ -310,12 +311,27 @@ pub fn print_repair_outcome(
 
 /// A repair's report as JSON. `sphere` is `None` for a skin of genus > 0, whose cage was
 /// repaired in 3D only: `sphere_map` is then false and the sphere map's figures are null.
-pub fn repair_json(r: &RepairReport, sphere: Option<&SphereStats>) -> serde_json::Value {
+/// `folded_faces` names the folds left on the repaired `cage` (1-based faces of its OBJ, the
+/// `rig`'s joints of their corners), so a cage that is usable but not clean says where.
+pub fn repair_json(
+    r: &RepairReport,
+    sphere: Option<&SphereStats>,
+    cage: &Cage,
+    rig: &Skeleton,
+) -> serde_json::Value {
+    let folded_faces: Vec<serde_json::Value> = (r.folded_faces.iter())
+        .map(|&f| {
+            let joints: Vec<&str> = (face_joints(cage, f).into_iter())
+                .map(|j| rig.name(j))
+                .collect();
+            json!({ "face": f + 1, "joints": joints })
+        })
+        .collect();
     let problems = |p: &cagecast::repair::Problems| json!({ "sphere_folds": p.sphere_folds, "intersecting_pairs": p.intersecting_pairs, "degenerate_faces": p.degenerate_faces });
     json!({ "before": problems(&r.before), "after": problems(&r.after),
             "sphere_area_excess_before": r.sphere_area_excess_before, "sphere_area_excess_after": r.sphere_area_excess_after,
             "labelled_vertices": r.labelled_vertices, "moved_vertices": r.moved_vertices, "moves": r.moves,
-            "iterations": r.iterations, "complete": r.is_complete(), "clean": r.is_clean(), "energy_before": r.energy_before, "energy_after": r.energy_after,
+            "iterations": r.iterations, "complete": r.is_complete(), "clean": r.is_clean(), "folded_faces": folded_faces, "energy_before": r.energy_before, "energy_after": r.energy_after,
             "seconds": r.seconds, "sphere_map": sphere.is_some(), "sphere_seconds": sphere.map(|s| s.seconds),
             "sphere_smallest_relative_area": sphere.map(|s| s.smallest_relative_area),
             "sphere_inverted_triangles": sphere.map(|s| s.inverted_triangles) })

@@ -1,7 +1,7 @@
 //! `cagecast retarget`: cages for a template and a target, the template skin and embedded
 //! geometry mapped into the target, and the fit measured.
 
-use crate::cage_command::elapsed_ms;
+use crate::cage_command::{elapsed_ms, repair_json};
 use crate::envelope_input::{
     cage_surface, edge_length_change, envelope_after_failed_cage, with_parts, CageSurface,
     EnvelopeMode, SurfaceInputs,
@@ -18,7 +18,7 @@ use cagecast::mesh::Mesh;
 use cagecast::mvc::MvcError;
 use cagecast::progress::Progress;
 use cagecast::retarget::{retarget_mapped, skin_fit, Character, Retargeted};
-use cagecast::skeleton::CageSkeleton;
+use cagecast::skeleton::{CageSkeleton, Skeleton};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -451,6 +451,7 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
     let mut report = report_json(
         args,
         (&template_side.report, &target_side.report),
+        (&template_side.rig, &target_side.rig),
         &result,
         read_ms,
         elapsed_ms(started),
@@ -757,6 +758,7 @@ fn whole_skin_json(r: &Retargeted) -> serde_json::Value {
 fn report_json(
     args: &RetargetArgs,
     (template, target): (&serde_json::Value, &serde_json::Value),
+    rigs: (&Skeleton, &Skeleton),
     r: &Retargeted,
     read_ms: f64,
     total_ms: f64,
@@ -786,8 +788,8 @@ fn report_json(
         "fit_whole_skin": whole_skin_json(r),
         "skin_fit": r.skin_fit.map(|s| json!({ "radius": s.radius, "radius_fraction": s.radius / d, "moved_points": s.moved_points,
                                                 "largest_move": s.largest_move, "largest_move_percent": 100.0 * s.largest_move / d })),
-        "repair": { "template": r.template_repair.map(|(rep, s)| crate::cage_command::repair_json(&rep, s.as_ref())),
-                    "target": r.target_repair.map(|(rep, s)| crate::cage_command::repair_json(&rep, s.as_ref())) },
+        "repair": { "template": r.template_repair.as_ref().map(|(rep, s)| repair_json(rep, s.as_ref(), &r.template_cage, rigs.0)),
+                    "target": r.target_repair.as_ref().map(|(rep, s)| repair_json(rep, s.as_ref(), &r.target_cage, rigs.1)) },
         "times_ms": { "read": read_ms, "template_cage": 1e3 * r.timings.template_cage, "target_cage": 1e3 * r.timings.target_cage,
                       "repair": 1e3 * r.timings.repair, "map": 1e3 * r.timings.map, "skin_fit": 1e3 * r.timings.skin_fit, "measure": 1e3 * r.timings.measure, "total": total_ms },
     })
