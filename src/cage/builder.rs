@@ -21,6 +21,15 @@ const FLAT_RING_STEPS: usize = 8;
 const SHIFT_STEPS: [f64; 10] = [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45];
 /// How much nearer another limb's bone may be before a shifted section counts as off its limb.
 const OWN_LIMB_SLACK: f64 = 0.05;
+/// A finger's first section is on the finger's wall where the skin under each of its rays
+/// faces across the bone: the cosine of the skin normal with the bone at most this (60
+/// degrees off the bone at least), not up the slope of a web.
+const FINGER_WALL_COSINE: f64 = 0.5;
+/// A palm's half-angle ray turns towards the silhouette in steps of this angle, at most
+/// [`SILHOUETTE_STEPS`] of them, then halves the last step [`SILHOUETTE_HALVINGS`] times.
+const SILHOUETTE_STEP_DEGREES: f64 = 5.0;
+const SILHOUETTE_STEPS: usize = 9;
+const SILHOUETTE_HALVINGS: usize = 12;
 
 /// A cross-section's orthonormal frame: vertex `j` lies in direction `cos(a) u + sin(a) w`,
 /// `a = 2 pi j / d_c`, counter-clockwise around `axis`.
@@ -70,6 +79,7 @@ impl RingView {
 }
 
 /// One ray to cast for a vertex.
+#[derive(Clone, Copy)]
 struct Ray<'m> {
     origin: DVec3,
     direction: DVec3,
@@ -453,7 +463,7 @@ impl<'a> Builder<'a> {
         let from_a_palm = self.skeleton.is_palm(self.hubs[chain.hub].primary());
         if from_a_palm || turns_away(start_centre, p(0), p(b[1])) {
             let start = (sections[0].centre, sections[first_span].centre);
-            let t = self.free_shift(&sections[0], start.1 - start.0, &own);
+            let t = self.free_shift(&sections[0], start.1 - start.0, &own, from_a_palm);
             respace(
                 &mut sections[..=first_span],
                 start.0.lerp(start.1, t),
@@ -463,7 +473,7 @@ impl<'a> Builder<'a> {
         let m = b.len() - 1;
         if end_centre.is_some_and(|c| turns_away(c, p(b[m]), p(b[m - 1]))) {
             let end = (sections[last].centre, sections[last - last_span].centre);
-            let t = self.free_shift(&sections[last], end.1 - end.0, &own);
+            let t = self.free_shift(&sections[last], end.1 - end.0, &own, false);
             respace_reversed(
                 &mut sections[last - last_span..],
                 end.0.lerp(end.1, t),
@@ -560,16 +570,23 @@ impl<'a> Builder<'a> {
     }
 
     /// The smallest shift (fraction of `along`) at which every ray of `section` lands nearest
-    /// to the chain's own bones; failing that, the shift where most rays do.
-    fn free_shift(&self, section: &Section, along: DVec3, own: &[bool]) -> f64 {
+    /// to the chain's own bones, and with `on_wall` where the skin faces across the section's
+    /// axis ([`FINGER_WALL_COSINE`]); failing that, the shift where most rays do.
+    fn free_shift(&self, section: &Section, along: DVec3, own: &[bool], on_wall: bool) -> f64 {
         let caster = self.caster();
         let mut best = (0usize, 0.0);
+        let across_the_axis = |face: u32| {
+            !on_wall
+                || self.bvh.face_normal(face).dot(section.frame.axis).abs() <= FINGER_WALL_COSINE
+        };
         for &t in &SHIFT_STEPS {
             let origin = section.centre + along * t;
             let landed = (0..self.d_c())
                 .filter(|&j| {
                     let hit = caster.exit(origin, section.frame.direction(j, self.d_c()));
-                    hit.is_some_and(|h| self.bones.belongs(h.point, own, OWN_LIMB_SLACK))
+                    hit.is_some_and(|h| {
+                        self.bones.belongs(h.point, own, OWN_LIMB_SLACK) && across_the_axis(h.face)
+                    })
                 })
                 .count();
             if landed == self.d_c() as usize {
@@ -655,6 +672,14 @@ impl<'a> Builder<'a> {
                 }
             })
             .collect();
+        let palm = self.skeleton.is_palm(source);
+        let half_angle_rays: Vec<Ray> = if palm {
+            (half_angle_rays.iter())
+                .map(|r| self.towards_silhouette(r, frame.normal))
+                .collect()
+        } else {
+            half_angle_rays
+        };
         let half_angles = self.cast_all(&half_angle_rays)?;
         let continues: Vec<bool> = frame
             .order
@@ -678,10 +703,53 @@ impl<'a> Builder<'a> {
             back_counter_clockwise.push(spoke(half_angle, false));
         }
         let back: Vec<Spoke> = back_counter_clockwise.into_iter().rev().collect();
-        let palm = self.skeleton.is_palm(source);
         self.build_hub_side(&frame, &front, frame.normal, &allowed, source, palm)?;
         self.build_hub_side(&frame, &back, -frame.normal, &allowed, source, palm)?;
         Ok(())
+    }
+
+    /// A palm's half-angle ray (in the junction plane) turned towards `normal` or away from it
+    /// until it leaves the skin where the skin faces neither way: on the hand's silhouette seen
+    /// along `normal`, where the palm and back sides of the cage meet. In the plane the ray
+    /// may leave a web on its palm or its back slope, so that the faces of one side reach
+    /// over to the other. The ray as it is if no turn of up to
+    /// `SILHOUETTE_STEPS * SILHOUETTE_STEP_DEGREES` reaches the silhouette.
+    fn towards_silhouette<'r>(&self, ray: &Ray<'r>, normal: DVec3) -> Ray<'r> {
+        let caster = self.caster();
+        let turned = |angle: f64| Ray {
+            direction: ray.direction * angle.cos() + normal * angle.sin(),
+            ..*ray
+        };
+        let facing = |angle: f64| {
+            let r = turned(angle);
+            let cast = caster.cast(r.origin, r.direction, r.across, false, r.allowed)?;
+            Some(self.bvh.face_normal(cast.hit.face).dot(normal) > 0.0)
+        };
+        let Some(start) = facing(0.0) else {
+            return *ray;
+        };
+        let step = SILHOUETTE_STEP_DEGREES.to_radians() * if start { -1.0 } else { 1.0 };
+        let mut same = 0.0;
+        for k in 1..=SILHOUETTE_STEPS {
+            let angle = step * k as f64;
+            match facing(angle) {
+                Some(side) if side == start => same = angle,
+                Some(_) => {
+                    let mut other = angle;
+                    for _ in 0..SILHOUETTE_HALVINGS {
+                        let middle = 0.5 * (same + other);
+                        if facing(middle) == Some(start) {
+                            same = middle;
+                        } else {
+                            other = middle;
+                        }
+                    }
+                    return turned(0.5 * (same + other));
+                }
+                None => break,
+            }
+        }
+        *ray
     }
 
     /// Fills one side of a junction: `d_r - 1` rings, then the centre vertex. Each loop vertex
@@ -778,10 +846,15 @@ impl<'a> Builder<'a> {
 
     /// The ring and centre rays of a side of a palm's junction, cast straight along the side's
     /// normal from points of the junction plane: ring `k` (1 ..= d_r - 1) from the loop placed
-    /// in the plane ([`Builder::flat_loop_point`]) and shrunk towards the centre by
-    /// `1/2 + (k - 1) / (2 (d_r - 1))`, all at least halfway in: the loop runs over the
-    /// fingers' first sections, beyond the webs, and the plane nearer to it lies between the
-    /// fingers, outside the skin. A hand is flat, so its back is a height field over that plane
+    /// in the plane ([`Builder::flat_loop_point`]), smoothed ([`smoothed_loop`]), and shrunk
+    /// towards the centre by `1/2 + (k - 1) / (2 (d_r - 1))`, all at least halfway in: the
+    /// loop runs over the fingers' first sections, beyond the webs, and the plane nearer to it
+    /// lies between the fingers, outside the skin. The loop zig-zags at every web (a finger's
+    /// splitting vertex beyond the web, the half-angle vertex at it, nearly on one line from
+    /// the centre), and rings shrunk from it as it is pinch there into quads of almost no area
+    /// (measured on the five samples' whole-body cages, the smoothing alone: 66-83
+    /// intersecting pairs as built at (8,4,2), 4-21 with the smoothed loop; 303-386 and 36-115
+    /// at (8,8,4)). A hand is flat, so its back is a height field over that plane
     /// and the rings land nested as they are in the plane, where rays fanned from one centre
     /// would cross between the fingers running side by side. A point of the plane outside the
     /// skin (beside a finger, past a tilted wrist) moves on towards the centre in
@@ -796,10 +869,14 @@ impl<'a> Builder<'a> {
     ) -> Vec<Ray<'r>> {
         let d_r = self.options.rings;
         let mut rays = Vec::with_capacity((d_r as usize - 1) * boundary.len() + 1);
+        let flat_loop: Vec<DVec3> = boundary
+            .iter()
+            .map(|s| self.flat_loop_point(frame, s, normal))
+            .collect();
+        let flat_loop = smoothed_loop(flat_loop, PALM_LOOP_SMOOTHING);
         for level in 1..d_r {
             let t = 0.5 + 0.5 * (level - 1) as f64 / (d_r - 1) as f64;
-            rays.extend(boundary.iter().map(|s| {
-                let from = self.flat_loop_point(frame, s, normal);
+            rays.extend(flat_loop.iter().map(|&from| {
                 let origin = (0..=FLAT_RING_STEPS)
                     .map(|k| {
                         let to_centre = k as f64 / FLAT_RING_STEPS as f64;
@@ -827,6 +904,21 @@ impl<'a> Builder<'a> {
         });
         rays
     }
+}
+
+/// Passes of [`smoothed_loop`] over a palm side's loop before its rings are shrunk from it.
+const PALM_LOOP_SMOOTHING: usize = 3;
+
+/// The closed polygon `points` after `passes` of smoothing, each point moved to a quarter of
+/// each neighbour plus half of itself: a zig-zag flattens, a smooth loop barely moves.
+fn smoothed_loop(mut points: Vec<DVec3>, passes: usize) -> Vec<DVec3> {
+    let n = points.len();
+    for _ in 0..passes {
+        points = (0..n)
+            .map(|i| 0.5 * points[i] + 0.25 * (points[(i + n - 1) % n] + points[(i + 1) % n]))
+            .collect();
+    }
+    points
 }
 
 /// Samples per axis of the search for the point deepest inside a polygon.

@@ -23,13 +23,16 @@
 //!   and the arm's below the armpit;
 //! - **palms** (a hand with its fingers, [`crate::skeleton::CageSkeleton`]'s palm nodes): the
 //!   junction at the knuckles, of the wrist, the thumb and the fingers. Every finger's first
-//!   section slides past the web (as a limb's does), and the rings of each side are cast along
-//!   the junction normal from points of the junction plane (the loop placed in it and shrunk
-//!   towards the centre), not fanned from the centre: the fingers leave side by side, and
-//!   fanned rings would cross between them. The forearm's frames turn along the arm so that
-//!   its wrist ring splits at the palm's plane. Known limit: the palm side of a cupped hand is
-//!   not a height field over that plane, and most of the whole-body cage's initial
-//!   intersecting pairs are there (the repair removes them);
+//!   section slides past the web (as a limb's does) until its rays land on the finger's wall,
+//!   where the skin faces across the bone, not up the web's slope; each half-angle vertex
+//!   turns from the plane onto the hand's silhouette seen along the junction normal, where the
+//!   palm and back sides meet; and the rings of each side are cast along the junction normal
+//!   from points of the junction plane (the loop placed in it, smoothed and shrunk towards the
+//!   centre), not fanned from the centre: the fingers leave side by side, and fanned rings
+//!   would cross between them. The forearm's frames turn along the arm so that its wrist ring
+//!   splits at the palm's plane. Known limit: the palm side of a cupped hand is not a height
+//!   field over that plane, and most of the whole-body cage's initial intersecting pairs are
+//!   there (the repair removes them);
 //! - **caps** at end joints: a ring of `d_c` rays tilted 45 degrees from the end cross-section
 //!   towards the last bone's direction, and a tip ray along it.
 //!

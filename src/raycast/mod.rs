@@ -311,6 +311,13 @@ impl TriangleBvh {
         &self.triangles
     }
 
+    /// The unit normal of triangle `face` (of its counter-clockwise corner order; zero for a
+    /// degenerate triangle). Panics if `face` is out of range.
+    pub fn face_normal(&self, face: u32) -> DVec3 {
+        let [a, b, c] = self.triangles[face as usize].map(|v| self.positions[v as usize]);
+        (b - a).cross(c - a).normalize_or_zero()
+    }
+
     /// Number of triangles.
     pub fn triangle_count(&self) -> usize {
         self.triangles.len()

@@ -512,14 +512,15 @@ fn round_moves(v: u32, (round, count): (u64, u32), options: &RepairOptions) -> V
 /// neighbour, which no intersection test sees (faces that share a vertex never count as
 /// meeting).
 fn cosine_to_skin(skin: &Mesh, corners: [PatchCorner; 3]) -> f64 {
-    let normal_of = |p: [DVec3; 3]| (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
+    let p = corners.map(|c| c.position);
     let under: DVec3 = corners
         .iter()
-        .map(|c| {
-            normal_of(skin.triangles()[c.skin_face as usize].map(|v| skin.positions()[v as usize]))
-        })
+        .map(|c| skin.bvh().face_normal(c.skin_face))
         .sum();
-    normal_of(corners.map(|c| c.position)).dot(under.normalize_or_zero())
+    (p[1] - p[0])
+        .cross(p[2] - p[0])
+        .normalize_or_zero()
+        .dot(under.normalize_or_zero())
 }
 
 fn combined(scores: impl Iterator<Item = Score>) -> Score {
