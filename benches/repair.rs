@@ -2,9 +2,9 @@
 //! then whole-body cages (`whole_body_end_joints`: fingers, toes, head) at (8,4,2) and (8,8,4):
 //! spherical parameterization time, repair time, folds and 3D intersecting face pairs (contact
 //! included) before and after. Goals: repair <= 1 s (paper's end joints), <= 2 s (whole body),
-//! 0 pairs after. The whole-body cages are repaired until no faces meet and a round no longer
-//! lowers the sphere folds (`stop_when_solid`): a few folds are left, and chasing those too
-//! takes minutes per character. Run with
+//! 0 pairs after. The whole-body cages are repaired until no faces meet and the sphere folds
+//! stop falling (`stop_when_solid`): 0-2 folds are left, and chasing those too takes
+//! slim_female 10 s and more. Run with
 //! `cargo bench --bench repair` (`-- whole-body` for those cages only).
 
 #[path = "../tests/common/sample_data.rs"]

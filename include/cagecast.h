@@ -59,7 +59,7 @@
 #define CAGECAST_VERSION_MINOR 3
 
 // Patch version of the library and header.
-#define CAGECAST_VERSION_PATCH 1
+#define CAGECAST_VERSION_PATCH 2
 
 // The header's version as one number, `MAJOR * 1000000 + MINOR * 1000 + PATCH` (1.0.0 is
 // 1000000); compare with `cagecast_version_number()` or pass to `cagecast_version_check`.
@@ -410,8 +410,8 @@ typedef struct cagecast_repair_options {
   // Steps per cage edge of the faces' patches on the sphere, 1..64 (1: the paper's geodesic
   // triangle through the corners). Default 16.
   uint32_t patch_steps;
-  // Once no faces intersect in 3D and none is degenerate, go on only while each round
-  // lowers the sphere folds, and stop at the first that does not, even if folds remain:
+  // Once no faces intersect in 3D and none is degenerate, go on only while the sphere folds
+  // fall, and stop after two rounds in a row in which they do not, even if folds remain:
   // faster. Default false: the search for the last folds goes on while it makes progress.
   bool stop_when_solid;
 } cagecast_repair_options;

@@ -455,18 +455,20 @@ fn a_repair_that_leaves_pairs_fails_and_names_them_unless_residuals_are_allowed(
 }
 
 /// The closing line states the repair's outcome, as the report counts it; a repair that left
-/// sphere folds (the whole-body template at (8,4,2) keeps a few) is called usable, not clean.
+/// sphere folds (slim_female's whole-body cage at (8,4,2) keeps two, by the pinkies) is called
+/// usable, not clean.
 #[test]
 fn a_repair_prints_its_outcome_and_says_when_folds_are_left() {
     let dir = scratch("repair-outcome");
     let (cage, report) = (dir.join("cage.obj"), dir.join("report.json"));
+    let mut folds_seen = false;
     for extra in [
         &["--end-joints", ENDS, "--repair"][..],
         &["--whole-body", "--repair"],
     ] {
         let out = cage_command_with(
-            &data("template.obj"),
-            &data("template.skeleton.json"),
+            &data("slim_female.obj"),
+            &data("slim_female.skeleton.json"),
             extra,
             &cage,
             &report,
@@ -483,6 +485,7 @@ fn a_repair_prints_its_outcome_and_says_when_folds_are_left() {
         );
         assert!(stdout.contains(&line), "{extra:?}: {line:?} in {stdout}");
         let folds = count("after", "sphere_folds");
+        folds_seen |= folds > 0;
         let unclean = format!(": usable (no faces meet), not clean ({folds} faces' patches");
         assert_eq!(stdout.contains(&unclean), folds > 1, "{extra:?}: {stdout}");
         assert_eq!(
@@ -494,7 +497,7 @@ fn a_repair_prints_its_outcome_and_says_when_folds_are_left() {
         let listed = repair["folded_faces"].as_array().unwrap();
         assert_eq!(listed.len() as u64, folds, "{extra:?}: {repair}");
         let triangles = report_of(&dir)["cage"]["triangles"].as_u64().unwrap();
-        let rig = std::fs::read_to_string(data("template.skeleton.json")).unwrap();
+        let rig = std::fs::read_to_string(data("slim_female.skeleton.json")).unwrap();
         for fold in listed {
             let face = fold["face"].as_u64().unwrap();
             assert!(
@@ -511,6 +514,10 @@ fn a_repair_prints_its_outcome_and_says_when_folds_are_left() {
             );
         }
     }
+    assert!(
+        folds_seen,
+        "no repair here left a fold, so the not-clean line went untested: pick a cage that keeps one"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

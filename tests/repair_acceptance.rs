@@ -4,7 +4,7 @@
 //! built with (which `cage_acceptance` checks are the same for every character). Whole-body
 //! cages (fingers, toes, head) at (8,4,2) and (8,8,4) are closed genus-0 cages on the skin with
 //! the same faces on every character, and repair to no intersecting pair when the search stops
-//! once no faces meet and a round no longer lowers the sphere folds (a few are then left).
+//! once no faces meet and the sphere folds stop falling (a few may then be left).
 //! Heavy: run with `cargo test --release`.
 
 #[path = "common/sample_data.rs"]
@@ -124,10 +124,9 @@ fn whole_body_cages_are_closed_genus_0_on_the_skin_with_the_same_faces_on_every_
     }
 }
 
-/// Whole-body cages repaired until no two faces meet and a round no longer lowers the sphere
-/// folds (`stop_when_solid`): a few folds are left (the faces' patches on the skin overlap
-/// where they do not in 3D); searching on until they are gone takes minutes per character and
-/// still leaves one or two.
+/// Whole-body cages repaired until no two faces meet and the sphere folds stop falling
+/// (`stop_when_solid`): 0-2 folds may be left (faces whose patches on the skin overlap where
+/// they do not in 3D, by slim_female's and chubby's pinkies).
 #[test]
 #[cfg_attr(
     debug_assertions,

@@ -40,8 +40,8 @@ pub struct cagecast_repair_options {
     /// Steps per cage edge of the faces' patches on the sphere, 1..64 (1: the paper's geodesic
     /// triangle through the corners). Default 16.
     pub patch_steps: u32,
-    /// Once no faces intersect in 3D and none is degenerate, go on only while each round
-    /// lowers the sphere folds, and stop at the first that does not, even if folds remain:
+    /// Once no faces intersect in 3D and none is degenerate, go on only while the sphere folds
+    /// fall, and stop after two rounds in a row in which they do not, even if folds remain:
     /// faster. Default false: the search for the last folds goes on while it makes progress.
     pub stop_when_solid: bool,
 }

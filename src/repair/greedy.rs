@@ -25,6 +25,15 @@ const PATIENCE_ROUNDS: usize = 6;
 /// moves still lower the energy.
 const PROGRESS_ROUNDS: usize = 8 * PATIENCE_ROUNDS;
 
+/// With [`RepairOptions::stop_when_solid`], rounds in a row without 3D problems in which the
+/// folds (or their inverted area) did not fall, after which the search stops. Measured on the
+/// sample characters' whole-body cages at (8,4,2) and (8,8,4), 10 cages: after 1 such round 7
+/// folds are left, after 2 rounds 5 (slim_female's cages 2 each, chubby's (8,8,4) 1), each
+/// repair within 0.5 s; after 4, 4 folds, but slim_female's (8,4,2) cage takes 1.5-2.4 s;
+/// after 6, 3 folds in 2.8 s; searching to the end leaves 1 and takes slim_female 10 s and
+/// more.
+const FOLD_PATIENCE_ROUNDS: usize = 2;
+
 /// Whether the search still makes progress: the problems of the best cage so far (3D
 /// problems, folds, inverted area), how many rounds ago they last fell, and how many rounds in
 /// a row moved nothing.
@@ -160,15 +169,6 @@ impl Score {
 
     fn done(&self) -> bool {
         self.solid == 0 && self.folds == 0
-    }
-
-    /// With [`RepairOptions::stop_when_solid`]: no 3D problem was left before the round that
-    /// led from `before` to `self`, and it did not lower the folds.
-    fn solid_and_folds_stalled(&self, before: &Score, options: &RepairOptions) -> bool {
-        options.stop_when_solid
-            && before.solid == 0
-            && self.solid == 0
-            && self.folds >= before.folds
     }
 }
 
@@ -318,7 +318,6 @@ pub fn repair_together(
     // if it still improves them, so a round moves many vertices and never makes things worse.
     // No round budget decides the outcome: rounds go on while the problems keep falling.
     while !current.done() && rounds < options.max_iterations as usize {
-        let before = current;
         // Folds are worked on from the start, or with `stop_when_solid` once no 3D problem is left.
         let folds = !options.stop_when_solid || current.solid == 0;
         let labelled = union_of_labelled(&states, folds, stall.rings(current));
@@ -338,8 +337,10 @@ pub fn repair_together(
         }
         let applied = applied.len();
         moves += applied;
-        if stall.after_round(current, applied) || current.solid_and_folds_stalled(&before, options)
-        {
+        let gave_up = stall.after_round(current, applied);
+        let folds_stalled =
+            options.stop_when_solid && current.solid == 0 && stall.rounds >= FOLD_PATIENCE_ROUNDS;
+        if gave_up || folds_stalled {
             break;
         }
         progress.report("repair", stall.fraction_done(current))?;

@@ -31,7 +31,7 @@
 //! over the paper's region improves by up to 2.4%).
 //!
 //! The loop ends when no problem is left (or, with [`RepairOptions::stop_when_solid`], no 3D
-//! problem and a round that no longer lowers the folds), or when the problems have not fallen
+//! problem and a few rounds in a row that no longer lower the folds), or when the problems have not fallen
 //! for a few rounds in a row (each retried with more candidates); no fixed round budget decides
 //! it (a host may still set one). Contact counts
 //! as intersection ([`intersect`]).
@@ -74,12 +74,11 @@ pub struct RepairOptions {
     pub seed: u64,
     /// Faces with less than this fraction of the mean face area count as degenerate.
     pub degenerate_relative_area: f64,
-    /// Once no faces intersect in 3D and none is degenerate, go on only while each round
-    /// lowers the sphere folds, and stop at the first that does not (then polish, see the
-    /// module doc), even if folds remain:
-    /// faster (no patient search for the last folds), and the 3D problems are the ones that
-    /// break a mean value mapping. By default the search runs until the sphere folds are gone
-    /// too (or stall).
+    /// Once no faces intersect in 3D and none is degenerate, go on only while the sphere folds
+    /// fall, and stop after a few rounds in a row in which they (and their inverted area) do
+    /// not (then polish, see the module doc), even if folds remain: faster (no patient search
+    /// for the last folds), and the 3D problems are the ones that break a mean value mapping.
+    /// By default the search runs until the sphere folds are gone too (or stall).
     pub stop_when_solid: bool,
     /// Steps per cage edge of the sphere patches ([`patch`]); 1 is the paper's geodesic
     /// triangle through the corners.

@@ -47,8 +47,8 @@ pub struct CageArgs {
     end_joints: String,
     /// Follow the hands and feet to their tips: caps at the last finger joints and the toes,
     /// each hand a palm from the wrist to the knuckles with the fingers branching from it
-    /// (the head keeps its end joint). Once no faces meet, its repair goes on only while each
-    /// round lowers the sphere folds (a few may remain).
+    /// (the head keeps its end joint). Once no faces meet, its repair goes on only while the
+    /// sphere folds fall (a few may remain).
     #[arg(long = "whole-body")]
     whole_body: bool,
     /// Cage densities d_c,d_b,d_r.

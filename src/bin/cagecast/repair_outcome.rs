@@ -25,9 +25,9 @@ pub struct RepairOutcomeArgs {
 
 impl RepairOutcomeArgs {
     /// The repair's options. Once no faces of a whole-body cage meet and none is degenerate,
-    /// its repair goes on only while each round lowers the sphere folds: a patient search for
-    /// the last folds took 100 s and more per character (fat at (8,8,4): 106 s, 2 folds still
-    /// left), the rounds that lower them take a few seconds and leave 0-6.
+    /// its repair goes on only while the sphere folds fall (`stop_when_solid`): on the sample
+    /// characters at (8,4,2) and (8,8,4) that leaves 0-2 folds within 0.5 s, where a patient
+    /// search for the last ones takes slim_female 10 s and more.
     pub fn options(&self, whole_body: bool) -> RepairOptions {
         RepairOptions {
             max_iterations: self.repair_rounds.unwrap_or(u32::MAX),

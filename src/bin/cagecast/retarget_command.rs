@@ -84,7 +84,7 @@ pub struct RetargetArgs {
     sections: String,
     /// Follow the hands and feet of both rigs to their tips (caps at the last finger joints and
     /// the toes, a palm per hand): the fit is then also measured over the whole skin. Once no
-    /// faces meet, the repair goes on only while each round lowers the sphere folds.
+    /// faces meet, the repair goes on only while the sphere folds fall.
     #[arg(long = "whole-body")]
     whole_body: bool,
     /// Cage densities d_c,d_b,d_r.
