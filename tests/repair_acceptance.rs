@@ -126,7 +126,7 @@ fn whole_body_cages_are_closed_genus_0_on_the_skin_with_the_same_faces_on_every_
 
 /// Whole-body cages repaired until no two faces meet and the sphere folds stop falling
 /// (`stop_when_solid`): 0-2 folds may be left (faces whose patches on the skin overlap where
-/// they do not in 3D, by slim_female's and chubby's pinkies).
+/// they do not in 3D: by slim_female's pinkies, at chubby's pelvis).
 #[test]
 #[cfg_attr(
     debug_assertions,
