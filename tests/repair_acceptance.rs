@@ -152,6 +152,20 @@ fn whole_body_cages_are_repaired_to_no_intersection_on_every_character() {
                 report.after.sphere_folds,
                 report.seconds
             );
+            // The palm as built (smoothed loop, fingers' sections on their walls, half-angle
+            // vertices on the silhouette) leaves few problems: before it, 63-83 pairs as built
+            // at (8,4,2), 303-386 at (8,8,4), and up to 6 folds after the repair.
+            let built_pairs = if density == (8, 4, 2) { 60 } else { 200 };
+            assert!(
+                report.before.intersecting_pairs <= built_pairs,
+                "{name} {density:?}: {} pairs as built",
+                report.before.intersecting_pairs
+            );
+            assert!(
+                report.after.sphere_folds <= 2,
+                "{name} {density:?}: {} folds left",
+                report.after.sphere_folds
+            );
             assert!(report.is_complete(), "{name} {density:?}");
             assert_eq!(
                 intersect::intersecting_pairs(&fixed.positions, &fixed.triangles),

@@ -1148,3 +1148,42 @@ fn segments_of(
     }
     (segment_of_bone, segment_ends)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::TAU;
+
+    fn polygon(n: usize, radius: impl Fn(usize) -> f64) -> Vec<DVec3> {
+        (0..n)
+            .map(|i| {
+                let a = TAU * i as f64 / n as f64;
+                radius(i) * DVec3::new(a.cos(), a.sin(), 0.0)
+            })
+            .collect()
+    }
+
+    fn radii(points: &[DVec3]) -> (f64, f64) {
+        points.iter().fold((f64::INFINITY, 0.0), |(lo, hi), p| {
+            (lo.min(p.length()), hi.max(p.length()))
+        })
+    }
+
+    #[test]
+    fn smoothing_flattens_a_zig_zag_loop_and_keeps_a_round_one_round() {
+        let star = polygon(36, |i| if i % 2 == 0 { 1.0 } else { 0.5 });
+        let smoothed = smoothed_loop(star.clone(), PALM_LOOP_SMOOTHING);
+        let (lo, hi) = radii(&smoothed);
+        assert!(hi - lo < 0.01 * hi, "the zig-zag is gone: radii {lo}..{hi}");
+        let centroid = |p: &[DVec3]| p.iter().sum::<DVec3>() / p.len() as f64;
+        assert!(centroid(&smoothed).distance(centroid(&star)) < 1e-12);
+        let round = polygon(36, |_| 1.0);
+        let (lo, hi) = radii(&smoothed_loop(round.clone(), PALM_LOOP_SMOOTHING));
+        let shrink = (0.5 + 0.5 * (TAU / 36.0).cos()).powi(PALM_LOOP_SMOOTHING as i32);
+        assert!(
+            hi - lo < 1e-12 && (lo - shrink).abs() < 1e-12,
+            "a round loop stays round, shrunk by {shrink}: {lo}..{hi}"
+        );
+        assert_eq!(smoothed_loop(round.clone(), 0), round);
+    }
+}
