@@ -4,7 +4,7 @@
 //! included) before and after. Goals: repair <= 1 s (paper's end joints), <= 2 s (whole body),
 //! 0 pairs after. The whole-body cages are repaired until no faces meet and the sphere folds
 //! stop falling (`stop_when_solid`): 0-2 folds are left, and chasing those too takes
-//! slim_female 10 s and more. Run with
+//! slim_female 9.7-12.2 s. Run with
 //! `cargo bench --bench repair` (`-- whole-body` for those cages only).
 
 #[path = "../tests/common/sample_data.rs"]

@@ -30,8 +30,7 @@ const PROGRESS_ROUNDS: usize = 8 * PATIENCE_ROUNDS;
 /// sample characters' whole-body cages at (8,4,2) and (8,8,4), 10 cages: after 1 such round 7
 /// folds are left, after 2 rounds 5 (slim_female's cages 2 each, chubby's (8,8,4) 1), each
 /// repair within 0.5 s; after 4, 4 folds, but slim_female's (8,4,2) cage takes 1.5-2.4 s;
-/// after 6, 3 folds in 2.8 s; searching to the end leaves 1 and takes slim_female 10 s and
-/// more.
+/// after 6, 3 folds in 2.8 s; searching to the end leaves 1 and takes slim_female 9.7-12.2 s.
 const FOLD_PATIENCE_ROUNDS: usize = 2;
 
 /// Whether the search still makes progress: the problems of the best cage so far (3D

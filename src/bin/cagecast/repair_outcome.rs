@@ -27,7 +27,7 @@ impl RepairOutcomeArgs {
     /// The repair's options. Once no faces of a whole-body cage meet and none is degenerate,
     /// its repair goes on only while the sphere folds fall (`stop_when_solid`): on the sample
     /// characters at (8,4,2) and (8,8,4) that leaves 0-2 folds within 0.5 s, where a patient
-    /// search for the last ones takes slim_female 10 s and more.
+    /// search for the last ones takes slim_female 9.7-12.2 s.
     pub fn options(&self, whole_body: bool) -> RepairOptions {
         RepairOptions {
             max_iterations: self.repair_rounds.unwrap_or(u32::MAX),
