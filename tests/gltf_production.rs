@@ -1,7 +1,8 @@
 //! Acceptance of issue 11 on the production glTF files (seams, eyes, holes all at once):
 //! `template_prod.glb` and `fat_prod.glb` read directly give the clean characters' cages, and
 //! the retarget between them fits as well as the clean one and writes a `.glb` that reads
-//! back. Heavy: skipped in debug builds; `cargo test --release --test gltf_production` runs it.
+//! back. Their whole-body cages (issue 13) are the clean ones too and repair to no faces
+//! meeting. Heavy: skipped in debug builds; `cargo test --release --test gltf_production` runs it.
 //!
 //! The files are in metres, the clean characters (data/makehuman) in decimetres: the clean
 //! results are scaled by 0.1 to compare.
@@ -16,8 +17,10 @@ use cagecast::io::obj::read_obj;
 use cagecast::mesh::Mesh;
 use cagecast::prepare::{prepare_character, FaceGroup, PrepareOptions, SkinPolygons};
 use cagecast::progress::Progress;
+use cagecast::repair::{intersect, repair_cage, RepairOptions};
 use cagecast::retarget::{retarget, skin_fit, Character};
-use cagecast::skeleton::{CageSkeleton, Skeleton};
+use cagecast::skeleton::{whole_body_end_joints, CageSkeleton, Skeleton};
+use cagecast::sphere::SphereMap;
 use sample_data::{character, END_JOINTS};
 use std::path::Path;
 
@@ -83,6 +86,65 @@ fn production_glb_cages_match_the_clean_characters() {
             largest <= 0.005 * diagonal,
             "{name}: a cage vertex is {largest} from the clean one"
         );
+    }
+}
+
+/// Whole-body cages (`--whole-body`: fingers, toes, head) of the production files: the
+/// clean characters' faces, vertices within 0.5% of the diagonal of theirs, and a repair that
+/// leaves no faces meeting (stopped once the sphere folds stop falling, as the command line
+/// does for whole-body cages; at most 2 folds left, as on the clean characters).
+#[test]
+#[cfg_attr(debug_assertions, ignore = "heavy: run with cargo test --release")]
+fn production_whole_body_cages_match_the_clean_ones_and_repair_to_no_intersection() {
+    let options = CageOptions::with_density(8, 8, 4);
+    let repair = RepairOptions {
+        stop_when_solid: true,
+        ..RepairOptions::default()
+    };
+    for name in ["template", "fat"] {
+        let read = production(name);
+        let (skin, rig) = (prepared_skin(&read), rig(&read));
+        let ends = whole_body_end_joints(&rig, &rig.find_all(&END_JOINTS).unwrap());
+        let (_, cage) = build_cage_for_rig(&skin, &rig, &ends, &options, Progress::none()).unwrap();
+        let (clean_skin, clean_rig) = character(name).unwrap();
+        let clean_ends =
+            whole_body_end_joints(&clean_rig, &clean_rig.find_all(&END_JOINTS).unwrap());
+        let (_, clean) = build_cage_for_rig(
+            &clean_skin,
+            &clean_rig,
+            &clean_ends,
+            &options,
+            Progress::none(),
+        )
+        .unwrap();
+        assert_eq!(cage.triangles, clean.triangles, "{name}");
+        let diagonal = CLEAN_TO_PRODUCTION * clean_skin.diagonal();
+        let largest = (cage.positions.iter().zip(&clean.positions))
+            .map(|(p, q)| p.distance(*q * CLEAN_TO_PRODUCTION))
+            .fold(0.0, f64::max);
+        assert!(
+            largest <= 0.005 * diagonal,
+            "{name}: a whole-body cage vertex is {largest} from the clean one"
+        );
+        let sphere = SphereMap::new(skin.positions(), skin.triangles(), Progress::none()).unwrap();
+        let (fixed, report) =
+            repair_cage(&skin, Some(&sphere), &cage, &repair, Progress::none()).unwrap();
+        println!(
+            "{name}_prod whole body: largest vertex offset {:.2e} of the diagonal, pairs {} -> {}, folds {} -> {}, {:.2} s",
+            largest / diagonal,
+            report.before.intersecting_pairs,
+            report.after.intersecting_pairs,
+            report.before.sphere_folds,
+            report.after.sphere_folds,
+            report.seconds
+        );
+        assert!(report.is_complete(), "{name}: {report:?}");
+        assert_eq!(
+            intersect::intersecting_pairs(&fixed.positions, &fixed.triangles),
+            Vec::<[u32; 2]>::new(),
+            "{name}: pairs left"
+        );
+        assert!(report.after.sphere_folds <= 2, "{name}: {report:?}");
     }
 }
 
