@@ -18,13 +18,29 @@
 //! of skin over another, which made the fold count change with the grid (measured: a cage
 //! repaired at a 4 x 4 grid showed 24-32 folds at 8 x 8).
 //!
+//! Where the straight edge runs outside the skin, across the narrow slot between two fingers,
+//! the interpolated ray through a point of it may leave the skin nowhere near the edge's last
+//! image point: on the far side of a finger or far along it (measured on slim_female's
+//! whole-body cage, an edge from the pinky's wall to the web went 0.25 units out along the
+//! pinky in one step of 0.0055). Such an image crosses the web and comes back, and the faces
+//! beside it count as folds no move undoes. An exit more than four steps' length
+//! from the last point is taken as a jump, and the skin point nearest the edge point is used
+//! instead where it continues the image (within four steps of the last point): it stays on
+//! one of the two walls. Where that point jumps too (on the envelope of a hand pushed into the
+//! thigh, the nearest skin can be the thigh's), the exit is kept: taking the nearer of the two
+//! left that cage 4 folds after 56 s of search, where it repairs clean in 1.7 s. Measured on
+//! the five samples' whole-body cages: as built 22-37 folds at (8,4,2) instead of 31-48 and
+//! 32-76 at (8,8,4) instead of 41-81, repaired to none within 0.5 s (before, slim_female's
+//! took 9.7-12.2 s and left one at (8,8,4)); with the paper's end joints the sample cages'
+//! figures barely moved (fat's (12,12,6) cage: 115 -> 116 folds as built).
+//!
 //! Edge images are computed from the edge's lower-numbered vertex, so the two faces of an edge
 //! see bit-identical points and the patches of a cage tile the sphere exactly; a repair keeps
 //! them per edge and recomputes only the moving vertex's edges ([`Patches::edge_image`]).
 //! On the template's (8,8,4) cage at the default `n = 16`, 17 faces are folded as built. The
-//! count still depends on `n`: the sample cages repaired to no fold at 16 steps show 0-4
-//! inverted patches at 32 or 64 steps (the worst -0.8 of the mean patch area, on slim_female
-//! at (12,12,6); at (8,8,4) at most -0.15).
+//! count still depends on `n`: the sample cages repaired to no fold at 16 steps show 0-3
+//! inverted patches at 32 or 64 steps, and their whole-body cages 9-17 at 32 steps and 10-23
+//! at 64 or 128 (mostly at the finger slots, where the exits kept depend on the step).
 
 use crate::mesh::Mesh;
 use crate::sphere::{spherical_triangle_area, SphereMap};
@@ -55,6 +71,10 @@ pub fn cage_corners(sphere: Option<&SphereMap>, cage: &crate::cage::Cage) -> Vec
         })
         .collect()
 }
+
+/// How many times the length of one step of the straight edge its image may move in one step
+/// before the ray's exit counts as a jump off the sheet ([`Patches::edge_image`]).
+const JUMP_STEPS: f64 = 4.0;
 
 /// Computes patches on one skin and its parameterization.
 #[derive(Clone, Copy)]
@@ -111,6 +131,7 @@ impl Patches<'_> {
         let (low, high) = if a.vertex < b.vertex { (a, b) } else { (b, a) };
         let n = self.subdivision.max(1);
         let mut previous = low.position;
+        let jump = JUMP_STEPS * low.position.distance(high.position) / n as f64;
         (1..n)
             .map(|step| {
                 let t = step as f64 / n as f64;
@@ -118,6 +139,7 @@ impl Patches<'_> {
                     low.ray_origin.lerp(high.ray_origin, t),
                     low.position.lerp(high.position, t),
                     previous,
+                    jump,
                 );
                 previous = skin_point;
                 sphere_point
@@ -128,16 +150,27 @@ impl Patches<'_> {
     /// Where the ray from `origin` through `point` leaves the skin nearest to `previous` (the
     /// edge's last point), on the skin and on the sphere: following one sheet of skin keeps
     /// the edge's image continuous where the first exit would jump to another sheet (a ray
-    /// grazing the belly over the groin, a cheek over the jaw). The skin point nearest `point`
-    /// if the ray does not leave the skin.
-    fn follow(&self, origin: DVec3, point: DVec3, previous: DVec3) -> (DVec3, DVec3) {
+    /// grazing the belly over the groin, a cheek over the jaw). Where even that exit is more
+    /// than `jump` from `previous`, the skin point nearest `point` if it is within `jump` of
+    /// `previous` (see the module doc: an edge across the slot between two fingers), else the
+    /// exit; the nearest skin point if the ray does not leave the skin.
+    fn follow(&self, origin: DVec3, point: DVec3, previous: DVec3, jump: f64) -> (DVec3, DVec3) {
         let bvh = self.skin.bvh();
-        match bvh.exit_nearest_to_point(origin, point - origin, previous) {
-            Some(hit) => (hit.point, self.sphere.map(hit.face, hit.barycentric)),
-            None => match bvh.closest_point(point) {
-                Some(near) => (near.point, self.sphere.map(near.face, near.barycentric)),
-                None => (point, point.normalize_or(DVec3::X)),
-            },
+        let continues = |hit: &(DVec3, u32, [f64; 3])| hit.0.distance(previous) <= jump;
+        let nearest =
+            || (bvh.closest_point(point)).map(|near| (near.point, near.face, near.barycentric));
+        let exit = (bvh.exit_nearest_to_point(origin, point - origin, previous))
+            .map(|hit| (hit.point, hit.face, hit.barycentric));
+        let chosen = match exit {
+            Some(exit) if continues(&exit) => Some(exit),
+            Some(exit) => Some(nearest().filter(continues).unwrap_or(exit)),
+            None => nearest(),
+        };
+        match chosen {
+            Some((skin_point, face, barycentric)) => {
+                (skin_point, self.sphere.map(face, barycentric))
+            }
+            None => (point, point.normalize_or(DVec3::X)),
         }
     }
 }
