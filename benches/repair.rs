@@ -2,9 +2,8 @@
 //! then whole-body cages (`whole_body_end_joints`: fingers, toes, head) at (8,4,2) and (8,8,4):
 //! spherical parameterization time, repair time, folds and 3D intersecting face pairs (contact
 //! included) before and after. Goals: repair <= 1 s (paper's end joints), <= 2 s (whole body),
-//! 0 pairs after. The whole-body cages are repaired until no faces meet and the sphere folds
-//! stop falling (`stop_when_solid`): 0-2 folds are left, and chasing those too takes
-//! slim_female 9.7-12.2 s. Run with
+//! 0 pairs after. Every cage is repaired with the default options (as the command line does),
+//! the search going on until the sphere folds are gone too. Run with
 //! `cargo bench --bench repair` (`-- whole-body` for those cages only).
 
 #[path = "../tests/common/sample_data.rs"]
@@ -35,7 +34,7 @@ fn main() {
             continue;
         }
         let which = if whole_body {
-            "whole body, stopped once no faces meet and the folds stop falling"
+            "whole body"
         } else {
             "paper's end joints"
         };
@@ -60,10 +59,7 @@ fn main() {
             let sphere = SphereMap::new(skin.positions(), skin.triangles(), Progress::none())
                 .expect("sphere");
             let sphere_s = started.elapsed().as_secs_f64();
-            let options = RepairOptions {
-                stop_when_solid: whole_body,
-                ..RepairOptions::default()
-            };
+            let options = RepairOptions::default();
             let (_, r) = repair_cage(&skin, Some(&sphere), &cage, &options, Progress::none())
                 .expect("repair");
             println!(

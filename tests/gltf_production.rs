@@ -2,7 +2,7 @@
 //! `template_prod.glb` and `fat_prod.glb` read directly give the clean characters' cages, and
 //! the retarget between them fits as well as the clean one and writes a `.glb` that reads
 //! back. Their whole-body cages (issue 13) are the clean ones too and repair to no faces
-//! meeting. Heavy: skipped in debug builds; `cargo test --release --test gltf_production` runs it.
+//! meeting and no sphere fold. Heavy: skipped in debug builds; `cargo test --release --test gltf_production` runs it.
 //!
 //! The files are in metres, the clean characters (data/makehuman) in decimetres: the clean
 //! results are scaled by 0.1 to compare.
@@ -90,17 +90,13 @@ fn production_glb_cages_match_the_clean_characters() {
 }
 
 /// Whole-body cages (`--whole-body`: fingers, toes, head) of the production files: the
-/// clean characters' faces, vertices within 0.5% of the diagonal of theirs, and a repair that
-/// leaves no faces meeting (stopped once the sphere folds stop falling, as the command line
-/// does for whole-body cages; at most 2 folds left, as on the clean characters).
+/// clean characters' faces, vertices within 0.5% of the diagonal of theirs, and a repair with
+/// the default options that ends clean: no faces meeting, no sphere fold.
 #[test]
 #[cfg_attr(debug_assertions, ignore = "heavy: run with cargo test --release")]
-fn production_whole_body_cages_match_the_clean_ones_and_repair_to_no_intersection() {
+fn production_whole_body_cages_match_the_clean_ones_and_repair_clean() {
     let options = CageOptions::with_density(8, 8, 4);
-    let repair = RepairOptions {
-        stop_when_solid: true,
-        ..RepairOptions::default()
-    };
+    let repair = RepairOptions::default();
     for name in ["template", "fat"] {
         let read = production(name);
         let (skin, rig) = (prepared_skin(&read), rig(&read));
@@ -138,13 +134,12 @@ fn production_whole_body_cages_match_the_clean_ones_and_repair_to_no_intersectio
             report.after.sphere_folds,
             report.seconds
         );
-        assert!(report.is_complete(), "{name}: {report:?}");
+        assert!(report.is_clean(), "{name}: {:?}", report.after);
         assert_eq!(
             intersect::intersecting_pairs(&fixed.positions, &fixed.triangles),
             Vec::<[u32; 2]>::new(),
             "{name}: pairs left"
         );
-        assert!(report.after.sphere_folds <= 2, "{name}: {report:?}");
     }
 }
 

@@ -3,8 +3,7 @@
 //! closed genus-0 2-manifold with every vertex on the skin, and its faces are the faces it was
 //! built with (which `cage_acceptance` checks are the same for every character). Whole-body
 //! cages (fingers, toes, head) at (8,4,2) and (8,8,4) are closed genus-0 cages on the skin with
-//! the same faces on every character, and repair to no intersecting pair when the search stops
-//! once no faces meet and the sphere folds stop falling (a few may then be left).
+//! the same faces on every character, and repair clean too: no intersecting pair, no fold.
 //! Heavy: run with `cargo test --release`.
 
 #[path = "common/sample_data.rs"]
@@ -124,19 +123,15 @@ fn whole_body_cages_are_closed_genus_0_on_the_skin_with_the_same_faces_on_every_
     }
 }
 
-/// Whole-body cages repaired until no two faces meet and the sphere folds stop falling
-/// (`stop_when_solid`): 0-2 folds may be left (faces whose patches on the skin overlap where
-/// they do not in 3D: by slim_female's pinkies, at chubby's pelvis).
+/// Whole-body cages repaired with the default options: no faces meet and no sphere fold is
+/// left (the report's list of folded faces agrees with an independent recount).
 #[test]
 #[cfg_attr(
     debug_assertions,
     ignore = "minutes in a debug build; run with cargo test --release"
 )]
-fn whole_body_cages_are_repaired_to_no_intersection_on_every_character() {
-    let options = RepairOptions {
-        stop_when_solid: true,
-        ..RepairOptions::default()
-    };
+fn whole_body_cages_are_repaired_clean_on_every_character() {
+    let options = RepairOptions::default();
     for name in CHARACTERS {
         let (skin, _) = character(name).unwrap();
         let sphere = SphereMap::new(skin.positions(), skin.triangles(), Progress::none()).unwrap();
@@ -154,19 +149,14 @@ fn whole_body_cages_are_repaired_to_no_intersection_on_every_character() {
             );
             // The palm as built (smoothed loop, fingers' sections on their walls, half-angle
             // vertices on the silhouette) leaves few problems: before it, 63-83 pairs as built
-            // at (8,4,2), 303-386 at (8,8,4), and up to 6 folds after the repair.
+            // at (8,4,2), 303-386 at (8,8,4).
             let built_pairs = if density == (8, 4, 2) { 60 } else { 200 };
             assert!(
                 report.before.intersecting_pairs <= built_pairs,
                 "{name} {density:?}: {} pairs as built",
                 report.before.intersecting_pairs
             );
-            assert!(
-                report.after.sphere_folds <= 2,
-                "{name} {density:?}: {} folds left",
-                report.after.sphere_folds
-            );
-            assert!(report.is_complete(), "{name} {density:?}");
+            assert!(report.is_clean(), "{name} {density:?}: {:?}", report.after);
             assert_eq!(
                 intersect::intersecting_pairs(&fixed.positions, &fixed.triangles),
                 Vec::<[u32; 2]>::new(),

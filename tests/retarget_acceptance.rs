@@ -65,10 +65,7 @@ fn run_body(name: &str, body: Body, repair: bool, threads: usize) -> Retargeted 
         end_joints: &cage_ends_f,
         region_end_joints: &ends,
     };
-    let repair = repair.then(|| RepairOptions {
-        stop_when_solid: body == Body::Whole,
-        ..RepairOptions::default()
-    });
+    let repair = repair.then(RepairOptions::default);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -196,6 +193,17 @@ fn whole_body_retargets_fit_the_whole_skin_fingers_included() {
             region_mean <= 1.05 * capped_mean && region_max <= 1.05 * capped_max,
             "{name}: the paper's region fits worse with the whole-body cage"
         );
+        for (which, repaired) in [
+            ("template", &whole_body.template_repair),
+            ("target", &whole_body.target_repair),
+        ] {
+            let (report, _) = repaired.as_ref().unwrap();
+            assert!(
+                report.is_clean(),
+                "{name}: the joint repair leaves the whole-body {which} cage clean: {:?}",
+                report.after
+            );
+        }
     }
 }
 

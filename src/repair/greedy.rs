@@ -27,10 +27,9 @@ const PROGRESS_ROUNDS: usize = 8 * PATIENCE_ROUNDS;
 
 /// With [`RepairOptions::stop_when_solid`], rounds in a row without 3D problems in which the
 /// folds (or their inverted area) did not fall, after which the search stops. Measured on the
-/// sample characters' whole-body cages at (8,4,2) and (8,8,4), 10 cages: after 1 such round 7
-/// folds are left, after 2 rounds 5 (slim_female's cages 2 each, chubby's (8,8,4) 1), each
-/// repair within 0.5 s; after 4, 4 folds, but slim_female's (8,4,2) cage takes 1.5-2.4 s;
-/// after 6, 3 folds in 2.8 s; searching to the end leaves 1 and takes slim_female 9.7-12.2 s.
+/// sample characters' whole-body cages at (8,4,2) and (8,8,4), 10 cages: 1 fold is left
+/// (chubby's (8,8,4) cage), each repair within 0.4 s; the full search leaves none, in
+/// 0.2-0.5 s.
 const FOLD_PATIENCE_ROUNDS: usize = 2;
 
 /// Whether the search still makes progress: the problems of the best cage so far (3D

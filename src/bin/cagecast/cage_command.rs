@@ -47,8 +47,7 @@ pub struct CageArgs {
     end_joints: String,
     /// Follow the hands and feet to their tips: caps at the last finger joints and the toes,
     /// each hand a palm from the wrist to the knuckles with the fingers branching from it
-    /// (the head keeps its end joint). Once no faces meet, its repair goes on only while the
-    /// sphere folds fall (a few may remain).
+    /// (the head keeps its end joint).
     #[arg(long = "whole-body")]
     whole_body: bool,
     /// Cage densities d_c,d_b,d_r.
@@ -153,13 +152,9 @@ pub fn run(args: &CageArgs) -> Result<(), inputs::Failure> {
     });
     let repair_started = Instant::now();
     let (cage, repair) = if args.repair {
-        let (repaired, report, sphere) = repair_on_skin(
-            skin,
-            &cage,
-            &args.outcome.options(args.whole_body),
-            progress,
-        )
-        .map_err(|e| e.to_string())?;
+        let (repaired, report, sphere) =
+            repair_on_skin(skin, &cage, &args.outcome.options(), progress)
+                .map_err(|e| e.to_string())?;
         args.outcome
             .check("cage", &repaired, &report, sphere.is_some(), rig)?;
         (repaired, Some((report, sphere)))

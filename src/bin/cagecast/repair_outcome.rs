@@ -24,14 +24,11 @@ pub struct RepairOutcomeArgs {
 }
 
 impl RepairOutcomeArgs {
-    /// The repair's options. Once no faces of a whole-body cage meet and none is degenerate,
-    /// its repair goes on only while the sphere folds fall (`stop_when_solid`): on the sample
-    /// characters at (8,4,2) and (8,8,4) that leaves 0-2 folds within 0.5 s, where a patient
-    /// search for the last ones takes slim_female 9.7-12.2 s.
-    pub fn options(&self, whole_body: bool) -> RepairOptions {
+    /// The repair's options: the library's defaults (the search goes on until the sphere folds
+    /// are gone too, for whole-body cages as for the others), with `--repair-rounds`.
+    pub fn options(&self) -> RepairOptions {
         RepairOptions {
             max_iterations: self.repair_rounds.unwrap_or(u32::MAX),
-            stop_when_solid: whole_body,
             ..RepairOptions::default()
         }
     }

@@ -83,8 +83,7 @@ pub struct RetargetArgs {
     #[arg(long, default_value = "layout")]
     sections: String,
     /// Follow the hands and feet of both rigs to their tips (caps at the last finger joints and
-    /// the toes, a palm per hand): the fit is then also measured over the whole skin. Once no
-    /// faces meet, the repair goes on only while the sphere folds fall.
+    /// the toes, a palm per hand): the fit is then also measured over the whole skin.
     #[arg(long = "whole-body")]
     whole_body: bool,
     /// Cage densities d_c,d_b,d_r.
@@ -321,7 +320,7 @@ pub fn run(args: &RetargetArgs) -> Result<(), inputs::Failure> {
         .into());
     }
     let read_ms = elapsed_ms(started);
-    let repair = (!args.no_repair).then(|| args.outcome.options(args.whole_body));
+    let repair = (!args.no_repair).then(|| args.outcome.options());
     let fit = (!args.no_skin_fit).then_some(args.skin_fit);
     let result = loop {
         let [template_prepared, target_prepared] = &surfaces;

@@ -103,7 +103,7 @@ pub fn run(args: &DemoArgs) -> Result<(), String> {
 
     // The repair runs mostly on one thread, the mapping and the measures on all: the
     // characters are retargeted side by side, and beside them the sweep.
-    let repair = args.outcome.options(false);
+    let repair = args.outcome.options();
     let sweep_target = match targets.iter().find(|t| t.name == SWEEP_CHARACTER) {
         None if args.sweep_steps > 0 => Some(Subject::load(SWEEP_CHARACTER)?),
         _ => None,
