@@ -40,7 +40,8 @@
 //! On the template's (8,8,4) cage at the default `n = 16`, 17 faces are folded as built. The
 //! count still depends on `n`: the sample cages repaired to no fold at 16 steps show 0-3
 //! inverted patches at 32 or 64 steps, and their whole-body cages 9-17 at 32 steps and 10-23
-//! at 64 or 128 (mostly at the finger slots, where the exits kept depend on the step).
+//! at 64 or 128 (with the ray trace that followed jumps, which left folds at 16 steps, 6-14 at
+//! 32).
 
 use crate::mesh::Mesh;
 use crate::sphere::{spherical_triangle_area, SphereMap};
