@@ -23,12 +23,13 @@
 //! image point: on the far side of a finger or far along it (measured on slim_female's
 //! whole-body cage, an edge from the pinky's wall to the web went 0.25 units out along the
 //! pinky in one step of 0.0055). Such an image crosses the web and comes back, and the faces
-//! beside it count as folds no move undoes. An exit more than four steps' length
-//! from the last point is taken as a jump, and the skin point nearest the edge point is used
-//! instead where it continues the image (within four steps of the last point): it stays on
-//! one of the two walls. Where that point jumps too (on the envelope of a hand pushed into the
-//! thigh, the nearest skin can be the thigh's), the exit is kept: taking the nearer of the two
-//! left that cage 4 folds after 56 s of search, where it repairs clean in 1.7 s. Measured on
+//! beside it count as folds no move undoes. An exit farther from the last point than a
+//! quarter of the edge's length (four steps at the default 16) is taken as a jump, and the
+//! skin point nearest the edge point is used instead where it continues the image (as near
+//! the last point): it stays on one of the two walls. Where that point jumps too (on the
+//! envelope of a hand pushed into the thigh, the nearest skin can be the thigh's), the exit is
+//! kept: taking the nearer of the two left that cage 4 folds after 56 s of search, where it
+//! repairs clean in 1.7 s. Measured on
 //! the five samples' whole-body cages: as built 22-37 folds at (8,4,2) instead of 31-48 and
 //! 32-76 at (8,8,4) instead of 41-81, repaired to none within 0.5 s (before, slim_female's
 //! took 9.7-12.2 s and left one at (8,8,4)); with the paper's end joints the sample cages'
@@ -39,9 +40,10 @@
 //! them per edge and recomputes only the moving vertex's edges ([`Patches::edge_image`]).
 //! On the template's (8,8,4) cage at the default `n = 16`, 17 faces are folded as built. The
 //! count still depends on `n`: the sample cages repaired to no fold at 16 steps show 0-3
-//! inverted patches at 32 or 64 steps, and their whole-body cages 9-17 at 32 steps and 10-23
-//! at 64 or 128 (with the ray trace that followed jumps, which left folds at 16 steps, 6-14 at
-//! 32).
+//! inverted patches at 32 or 64 steps, and their whole-body cages 4-10 at 32 steps and 4-12
+//! at 64 or 128 (with the jump bound a number of steps instead of a fraction of the edge,
+//! 9-17 and 10-23; with the ray trace that followed jumps, which left folds at 16 steps, 6-14
+//! at 32).
 
 use crate::mesh::Mesh;
 use crate::sphere::{spherical_triangle_area, SphereMap};
@@ -73,9 +75,11 @@ pub fn cage_corners(sphere: Option<&SphereMap>, cage: &crate::cage::Cage) -> Vec
         .collect()
 }
 
-/// How many times the length of one step of the straight edge its image may move in one step
-/// before the ray's exit counts as a jump off the sheet ([`Patches::edge_image`]).
-const JUMP_STEPS: f64 = 4.0;
+/// How far, as a fraction of the straight edge's length, its image may move in one step
+/// before the ray's exit counts as a jump off the sheet ([`Patches::edge_image`]): four steps
+/// at the default 16. A fixed fraction, not a number of steps, so that a recount at finer
+/// steps makes the same choices at the points it shares with the coarser one.
+const JUMP_FRACTION: f64 = 0.25;
 
 /// Computes patches on one skin and its parameterization.
 #[derive(Clone, Copy)]
@@ -132,7 +136,7 @@ impl Patches<'_> {
         let (low, high) = if a.vertex < b.vertex { (a, b) } else { (b, a) };
         let n = self.subdivision.max(1);
         let mut previous = low.position;
-        let jump = JUMP_STEPS * low.position.distance(high.position) / n as f64;
+        let jump = JUMP_FRACTION * low.position.distance(high.position);
         (1..n)
             .map(|step| {
                 let t = step as f64 / n as f64;
