@@ -2,7 +2,8 @@
 //! `template_prod.glb` and `fat_prod.glb` read directly give the clean characters' cages, and
 //! the retarget between them fits as well as the clean one and writes a `.glb` that reads
 //! back. Their whole-body cages (issue 13) are the clean ones too and repair to no faces
-//! meeting and no sphere fold. Heavy: skipped in debug builds; `cargo test --release --test gltf_production` runs it.
+//! meeting and no sphere fold. Heavy: skipped in debug builds;
+//! `cargo test --release --test gltf_production` runs it.
 //!
 //! The files are in metres, the clean characters (data/makehuman) in decimetres: the clean
 //! results are scaled by 0.1 to compare.
@@ -10,7 +11,7 @@
 #[path = "common/sample_data.rs"]
 mod sample_data;
 
-use cagecast::cage::{build_cage_for_rig, CageOptions};
+use cagecast::cage::{build_cage_for_rig, Cage, CageOptions};
 use cagecast::io::gltf::write::ExtraMesh;
 use cagecast::io::gltf::{read_gltf, GltfCharacter, GltfOptions};
 use cagecast::io::obj::read_obj;
@@ -55,37 +56,43 @@ fn rig(c: &GltfCharacter) -> Skeleton {
     Skeleton::new(&s.positions, &s.parents, s.names.clone()).unwrap()
 }
 
+/// The production file's prepared skin and its cage at (8,8,4) with the end joints `ends`
+/// picks from the paper's, checked against the clean character's cage: the same faces and
+/// every vertex within 0.5% of the diagonal of the clean one (scaled to metres). Also the
+/// largest vertex offset, as a fraction of the diagonal.
+fn production_cage_matching_the_clean_one(
+    name: &str,
+    ends: fn(&Skeleton, Vec<usize>) -> Vec<usize>,
+) -> (Mesh, Cage, f64) {
+    let options = CageOptions::with_density(8, 8, 4);
+    let cage_of = |skin: &Mesh, rig: &Skeleton| {
+        let ends = ends(rig, rig.find_all(&END_JOINTS).unwrap());
+        build_cage_for_rig(skin, rig, &ends, &options, Progress::none())
+            .unwrap()
+            .1
+    };
+    let read = production(name);
+    let skin = prepared_skin(&read);
+    let cage = cage_of(&skin, &rig(&read));
+    let (clean_skin, clean_rig) = character(name).unwrap();
+    let clean = cage_of(&clean_skin, &clean_rig);
+    assert_eq!(cage.triangles, clean.triangles, "{name}");
+    let diagonal = CLEAN_TO_PRODUCTION * clean_skin.diagonal();
+    let largest = (cage.positions.iter().zip(&clean.positions))
+        .map(|(p, q)| p.distance(*q * CLEAN_TO_PRODUCTION))
+        .fold(0.0, f64::max);
+    assert!(
+        largest <= 0.005 * diagonal,
+        "{name}: a cage vertex is {largest} from the clean one"
+    );
+    (skin, cage, largest / diagonal)
+}
+
 #[test]
 #[cfg_attr(debug_assertions, ignore = "heavy: run with cargo test --release")]
 fn production_glb_cages_match_the_clean_characters() {
-    let options = CageOptions::with_density(8, 8, 4);
     for name in ["template", "fat"] {
-        let read = production(name);
-        let (skin, rig) = (prepared_skin(&read), rig(&read));
-        let ends = rig.find_all(&END_JOINTS).unwrap();
-        let (_, cage) = build_cage_for_rig(&skin, &rig, &ends, &options, Progress::none()).unwrap();
-        let (clean_skin, clean_rig) = character(name).unwrap();
-        let clean_ends = clean_rig.find_all(&END_JOINTS).unwrap();
-        let (_, clean) = build_cage_for_rig(
-            &clean_skin,
-            &clean_rig,
-            &clean_ends,
-            &options,
-            Progress::none(),
-        )
-        .unwrap();
-        assert_eq!(cage.triangles, clean.triangles, "{name}");
-        let diagonal = CLEAN_TO_PRODUCTION * clean_skin.diagonal();
-        let largest = cage
-            .positions
-            .iter()
-            .zip(&clean.positions)
-            .map(|(p, q)| p.distance(*q * CLEAN_TO_PRODUCTION))
-            .fold(0.0, f64::max);
-        assert!(
-            largest <= 0.005 * diagonal,
-            "{name}: a cage vertex is {largest} from the clean one"
-        );
+        production_cage_matching_the_clean_one(name, |_, paper_ends| paper_ends);
     }
 }
 
@@ -95,39 +102,21 @@ fn production_glb_cages_match_the_clean_characters() {
 #[test]
 #[cfg_attr(debug_assertions, ignore = "heavy: run with cargo test --release")]
 fn production_whole_body_cages_match_the_clean_ones_and_repair_clean() {
-    let options = CageOptions::with_density(8, 8, 4);
-    let repair = RepairOptions::default();
     for name in ["template", "fat"] {
-        let read = production(name);
-        let (skin, rig) = (prepared_skin(&read), rig(&read));
-        let ends = whole_body_end_joints(&rig, &rig.find_all(&END_JOINTS).unwrap());
-        let (_, cage) = build_cage_for_rig(&skin, &rig, &ends, &options, Progress::none()).unwrap();
-        let (clean_skin, clean_rig) = character(name).unwrap();
-        let clean_ends =
-            whole_body_end_joints(&clean_rig, &clean_rig.find_all(&END_JOINTS).unwrap());
-        let (_, clean) = build_cage_for_rig(
-            &clean_skin,
-            &clean_rig,
-            &clean_ends,
-            &options,
+        let (skin, cage, offset) = production_cage_matching_the_clean_one(name, |rig, ends| {
+            whole_body_end_joints(rig, &ends)
+        });
+        let sphere = SphereMap::new(skin.positions(), skin.triangles(), Progress::none()).unwrap();
+        let (fixed, report) = repair_cage(
+            &skin,
+            Some(&sphere),
+            &cage,
+            &RepairOptions::default(),
             Progress::none(),
         )
         .unwrap();
-        assert_eq!(cage.triangles, clean.triangles, "{name}");
-        let diagonal = CLEAN_TO_PRODUCTION * clean_skin.diagonal();
-        let largest = (cage.positions.iter().zip(&clean.positions))
-            .map(|(p, q)| p.distance(*q * CLEAN_TO_PRODUCTION))
-            .fold(0.0, f64::max);
-        assert!(
-            largest <= 0.005 * diagonal,
-            "{name}: a whole-body cage vertex is {largest} from the clean one"
-        );
-        let sphere = SphereMap::new(skin.positions(), skin.triangles(), Progress::none()).unwrap();
-        let (fixed, report) =
-            repair_cage(&skin, Some(&sphere), &cage, &repair, Progress::none()).unwrap();
         println!(
-            "{name}_prod whole body: largest vertex offset {:.2e} of the diagonal, pairs {} -> {}, folds {} -> {}, {:.2} s",
-            largest / diagonal,
+            "{name}_prod whole body: largest vertex offset {offset:.2e} of the diagonal, pairs {} -> {}, folds {} -> {}, {:.2} s",
             report.before.intersecting_pairs,
             report.after.intersecting_pairs,
             report.before.sphere_folds,

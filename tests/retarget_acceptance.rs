@@ -186,7 +186,7 @@ fn whole_body_retargets_fit_the_whole_skin_fingers_included() {
             "{name}: the region is the paper's, not the whole body"
         );
         // The paper's region fits as well as with the cage capped at wrists, ankles and head,
-        // within how much the repair's seed moves these figures. Measured: means -1.7% to +3.4%
+        // within how much the repair's seed moves these figures. Measured: means -1.8% to +3.4%
         // (fat's capped cage has its best of six seeds here; over six seeds the whole-body means
         // are -0.3% to +0.9% off the capped ones), maxima the same or lower.
         assert!(

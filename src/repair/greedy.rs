@@ -28,8 +28,8 @@ const PROGRESS_ROUNDS: usize = 8 * PATIENCE_ROUNDS;
 /// With [`RepairOptions::stop_when_solid`], rounds in a row without 3D problems in which the
 /// folds (or their inverted area) did not fall, after which the search stops. Measured on the
 /// sample characters' whole-body cages at (8,4,2) and (8,8,4), 10 cages: 1 fold is left
-/// (chubby's (8,8,4) cage), each repair within 0.4 s; the full search leaves none, in
-/// 0.2-0.5 s.
+/// (chubby's (8,8,4) cage), each repair within 0.7 s; the full search leaves none, in
+/// 0.2-0.7 s (the spread is mostly the machine's: two runs of the bench differ by 30%).
 const FOLD_PATIENCE_ROUNDS: usize = 2;
 
 /// Whether the search still makes progress: the problems of the best cage so far (3D

@@ -31,7 +31,7 @@
 //! kept: taking the nearer of the two left that cage 4 folds after 56 s of search, where it
 //! repairs clean in 1.7 s. Measured on
 //! the five samples' whole-body cages: as built 22-37 folds at (8,4,2) instead of 31-48 and
-//! 32-76 at (8,8,4) instead of 41-81, repaired to none within 0.5 s (before, slim_female's
+//! 32-76 at (8,8,4) instead of 41-81, repaired to none within 0.7 s (before, slim_female's
 //! took 9.7-12.2 s and left one at (8,8,4)); with the paper's end joints the sample cages'
 //! figures barely moved (fat's (12,12,6) cage: 115 -> 116 folds as built).
 //!
