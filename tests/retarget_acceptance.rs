@@ -151,6 +151,16 @@ fn repaired_retargets_fit_every_character() {
     }
 }
 
+/// The paper's-region fit (worst of both directions, mean and max in % of the diagonal) of the
+/// default retarget when issue 13 asked for whole-body cages: commit 2f670d9's `cagecast
+/// retarget --repair --end-joints hand_l,hand_r,foot_l,foot_r,head` at (8,8,4).
+const FIT_WHEN_FILED: [(&str, f64, f64); 4] = [
+    ("muscular", 0.084128, 0.738220),
+    ("fat", 0.080851, 0.742953),
+    ("chubby", 0.101683, 1.084241),
+    ("slim_female", 0.071638, 0.754765),
+];
+
 #[test]
 #[cfg_attr(
     debug_assertions,
@@ -186,12 +196,19 @@ fn whole_body_retargets_fit_the_whole_skin_fingers_included() {
             "{name}: the region is the paper's, not the whole body"
         );
         // The paper's region fits as well as with the cage capped at wrists, ankles and head,
-        // within how much the repair's seed moves these figures. Measured: means -1.8% to +3.4%
-        // (fat's capped cage has its best of six seeds here; over six seeds the whole-body means
-        // are -0.3% to +0.9% off the capped ones), maxima the same or lower.
+        // within how much the repair's seed moves these figures. Measured: means -0.5% to
+        // +0.2%, maxima -2.1% to +0.1%.
         assert!(
             region_mean <= 1.05 * capped_mean && region_max <= 1.05 * capped_max,
             "{name}: the paper's region fits worse with the whole-body cage"
+        );
+        // ... and no worse than the default retarget did when the whole body was asked for
+        // (issue 13).
+        let (_, filed_mean, filed_max) = FIT_WHEN_FILED.iter().find(|f| f.0 == *name).unwrap();
+        assert!(
+            region_mean <= *filed_mean && region_max <= *filed_max,
+            "{name}: the paper's region fits worse than before whole-body cages: mean \
+             {region_mean}% (was {filed_mean}%), max {region_max}% (was {filed_max}%)"
         );
         for (which, repaired) in [
             ("template", &whole_body.template_repair),

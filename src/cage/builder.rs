@@ -6,7 +6,7 @@
 
 use super::faces;
 use super::hub::{ring_centroid, Hub, HubFrame};
-use super::layout::{BodyLayout, Chain, ChainEnd};
+use super::layout::{BodyLayout, Chain, ChainEnd, Part};
 use super::rays::{BoneSegments, CastResult, RayCaster};
 use super::{Cage, CageError, CageOptions, CageStats, VertexOrigin, VertexPart};
 use crate::progress::Progress;
@@ -703,9 +703,55 @@ impl<'a> Builder<'a> {
             back_counter_clockwise.push(spoke(half_angle, false));
         }
         let back: Vec<Spoke> = back_counter_clockwise.into_iter().rev().collect();
-        self.build_hub_side(&frame, &front, frame.normal, &allowed, source, palm)?;
-        self.build_hub_side(&frame, &back, -frame.normal, &allowed, source, palm)?;
+        let (front_mirror, back_mirror) = self.torso_mirror_axes(h, &frame, front.len()).unzip();
+        let sides = [
+            JunctionSide {
+                boundary: &front,
+                normal: frame.normal,
+                mirror: front_mirror,
+            },
+            JunctionSide {
+                boundary: &back,
+                normal: -frame.normal,
+                mirror: back_mirror,
+            },
+        ];
+        for side in sides {
+            self.build_hub_side(&frame, side, &allowed, source, palm)?;
+        }
         Ok(())
+    }
+
+    /// The lines the front and back disks of a torso junction (one with a spine link: the
+    /// pelvis, the chest) are split symmetrically about: through the middle ray of the spine's
+    /// half ring in each loop of `loop_length`, which lies in the body's midplane. On both disks
+    /// the half on the right seen from outside with the head up is the mirror image of the
+    /// other (the spine leaves the pelvis upwards and the chest downwards), so a symmetric body
+    /// gets a symmetric torso. With the common split everywhere, slim_female's two breasts
+    /// mapped 0.755% and 0.709% of the diagonal off; the half chosen is the one that fits
+    /// better (mirroring the left half instead, whole-body retargets into the four sample
+    /// characters reach maxima of 0.744-1.089% instead of 0.652-0.929%). None for other
+    /// junctions.
+    fn torso_mirror_axes(
+        &self,
+        h: usize,
+        frame: &HubFrame,
+        loop_length: usize,
+    ) -> Option<(faces::MirrorAxis, faces::MirrorAxis)> {
+        let (k, spine_ends_here) = frame.order.iter().enumerate().find_map(|(k, &link)| {
+            let (chain, ends_here) = self.chain_of_link[h][link]?;
+            (self.layout.chains[chain].part == Part::Spine).then_some((k, ends_here))
+        })?;
+        let half = self.d_c() as usize / 2;
+        // Each link's block of the loop: its half ring (`half + 1` vertices), a half-angle vertex.
+        let doubled_middle = 2 * k * (half + 2) + half;
+        let axis = |doubled_position| faces::MirrorAxis {
+            doubled_position,
+            mirror_counter_clockwise: spine_ends_here,
+        };
+        // The back loop runs the other way round (see `build_hub`).
+        let back = 2 * (loop_length - 1) - doubled_middle;
+        Some((axis(doubled_middle), axis(back)))
     }
 
     /// A palm's half-angle ray (in the junction plane) turned towards `normal` or away from it
@@ -761,12 +807,12 @@ impl<'a> Builder<'a> {
     fn build_hub_side(
         &mut self,
         frame: &HubFrame,
-        boundary: &[Spoke],
-        normal: DVec3,
+        side: JunctionSide,
         allowed: &[bool],
         source: usize,
         palm: bool,
     ) -> Result<(), CageError> {
+        let (boundary, normal) = (side.boundary, side.normal);
         let rays = if palm {
             self.flat_side_rays(frame, boundary, normal, allowed, source)
         } else {
@@ -779,7 +825,7 @@ impl<'a> Builder<'a> {
             .map(<[u32]>::to_vec)
             .collect();
         let boundary: Vec<u32> = boundary.iter().map(|s| s.id).collect();
-        faces::disk(&mut self.triangles, &boundary, &inner, centre);
+        faces::disk(&mut self.triangles, &boundary, &inner, centre, side.mirror);
         Ok(())
     }
 
@@ -1000,6 +1046,15 @@ fn segment_distance(q: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
 struct Spoke {
     id: u32,
     origin: DVec3,
+}
+
+/// One side of a junction: its loop (counter-clockwise seen from outside), the junction normal
+/// towards it and the line its disk is split symmetrically about, if any.
+#[derive(Clone, Copy)]
+struct JunctionSide<'s> {
+    boundary: &'s [Spoke],
+    normal: DVec3,
+    mirror: Option<faces::MirrorAxis>,
 }
 
 /// Whether the bone `ring -> next` turns by more than the absorb angle from the direction

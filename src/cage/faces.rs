@@ -1,5 +1,6 @@
 //! Face patterns shared by the cage's segments. Every quad `[a, b, c, d]` (counter-clockwise
-//! seen from outside) is split the same way: `[a, b, c]` and `[a, c, d]`.
+//! seen from outside) is split the same way, `[a, b, c]` and `[a, c, d]`, except in a disk
+//! given a [`MirrorAxis`]: there one half of the disk is split as the mirror image of the other.
 
 /// Appends the two triangles of a counter-clockwise quad.
 pub fn quad(out: &mut Vec<[u32; 3]>, a: u32, b: u32, c: u32, d: u32) {
@@ -25,12 +26,46 @@ pub fn fan(out: &mut Vec<[u32; 3]>, ring: &[u32], tip: u32) {
     }
 }
 
+/// A line across a disk that its quads are split symmetrically about: the quads on one side of
+/// it are split along the mirror image of the other side's diagonals, so a disk whose vertices
+/// are placed symmetrically about the line gets a symmetric surface.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct MirrorAxis {
+    /// Twice the loop position the line passes through (odd: between two loop vertices).
+    pub doubled_position: usize,
+    /// The side split as the mirror image: the quads counter-clockwise from the line (seen from
+    /// outside) when true, those clockwise from it when false.
+    pub mirror_counter_clockwise: bool,
+}
+
+impl MirrorAxis {
+    /// Whether the quad from loop position `j` to `j + 1` of a loop of `n` is on the mirrored
+    /// side. A quad the line runs through keeps the common split.
+    fn mirrors(self, j: usize, n: usize) -> bool {
+        let (n, twice_middle) = (n as i64, 2 * j as i64 + 1);
+        let offset = (twice_middle - self.doubled_position as i64).rem_euclid(2 * n);
+        let offset = if offset > n { offset - 2 * n } else { offset };
+        if self.mirror_counter_clockwise {
+            offset > 0 && offset < n
+        } else {
+            offset < 0
+        }
+    }
+}
+
 /// A disk: the closed `boundary` loop (counter-clockwise seen from outside), then `inner`
-/// rings of the same length each nearer the middle, then a fan to `centre`.
-pub fn disk(out: &mut Vec<[u32; 3]>, boundary: &[u32], inner: &[Vec<u32>], centre: u32) {
+/// rings of the same length each nearer the middle, then a fan to `centre`; its quads split
+/// symmetrically about `mirror` when given.
+pub fn disk(
+    out: &mut Vec<[u32; 3]>,
+    boundary: &[u32],
+    inner: &[Vec<u32>],
+    centre: u32,
+    mirror: Option<MirrorAxis>,
+) {
     let mut outer = boundary;
     for ring in inner {
-        strip_inward(out, outer, ring);
+        strip_inward(out, outer, ring, mirror);
         outer = ring;
     }
     let n = outer.len();
@@ -40,11 +75,15 @@ pub fn disk(out: &mut Vec<[u32; 3]>, boundary: &[u32], inner: &[Vec<u32>], centr
 }
 
 /// Quads between a loop and the next ring inside it, both counter-clockwise seen from outside.
-fn strip_inward(out: &mut Vec<[u32; 3]>, outer: &[u32], inner: &[u32]) {
+fn strip_inward(out: &mut Vec<[u32; 3]>, outer: &[u32], inner: &[u32], mirror: Option<MirrorAxis>) {
     let n = outer.len();
     for j in 0..n {
         let k = (j + 1) % n;
-        quad(out, outer[j], outer[k], inner[k], inner[j]);
+        if mirror.is_some_and(|m| m.mirrors(j, n)) {
+            quad(out, outer[k], inner[k], inner[j], outer[j]);
+        } else {
+            quad(out, outer[j], outer[k], inner[k], inner[j]);
+        }
     }
 }
 
@@ -63,7 +102,7 @@ mod tests {
         strip(&mut faces, &near, &far);
         fan(&mut faces, &far, 12);
         let reversed: Vec<u32> = near.iter().rev().copied().collect();
-        disk(&mut faces, &reversed, &[], 13);
+        disk(&mut faces, &reversed, &[], 13, None);
         let topology = Topology::of_closed_surface(14, &faces).unwrap();
         assert_eq!(topology.euler_characteristic(), 2);
     }
@@ -73,9 +112,9 @@ mod tests {
         let boundary: Vec<u32> = (0..5).collect();
         let inner = vec![(5..10).collect::<Vec<u32>>(), (10..15).collect()];
         let mut faces = Vec::new();
-        disk(&mut faces, &boundary, &inner, 15);
+        disk(&mut faces, &boundary, &inner, 15, None);
         let reversed: Vec<u32> = boundary.iter().rev().copied().collect();
-        disk(&mut faces, &reversed, &[], 16);
+        disk(&mut faces, &reversed, &[], 16, None);
         assert_eq!(
             Topology::of_closed_surface(17, &faces)
                 .unwrap()

@@ -45,7 +45,10 @@
 //! `(d_c, d_b, d_r)`; hubs, links and chains are visited in layout order, never in joint
 //! order. Frames come from the skeleton (junction planes, bones, and frames carried along
 //! each chain), never from world axes. Quads are split along the diagonal from their first
-//! corner everywhere.
+//! corner everywhere except in the pelvis's and the chest's front and back disks, whose halves
+//! are split as mirror images of each other about the body's midplane, so that a symmetric
+//! body gets a symmetric torso (the split from the first corner everywhere would mirror each
+//! side's diagonals the wrong way round on the other side).
 //!
 //! Vertex count: with chains of `n` spans (a chain runs from a junction link or an end to the
 //! next junction link or end; `n` is its number of canonical segments with layout sections,

@@ -72,3 +72,51 @@ fn link_order_around_each_junction_is_the_same_on_every_character() {
         "a 3-link junction follows rig order by construction"
     );
 }
+
+#[test]
+fn torso_junction_disks_of_a_symmetric_body_are_symmetric() {
+    // The template's skin and rig are symmetric about x = 0: the faces of the pelvis's and the
+    // chest's front and back disks (those with a ring or centre vertex) must be too. Their
+    // vertices mirror each other within 0.1% of the diagonal (up to 0.013 units apart on the
+    // back of the pelvis, where rays cast from the two sides do not land exactly alike).
+    let (skin, skeleton) = sample_cage_skeleton("template");
+    let cage = build_cage(&skin, &skeleton, &CageOptions::default(), Progress::none()).unwrap();
+    let p = &cage.positions;
+    let tolerance = 1e-3 * skin.diagonal();
+    let mirror_of = |v: u32| {
+        let image = p[v as usize] * DVec3::new(-1.0, 1.0, 1.0);
+        (0..p.len() as u32).find(|&w| p[w as usize].distance(image) < tolerance)
+    };
+    let faces: std::collections::HashSet<[u32; 3]> = cage.triangles.iter().copied().collect();
+    let rotations = |[a, b, c]: [u32; 3]| [[a, b, c], [b, c, a], [c, a, b]];
+    let in_disk = |f: &[u32; 3]| {
+        f.iter().any(|&v| {
+            let origin = cage.origins[v as usize];
+            matches!(
+                origin.part,
+                VertexPart::JunctionRing | VertexPart::JunctionCentre
+            ) && !skeleton.is_palm(origin.node)
+        })
+    };
+    let disk_faces: Vec<[u32; 3]> = cage.triangles.iter().copied().filter(in_disk).collect();
+    let asymmetric: Vec<[u32; 3]> = disk_faces
+        .iter()
+        .copied()
+        .filter(|&[a, b, c]| {
+            let image = [a, b, c].map(mirror_of);
+            // A mirror image turns the face over: its corners run the other way round.
+            let [Some(a), Some(b), Some(c)] = image else {
+                return true;
+            };
+            !rotations([a, c, b]).iter().any(|f| faces.contains(f))
+        })
+        .collect();
+    assert!(disk_faces.len() > 300, "{} disk faces", disk_faces.len());
+    assert!(
+        asymmetric.is_empty(),
+        "{} of {} disk faces have no mirror image: {:?}",
+        asymmetric.len(),
+        disk_faces.len(),
+        &asymmetric[..asymmetric.len().min(8)]
+    );
+}
