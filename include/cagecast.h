@@ -59,7 +59,7 @@
 #define CAGECAST_VERSION_MINOR 3
 
 // Patch version of the library and header.
-#define CAGECAST_VERSION_PATCH 3
+#define CAGECAST_VERSION_PATCH 4
 
 // The header's version as one number, `MAJOR * 1000000 + MINOR * 1000 + PATCH` (1.0.0 is
 // 1000000); compare with `cagecast_version_number()` or pass to `cagecast_version_check`.

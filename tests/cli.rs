@@ -456,7 +456,7 @@ fn a_repair_that_leaves_pairs_fails_and_names_them_unless_residuals_are_allowed(
 
 /// The closing line states the repair's outcome, as the report counts it; a repair that left
 /// sphere folds but no faces meeting (slim_female's whole-body cage at (8,4,2) stopped after
-/// one round: 11 -> 0 pairs, 28 -> 17 folds) is called usable, not clean.
+/// one round: 11 -> 0 pairs, 30 -> 19 folds) is called usable, not clean.
 #[test]
 fn a_repair_prints_its_outcome_and_says_when_folds_are_left() {
     let dir = scratch("repair-outcome");

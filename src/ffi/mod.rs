@@ -44,7 +44,7 @@ pub const CAGECAST_VERSION_MAJOR: u32 = 1;
 /// struct fields at the end of a struct that carries `struct_size`).
 pub const CAGECAST_VERSION_MINOR: u32 = 3;
 /// Patch version of the library and header.
-pub const CAGECAST_VERSION_PATCH: u32 = 3;
+pub const CAGECAST_VERSION_PATCH: u32 = 4;
 /// The header's version as one number, `MAJOR * 1000000 + MINOR * 1000 + PATCH` (1.0.0 is
 /// 1000000); compare with `cagecast_version_number()` or pass to `cagecast_version_check`.
 pub const CAGECAST_VERSION_NUMBER: u32 =
@@ -358,7 +358,7 @@ unsafe impl Sync for UserData {}
 /// Aliasing: none. Thread safety: callable from any thread at any time.
 #[no_mangle]
 pub extern "C" fn cagecast_version() -> *const c_char {
-    static VERSION: &CStr = c"1.3.3";
+    static VERSION: &CStr = c"1.3.4";
     VERSION.as_ptr()
 }
 
