@@ -153,7 +153,8 @@ fn repaired_retargets_fit_every_character() {
 
 /// The paper's-region fit (worst of both directions, mean and max in % of the diagonal) of the
 /// default retarget when issue 13 asked for whole-body cages: commit 2f670d9's `cagecast
-/// retarget --repair --end-joints hand_l,hand_r,foot_l,foot_r,head` at (8,8,4).
+/// retarget --repair --end-joints hand_l,hand_r,foot_l,foot_r,head` at (8,8,4). The margins
+/// are narrow: the whole-body figures measured with 1.3.4 are 0.7% (fat's max) to 14% below.
 const FIT_WHEN_FILED: [(&str, f64, f64); 4] = [
     ("muscular", 0.084128, 0.738220),
     ("fat", 0.080851, 0.742953),

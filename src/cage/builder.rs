@@ -681,6 +681,22 @@ impl<'a> Builder<'a> {
             half_angle_rays
         };
         let half_angles = self.cast_all(&half_angle_rays)?;
+        let [front, back] = self.junction_loops(h, &frame, &views, &half_angles);
+        self.build_hub_sides(h, &frame, [&front, &back], &allowed, source, palm)
+    }
+
+    /// The front loop of junction `h` (each link's front half ring in `frame.order`, from ring
+    /// index `d_c / 2` down to 0, then the half-angle vertex to the next link) and its back
+    /// loop (the back half rings and half-angle vertices the other way round), both
+    /// counter-clockwise seen from outside.
+    fn junction_loops(
+        &self,
+        h: usize,
+        frame: &HubFrame,
+        views: &[RingView],
+        half_angles: &[u32],
+    ) -> [Vec<Spoke>; 2] {
+        let d_c = self.d_c();
         let continues: Vec<bool> = frame
             .order
             .iter()
@@ -696,61 +712,80 @@ impl<'a> Builder<'a> {
         };
         let mut front = Vec::new();
         let mut back_counter_clockwise = Vec::new();
-        for ((view, &half_angle), &own) in views.iter().zip(&half_angles).zip(&continues) {
+        for ((view, &half_angle), &own) in views.iter().zip(half_angles).zip(&continues) {
             front.extend((0..=d_c / 2).rev().map(|j| spoke(view.id(j, d_c), own)));
             front.push(spoke(half_angle, false));
             back_counter_clockwise.extend((d_c / 2..=d_c).map(|j| spoke(view.id(j, d_c), own)));
             back_counter_clockwise.push(spoke(half_angle, false));
         }
-        let back: Vec<Spoke> = back_counter_clockwise.into_iter().rev().collect();
-        let (front_mirror, back_mirror) = self.torso_mirror_axes(h, &frame, front.len()).unzip();
+        let back = back_counter_clockwise.into_iter().rev().collect();
+        [front, back]
+    }
+
+    /// Fills the front and back sides of junction `h` from its loops, split symmetrically on
+    /// a torso junction ([`Builder::torso_mirror_axes`]).
+    fn build_hub_sides(
+        &mut self,
+        h: usize,
+        frame: &HubFrame,
+        [front, back]: [&[Spoke]; 2],
+        allowed: &[bool],
+        source: usize,
+        palm: bool,
+    ) -> Result<(), CageError> {
+        let (front_mirror, back_mirror) = self.torso_mirror_axes(h, frame).unzip();
         let sides = [
-            JunctionSide {
-                boundary: &front,
-                normal: frame.normal,
-                mirror: front_mirror,
-            },
-            JunctionSide {
-                boundary: &back,
-                normal: -frame.normal,
-                mirror: back_mirror,
-            },
+            (front, frame.normal, front_mirror),
+            (back, -frame.normal, back_mirror),
         ];
-        for side in sides {
-            self.build_hub_side(&frame, side, &allowed, source, palm)?;
+        for (boundary, normal, mirror) in sides {
+            debug_assert_eq!(boundary.len(), self.junction_loop_length(frame));
+            let side = JunctionSide {
+                boundary,
+                normal,
+                mirror,
+            };
+            self.build_hub_side(frame, side, allowed, source, palm)?;
         }
         Ok(())
     }
 
-    /// The lines the front and back disks of a torso junction (one with a spine link: the
-    /// pelvis, the chest) are split symmetrically about: through the middle ray of the spine's
-    /// half ring in each loop of `loop_length`, which lies in the body's midplane. On both disks
-    /// the half on the right seen from outside with the head up is the mirror image of the
-    /// other (the spine leaves the pelvis upwards and the chest downwards), so a symmetric body
-    /// gets a symmetric torso. With the common split everywhere, slim_female's two breasts
-    /// mapped 0.755% and 0.709% of the diagonal off; the half chosen is the one that fits
-    /// better (mirroring the left half instead, whole-body retargets into the four sample
-    /// characters reach maxima of 0.744-1.089% instead of 0.652-0.929%). None for other
-    /// junctions.
+    /// The length of a junction's front (and back) loop: per link, a half ring of
+    /// `d_c / 2 + 1` vertices and a half-angle vertex (see [`Builder::junction_loops`]).
+    fn junction_loop_length(&self, frame: &HubFrame) -> usize {
+        frame.order.len() * (self.d_c() as usize / 2 + 2)
+    }
+
+    /// The lines the front and back disks of a torso junction are split symmetrically about,
+    /// or None when no link of junction `h` is a spine link (a palm, an extra junction). The
+    /// lines run through the middle of the spine's half ring in each loop (its ray `d_c / 4`
+    /// when `d_c` is a multiple of 4, else the middle of the quad between two rays), which lies
+    /// in the body's midplane. On both disks the half on the right seen from outside with the
+    /// head up is the mirror image of the other (the spine leaves the pelvis upwards and the
+    /// chest downwards), so a symmetric body gets a symmetric pelvis and chest when `d_c` is a
+    /// multiple of 4; otherwise the quads the lines run through (one per ring strip on the
+    /// pelvis, two on the chest) keep the split from their first corner. Split from the first
+    /// corner everywhere, slim_female's left breast mapped 0.755% of the diagonal off and her
+    /// right one 0.709%; of the two mirror-image choices of half, this one fits the sample
+    /// characters better (commit b2c25f2 gives the figures).
     fn torso_mirror_axes(
         &self,
         h: usize,
         frame: &HubFrame,
-        loop_length: usize,
     ) -> Option<(faces::MirrorAxis, faces::MirrorAxis)> {
         let (k, spine_ends_here) = frame.order.iter().enumerate().find_map(|(k, &link)| {
             let (chain, ends_here) = self.chain_of_link[h][link]?;
             (self.layout.chains[chain].part == Part::Spine).then_some((k, ends_here))
         })?;
         let half = self.d_c() as usize / 2;
-        // Each link's block of the loop: its half ring (`half + 1` vertices), a half-angle vertex.
+        // Link k's block of the front loop starts at k (half + 2); ring index j sits half - j in.
         let doubled_middle = 2 * k * (half + 2) + half;
         let axis = |doubled_position| faces::MirrorAxis {
             doubled_position,
             mirror_counter_clockwise: spine_ends_here,
         };
-        // The back loop runs the other way round (see `build_hub`).
-        let back = 2 * (loop_length - 1) - doubled_middle;
+        // The back loop runs the other way round: position p there is L - 1 - p before.
+        let back = 2 * (self.junction_loop_length(frame) - 1) - doubled_middle;
         Some((axis(doubled_middle), axis(back)))
     }
 
@@ -1050,7 +1085,6 @@ struct Spoke {
 
 /// One side of a junction: its loop (counter-clockwise seen from outside), the junction normal
 /// towards it and the line its disk is split symmetrically about, if any.
-#[derive(Clone, Copy)]
 struct JunctionSide<'s> {
     boundary: &'s [Spoke],
     normal: DVec3,

@@ -28,7 +28,10 @@ pub fn fan(out: &mut Vec<[u32; 3]>, ring: &[u32], tip: u32) {
 
 /// A line across a disk that its quads are split symmetrically about: the quads on one side of
 /// it are split along the mirror image of the other side's diagonals, so a disk whose vertices
-/// are placed symmetrically about the line gets a symmetric surface.
+/// are placed symmetrically about the line gets a symmetric surface. Positions count along the
+/// loop, and every inner ring is indexed like the loop: position `i` mirrors position
+/// `(doubled_position - i) mod n` of a loop of `n`, and the line's other end is half a loop
+/// round from `doubled_position / 2`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct MirrorAxis {
     /// Twice the loop position the line passes through (odd: between two loop vertices).
@@ -40,15 +43,20 @@ pub struct MirrorAxis {
 
 impl MirrorAxis {
     /// Whether the quad from loop position `j` to `j + 1` of a loop of `n` is on the mirrored
-    /// side. A quad the line runs through keeps the common split.
+    /// side. A quad the line runs through (at either end) keeps the common split: neither of
+    /// its diagonals is its own mirror image.
     fn mirrors(self, j: usize, n: usize) -> bool {
-        let (n, twice_middle) = (n as i64, 2 * j as i64 + 1);
-        let offset = (twice_middle - self.doubled_position as i64).rem_euclid(2 * n);
-        let offset = if offset > n { offset - 2 * n } else { offset };
-        if self.mirror_counter_clockwise {
-            offset > 0 && offset < n
+        let (n, doubled_quad_middle) = (n as i64, 2 * j as i64 + 1);
+        let doubled_offset = (doubled_quad_middle - self.doubled_position as i64).rem_euclid(2 * n);
+        let signed_offset = if doubled_offset > n {
+            doubled_offset - 2 * n
         } else {
-            offset < 0
+            doubled_offset
+        };
+        if self.mirror_counter_clockwise {
+            signed_offset > 0 && signed_offset < n
+        } else {
+            signed_offset < 0
         }
     }
 }

@@ -47,8 +47,9 @@
 //! each chain), never from world axes. Quads are split along the diagonal from their first
 //! corner everywhere except in the pelvis's and the chest's front and back disks, whose halves
 //! are split as mirror images of each other about the body's midplane, so that a symmetric
-//! body gets a symmetric torso (the split from the first corner everywhere would mirror each
-//! side's diagonals the wrong way round on the other side).
+//! body gets a symmetric pelvis and chest when `d_c` is a multiple of 4 (the split from the
+//! first corner everywhere would mirror each side's diagonals the wrong way round on the other
+//! side).
 //!
 //! Vertex count: with chains of `n` spans (a chain runs from a junction link or an end to the
 //! next junction link or end; `n` is its number of canonical segments with layout sections,

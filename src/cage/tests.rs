@@ -76,16 +76,29 @@ fn link_order_around_each_junction_is_the_same_on_every_character() {
 #[test]
 fn torso_junction_disks_of_a_symmetric_body_are_symmetric() {
     // The template's skin and rig are symmetric about x = 0: the faces of the pelvis's and the
-    // chest's front and back disks (those with a ring or centre vertex) must be too. Their
-    // vertices mirror each other within 0.1% of the diagonal (up to 0.013 units apart on the
-    // back of the pelvis, where rays cast from the two sides do not land exactly alike).
+    // chest's front and back disks (those with a ring or centre vertex) must be too, at any
+    // d_c that is a multiple of 4. Their vertices mirror each other within 0.1% of the
+    // diagonal (at (8,8,4) up to 0.013 units apart on the back of the pelvis, where rays cast
+    // from the two sides do not land exactly alike).
     let (skin, skeleton) = sample_cage_skeleton("template");
-    let cage = build_cage(&skin, &skeleton, &CageOptions::default(), Progress::none()).unwrap();
+    for density in [(8, 8, 4), (12, 12, 6)] {
+        let options = CageOptions::with_density(density.0, density.1, density.2);
+        let cage = build_cage(&skin, &skeleton, &options, Progress::none()).unwrap();
+        assert_disk_faces_are_mirrored(&skin, &skeleton, &cage, &format!("{density:?}"));
+    }
+}
+
+/// Asserts that every face of `cage` with a ring or centre vertex of a junction other than a
+/// palm has a mirror image across x = 0 among the faces.
+fn assert_disk_faces_are_mirrored(skin: &Mesh, skeleton: &CageSkeleton, cage: &Cage, label: &str) {
     let p = &cage.positions;
     let tolerance = 1e-3 * skin.diagonal();
     let mirror_of = |v: u32| {
         let image = p[v as usize] * DVec3::new(-1.0, 1.0, 1.0);
-        (0..p.len() as u32).find(|&w| p[w as usize].distance(image) < tolerance)
+        let nearest = (0..p.len() as u32).min_by(|&u, &w| {
+            (p[u as usize].distance(image)).total_cmp(&p[w as usize].distance(image))
+        })?;
+        (p[nearest as usize].distance(image) < tolerance).then_some(nearest)
     };
     let faces: std::collections::HashSet<[u32; 3]> = cage.triangles.iter().copied().collect();
     let rotations = |[a, b, c]: [u32; 3]| [[a, b, c], [b, c, a], [c, a, b]];
@@ -114,7 +127,7 @@ fn torso_junction_disks_of_a_symmetric_body_are_symmetric() {
     assert!(disk_faces.len() > 300, "{} disk faces", disk_faces.len());
     assert!(
         asymmetric.is_empty(),
-        "{} of {} disk faces have no mirror image: {:?}",
+        "{label}: {} of {} disk faces have no mirror image: {:?}",
         asymmetric.len(),
         disk_faces.len(),
         &asymmetric[..asymmetric.len().min(8)]
